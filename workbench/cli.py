@@ -1,0 +1,56 @@
+"""The ``workbench`` command: run, validate and (optimisation) join studies.
+
+User errors exit with code 2 and one message on stderr, without a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from workbench.errors import WorkbenchError
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="workbench", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run a study file and write its report")
+    run.add_argument("study", help="path to a study YAML file")
+    run.add_argument("--out", default=None, help="report folder (default reports/<study name>)")
+    run.add_argument("--executor", default=None, help="override the study's executor (local, dask://host:port)")
+    val = sub.add_parser("validate", help="check a study file without running it")
+    val.add_argument("study")
+    wk = sub.add_parser("worker", help="join a running optimisation study through its storage")
+    wk.add_argument("study")
+    wk.add_argument("--trials", type=int, default=None, help="trials this worker runs")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    from workbench import studies
+
+    try:
+        if args.command == "validate":
+            studies.load_study(args.study)
+            print(f"{args.study}: valid")
+        elif args.command == "run":
+            options = {"executor": args.executor} if args.executor else {}
+            out = studies.run_study(args.study, args.out, options)
+            print(f"report written to {out}/")
+        elif args.command == "worker":
+            module, config = studies.load_study(args.study)
+            if not hasattr(module, "worker"):
+                raise WorkbenchError(f"{args.study}: 'workbench worker' needs a study of kind 'optimize'")
+            module.worker(config, args.study, n_trials=args.trials)
+    except WorkbenchError as exc:
+        print(f"workbench: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("workbench: interrupted; finished evaluations are kept in the cache", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

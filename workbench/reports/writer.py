@@ -1,0 +1,105 @@
+"""Atomic report writing: a reader never sees a half-written table or figure.
+
+Each file is written to a temporary file in the same directory and renamed into place
+(``os.replace`` is atomic on POSIX within one file system).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def atomic_write_text(path: Path, text: str) -> Path:
+    return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def _format_cell(value, float_format: str) -> str:
+    if isinstance(value, float):
+        return "" if value != value else format(value, float_format)
+    return str(value)
+
+
+def markdown_table(df: pd.DataFrame, float_format: str = ".4g", index: bool = False) -> str:
+    """A GitHub-flavoured Markdown table (no optional dependency such as tabulate)."""
+    frame = df.reset_index() if index else df
+    header = [str(c) for c in frame.columns]
+    rows = [[_format_cell(v, float_format) for v in row] for row in frame.itertuples(index=False)]
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+class ReportWriter:
+    """Writes one study's report files into ``out_dir``; remembers what it wrote.
+
+    Tables go out as CSV (full precision, deterministic: same data give the same bytes) and
+    Markdown; figures as PNG; reports as Markdown and HTML.
+    """
+
+    def __init__(self, out_dir: Path):
+        self.out_dir = Path(out_dir)
+        self.written: list[Path] = []
+
+    def _path(self, name: str) -> Path:
+        return self.out_dir / name
+
+    def table(self, name: str, df: pd.DataFrame, *, index: bool = False, float_format: str = ".4g") -> str:
+        """Write ``name.csv`` and ``name.md``; return the Markdown text for embedding."""
+        buf = io.StringIO()
+        df.to_csv(buf, index=index, float_format="%.10g", lineterminator="\n")
+        self.written.append(atomic_write_text(self._path(f"{name}.csv"), buf.getvalue()))
+        md = markdown_table(df, float_format=float_format, index=index)
+        self.written.append(atomic_write_text(self._path(f"{name}.md"), md))
+        return md
+
+    def figure(self, name: str, fig) -> Path:
+        import matplotlib.pyplot as plt
+
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110, bbox_inches="tight", metadata={"Software": None})
+        plt.close(fig)
+        path = atomic_write_bytes(self._path(f"{name}.png"), buf.getvalue())
+        self.written.append(path)
+        return path
+
+    def text(self, name: str, text: str) -> Path:
+        path = atomic_write_text(self._path(name), text)
+        self.written.append(path)
+        return path
+
+    def report(self, markdown_text: str, name: str = "report", title: str = "Report") -> Path:
+        """Write ``name.md`` and a standalone ``name.html`` rendered from it."""
+        import markdown as md
+
+        path = self.text(f"{name}.md", markdown_text)
+        body = md.markdown(markdown_text, extensions=["tables", "fenced_code"])
+        html = (
+            "<!DOCTYPE html>\n<html><head><meta charset='utf-8'>"
+            f"<title>{title}</title><style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}"
+            "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px}"
+            "img{max-width:100%}</style></head><body>\n" + body + "\n</body></html>\n"
+        )
+        self.text(f"{name}.html", html)
+        return path

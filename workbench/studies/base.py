@@ -1,0 +1,134 @@
+"""What every study file shares, and the loader that turns a YAML file into a validated config.
+
+Validation errors become one :class:`~workbench.errors.StudyFileError` naming the file, the key
+path and the value; unknown keys get the closest valid names suggested.
+"""
+
+from __future__ import annotations
+
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pydantic
+import yaml
+from pydantic import BaseModel, ConfigDict
+
+from workbench.errors import StudyFileError, closest_names
+
+
+class StudyModel(BaseModel):
+    """Base of every study-file section: unknown keys are refused."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class StudyConfig(StudyModel):
+    """Keys common to every study file."""
+
+    kind: str
+    name: str | None = None
+    description: str = ""
+    seed: int = 12345
+
+
+@dataclass
+class StudyContext:
+    """Where a study runs: its file, the (staging) output directory, options from the CLI."""
+
+    study_path: Path
+    out_dir: Path
+    name: str
+    options: dict = field(default_factory=dict)
+
+    def resolve(self, relative: str | Path) -> Path:
+        """A path from the study file, relative to the file's own folder."""
+        p = Path(relative)
+        return p if p.is_absolute() else (self.study_path.parent / p)
+
+
+def read_yaml(path: Path) -> dict:
+    path = Path(path)
+    if not path.exists():
+        raise StudyFileError(path, "", str(path), "study file not found")
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise StudyFileError(path, where, getattr(exc, "problem", str(exc)), "not valid YAML") from None
+    except UnicodeDecodeError:
+        raise StudyFileError(path, "", "binary data", "not a UTF-8 text file") from None
+    if not isinstance(data, dict):
+        raise StudyFileError(path, "", type(data).__name__, "a study file must be a mapping of keys")
+    return data
+
+
+def _unwrap(annotation):
+    """The model class(es) an annotation can contain (through Optional, list, dict, Union)."""
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        return _unwrap(typing.get_args(annotation)[0])
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    if origin in (typing.Union, types.UnionType, list, tuple, dict):
+        found = []
+        for arg in typing.get_args(annotation):
+            found += _unwrap(arg)
+        return found
+    return []
+
+
+def _valid_keys_at(model: type[BaseModel], loc: tuple) -> list[str]:
+    """Field names of the (sub)model that holds the key at ``loc`` (for suggestions)."""
+    models = [model]
+    for part in loc[:-1]:
+        if isinstance(part, int):
+            continue
+        nxt = []
+        for m in models:
+            f = m.model_fields.get(part)
+            if f is not None:
+                nxt += _unwrap(f.annotation)
+        if nxt:
+            models = nxt
+    names = set()
+    for m in models:
+        names |= set(m.model_fields)
+    return sorted(names)
+
+
+def _key_path(loc: tuple) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out
+
+
+def validate(model: type[BaseModel], data: dict, path: Path):
+    """Validate ``data`` against ``model``; the first error becomes a StudyFileError."""
+    try:
+        return model.model_validate(data)
+    except pydantic.ValidationError as exc:
+        err = exc.errors(include_url=False)[0]
+        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith("function-")))
+        # pydantic puts the union member's tag in loc; drop type names that are not keys
+        loc = tuple(p for p in loc if not (isinstance(p, str) and p[:1].isupper()))
+        value = err.get("input")
+        if err["type"] == "extra_forbidden":
+            key = loc[-1] if loc else "?"
+            valid = _valid_keys_at(model, loc)
+            hints = closest_names(str(key), valid)
+            hint = f"; did you mean {', '.join(repr(h) for h in hints)}?" if hints else ""
+            msg = f"unknown key {key!r}{hint} Valid keys here: {', '.join(valid)}"
+            raise StudyFileError(path, _key_path(loc), value, msg) from None
+        msg = err["msg"]
+        if err["type"] == "missing":
+            valid = _valid_keys_at(model, loc)
+            msg = f"required key {loc[-1]!r} is missing"
+            value = None if not valid else "(absent)"
+        raise StudyFileError(path, _key_path(loc), value, msg) from None
