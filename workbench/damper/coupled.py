@@ -1,0 +1,69 @@
+"""The damper as a force element inside another simulation (pantograph, catenary runs).
+
+A :class:`DamperStepper` keeps the chamber pressure of every design and advances it one implicit
+(backward Euler) step at a time for displacements and velocities that the host model supplies,
+one per design. The same equations as :func:`workbench.damper.simulate`; the host's time step
+sets the accuracy of the compressibility lag (use ``dt <= 1 ms`` to resolve it, or
+``dynamic=False`` for the quasi-static force).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from workbench.damper import model, orifices, solvers
+from workbench.damper.design import DamperDesigns
+from workbench.damper.linear import LinearDampers
+from workbench.damper.simulate import DEFAULT_FRICTION_VELOCITY
+
+
+class DamperStepper:
+    """Advance the pressure of ``n`` dampers step by step; ``force`` is positive in tension.
+
+    Parameters
+    ----------
+    designs : DamperDesigns or LinearDampers (n designs)
+    dynamic : keep the oil-compressibility storage (True) or solve quasi-statically (False)
+    friction_velocity : [m/s] tanh regularisation of the friction sign
+    """
+
+    def __init__(self, designs: DamperDesigns | LinearDampers, *, dynamic: bool = True,
+                 friction_velocity: float = DEFAULT_FRICTION_VELOCITY):
+        self.designs = designs
+        self.dynamic = dynamic
+        self.friction_velocity = friction_velocity
+        self.n = len(designs)
+        self.pressure = np.zeros(self.n)
+        self.converged = np.ones(self.n, dtype=bool)
+        if isinstance(designs, DamperDesigns):
+            self._consts = model.design_constants(designs)
+            self._d0_area = orifices.circle_area(designs.params["d0"])
+
+    def reset(self) -> None:
+        self.pressure[:] = 0.0
+        self.converged[:] = True
+
+    def _k_ext(self, x: np.ndarray) -> np.ndarray:
+        ds = self.designs
+        k = orifices.extension_coefficients(np.zeros(1), ds.inlet_positions - x[:, None], ds.inlet_diameters,
+                                            ds.outlet_area, self._d0_area, ds.params["Cd1"], ds.shielding,
+                                            ds.flow_network)
+        return k[:, 0]
+
+    def force(self, x, v, dt: float, *, commit: bool = True) -> np.ndarray:
+        """Force [N] of each design at the end of a step of length ``dt`` [s] to (x, v), shape (n,).
+
+        ``commit=False`` evaluates without advancing the stored pressure (for iterations of an
+        implicit host integrator).
+        """
+        x = np.broadcast_to(np.asarray(x, float), (self.n,))
+        v = np.broadcast_to(np.asarray(v, float), (self.n,))
+        if isinstance(self.designs, LinearDampers):
+            return self.designs.force(v[:, None])[:, 0]
+        # shifting the holes by -x and evaluating at 0 gives each design its own displacement
+        k = self._k_ext(x)
+        P, ok = solvers.pressure_step(self.pressure, x, v, k, self._consts, dt if self.dynamic else 0.0)
+        if commit:
+            self.pressure = P
+            self.converged &= ok
+        return model.force(self.designs, v[:, None], P[:, None], self.friction_velocity)[:, 0]

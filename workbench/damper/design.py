@@ -1,0 +1,439 @@
+"""A damper design as data, and batches of designs as structs of arrays.
+
+A batch of ``n`` designs holds each scalar parameter as an array of shape ``(n,)`` and the
+variable-length parts (inlet holes, outlet holes, shims) as padded arrays of shape ``(n, k)``
+with NaN marking an absent entry. Every parameter carries its unit and provenance (paper table,
+assumption and its reason, or "user" once overridden).
+
+Parameter names are the paper's symbols (glossary: :func:`parameter_table`). Besides the scalars,
+overrides accept
+- ``s1``, ``ds1``, ``ds2``: the paper's inlet pattern (regenerates the inlet positions),
+- ``d1``: every inlet diameter; ``d2``, ``d3``, ``d4``: the outlet groups; ``h1``..``hN``: single
+  shims; ``h``: every shim,
+- ``inlet_positions[k]``, ``inlet_diameters[k]``, ``outlet_diameters[k]``, ``shim_thicknesses[k]``,
+- the whole arrays ``inlet_positions`` etc. as ``(n, k)`` arrays (NaN = absent), which is how
+  the number of holes or shims varies across a batch.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import re
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from workbench.damper.orifices import FLOW_NETWORKS, SHIELDING_LAWS
+from workbench.errors import InputError, unknown_name_message
+
+PARAMETER_DIR = Path(__file__).parent / "parameters"
+ARRAY_FIELDS = ("inlet_positions", "inlet_diameters", "outlet_diameters", "shim_thicknesses")
+PATTERN_NAMES = ("s1", "ds1", "ds2")
+_INDEXED = re.compile(r"^(inlet_positions|inlet_diameters|outlet_diameters|shim_thicknesses)\[(\d+)\]$")
+
+
+@dataclasses.dataclass(frozen=True)
+class ParameterInfo:
+    name: str
+    unit: str
+    provenance: str
+    description: str = ""
+
+
+def pattern_offsets(ds1, ds2, pairs: int):
+    """Offsets of the inlet holes from the first, eq. (12): pairs ``ds2`` apart, ``ds1`` within a pair.
+
+    ``{0, ds1, ds2, ds1+ds2, 2 ds2, ds1+2 ds2}`` for three pairs. Arrays ``(n,)`` -> ``(n, 2 pairs)``.
+    """
+    ds1 = np.asarray(ds1, dtype=float)[..., None]
+    ds2 = np.asarray(ds2, dtype=float)[..., None]
+    j = np.repeat(np.arange(pairs), 2)
+    within = np.tile([0.0, 1.0], pairs)
+    return j * ds2 + within * ds1
+
+
+def pattern_positions(s_a, s1, ds1, ds2, pairs: int):
+    """Inlet-hole positions [m]: ``x_k = (s_a/2 - s1) + offset_k`` (design note's reading of eq. 12)."""
+    first = np.asarray(s_a, dtype=float) / 2.0 - np.asarray(s1, dtype=float)
+    return first[..., None] + pattern_offsets(ds1, ds2, pairs)
+
+
+@dataclasses.dataclass(frozen=True)
+class DamperDesigns:
+    """A batch of damper designs (struct of arrays). Build with :func:`reference_design` and
+    :func:`make_batch`; index with ``designs[i]`` or ``designs[i:j]``."""
+
+    params: Mapping[str, np.ndarray]
+    inlet_positions: np.ndarray
+    inlet_diameters: np.ndarray
+    outlet_diameters: np.ndarray
+    shim_thicknesses: np.ndarray
+    info: Mapping[str, ParameterInfo]
+    pattern: Mapping[str, np.ndarray] | None = None
+    pattern_pairs: int = 3
+    outlet_groups: Mapping[str, tuple[int, ...]] = dataclasses.field(default_factory=dict)
+    shim_symbols: tuple[str, ...] = ()
+    flow_network: str = "physical"
+    shielding: str = "step"
+    name: str = "design"
+
+    def __len__(self) -> int:
+        return self.inlet_positions.shape[0]
+
+    @property
+    def n(self) -> int:
+        return len(self)
+
+    def __getattr__(self, item):
+        # d.d0, d.Cd1, ...: scalar parameters as attributes
+        params = object.__getattribute__(self, "params")
+        if item in params:
+            return params[item]
+        raise AttributeError(item)
+
+    def __getitem__(self, index) -> DamperDesigns:
+        if isinstance(index, (int, np.integer)):
+            index = slice(index, index + 1) if index != -1 else slice(index, None)
+        sel = lambda a: a[index]  # noqa: E731
+        return dataclasses.replace(
+            self,
+            params={k: sel(v) for k, v in self.params.items()},
+            inlet_positions=sel(self.inlet_positions),
+            inlet_diameters=sel(self.inlet_diameters),
+            outlet_diameters=sel(self.outlet_diameters),
+            shim_thicknesses=sel(self.shim_thicknesses),
+            pattern=None if self.pattern is None else {k: sel(v) for k, v in self.pattern.items()},
+        )
+
+    def with_options(self, *, flow_network: str | None = None, shielding: str | None = None) -> DamperDesigns:
+        """The same designs with another reading of eq. (12) or another shielding law."""
+        if flow_network is not None and flow_network not in FLOW_NETWORKS:
+            raise InputError(f"flow_network must be one of {FLOW_NETWORKS}, got {flow_network!r}")
+        if shielding is not None and shielding not in SHIELDING_LAWS:
+            raise InputError(f"shielding must be one of {SHIELDING_LAWS}, got {shielding!r}")
+        return dataclasses.replace(
+            self, flow_network=flow_network or self.flow_network, shielding=shielding or self.shielding
+        )
+
+    # --- derived quantities used by the model -------------------------------------------------
+    @property
+    def sum_h3(self) -> np.ndarray:
+        """``sum h_i^3`` [m^3] of each stack (free-sliding shims, eq. 17)."""
+        return np.nansum(self.shim_thicknesses**3, axis=1)
+
+    @property
+    def outlet_area(self) -> np.ndarray:
+        """Total outlet area ``pi/4 sum d_j^2`` [m^2] (eq. 13)."""
+        return np.nansum(np.pi / 4.0 * self.outlet_diameters**2, axis=1)
+
+    @property
+    def n_inlets(self) -> np.ndarray:
+        return np.isfinite(self.inlet_positions).sum(axis=1)
+
+    @property
+    def n_shims(self) -> np.ndarray:
+        return np.isfinite(self.shim_thicknesses).sum(axis=1)
+
+    def names(self) -> list[str]:
+        """Every name :func:`make_batch` accepts for this design."""
+        out = list(self.params)
+        if self.pattern is not None:
+            out += list(PATTERN_NAMES)
+        out += ["d1", "h", *self.outlet_groups, *self.shim_symbols, *ARRAY_FIELDS]
+        out += [f"{f}[{k}]" for f in ARRAY_FIELDS for k in range(getattr(self, f).shape[1])]
+        return out
+
+    def value(self, name: str) -> np.ndarray:
+        """The values ``(n,)`` of a named (scalar-like) parameter across the batch."""
+        if name in self.params:
+            return self.params[name]
+        if self.pattern is not None and name in self.pattern:
+            return self.pattern[name]
+        if name == "d1":
+            return np.nanmean(self.inlet_diameters, axis=1)
+        if name in self.outlet_groups:
+            return self.outlet_diameters[:, self.outlet_groups[name][0]]
+        if name in self.shim_symbols:
+            return self.shim_thicknesses[:, self.shim_symbols.index(name)]
+        m = _INDEXED.match(name)
+        if m:
+            return getattr(self, m.group(1))[:, int(m.group(2))]
+        raise InputError(unknown_name_message("design parameter", name, self.names()))
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per design, one column per scalar parameter, plus the holes and shims."""
+        cols = {k: v for k, v in self.params.items()}
+        if self.pattern is not None:
+            cols.update(self.pattern)
+        for f in ARRAY_FIELDS:
+            arr = getattr(self, f)
+            for k in range(arr.shape[1]):
+                cols[f"{f}[{k}]"] = arr[:, k]
+        return pd.DataFrame(cols)
+
+    def validate(self) -> DamperDesigns:
+        """Raise :class:`InputError` naming the parameter, value and design on non-physical input."""
+        _validate(self)
+        return self
+
+
+# --- validation ------------------------------------------------------------------------------
+_POSITIVE = ("D", "d", "s_a", "H", "H_p", "d0", "E", "r0", "r1", "r2", "r_s", "Cw", "Ce", "P0",
+             "mu0", "rho0", "beta_e0", "L", "l_r", "R1", "R2", "valve_max_lift")
+_NONNEGATIVE = ("delta1", "delta2", "delta3", "alpha_p", "lambda_T", "alpha_T", "f_c")
+
+
+def _fail(designs: DamperDesigns, name: str, values: np.ndarray, bad: np.ndarray, rule: str):
+    i = int(np.flatnonzero(bad.reshape(len(bad), -1).any(axis=1))[0]) if bad.ndim else 0
+    v = values[i]
+    unit = designs.info[name].unit if name in designs.info else "m"
+    where = f" (design {i} of {len(designs)})" if len(designs) > 1 else ""
+    raise InputError(f"parameter {name!r} {rule}, got {v!r} {unit}{where}")
+
+
+def _validate(ds: DamperDesigns) -> None:
+    p = ds.params
+    for name, values in p.items():
+        if name == "valve_max_lift":
+            bad = np.isnan(values)
+        else:
+            bad = ~np.isfinite(values)
+        if bad.any():
+            _fail(ds, name, values, bad, "must be a finite number")
+    for name in _POSITIVE:
+        if name in p and (p[name] <= 0).any():
+            _fail(ds, name, p[name], p[name] <= 0, "must be > 0")
+    for name in _NONNEGATIVE:
+        if name in p and (p[name] < 0).any():
+            _fail(ds, name, p[name], p[name] < 0, "must be >= 0")
+    for name in ("Cd1", "Cd2"):
+        bad = (p[name] <= 0) | (p[name] > 1)
+        if bad.any():
+            _fail(ds, name, p[name], bad, "must be in (0, 1]")
+    bad = (p["eps0"] < 0) | (p["eps0"] >= 1)
+    if bad.any():
+        _fail(ds, "eps0", p["eps0"], bad, "(entrained air ratio) must be in [0, 1)")
+    if (p["nu"] <= 0).any() or (p["nu"] >= 0.5).any():
+        _fail(ds, "nu", p["nu"], (p["nu"] <= 0) | (p["nu"] >= 0.5), "must be in (0, 0.5)")
+    for name in ("T", "T0"):
+        bad = (p[name] < -60) | (p[name] > 200)
+        if bad.any():
+            _fail(ds, name, p[name], bad, "must be a plausible oil temperature in [-60, 200] degC")
+    if (p["d"] >= p["D"]).any():
+        _fail(ds, "d", p["d"], p["d"] >= p["D"], f"(rod diameter) must be smaller than D = {p['D'][0]!r} m")
+    travel = p["H"] - p["H_p"]
+    if (travel < p["s_a"]).any():
+        _fail(ds, "H", p["H"], travel < p["s_a"],
+              "minus H_p (the piston travel) must be at least the stroke s_a")
+    if (p["R2"] <= p["R1"]).any():
+        _fail(ds, "R2", p["R2"], p["R2"] <= p["R1"], "must be larger than R1")
+    if not ((p["r0"] < p["r1"]) & (p["r1"] < p["r2"]) & (p["r2"] <= p["r_s"])).all():
+        bad = ~((p["r0"] < p["r1"]) & (p["r1"] < p["r2"]) & (p["r2"] <= p["r_s"]))
+        _fail(ds, "r1", p["r1"], bad, "and r0, r2, r_s must satisfy r0 < r1 < r2 <= r_s")
+    if ds.pattern is not None:
+        for name in PATTERN_NAMES:
+            if (ds.pattern[name] <= 0).any():
+                _fail(ds, name, ds.pattern[name], ds.pattern[name] <= 0, "must be > 0")
+    for field in ("inlet_diameters", "outlet_diameters", "shim_thicknesses"):
+        arr = getattr(ds, field)
+        bad = np.isfinite(arr) & (arr <= 0)
+        if bad.any():
+            _fail(ds, field, arr, bad, "entries must be > 0 (use NaN for an absent entry)")
+    if (np.isfinite(ds.inlet_positions) != np.isfinite(ds.inlet_diameters)).any():
+        bad = np.isfinite(ds.inlet_positions) != np.isfinite(ds.inlet_diameters)
+        _fail(ds, "inlet_positions", ds.inlet_positions, bad, "and inlet_diameters must mark the same holes absent")
+    half = p["s_a"][:, None] / 2.0
+    pos = ds.inlet_positions
+    bad = np.isfinite(pos) & ((pos < -half) | (pos > half))
+    if bad.any():
+        _fail(ds, "inlet_positions", pos, bad, "must lie within the stroke -s_a/2 .. s_a/2 (hole outside the stroke)")
+    if (ds.n_shims < 1).any():
+        _fail(ds, "shim_thicknesses", ds.shim_thicknesses, ds.n_shims < 1, "must hold at least one shim")
+    if (np.isfinite(ds.outlet_diameters).sum(axis=1) < 1).any() and (ds.n_inlets > 0).any():
+        bad = (np.isfinite(ds.outlet_diameters).sum(axis=1) < 1) & (ds.n_inlets > 0)
+        if bad.any():
+            _fail(ds, "outlet_diameters", ds.outlet_diameters, bad, "must hold at least one outlet hole when there are inlet holes")
+
+
+# --- construction ----------------------------------------------------------------------------
+@functools.lru_cache(maxsize=8)
+def _load_parameter_file(path: str) -> dict:
+    return yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+
+
+def load_design(path: str | Path) -> DamperDesigns:
+    """A single design (batch of one) from a parameter file like ``parameters/j6h36_02_00.yaml``."""
+    data = _load_parameter_file(str(path))
+    info: dict[str, ParameterInfo] = {}
+    params = {}
+    for name, entry in data["parameters"].items():
+        params[name] = np.array([float(entry["value"])])
+        info[name] = ParameterInfo(name, entry["unit"], entry["provenance"], entry.get("description", ""))
+    inlet = data["inlet_orifices"]
+    pat = inlet.get("pattern")
+    pattern = None
+    pairs = 3
+    if pat is not None:
+        pairs = int(pat.get("pairs", 3))
+        pattern = {k: np.array([float(pat[k]["value"])]) for k in PATTERN_NAMES}
+        for k in PATTERN_NAMES:
+            info[k] = ParameterInfo(k, pat[k]["unit"], pat[k]["provenance"], pat[k].get("description", ""))
+        positions = pattern_positions(params["s_a"], pattern["s1"], pattern["ds1"], pattern["ds2"], pairs)
+    else:
+        positions = np.array([inlet["positions"]["value"]], dtype=float)
+    dia = inlet["diameter"]
+    diameters = np.full_like(positions, float(dia["value"]))
+    info["d1"] = ParameterInfo("d1", dia["unit"], dia["provenance"], dia.get("description", ""))
+    outlets, groups = [], {}
+    for entry in data["outlet_orifices"]:
+        groups[entry["symbol"]] = tuple(range(len(outlets), len(outlets) + int(entry["count"])))
+        outlets += [float(entry["value"])] * int(entry["count"])
+        info[entry["symbol"]] = ParameterInfo(entry["symbol"], entry["unit"], entry["provenance"], "outlet orifice diameter")
+    shims = data["shim_stack"]["thicknesses"]
+    symbols = tuple(shims["symbols"])
+    for s in symbols:
+        info[s] = ParameterInfo(s, shims["unit"], shims["provenance"], "shim thickness")
+    design = DamperDesigns(
+        params=params,
+        inlet_positions=positions,
+        inlet_diameters=diameters,
+        outlet_diameters=np.array([outlets]),
+        shim_thicknesses=np.array([shims["value"]], dtype=float),
+        info=info,
+        pattern=pattern,
+        pattern_pairs=pairs,
+        outlet_groups=groups,
+        shim_symbols=symbols,
+        name=data.get("name", Path(path).stem),
+    )
+    return design.validate()
+
+
+def reference_design() -> DamperDesigns:
+    """The J6H36-02-00 damper of the paper (Table 2, sec. 2.2.5.2, assumed values of the design note)."""
+    return load_design(PARAMETER_DIR / "j6h36_02_00.yaml")
+
+
+def parameter_table(design: DamperDesigns | None = None) -> pd.DataFrame:
+    """Glossary and provenance of every named parameter: name, value(s), unit, provenance."""
+    design = design if design is not None else reference_design()
+    rows = []
+    for name, inf in design.info.items():
+        try:
+            val = design.value(name)
+        except InputError:
+            continue
+        rows.append({"name": name, "value": float(val[0]), "unit": inf.unit,
+                     "provenance": inf.provenance, "description": inf.description})
+    return pd.DataFrame(rows)
+
+
+def _as_column(name: str, value, n: int) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        return np.full(n, float(arr))
+    if arr.ndim != 1 or arr.shape[0] != n:
+        raise InputError(f"override {name!r} must be a scalar or an array of shape ({n},), got shape {arr.shape}")
+    return arr
+
+
+def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = None, n: int | None = None,
+               *, validate: bool = True) -> DamperDesigns:
+    """A batch of designs: ``base`` (one design) with parameters overridden by name.
+
+    Parameters
+    ----------
+    base : a batch of one design (e.g. :func:`reference_design`), or of ``n`` designs.
+    overrides : mapping name -> scalar or array ``(n,)``; whole-array names take ``(n, k)``.
+    n : batch size (default: the length of the override arrays).
+
+    Examples
+    --------
+    >>> ref = reference_design()
+    >>> batch = make_batch(ref, {"d0": [0.5e-3, 0.6e-3, 0.7e-3], "T": 45.0})
+    """
+    overrides = dict(overrides or {})
+    if n is None:
+        lengths = {np.shape(v)[0] for v in overrides.values() if np.ndim(v) >= 1}
+        if len(lengths) > 1:
+            raise InputError(f"override arrays have different lengths {sorted(lengths)}")
+        n = lengths.pop() if lengths else len(base)
+    if len(base) not in (1, n):
+        raise InputError(f"base batch has {len(base)} designs; cannot make a batch of {n}")
+    rep = (lambda a: np.repeat(a, n, axis=0)) if len(base) == 1 else (lambda a: a.copy())
+    params = {k: rep(v) for k, v in base.params.items()}
+    arrays = {f: rep(getattr(base, f)) for f in ARRAY_FIELDS}
+    pattern = None if base.pattern is None else {k: rep(v) for k, v in base.pattern.items()}
+    info = dict(base.info)
+    valid = base.names()
+    regenerate = False
+
+    def user(name):
+        old = info.get(name)
+        info[name] = ParameterInfo(name, old.unit if old else "m", "user", old.description if old else "")
+
+    # whole arrays first, then scalars, then the pattern, then groups / single entries
+    for name, value in overrides.items():
+        if name in ARRAY_FIELDS:
+            arr = np.asarray(value, dtype=float)
+            if arr.ndim == 1:
+                arr = np.broadcast_to(arr, (n, arr.shape[0]))
+            if arr.ndim != 2 or arr.shape[0] != n:
+                raise InputError(f"override {name!r} must have shape ({n}, k), got {arr.shape}")
+            arrays[name] = arr.copy()
+            if name == "inlet_positions":
+                pattern = None
+            user(name)
+    for name, value in overrides.items():
+        if name in ARRAY_FIELDS:
+            continue
+        if name in params:
+            params[name] = _as_column(name, value, n)
+            user(name)
+            regenerate |= name == "s_a"
+        elif name in PATTERN_NAMES:
+            if pattern is None:
+                raise InputError(f"override {name!r} needs a design whose inlet holes follow the s1/ds1/ds2 pattern")
+            pattern[name] = _as_column(name, value, n)
+            user(name)
+            regenerate = True
+        elif name == "d1" or name == "h" or name in base.outlet_groups or name in base.shim_symbols or _INDEXED.match(name):
+            continue
+        else:
+            raise InputError(unknown_name_message("design parameter", name, valid))
+    if regenerate and pattern is not None:
+        pos = pattern_positions(params["s_a"], pattern["s1"], pattern["ds1"], pattern["ds2"], base.pattern_pairs)
+        width = arrays["inlet_positions"].shape[1]
+        if pos.shape[1] == width:
+            arrays["inlet_positions"] = np.where(np.isfinite(arrays["inlet_positions"]), pos, np.nan)
+        else:
+            arrays["inlet_positions"] = pos
+    for name, value in overrides.items():
+        if name == "d1":
+            col = _as_column(name, value, n)[:, None]
+            arrays["inlet_diameters"] = np.where(np.isfinite(arrays["inlet_positions"]), col, np.nan)
+        elif name == "h":
+            col = _as_column(name, value, n)[:, None]
+            arrays["shim_thicknesses"] = np.where(np.isfinite(arrays["shim_thicknesses"]), col, np.nan)
+        elif name in base.outlet_groups:
+            arrays["outlet_diameters"][:, list(base.outlet_groups[name])] = _as_column(name, value, n)[:, None]
+        elif name in base.shim_symbols:
+            k = base.shim_symbols.index(name)
+            arrays["shim_thicknesses"][:, k] = _as_column(name, value, n)
+        else:
+            m = _INDEXED.match(name)
+            if not m:
+                continue
+            field, k = m.group(1), int(m.group(2))
+            if k >= arrays[field].shape[1]:
+                raise InputError(f"override {name!r}: index {k} out of range, the design has {arrays[field].shape[1]} entries")
+            arrays[field][:, k] = _as_column(name, value, n)
+            if field == "inlet_positions":
+                pattern = None
+        user(name)
+    batch = dataclasses.replace(base, params=params, pattern=pattern, info=info, **arrays)
+    return batch.validate() if validate else batch

@@ -1,0 +1,131 @@
+"""The damper model for a batch of designs: constants, flows and forces from the equations.
+
+Assembles eqs. (1)-(18) (modules ``oil``, ``geometry``, ``leakage``, ``orifices``, ``valve``) for
+:class:`~workbench.damper.design.DamperDesigns`. The solvers (``solvers.py``) only integrate the
+pressure; everything else (forces, the flow through each path) is computed here from it, so the
+two never disagree.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from workbench.damper import geometry, leakage, oil, orifices, valve
+from workbench.damper.design import DamperDesigns
+
+# columns of the per-design constant table handed to the compiled kernel
+CONSTANTS = ("A_ann", "A_rod", "A_bore", "travel", "K0", "valve_coef", "lift_gain", "max_lift",
+             "leak_ext", "leak_cmp", "P0", "eps0", "beta_e0", "mu0", "rho0", "alpha_p", "lambda_T",
+             "alpha_T", "T", "T0")
+IDX = {name: i for i, name in enumerate(CONSTANTS)}
+
+
+def design_constants(ds: DamperDesigns) -> np.ndarray:
+    """Per-design constants ``(n, len(CONSTANTS))`` used by the kernel (SI units)."""
+    p = ds.params
+    cols = {
+        "A_ann": geometry.annulus_area(p["D"], p["d"]),
+        "A_rod": geometry.rod_area(p["d"]),
+        "A_bore": geometry.bore_area(p["D"]),
+        "travel": p["H"] - p["H_p"],
+        "K0": p["Cd1"] * orifices.circle_area(p["d0"]),
+        "valve_coef": p["Cd2"] * 2.0 * np.pi * p["r_s"],                # eq. (18)
+        "lift_gain": p["Ce"] * p["Cw"] / (p["E"] * ds.sum_h3),            # eq. (17)
+        "max_lift": p["valve_max_lift"],
+        "leak_ext": leakage.extension_leak_conductance(p["D"], p["d"], p["delta1"], p["L"], p["delta2"],
+                                                       p["l_r"], p["delta3"], p["R1"], p["R2"]),
+        "leak_cmp": leakage.compression_leak_conductance(p["d"], p["delta2"], p["l_r"], p["delta3"],
+                                                         p["R1"], p["R2"]),
+    }
+    for name in ("P0", "eps0", "beta_e0", "mu0", "rho0", "alpha_p", "lambda_T", "alpha_T", "T", "T0"):
+        cols[name] = p[name]
+    return np.ascontiguousarray(np.stack([np.asarray(cols[c], dtype=float) for c in CONSTANTS], axis=1))
+
+
+def inlet_area(ds: DamperDesigns, x) -> np.ndarray:
+    """Open inlet area [m^2], shape (designs, samples), from the guide-seat shielding law."""
+    return orifices.inlet_open_area(x, ds.inlet_positions, ds.inlet_diameters, ds.shielding)
+
+
+def extension_orifice_coefficient(ds: DamperDesigns, x) -> np.ndarray:
+    """``Cd1 A_eff(x)`` [m^2] of the extension paths, shape (designs, samples), eqs. (12)-(13).
+
+    ``x`` has shape (samples,): one excitation shared by the batch.
+    """
+    return orifices.extension_coefficients(x, ds.inlet_positions, ds.inlet_diameters, ds.outlet_area,
+                                           orifices.circle_area(ds.params["d0"]), ds.params["Cd1"],
+                                           ds.shielding, ds.flow_network)
+
+
+def oil_state(ds: DamperDesigns, P):
+    """Density and viscosity at gauge pressure ``P`` (designs, samples) [Pa] (eqs. 5-7)."""
+    p = {k: ds.params[k][:, None] for k in ("P0", "eps0", "beta_e0", "mu0", "rho0", "alpha_p",
+                                            "lambda_T", "alpha_T", "T", "T0")}
+    p_abs = P + p["P0"]
+    rho = oil.density(p_abs, p["T"], p["rho0"], p["eps0"], p["P0"], p["beta_e0"], p["alpha_T"], p["T0"])
+    mu = oil.viscosity(p_abs, p["T"], p["mu0"], p["eps0"], p["P0"], p["alpha_p"], p["lambda_T"], p["T0"])
+    return rho, mu
+
+
+def flows(ds: DamperDesigns, x, v, P) -> dict[str, np.ndarray]:
+    """Flow through each path [m^3/s], shape (designs, samples), at pressure ``P`` [Pa gauge].
+
+    Keys: ``displaced`` (A|v|, eqs. 3-4), ``d0`` (constant orifice), ``rod`` (inlets/outlets,
+    extension only), ``valve`` (shim stack, compression only), ``leak`` (eq. 10) and
+    ``storage`` (the remainder, stored by compressibility, eq. 8).
+    """
+    n = len(ds)
+    x = np.broadcast_to(np.asarray(x, float), (n, np.shape(x)[-1]))
+    v = np.broadcast_to(np.asarray(v, float), x.shape)
+    ext = v >= 0.0
+    c = design_constants(ds)
+    rho, mu = oil_state(ds, P)
+    root = np.sqrt(2.0 * np.maximum(P, 0.0) / rho)
+    a_in = inlet_area(ds, x)
+    a0 = orifices.circle_area(ds.params["d0"])[:, None]
+    a_out = ds.outlet_area[:, None]
+    literal = ds.flow_network == "literal"
+    a_eff = orifices.extension_effective_area(a_in, a_out, a0, literal)
+    share_d0, share_rod = orifices.path_split(a_in, a_out, a0, literal)
+    cd1 = ds.params["Cd1"][:, None]
+    q_ext = cd1 * a_eff * root
+    lift = valve.shim_lift(P, ds.params["Ce"][:, None], ds.params["Cw"][:, None], ds.params["E"][:, None],
+                           ds.sum_h3[:, None], ds.params["valve_max_lift"][:, None])
+    q_valve = valve.valve_flow(P, rho, ds.params["Cd2"][:, None], ds.params["r_s"][:, None], lift)
+    q_d0_cmp = cd1 * a0 * root
+    leak_c = np.where(ext, c[:, IDX["leak_ext"], None], c[:, IDX["leak_cmp"], None])
+    area = np.where(ext, c[:, IDX["A_ann"], None], c[:, IDX["A_rod"], None])
+    out = {
+        "displaced": area * np.abs(v),
+        "d0": np.where(ext, q_ext * share_d0, q_d0_cmp),
+        "rod": np.where(ext, q_ext * share_rod, 0.0),
+        "valve": np.where(ext, 0.0, q_valve),
+        "leak": leak_c * P / mu,
+    }
+    out["storage"] = out["displaced"] - out["d0"] - out["rod"] - out["valve"] - out["leak"]
+    return out
+
+
+def pressurised_volume(ds: DamperDesigns, x, v) -> np.ndarray:
+    """Volume under pressure [m^3]: V_ext in extension, V_ext + V_cmp in compression (design note)."""
+    p = ds.params
+    x = np.asarray(x, float)
+    v_ext, v_cmp = geometry.chamber_volumes(x, p["D"][:, None], p["d"][:, None], p["H"][:, None], p["H_p"][:, None])
+    return np.where(np.asarray(v) >= 0.0, v_ext, v_ext + v_cmp)
+
+
+def force(ds: DamperDesigns, v, P, friction_velocity: float | None = None) -> np.ndarray:
+    """Damper force [N], positive in tension, eqs. (1)-(2).
+
+    Extension: ``A_ann P + f_c``; compression: ``-(A_rod P + f_c)``. The friction sign is
+    ``tanh(v / friction_velocity)`` when a regularisation velocity is given (dynamic runs,
+    coupled dynamics), else ``sign(v)``.
+    """
+    p = ds.params
+    v = np.asarray(v, float)
+    ext = v >= 0.0
+    a_ann = geometry.annulus_area(p["D"], p["d"])[:, None]
+    a_rod = geometry.rod_area(p["d"])[:, None]
+    s = np.tanh(v / friction_velocity) if friction_velocity else np.sign(v)
+    signed_area = np.where(ext, a_ann, -a_rod)  # (designs, samples) without a second product
+    return signed_area * P + p["f_c"][:, None] * s

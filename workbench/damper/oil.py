@@ -1,0 +1,67 @@
+"""Oil properties with entrained air, eqs. (5)-(8) of the paper.
+
+All laws take the **absolute** pressure ``p_abs = P + P0`` [Pa] (design note: with gauge pressure
+the air terms divide by zero at rest). Temperatures in degC; only ``T - T0`` enters.
+``register_jitable`` keeps them plain numpy functions when called from Python and compiles them
+into the time-stepping kernel when called from numba code: one source for both.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba.extending import register_jitable
+
+
+@register_jitable
+def viscosity(p_abs, T, mu0, eps0, P0, alpha_p, lambda_T, T0):
+    """Dynamic viscosity [Pa s], eq. (5): ``mu0 (1 + 1.5 eps0 P0/P) exp(alpha_p (P-P0) - lambda (T-T0))``."""
+    return mu0 * (1.0 + 1.5 * eps0 * P0 / p_abs) * np.exp(alpha_p * (p_abs - P0) - lambda_T * (T - T0))
+
+
+@register_jitable
+def compressibility(p_abs, eps0, P0, beta_e0):
+    """Oil compressibility beta [1/Pa], eq. (7); ``beta_e0`` is the bulk modulus of pure oil [Pa]."""
+    return (1.0 + eps0 * beta_e0 * P0 / (p_abs * p_abs)) / (1.0 + eps0 * P0 / p_abs) / beta_e0
+
+
+@register_jitable
+def density(p_abs, T, rho0, eps0, P0, beta_e0, alpha_T, T0):
+    """Density [kg/m^3], eq. (6), with beta from eq. (7) at the same pressure."""
+    beta = compressibility(p_abs, eps0, P0, beta_e0)
+    return rho0 / (1.0 + eps0 * P0 / p_abs) * np.exp(beta * (p_abs - P0) - alpha_T * (T - T0))
+
+
+@register_jitable
+def storage_coefficient(p_abs, eps0, P0, beta_e0):
+    """kappa = (1/rho) d rho/dP [1/Pa]: the bracket of eq. (8) divided through by rho0/rho.
+
+    ``kappa = beta + eps0 P0 / (P (P + eps0 P0))`` (beta from eq. 7, held constant in the
+    derivative as the paper does). In partial fractions, with ``c = eps0 P0``,
+    ``kappa = 1/beta_e0 + 2/P - (2 + c/beta_e0)/(P + c)``, which :func:`storage_integral` integrates.
+    """
+    c = eps0 * P0
+    return compressibility(p_abs, eps0, P0, beta_e0) + c / (p_abs * (p_abs + c))
+
+
+@register_jitable
+def storage_integral(p_abs, eps0, P0, beta_e0):
+    """S(P) = integral of kappa dP [-], closed form (see :func:`storage_coefficient`).
+
+    The implicit step stores ``V dS`` instead of ``V kappa dP``: S is strictly increasing, so the
+    step residual stays monotone in P and the per-design Newton solve has a unique root.
+    """
+    c = eps0 * P0
+    return p_abs / beta_e0 + 2.0 * np.log(p_abs) - (2.0 + c / beta_e0) * np.log(p_abs + c)
+
+
+@register_jitable
+def eq8_bracket(p_abs, T, rho0, eps0, P0, beta_e0, alpha_T, T0):
+    """The pressure bracket of eq. (8) as printed, times ``rho0/rho e^(...)`` (for a test of kappa).
+
+    ``(rho0/rho) e^{beta(P-P0)-alpha_T(T-T0)} (beta P^2 + beta eps0 P0 P + eps0 P0)/(P + eps0 P0)^2``
+    """
+    beta = compressibility(p_abs, eps0, P0, beta_e0)
+    rho = density(p_abs, T, rho0, eps0, P0, beta_e0, alpha_T, T0)
+    c = eps0 * P0
+    pre = rho0 / rho * np.exp(beta * (p_abs - P0) - alpha_T * (T - T0))
+    return pre * (beta * p_abs**2 + beta * c * p_abs + c) / (p_abs + c) ** 2

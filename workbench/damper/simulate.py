@@ -1,0 +1,167 @@
+"""Simulate batches of dampers under an excitation: the public entry point of the evaluator.
+
+``simulate(designs, excitation, solver=...)`` returns arrays of shape (designs, samples). Large
+batches are evaluated in chunks of designs (bounded memory, results independent of the chunk
+size); :func:`map_chunks` reduces each chunk to per-design figures without keeping the histories.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from functools import cached_property
+
+import numpy as np
+import pandas as pd
+
+from workbench.damper import model, solvers
+from workbench.damper.design import DamperDesigns
+from workbench.damper.linear import LinearDampers
+from workbench.errors import InputError
+from workbench.excitation import Excitation
+
+SOLVERS = ("dynamic", "quasi_static")
+DEFAULT_FRICTION_VELOCITY = 1e-3  # [m/s] tanh regularisation of the friction sign (dynamic runs)
+
+
+@dataclasses.dataclass
+class SimulationResult:
+    """Time histories of a batch: every array has shape (designs, samples)."""
+
+    designs: DamperDesigns | LinearDampers
+    excitation: Excitation
+    solver: str
+    pressure: np.ndarray
+    force: np.ndarray
+    converged: np.ndarray
+    newton_iterations: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return self.pressure.shape[0]
+
+    @property
+    def t(self) -> np.ndarray:
+        return np.broadcast_to(self.excitation.t, self.pressure.shape)
+
+    @property
+    def x(self) -> np.ndarray:
+        return np.broadcast_to(self.excitation.x, self.pressure.shape)
+
+    @property
+    def v(self) -> np.ndarray:
+        return np.broadcast_to(self.excitation.v, self.pressure.shape)
+
+    @cached_property
+    def flows(self) -> dict[str, np.ndarray]:
+        """Flow through each path [m^3/s] (see :func:`workbench.damper.model.flows`)."""
+        if isinstance(self.designs, LinearDampers):
+            raise InputError("a linear damper has no flow paths")
+        return model.flows(self.designs, self.excitation.x, self.excitation.v, self.pressure)
+
+    def dissipated_energy(self, mask: np.ndarray | None = None) -> np.ndarray:
+        """``integral F v dt`` [J] per design over the masked samples (trapezoidal rule)."""
+        mask = self.excitation.last_cycle() if mask is None else mask
+        t = self.excitation.t[mask]
+        return np.trapezoid(self.force[:, mask] * self.excitation.v[mask], t, axis=1)
+
+    def loop_area(self, mask: np.ndarray | None = None) -> np.ndarray:
+        """Area of the F-x loop ``oint F dx`` [J] per design (trapezoidal rule in x)."""
+        mask = self.excitation.last_cycle() if mask is None else mask
+        return np.trapezoid(self.force[:, mask], self.excitation.x[mask], axis=1)
+
+    def to_frame(self, designs=None) -> pd.DataFrame:
+        """Tidy long form: one row per (design, sample) with t, x, v, pressure, force."""
+        idx = np.arange(self.n) if designs is None else np.atleast_1d(designs)
+        m = self.excitation.samples
+        return pd.DataFrame({
+            "design": np.repeat(idx, m),
+            "t_s": np.tile(self.excitation.t, len(idx)),
+            "x_m": np.tile(self.excitation.x, len(idx)),
+            "v_m_s": np.tile(self.excitation.v, len(idx)),
+            "pressure_Pa": self.pressure[idx].ravel(),
+            "force_N": self.force[idx].ravel(),
+        })
+
+    def flows_frame(self, design: int = 0) -> pd.DataFrame:
+        """Tidy flows of one design: t and each path [m^3/s]."""
+        f = self.flows
+        return pd.DataFrame({"t_s": self.excitation.t, **{f"q_{k}_m3_s": f[k][design] for k in f}})
+
+
+def _check(designs, excitation, solver):
+    if solver not in SOLVERS:
+        raise InputError(f"solver must be one of {SOLVERS}, got {solver!r}")
+    if not isinstance(excitation, Excitation):
+        raise InputError(f"excitation must be a workbench.excitation.Excitation, got {type(excitation).__name__}")
+    if isinstance(designs, DamperDesigns):
+        s_a = designs.params["s_a"]
+        reach = np.max(np.abs(excitation.x))
+        if (reach > s_a / 2 + 1e-12).any():
+            i = int(np.argmax(reach > s_a / 2 + 1e-12))
+            raise InputError(f"excitation reaches |x| = {reach:.6g} m, beyond the stroke s_a/2 = {s_a[i] / 2:.6g} m "
+                             f"of design {i}")
+
+
+def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, solver: str = "dynamic", *,
+             chunk_size: int = 2048, friction_velocity: float = DEFAULT_FRICTION_VELOCITY) -> SimulationResult:
+    """Chamber pressure and force of every design under ``excitation``.
+
+    Parameters
+    ----------
+    designs : a batch (:func:`make_batch`) or :class:`LinearDampers`
+    excitation : :func:`workbench.excitation.sinusoid` or another :class:`Excitation`
+    solver : "dynamic" (compressible oil, implicit BDF2) or "quasi_static"
+    chunk_size : designs per compiled-kernel call (bounds the temporary memory)
+    friction_velocity : [m/s] regularisation of the friction sign in dynamic runs
+
+    Returns
+    -------
+    SimulationResult with ``t, x, v, pressure, force`` of shape (designs, samples) and a
+    per-design ``converged`` flag (False where a Newton solve did not converge).
+    """
+    _check(designs, excitation, solver)
+    if isinstance(designs, LinearDampers):
+        F = designs.force(excitation.v)
+        n = len(designs)
+        return SimulationResult(designs, excitation, solver, np.zeros_like(F), F, np.ones(n, bool), np.zeros(n, int))
+    n, m = len(designs), excitation.samples
+    P = np.empty((n, m))
+    F = np.empty((n, m))
+    ok = np.empty(n, dtype=bool)
+    iters = np.empty(n, dtype=np.int64)
+    fv = friction_velocity if solver == "dynamic" else None
+    for lo in range(0, n, chunk_size):
+        part = designs[lo:lo + chunk_size]
+        sl = slice(lo, lo + len(part))
+        P[sl], iters[sl], ok[sl] = _chunk_pressure(part, excitation, solver)
+        F[sl] = model.force(part, excitation.v, P[sl], fv)
+    return SimulationResult(designs, excitation, solver, P, F, ok, iters)
+
+
+def _chunk_pressure(part: DamperDesigns, excitation: Excitation, solver: str):
+    k_ext = model.extension_orifice_coefficient(part, excitation.x)
+    consts = model.design_constants(part)
+    P, it, ok = solvers.pressure_history(excitation.t, excitation.x, excitation.v, k_ext, consts,
+                                         dynamic=solver == "dynamic")
+    ok &= np.isfinite(P).all(axis=1)
+    return P, it, ok
+
+
+def map_chunks(designs: DamperDesigns, excitation: Excitation, reduce: Callable[[SimulationResult], dict],
+               solver: str = "dynamic", *, chunk_size: int = 2048, progress: Callable[[int], None] | None = None,
+               friction_velocity: float = DEFAULT_FRICTION_VELOCITY) -> dict[str, np.ndarray]:
+    """Simulate chunk by chunk and keep only ``reduce(result) -> {name: (chunk,) array}``.
+
+    Memory stays bounded by the chunk, whatever the batch size; the output does not depend on
+    ``chunk_size``. ``progress(k)`` is called with the number of designs finished in each chunk.
+    """
+    out: dict[str, list] = {}
+    for lo in range(0, len(designs), chunk_size):
+        res = simulate(designs[lo:lo + chunk_size], excitation, solver, chunk_size=chunk_size,
+                       friction_velocity=friction_velocity)
+        for k, val in reduce(res).items():
+            out.setdefault(k, []).append(np.asarray(val))
+        if progress is not None:
+            progress(res.n)
+    return {k: np.concatenate(v) for k, v in out.items()}

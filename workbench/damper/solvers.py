@@ -1,0 +1,183 @@
+"""Pressure solvers, vectorised over designs: quasi-static and dynamic (implicit), eqs. (3)-(18).
+
+Continuity (eqs. 3-4, 8, 11) read as a rate (design note):
+``A |v| = Q_work(P, x) + Q_leak(P) + V(x) kappa(P) dP/dt``.
+
+- quasi-static: drop the storage term, solve ``A|v| = Q_work + Q_leak`` for ``P >= 0``;
+- dynamic: implicit BDF2 (variable step, backward Euler on the first step) applied to the storage
+  written as ``V dS/dt`` with ``S = int kappa dP`` (closed form, :func:`oil.storage_integral`),
+  which keeps each step's residual strictly increasing in P: a unique root, found per design by a
+  bracketed Newton iteration on ``u = sqrt(P)`` (smooth where ``sqrt(P)`` is not). ``P`` stays
+  ``>= 0``: when the displaced flow cannot hold any pressure the chamber refills from the
+  reservoir at P = 0 (cavitation is out of scope).
+
+The kernel is compiled with numba (``parallel=True`` over designs); every design gets its own
+convergence flag, never a silent NaN.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from workbench.damper import oil
+from workbench.damper.model import IDX
+
+_NEWTON_MAX_ITER = 80
+_TOL = 1e-10  # relative tolerance on u = sqrt(P), i.e. ~2e-10 on P
+
+# constant-table columns, bound as compile-time integers
+_A_ANN, _A_ROD, _A_BORE, _TRAVEL = IDX["A_ann"], IDX["A_rod"], IDX["A_bore"], IDX["travel"]
+_K0, _VC, _LG, _WMAX = IDX["K0"], IDX["valve_coef"], IDX["lift_gain"], IDX["max_lift"]
+_LEXT, _LCMP = IDX["leak_ext"], IDX["leak_cmp"]
+_P0, _EPS0, _BE0, _MU0, _RHO0 = IDX["P0"], IDX["eps0"], IDX["beta_e0"], IDX["mu0"], IDX["rho0"]
+_AP, _LAM, _AT, _T, _T0 = IDX["alpha_p"], IDX["lambda_T"], IDX["alpha_T"], IDX["T"], IDX["T0"]
+
+
+@numba.njit(cache=True, inline="always")
+def _residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt):
+    """Step residual r(u) and an approximate dr/du (oil properties frozen in the derivative)."""
+    P = u * u
+    pa = P + c[_P0]
+    rho = oil.density(pa, c[_T], c[_RHO0], c[_EPS0], c[_P0], c[_BE0], c[_AT], c[_T0])
+    mu = oil.viscosity(pa, c[_T], c[_MU0], c[_EPS0], c[_P0], c[_AP], c[_LAM], c[_T0])
+    s2r = math.sqrt(2.0 / rho)
+    if ext:
+        q = k_ext * s2r * u + c[_LEXT] * P / mu                       # eqs. (10), (12)-(13)
+        dq = k_ext * s2r + 2.0 * c[_LEXT] * u / mu
+    else:
+        lift = c[_LG] * P                                             # eq. (17)
+        dlift = 2.0 * c[_LG] * u
+        if lift > c[_WMAX]:
+            lift = c[_WMAX]
+            dlift = 0.0
+        q = (c[_K0] + c[_VC] * lift) * s2r * u + c[_LCMP] * P / mu    # eqs. (10), (14), (18)
+        dq = (c[_K0] + c[_VC] * lift) * s2r + c[_VC] * dlift * s2r * u + 2.0 * c[_LCMP] * u / mu
+    r = dt * (q - displaced)
+    dr = dt * dq
+    if volume > 0.0:
+        r += volume * (a0 * oil.storage_integral(pa, c[_EPS0], c[_P0], c[_BE0]) - hist)
+        dr += volume * a0 * oil.storage_coefficient(pa, c[_EPS0], c[_P0], c[_BE0]) * 2.0 * u
+    return r, dr
+
+
+@numba.njit(cache=True)
+def _solve_step(u_guess, c, ext, k_ext, displaced, volume, a0, hist, dt):
+    """Root u >= 0 of the monotone step residual; returns (u, iterations, converged)."""
+    r_lo, _ = _residual(0.0, c, ext, k_ext, displaced, volume, a0, hist, dt)
+    if r_lo >= 0.0:
+        return 0.0, 1, True  # no pressure can build: P = 0 (refilled from the reservoir)
+    lo = 0.0
+    hi = math.inf
+    u = u_guess if u_guess > 0.0 else 1.0
+    for it in range(1, _NEWTON_MAX_ITER + 1):
+        r, dr = _residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt)
+        if r < 0.0:
+            lo = u
+        else:
+            hi = u
+        if dr > 0.0:
+            u_new = u - r / dr
+        else:
+            u_new = -1.0
+        if not (lo < u_new < hi):
+            u_new = 0.5 * (lo + hi) if hi < math.inf else 2.0 * u + 1.0
+        if abs(u_new - u) <= _TOL * max(u_new, 1.0) or (hi - lo) <= _TOL * max(hi, 1.0):
+            return u_new, it, True
+        u = u_new
+    return u, _NEWTON_MAX_ITER, False
+
+
+@numba.njit(cache=True, parallel=True)
+def _pressure_history(t, x, v, k_ext, consts, dynamic, p_initial):
+    """Integrate P over the samples for every design. Shapes: t, x, v (m,); k_ext (n, m)."""
+    n, m = k_ext.shape
+    P = np.empty((n, m))
+    iters = np.zeros(n, dtype=np.int64)
+    ok = np.ones(n, dtype=np.bool_)
+    for i in numba.prange(n):
+        c = consts[i]
+        P[i, 0] = p_initial[i]
+        s1 = 0.0
+        s2 = 0.0
+        if dynamic:
+            s1 = oil.storage_integral(P[i, 0] + c[_P0], c[_EPS0], c[_P0], c[_BE0])
+        u = math.sqrt(P[i, 0])
+        u_older = u
+        for j in range(1 if dynamic else 0, m):
+            ext = v[j] >= 0.0
+            xj = x[j]
+            if ext:
+                displaced = c[_A_ANN] * v[j]
+                volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - xj)
+            else:
+                displaced = c[_A_ROD] * (-v[j])
+                volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - xj) + c[_A_BORE] * (0.5 * c[_TRAVEL] + xj)
+            if dynamic:
+                dt = t[j] - t[j - 1]
+                if j >= 2:  # variable-step BDF2: a0 S_n - (1+w) S_{n-1} + w^2/(1+w) S_{n-2}
+                    w = dt / (t[j - 1] - t[j - 2])
+                    a0 = (1.0 + 2.0 * w) / (1.0 + w)
+                    hist = (1.0 + w) * s1 - w * w / (1.0 + w) * s2
+                else:
+                    a0 = 1.0
+                    hist = s1
+            else:
+                dt = 1.0
+                volume = 0.0
+                a0 = 1.0
+                hist = 0.0
+            guess = 2.0 * u - u_older if j >= 2 else u  # linear extrapolation saves Newton steps
+            u_older = u
+            u, it, conv = _solve_step(guess, c, ext, k_ext[i, j], displaced, volume, a0, hist, dt)
+            P[i, j] = u * u
+            iters[i] = max(iters[i], it)
+            if not conv:
+                ok[i] = False
+            if dynamic:
+                s2 = s1
+                s1 = oil.storage_integral(P[i, j] + c[_P0], c[_EPS0], c[_P0], c[_BE0])
+    return P, iters, ok
+
+
+@numba.njit(cache=True, parallel=True)
+def _pressure_step(p_prev, x, v, k_ext, consts, dt):
+    """One backward-Euler step for every design (coupled simulations). Shapes (n,)."""
+    n = p_prev.shape[0]
+    P = np.empty(n)
+    ok = np.ones(n, dtype=np.bool_)
+    for i in numba.prange(n):
+        c = consts[i]
+        ext = v[i] >= 0.0
+        if ext:
+            displaced = c[_A_ANN] * v[i]
+            volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - x[i])
+        else:
+            displaced = c[_A_ROD] * (-v[i])
+            volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - x[i]) + c[_A_BORE] * (0.5 * c[_TRAVEL] + x[i])
+        if dt <= 0.0:
+            volume = 0.0
+        hist = oil.storage_integral(p_prev[i] + c[_P0], c[_EPS0], c[_P0], c[_BE0])
+        u, it, conv = _solve_step(math.sqrt(p_prev[i]), c, ext, k_ext[i], displaced, volume, 1.0, hist,
+                                  dt if dt > 0.0 else 1.0)
+        P[i] = u * u
+        ok[i] = conv
+    return P, ok
+
+
+def pressure_history(t, x, v, k_ext, consts, *, dynamic: bool, p_initial=None):
+    """Chamber pressure (n, m) [Pa gauge], max Newton iterations (n,) and convergence flags (n,)."""
+    n = k_ext.shape[0]
+    p0 = np.zeros(n) if p_initial is None else np.ascontiguousarray(p_initial, dtype=float)
+    return _pressure_history(np.ascontiguousarray(t, float), np.ascontiguousarray(x, float),
+                             np.ascontiguousarray(v, float), np.ascontiguousarray(k_ext, float),
+                             np.ascontiguousarray(consts, float), bool(dynamic), p0)
+
+
+def pressure_step(p_prev, x, v, k_ext, consts, dt: float):
+    """One implicit (backward Euler) step of every design; ``dt = 0`` gives the quasi-static P."""
+    return _pressure_step(np.ascontiguousarray(p_prev, float), np.ascontiguousarray(x, float),
+                          np.ascontiguousarray(v, float), np.ascontiguousarray(k_ext, float),
+                          np.ascontiguousarray(consts, float), float(dt))

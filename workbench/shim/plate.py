@@ -1,0 +1,764 @@
+"""Annular shim and shim-stack bending: Kirchhoff plate theory, eqs. (15)-(17) of the paper.
+
+The shim is an annular plate clamped at its inner radius ``r0`` and free at its outer radius
+``rs``, loaded by an axisymmetric pressure ``p(r)`` on its face. Eq. (15) of the paper,
+``[d2/dr2 + 1/r d/dr]^2 w = p / K_w`` with ``K_w = E h^3 / (12 (1 - nu^2))`` (eq. 16), is solved
+exactly for any load that is polynomial on pieces of the annulus (uniform annuli, linear and
+quadratic ramps, piecewise-linear tables).
+
+Method
+------
+The free edge makes the radial shear statically determinate, ``Q(r) = G(r) / r`` with
+``G(r) = int_r^rs p(s) s ds``. Integrating ``d/dr (laplacian w) = -Q / D`` three times with the
+clamped-edge conditions ``w(r0) = w'(r0) = 0`` and choosing the one free constant so that the
+radial moment vanishes at ``rs`` gives every quantity as a single integral of the load against
+a closed-form kernel (the ring-load Green's function of the clamped-free annulus, i.e. the
+homogeneous solution ``C1 + C2 ln r + C3 r^2 + C4 r^2 ln r`` plus the ring-load particular
+integral, with the constants eliminated):
+
+* ``H(r)  = int p(u) u ln(m/r0) du``,  ``m = min(r, u)``  (``= int_r0^r Q ds``)
+* ``D A   = int p(u) u a(u) du``, ``a(u) = [(1+nu)/2 ln(u/r0) + (1-nu)(u^2-r0^2)/(4 rs^2)] / c1``,
+  ``c1 = [(1+nu) rs^2 + (1-nu) r0^2] / (2 rs^2)``; ``A`` is the Laplacian of ``w`` at ``r0``
+* ``J(r)  = int p(u) u [r^2/2 ln(m/r0) - (m^2 - r0^2)/4] du``
+* ``D w'(r) = D A (r^2 - r0^2)/(2 r) - J(r)/r``
+* ``D w(r)  = D A [(r^2 - r0^2)/4 - r0^2/2 ln(r/r0)]
+  - int p(u) u [(r^2 + r0^2)/4 ln(m/r0) - (m^2 - r0^2)/4 (1 + ln(r/m))] du``
+* ``M_r = H - D A + (1 - nu) D w'/r``,  ``M_t = nu H - nu D A - (1 - nu) D w'/r``
+
+with ``M_r = -D (w'' + nu w'/r)``, ``M_t = -D (w'/r + nu w'')`` and ``w`` positive in the
+direction of the pressure. On each load piece the kernels are smooth on either side of ``u = r``,
+so the integrals are split there and evaluated by Gauss-Legendre quadrature in ``ln u``: after
+that substitution the integrands are entire functions, and 24 nodes per sub-interval give
+relative errors of order 1e-14 (checked against Roark's closed forms in the tests, to 1e-10).
+The solution depends on ``D`` only through the factor ``1/D``, so a unit solution is scaled.
+
+Shim stacks: free-sliding shims of equal radius bend together (same ``w``); their stiffnesses
+add, ``D = E sum(h_i^3) / (12 (1 - nu^2))``, the assumption behind eq. (17), and shim ``i``
+carries the share ``h_i^3 / sum(h^3)`` of the moments. A locked (bonded) stack bends as one plate
+of thickness ``sum(h_i)``.
+
+References
+----------
+.. [1] S. Timoshenko, S. Woinowsky-Krieger, *Theory of Plates and Shells*, 2nd ed., McGraw-Hill,
+   1959, ch. 3 (symmetrical bending of circular plates, including plates with a central hole).
+.. [2] W. C. Young, R. G. Budynas, *Roark's Formulas for Stress and Strain*, 7th ed., 2002,
+   Table 11.2, cases 1L and 2L (annular plate, outer edge free, inner edge fixed).
+.. [3] C. M. Wang, J. N. Reddy, K. H. Lee, *Shear Deformable Beams and Plates: Relationships with
+   Classical Solutions*, Elsevier, 2000, ch. 5 (axisymmetric bending of Mindlin plates).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from workbench.errors import InputError, unknown_name_message
+
+__all__ = [
+    "PressureProfile",
+    "uniform_pressure",
+    "linear_ramp",
+    "quadratic_ramp",
+    "tabulated_pressure",
+    "flexural_rigidity",
+    "stack_flexural_rigidity",
+    "ShimStackDeflection",
+    "shim_stack_deflection",
+    "outer_lift",
+    "deflection_coefficient",
+    "shear_correction_ratio",
+    "STACK_MODES",
+]
+
+#: How the shims of a stack act together: "free" (free-sliding, eq. 17) or "locked" (bonded).
+STACK_MODES = ("free", "locked")
+
+#: Gauss-Legendre nodes per sub-interval (in ln r). 24 reach ~1e-14 for r0/rs down to 0.05.
+GAUSS_ORDER = 24
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(GAUSS_ORDER)
+
+# Upper bound on the size of one quadrature work array (floats); larger problems are done in
+# chunks of radii so that a batch of thousands of designs stays within memory.
+_WORK_ELEMENTS = 2_000_000
+
+# Relative slack when checking that load pieces lie on the plate (round-off in radii given in mm).
+_RADIUS_SLACK = 1e-9
+
+
+# ---------------------------------------------------------------------------------------------
+# Pressure profiles
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PressureProfile:
+    """An axisymmetric pressure profile, polynomial on pieces of the annulus (per unit pressure).
+
+    The pressure on the shim is ``pressure * profile(r)``: the profile is dimensionless, scaled
+    by the pressure level given to the solver. A tabulated field already in pascals is used with
+    ``pressure=1``. Profiles add (superposition) and scale by numbers or arrays.
+
+    Attributes
+    ----------
+    start, end : ndarray, shape (..., n_pieces)
+        Inner and outer radius of each piece [m]; leading axes are design axes.
+    coefficients : ndarray, shape (..., n_pieces, n_coefficients)
+        On a piece, ``profile(r) = sum_k c_k xi^k`` with ``xi = (r - start) / (end - start)``
+        in [0, 1] (ascending powers) [-].
+    """
+
+    start: np.ndarray
+    end: np.ndarray
+    coefficients: np.ndarray
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """Shape of the design axes of the profile."""
+        return self.start.shape[:-1]
+
+    def __add__(self, other: PressureProfile) -> PressureProfile:
+        if not isinstance(other, PressureProfile):
+            return NotImplemented
+        batch = np.broadcast_shapes(self.batch_shape, other.batch_shape)
+        n_coef = max(self.coefficients.shape[-1], other.coefficients.shape[-1])
+
+        def spread(p: PressureProfile):
+            n = p.start.shape[-1]
+            coef = np.zeros(p.coefficients.shape[:-1] + (n_coef,))
+            coef[..., : p.coefficients.shape[-1]] = p.coefficients
+            return (
+                np.broadcast_to(p.start, batch + (n,)),
+                np.broadcast_to(p.end, batch + (n,)),
+                np.broadcast_to(coef, batch + (n, n_coef)),
+            )
+
+        (s1, e1, c1), (s2, e2, c2) = spread(self), spread(other)
+        return PressureProfile(
+            np.concatenate([s1, s2], axis=-1),
+            np.concatenate([e1, e2], axis=-1),
+            np.concatenate([c1, c2], axis=-2),
+        )
+
+    def __mul__(self, factor) -> PressureProfile:
+        factor = np.asarray(factor, dtype=float)
+        if not np.all(np.isfinite(factor)):
+            raise InputError(f"profile scale factor must be finite, got {factor!r}")
+        return PressureProfile(self.start, self.end, self.coefficients * factor[..., None, None])
+
+    __rmul__ = __mul__
+
+    def __call__(self, radius) -> np.ndarray:
+        """Relative pressure at ``radius`` [m] (pieces half-open ``[start, end)``; the outermost
+        end point included). ``radius`` broadcasts against the design axes plus one trailing axis
+        of sample points: shape (..., n_points)."""
+        r = np.asarray(radius, dtype=float)[..., :, None]
+        s, e = self.start[..., None, :], self.end[..., None, :]
+        xi = (r - s) / np.where(e > s, e - s, 1.0)
+        outermost = np.max(self.end, axis=-1)[..., None, None]
+        inside = (r >= s) & ((r < e) | ((r == e) & (e == outermost)))
+        return np.sum(np.where(inside, _horner(self.coefficients[..., None, :, :], xi), 0.0), axis=-1)
+
+
+def _horner(coefficients, xi):
+    """``sum_k c_k xi^k`` with ``coefficients`` (..., n_coef) broadcasting against ``xi`` (...)."""
+    acc = np.zeros(np.broadcast_shapes(coefficients.shape[:-1], np.shape(xi)))
+    for k in range(coefficients.shape[-1] - 1, -1, -1):
+        acc = acc * xi + coefficients[..., k]
+    return acc
+
+
+def _piece(start, end, coefficients, what: str) -> PressureProfile:
+    start = np.asarray(start, dtype=float)
+    end = np.asarray(end, dtype=float)
+    if not (np.all(np.isfinite(start)) and np.all(np.isfinite(end))):
+        raise InputError(f"{what}: radii must be finite, got start={start!r}, end={end!r}")
+    if np.any(start < 0.0) or np.any(end <= start):
+        raise InputError(f"{what}: `0 <= start < end` must hold [m], got start={start!r}, end={end!r}")
+    start, end = np.broadcast_arrays(start, end)
+    coef = np.broadcast_to(np.asarray(coefficients, dtype=float), start.shape + (len(coefficients),))
+    return PressureProfile(start[..., None].copy(), end[..., None].copy(), coef[..., None, :].copy())
+
+
+def uniform_pressure(start, end) -> PressureProfile:
+    """Uniform unit pressure on the annulus ``start <= r <= end``.
+
+    Parameters
+    ----------
+    start, end : float or array_like
+        Inner and outer radius of the loaded annulus [m]; arrays are design axes.
+
+    Returns
+    -------
+    PressureProfile
+    """
+    return _piece(start, end, [1.0], "uniform_pressure")
+
+
+def linear_ramp(start, end, *, zero_at: str = "start") -> PressureProfile:
+    """Pressure varying linearly from 0 to 1 across the annulus ``start <= r <= end``.
+
+    Parameters
+    ----------
+    start, end : float or array_like
+        Inner and outer radius of the ramp [m].
+    zero_at : {"start", "end"}
+        Which edge of the ramp has zero pressure; the other has the unit pressure.
+
+    Returns
+    -------
+    PressureProfile
+    """
+    _check_option("zero_at", zero_at, ("start", "end"))
+    coef = [0.0, 1.0] if zero_at == "start" else [1.0, -1.0]
+    return _piece(start, end, coef, "linear_ramp")
+
+
+#: Quadratic ramp shapes: where the parabola has its vertex (zero slope).
+QUADRATIC_FLAT_AT = ("peak", "zero")
+
+
+def quadratic_ramp(start, end, *, zero_at: str = "start", flat_at: str = "peak") -> PressureProfile:
+    """Pressure varying quadratically from 0 to 1 across the annulus ``start <= r <= end``.
+
+    Parameters
+    ----------
+    start, end : float or array_like
+        Inner and outer radius of the ramp [m].
+    zero_at : {"start", "end"}
+        Which edge of the ramp has zero pressure; the other has the unit pressure.
+    flat_at : {"peak", "zero"}
+        Where the parabola has zero slope. With ``x`` the distance from the unit-pressure edge
+        divided by the ramp width:
+
+        * ``"peak"``: ``p = 1 - x^2`` -- joins a neighbouring uniform plateau with a continuous
+          slope and falls fastest at the zero edge;
+        * ``"zero"``: ``p = (1 - x)^2`` -- falls fastest next to the plateau and reaches zero
+          tangentially. It carries half the load of ``"peak"`` (mean 1/3 against 2/3).
+
+    Returns
+    -------
+    PressureProfile
+    """
+    _check_option("zero_at", zero_at, ("start", "end"))
+    _check_option("flat_at", flat_at, QUADRATIC_FLAT_AT)
+    # Coefficients in xi = (r - start)/(end - start); x = 1 - xi if zero_at == "start" else xi.
+    coef = {
+        ("start", "peak"): [0.0, 2.0, -1.0],  # 1 - (1 - xi)^2
+        ("start", "zero"): [0.0, 0.0, 1.0],  # xi^2
+        ("end", "peak"): [1.0, 0.0, -1.0],  # 1 - xi^2
+        ("end", "zero"): [1.0, -2.0, 1.0],  # (1 - xi)^2
+    }[(zero_at, flat_at)]
+    return _piece(start, end, coef, "quadratic_ramp")
+
+
+def tabulated_pressure(radius, values) -> PressureProfile:
+    """A tabulated pressure profile, interpolated linearly between the points.
+
+    Outside the table the pressure is zero. Linear interpolation is exact for piecewise-linear
+    fields; for a curved field the lift converges as the square of the point spacing.
+
+    Parameters
+    ----------
+    radius : array_like, shape (..., n_points)
+        Strictly increasing radii [m], ``n_points >= 2``.
+    values : array_like, shape (..., n_points)
+        Relative pressure at the points [-] (or [Pa] when the solver is called with
+        ``pressure=1``).
+
+    Returns
+    -------
+    PressureProfile
+    """
+    r = np.asarray(radius, dtype=float)
+    v = np.asarray(values, dtype=float)
+    if r.ndim == 0 or r.shape[-1] < 2:
+        raise InputError(f"tabulated_pressure: need at least 2 radii, got radius={r!r}")
+    try:
+        r, v = np.broadcast_arrays(r, v)
+    except ValueError:
+        raise InputError(
+            f"tabulated_pressure: radius and values must have matching shapes, got "
+            f"{np.shape(radius)} and {np.shape(values)}"
+        ) from None
+    if not (np.all(np.isfinite(r)) and np.all(np.isfinite(v))):
+        raise InputError("tabulated_pressure: radii and values must be finite")
+    steps = np.diff(r, axis=-1)
+    if np.any(steps <= 0.0):
+        k = int(np.argwhere(steps.reshape(-1, steps.shape[-1]) <= 0.0)[0, 1])
+        raise InputError(
+            f"tabulated_pressure: radii must increase strictly, but radius[{k}]={r[..., k].ravel()[0]!r} "
+            f">= radius[{k + 1}]={r[..., k + 1].ravel()[0]!r}"
+        )
+    if np.any(r < 0.0):
+        raise InputError(f"tabulated_pressure: radii must be >= 0 [m], got min {r.min()!r}")
+    coef = np.stack([v[..., :-1], v[..., 1:] - v[..., :-1]], axis=-1)
+    return PressureProfile(r[..., :-1].copy(), r[..., 1:].copy(), coef)
+
+
+# ---------------------------------------------------------------------------------------------
+# Stiffness
+# ---------------------------------------------------------------------------------------------
+
+
+def flexural_rigidity(youngs_modulus, thickness, poisson_ratio):
+    """Bending stiffness of a plate, eq. (16): ``K_w = E h^3 / (12 (1 - nu^2))``.
+
+    Parameters
+    ----------
+    youngs_modulus : float or array_like
+        Elastic modulus E [Pa].
+    thickness : float or array_like
+        Plate thickness h [m].
+    poisson_ratio : float or array_like
+        Poisson's ratio nu [-].
+
+    Returns
+    -------
+    ndarray
+        Flexural rigidity [N m].
+    """
+    return youngs_modulus * np.asarray(thickness) ** 3 / (12.0 * (1.0 - np.asarray(poisson_ratio) ** 2))
+
+
+def stack_flexural_rigidity(youngs_modulus, thicknesses, poisson_ratio, stack: str = "free"):
+    """Bending stiffness of a shim stack [N m].
+
+    Parameters
+    ----------
+    youngs_modulus : float or array_like
+        Elastic modulus E [Pa], shape broadcasting with the design axes.
+    thicknesses : array_like, shape (..., n_shims)
+        Shim thicknesses [m]; the last axis runs over the shims of a stack.
+    poisson_ratio : float or array_like
+        Poisson's ratio [-].
+    stack : {"free", "locked"}
+        ``"free"``: free-sliding shims, ``E sum(h_i^3) / (12 (1 - nu^2))`` (the stiffness eq. 17
+        assumes); ``"locked"``: one plate of thickness ``sum(h_i)``.
+
+    Returns
+    -------
+    ndarray
+        Flexural rigidity of the stack [N m], design shape.
+    """
+    _check_option("stack", stack, STACK_MODES)
+    h = np.asarray(thicknesses, dtype=float)
+    h_eff3 = np.sum(h**3, axis=-1) if stack == "free" else np.sum(h, axis=-1) ** 3
+    return flexural_rigidity(youngs_modulus, np.cbrt(h_eff3), poisson_ratio)
+
+
+# ---------------------------------------------------------------------------------------------
+# The plate solution
+# ---------------------------------------------------------------------------------------------
+
+
+def _unit_response(profile: PressureProfile, r0, rs, nu, radii, *, outer_only=False):
+    """Integrals of the load against the kernels of the module docstring, for unit pressure.
+
+    Returns a dict of arrays with shape batch + (n_r,) (``DA`` with shape batch): ``G``, ``H``,
+    ``Dtheta``, ``Dw``, ``Mr``, ``Mt`` and ``DA``. With ``outer_only`` only ``Dw`` and ``H`` are
+    computed (enough for the outer lift and the shear correction).
+    """
+    batch = np.broadcast_shapes(profile.batch_shape, np.shape(r0), np.shape(rs), np.shape(nu),
+                                np.shape(radii)[:-1])
+    n_r = np.shape(radii)[-1]
+    n_pc = profile.start.shape[-1]
+    r0 = np.broadcast_to(r0, batch)[..., None]
+    rs = np.broadcast_to(rs, batch)[..., None]
+    nu = np.broadcast_to(nu, batch)[..., None]
+    radii = np.broadcast_to(radii, batch + (n_r,))
+    s = np.broadcast_to(profile.start, batch + (n_pc,))
+    e = np.broadcast_to(profile.end, batch + (n_pc,))
+    coef = np.broadcast_to(profile.coefficients, batch + profile.coefficients.shape[-2:])
+
+    # D*A, from M_r(rs) = 0 (no split: a(u) is smooth on the whole plate).
+    c1 = ((1.0 + nu) * rs**2 + (1.0 - nu) * r0**2) / (2.0 * rs**2)  # [-], batch + (1,)
+    u, wt = _log_gauss(s, e)  # batch + (n_pc, n_g)
+    p = _horner(coef[..., None, :], (u - s[..., None]) / (e - s)[..., None])
+    r0_, rs_, nu_ = r0[..., None], rs[..., None], nu[..., None]
+    a_u = ((1.0 + nu_) / 2.0 * np.log(u / r0_) + (1.0 - nu_) * (u**2 - r0_**2) / (4.0 * rs_**2))
+    DA = np.sum(p * u * a_u * wt, axis=(-2, -1)) / c1[..., 0]  # [N/m * 1/m * m^2]=[N], batch
+
+    out = {k: np.empty(batch + (n_r,)) for k in ("G", "H", "J", "K2")}
+    # Work in chunks of radii: arrays are batch + (chunk, n_pc, n_g), twice (two halves).
+    per_radius = max(1, int(np.prod(batch, dtype=np.int64)) * n_pc * GAUSS_ORDER)
+    chunk = max(1, min(n_r, _WORK_ELEMENTS // per_radius))
+    for i0 in range(0, n_r, chunk):
+        sl = slice(i0, min(n_r, i0 + chunk))
+        r = radii[..., sl, None]  # batch + (c, 1)
+        ss, ee = s[..., None, :], e[..., None, :]  # batch + (1, n_pc)
+        split = np.clip(r, ss, ee)  # the kernels kink at u = r
+        acc = {k: 0.0 for k in out}
+        for lo, hi in ((ss, split), (split, ee)):
+            u, wt = _log_gauss(lo, hi)  # batch + (c, n_pc, n_g)
+            xi = (u - ss[..., None]) / (ee - ss)[..., None]
+            pu = _horner(coef[..., None, :, None, :], xi) * u * wt  # p(u) u du
+            rr = r[..., None]
+            r0c = r0[..., None, None, :]
+            m = np.minimum(rr, u)
+            ln_m = np.log(m / r0c)
+            acc["H"] = acc["H"] + np.sum(pu * ln_m, axis=(-2, -1))
+            acc["K2"] = acc["K2"] + np.sum(
+                pu * ((rr**2 + r0c**2) / 4.0 * ln_m
+                      - (m**2 - r0c**2) / 4.0 * (1.0 + np.log(rr / m))), axis=(-2, -1))
+            if not outer_only:
+                acc["G"] = acc["G"] + np.sum(pu * (u > rr), axis=(-2, -1))
+                acc["J"] = acc["J"] + np.sum(
+                    pu * (rr**2 / 2.0 * ln_m - (m**2 - r0c**2) / 4.0), axis=(-2, -1))
+        for k in out:
+            out[k][..., sl] = acc[k]
+
+    r = radii
+    k1 = (r**2 - r0**2) / 4.0 - r0**2 / 2.0 * np.log(r / r0)
+    res = {"DA": DA, "H": out["H"], "Dw": DA[..., None] * k1 - out["K2"]}
+    if not outer_only:
+        # The upper half also collects u == r exactly at a piece edge; G there is the one-sided
+        # limit from outside, which is the shear just outboard of r (correct at r = r0).
+        Dtheta = DA[..., None] * (r**2 - r0**2) / (2.0 * r) - out["J"] / r
+        res.update(
+            G=out["G"],
+            Dtheta=Dtheta,
+            Mr=out["H"] - DA[..., None] + (1.0 - nu) * Dtheta / r,
+            Mt=nu * (out["H"] - DA[..., None]) - (1.0 - nu) * Dtheta / r,
+        )
+    return res
+
+
+def _log_gauss(lo, hi):
+    """Gauss-Legendre nodes u and weights (times the Jacobian du = u dt) on [lo, hi] in t = ln u.
+
+    Zero-length intervals get zero weights. Shapes: lo, hi (...) -> (..., n_g).
+    """
+    tl, th = np.log(lo)[..., None], np.log(hi)[..., None]
+    half = (th - tl) / 2.0
+    t = (th + tl) / 2.0 + half * _GAUSS_X
+    u = np.exp(t)
+    return u, half * _GAUSS_W * u
+
+
+def _check_option(name, value, valid):
+    if value not in valid:
+        raise InputError(unknown_name_message(name, str(value), valid))
+
+
+def _validate_geometry(inner_radius, outer_radius, thicknesses, youngs_modulus, poisson_ratio):
+    r0 = np.asarray(inner_radius, dtype=float)
+    rs = np.asarray(outer_radius, dtype=float)
+    h = np.asarray(thicknesses, dtype=float)
+    E = np.asarray(youngs_modulus, dtype=float)
+    nu = np.asarray(poisson_ratio, dtype=float)
+    for name, val in (("inner_radius", r0), ("outer_radius", rs), ("youngs_modulus", E)):
+        if not np.all(np.isfinite(val)) or np.any(val <= 0.0):
+            raise InputError(f"`{name}` must be positive and finite, got {name}={val!r}")
+    if np.any(rs <= r0):
+        raise InputError(
+            f"`inner_radius < outer_radius` must hold, but got (inner_radius={r0!r}, outer_radius={rs!r})"
+        )
+    if h.ndim == 0 or h.shape[-1] == 0:
+        raise InputError(f"`thicknesses` must have a last axis over the shims, got thicknesses={h!r}")
+    if not np.all(np.isfinite(h)) or np.any(h <= 0.0):
+        raise InputError(f"shim `thicknesses` must be positive and finite [m], got thicknesses={h!r}")
+    if not np.all(np.isfinite(nu)) or np.any(nu <= -1.0) or np.any(nu >= 0.5):
+        raise InputError(f"`-1 < poisson_ratio < 0.5` must hold, got poisson_ratio={nu!r}")
+    return r0, rs, h, E, nu
+
+
+def _validate_profile(profile, r0, rs):
+    if not isinstance(profile, PressureProfile):
+        raise InputError(f"`profile` must be a PressureProfile, got {type(profile).__name__}")
+    lo = np.min(profile.start, axis=-1)
+    hi = np.max(profile.end, axis=-1)
+    if np.any(lo < r0 * (1.0 - _RADIUS_SLACK)) or np.any(hi > rs * (1.0 + _RADIUS_SLACK)):
+        raise InputError(
+            "the pressure profile must lie on the shim face `inner_radius <= r <= outer_radius`, "
+            f"but the load spans {lo!r}..{hi!r} m on a shim of (inner_radius={r0!r}, outer_radius={rs!r})"
+        )
+    # Clip the round-off slack so that ln(u/r0) stays real.
+    start = np.maximum(profile.start, np.asarray(r0)[..., None])
+    end = np.minimum(profile.end, np.asarray(rs)[..., None])
+    return PressureProfile(start, np.maximum(end, start), profile.coefficients)
+
+
+@dataclass(frozen=True)
+class ShimStackDeflection:
+    """Lift and stresses of a shim stack under a pressure profile (SI units).
+
+    Batch shape: the broadcast of the pressure levels and the design arrays.
+
+    Attributes
+    ----------
+    radius : ndarray, batch + (n_r,)
+        Sample radii [m].
+    lift : ndarray, batch + (n_r,)
+        Kirchhoff deflection w(r) [m], positive in the direction of the pressure, eq. (15).
+    outer_lift : ndarray, batch
+        w(rs) [m], the valve opening of eq. (18).
+    lift_coefficient : ndarray, batch
+        ``w(rs) E sum(h_i^3) / P`` [m^4]: ``Ce * Cw`` of eq. (17); equal to ``Cw`` when the
+        profile is the uniform reference pressure (Ce = 1). Always with the sum of cubes of
+        eq. (17), also for a locked stack.
+    shear_lift : ndarray, batch + (n_r,)
+        Extra Mindlin shear deflection ``int_r0^r Q/(kappa G sum h_i) ds`` [m] (not in ``lift``).
+    radial_moment, tangential_moment : ndarray, batch + (n_r,)
+        Stack bending moments M_r, M_t [N m/m].
+    shear_force : ndarray, batch + (n_r,)
+        Radial shear Q(r) [N/m].
+    max_radial_stress, max_tangential_stress : ndarray, batch + (n_shims,)
+        Largest ``|sigma_r|``, ``|sigma_t|`` in each shim over the sample radii [Pa].
+    max_bending_stress : ndarray, batch + (n_shims,)
+        The larger of the two [Pa].
+    flexural_rigidity : ndarray, batch
+        Stack stiffness D [N m].
+    stack : str
+        ``"free"`` or ``"locked"``.
+    """
+
+    radius: np.ndarray
+    lift: np.ndarray
+    outer_lift: np.ndarray
+    lift_coefficient: np.ndarray
+    shear_lift: np.ndarray
+    radial_moment: np.ndarray
+    tangential_moment: np.ndarray
+    shear_force: np.ndarray
+    max_radial_stress: np.ndarray
+    max_tangential_stress: np.ndarray
+    max_bending_stress: np.ndarray
+    flexural_rigidity: np.ndarray
+    stack: str
+
+
+def _default_radii(r0, rs, n_radii):
+    if int(n_radii) < 2:
+        raise InputError(f"`n_radii >= 2` must hold, got n_radii={n_radii!r}")
+    x = np.linspace(0.0, 1.0, int(n_radii))
+    return r0[..., None] + (rs - r0)[..., None] * x
+
+
+def _fibre_factor(h, stack):
+    """Stress per unit stack moment in each shim's outermost fibre [1/m^2], batch + (n_shims,).
+
+    Free stack: shim i carries ``M h_i^3/sum(h^3)`` and ``sigma_i = 6 M_i / h_i^2``. Locked stack:
+    ``sigma = 12 M z / H^3`` through the whole thickness H, at each shim's face farthest from
+    the mid-plane (6 M / H^2 in the outer shims).
+    """
+    if stack == "free":
+        return 6.0 * h / np.sum(h**3, axis=-1, keepdims=True)
+    H = np.sum(h, axis=-1, keepdims=True)
+    z_top = np.cumsum(h, axis=-1) - H / 2.0
+    z_far = np.maximum(np.abs(z_top), np.abs(z_top - h))
+    return 12.0 * z_far / H**3
+
+
+def shim_stack_deflection(
+    pressure,
+    profile: PressureProfile,
+    inner_radius,
+    outer_radius,
+    thicknesses,
+    youngs_modulus,
+    poisson_ratio,
+    *,
+    stack: str = "free",
+    radii=None,
+    n_radii: int = 101,
+    shear_coefficient: float = 5.0 / 6.0,
+) -> ShimStackDeflection:
+    """Deflection, moments and stresses of an annular shim stack, clamped inside, free outside.
+
+    Exact axisymmetric Kirchhoff solution of eqs. (15)-(16) for a piecewise-polynomial load
+    (method in the module docstring), with the stack stiffness of eq. (17).
+
+    Parameters
+    ----------
+    pressure : float or array_like
+        Pressure level P [Pa] that scales ``profile``; broadcasts with the design arrays
+        (e.g. shape (n_pressures, 1) against designs of shape (n_designs,)).
+    profile : PressureProfile
+        Relative pressure field on the face (:func:`uniform_pressure`, :func:`quadratic_ramp`,
+        ..., or sums of them); must lie within ``inner_radius..outer_radius``.
+    inner_radius : float or array_like
+        Clamp radius r0 [m].
+    outer_radius : float or array_like
+        Shim outer radius rs [m].
+    thicknesses : array_like, shape (..., n_shims)
+        Shim thicknesses h_i [m]; the last axis runs over the shims of a stack.
+    youngs_modulus : float or array_like
+        E [Pa].
+    poisson_ratio : float or array_like
+        nu [-].
+    stack : {"free", "locked"}
+        Free-sliding shims (eq. 17, default) or a locked stack of thickness ``sum(h_i)``.
+    radii : array_like, optional
+        Sample radii [m], shape (..., n_r), within ``r0..rs``. Default: ``n_radii`` points evenly
+        from r0 to rs. The stress maxima are taken over these radii; the default includes r0,
+        where the clamped-edge moment governs for a load of one sign.
+    n_radii : int
+        Number of default sample radii.
+    shear_coefficient : float
+        Shear correction factor kappa of the Mindlin correction [-] (5/6 for a rectangular
+        section).
+
+    Returns
+    -------
+    ShimStackDeflection
+
+    Notes
+    -----
+    Mindlin correction: the free edge makes Q statically determinate and the clamped edge fixes
+    the rotation, so the Mindlin rotation equals the Kirchhoff slope and
+    ``w_Mindlin = w_Kirchhoff + int_r0^r Q / (kappa G h) ds`` exactly ([3], ch. 5) with
+    ``G = E / (2 (1 + nu))``. In a free stack the shims share Q as h_i^3/sum(h^3); with equal
+    shims each has the shear deflection of the stack with shear stiffness ``kappa G sum(h_i)``,
+    which is used for both stack modes (shim shear stiffnesses act in parallel).
+
+    References
+    ----------
+    See the module docstring ([1] ch. 3, [2] Table 11.2, [3] ch. 5).
+    """
+    _check_option("stack", stack, STACK_MODES)
+    r0, rs, h, E, nu = _validate_geometry(inner_radius, outer_radius, thicknesses, youngs_modulus,
+                                          poisson_ratio)
+    P = np.asarray(pressure, dtype=float)
+    if not np.all(np.isfinite(P)):
+        raise InputError(f"`pressure` must be finite [Pa], got pressure={P!r}")
+    if not np.isfinite(shear_coefficient) or shear_coefficient <= 0.0:
+        raise InputError(f"`shear_coefficient` must be positive, got {shear_coefficient!r}")
+    profile = _validate_profile(profile, r0, rs)
+    geometry_batch = np.broadcast_shapes(profile.batch_shape, r0.shape, rs.shape, h.shape[:-1],
+                                         E.shape, nu.shape)
+    r0b, rsb = np.broadcast_to(r0, geometry_batch), np.broadcast_to(rs, geometry_batch)
+    if radii is None:
+        radii = _default_radii(r0b, rsb, n_radii)
+    else:
+        radii = np.asarray(radii, dtype=float)
+        if radii.ndim == 0:
+            radii = radii[None]
+        if (np.any(radii < r0b[..., None] * (1 - _RADIUS_SLACK))
+                or np.any(radii > rsb[..., None] * (1 + _RADIUS_SLACK))):
+            raise InputError(f"sample `radii` must lie in inner_radius..outer_radius, got radii={radii!r}")
+        radii = np.clip(radii, r0b[..., None], rsb[..., None])
+
+    unit = _unit_response(profile, r0, rs, nu, radii)
+    D = stack_flexural_rigidity(E, h, nu, stack)
+    Pn = P[..., None]
+    Dn = np.asarray(D)[..., None]
+    lift = Pn * unit["Dw"] / Dn
+    G_shear = E / (2.0 * (1.0 + nu))
+    shear_lift = Pn * unit["H"] / (shear_coefficient * np.asarray(G_shear * np.sum(h, axis=-1))[..., None])
+    Mr, Mt = Pn * unit["Mr"], Pn * unit["Mt"]
+    fibre = _fibre_factor(h, stack)[..., None, :]  # batch + (1, n_shims)
+    sig_r = np.max(np.abs(Mr)[..., :, None] * fibre, axis=-2)
+    sig_t = np.max(np.abs(Mt)[..., :, None] * fibre, axis=-2)
+    # Cw of eq. (17), from the unit solution (so that P = 0 is allowed).
+    sum_h3 = np.sum(h**3, axis=-1)
+    w_outer_unit = _unit_response(profile, r0, rs, nu, rs[..., None], outer_only=True)["Dw"][..., 0]
+    lift_coefficient = w_outer_unit / D * E * sum_h3
+    batch = np.broadcast_shapes(P.shape, geometry_batch)
+    bc = lambda x, extra=(): np.broadcast_to(x, batch + extra)  # noqa: E731
+    n_r = radii.shape[-1]
+    return ShimStackDeflection(
+        radius=bc(radii, (n_r,)),
+        lift=bc(lift, (n_r,)),
+        outer_lift=bc(P * lift_coefficient / (E * sum_h3)),
+        lift_coefficient=bc(lift_coefficient),
+        shear_lift=bc(shear_lift, (n_r,)),
+        radial_moment=bc(Mr, (n_r,)),
+        tangential_moment=bc(Mt, (n_r,)),
+        shear_force=bc(Pn * unit["G"] / radii, (n_r,)),
+        max_radial_stress=bc(sig_r, (h.shape[-1],)),
+        max_tangential_stress=bc(sig_t, (h.shape[-1],)),
+        max_bending_stress=bc(np.maximum(sig_r, sig_t), (h.shape[-1],)),
+        flexural_rigidity=bc(D),
+        stack=stack,
+    )
+
+
+def outer_lift(pressure, profile, inner_radius, outer_radius, thicknesses, youngs_modulus,
+               poisson_ratio, *, stack: str = "free"):
+    """Lift w(rs) of the shim stack at its outer radius [m] (eqs. 15-17), nothing else.
+
+    The cheap path for batches of designs (only the outer radius is evaluated). Parameters as
+    :func:`shim_stack_deflection`.
+
+    Returns
+    -------
+    ndarray
+        w(rs) [m], shape: broadcast of ``pressure`` and the design arrays.
+    """
+    _check_option("stack", stack, STACK_MODES)
+    r0, rs, h, E, nu = _validate_geometry(inner_radius, outer_radius, thicknesses, youngs_modulus,
+                                          poisson_ratio)
+    P = np.asarray(pressure, dtype=float)
+    if not np.all(np.isfinite(P)):
+        raise InputError(f"`pressure` must be finite [Pa], got pressure={P!r}")
+    profile = _validate_profile(profile, r0, rs)
+    Dw = _unit_response(profile, r0, rs, nu, rs[..., None], outer_only=True)["Dw"][..., 0]
+    return P * Dw / stack_flexural_rigidity(E, h, nu, stack)
+
+
+def deflection_coefficient(inner_radius, outer_radius, poisson_ratio, profile=None):
+    """Deflection coefficient Cw of eq. (17) for a free-sliding stack [m^4].
+
+    ``Cw = w(rs) E sum(h_i^3) / P`` under the uniform reference pressure. For free-sliding
+    shims it depends only on the geometry and Poisson's ratio: ``Cw = 12 (1 - nu^2) D w(rs)/P``
+    with ``D w(rs) / P`` from the unit solution.
+
+    Parameters
+    ----------
+    inner_radius, outer_radius : float or array_like
+        r0 and rs [m].
+    poisson_ratio : float or array_like
+        nu [-].
+    profile : PressureProfile, optional
+        The reference pressure; default uniform over the whole face r0..rs (the design note's
+        choice; the paper does not say).
+
+    Returns
+    -------
+    ndarray
+        Cw [m^4]. For r0 = 2.6 mm, rs = 8 mm, nu = 0.3 and the whole face: 1.2410e-9 m^4
+        (w(rs) = 9.928 um per MPa on five 0.5 mm shims, E = 200 GPa).
+    """
+    r0, rs, _, _, nu = _validate_geometry(inner_radius, outer_radius, [1.0], 1.0, poisson_ratio)
+    if profile is None:
+        profile = uniform_pressure(r0, rs)
+    profile = _validate_profile(profile, r0, rs)
+    Dw = _unit_response(profile, r0, rs, nu, rs[..., None], outer_only=True)["Dw"][..., 0]
+    return 12.0 * (1.0 - nu**2) * Dw
+
+
+def shear_correction_ratio(profile, inner_radius, outer_radius, thicknesses, youngs_modulus,
+                           poisson_ratio, *, stack: str = "free", shear_coefficient: float = 5.0 / 6.0):
+    """Mindlin shear deflection over Kirchhoff lift at the outer radius, ``w_s(rs) / w(rs)`` [-].
+
+    ``w_s(rs) = int_r0^rs Q(s) / (kappa G sum h_i) ds`` with ``G = E / (2 (1 + nu))`` (exact for
+    the clamped-free annulus within Mindlin theory, [3] ch. 5; see
+    :func:`shim_stack_deflection`). Independent of the pressure level.
+
+    Parameters
+    ----------
+    profile : PressureProfile
+        Relative pressure field.
+    inner_radius, outer_radius, thicknesses, youngs_modulus, poisson_ratio
+        As :func:`shim_stack_deflection`.
+    stack : {"free", "locked"}
+        Stack mode (the locked stack is stiffer in bending, so its ratio is larger).
+    shear_coefficient : float
+        kappa [-], default 5/6.
+
+    Returns
+    -------
+    ndarray
+        The ratio [-], design shape. For the paper's stack (5 x 0.5 mm, r0 = 2.6 mm, rs = 8 mm)
+        under uniform pressure over the face: 0.01361 (1.36 %); 25 times that for a locked stack.
+    """
+    _check_option("stack", stack, STACK_MODES)
+    r0, rs, h, E, nu = _validate_geometry(inner_radius, outer_radius, thicknesses, youngs_modulus,
+                                          poisson_ratio)
+    profile = _validate_profile(profile, r0, rs)
+    unit = _unit_response(profile, r0, rs, nu, rs[..., None], outer_only=True)
+    D = stack_flexural_rigidity(E, h, nu, stack)
+    w_b = unit["Dw"][..., 0] / D
+    w_s = unit["H"][..., 0] / (shear_coefficient * E / (2.0 * (1.0 + nu)) * np.sum(h, axis=-1))
+    return w_s / w_b
