@@ -1,1 +1,63 @@
-"""Shim-stack valve plates: Kirchhoff annular-plate solver (eqs. 15-17) and Ce identification."""
+"""Shim-stack valve plates: the Kirchhoff annular-plate solver (eqs. 15-17) and Ce identification.
+
+:mod:`workbench.shim.plate` solves the clamped-free annular shim (stack) under any axisymmetric,
+piecewise-polynomial pressure; :mod:`workbench.shim.ce` identifies the equivalent-pressure
+correction factor Ce (sec. 2.2.5.2) from plate theory or an external FEA table, and resolves
+a study's choice of Ce and Cw (:func:`resolve_ce`, :func:`resolve_cw`).
+"""
+
+from workbench.shim.ce import (
+    REFERENCE_FIELDS,
+    TABLE1_PRESSURES,
+    CeEstimate,
+    ce_from_fields,
+    paper_pressure_field,
+    plate_ce,
+    read_ce_table,
+    reference_pressure_field,
+    resolve_ce,
+    resolve_cw,
+    table_ce,
+)
+from workbench.shim.plate import (
+    STACK_MODES,
+    PressureProfile,
+    ShimStackDeflection,
+    deflection_coefficient,
+    flexural_rigidity,
+    linear_ramp,
+    outer_lift,
+    quadratic_ramp,
+    shear_correction_ratio,
+    shim_stack_deflection,
+    stack_flexural_rigidity,
+    tabulated_pressure,
+    uniform_pressure,
+)
+
+__all__ = [
+    "REFERENCE_FIELDS",
+    "STACK_MODES",
+    "TABLE1_PRESSURES",
+    "CeEstimate",
+    "PressureProfile",
+    "ShimStackDeflection",
+    "ce_from_fields",
+    "deflection_coefficient",
+    "flexural_rigidity",
+    "linear_ramp",
+    "outer_lift",
+    "paper_pressure_field",
+    "plate_ce",
+    "quadratic_ramp",
+    "read_ce_table",
+    "reference_pressure_field",
+    "resolve_ce",
+    "resolve_cw",
+    "shear_correction_ratio",
+    "shim_stack_deflection",
+    "stack_flexural_rigidity",
+    "table_ce",
+    "tabulated_pressure",
+    "uniform_pressure",
+]

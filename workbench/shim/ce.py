@@ -141,7 +141,8 @@ def _check_annuli(r0, r1, r2, rs):
     r0, r1, r2, rs = (np.asarray(x, dtype=float) for x in (r0, r1, r2, rs))
     if not (np.all(r0 > 0.0) and np.all(r0 < r1) and np.all(r1 < r2) and np.all(r2 < rs)):
         raise InputError(
-            f"`0 < r0 < r1 < r2 < rs` must hold [m], but got (r0={r0!r}, r1={r1!r}, r2={r2!r}, rs={rs!r})"
+            "`0 < r0 < r1 < r2 < rs` must hold [m], but got "
+            f"(r0={r0!r}, r1={r1!r}, r2={r2!r}, rs={rs!r})"
         )
     return r0, r1, r2, rs
 
@@ -220,7 +221,7 @@ def ce_from_fields(field: PressureProfile, reference: PressureProfile, pressures
     inner_radius, outer_radius : float or array_like
         r0, rs [m].
     thicknesses : array_like, shape (..., n_shims)
-        Shim thicknesses [m].
+        Shim thicknesses [m] (NaN = absent shim in a padded batch).
     youngs_modulus : float or array_like
         E [Pa].
     poisson_ratio : float or array_like
@@ -237,10 +238,14 @@ def ce_from_fields(field: PressureProfile, reference: PressureProfile, pressures
     """
     P = np.atleast_1d(np.asarray(pressures, dtype=float))
     if P.ndim != 1 or not np.all(np.isfinite(P)) or np.any(P == 0.0):
-        raise InputError(f"`pressures` must be a 1-D array of finite non-zero values [Pa], got {P!r}")
-    batch_extra = (1,) * max(np.ndim(inner_radius), np.ndim(outer_radius), np.ndim(youngs_modulus),
-                             np.ndim(poisson_ratio), np.ndim(thicknesses) - 1, len(field.batch_shape),
-                             len(reference.batch_shape))
+        raise InputError(
+            f"`pressures` must be a 1-D array of finite non-zero values [Pa], got {P!r}"
+        )
+    # Pressures on a leading axis of their own, in front of the design axes.
+    n_design_axes = max(np.ndim(inner_radius), np.ndim(outer_radius), np.ndim(youngs_modulus),
+                        np.ndim(poisson_ratio), np.ndim(thicknesses) - 1,
+                        len(field.batch_shape), len(reference.batch_shape))
+    batch_extra = (1,) * n_design_axes
     Pb = P.reshape(P.shape + batch_extra)
     args = (inner_radius, outer_radius, thicknesses, youngs_modulus, poisson_ratio)
     w_field = outer_lift(Pb, field, *args, stack=stack)
@@ -258,7 +263,7 @@ def plate_ce(r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio, *, flat
     r0, r1, r2, rs : float or array_like
         Clamp radius, plateau radii, outer radius [m].
     thicknesses : array_like, shape (..., n_shims)
-        Shim thicknesses [m].
+        Shim thicknesses [m] (NaN = absent shim in a padded batch).
     youngs_modulus : float or array_like
         E [Pa].
     poisson_ratio : float or array_like
@@ -353,7 +358,8 @@ def read_ce_table(path) -> pd.DataFrame:
                 value = float(text)
             except ValueError:
                 raise InputError(
-                    f"Ce table {str(path)!r}, line {lineno}, column {c!r}: not a number, got {text!r}"
+                    f"Ce table {str(path)!r}, line {lineno}, column {c!r}: not a number, "
+                    f"got {text!r}"
                 ) from None
             if not math.isfinite(value) or value <= 0.0:
                 raise InputError(
@@ -417,7 +423,8 @@ def _spec_kind(spec, what: str):
     """'number', 'plate' or 'path' for a Ce/Cw spec; raises InputError otherwise."""
     if isinstance(spec, bool):
         raise InputError(f"{what}: expected a number, 'plate' or a table path, got {spec!r}")
-    if isinstance(spec, numbers.Real) or (isinstance(spec, np.ndarray) and spec.dtype.kind in "fiu"):
+    numeric_array = isinstance(spec, np.ndarray) and spec.dtype.kind in "fiu"
+    if isinstance(spec, numbers.Real) or numeric_array:
         value = np.asarray(spec, dtype=float)
         if not np.all(np.isfinite(value)) or np.any(value <= 0.0):
             raise InputError(f"{what}: a given value must be positive and finite, got {spec!r}")
@@ -429,7 +436,9 @@ def _spec_kind(spec, what: str):
             return "path"
         close = closest_names(spec, [_PLATE]) if isinstance(spec, str) else []
         hint = f"; did you mean {_PLATE!r}?" if close else ""
-        raise InputError(f"{what}: {str(spec)!r} is neither 'plate' nor an existing table file{hint}")
+        raise InputError(
+            f"{what}: {str(spec)!r} is neither 'plate' nor an existing table file{hint}"
+        )
     raise InputError(f"{what}: expected a number, 'plate' or a table path, got {spec!r}")
 
 
@@ -449,7 +458,7 @@ def resolve_ce(spec, r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio,
     r0, r1, r2, rs : float or array_like
         Clamp radius, plateau inner/outer radius, shim outer radius [m].
     thicknesses : array_like, shape (n_shims,) or (..., n_shims)
-        Shim thicknesses [m].
+        Shim thicknesses [m] (NaN = absent shim in a padded batch).
     youngs_modulus : float or array_like
         E [Pa].
     poisson_ratio : float or array_like
@@ -490,7 +499,7 @@ def resolve_cw(spec, r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio,
     r0, r1, r2, rs : float or array_like
         Radii [m] as :func:`resolve_ce` (r1, r2 matter only for ``reference="plateau"``).
     thicknesses : array_like, shape (n_shims,) or (..., n_shims)
-        Shim thicknesses [m].
+        Shim thicknesses [m] (NaN = absent shim in a padded batch).
     youngs_modulus : float or array_like
         E [Pa].
     poisson_ratio : float or array_like
@@ -514,7 +523,7 @@ def resolve_cw(spec, r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio,
         value = _as_value(spec)
         return value, f"Cw given as a number ({_fmt(value)} m^4)"
     h = np.asarray(thicknesses, dtype=float)
-    sum_h3 = np.sum(h**3, axis=-1)
+    sum_h3 = np.nansum(h**3, axis=-1)  # NaN = absent shim
     if kind == "plate":
         ref = reference_pressure_field(r0, r1, r2, rs, reference=reference)
         w = outer_lift(1.0, ref, r0, rs, h, youngs_modulus, poisson_ratio, stack=stack)

@@ -144,7 +144,10 @@ class PressureProfile:
         factor = np.asarray(factor, dtype=float)
         if not np.all(np.isfinite(factor)):
             raise InputError(f"profile scale factor must be finite, got {factor!r}")
-        return PressureProfile(self.start, self.end, self.coefficients * factor[..., None, None])
+        coef = self.coefficients * factor[..., None, None]
+        shape = coef.shape[:-1]
+        return PressureProfile(np.broadcast_to(self.start, shape), np.broadcast_to(self.end, shape),
+                               coef)
 
     __rmul__ = __mul__
 
@@ -157,7 +160,8 @@ class PressureProfile:
         xi = (r - s) / np.where(e > s, e - s, 1.0)
         outermost = np.max(self.end, axis=-1)[..., None, None]
         inside = (r >= s) & ((r < e) | ((r == e) & (e == outermost)))
-        return np.sum(np.where(inside, _horner(self.coefficients[..., None, :, :], xi), 0.0), axis=-1)
+        values = _horner(self.coefficients[..., None, :, :], xi)
+        return np.sum(np.where(inside, values, 0.0), axis=-1)
 
 
 def _horner(coefficients, xi):
@@ -174,10 +178,14 @@ def _piece(start, end, coefficients, what: str) -> PressureProfile:
     if not (np.all(np.isfinite(start)) and np.all(np.isfinite(end))):
         raise InputError(f"{what}: radii must be finite, got start={start!r}, end={end!r}")
     if np.any(start < 0.0) or np.any(end <= start):
-        raise InputError(f"{what}: `0 <= start < end` must hold [m], got start={start!r}, end={end!r}")
+        raise InputError(
+            f"{what}: `0 <= start < end` must hold [m], got start={start!r}, end={end!r}"
+        )
     start, end = np.broadcast_arrays(start, end)
-    coef = np.broadcast_to(np.asarray(coefficients, dtype=float), start.shape + (len(coefficients),))
-    return PressureProfile(start[..., None].copy(), end[..., None].copy(), coef[..., None, :].copy())
+    coef = np.asarray(coefficients, dtype=float)
+    coef = np.broadcast_to(coef, start.shape + coef.shape)
+    return PressureProfile(start[..., None].copy(), end[..., None].copy(),
+                           coef[..., None, :].copy())
 
 
 def uniform_pressure(start, end) -> PressureProfile:
@@ -287,8 +295,8 @@ def tabulated_pressure(radius, values) -> PressureProfile:
     if np.any(steps <= 0.0):
         k = int(np.argwhere(steps.reshape(-1, steps.shape[-1]) <= 0.0)[0, 1])
         raise InputError(
-            f"tabulated_pressure: radii must increase strictly, but radius[{k}]={r[..., k].ravel()[0]!r} "
-            f">= radius[{k + 1}]={r[..., k + 1].ravel()[0]!r}"
+            "tabulated_pressure: radii must increase strictly, but "
+            f"radius[{k}]={r[..., k].ravel()[0]!r} >= radius[{k + 1}]={r[..., k + 1].ravel()[0]!r}"
         )
     if np.any(r < 0.0):
         raise InputError(f"tabulated_pressure: radii must be >= 0 [m], got min {r.min()!r}")
@@ -318,7 +326,8 @@ def flexural_rigidity(youngs_modulus, thickness, poisson_ratio):
     ndarray
         Flexural rigidity [N m].
     """
-    return youngs_modulus * np.asarray(thickness) ** 3 / (12.0 * (1.0 - np.asarray(poisson_ratio) ** 2))
+    nu = np.asarray(poisson_ratio)
+    return youngs_modulus * np.asarray(thickness) ** 3 / (12.0 * (1.0 - nu**2))
 
 
 def stack_flexural_rigidity(youngs_modulus, thicknesses, poisson_ratio, stack: str = "free"):
@@ -329,7 +338,7 @@ def stack_flexural_rigidity(youngs_modulus, thicknesses, poisson_ratio, stack: s
     youngs_modulus : float or array_like
         Elastic modulus E [Pa], shape broadcasting with the design axes.
     thicknesses : array_like, shape (..., n_shims)
-        Shim thicknesses [m]; the last axis runs over the shims of a stack.
+        Shim thicknesses [m]; the last axis runs over the shims of a stack (NaN = absent).
     poisson_ratio : float or array_like
         Poisson's ratio [-].
     stack : {"free", "locked"}
@@ -343,7 +352,8 @@ def stack_flexural_rigidity(youngs_modulus, thicknesses, poisson_ratio, stack: s
     """
     _check_option("stack", stack, STACK_MODES)
     h = np.asarray(thicknesses, dtype=float)
-    h_eff3 = np.sum(h**3, axis=-1) if stack == "free" else np.sum(h, axis=-1) ** 3
+    # NaN marks an absent shim in a padded batch (as workbench.damper.design does).
+    h_eff3 = np.nansum(h**3, axis=-1) if stack == "free" else np.nansum(h, axis=-1) ** 3
     return flexural_rigidity(youngs_modulus, np.cbrt(h_eff3), poisson_ratio)
 
 
@@ -377,7 +387,7 @@ def _unit_response(profile: PressureProfile, r0, rs, nu, radii, *, outer_only=Fa
     p = _horner(coef[..., None, :], (u - s[..., None]) / (e - s)[..., None])
     r0_, rs_, nu_ = r0[..., None], rs[..., None], nu[..., None]
     a_u = ((1.0 + nu_) / 2.0 * np.log(u / r0_) + (1.0 - nu_) * (u**2 - r0_**2) / (4.0 * rs_**2))
-    DA = np.sum(p * u * a_u * wt, axis=(-2, -1)) / c1[..., 0]  # [N/m * 1/m * m^2]=[N], batch
+    DA = np.sum(p * u * a_u * wt, axis=(-2, -1)) / c1[..., 0]  # [m^2] per unit pressure (D A in [N] once times P)
 
     out = {k: np.empty(batch + (n_r,)) for k in ("G", "H", "J", "K2")}
     # Work in chunks of radii: arrays are batch + (chunk, n_pc, n_g), twice (two halves).
@@ -412,8 +422,6 @@ def _unit_response(profile: PressureProfile, r0, rs, nu, radii, *, outer_only=Fa
     k1 = (r**2 - r0**2) / 4.0 - r0**2 / 2.0 * np.log(r / r0)
     res = {"DA": DA, "H": out["H"], "Dw": DA[..., None] * k1 - out["K2"]}
     if not outer_only:
-        # The upper half also collects u == r exactly at a piece edge; G there is the one-sided
-        # limit from outside, which is the shear just outboard of r (correct at r = r0).
         Dtheta = DA[..., None] * (r**2 - r0**2) / (2.0 * r) - out["J"] / r
         res.update(
             G=out["G"],
@@ -452,12 +460,22 @@ def _validate_geometry(inner_radius, outer_radius, thicknesses, youngs_modulus, 
             raise InputError(f"`{name}` must be positive and finite, got {name}={val!r}")
     if np.any(rs <= r0):
         raise InputError(
-            f"`inner_radius < outer_radius` must hold, but got (inner_radius={r0!r}, outer_radius={rs!r})"
+            "`inner_radius < outer_radius` must hold, but got "
+            f"(inner_radius={r0!r}, outer_radius={rs!r})"
         )
     if h.ndim == 0 or h.shape[-1] == 0:
-        raise InputError(f"`thicknesses` must have a last axis over the shims, got thicknesses={h!r}")
-    if not np.all(np.isfinite(h)) or np.any(h <= 0.0):
-        raise InputError(f"shim `thicknesses` must be positive and finite [m], got thicknesses={h!r}")
+        raise InputError(
+            f"`thicknesses` must have a last axis over the shims, got thicknesses={h!r}"
+        )
+    # NaN pads absent shims in a batch of stacks with different shim counts.
+    if np.any(np.isinf(h)) or np.any(h <= 0.0):
+        raise InputError(
+            f"shim `thicknesses` must be positive and finite [m], got thicknesses={h!r}"
+        )
+    if np.any(np.all(np.isnan(h), axis=-1)):
+        raise InputError(
+            f"every stack needs at least one shim (NaN = absent), got thicknesses={h!r}"
+        )
     if not np.all(np.isfinite(nu)) or np.any(nu <= -1.0) or np.any(nu >= 0.5):
         raise InputError(f"`-1 < poisson_ratio < 0.5` must hold, got poisson_ratio={nu!r}")
     return r0, rs, h, E, nu
@@ -471,7 +489,8 @@ def _validate_profile(profile, r0, rs):
     if np.any(lo < r0 * (1.0 - _RADIUS_SLACK)) or np.any(hi > rs * (1.0 + _RADIUS_SLACK)):
         raise InputError(
             "the pressure profile must lie on the shim face `inner_radius <= r <= outer_radius`, "
-            f"but the load spans {lo!r}..{hi!r} m on a shim of (inner_radius={r0!r}, outer_radius={rs!r})"
+            f"but the load spans {lo!r}..{hi!r} m on a shim of "
+            f"(inner_radius={r0!r}, outer_radius={rs!r})"
         )
     # Clip the round-off slack so that ln(u/r0) stays real.
     start = np.maximum(profile.start, np.asarray(r0)[..., None])
@@ -543,11 +562,12 @@ def _fibre_factor(h, stack):
     the mid-plane (6 M / H^2 in the outer shims).
     """
     if stack == "free":
-        return 6.0 * h / np.sum(h**3, axis=-1, keepdims=True)
-    H = np.sum(h, axis=-1, keepdims=True)
-    z_top = np.cumsum(h, axis=-1) - H / 2.0
-    z_far = np.maximum(np.abs(z_top), np.abs(z_top - h))
-    return 12.0 * z_far / H**3
+        return 6.0 * h / np.nansum(h**3, axis=-1, keepdims=True)  # NaN for absent shims
+    present = np.where(np.isnan(h), 0.0, h)
+    H = np.sum(present, axis=-1, keepdims=True)
+    z_top = np.cumsum(present, axis=-1) - H / 2.0
+    z_far = np.maximum(np.abs(z_top), np.abs(z_top - present))
+    return np.where(np.isnan(h), np.nan, 12.0 * z_far / H**3)
 
 
 def shim_stack_deflection(
@@ -582,7 +602,8 @@ def shim_stack_deflection(
     outer_radius : float or array_like
         Shim outer radius rs [m].
     thicknesses : array_like, shape (..., n_shims)
-        Shim thicknesses h_i [m]; the last axis runs over the shims of a stack.
+        Shim thicknesses h_i [m]; the last axis runs over the shims of a stack. NaN marks an
+        absent shim (padded batches); its stresses are NaN.
     youngs_modulus : float or array_like
         E [Pa].
     poisson_ratio : float or array_like
@@ -636,7 +657,9 @@ def shim_stack_deflection(
             radii = radii[None]
         if (np.any(radii < r0b[..., None] * (1 - _RADIUS_SLACK))
                 or np.any(radii > rsb[..., None] * (1 + _RADIUS_SLACK))):
-            raise InputError(f"sample `radii` must lie in inner_radius..outer_radius, got radii={radii!r}")
+            raise InputError(
+                f"sample `radii` must lie in inner_radius..outer_radius, got radii={radii!r}"
+            )
         radii = np.clip(radii, r0b[..., None], rsb[..., None])
 
     unit = _unit_response(profile, r0, rs, nu, radii)
@@ -645,13 +668,14 @@ def shim_stack_deflection(
     Dn = np.asarray(D)[..., None]
     lift = Pn * unit["Dw"] / Dn
     G_shear = E / (2.0 * (1.0 + nu))
-    shear_lift = Pn * unit["H"] / (shear_coefficient * np.asarray(G_shear * np.sum(h, axis=-1))[..., None])
+    shear_stiffness = shear_coefficient * np.asarray(G_shear * np.nansum(h, axis=-1))  # [N/m]
+    shear_lift = Pn * unit["H"] / shear_stiffness[..., None]
     Mr, Mt = Pn * unit["Mr"], Pn * unit["Mt"]
     fibre = _fibre_factor(h, stack)[..., None, :]  # batch + (1, n_shims)
     sig_r = np.max(np.abs(Mr)[..., :, None] * fibre, axis=-2)
     sig_t = np.max(np.abs(Mt)[..., :, None] * fibre, axis=-2)
     # Cw of eq. (17), from the unit solution (so that P = 0 is allowed).
-    sum_h3 = np.sum(h**3, axis=-1)
+    sum_h3 = np.nansum(h**3, axis=-1)
     w_outer_unit = _unit_response(profile, r0, rs, nu, rs[..., None], outer_only=True)["Dw"][..., 0]
     lift_coefficient = w_outer_unit / D * E * sum_h3
     batch = np.broadcast_shapes(P.shape, geometry_batch)
@@ -729,7 +753,8 @@ def deflection_coefficient(inner_radius, outer_radius, poisson_ratio, profile=No
 
 
 def shear_correction_ratio(profile, inner_radius, outer_radius, thicknesses, youngs_modulus,
-                           poisson_ratio, *, stack: str = "free", shear_coefficient: float = 5.0 / 6.0):
+                           poisson_ratio, *, stack: str = "free",
+                           shear_coefficient: float = 5.0 / 6.0):
     """Mindlin shear deflection over Kirchhoff lift at the outer radius, ``w_s(rs) / w(rs)`` [-].
 
     ``w_s(rs) = int_r0^rs Q(s) / (kappa G sum h_i) ds`` with ``G = E / (2 (1 + nu))`` (exact for
@@ -760,5 +785,5 @@ def shear_correction_ratio(profile, inner_radius, outer_radius, thicknesses, you
     unit = _unit_response(profile, r0, rs, nu, rs[..., None], outer_only=True)
     D = stack_flexural_rigidity(E, h, nu, stack)
     w_b = unit["Dw"][..., 0] / D
-    w_s = unit["H"][..., 0] / (shear_coefficient * E / (2.0 * (1.0 + nu)) * np.sum(h, axis=-1))
+    w_s = unit["H"][..., 0] / (shear_coefficient * E / (2.0 * (1.0 + nu)) * np.nansum(h, axis=-1))
     return w_s / w_b
