@@ -189,7 +189,8 @@ _NONNEGATIVE = ("delta1", "delta2", "delta3", "alpha_p", "lambda_T", "alpha_T", 
 
 def _fail(designs: DamperDesigns, name: str, values: np.ndarray, bad: np.ndarray, rule: str):
     i = int(np.flatnonzero(bad.reshape(len(bad), -1).any(axis=1))[0]) if bad.ndim else 0
-    v = values[i]
+    row = np.asarray(values[i], dtype=float)
+    v = float(row) if row.ndim == 0 else [float(a) for a in row]
     unit = designs.info[name].unit if name in designs.info else "m"
     where = f" (design {i} of {len(designs)})" if len(designs) > 1 else ""
     raise InputError(f"parameter {name!r} {rule}, got {v!r} {unit}{where}")

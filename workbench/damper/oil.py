@@ -19,6 +19,13 @@ def viscosity(p_abs, T, mu0, eps0, P0, alpha_p, lambda_T, T0):
 
 
 @register_jitable
+def viscosity_log_derivative(p_abs, eps0, P0, alpha_p):
+    """d ln(mu)/dP [1/Pa] of eq. (5): ``alpha_p - 1.5 c / (P (P + 1.5 c))`` with ``c = eps0 P0``."""
+    c = 1.5 * eps0 * P0
+    return alpha_p - c / (p_abs * (p_abs + c))
+
+
+@register_jitable
 def compressibility(p_abs, eps0, P0, beta_e0):
     """Oil compressibility beta [1/Pa], eq. (7); ``beta_e0`` is the bulk modulus of pure oil [Pa]."""
     return (1.0 + eps0 * beta_e0 * P0 / (p_abs * p_abs)) / (1.0 + eps0 * P0 / p_abs) / beta_e0
@@ -51,7 +58,8 @@ def storage_integral(p_abs, eps0, P0, beta_e0):
     step residual stays monotone in P and the per-design Newton solve has a unique root.
     """
     c = eps0 * P0
-    return p_abs / beta_e0 + 2.0 * np.log(p_abs) - (2.0 + c / beta_e0) * np.log(p_abs + c)
+    # logs of P/P0 rather than P: the same derivative, but S stays O(1) near P0 (less cancellation)
+    return (p_abs - P0) / beta_e0 + 2.0 * np.log(p_abs / P0) - (2.0 + c / beta_e0) * np.log((p_abs + c) / P0)
 
 
 @register_jitable

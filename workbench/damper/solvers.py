@@ -38,28 +38,36 @@ _AP, _LAM, _AT, _T, _T0 = IDX["alpha_p"], IDX["lambda_T"], IDX["alpha_T"], IDX["
 
 @numba.njit(cache=True, inline="always")
 def _residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt):
-    """Step residual r(u) and an approximate dr/du (oil properties frozen in the derivative)."""
+    """Step residual r(u) and dr/du (the pressure dependence of rho and mu included, with
+    d ln(rho)/dP taken as kappa: beta's own slope is negligible), so Newton converges quadratically."""
     P = u * u
     pa = P + c[_P0]
     rho = oil.density(pa, c[_T], c[_RHO0], c[_EPS0], c[_P0], c[_BE0], c[_AT], c[_T0])
     mu = oil.viscosity(pa, c[_T], c[_MU0], c[_EPS0], c[_P0], c[_AP], c[_LAM], c[_T0])
+    kappa = oil.storage_coefficient(pa, c[_EPS0], c[_P0], c[_BE0])
+    dlnmu = oil.viscosity_log_derivative(pa, c[_EPS0], c[_P0], c[_AP])
     s2r = math.sqrt(2.0 / rho)
+    orifice_slope = s2r * (1.0 - kappa * P)        # d(s2r u)/du
+    leak = c[_LEXT] if ext else c[_LCMP]
+    q_leak = leak * P / mu                          # eq. (10)
+    dq_leak = 2.0 * leak * u / mu * (1.0 - P * dlnmu)
     if ext:
-        q = k_ext * s2r * u + c[_LEXT] * P / mu                       # eqs. (10), (12)-(13)
-        dq = k_ext * s2r + 2.0 * c[_LEXT] * u / mu
+        q = k_ext * s2r * u                         # eqs. (12)-(13)
+        dq = k_ext * orifice_slope
     else:
-        lift = c[_LG] * P                                             # eq. (17)
+        lift = c[_LG] * P                           # eq. (17)
         dlift = 2.0 * c[_LG] * u
         if lift > c[_WMAX]:
             lift = c[_WMAX]
             dlift = 0.0
-        q = (c[_K0] + c[_VC] * lift) * s2r * u + c[_LCMP] * P / mu    # eqs. (10), (14), (18)
-        dq = (c[_K0] + c[_VC] * lift) * s2r + c[_VC] * dlift * s2r * u + 2.0 * c[_LCMP] * u / mu
-    r = dt * (q - displaced)
-    dr = dt * dq
+        k = c[_K0] + c[_VC] * lift                  # eqs. (14), (18)
+        q = k * s2r * u
+        dq = k * orifice_slope + c[_VC] * dlift * s2r * u
+    r = dt * (q + q_leak - displaced)
+    dr = dt * (dq + dq_leak)
     if volume > 0.0:
         r += volume * (a0 * oil.storage_integral(pa, c[_EPS0], c[_P0], c[_BE0]) - hist)
-        dr += volume * a0 * oil.storage_coefficient(pa, c[_EPS0], c[_P0], c[_BE0]) * 2.0 * u
+        dr += volume * a0 * kappa * 2.0 * u
     return r, dr
 
 
@@ -84,7 +92,7 @@ def _solve_step(u_guess, c, ext, k_ext, displaced, volume, a0, hist, dt):
             u_new = -1.0
         if not (lo < u_new < hi):
             u_new = 0.5 * (lo + hi) if hi < math.inf else 2.0 * u + 1.0
-        if abs(u_new - u) <= _TOL * max(u_new, 1.0) or (hi - lo) <= _TOL * max(hi, 1.0):
+        if abs(u_new - u) <= _TOL * max(u_new, 1.0) or (hi < math.inf and hi - lo <= _TOL * max(hi, 1.0)):
             return u_new, it, True
         u = u_new
     return u, _NEWTON_MAX_ITER, False
