@@ -31,7 +31,8 @@ def _branch(res, extension: bool):
     """Masks (samples,) of the extension (v > 0) or compression (v < 0) samples of the last cycle."""
     last = res.excitation.last_cycle()
     v = res.excitation.v
-    return last & ((v > 0) if extension else (v < 0))
+    eps = 1e-9 * res.excitation.velocity_amplitude  # rounding: sin(2 pi k) is not exactly 0
+    return last & ((v > eps) if extension else (v < -eps))
 
 
 def peak_extension_force(res):
@@ -125,8 +126,7 @@ def max_pressure(res):
 
 def end_of_stroke_force(res):
     """Extension force at the end of the extension stroke, where v returns to 0 (point d) [N]."""
-    m = _branch(res, True)
-    idx = np.flatnonzero(m)
+    idx = np.flatnonzero(_branch(res, True))
     return res.force[:, idx[-1]]
 
 

@@ -65,11 +65,15 @@ class ReportWriter:
     def _path(self, name: str) -> Path:
         return self.out_dir / name
 
-    def table(self, name: str, df: pd.DataFrame, *, index: bool = False, float_format: str = ".4g") -> str:
-        """Write ``name.csv`` and ``name.md``; return the Markdown text for embedding."""
+    def table(self, name: str, df: pd.DataFrame, *, index: bool = False, float_format: str = ".4g",
+              markdown: bool = True) -> str:
+        """Write ``name.csv`` (and ``name.md`` unless ``markdown=False``, for long series); return
+        the Markdown text for embedding."""
         buf = io.StringIO()
         df.to_csv(buf, index=index, float_format="%.10g", lineterminator="\n")
         self.written.append(atomic_write_text(self._path(f"{name}.csv"), buf.getvalue()))
+        if not markdown:
+            return ""
         md = markdown_table(df, float_format=float_format, index=index)
         self.written.append(atomic_write_text(self._path(f"{name}.md"), md))
         return md

@@ -1,0 +1,75 @@
+"""Study-file sections shared by several study kinds: the design and the excitation."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from workbench.damper import DamperDesigns, load_design, make_batch, reference_design
+from workbench.errors import InputError, StudyFileError
+from workbench.excitation import Excitation, sinusoid
+from workbench.studies.base import StudyModel
+
+BUILTIN_DESIGNS = {"J6H36-02-00": reference_design}
+
+
+class DesignSpec(StudyModel):
+    """Which damper: a built-in parameter set or a parameter file, with overrides by name (SI)."""
+
+    base: str = "J6H36-02-00"
+    overrides: dict[str, float | list[float | None]] = Field(default_factory=dict)
+    flow_network: Literal["physical", "literal"] = "physical"
+    shielding: Literal["step", "partial"] = "step"
+
+    def build(self, study_path: Path, key: str = "design") -> DamperDesigns:
+        """The design (batch of one); errors name the study file and key path."""
+        if self.base in BUILTIN_DESIGNS:
+            base = BUILTIN_DESIGNS[self.base]()
+        else:
+            path = Path(self.base)
+            path = path if path.is_absolute() else study_path.parent / path
+            if not path.exists():
+                raise StudyFileError(study_path, f"{key}.base", self.base,
+                                     f"neither a built-in design ({', '.join(BUILTIN_DESIGNS)}) nor an existing file")
+            base = load_design(path)
+        base = base.with_options(flow_network=self.flow_network, shielding=self.shielding)
+        overrides = {k: (np.array([np.nan if a is None else a for a in v], dtype=float)[None, :]
+                         if isinstance(v, list) else v) for k, v in self.overrides.items()}
+        try:
+            return make_batch(base, overrides, n=1)
+        except InputError as exc:
+            name = next((k for k in self.overrides if repr(k) in str(exc)), None)
+            path = f"{key}.overrides" + (f".{name}" if name else "")
+            raise StudyFileError(study_path, path, self.overrides.get(name) if name else self.overrides, str(exc)) from None
+
+
+class SinusoidSpec(StudyModel):
+    """A sinusoid: amplitude and either frequency or velocity amplitude (SI units in the key names)."""
+
+    amplitude_m: float = Field(gt=0)
+    frequency_Hz: float | None = Field(default=None, gt=0)
+    velocity_amplitude_m_s: float | None = Field(default=None, gt=0)
+    cycles: int = Field(default=1, ge=1, le=50)
+    samples_per_cycle: int = Field(default=2000, ge=50, le=200000)
+
+    @model_validator(mode="after")
+    def _one_rate(self):
+        if (self.frequency_Hz is None) == (self.velocity_amplitude_m_s is None):
+            raise ValueError("give exactly one of frequency_Hz or velocity_amplitude_m_s")
+        return self
+
+    def build(self) -> Excitation:
+        return sinusoid(amplitude=self.amplitude_m, frequency=self.frequency_Hz,
+                        velocity_amplitude=self.velocity_amplitude_m_s, cycles=self.cycles,
+                        samples_per_cycle=self.samples_per_cycle)
+
+
+def check_stroke(design: DamperDesigns, excitation: Excitation, study_path: Path, key: str) -> None:
+    half = float(design.params["s_a"][0]) / 2
+    reach = float(np.max(np.abs(excitation.x)))
+    if reach > half + 1e-12:
+        raise StudyFileError(study_path, key, reach,
+                             f"the excitation reaches |x| = {reach:.6g} m, beyond the damper's half stroke {half:.6g} m")
