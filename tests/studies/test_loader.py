@@ -83,3 +83,28 @@ def test_cli_in_a_subprocess_has_no_traceback(tmp_path):
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "did you mean 'excitation'" in proc.stderr
     assert not (tmp_path / "o").exists()
+
+
+SHARED_TABLE = ROOT.parent / "shared" / "reference" / "table1-ce.csv"
+
+
+@pytest.mark.parametrize("spec", ["plate", "table", 0.31])
+def test_valve_coefficients_from_number_plate_or_table(tmp_path, spec):
+    if spec == "table":
+        if not SHARED_TABLE.exists():
+            pytest.skip("shared Table 1 not available")
+        (tmp_path / "t1.csv").write_text(SHARED_TABLE.read_text())
+        spec = "t1.csv"
+    p = write(tmp_path, GOOD.replace("  flow_network: physical", f"  Ce: {spec}\n  Cw: plate\n  flow_network: physical"))
+    _, config = studies.load_study(p)
+    design = config.design.build(p)
+    expected = {"plate": (0.70, 0.80), "t1.csv": (0.3152, 0.3154), 0.31: (0.31, 0.31)}[spec]
+    assert expected[0] <= design.Ce[0] <= expected[1]
+    assert design.Cw[0] == pytest.approx(1.241e-9, rel=1e-3)  # Kirchhoff, uniform P over r0..r_s
+    assert "plate" in design.info["Cw"].provenance.lower() or "kirchhoff" in design.info["Cw"].provenance.lower()
+
+
+def test_bad_valve_coefficient_spec(tmp_path):
+    p = write(tmp_path, GOOD.replace("  flow_network: physical", "  Cw: table.csv\n  flow_network: physical"))
+    with pytest.raises(StudyFileError, match=r"design\.Cw"):
+        studies.load_study(p)

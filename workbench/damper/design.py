@@ -343,7 +343,7 @@ def _as_column(name: str, value, n: int) -> np.ndarray:
 
 
 def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = None, n: int | None = None,
-               *, validate: bool = True) -> DamperDesigns:
+               *, validate: bool = True, provenance: Mapping[str, str] | None = None) -> DamperDesigns:
     """A batch of designs: ``base`` (one design) with parameters overridden by name.
 
     Parameters
@@ -351,6 +351,7 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
     base : a batch of one design (e.g. :func:`reference_design`), or of ``n`` designs.
     overrides : mapping name -> scalar or array ``(n,)``; whole-array names take ``(n, k)``.
     n : batch size (default: the length of the override arrays).
+    provenance : where overridden values came from, by name (default "user").
 
     Examples
     --------
@@ -373,9 +374,12 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
     valid = base.names()
     regenerate = False
 
+    provenance = dict(provenance or {})
+
     def user(name):
         old = info.get(name)
-        info[name] = ParameterInfo(name, old.unit if old else "m", "user", old.description if old else "")
+        info[name] = ParameterInfo(name, old.unit if old else "m", provenance.get(name, "user"),
+                                   old.description if old else "")
 
     # whole arrays first, then scalars, then the pattern, then groups / single entries
     for name, value in overrides.items():

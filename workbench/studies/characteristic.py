@@ -234,7 +234,9 @@ def run(config: Config, context: StudyContext) -> None:
 
 Study file: `{context.study_path}`. Excitation: {ex.label} (velocity amplitude {ex.velocity_amplitude:.3f} m/s),
 T = {design.T[0]:.1f} degC, eps0 = {design.eps0[0] * 100:.3f} %. Reading of eq. (12): **{design.flow_network}**
-network, **{design.shielding}** shielding law. Ce = {design.Ce[0]:.4f}, Cw = {design.Cw[0]:.4g} m^4.
+network, **{design.shielding}** shielding law.
+Valve coefficients used: Ce = {design.Ce[0]:.4f} ({design.info['Ce'].provenance}); Cw = {design.Cw[0]:.4g} m^4
+({design.info['Cw'].provenance}).
 
 ![F-x loop](fx_loop_nominal.png)
 

@@ -23,6 +23,8 @@ class DesignSpec(StudyModel):
     overrides: dict[str, float | list[float | None]] = Field(default_factory=dict)
     flow_network: Literal["physical", "literal"] = "physical"
     shielding: Literal["step", "partial"] = "step"
+    Ce: float | str | None = Field(default=None, description='a number, "plate" or the path of an FEA table')
+    Cw: float | str | None = Field(default=None, description='a number [m^4] or "plate"')
 
     def build(self, study_path: Path, key: str = "design") -> DamperDesigns:
         """The design (batch of one); errors name the study file and key path."""
@@ -39,11 +41,33 @@ class DesignSpec(StudyModel):
         overrides = {k: (np.array([np.nan if a is None else a for a in v], dtype=float)[None, :]
                          if isinstance(v, list) else v) for k, v in self.overrides.items()}
         try:
-            return make_batch(base, overrides, n=1)
+            design = make_batch(base, overrides, n=1)
+            return self._valve_coefficients(design, study_path, key)
         except InputError as exc:
             name = next((k for k in self.overrides if repr(k) in str(exc)), None)
             path = f"{key}.overrides" + (f".{name}" if name else "")
             raise StudyFileError(study_path, path, self.overrides.get(name) if name else self.overrides, str(exc)) from None
+
+
+    def _valve_coefficients(self, design: DamperDesigns, study_path: Path, key: str) -> DamperDesigns:
+        """Resolve ``Ce`` (number, "plate", table) and ``Cw`` (number, "plate") for eq. (17)."""
+        from workbench.shim import resolve_ce, resolve_cw
+
+        p = {k: float(design.params[k][0]) for k in ("r0", "r1", "r2", "r_s", "E", "nu")}
+        geometry = (p["r0"], p["r1"], p["r2"], p["r_s"], design.shim_thicknesses[0], p["E"], p["nu"])
+        values, sources = {}, {}
+        for name, spec, resolve in (("Ce", self.Ce, resolve_ce), ("Cw", self.Cw, resolve_cw)):
+            if spec is None:
+                continue
+            if isinstance(spec, str) and spec != "plate":
+                path = Path(spec) if Path(spec).is_absolute() else study_path.parent / spec
+                if name == "Cw" or not path.exists():
+                    raise StudyFileError(study_path, f"{key}.{name}", spec,
+                                         'must be a number, "plate"' + (" or an existing table file" if name == "Ce" else ""))
+                spec = str(path)
+            value, source = resolve(spec, *geometry)
+            values[name], sources[name] = float(np.asarray(value).ravel()[0]), source
+        return make_batch(design, values, n=1, provenance=sources) if values else design
 
 
 class SinusoidSpec(StudyModel):
