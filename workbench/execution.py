@@ -1,0 +1,199 @@
+"""Where evaluations run, and the cache that lets an interrupted study resume.
+
+A study splits its designs into chunks (a fixed chunk size, so the chunks of a study are the same
+on every run) and hands them to an executor:
+
+- ``local`` (default): chunks one after another in this process; each chunk already uses every
+  core through the compiled kernels (numba threads);
+- ``processes[:N]``: chunks over N local processes;
+- ``dask://host:port`` (or ``tcp://host:port``): chunks over a Dask distributed cluster.
+
+Each finished chunk is stored in an :class:`EvaluationCache` keyed by a hash of its designs, the
+conditions and the model version, written atomically; a study killed at any point and started
+again recomputes only the chunks that had not finished. Results never depend on the executor.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from workbench import __version__
+from workbench.errors import InputError
+
+MODEL_VERSION = f"workbench-{__version__}-damper-1"
+
+
+def digest(*parts) -> str:
+    """A stable hash of numpy arrays, numbers, strings and JSON-able structures."""
+    h = hashlib.sha256(MODEL_VERSION.encode())
+    for part in parts:
+        if isinstance(part, np.ndarray):
+            a = np.ascontiguousarray(part)
+            h.update(str((a.dtype.str, a.shape)).encode())
+            h.update(a.tobytes())
+        elif isinstance(part, dict):
+            for k in sorted(part):
+                h.update(str(k).encode())
+                h.update(digest(part[k]).encode())
+        elif isinstance(part, (list, tuple)):
+            for p in part:
+                h.update(digest(p).encode())
+        else:
+            h.update(json.dumps(part, sort_keys=True, default=str).encode())
+    return h.hexdigest()
+
+
+def designs_digest(designs) -> str:
+    """Hash of a batch of damper designs: every parameter, hole, shim and option."""
+    from workbench.damper.design import ARRAY_FIELDS
+
+    arrays = {k: v for k, v in designs.params.items()}
+    arrays.update({f: getattr(designs, f) for f in ARRAY_FIELDS})
+    return digest(arrays, designs.flow_network, designs.shielding)
+
+
+class EvaluationCache:
+    """Finished chunk results as ``<key>.npz`` files in ``directory`` (atomic rename on write)."""
+
+    def __init__(self, directory: str | Path | None):
+        self.directory = None if directory is None else Path(directory)
+        if self.directory is not None:
+            self.directory.mkdir(parents=True, exist_ok=True)
+
+    def _path(self, key: str) -> Path:
+        return self.directory / f"{key}.npz"
+
+    def get(self, key: str) -> dict[str, np.ndarray] | None:
+        if self.directory is None or not self._path(key).exists():
+            return None
+        try:
+            with np.load(self._path(key), allow_pickle=False) as data:
+                return {k: data[k] for k in data.files}
+        except (OSError, ValueError):  # a damaged file counts as missing
+            return None
+
+    def put(self, key: str, result: dict[str, np.ndarray]) -> None:
+        if self.directory is None:
+            return
+        from workbench.reports.writer import atomic_write_bytes
+
+        buf = io.BytesIO()
+        np.savez(buf, **{k: np.asarray(v) for k, v in result.items()})
+        atomic_write_bytes(self._path(key), buf.getvalue())
+
+    def __len__(self) -> int:
+        return 0 if self.directory is None else len(list(self.directory.glob("*.npz")))
+
+
+class LocalExecutor:
+    """Chunks in this process, one after another (the kernels use every core)."""
+
+    name = "local"
+
+    def map(self, fn: Callable, payloads: Sequence, on_result: Callable[[int, object], None]) -> None:
+        for i, payload in enumerate(payloads):
+            on_result(i, fn(payload))
+
+    def close(self) -> None:
+        pass
+
+
+class ProcessExecutor:
+    """Chunks over ``workers`` local processes."""
+
+    def __init__(self, workers: int):
+        self.workers = workers
+        self.name = f"processes:{workers}"
+
+    def map(self, fn, payloads, on_result) -> None:
+        from concurrent.futures import as_completed
+
+        with ProcessPoolExecutor(max_workers=self.workers) as pool:
+            futures = {pool.submit(fn, p): i for i, p in enumerate(payloads)}
+            for fut in as_completed(futures):
+                on_result(futures[fut], fut.result())
+
+    def close(self) -> None:
+        pass
+
+
+class DaskExecutor:
+    """Chunks over a Dask distributed cluster given its scheduler address (or a Client)."""
+
+    def __init__(self, address_or_client):
+        from distributed import Client
+
+        self._own = not isinstance(address_or_client, Client)
+        self.client = Client(address_or_client) if self._own else address_or_client
+        self.name = f"dask:{self.client.scheduler.address}"
+
+    def map(self, fn, payloads, on_result) -> None:
+        from distributed import as_completed
+
+        futures = self.client.map(fn, list(payloads), pure=False)
+        index = {f.key: i for i, f in enumerate(futures)}
+        for fut in as_completed(futures):
+            on_result(index[fut.key], fut.result())
+
+    def close(self) -> None:
+        if self._own:
+            self.client.close()
+
+
+def make_executor(spec: str | None):
+    """``None``/"local", "processes[:N]", or a Dask scheduler address ("dask://host:port", "tcp://...")."""
+    if spec in (None, "", "local"):
+        return LocalExecutor()
+    if spec.startswith("processes"):
+        _, _, n = spec.partition(":")
+        try:
+            workers = int(n) if n else (os.cpu_count() or 1)
+        except ValueError:
+            raise InputError(f"executor {spec!r}: the number of processes must be an integer, e.g. 'processes:2'") from None
+        if workers < 1:
+            raise InputError(f"executor {spec!r}: need at least one process")
+        return ProcessExecutor(workers)
+    if spec.startswith("dask://"):
+        return DaskExecutor("tcp://" + spec[len("dask://"):])
+    if spec.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
+        return DaskExecutor(spec)
+    raise InputError(f"executor must be 'local', 'processes[:N]' or a Dask scheduler address 'dask://host:port', got {spec!r}")
+
+
+def run_chunks(fn: Callable, payloads: Sequence, keys: Sequence[str], *, executor=None,
+               cache: EvaluationCache | None = None, progress: Callable[[int], None] | None = None) -> list:
+    """``[fn(p) for p in payloads]``, skipping chunks whose key is cached, caching each new one.
+
+    ``fn`` must return a dict of arrays (picklable, for processes and Dask). Results come back in
+    the payloads' order, whatever order the executor finishes them in.
+    """
+    executor = LocalExecutor() if executor is None else executor
+    cache = EvaluationCache(None) if cache is None else cache  # an empty cache is falsy (len 0)
+    results: list = [None] * len(payloads)
+    todo = []
+    for i, key in enumerate(keys):
+        hit = cache.get(key)
+        if hit is not None:
+            results[i] = hit
+            if progress:
+                progress(i)
+        else:
+            todo.append(i)
+
+    def done(j, result):
+        i = todo[j]
+        cache.put(keys[i], result)
+        results[i] = result
+        if progress:
+            progress(i)
+
+    executor.map(fn, [payloads[i] for i in todo], done)
+    return results
