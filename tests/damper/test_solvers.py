@@ -193,3 +193,24 @@ def test_excitation_beyond_the_stroke_is_refused(ref):
         simulate(ref, sinusoid(amplitude=0.03, frequency=0.5))
     with pytest.raises(InputError, match="solver must be one of"):
         simulate(ref, sinusoid(**NOMINAL), solver="explicit")
+
+
+def test_tidy_forms(ref):
+    from workbench.damper import force_velocity_characteristic
+
+    ex = sinusoid(**NOMINAL, cycles=2, samples_per_cycle=500)
+    res = simulate(make_batch(ref, {"d0": [0.55e-3, 0.65e-3]}), ex)
+    peaks = res.stroke_peaks()
+    assert len(peaks) == 2 * 4  # two designs, two cycles of two strokes
+    assert set(peaks["direction"]) == {"extension", "compression"}
+    ext = peaks[peaks["direction"] == "extension"]
+    assert (ext["peak_force_N"] > 0).all() and (peaks.loc[peaks["direction"] == "compression", "peak_force_N"] < 0).all()
+    # the second cycle's peak is the metric's peak (metrics use the last cycle)
+    last = ext[ext["stroke"] == ext["stroke"].max()]
+    np.testing.assert_allclose(last["peak_force_N"].to_numpy(), metrics.peak_extension_force(res))
+    loop = res.loop_frame(1)
+    assert set(loop["branch"]) == {"extension", "compression"} and len(loop) == 501
+    assert len(res.to_frame()) == 2 * ex.samples
+    fv = force_velocity_characteristic(ref, amplitude=NOMINAL["amplitude"], velocity_amplitudes=[0.05, 0.1],
+                                       samples_per_cycle=500)
+    assert fv["peak_extension_force_N"].is_monotonic_increasing and len(fv) == 2

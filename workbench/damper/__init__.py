@@ -19,9 +19,9 @@ from workbench.damper.design import (
     reference_design,
 )
 from workbench.damper.linear import PAPER_DAMPING, LinearDampers, linear_damper
-from workbench.damper.simulate import SimulationResult, map_chunks, simulate
+from workbench.damper.simulate import SimulationResult, force_velocity_characteristic, map_chunks, simulate
 
 __all__ = [
-    "DamperDesigns", "LinearDampers", "PAPER_DAMPING", "SimulationResult", "linear_damper", "load_design",
+    "DamperDesigns", "LinearDampers", "force_velocity_characteristic", "PAPER_DAMPING", "SimulationResult", "linear_damper", "load_design",
     "make_batch", "map_chunks", "parameter_table", "pattern_positions", "reference_design", "simulate",
 ]

@@ -83,6 +83,34 @@ class SimulationResult:
             "force_N": self.force[idx].ravel(),
         })
 
+    def stroke_peaks(self) -> pd.DataFrame:
+        """Peak force of every stroke of every design (tidy): design, stroke, direction, peak, x at peak.
+
+        A stroke is a run of samples with one sign of the velocity; the peak is the largest |F|.
+        """
+        v = self.excitation.v
+        eps = 1e-9 * self.excitation.velocity_amplitude
+        sign = np.where(v > eps, 1, np.where(v < -eps, -1, 0))
+        moving = np.flatnonzero(sign != 0)
+        breaks = np.flatnonzero(np.diff(sign[moving]) != 0) + 1
+        rows = []
+        for k, seg in enumerate(np.split(moving, breaks)):
+            f = self.force[:, seg] * sign[seg[0]]
+            j = np.argmax(f, axis=1)
+            rows.append(pd.DataFrame({
+                "design": np.arange(self.n), "stroke": k,
+                "direction": "extension" if sign[seg[0]] > 0 else "compression",
+                "peak_force_N": f[np.arange(self.n), j] * sign[seg[0]],
+                "x_at_peak_m": self.excitation.x[seg][j], "converged": self.converged}))
+        return pd.concat(rows, ignore_index=True).sort_values(["design", "stroke"], ignore_index=True)
+
+    def loop_frame(self, design: int = 0) -> pd.DataFrame:
+        """The F-x loop of one design over the last cycle (tidy): x, v, force, branch."""
+        m = self.excitation.last_cycle()
+        v = self.excitation.v[m]
+        return pd.DataFrame({"x_m": self.excitation.x[m], "v_m_s": v, "force_N": self.force[design, m],
+                             "branch": np.where(v >= 0, "extension", "compression")})
+
     def flows_frame(self, design: int = 0) -> pd.DataFrame:
         """Tidy flows of one design: t and each path [m^3/s]."""
         f = self.flows
@@ -146,6 +174,27 @@ def _chunk_pressure(part: DamperDesigns, excitation: Excitation, solver: str):
                                          dynamic=solver == "dynamic")
     ok &= np.isfinite(P).all(axis=1)
     return P, it, ok
+
+
+def force_velocity_characteristic(designs, *, amplitude: float, velocity_amplitudes, solver: str = "dynamic",
+                                  cycles: int = 1, samples_per_cycle: int = 2000) -> pd.DataFrame:
+    """Peak forces against peak velocity over a sweep of sinusoids (the paper's Fig. 9), tidy.
+
+    One row per (design, velocity amplitude): peak extension force, peak compression force and
+    the energy per cycle, each over the last cycle.
+    """
+    from workbench.damper import metrics
+    from workbench.excitation import velocity_sweep
+
+    rows = []
+    for ex in velocity_sweep(amplitude=amplitude, velocity_amplitudes=velocity_amplitudes, cycles=cycles,
+                             samples_per_cycle=samples_per_cycle):
+        res = simulate(designs, ex, solver)
+        vals = metrics.evaluate(res, ["peak_extension_force", "peak_compression_force", "energy_per_cycle"])
+        rows.append(pd.DataFrame({"design": np.arange(res.n), "velocity_amplitude_m_s": ex.velocity_amplitude,
+                                  "frequency_Hz": ex.frequency, **{f"{k}_{metrics.metric(k).unit}": v for k, v in vals.items()},
+                                  "converged": res.converged}))
+    return pd.concat(rows, ignore_index=True)
 
 
 def map_chunks(designs: DamperDesigns, excitation: Excitation, reduce: Callable[[SimulationResult], dict],
