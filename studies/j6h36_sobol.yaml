@@ -1,0 +1,95 @@
+# Sobol' sensitivity and tolerance-uncertainty study of the J6H36-02-00 damper's F-x loop.
+# Run: workbench run studies/j6h36_sobol.yaml        (report in reports/j6h36_sobol/)
+kind: sensitivity
+name: j6h36_sobol
+description: >-
+  Which manufacturing tolerances and operating conditions drive the J6H36-02-00 damper's force
+  loop? Orifice diameters, inlet-hole pattern and shim thicknesses vary within their machining
+  tolerances (assumed, typical workshop values), the oil temperature, entrained air and discharge
+  coefficients within their operating range. Outputs are the loop figures at the paper's bench
+  excitation (a = 24.619 mm) at three velocity amplitudes.
+seed: 12345
+
+design: reference            # the J6H36-02-00 parameter set (workbench/damper/parameters)
+# Partial hole coverage: a drilled hole is covered progressively by the guide seat. The paper's
+# step law would make every output depend on the hole positions only in steps of the sample
+# spacing (0.08 mm at 2000 samples per cycle, comparable to the +-0.1 mm position tolerance).
+shielding: partial
+solver: dynamic
+chunk_size: 2048
+
+# 1000 samples per cycle is converged for the force and energy outputs (change < 0.1 % against
+# 4000); the nominal excitation keeps 2000 for the displacement outputs and the F-x band.
+excitations:
+  v005: {amplitude: 24.619e-3, velocity_amplitude: 0.05, samples_per_cycle: 1000}
+  v010: {amplitude: 24.619e-3, velocity_amplitude: 0.10, samples_per_cycle: 2000}   # Fig. 8: 0.64 Hz
+  v015: {amplitude: 24.619e-3, velocity_amplitude: 0.15, samples_per_cycle: 1000}
+nominal_excitation: v010
+
+parameters:
+  # drilled orifices: normal about the drawing value, the tolerance at 3 sigma
+  d0: {distribution: normal, tolerance: 0.02, unit: mm,
+       provenance: "assumed: +-0.02 mm (3 sigma) for the 0.6 mm constant orifice (precision drill, reamed)"}
+  d1: {distribution: normal, tolerance: 0.03, unit: mm,
+       provenance: "assumed: +-0.03 mm (3 sigma) drill tolerance; one drill for all six inlet holes"}
+  d2: {distribution: normal, tolerance: 0.03, unit: mm, provenance: "assumed: +-0.03 mm (3 sigma) drill tolerance"}
+  d3: {distribution: normal, tolerance: 0.03, unit: mm, provenance: "assumed: +-0.03 mm (3 sigma) drill tolerance"}
+  d4: {distribution: normal, tolerance: 0.03, unit: mm, provenance: "assumed: +-0.03 mm (3 sigma) drill tolerance"}
+  # inlet-hole pattern: positional tolerances, uniform within the band
+  s1:  {distribution: uniform, tolerance: 0.10, unit: mm,
+        provenance: "assumed: +-0.10 mm stack-up of the rod length and the guide-seat position"}
+  ds1: {distribution: uniform, tolerance: 0.05, unit: mm, provenance: "assumed: +-0.05 mm CNC hole-position tolerance"}
+  ds2: {distribution: uniform, tolerance: 0.05, unit: mm, provenance: "assumed: +-0.05 mm CNC hole-position tolerance"}
+  # shims: sheet thickness tolerance +-0.015 mm, inspected: normal at 2 sigma, truncated at the tolerance
+  h1: {distribution: truncnormal, tolerance: 0.015, sigmas: 2, unit: mm, provenance: "assumed: +-0.015 mm shim-stock tolerance, inspected"}
+  h2: {distribution: truncnormal, tolerance: 0.015, sigmas: 2, unit: mm, provenance: "assumed: +-0.015 mm shim-stock tolerance, inspected"}
+  h3: {distribution: truncnormal, tolerance: 0.015, sigmas: 2, unit: mm, provenance: "assumed: +-0.015 mm shim-stock tolerance, inspected"}
+  h4: {distribution: truncnormal, tolerance: 0.015, sigmas: 2, unit: mm, provenance: "assumed: +-0.015 mm shim-stock tolerance, inspected"}
+  h5: {distribution: truncnormal, tolerance: 0.015, sigmas: 2, unit: mm, provenance: "assumed: +-0.015 mm shim-stock tolerance, inspected"}
+  # operating conditions
+  T:    {bounds: [20, 70], unit: degC, provenance: "assumed: oil temperature in service, 20-70 degC"}
+  eps0: {distribution: loguniform, bounds: [0.01, 1.0], unit: "%",
+         provenance: "assumed: entrained air 0.01-1 % (log-uniform: unknown within two decades)"}
+  Cd1:  {distribution: uniform, relative_tolerance: 0.10, provenance: "assumed: +-10 % about Table 2's 0.72 (edge quality)"}
+  Cd2:  {distribution: uniform, relative_tolerance: 0.10, provenance: "assumed: +-10 % about Table 2's 0.61"}
+
+outputs:
+  - peak_extension_force            # at every excitation: v005, v010, v015
+  - open_holes_force@v010           # section a-b: resistance to a fast pantograph descent
+  - cushion_onset@v010
+  - compression_plateau@v010
+  - energy_per_cycle@v010
+  - envelope_violation              # against the target envelope below, at v010
+
+# A target F-x envelope for the extension stroke (signed forces; null = unbounded):
+# low force while the holes are open, a cushion of at least 20 kN over 14-18 mm, never above 35 kN.
+envelopes:
+  target:
+    branch: extension
+    x_unit: mm
+    force_unit: kN
+    points:
+      - [-24.6, null, 1.0]
+      - [  6.0, null, 1.0]
+      - [ 12.0, null, 35.0]
+      - [ 14.0, 20.0, 35.0]
+      - [ 18.0, 20.0, 35.0]
+      - [ 24.6, null, 35.0]
+
+limits:
+  - {output: peak_extension_force@v010, max: 38, unit: kN}
+  - {output: open_holes_force@v010, max: 0.5, unit: kN}
+  - {output: compression_plateau@v010, max: 0.35, unit: kN}
+  - {output: cushion_onset@v010, min: 9.5, max: 12.0, unit: mm}
+
+method:
+  name: sobol
+  N: 512                 # base samples: 512 x (17 + 2) = 9728 designs
+  second_order: false
+  bootstrap: 100
+  conf_level: 0.95
+
+uncertainty:
+  quantiles: [0.05, 0.25, 0.5, 0.75, 0.95]
+  histogram_bins: 30
+  band: {bins: 80, quantiles: [0.05, 0.95]}

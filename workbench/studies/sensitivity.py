@@ -1,0 +1,1302 @@
+"""Sensitivity and uncertainty studies (``kind: sensitivity``) with SALib.
+
+A study file names the parameters to vary (any name :func:`workbench.damper.make_batch`
+accepts, each with a distribution, :mod:`workbench.studies.distributions`), the outputs
+(:mod:`workbench.studies.evaluation`'s catalogue, at the excitations listed in the file) and the
+method:
+
+- **Sobol** (``SALib.sample.sobol`` / ``SALib.analyze.sobol``): first-order ``S1``, total ``ST``
+  and optionally second-order ``S2`` indices with bootstrap confidence intervals; their
+  convergence as the number of base samples doubles (computed on the nested first ``2^k`` base
+  samples of the Sobol sequence: no extra evaluations); and, from the independent ``A`` and ``B``
+  rows of the same design, the propagated uncertainty: quantiles and histograms of every output,
+  the 5-95 % band of the F-x loops and the probability of breaking each limit.
+- **Morris** screening (``SALib.sample.morris`` / ``SALib.analyze.morris``): ``mu*`` and
+  ``sigma`` of the elementary effects, a cheap first pass over many parameters.
+
+The two SALib seams :func:`run_sobol` and :func:`run_morris` take any vectorised model
+``model_fn(samples: DataFrame) -> DataFrame``; the study runner plugs the damper in, the tests the
+Ishigami function. Same file and seed -> byte-identical CSV tables.
+
+Numerical failures (a solve that did not converge gives NaN) are never passed to SALib: Sobol
+estimators need complete blocks (each base sample ``i`` owns the rows ``A_i, AB_i^(j), [BA_i^(j)],
+B_i``), so every block with a missing value of an output is dropped for that output (the
+estimators stay unbiased; the effective ``N`` shrinks) with a warning and a count in the report;
+Morris drops the trajectories with a missing value the same way.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import sys
+import time
+import warnings
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import pandas as pd
+from pydantic import Field, field_validator, model_validator
+
+from workbench.errors import InputError, StudyFileError, unknown_name_message
+from workbench.studies.base import StudyConfig, StudyModel
+from workbench.studies.distributions import UNITS, Distribution, ParameterSpec, map_unit_samples
+
+DEFAULT_SEED = 12345
+
+
+class SensitivityWarning(UserWarning):
+    """Odd but valid results: wide intervals, negative indices, dropped samples."""
+
+
+# =============================================================================================
+# Study-file schema
+# =============================================================================================
+class ExcitationSpec(StudyModel):
+    """A sinusoid ``x = -a cos(2 pi f t)`` [m]: ``amplitude`` and one of ``frequency`` [Hz] or
+    ``velocity_amplitude`` [m/s]; ``cycles`` (outputs use the last), ``samples_per_cycle``."""
+
+    amplitude: float = Field(gt=0)
+    frequency: float | None = Field(default=None, gt=0)
+    velocity_amplitude: float | None = Field(default=None, gt=0)
+    cycles: int = Field(default=1, ge=1)
+    samples_per_cycle: int = Field(default=2000, ge=100)
+
+    @model_validator(mode="after")
+    def _one_rate(self):
+        if (self.frequency is None) == (self.velocity_amplitude is None):
+            raise ValueError("give exactly one of `frequency` [Hz] or `velocity_amplitude` [m/s], got "
+                             f"frequency={self.frequency!r}, velocity_amplitude={self.velocity_amplitude!r}")
+        return self
+
+    def build(self):
+        from workbench.excitation import sinusoid
+
+        return sinusoid(amplitude=self.amplitude, frequency=self.frequency,
+                        velocity_amplitude=self.velocity_amplitude, cycles=self.cycles,
+                        samples_per_cycle=self.samples_per_cycle)
+
+
+class EnvelopeSpec(StudyModel):
+    """A target envelope as a table: rows ``[x, lower, upper]`` (``null`` = unbounded) in
+    ``x_unit`` and ``force_unit``, on one ``branch``, checked at ``excitation`` (default: the
+    nominal excitation). Forces are signed (compression negative)."""
+
+    branch: Literal["extension", "compression"] = "extension"
+    x_unit: Literal["m", "mm"] = "mm"
+    force_unit: Literal["N", "kN"] = "kN"
+    excitation: str | None = None
+    points: list[tuple[float, float | None, float | None]] = Field(min_length=2)
+
+    def build(self):
+        from workbench.damper.metrics import Envelope
+
+        sx = UNITS[self.x_unit][1]
+        sf = UNITS[self.force_unit][1]
+        big = 1e12  # an "unbounded" side: far beyond any damper force [N]
+        x = [p[0] * sx for p in self.points]
+        lo = [-big if p[1] is None else p[1] * sf for p in self.points]
+        up = [big if p[2] is None else p[2] * sf for p in self.points]
+        return Envelope(x=np.array(x), lower=np.array(lo), upper=np.array(up), branch=self.branch)
+
+
+class OutputEntry(StudyModel):
+    """An output: a catalogue ``metric`` at ``excitation`` (one name or a list; default every
+    excitation of the study), against ``envelope`` (envelope_violation), with an optional column
+    ``name``."""
+
+    metric: str
+    excitation: str | list[str] | None = None
+    envelope: str | None = None
+    name: str | None = None
+
+
+class LimitSpec(StudyModel):
+    """A limit on an output column: ``max`` and/or ``min`` in ``unit`` (default SI)."""
+
+    output: str
+    max: float | None = None
+    min: float | None = None
+    unit: str | None = None
+
+    @model_validator(mode="after")
+    def _bounds(self):
+        if self.max is None and self.min is None:
+            raise ValueError("a limit needs `max`, `min` or both")
+        if self.max is not None and self.min is not None and not self.min < self.max:
+            raise ValueError(f"`min < max` must hold, but got (min={self.min!r}, max={self.max!r})")
+        if self.unit is not None and self.unit not in UNITS:
+            raise ValueError(unknown_name_message("unit", self.unit, UNITS))
+        return self
+
+
+_SOBOL_KEYS = {"N", "second_order", "convergence"}
+_MORRIS_KEYS = {"trajectories", "levels"}
+
+
+class MethodSpec(StudyModel):
+    """``name``: sobol (``N`` base samples, a power of two; ``second_order``; ``convergence``) or
+    morris (``trajectories``, ``levels``); both: ``bootstrap`` resamples, ``conf_level``,
+    ``analysis_seed`` (default: the study seed + 1), ``wide_interval`` (warn when a 95 %
+    half-width exceeds it)."""
+
+    name: Literal["sobol", "morris"] = "sobol"
+    N: int | None = None
+    second_order: bool | None = None
+    convergence: bool | None = None
+    trajectories: int | None = Field(default=None, ge=2)
+    levels: int | None = Field(default=None, ge=2)
+    bootstrap: int = Field(default=100, ge=10)
+    conf_level: float = Field(default=0.95, gt=0, lt=1)
+    analysis_seed: int | None = None
+    wide_interval: float = Field(default=0.1, gt=0)
+
+    @field_validator("N")
+    @classmethod
+    def _power_of_two(cls, n):
+        if n is None:
+            return n
+        if n < 8 or n & (n - 1):
+            lo = 2 ** max(3, int(math.floor(math.log2(max(n, 1)))))
+            raise ValueError(f"N must be a power of two >= 8 (Sobol' sequences are balanced only then), got {n}; "
+                             f"use {lo} or {2 * lo}")
+        return n
+
+    @field_validator("analysis_seed")
+    @classmethod
+    def _seed(cls, s):
+        if s is not None and s <= 0:
+            raise ValueError(f"analysis_seed must be a positive integer (SALib treats 0 as 'no seed'), got {s}")
+        return s
+
+    @model_validator(mode="after")
+    def _fits_method(self):
+        given = {k for k in self.model_fields_set if getattr(self, k) is not None}
+        if self.name == "sobol":
+            wrong = given & _MORRIS_KEYS
+            if wrong:
+                raise ValueError(f"{sorted(wrong)} apply to the morris method only; this study uses sobol")
+        else:
+            wrong = given & _SOBOL_KEYS
+            if self.second_order:
+                raise ValueError("second-order indices need the sobol method; morris screening gives mu* and "
+                                 "sigma only")
+            if wrong:
+                raise ValueError(f"{sorted(wrong)} apply to the sobol method only; this study uses morris")
+        return self
+
+    @property
+    def base_samples(self) -> int:
+        return self.N if self.N is not None else 256
+
+    @property
+    def with_second_order(self) -> bool:
+        return bool(self.second_order)
+
+    @property
+    def with_convergence(self) -> bool:
+        return True if self.convergence is None else bool(self.convergence)
+
+
+class BandSpec(StudyModel):
+    """The F-x band: ``bins`` displacement bins per branch, ``quantiles`` (low, high), at most
+    ``max_designs`` sample designs (default all the independent ones)."""
+
+    bins: int = Field(default=60, ge=4, le=2000)
+    quantiles: tuple[float, float] = (0.05, 0.95)
+    max_designs: int | None = Field(default=None, ge=2)
+
+    @field_validator("quantiles")
+    @classmethod
+    def _q(cls, q):
+        if not (0 < q[0] < q[1] < 1):
+            raise ValueError(f"band quantiles must satisfy 0 < low < high < 1, got {list(q)}")
+        return q
+
+
+class UncertaintySpec(StudyModel):
+    """Uncertainty propagation from the Sobol samples: output ``quantiles``, ``histogram_bins``,
+    the F-x ``band`` (``band: null`` to skip it)."""
+
+    enabled: bool = True
+    quantiles: tuple[float, ...] = (0.05, 0.25, 0.5, 0.75, 0.95)
+    histogram_bins: int = Field(default=30, ge=5, le=500)
+    band: BandSpec | None = BandSpec()
+
+    @field_validator("quantiles")
+    @classmethod
+    def _q(cls, q):
+        if not q or any(not 0 < p < 1 for p in q) or list(q) != sorted(set(q)):
+            raise ValueError(f"quantiles must be increasing, distinct and in (0, 1), got {list(q)}")
+        return q
+
+
+class Config(StudyConfig):
+    """A ``kind: sensitivity`` study file (see the module docstring and ``studies/j6h36_sobol.yaml``)."""
+
+    kind: Literal["sensitivity"]
+    design: str = "reference"
+    shielding: Literal["step", "partial"] | None = None
+    flow_network: Literal["physical", "literal"] | None = None
+    fixed: dict[str, float] = {}
+    solver: Literal["dynamic", "quasi_static"] = "dynamic"
+    chunk_size: int = Field(default=2048, ge=1)
+    excitations: dict[str, ExcitationSpec] = Field(min_length=1)
+    nominal_excitation: str | None = None
+    parameters: dict[str, ParameterSpec] = Field(min_length=1)
+    outputs: list[str | OutputEntry] = Field(min_length=1)
+    envelopes: dict[str, EnvelopeSpec] = {}
+    limits: list[LimitSpec] = []
+    method: MethodSpec = MethodSpec()
+    uncertainty: UncertaintySpec = UncertaintySpec()
+    pantograph: dict[str, Any] = {}
+    write_samples: bool = False
+
+    @field_validator("seed")
+    @classmethod
+    def _seed(cls, s):
+        if s <= 0:
+            raise ValueError(f"seed must be a positive integer (SALib treats seed 0 as 'no seed'), got {s}")
+        return s
+
+
+# =============================================================================================
+# Cross-field checks: resolve the study into a plan (before anything is written)
+# =============================================================================================
+@dataclasses.dataclass
+class ResolvedLimit:
+    output: str
+    low: float | None  # SI
+    high: float | None  # SI
+    unit: str | None
+    key_path: str
+
+
+@dataclasses.dataclass
+class Plan:
+    """A checked study: the base design, parameter distributions, excitations, outputs, limits."""
+
+    base: Any
+    names: list[str]
+    specs: list[ParameterSpec]
+    distributions: list[Distribution]
+    excitations: dict
+    envelopes: dict
+    outputs: list
+    limits: list[ResolvedLimit]
+    nominal_excitation: str
+
+
+def _fail(path, key, value, msg):
+    raise StudyFileError(path, key, value, msg)
+
+
+def _parameter_unit(base, name: str) -> str:
+    info = base.info.get(name)
+    if info is not None:
+        return info.unit
+    return "m"  # inlet_positions[k], inlet_diameters[k], ...: lengths
+
+
+_GROUP_MEMBERS = {"d1": r"inlet_diameters\[\d+\]", "h": r"(h\d+|shim_thicknesses\[\d+\])"}
+
+
+def build_plan(config: Config, path: str | Path) -> Plan:
+    """Resolve and check the study against the model; raise StudyFileError(file, key, value)."""
+    from workbench.damper import load_design, make_batch, reference_design
+    from workbench.studies import evaluation as ev
+
+    path = Path(path)
+    # --- base design -------------------------------------------------------------------------
+    if config.design == "reference":
+        base = reference_design()
+    else:
+        p = Path(config.design)
+        p = p if p.is_absolute() else path.parent / p
+        if not p.exists():
+            _fail(path, "design", config.design, f"parameter file not found ({p}); use 'reference' or a path "
+                                                 "relative to the study file")
+        try:
+            base = load_design(p)
+        except (InputError, KeyError, TypeError) as exc:
+            _fail(path, "design", config.design, f"cannot load the parameter file: {exc}")
+    if config.shielding or config.flow_network:
+        base = base.with_options(shielding=config.shielding, flow_network=config.flow_network)
+    valid = [n for n in base.names() if n not in ("inlet_positions", "inlet_diameters", "outlet_diameters",
+                                                  "shim_thicknesses")]
+    for name, value in config.fixed.items():
+        if name not in valid:
+            _fail(path, f"fixed.{name}", value, unknown_name_message("design parameter", name, valid))
+        if name in config.parameters:
+            _fail(path, f"fixed.{name}", value, f"{name!r} is both fixed and varied (parameters.{name})")
+    if config.fixed:
+        try:
+            base = make_batch(base, dict(config.fixed))
+        except InputError as exc:
+            _fail(path, "fixed", dict(config.fixed), str(exc))
+
+    # --- parameters ----------------------------------------------------------------------------
+    names, specs, dists = [], [], []
+    for name, spec in config.parameters.items():
+        key = f"parameters.{name}"
+        if name not in valid:
+            _fail(path, key, name, unknown_name_message("design parameter", name, valid))
+        unit = _parameter_unit(base, name)
+        if spec.unit is not None and spec.si_unit != unit:
+            _fail(path, f"{key}.unit", spec.unit, f"{name!r} is in {unit!r}; unit {spec.unit!r} is in "
+                                                  f"{spec.si_unit!r}")
+        try:
+            nominal = float(base.value(name)[0])
+            dist = spec.to_distribution(nominal)
+        except InputError as exc:
+            _fail(path, key, spec.model_dump(exclude_none=True), str(exc))
+        lo, hi = dist.support
+        try:
+            make_batch(base, {name: np.array([lo, hi])})
+        except InputError as exc:
+            _fail(path, key, [lo, hi], f"the distribution reaches non-physical values over its support "
+                                      f"[{lo:.6g}, {hi:.6g}] (inverse CDF at u = 1e-9 and 1 - 1e-9): {exc}")
+        names.append(name)
+        specs.append(spec)
+        dists.append(dist)
+    for group, pattern in _GROUP_MEMBERS.items():
+        members = [n for n in names if re.fullmatch(pattern, n)]
+        if group in names and members:
+            _fail(path, f"parameters.{members[0]}", members[0],
+                  f"{members[0]!r} overlaps {group!r} (which sets every one of them); vary one or the other")
+    if config.method.name == "sobol" and config.method.with_second_order and len(names) < 2:
+        _fail(path, "method.second_order", True, "second-order indices need at least two parameters")
+
+    # --- excitations ---------------------------------------------------------------------------
+    excitations = {}
+    half = float(np.min(base.params["s_a"])) / 2.0
+    for name, spec in config.excitations.items():
+        exc = spec.build()
+        if spec.amplitude > half + 1e-12:
+            _fail(path, f"excitations.{name}.amplitude", spec.amplitude,
+                  f"the excitation reaches beyond the stroke s_a/2 = {half:.6g} m")
+        excitations[name] = exc
+    if "s_a" in names:
+        lo = dists[names.index("s_a")].support[0]
+        amp = max(s.amplitude for s in config.excitations.values())
+        if lo / 2 < amp:
+            _fail(path, "parameters.s_a", lo, f"the stroke can fall to {lo:.6g} m, below twice the excitation "
+                                              f"amplitude {amp:.6g} m")
+    nominal = config.nominal_excitation or next(iter(config.excitations))
+    if nominal not in excitations:
+        _fail(path, "nominal_excitation", nominal, unknown_name_message("excitation", nominal, excitations))
+
+    # --- envelopes -----------------------------------------------------------------------------
+    envelopes, envelope_exc = {}, {}
+    for name, spec in config.envelopes.items():
+        try:
+            envelopes[name] = spec.build()
+        except InputError as exc:
+            _fail(path, f"envelopes.{name}.points", [list(p) for p in spec.points], str(exc))
+        e = spec.excitation or nominal
+        if e not in excitations:
+            _fail(path, f"envelopes.{name}.excitation", e, unknown_name_message("excitation", e, excitations))
+        envelope_exc[name] = e
+
+    # --- outputs -------------------------------------------------------------------------------
+    catalogue = ev.output_catalogue()
+    outputs: list[ev.OutputSpec] = []
+    for i, entry in enumerate(config.outputs):
+        key = f"outputs[{i}]"
+        if isinstance(entry, str):
+            metric, _, at = entry.partition("@")
+            entry = OutputEntry(metric=metric, excitation=at or None)
+        if entry.metric not in catalogue:
+            _fail(path, f"{key}.metric" if not isinstance(config.outputs[i], str) else key, entry.metric,
+                  unknown_name_message("output", entry.metric, catalogue) + " (full table: output_catalogue.md)")
+        kind = catalogue[entry.metric]
+        if kind.source != ev.LOOP:
+            if entry.excitation is not None:
+                _fail(path, key, entry.excitation, f"output {entry.metric!r} comes from the {kind.source} and "
+                                                   "takes no excitation")
+            if not ev.pantograph_available(kind.source):
+                try:
+                    ev.pantograph_function(kind.source)
+                except ev.PantographUnavailable as exc:
+                    _fail(path, key, entry.metric, str(exc))
+            outputs.append(ev.OutputSpec(entry.metric, name=entry.name))
+            continue
+        if entry.metric == "envelope_violation":
+            if not envelopes:
+                _fail(path, key, entry.metric, "envelope_violation needs a target envelope: add an `envelopes` "
+                                               "table to the study")
+            env_names = [entry.envelope] if entry.envelope else list(envelopes)
+            for env in env_names:
+                if env not in envelopes:
+                    _fail(path, f"{key}.envelope", env, unknown_name_message("envelope", env, envelopes))
+                excs = ([entry.excitation] if isinstance(entry.excitation, str) else entry.excitation) \
+                    or [envelope_exc[env]]
+                for e in excs:
+                    if e not in excitations:
+                        _fail(path, f"{key}.excitation", e, unknown_name_message("excitation", e, excitations))
+                    label = "envelope_violation" if len(envelopes) == 1 else f"envelope_violation_{env}"
+                    outputs.append(ev.OutputSpec(entry.metric, excitation=e, envelope=env,
+                                                 name=entry.name or f"{label}@{e}"))
+            continue
+        if entry.envelope is not None:
+            _fail(path, f"{key}.envelope", entry.envelope, f"output {entry.metric!r} takes no envelope")
+        excs = [entry.excitation] if isinstance(entry.excitation, str) else (entry.excitation or list(excitations))
+        if entry.name and len(excs) > 1:
+            _fail(path, f"{key}.name", entry.name, f"a name fits one column; this entry makes {len(excs)} "
+                                                   f"(one per excitation {excs})")
+        for e in excs:
+            if e not in excitations:
+                _fail(path, f"{key}.excitation" if not isinstance(config.outputs[i], str) else key, e,
+                      unknown_name_message("excitation", e, excitations))
+            outputs.append(ev.OutputSpec(entry.metric, excitation=e, name=entry.name))
+    columns = [o.column for o in outputs]
+    for i, c in enumerate(columns):
+        if columns.index(c) != i:
+            _fail(path, "outputs", c, f"output column {c!r} appears twice")
+
+    # --- limits --------------------------------------------------------------------------------
+    limits = []
+    for i, lim in enumerate(config.limits):
+        key = f"limits[{i}]"
+        if lim.output not in columns:
+            _fail(path, f"{key}.output", lim.output, unknown_name_message("output column", lim.output, columns))
+        unit = outputs[columns.index(lim.output)].unit
+        scale = 1.0
+        if lim.unit is not None:
+            si, scale = UNITS[lim.unit]
+            if si != unit:
+                _fail(path, f"{key}.unit", lim.unit, f"{lim.output!r} is in {unit!r}; {lim.unit!r} is in {si!r}")
+        limits.append(ResolvedLimit(lim.output, None if lim.min is None else lim.min * scale,
+                                    None if lim.max is None else lim.max * scale, lim.unit, key))
+    if config.method.name == "morris" and config.limits:
+        _fail(path, "limits", [lim.output for lim in config.limits],
+              "limits are checked on the propagated uncertainty, which needs the sobol method "
+              "(Morris trajectories sample a grid, not the distributions)")
+    if config.method.name == "morris" and config.method.levels is not None and config.method.levels % 2:
+        warnings.warn(f"{path}: method.levels = {config.method.levels} is odd; Morris designs are balanced for "
+                      "an even number of levels", SensitivityWarning, stacklevel=2)
+    return Plan(base, names, specs, dists, excitations, envelopes, outputs, limits, nominal)
+
+
+def check(config: Config, path) -> None:
+    """Cross-field checks the loader runs before anything is written."""
+    build_plan(config, path)
+
+
+# =============================================================================================
+# SALib seams
+# =============================================================================================
+def salib_problem(names: Sequence[str]) -> dict:
+    """The SALib problem: every variable on the unit interval (distributions map it afterwards)."""
+    return {"num_vars": len(names), "names": list(names), "bounds": [[0.0, 1.0]] * len(names)}
+
+
+def sobol_block_size(d: int, second_order: bool) -> int:
+    """Rows per base sample in Saltelli's design: ``A, AB_1..AB_d, [BA_1..BA_d], B``."""
+    return 2 * d + 2 if second_order else d + 2
+
+
+def sobol_row_kind(n_rows: int, d: int, second_order: bool) -> np.ndarray:
+    """Per row of a SALib Sobol design: 'A', 'AB', 'BA' or 'B' (the layout of sample.sobol)."""
+    block = sobol_block_size(d, second_order)
+    if n_rows % block:
+        raise InputError(f"{n_rows} rows is not a whole number of Sobol blocks of {block}")
+    one = ["A"] + ["AB"] * d + (["BA"] * d if second_order else []) + ["B"]
+    return np.tile(np.array(one), n_rows // block)
+
+
+@dataclasses.dataclass
+class SobolResult:
+    """Everything :func:`run_sobol` produced. Tables are long-form DataFrames."""
+
+    names: list[str]
+    N: int
+    second_order: bool
+    seed: int
+    analysis_seed: int
+    unit_samples: np.ndarray
+    samples: pd.DataFrame
+    outputs: pd.DataFrame
+    indices: pd.DataFrame
+    second: pd.DataFrame | None
+    convergence: pd.DataFrame | None
+    dropped: pd.DataFrame
+    warnings: list[str]
+    elapsed_evaluation_s: float
+
+    @property
+    def row_kind(self) -> np.ndarray:
+        return sobol_row_kind(len(self.samples), len(self.names), self.second_order)
+
+    def independent_rows(self) -> np.ndarray:
+        """Mask of the ``A`` and ``B`` rows: ``2N`` draws from the joint input distribution."""
+        k = self.row_kind
+        return (k == "A") | (k == "B")
+
+
+def _is_constant(y: np.ndarray) -> bool:
+    return float(np.ptp(y)) <= 1e-12 * max(1.0, float(np.max(np.abs(y))))
+
+
+def _sobol_indices(y: np.ndarray, names, second_order, num_resamples, conf_level, seed):
+    """One SALib analysis of complete blocks ``y``; returns (S dict, note)."""
+    from SALib.analyze import sobol as sobol_analyze
+
+    d = len(names)
+    if _is_constant(y):
+        zeros = np.zeros(d)
+        out = {"S1": zeros, "S1_conf": zeros, "ST": zeros, "ST_conf": zeros}
+        if second_order:
+            out["S2"] = np.where(np.triu(np.ones((d, d)), 1) > 0, 0.0, np.nan)
+            out["S2_conf"] = out["S2"].copy()
+        return out, "constant over the samples: every index is zero"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        S = sobol_analyze.analyze(salib_problem(names), y, calc_second_order=second_order,
+                                  num_resamples=num_resamples, conf_level=conf_level, seed=seed)
+    return {k: np.asarray(S[k], dtype=float) for k in S if k in ("S1", "S1_conf", "ST", "ST_conf", "S2", "S2_conf")}, ""
+
+
+def analyze_sobol(outputs: pd.DataFrame, names: Sequence[str], *, second_order: bool = False,
+                  num_resamples: int = 100, conf_level: float = 0.95, seed: int = DEFAULT_SEED + 1,
+                  convergence: bool = True, wide_interval: float = 0.1):
+    """Sobol indices of each output column from a Saltelli design's outputs (rows in SALib order).
+
+    Blocks with a missing (non-finite) value of an output are dropped for that output, with a
+    warning. Returns ``(indices, second, convergence, dropped, warnings)``: long tables of S1/ST
+    (+conf, rank), S2 pairs (or None), indices on the nested first ``2^k`` base samples (or
+    None), and per output the number of blocks dropped.
+    """
+    if seed is None or seed <= 0:
+        raise InputError(f"analysis seed must be a positive integer (SALib treats 0 as 'no seed'), got {seed!r}")
+    names = list(names)
+    d = len(names)
+    block = sobol_block_size(d, second_order)
+    n_rows = len(outputs)
+    if n_rows % block:
+        raise InputError(f"{n_rows} output rows is not a whole number of Sobol blocks of {block} "
+                         f"(d={d}, second_order={second_order})")
+    N = n_rows // block
+    rows, rows2, conv, dropped, notes = [], [], [], [], []
+    for col in outputs.columns:
+        y = outputs[col].to_numpy(dtype=float).reshape(N, block)
+        complete = np.isfinite(y).all(axis=1)
+        n_ok = int(complete.sum())
+        dropped.append({"output": col, "base_samples": N, "dropped": N - n_ok, "used": n_ok})
+        if N - n_ok:
+            notes.append(f"{col}: {N - n_ok} of {N} base samples had a missing value (solver not converged or "
+                         "metric undefined) and were dropped from its Sobol analysis")
+        if n_ok < 8:
+            notes.append(f"{col}: only {n_ok} complete base samples; no indices computed")
+            continue
+        S, note = _sobol_indices(y[complete].ravel(), names, second_order, num_resamples, conf_level, seed)
+        if note:
+            notes.append(f"{col}: {note}")
+        order = np.argsort(-S["ST"], kind="stable")
+        rank = np.empty(d, int)
+        rank[order] = np.arange(1, d + 1)
+        for j, name in enumerate(names):
+            rows.append({"output": col, "parameter": name, "S1": S["S1"][j], "S1_conf": S["S1_conf"][j],
+                         "ST": S["ST"][j], "ST_conf": S["ST_conf"][j], "rank": int(rank[j])})
+        if second_order:
+            for j in range(d):
+                for k in range(j + 1, d):
+                    rows2.append({"output": col, "parameter_1": names[j], "parameter_2": names[k],
+                                  "S2": S["S2"][j, k], "S2_conf": S["S2_conf"][j, k]})
+        # warnings on the final estimate
+        wide = max(float(np.max(S["S1_conf"])), float(np.max(S["ST_conf"])))
+        if wide > wide_interval:
+            notes.append(f"{col}: confidence intervals still wide (largest half-width {wide:.3f} > "
+                         f"{wide_interval:g}); increase N")
+        neg = [names[j] for j in range(d) if S["S1"][j] + S["S1_conf"][j] < 0 or S["ST"][j] + S["ST_conf"][j] < 0]
+        if neg:
+            notes.append(f"{col}: indices negative beyond their interval for {', '.join(neg)} (estimator noise); "
+                         "increase N")
+        if convergence:
+            ks = [2 ** j for j in range(max(3, int(math.log2(N)) - 6), int(math.log2(N)) + 1) if 2 ** j <= N]
+            if N not in ks:
+                ks.append(N)
+            for nk in ks:
+                sub = complete[:nk]
+                if sub.sum() < 8:
+                    continue
+                yk = y[:nk][sub]
+                if second_order:  # keep A, AB_j, B: a first-order design (S2 is not tracked)
+                    yk = yk[:, list(range(d + 1)) + [block - 1]]
+                Sk, _ = _sobol_indices(yk.ravel(), names, second_order=False,
+                                       num_resamples=num_resamples, conf_level=conf_level, seed=seed)
+                for j, name in enumerate(names):
+                    conv.append({"output": col, "N": nk, "used": int(sub.sum()), "parameter": name,
+                                 "S1": Sk["S1"][j], "S1_conf": Sk["S1_conf"][j], "ST": Sk["ST"][j],
+                                 "ST_conf": Sk["ST_conf"][j]})
+    indices = pd.DataFrame(rows, columns=["output", "parameter", "S1", "S1_conf", "ST", "ST_conf", "rank"])
+    second = pd.DataFrame(rows2, columns=["output", "parameter_1", "parameter_2", "S2", "S2_conf"]) \
+        if second_order else None
+    conv_df = pd.DataFrame(conv, columns=["output", "N", "used", "parameter", "S1", "S1_conf", "ST", "ST_conf"]) \
+        if convergence else None
+    return indices, second, conv_df, pd.DataFrame(dropped), notes
+
+
+ModelFn = Callable[[pd.DataFrame], pd.DataFrame]
+
+
+def sobol_samples(names: Sequence[str], distributions: Sequence[Distribution], N: int, *,
+                  second_order: bool = False, seed: int = DEFAULT_SEED) -> tuple[np.ndarray, pd.DataFrame]:
+    """Saltelli's design on the unit hypercube (``SALib.sample.sobol``, scrambled, seeded) and the
+    same rows mapped through each distribution's inverse CDF: ``(unit (rows, d), DataFrame)``."""
+    from SALib.sample import sobol as sobol_sample
+
+    if N < 1 or N & (N - 1):
+        raise InputError(f"N must be a power of two, got {N!r}")
+    if seed is None or seed <= 0:
+        raise InputError(f"seed must be a positive integer (SALib treats 0 as 'no seed'), got {seed!r}")
+    u = sobol_sample.sample(salib_problem(names), N, calc_second_order=second_order, scramble=True, seed=seed)
+    values = map_unit_samples(u, distributions)
+    return u, pd.DataFrame(values, columns=list(names))
+
+
+def run_sobol(names: Sequence[str], distributions: Sequence[Distribution], model_fn: ModelFn, *, N: int,
+              second_order: bool = False, seed: int = DEFAULT_SEED, analysis_seed: int | None = None,
+              num_resamples: int = 100, conf_level: float = 0.95, convergence: bool = True,
+              wide_interval: float = 0.1) -> SobolResult:
+    """Sample, evaluate ``model_fn`` once on all rows, analyse: the Sobol pipeline.
+
+    ``model_fn(samples)`` receives a DataFrame (rows x parameter names, values in SI after the
+    inverse CDFs) and returns a DataFrame of outputs with the same rows (NaN allowed).
+    """
+    names = list(names)
+    if len(names) != len(distributions):
+        raise InputError(f"{len(names)} names but {len(distributions)} distributions")
+    analysis_seed = analysis_seed if analysis_seed is not None else seed + 1
+    u, X = sobol_samples(names, distributions, N, second_order=second_order, seed=seed)
+    t0 = time.perf_counter()
+    Y = model_fn(X)
+    elapsed = time.perf_counter() - t0
+    if not isinstance(Y, pd.DataFrame):
+        Y = pd.DataFrame(np.asarray(Y, dtype=float).reshape(len(X), -1))
+    if len(Y) != len(X):
+        raise InputError(f"model_fn returned {len(Y)} rows for {len(X)} samples")
+    Y = Y.reset_index(drop=True)
+    indices, second, conv, dropped, notes = analyze_sobol(
+        Y, names, second_order=second_order, num_resamples=num_resamples, conf_level=conf_level,
+        seed=analysis_seed, convergence=convergence, wide_interval=wide_interval)
+    for n in notes:
+        warnings.warn(n, SensitivityWarning, stacklevel=2)
+    return SobolResult(names, N, second_order, seed, analysis_seed, u, X, Y, indices, second, conv, dropped,
+                       notes, elapsed)
+
+
+@dataclasses.dataclass
+class MorrisResult:
+    names: list[str]
+    trajectories: int
+    levels: int
+    seed: int
+    analysis_seed: int
+    unit_samples: np.ndarray
+    samples: pd.DataFrame
+    outputs: pd.DataFrame
+    indices: pd.DataFrame
+    dropped: pd.DataFrame
+    warnings: list[str]
+    elapsed_evaluation_s: float
+
+
+def morris_levels_to_unit(u: np.ndarray, levels: int) -> np.ndarray:
+    """Morris grid levels ``k/(p-1)`` -> the centres ``(k + 1/2)/p`` of ``p`` equiprobable cells,
+    so that unbounded distributions (normal) are screened at finite quantiles, not at +-inf."""
+    return (np.asarray(u) * (levels - 1) + 0.5) / levels
+
+
+def run_morris(names: Sequence[str], distributions: Sequence[Distribution], model_fn: ModelFn, *,
+               trajectories: int = 20, levels: int = 4, seed: int = DEFAULT_SEED, analysis_seed: int | None = None,
+               num_resamples: int = 100, conf_level: float = 0.95) -> MorrisResult:
+    """Morris screening: ``trajectories`` x (d + 1) evaluations; mu*, mu, sigma per output."""
+    from SALib.analyze import morris as morris_analyze
+    from SALib.sample import morris as morris_sample
+
+    names = list(names)
+    if seed is None or seed <= 0:
+        raise InputError(f"seed must be a positive integer (SALib treats 0 as 'no seed'), got {seed!r}")
+    analysis_seed = analysis_seed if analysis_seed is not None else seed + 1
+    d = len(names)
+    problem = salib_problem(names)
+    u = morris_sample.sample(problem, trajectories, num_levels=levels, seed=seed)
+    X = pd.DataFrame(map_unit_samples(morris_levels_to_unit(u, levels), distributions), columns=names)
+    t0 = time.perf_counter()
+    Y = model_fn(X).reset_index(drop=True)
+    elapsed = time.perf_counter() - t0
+    rows, dropped, notes = [], [], []
+    for col in Y.columns:
+        y = Y[col].to_numpy(dtype=float).reshape(trajectories, d + 1)
+        ok = np.isfinite(y).all(axis=1)
+        dropped.append({"output": col, "trajectories": trajectories, "dropped": int((~ok).sum()),
+                        "used": int(ok.sum())})
+        if (~ok).any():
+            notes.append(f"{col}: {int((~ok).sum())} of {trajectories} trajectories had a missing value and were "
+                         "dropped from its Morris analysis")
+        if ok.sum() < 2:
+            notes.append(f"{col}: fewer than 2 complete trajectories; no Morris measures")
+            continue
+        uu = u.reshape(trajectories, d + 1, d)[ok].reshape(-1, d)
+        yy = y[ok].ravel()
+        std = float(np.std(yy))
+        if _is_constant(yy):
+            S = {"mu": np.zeros(d), "mu_star": np.zeros(d), "sigma": np.zeros(d), "mu_star_conf": np.zeros(d)}
+            notes.append(f"{col}: constant over the samples")
+        else:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                S = morris_analyze.analyze(problem, uu, yy, num_resamples=num_resamples, conf_level=conf_level,
+                                           num_levels=levels, seed=analysis_seed)
+        mu_star = np.asarray(S["mu_star"], dtype=float)
+        order = np.argsort(-mu_star, kind="stable")
+        rank = np.empty(d, int)
+        rank[order] = np.arange(1, d + 1)
+        for j, name in enumerate(names):
+            rows.append({"output": col, "parameter": name, "mu_star": mu_star[j],
+                         "mu_star_conf": float(S["mu_star_conf"][j]), "mu": float(S["mu"][j]),
+                         "sigma": float(S["sigma"][j]),
+                         "mu_star_over_std": mu_star[j] / std if std > 0 else 0.0, "rank": int(rank[j])})
+    for n in notes:
+        warnings.warn(n, SensitivityWarning, stacklevel=2)
+    cols = ["output", "parameter", "mu_star", "mu_star_conf", "mu", "sigma", "mu_star_over_std", "rank"]
+    return MorrisResult(names, trajectories, levels, seed, analysis_seed, u, X, Y, pd.DataFrame(rows, columns=cols),
+                        pd.DataFrame(dropped), notes, elapsed)
+
+
+# =============================================================================================
+# Uncertainty statistics
+# =============================================================================================
+def wilson_interval(k: int, n: int, conf_level: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion ``k/n``."""
+    from scipy import stats
+
+    if n == 0:
+        return (math.nan, math.nan)
+    z = float(stats.norm.ppf(0.5 + conf_level / 2))
+    p = k / n
+    den = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / den
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+#: SI unit -> (display unit, factor) for reports
+DISPLAY = {"m": ("mm", 1e3), "N": ("kN", 1e-3), "Pa": ("MPa", 1e-6), "1": ("1", 1.0)}
+
+
+def display_unit(unit: str) -> tuple[str, float]:
+    return DISPLAY.get(unit, (unit, 1.0))
+
+
+def parameter_display(unit: str, name: str) -> tuple[str, float]:
+    if name == "eps0":
+        return "%", 1e2
+    return display_unit(unit)
+
+
+def uncertainty_summary(values: pd.DataFrame, units: dict[str, str], nominal: dict[str, float],
+                        quantiles: Sequence[float]) -> pd.DataFrame:
+    """Per output (display units): valid/missing counts, nominal, mean, std, quantiles, min, max."""
+    rows = []
+    for col in values.columns:
+        y = values[col].to_numpy(dtype=float)
+        ok = np.isfinite(y)
+        unit, f = display_unit(units[col])
+        yv = y[ok] * f
+        row = {"output": col, "unit": unit, "valid": int(ok.sum()), "missing": int((~ok).sum()),
+               "nominal": nominal.get(col, math.nan) * f}
+        if ok.any():
+            row.update({"mean": float(yv.mean()), "std": float(yv.std(ddof=1)) if yv.size > 1 else math.nan})
+            row["cov"] = row["std"] / abs(row["mean"]) if row["mean"] else math.nan
+            for p, q in zip(quantiles, np.quantile(yv, quantiles)):
+                row[f"q{100 * p:g}"] = float(q)
+            row.update({"min": float(yv.min()), "max": float(yv.max())})
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def limit_table(values: pd.DataFrame, limits: Sequence[ResolvedLimit], units: dict[str, str],
+                conf_level: float = 0.95) -> pd.DataFrame:
+    """Probability that each limited output breaks its limit (missing values excluded)."""
+    rows = []
+    for lim in limits:
+        y = values[lim.output].to_numpy(dtype=float)
+        ok = np.isfinite(y)
+        y = y[ok]
+        broken = np.zeros(y.shape, bool)
+        if lim.high is not None:
+            broken |= y > lim.high
+        if lim.low is not None:
+            broken |= y < lim.low
+        k, n = int(broken.sum()), int(ok.sum())
+        lo, hi = wilson_interval(k, n, conf_level)
+        unit, f = display_unit(units[lim.output])
+        rows.append({"output": lim.output, "unit": unit,
+                     "min": math.nan if lim.low is None else lim.low * f,
+                     "max": math.nan if lim.high is None else lim.high * f,
+                     "valid": n, "missing": int((~ok).sum()), "broken": k,
+                     "probability": k / n if n else math.nan, "ci_low": lo, "ci_high": hi})
+    return pd.DataFrame(rows)
+
+
+# =============================================================================================
+# The study runner
+# =============================================================================================
+def _file_part(column: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", column.replace("@", "_at_"))
+
+
+def run(config: Config, context) -> None:
+    """Run the study: sample, evaluate (with a progress bar on stderr), analyse, write the report."""
+    from tqdm import tqdm
+
+    from workbench.damper import make_batch
+    from workbench.reports.writer import ReportWriter
+    from workbench.studies import evaluation as ev
+
+    t_start = time.perf_counter()
+    plan = build_plan(config, context.study_path)
+    m = config.method
+    uq = config.uncertainty
+    state: dict[str, Any] = {}
+    show = context.options.get("progress", True)
+
+    def model_fn(X: pd.DataFrame) -> pd.DataFrame:
+        try:
+            batch = make_batch(plan.base, {c: X[c].to_numpy() for c in X.columns})
+        except InputError as exc:
+            raise StudyFileError(context.study_path, "parameters", list(X.columns),
+                                 f"a combination of sampled values is not a valid design: {exc}") from None
+        band = None
+        if m.name == "sobol" and uq.enabled and uq.band is not None:
+            rows = (sobol_row_kind(len(X), len(plan.names), m.with_second_order) == "A") | \
+                   (sobol_row_kind(len(X), len(plan.names), m.with_second_order) == "B")
+            if uq.band.max_designs is not None:
+                rows &= np.cumsum(rows) <= uq.band.max_designs
+            band = ev.LoopBand(plan.excitations[plan.nominal_excitation], uq.band.bins, rows)
+        state["band"] = band
+        total = ev.work_units(len(batch), plan.outputs)
+        with tqdm(total=total, desc=f"{context.name}: evaluating", unit="design", file=sys.stderr,
+                  disable=not show, dynamic_ncols=True, leave=False) as bar:
+            result = ev.evaluate_outputs(
+                batch, plan.outputs, excitations=plan.excitations, envelopes=plan.envelopes,
+                solver=config.solver, chunk_size=config.chunk_size, progress=bar.update,
+                on_chunk=(lambda name, res, first: band.update(res, first)
+                          if name == plan.nominal_excitation else None) if band is not None else None,
+                pantograph_options=config.pantograph)
+        state["evaluation"] = result
+        return result.values
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SensitivityWarning)
+        if m.name == "sobol":
+            res = run_sobol(plan.names, plan.distributions, model_fn, N=m.base_samples,
+                            second_order=m.with_second_order, seed=config.seed, analysis_seed=m.analysis_seed,
+                            num_resamples=m.bootstrap, conf_level=m.conf_level, convergence=m.with_convergence,
+                            wide_interval=m.wide_interval)
+        else:
+            res = run_morris(plan.names, plan.distributions, model_fn, trajectories=m.trajectories or 20,
+                             levels=m.levels or 4, seed=config.seed, analysis_seed=m.analysis_seed,
+                             num_resamples=m.bootstrap, conf_level=m.conf_level)
+    for w in caught:
+        if not issubclass(w.category, SensitivityWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    for w in res.warnings:
+        warnings.warn(w, SensitivityWarning, stacklevel=2)
+
+    # nominal design: its outputs and its loop (one design: cheap)
+    nominal_eval = ev.evaluate_outputs(plan.base, plan.outputs, excitations=plan.excitations,
+                                       envelopes=plan.envelopes, solver=config.solver,
+                                       pantograph_options=config.pantograph)
+    nominal = {c: float(nominal_eval.values[c].iloc[0]) for c in nominal_eval.values.columns}
+
+    write_report(config, context, plan, res, state, nominal, ReportWriter(context.out_dir),
+                 evaluation_s=res.elapsed_evaluation_s, started=t_start)
+
+
+# =============================================================================================
+# The report
+# =============================================================================================
+def _fmt(x: float, digits: int = 4) -> str:
+    return "" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}g}"
+
+
+def _parameter_table(plan: Plan) -> pd.DataFrame:
+    rows = []
+    for name, spec, dist in zip(plan.names, plan.specs, plan.distributions):
+        unit = _parameter_unit(plan.base, name)
+        du, f = parameter_display(unit, name)
+        lo, hi = dist.support
+        info = plan.base.info.get(name)
+        rows.append({"parameter": name, "unit": du, "nominal": float(plan.base.value(name)[0]) * f,
+                     "distribution": dist.describe(1.0 / f, du), "low": lo * f, "high": hi * f,
+                     "range_provenance": spec.provenance or "study file",
+                     "nominal_provenance": info.provenance if info is not None else "",
+                     "description": info.description if info is not None else ""})
+    return pd.DataFrame(rows)
+
+
+def _output_table(plan: Plan, config: Config) -> pd.DataFrame:
+    rows = []
+    for o in plan.outputs:
+        unit, _ = display_unit(o.unit)
+        exc = ""
+        if o.excitation is not None:
+            e = plan.excitations[o.excitation]
+            exc = f"{o.excitation} ({e.velocity_amplitude:.3g} m/s)"
+        rows.append({"output": o.column, "metric": o.metric, "excitation": exc,
+                     "envelope": o.envelope or "", "unit": unit, "definition": o.kind.description})
+    return pd.DataFrame(rows)
+
+
+def _excitation_table(config: Config, plan: Plan) -> pd.DataFrame:
+    rows = []
+    for name, spec in config.excitations.items():
+        e = plan.excitations[name]
+        rows.append({"excitation": name, "amplitude_mm": spec.amplitude * 1e3, "frequency_Hz": e.frequency,
+                     "velocity_amplitude_m_s": e.velocity_amplitude, "cycles": spec.cycles,
+                     "samples_per_cycle": spec.samples_per_cycle,
+                     "nominal": "yes" if name == plan.nominal_excitation else ""})
+    return pd.DataFrame(rows)
+
+
+def _ranking_table(indices: pd.DataFrame, key: str = "ST") -> pd.DataFrame:
+    cols = {}
+    for out, sub in indices.groupby("output", sort=False):
+        sub = sub.sort_values("rank", kind="stable")
+        conf = f"{key}_conf" if f"{key}_conf" in sub else None
+        cols[out] = [f"{p} ({v:.3f}" + (f" ± {c:.3f})" if conf else ")")
+                     for p, v, c in zip(sub["parameter"], sub[key], sub[conf] if conf else sub[key])]
+    if not cols:
+        return pd.DataFrame()
+    depth = max(len(v) for v in cols.values())
+    frame = pd.DataFrame({"rank": range(1, depth + 1)})
+    for k, v in cols.items():
+        frame[k] = v + [""] * (depth - len(v))
+    return frame
+
+
+def _bar_figure(plt, sub: pd.DataFrame, title: str, conf_level: float):
+    sub = sub.sort_values("ST", ascending=True, kind="stable")
+    y = np.arange(len(sub))
+    fig, ax = plt.subplots(figsize=(6.4, 0.32 * len(sub) + 1.4))
+    ax.barh(y - 0.2, sub["S1"], 0.4, xerr=sub["S1_conf"], label="first order S1", color="#4c72b0", capsize=2)
+    ax.barh(y + 0.2, sub["ST"], 0.4, xerr=sub["ST_conf"], label="total ST", color="#dd8452", capsize=2)
+    ax.set_yticks(y, sub["parameter"])
+    ax.axvline(0, color="k", lw=0.6)
+    ax.set_xlabel(f"Sobol index (bars: {100 * conf_level:g} % bootstrap interval)")
+    ax.set_title(title)
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def _convergence_figure(plt, sub: pd.DataFrame, title: str, top: int = 6):
+    final = sub[sub["N"] == sub["N"].max()].sort_values("ST", ascending=False, kind="stable")
+    keep = list(final["parameter"][:top])
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), sharex=True)
+    for ax, key in zip(axes, ("S1", "ST")):
+        for k, p in enumerate(keep):
+            s = sub[sub["parameter"] == p]
+            ax.errorbar(s["N"] * (1 + 0.03 * (k - len(keep) / 2)), s[key], yerr=s[f"{key}_conf"], marker="o",
+                        ms=3, capsize=2, label=p)
+        ax.set_xscale("log", base=2)
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_xlabel("base samples N (nested prefix of the Sobol' sequence)")
+        ax.set_ylabel(key)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def _histogram_figure(plt, values: pd.DataFrame, units: dict, nominal: dict, limits, bins: int, band_q):
+    cols = list(values.columns)
+    ncol = min(3, len(cols))
+    nrow = math.ceil(len(cols) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.0 * nrow), squeeze=False)
+    for ax, col in zip(axes.flat, cols):
+        unit, f = display_unit(units[col])
+        y = values[col].to_numpy(dtype=float)
+        y = y[np.isfinite(y)] * f
+        if y.size:
+            ax.hist(y, bins=bins, color="#8da0cb", edgecolor="white")
+            for q in np.quantile(y, band_q):
+                ax.axvline(q, color="#555555", ls="--", lw=1)
+        if np.isfinite(nominal.get(col, np.nan)):
+            ax.axvline(nominal[col] * f, color="k", lw=1.5, label="nominal")
+        for lim in limits:
+            if lim.output == col:
+                for v in (lim.low, lim.high):
+                    if v is not None:
+                        ax.axvline(v * f, color="#d62728", lw=1.5, label="limit")
+        ax.set_title(col, fontsize=9)
+        ax.set_xlabel(unit)
+    for ax in list(axes.flat)[len(cols):]:
+        ax.set_visible(False)
+    fig.tight_layout()
+    return fig
+
+
+def _band_figure(plt, band_df: pd.DataFrame, qlo: str, qhi: str, nominal_loop, title: str):
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    colours = {"extension": "#4c72b0", "compression": "#dd8452"}
+    for branch, sub in band_df.groupby("branch", sort=False):
+        x = sub["x_mm"].to_numpy()
+        ax.fill_between(x, sub[f"{qlo}_kN"], sub[f"{qhi}_kN"], color=colours[branch], alpha=0.3,
+                        label=f"{branch}: {qlo[1:]}-{qhi[1:]} % band")
+        ax.plot(x, sub["q50_kN"], color=colours[branch], lw=1.2, label=f"{branch}: median")
+    if nominal_loop is not None:
+        ax.plot(nominal_loop[0] * 1e3, nominal_loop[1] * 1e-3, color="k", lw=0.8, ls="--", label="nominal design")
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_xlabel("displacement x [mm] (extension ->)")
+    ax.set_ylabel("damper force F [kN] (tension > 0)")
+    ax.set_title(title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def _morris_figure(plt, indices: pd.DataFrame):
+    outs = list(dict.fromkeys(indices["output"]))
+    ncol = min(3, len(outs))
+    nrow = math.ceil(len(outs) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.4 * ncol, 3.6 * nrow), squeeze=False)
+    for ax, out in zip(axes.flat, outs):
+        sub = indices[indices["output"] == out]
+        ax.scatter(sub["mu_star_over_std"], sub["sigma"] / max(1e-300, sub["mu_star"].max()) *
+                   sub["mu_star_over_std"].max(), s=12)
+        for _, r in sub.sort_values("rank").head(6).iterrows():
+            ax.annotate(r["parameter"], (r["mu_star_over_std"], r["sigma"] / max(1e-300, sub["mu_star"].max()) *
+                                         sub["mu_star_over_std"].max()), fontsize=7)
+        ax.set_xlabel("mu* / std(output)")
+        ax.set_ylabel("sigma (same scale)")
+        ax.set_title(out, fontsize=9)
+    for ax in list(axes.flat)[len(outs):]:
+        ax.set_visible(False)
+    fig.tight_layout()
+    return fig
+
+
+def write_report(config: Config, context, plan: Plan, res, state: dict, nominal: dict, writer, *,
+                 evaluation_s: float, started: float) -> None:
+    """Tables (CSV + Markdown), figures and report.md/.html of a sensitivity study."""
+    from workbench.damper import simulate
+    from workbench.reports.plotting import pyplot
+    from workbench.studies import evaluation as ev
+
+    plt = pyplot()
+    m = config.method
+    evaluation = state["evaluation"]
+    units = {o.column: o.unit for o in plan.outputs}
+    figs: list[tuple[str, str]] = []
+    md: list[str] = []
+    title = f"Sensitivity study: {context.name}"
+    n_designs = len(res.samples)
+
+    # --- tables common to both methods ---------------------------------------------------------
+    par_md = writer.table("parameters", _parameter_table(plan))
+    out_md = writer.table("outputs", _output_table(plan, config))
+    writer.table("output_catalogue", ev.catalogue_table())
+    exc_md = writer.table("excitations", _excitation_table(config, plan))
+    missing = evaluation.missing()
+    missing = missing.merge(res.dropped.rename(columns={"dropped": "dropped_from_analysis"}), on="output", how="left")
+    miss_md = writer.table("failures", missing)
+    if config.write_samples:
+        writer.table("samples", pd.concat([res.samples, res.outputs], axis=1))
+
+    md.append(f"# {title}\n")
+    if config.description:
+        md.append(config.description.strip() + "\n")
+    if m.name == "sobol":
+        d = len(plan.names)
+        md.append(
+            f"**Method**: Sobol' variance-based sensitivity (SALib {_salib_version()}: `sample.sobol`, "
+            f"`analyze.sobol`), N = {res.N} base samples, {d} parameters, "
+            f"{'first, second and total' if res.second_order else 'first and total'} order indices: "
+            f"{n_designs} designs, each simulated at {len({o.excitation for o in plan.outputs if o.excitation})} "
+            f"excitation(s){' and the pantograph model' if any(o.excitation is None for o in plan.outputs) else ''}. "
+            f"Bootstrap intervals: {m.bootstrap} resamples at {100 * m.conf_level:g} %. Seeds: sampling "
+            f"{res.seed}, analysis {res.analysis_seed}. Evaluation took {evaluation_s:.1f} s.\n")
+    else:
+        md.append(
+            f"**Method**: Morris elementary-effects screening (SALib {_salib_version()}: `sample.morris`, "
+            f"`analyze.morris`), {res.trajectories} trajectories on a {res.levels}-level grid, "
+            f"{len(plan.names)} parameters: {n_designs} designs. Seeds: sampling {res.seed}, analysis "
+            f"{res.analysis_seed}. Evaluation took {evaluation_s:.1f} s.\n")
+
+    md.append("## Parameters\n")
+    md.append("Every parameter is sampled independently of the others from the distribution below "
+              "(display units); the unit-hypercube samples of SALib are mapped through each inverse CDF, "
+              "so the indices are those of the distributed inputs. `low`/`high` are the extreme values "
+              "the sampling can reach. Everything not listed keeps the nominal value of the base design "
+              f"(`{config.design}`"
+              + (f", with {', '.join(f'{k} = {v:g}' for k, v in config.fixed.items())} fixed" if config.fixed else "")
+              + ").\n")
+    md.append(par_md)
+    md.append("## Outputs\n")
+    md.append("Outputs in SI inside the code, shown here in display units; the whole catalogue of outputs a "
+              "study can ask for is in `output_catalogue.md`.\n")
+    md.append(out_md)
+
+    # --- method-specific results ------------------------------------------------------------------
+    if m.name == "sobol":
+        idx = res.indices.copy()
+        writer.table("sobol_indices", idx)
+        rank_md = writer.table("ranking", _ranking_table(idx, "ST"))
+        md.append("## Sobol' indices\n")
+        md.append("`S1` is the share of an output's variance caused by a parameter alone, `ST` the share it "
+                  "takes part in (alone or through interactions); `ST - S1` measures interactions and "
+                  "`ST` ~ 0 means the parameter can be fixed at any value within its range without changing "
+                  "the output. Intervals are bootstrap estimates of the estimator noise "
+                  f"({100 * m.conf_level:g} %). Full table: `sobol_indices.csv`. Ranking by `ST` "
+                  "(`parameter (ST ± half-width)`):\n")
+        md.append(rank_md)
+        if res.second is not None:
+            writer.table("sobol_second_order", res.second)
+            top = res.second.reindex(res.second["S2"].abs().sort_values(ascending=False).index).head(10)
+            md.append("Second-order indices `S2` (the ten largest; all in `sobol_second_order.csv`):\n")
+            md.append(writer.table("sobol_second_order_top", top))
+        for out in dict.fromkeys(idx["output"]):
+            sub = idx[idx["output"] == out]
+            name = f"sobol_{_file_part(out)}"
+            writer.figure(name, _bar_figure(plt, sub, out, m.conf_level))
+            figs.append((name, out))
+        md.append("\n".join(f"![{t}]({n}.png)" for n, t in figs) + "\n")
+        if res.convergence is not None and len(res.convergence):
+            writer.table("sobol_convergence", res.convergence)
+            md.append("## Convergence of the indices\n")
+            md.append("The indices recomputed on the first 2^k base samples (Sobol' sequences are nested, so "
+                      "these prefixes are balanced designs in their own right: no extra evaluations). The "
+                      "estimates should settle and their intervals shrink roughly as 1/sqrt(N); an index "
+                      "that still moves or an interval that is still wide asks for a larger N. Table: "
+                      "`sobol_convergence.csv`.\n")
+            for out in dict.fromkeys(res.convergence["output"]):
+                name = f"convergence_{_file_part(out)}"
+                writer.figure(name, _convergence_figure(plt, res.convergence[res.convergence["output"] == out],
+                                                        f"{out}: indices as N doubles"))
+                md.append(f"![convergence {out}]({name}.png)\n")
+    else:
+        writer.table("morris_indices", res.indices)
+        rank_md = writer.table("ranking", _ranking_table(res.indices.assign(
+            mu_star_over_std=res.indices["mu_star_over_std"]), "mu_star_over_std"))
+        writer.figure("morris", _morris_figure(plt, res.indices))
+        md.append("## Morris screening\n")
+        md.append("`mu*` is the mean absolute elementary effect (the change of the output for a step across "
+                  "the parameter's range, in the output's unit; shown divided by the output's standard "
+                  "deviation), `sigma` the spread of the effects: a large `sigma` against `mu*` signals "
+                  "non-linearity or interactions. Parameters with a small `mu*` can be left out of a Sobol' "
+                  "study. The grid levels are the centres of equiprobable cells of each distribution. "
+                  "Ranking by `mu*/std` (full table: `morris_indices.csv`):\n")
+        md.append(rank_md)
+        md.append("![Morris mu* and sigma](morris.png)\n")
+
+    # --- uncertainty ---------------------------------------------------------------------------
+    uq = config.uncertainty
+    if m.name == "sobol" and uq.enabled:
+        rows = res.independent_rows()
+        values = res.outputs[rows].reset_index(drop=True)
+        summ = uncertainty_summary(values, units, nominal, uq.quantiles)
+        md.append("## Uncertainty propagation\n")
+        md.append(f"From the {int(rows.sum())} independent rows (the `A` and `B` matrices) of the same Sobol' "
+                  "design: each is a draw from the joint input distribution (a scrambled quasi-random one, "
+                  "so the statistics converge faster than for plain Monte Carlo). Missing values are "
+                  "excluded and counted. Display units.\n")
+        md.append(writer.table("uncertainty", summ))
+        band_q = (uq.band.quantiles if uq.band is not None else (0.05, 0.95))
+        writer.figure("histograms", _histogram_figure(plt, values, units, nominal, plan.limits,
+                                                        uq.histogram_bins, band_q))
+        md.append(f"![output histograms](histograms.png)\n\nHistograms: dashed lines at the "
+                  f"{100 * band_q[0]:g} and {100 * band_q[1]:g} % quantiles, black the nominal design, red the "
+                  "limits.\n")
+        if plan.limits:
+            lt = limit_table(values, plan.limits, units, m.conf_level)
+            md.append("### Probability of breaking a limit\n")
+            md.append(f"Share of the samples outside the limits, with a {100 * m.conf_level:g} % Wilson "
+                      "interval (binomial; conservative for quasi-random samples).\n")
+            md.append(writer.table("limits", lt))
+        band = state.get("band")
+        if band is not None and band.designs:
+            qlo, qhi = (f"q{100 * uq.band.quantiles[0]:g}", f"q{100 * uq.band.quantiles[1]:g}")
+            qs = (uq.band.quantiles[0], 0.5, uq.band.quantiles[1])
+            bq = band.quantiles(qs)
+            exc = plan.excitations[plan.nominal_excitation]
+            nom_res = simulate(plan.base, exc, config.solver)
+            nom_band = ev.LoopBand(exc, uq.band.bins)
+            nom_band.update(nom_res)
+            nom_q = nom_band.quantiles([0.5])
+            table = pd.DataFrame({"branch": bq["branch"], "x_mm": bq["x_m"] * 1e3})
+            for c in [c for c in bq.columns if c.startswith("q")]:
+                table[f"{c}_kN"] = bq[c] * 1e-3
+            table["nominal_kN"] = nom_q["q50"] * 1e-3
+            writer.table("fx_band", table)
+            last = exc.last_cycle()
+            writer.figure("fx_band", _band_figure(plt, table, qlo, qhi, (exc.x[last], nom_res.force[0, last]),
+                                                  f"F-x loops at {plan.nominal_excitation} "
+                                                  f"({exc.velocity_amplitude:.3g} m/s): {band.designs} samples"))
+            md.append("### Band of F-x loops\n")
+            md.append(f"The loops of {band.designs} sampled designs at the nominal excitation "
+                      f"`{plan.nominal_excitation}`, each averaged in {uq.band.bins} displacement bins per branch; "
+                      f"per bin the {qs[0] * 100:g}, 50 and {qs[2] * 100:g} % quantiles across the designs "
+                      f"({band.failed} failed designs excluded). Only these bin averages are kept, never the "
+                      "time histories, so memory stays bounded. Table: `fx_band.csv`.\n")
+            md.append("![F-x band](fx_band.png)\n")
+    elif m.name == "morris":
+        md.append("## Uncertainty propagation\n")
+        md.append("Not computed: Morris trajectories sample a grid, not the input distributions. Run the study "
+                  "with `method: {name: sobol}` for quantiles, the F-x band and limit probabilities.\n")
+
+    # --- failures, assumptions, warnings -------------------------------------------------------
+    md.append("## Numerical failures\n")
+    md.append("A design whose solve did not converge gives no value (NaN), and some metrics are undefined for "
+              "some loops. SALib's estimators need complete samples, so for each output the base samples "
+              "(Sobol': the whole block A, AB_j, [BA_j], B of one base sample; Morris: the whole trajectory) "
+              "holding a missing value are dropped from that output's analysis; the estimators stay "
+              "consistent with a smaller N. Nothing is imputed. The uncertainty statistics exclude missing "
+              "values and count them.\n")
+    md.append(miss_md)
+    md.append("## Assumptions\n")
+    design_desc = "the J6H36-02-00 reference set (the paper's Table 2 and the design note's assumed values)" \
+        if config.design == "reference" else f"the parameter file `{config.design}`"
+    shield = plan.base.shielding
+    md.append(
+        f"- Model: {design_desc}; flow network `{plan.base.flow_network}`, shielding law `{shield}`"
+        + (" (partial coverage: a hole's open area shrinks continuously as the guide seat covers it; the "
+           "paper's step law would make the outputs jump at the sample spacing and quantise the effect of "
+           "hole-position tolerances)" if shield == "partial" else " (the paper's step law: outputs that depend "
+           "on hole positions change in steps of the sample spacing)") + ".\n"
+        f"- Solver: `{config.solver}`"
+        + (" (compressible oil, implicit BDF2: shows the paper's dynamic hysteresis)" if config.solver == "dynamic"
+           else " (incompressible: no dynamic hysteresis)") + ".\n"
+        "- Excitations (outputs use the last cycle):\n\n" + exc_md + "\n"
+        "- Parameters are independent; `d1` sets all inlet holes of a design to one diameter (one drill), "
+        "the shims `h1`..`h5` vary independently. Parameter ranges and their provenance are in the parameter "
+        "table above; nominal values keep their provenance from the parameter file.\n"
+        "- Displacement metrics (`cushion_onset`, `cushion_peak_position`) are resolved to the sample spacing of "
+        "the excitation (2 pi a / samples_per_cycle at mid-stroke).\n")
+    if plan.outputs and any(o.excitation is None for o in plan.outputs):
+        md.append(f"- Pantograph outputs from `workbench.pantograph.lowering_metrics` with options "
+                  f"{dict(config.pantograph) or '(defaults)'}.\n")
+    md.append("\n## Warnings\n")
+    if res.warnings:
+        md.append("\n".join(f"- {w}" for w in res.warnings) + "\n")
+    else:
+        md.append("None: every output had complete samples, intervals below "
+                  f"{m.wide_interval:g} and no index negative beyond its interval.\n")
+    total = time.perf_counter() - started
+    md.append(f"\n---\nRun time {total:.1f} s (evaluation {evaluation_s:.1f} s), {n_designs} designs.\n")
+    writer.report("\n".join(md), title=title)
+
+
+def _salib_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("SALib")
+    except PackageNotFoundError:  # pragma: no cover
+        return "(version unknown)"
