@@ -27,3 +27,17 @@ def test_characteristic_study_writes_its_report(tmp_path):
     fv = pd.read_csv(out / "fv_characteristic.csv")
     assert fv["peak_extension_force_kN"].is_monotonic_increasing
     assert "dynamic hysteresis" in (out / "report.md").read_text()
+
+
+def test_same_study_gives_byte_identical_tables(tmp_path):
+    text = (ROOT / "studies" / "j6h36_characteristic.yaml").read_text()
+    text = text.replace("samples_per_cycle: 2000", "samples_per_cycle: 300").replace(
+        "[0.02, 0.05, 0.1, 0.15, 0.2, 0.3]", "[0.1]").replace("compare_readings: true", "compare_readings: false")
+    study = tmp_path / "c.yaml"
+    study.write_text(text)
+    a = run_study(study, tmp_path / "a")
+    b = run_study(study, tmp_path / "b")
+    csvs = sorted(p.name for p in a.glob("*.csv"))
+    assert csvs and csvs == sorted(p.name for p in b.glob("*.csv"))
+    for name in csvs:
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name

@@ -27,7 +27,7 @@ KINDS = {
 
 
 def study_module(kind: str, path: Path):
-    if kind not in KINDS:
+    if not isinstance(kind, str) or kind not in KINDS:
         raise StudyFileError(path, "kind", kind, unknown_name_message("study kind", str(kind), KINDS))
     try:
         return importlib.import_module(KINDS[kind])

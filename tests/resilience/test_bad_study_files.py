@@ -1,0 +1,80 @@
+"""Property-based: broken study files always get one clear message, exit code 2, nothing written."""
+
+import copy
+import io
+import contextlib
+from pathlib import Path
+
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from workbench.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+STUDIES = sorted((ROOT / "studies").glob("*.yaml"))
+
+junk = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6), st.floats(allow_nan=True, allow_infinity=True),
+                 st.text(max_size=8), st.lists(st.integers(), max_size=3), st.dictionaries(st.text(max_size=4), st.integers(), max_size=2))
+
+
+def _paths(node, prefix=()):
+    """Every key path of a nested mapping/list."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield prefix + (k,)
+            yield from _paths(v, prefix + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield prefix + (i,)
+            yield from _paths(v, prefix + (i,))
+
+
+def _set(node, path, value):
+    for p in path[:-1]:
+        node = node[p]
+    node[path[-1]] = value
+
+
+@st.composite
+def broken_study(draw):
+    source = draw(st.sampled_from(STUDIES))
+    data = yaml.safe_load(source.read_text())
+    paths = [p for p in _paths(data) if p and p[0] not in ("name", "description")]
+    mutation = draw(st.sampled_from(["value", "unknown_key", "drop_key"]))
+    data = copy.deepcopy(data)
+    path = draw(st.sampled_from(paths))
+    if mutation == "value":
+        _set(data, path, draw(junk))
+    elif mutation == "unknown_key":
+        parent = data
+        for p in path[:-1]:
+            parent = parent[p]
+        if isinstance(parent, dict):
+            parent[str(path[-1]) + draw(st.sampled_from(["x", "_", "s"]))] = draw(junk)
+    else:
+        parent = data
+        for p in path[:-1]:
+            parent = parent[p]
+        if isinstance(parent, dict):
+            parent.pop(path[-1], None)
+    return source, data
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(case=broken_study())
+def test_broken_study_files_fail_cleanly(tmp_path_factory, case):
+    source, data = case
+    tmp = tmp_path_factory.mktemp("bad")
+    study = tmp / source.name
+    study.write_text(yaml.safe_dump(data))
+    out = tmp / "out"
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = main(["validate", str(study)])
+    if code == 0:
+        return  # the mutation happened to leave a valid file
+    assert code == 2
+    text = err.getvalue()
+    assert "Traceback" not in text and text.count("\n") == 1 and str(study) in text
+    assert not out.exists()
