@@ -1,0 +1,578 @@
+"""Time integration of a pantograph passage: implicit Newmark, one factorisation, penalty contact.
+
+Equations
+---------
+Catenary (dynamic displacements ``u`` from the designed static state, free DOFs)::
+
+    M u'' + C u' + K u = b(x(t)) F + D tau                                  (1)
+
+with ``C = alpha M + beta K`` (Rayleigh), ``b(x)`` the Hermite interpolation vector of the contact
+wire at the contact point ``x(t) = x0 + v t``, ``F`` the contact force and ``tau`` the slack
+corrections of the droppers (below). Pantograph (each variant, see
+:mod:`workbench.catenary.pantograph`)::
+
+    M_p y'' + C_p y' + K_p y = f_uplift - e_1 F - e_n f_d(y_n')              (2)
+
+Contact: one-sided penalty [1, section 3], ``F = k_c max(0, y_1 - z_s(x) - b(x).u)`` with ``z_s`` the
+static contact-wire height (relative to the design height) and ``k_c`` = 50 kN/m by default, the
+value of the 2015 benchmark and common practice [2]. Loss of contact (``F = 0``) is a result.
+
+Droppers go slack in compression: the linear dropper springs are in ``K``; when a dropper's
+linear tension ``T0 + k (u_m - u_c)`` would be negative, a correction tension ``tau`` equal to its
+opposite is applied to its two ends (``D`` column: +1 at the contact-wire DOF, −1 at the messenger
+DOF), so that the dropper carries nothing.
+
+Integration: Newmark average acceleration (gamma = 1/2, beta = 1/4; unconditionally stable, no
+numerical damping) [3, ch. 9]. The effective matrix ``K + 4/dt^2 M + 2/dt C`` is factorised
+**once** (banded Cholesky, or :func:`scipy.sparse.linalg.splu`). Every step solves two right-hand sides — the
+predictor ``u*`` (contact and slack forces zero) and ``phi = K_eff^-1 b(x_{n+1})`` — so that the
+contact-point displacement is ``w = b.u* + g F + ...`` with the compliance ``g = b.phi``. The
+droppers' compliances ``G = K_eff^-1 D``, ``H = D^T G`` are computed once. Each step then solves the
+few contact and slack unknowns exactly (a piecewise-linear problem: active set on contact and
+slack droppers; a fixed-point iteration on a nonlinear lower-frame damper), and updates
+``u = u* + phi F + G tau``. Pantograph variants are the columns of the right-hand side: any
+number of designs run against the same catenary in one pass, sharing the factorisation and the
+``phi`` solve.
+
+References
+----------
+.. [1] EN 50318:2002, *Validation of simulation of the dynamic interaction between pantograph
+   and overhead contact line*.
+.. [2] Bruni S. et al., "The results of the pantograph–catenary interaction benchmark", Vehicle
+   System Dynamics 53(3) (2015) 412–435.
+.. [3] Hughes T. J. R., *The Finite Element Method: Linear Static and Dynamic Finite Element
+   Analysis*, Dover 2000.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.linalg.lapack import dpbtrs as _dpbtrs
+
+from workbench.catenary.model import Catenary
+from workbench.catenary.pantograph import LumpedPantograph
+from workbench.catenary.postprocess import central_span_window, lowpass_filter
+from workbench.errors import InputError
+
+__all__ = [
+    "DEFAULT_CONTACT_STIFFNESS_N_PER_M",
+    "DEFAULT_TIME_STEP_S",
+    "Factorisation",
+    "NewmarkSolver",
+    "PassageResult",
+    "simulate_passage",
+    "free_vibration",
+]
+
+#: Penalty contact stiffness [N/m] (2015 benchmark value; standard practice).
+DEFAULT_CONTACT_STIFFNESS_N_PER_M = 50e3
+#: Default time step [s]; see the convergence test in tests/catenary/test_convergence.py.
+DEFAULT_TIME_STEP_S = 1e-3
+#: Offset added to every solution (see :class:`Factorisation`) [m]; far below any physical value.
+_OFFSET = 1e-100
+
+
+class Factorisation:
+    """A symmetric positive definite sparse matrix factorised once, solved many times.
+
+    Parameters
+    ----------
+    matrix : scipy.sparse matrix
+        Symmetric positive definite ``(n, n)``.
+    method : {"banded", "splu"}
+        ``"banded"``: LAPACK banded Cholesky (``dpbtrf``/``dpbtrs``), used by default because the
+        catenary's DOFs are numbered node by node so the bandwidth is 5 and a banded solve costs
+        about a quarter of a SuperLU solve; ``"splu"``: :func:`scipy.sparse.linalg.splu` (any
+        sparsity pattern).
+
+    Notes
+    -----
+    The response to a point force decays very fast along the line, through the *subnormal*
+    floating-point range, where every arithmetic operation is some 50 times slower. Each solve
+    therefore solves for ``x + c`` with the constant ``c = 1e-100`` (``A (x + c) = b + A c``) and
+    subtracts ``c``: the far field becomes exact zeros or ~1e-116 instead of subnormals, and the
+    physical values (> 1e-20) are untouched.
+    """
+
+    def __init__(self, matrix, method: str = "banded"):
+        from scipy.linalg import cholesky_banded
+
+        A = sp.csc_matrix(matrix)
+        n = A.shape[0]
+        self.method = method
+        t0 = time.perf_counter()
+        if method == "banded":
+            coo = sp.triu(A).tocoo()
+            kd = int(np.max(coo.col - coo.row)) if coo.nnz else 0
+            ab = np.zeros((kd + 1, n))
+            ab[kd + coo.row - coo.col, coo.col] = coo.data
+            self._cb = np.asfortranarray(cholesky_banded(ab, lower=False, check_finite=False))
+            self.bandwidth = kd
+        elif method == "splu":
+            self._lu = spla.splu(A, permc_spec="MMD_AT_PLUS_A")
+        else:
+            raise InputError(f"unknown factorisation method {method!r}; valid: 'banded', 'splu'")
+        self.factorisation_time_s = time.perf_counter() - t0
+        self._offset = np.full(n, _OFFSET)
+        self._A_offset = A @ self._offset
+
+    def solve(self, B: np.ndarray) -> np.ndarray:
+        """``A^-1 B`` for ``B`` of shape ``(n,)`` or ``(n, k)``."""
+        B = np.asarray(B, dtype=float)
+        if B.ndim == 1:
+            return self.solve(B[:, None])[:, 0]
+        rhs = np.asfortranarray(B + self._A_offset[:, None])
+        if self.method == "banded":
+            x, info = _dpbtrs(self._cb, rhs, lower=0, overwrite_b=1)
+            if info != 0:
+                raise RuntimeError(f"LAPACK dpbtrs failed (info={info})")
+        else:
+            x = self._lu.solve(rhs)
+        x -= self._offset[:, None]
+        return x
+
+
+class NewmarkSolver:
+    """The factorised Newmark effective matrix of a catenary for one time step.
+
+    Parameters
+    ----------
+    catenary : Catenary
+    time_step_s : float
+        Time step ``dt`` [s].
+    damping : bool, optional
+        Include the catenary's Rayleigh damping (default True).
+    method : {"banded", "splu"}, optional
+        Factorisation (see :class:`Factorisation`).
+
+    Attributes
+    ----------
+    lu : Factorisation
+        Factorisation of ``K + 4/dt^2 M + 2/dt C``.
+    factorisation_time_s : float
+        Wall time of the factorisation [s].
+    """
+
+    def __init__(self, catenary: Catenary, time_step_s: float, *, damping: bool = True, method: str = "banded"):
+        if not time_step_s > 0:
+            raise InputError(f"`time_step_s` must be > 0, got {time_step_s!r}")
+        self.catenary = catenary
+        self.dt = float(time_step_s)
+        self.a0 = 4.0 / self.dt**2
+        self.a1 = 2.0 / self.dt
+        self.a2 = 4.0 / self.dt
+        self.C = catenary.C if damping else sp.csc_matrix(catenary.K.shape)
+        K_eff = (catenary.K + self.a0 * catenary.M + self.a1 * self.C).tocsc()
+        self.lu = Factorisation(K_eff, method)
+        self.factorisation_time_s = self.lu.factorisation_time_s
+        self._dropper = None
+
+    def dropper_compliance(self):
+        """``G = K_eff^-1 D`` (n_dof, n_droppers) and ``H = D^T G`` (computed once, cached)."""
+        if self._dropper is None:
+            c = self.catenary
+            nd = c.dropper_contact_dofs.size
+            D = np.zeros((c.n_dof, nd))
+            D[c.dropper_contact_dofs, np.arange(nd)] = 1.0
+            D[c.dropper_messenger_dofs, np.arange(nd)] = -1.0
+            G = self.lu.solve(D)
+            H = G[c.dropper_contact_dofs] - G[c.dropper_messenger_dofs]
+            self._dropper = (np.ascontiguousarray(G), 0.5 * (H + H.T))
+        return self._dropper
+
+
+def get_solver(catenary: Catenary, time_step_s: float, method: str = "banded") -> NewmarkSolver:
+    """The (cached) solver of a catenary for a time step: one factorisation per (catenary, dt)."""
+    cache = catenary.__dict__.setdefault("_solvers", {})
+    key = (float(time_step_s), method)
+    if key not in cache:
+        cache[key] = NewmarkSolver(catenary, key[0], method=method)
+    return cache[key]
+
+
+@dataclass
+class PassageResult:
+    """A pantograph passage along a catenary (arrays have a trailing variant axis).
+
+    Attributes
+    ----------
+    time_s : numpy.ndarray, (nt,)
+        Time from the start [s].
+    position_m : numpy.ndarray, (nt,)
+        Contact-point abscissa [m].
+    contact_force_N, contact_force_filtered_N : numpy.ndarray, (nt, V)
+        Contact force, raw and low-pass filtered [N].
+    head_displacement_m : numpy.ndarray, (nt, V)
+        Head height relative to the designed contact-wire height [m].
+    contact_wire_uplift_m : numpy.ndarray, (nt, V)
+        Dynamic uplift of the contact wire at the contact point [m].
+    support_positions_m : numpy.ndarray, (ns,)
+        Support abscissae, anchors included [m].
+    support_uplift_m : numpy.ndarray, (nt, ns, V)
+        Dynamic uplift of the contact wire at each support [m] (zero at the anchors).
+    slack_droppers : numpy.ndarray, (nt, V)
+        Number of slack droppers.
+    analysis_window_m : (float, float)
+        Central spans assessed by :func:`~workbench.catenary.postprocess.contact_statistics`.
+    """
+
+    time_s: np.ndarray
+    position_m: np.ndarray
+    contact_force_N: np.ndarray
+    contact_force_filtered_N: np.ndarray
+    head_displacement_m: np.ndarray
+    contact_wire_uplift_m: np.ndarray
+    support_positions_m: np.ndarray
+    support_uplift_m: np.ndarray
+    slack_droppers: np.ndarray
+    analysis_window_m: tuple
+    speed_kmh: float
+    time_step_s: float
+    element_size_m: float
+    contact_stiffness_N_per_m: float
+    variant_names: tuple
+    catenary_name: str
+    filter: dict = field(default_factory=dict)
+    wall_time_s: float = float("nan")
+    factorisation_time_s: float = float("nan")
+
+    @property
+    def n_variants(self) -> int:
+        return self.contact_force_N.shape[1]
+
+    @property
+    def simulated_time_s(self) -> float:
+        return float(self.time_s[-1] - self.time_s[0])
+
+
+def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z0: float, kc: float):
+    """Static equilibrium of catenary + pantograph with the head at ``x0`` (linear droppers)."""
+    if catenary._static_lu is None:
+        catenary._static_lu = spla.splu(catenary.K)
+    dofs, N = catenary.contact_interpolation([x0])
+    b = np.zeros(catenary.n_dof)
+    np.add.at(b, dofs[0], N[0])
+    phi_s = catenary._static_lu.solve(b)
+    g_s = float(N[0] @ phi_s[dofs[0]])
+    _, _, Kp = pantograph.matrices()
+    V, n = pantograph.masses_kg.shape
+    A = np.zeros((V, n + 1, n + 1))
+    A[:, :n, :n] = Kp
+    A[:, 0, n] = 1.0
+    A[:, n, 0] = -kc
+    A[:, n, n] = 1.0 + kc * g_s
+    rhs = np.zeros((V, n + 1))
+    rhs[:, :n] = pantograph.uplift_forces_N
+    rhs[:, n] = -kc * z0
+    sol = np.linalg.solve(A, rhs[..., None])[..., 0]
+    y, F = sol[:, :n], sol[:, n]
+    free = F < 0
+    if np.any(free):
+        if np.any(np.abs(np.linalg.det(Kp[free])) < 1e-300):
+            raise InputError("a pantograph with no ground stiffness and no contact has no static position")
+        y[free] = np.linalg.solve(Kp[free], pantograph.uplift_forces_N[free][..., None])[..., 0]
+        F[free] = 0.0
+    return y, F, phi_s
+
+
+def _slack_step(dstar, q, delta0, cp, kc, T0, kd, H, contact, active, max_iter=30):
+    """Contact force and dropper slack corrections of one variant at one step (active set).
+
+    Unknowns ``F`` and ``tau_A``; equations (see module docstring)::
+
+        cp F + kc q_A . tau_A = kc delta0                                 (if in contact)
+        tau_j - k_j (H_AA tau_A)_j - k_j q_j F = -T0_j + k_j dstar_j       (j slack)
+
+    Returns ``F``, ``tau`` (full length, zero where taut), ``active`` (indices), ``converged``.
+    """
+    for _ in range(max_iter):
+        na = active.size
+        kA = kd[active]
+        if contact:
+            Amat = np.empty((na + 1, na + 1))
+            Amat[0, 0] = cp
+            Amat[0, 1:] = kc * q[active]
+            Amat[1:, 0] = -kA * q[active]
+            Amat[1:, 1:] = np.eye(na) - kA[:, None] * H[np.ix_(active, active)]
+            rhs = np.concatenate([[kc * delta0], -T0[active] + kA * dstar[active]])
+            sol = np.linalg.solve(Amat, rhs)
+            F, tauA = sol[0], sol[1:]
+        else:
+            F = 0.0
+            if na:
+                tauA = np.linalg.solve(np.eye(na) - kA[:, None] * H[np.ix_(active, active)], -T0[active] + kA * dstar[active])
+            else:
+                tauA = np.zeros(0)
+        T_lin = T0 - kd * (dstar + q * F + H[:, active] @ tauA)
+        new_active = np.flatnonzero(T_lin < 0.0)
+        if contact:
+            new_contact = F > 0.0
+        else:
+            new_contact = (delta0 - q[active] @ tauA) > 0.0
+        if new_contact == contact and np.array_equal(new_active, active):
+            tau = np.zeros(T0.size)
+            tau[active] = tauA
+            return max(F, 0.0), tau, active, True
+        contact, active = new_contact, new_active
+    tau = np.zeros(T0.size)
+    tau[active] = tauA
+    return max(F, 0.0), tau, active, False
+
+
+def simulate_passage(
+    catenary: Catenary,
+    pantograph: LumpedPantograph,
+    speed_kmh: float,
+    *,
+    time_step_s: float = DEFAULT_TIME_STEP_S,
+    contact_stiffness_N_per_m: float = DEFAULT_CONTACT_STIFFNESS_N_PER_M,
+    start_m: float = 0.0,
+    end_m: float | None = None,
+    dropper_slack: bool | None = None,
+    central_spans: int = 2,
+    filter_cutoff_Hz: float = 20.0,
+    filter_order: int = 4,
+    damper_tolerance_N: float = 1e-6,
+    max_damper_iterations: int = 50,
+    factorisation: str = "banded",
+) -> PassageResult:
+    """Run pantograph variants along a catenary at constant speed.
+
+    Parameters
+    ----------
+    catenary : Catenary
+        The line (its factorisation for ``time_step_s`` is cached on it and shared).
+    pantograph : LumpedPantograph
+        One design or a batch (all run side by side, each against its own copy of the line).
+    speed_kmh : float
+        Train speed [km/h]; a warning is given above 70 % of the contact wire's wave speed
+        (EN 50119 limit).
+    time_step_s : float, optional
+        Time step [s] (default 1 ms).
+    contact_stiffness_N_per_m : float, optional
+        Penalty stiffness ``k_c`` [N/m] (default 50 kN/m).
+    start_m, end_m : float, optional
+        Contact-point abscissae at the start and end of the run [m] (default: the whole line).
+        The run starts from the static equilibrium with the head at ``start_m``.
+    dropper_slack : bool, optional
+        Droppers slack in compression (default: the catenary parameters' ``dropper_slack``).
+    central_spans : int, optional
+        Number of central spans assessed (default 2).
+    filter_cutoff_Hz, filter_order : float, int, optional
+        Low-pass filter of the contact force (default 20 Hz, order 4, zero phase).
+    damper_tolerance_N, max_damper_iterations : float, int, optional
+        Fixed-point iteration on a nonlinear lower-frame damper.
+    factorisation : {"banded", "splu"}, optional
+        How the effective matrix is factorised (once); see :class:`Factorisation`.
+
+    Returns
+    -------
+    PassageResult
+    """
+    t_wall = time.perf_counter()
+    if not speed_kmh > 0:
+        raise InputError(f"`speed_kmh` must be > 0, got {speed_kmh!r}")
+    if not contact_stiffness_N_per_m > 0:
+        raise InputError(f"`contact_stiffness_N_per_m` must be > 0, got {contact_stiffness_N_per_m!r}")
+    p = catenary.parameters
+    v = speed_kmh / 3.6
+    wave = p.contact_wire.wave_speed_m_per_s
+    if v > 0.7 * wave:
+        warnings.warn(
+            f"speed {speed_kmh} km/h is above 70 % of the contact wire's wave speed ({3.6 * wave:.0f} km/h): "
+            "outside the EN 50119 limit, expect a poor contact",
+            stacklevel=2,
+        )
+    end_m = catenary.length_m if end_m is None else float(end_m)
+    if not (0.0 <= start_m < end_m <= catenary.length_m + 1e-9):
+        raise InputError(f"need 0 <= start_m < end_m <= {catenary.length_m} m, got ({start_m=}, {end_m=})")
+    slack = p.dropper_slack if dropper_slack is None else bool(dropper_slack)
+    solver = get_solver(catenary, time_step_s, factorisation)
+    dt, a0, a1, a2 = solver.dt, solver.a0, solver.a1, solver.a2
+    kc = float(contact_stiffness_N_per_m)
+
+    nt = int(np.floor((end_m - start_m) / (v * dt) + 1e-9)) + 1
+    t = dt * np.arange(nt)
+    x = np.minimum(start_m + v * t, catenary.length_m)
+    dofs_all, N_all = catenary.contact_interpolation(x)
+    zs_all = catenary.contact_wire_static_height(x) - p.contact_wire_height_m
+
+    # pantograph matrices and its Newmark effective inverse
+    V, n = pantograph.masses_kg.shape
+    Mp, Cp, Kp = pantograph.matrices()
+    Pinv = np.linalg.inv(Kp + a0 * Mp + a1 * Cp)
+    psi = Pinv[:, :, 0].copy()  # displacement per unit contact force on the head: y = y* - psi F
+    psi1 = psi[:, 0]
+    f_up = pantograph.uplift_forces_N
+    damper = pantograph.lower_frame_damping_force
+
+    # initial static state
+    y, F, phi_s = _static_start(catenary, pantograph, float(x[0]), float(zs_all[0]), kc)
+    ndof = catenary.n_dof
+    u = np.asfortranarray(phi_s[:, None] * F[None, :])
+    vel = np.zeros((ndof, V), order="F")
+    acc = np.zeros((ndof, V), order="F")
+    yd = np.zeros((V, n))
+    ydd = np.zeros((V, n))
+    f_nl = np.zeros(V) if damper is None else np.asarray(damper(np.zeros(V)), dtype=float).reshape(V)
+    if damper is not None and np.any(np.abs(f_nl) > 1e-9):
+        warnings.warn("lower_frame_damping_force(0) is not zero: the static start ignores it", stacklevel=2)
+        f_nl = np.zeros(V)
+
+    # slack droppers
+    dc, dm = catenary.dropper_contact_dofs, catenary.dropper_messenger_dofs
+    T0 = catenary.static.dropper_tension_N
+    kd = catenary.dropper_stiffness_N_per_m
+    if slack:
+        G, H = solver.dropper_compliance()
+
+    # records
+    sup_dofs = catenary.support_contact_dofs
+    sup_mask = sup_dofs >= 0
+    sup_idx = np.where(sup_mask, sup_dofs, 0)
+    rec_F = np.empty((nt, V))
+    rec_y = np.empty((nt, V))
+    rec_w = np.empty((nt, V))
+    rec_sup = np.empty((nt, sup_dofs.size, V))
+    rec_slack = np.zeros((nt, V), dtype=np.int32)
+    rec_F[0] = F
+    rec_y[0] = y[:, 0]
+    rec_w[0] = N_all[0] @ u[dofs_all[0]]
+    rec_sup[0] = u[sup_idx] * sup_mask[:, None]
+
+    M, C, lu = catenary.M, solver.C, solver.lu
+    R = np.zeros((ndof, V + 1), order="F")
+    e_last = np.zeros(n)
+    e_last[-1] = 1.0
+    n_unconverged = 0
+    for k in range(nt - 1):
+        d = dofs_all[k + 1]
+        Nk = N_all[k + 1]
+        R[:, :V] = M @ (a0 * u + a2 * vel + acc) + C @ (a1 * u + vel)
+        R[:, V] = 0.0
+        np.add.at(R[:, V], d, Nk)
+        S = lu.solve(R)
+        us = S[:, :V]
+        phi = S[:, V]
+        g = float(Nk @ phi[d])
+        ws = Nk @ us[d]
+        rp = np.einsum("vij,vj->vi", Mp, a0 * y + a2 * yd + ydd) + np.einsum("vij,vj->vi", Cp, a1 * y + yd) + f_up
+        cp = 1.0 + kc * (psi1 + g)
+        if slack:
+            dstar = us[dc] - us[dm]  # (nd, V): D^T u*
+            q = phi[dc] - phi[dm]  # (nd,):   D^T phi
+        tau_cols = None
+        for _it in range(max_damper_iterations if damper is not None else 1):
+            ys = np.einsum("vij,vj->vi", Pinv, rp - f_nl[:, None] * e_last)
+            delta0 = ys[:, 0] - zs_all[k + 1] - ws
+            F = kc * np.maximum(delta0, 0.0) / cp
+            if slack:
+                T_lin = T0[:, None] - kd[:, None] * (dstar + q[:, None] * F[None, :])
+                needs = np.flatnonzero((T_lin < 0.0).any(axis=0))
+                tau_cols = {}
+                for j in needs:
+                    Fj, tau, active, ok = _slack_step(
+                        dstar[:, j], q, float(delta0[j]), float(cp[j]), kc, T0, kd, H, bool(F[j] > 0), np.flatnonzero(T_lin[:, j] < 0.0)
+                    )
+                    n_unconverged += not ok
+                    F[j] = Fj
+                    tau_cols[j] = (active, tau[active])
+            y_new = ys - psi * F[:, None]
+            if damper is None:
+                break
+            v_last = a1 * (y_new[:, -1] - y[:, -1]) - yd[:, -1]
+            f_new = np.asarray(damper(v_last), dtype=float).reshape(V)
+            done = np.max(np.abs(f_new - f_nl)) <= damper_tolerance_N
+            f_nl = f_new
+            if done:
+                break
+        u_new = us + phi[:, None] * F[None, :]
+        if tau_cols:
+            for j, (active, tauA) in tau_cols.items():
+                u_new[:, j] += G[:, active] @ tauA
+                rec_slack[k + 1, j] = active.size
+        acc_new = a0 * (u_new - u) - a2 * vel - acc
+        vel += (0.5 * dt) * (acc + acc_new)
+        acc = acc_new
+        u = u_new
+        ydd_new = a0 * (y_new - y) - a2 * yd - ydd
+        yd = yd + (0.5 * dt) * (ydd + ydd_new)
+        ydd = ydd_new
+        y = y_new
+        rec_F[k + 1] = F
+        rec_y[k + 1] = y[:, 0]
+        rec_w[k + 1] = Nk @ u[d]
+        rec_sup[k + 1] = u[sup_idx] * sup_mask[:, None]
+    if n_unconverged:
+        warnings.warn(f"{n_unconverged} steps where the contact/slack active set did not settle", stacklevel=2)
+
+    filtered = lowpass_filter(rec_F, 1.0 / dt, filter_cutoff_Hz, filter_order, axis=0)
+    return PassageResult(
+        time_s=t,
+        position_m=x,
+        contact_force_N=rec_F,
+        contact_force_filtered_N=filtered,
+        head_displacement_m=rec_y,
+        contact_wire_uplift_m=rec_w,
+        support_positions_m=catenary.support_positions_m.copy(),
+        support_uplift_m=rec_sup,
+        slack_droppers=rec_slack,
+        analysis_window_m=central_span_window(catenary.support_positions_m, central_spans),
+        speed_kmh=float(speed_kmh),
+        time_step_s=dt,
+        element_size_m=float(catenary.element_lengths_m.max()),
+        contact_stiffness_N_per_m=kc,
+        variant_names=pantograph.names,
+        catenary_name=p.name,
+        filter={"cutoff_Hz": float(filter_cutoff_Hz), "order": int(filter_order), "type": "Butterworth, sosfiltfilt (zero phase)"},
+        wall_time_s=time.perf_counter() - t_wall,
+        factorisation_time_s=solver.factorisation_time_s,
+    )
+
+
+def free_vibration(catenary: Catenary, initial_displacement, *, time_step_s: float, n_steps: int, damping: bool = True):
+    """Free vibration of the catenary alone (linear droppers) from a displaced state at rest.
+
+    A check of the integrator: without damping, Newmark average acceleration conserves the
+    energy of a linear system exactly; with Rayleigh damping the energy never grows.
+
+    Parameters
+    ----------
+    catenary : Catenary
+    initial_displacement : array_like, (n_dof,)
+        Dynamic displacement at ``t = 0`` [m], velocity zero.
+    time_step_s : float
+        Time step [s].
+    n_steps : int
+        Number of steps.
+    damping : bool
+        Include the Rayleigh damping.
+
+    Returns
+    -------
+    dict
+        ``time_s`` (n_steps+1,), ``kinetic_J``, ``potential_J``, ``total_J``.
+    """
+    solver = NewmarkSolver(catenary, time_step_s, damping=damping)
+    M, K, C = catenary.M, catenary.K, solver.C
+    a0, a1, a2, dt = solver.a0, solver.a1, solver.a2, solver.dt
+    u = np.asarray(initial_displacement, dtype=float).copy()
+    vel = np.zeros_like(u)
+    acc = spla.spsolve(M.tocsc(), -(K @ u))
+    kin, pot = [0.0], [0.5 * float(u @ (K @ u))]
+    for _ in range(int(n_steps)):
+        r = M @ (a0 * u + a2 * vel + acc) + C @ (a1 * u + vel)
+        u_new = solver.lu.solve(r)
+        acc_new = a0 * (u_new - u) - a2 * vel - acc
+        vel = vel + 0.5 * dt * (acc + acc_new)
+        acc, u = acc_new, u_new
+        kin.append(0.5 * float(vel @ (M @ vel)))
+        pot.append(0.5 * float(u @ (K @ u)))
+    kin, pot = np.array(kin), np.array(pot)
+    return {"time_s": dt * np.arange(kin.size), "kinetic_J": kin, "potential_J": pot, "total_J": kin + pot}
