@@ -115,7 +115,8 @@ class Factorisation:
             self._cb = np.asfortranarray(cholesky_banded(ab, lower=False, check_finite=False))
             self.bandwidth = kd
         elif method == "splu":
-            self._lu = spla.splu(A, permc_spec="MMD_AT_PLUS_A")
+            # symmetric positive definite: diagonal pivots and a symmetric ordering keep the fill low
+            self._lu = spla.splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
         else:
             raise InputError(f"unknown factorisation method {method!r}; valid: 'banded', 'splu'")
         self.factorisation_time_s = time.perf_counter() - t0
@@ -172,6 +173,56 @@ class NewmarkSolver:
         self.lu = Factorisation(K_eff, method)
         self.factorisation_time_s = self.lu.factorisation_time_s
         self._dropper = None
+        self._influence = None
+        M, C = catenary.M, self.C
+        # r = M (a0 u + a2 v + a) + C (a1 u + v) as one product with the stacked state [u; v; a]
+        self.predictor_matrix = sp.hstack([self.a0 * M + self.a1 * C, self.a2 * M + C, M]).tocsr()
+
+    def contact_influence(self):
+        """Columns of ``K_eff^-1`` at the contact wire's DOFs, each kept on a window (cached).
+
+        The response of ``K_eff = K + 4/dt^2 M + 2/dt C`` to a point force decays by a factor of
+        ~20 per node at dt = 1 ms (the mass term dominates), so each column is exact, to 1e-20 of
+        its peak, on a window of ``2B + 1`` DOFs. All columns come from one solve with ``2B + 2``
+        right-hand sides, each holding unit forces ``2B + 2`` DOFs apart ("probing"): their
+        windows do not overlap. Returns ``None`` when the windows would not be short (a long
+        time step); the dynamics then solve for ``K_eff^-1 b`` at every step instead.
+
+        Returns
+        -------
+        (rowmap, columns, B) or None
+            ``rowmap[j]``: row of reduced DOF ``j`` in ``columns`` (−1 if not a contact-wire
+            DOF); ``columns[row]``: values on reduced DOFs ``j − B ... j + B``.
+        """
+        if self._influence is None:
+            c = self.catenary
+            n = c.n_dof
+            J = self._contact_wire_dofs()
+            mid = J[J.size // 2]
+            E = np.zeros((n, 2))
+            E[mid, 0] = 1.0
+            E[mid + 1 if mid + 1 < n else mid, 1] = 1.0
+            probe = np.abs(self.lu.solve(E))
+            big = np.flatnonzero((probe > 1e-20 * probe.max(axis=0)).any(axis=1))
+            B = int(max(mid - big.min(), big.max() - mid)) + 8
+            if 2 * B + 2 > n // 4:
+                self._influence = False
+            else:
+                P = 2 * B + 2
+                E = np.zeros((n, P))
+                E[J, J % P] = 1.0
+                sol = np.zeros((n + 2 * B, P))
+                sol[B : B + n] = self.lu.solve(E)
+                columns = sol[J[:, None] + np.arange(2 * B + 1)[None, :], (J % P)[:, None]]
+                rowmap = np.full(n, -1, dtype=int)
+                rowmap[J] = np.arange(J.size)
+                self._influence = (rowmap, np.ascontiguousarray(columns), B)
+        return self._influence or None
+
+    def _contact_wire_dofs(self):
+        """Reduced DOFs of the contact wire (w and theta)."""
+        full = np.flatnonzero(self.catenary.full_to_reduced >= 0)
+        return np.flatnonzero((full % 4) < 2)  # node DOF layout: (cw w, cw theta, mw w, mw theta)
 
     def dropper_compliance(self):
         """``G = K_eff^-1 D`` (n_dof, n_droppers) and ``H = D^T G`` (computed once, cached)."""
@@ -208,8 +259,9 @@ class PassageResult:
         Contact-point abscissa [m].
     contact_force_N, contact_force_filtered_N : numpy.ndarray, (nt, V)
         Contact force, raw and low-pass filtered [N].
-    head_displacement_m : numpy.ndarray, (nt, V)
-        Head height relative to the designed contact-wire height [m].
+    pantograph_displacement_m : numpy.ndarray, (nt, V, n_masses)
+        Displacement of every pantograph mass, head first [m]; the head's is its height relative
+        to the designed contact-wire height.
     contact_wire_uplift_m : numpy.ndarray, (nt, V)
         Dynamic uplift of the contact wire at the contact point [m].
     support_positions_m : numpy.ndarray, (ns,)
@@ -226,7 +278,7 @@ class PassageResult:
     position_m: np.ndarray
     contact_force_N: np.ndarray
     contact_force_filtered_N: np.ndarray
-    head_displacement_m: np.ndarray
+    pantograph_displacement_m: np.ndarray
     contact_wire_uplift_m: np.ndarray
     support_positions_m: np.ndarray
     support_uplift_m: np.ndarray
@@ -245,6 +297,11 @@ class PassageResult:
     @property
     def n_variants(self) -> int:
         return self.contact_force_N.shape[1]
+
+    @property
+    def head_displacement_m(self) -> np.ndarray:
+        """Head height relative to the designed contact-wire height [m], (nt, V)."""
+        return self.pantograph_displacement_m[:, :, 0]
 
     @property
     def simulated_time_s(self) -> float:
@@ -415,9 +472,9 @@ def simulate_passage(
     # initial static state
     y, F, phi_s = _static_start(catenary, pantograph, float(x[0]), float(zs_all[0]), kc)
     ndof = catenary.n_dof
-    u = np.asfortranarray(phi_s[:, None] * F[None, :])
-    vel = np.zeros((ndof, V), order="F")
-    acc = np.zeros((ndof, V), order="F")
+    X = np.zeros((3 * ndof, V))  # stacked state [u; v; a]
+    u, vel, acc = X[:ndof], X[ndof : 2 * ndof], X[2 * ndof :]
+    u[:] = phi_s[:, None] * F[None, :]
     yd = np.zeros((V, n))
     ydd = np.zeros((V, n))
     f_nl = np.zeros(V) if damper is None else np.asarray(damper(np.zeros(V)), dtype=float).reshape(V)
@@ -437,29 +494,43 @@ def simulate_passage(
     sup_mask = sup_dofs >= 0
     sup_idx = np.where(sup_mask, sup_dofs, 0)
     rec_F = np.empty((nt, V))
-    rec_y = np.empty((nt, V))
+    rec_y = np.empty((nt, V, n))
     rec_w = np.empty((nt, V))
     rec_sup = np.empty((nt, sup_dofs.size, V))
     rec_slack = np.zeros((nt, V), dtype=np.int32)
     rec_F[0] = F
-    rec_y[0] = y[:, 0]
+    rec_y[0] = y
     rec_w[0] = N_all[0] @ u[dofs_all[0]]
     rec_sup[0] = u[sup_idx] * sup_mask[:, None]
 
-    M, C, lu = catenary.M, solver.C, solver.lu
-    R = np.zeros((ndof, V + 1), order="F")
+    lu, P_mat = solver.lu, solver.predictor_matrix
+    influence = solver.contact_influence()
+    if influence is not None:
+        rowmap, columns, B = influence
+        phi_pad = np.zeros(ndof + 2 * B)  # phi on reduced DOFs, shifted by B
+        phi = phi_pad[B : B + ndof]
+    else:
+        Rb = np.zeros((ndof, 1))
     e_last = np.zeros(n)
     e_last[-1] = 1.0
     n_unconverged = 0
     for k in range(nt - 1):
         d = dofs_all[k + 1]
         Nk = N_all[k + 1]
-        R[:, :V] = M @ (a0 * u + a2 * vel + acc) + C @ (a1 * u + vel)
-        R[:, V] = 0.0
-        np.add.at(R[:, V], d, Nk)
-        S = lu.solve(R)
-        us = S[:, :V]
-        phi = S[:, V]
+        us = lu.solve(P_mat @ X)  # predictor: contact and slack forces zero
+        # phi = K_eff^-1 b: from the windowed columns, or a solve
+        if influence is not None:
+            lo_pad, hi_pad = int(d.min()), int(d.max()) + 2 * B + 1
+            phi_pad[lo_pad:hi_pad] = 0.0
+            for i in range(4):
+                if Nk[i] != 0.0:
+                    phi_pad[d[i] : d[i] + 2 * B + 1] += Nk[i] * columns[rowmap[d[i]]]
+            lo, hi = max(lo_pad - B, 0), min(hi_pad - B, ndof)
+        else:
+            Rb[:] = 0.0
+            np.add.at(Rb[:, 0], d, Nk)
+            phi = lu.solve(Rb)[:, 0]
+            lo, hi = 0, ndof
         g = float(Nk @ phi[d])
         ws = Nk @ us[d]
         rp = np.einsum("vij,vj->vi", Mp, a0 * y + a2 * yd + ydd) + np.einsum("vij,vj->vi", Cp, a1 * y + yd) + f_up
@@ -492,21 +563,26 @@ def simulate_passage(
             f_nl = f_new
             if done:
                 break
-        u_new = us + phi[:, None] * F[None, :]
+        us[lo:hi] += phi[lo:hi, None] * F[None, :]
         if tau_cols:
             for j, (active, tauA) in tau_cols.items():
-                u_new[:, j] += G[:, active] @ tauA
+                us[:, j] += G[:, active] @ tauA
                 rec_slack[k + 1, j] = active.size
-        acc_new = a0 * (u_new - u) - a2 * vel - acc
-        vel += (0.5 * dt) * (acc + acc_new)
-        acc = acc_new
-        u = u_new
+        # Newmark (average acceleration) update with delta = u_{n+1} - u_n:
+        # a_{n+1} = a0 delta - a2 v_n - a_n,  v_{n+1} = v_n + dt/2 (a_n + a_{n+1}) = a1 delta - v_n
+        delta = us - u
+        acc *= -1.0
+        acc -= a2 * vel
+        acc += a0 * delta
+        vel *= -1.0
+        vel += a1 * delta
+        u[:] = us
         ydd_new = a0 * (y_new - y) - a2 * yd - ydd
         yd = yd + (0.5 * dt) * (ydd + ydd_new)
         ydd = ydd_new
         y = y_new
         rec_F[k + 1] = F
-        rec_y[k + 1] = y[:, 0]
+        rec_y[k + 1] = y
         rec_w[k + 1] = Nk @ u[d]
         rec_sup[k + 1] = u[sup_idx] * sup_mask[:, None]
     if n_unconverged:
@@ -518,7 +594,7 @@ def simulate_passage(
         position_m=x,
         contact_force_N=rec_F,
         contact_force_filtered_N=filtered,
-        head_displacement_m=rec_y,
+        pantograph_displacement_m=rec_y,
         contact_wire_uplift_m=rec_w,
         support_positions_m=catenary.support_positions_m.copy(),
         support_uplift_m=rec_sup,

@@ -1,0 +1,142 @@
+"""Passage dynamics: integrator energy, quasi-static limit, contact loss, batching, damper callback."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+from workbench.catenary import (
+    Catenary,
+    LumpedPantograph,
+    contact_statistics,
+    free_vibration,
+    reference_pantograph,
+    simulate_passage,
+)
+from workbench.catenary.dynamics import _static_start
+from workbench.errors import InputError
+
+
+@pytest.fixture(scope="module")
+def short_line():
+    """Four EN 50318 spans (central spans 2 and 3), 0.25 m elements."""
+    return Catenary.from_parameters("en50318", element_size_m=0.25, n_spans=4)
+
+
+def test_free_vibration_conserves_energy_without_damping(short_line):
+    cat = short_line
+    u0 = cat.static_elasticity  # noqa: F841  (static solve below uses the same factorisation)
+    dofs, N = cat.contact_interpolation([90.0])
+    b = np.zeros(cat.n_dof)
+    np.add.at(b, dofs[0], 100.0 * N[0])
+    import scipy.sparse.linalg as spla
+
+    u0 = spla.spsolve(cat.K, b)  # released from the static deflection under 100 N
+    undamped = free_vibration(cat, u0, time_step_s=1e-3, n_steps=400, damping=False)
+    E = undamped["total_J"]
+    # Newmark average acceleration conserves the energy of a linear system exactly (round-off)
+    np.testing.assert_allclose(E, E[0], rtol=1e-9)
+    assert undamped["kinetic_J"].max() > 0.5 * E[0]  # it does move
+    damped = free_vibration(cat, u0, time_step_s=1e-3, n_steps=400, damping=True)
+    assert np.all(np.diff(damped["total_J"]) <= 1e-12 * E[0])
+    assert damped["total_J"][-1] < E[-1]
+
+
+def test_quasi_static_passage_follows_the_static_contact_force(short_line):
+    """At 3.6 km/h the contact force is the coupled static solution at each position (< 0.5 %)."""
+    cat = short_line
+    panto = reference_pantograph("en50318", 250.0)
+    res = simulate_passage(cat, panto, 3.6, time_step_s=5e-3, start_m=100.0, end_m=106.0, dropper_slack=False)
+    kc = res.contact_stiffness_N_per_m
+    x = res.position_m[::100]
+    F_static = []
+    for xi in x:
+        z0 = cat.contact_wire_static_height([xi])[0] - cat.parameters.contact_wire_height_m
+        F_static.append(_static_start(cat, panto, float(xi), float(z0), kc)[1][0])
+    np.testing.assert_allclose(res.contact_force_N[::100, 0], F_static, rtol=5e-3)
+    # the wire is lifted by F times its static elasticity
+    np.testing.assert_allclose(res.contact_wire_uplift_m[::100, 0], np.array(F_static) * cat.static_elasticity(x), rtol=5e-3)
+
+
+def test_tiny_uplift_loses_contact(short_line):
+    panto = reference_pantograph("en50318", 300.0, uplift_force_N=10.0)
+    res = simulate_passage(short_line, panto, 300.0)
+    st = contact_statistics(res).iloc[0]
+    assert st["loss_of_contact_percent"] > 0.0
+    assert res.contact_force_N.min() == 0.0  # one-sided: never pulls
+
+
+def test_variants_share_the_factorisation_and_match_separate_runs(short_line):
+    a = reference_pantograph("en50318", 250.0, name="a")
+    b = LumpedPantograph.chain([6.0, 12.0], [5000.0, 60.0], [0.0, 70.0], 120.0, names=["b"])
+    both = simulate_passage(short_line, LumpedPantograph.stack([a, b]), 250.0, end_m=100.0)
+    alone_a = simulate_passage(short_line, a, 250.0, end_m=100.0)
+    alone_b = simulate_passage(short_line, b, 250.0, end_m=100.0)
+    np.testing.assert_allclose(both.contact_force_N[:, 0], alone_a.contact_force_N[:, 0], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(both.contact_force_N[:, 1], alone_b.contact_force_N[:, 0], rtol=1e-9, atol=1e-9)
+    assert both.variant_names == ("a", "b")
+    assert not np.allclose(both.contact_force_N[:, 0], both.contact_force_N[:, 1])
+
+
+def test_banded_and_superlu_factorisations_agree(short_line):
+    panto = reference_pantograph("en50318", 250.0)
+    r1 = simulate_passage(short_line, panto, 250.0, end_m=120.0, factorisation="banded")
+    r2 = simulate_passage(short_line, panto, 250.0, end_m=120.0, factorisation="splu")
+    np.testing.assert_allclose(r1.contact_force_N, r2.contact_force_N, rtol=1e-8, atol=1e-8)
+
+
+def test_linear_damper_as_callback_reproduces_the_linear_pantograph(short_line):
+    c2 = 90.0
+    linear = reference_pantograph("en50318", 250.0)
+    as_callback = LumpedPantograph.chain(
+        [7.2, 15.0], [4200.0, 50.0], [10.0, 0.0], linear.total_uplift_N[0], lower_frame_damping_force=lambda v: c2 * v
+    )
+    r_lin = simulate_passage(short_line, linear, 250.0, end_m=100.0)
+    r_cb = simulate_passage(short_line, as_callback, 250.0, end_m=100.0, damper_tolerance_N=1e-10)
+    np.testing.assert_allclose(r_cb.contact_force_N, r_lin.contact_force_N, rtol=1e-6, atol=1e-6)
+    # an extension-only damper (no damping while the frame rises) is a different pantograph
+    one_way = LumpedPantograph.chain(
+        [7.2, 15.0], [4200.0, 50.0], [10.0, 0.0], linear.total_uplift_N[0], lower_frame_damping_force=lambda v: c2 * np.minimum(v, 0.0)
+    )
+    r_ow = simulate_passage(short_line, one_way, 250.0, end_m=100.0)
+    assert np.max(np.abs(r_ow.contact_force_N - r_lin.contact_force_N)) > 1.0
+
+
+def test_mean_contact_force_is_the_mean_net_uplift(en50318_run_300):
+    """Momentum of the pantograph over the central spans: mean F = F0 - k_ground mean(y_frame).
+
+    Holds up to the change of the masses' momentum over the window divided by its duration,
+    which the filtered force of a steady run keeps within 1 N.
+    """
+    r = en50318_run_300
+    sel = (r.position_m >= r.analysis_window_m[0]) & (r.position_m <= r.analysis_window_m[1])
+    F0 = reference_pantograph("en50318", 300.0).total_uplift_N[0]
+    net_uplift = F0 - 50.0 * r.pantograph_displacement_m[sel, 0, 1].mean()
+    assert r.contact_force_N[sel, 0].mean() == pytest.approx(net_uplift, abs=1.0)
+
+
+def test_droppers_go_slack_under_the_pantograph(en50318_run_300):
+    assert en50318_run_300.slack_droppers.max() >= 1
+
+
+def test_speed_above_the_wave_speed_limit_warns(short_line):
+    panto = reference_pantograph("en50318", 320.0)
+    with pytest.warns(UserWarning, match="70 %"):
+        simulate_passage(short_line, panto, 320.0, end_m=5.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        simulate_passage(short_line, panto, 300.0, end_m=5.0)
+
+
+def test_bad_inputs_are_refused(short_line):
+    panto = reference_pantograph("en50318", 250.0)
+    with pytest.raises(InputError, match="speed_kmh"):
+        simulate_passage(short_line, panto, 0.0)
+    with pytest.raises(InputError, match="start_m"):
+        simulate_passage(short_line, panto, 250.0, start_m=300.0)
+    with pytest.raises(InputError, match="masses_kg"):
+        LumpedPantograph.chain([-1.0, 2.0], [1.0, 1.0], [0.0, 0.0], 100.0)
+    with pytest.raises(InputError, match="uplift position"):
+        LumpedPantograph.chain([1.0, 2.0], [1.0, 1.0], [0.0, 0.0], 100.0, uplift_on="middle")
