@@ -1,0 +1,68 @@
+# A representative high-speed single-arm pantograph around the J6H36-02-00 damper.
+# SI units except where the unit says deg (converted to rad on loading) or km/h.
+# provenance: "published: ..." = a published figure (source named);
+#             "derived: ..."   = computed from other values here or from published data (how);
+#             "assumed: ..."   = an engineering choice with its reason (no source in hand).
+# Nothing here was adjusted to make a claim of the paper come true: the values were fixed before
+# the comparison was run (see the study report for what follows from them).
+name: DSA-representative
+source: >-
+  Three-mass data and aerodynamic uplift of a DSA380 and the EN 50318 reference catenary from
+  shared/reference/en50318-2002.md; frame geometry and link masses chosen from the physics of a
+  single-arm pantograph (documented per value); damper data from workbench/damper.
+parameters:
+  # --- frame geometry (origin at the lower-arm pivot on the base frame, x forward, z up) -------
+  lower_arm_length:       {value: 1.70, unit: m, provenance: "assumed: lower arm of a 2.4 m-travel single-arm pantograph (high-speed pantographs have 1.6-1.8 m lower arms)", description: pivot to elbow}
+  upper_arm_length:       {value: 1.95, unit: m, provenance: "assumed: upper arm slightly longer than the lower arm, as on single-arm pantographs, so the folded frame is flat", description: elbow to the head-suspension joint}
+  housed_lower_arm_angle: {value: 3.0, unit: deg, provenance: "assumed: folded frame, arms nearly horizontal", description: lower-arm angle above horizontal in the housed position}
+  housed_upper_arm_angle: {value: 5.0, unit: deg, provenance: "assumed: folded frame; fixes the vertical guidance line x_B = L1 cos(theta_h) - L2 cos(phi_h)", description: upper-arm angle above horizontal in the housed position}
+  max_extension_height:   {value: 2.40, unit: m, provenance: "assumed: head travel housed -> top of range 2.4 m (design note: 2-3 m; TSI/EN 50206-1 ask for a working range of about 2 m)", description: head height above housed at the top of the range}
+  working_height:         {value: 1.20, unit: m, provenance: "assumed: unloaded contact wire at the middle of the head travel; no published nominal value in hand (the study reports the sensitivity)", description: unloaded contact-wire height above the housed head position}
+  # --- link masses (the generalised inertia at the working height, ~17 kg at the head, is close to the 18.9 kg sum of the DSA380 three-mass model) ---
+  lower_arm_mass:         {value: 22.0, unit: kg, provenance: "assumed: welded steel tube frame with its shaft, ~1/5 of a ~110 kg high-speed pantograph", description: lower arm (slender rod)}
+  lower_arm_cg_ratio:     {value: 0.50, unit: "1", provenance: "assumed: uniform arm", description: centre of mass from the pivot / lower_arm_length}
+  upper_arm_mass:         {value: 10.0, unit: kg, provenance: "assumed: aluminium tube frame tapering towards the head", description: upper arm (slender rod)}
+  upper_arm_cg_ratio:     {value: 0.45, unit: "1", provenance: "assumed: tapering arm, centre of mass nearer the elbow", description: centre of mass from the elbow / upper_arm_length}
+  head_mass:              {value: 9.0, unit: kg, provenance: "assumed: collector head with its suspension (the DSA380 head alone is 7.12 kg in the three-mass model)", description: head, translating with the head-suspension joint}
+  elbow_mass:             {value: 1.5, unit: kg, provenance: "assumed: elbow joint and half of the coupling (guide) rod, lumped at the elbow", description: point mass at the elbow}
+  # --- damper mounting: base frame to a crank on the lower-arm shaft ---------------------------
+  damper_base_x:          {value: -0.32, unit: m, provenance: "assumed: damper lying along the base frame behind the pivot (a ~0.3 m eye-to-eye damper)", description: base attachment point, x}
+  damper_base_z:          {value: 0.0, unit: m, provenance: "assumed: at the pivot height", description: base attachment point, z}
+  damper_crank_radius:    {value: 0.0621, unit: m, provenance: "derived: sized so the 50 mm stroke spans the 2.4 m head travel with 1 mm to spare at each end (frame.size_damper_crank)", description: crank radius of the lower-arm attachment}
+  damper_crank_angle:     {value: 75.4, unit: deg, provenance: "derived: crank perpendicular to the damper at mid-travel (most stroke per angle, flattest lever ratio)", description: crank angle ahead of the lower arm}
+  damper_stroke:          {value: 5.0e-2, unit: m, provenance: "published: s_a of J6H36-02-00 (the paper's Table 2); the mounting is laid out for it", description: damper stroke the frame is laid out for}
+  damper_housed_margin:   {value: 1.0e-3, unit: m, provenance: "assumed: the housed frame rests on its buffers 1 mm short of the damper's full extension (the damper is no end stop)", description: s_a/2 - x in the housed position; fixes the mid-stroke length}
+  # --- raising actuator: air bellows acting through a cam on the lower-arm shaft ----------------
+  static_contact_force:   {value: 70.0, unit: N, provenance: "published: static uplift 70 N (DSA380 data, shared/reference/en50318-2002.md; design note)", description: static contact force with the bellows at its set pressure}
+  fill_time_constant:     {value: 2.0, unit: s, provenance: "assumed: raising throttle set for ~8-10 s to full force (4.6 time constants), a usual raising time", description: first-order bellows pressure rise when raising}
+  vent_time_constant:     {value: 1.0, unit: s, provenance: "assumed: lowering through the valve plate's quick-exhaust path; a 3 mm throttle would give ~7 s for an 8 l bellows, a quick exhaust several times less", description: first-order bellows pressure decay when lowering}
+  # --- housed-position buffer (rubber stops; stiffness and damping referred to the head height) ---
+  buffer_stiffness:       {value: 5.0e4, unit: N/m, provenance: "assumed: rubber stops that sag ~5 mm at the head under the frame's weight", description: one-sided stiffness at the head}
+  buffer_damping:         {value: 9.7e2, unit: N s/m, provenance: "derived: damping ratio 0.5 with the ~19 kg housed generalised inertia", description: one-sided damping at the head}
+  # --- contact with the catenary ----------------------------------------------------------------
+  head_stiffness:         {value: 9430.0, unit: N/m, provenance: "published: DSA380 head suspension, three-mass model (shared/reference/en50318-2002.md)", description: head to upper frame; the contact compliance of the one-DOF frame}
+  catenary_stiffness:     {value: 3000.0, unit: N/m, provenance: "derived: EN 50318 catenary; string estimate 4(Tc+Tm)/L = 2.4 kN/m mid-span, FE statics of the same catenary ~2.1 kN/m mid-span and ~4.0 kN/m at the supports -> mean k0", description: mean contact-point stiffness k0}
+  catenary_span_variation: {value: 0.30, unit: "1", provenance: "derived: (k_support - k_mid)/(k_support + k_mid) from the same FE statics (4.0 and 2.1 kN/m)", description: a in k = k0 (1 + a cos(2 pi s/L) + b cos(2 pi (s - s_d)/L_d))}
+  catenary_dropper_variation: {value: 0.05, unit: "1", provenance: "derived: local stiffening of 5-20 % of k0 at the droppers in the same FE statics; the lower end taken", description: b, dropper-period ripple}
+  span_length:            {value: 60.0, unit: m, provenance: "published: EN 50318 reference catenary (shared/reference/en50318-2002.md)", description: L}
+  dropper_spacing:        {value: 6.5, unit: m, provenance: "published: EN 50318 droppers 10.5..49.5 m at 6.5 m spacing", description: L_d}
+  dropper_phase:          {value: 4.0, unit: m, provenance: "derived: puts the ripple peaks on the EN 50318 droppers at 10.5, 17, ..., 49.5 m", description: s_d}
+  contact_wire_impedance: {value: 328.6, unit: N s/m, provenance: "derived: point impedance 2 sqrt(T rho) of the EN 50318 contact wire (20 kN, 1.35 kg/m); a string has no lumped mass at a point: it resists a sudden push as a dashpot", description: damping of the contact point when raising and lowering (wire at rest)}
+  # --- operation: the DSA380 three-mass model (lower-frame damping replaced by the damper) -------
+  op_head_mass:           {value: 7.12, unit: kg, provenance: "published: DSA380 three-mass model", description: m1}
+  op_head_damping:        {value: 0.0, unit: N s/m, provenance: "published: DSA380 three-mass model", description: c1}
+  op_upper_frame_mass:    {value: 6.0, unit: kg, provenance: "published: DSA380 three-mass model", description: m2}
+  op_upper_frame_stiffness: {value: 14100.0, unit: N/m, provenance: "published: DSA380 three-mass model", description: k2 (upper to lower frame)}
+  op_upper_frame_damping: {value: 0.0, unit: N s/m, provenance: "published: DSA380 three-mass model", description: c2}
+  op_lower_frame_mass:    {value: 5.8, unit: kg, provenance: "published: DSA380 three-mass model", description: m3}
+  op_lower_frame_stiffness: {value: 0.1, unit: N/m, provenance: "published: DSA380 three-mass model", description: k3 (lower frame to base)}
+  op_published_lower_frame_damping: {value: 70.0, unit: N s/m, provenance: "published: DSA380 three-mass model; replaced by the damper through the lever ratio (kept for comparison)", description: c3}
+  aero_c2:                {value: 0.00095, unit: N/(km/h)^2, provenance: "published: DSA380 aerodynamic uplift 0.00095 v^2 + 0.0017 v - 0.2 (v in km/h)", description: aerodynamic uplift, quadratic coefficient}
+  aero_c1:                {value: 0.0017, unit: N/(km/h), provenance: "published: as above", description: aerodynamic uplift, linear coefficient}
+  aero_c0:                {value: -0.2, unit: N, provenance: "published: as above", description: aerodynamic uplift, constant}
+  # --- requirements and figure definitions --------------------------------------------------------
+  clearance_distance:     {value: 0.27, unit: m, provenance: "assumed: the static electrical air clearance for 25 kV AC of EN 50119 (270 mm), quoted from memory of the standard: check it", description: head-to-wire distance that counts as clear}
+  clear_time_requirement: {value: 3.0, unit: s, provenance: "assumed: the common 'clear of the wire within 3 s' requirement of the design note, to be checked", description: requirement on the clear time}
+  settle_band:            {value: 0.10, unit: "1", provenance: "assumed: +-10 % of the static contact force (the brief's suggestion)", description: raising settle band, relative}
+  impact_window:          {value: 0.5, unit: s, provenance: "assumed: first impact and its rebounds are over within 0.5 s of first contact", description: window after first contact for the impact force}
+  gravity:                {value: 9.81, unit: m/s^2, provenance: "published: standard gravity (rounded)", description: g}

@@ -1,0 +1,448 @@
+"""Raising and lowering: the one-DOF frame with its damper, bellows, buffer and the contact wire.
+
+Lagrange's equation on the lower-arm angle ``theta`` (:mod:`workbench.pantograph.frame`), with
+the generalised momentum ``p = M(theta) theta'`` and the Hamiltonian
+``H = p^2 / (2 M(theta)) + V(theta)``, driven by the generalised force
+``Q = Q_bellows + Q_damper + Q_buffer + Q_contact``:
+
+- bellows (air spring) through the cam on the lower-arm shaft. The cam of a single-arm pantograph
+  is profiled so that the static force is the same at every height; taken as ideal, the bellows
+  torque at relative pressure ``pi`` is ``pi (V'(theta) + F_s z'(theta))``, so that at the set
+  pressure (``pi = 1``) the frame presses the wire with ``F_s`` (70 N) at any height. ``pi``
+  rises as ``1 - exp(-t/tau_fill)`` after a raise command and falls as ``exp(-t/tau_vent)``
+  after a lower command;
+- damper: its force ``F`` (positive in tension) acts against the extension ``x(theta)``:
+  ``Q = -F dx/dtheta``; :class:`workbench.damper.coupled.DamperStepper` gives ``F`` for each
+  design's own ``(x, v)`` (implicit step of the chamber pressure);
+- housed-position buffer: one-sided, ``F_b = max(0, k_b d + c_b d')`` upwards at the head for a
+  penetration ``d = -z > 0`` below the housed position;
+- contact: the head (its suspension ``k_s`` is the contact compliance of the one-DOF frame)
+  against the contact wire, a spring ``k_c`` in parallel with the wire's point impedance
+  ``c_c = 2 sqrt(T rho)`` (massless: a tensioned string resists a sudden push as a dashpot);
+  one-sided: ``F_c = k_s max(0, z - z_w - w)`` with ``c_c w' + k_c w = F_c``.
+
+Time integration (fixed step, every design at once): a symmetric discrete-gradient scheme
+(Gonzalez type) for the Hamiltonian part, second order, with the non-conservative forces
+evaluated so that each one's work over a step is exactly ``force x displacement`` (damper:
+its end-of-step force times the step's ``x`` increment; buffer and contact at the step's
+midpoint). The discrete energy balance then holds to round-off and to the convergence of the
+step's fixed-point iteration, which is what the energy test checks. The damper's pressure step
+is backward Euler inside :class:`DamperStepper`; the iteration calls it with ``commit=False``
+and commits on the last pass.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+
+import contextlib
+
+import numba
+import numpy as np
+import pandas as pd
+
+from workbench.damper.coupled import DamperStepper
+from workbench.damper.design import DamperDesigns
+from workbench.damper.linear import LinearDampers
+from workbench.errors import InputError
+from workbench.pantograph.frame import Frame, FrameState, kinematics, kinematics_scalar
+from workbench.pantograph.parameter_set import PantographParameters, as_parameters
+
+MODES = ("raising", "lowering")
+DEFAULT_T_END = {"raising": 15.0, "lowering": 8.0}
+DEFAULT_DT = 1.0e-3
+SETTLE_HOLD = 1.0
+TOUCHDOWN_HOLD = 0.5  # [s] after the last touchdown a metrics-only lowering run stops
+_TOL_ABS, _TOL_REL = 1e-12, 1e-7  # fixed-point tolerance on theta per step [rad], absolute and relative  # [s] a contact force counts as settled only if it stays in band this long before the end
+
+
+@dataclasses.dataclass
+class RaiseLowerResult:
+    """One raising or lowering run of a batch of ``n`` dampers.
+
+    ``metrics`` holds the per-design figures; the histories (``n`` x samples, every
+    ``record_every`` steps) are present when recorded: ``t`` [s], head height ``z`` [m] above
+    housed, head velocity ``vz`` [m/s] and acceleration ``az`` [m/s^2] (up positive), contact
+    force ``contact_force`` [N], damper displacement ``damper_x`` [m] and force
+    ``damper_force`` [N], wire uplift ``wire`` [m], bellows level ``bellows`` [-] (t only).
+    ``energy`` holds per-design totals [J] (see :func:`energy_balance`).
+    """
+
+    mode: str
+    metrics: pd.DataFrame
+    energy: dict
+    converged: np.ndarray
+    damper_x_range: np.ndarray
+    t: np.ndarray | None = None
+    history: dict | None = None
+    dt: float = DEFAULT_DT
+    elapsed_s: float = 0.0
+    passes_per_step: float = 0.0
+
+
+def _stroke(designs, params: PantographParameters) -> np.ndarray:
+    if isinstance(designs, DamperDesigns):
+        return np.asarray(designs.params["s_a"], dtype=float)
+    return np.full(len(designs), params.damper_stroke)
+
+
+def bellows_level(t, mode: str, params: PantographParameters, command_time: float = 0.0):
+    """Relative bellows pressure ``pi`` [-] at times ``t`` [s] (first order; 1 = set pressure)."""
+    tau = np.asarray(t, dtype=float) - command_time
+    after = np.maximum(tau, 0.0)
+    if mode == "raising":
+        return np.where(tau > 0, -np.expm1(-after / params.fill_time_constant), 0.0)
+    return np.where(tau > 0, np.exp(-after / params.vent_time_constant), 1.0)
+
+
+def _bellows_scalar(tau: float, raising: bool, time_constant: float) -> float:
+    if tau <= 0.0:
+        return 0.0 if raising else 1.0
+    return -math.expm1(-tau / time_constant) if raising else math.exp(-tau / time_constant)
+
+
+def initial_theta(frame: Frame, mode: str) -> tuple[float, float]:
+    """Static starting angle [rad] and wire uplift [m]: housed on the buffers (raising) or pressing
+    the wire with the static force at the working height (lowering)."""
+    p = frame.params
+    if mode == "raising":
+        from scipy.optimize import brentq
+
+        def residual(th):  # gravity torque = buffer force x dz/dtheta
+            s = frame.state(th)
+            return float(s.dV - p.buffer_stiffness * max(-float(s.z), 0.0) * s.dz)
+
+        th = brentq(residual, frame.theta_housed - 0.04, frame.theta_housed, xtol=1e-15)
+        return th, 0.0
+    w = p.static_contact_force / p.catenary_stiffness
+    z = p.working_height + w + p.static_contact_force / p.head_stiffness
+    return float(frame.theta_at_height(z)), w
+
+
+def _check_options(mode, dt, t_end, iterations, record_every):
+    if mode not in MODES:
+        raise InputError(f"mode must be one of {MODES}, got {mode!r}")
+    if not (dt > 0 and math.isfinite(dt)) or dt > 5e-3:
+        raise InputError(f"time step dt must be in (0, 5e-3] s (stable with the stiff buffer), got {dt!r}")
+    if not t_end > 0:
+        raise InputError(f"t_end must be > 0 s, got {t_end!r}")
+    if int(iterations) < 1:
+        raise InputError(f"iterations must be >= 1, got {iterations!r}")
+    if int(record_every) < 1:
+        raise InputError(f"record_every must be >= 1, got {record_every!r}")
+
+
+def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, dt: float = DEFAULT_DT,
+             t_end: float | None = None, dynamic: bool = True, iterations: int = 8,
+             command_time: float = 0.0, record: bool = False, record_every: int = 10,
+             settle_band: float | None = None, impact_window: float | None = None,
+             clearance: float | None = None, stop_early: bool | None = None,
+             numba_threads: int | None = 1) -> RaiseLowerResult:
+    """Raise or lower the pantograph once for every damper design; per-design events by masks.
+
+    Parameters
+    ----------
+    designs : DamperDesigns or LinearDampers (n designs)
+    mode : "raising" (from housed, raise command at ``command_time``) or "lowering" (from the
+        static contact at the working height, lower command at ``command_time``)
+    params : PantographParameters, a mapping of overrides, or None (the representative set)
+    dt : [s] fixed time step (<= 1 ms resolves the damper's compressibility lag)
+    t_end : [s] simulated time (default 15 s raising, 8 s lowering)
+    dynamic : keep the damper's oil-compressibility storage (else quasi-static damper)
+    iterations : at most this many fixed-point passes per step (two suffice on most steps; the
+        pass after the change in theta falls below 1e-7 of the step's own change is the last)
+    record : keep histories (every ``record_every`` steps) for figures
+    settle_band, impact_window, clearance : override the parameter set's figure definitions
+    stop_early : stop once every design's figures are final (all settled ``SETTLE_HOLD`` in
+        band, or all housed ``TOUCHDOWN_HOLD`` ago); default: when not recording
+    numba_threads : threads for the damper kernel during the run (restored after). One step of
+        the kernel is too small to share out; on a busy machine thread hand-offs cost more than
+        they gain. ``None`` leaves numba's setting alone.
+    """
+    with _numba_threads(numba_threads):
+        return _simulate(designs, mode, params, dt=dt, t_end=t_end, dynamic=dynamic, iterations=iterations,
+                         command_time=command_time, record=record, record_every=record_every,
+                         settle_band=settle_band, impact_window=impact_window, clearance=clearance,
+                         stop_early=(not record) if stop_early is None else bool(stop_early))
+
+
+@contextlib.contextmanager
+def _numba_threads(n: int | None):
+    if n is None:
+        yield
+        return
+    before = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(int(n), numba.config.NUMBA_NUM_THREADS)))
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
+
+
+def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_time, record, record_every,
+              settle_band, impact_window, clearance, stop_early) -> RaiseLowerResult:
+    p = as_parameters(params)
+    t_end = DEFAULT_T_END.get(mode, 0.0) if t_end is None else float(t_end)
+    _check_options(mode, dt, t_end, iterations, record_every)
+    band = p.settle_band if settle_band is None else float(settle_band)
+    window = p.impact_window if impact_window is None else float(impact_window)
+    d_clear = p.clearance_distance if clearance is None else float(clearance)
+    start = time.perf_counter()
+
+    frame = Frame(p)
+    n = len(designs)
+    stepper = DamperStepper(designs, dynamic=dynamic)
+    stroke = _stroke(designs, p)
+    F_s, k_s, k_c, c_c = p.static_contact_force, p.head_stiffness, p.catenary_stiffness, p.contact_wire_impedance
+    k_b, c_b = p.buffer_stiffness, p.buffer_damping
+    z_wire = p.working_height
+
+    th0_scalar, w0_scalar = initial_theta(frame, mode)
+    th = np.full(n, th0_scalar)
+    w = np.full(n, w0_scalar)
+    s0 = frame.state(th)
+    pmom = np.zeros(n)
+    x = s0.x.copy()
+    vz = np.zeros(n)
+    # energy bookkeeping (work done on the frame by each force, and the wire's dissipation)
+    W_damper, W_bellows, W_buffer, W_contact, D_wire = (np.zeros(n) for _ in range(5))
+    E0 = s0.V.copy()  # kinetic energy is zero at the start
+    E_springs0 = 0.5 * k_c * w**2 + 0.5 * k_s * np.maximum(s0.z - z_wire - w, 0.0) ** 2
+
+    converged = np.ones(n, dtype=bool)
+    x_min, x_max = x.copy(), x.copy()
+    nan = np.full(n, np.nan)
+    # event figures
+    t_contact, impact, t_last_out = nan.copy(), np.zeros(n), nan.copy()
+    t_housed, v_touch, t_clear = nan.copy(), nan.copy(), nan.copy()
+    peak_brake, peak_touch, peak_speed = np.zeros(n), np.zeros(n), np.zeros(n)
+    ever_contact = np.zeros(n, dtype=bool)
+    housed = np.zeros(n, dtype=bool)
+    contact_force_prev = k_s * np.maximum(s0.z - z_wire - w, 0.0)
+
+    steps = int(round(t_end / dt))
+    raising = mode == "raising"
+    tau = p.fill_time_constant if raising else p.vent_time_constant
+    finished = False
+    rec_idx = list(range(0, steps + 1, int(record_every))) if record else []
+    hist = None
+    if record:
+        m = len(rec_idx)
+        hist = {k: np.empty((n, m)) for k in ("z", "vz", "az", "contact_force", "damper_x", "damper_force", "wire")}
+        rec_t = np.empty(m)
+        hist["z"][:, 0], hist["vz"][:, 0], hist["az"][:, 0] = s0.z, 0.0, 0.0
+        hist["contact_force"][:, 0], hist["damper_x"][:, 0], hist["damper_force"][:, 0] = contact_force_prev, x, 0.0
+        hist["wire"][:, 0] = w
+        rec_t[0] = 0.0
+        ri = 1
+
+    M0, V0, z0 = s0.M, s0.V, s0.z
+    fc = frame.constants
+    pc = np.array([F_s, k_s, k_c, c_c, k_b, c_b, z_wire])
+    Fd = np.zeros(n)
+    p_prev = pmom.copy()
+    change = np.zeros(n)
+    passes = 0
+    for step in range(1, steps + 1):
+        t0 = (step - 1) * dt
+        tm = t0 + 0.5 * dt
+        pi_m = _bellows_scalar(tm - command_time, raising, tau)
+        # predictor: extrapolated momentum, then theta from it
+        p1 = 2.0 * pmom - p_prev
+        th1 = th + dt * 0.5 * (pmom + p1) / M0
+        commit = False
+        for it in range(int(iterations)):
+            # commit the damper's pressure on the pass that will be the last: once the previous
+            # pass moved theta by less than the tolerance (or at the last allowed pass)
+            if it == int(iterations) - 1 or (it >= 1 and bool(np.all(change <= _TOL_ABS + _TOL_REL * np.abs(th1 - th)))):
+                commit = True
+            geo1 = kinematics(th1, fc)
+            # damper at the end of the step, velocity from the step's increment
+            Fd = stepper.force(geo1[6], (geo1[6] - x) / dt, dt, commit=commit)
+            p1, th1, change, w1, Fc, Fb = _pass_update(th, pmom, th1, p1, w, x, z0, M0, V0, geo1, Fd, pi_m, pc, fc, dt)
+            if commit:
+                break
+        passes += it + 1
+        converged &= change <= 10 * (_TOL_ABS + _TOL_REL * np.abs(th1 - th))
+        s1 = FrameState(th1, *kinematics(th1, fc))  # NaN beyond the frame's reach: flagged at the end
+        dz_step = s1.z - z0
+        W_damper += -Fd * (s1.x - x)
+        W_bellows += pi_m * ((s1.V - V0) + F_s * dz_step)
+        W_buffer += Fb * dz_step
+        W_contact += -Fc * dz_step
+        D_wire += c_c * (w1 - w) ** 2 / dt
+        vz1 = s1.dz * p1 / s1.M
+        az = (vz1 - vz) / dt
+        t1 = t0 + dt
+        after = t1 > command_time
+
+        # --- events (masks; no loop over designs) ------------------------------------------------
+        Fc_end = k_s * np.maximum(s1.z - z_wire - w1, 0.0)
+        if mode == "raising":
+            hit = after & ~ever_contact & (Fc_end > 0.0)
+            if hit.any():
+                gap0 = z_wire + w - z0  # > 0 before contact
+                gap1 = z_wire + w1 - s1.z
+                frac = np.clip(gap0 / np.where(gap0 - gap1 != 0, gap0 - gap1, 1.0), 0.0, 1.0)
+                t_contact = np.where(hit, t0 + frac * dt - command_time, t_contact)
+                ever_contact |= hit
+            in_window = ever_contact & (t1 - command_time <= t_contact + window)
+            impact = np.where(in_window, np.maximum(impact, Fc_end), impact)
+            out = ever_contact & (np.abs(Fc_end - F_s) > band * F_s)
+            t_last_out = np.where(out, t1 - command_time, t_last_out)
+        else:
+            gap1 = z_wire + w1 - s1.z
+            cleared = after & np.isnan(t_clear) & (gap1 >= d_clear)
+            if cleared.any():
+                gap0 = z_wire + w - z0
+                frac = np.clip((d_clear - gap0) / np.where(gap1 - gap0 != 0, gap1 - gap0, 1.0), 0.0, 1.0)
+                t_clear = np.where(cleared, t0 + frac * dt - command_time, t_clear)
+            touch = after & ~housed & (s1.z <= 0.0)
+            if touch.any():
+                frac = np.clip(z0 / np.where(z0 - s1.z != 0, z0 - s1.z, 1.0), 0.0, 1.0)
+                t_housed = np.where(touch, t0 + frac * dt - command_time, t_housed)
+                v_touch = np.where(touch, -(vz + frac * (vz1 - vz)), v_touch)
+                housed |= touch
+            peak_brake = np.where(after & ~housed, np.maximum(peak_brake, az), peak_brake)
+            peak_touch = np.where(housed, np.maximum(peak_touch, az), peak_touch)
+            peak_speed = np.maximum(peak_speed, -vz1)
+
+        if stop_early:  # every design's figures are final: stop (metrics-only runs)
+            if raising:
+                done = ever_contact & (t1 - command_time - np.nan_to_num(t_last_out, nan=0.0) >= SETTLE_HOLD)
+            else:
+                done = housed & (t1 - command_time - t_housed >= TOUCHDOWN_HOLD)
+            finished = bool(done.all())
+        x_min = np.minimum(x_min, s1.x)
+        x_max = np.maximum(x_max, s1.x)
+        p_prev, pmom, th, w, vz = pmom, p1, th1, w1, vz1
+        M0, V0, z0, x = s1.M, s1.V, s1.z, s1.x
+        if record and ri < len(rec_idx) and step == rec_idx[ri]:
+            hist["z"][:, ri], hist["vz"][:, ri], hist["az"][:, ri] = s1.z, vz1, az
+            hist["contact_force"][:, ri], hist["damper_x"][:, ri], hist["damper_force"][:, ri] = Fc_end, s1.x, Fd
+            hist["wire"][:, ri] = w
+            rec_t[ri] = t1
+            ri += 1
+        if finished:
+            t_end, steps = t1, step
+            break
+
+    finite = np.isfinite(th) & np.isfinite(pmom)
+    converged &= finite & stepper.converged
+    E_kin = 0.5 * pmom**2 / M0
+    E_springs = 0.5 * k_c * w**2 + 0.5 * k_s * np.maximum(z0 - z_wire - w, 0.0) ** 2
+    energy = {
+        "kinetic": E_kin, "potential_lost": E0 - V0, "damper": -W_damper, "bellows": W_bellows,
+        "buffer": -W_buffer, "contact_on_frame": W_contact, "wire_dissipated": D_wire,
+        "contact_springs_change": E_springs - E_springs0,
+        "buffer_stored": 0.5 * k_b * np.maximum(-z0, 0.0) ** 2,
+    }
+    stroke_ok = (x_min >= -0.5 * stroke) & (x_max <= 0.5 * stroke)
+    if mode == "raising":
+        hold = (t_end - command_time) - t_last_out >= SETTLE_HOLD
+        settle = np.where(ever_contact & hold, t_last_out, np.nan)
+        settle = np.where(ever_contact & np.isnan(t_last_out), t_contact, settle)  # never out of band
+        metrics = pd.DataFrame({
+            "time_to_contact_s": t_contact, "impact_force_N": np.where(ever_contact, impact, np.nan),
+            "settle_time_s": settle, "final_contact_force_N": k_s * np.maximum(z0 - z_wire - w, 0.0),
+        })
+    else:
+        metrics = pd.DataFrame({
+            "lowering_time_s": t_housed, "clear_time_s": t_clear, "touchdown_velocity_m_s": v_touch,
+            "peak_deceleration_m_s2": np.where(np.isnan(t_housed) & (peak_brake == 0), np.nan, peak_brake),
+            "touchdown_deceleration_m_s2": np.where(housed, peak_touch, np.nan),
+            "peak_speed_m_s": peak_speed,
+        })
+    metrics["damper_x_min_m"] = x_min
+    metrics["damper_x_max_m"] = x_max
+    metrics["stroke_ok"] = stroke_ok
+    metrics["converged"] = converged
+    out = RaiseLowerResult(mode=mode, metrics=metrics, energy=energy, converged=converged,
+                           damper_x_range=np.stack([x_min, x_max], axis=1), dt=dt,
+                           elapsed_s=time.perf_counter() - start, passes_per_step=passes / max(steps, 1))
+    if record:
+        hist["bellows"] = bellows_level(rec_t, mode, p, command_time)
+        out.t, out.history = rec_t, hist
+    return out
+
+
+@numba.njit(cache=True, inline="always")
+def _wire_step(w, zm, z_wire, K, k_c, c_c, dt):
+    """Wire uplift at the step's end: midpoint rule of ``c w' + k_c w = K (z_m - z_w - w)``."""
+    rhs = c_c * w / dt - 0.5 * (k_c + K) * w + K * (zm - z_wire)
+    return rhs / (c_c / dt + 0.5 * (k_c + K))
+
+
+@numba.njit(cache=True)
+def _pass_update(th0, p0, th1, p1, w0, x0, z0, M0, V0, geo1, Fd, pi_m, pc, fc, dt):
+    """One fixed-point pass of the step for every design: new (p1, theta1), |change of theta1|,
+    and the wire uplift, contact force and buffer force used (see the module docstring)."""
+    F_s, k_s, k_c, c_c, k_b, c_b, z_wire = pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], pc[6]
+    n = th0.shape[0]
+    p_new, th_new, change = np.empty(n), np.empty(n), np.empty(n)
+    w1, Fc, Fb = np.empty(n), np.empty(n), np.empty(n)
+    for i in range(n):
+        z1, M1, V1, x1 = geo1[0, i], geo1[2, i], geo1[4, i], geo1[6, i]
+        dth = th1[i] - th0[i]
+        pp = 0.25 * (p0[i] * p0[i] + p1[i] * p1[i])
+        if abs(dth) < 1e-13:  # secants -> derivatives at the midpoint
+            r = kinematics_scalar(0.5 * (th0[i] + th1[i]), fc)
+            dH = -pp * r[3] / (r[2] * r[2]) + r[5]
+            dV, dz, dx = r[5], r[1], r[7]
+        else:  # symmetric discrete gradient of H, and secants (work = force x displacement)
+            dH = (pp * (1.0 / M1 - 1.0 / M0[i]) + (V1 - V0[i])) / dth
+            dV, dz, dx = (V1 - V0[i]) / dth, (z1 - z0[i]) / dth, (x1 - x0[i]) / dth
+        zm = 0.5 * (z0[i] + z1)
+        vzm = (z1 - z0[i]) / dt
+        wi = _wire_step(w0[i], zm, z_wire, k_s, k_c, c_c, dt)  # in contact, unless that separates
+        dm = zm - z_wire - 0.5 * (w0[i] + wi)
+        if dm <= 0.0:
+            wi = _wire_step(w0[i], zm, z_wire, 0.0, k_c, c_c, dt)
+            dm = 0.0
+        f_con = k_s * dm
+        f_buf = 0.0
+        if zm < 0.0:
+            f_buf = max(0.0, -k_b * zm - c_b * vzm)
+        Q = pi_m * (dV + F_s * dz) - Fd[i] * dx + (f_buf - f_con) * dz
+        pn = p0[i] + dt * (Q - dH)
+        tn = th0[i] + dt * 0.5 * (p0[i] + pn) * 0.5 * (1.0 / M0[i] + 1.0 / M1)
+        change[i] = abs(tn - th1[i])
+        p_new[i], th_new[i], w1[i], Fc[i], Fb[i] = pn, tn, wi, f_con, f_buf
+    return p_new, th_new, change, w1, Fc, Fb
+
+
+def energy_balance(result: RaiseLowerResult) -> dict:
+    """Per-design energy accounts [J] and the residual of the balance.
+
+    ``potential_lost + bellows = kinetic + damper + buffer + contact`` where ``contact`` is
+    the work the frame did on the contact (springs' change plus the wire's dissipation).
+    Returns the terms and ``residual`` (left minus right).
+    """
+    e = result.energy
+    left = e["potential_lost"] + e["bellows"]
+    right = e["kinetic"] + e["damper"] + e["buffer"] - e["contact_on_frame"]
+    return {**e, "residual": left - right,
+            "contact_residual": -e["contact_on_frame"] - e["contact_springs_change"] - e["wire_dissipated"]}
+
+
+def raising_metrics(designs: DamperDesigns | LinearDampers, params=None, **options) -> pd.DataFrame:
+    """Raising figures per design (one row each): ``time_to_contact_s`` (from the raise command),
+    ``impact_force_N`` (peak contact force within ``impact_window`` of first contact),
+    ``settle_time_s`` (from the command until the contact force stays within
+    ``settle_band`` of the static force; NaN if not settled ``SETTLE_HOLD`` before the end),
+    plus damper stroke range, ``stroke_ok`` and ``converged``. Options as :func:`simulate`."""
+    options.pop("record", None)
+    return simulate(designs, "raising", params, **options).metrics
+
+
+def lowering_metrics(designs: DamperDesigns | LinearDampers, params=None, **options) -> pd.DataFrame:
+    """Lowering figures per design (one row each): ``lowering_time_s`` (command to the housed
+    position, first buffer contact), ``clear_time_s`` (command until the head is
+    ``clearance`` below the wire), ``touchdown_velocity_m_s`` (downward speed at touchdown),
+    ``peak_deceleration_m_s2`` (largest upward head acceleration before touchdown: the damper's
+    braking), ``touchdown_deceleration_m_s2`` (on the buffer), ``peak_speed_m_s``, damper stroke
+    range, ``stroke_ok`` and ``converged``. Options as :func:`simulate`."""
+    options.pop("record", None)
+    return simulate(designs, "lowering", params, **options).metrics
