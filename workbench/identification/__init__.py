@@ -1,0 +1,56 @@
+"""Identification of damper parameters: the shim-stack Ce study's helpers and bench calibration.
+
+Public API::
+
+    from workbench.identification import read_bench_csv, calibrate
+    tests = read_bench_csv("studies/data/j6h36_bench_synthetic.csv")
+    result = calibrate(reference_design(), tests, ["f_c", "Cd1", "valve_gain"])
+    result.estimates  # estimate, interval, identified or not, per parameter
+
+Modules: :mod:`~workbench.identification.bench` (bench files, segments),
+:mod:`~workbench.identification.parameters` (what can be calibrated, the valve gain),
+:mod:`~workbench.identification.convex` (convex first pass, cvxpy/Clarabel),
+:mod:`~workbench.identification.calibration` (dynamic refinement, intervals, identifiability),
+:mod:`~workbench.identification.synthetic` (synthetic bench data from the model).
+"""
+
+from workbench.identification.bench import (
+    BenchTest,
+    Segment,
+    bench_test,
+    read_bench_csv,
+    reconstruct_time,
+    segments,
+)
+from workbench.identification.calibration import WEIGHTINGS, CalibrationResult, calibrate
+from workbench.identification.convex import ConvexPass, convex_first_pass
+from workbench.identification.parameters import (
+    VALVE_GAIN,
+    CalibrationParameter,
+    apply_parameters,
+    calibration_parameters,
+    parameter_value,
+)
+from workbench.identification.synthetic import synthetic_bench_tests, tests_frame, write_bench_csv
+
+__all__ = [
+    "VALVE_GAIN",
+    "WEIGHTINGS",
+    "BenchTest",
+    "CalibrationParameter",
+    "CalibrationResult",
+    "ConvexPass",
+    "Segment",
+    "apply_parameters",
+    "bench_test",
+    "calibrate",
+    "calibration_parameters",
+    "convex_first_pass",
+    "parameter_value",
+    "read_bench_csv",
+    "reconstruct_time",
+    "segments",
+    "synthetic_bench_tests",
+    "tests_frame",
+    "write_bench_csv",
+]

@@ -1,0 +1,583 @@
+"""Calibration of the damper model against bench tests: convex first pass, dynamic refinement.
+
+:func:`calibrate` identifies named parameters (at least ``f_c``, ``Cd1``, ``Cd2`` and the valve
+gain ``valve_gain = Ce*Cw``; any scalar design parameter) from one or several bench tests:
+
+1. **convex first pass** (:mod:`workbench.identification.convex`): the quasi-static model,
+   reparametrised so that the parameters enter linearly (``F = f_c + phi / Cd1^2`` in
+   extension; the compression flow balance linear in ``Cd1`` and ``Cd2*G`` given the pressure
+   from the measured force), solved with cvxpy/Clarabel under the bounds;
+2. **structural identifiability** at the start: the Jacobian of the simulated force with
+   respect to the (scaled) parameters, columns normalised. A column that is zero (the
+   parameter does not act on these samples, e.g. the valve gain on extension-only data) or a
+   set of columns that are collinear (smallest singular value below ``collinearity_tol`` of the
+   largest, e.g. ``Cd2`` and ``valve_gain``, which enter only as their product) marks
+   parameters **unidentifiable**: they are held at their starting values and not fitted. Of
+   a collinear group, the parameter with the largest weight in the null direction is held; on
+   a tie (within 5 %) the one listed first;
+3. **refinement on the full dynamic model** with :func:`scipy.optimize.least_squares` (``trf``,
+   bounds): residual = simulated minus measured force at the measured samples, each test
+   weighted by ``1 / sigma_test``. The Jacobian is by forward differences, all perturbed
+   parameter sets simulated as **one batch of designs** per segment. With
+   ``weighting="per_test"`` the ``sigma_test`` are re-estimated from the residual RMS of each
+   test and the fit repeated (feasible weighted least squares; with one test the weights do not
+   matter);
+4. **confidence intervals** from the Jacobian at the optimum, ``cov = s^2 (J^T J)^-1`` with
+   ``s^2 = sum(r^2)/(N - p)`` (weighted), two-sided Student-t at ``confidence``; optionally a
+   residual bootstrap (resampling each test's residuals, refitting). A parameter whose relative
+   half-width exceeds ``max_relative_ci`` is **practically unidentifiable**: it is held at its
+   starting value and the others are refitted (one at a time, the worst first).
+
+The Jacobian intervals assume independent residuals; on real bench data, whose residuals are
+correlated in time (model error), they are optimistic; the bootstrap resamples residuals
+independently too (a block bootstrap would be the next step).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from scipy import optimize, stats
+
+from workbench.damper import DamperDesigns, simulate
+from workbench.errors import InputError
+from workbench.identification.bench import BenchTest, segments
+from workbench.identification.convex import ConvexPass, convex_first_pass
+from workbench.identification.parameters import (
+    CalibrationParameter,
+    apply_parameters,
+    calibration_parameters,
+)
+
+__all__ = ["CalibrationResult", "calibrate", "WEIGHTINGS"]
+
+WEIGHTINGS = ("per_test", "uniform")
+_FD_STEP = 1e-5  # relative forward-difference step (least-squares iterations)
+_FD_STEP_CENTRAL = 1e-3  # relative central-difference step (identifiability, intervals)
+_TIE = 0.05
+_FAILED_RESIDUAL = 1e6  # weighted residual of a parameter set whose simulation did not converge
+
+
+@dataclass
+class CalibrationResult:
+    """What :func:`calibrate` found.
+
+    Attributes
+    ----------
+    estimates : pandas.DataFrame
+        One row per requested parameter: name, unit, initial, first_pass, estimate, std_error,
+        ci_low, ci_high, relative_ci (half-width / |estimate|), status ("identified" or
+        "unidentifiable"), reason; bootstrap columns if requested.
+    values : dict name -> float
+        Final value of each requested parameter (estimate, or the held starting value).
+    identified : list of str
+    correlation : pandas.DataFrame
+        Correlation of the identified parameters' estimates.
+    covariance : ndarray
+        Covariance of the identified parameters (SI units), in the order of ``identified``.
+    tests : pandas.DataFrame
+        Per test: samples, peak force, sigma (residual RMS), weight, RMS before and after.
+    fitted : pandas.DataFrame
+        Per used sample: test_id, t_s, x_m, v_m_s, measured, initial (starting values, dynamic),
+        first pass (quasi-static with the convex estimates), fitted force and residual [N].
+    convex : ConvexPass
+    identifiability : pandas.DataFrame
+        Singular values of the column-normalised weighted Jacobian at the start and the end.
+    messages : list of str
+        What was flagged and why, in order.
+    design : DamperDesigns
+        The calibrated design (batch of one).
+    optimizer : dict
+        Settings and counters of the refinement (solver, evaluations, status, time).
+    """
+
+    estimates: pd.DataFrame
+    values: dict
+    identified: list
+    correlation: pd.DataFrame
+    covariance: np.ndarray
+    tests: pd.DataFrame
+    fitted: pd.DataFrame
+    convex: ConvexPass
+    identifiability: pd.DataFrame
+    messages: list
+    design: DamperDesigns
+    optimizer: dict = field(default_factory=dict)
+
+
+class _Problem:
+    """Residuals of the dynamic model on the bench samples, for any batch of parameter sets."""
+
+    def __init__(self, design, tests, parameters, max_step, solver, skip_initial_s):
+        self.design = design
+        self.tests = tests
+        self.solver = solver
+        self.names = [p.name for p in parameters]
+        self.slots = []  # (segment, residual positions, sample positions on the refined grid)
+        self.test_of = []
+        measured, velocities, t_used, x_used, v_used, test_used = [], [], [], [], [], []
+        offset = 0
+        for k, test in enumerate(tests):
+            segs = segments(test, max_step=max_step)
+            v = np.gradient(test.x, test.t) if test.v is None else test.v.copy()
+            for seg in segs:
+                v[seg.data_index] = seg.v
+            velocities.append(v)
+            t0 = test.t[0]
+            for seg in segs:
+                keep = test.t[seg.data_index] - t0 >= skip_initial_s
+                if not keep.any():
+                    continue
+                idx = seg.data_index[keep]
+                pos = np.arange(offset, offset + idx.size)
+                offset += idx.size
+                self.slots.append((seg, pos, seg.sample_index[keep]))
+                measured.append(test.force[idx])
+                t_used.append(test.t[idx])
+                x_used.append(test.x[idx])
+                v_used.append(v[idx])
+                test_used.append(np.full(idx.size, k))
+        if offset == 0:
+            raise InputError(f"no samples left to fit after skip_initial_s = {skip_initial_s!r} s")
+        self.velocities = velocities
+        self.measured = np.concatenate(measured)
+        self.t = np.concatenate(t_used)
+        self.x = np.concatenate(x_used)
+        self.v = np.concatenate(v_used)
+        self.test_index = np.concatenate(test_used)
+        self.n = offset
+        self.simulations = 0
+
+    def forces(self, names, values, solver=None, design=None) -> tuple[np.ndarray, np.ndarray]:
+        """Simulated force (n_sets, N) at the used samples, and a converged flag (n_sets,)."""
+        values = np.atleast_2d(values)
+        base = self.design if design is None else design
+        designs = apply_parameters(base, names, values) if names else \
+            apply_parameters(base, ["f_c"], np.repeat([[float(base.params["f_c"][0])]], len(values), 0))
+        out = np.empty((values.shape[0], self.n))
+        ok = np.ones(values.shape[0], dtype=bool)
+        for seg, pos, sample_index in self.slots:
+            res = simulate(designs, seg.excitation, solver or self.solver)
+            out[:, pos] = res.force[:, sample_index]
+            ok &= res.converged
+            self.simulations += values.shape[0]
+        return out, ok
+
+
+def _student(confidence, dof):
+    return float(stats.t.ppf(0.5 + confidence / 2.0, max(dof, 1)))
+
+
+def _normalised_svd(J):
+    norms = np.linalg.norm(J, axis=0)
+    safe = np.where(norms > 0, norms, 1.0)
+    _, s, vt = np.linalg.svd(J / safe, full_matrices=False)
+    return norms, s, vt
+
+
+def _covariance(J, s2):
+    """``s2 (J^T J)^-1`` through the SVD of the column-normalised J, nothing truncated.
+
+    (A pseudo-inverse with the usual cut-off would silently drop a nearly null direction and
+    report a finite, meaningless interval for collinear parameters.)
+    """
+    norms, s, vt = _normalised_svd(J)
+    with np.errstate(divide="ignore"):
+        inv = np.where(s > 0, 1.0 / s**2, np.inf)
+    core = (vt.T * inv) @ vt
+    core = np.where(np.isfinite(core), core, np.inf)
+    return s2 * core / np.outer(norms, norms)
+
+
+class _Fitter:
+    def __init__(self, problem: _Problem, params: list[CalibrationParameter], values: dict):
+        self.problem = problem
+        self.params = {p.name: p for p in params}
+        self.values = dict(values)  # current value of every requested parameter
+        self.weights = np.ones(problem.n)
+        self.nfev = 0
+        self.njev = 0
+        self._cache = {}
+
+    # scaled coordinates ------------------------------------------------------------------
+    def theta(self, names):
+        return np.array([self.values[n] / self.params[n].scale for n in names])
+
+    def bounds(self, names):
+        lo = np.array([self.params[n].lower / self.params[n].scale for n in names])
+        hi = np.array([self.params[n].upper / self.params[n].scale for n in names])
+        return lo, hi
+
+    def _full(self, names, thetas):
+        """Rows of SI values of every requested parameter for scaled ``thetas`` of ``names``."""
+        all_names = list(self.params)
+        base = np.array([self.values[n] for n in all_names])
+        rows = np.repeat(base[None, :], thetas.shape[0], axis=0)
+        for j, n in enumerate(names):
+            rows[:, all_names.index(n)] = thetas[:, j] * self.params[n].scale
+        return all_names, rows
+
+    def simulate(self, names, thetas):
+        all_names, rows = self._full(names, np.atleast_2d(thetas))
+        return self.problem.forces(all_names, rows)
+
+    def residual_sets(self, names, thetas):
+        F, ok = self.simulate(names, thetas)
+        r = (F - self.problem.measured) * self.weights
+        r[~ok] = _FAILED_RESIDUAL
+        return r
+
+    # least-squares callbacks -------------------------------------------------------------
+    def fun(self, names):
+        def f(theta):
+            key = theta.tobytes()
+            if key not in self._cache:
+                self._cache = {key: self.residual_sets(names, theta[None, :])[0]}
+            self.nfev += 1
+            return self._cache[key]
+        return f
+
+    def jac_at(self, names, theta, central=False):
+        """Jacobian of the weighted residuals in scaled parameters, and the residuals.
+
+        Forward differences (one batch of p + 1 designs, relative step 1e-5), stepping inwards at
+        an upper bound; ``central=True``: central differences (2p + 1 designs, relative step
+        1e-3: truncation ~1e-6, solver noise ~1e-7), one-sided where a step would leave the
+        bounds. Parameters that enter only as a product then give columns parallel to ~1e-7,
+        which the identifiability check needs.
+        """
+        lo, hi = self.bounds(names)
+        p = len(names)
+        # relative steps: two parameters that enter only as a product get the same relative
+        # perturbation, hence columns that differ only by the solver's tolerance (~1e-10 / h)
+        h = (_FD_STEP_CENTRAL if central else _FD_STEP) * np.maximum(np.abs(theta), 1e-2)
+        if central:
+            both = (theta - h >= lo) & (theta + h <= hi)
+            sets = np.repeat(theta[None, :], 2 * p + 1, axis=0)
+            sets[1:p + 1] += np.diag(h)
+            sets[p + 1:] -= np.diag(h)
+            r = self.residual_sets(names, sets)
+            fwd = (r[1:p + 1] - r[0]) / h[:, None]
+            bwd = (r[0] - r[p + 1:]) / h[:, None]
+            up_ok = (theta + h <= hi)[:, None]
+            J = np.where(both[:, None], 0.5 * (fwd + bwd), np.where(up_ok, fwd, bwd))
+        else:
+            h = np.where(theta + h > hi, -h, h)
+            sets = np.repeat(theta[None, :], p + 1, axis=0)
+            sets[1:] += np.diag(h)
+            r = self.residual_sets(names, sets)
+            J = (r[1:] - r[0]) / h[:, None]
+        self._cache = {theta.tobytes(): r[0]}
+        return J.T, r[0]
+
+    def jac(self, names):
+        def j(theta):
+            self.njev += 1
+            return self.jac_at(names, theta)[0]
+        return j
+
+    def fit(self, names, max_nfev):
+        if not names:
+            return None
+        lo, hi = self.bounds(names)
+        th0 = self.theta(names)
+        span = np.where(np.isfinite(hi - lo), hi - lo, np.maximum(1.0, np.abs(th0)))
+        th0 = np.clip(th0, lo + 1e-9 * span, hi - 1e-9 * span)
+        sol = optimize.least_squares(self.fun(names), th0, jac=self.jac(names), bounds=(lo, hi),
+                                     method="trf", x_scale=1.0, ftol=1e-10, xtol=1e-10, gtol=1e-10,
+                                     max_nfev=max_nfev)
+        for n, th in zip(names, sol.x):
+            self.values[n] = float(th * self.params[n].scale)
+        return sol
+
+
+def _hold_collinear(names, J, tol, messages, held, stage):
+    """Hold zero-effect and collinear parameters; returns the names that stay free."""
+    names = list(names)
+    norms = np.linalg.norm(J, axis=0)
+    biggest = norms.max() if norms.size else 0.0
+    for j in range(len(names) - 1, -1, -1):
+        if biggest == 0.0 or norms[j] <= 1e-12 * biggest:
+            n = names[j]
+            held[n] = ("the simulated force at these samples does not depend on it "
+                       "(zero Jacobian column)")
+            messages.append(f"{n}: unidentifiable ({stage}): {held[n]}; held at its starting value")
+    keep = [j for j, n in enumerate(names) if n not in held]
+    names = [names[j] for j in keep]
+    J = J[:, keep]
+    while len(names) > 1:
+        _, s, vt = _normalised_svd(J)
+        if s[-1] >= tol * s[0]:
+            break
+        null = np.abs(vt[-1])
+        top = null.max()
+        group = [names[j] for j in np.flatnonzero(null >= 0.2 * top)]
+        ties = [j for j in range(len(names)) if null[j] >= (1.0 - _TIE) * top]
+        j = min(ties)  # the one listed first
+        n = names[j]
+        others = [g for g in group if g != n]
+        held[n] = (f"collinear with {', '.join(others)} (smallest singular value of the "
+                   f"normalised Jacobian {s[-1] / s[0]:.2e} of the largest < {tol:g}): the data "
+                   f"determine only a combination of them")
+        messages.append(f"{n}: unidentifiable ({stage}): {held[n]}; held at its starting value")
+        keep = [k for k in range(len(names)) if k != j]
+        names = [names[k] for k in keep]
+        J = J[:, keep]
+    return names
+
+
+def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_step: float = 1e-4,
+              solver: str = "dynamic", weighting: str = "per_test", confidence: float = 0.95,
+              max_relative_ci: float = 0.5, collinearity_tol: float = 1e-6,
+              skip_initial_s: float = 0.0, bootstrap: int = 0, seed: int | None = None,
+              max_nfev: int = 50, first_pass: bool = True) -> CalibrationResult:
+    """Identify ``parameters`` of ``design`` from bench ``tests`` (method in the module docstring).
+
+    Parameters
+    ----------
+    design : DamperDesigns
+        Starting design (batch of one): every parameter not calibrated keeps its value.
+    tests : list of BenchTest
+        The bench records (:func:`workbench.identification.read_bench_csv`).
+    parameters : list of names, mapping name -> {initial, lower, upper}, or list of
+        CalibrationParameter
+        What to identify (:func:`workbench.identification.calibration_parameters`).
+    max_step : float
+        Largest time step of the dynamic simulation [s] (samples are refined to it).
+    solver : {"dynamic", "quasi_static"}
+        Model of the refinement (the design note's dynamic model by default).
+    weighting : {"per_test", "uniform"}
+        Per-test weights re-estimated from the residuals, or equal weights.
+    confidence : float
+        Level of the intervals (two-sided), e.g. 0.95.
+    max_relative_ci : float
+        Interval half-width / |estimate| above which a parameter is unidentifiable.
+    collinearity_tol : float
+        Smallest-to-largest singular value of the column-normalised Jacobian below which the
+        columns count as collinear.
+    skip_initial_s : float
+        Samples in the first ``skip_initial_s`` seconds of each test are simulated but not fitted
+        (the model starts from P = 0).
+    bootstrap : int
+        Number of residual-bootstrap refits (0: Jacobian intervals only).
+    seed : int, optional
+        Seed of the bootstrap.
+    max_nfev : int
+        Evaluation budget of each least-squares refinement.
+    first_pass : bool
+        Run the convex first pass (else start from the initial values).
+
+    Returns
+    -------
+    CalibrationResult
+    """
+    if weighting not in WEIGHTINGS:
+        raise InputError(f"weighting must be one of {WEIGHTINGS}, got {weighting!r}")
+    if not (0.0 < confidence < 1.0):
+        raise InputError(f"`0 < confidence < 1` must hold, got {confidence=}")
+    if not (max_relative_ci > 0.0):
+        raise InputError(f"`max_relative_ci > 0` must hold, got {max_relative_ci=}")
+    if not tests:
+        raise InputError("no bench tests to calibrate against")
+    started = time.perf_counter()
+    if parameters and isinstance(next(iter(parameters)), CalibrationParameter):
+        params = list(parameters)
+    else:
+        params = calibration_parameters(design, parameters)
+    problem = _Problem(design, tests, params, max_step, solver, skip_initial_s)
+    names = [p.name for p in params]
+    initial = {p.name: p.initial for p in params}
+    messages: list[str] = []
+
+    # 1. convex first pass -------------------------------------------------------------------
+    weights0 = [1.0 / max(t.peak_force, 1e-9) for t in tests]
+    if first_pass:
+        convex = convex_first_pass(design, tests, problem.velocities, params, weights0)
+        messages += [f"first pass: {n}" for n in convex.notes]
+    else:
+        convex = ConvexPass(dict(initial), {n: False for n in names}, pd.DataFrame(), ["not run"])
+    start = {}
+    for p in params:
+        v = convex.values[p.name]
+        start[p.name] = float(np.clip(v, p.lower, p.upper))
+    fitter = _Fitter(problem, params, start)
+    fitter.weights = np.asarray(weights0)[problem.test_index] * 100.0  # ~1/(1 % of peak)
+
+    # 2. structural identifiability at the start ---------------------------------------------
+    held: dict[str, str] = {}
+    J0, _ = fitter.jac_at(names, fitter.theta(names), central=True)
+    _, s_start, _ = _normalised_svd(J0)
+    free = _hold_collinear(names, J0, collinearity_tol, messages, held, "at the start")
+    for n in held:
+        fitter.values[n] = initial[n]
+
+    # 3-4. refine, re-weight, check the intervals; drop the worst unidentifiable and repeat --
+    sols = []
+    dof = problem.n
+    while True:
+        sol = fitter.fit(free, max_nfev)
+        if sol is not None:
+            sols.append(sol)
+        if weighting == "per_test":
+            for _ in range(2):
+                F, _ = fitter.simulate([], np.zeros((1, 0)))
+                r = F[0] - problem.measured
+                sig = np.array([np.sqrt(np.mean(r[problem.test_index == k] ** 2))
+                                for k in range(len(tests))])
+                sig = np.maximum(sig, 1e-9 * max(t.peak_force for t in tests))
+                fitter.weights = 1.0 / sig[problem.test_index]
+                sol = fitter.fit(free, max_nfev)
+                if sol is not None:
+                    sols.append(sol)
+        if not free:
+            break
+        J, r = fitter.jac_at(free, fitter.theta(free), central=True)
+        again = _hold_collinear(free, J, collinearity_tol, messages, held, "at the optimum")
+        if len(again) < len(free):
+            for n in held:
+                fitter.values[n] = initial[n]
+            free = again
+            continue
+        dof = problem.n - len(free)
+        s2 = float(r @ r) / max(dof, 1)
+        cov_theta = _covariance(J, s2)
+        scales = np.array([fitter.params[n].scale for n in free])
+        std = np.sqrt(np.diag(cov_theta)) * scales
+        est = np.array([fitter.values[n] for n in free])
+        half = _student(confidence, dof) * std
+        rel = half / np.maximum(np.abs(est), 1e-300)
+        worst = int(np.argmax(rel))
+        if rel[worst] > max_relative_ci:
+            n = free[worst]
+            held[n] = (f"{confidence:.0%} interval half-width {rel[worst]:.0%} of the estimate "
+                       f"exceeds max_relative_ci = {max_relative_ci:.0%}")
+            messages.append(f"{n}: unidentifiable (practically): {held[n]}; held at its starting "
+                            "value and the rest refitted")
+            fitter.values[n] = initial[n]
+            free = [f for f in free if f != n]
+            continue
+        break
+
+    # final quantities ------------------------------------------------------------------------
+    if free:
+        J, r = fitter.jac_at(free, fitter.theta(free), central=True)
+        dof = problem.n - len(free)
+        s2 = float(r @ r) / max(dof, 1)
+        scales = np.array([fitter.params[n].scale for n in free])
+        cov = _covariance(J, s2) * np.outer(scales, scales)
+        _, s_end, _ = _normalised_svd(J)
+    else:
+        cov = np.zeros((0, 0))
+        s_end = np.array([])
+        r = fitter.residual_sets([], np.zeros((1, 0)))[0]
+        s2 = float(r @ r) / max(problem.n, 1)
+    std = np.sqrt(np.diag(cov)) if free else np.array([])
+    tq = _student(confidence, dof)
+
+    boot = None
+    if bootstrap and free:
+        boot = _bootstrap(fitter, free, problem, bootstrap, seed, max_nfev)
+
+    rows = []
+    for p in params:
+        row = {"parameter": p.name, "unit": p.unit, "initial": p.initial,
+               "first_pass": convex.values[p.name] if convex.estimated.get(p.name) else np.nan,
+               "estimate": fitter.values[p.name]}
+        if p.name in free:
+            j = free.index(p.name)
+            row.update(std_error=std[j], ci_low=fitter.values[p.name] - tq * std[j],
+                       ci_high=fitter.values[p.name] + tq * std[j],
+                       relative_ci=tq * std[j] / abs(fitter.values[p.name]),
+                       status="identified", reason="")
+            if boot is not None:
+                q = np.quantile(boot[:, j], [0.5 - confidence / 2, 0.5 + confidence / 2])
+                row.update(bootstrap_ci_low=q[0], bootstrap_ci_high=q[1],
+                           bootstrap_std=float(np.std(boot[:, j], ddof=1)))
+        else:
+            row.update(std_error=np.nan, ci_low=np.nan, ci_high=np.nan, relative_ci=np.nan,
+                       status="unidentifiable", reason=held.get(p.name, ""))
+            if boot is not None:
+                row.update(bootstrap_ci_low=np.nan, bootstrap_ci_high=np.nan, bootstrap_std=np.nan)
+        rows.append(row)
+    estimates = pd.DataFrame(rows)
+    if free:
+        d = np.sqrt(np.diag(cov))
+        corr = pd.DataFrame(cov / np.outer(d, d), index=free, columns=free)
+    else:
+        corr = pd.DataFrame()
+
+    # per-sample series and per-test figures ---------------------------------------------------
+    F_fit = fitter.simulate([], np.zeros((1, 0)))[0][0]
+    F_init = problem.forces(names, np.array([[initial[n] for n in names]]))[0][0]
+    F_qs = problem.forces(names, np.array([[convex.values[n] for n in names]]), solver="quasi_static")[0][0]
+    fitted = pd.DataFrame({
+        "test_id": [tests[k].test_id for k in problem.test_index], "t_s": problem.t, "x_m": problem.x,
+        "v_m_s": problem.v, "force_measured_N": problem.measured, "force_initial_N": F_init,
+        "force_first_pass_N": F_qs, "force_fitted_N": F_fit, "residual_N": F_fit - problem.measured,
+    })
+    trows = []
+    for k, test in enumerate(tests):
+        m = problem.test_index == k
+        res = F_fit[m] - problem.measured[m]
+        trows.append({"test_id": test.test_id, "samples_fitted": int(m.sum()),
+                      "velocity_amplitude_m_s": test.velocity_amplitude,
+                      "peak_force_N": test.peak_force, "time_source": test.time_source,
+                      "rms_initial_N": float(np.sqrt(np.mean((F_init[m] - problem.measured[m]) ** 2))),
+                      "rms_first_pass_N": float(np.sqrt(np.mean((F_qs[m] - problem.measured[m]) ** 2))),
+                      "rms_fitted_N": float(np.sqrt(np.mean(res**2))),
+                      "mean_residual_N": float(np.mean(res)),
+                      "weight_1_N": float(fitter.weights[m][0])})
+    ident = pd.DataFrame({
+        "where": ["start"] * len(s_start) + ["optimum"] * len(s_end),
+        "index": list(range(1, len(s_start) + 1)) + list(range(1, len(s_end) + 1)),
+        "singular_value_relative": list(s_start / s_start[0]) + (list(s_end / s_end[0]) if len(s_end) else []),
+        "parameters": [", ".join(names)] * len(s_start) + [", ".join(free)] * len(s_end),
+    })
+    final_design = apply_parameters(design, names, np.array([[fitter.values[n] for n in names]]))
+    last = sols[-1] if sols else None
+    optimizer = {
+        "first_pass_solver": "cvxpy + CLARABEL" if first_pass else "none",
+        "refinement": f"scipy.optimize.least_squares(method='trf'), {solver} model, "
+                      f"forward-difference Jacobian by batch simulation, max_step {max_step:g} s",
+        "function_evaluations": fitter.nfev, "jacobian_evaluations": fitter.njev,
+        "simulated_designs": problem.simulations, "status": None if last is None else int(last.status),
+        "message": "" if last is None else str(last.message), "residual_variance": s2,
+        "samples": problem.n, "degrees_of_freedom": dof, "seconds": time.perf_counter() - started,
+        "bootstrap": int(bootstrap) if free else 0,
+    }
+    return CalibrationResult(estimates, dict(fitter.values), list(free), corr, cov, pd.DataFrame(trows),
+                             fitted, convex, ident, messages, final_design, optimizer)
+
+
+def _bootstrap(fitter: _Fitter, free, problem: _Problem, n_boot: int, seed, max_nfev):
+    """Residual bootstrap: resample each test's residuals, refit from the estimate."""
+    rng = np.random.default_rng(seed)
+    F_hat = fitter.simulate([], np.zeros((1, 0)))[0][0]
+    resid = problem.measured - F_hat
+    measured = problem.measured
+    values = dict(fitter.values)
+    out = np.empty((n_boot, len(free)))
+    groups = [np.flatnonzero(problem.test_index == k) for k in range(len(problem.tests))]
+    for b in range(n_boot):
+        fake = F_hat.copy()
+        for g in groups:
+            fake[g] += rng.choice(resid[g], size=g.size, replace=True)
+        problem.measured = fake
+        fitter.values = dict(values)
+        fitter._cache = {}
+        fitter.fit(free, max_nfev)
+        out[b] = [fitter.values[n] for n in free]
+    problem.measured = measured
+    fitter.values = values
+    fitter._cache = {}
+    return out
+
+
+def relative_interval(estimates: pd.DataFrame, name: str) -> float:
+    """Relative half-width of a parameter's interval (NaN if not identified)."""
+    row = estimates.set_index("parameter").loc[name]
+    return float(row["relative_ci"]) if math.isfinite(row["relative_ci"]) else math.nan
