@@ -10,20 +10,24 @@ description: >-
   excitation (a = 24.619 mm) at three velocity amplitudes.
 seed: 12345
 
-design: reference            # the J6H36-02-00 parameter set (workbench/damper/parameters)
-# Partial hole coverage: a drilled hole is covered progressively by the guide seat. The paper's
-# step law would make every output depend on the hole positions only in steps of the sample
-# spacing (0.08 mm at 2000 samples per cycle, comparable to the +-0.1 mm position tolerance).
-shielding: partial
+design:
+  base: J6H36-02-00          # built-in parameter set (workbench/damper/parameters/j6h36_02_00.yaml)
+  flow_network: physical
+  # Partial hole coverage: a drilled hole is covered progressively by the guide seat. The paper's
+  # step law would make every output depend on the hole positions only in steps of the sample
+  # spacing (0.08 mm at 2000 samples per cycle, comparable to the +-0.1 mm position tolerance).
+  shielding: partial
 solver: dynamic
 chunk_size: 2048
 
-# 1000 samples per cycle is converged for the force and energy outputs (change < 0.1 % against
-# 4000); the nominal excitation keeps 2000 for the displacement outputs and the F-x band.
+# One cycle from rest at full compression (P = 0): a second cycle changes the outputs by < 0.25 %
+# (checked at the extremes of T and eps0). 1000 samples per cycle is converged for the force and
+# energy outputs (< 0.1 % against 4000); the nominal excitation keeps 2000 for the displacement
+# outputs (resolved to the sample spacing) and the F-x band.
 excitations:
-  v005: {amplitude: 24.619e-3, velocity_amplitude: 0.05, samples_per_cycle: 1000}
-  v010: {amplitude: 24.619e-3, velocity_amplitude: 0.10, samples_per_cycle: 2000}   # Fig. 8: 0.64 Hz
-  v015: {amplitude: 24.619e-3, velocity_amplitude: 0.15, samples_per_cycle: 1000}
+  v005: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.05, samples_per_cycle: 1000}
+  v010: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.10, samples_per_cycle: 2000}   # Fig. 8: 0.64 Hz
+  v015: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.15, samples_per_cycle: 1000}
 nominal_excitation: v010
 
 parameters:
@@ -78,9 +82,9 @@ envelopes:
 
 limits:
   - {output: peak_extension_force@v010, max: 38, unit: kN}
-  - {output: open_holes_force@v010, max: 0.5, unit: kN}
-  - {output: compression_plateau@v010, max: 0.35, unit: kN}
-  - {output: cushion_onset@v010, min: 9.5, max: 12.0, unit: mm}
+  - {output: open_holes_force@v010, max: 0.4, unit: kN}
+  - {output: compression_plateau@v010, max: 0.30, unit: kN}
+  - {output: cushion_onset@v010, min: 10.5, max: 11.0, unit: mm}
 
 method:
   name: sobol

@@ -45,12 +45,24 @@ RAISING = "pantograph raising"
 
 #: Pantograph outputs: catalogue name -> (column of lowering_metrics / raising_metrics, unit, definition)
 PANTOGRAPH_LOWERING = {
-    "lowering_time": ("lowering_time_s", "s", "Time from the lowering command until the head is down [s]."),
-    "clear_time": ("clear_time_s", "s", "Time until the pan head has cleared the contact wire [s]."),
-    "touchdown_velocity": ("touchdown_velocity_m_s", "m/s", "Velocity of the frame when it lands on its stop [m/s]."),
-    "peak_deceleration": ("peak_deceleration_m_s2", "m/s^2", "Largest deceleration of the head while lowering [m/s^2]."),
+    "lowering_time": ("lowering_time_s", "s", "Time from the lower command to the housed position (first buffer "
+                      "contact) [s]."),
+    "clear_time": ("clear_time_s", "s", "Time from the lower command until the head is the clearance distance "
+                   "below the wire [s]."),
+    "touchdown_velocity": ("touchdown_velocity_m_s", "m/s", "Downward speed of the head at touchdown on the "
+                           "buffer [m/s]."),
+    "peak_deceleration": ("peak_deceleration_m_s2", "m/s^2", "Largest upward head acceleration before touchdown: "
+                          "the damper's braking [m/s^2]."),
+    "touchdown_deceleration": ("touchdown_deceleration_m_s2", "m/s^2", "Largest deceleration on the buffer at "
+                               "touchdown [m/s^2]."),
+    "lowering_peak_speed": ("peak_speed_m_s", "m/s", "Largest head speed while lowering [m/s]."),
 }
-PANTOGRAPH_RAISING: dict[str, tuple[str, str, str]] = {}
+PANTOGRAPH_RAISING = {
+    "time_to_contact": ("time_to_contact_s", "s", "Time from the raise command to first contact with the wire [s]."),
+    "impact_force": ("impact_force_N", "N", "Peak contact force just after first contact [N]."),
+    "settle_time": ("settle_time_s", "s", "Time from the raise command until the contact force stays near the "
+                    "static force [s]."),
+}
 
 
 class PantographUnavailable(InputError):
@@ -158,7 +170,8 @@ def pantograph_function(source: str = LOWERING) -> Callable:
     if fn is None:
         raise PantographUnavailable(
             f"pantograph outputs need workbench.pantograph.{attr}(designs, ...) returning per-design "
-            f"columns {', '.join(c for c, _, _ in PANTOGRAPH_LOWERING.values())} and 'converged'; "
+            f"columns {', '.join(c for c, _, _ in (PANTOGRAPH_LOWERING if source == LOWERING else PANTOGRAPH_RAISING).values())} "
+            "and 'converged'; "
             f"workbench/pantograph/ does not provide {attr!r} yet (the pantograph model is not in this "
             "checkout). Remove the pantograph outputs or wait for the pantograph model.")
     return fn
@@ -175,14 +188,15 @@ def pantograph_available(source: str = LOWERING) -> bool:
 @dataclasses.dataclass
 class Evaluation:
     """Outputs of a batch: ``values`` (designs x columns; NaN where missing) and ``converged``
-    (designs x passes: one per excitation used, ``pantograph`` if any pantograph output)."""
+    (designs x passes: one per excitation used, ``pantograph lowering`` / ``pantograph raising``
+    for the pantograph outputs)."""
 
     values: pd.DataFrame
     converged: pd.DataFrame
     outputs: tuple[OutputSpec, ...]
 
     def pass_of(self, spec: OutputSpec) -> str:
-        return spec.excitation if spec.kind.source == LOOP else "pantograph"
+        return spec.excitation if spec.kind.source == LOOP else spec.kind.source
 
     def output_converged(self, column: str) -> np.ndarray:
         """Per design: did the simulation behind ``column`` converge?"""
@@ -229,7 +243,8 @@ def evaluate_outputs(designs: DamperDesigns, outputs: Sequence[OutputSpec], *,
     progress : called with the number of designs finished after each chunk of each pass
     on_chunk : ``on_chunk(excitation_name, SimulationResult, first_design_index)`` after each
         simulated chunk, e.g. to accumulate F-x bands without keeping the histories
-    pantograph_options : keyword arguments passed to ``lowering_metrics``
+    pantograph_options : keyword arguments passed to ``lowering_metrics`` / ``raising_metrics``
+        (e.g. ``params`` overrides, ``dt``, ``t_end``)
 
     Returns
     -------
@@ -301,7 +316,7 @@ def evaluate_outputs(designs: DamperDesigns, outputs: Sequence[OutputSpec], *,
                 parts[s.column].append(np.where(ok, get(column), np.nan))
             if progress is not None:
                 progress(len(part))
-        converged["pantograph"] = np.concatenate(ok_parts) if ok_parts else np.ones(0, bool)
+        converged[src] = np.concatenate(ok_parts) if ok_parts else np.ones(0, bool)
         for s in specs:
             values[s.column] = np.concatenate(parts[s.column])
 

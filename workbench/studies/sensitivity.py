@@ -43,6 +43,7 @@ from pydantic import Field, field_validator, model_validator
 
 from workbench.errors import InputError, StudyFileError, unknown_name_message
 from workbench.studies.base import StudyConfig, StudyModel
+from workbench.studies.common import DesignSpec, SinusoidSpec
 from workbench.studies.distributions import UNITS, Distribution, ParameterSpec, map_unit_samples
 
 DEFAULT_SEED = 12345
@@ -55,31 +56,6 @@ class SensitivityWarning(UserWarning):
 # =============================================================================================
 # Study-file schema
 # =============================================================================================
-class ExcitationSpec(StudyModel):
-    """A sinusoid ``x = -a cos(2 pi f t)`` [m]: ``amplitude`` and one of ``frequency`` [Hz] or
-    ``velocity_amplitude`` [m/s]; ``cycles`` (outputs use the last), ``samples_per_cycle``."""
-
-    amplitude: float = Field(gt=0)
-    frequency: float | None = Field(default=None, gt=0)
-    velocity_amplitude: float | None = Field(default=None, gt=0)
-    cycles: int = Field(default=1, ge=1)
-    samples_per_cycle: int = Field(default=2000, ge=100)
-
-    @model_validator(mode="after")
-    def _one_rate(self):
-        if (self.frequency is None) == (self.velocity_amplitude is None):
-            raise ValueError("give exactly one of `frequency` [Hz] or `velocity_amplitude` [m/s], got "
-                             f"frequency={self.frequency!r}, velocity_amplitude={self.velocity_amplitude!r}")
-        return self
-
-    def build(self):
-        from workbench.excitation import sinusoid
-
-        return sinusoid(amplitude=self.amplitude, frequency=self.frequency,
-                        velocity_amplitude=self.velocity_amplitude, cycles=self.cycles,
-                        samples_per_cycle=self.samples_per_cycle)
-
-
 class EnvelopeSpec(StudyModel):
     """A target envelope as a table: rows ``[x, lower, upper]`` (``null`` = unbounded) in
     ``x_unit`` and ``force_unit``, on one ``branch``, checked at ``excitation`` (default: the
@@ -90,6 +66,14 @@ class EnvelopeSpec(StudyModel):
     force_unit: Literal["N", "kN"] = "kN"
     excitation: str | None = None
     points: list[tuple[float, float | None, float | None]] = Field(min_length=2)
+
+    @field_validator("points")
+    @classmethod
+    def _finite(cls, pts):
+        for k, p in enumerate(pts):
+            if not all(v is None or math.isfinite(v) for v in p):
+                raise ValueError(f"envelope point {k} must hold finite numbers (or null for unbounded), got {list(p)}")
+        return pts
 
     def build(self):
         from workbench.damper.metrics import Envelope
@@ -126,6 +110,9 @@ class LimitSpec(StudyModel):
     def _bounds(self):
         if self.max is None and self.min is None:
             raise ValueError("a limit needs `max`, `min` or both")
+        for v in (self.max, self.min):
+            if v is not None and not math.isfinite(v):
+                raise ValueError(f"limits must be finite numbers, got {v!r}")
         if self.max is not None and self.min is not None and not self.min < self.max:
             raise ValueError(f"`min < max` must hold, but got (min={self.min!r}, max={self.max!r})")
         if self.unit is not None and self.unit not in UNITS:
@@ -238,13 +225,10 @@ class Config(StudyConfig):
     """A ``kind: sensitivity`` study file (see the module docstring and ``studies/j6h36_sobol.yaml``)."""
 
     kind: Literal["sensitivity"]
-    design: str = "reference"
-    shielding: Literal["step", "partial"] | None = None
-    flow_network: Literal["physical", "literal"] | None = None
-    fixed: dict[str, float] = {}
+    design: DesignSpec = Field(default_factory=DesignSpec)
     solver: Literal["dynamic", "quasi_static"] = "dynamic"
     chunk_size: int = Field(default=2048, ge=1)
-    excitations: dict[str, ExcitationSpec] = Field(min_length=1)
+    excitations: dict[str, SinusoidSpec] = Field(min_length=1)
     nominal_excitation: str | None = None
     parameters: dict[str, ParameterSpec] = Field(min_length=1)
     outputs: list[str | OutputEntry] = Field(min_length=1)
@@ -306,37 +290,17 @@ _GROUP_MEMBERS = {"d1": r"inlet_diameters\[\d+\]", "h": r"(h\d+|shim_thicknesses
 
 def build_plan(config: Config, path: str | Path) -> Plan:
     """Resolve and check the study against the model; raise StudyFileError(file, key, value)."""
-    from workbench.damper import load_design, make_batch, reference_design
+    from workbench.damper import make_batch
     from workbench.studies import evaluation as ev
 
     path = Path(path)
     # --- base design -------------------------------------------------------------------------
-    if config.design == "reference":
-        base = reference_design()
-    else:
-        p = Path(config.design)
-        p = p if p.is_absolute() else path.parent / p
-        if not p.exists():
-            _fail(path, "design", config.design, f"parameter file not found ({p}); use 'reference' or a path "
-                                                 "relative to the study file")
-        try:
-            base = load_design(p)
-        except (InputError, KeyError, TypeError) as exc:
-            _fail(path, "design", config.design, f"cannot load the parameter file: {exc}")
-    if config.shielding or config.flow_network:
-        base = base.with_options(shielding=config.shielding, flow_network=config.flow_network)
+    base = config.design.build(path, "design")
     valid = [n for n in base.names() if n not in ("inlet_positions", "inlet_diameters", "outlet_diameters",
                                                   "shim_thicknesses")]
-    for name, value in config.fixed.items():
-        if name not in valid:
-            _fail(path, f"fixed.{name}", value, unknown_name_message("design parameter", name, valid))
-        if name in config.parameters:
-            _fail(path, f"fixed.{name}", value, f"{name!r} is both fixed and varied (parameters.{name})")
-    if config.fixed:
-        try:
-            base = make_batch(base, dict(config.fixed))
-        except InputError as exc:
-            _fail(path, "fixed", dict(config.fixed), str(exc))
+    for name in config.parameters:
+        if name in config.design.overrides:
+            _fail(path, f"parameters.{name}", name, f"{name!r} is both fixed (design.overrides.{name}) and varied")
 
     # --- parameters ----------------------------------------------------------------------------
     names, specs, dists = [], [], []
@@ -374,14 +338,17 @@ def build_plan(config: Config, path: str | Path) -> Plan:
     excitations = {}
     half = float(np.min(base.params["s_a"])) / 2.0
     for name, spec in config.excitations.items():
-        exc = spec.build()
-        if spec.amplitude > half + 1e-12:
-            _fail(path, f"excitations.{name}.amplitude", spec.amplitude,
-                  f"the excitation reaches beyond the stroke s_a/2 = {half:.6g} m")
+        try:
+            exc = spec.build()
+        except InputError as exc:
+            _fail(path, f"excitations.{name}", spec.model_dump(exclude_none=True), str(exc))
+        if spec.amplitude_m > half + 1e-12:
+            _fail(path, f"excitations.{name}.amplitude_m", spec.amplitude_m,
+                  f"the excitation reaches beyond the half stroke s_a/2 = {half:.6g} m")
         excitations[name] = exc
     if "s_a" in names:
         lo = dists[names.index("s_a")].support[0]
-        amp = max(s.amplitude for s in config.excitations.values())
+        amp = max(s.amplitude_m for s in config.excitations.values())
         if lo / 2 < amp:
             _fail(path, "parameters.s_a", lo, f"the stroke can fall to {lo:.6g} m, below twice the excitation "
                                               f"amplitude {amp:.6g} m")
@@ -475,15 +442,17 @@ def build_plan(config: Config, path: str | Path) -> Plan:
         _fail(path, "limits", [lim.output for lim in config.limits],
               "limits are checked on the propagated uncertainty, which needs the sobol method "
               "(Morris trajectories sample a grid, not the distributions)")
-    if config.method.name == "morris" and config.method.levels is not None and config.method.levels % 2:
-        warnings.warn(f"{path}: method.levels = {config.method.levels} is odd; Morris designs are balanced for "
-                      "an even number of levels", SensitivityWarning, stacklevel=2)
     return Plan(base, names, specs, dists, excitations, envelopes, outputs, limits, nominal)
 
 
 def check(config: Config, path) -> None:
     """Cross-field checks the loader runs before anything is written."""
-    build_plan(config, path)
+    try:
+        build_plan(config, path)
+    except StudyFileError:
+        raise
+    except (InputError, ValueError, TypeError, KeyError, ArithmeticError) as exc:  # a last net: one clear line
+        raise StudyFileError(path, "", type(exc).__name__, f"cannot set up the study: {exc}") from None
 
 
 # =============================================================================================
@@ -705,10 +674,25 @@ class MorrisResult:
     elapsed_evaluation_s: float
 
 
-def morris_levels_to_unit(u: np.ndarray, levels: int) -> np.ndarray:
-    """Morris grid levels ``k/(p-1)`` -> the centres ``(k + 1/2)/p`` of ``p`` equiprobable cells,
-    so that unbounded distributions (normal) are screened at finite quantiles, not at +-inf."""
-    return (np.asarray(u) * (levels - 1) + 0.5) / levels
+#: Probability range a Morris grid spans for a distribution with unbounded support (normal):
+#: its levels 0 and 1 map to the 0.5 % and 99.5 % quantiles (+-2.58 sigma), not to +-inf.
+MORRIS_UNBOUNDED_RANGE = (0.005, 0.995)
+
+
+def morris_levels_to_unit(u: np.ndarray, distributions: Sequence[Distribution]) -> np.ndarray:
+    """Morris grid levels (columns of ``u`` in [0, 1]) -> probabilities for the inverse CDFs.
+
+    Bounded distributions use the grid as it is (the classic Morris design over the whole range);
+    unbounded ones (normal) are screened between the quantiles :data:`MORRIS_UNBOUNDED_RANGE`.
+    """
+    from workbench.studies.distributions import Normal
+
+    u = np.array(u, dtype=float)
+    lo, hi = MORRIS_UNBOUNDED_RANGE
+    for j, d in enumerate(distributions):
+        if isinstance(d, Normal):
+            u[:, j] = lo + (hi - lo) * u[:, j]
+    return u
 
 
 def run_morris(names: Sequence[str], distributions: Sequence[Distribution], model_fn: ModelFn, *,
@@ -725,7 +709,7 @@ def run_morris(names: Sequence[str], distributions: Sequence[Distribution], mode
     d = len(names)
     problem = salib_problem(names)
     u = morris_sample.sample(problem, trajectories, num_levels=levels, seed=seed)
-    X = pd.DataFrame(map_unit_samples(morris_levels_to_unit(u, levels), distributions), columns=names)
+    X = pd.DataFrame(map_unit_samples(morris_levels_to_unit(u, distributions), distributions), columns=names)
     t0 = time.perf_counter()
     Y = model_fn(X).reset_index(drop=True)
     elapsed = time.perf_counter() - t0
@@ -772,7 +756,7 @@ def run_morris(names: Sequence[str], distributions: Sequence[Distribution], mode
 # Uncertainty statistics
 # =============================================================================================
 def wilson_interval(k: int, n: int, conf_level: float = 0.95) -> tuple[float, float]:
-    """Wilson score interval of a binomial proportion ``k/n``."""
+    """Wilson score interval of a binomial proportion ``k/n`` (exactly 0 / 1 at k = 0 / n)."""
     from scipy import stats
 
     if n == 0:
@@ -782,7 +766,9 @@ def wilson_interval(k: int, n: int, conf_level: float = 0.95) -> tuple[float, fl
     den = 1 + z * z / n
     centre = (p + z * z / (2 * n)) / den
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
-    return max(0.0, centre - half), min(1.0, centre + half)
+    lo = 0.0 if k == 0 else max(0.0, centre - half)
+    hi = 1.0 if k == n else min(1.0, centre + half)
+    return lo, hi
 
 
 #: SI unit -> (display unit, factor) for reports
@@ -958,7 +944,7 @@ def _excitation_table(config: Config, plan: Plan) -> pd.DataFrame:
     rows = []
     for name, spec in config.excitations.items():
         e = plan.excitations[name]
-        rows.append({"excitation": name, "amplitude_mm": spec.amplitude * 1e3, "frequency_Hz": e.frequency,
+        rows.append({"excitation": name, "amplitude_mm": spec.amplitude_m * 1e3, "frequency_Hz": e.frequency,
                      "velocity_amplitude_m_s": e.velocity_amplitude, "cycles": spec.cycles,
                      "samples_per_cycle": spec.samples_per_cycle,
                      "nominal": "yes" if name == plan.nominal_excitation else ""})
@@ -1135,8 +1121,9 @@ def write_report(config: Config, context, plan: Plan, res, state: dict, nominal:
               "(display units); the unit-hypercube samples of SALib are mapped through each inverse CDF, "
               "so the indices are those of the distributed inputs. `low`/`high` are the extreme values "
               "the sampling can reach. Everything not listed keeps the nominal value of the base design "
-              f"(`{config.design}`"
-              + (f", with {', '.join(f'{k} = {v:g}' for k, v in config.fixed.items())} fixed" if config.fixed else "")
+              f"(`{config.design.base}`"
+              + (f", with {', '.join(f'{k} = {v}' for k, v in config.design.overrides.items())} fixed"
+                 if config.design.overrides else "")
               + ").\n")
     md.append(par_md)
     md.append("## Outputs\n")
@@ -1191,7 +1178,8 @@ def write_report(config: Config, context, plan: Plan, res, state: dict, nominal:
                   "the parameter's range, in the output's unit; shown divided by the output's standard "
                   "deviation), `sigma` the spread of the effects: a large `sigma` against `mu*` signals "
                   "non-linearity or interactions. Parameters with a small `mu*` can be left out of a Sobol' "
-                  "study. The grid levels are the centres of equiprobable cells of each distribution. "
+                  "study. The grid spans each bounded distribution's whole range (classic Morris); a normal one "
+                  "between its 0.5 and 99.5 % quantiles. "
                   "Ranking by `mu*/std` (full table: `morris_indices.csv`):\n")
         md.append(rank_md)
         md.append("![Morris mu* and sigma](morris.png)\n")
@@ -1261,8 +1249,13 @@ def write_report(config: Config, context, plan: Plan, res, state: dict, nominal:
               "values and count them.\n")
     md.append(miss_md)
     md.append("## Assumptions\n")
-    design_desc = "the J6H36-02-00 reference set (the paper's Table 2 and the design note's assumed values)" \
-        if config.design == "reference" else f"the parameter file `{config.design}`"
+    from workbench.studies.common import BUILTIN_DESIGNS
+
+    design_desc = (f"the built-in {config.design.base} parameter set (the paper's Table 2 and the design note's "
+                   "assumed values, with their provenance in parameters.csv of workbench.damper)"
+                   if config.design.base in BUILTIN_DESIGNS else f"the parameter file `{config.design.base}`")
+    if config.design.Ce is not None or config.design.Cw is not None:
+        design_desc += f"; Ce = {config.design.Ce!r}, Cw = {config.design.Cw!r} as the study file sets them"
     shield = plan.base.shielding
     md.append(
         f"- Model: {design_desc}; flow network `{plan.base.flow_network}`, shielding law `{shield}`"

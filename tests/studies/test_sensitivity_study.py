@@ -1,0 +1,239 @@
+"""The sensitivity study end to end: study-file checks, the CLI on broken files, determinism, physics."""
+
+import contextlib
+import io
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from workbench import studies
+from workbench.cli import main
+from workbench.errors import StudyFileError
+from workbench.studies import evaluation as ev
+
+ROOT = Path(__file__).resolve().parents[2]
+
+SMALL = """\
+kind: sensitivity
+name: small_sobol
+seed: 4242
+design: {base: J6H36-02-00, shielding: partial}
+solver: dynamic
+chunk_size: 64
+excitations:
+  v010: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.10, samples_per_cycle: 300}
+  v005: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.05, samples_per_cycle: 200}
+parameters:
+  d0:  {distribution: normal, tolerance: 0.02, unit: mm, provenance: "test: drill tolerance"}
+  d1:  {distribution: normal, tolerance: 0.03, unit: mm}
+  Cd1: {distribution: uniform, relative_tolerance: 0.1}
+  Cd2: {distribution: uniform, relative_tolerance: 0.1}
+  h1:  {distribution: truncnormal, tolerance: 0.015, sigmas: 2, unit: mm}
+  T:   {bounds: [20, 70], unit: degC}
+outputs:
+  - peak_extension_force
+  - compression_plateau@v010
+  - energy_per_cycle@v010
+  - envelope_violation
+envelopes:
+  target:
+    points: [[-24.6, null, 1.0], [6.0, null, 1.0], [12.0, null, 35.0], [24.6, null, 35.0]]
+limits:
+  - {output: peak_extension_force@v010, max: 34, unit: kN}
+method: {name: sobol, N: 64, bootstrap: 50}
+uncertainty:
+  band: {bins: 30}
+"""
+
+
+def write(tmp_path, text, name="study.yaml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def edited(**changes):
+    data = yaml.safe_load(SMALL)
+    for path, value in changes.items():
+        node = data
+        keys = path.split("__")
+        for k in keys[:-1]:
+            node = node[int(k)] if isinstance(node, list) else node[k]
+        if value is DELETE:
+            del node[keys[-1]]
+        else:
+            node[keys[-1]] = value
+    return yaml.safe_dump(data, sort_keys=False)
+
+
+DELETE = object()
+
+
+# --- the shipped studies ------------------------------------------------------------------------
+def test_the_shipped_sensitivity_studies_validate():
+    module, config = studies.load_study(ROOT / "studies" / "j6h36_sobol.yaml")
+    assert config.method.name == "sobol" and config.method.N & (config.method.N - 1) == 0
+    assert set(config.parameters) >= {"d0", "d1", "d2", "d3", "d4", "s1", "ds1", "ds2", "h1", "h5", "T", "eps0",
+                                      "Cd1", "Cd2"}
+    lowering = ROOT / "studies" / "j6h36_sobol_lowering.yaml"
+    if ev.pantograph_available():
+        studies.load_study(lowering)
+    else:
+        with pytest.raises(StudyFileError, match="lowering_metrics"):
+            studies.load_study(lowering)
+
+
+# --- study-file checks: file, key path, value, suggestion ------------------------------------------
+@pytest.mark.parametrize("text, key, value_or_hint", [
+    (SMALL.replace("  d1:  {", "  d1x: {"), "parameters.d1x", "did you mean 'd1'"),
+    (SMALL.replace("bounds: [20, 70]", "bounds: [70, 20]"), "parameters.T", "bounds[0] < bounds[1]"),
+    (SMALL.replace("N: 64", "N: 100"), "method.N", "power of two"),
+    (SMALL.replace("{name: sobol, N: 64, bootstrap: 50}", "{name: morris, second_order: true}"), "method",
+     "second-order indices need the sobol method"),
+    (SMALL.replace("{name: sobol, N: 64, bootstrap: 50}", "{name: sobol, N: 64, trajectories: 10}"), "method",
+     "morris method only"),
+    (SMALL.replace("seed: 4242", "seed: 0"), "seed", "SALib treats seed 0"),
+    (SMALL.replace("compression_plateau@v010", "compresion_plateau@v010"), "outputs[1]",
+     "did you mean 'compression_plateau'"),
+    (SMALL.replace("energy_per_cycle@v010", "energy_per_cycle@v999"), "outputs[2]", "unknown excitation 'v999'"),
+    (SMALL.replace("output: peak_extension_force@v010", "output: peak_force@v010"), "limits[0].output",
+     "unknown output column"),
+    (SMALL.replace("max: 34, unit: kN", "max: 34, unit: mm"), "limits[0].unit", "is in 'N'"),
+    (SMALL.replace("bounds: [20, 70], unit: degC", "bounds: [20, 70], unit: mm"), "parameters.T.unit", "degC"),
+    (SMALL.replace("tolerance: 0.02, unit: mm, provenance", "tolerance: 2.0, unit: mm, provenance"),
+     "parameters.d0", "non-physical"),
+    (SMALL.replace("relative_tolerance: 0.1}\n  Cd2", "relative_tolerence: 0.1}\n  Cd2"),
+     "parameters.Cd1.relative_tolerence", "did you mean 'relative_tolerance'"),
+    (SMALL.replace("amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.10",
+                   "amplitude_m: 30.0e-3, velocity_amplitude_m_s: 0.10"), "excitations.v010.amplitude_m", "stroke"),
+    (SMALL.replace("method: {name: sobol", "methd: {name: sobol"), "methd", "did you mean 'method'"),
+])
+def test_inconsistent_study_files_are_refused_naming_file_key_and_value(tmp_path, text, key, value_or_hint):
+    p = write(tmp_path, text)
+    with pytest.raises(StudyFileError) as err:
+        studies.load_study(p)
+    e = err.value
+    assert e.path == str(p)
+    assert e.key_path == key, str(e)
+    assert value_or_hint in str(e)
+
+
+def test_parameter_both_fixed_and_varied_is_refused(tmp_path):
+    p = write(tmp_path, SMALL.replace("design: {base: J6H36-02-00, shielding: partial}",
+                                      "design: {base: J6H36-02-00, shielding: partial, overrides: {T: 45.0}}"))
+    with pytest.raises(StudyFileError, match="both fixed"):
+        studies.load_study(p)
+
+
+@pytest.mark.skipif(ev.pantograph_available(), reason="the pantograph model is installed")
+def test_lowering_outputs_without_the_pantograph_model_name_what_is_missing(tmp_path):
+    p = write(tmp_path, SMALL.replace("  - envelope_violation\n", "  - envelope_violation\n  - lowering_time\n"))
+    with pytest.raises(StudyFileError) as err:
+        studies.load_study(p)
+    assert err.value.key_path == "outputs[4]" and "workbench.pantograph.lowering_metrics" in str(err.value)
+
+
+def test_cli_on_a_broken_study_exits_2_with_one_clear_line_and_writes_nothing(tmp_path):
+    p = write(tmp_path, SMALL.replace("  d0:  {", "  d00: {"))
+    out = tmp_path / "reports" / "small"
+    before = sorted(tmp_path.rglob("*"))
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = main(["run", str(p), "--out", str(out)])
+    text = err.getvalue()
+    assert code == 2
+    assert str(p) in text and "parameters.d00" in text and "'d00'" in text and "did you mean 'd0'" in text
+    assert "Traceback" not in text and text.count("\n") == 1
+    assert sorted(tmp_path.rglob("*")) == before and not out.exists()
+
+
+# --- running it ---------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def two_runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("sens")
+    study = write(tmp, SMALL)
+    opts = {"progress": False}
+    with pytest.warns(Warning):  # N = 64 is small: the study warns about wide intervals
+        a = studies.run_study(study, tmp / "a", opts)
+    b = studies.run_study(study, tmp / "b", opts)
+    return a, b
+
+
+def test_same_file_and_seed_give_byte_identical_csv_tables(two_runs):
+    a, b = two_runs
+    csvs = sorted(p.name for p in a.glob("*.csv"))
+    assert {"sobol_indices.csv", "sobol_convergence.csv", "uncertainty.csv", "fx_band.csv", "limits.csv",
+            "ranking.csv", "parameters.csv", "outputs.csv", "failures.csv"} <= set(csvs)
+    assert csvs == sorted(p.name for p in b.glob("*.csv"))
+    for name in csvs:
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+
+
+def test_report_has_the_tables_figures_and_explanations(two_runs):
+    out, _ = two_runs
+    for name in ("report.md", "report.html", "fx_band.png", "histograms.png", "sobol_indices.md",
+                 "sobol_peak_extension_force_at_v010.png", "convergence_compression_plateau_at_v010.png",
+                 "output_catalogue.md"):
+        assert (out / name).exists(), name
+    md = (out / "report.md").read_text()
+    for phrase in ("## Sobol' indices", "## Convergence of the indices", "## Uncertainty propagation",
+                   "### Band of F-x loops", "### Probability of breaking a limit", "## Numerical failures",
+                   "## Assumptions", "Solver: `dynamic`", "test: drill tolerance", "## Warnings"):
+        assert phrase in md, phrase
+    idx = pd.read_csv(out / "sobol_indices.csv")
+    assert len(idx) == 5 * 6 and set(idx["parameter"]) == {"d0", "d1", "Cd1", "Cd2", "h1", "T"}
+    conv = pd.read_csv(out / "sobol_convergence.csv")
+    assert sorted(conv["N"].unique()) == [8, 16, 32, 64]
+    unc = pd.read_csv(out / "uncertainty.csv").set_index("output")
+    assert (unc["valid"] + unc["missing"] == 2 * 64).all()  # the A and B rows
+    assert unc.loc["peak_extension_force@v010", "unit"] == "kN"
+    assert unc.loc["peak_extension_force@v010", "q5"] < unc.loc["peak_extension_force@v010", "q95"]
+    band = pd.read_csv(out / "fx_band.csv")
+    ext = band[band["branch"] == "extension"]
+    assert (ext["q5_kN"] <= ext["q50_kN"] + 1e-12).all() and (ext["q50_kN"] <= ext["q95_kN"] + 1e-12).all()
+    lim = pd.read_csv(out / "limits.csv")
+    assert 0 <= lim.loc[0, "probability"] <= 1 and lim.loc[0, "ci_low"] <= lim.loc[0, "probability"]
+
+
+def test_physics_inlet_holes_do_not_act_in_compression(two_runs):
+    """In compression the rod orifices carry no flow (eqs. 14-18: d0 and the shim valve only), so the
+    total index of the inlet-hole diameter d1 on the compression plateau is zero within its interval."""
+    out, _ = two_runs
+    idx = pd.read_csv(out / "sobol_indices.csv").set_index(["output", "parameter"])
+    row = idx.loc[("compression_plateau@v010", "d1")]
+    assert abs(row["ST"]) <= max(row["ST_conf"], 0.01)
+    # ... while d0, Cd1 (the d0 orifice) and Cd2 (the valve) carry it
+    plateau = idx.loc["compression_plateau@v010"]
+    assert set(plateau.sort_values("ST", ascending=False).index[:3]) == {"d0", "Cd1", "Cd2"}
+    # and the peak extension force is set by d0 and Cd1 (only d0 is left beyond the last hole)
+    peak = idx.loc["peak_extension_force@v010"]
+    assert set(peak.sort_values("ST", ascending=False).index[:2]) <= {"d0", "Cd1", "T"}
+    assert peak.loc["d1", "ST"] < 0.05
+
+
+def test_morris_study_runs_and_ranks(tmp_path):
+    text = SMALL.replace("method: {name: sobol, N: 64, bootstrap: 50}", "method: {name: morris, trajectories: 8}")
+    text = text.replace("limits:\n  - {output: peak_extension_force@v010, max: 34, unit: kN}\n", "")
+    out = studies.run_study(write(tmp_path, text), tmp_path / "m", {"progress": False})
+    mor = pd.read_csv(out / "morris_indices.csv")
+    assert len(mor) == 5 * 6 and (mor["mu_star"] >= 0).all()
+    top = mor[mor["output"] == "peak_extension_force@v010"].sort_values("rank")["parameter"].iloc[0]
+    assert top in {"d0", "Cd1"}
+    assert "## Morris screening" in (out / "report.md").read_text()
+
+
+def test_morris_with_limits_is_refused(tmp_path):
+    text = SMALL.replace("method: {name: sobol, N: 64, bootstrap: 50}", "method: {name: morris, trajectories: 8}")
+    with pytest.raises(StudyFileError, match="needs the sobol method"):
+        studies.load_study(write(tmp_path, text))
+
+
+def test_no_band_and_no_uncertainty_options(tmp_path):
+    text = SMALL.replace("uncertainty:\n  band: {bins: 30}", "uncertainty:\n  band: null").replace(
+        "N: 64", "N: 16").replace("limits:\n  - {output: peak_extension_force@v010, max: 34, unit: kN}\n", "")
+    out = studies.run_study(write(tmp_path, text), tmp_path / "nb", {"progress": False})
+    assert (out / "uncertainty.csv").exists() and not (out / "fx_band.csv").exists()
+    assert np.isfinite(pd.read_csv(out / "sobol_indices.csv")["ST"]).all()
