@@ -15,6 +15,14 @@ Public API::
 """
 
 from workbench.pantograph.frame import Frame, FrameState, size_damper_crank
+from workbench.pantograph.metrics import contact_force_figures
+from workbench.pantograph.operation import (
+    OperationResult,
+    aerodynamic_uplift,
+    catenary_stiffness,
+    simulate_operation,
+    working_point,
+)
 from workbench.pantograph.parameter_set import PantographParameters, load_parameters
 from workbench.pantograph.raise_lower import (
     RaiseLowerResult,
@@ -25,6 +33,7 @@ from workbench.pantograph.raise_lower import (
 )
 
 __all__ = [
-    "Frame", "FrameState", "PantographParameters", "RaiseLowerResult", "energy_balance", "load_parameters",
-    "lowering_metrics", "raising_metrics", "simulate", "size_damper_crank",
+    "Frame", "FrameState", "OperationResult", "PantographParameters", "RaiseLowerResult", "aerodynamic_uplift",
+    "catenary_stiffness", "contact_force_figures", "energy_balance", "load_parameters", "lowering_metrics",
+    "raising_metrics", "simulate", "simulate_operation", "size_damper_crank", "working_point",
 ]
