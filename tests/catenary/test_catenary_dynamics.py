@@ -54,7 +54,7 @@ def test_quasi_static_passage_follows_the_static_contact_force(short_line):
     F_static = []
     for xi in x:
         z0 = cat.contact_wire_static_height([xi])[0] - cat.parameters.contact_wire_height_m
-        F_static.append(_static_start(cat, panto, float(xi), float(z0), kc)[1][0])
+        F_static.append(_static_start(cat, panto, float(xi), float(z0), kc, slack=False)[1][0])
     np.testing.assert_allclose(res.contact_force_N[::100, 0], F_static, rtol=5e-3)
     # the wire is lifted by F times its static elasticity
     np.testing.assert_allclose(res.contact_wire_uplift_m[::100, 0], np.array(F_static) * cat.static_elasticity(x), rtol=5e-3)
@@ -140,3 +140,52 @@ def test_bad_inputs_are_refused(short_line):
         LumpedPantograph.chain([-1.0, 2.0], [1.0, 1.0], [0.0, 0.0], 100.0)
     with pytest.raises(InputError, match="uplift position"):
         LumpedPantograph.chain([1.0, 2.0], [1.0, 1.0], [0.0, 0.0], 100.0, uplift_on="middle")
+
+
+def _static_with_slack(cat, panto, x, kc):
+    """Independent static solution with slack droppers: remove slack droppers from K (and their
+    pre-tension from the loads), iterate on the set. Returns (contact force, wire uplift, slack set)."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    dofs, N = cat.contact_interpolation([x])
+    b = np.zeros(cat.n_dof)
+    np.add.at(b, dofs[0], N[0])
+    _, _, Kp = panto.matrices()
+    Kp_inv = np.linalg.inv(Kp[0])
+    a = (Kp_inv @ panto.uplift_forces_N[0])[0]
+    c = Kp_inv[0, 0]
+    zs = cat.contact_wire_static_height([x])[0] - cat.parameters.contact_wire_height_m
+    dc, dm = cat.dropper_contact_dofs, cat.dropper_messenger_dofs
+    T0, kd = cat.static.dropper_tension_N, cat.dropper_stiffness_N_per_m
+    slack = np.zeros(T0.size, dtype=bool)
+    for _ in range(30):
+        D = sp.csc_matrix((np.r_[np.ones(slack.sum()), -np.ones(slack.sum())],
+                           (np.r_[dc[slack], dm[slack]], np.r_[np.arange(slack.sum()), np.arange(slack.sum())])),
+                          shape=(cat.n_dof, int(slack.sum())))
+        K_A = (cat.K - D @ sp.diags(kd[slack]) @ D.T).tocsc()
+        f_T = -(D @ T0[slack]) if slack.any() else np.zeros(cat.n_dof)  # a slack dropper no longer holds T0
+        lu = spla.splu(K_A)
+        phi, u_T = lu.solve(b), lu.solve(f_T)
+        g = b @ phi
+        F = kc * (a - zs - b @ u_T) / (1 + kc * (c + g))
+        u = u_T + phi * F
+        new = (u[dm] - u[dc]) < -T0 / kd  # shortened past its static stretch: slack
+        if np.array_equal(new, slack):
+            return F, b @ u, slack
+        slack = new
+    raise AssertionError("static slack set did not settle")
+
+
+def test_quasi_static_passage_with_slack_droppers_matches_a_static_solution(short_line):
+    """300 N on the wire lifts it ~0.1 m: the droppers round the head go slack (carry nothing)."""
+    cat = short_line
+    panto = reference_pantograph("en50318", 250.0, uplift_force_N=300.0)
+    res = simulate_passage(cat, panto, 3.6, time_step_s=5e-3, start_m=100.0, end_m=106.0, dropper_slack=True)
+    assert res.slack_droppers[-1, 0] >= 1
+    kc = res.contact_stiffness_N_per_m
+    for i in range(0, res.time_s.size, 300):
+        F, w, slack = _static_with_slack(cat, panto, float(res.position_m[i]), kc)
+        assert slack.sum() == res.slack_droppers[i, 0]
+        assert res.contact_force_N[i, 0] == pytest.approx(F, rel=5e-3)
+        assert res.contact_wire_uplift_m[i, 0] == pytest.approx(w, rel=5e-3)

@@ -308,34 +308,60 @@ class PassageResult:
         return float(self.time_s[-1] - self.time_s[0])
 
 
-def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z0: float, kc: float):
-    """Static equilibrium of catenary + pantograph with the head at ``x0`` (linear droppers)."""
+def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z0: float, kc: float, slack: bool = False):
+    """Static equilibrium of catenary + pantograph with the head at ``x0``.
+
+    With ``slack``, droppers shortened past their static stretch are removed (their stiffness from
+    ``K``, their pre-tension from the loads) and the set is iterated until it settles.
+
+    Returns
+    -------
+    y : (V, n) pantograph displacements; F : (V,) contact forces; u : (n_dof, V) catenary
+    displacements.
+    """
     if catenary._static_lu is None:
         catenary._static_lu = spla.splu(catenary.K)
     dofs, N = catenary.contact_interpolation([x0])
     b = np.zeros(catenary.n_dof)
     np.add.at(b, dofs[0], N[0])
-    phi_s = catenary._static_lu.solve(b)
-    g_s = float(N[0] @ phi_s[dofs[0]])
     _, _, Kp = pantograph.matrices()
     V, n = pantograph.masses_kg.shape
-    A = np.zeros((V, n + 1, n + 1))
-    A[:, :n, :n] = Kp
-    A[:, 0, n] = 1.0
-    A[:, n, 0] = -kc
-    A[:, n, n] = 1.0 + kc * g_s
-    rhs = np.zeros((V, n + 1))
-    rhs[:, :n] = pantograph.uplift_forces_N
-    rhs[:, n] = -kc * z0
-    sol = np.linalg.solve(A, rhs[..., None])[..., 0]
-    y, F = sol[:, :n], sol[:, n]
-    free = F < 0
-    if np.any(free):
-        if np.any(np.abs(np.linalg.det(Kp[free])) < 1e-300):
-            raise InputError("a pantograph with no ground stiffness and no contact has no static position")
-        y[free] = np.linalg.solve(Kp[free], pantograph.uplift_forces_N[free][..., None])[..., 0]
-        F[free] = 0.0
-    return y, F, phi_s
+    dc, dm = catenary.dropper_contact_dofs, catenary.dropper_messenger_dofs
+    T0, kd = catenary.static.dropper_tension_N, catenary.dropper_stiffness_N_per_m
+    y_all, F_all, u_all = np.zeros((V, n)), np.zeros(V), np.zeros((catenary.n_dof, V))
+    for v in range(V):
+        loose = np.zeros(T0.size, dtype=bool)
+        for _ in range(50):
+            if loose.any():
+                m = int(loose.sum())
+                D = sp.csc_matrix((np.r_[np.ones(m), -np.ones(m)], (np.r_[dc[loose], dm[loose]], np.r_[np.arange(m), np.arange(m)])),
+                                  shape=(catenary.n_dof, m))
+                lu = spla.splu((catenary.K - D @ sp.diags(kd[loose]) @ D.T).tocsc())
+                u_T = lu.solve(-(D @ T0[loose]))  # a slack dropper no longer holds its pre-tension
+            else:
+                lu, u_T = catenary._static_lu, np.zeros(catenary.n_dof)
+            phi_s = lu.solve(b)
+            g_s = float(b @ phi_s)
+            # pantograph statics K_p y + e_1 F = f_up with contact F = kc (y_1 - z0 - w), w = g_s F + b.u_T
+            A = np.zeros((n + 1, n + 1))
+            A[:n, :n] = Kp[v]
+            A[0, n] = 1.0
+            A[n, 0] = -kc
+            A[n, n] = 1.0 + kc * g_s
+            rhs = np.r_[pantograph.uplift_forces_N[v], -kc * (z0 + b @ u_T)]
+            sol = np.linalg.solve(A, rhs)
+            y, F = sol[:n], sol[n]
+            if F < 0:  # not touching: the pantograph rests on its own springs
+                if abs(np.linalg.det(Kp[v])) < 1e-300:
+                    raise InputError("a pantograph with no ground stiffness and no contact has no static position")
+                y, F = np.linalg.solve(Kp[v], pantograph.uplift_forces_N[v]), 0.0
+            u = u_T + phi_s * F
+            new = (u[dm] - u[dc]) < -T0 / kd if slack else loose
+            if np.array_equal(new, loose):
+                break
+            loose = new
+        y_all[v], F_all[v], u_all[:, v] = y, F, u
+    return y_all, F_all, u_all
 
 
 def _slack_step(dstar, q, delta0, cp, kc, T0, kd, H, contact, active, max_iter=30):
@@ -416,7 +442,8 @@ def simulate_passage(
         Penalty stiffness ``k_c`` [N/m] (default 50 kN/m).
     start_m, end_m : float, optional
         Contact-point abscissae at the start and end of the run [m] (default: the whole line).
-        The run starts from the static equilibrium with the head at ``start_m``.
+        The run starts from the static equilibrium with the head at ``start_m`` (slack droppers
+        included).
     dropper_slack : bool, optional
         Droppers slack in compression (default: the catenary parameters' ``dropper_slack``).
     central_spans : int, optional
@@ -470,11 +497,11 @@ def simulate_passage(
     damper = pantograph.lower_frame_damping_force
 
     # initial static state
-    y, F, phi_s = _static_start(catenary, pantograph, float(x[0]), float(zs_all[0]), kc)
+    y, F, u0 = _static_start(catenary, pantograph, float(x[0]), float(zs_all[0]), kc, slack)
     ndof = catenary.n_dof
     X = np.zeros((3 * ndof, V))  # stacked state [u; v; a]
     u, vel, acc = X[:ndof], X[ndof : 2 * ndof], X[2 * ndof :]
-    u[:] = phi_s[:, None] * F[None, :]
+    u[:] = u0
     yd = np.zeros((V, n))
     ydd = np.zeros((V, n))
     f_nl = np.zeros(V) if damper is None else np.asarray(damper(np.zeros(V)), dtype=float).reshape(V)
@@ -502,6 +529,8 @@ def simulate_passage(
     rec_y[0] = y
     rec_w[0] = N_all[0] @ u[dofs_all[0]]
     rec_sup[0] = u[sup_idx] * sup_mask[:, None]
+    if slack:
+        rec_slack[0] = np.sum((u[dm] - u[dc]) < -(T0 / kd)[:, None], axis=0)
 
     lu, P_mat = solver.lu, solver.predictor_matrix
     influence = solver.contact_influence()
