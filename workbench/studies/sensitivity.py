@@ -141,17 +141,6 @@ class MethodSpec(StudyModel):
     analysis_seed: int | None = None
     wide_interval: float = Field(default=0.1, gt=0)
 
-    @field_validator("N")
-    @classmethod
-    def _power_of_two(cls, n):
-        if n is None:
-            return n
-        if n < 8 or n & (n - 1):
-            lo = 2 ** max(3, int(math.floor(math.log2(max(n, 1)))))
-            raise ValueError(f"N must be a power of two >= 8 (Sobol' sequences are balanced only then), got {n}; "
-                             f"use {lo} or {2 * lo}")
-        return n
-
     @field_validator("analysis_seed")
     @classmethod
     def _seed(cls, s):
@@ -230,7 +219,9 @@ class Config(StudyConfig):
     chunk_size: int = Field(default=2048, ge=1)
     excitations: dict[str, SinusoidSpec] = Field(min_length=1)
     nominal_excitation: str | None = None
-    parameters: dict[str, ParameterSpec] = Field(min_length=1)
+    # {name: ParameterSpec mapping}; each entry is validated in check() so that errors name the
+    # parameter (the shared loader drops capitalised key-path parts such as T or Cd1)
+    parameters: dict[str, Any] = Field(min_length=1)
     outputs: list[str | OutputEntry] = Field(min_length=1)
     envelopes: dict[str, EnvelopeSpec] = {}
     limits: list[LimitSpec] = []
@@ -278,6 +269,22 @@ def _fail(path, key, value, msg):
     raise StudyFileError(path, key, value, msg)
 
 
+def parameter_spec(raw, path, key: str) -> ParameterSpec:
+    """Validate one ``parameters.<name>`` entry; errors carry the full key path."""
+    from workbench.studies.base import validate
+
+    if isinstance(raw, (list, tuple)) and len(raw) == 2:
+        raw = {"bounds": list(raw)}  # shorthand: `T: [20, 70]` is uniform bounds
+    if not isinstance(raw, dict):
+        _fail(path, key, raw, "a parameter needs a mapping such as {bounds: [low, high]} or "
+                              "{distribution: normal, tolerance: 0.02, unit: mm}")
+    try:
+        return validate(ParameterSpec, raw, path)
+    except StudyFileError as exc:
+        raise StudyFileError(path, key + (f".{exc.key_path}" if exc.key_path else ""), exc.value,
+                             exc.message) from None
+
+
 def _parameter_unit(base, name: str) -> str:
     info = base.info.get(name)
     if info is not None:
@@ -304,10 +311,11 @@ def build_plan(config: Config, path: str | Path) -> Plan:
 
     # --- parameters ----------------------------------------------------------------------------
     names, specs, dists = [], [], []
-    for name, spec in config.parameters.items():
+    for name, raw in config.parameters.items():
         key = f"parameters.{name}"
         if name not in valid:
             _fail(path, key, name, unknown_name_message("design parameter", name, valid))
+        spec = parameter_spec(raw, path, key)
         unit = _parameter_unit(base, name)
         if spec.unit is not None and spec.si_unit != unit:
             _fail(path, f"{key}.unit", spec.unit, f"{name!r} is in {unit!r}; unit {spec.unit!r} is in "
@@ -331,6 +339,11 @@ def build_plan(config: Config, path: str | Path) -> Plan:
         if group in names and members:
             _fail(path, f"parameters.{members[0]}", members[0],
                   f"{members[0]!r} overlaps {group!r} (which sets every one of them); vary one or the other")
+    n_base = config.method.N
+    if n_base is not None and (n_base < 8 or n_base & (n_base - 1)):
+        lo = 2 ** max(3, int(math.floor(math.log2(max(n_base, 1)))))
+        _fail(path, "method.N", n_base, f"N must be a power of two >= 8 (Sobol' sequences are balanced only then); "
+                                        f"use {lo} or {2 * lo}")
     if config.method.name == "sobol" and config.method.with_second_order and len(names) < 2:
         _fail(path, "method.second_order", True, "second-order indices need at least two parameters")
 
@@ -1088,7 +1101,6 @@ def write_report(config: Config, context, plan: Plan, res, state: dict, nominal:
     # --- tables common to both methods ---------------------------------------------------------
     par_md = writer.table("parameters", _parameter_table(plan))
     out_md = writer.table("outputs", _output_table(plan, config))
-    writer.table("output_catalogue", ev.catalogue_table())
     exc_md = writer.table("excitations", _excitation_table(config, plan))
     missing = evaluation.missing()
     missing = missing.merge(res.dropped.rename(columns={"dropped": "dropped_from_analysis"}), on="output", how="left")
@@ -1249,32 +1261,56 @@ def write_report(config: Config, context, plan: Plan, res, state: dict, nominal:
               "values and count them.\n")
     md.append(miss_md)
     md.append("## Assumptions\n")
+    from workbench.damper import parameter_table
     from workbench.studies.common import BUILTIN_DESIGNS
 
+    writer.table("design_parameters", parameter_table(plan.base))
     design_desc = (f"the built-in {config.design.base} parameter set (the paper's Table 2 and the design note's "
-                   "assumed values, with their provenance in parameters.csv of workbench.damper)"
-                   if config.design.base in BUILTIN_DESIGNS else f"the parameter file `{config.design.base}`")
+                   "assumed values; every nominal value with its provenance in `design_parameters.csv`)"
+                   if config.design.base in BUILTIN_DESIGNS else
+                   f"the parameter file `{config.design.base}` (nominal values and provenance in "
+                   "`design_parameters.csv`)")
+    if config.design.overrides:
+        design_desc += f", with {', '.join(f'{k} = {v}' for k, v in config.design.overrides.items())} set by the study"
     if config.design.Ce is not None or config.design.Cw is not None:
         design_desc += f"; Ce = {config.design.Ce!r}, Cw = {config.design.Cw!r} as the study file sets them"
     shield = plan.base.shielding
-    md.append(
+    cycles = {s.cycles for s in config.excitations.values()}
+    lines = [
         f"- Model: {design_desc}; flow network `{plan.base.flow_network}`, shielding law `{shield}`"
         + (" (partial coverage: a hole's open area shrinks continuously as the guide seat covers it; the "
            "paper's step law would make the outputs jump at the sample spacing and quantise the effect of "
            "hole-position tolerances)" if shield == "partial" else " (the paper's step law: outputs that depend "
-           "on hole positions change in steps of the sample spacing)") + ".\n"
+           "on hole positions change in steps of the sample spacing)") + ".",
         f"- Solver: `{config.solver}`"
         + (" (compressible oil, implicit BDF2: shows the paper's dynamic hysteresis)" if config.solver == "dynamic"
-           else " (incompressible: no dynamic hysteresis)") + ".\n"
-        "- Excitations (outputs use the last cycle):\n\n" + exc_md + "\n"
-        "- Parameters are independent; `d1` sets all inlet holes of a design to one diameter (one drill), "
-        "the shims `h1`..`h5` vary independently. Parameter ranges and their provenance are in the parameter "
-        "table above; nominal values keep their provenance from the parameter file.\n"
-        "- Displacement metrics (`cushion_onset`, `cushion_peak_position`) are resolved to the sample spacing of "
-        "the excitation (2 pi a / samples_per_cycle at mid-stroke).\n")
-    if plan.outputs and any(o.excitation is None for o in plan.outputs):
-        md.append(f"- Pantograph outputs from `workbench.pantograph.lowering_metrics` with options "
-                  f"{dict(config.pantograph) or '(defaults)'}.\n")
+           else " (incompressible oil: no dynamic hysteresis)") + ".",
+        "- Excitations: sinusoids starting at full compression, at rest with P = 0; outputs from "
+        + ("the single cycle" if cycles == {1} else "the last cycle") + ":\n\n" + exc_md,
+        "- Parameters are sampled independently (no correlation between them); ranges and their provenance "
+        "are in the parameter table above.",
+    ]
+    if "d1" in plan.names:
+        lines.append("- `d1` sets every inlet hole of a design to one diameter (one drill for all of them).")
+    shims = [n for n in plan.names if n in plan.base.shim_symbols]
+    if shims:
+        lines.append(f"- The shims {', '.join(f'`{n}`' for n in shims)} vary independently of each other.")
+    if any(o.metric in ("cushion_onset", "cushion_peak_position", "first_hole_position", "last_hole_position",
+                        "open_holes_force") for o in plan.outputs):
+        lines.append("- Displacement-located metrics (`cushion_onset`, `open_holes_force`, ...) are resolved to "
+                     "the sample spacing of their excitation (2 pi a / samples_per_cycle at mid-stroke).")
+    sources = sorted({o.kind.source for o in plan.outputs if o.excitation is None})
+    for src in sources:
+        fn = "lowering_metrics" if src == ev.LOWERING else "raising_metrics"
+        lines.append(f"- {src.capitalize()} outputs from `workbench.pantograph.{fn}` (its representative "
+                     f"parameter set unless the study's `pantograph` options say otherwise) with options "
+                     f"{dict(config.pantograph) or '(defaults)'}; designs it flags as not converged count as "
+                     "missing.")
+    md.append("\n".join(lines) + "\n")
+    md.append("## Output catalogue\n")
+    md.append("Every output a sensitivity study can ask for (`outputs:` in the study file; loop outputs take an "
+              "excitation as `name@excitation`):\n")
+    md.append(writer.table("output_catalogue", ev.catalogue_table()))
     md.append("\n## Warnings\n")
     if res.warnings:
         md.append("\n".join(f"- {w}" for w in res.warnings) + "\n")
