@@ -57,7 +57,7 @@ __all__ = ["CalibrationResult", "calibrate", "WEIGHTINGS"]
 
 WEIGHTINGS = ("per_test", "uniform")
 _FD_STEP = 1e-5  # relative forward-difference step (least-squares iterations)
-_FD_STEP_CENTRAL = 1e-3  # relative central-difference step (identifiability, intervals)
+_FD_STEP_CENTRAL = 1e-2  # relative central-difference step (identifiability, intervals)
 _TIE = 0.05
 _FAILED_RESIDUAL = 1e6  # weighted residual of a parameter set whose simulation did not converge
 
@@ -246,9 +246,10 @@ class _Fitter:
 
         Forward differences (one batch of p + 1 designs, relative step 1e-5), stepping inwards at
         an upper bound; ``central=True``: central differences (2p + 1 designs, relative step
-        1e-3: truncation ~1e-6, solver noise ~1e-7), one-sided where a step would leave the
-        bounds. Parameters that enter only as a product then give columns parallel to ~1e-7,
-        which the identifiability check needs.
+        1e-2: truncation ~1e-4 relative, solver noise ~1e-8), one-sided where a step would leave
+        the bounds. Parameters that enter only as a product get the same relative perturbation,
+        so the same truncation error, and columns parallel to ~1e-8: what the identifiability
+        check needs.
         """
         lo, hi = self.bounds(names)
         p = len(names)
@@ -540,7 +541,7 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
     final_design = apply_parameters(design, names, np.array([[fitter.values[n] for n in names]]))
     last = sols[-1] if sols else None
     optimizer = {
-        "first_pass_solver": "cvxpy + CLARABEL" if first_pass else "none",
+        "first_pass_solver": "CLARABEL (through cvxpy)" if first_pass else "none",
         "refinement": f"scipy.optimize.least_squares(method='trf'), {solver} model, "
                       f"forward-difference Jacobian by batch simulation, max_step {max_step:g} s",
         "function_evaluations": fitter.nfev, "jacobian_evaluations": fitter.njev,
