@@ -23,16 +23,26 @@ opposite is applied to its two ends (``D`` column: +1 at the contact-wire DOF, �
 DOF), so that the dropper carries nothing.
 
 Integration: Newmark average acceleration (gamma = 1/2, beta = 1/4; unconditionally stable, no
-numerical damping) [3, ch. 9]. The effective matrix ``K + 4/dt^2 M + 2/dt C`` is factorised
-**once** (banded Cholesky, or :func:`scipy.sparse.linalg.splu`). Every step solves two right-hand sides — the
-predictor ``u*`` (contact and slack forces zero) and ``phi = K_eff^-1 b(x_{n+1})`` — so that the
-contact-point displacement is ``w = b.u* + g F + ...`` with the compliance ``g = b.phi``. The
-droppers' compliances ``G = K_eff^-1 D``, ``H = D^T G`` are computed once. Each step then solves the
-few contact and slack unknowns exactly (a piecewise-linear problem: active set on contact and
-slack droppers; a fixed-point iteration on a nonlinear lower-frame damper), and updates
-``u = u* + phi F + G tau``. Pantograph variants are the columns of the right-hand side: any
-number of designs run against the same catenary in one pass, sharing the factorisation and the
-``phi`` solve.
+numerical damping) [3, ch. 9], the same scheme for catenary and pantograph. The effective matrix
+``K_eff = K + 4/dt^2 M + 2/dt C`` is factorised **once** per (catenary, time step) — banded
+Cholesky by default (the DOFs are numbered node by node: bandwidth 5), or
+:func:`scipy.sparse.linalg.splu` — and cached on the catenary. Every step:
+
+1. one solve gives the predictor ``u* = K_eff^-1 r_n`` (contact and slack forces zero), one column
+   per pantograph variant;
+2. ``phi = K_eff^-1 b(x_{n+1})`` comes from columns of ``K_eff^-1`` at the contact wire's DOFs,
+   computed once by probing and kept on a short window (the response of ``K_eff`` to a point
+   force decays by ~20 per node at 1 ms; see :meth:`NewmarkSolver.contact_influence`); the
+   contact-point compliance is ``g = b.phi``;
+3. the few unknowns — contact force, slack corrections of the droppers, a nonlinear lower-frame
+   damper force — are solved exactly: the pantograph's Newmark equations are linear in ``F``,
+   the catenary's contact-point displacement is ``b.u* + g F + q.tau``; an active set on the
+   contact and the slack droppers (vectorised over variants, with the dropper compliances
+   ``G = K_eff^-1 D``, ``H = D^T G`` computed once), inside a fixed-point iteration on the damper;
+4. ``u = u* + phi F + G tau``, then the Newmark velocity and acceleration updates.
+
+Pantograph variants are the columns of the right-hand side: any number of designs run against
+the same catenary in one pass, sharing the factorisation, ``phi`` and ``G``.
 
 References
 ----------
@@ -364,48 +374,59 @@ def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z
     return y_all, F_all, u_all
 
 
-def _slack_step(dstar, q, delta0, cp, kc, T0, kd, H, contact, active, max_iter=30):
-    """Contact force and dropper slack corrections of one variant at one step (active set).
+def _slack_batch(dstar, q, delta0, cp, kc, T0, kd, H, contact, active, max_iter=30):
+    """Contact forces and dropper slack corrections at one step, for a batch of variants.
 
-    Unknowns ``F`` and ``tau_A``; equations (see module docstring)::
+    An active-set solution, vectorised over the variants. For variant ``v`` with slack set ``A``
+    the unknowns are ``F`` and ``tau_A``; the equations (module docstring)::
 
-        cp F + kc q_A . tau_A = kc delta0                                 (if in contact)
-        tau_j - k_j (H_AA tau_A)_j - k_j q_j F = -T0_j + k_j dstar_j       (j slack)
+        cp F + kc q_A . tau_A = kc delta0                                 (if in contact; else F = 0)
+        tau_j - k_j (H_AA tau_A)_j - k_j q_j F = -T0_j + k_j dstar_j       (j in A: dropper slack)
 
-    Returns ``F``, ``tau`` (full length, zero where taut), ``active`` (indices), ``converged``.
+    are padded to the largest set and solved together; the sets are updated (a dropper is slack
+    where its linear tension ``T0 + k (u_m - u_c)`` is negative; contact where the gap closes)
+    until none changes.
+
+    Parameters
+    ----------
+    dstar : (nd, V) ``D^T u*``; q : (nd,) ``D^T phi``; delta0, cp : (V,); contact : (V,) bool;
+    active : (nd, V) bool, the starting slack sets.
+
+    Returns
+    -------
+    F : (V,); tau : (nd, V); active : (nd, V) bool; converged : bool
     """
+    nd, V = dstar.shape
+    cols = np.arange(V)
     for _ in range(max_iter):
-        na = active.size
-        kA = kd[active]
-        if contact:
-            Amat = np.empty((na + 1, na + 1))
-            Amat[0, 0] = cp
-            Amat[0, 1:] = kc * q[active]
-            Amat[1:, 0] = -kA * q[active]
-            Amat[1:, 1:] = np.eye(na) - kA[:, None] * H[np.ix_(active, active)]
-            rhs = np.concatenate([[kc * delta0], -T0[active] + kA * dstar[active]])
-            sol = np.linalg.solve(Amat, rhs)
-            F, tauA = sol[0], sol[1:]
-        else:
-            F = 0.0
-            if na:
-                tauA = np.linalg.solve(np.eye(na) - kA[:, None] * H[np.ix_(active, active)], -T0[active] + kA * dstar[active])
-            else:
-                tauA = np.zeros(0)
-        T_lin = T0 - kd * (dstar + q * F + H[:, active] @ tauA)
-        new_active = np.flatnonzero(T_lin < 0.0)
-        if contact:
-            new_contact = F > 0.0
-        else:
-            new_contact = (delta0 - q[active] @ tauA) > 0.0
-        if new_contact == contact and np.array_equal(new_active, active):
-            tau = np.zeros(T0.size)
-            tau[active] = tauA
-            return max(F, 0.0), tau, active, True
-        contact, active = new_contact, new_active
-    tau = np.zeros(T0.size)
-    tau[active] = tauA
-    return max(F, 0.0), tau, active, False
+        sizes = active.sum(axis=0)
+        a = int(sizes.max())
+        # indices of each variant's slack droppers, padded with dropper 0 (masked out)
+        order = np.argsort(~active, axis=0, kind="stable")[:a].T  # (V, a)
+        valid = np.arange(a)[None, :] < sizes[:, None]
+        idx = np.where(valid, order, 0)
+        kA = np.where(valid, kd[idx], 0.0)
+        qA = q[idx]
+        A = np.zeros((V, a + 1, a + 1))
+        A[:, 0, 0] = np.where(contact, cp, 1.0)
+        A[:, 0, 1:] = np.where(contact[:, None] & valid, kc * qA, 0.0)
+        A[:, 1:, 0] = np.where(contact[:, None] & valid, -kA * qA, 0.0)
+        A[:, 1:, 1:] = -kA[:, :, None] * H[idx[:, :, None], idx[:, None, :]] * valid[:, None, :]
+        A[:, np.arange(1, a + 1), np.arange(1, a + 1)] += 1.0
+        rhs = np.zeros((V, a + 1))
+        rhs[:, 0] = np.where(contact, kc * delta0, 0.0)
+        rhs[:, 1:] = np.where(valid, -T0[idx] + kA * dstar[idx, cols[:, None]], 0.0)
+        sol = np.linalg.solve(A, rhs[..., None])[..., 0]
+        F = np.where(contact, sol[:, 0], 0.0)
+        tau = np.zeros((nd, V))
+        tau[idx[valid], np.broadcast_to(cols[:, None], idx.shape)[valid]] = sol[:, 1:][valid]
+        T_lin = T0[:, None] - kd[:, None] * (dstar + q[:, None] * F[None, :] + H @ tau)
+        new_active = T_lin < 0.0
+        new_contact = np.where(contact, F > 0.0, delta0 - q @ tau > 0.0)
+        if np.array_equal(new_active, active) and np.array_equal(new_contact, contact):
+            return np.maximum(F, 0.0), tau, active, True
+        active, contact = new_active, new_contact
+    return np.maximum(F, 0.0), tau, active, False
 
 
 def simulate_passage(
@@ -567,22 +588,20 @@ def simulate_passage(
         if slack:
             dstar = us[dc] - us[dm]  # (nd, V): D^T u*
             q = phi[dc] - phi[dm]  # (nd,):   D^T phi
-        tau_cols = None
         for _it in range(max_damper_iterations if damper is not None else 1):
+            tau_cols = None
             ys = np.einsum("vij,vj->vi", Pinv, rp - f_nl[:, None] * e_last)
             delta0 = ys[:, 0] - zs_all[k + 1] - ws
             F = kc * np.maximum(delta0, 0.0) / cp
             if slack:
                 T_lin = T0[:, None] - kd[:, None] * (dstar + q[:, None] * F[None, :])
-                needs = np.flatnonzero((T_lin < 0.0).any(axis=0))
-                tau_cols = {}
-                for j in needs:
-                    Fj, tau, active, ok = _slack_step(
-                        dstar[:, j], q, float(delta0[j]), float(cp[j]), kc, T0, kd, H, bool(F[j] > 0), np.flatnonzero(T_lin[:, j] < 0.0)
-                    )
+                loose = T_lin < 0.0
+                needs = np.flatnonzero(loose.any(axis=0))
+                if needs.size:
+                    Fs, tau, act, ok = _slack_batch(dstar[:, needs], q, delta0[needs], cp[needs], kc, T0, kd, H, F[needs] > 0, loose[:, needs])
                     n_unconverged += not ok
-                    F[j] = Fj
-                    tau_cols[j] = (active, tau[active])
+                    F[needs] = Fs
+                    tau_cols = (needs, tau, act)
             y_new = ys - psi * F[:, None]
             if damper is None:
                 break
@@ -593,10 +612,11 @@ def simulate_passage(
             if done:
                 break
         us[lo:hi] += phi[lo:hi, None] * F[None, :]
-        if tau_cols:
-            for j, (active, tauA) in tau_cols.items():
-                us[:, j] += G[:, active] @ tauA
-                rec_slack[k + 1, j] = active.size
+        if tau_cols is not None:
+            needs, tau, act = tau_cols
+            used = np.flatnonzero(act.any(axis=1))
+            us[:, needs] += G[:, used] @ tau[used]
+            rec_slack[k + 1, needs] = act.sum(axis=0)
         # Newmark (average acceleration) update with delta = u_{n+1} - u_n:
         # a_{n+1} = a0 delta - a2 v_n - a_n,  v_{n+1} = v_n + dt/2 (a_n + a_{n+1}) = a1 delta - v_n
         delta = us - u

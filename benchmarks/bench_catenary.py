@@ -1,0 +1,76 @@
+"""Speed of the FE catenary: one EN 50318 run, and pantograph variants sharing one factorisation.
+
+Run::
+
+    /work/venv/bin/python benchmarks/bench_catenary.py            # 1 run + 4 variants
+    /work/venv/bin/python benchmarks/bench_catenary.py --variants 8
+
+Prints, for the EN 50318 reference case (ten 60 m spans, 300 km/h, ~7.2 s simulated, 0.25 m
+elements, 1 ms step): the build and factorisation times, the wall time of the passage, the
+simulated time and their ratio (target: under 30 s wall on a 2-core machine). Then N pantograph
+variants (lower-frame damping from 30 to 150 N s/m) run (a) as one batch against one catenary —
+one factorisation, all variants as columns of each solve — and (b) as N separate builds and
+runs, with the times of each and a check that both give the same contact forces.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from workbench.catenary import Catenary, LumpedPantograph, contact_statistics, reference_pantograph, simulate_passage
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--variants", type=int, default=4, help="number of pantograph variants (default 4)")
+    ap.add_argument("--speed", type=float, default=300.0, help="train speed [km/h] (default 300)")
+    ap.add_argument("--element-size", type=float, default=0.25, help="element size [m] (default 0.25)")
+    ap.add_argument("--time-step", type=float, default=1e-3, help="time step [s] (default 1e-3)")
+    args = ap.parse_args(argv)
+
+    t0 = time.perf_counter()
+    cat = Catenary.from_parameters("en50318", element_size_m=args.element_size)
+    t_build = time.perf_counter() - t0
+    panto = reference_pantograph("en50318", args.speed)
+    t0 = time.perf_counter()
+    res = simulate_passage(cat, panto, args.speed, time_step_s=args.time_step)
+    wall = time.perf_counter() - t0
+    sim = res.simulated_time_s
+    st = contact_statistics(res).iloc[0]
+    print(f"EN 50318, {cat.parameters.n_spans} spans x {cat.parameters.span_length_m:g} m, {args.speed:g} km/h, "
+          f"{cat.n_dof} free DOFs, element {args.element_size} m, dt {args.time_step * 1e3:g} ms, {res.time_s.size} steps")
+    print(f"  build (mesh, static design, matrices): {t_build:.2f} s; factorisation: {res.factorisation_time_s * 1e3:.1f} ms")
+    print(f"  passage: wall {wall:.2f} s, simulated {sim:.2f} s, wall/simulated = {wall / sim:.2f} "
+          f"({'meets' if wall < 30 else 'misses'} the 30 s target)")
+    print(f"  Fm = {st['mean_N']:.1f} N, sigma = {st['std_N']:.1f} N, max uplift at a support {st['max_support_uplift_mm']:.1f} mm")
+
+    n = args.variants
+    dampings = np.linspace(30.0, 150.0, n)
+    F0 = float(panto.total_uplift_N[0])
+    variants = [LumpedPantograph.chain([7.2, 15.0], [4200.0, 50.0], [10.0, c], F0, names=[f"c2={c:.0f}"]) for c in dampings]
+
+    t0 = time.perf_counter()
+    batch_cat = Catenary.from_parameters("en50318", element_size_m=args.element_size)
+    batched = simulate_passage(batch_cat, LumpedPantograph.stack(variants), args.speed, time_step_s=args.time_step)
+    t_batch = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    separate = []
+    for v in variants:
+        c = Catenary.from_parameters("en50318", element_size_m=args.element_size)  # a new build and factorisation each
+        separate.append(simulate_passage(c, v, args.speed, time_step_s=args.time_step))
+    t_sep = time.perf_counter() - t0
+    diff = max(np.max(np.abs(batched.contact_force_N[:, i] - r.contact_force_N[:, 0])) for i, r in enumerate(separate))
+    print(f"{n} pantograph variants (lower-frame damping {dampings[0]:.0f}-{dampings[-1]:.0f} N s/m):")
+    print(f"  one batch, one factorisation:   {t_batch:.2f} s ({t_batch / n:.2f} s per variant)")
+    print(f"  {n} separate builds and runs:     {t_sep:.2f} s ({t_sep / n:.2f} s per variant)")
+    print(f"  speed-up {t_sep / t_batch:.2f}x; largest difference in contact force {diff:.2e} N")
+    stats = contact_statistics(batched)[["variant", "mean_N", "std_N", "statistical_min_N", "max_support_uplift_mm"]]
+    print(stats.round(2).to_string(index=False))
+
+
+if __name__ == "__main__":
+    main()
