@@ -1,0 +1,513 @@
+"""Objectives and constraints of a redesign search, evaluated for a whole batch of points at once.
+
+A batch of ``n`` points becomes one batch of ``n * m`` designs (each point under each of the
+``m`` operating conditions of the robust set, :meth:`DesignSpace.batch`), which is simulated once
+per excitation through the shared evaluation layer
+(:func:`workbench.studies.evaluation.evaluate_outputs`); pantograph outputs (lowering time,
+touchdown velocity, raising impact force) come through the same layer. Robust objectives reduce
+the ``m`` values of a point (worst case, mean or a quantile).
+
+Constraint values follow optuna's convention: feasible when ``<= 0``. Each is scaled to be
+dimensionless (relative excess over its limit), so that the constraint-dominance of NSGA-II and
+the infeasibility score of TPE weigh them alike.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from workbench.damper import metrics as damper_metrics
+from workbench.damper.design import DamperDesigns
+from workbench.errors import InputError, unknown_name_message
+from workbench.excitation import Excitation
+from workbench.optimization.space import DesignSpace, ligament_widths, stroke_clearances
+
+ROBUST_STATISTICS = ("nominal", "worst", "mean", "quantile")
+DIRECTIONS = ("minimize", "maximize")
+FAILED_CONSTRAINT = 1.0e3  # constraint value given to a design whose simulation failed
+
+
+@dataclasses.dataclass(frozen=True)
+class TargetEnvelope:
+    """A named target envelope (:class:`workbench.damper.metrics.Envelope`) at a named excitation."""
+
+    name: str
+    excitation: str
+    envelope: damper_metrics.Envelope
+
+
+@dataclasses.dataclass(frozen=True)
+class Objective:
+    """One objective of the search.
+
+    Attributes
+    ----------
+    output : an output of :func:`workbench.studies.evaluation.output_catalogue` (loop metrics,
+        ``envelope_violation``, ``lowering_time``, ``touchdown_velocity``, ``impact_force``, ...)
+    direction : "minimize" or "maximize"
+    excitation : the excitation of a loop output (not for ``envelope_violation``: each envelope
+        names its own excitation)
+    envelopes : for ``envelope_violation``: the envelopes it covers (root-sum-square of their
+        violations, zero exactly when the loops stay inside all of them); empty = all
+    robust : "nominal" (condition 0 only), "worst" (max for minimize, min for maximize over the
+        robust set), "mean", or "quantile" (``quantile`` for minimize, ``1 - quantile`` for
+        maximize)
+    """
+
+    output: str
+    direction: str = "minimize"
+    excitation: str | None = None
+    envelopes: tuple[str, ...] = ()
+    robust: str = "nominal"
+    quantile: float = 0.9
+    name: str | None = None
+
+    def __post_init__(self):
+        if self.direction not in DIRECTIONS:
+            raise InputError(f"objective direction must be one of {DIRECTIONS}, got {self.direction!r}")
+        if self.robust not in ROBUST_STATISTICS:
+            raise InputError(f"robust statistic must be one of {ROBUST_STATISTICS}, got {self.robust!r}")
+        if not 0.0 < self.quantile < 1.0:
+            raise InputError(f"quantile must be in (0, 1), got {self.quantile!r}")
+
+    @property
+    def column(self) -> str:
+        if self.name:
+            return self.name
+        base = self.output if self.excitation is None else f"{self.output}@{self.excitation}"
+        if self.robust == "nominal":
+            return base
+        tag = f"q{100 * self.quantile:g}" if self.robust == "quantile" else self.robust
+        return f"{base}[{tag}]"
+
+
+@dataclasses.dataclass(frozen=True)
+class OutputLimit:
+    """A bound on any catalogue output (worst case over the robust set): ``min <= value <= max``.
+    The compression-force limits are of this kind (``peak_compression_force``,
+    ``compression_plateau``)."""
+
+    output: str
+    excitation: str | None = None
+    max: float | None = None
+    min: float | None = None
+
+    def __post_init__(self):
+        if self.max is None and self.min is None:
+            raise InputError(f"output limit on {self.output!r} needs max, min or both")
+        if self.max is not None and self.min is not None and self.min > self.max:
+            raise InputError(f"output limit on {self.output!r}: `min <= max` must hold, got ({self.min!r}, {self.max!r})")
+
+    @property
+    def column(self) -> str:
+        return self.output if self.excitation is None else f"{self.output}@{self.excitation}"
+
+
+@dataclasses.dataclass(frozen=True)
+class Constraints:
+    """Manufacturing and strength constraints (SI units; ``None`` switches one off).
+
+    Attributes
+    ----------
+    ligament_min : smallest wall between the edges of neighbouring holes of a row [m]
+    ligament_rows : angular rows the inlet holes are drilled in, taken in turn (see
+        :func:`~workbench.optimization.space.ligament_widths`)
+    stroke_clearance : hole edges at least this far inside the stroke ends [m]
+    max_chamber_pressure : largest chamber pressure over every excitation and condition [Pa]
+    shim_stress_allowable : largest shim bending stress at the largest compression-chamber
+        pressure [Pa] (Kirchhoff plate solution under the paper's pressure field)
+    limits : bounds on outputs (:class:`OutputLimit`)
+    """
+
+    ligament_min: float | None = 0.5e-3
+    ligament_rows: int = 2
+    stroke_clearance: float | None = 0.0
+    max_chamber_pressure: float | None = None
+    shim_stress_allowable: float | None = None
+    limits: tuple[OutputLimit, ...] = ()
+
+    def names(self) -> list[str]:
+        out = []
+        if self.ligament_min is not None:
+            out.append("ligament")
+        if self.stroke_clearance is not None:
+            out.append("stroke")
+        if self.max_chamber_pressure is not None:
+            out.append("chamber_pressure")
+        if self.shim_stress_allowable is not None:
+            out.append("shim_stress")
+        for lim in self.limits:
+            if lim.max is not None:
+                out.append(f"{lim.column}<=max")
+            if lim.min is not None:
+                out.append(f"{lim.column}>=min")
+        return out
+
+
+@dataclasses.dataclass
+class BatchOutcome:
+    """What a batch of points gave: objective values ``(n, objectives)`` (NaN where a simulation
+    failed), constraint values ``(n, constraints)`` (feasible <= 0), ``ok`` per point, and a
+    ``details`` table (one row per point: per-condition figures, margins, raw constraint
+    quantities, in SI units)."""
+
+    objectives: np.ndarray
+    constraints: np.ndarray
+    ok: np.ndarray
+    details: pd.DataFrame
+    objective_names: list[str]
+    constraint_names: list[str]
+
+    @property
+    def feasible(self) -> np.ndarray:
+        return self.ok & (self.constraints <= 0.0).all(axis=1)
+
+
+def _evaluation_module():
+    from workbench.studies import evaluation
+
+    return evaluation
+
+
+def pantograph_outputs() -> dict[str, str]:
+    """{output name: source} of the pantograph outputs of the shared catalogue."""
+    ev = _evaluation_module()
+    return {k: v.source for k, v in ev.output_catalogue().items() if v.source != ev.LOOP}
+
+
+def shim_stress_per_pascal(designs: DamperDesigns) -> np.ndarray:
+    """Largest bending stress in any shim of each stack per unit chamber pressure [Pa/Pa].
+
+    Kirchhoff solution (:func:`workbench.shim.shim_stack_deflection`) of the clamped-free annulus
+    under the paper's pressure field (uniform on r1..r2, quadratic to zero at r0 and r_s). The
+    stack moments do not depend on the thicknesses, and a free-sliding shim i carries
+    ``6 M h_i / sum(h^3)``; so one solution per geometry with a reference shim gives every stack:
+    ``sigma_i = sigma_ref h_ref^2 h_i / sum(h^3)``.
+    """
+    from workbench.shim import paper_pressure_field, shim_stack_deflection
+
+    p = designs.params
+    geo = np.stack([p["r0"], p["r1"], p["r2"], p["r_s"], p["nu"]], axis=1)
+    uniq, inverse = np.unique(geo, axis=0, return_inverse=True)
+    h_ref = 1.0e-3
+    sig_ref = np.empty(len(uniq))
+    for j, (r0, r1, r2, rs, nu) in enumerate(uniq):
+        prof = paper_pressure_field(r0, r1, r2, rs)
+        res = shim_stack_deflection(1.0, prof, r0, rs, np.array([h_ref]), 2.0e11, nu, n_radii=81)
+        sig_ref[j] = float(np.max(res.max_bending_stress))
+    h = designs.shim_thicknesses
+    per_shim = sig_ref[inverse.ravel()][:, None] * h_ref**2 * h / np.nansum(h**3, axis=1, keepdims=True)
+    return np.nanmax(per_shim, axis=1)
+
+
+def envelope_margin(res, envelope: damper_metrics.Envelope) -> np.ndarray:
+    """Smallest distance of the loop to the nearer bound, as a fraction of the band width [-],
+    per design: positive inside (0.5 = on the centre line everywhere), negative outside."""
+    m = damper_metrics._branch(res, envelope.branch == "extension")
+    x = res.excitation.x
+    m &= (x >= envelope.x[0]) & (x <= envelope.x[-1])
+    up = np.interp(x[m], envelope.x, envelope.upper)
+    lo = np.interp(x[m], envelope.x, envelope.lower)
+    width = np.maximum(up - lo, 1e-9)
+    f = res.force[:, m]
+    return np.min(np.minimum(up - f, f - lo) / width, axis=1)
+
+
+def _compression_max_pressure(res) -> np.ndarray:
+    last = res.excitation.last_cycle()
+    m = last & (res.excitation.v < 0)
+    return res.pressure[:, m].max(axis=1) if m.any() else np.zeros(res.n)
+
+
+class Evaluator:
+    """Evaluates objectives and constraints for batches of points of a :class:`DesignSpace`.
+
+    Parameters
+    ----------
+    space : the design space
+    objectives : the objectives (at least one)
+    constraints : the constraints
+    excitations : {name: Excitation} used by loop outputs, envelopes and limits
+    envelopes : target envelopes (:class:`TargetEnvelope`)
+    conditions : the robust set: list of parameter overrides, condition 0 the nominal one
+        (``[{}]``: the base design's own values only)
+    solver : damper solver during the search ("dynamic" or "quasi_static")
+    pantograph_options : keyword arguments of ``lowering_metrics`` / ``raising_metrics``
+    """
+
+    def __init__(self, space: DesignSpace, objectives: Sequence[Objective], constraints: Constraints, *,
+                 excitations: Mapping[str, Excitation], envelopes: Sequence[TargetEnvelope] = (),
+                 conditions: Sequence[Mapping[str, float]] | None = None, solver: str = "dynamic",
+                 pantograph_options: Mapping[str, object] | None = None):
+        if not objectives:
+            raise InputError("a search needs at least one objective")
+        self.space = space
+        self.objectives = list(objectives)
+        self.constraints = constraints
+        self.excitations = dict(excitations)
+        self.envelopes = {e.name: e for e in envelopes}
+        self.conditions = [dict(c) for c in (conditions or [{}])] or [{}]
+        self.solver = solver
+        self.pantograph_options = dict(pantograph_options or {})
+        self._check()
+
+    # ------------------------------------------------------------------------------------------
+    def _check(self) -> None:
+        ev = _evaluation_module()
+        cat = ev.output_catalogue()
+        cols = [o.column for o in self.objectives]
+        dup = sorted({c for c in cols if cols.count(c) > 1})
+        if dup:
+            raise InputError(f"objectives must be distinct, got {dup} twice (give them names)")
+        for e in self.envelopes.values():
+            if e.excitation not in self.excitations:
+                raise InputError(f"envelope {e.name!r}: " + unknown_name_message("excitation", e.excitation, self.excitations))
+        for item in [*self.objectives, *self.constraints.limits]:
+            if item.output not in cat:
+                raise InputError(unknown_name_message("output", item.output, cat))
+            kind = cat[item.output]
+            if item.output == "envelope_violation":
+                if not self.envelopes:
+                    raise InputError("output 'envelope_violation' needs target envelopes")
+                for name in getattr(item, "envelopes", ()):
+                    if name not in self.envelopes:
+                        raise InputError(unknown_name_message("envelope", name, self.envelopes))
+                if item.excitation is not None:
+                    raise InputError("'envelope_violation' takes its excitations from its envelopes; give no excitation")
+            elif kind.source == ev.LOOP:
+                if item.excitation is None:
+                    raise InputError(f"loop output {item.output!r} needs an excitation; one of {sorted(self.excitations)}")
+                if item.excitation not in self.excitations:
+                    raise InputError(unknown_name_message("excitation", item.excitation, self.excitations))
+            elif item.excitation is not None:
+                raise InputError(f"output {item.output!r} comes from the {kind.source} and takes no excitation")
+        names = set(self.space.base.names())
+        for j, c in enumerate(self.conditions):
+            for k in c:
+                if k not in names:
+                    raise InputError(f"robust condition {j}: " + unknown_name_message("design parameter", k, names))
+                if k in self.space.variables:
+                    raise InputError(f"robust condition {j}: {k!r} is a design variable")
+        if self.pantograph_sources():
+            for src in self.pantograph_sources():
+                ev.pantograph_function(src)  # raises PantographUnavailable, naming what is missing
+
+    @property
+    def objective_names(self) -> list[str]:
+        return [o.column for o in self.objectives]
+
+    @property
+    def constraint_names(self) -> list[str]:
+        return self.constraints.names()
+
+    @property
+    def directions(self) -> list[str]:
+        return [o.direction for o in self.objectives]
+
+    def _envelopes_of(self, obj: Objective) -> list[str]:
+        return list(obj.envelopes) or list(self.envelopes)
+
+    def pantograph_sources(self) -> set[str]:
+        ev = _evaluation_module()
+        cat = ev.output_catalogue()
+        return {cat[i.output].source for i in [*self.objectives, *self.constraints.limits]
+                if cat[i.output].source != ev.LOOP}
+
+    def used_excitations(self) -> list[str]:
+        """Excitations the search simulates (loop outputs, envelopes, limits; pressure and shim
+        constraints use all of these)."""
+        used = []
+        for o in [*self.objectives, *self.constraints.limits]:
+            if o.output == "envelope_violation":
+                used += [self.envelopes[e].excitation for e in self._envelopes_of(o)]
+            elif o.excitation is not None:
+                used.append(o.excitation)
+        if not used and (self.constraints.max_chamber_pressure is not None or
+                         self.constraints.shim_stress_allowable is not None):
+            used = list(self.excitations)[:1]
+        return list(dict.fromkeys(used))
+
+    def _needs_all_conditions(self) -> bool:
+        return len(self.conditions) > 1
+
+    # ------------------------------------------------------------------------------------------
+    def evaluate(self, points: Sequence[Mapping[str, float]], *, excitations: Mapping[str, Excitation] | None = None,
+                 solver: str | None = None) -> BatchOutcome:
+        """Objectives, constraints and details of every point (one vectorised pass per
+        excitation; ``excitations``/``solver`` override the search settings, e.g. to re-evaluate
+        proposals with the full dynamic solver)."""
+        designs = self.space.batch(points, self.conditions)
+        return self.evaluate_designs(designs, len(points), positions=self._hole_arrays(points),
+                                     excitations=excitations, solver=solver)
+
+    def _hole_arrays(self, points):
+        k = self.space.max_inlets
+        P = np.full((len(points), k), np.nan)
+        D = np.full((len(points), k), np.nan)
+        for i, p in enumerate(points):
+            pos, dia = self.space.holes(p)
+            P[i, :len(pos)], D[i, :len(dia)] = pos, dia
+        return P, D
+
+    def evaluate_designs(self, designs: DamperDesigns, n: int, *, positions=None,
+                         excitations: Mapping[str, Excitation] | None = None,
+                         solver: str | None = None) -> BatchOutcome:
+        """As :meth:`evaluate` for a batch of ``n * m`` designs (point-major, ``m`` conditions),
+        e.g. the baseline design. ``positions`` = (positions, diameters) of the holes before they
+        were clipped into the stroke (default: the designs' own)."""
+        ev = _evaluation_module()
+        excitations = {**self.excitations, **dict(excitations or {})}
+        solver = solver or self.solver
+        m = len(self.conditions)
+        if len(designs) != n * m:
+            raise InputError(f"expected {n} x {m} designs, got {len(designs)}")
+        used = self.used_excitations()
+        specs, seen = [], set()
+
+        def add(spec):
+            if spec.column not in seen:
+                seen.add(spec.column)
+                specs.append(spec)
+
+        for o in [*self.objectives, *self.constraints.limits]:
+            if o.output == "envelope_violation":
+                for e in self._envelopes_of(o):
+                    add(ev.OutputSpec("envelope_violation", excitation=self.envelopes[e].excitation, envelope=e,
+                                      name=f"violation:{e}"))
+            elif ev.output_catalogue()[o.output].source == ev.LOOP:
+                add(ev.OutputSpec(o.output, excitation=o.excitation))
+        for e in self.envelopes.values():  # every envelope's violation, for the report
+            if e.excitation in used:
+                add(ev.OutputSpec("envelope_violation", excitation=e.excitation, envelope=e.name, name=f"violation:{e.name}"))
+        for ex in used:
+            add(ev.OutputSpec("peak_extension_force", excitation=ex))
+            add(ev.OutputSpec("peak_compression_force", excitation=ex))
+            add(ev.OutputSpec("max_pressure", excitation=ex))
+        extras: dict[str, np.ndarray] = {}
+        N = len(designs)
+
+        def on_chunk(exc_name, res, first):
+            sl = slice(first, first + res.n)
+            for e in self.envelopes.values():
+                if e.excitation == exc_name:
+                    arr = extras.setdefault(f"margin:{e.name}", np.full(N, np.nan))
+                    arr[sl] = np.where(res.converged, envelope_margin(res, e.envelope), np.nan)
+            arr = extras.setdefault(f"compression_pressure@{exc_name}", np.full(N, np.nan))
+            arr[sl] = np.where(res.converged, _compression_max_pressure(res), np.nan)
+
+        loop_specs = [s for s in specs]
+        evaluation = ev.evaluate_outputs(designs, loop_specs, excitations={k: excitations[k] for k in used},
+                                         envelopes={k: v.envelope for k, v in self.envelopes.items()},
+                                         solver=solver, on_chunk=on_chunk) if loop_specs else None
+        values = {} if evaluation is None else {c: evaluation.values[c].to_numpy() for c in evaluation.values}
+        ok = np.ones(N, bool) if evaluation is None else evaluation.converged.all(axis=1).to_numpy()
+        values.update(extras)
+
+        # pantograph outputs: only on the conditions they need
+        pant = [o for o in [*self.objectives, *self.constraints.limits]
+                if ev.output_catalogue()[o.output].source != ev.LOOP]
+        if pant:
+            robust = any(getattr(o, "robust", "worst") != "nominal" for o in pant)
+            rows = np.arange(N) if robust else np.arange(0, N, m)
+            sub = designs[rows] if len(rows) < N else designs
+            pspecs = list({o.output: ev.OutputSpec(o.output) for o in pant}.values())
+            pev = ev.evaluate_outputs(sub, pspecs, pantograph_options=self.pantograph_options)
+            pok = pev.converged.all(axis=1).to_numpy()
+            for s in pspecs:
+                full = np.full(N, np.nan)
+                full[rows] = np.where(pok, pev.values[s.column].to_numpy(), np.nan)
+                values[s.column] = full
+            okp = np.ones(N, bool)
+            okp[rows] = pok
+            ok &= okp
+
+        per_point = {k: np.asarray(v, float).reshape(n, m) for k, v in values.items()}
+        ok_pt = ok.reshape(n, m).all(axis=1)
+
+        # objectives
+        obj = np.empty((n, len(self.objectives)))
+        for j, o in enumerate(self.objectives):
+            if o.output == "envelope_violation":
+                vals = np.sqrt(sum(per_point[f"violation:{e}"] ** 2 for e in self._envelopes_of(o)))
+            else:
+                col = o.output if o.excitation is None else f"{o.output}@{o.excitation}"
+                vals = per_point[col]
+            obj[:, j] = _reduce(vals, o)
+        obj[~ok_pt] = np.nan
+
+        # constraints
+        c = self.constraints
+        details = {}
+        cons = []
+        P, D = positions if positions is not None else (designs.inlet_positions[::m], designs.inlet_diameters[::m])
+        if c.ligament_min is not None:
+            lig = ligament_widths(P, D, c.ligament_rows)
+            details["ligament_m"] = lig
+            cons.append((c.ligament_min - np.where(np.isfinite(lig), lig, 1.0)) / c.ligament_min)
+        if c.stroke_clearance is not None:
+            room = stroke_clearances(P, D, designs.params["s_a"][::m])
+            details["stroke_clearance_m"] = room
+            cons.append((c.stroke_clearance - room) / 1.0e-3)
+        if c.max_chamber_pressure is not None or c.shim_stress_allowable is not None:
+            pmax = np.nanmax(np.stack([per_point[f"max_pressure@{e}"] for e in used]), axis=(0, 2)) if used else np.zeros(n)
+            details["max_pressure_Pa"] = pmax
+            if c.max_chamber_pressure is not None:
+                cons.append(pmax / c.max_chamber_pressure - 1.0)
+        if c.shim_stress_allowable is not None:
+            pc = np.nanmax(np.stack([per_point[f"compression_pressure@{e}"] for e in used]), axis=(0, 2))
+            sigma = shim_stress_per_pascal(designs[::m]) * pc
+            details["shim_stress_Pa"] = sigma
+            cons.append(sigma / c.shim_stress_allowable - 1.0)
+        for lim in c.limits:
+            vals = per_point[lim.column]
+            if lim.max is not None:
+                worst = np.nanmax(vals, axis=1)
+                details[f"{lim.column}[max]"] = worst
+                cons.append((worst - lim.max) / max(abs(lim.max), 1e-12))
+            if lim.min is not None:
+                worst = np.nanmin(vals, axis=1)
+                details[f"{lim.column}[min]"] = worst
+                cons.append((lim.min - worst) / max(abs(lim.min), 1e-12))
+        con = np.stack(cons, axis=1) if cons else np.zeros((n, 0))
+        con = np.where(np.isfinite(con) & ok_pt[:, None], con, FAILED_CONSTRAINT)
+
+        for k, v in per_point.items():
+            if m == 1:
+                details[k] = v[:, 0]
+            else:
+                for j in range(m):
+                    details[f"{k}|c{j}"] = v[:, j]
+        for j, name in enumerate(self.objective_names):
+            details[f"objective:{name}"] = obj[:, j]
+        margins = [k for k in per_point if k.startswith("margin:")]
+        if margins:
+            details["envelope_margin"] = np.min(np.stack([per_point[k] for k in margins]), axis=(0, 2))
+        return BatchOutcome(obj, con, ok_pt, pd.DataFrame(details), self.objective_names, self.constraint_names)
+
+
+def _reduce(vals: np.ndarray, o: Objective) -> np.ndarray:
+    """Values (n, m) over the robust set -> (n,) by the objective's statistic."""
+    if o.robust == "nominal":
+        return vals[:, 0]
+    if np.isnan(vals).any():
+        bad = np.isnan(vals).any(axis=1)
+        vals = np.where(bad[:, None], np.nan, vals)
+    if o.robust == "worst":
+        return vals.max(axis=1) if o.direction == "minimize" else vals.min(axis=1)
+    if o.robust == "mean":
+        return vals.mean(axis=1)
+    q = o.quantile if o.direction == "minimize" else 1.0 - o.quantile
+    return np.quantile(vals, q, axis=1)
+
+
+def robust_reduce(vals: np.ndarray, objective: Objective) -> np.ndarray:
+    """Public form of the robust reduction (n, m) -> (n,) used for the objectives."""
+    return _reduce(np.asarray(vals, dtype=float), objective)
+
+
+__all__ = ["BatchOutcome", "Constraints", "Evaluator", "FAILED_CONSTRAINT", "Objective", "OutputLimit",
+           "TargetEnvelope", "envelope_margin", "pantograph_outputs", "robust_reduce", "shim_stress_per_pascal"]
