@@ -20,8 +20,8 @@ gain ``valve_gain = Ce*Cw``; any scalar design parameter) from one or several be
    weighted by ``1 / sigma_test``. The Jacobian is by forward differences, all perturbed
    parameter sets simulated as **one batch of designs** per segment. With
    ``weighting="per_test"`` the ``sigma_test`` are re-estimated from the residual RMS of each
-   test and the fit repeated (feasible weighted least squares; with one test the weights do not
-   matter);
+   test and the fit repeated until no weight changes by more than 10 % (at most 3 times;
+   feasible weighted least squares; with one test the weights do not matter);
 4. **confidence intervals** from the Jacobian at the optimum, ``cov = s^2 (J^T J)^-1`` with
    ``s^2 = sum(r^2)/(N - p)`` (weighted), two-sided Student-t at ``confidence``; optionally a
    residual bootstrap (resampling each test's residuals, refitting). A parameter whose relative
@@ -59,6 +59,8 @@ WEIGHTINGS = ("per_test", "uniform")
 _FD_STEP = 1e-5  # relative forward-difference step (least-squares iterations)
 _FD_STEP_CENTRAL = 1e-2  # relative central-difference step (identifiability, intervals)
 _TIE = 0.05
+_REWEIGHTINGS = 3  # at most this many refits with re-estimated per-test weights
+_WEIGHT_CHANGE = 0.10  # ... stopping when no weight changes by more than this fraction
 _FAILED_RESIDUAL = 1e6  # weighted residual of a parameter set whose simulation did not converge
 
 
@@ -352,7 +354,9 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
     solver : {"dynamic", "quasi_static"}
         Model of the refinement (the design note's dynamic model by default).
     weighting : {"per_test", "uniform"}
-        Per-test weights re-estimated from the residuals, or equal weights.
+        ``"per_test"``: each test weighted by 1/sigma_test, re-estimated from its residual RMS
+        (start: 1 % of its peak force); ``"uniform"``: every sample weight 1 (the tests with
+        the largest forces dominate).
     confidence : float
         Level of the intervals (two-sided), e.g. 0.95.
     max_relative_ci : float
@@ -406,7 +410,10 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
         v = convex.values[p.name]
         start[p.name] = float(np.clip(v, p.lower, p.upper))
     fitter = _Fitter(problem, params, start)
-    fitter.weights = np.asarray(weights0)[problem.test_index] * 100.0  # ~1/(1 % of peak)
+    if weighting == "per_test":
+        fitter.weights = np.asarray(weights0)[problem.test_index] * 100.0  # ~1/(1 % of peak) to start
+    else:
+        fitter.weights = np.ones(problem.n)
 
     # 2. structural identifiability at the start ---------------------------------------------
     held: dict[str, str] = {}
@@ -419,24 +426,30 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
     # 3-4. refine, re-weight, check the intervals; drop the worst unidentifiable and repeat --
     sols = []
     dof = problem.n
+    final_jacobian = ([], None, None)
     while True:
         sol = fitter.fit(free, max_nfev)
         if sol is not None:
             sols.append(sol)
         if weighting == "per_test":
-            for _ in range(2):
+            for _ in range(_REWEIGHTINGS):
                 F, _ = fitter.simulate([], np.zeros((1, 0)))
                 r = F[0] - problem.measured
                 sig = np.array([np.sqrt(np.mean(r[problem.test_index == k] ** 2))
                                 for k in range(len(tests))])
                 sig = np.maximum(sig, 1e-9 * max(t.peak_force for t in tests))
-                fitter.weights = 1.0 / sig[problem.test_index]
+                new_weights = 1.0 / sig[problem.test_index]
+                change = float(np.max(np.abs(new_weights / fitter.weights - 1.0)))
+                fitter.weights = new_weights
+                if change <= _WEIGHT_CHANGE:
+                    break  # the weights have settled: the last fit stands (the scale is irrelevant)
                 sol = fitter.fit(free, max_nfev)
                 if sol is not None:
                     sols.append(sol)
         if not free:
             break
         J, r = fitter.jac_at(free, fitter.theta(free), central=True)
+        final_jacobian = (list(free), J, r)
         again = _hold_collinear(free, J, collinearity_tol, messages, held, "at the optimum")
         if len(again) < len(free):
             for n in held:
@@ -465,7 +478,9 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
 
     # final quantities ------------------------------------------------------------------------
     if free:
-        J, r = fitter.jac_at(free, fitter.theta(free), central=True)
+        names_j, J, r = final_jacobian
+        if names_j != free:  # pragma: no cover - the loop always ends on the final free set
+            J, r = fitter.jac_at(free, fitter.theta(free), central=True)
         dof = problem.n - len(free)
         s2 = float(r @ r) / max(dof, 1)
         scales = np.array([fitter.params[n].scale for n in free])

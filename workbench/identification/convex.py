@@ -196,7 +196,7 @@ def storage_flow(design: DamperDesigns, test, v, friction):
 
 
 def convex_first_pass(design: DamperDesigns, tests, velocities, parameters: list[CalibrationParameter],
-                      weights=None) -> ConvexPass:
+                      weights=None, *, storage_correction: bool = True) -> ConvexPass:
     """Estimate f_c, Cd1 and the valve gain (or Cd2) by the two convex stages above.
 
     Parameters
@@ -211,6 +211,11 @@ def convex_first_pass(design: DamperDesigns, tests, velocities, parameters: list
         here, the others keep their initial values.
     weights : list of float, optional
         Per-test weight of the force residuals (default ``1 / peak |F|``).
+    storage_correction : bool
+        Correct stage 1 for the storage flow and screen the samples where it is large (default,
+        for data from a real or dynamic damper); ``False``: the plain quasi-static
+        reparametrisation, exact on quasi-static data (whose force jumps where a hole closes
+        would make a storage estimate from dP/dt wrong).
 
     Returns
     -------
@@ -228,7 +233,10 @@ def convex_first_pass(design: DamperDesigns, tests, velocities, parameters: list
 
     # --- stage 1: extension, F = f_c + theta1 * phi ------------------------------------------
     ext = []
-    storage = [storage_flow(design, test, v, current("f_c")) for test, v in zip(tests, velocities)]
+    if storage_correction:
+        storage = [storage_flow(design, test, v, current("f_c")) for test, v in zip(tests, velocities)]
+    else:
+        storage = [(np.zeros(test.samples), np.ones(test.samples)) for test in tests]
     quasi = [np.abs(q) <= STORAGE_FRACTION_MAX * d for q, d in storage]
     for test, v, w, q, (sq, _) in zip(tests, velocities, weights, quasi, storage):
         vmax = np.max(np.abs(v))
