@@ -22,11 +22,11 @@ chunk_size: 2048
 
 # One cycle from rest at full compression (P = 0): a second cycle changes the outputs by < 0.25 %
 # (checked at the extremes of T and eps0). 1000 samples per cycle is converged for the force and
-# energy outputs (< 0.1 % against 4000); the nominal excitation keeps 2000 for the displacement
-# outputs (resolved to the sample spacing) and the F-x band.
+# energy outputs (< 0.1 % against 4000) and, interpolated between samples, for the cushion onset
+# (< 0.003 mm against 8000).
 excitations:
   v005: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.05, samples_per_cycle: 1000}
-  v010: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.10, samples_per_cycle: 2000}   # Fig. 8: 0.64 Hz
+  v010: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.10, samples_per_cycle: 1000}   # Fig. 8: 0.64 Hz
   v015: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.15, samples_per_cycle: 1000}
 nominal_excitation: v010
 
@@ -60,7 +60,7 @@ parameters:
 outputs:
   - peak_extension_force            # at every excitation: v005, v010, v015
   - open_holes_force@v010           # section a-b: resistance to a fast pantograph descent
-  - cushion_onset@v010
+  - cushion_onset_interpolated@v010   # where the cushion starts (between samples, not the sample grid)
   - compression_plateau@v010
   - energy_per_cycle@v010
   - envelope_violation              # against the target envelope below, at v010
@@ -84,7 +84,7 @@ limits:
   - {output: peak_extension_force@v010, max: 38, unit: kN}
   - {output: open_holes_force@v010, max: 0.4, unit: kN}
   - {output: compression_plateau@v010, max: 0.30, unit: kN}
-  - {output: cushion_onset@v010, min: 10.5, max: 11.0, unit: mm}
+  - {output: cushion_onset_interpolated@v010, min: 10.6, max: 11.0, unit: mm}
 
 method:
   name: sobol

@@ -164,3 +164,23 @@ def test_loop_band_quantiles_equal_a_direct_computation_on_the_selected_rows(bat
         np.testing.assert_allclose(g[q].to_numpy(), want[j], rtol=1e-12, atol=1e-9)  # round-off only
     # memory: the band keeps (designs, bins) per branch, never the histories
     assert band.binned("extension").shape == (rows.sum(), 20)
+
+
+def test_interpolated_cushion_onset_is_the_fine_sampled_one_between_samples():
+    """Same definition as metrics.cushion_onset, without the sample-grid steps: at 1000 samples per
+    cycle it lies within one fine spacing below cushion_onset at 16,000 samples (the first sample
+    past the crossing, 0.0097 mm apart), agrees with itself at 16,000 samples within 0.003 mm, and
+    moves smoothly with the hole position s1 (no steps)."""
+    ref = reference_design().with_options(shielding="partial")
+    b = make_batch(ref, {"s1": 21e-3 + np.linspace(-0.1e-3, 0.1e-3, 9)})
+    coarse = simulate(b, sinusoid(amplitude=24.619e-3, velocity_amplitude=0.1, samples_per_cycle=1000))
+    fine = simulate(b, sinusoid(amplitude=24.619e-3, velocity_amplitude=0.1, samples_per_cycle=16000))
+    xi = ev.cushion_onset_interpolated(coarse)
+    spacing = 2 * np.pi * 24.619e-3 / 16000
+    gap = metrics.cushion_onset(fine) - xi
+    assert np.all(gap >= -2e-6) and np.all(gap <= spacing + 2e-6)
+    np.testing.assert_allclose(xi, ev.cushion_onset_interpolated(fine), atol=3e-6)
+    steps = np.diff(xi)
+    assert np.all(steps < 0) and steps.max() / steps.min() < 1.5  # s1 up -> holes earlier -> onset earlier
+    e = evaluate_outputs(b, [OutputSpec("cushion_onset_interpolated", "v010")], excitations=EXC)
+    assert np.isfinite(e.values.iloc[:, 0]).all()

@@ -128,8 +128,10 @@ def test_parameter_both_fixed_and_varied_is_refused(tmp_path):
         studies.load_study(p)
 
 
-@pytest.mark.skipif(ev.pantograph_available(), reason="the pantograph model is installed")
-def test_lowering_outputs_without_the_pantograph_model_name_what_is_missing(tmp_path):
+def test_lowering_outputs_without_the_pantograph_model_name_what_is_missing(tmp_path, monkeypatch):
+    import importlib
+
+    monkeypatch.delattr(importlib.import_module("workbench.pantograph"), "lowering_metrics", raising=False)
     p = write(tmp_path, SMALL.replace("  - envelope_violation\n", "  - envelope_violation\n  - lowering_time\n"))
     with pytest.raises(StudyFileError) as err:
         studies.load_study(p)
@@ -231,9 +233,50 @@ def test_morris_with_limits_is_refused(tmp_path):
         studies.load_study(write(tmp_path, text))
 
 
-def test_no_band_and_no_uncertainty_options(tmp_path):
+def test_no_band_and_the_quasi_static_solver(tmp_path):
     text = SMALL.replace("uncertainty:\n  band: {bins: 30}", "uncertainty:\n  band: null").replace(
+        "solver: dynamic", "solver: quasi_static").replace(
         "N: 64", "N: 16").replace("limits:\n  - {output: peak_extension_force@v010, max: 34, unit: kN}\n", "")
     out = studies.run_study(write(tmp_path, text), tmp_path / "nb", {"progress": False})
     assert (out / "uncertainty.csv").exists() and not (out / "fx_band.csv").exists()
     assert np.isfinite(pd.read_csv(out / "sobol_indices.csv")["ST"]).all()
+    assert "Solver: `quasi_static`" in (out / "report.md").read_text()
+
+
+LOWERING = """\
+kind: sensitivity
+seed: 77
+design: {base: J6H36-02-00, shielding: partial}
+excitations:
+  v010: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.10, samples_per_cycle: 200}
+parameters:
+  d0:  {values: [0.55, 0.6, 0.65], unit: mm}
+  T:   {bounds: [20, 70], unit: degC}
+  Cd1: {distribution: uniform, relative_tolerance: 0.1}
+outputs: [lowering_time, touchdown_velocity, peak_extension_force@v010]
+limits:
+  - {output: touchdown_velocity, max: 2.0}
+pantograph: {t_end: 3.0}
+method: {name: sobol, N: 8, bootstrap: 20, convergence: false}
+uncertainty: {band: null}
+"""
+
+
+@pytest.mark.skipif(not ev.pantograph_available(), reason="needs workbench.pantograph.lowering_metrics")
+def test_lowering_outputs_from_the_pantograph_model(tmp_path):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        out = studies.run_study(write(tmp_path, LOWERING, "lowering.yaml"), tmp_path / "low", {"progress": False})
+    idx = pd.read_csv(out / "sobol_indices.csv")
+    fail = pd.read_csv(out / "failures.csv").set_index("output")
+    assert fail.loc["lowering_time", "designs"] == 8 * 5
+    # the pantograph's own convergence flags are honoured: missing values are counted, never analysed
+    if fail.loc["lowering_time", "used"] >= 8:
+        assert set(idx["output"]) >= {"lowering_time", "touchdown_velocity"}
+    unc = pd.read_csv(out / "uncertainty.csv").set_index("output")
+    assert 1.0 < unc.loc["lowering_time", "q50"] < 3.0  # seconds: the head falls ~1.5 m
+    assert (out / "limits.csv").exists()
+    md = (out / "report.md").read_text()
+    assert "workbench.pantograph.lowering_metrics" in md and "{'t_end': 3.0}" in md

@@ -80,10 +80,42 @@ class OutputKind:
     description: str
 
 
+def cushion_onset_interpolated(res) -> np.ndarray:
+    """Displacement where the extension force has risen 5 % of the way from the a-b level to its
+    peak, interpolated linearly between the two samples that bracket the crossing [m].
+
+    The same definition as :func:`workbench.damper.metrics.cushion_onset`, which reports the
+    first sample past the crossing and so moves in steps of the sample spacing (about 0.08 mm at
+    2000 samples per cycle): too coarse for hole-position tolerances of +-0.05 mm.
+    """
+    last = res.excitation.last_cycle()
+    m = last & (res.excitation.v > 0)
+    low = np.nan_to_num(damper_metrics.open_holes_force(res), nan=0.0)
+    level = low + 0.05 * (damper_metrics.peak_extension_force(res) - low)
+    f = res.force[:, m]
+    x = res.excitation.x[m]
+    hit = f >= level[:, None]
+    j = np.argmax(hit, axis=1)
+    rows = np.arange(f.shape[0])
+    j0 = np.maximum(j - 1, 0)
+    f0, f1 = f[rows, j0], f[rows, j]
+    rise = f1 - f0
+    frac = np.clip(np.divide(level - f0, rise, out=np.ones_like(rise), where=rise > 0), 0.0, 1.0)
+    xi = np.where(j > 0, x[j0] + frac * (x[j] - x[j0]), x[j])
+    return np.where(hit.any(axis=1), xi, np.nan)
+
+
+#: Loop metrics defined here (not in the damper's catalogue): name -> (unit, function)
+EXTRA_LOOP_METRICS = {"cushion_onset_interpolated": ("m", cushion_onset_interpolated)}
+
+
 def _loop_kinds() -> dict[str, OutputKind]:
     out = {}
     for m in damper_metrics.CATALOGUE.values():
         out[m.name] = OutputKind(m.name, m.unit, LOOP, "excitation", " ".join(m.description.split()))
+    for name, (unit, fn) in EXTRA_LOOP_METRICS.items():
+        doc = " ".join(fn.__doc__.split("\n\n")[0].split())
+        out[name] = OutputKind(name, unit, LOOP, "excitation", doc)
     doc = " ".join(damper_metrics.envelope_violation.__doc__.split("\n\n")[0].split())
     out["envelope_violation"] = OutputKind("envelope_violation", "N", LOOP, "excitation, envelope", doc)
     return out
@@ -280,8 +312,12 @@ def evaluate_outputs(designs: DamperDesigns, outputs: Sequence[OutputSpec], *,
 
         def reduce(res, specs=specs, exc_name=exc_name, offset=offset):
             out = {"__converged__": res.converged.copy()}
-            names = sorted({s.metric for s in specs if s.metric != "envelope_violation"})
+            names = sorted({s.metric for s in specs if s.metric != "envelope_violation"
+                            and s.metric not in EXTRA_LOOP_METRICS})
             out.update(damper_metrics.evaluate(res, names))
+            for name in sorted({s.metric for s in specs if s.metric in EXTRA_LOOP_METRICS}):
+                val = np.asarray(EXTRA_LOOP_METRICS[name][1](res), dtype=float)
+                out[name] = np.where(res.converged, val, np.nan)
             for s in specs:
                 if s.metric == "envelope_violation":
                     v = damper_metrics.envelope_violation(res, envelopes[s.envelope])

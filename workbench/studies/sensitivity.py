@@ -1000,17 +1000,18 @@ def _convergence_figure(plt, sub: pd.DataFrame, title: str, top: int = 6):
     keep = list(final["parameter"][:top])
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), sharex=True)
     for ax, key in zip(axes, ("S1", "ST")):
-        for k, p in enumerate(keep):
+        for p in keep:
             s = sub[sub["parameter"] == p]
-            ax.errorbar(s["N"] * (1 + 0.03 * (k - len(keep) / 2)), s[key], yerr=s[f"{key}_conf"], marker="o",
-                        ms=3, capsize=2, label=p)
+            n, v, c = s["N"].to_numpy(), s[key].to_numpy(), s[f"{key}_conf"].to_numpy()
+            line, = ax.plot(n, v, marker="o", ms=3, label=p)
+            ax.fill_between(n, v - c, v + c, color=line.get_color(), alpha=0.15, lw=0)
         ax.set_xscale("log", base=2)
         ax.axhline(0, color="k", lw=0.6)
         ax.set_xlabel("base samples N (nested prefix of the Sobol' sequence)")
-        ax.set_ylabel(key)
+        ax.set_ylabel(f"{key} (band: bootstrap interval)")
     axes[0].legend(fontsize=7)
     fig.suptitle(title)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.14, top=0.88, wspace=0.22)
     return fig
 
 
