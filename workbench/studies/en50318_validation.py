@@ -63,6 +63,9 @@ class Config(StudyConfig):
     contact_stiffness_N_per_m: float = Field(default=50e3, gt=0)
     central_spans: int | None = Field(default=None, ge=1, description="default: the set's analysis.central_spans")
     sensitivity: list[str] = Field(default_factory=lambda: list(SENSITIVITY_CASES))
+    convergence_check: bool = Field(
+        default=False, description="rerun the reference case at its highest speed with half the element size and half the time step"
+    )
 
 
 def check(config: Config, path) -> None:
@@ -283,6 +286,25 @@ def run(config: Config, context: StudyContext) -> None:
                     out.table(f"{name}_statistics", stats.drop(columns=["catenary"]))]
         sec += [f"![contact force]({name}_contact_force.png)\n", f"![support uplift]({name}_support_uplift.png)\n"]
 
+        if is_reference and config.convergence_check:
+            speed = max(speeds)
+            base = stats[(stats.speed_kmh == speed) & (stats.variant == "adopted")].iloc[0]
+            conv = [{"run": "stated", "element_size_m": config.element_size_m, "time_step_s": config.time_step_s,
+                     **{q: base[q] for q in ("mean_N", "std_N", "actual_max_N", "actual_min_N", "max_support_uplift_mm")}}]
+            for label, h, dt in (("half element size", config.element_size_m / 2, config.time_step_s),
+                                 ("half time step", config.element_size_m, config.time_step_s / 2)):
+                cat_c = Catenary.from_parameters(pset, element_size_m=h, **overrides)
+                cfg_c = config.model_copy(update={"time_step_s": dt})
+                _, st = _run_speed(cat_c, pset, speed, cfg_c, central)
+                conv.append({"run": label, "element_size_m": h, "time_step_s": dt,
+                             **{q: st.iloc[0][q] for q in ("mean_N", "std_N", "actual_max_N", "actual_min_N", "max_support_uplift_mm")}})
+            conv = pd.DataFrame(conv)
+            conv["std_change_percent"] = 100 * (conv["std_N"] / conv.loc[0, "std_N"] - 1)
+            sec += [f"### Convergence at {speed:g} km/h\n",
+                    "Halving the element size or the time step; the criterion is a change of the standard deviation "
+                    "below 2 %.\n",
+                    out.table(f"{name}_convergence", conv)]
+
         # one-at-a-time runs of the [?] assumptions (reference case only)
         if is_reference:
             cases = [c for c in config.sensitivity if c != "uplift_mid_range"]
@@ -334,7 +356,8 @@ def run(config: Config, context: StudyContext) -> None:
         f"k_c = {config.contact_stiffness_N_per_m / 1e3:g} kN/m. Time integration: Newmark average acceleration, "
         f"dt = {config.time_step_s * 1e3:g} ms, effective matrix factorised once per catenary (banded Cholesky); "
         f"element size {config.element_size_m:g} m. Halving either the element size or the time step changes "
-        "the contact-force standard deviation at 300 km/h by well under 2 % (tests/catenary/test_catenary_convergence.py). "
+        "the contact-force standard deviation at 300 km/h by well under 2 % (tests/catenary/test_catenary_convergence.py; "
+        "the convergence table below when `convergence_check` is on). "
         "Post-processing: Butterworth low-pass, 20 Hz, order 4 applied forward and backward (zero phase, "
         "scipy.signal.sosfiltfilt); statistics over the central spans; loss of contact from the unfiltered force; "
         "uplift = largest dynamic uplift of the contact wire at the supports of the assessed spans.\n"
