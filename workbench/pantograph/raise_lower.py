@@ -55,7 +55,11 @@ DEFAULT_T_END = {"raising": 15.0, "lowering": 8.0}
 DEFAULT_DT = 1.0e-3
 SETTLE_HOLD = 1.0
 TOUCHDOWN_HOLD = 0.5  # [s] after the last touchdown a metrics-only lowering run stops
-_TOL_ABS, _TOL_REL = 1e-12, 1e-7  # fixed-point tolerance on theta per step [rad], absolute and relative  # [s] a contact force counts as settled only if it stays in band this long before the end
+# fixed-point passes per step: the damper's pressure is committed on the pass after the one that
+# moved theta by less than _COMMIT_REL of the step's own change (each pass contracts the error by
+# dt c/M ~ 0.01-0.1 here, so the committed pass is ~1e-5 of the step off); a step whose last pass
+# still moved theta by more than that is flagged unconverged
+_TOL_ABS, _COMMIT_REL = 1e-12, 1e-4
 
 
 @dataclasses.dataclass
@@ -152,7 +156,7 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
     t_end : [s] simulated time (default 15 s raising, 8 s lowering)
     dynamic : keep the damper's oil-compressibility storage (else quasi-static damper)
     iterations : at most this many fixed-point passes per step (two suffice on most steps; the
-        pass after the change in theta falls below 1e-7 of the step's own change is the last)
+        pass after the change in theta falls below 1e-4 of the step's own change is the last)
     record : keep histories (every ``record_every`` steps) for figures
     settle_band, impact_window, clearance : override the parameter set's figure definitions
     stop_early : stop once every design's figures are final (all settled ``SETTLE_HOLD`` in
@@ -256,7 +260,7 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
         for it in range(int(iterations)):
             # commit the damper's pressure on the pass that will be the last: once the previous
             # pass moved theta by less than the tolerance (or at the last allowed pass)
-            if it == int(iterations) - 1 or (it >= 1 and bool(np.all(change <= _TOL_ABS + _TOL_REL * np.abs(th1 - th)))):
+            if it == int(iterations) - 1 or (it >= 1 and bool(np.all(change <= _TOL_ABS + _COMMIT_REL * np.abs(th1 - th)))):
                 commit = True
             geo1 = kinematics(th1, fc)
             # damper at the end of the step, velocity from the step's increment
@@ -265,7 +269,7 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
             if commit:
                 break
         passes += it + 1
-        converged &= change <= 10 * (_TOL_ABS + _TOL_REL * np.abs(th1 - th))
+        converged &= change <= _TOL_ABS + _COMMIT_REL * np.abs(th1 - th)
         s1 = FrameState(th1, *kinematics(th1, fc))  # NaN beyond the frame's reach: flagged at the end
         dz_step = s1.z - z0
         W_damper += -Fd * (s1.x - x)
