@@ -89,12 +89,16 @@ def _load(config: Config, path: Path):
             raise StudyFileError(data_path, f"line {t.lines[k]}, column 'x_m'", float(t.x[k]),
                                  f"test {t.test_id!r} reaches |x| = {abs(t.x[k]):.6g} m, beyond the "
                                  f"design's half stroke s_a/2 = {half:.6g} m")
+    specs = _specs(config)
+    for name, spec in specs.items():  # one by one, so that an error names its key
+        try:
+            calibration_parameters(design, {name: spec})
+        except InputError as exc:
+            raise StudyFileError(path, f"parameters.{name}", spec, str(exc)) from None
     try:
-        params = calibration_parameters(design, _specs(config))
+        params = calibration_parameters(design, specs)
     except InputError as exc:
-        name = next((k for k in config.parameters if repr(k) in str(exc)), None)
-        raise StudyFileError(path, "parameters" + (f".{name}" if name else ""),
-                             name if name else list(config.parameters), str(exc)) from None
+        raise StudyFileError(path, "parameters", list(specs), str(exc)) from None
     if config.known_truth:
         for k in config.known_truth:
             if k not in config.parameters:
