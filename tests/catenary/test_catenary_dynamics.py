@@ -96,6 +96,16 @@ def test_linear_damper_as_callback_reproduces_the_linear_pantograph(short_line):
     r_lin = simulate_passage(short_line, linear, 250.0, end_m=100.0)
     r_cb = simulate_passage(short_line, as_callback, 250.0, end_m=100.0, damper_tolerance_N=1e-10)
     np.testing.assert_allclose(r_cb.contact_force_N, r_lin.contact_force_N, rtol=1e-6, atol=1e-6)
+    # a stiff damper (c dt / 2m = 1: a plain fixed-point iteration would not converge) also matches
+    stiff_lin = LumpedPantograph.chain([7.2, 15.0], [4200.0, 50.0], [10.0, 30e3], linear.total_uplift_N[0])
+    stiff_cb = LumpedPantograph.chain(
+        [7.2, 15.0], [4200.0, 50.0], [10.0, 0.0], linear.total_uplift_N[0], lower_frame_damping_force=lambda v: 30e3 * v
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r_stiff = simulate_passage(short_line, stiff_cb, 250.0, end_m=60.0, damper_tolerance_N=1e-9)
+    r_stiff_lin = simulate_passage(short_line, stiff_lin, 250.0, end_m=60.0)
+    np.testing.assert_allclose(r_stiff.contact_force_N, r_stiff_lin.contact_force_N, rtol=1e-6, atol=1e-6)
     # an extension-only damper (no damping while the frame rises) is a different pantograph
     one_way = LumpedPantograph.chain(
         [7.2, 15.0], [4200.0, 50.0], [10.0, 0.0], linear.total_uplift_N[0], lower_frame_damping_force=lambda v: c2 * np.minimum(v, 0.0)

@@ -472,7 +472,8 @@ def simulate_passage(
     filter_cutoff_Hz, filter_order : float, int, optional
         Low-pass filter of the contact force (default 20 Hz, order 4, zero phase).
     damper_tolerance_N, max_damper_iterations : float, int, optional
-        Fixed-point iteration on a nonlinear lower-frame damper.
+        Iteration on a nonlinear lower-frame damper's force at the end of each step (secant
+        steps on ``damper(v(f)) - f``) [N], [-].
     factorisation : {"banded", "splu"}, optional
         How the effective matrix is factorised (once); see :class:`Factorisation`.
 
@@ -564,6 +565,7 @@ def simulate_passage(
     e_last = np.zeros(n)
     e_last[-1] = 1.0
     n_unconverged = 0
+    n_damper_unconverged = 0
     for k in range(nt - 1):
         d = dofs_all[k + 1]
         Nk = N_all[k + 1]
@@ -588,6 +590,7 @@ def simulate_passage(
         if slack:
             dstar = us[dc] - us[dm]  # (nd, V): D^T u*
             q = phi[dc] - phi[dm]  # (nd,):   D^T phi
+        f_prev = r_prev = None
         for _it in range(max_damper_iterations if damper is not None else 1):
             tau_cols = None
             ys = np.einsum("vij,vj->vi", Pinv, rp - f_nl[:, None] * e_last)
@@ -605,12 +608,23 @@ def simulate_passage(
             y_new = ys - psi * F[:, None]
             if damper is None:
                 break
+            # damper force at the end of the step: solve r(f) = damper(v(f)) - f = 0 per variant by
+            # secant steps (a fixed-point step first); v(f) is affine in f unless contact or slack
+            # change, so a linear law converges in two steps whatever its stiffness
             v_last = a1 * (y_new[:, -1] - y[:, -1]) - yd[:, -1]
-            f_new = np.asarray(damper(v_last), dtype=float).reshape(V)
-            done = np.max(np.abs(f_new - f_nl)) <= damper_tolerance_N
-            f_nl = f_new
-            if done:
+            r = np.asarray(damper(v_last), dtype=float).reshape(V) - f_nl
+            if np.max(np.abs(r)) <= damper_tolerance_N:
                 break
+            if _it == max_damper_iterations - 1:
+                n_damper_unconverged += 1
+                break
+            step = r.copy()
+            if r_prev is not None:
+                dr = r - r_prev
+                ok = np.abs(dr) > 1e-12 * (np.abs(r) + np.abs(r_prev))
+                step[ok] = -r[ok] * (f_nl[ok] - f_prev[ok]) / dr[ok]
+            f_prev, r_prev = f_nl, r
+            f_nl = f_nl + step
         us[lo:hi] += phi[lo:hi, None] * F[None, :]
         if tau_cols is not None:
             needs, tau, act = tau_cols
@@ -636,6 +650,12 @@ def simulate_passage(
         rec_sup[k + 1] = u[sup_idx] * sup_mask[:, None]
     if n_unconverged:
         warnings.warn(f"{n_unconverged} steps where the contact/slack active set did not settle", stacklevel=2)
+    if n_damper_unconverged:
+        warnings.warn(
+            f"{n_damper_unconverged} steps where the lower-frame damper force did not converge to "
+            f"{damper_tolerance_N} N in {max_damper_iterations} iterations",
+            stacklevel=2,
+        )
 
     filtered = lowpass_filter(rec_F, 1.0 / dt, filter_cutoff_Hz, filter_order, axis=0)
     return PassageResult(

@@ -17,9 +17,9 @@ only mass touching the contact wire) and index ``n-1`` the lowest (lower frame),
   ``lower_frame_damping_force(velocity) -> force`` that takes the upward velocity of the lowest
   mass [m/s] as an array of shape ``(n_variants,)`` and returns, vectorised, the damping force
   [N] of shape ``(n_variants,)`` *with the sign convention of a linear damper* (``F = c v`` for a
-  linear one): the force on the lowest mass is ``-F``. It is evaluated implicitly (at the end of
-  each time step, by a fixed-point iteration), so any monotone law that is continuous in ``v``
-  is fine — e.g. an extension-only damper ``lambda v: c * np.maximum(v, 0.0)``, or a hydraulic
+  linear one): the force on the lowest mass is ``-F``. It is evaluated implicitly, at the end of
+  each time step (secant iteration on ``F(v(F_guess)) - F_guess``, from the previous step's
+  force), so a stiff law is fine and any law continuous in ``v`` converges — e.g. an extension-only damper ``lambda v: c * np.maximum(v, 0.0)``, or a hydraulic
   damper's force law mapped to the head through the lever ratio ``r = dx_damper/dz_head``:
   ``lambda v: r * damper_force(r * v)`` (then the equivalent linear damping is ``C r^2``).
   Set the corresponding entry of ``dampings_N_s_per_m`` to zero when the callable replaces it.
