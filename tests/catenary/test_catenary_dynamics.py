@@ -199,3 +199,17 @@ def test_quasi_static_passage_with_slack_droppers_matches_a_static_solution(shor
         assert slack.sum() == res.slack_droppers[i, 0]
         assert res.contact_force_N[i, 0] == pytest.approx(F, rel=5e-3)
         assert res.contact_wire_uplift_m[i, 0] == pytest.approx(w, rel=5e-3)
+
+
+def test_windowed_contact_influence_equals_a_solve_per_step(short_line, monkeypatch):
+    """phi = K_eff^-1 b from the probed, windowed columns equals a full solve at every step."""
+    import workbench.catenary.dynamics as dyn
+
+    panto = reference_pantograph("en50318", 300.0)
+    windowed = simulate_passage(short_line, panto, 300.0, end_m=100.0)
+    solver = dyn.NewmarkSolver(short_line, 1e-3)
+    solver._influence = False  # no windowed columns: solve for phi at every step
+    monkeypatch.setattr(dyn, "get_solver", lambda cat, dt, method="banded": solver)
+    direct = simulate_passage(short_line, panto, 300.0, end_m=100.0)
+    np.testing.assert_allclose(windowed.contact_force_N, direct.contact_force_N, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(windowed.support_uplift_m, direct.support_uplift_m, rtol=1e-9, atol=1e-12)
