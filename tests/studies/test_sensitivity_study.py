@@ -45,7 +45,8 @@ limits:
   - {output: peak_extension_force@v010, max: 34, unit: kN}
 method: {name: sobol, N: 64, bootstrap: 50}
 uncertainty:
-  band: {bins: 30}
+  band: {bins: 30, max_designs: 100}
+write_samples: true
 """
 
 
@@ -168,7 +169,8 @@ def test_same_file_and_seed_give_byte_identical_csv_tables(two_runs):
     a, b = two_runs
     csvs = sorted(p.name for p in a.glob("*.csv"))
     assert {"sobol_indices.csv", "sobol_convergence.csv", "uncertainty.csv", "fx_band.csv", "limits.csv",
-            "ranking.csv", "parameters.csv", "outputs.csv", "failures.csv"} <= set(csvs)
+            "ranking.csv", "parameters.csv", "outputs.csv", "failures.csv", "samples.csv",
+            "design_parameters.csv", "output_catalogue.csv"} <= set(csvs)
     assert csvs == sorted(p.name for p in b.glob("*.csv"))
     for name in csvs:
         assert (a / name).read_bytes() == (b / name).read_bytes(), name
@@ -193,6 +195,9 @@ def test_report_has_the_tables_figures_and_explanations(two_runs):
     assert (unc["valid"] + unc["missing"] == 2 * 64).all()  # the A and B rows
     assert unc.loc["peak_extension_force@v010", "unit"] == "kN"
     assert unc.loc["peak_extension_force@v010", "q5"] < unc.loc["peak_extension_force@v010", "q95"]
+    assert "The loops of 100 sampled designs" in md  # band.max_designs
+    samples = pd.read_csv(out / "samples.csv")
+    assert len(samples) == 64 * 8 and {"d0", "T", "peak_extension_force@v010"} <= set(samples.columns)
     band = pd.read_csv(out / "fx_band.csv")
     ext = band[band["branch"] == "extension"]
     assert (ext["q5_kN"] <= ext["q50_kN"] + 1e-12).all() and (ext["q50_kN"] <= ext["q95_kN"] + 1e-12).all()
@@ -234,7 +239,7 @@ def test_morris_with_limits_is_refused(tmp_path):
 
 
 def test_no_band_and_the_quasi_static_solver(tmp_path):
-    text = SMALL.replace("uncertainty:\n  band: {bins: 30}", "uncertainty:\n  band: null").replace(
+    text = SMALL.replace("band: {bins: 30, max_designs: 100}", "band: null").replace(
         "solver: dynamic", "solver: quasi_static").replace(
         "N: 64", "N: 16").replace("limits:\n  - {output: peak_extension_force@v010, max: 34, unit: kN}\n", "")
     out = studies.run_study(write(tmp_path, text), tmp_path / "nb", {"progress": False})

@@ -144,7 +144,8 @@ class Normal(Distribution):
 
     def __post_init__(self):
         if not (np.isfinite(self.mean) and np.isfinite(self.std) and self.std > 0):
-            raise InputError(f"normal: needs a finite mean and `std > 0`, but got (mean={self.mean!r}, std={self.std!r})")
+            raise InputError(f"normal: needs a finite mean and `std > 0`, but got "
+                             f"(mean={self.mean!r}, std={self.std!r})")
 
     def ppf(self, u):
         return self.mean + self.std * stats.norm.ppf(_unit_array(u))
@@ -257,7 +258,8 @@ class ParameterSpec(BaseModel):
 
     Keys: ``distribution`` (uniform, loguniform, normal, truncnormal, discrete; may be left out
     with ``bounds`` alone -> uniform, or ``values`` -> discrete), ``bounds: [low, high]``,
-    ``nominal`` (default: the reference design's value), ``tolerance`` (half-width, absolute) or ``relative_tolerance`` (fraction of the nominal),
+    ``nominal`` (default: the reference design's value), ``tolerance`` (half-width, absolute) or
+    ``relative_tolerance`` (fraction of the nominal),
     ``sigmas`` (how many standard deviations the tolerance spans, default 3), ``std``,
     ``values``, ``weights``, ``unit`` (of every number given here; default SI) and ``provenance``
     (where the range comes from; listed in the report).

@@ -193,6 +193,7 @@ def pantograph_function(source: str = LOWERING) -> Callable:
     been installed in ``workbench/pantograph/`` yet.
     """
     attr = "lowering_metrics" if source == LOWERING else "raising_metrics"
+    columns = ", ".join(c for c, _, _ in (PANTOGRAPH_LOWERING if source == LOWERING else PANTOGRAPH_RAISING).values())
     try:
         module = importlib.import_module("workbench.pantograph")
     except ImportError as exc:  # pragma: no cover - the package folder exists in the checkout
@@ -202,8 +203,7 @@ def pantograph_function(source: str = LOWERING) -> Callable:
     if fn is None:
         raise PantographUnavailable(
             f"pantograph outputs need workbench.pantograph.{attr}(designs, ...) returning per-design "
-            f"columns {', '.join(c for c, _, _ in (PANTOGRAPH_LOWERING if source == LOWERING else PANTOGRAPH_RAISING).values())} "
-            "and 'converged'; "
+            f"columns {columns} and 'converged'; "
             f"workbench/pantograph/ does not provide {attr!r} yet (the pantograph model is not in this "
             "checkout). Remove the pantograph outputs or wait for the pantograph model.")
     return fn

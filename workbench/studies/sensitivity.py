@@ -23,6 +23,62 @@ estimators need complete blocks (each base sample ``i`` owns the rows ``A_i, AB_
 B_i``), so every block with a missing value of an output is dropped for that output (the
 estimators stay unbiased; the effective ``N`` shrinks) with a warning and a count in the report;
 Morris drops the trajectories with a missing value the same way.
+
+Study-file schema (``kind: sensitivity``; SI units unless a ``unit`` key says otherwise)::
+
+    kind: sensitivity
+    name: ...                     # report folder reports/<name>/ (default: the file's stem)
+    description: ...
+    seed: 12345                   # > 0: Sobol'/Morris sampling; the analysis uses method.analysis_seed
+    design:                       # the shared design section (workbench.studies.common.DesignSpec)
+      base: J6H36-02-00           # built-in set or a parameter file (relative to the study file)
+      overrides: {T: 45.0}        # fixed values (not varied)
+      flow_network: physical      # physical | literal (eq. 12 as printed)
+      shielding: partial          # step (paper) | partial (progressive coverage)
+      Ce: ..., Cw: ...            # number | "plate" | FEA table
+    solver: dynamic               # dynamic | quasi_static
+    chunk_size: 2048              # designs per simulate call (memory bound)
+    excitations:                  # named sinusoids (workbench.studies.common.SinusoidSpec)
+      v010: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.1, cycles: 1, samples_per_cycle: 1000}
+    nominal_excitation: v010      # for the F-x band and envelopes (default: the first)
+    parameters:                   # any name make_batch accepts (design.names()), each a distribution
+      d0:  {distribution: normal, tolerance: 0.02, sigmas: 3, unit: mm, provenance: "..."}
+      h1:  {distribution: truncnormal, tolerance: 0.015, sigmas: 2, unit: mm}   # truncated at +-tol
+      T:   {bounds: [20, 70], unit: degC}                                       # uniform
+      eps0: {distribution: loguniform, bounds: [0.01, 1.0], unit: "%"}
+      Cd1: {distribution: uniform, relative_tolerance: 0.10}                    # about the nominal
+      d1:  {values: [1.0, 1.05, 1.1], weights: [1, 2, 1], unit: mm}             # discrete set
+    outputs:                      # catalogue names (evaluation.output_catalogue(), in the report)
+      - peak_extension_force      # a loop metric alone: one column per excitation, metric@excitation
+      - energy_per_cycle@v010     # at one excitation
+      - {metric: compression_plateau, excitation: [v005, v010], name: ...}
+      - envelope_violation        # against every envelope below, at its excitation
+      - lowering_time             # pantograph outputs (workbench.pantograph.lowering_metrics)
+    envelopes:
+      target: {branch: extension, x_unit: mm, force_unit: kN, excitation: v010,
+               points: [[x, lower | null, upper | null], ...]}
+    limits:                       # probability of breaking each (with a Wilson interval)
+      - {output: peak_extension_force@v010, max: 38, unit: kN}
+      - {output: cushion_onset_interpolated@v010, min: 10.6, max: 11.0, unit: mm}
+    method:
+      name: sobol                 # sobol | morris
+      N: 512                      # sobol: base samples, a power of two >= 8 (designs: N (d + 2), or
+                                  #   N (2d + 2) with second_order)
+      second_order: false         # sobol only
+      convergence: true           # sobol only: indices on the nested first 2^k base samples
+      trajectories: 20            # morris only
+      levels: 4                   # morris only
+      bootstrap: 100              # resamples for the confidence intervals
+      conf_level: 0.95
+      analysis_seed: null         # default: seed + 1 (never 0: SALib reads 0 as "no seed")
+      wide_interval: 0.1          # warn when a half-width exceeds it
+    uncertainty:                  # sobol only: from the 2N independent rows (A and B)
+      enabled: true
+      quantiles: [0.05, 0.25, 0.5, 0.75, 0.95]
+      histogram_bins: 30
+      band: {bins: 60, quantiles: [0.05, 0.95], max_designs: null}   # null: no F-x band
+    pantograph: {t_end: 4.0}      # keyword arguments of lowering_metrics / raising_metrics
+    write_samples: false          # samples.csv with every design's parameters and outputs
 """
 
 from __future__ import annotations
