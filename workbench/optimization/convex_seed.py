@@ -153,7 +153,8 @@ def fit_inlet_areas(schedule: InletSchedule, candidates: np.ndarray, *, l1_weigh
     """Non-negative hole areas on candidate positions fitting an open-area schedule (convex).
 
     With ``s = area_scale`` [m^2], ``u = a / s``, the step law ``(M u)_j = sum_k u_k [x_j < x_k]``
-    (eq. 12) and relative weights ``w_j = 1 / (A_j / s + 1)``::
+    (eq. 12) and relative weights ``w_j = s / (A_j + pi/4 d0^2)`` (relative error of the effective
+    area, about half the relative force error)::
 
         min  mean_j w_j^2 [ (A_min,j/s - (M u)_j)_+^2 + ((M u)_j - A_max,j/s)_+^2 ]      (band)
            + centre_weight mean_j w_j^2 ((M u)_j - A_j/s)^2                            (centre line)
@@ -173,7 +174,7 @@ def fit_inlet_areas(schedule: InletSchedule, candidates: np.ndarray, *, l1_weigh
     a_max = np.where(np.isfinite(schedule.inlet_area_max), np.minimum(schedule.inlet_area_max / s, big), big)
     centre = schedule.inlet_area / s
     centre = np.where(np.isfinite(centre), np.minimum(centre, big), np.minimum(a_max, big))
-    w = 1.0 / (centre + 1.0)
+    w = 1.0 / (centre + np.pi / 4 * schedule.d0**2 / s)  # relative error of the effective area ~ force error / 2
     prob, par, u = _fit_problem(M.shape, None if max_hole_area is None else max_hole_area / s)
     par["WM"].value = w[:, None] * M
     par["WMc"].value = np.sqrt(centre_weight) * w[:, None] * M
@@ -248,7 +249,7 @@ def schedule_score(schedule: InletSchedule, positions, diameters, *, area_scale:
     a_max = np.where(np.isfinite(schedule.inlet_area_max), np.minimum(schedule.inlet_area_max / area_scale, big), big)
     centre = schedule.inlet_area / area_scale
     centre = np.where(np.isfinite(centre), np.minimum(centre, big), a_max)
-    w = 1.0 / (centre + 1.0)
+    w = 1.0 / (centre + np.pi / 4 * schedule.d0**2 / area_scale)  # relative error of the effective area ~ force error / 2
     band = np.mean((w * np.maximum(a_min - open_area, 0)) ** 2 + (w * np.maximum(open_area - a_max, 0)) ** 2)
     return float(band + centre_weight * np.mean((w * (open_area - centre)) ** 2))
 
@@ -329,43 +330,41 @@ def convex_seed(space: DesignSpace, envelope: Envelope, excitation: Excitation, 
         bp = base.inlet_positions[0]
         candidates = np.sort(bp[np.isfinite(bp)])
         min_gap = 0.0
+    area_scale = np.pi / 4 * drills.min() ** 2
+    count_var = vars_.get("inlet_count")
+    lo_count = int(count_var.values.lowest) if count_var else max_count
     scan = []
     best = None
     for d0 in d0_grid:
         sched = inlet_schedule(base, envelope, excitation, float(d0), storage=storage,
                                max_inlet_area=max_count * a_hole_max)
         fit = fit_inlet_areas(sched, candidates, l1_weight=l1_weight, centre_weight=centre_weight,
-                              area_scale=np.pi / 4 * drills.min() ** 2,
-                              max_hole_area=None if free else a_hole_max, solver=solver)
+                              area_scale=area_scale, max_hole_area=None if free else a_hole_max, solver=solver)
         # what the holes cannot fix: where d0 alone passes more than the lower force bound allows
-        excess = np.where(sched.below_d0, 1.0, 0.0)
-        score = fit.band_violation + centre_weight * fit.residual + l1_weight * fit.l1 + float(np.mean(excess))
+        excess = float(np.mean(sched.below_d0))
+        if free:
+            options = []
+            for count in range(lo_count, max_count + 1):
+                qp, qa = quantise_holes(fit.candidates, fit.areas, count)
+                if len(qp) == 0:
+                    qp, qa = np.array([first.lowest]), np.array([area_scale])
+                pos, dia = manufacturable_holes(qp, qa, drills=drills, max_count=max_count, ligament=ligament,
+                                                rows=rows, min_gap=min_gap, max_position=s_half - drills.max() / 2)
+                while len(pos) < lo_count:  # pad with small holes covered last
+                    pos = np.append(pos, pos[-1] + max(min_gap, dia[-1] + ligament))
+                    dia = np.append(dia, drills.min())
+                options.append((schedule_score(sched, pos, dia, area_scale=area_scale, centre_weight=centre_weight),
+                                count, pos, dia))
+            score, _, pos, dia = min(options, key=lambda o: o[0])
+        else:
+            pos = fit.candidates
+            dia = np.array([drills[np.argmin(np.abs(np.pi / 4 * drills**2 - a))] for a in fit.areas])
+            score = schedule_score(sched, pos, dia, area_scale=area_scale, centre_weight=centre_weight)
+        score += excess
         scan.append((float(d0), score))
         if best is None or score < best[0]:
-            best = (score, float(d0), sched, fit)
-    if best is None:
-        raise InputError("the target envelope needs no inlet holes at any d0 in range: no convex seed")
-    _, d0, sched, fit = best
-    if free:
-        count_var = vars_.get("inlet_count")
-        lo_count = int(count_var.values.lowest) if count_var else max_count
-        options = []
-        for count in range(lo_count, max_count + 1):
-            qp, qa = quantise_holes(fit.candidates, fit.areas, count)
-            if len(qp) == 0:
-                qp, qa = np.array([first.lowest]), np.array([np.pi / 4 * drills.min() ** 2])
-            pos, dia = manufacturable_holes(qp, qa, drills=drills, max_count=max_count, ligament=ligament,
-                                            rows=rows, min_gap=min_gap, max_position=s_half - drills.max() / 2)
-            while len(pos) < lo_count:  # pad with small holes covered last
-                pos = np.append(pos, pos[-1] + max(min_gap, dia[-1] + ligament))
-                dia = np.append(dia, drills.min())
-            score = schedule_score(sched, pos, dia, area_scale=np.pi / 4 * drills.min() ** 2,
-                                   centre_weight=centre_weight)
-            options.append((score, count, pos, dia))
-        _, _, pos, dia = min(options, key=lambda o: o[0])
-    else:
-        pos = fit.candidates
-        dia = np.array([drills[np.argmin(np.abs(np.pi / 4 * drills**2 - a))] for a in fit.areas])
+            best = (score, float(d0), sched, fit, pos, dia)
+    _, d0, sched, fit, pos, dia = best
     point = _point_from_holes(space, pos, dia, d0)
     rp, rd = space.holes(point)
     return ConvexSeed(point, sched, fit, rp, rd, scan)

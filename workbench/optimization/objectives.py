@@ -404,7 +404,7 @@ class Evaluator:
                                          envelopes={k: v.envelope for k, v in self.envelopes.items()},
                                          solver=solver, on_chunk=on_chunk) if loop_specs else None
         values = {} if evaluation is None else {c: evaluation.values[c].to_numpy() for c in evaluation.values}
-        ok = np.ones(N, bool) if evaluation is None else evaluation.converged.all(axis=1).to_numpy()
+        ok = np.ones(N, bool) if evaluation is None else np.array(evaluation.converged.all(axis=1).to_numpy(), dtype=bool)
         values.update(extras)
 
         # pantograph outputs: only on the conditions they need

@@ -26,6 +26,7 @@ import dataclasses
 import math
 import time
 import uuid
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
@@ -158,14 +159,17 @@ class BatchSearch:
         self.metric_names = list(metric_names)
         self.persistent = optuna.create_study(storage=storage, study_name=study_name, directions=self.directions,
                                               load_if_exists=True)
-        if list(self.persistent.metric_names or []) != self.metric_names:
-            if self.persistent.metric_names is None or not self.persistent.trials:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            if list(self.persistent.metric_names or []) != self.metric_names:
                 self.persistent.set_metric_names(self.metric_names)
         for k, v in (study_attrs or {}).items():
             if self.persistent.user_attrs.get(k) != v:
                 self.persistent.set_user_attr(k, v)
         self.mirror = optuna.create_study(sampler=sampler, directions=self.directions)
-        self.mirror.set_metric_names(self.metric_names)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            self.mirror.set_metric_names(self.metric_names)
         self._known: set[str] = set()
         self._suggest = suggest
         self._evaluate = evaluate

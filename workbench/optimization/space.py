@@ -77,7 +77,7 @@ class Values:
         elif self.step is not None:
             # optuna needs (high - low) to be a multiple of step: trim high onto the grid
             k = math.floor((self.high - self.low) / self.step * (1 + _REL) + _REL)
-            object.__setattr__(self, "high", self.low + k * self.step)
+            object.__setattr__(self, "high", round(self.low + k * self.step, 12))
 
     # ------------------------------------------------------------------------------------------
     @classmethod
@@ -111,7 +111,7 @@ class Values:
         if self.step is None:
             return None
         k = int(round((self.high - self.low) / self.step))
-        return self.low + self.step * np.arange(k + 1)
+        return np.round(self.low + self.step * np.arange(k + 1), 12)
 
     def round(self, value: float) -> float:
         """The allowed value nearest to ``value`` (clipped into the range; snapped to the grid)."""
@@ -122,7 +122,7 @@ class Values:
         value = min(max(value, float(self.low)), float(self.high))
         if self.step is not None:
             k = round((value - self.low) / self.step)
-            value = float(self.low + k * self.step)
+            value = round(float(self.low + k * self.step), 12)  # SI: 1e-12 m is far below any tolerance
             value = min(value, float(self.high))
         if self.integer:
             return float(int(round(value)))

@@ -1,0 +1,82 @@
+# Redesign of the J6H36-02-00 damper: a softer extension cushion that still brakes.
+# Run:    workbench run studies/j6h36_redesign.yaml            ->  reports/j6h36_redesign/
+# Resume: the same command (the optuna journal runs/j6h36_redesign.journal keeps every trial)
+# Join:   workbench worker studies/j6h36_redesign.yaml --trials 500   (another process or machine)
+# Watch:  optuna-dashboard runs/j6h36_redesign.journal
+#
+# The target (studies/data/j6h36_redesign_envelope.csv), at the nominal bench excitation
+# (24.619 mm, 0.1 m/s, 45 degC), and why:
+# - fast fall, x <= 4 mm: F <= 1 kN. Through a lever ratio of order 1/50 that is <= 20 N at the
+#   head, a small part of the weight of the moving frame referred to the head (~100-150 N): the
+#   head falls nearly freely at first, which keeps the lowering short. The baseline (0.33 kN)
+#   meets it.
+# - cushion, 13 <= x <= 21 mm: 8 kN <= F <= 20 kN. The lower bound is about the weight of the
+#   moving frame referred to the damper (100-150 N x 50 = 5-7.5 kN) with a margin: below it the
+#   damper only slows the fall's acceleration and does not brake. The upper bound of 20 kN (about
+#   24 MPa in the annulus) is 37 % below the baseline's dynamic peak (31.8 kN at 16 mm, 38.7 MPa):
+#   lower pin and frame loads, a lower deceleration peak, and the same braking spread over a
+#   longer stroke, i.e. a flatter (closer to ideal constant-force) cushion.
+#   The baseline violates this: its force is 6 kN at 12 mm and 27-32 kN between 14 and 19 mm.
+# - transition 4 -> 10 mm: the upper bound rises to 20 kN; 21 -> 24 mm: the lower bound falls to
+#   zero as the bench velocity goes to zero at the end of the stroke.
+# - compression, |x| <= 15 mm (|v| >= 0.077 m/s): -700 N <= F <= -150 N: at least 150 N of
+#   damping while raising (softens the strike on the wire), at most 700 N so that the raising is
+#   not slowed (the baseline's 0.23-0.33 kN plateau meets it).
+kind: optimize
+name: j6h36_redesign
+description: >-
+  Soften the J6H36-02-00 extension cushion (peak <= 20 kN instead of 31.8 kN) while it still
+  brakes (>= 8 kN over 13-21 mm), robustly over oil temperature and entrained air, and shorten
+  the pantograph's lowering time.
+seed: 20240611
+design:
+  base: J6H36-02-00
+variables:                     # SI units; steps are the standard grids
+  d0:             {low: 0.40e-3, high: 1.00e-3, step: 0.05e-3}     # metric drills, 0.05 mm steps
+  inlet_count:    {low: 3, high: 8}
+  inlet_first:    {low: -2.0e-3, high: 14.0e-3, step: 0.1e-3}      # x at which the first hole is covered
+  inlet_gap:      {low: 0.5e-3, high: 5.0e-3, step: 0.1e-3, each: true}   # centre spacing to the next hole
+  inlet_diameter: {low: 0.50e-3, high: 1.60e-3, step: 0.05e-3, each: true}
+  shim_count:     {low: 2, high: 6}
+  shim_thickness: {choices: [1.0e-4, 1.5e-4, 2.0e-4, 2.5e-4, 3.0e-4, 4.0e-4, 5.0e-4], each: true}  # shim stock
+excitations:
+  v010: {amplitude_m: 0.024619, velocity_amplitude_m_s: 0.1, cycles: 2, samples_per_cycle: 2000}
+envelopes:
+  - {name: extension_v010, excitation: v010, branch: extension, csv: data/j6h36_redesign_envelope.csv}
+  - {name: compression_v010, excitation: v010, branch: compression, csv: data/j6h36_redesign_envelope.csv}
+robust:
+  conditions:                  # the first is the nominal condition
+    - {T: 45.0, eps0: 5.0e-4}  # Fig. 8: 45 degC, 0.05 % air
+    - {T: 20.0}                # cold oil
+    - {T: 70.0}                # hot oil
+    - {eps0: 5.0e-3}           # aerated oil, 0.5 % air
+objectives:
+  - {output: envelope_violation, robust: worst}      # RMS force outside the envelopes [N], worst condition
+  - {output: lowering_time}                          # pantograph model, nominal condition [s]
+constraints:
+  ligament_min_m: 0.5e-3       # wall between hole edges within a row
+  ligament_rows: 2             # holes drilled in two rows, taken in turn (the paper's pairs)
+  stroke_clearance_m: 0.0      # hole edges inside the stroke
+  max_chamber_pressure_Pa: 3.5e7
+  shim_stress_allowable_Pa: 6.0e8   # assumed: ~0.4 x Rm of a 1500 MPa spring-steel shim (fatigue)
+  limits:
+    - {output: peak_compression_force, excitation: v010, max: 700.0}
+    - {output: compression_plateau, excitation: v010, min: 150.0}
+    - {output: touchdown_velocity, max: 1.9}        # [m/s] no harder landing than the baseline (1.84 m/s)
+search:
+  sampler: auto                # NSGA-II for two objectives (TPE for one)
+  trials: 2000
+  batch_size: 50
+  population_size: 50
+  solver: dynamic              # the quasi-static solver misses the compressibility lag (peaks 42 vs 32 kN)
+  samples_per_cycle: 250       # peak force within 1.7 % of 2000 samples per cycle; proposals re-run at 2000
+  cycles: 1                    # starting at full compression with P = 0, the first cycle is already periodic
+  storage: null                # default runs/j6h36_redesign.journal; or any optuna storage URL
+  convex_seed: {enabled: true, envelope: extension_v010, l1_weight: 1.0e-3, storage_term: true}
+proposals:
+  count: 3
+  candidates: 12
+  violation_tolerance_N: 1.0
+  importance: {enabled: true, max_trials: 800, evaluator: ped_anova}
+pantograph:
+  compare: true
