@@ -15,6 +15,6 @@ element_size_m: 0.25              # converged: halving it changes sigma by < 0.1
 time_step_s: 0.001                # converged: halving it changes sigma by < 1 %
 contact_stiffness_N_per_m: 50000  # penalty contact stiffness (2015 benchmark; standard practice)
 # one-at-a-time diagnostic runs of the [?] assumptions (not adopted); remove entries to save time
-sensitivity: [uplift_mid_range, no_presag, linear_droppers, benchmark_masses]
+sensitivity: [uplift_mid_range, no_presag, linear_droppers, benchmark_masses, steady_arms_hold]
 # rerun the reference case at 300 km/h with half the element size and half the time step
 convergence_check: true

@@ -30,11 +30,21 @@ def test_contact_wire_at_designed_height_and_presag(name):
 
 
 @pytest.mark.parametrize("name", ["en50318", "benchmark2015"])
-def test_support_reactions_carry_the_total_weight(name):
-    cat = Catenary.from_parameters(name, element_size_m=0.25)
+@pytest.mark.parametrize("hold", [False, True])
+def test_support_reactions_carry_the_total_weight(name, hold):
+    cat = Catenary.from_parameters(name, element_size_m=0.25, steady_arms_hold_design_height=hold)
     s = cat.static
-    reactions = s.messenger_support_reaction_N.sum() + s.contact_wire_anchor_reaction_N.sum()
+    reactions = s.messenger_support_reaction_N.sum() + s.contact_wire_anchor_reaction_N.sum() + s.steady_arm_reaction_N.sum()
     assert reactions == pytest.approx(s.total_weight_N, rel=1e-9)
+    p = cat.parameters
+    at_supports = s.contact_wire_height_m[cat.support_nodes[1:-1]]
+    if hold:
+        np.testing.assert_allclose(at_supports, p.contact_wire_height_m, atol=1e-9)
+        assert np.all(s.steady_arm_reaction_N > 0)
+    else:
+        # hanging freely between the droppers either side of a support: below the design height
+        assert np.all(at_supports < p.contact_wire_height_m - 1e-3)
+        assert np.all(s.steady_arm_reaction_N == 0)
     # the droppers carry the contact wire's weight (less what its anchors hold)
     p = cat.parameters
     cw_weight = p.gravity_m_per_s2 * (
@@ -42,7 +52,9 @@ def test_support_reactions_carry_the_total_weight(name):
         + cat.dropper_nodes.size * p.dropper_clamp_mass_contact_kg
         + 0.5 * p.dropper_mass_per_length_kg_per_m * s.dropper_length_m.sum()
     )
-    assert s.dropper_tension_N.sum() + s.contact_wire_anchor_reaction_N.sum() == pytest.approx(cw_weight, rel=1e-9)
+    assert s.dropper_tension_N.sum() + s.contact_wire_anchor_reaction_N.sum() + s.steady_arm_reaction_N.sum() == pytest.approx(
+        cw_weight, rel=1e-9
+    )
 
 
 def test_contact_wire_sags_like_a_tensioned_beam_between_droppers():

@@ -13,8 +13,10 @@ displacements are measured) is *designed*, the way a catenary is installed [1, s
 
 1. the contact wire, loaded by its weight and its clamps, is held at the designed height minus
    the designed pre-sag at every dropper (and at its anchors); the reactions there are the
-   dropper tensions. The steady arms carry no static vertical force: a registration arm is hinged
-   and positions the wire sideways; its vertical spring acts only on the dynamic displacement;
+   dropper tensions. By default the steady arms carry no static vertical force: a registration
+   arm is hinged and positions the wire sideways; its vertical spring acts only on the dynamic
+   displacement, and the wire hangs a few millimetres below the design height at a support
+   (``steady_arms_hold_design_height=True`` holds it there instead, the arm carrying the force);
 2. the messenger wire, loaded by its weight, its clamps and the dropper tensions, is held at the
    support height (contact-wire height + encumbrance) at every support; the reactions there are
    the support forces;
@@ -69,6 +71,9 @@ class StaticState:
         Upward force of every support on the messenger wire, anchors included [N].
     contact_wire_anchor_reaction_N : numpy.ndarray
         Upward force of the two anchors on the contact wire [N].
+    steady_arm_reaction_N : numpy.ndarray
+        Static upward force of each intermediate steady arm on the contact wire [N] (zero unless
+        the steady arms hold the wire at its designed height).
     total_weight_N : float
         Weight of wires, droppers and clamps [N].
     """
@@ -81,6 +86,7 @@ class StaticState:
     dropper_tension_N: np.ndarray
     messenger_support_reaction_N: np.ndarray
     contact_wire_anchor_reaction_N: np.ndarray
+    steady_arm_reaction_N: np.ndarray
     total_weight_N: float
 
 
@@ -185,8 +191,11 @@ class Catenary:
         # --- static design (iterate on the length-dependent dropper masses)
         h_cw = p.contact_wire_height_m
         h_mw = h_cw + p.encumbrance_m
-        cw_fixed = np.concatenate([[0], 2 * self.dropper_nodes, [2 * (n_nodes - 1)]])
-        cw_values = np.concatenate([[h_cw], h_cw - presag, [h_cw]])
+        # contact wire held at the droppers, at its anchors and, if the steady arms hold it there, at the
+        # intermediate supports; reactions come back in this order
+        held_supports = self.support_nodes if p.steady_arms_hold_design_height else self.support_nodes[[0, -1]]
+        cw_fixed = np.concatenate([2 * self.dropper_nodes, 2 * held_supports])
+        cw_values = np.concatenate([h_cw - presag, np.full(held_supports.size, h_cw)])
         mw_fixed = 2 * self.support_nodes
         mw_values = np.full(mw_fixed.size, h_mw)
         nd = self.dropper_nodes.size
@@ -196,7 +205,7 @@ class Catenary:
             f_c = f_cw.copy()
             f_c[2 * self.dropper_nodes] -= (p.dropper_clamp_mass_contact_kg + 0.5 * dropper_mass) * g
             z_cw, r_cw = _solve_prescribed(K_cw, f_c, cw_fixed, cw_values)
-            tension = r_cw[1:-1]
+            tension = r_cw[:nd]
             f_m = f_mw.copy()
             f_m[2 * self.dropper_nodes] -= (p.dropper_clamp_mass_messenger_kg + 0.5 * dropper_mass) * g + tension
             z_mw, r_mw = _solve_prescribed(K_mw, f_m, mw_fixed, mw_values)
@@ -230,7 +239,8 @@ class Catenary:
             dropper_length_m=dropper_length,
             dropper_tension_N=tension,
             messenger_support_reaction_N=r_mw,
-            contact_wire_anchor_reaction_N=r_cw[[0, -1]],
+            contact_wire_anchor_reaction_N=r_cw[[nd, -1]],
+            steady_arm_reaction_N=(r_cw[nd + 1 : -1] if p.steady_arms_hold_design_height else np.zeros(self.support_nodes.size - 2)),
             total_weight_N=total_weight,
         )
         if p.dropper_stiffness_N_per_m is not None:

@@ -104,6 +104,10 @@ class CatenaryParameters:
         Structural damping ``C = alpha M + beta K`` [1/s], [s].
     gravity_m_per_s2 : float
         Acceleration of gravity [m/s^2].
+    steady_arms_hold_design_height : bool
+        Static design: ``False`` (default) — the steady arms carry no static vertical force and the
+        contact wire hangs freely between the droppers either side of a support; ``True`` — they
+        hold it at the designed height there.
     """
 
     name: str
@@ -127,6 +131,7 @@ class CatenaryParameters:
     rayleigh_alpha_per_s: float
     rayleigh_beta_s: float
     gravity_m_per_s2: float = 9.81
+    steady_arms_hold_design_height: bool = False
 
     def __post_init__(self):
         _check_positive(self, "n_spans", "span_length_m", "encumbrance_m")
@@ -279,6 +284,7 @@ _CATENARY_KEYS = {
     "rayleigh_alpha_per_s",
     "rayleigh_beta_s",
     "gravity_m_per_s2",
+    "steady_arms_hold_design_height",
 }
 _WIRE_KEYS = {"tension_N", "mass_per_length_kg_per_m", "bending_stiffness_N_m2"}
 _PANTOGRAPH_KEYS = {"masses_kg", "stiffnesses_N_per_m", "dampings_N_s_per_m", "uplift", "uplift_on"}
@@ -382,6 +388,8 @@ def load_parameter_set(name_or_path: str | Path) -> ParameterSet:
         raise InputError(f"{path}: catenary: missing keys {sorted(missing)}")
     values["n_spans"] = int(values["n_spans"])
     values["dropper_slack"] = bool(values["dropper_slack"])
+    if "steady_arms_hold_design_height" in values:
+        values["steady_arms_hold_design_height"] = bool(values["steady_arms_hold_design_height"])
     catenary = CatenaryParameters(name=path.stem, **values)
 
     panto_raw = data.get("pantograph") or {}

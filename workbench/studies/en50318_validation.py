@@ -41,6 +41,7 @@ SENSITIVITY_CASES = {
     "no_presag": "no contact-wire pre-sag (the pre-sag shape is [?])",
     "linear_droppers": "droppers that also push (no slack)",
     "benchmark_masses": "dropper and clamp masses of the 2015 benchmark (0.117 kg/m, 0.165/0.195 kg)",
+    "steady_arms_hold": "steady arms hold the contact wire at the design height (static design)",
 }
 
 
@@ -315,6 +316,8 @@ def run(config: Config, context: StudyContext) -> None:
                     over["presag_at_droppers_m"] = (0.0,) * len(cat.parameters.dropper_positions_m)
                 elif case == "linear_droppers":
                     over["dropper_slack"] = False
+                elif case == "steady_arms_hold":
+                    over["steady_arms_hold_design_height"] = True
                 elif case == "benchmark_masses":
                     bm = load_parameter_set("benchmark2015").catenary
                     over.update(dropper_mass_per_length_kg_per_m=bm.dropper_mass_per_length_kg_per_m,

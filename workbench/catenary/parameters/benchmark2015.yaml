@@ -32,6 +32,14 @@ catenary:
   messenger_support_stiffness_N_per_m: {value: 500000.0, unit: N/m, mark: "[1]"}
   steady_arm_stiffness_N_per_m: {value: 2673.58, unit: N/m, mark: "[1]"}
   steady_arm_mass_kg: {value: 0.0, unit: kg, mark: "[?]", note: "not in hand; massless as in the EN 50318 set"}
+  steady_arms_hold_design_height:
+    value: false
+    unit: "-"
+    mark: "[?]"
+    note: >-
+      static design: a steady (registration) arm is hinged and registers the wire sideways, so it
+      carries no static vertical force; the contact wire hangs freely between the droppers either side
+      of a support (~8 mm below the design height there). `true` holds it at the design height instead.
   rayleigh_alpha_per_s: {value: 0.0125, unit: 1/s, mark: "[?]", note: "not in hand; the EN 50318 values"}
   rayleigh_beta_s: {value: 1.0e-4, unit: s, mark: "[?]", note: "not in hand; the EN 50318 values"}
   gravity_m_per_s2: {value: 9.81, unit: m/s^2, mark: "[?]", note: "standard value"}

@@ -59,6 +59,14 @@ catenary:
     unit: kg
     mark: "[?]"
     note: "registration-arm mass not given; massless as listed (stiffness only)"
+  steady_arms_hold_design_height:
+    value: false
+    unit: "-"
+    mark: "[?]"
+    note: >-
+      static design: a steady (registration) arm is hinged and registers the wire sideways, so it
+      carries no static vertical force; the contact wire hangs freely between the droppers either side
+      of a support (~8 mm below the design height there). `true` holds it at the design height instead.
   rayleigh_alpha_per_s: {value: 0.0125, unit: 1/s, mark: "[1]"}
   rayleigh_beta_s: {value: 1.0e-4, unit: s, mark: "[1]"}
   gravity_m_per_s2: {value: 9.81, unit: m/s^2, mark: "[?]", note: "standard value"}
