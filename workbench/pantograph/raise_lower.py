@@ -246,6 +246,7 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
     fc = frame.constants
     pc = np.array([F_s, k_s, k_c, c_c, k_b, c_b, z_wire])
     Fd = np.zeros(n)
+    az_prev = np.zeros(n)
     p_prev = pmom.copy()
     change = np.zeros(n)
     passes = 0
@@ -307,7 +308,9 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
             if touch.any():
                 frac = np.clip(z0 / np.where(z0 - s1.z != 0, z0 - s1.z, 1.0), 0.0, 1.0)
                 t_housed = np.where(touch, t0 + frac * dt - command_time, t_housed)
-                v_touch = np.where(touch, -(vz + frac * (vz1 - vz)), v_touch)
+                # the speed at the crossing, from the step's start and the acceleration before the
+                # buffer acted (the touchdown step's own acceleration already includes the buffer)
+                v_touch = np.where(touch, -(vz + frac * dt * az_prev), v_touch)
                 housed |= touch
             peak_brake = np.where(after & ~housed, np.maximum(peak_brake, az), peak_brake)
             peak_touch = np.where(housed, np.maximum(peak_touch, az), peak_touch)
@@ -321,7 +324,7 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
             finished = bool(done.all())
         x_min = np.minimum(x_min, s1.x)
         x_max = np.maximum(x_max, s1.x)
-        p_prev, pmom, th, w, vz = pmom, p1, th1, w1, vz1
+        p_prev, pmom, th, w, vz, az_prev = pmom, p1, th1, w1, vz1, az
         M0, V0, z0, x = s1.M, s1.V, s1.z, s1.x
         if record and ri < len(rec_idx) and step == rec_idx[ri]:
             hist["z"][:, ri], hist["vz"][:, ri], hist["az"][:, ri] = s1.z, vz1, az

@@ -1,0 +1,115 @@
+"""Raising and lowering: static equilibrium, energy balance, stroke limits, batches, events."""
+
+import numpy as np
+import pytest
+
+from workbench.damper import linear_damper, make_batch, reference_design
+from workbench.errors import InputError
+from workbench.pantograph import energy_balance, load_parameters, lowering_metrics, raising_metrics, simulate
+
+PARAMS = load_parameters()
+DAMPERS = {"linear": linear_damper(), "nonlinear": reference_design()}
+
+
+@pytest.fixture(scope="module")
+def lowering_runs():
+    return {k: simulate(d, "lowering", record=True, t_end=3.0) for k, d in DAMPERS.items()}
+
+
+@pytest.fixture(scope="module")
+def raising_runs():
+    return {k: simulate(d, "raising", record=True, t_end=10.0) for k, d in DAMPERS.items()}
+
+
+@pytest.mark.parametrize("kind", DAMPERS)
+def test_static_equilibrium_at_the_working_height(kind):
+    # before the lower command (at 0.4 s) the frame must stay put pressing the wire with 70 N:
+    # the bellows at its set pressure balances gravity and the contact exactly
+    r = simulate(DAMPERS[kind], "lowering", record=True, record_every=1, t_end=0.6, command_time=0.4)
+    before = r.t <= 0.4
+    np.testing.assert_allclose(r.history["contact_force"][0, before], PARAMS.static_contact_force, atol=1e-6)
+    assert np.ptp(r.history["z"][0, before]) < 1e-9
+    assert r.history["z"][0, 0] == pytest.approx(PARAMS.working_height + 70 / PARAMS.catenary_stiffness
+                                                 + 70 / PARAMS.head_stiffness, abs=1e-9)
+    assert r.history["contact_force"][0, -1] < 70.0  # and it lets go after the command
+
+
+def test_raising_ends_at_the_static_contact_force():
+    # after raising the contact force tends to 70 N as the bellows fills, 1 - exp(-t/2 s):
+    # at 25 s the bellows is 4e-6 short of its set pressure, i.e. ~1e-3 N at the head
+    r = simulate(DAMPERS["linear"], "raising", t_end=25.0, stop_early=False)
+    assert r.metrics.final_contact_force_N[0] == pytest.approx(70.0, abs=0.01)
+
+
+@pytest.mark.parametrize("kind", DAMPERS)
+def test_energy_balance_of_a_lowering_run(kind, lowering_runs):
+    # potential energy lost + bellows work = kinetic + damper + buffer + contact; the scheme
+    # (discrete gradient, work = force x displacement) balances to round-off, and each step's
+    # fixed-point iteration stops within 1e-4 of the step's change, contracted: 1e-7 is ample
+    e = energy_balance(lowering_runs[kind])
+    lost = e["potential_lost"][0]
+    assert 200 < lost < 350  # [J] ~ 218 N of weight at the head over 1.2 m
+    assert abs(e["residual"][0]) <= 1e-7 * lost
+    assert abs(e["contact_residual"][0]) <= 1e-7 * lost
+    assert e["damper"][0] > 0.05 * lost        # the damper dissipates a good share
+    assert e["buffer"][0] > 0                  # the buffer took the touchdown
+    assert e["bellows"][0] < 0                 # the venting bellows still holds the frame back
+    assert e["kinetic"][0] < 1e-6 * lost       # at rest at the end
+
+
+@pytest.mark.parametrize("kind", DAMPERS)
+def test_damper_stroke_stays_within_its_limits(kind, lowering_runs, raising_runs):
+    half = 0.5 * PARAMS.damper_stroke
+    for run in (lowering_runs[kind], raising_runs[kind]):
+        x = run.history["damper_x"][0]
+        assert x.max() <= half and x.min() >= -half
+        m = run.metrics.iloc[0]
+        assert m.stroke_ok and m.converged
+        assert m.damper_x_max_m <= half and m.damper_x_min_m >= -half
+
+
+def test_events_come_in_order(lowering_runs, raising_runs):
+    for kind in DAMPERS:
+        lo, ra = lowering_runs[kind].metrics.iloc[0], raising_runs[kind].metrics.iloc[0]
+        assert 0 < lo.clear_time_s < lo.lowering_time_s < 3.0
+        assert lo.touchdown_velocity_m_s > 0 and lo.touchdown_deceleration_m_s2 > lo.peak_deceleration_m_s2 > 0
+        assert 0 < ra.time_to_contact_s < ra.settle_time_s
+        assert ra.impact_force_N > PARAMS.static_contact_force
+    # the linear damper is extension only: it never pushes in compression while raising
+    assert raising_runs["linear"].history["damper_force"][0].min() >= 0.0
+
+
+def test_batch_gives_the_single_design_results():
+    ref = reference_design()
+    batch = make_batch(ref, {"d0": np.array([0.5e-3, 0.6e-3, 0.7e-3])})
+    together = lowering_metrics(batch)
+    for i in range(3):
+        alone = lowering_metrics(batch[i])
+        np.testing.assert_allclose(together.iloc[i][["lowering_time_s", "clear_time_s", "touchdown_velocity_m_s"]].astype(float),
+                                   alone.iloc[0][["lowering_time_s", "clear_time_s", "touchdown_velocity_m_s"]].astype(float),
+                                   rtol=1e-6)  # the batch shares the step's fixed-point passes: equal to their tolerance
+    assert together.lowering_time_s.is_monotonic_decreasing  # a larger constant orifice -> faster
+
+
+def test_time_step_converged():
+    # the metrics at the default 1 ms step against 0.5 ms: below 0.1 %
+    fine = lowering_metrics(DAMPERS["nonlinear"], dt=0.5e-3)
+    coarse = lowering_metrics(DAMPERS["nonlinear"], dt=1e-3)
+    for col in ("lowering_time_s", "clear_time_s", "touchdown_velocity_m_s"):
+        assert coarse[col][0] == pytest.approx(fine[col][0], rel=1e-3)
+
+
+def test_metrics_api_columns_and_options():
+    lo = lowering_metrics(DAMPERS["linear"])
+    assert {"lowering_time_s", "clear_time_s", "touchdown_velocity_m_s", "peak_deceleration_m_s2", "converged"} <= set(lo)
+    ra = raising_metrics(DAMPERS["linear"], t_end=10.0)
+    assert {"time_to_contact_s", "impact_force_N", "settle_time_s", "converged"} <= set(ra)
+    # a larger clearance takes longer to reach
+    far = lowering_metrics(DAMPERS["linear"], clearance=0.5)
+    assert far.clear_time_s[0] > lo.clear_time_s[0]
+    with pytest.raises(InputError, match="mode"):
+        simulate(DAMPERS["linear"], "sideways")
+    with pytest.raises(InputError, match="time step"):
+        simulate(DAMPERS["linear"], "lowering", dt=0.1)
+    with pytest.raises(InputError, match="pantograph parameter"):
+        lowering_metrics(DAMPERS["linear"], {"vent_time_konstant": 1.0})
