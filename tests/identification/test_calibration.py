@@ -12,6 +12,7 @@ from workbench.errors import InputError
 from workbench.identification import (
     BenchTest,
     VALVE_GAIN,
+    bench_test,
     calibrate,
     calibration_parameters,
     read_bench_csv,
@@ -143,3 +144,21 @@ def test_bad_requests_are_refused():
         calibration_parameters(REF, {"f_c": {"initial": -5.0}})
     with pytest.raises(InputError, match="weighting"):
         calibrate(REF, [], ["f_c"], weighting="robust")
+
+
+def test_displacement_velocity_records_and_the_bootstrap(bench):
+    """A record of (x, v, F) without time: the time is rebuilt (to < 1e-4 s here) and the dynamic
+    refinement still recovers the truth (99 % intervals). A residual bootstrap (6 refits, seeded)
+    gives standard deviations of the order of the Jacobian's (within a factor 3: 6 refits
+    estimate a standard deviation to ~+/-30 %)."""
+    xv = [bench_test(None, t.x, t.force, v=t.velocity, test_id=t.test_id) for t in bench[:1]]
+    assert all(t.time_source == "rebuilt from x and v" for t in xv)
+    assert max(np.max(np.abs(a.t - b.t)) for a, b in zip(xv, bench[:1])) < 1e-4
+    res = calibrate(REF, xv, ["f_c", "Cd1", VALVE_GAIN], max_step=STEP, confidence=0.99,
+                    bootstrap=6, seed=3)
+    est = res.estimates.set_index("parameter")
+    for name, true in TRUTH.items():
+        assert est.loc[name, "ci_low"] <= true <= est.loc[name, "ci_high"], name
+        ratio = est.loc[name, "bootstrap_std"] / est.loc[name, "std_error"]
+        assert 1 / 3 < ratio < 3, (name, ratio)
+        assert est.loc[name, "bootstrap_ci_low"] < est.loc[name, "bootstrap_ci_high"]

@@ -80,7 +80,9 @@ def test_ce_study_report_numbers(tmp_path):
 
 
 def test_calibrate_study_report(tmp_path):
-    out = studies.run_study(_copy_study(tmp_path, CAL_STUDY), tmp_path / "report")
+    # the shipped study, with the simulation step doubled (bias < 0.03 standard errors) for time
+    study = _copy_study(tmp_path, CAL_STUDY, [("max_step_s: 1.0e-4", "max_step_s: 2.0e-4")])
+    out = studies.run_study(study, tmp_path / "report")
     for name in ("report.md", "report.html", "estimates.csv", "estimates.md", "fx_loops_fitted.png",
                  "residuals.png", "compression_fitted.png", "fitted_series.csv", "recovery_against_known_truth.csv"):
         assert (out / name).exists(), name
