@@ -661,11 +661,14 @@ def analyze_sobol(outputs: pd.DataFrame, names: Sequence[str], *, second_order: 
                 sub = complete[:nk]
                 if sub.sum() < 8:
                     continue
-                yk = y[:nk][sub]
-                if second_order:  # keep A, AB_j, B: a first-order design (S2 is not tracked)
-                    yk = yk[:, list(range(d + 1)) + [block - 1]]
-                Sk, _ = _sobol_indices(yk.ravel(), names, second_order=False,
-                                       num_resamples=num_resamples, conf_level=conf_level, seed=seed)
+                if nk == N:
+                    Sk = S  # the full analysis (same estimators, same bootstrap draws)
+                else:
+                    yk = y[:nk][sub]
+                    if second_order:  # keep A, AB_j, B: a first-order design (S2 is not tracked)
+                        yk = yk[:, list(range(d + 1)) + [block - 1]]
+                    Sk, _ = _sobol_indices(yk.ravel(), names, second_order=False,
+                                           num_resamples=num_resamples, conf_level=conf_level, seed=seed)
                 for j, name in enumerate(names):
                     conv.append({"output": col, "N": nk, "used": int(sub.sum()), "parameter": name,
                                  "S1": Sk["S1"][j], "S1_conf": Sk["S1_conf"][j], "ST": Sk["ST"][j],
