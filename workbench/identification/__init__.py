@@ -1,4 +1,4 @@
-"""Identification of damper parameters: the shim-stack Ce study's helpers and bench calibration.
+"""Identification of damper parameters from bench tests (calibration of the damper model).
 
 Public API::
 
@@ -6,6 +6,9 @@ Public API::
     tests = read_bench_csv("studies/data/j6h36_bench_synthetic.csv")
     result = calibrate(reference_design(), tests, ["f_c", "Cd1", "valve_gain"])
     result.estimates  # estimate, interval, identified or not, per parameter
+
+(The shim stack's Ce and Cw are identified in :mod:`workbench.shim`; the study kind
+``ce_identification`` reports them.)
 
 Modules: :mod:`~workbench.identification.bench` (bench files, segments),
 :mod:`~workbench.identification.parameters` (what can be calibrated, the valve gain),

@@ -35,7 +35,6 @@ independently too (a block bootstrap would be the next step).
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -591,9 +590,3 @@ def _bootstrap(fitter: _Fitter, free, problem: _Problem, n_boot: int, seed, max_
     fitter.values = values
     fitter._cache = {}
     return out
-
-
-def relative_interval(estimates: pd.DataFrame, name: str) -> float:
-    """Relative half-width of a parameter's interval (NaN if not identified)."""
-    row = estimates.set_index("parameter").loc[name]
-    return float(row["relative_ci"]) if math.isfinite(row["relative_ci"]) else math.nan

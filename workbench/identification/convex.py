@@ -1,7 +1,8 @@
 """Convex first pass of the calibration: the quasi-static model, reparametrised to be linear.
 
 Two stages, each a constrained linear least-squares problem solved with cvxpy and the Clarabel
-interior-point solver (``prob.solve(solver=cp.CLARABEL)``); neither needs a starting guess.
+interior-point solver (``prob.solve(solver=cp.CLARABEL)``); neither needs a starting guess
+(only the corrections below start from the initial f_c).
 
 **Stage 1, extension** (``v > 0``; samples with ``v >= 10 %`` of the test's peak velocity, so that
 the friction sign is settled). Quasi-statically ``F = A_ann P + f_c`` (eq. 1) and
