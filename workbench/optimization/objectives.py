@@ -421,9 +421,8 @@ class Evaluator:
                 full = np.full(N, np.nan)
                 full[rows] = np.where(pok, pev.values[s.column].to_numpy(), np.nan)
                 values[s.column] = full
-            okp = np.ones(N, bool)
-            okp[rows] = pok
-            ok &= okp
+            # a pantograph run that failed leaves NaN in its outputs: an objective that needs it fails,
+            # a limit on it counts as violated; the damper's own figures of the point stay valid
 
         per_point = {k: np.asarray(v, float).reshape(n, m) for k, v in values.items()}
         ok_pt = ok.reshape(n, m).all(axis=1)
@@ -438,6 +437,7 @@ class Evaluator:
                 vals = per_point[col]
             obj[:, j] = _reduce(vals, o)
         obj[~ok_pt] = np.nan
+        obj[~np.isfinite(obj)] = np.nan
 
         # constraints
         c = self.constraints
@@ -464,12 +464,16 @@ class Evaluator:
             cons.append(sigma / c.shim_stress_allowable - 1.0)
         for lim in c.limits:
             vals = per_point[lim.column]
+            allnan = ~np.isfinite(vals).any(axis=1)
+            vals = np.where(allnan[:, None], np.inf if lim.max is not None else -np.inf, vals)
             if lim.max is not None:
-                worst = np.nanmax(vals, axis=1)
+                worst = np.nanmax(np.where(np.isfinite(vals), vals, -np.inf), axis=1)
+                worst = np.where(allnan, np.inf, worst)
                 details[f"{lim.column}[max]"] = worst
                 cons.append((worst - lim.max) / max(abs(lim.max), 1e-12))
             if lim.min is not None:
-                worst = np.nanmin(vals, axis=1)
+                worst = np.nanmin(np.where(np.isfinite(vals), vals, np.inf), axis=1)
+                worst = np.where(allnan, -np.inf, worst)
                 details[f"{lim.column}[min]"] = worst
                 cons.append((lim.min - worst) / max(abs(lim.min), 1e-12))
         con = np.stack(cons, axis=1) if cons else np.zeros((n, 0))

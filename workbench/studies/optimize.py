@@ -431,8 +431,10 @@ def write_report(problem: Problem, search, stats, seed_info, context: StudyConte
     # --- tables
     tf = trials_frame(finished, names)
     out.table("trials", tf, markdown=False)
-    par = pareto_mask(np.array([t.values for t in complete], float), problem.directions())
     feas = np.array([all(v <= 0 for v in t.constraints.values()) for t in complete])
+    par = np.zeros(len(complete), bool)  # non-dominated among the feasible trials
+    if feas.any():
+        par[feas] = pareto_mask(np.array([t.values for t in complete], float)[feas], problem.directions())
     pareto_rows = []
     for t, p_, f_ in zip(complete, par, feas):
         if p_ and f_:
@@ -440,7 +442,8 @@ def write_report(problem: Problem, search, stats, seed_info, context: StudyConte
             row.update({n: v for n, v in zip(names, t.values)})
             row.update(design_summary(problem.space.design(problem.space.round(t.params))))
             pareto_rows.append(row)
-    pareto_df = pd.DataFrame(pareto_rows).sort_values(names[0]) if pareto_rows else pd.DataFrame()
+    pareto_df = (pd.DataFrame(pareto_rows).sort_values(names[0]) if pareto_rows
+                 else pd.DataFrame(columns=["trial", "origin", *names]))
     md += ["## Search", "",
            f"- optuna study `{problem.study_name()}` in `{problem.storage_location(context.options)}` "
            f"(open it with `optuna-dashboard {problem.storage_location(context.options)}`); "
@@ -526,7 +529,8 @@ def write_report(problem: Problem, search, stats, seed_info, context: StudyConte
         ax.legend(fontsize=8)
         out.figure("pareto", fig)
     md += ["## Pareto set", "", f"{len(pareto_df)} feasible non-dominated trials (search resolution).", "",
-           out.table("pareto", pareto_df.head(40)) if len(pareto_df) else "(no feasible trial)", ""]
+           out.table("pareto", pareto_df.head(40)) if len(pareto_df) else (out.table("pareto", pareto_df) and
+                                                                             "(no feasible trial)"), ""]
 
     # --- proposals
     base_vals = {n: base_out.objectives[0, j] for j, n in enumerate(names)}
@@ -692,8 +696,14 @@ def _importances(search, complete, names, spec: ImportanceSpec, seed: int):
     except ImportError:  # fANOVA and MDI need scikit-learn
         how = f"ped_anova (scikit-learn for {spec.evaluator} is not installed)"
         evaluator = optuna.importance.PedAnovaImportanceEvaluator()
+    import warnings
+
     try:
-        imp = optuna.importance.get_param_importances(study, evaluator=evaluator, target=lambda t: t.values[0])
+        with warnings.catch_warnings():  # PED-ANOVA warns that it ranks for low targets: ours are minimised
+            warnings.simplefilter("ignore", UserWarning)
+            sign = 1.0 if search.directions[0] == "minimize" else -1.0
+            imp = optuna.importance.get_param_importances(study, evaluator=evaluator,
+                                                          target=lambda t: sign * t.values[0])
     except (RuntimeError, ValueError) as exc:  # e.g. a constant objective
         return pd.DataFrame({"parameter": [f"(not computed: {exc})"], "importance": [math.nan]})
     df = pd.DataFrame({"parameter": list(imp), "importance": list(imp.values())})

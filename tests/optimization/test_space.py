@@ -1,0 +1,104 @@
+"""Design space: points -> batches, grids and rounding, geometric constraints, change lists."""
+
+import numpy as np
+import pytest
+
+from workbench.damper import reference_design
+from workbench.errors import InputError
+from workbench.optimization import DesignSpace, Values, Variable, ligament_widths, stroke_clearances
+from workbench.optimization.proposals import change_list, pareto_mask
+
+DRILL = Values(low=0.5e-3, high=1.6e-3, step=0.05e-3)
+STOCK = Values(choices=(1.0e-4, 1.5e-4, 2.0e-4, 2.5e-4, 3.0e-4, 4.0e-4, 5.0e-4))
+
+
+def free_space():
+    return DesignSpace(reference_design(), [
+        Variable("d0", Values(low=0.4e-3, high=1.0e-3, step=0.05e-3)),
+        Variable("inlet_count", Values(low=3, high=8, integer=True)),
+        Variable("inlet_first", Values(low=-2e-3, high=14e-3, step=1e-4)),
+        Variable("inlet_gap", Values(low=0.5e-3, high=5e-3, step=1e-4), each=True),
+        Variable("inlet_diameter", DRILL, each=True),
+        Variable("shim_count", Values(low=2, high=6, integer=True)),
+        Variable("shim_thickness", STOCK, each=True),
+    ])
+
+
+def test_values_grid_and_rounding():
+    # 0.05 mm drills: rounding snaps to the grid and clips into the range (exact to 1e-12 m)
+    assert DRILL.round(0.6234e-3) == pytest.approx(0.60e-3, abs=1e-12)
+    assert DRILL.round(3e-3) == pytest.approx(1.6e-3, abs=1e-12)
+    assert len(DRILL.grid()) == 23
+    assert STOCK.round(0.44e-3) == 0.4e-3
+    with pytest.raises(InputError, match="low <= high"):
+        Values(low=2.0, high=1.0)
+
+
+def test_points_become_one_batch_with_varying_hole_and_shim_counts():
+    space = free_space()
+    pts = space.random_points(20, seed=3)
+    conditions = [{}, {"T": 20.0}, {"T": 70.0}]
+    batch = space.batch(pts, conditions)
+    assert len(batch) == 60
+    # point-major: design 3*i + j is point i under condition j
+    assert np.allclose(batch.params["T"][:3], [45.0, 20.0, 70.0])
+    for i, p in enumerate(pts):
+        assert batch.n_inlets[3 * i] == int(p["inlet_count"])
+        assert batch.n_shims[3 * i] == int(p["shim_count"])
+        assert batch.params["d0"][3 * i + 2] == pytest.approx(p["d0"])
+        pos, dia = space.holes(p)
+        assert np.allclose(np.sort(batch.inlet_positions[3 * i][np.isfinite(batch.inlet_positions[3 * i])]),
+                           np.clip(pos, -0.025, 0.025))
+    # the free layout: x_k = first + sum of gaps
+    p = dict(pts[0], inlet_count=3.0, inlet_first=1e-3, inlet_gap_1=2e-3, inlet_gap_2=3e-3)
+    assert np.allclose(space.holes(p)[0], [1e-3, 3e-3, 6e-3])
+
+
+def test_unknown_and_conflicting_variables_are_refused():
+    with pytest.raises(InputError, match="did you mean 'd0'"):
+        DesignSpace(reference_design(), [Variable("d00", DRILL)])
+    with pytest.raises(InputError, match="free"):
+        DesignSpace(reference_design(), [Variable("inlet_first", DRILL), Variable("inlet_gap", DRILL),
+                                         Variable("s1", DRILL)])
+    with pytest.raises(InputError, match="twice"):
+        DesignSpace(reference_design(), [Variable("d1", DRILL), Variable("inlet_diameter", DRILL)])
+
+
+def test_pattern_layout_reproduces_the_reference_positions():
+    ref = reference_design()
+    space = DesignSpace(ref, [Variable("s1", Values(low=0.015, high=0.025, step=1e-4)),
+                              Variable("ds1", Values(low=1e-3, high=3e-3, step=1e-4)),
+                              Variable("ds2", Values(low=2e-3, high=5e-3, step=1e-4))])
+    d = space.design({"s1": 0.021, "ds1": 1.4e-3, "ds2": 3.2e-3})
+    assert np.allclose(d.inlet_positions[0], ref.inlet_positions[0])
+
+
+def test_ligament_and_stroke_clearance():
+    # two rows: holes 0, 2, 4 in one row and 1, 3 in the other; walls = spacing - (d_j + d_k)/2
+    pos = np.array([[0.0, 1.4e-3, 3.2e-3, 4.6e-3, 6.4e-3]])
+    dia = np.full_like(pos, 1.1e-3)
+    assert ligament_widths(pos, dia, rows=1)[0] == pytest.approx(1.4e-3 - 1.1e-3)
+    assert ligament_widths(pos, dia, rows=2)[0] == pytest.approx(3.2e-3 - 1.1e-3)
+    ref = reference_design()
+    assert ligament_widths(ref.inlet_positions, ref.inlet_diameters, rows=2)[0] == pytest.approx(2.1e-3)
+    assert stroke_clearances(np.array([[0.0245]]), np.array([[1e-3]]), [0.05])[0] == pytest.approx(0.0e-3, abs=1e-12)
+    assert stroke_clearances(np.array([[0.0250]]), np.array([[1e-3]]), [0.05])[0] == pytest.approx(-0.5e-3)
+
+
+def test_change_list_reads_like_a_drawing_change():
+    space = free_space()
+    ref = reference_design()
+    p = {k: v.lowest for k, v in space.parameters().items()}
+    p.update(d0=0.65e-3, inlet_count=6.0, inlet_first=6.1e-3, shim_count=4.0)
+    p.update({f"shim_thickness_{k}": 0.4e-3 for k in range(6)})
+    p.update({f"inlet_diameter_{k}": 1.1e-3 for k in range(8)})
+    text = change_list(ref, space.design(p))
+    assert "d0 0.60 → 0.65 mm" in text
+    assert "first inlet hole 2.1 mm later (4.0 → 6.1 mm)" in text
+    assert "shims 5 × 0.50 → 4 × 0.40 mm" in text
+
+
+def test_pareto_mask():
+    v = np.array([[0.0, 2.0], [1.0, 1.0], [1.0, 2.0], [np.nan, 0.0]])
+    assert pareto_mask(v, ["minimize", "minimize"]).tolist() == [True, True, False, False]
+    assert pareto_mask(v, ["minimize", "maximize"]).tolist() == [True, False, False, False]  # (0, 2) dominates (1, 2)
