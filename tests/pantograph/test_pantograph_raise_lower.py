@@ -35,9 +35,9 @@ def test_static_equilibrium_at_the_working_height(kind):
 
 
 def test_raising_ends_at_the_static_contact_force():
-    # after raising the contact force tends to 70 N as the bellows fills, 1 - exp(-t/2 s):
-    # at 25 s the bellows is 4e-6 short of its set pressure, i.e. ~1e-3 N at the head
-    r = simulate(DAMPERS["linear"], "raising", t_end=25.0, stop_early=False)
+    # after raising the contact force tends to 70 N as the bellows fills, 1 - exp(-t/tau): with
+    # tau = 1 s, at 15 s the bellows is 3e-7 short of its set pressure, ~1e-4 N at the head
+    r = simulate(DAMPERS["linear"], "raising", {"fill_time_constant": 1.0}, t_end=15.0, stop_early=False)
     assert r.metrics.final_contact_force_N[0] == pytest.approx(70.0, abs=0.01)
 
 

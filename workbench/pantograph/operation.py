@@ -214,6 +214,7 @@ def _simulate_stiffness(designs, p, speed_kmh, dt, n_spans, skip_spans, dynamic,
     t = dt * np.arange(steps + 1)
     s = v_train * t
     k_mid = catenary_stiffness(v_train * (t[:-1] + 0.5 * dt), p)
+    k_end = catenary_stiffness(s[1:], p)
     Fc_hist = np.empty((n, steps + 1))
     Fc_hist[:, 0] = catenary_stiffness(0.0, p) * q_static[0]
     y1_hist = np.empty((n, steps + 1)) if record else None
@@ -248,7 +249,8 @@ def _simulate_stiffness(designs, p, speed_kmh, dt, n_spans, skip_spans, dynamic,
         q1 = q + 0.5 * dt * (v + v1)
         v_prev, v, q = v, v1, q1
         x = wp.damper_x - r * (q[:, 2] - y3_0)
-        Fc_hist[:, j + 1] = Fc
+        y1, vy1 = q[:, 0], v[:, 0]  # the contact force at the step's end (the midpoint value drove the step)
+        Fc_hist[:, j + 1] = np.where(y1 > 0.0, np.maximum(0.0, k_end[j] * y1 + c_cat * vy1), 0.0)
         if record:
             y1_hist[:, j + 1], xd_hist[:, j + 1], Fd_hist[:, j + 1] = q[:, 0], x, Fd
     converged &= stepper.converged & np.isfinite(q).all(axis=1)

@@ -98,15 +98,14 @@ class PantographParameters:
                 raise InputError(f"pantograph parameter {name!r} must be in [0, 1], got {v[name]!r}")
         if not 0 <= v["catenary_span_variation"] + v["catenary_dropper_variation"] < 1:
             raise InputError(
-                "catenary_span_variation + catenary_dropper_variation must be in [0, 1) (stiffness "
-                f"stays > 0), got {v['catenary_span_variation']!r} + {v['catenary_dropper_variation']!r}")
+                "pantograph parameters 'catenary_span_variation' + 'catenary_dropper_variation' must be in [0, 1) "
+                f"(stiffness stays > 0), got {v['catenary_span_variation']!r} + {v['catenary_dropper_variation']!r}")
         if not v["working_height"] < v["max_extension_height"]:
-            raise InputError(f"working_height must be below max_extension_height = {v['max_extension_height']!r} m, "
-                             f"got {v['working_height']!r} m")
-        if not 0 < v["housed_lower_arm_angle"] < math.pi / 2 or not 0 < v["housed_upper_arm_angle"] < math.pi / 2:
-            raise InputError("housed arm angles must be in (0, 90) deg, got "
-                             f"{math.degrees(v['housed_lower_arm_angle'])!r} and "
-                             f"{math.degrees(v['housed_upper_arm_angle'])!r} deg")
+            raise InputError("pantograph parameter 'working_height' must be below 'max_extension_height' = "
+                             f"{v['max_extension_height']!r} m, got {v['working_height']!r} m")
+        for name in ("housed_lower_arm_angle", "housed_upper_arm_angle"):
+            if not 0 < v[name] < math.pi / 2:
+                raise InputError(f"pantograph parameter {name!r} must be in (0, 90) deg, got {math.degrees(v[name])!r} deg")
         return self
 
     def table(self) -> pd.DataFrame:

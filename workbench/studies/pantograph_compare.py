@@ -303,7 +303,8 @@ def _claims(raise_tab, lower_tab, op_tab, th) -> pd.DataFrame:
     contact_ratio = r.loc["nonlinear", "time_to_contact_s"] / r.loc["linear", "time_to_contact_s"]
     settle_ratio = r.loc["nonlinear", "settle_time_s"] / r.loc["linear", "settle_time_s"]
     softer = impact_ratio <= th["softer_impact_ratio"]
-    not_longer = max(contact_ratio, settle_ratio) <= th["raising_time_ratio"]
+    # NaN (a design that did not settle within the run) fails the comparison
+    not_longer = bool(np.all(np.asarray([contact_ratio, settle_ratio]) <= th["raising_time_ratio"]))
     std_ratio = op.loc["nonlinear", "std_N"] / op.loc["linear", "std_N"]
     band_gain = op.loc["nonlinear", "in_band_percent"] - op.loc["linear", "in_band_percent"]
     peak_ratio = op.loc["nonlinear", "actual_max_N"] / op.loc["linear", "actual_max_N"]
