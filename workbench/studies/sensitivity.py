@@ -358,7 +358,10 @@ def build_plan(config: Config, path: str | Path) -> Plan:
 
     path = Path(path)
     # --- base design -------------------------------------------------------------------------
-    base = config.design.build(path, "design")
+    try:
+        base = config.design.build(path, "design")
+    except (OSError, KeyError, TypeError) as exc:  # e.g. base: '' (the study's folder) or a broken file
+        _fail(path, "design.base", config.design.base, f"cannot load this parameter file: {exc}")
     valid = [n for n in base.names() if n not in ("inlet_positions", "inlet_diameters", "outlet_diameters",
                                                   "shim_thicknesses")]
     for name in config.parameters:
@@ -520,8 +523,12 @@ def check(config: Config, path) -> None:
         build_plan(config, path)
     except StudyFileError:
         raise
-    except (InputError, ValueError, TypeError, KeyError, ArithmeticError) as exc:  # a last net: one clear line
+    except (InputError, ValueError, TypeError, KeyError, ArithmeticError, OSError) as exc:  # a last net
         raise StudyFileError(path, "", type(exc).__name__, f"cannot set up the study: {exc}") from None
+    except Exception as exc:  # e.g. a YAML error in a parameter file the design section points to
+        if type(exc).__module__.split(".")[0] in ("yaml", "pydantic", "pydantic_core"):
+            raise StudyFileError(path, "", type(exc).__name__, f"cannot set up the study: {exc}") from None
+        raise
 
 
 # =============================================================================================
