@@ -537,6 +537,7 @@ def simulate_passage(
     kd = catenary.dropper_stiffness_N_per_m
     if slack:
         G, H = solver.dropper_compliance()
+        GT = np.ascontiguousarray(G.T)  # row j: the response to a unit slack tension of dropper j
 
     # records
     sup_dofs = catenary.support_contact_dofs
@@ -629,7 +630,7 @@ def simulate_passage(
         if tau_cols is not None:
             needs, tau, act = tau_cols
             used = np.flatnonzero(act.any(axis=1))
-            us[:, needs] += G[:, used] @ tau[used]
+            us[:, needs] += GT[used].T @ tau[used]
             rec_slack[k + 1, needs] = act.sum(axis=0)
         # Newmark (average acceleration) update with delta = u_{n+1} - u_n:
         # a_{n+1} = a0 delta - a2 v_n - a_n,  v_{n+1} = v_n + dt/2 (a_n + a_{n+1}) = a1 delta - v_n
