@@ -108,3 +108,13 @@ def test_bad_valve_coefficient_spec(tmp_path):
     p = write(tmp_path, GOOD.replace("  flow_network: physical", "  Cw: table.csv\n  flow_network: physical"))
     with pytest.raises(StudyFileError, match=r"design\.Cw"):
         studies.load_study(p)
+
+
+def test_key_paths_keep_capitalised_parameter_names(tmp_path):
+    p = write(tmp_path, GOOD.replace("T: 45.0", "T: [1, 2]"))
+    with pytest.raises(StudyFileError) as err:
+        studies.load_study(p)
+    assert "design.overrides.T" in str(err.value)
+    p = write(tmp_path, GOOD.replace("base: J6H36-02-00", "base: ''"))
+    with pytest.raises(StudyFileError, match=r"design\.base"):
+        studies.load_study(p)

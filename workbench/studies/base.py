@@ -6,6 +6,7 @@ path and the value; unknown keys get the closest valid names suggested.
 
 from __future__ import annotations
 
+import re
 import types
 import typing
 from dataclasses import dataclass, field
@@ -99,6 +100,22 @@ def _valid_keys_at(model: type[BaseModel], loc: tuple) -> list[str]:
     return sorted(names)
 
 
+_TYPE_TAG = re.compile(r"^(float|int|str|bool|bytes|none|list\[.*\]|dict\[.*\]|tuple\[.*\]|"
+                       r"literal\[.*\]|function-.*|is-instance\[.*\]|constrained-.*|.*\[.*\])$")
+
+
+def _model_names(cls=BaseModel) -> set[str]:
+    names = set()
+    for sub in cls.__subclasses__():
+        names.add(sub.__name__)
+        names |= _model_names(sub)
+    return names
+
+
+def _is_union_tag(part) -> bool:
+    return isinstance(part, str) and (bool(_TYPE_TAG.match(part)) or part in _model_names())
+
+
 def _key_path(loc: tuple) -> str:
     out = ""
     for part in loc:
@@ -115,9 +132,8 @@ def validate(model: type[BaseModel], data: dict, path: Path):
         return model.model_validate(data)
     except pydantic.ValidationError as exc:
         err = exc.errors(include_url=False)[0]
-        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith("function-")))
-        # pydantic puts the union member's tag in loc; drop type names that are not keys
-        loc = tuple(p for p in loc if not (isinstance(p, str) and p[:1].isupper()))
+        # pydantic puts union members' tags (type or model names) in loc; they are not keys
+        loc = tuple(p for p in err["loc"] if not _is_union_tag(p))
         value = err.get("input")
         if err["type"] == "extra_forbidden":
             key = loc[-1] if loc else "?"

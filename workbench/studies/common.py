@@ -33,7 +33,7 @@ class DesignSpec(StudyModel):
         else:
             path = Path(self.base)
             path = path if path.is_absolute() else study_path.parent / path
-            if not path.exists():
+            if not path.is_file():
                 raise StudyFileError(study_path, f"{key}.base", self.base,
                                      f"neither a built-in design ({', '.join(BUILTIN_DESIGNS)}) nor an existing file")
             base = load_design(path)
@@ -61,7 +61,7 @@ class DesignSpec(StudyModel):
                 continue
             if isinstance(spec, str) and spec != "plate":
                 path = Path(spec) if Path(spec).is_absolute() else study_path.parent / spec
-                if name == "Cw" or not path.exists():
+                if name == "Cw" or not path.is_file():
                     raise StudyFileError(study_path, f"{key}.{name}", spec,
                                          'must be a number, "plate"' + (" or an existing table file" if name == "Ce" else ""))
                 spec = str(path)
