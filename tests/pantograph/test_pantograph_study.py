@@ -26,7 +26,7 @@ def _write(tmp_path, changes: dict) -> Path:
 
 
 def test_shipped_study_file_validates():
-    module, config = load_study(STUDY)
+    _, config = load_study(STUDY)
     assert config.operation.catenary.model == "stiffness"
     assert config.dampers.linear_C_N_s_per_m == 172e3
 

@@ -289,7 +289,7 @@ def _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options) -> Operati
     wp = working_point(p)
     r = wp.lever
     F_a = float(aerodynamic_uplift(speed_kmh, p))
-    M, C, K = three_mass_matrices(p)
+    masses = np.diag(three_mass_matrices(p)[0])
     n = len(designs)
     stepper = DamperStepper(designs, dynamic=False)
     x_w = np.full(n, wp.damper_x)
@@ -300,7 +300,7 @@ def _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options) -> Operati
         return -r * stepper.force(x_w, -r * np.asarray(v_up, dtype=float), 0.0, commit=False)
 
     panto = LumpedPantograph(
-        masses_kg=np.tile(np.diag(M), (n, 1)),
+        masses_kg=np.tile(masses, (n, 1)),
         stiffnesses_N_per_m=np.tile([p.head_stiffness, p.op_upper_frame_stiffness, p.op_lower_frame_stiffness], (n, 1)),
         dampings_N_s_per_m=np.tile([p.op_head_damping, p.op_upper_frame_damping, 0.0], (n, 1)),
         uplift_forces_N=np.tile([F_a, 0.0, p.static_contact_force], (n, 1)),

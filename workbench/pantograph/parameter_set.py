@@ -27,7 +27,7 @@ DEFAULT_FILE = PARAMETER_DIR / "dsa_representative.yaml"
 _POSITIVE = ("lower_arm_length", "upper_arm_length", "max_extension_height", "working_height",
              "lower_arm_mass", "upper_arm_mass", "head_mass", "damper_crank_radius", "damper_stroke",
              "static_contact_force", "fill_time_constant", "vent_time_constant", "buffer_stiffness",
-             "head_stiffness", "catenary_stiffness", "span_length", "dropper_spacing", "op_head_mass",
+             "head_stiffness", "catenary_stiffness", "buffer_damping_ramp", "span_length", "dropper_spacing", "op_head_mass",
              "op_upper_frame_mass", "op_upper_frame_stiffness", "op_lower_frame_mass",
              "clearance_distance", "clear_time_requirement", "settle_band", "impact_window", "gravity")
 _NONNEGATIVE = ("elbow_mass", "buffer_damping", "contact_wire_impedance", "op_head_damping",

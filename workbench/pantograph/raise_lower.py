@@ -14,8 +14,10 @@ the generalised momentum ``p = M(theta) theta'`` and the Hamiltonian
 - damper: its force ``F`` (positive in tension) acts against the extension ``x(theta)``:
   ``Q = -F dx/dtheta``; :class:`workbench.damper.coupled.DamperStepper` gives ``F`` for each
   design's own ``(x, v)`` (implicit step of the chamber pressure);
-- housed-position buffer: one-sided, ``F_b = max(0, k_b d + c_b d')`` upwards at the head for a
-  penetration ``d = -z > 0`` below the housed position;
+- housed-position buffer: one-sided, ``F_b = max(0, k_b d + c_b min(d/d_r, 1) d')`` upwards at
+  the head for a penetration ``d = -z > 0`` below the housed position; the damping builds up over
+  the first ``d_r`` (1 mm) so that the force starts from zero at contact (a Kelvin-Voigt contact
+  jumps to ``c_b d'``, which a fixed-step iteration cannot settle);
 - contact: the head (its suspension ``k_s`` is the contact compliance of the one-DOF frame)
   against the contact wire, a spring ``k_c`` in parallel with the wire's point impedance
   ``c_c = 2 sqrt(T rho)`` (massless: a tensioned string resists a sudden push as a dashpot);
@@ -42,6 +44,7 @@ import contextlib
 import numba
 import numpy as np
 import pandas as pd
+from scipy.optimize import brentq
 
 from workbench.damper.coupled import DamperStepper
 from workbench.damper.design import DamperDesigns
@@ -56,10 +59,13 @@ DEFAULT_DT = 1.0e-3
 SETTLE_HOLD = 1.0
 TOUCHDOWN_HOLD = 0.5  # [s] after the last touchdown a metrics-only lowering run stops
 # fixed-point passes per step: the damper's pressure is committed on the pass after the one that
-# moved theta by less than _COMMIT_REL of the step's own change (each pass contracts the error by
-# dt c/M ~ 0.01-0.1 here, so the committed pass is ~1e-5 of the step off); a step whose last pass
-# still moved theta by more than that is flagged unconverged
-_TOL_ABS, _COMMIT_REL = 1e-12, 1e-4
+# moved theta by less than _TOL_ABS + _COMMIT_REL of the step's own change (each pass contracts the
+# error by dt c/M ~ 0.01-0.1 here, so the committed pass is ~1e-5 of the step off); a step whose
+# last pass still moved theta by more than that, and by more than _FLAG_ABS, is flagged unconverged.
+# _TOL_ABS (1e-9 rad, a few nanometres at the head) covers a frame at rest; _FLAG_ABS (1e-7 rad,
+# ~0.3 micrometre at the head) the turnarounds where the damper's force law switches chamber at
+# v = 0 with pressure left in it and the passes chatter at that amplitude.
+_TOL_ABS, _COMMIT_REL, _FLAG_ABS = 1e-9, 1e-4, 1e-7
 
 
 @dataclasses.dataclass
@@ -78,7 +84,6 @@ class RaiseLowerResult:
     metrics: pd.DataFrame
     energy: dict
     converged: np.ndarray
-    damper_x_range: np.ndarray
     t: np.ndarray | None = None
     history: dict | None = None
     dt: float = DEFAULT_DT
@@ -92,19 +97,19 @@ def _stroke(designs, params: PantographParameters) -> np.ndarray:
     return np.full(len(designs), params.damper_stroke)
 
 
-def bellows_level(t, mode: str, params: PantographParameters, command_time: float = 0.0):
-    """Relative bellows pressure ``pi`` [-] at times ``t`` [s] (first order; 1 = set pressure)."""
-    tau = np.asarray(t, dtype=float) - command_time
-    after = np.maximum(tau, 0.0)
-    if mode == "raising":
-        return np.where(tau > 0, -np.expm1(-after / params.fill_time_constant), 0.0)
-    return np.where(tau > 0, np.exp(-after / params.vent_time_constant), 1.0)
-
-
 def _bellows_scalar(tau: float, raising: bool, time_constant: float) -> float:
+    """``pi`` at ``tau`` [s] after the command: ``1 - exp(-tau/tau_fill)`` or ``exp(-tau/tau_vent)``."""
     if tau <= 0.0:
         return 0.0 if raising else 1.0
     return -math.expm1(-tau / time_constant) if raising else math.exp(-tau / time_constant)
+
+
+def bellows_level(t, mode: str, params: PantographParameters, command_time: float = 0.0) -> np.ndarray:
+    """Relative bellows pressure ``pi`` [-] at times ``t`` [s] (first order; 1 = set pressure)."""
+    raising = mode == "raising"
+    tau = params.fill_time_constant if raising else params.vent_time_constant
+    t = np.asarray(t, dtype=float)
+    return np.array([_bellows_scalar(ti - command_time, raising, tau) for ti in t.ravel()]).reshape(t.shape)
 
 
 def initial_theta(frame: Frame, mode: str) -> tuple[float, float]:
@@ -112,8 +117,6 @@ def initial_theta(frame: Frame, mode: str) -> tuple[float, float]:
     the wire with the static force at the working height (lowering)."""
     p = frame.params
     if mode == "raising":
-        from scipy.optimize import brentq
-
         def residual(th):  # gravity torque = buffer force x dz/dtheta
             s = frame.state(th)
             return float(s.dV - p.buffer_stiffness * max(-float(s.z), 0.0) * s.dz)
@@ -244,7 +247,7 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
 
     M0, V0, z0 = s0.M, s0.V, s0.z
     fc = frame.constants
-    pc = np.array([F_s, k_s, k_c, c_c, k_b, c_b, z_wire])
+    pc = np.array([F_s, k_s, k_c, c_c, k_b, c_b, z_wire, p.buffer_damping_ramp])
     Fd = np.zeros(n)
     az_prev = np.zeros(n)
     p_prev = pmom.copy()
@@ -270,7 +273,7 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
             if commit:
                 break
         passes += it + 1
-        converged &= change <= _TOL_ABS + _COMMIT_REL * np.abs(th1 - th)
+        converged &= change <= np.maximum(_FLAG_ABS, _TOL_ABS + _COMMIT_REL * np.abs(th1 - th))
         s1 = FrameState(th1, *kinematics(th1, fc))  # NaN beyond the frame's reach: flagged at the end
         dz_step = s1.z - z0
         W_damper += -Fd * (s1.x - x)
@@ -366,8 +369,7 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
     metrics["damper_x_max_m"] = x_max
     metrics["stroke_ok"] = stroke_ok
     metrics["converged"] = converged
-    out = RaiseLowerResult(mode=mode, metrics=metrics, energy=energy, converged=converged,
-                           damper_x_range=np.stack([x_min, x_max], axis=1), dt=dt,
+    out = RaiseLowerResult(mode=mode, metrics=metrics, energy=energy, converged=converged, dt=dt,
                            elapsed_s=time.perf_counter() - start, passes_per_step=passes / max(steps, 1))
     if record:
         hist["bellows"] = bellows_level(rec_t, mode, p, command_time)
@@ -386,7 +388,7 @@ def _wire_step(w, zm, z_wire, K, k_c, c_c, dt):
 def _pass_update(th0, p0, th1, p1, w0, x0, z0, M0, V0, geo1, Fd, pi_m, pc, fc, dt):
     """One fixed-point pass of the step for every design: new (p1, theta1), |change of theta1|,
     and the wire uplift, contact force and buffer force used (see the module docstring)."""
-    F_s, k_s, k_c, c_c, k_b, c_b, z_wire = pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], pc[6]
+    F_s, k_s, k_c, c_c, k_b, c_b, z_wire, d_ramp = pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], pc[6], pc[7]
     n = th0.shape[0]
     p_new, th_new, change = np.empty(n), np.empty(n), np.empty(n)
     w1, Fc, Fb = np.empty(n), np.empty(n), np.empty(n)
@@ -410,8 +412,8 @@ def _pass_update(th0, p0, th1, p1, w0, x0, z0, M0, V0, geo1, Fd, pi_m, pc, fc, d
             dm = 0.0
         f_con = k_s * dm
         f_buf = 0.0
-        if zm < 0.0:
-            f_buf = max(0.0, -k_b * zm - c_b * vzm)
+        if zm < 0.0:  # damping ramps up over the first d_ramp of penetration: no force jump at contact
+            f_buf = max(0.0, -k_b * zm - c_b * min(-zm / d_ramp, 1.0) * vzm)
         Q = pi_m * (dV + F_s * dz) - Fd[i] * dx + (f_buf - f_con) * dz
         pn = p0[i] + dt * (Q - dH)
         tn = th0[i] + dt * 0.5 * (p0[i] + pn) * 0.5 * (1.0 / M0[i] + 1.0 / M1)

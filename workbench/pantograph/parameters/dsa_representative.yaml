@@ -39,6 +39,7 @@ parameters:
   # --- housed-position buffer (rubber stops; stiffness and damping referred to the head height) ---
   buffer_stiffness:       {value: 5.0e4, unit: N/m, provenance: "assumed: rubber stops that sag ~5 mm at the head under the frame's weight", description: one-sided stiffness at the head}
   buffer_damping:         {value: 9.7e2, unit: N s/m, provenance: "derived: damping ratio 0.5 with the ~19 kg housed generalised inertia", description: one-sided damping at the head}
+  buffer_damping_ramp:    {value: 1.0e-3, unit: m, provenance: "assumed: regularisation; the damping builds up over the first mm of the ~5 mm static sag so the buffer force starts from zero", description: penetration over which the buffer damping builds up}
   # --- contact with the catenary ----------------------------------------------------------------
   head_stiffness:         {value: 9430.0, unit: N/m, provenance: "published: DSA380 head suspension, three-mass model (shared/reference/en50318-2002.md)", description: head to upper frame; the contact compliance of the one-DOF frame}
   catenary_stiffness:     {value: 3000.0, unit: N/m, provenance: "derived: EN 50318 catenary; string estimate 4(Tc+Tm)/L = 2.4 kN/m mid-span, FE statics of the same catenary ~2.1 kN/m mid-span and ~4.0 kN/m at the supports -> mean k0", description: mean contact-point stiffness k0}
