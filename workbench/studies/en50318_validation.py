@@ -64,6 +64,7 @@ class Config(StudyConfig):
     contact_stiffness_N_per_m: float = Field(default=50e3, gt=0)
     central_spans: int | None = Field(default=None, ge=1, description="default: the set's analysis.central_spans")
     sensitivity: list[str] = Field(default_factory=lambda: list(SENSITIVITY_CASES))
+    workers: int = Field(default=2, ge=1, le=64, description="processes running independent passages")
     convergence_check: bool = Field(
         default=False, description="rerun the reference case at its highest speed with half the element size and half the time step"
     )
@@ -86,20 +87,39 @@ def check(config: Config, path) -> None:
 # ---------------------------------------------------------------------------------------------
 
 
-def _run_speed(cat: Catenary, pset, speed: float, config: Config, central: int, extra_uplifts=()):
-    """The reference pantograph (plus constant-uplift variants, batched) at one speed."""
-    panto = reference_pantograph(pset, speed, name="adopted")
-    variants = [panto]
+def _passage(pset_name: str, overrides: dict, element_size_m: float, speed: float, time_step_s: float,
+             contact_stiffness: float, central: int, extra_uplifts=()):
+    """One passage (a task): the reference pantograph, plus constant-uplift variants batched with it."""
+    t0 = time.perf_counter()
+    pset = load_parameter_set(pset_name)
+    cat = Catenary.from_parameters(pset, element_size_m=element_size_m, **overrides)
+    variants = [reference_pantograph(pset, speed, name="adopted")]
     for F0 in extra_uplifts:
         variants.append(reference_pantograph(pset, speed, uplift_force_N=F0, name=f"uplift {F0:g} N"))
     batch = LumpedPantograph.stack(variants)
-    res = simulate_passage(cat, batch, speed, time_step_s=config.time_step_s,
-                           contact_stiffness_N_per_m=config.contact_stiffness_N_per_m, central_spans=central,
-                           filter_cutoff_Hz=float(pset.analysis["filter_cutoff_Hz"]),
+    res = simulate_passage(cat, batch, speed, time_step_s=time_step_s, contact_stiffness_N_per_m=contact_stiffness,
+                           central_spans=central, filter_cutoff_Hz=float(pset.analysis["filter_cutoff_Hz"]),
                            filter_order=int(pset.analysis["filter_order"]))
     stats = contact_statistics(res)
     stats.insert(2, "uplift_force_N", batch.total_uplift_N)
-    return res, stats
+    info = {"catenary": pset_name, "speed_kmh": speed, "variants": res.n_variants, "steps": res.time_s.size,
+            "simulated_s": res.simulated_time_s, "wall_s": time.perf_counter() - t0, "free_dofs": cat.n_dof,
+            "element_size_m": element_size_m, "time_step_s": time_step_s}
+    return res, stats, info
+
+
+def _execute(tasks: dict, workers: int) -> dict:
+    """Run independent passages, on a small process pool when ``workers > 1``."""
+    if workers <= 1 or len(tasks) <= 1:
+        return {key: _passage(*args) for key, args in tasks.items()}
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    # longest first, for an even load: cost ~ DOFs x steps ~ 1 / (element size x time step x speed)
+    order = sorted(tasks, key=lambda k: tasks[k][2] * tasks[k][4] * tasks[k][3])
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as pool:
+        futures = {key: pool.submit(_passage, *tasks[key]) for key in order}
+        return {key: futures[key].result() for key in tasks}
 
 
 def _force_figure(plt, results: dict, title: str, ranges=None):
@@ -208,52 +228,86 @@ def _explain(q: str, row: pd.Series, stats: pd.Series, diag: pd.Series | None, F
     return "; ".join(notes)
 
 
+def _plan(config: Config) -> dict:
+    """Every passage of the study, keyed ``(catenary, case, speed)``."""
+    tasks = {}
+    for run_cfg in config.catenaries:
+        pset = load_parameter_set(run_cfg.parameter_set)
+        base = {"n_spans": run_cfg.n_spans} if run_cfg.n_spans else {}
+        central = config.central_spans or int(pset.analysis["central_spans"])
+        speeds = [float(v) for v in (run_cfg.speeds_kmh or pset.speeds_kmh)]
+        reference = pset.acceptance is not None
+        diag = (115.0,) if (reference and "uplift_mid_range" in config.sensitivity) else ()
+        common = (config.time_step_s, config.contact_stiffness_N_per_m, central)
+        for speed in speeds:
+            tasks[(pset.name, "adopted", speed)] = (pset.name, base, config.element_size_m, speed, *common, diag)
+        if not reference:
+            continue
+        if config.convergence_check:
+            speed = max(speeds)
+            h, dt = config.element_size_m, config.time_step_s
+            tasks[(pset.name, "half element size", speed)] = (pset.name, base, h / 2, speed, dt, *common[1:], ())
+            tasks[(pset.name, "half time step", speed)] = (pset.name, base, h, speed, dt / 2, *common[1:], ())
+        for case in config.sensitivity:
+            if case == "uplift_mid_range":
+                continue  # batched with the adopted runs
+            over = dict(base)
+            if case == "no_presag":
+                over["presag_at_droppers_m"] = (0.0,) * len(pset.catenary.dropper_positions_m)
+            elif case == "linear_droppers":
+                over["dropper_slack"] = False
+            elif case == "steady_arms_hold":
+                over["steady_arms_hold_design_height"] = True
+            elif case == "benchmark_masses":
+                bm = load_parameter_set("benchmark2015").catenary
+                over.update(dropper_mass_per_length_kg_per_m=bm.dropper_mass_per_length_kg_per_m,
+                            dropper_clamp_mass_contact_kg=bm.dropper_clamp_mass_contact_kg,
+                            dropper_clamp_mass_messenger_kg=bm.dropper_clamp_mass_messenger_kg)
+            for speed in speeds:
+                tasks[(pset.name, case, speed)] = (pset.name, over, config.element_size_m, speed, *common, ())
+    return tasks
+
+
+_QUANTITIES = ("mean_N", "std_N", "actual_max_N", "actual_min_N", "max_support_uplift_mm")
+
+
 def run(config: Config, context: StudyContext) -> None:
     t_start = time.perf_counter()
     plt = pyplot()
     out = ReportWriter(context.out_dir)
-    md = [f"# EN 50318 validation of the finite-element catenary\n",
-          f"{config.description}\n" if config.description else ""]
-    run_rows = []
-    sections = []
-    validation_tables = []
-    all_stats = []
+    tasks = _plan(config)
+    done = _execute(tasks, config.workers)
+    md = ["# EN 50318 validation of the finite-element catenary\n", f"{config.description}\n" if config.description else ""]
+    sections, validation_tables, all_stats = [], [], []
+    runs = pd.DataFrame([dict(info, case=key[1]) for key, (_, _, info) in done.items()])
+    runs = runs[["catenary", "case"] + [c for c in runs.columns if c not in ("catenary", "case")]]
 
     for run_cfg in config.catenaries:
         pset = load_parameter_set(run_cfg.parameter_set)
+        name = pset.name
         overrides = {"n_spans": run_cfg.n_spans} if run_cfg.n_spans else {}
         cat = Catenary.from_parameters(pset, element_size_m=config.element_size_m, **overrides)
         central = config.central_spans or int(pset.analysis["central_spans"])
         speeds = [float(v) for v in (run_cfg.speeds_kmh or pset.speeds_kmh)]
         ranges = pset.acceptance
         is_reference = ranges is not None
-        name = pset.name
 
         out.figure(f"{name}_static_state", _geometry_figure(plt, cat, pset.title))
         summary = pd.DataFrame([{"quantity": k, "value": v} for k, v in cat.summary().items()])
         out.table(f"{name}_model_summary", summary)
         out.table(f"{name}_parameters", pset.provenance.assign(value=pset.provenance["value"].astype(str)))
 
-        results, stats_rows = {}, []
-        diag_uplift = [115.0] if (is_reference and "uplift_mid_range" in config.sensitivity) else []
-        for speed in speeds:
-            t0 = time.perf_counter()
-            res, st = _run_speed(cat, pset, speed, config, central, diag_uplift)
-            run_rows.append({"catenary": name, "speed_kmh": speed, "variants": res.n_variants, "steps": res.time_s.size,
-                             "simulated_s": res.simulated_time_s, "wall_s": time.perf_counter() - t0,
-                             "free_dofs": cat.n_dof, "element_size_m": res.element_size_m, "time_step_s": res.time_step_s})
-            results[speed] = res
-            stats_rows.append(st)
-        stats = pd.concat(stats_rows, ignore_index=True)
+        results = {speed: done[(name, "adopted", speed)][0] for speed in speeds}
+        stats = pd.concat([done[(name, "adopted", speed)][1] for speed in speeds], ignore_index=True)
         stats.insert(0, "catenary", name)
         all_stats.append(stats)
         out.figure(f"{name}_contact_force", _force_figure(plt, results, pset.title, ranges))
         out.figure(f"{name}_support_uplift", _uplift_figure(plt, results, pset.title, ranges))
 
+        window = results[speeds[0]].analysis_window_m
         sec = [f"## {pset.title}\n",
                f"{cat.parameters.n_spans} spans of {cat.parameters.span_length_m:g} m, assessed over the {central} central "
-               f"spans ({results[speeds[0]].analysis_window_m[0]:g}–{results[speeds[0]].analysis_window_m[1]:g} m); "
-               f"{cat.n_dof} free DOFs.\n",
+               f"spans ({window[0]:g}–{window[1]:g} m); {cat.n_dof} free DOFs.\n",
                f"![static state]({name}_static_state.png)\n"]
         if is_reference:
             rows = []
@@ -265,9 +319,8 @@ def run(config: Config, context: StudyContext) -> None:
                 diag = diag.iloc[0] if len(diag) else None
                 cmp_ = compare_with_ranges(s_ad, ranges, speed)
                 cmp_.insert(0, "speed_kmh", speed)
-                cmp_["explanation"] = [
-                    _explain(q, r, s_ad, diag, float(s_ad["uplift_force_N"])) for q, r in zip(cmp_["quantity"], cmp_.to_dict("records"))
-                ]
+                cmp_["explanation"] = [_explain(q, r, s_ad, diag, float(s_ad["uplift_force_N"]))
+                                       for q, r in zip(cmp_["quantity"], cmp_.to_dict("records"))]
                 if diag is not None:
                     cmp_.insert(cmp_.columns.get_loc("pass") + 1, "value_uplift_115N", [float(diag[q]) for q in cmp_["quantity"]])
                 rows.append(cmp_)
@@ -275,12 +328,12 @@ def run(config: Config, context: StudyContext) -> None:
                 table = pd.concat(rows, ignore_index=True)
                 validation_tables.append(table)
                 md_table = out.table(f"{name}_validation", table)
-                n_pass = int(table["pass"].sum())
-                sec += [f"### Statistics against the EN 50318 acceptance ranges\n",
-                        f"**{n_pass} of {len(table)} values inside their range.** The adopted model uses the EN 50367 "
-                        "mean-force curve as its uplift (the reference uplift is not confirmed); `value_uplift_115N` is "
-                        "a diagnostic run, batched with it, with a constant 115 N uplift (the middle of the mean-force "
-                        "range): it shows which failures follow from the uplift alone. It is not adopted.\n",
+                sec += ["### Statistics against the EN 50318 acceptance ranges\n",
+                        f"**{int(table['pass'].sum())} of {len(table)} values inside their range.** The adopted model uses "
+                        "the EN 50367 mean-force curve as its uplift (the reference uplift is not confirmed); "
+                        "`value_uplift_115N` is a diagnostic run, batched with it, with a constant 115 N uplift (the "
+                        "middle of the mean-force range): it shows which failures follow from the uplift alone. It is "
+                        "not adopted.\n",
                         md_table]
         else:
             sec += ["### Figures (no acceptance bands in hand for this case)\n",
@@ -291,14 +344,11 @@ def run(config: Config, context: StudyContext) -> None:
             speed = max(speeds)
             base = stats[(stats.speed_kmh == speed) & (stats.variant == "adopted")].iloc[0]
             conv = [{"run": "stated", "element_size_m": config.element_size_m, "time_step_s": config.time_step_s,
-                     **{q: base[q] for q in ("mean_N", "std_N", "actual_max_N", "actual_min_N", "max_support_uplift_mm")}}]
-            for label, h, dt in (("half element size", config.element_size_m / 2, config.time_step_s),
-                                 ("half time step", config.element_size_m, config.time_step_s / 2)):
-                cat_c = Catenary.from_parameters(pset, element_size_m=h, **overrides)
-                cfg_c = config.model_copy(update={"time_step_s": dt})
-                _, st = _run_speed(cat_c, pset, speed, cfg_c, central)
-                conv.append({"run": label, "element_size_m": h, "time_step_s": dt,
-                             **{q: st.iloc[0][q] for q in ("mean_N", "std_N", "actual_max_N", "actual_min_N", "max_support_uplift_mm")}})
+                     **{q: base[q] for q in _QUANTITIES}}]
+            for label in ("half element size", "half time step"):
+                _, st, info = done[(name, label, speed)]
+                conv.append({"run": label, "element_size_m": info["element_size_m"], "time_step_s": info["time_step_s"],
+                             **{q: st.iloc[0][q] for q in _QUANTITIES}})
             conv = pd.DataFrame(conv)
             conv["std_change_percent"] = 100 * (conv["std_N"] / conv.loc[0, "std_N"] - 1)
             sec += [f"### Convergence at {speed:g} km/h\n",
@@ -306,40 +356,23 @@ def run(config: Config, context: StudyContext) -> None:
                     "below 2 %.\n",
                     out.table(f"{name}_convergence", conv)]
 
-        # one-at-a-time runs of the [?] assumptions (reference case only)
         if is_reference:
-            cases = [c for c in config.sensitivity if c != "uplift_mid_range"]
-            sens_rows = [stats.assign(case=np.where(stats.variant == "adopted", "adopted model", SENSITIVITY_CASES["uplift_mid_range"]))]
-            for case in cases:
-                over = dict(overrides)
-                if case == "no_presag":
-                    over["presag_at_droppers_m"] = (0.0,) * len(cat.parameters.dropper_positions_m)
-                elif case == "linear_droppers":
-                    over["dropper_slack"] = False
-                elif case == "steady_arms_hold":
-                    over["steady_arms_hold_design_height"] = True
-                elif case == "benchmark_masses":
-                    bm = load_parameter_set("benchmark2015").catenary
-                    over.update(dropper_mass_per_length_kg_per_m=bm.dropper_mass_per_length_kg_per_m,
-                                dropper_clamp_mass_contact_kg=bm.dropper_clamp_mass_contact_kg,
-                                dropper_clamp_mass_messenger_kg=bm.dropper_clamp_mass_messenger_kg)
-                cat_s = Catenary.from_parameters(pset, element_size_m=config.element_size_m, **over)
-                for speed in speeds:
-                    _, st = _run_speed(cat_s, pset, speed, config, central)
-                    sens_rows.append(st.assign(case=SENSITIVITY_CASES[case], catenary=name))
+            sens_rows = [stats.assign(case=np.where(stats.variant == "adopted", "adopted model",
+                                                    SENSITIVITY_CASES["uplift_mid_range"]))]
+            for case in config.sensitivity:
+                if case != "uplift_mid_range":
+                    sens_rows += [done[(name, case, speed)][1].assign(case=SENSITIVITY_CASES[case]) for speed in speeds]
             sens = pd.concat(sens_rows, ignore_index=True)
-            cols = ["case", "speed_kmh", "uplift_force_N"] + list(STATISTICS)
-            sens = sens[cols].sort_values(["speed_kmh"], kind="stable").reset_index(drop=True)
+            sens = sens[["case", "speed_kmh", "uplift_force_N"] + list(STATISTICS)]
+            sens = sens.sort_values(["speed_kmh"], kind="stable").reset_index(drop=True)
             sec += ["### What the assumptions do (diagnostic runs, one [?] assumption changed at a time)\n",
                     "None of these is adopted: each changes one assumption marked [?] in the parameter file, to show "
                     "how far the figures move with it.\n",
                     out.table(f"{name}_sensitivity", sens)]
         sections.append("\n".join(sec))
 
-    runs = pd.DataFrame(run_rows)
     out.table("runs", runs)
-    stats_all = pd.concat(all_stats, ignore_index=True)
-    out.table("statistics", stats_all)
+    out.table("statistics", pd.concat(all_stats, ignore_index=True))
 
     md.append("## Summary\n")
     for t in validation_tables:
@@ -347,30 +380,12 @@ def run(config: Config, context: StudyContext) -> None:
             fails = ", ".join(g.loc[~g["pass"], "quantity"]) or "none"
             md.append(f"- EN 50318 at {speed:g} km/h: {int(g['pass'].sum())}/{len(g)} inside their range; outside: {fails}.")
     md.append("- 2015 benchmark: figures reported without bands (the benchmark's result bands are not in hand).\n")
-    md.append(
-        "## Model and numerics\n\n"
-        "Contact and messenger wires: tensioned Euler–Bernoulli beams (2-node Hermite elements, bending + geometric "
-        "stiffness, consistent mass), on one mesh; droppers: axial springs that go slack in compression; messenger "
-        "supports and steady arms: vertical springs; wires pinned at the first and last supports. Static state "
-        "designed: the contact wire held at its designed height and pre-sag at every dropper gives the dropper "
-        "tensions, the messenger held at every support under them gives its shape, and the dropper lengths follow. "
-        "Dynamic displacements from that state; Rayleigh damping on the catenary. Pantograph: lumped-mass chain, "
-        "uplift as a constant force on the frame. Contact: one-sided penalty, "
-        f"k_c = {config.contact_stiffness_N_per_m / 1e3:g} kN/m. Time integration: Newmark average acceleration, "
-        f"dt = {config.time_step_s * 1e3:g} ms, effective matrix factorised once per catenary (banded Cholesky); "
-        f"element size {config.element_size_m:g} m. Halving either the element size or the time step changes "
-        "the contact-force standard deviation at 300 km/h by well under 2 % (tests/catenary/test_catenary_convergence.py; "
-        "the convergence table below when `convergence_check` is on). "
-        "Post-processing: Butterworth low-pass, 20 Hz, order 4 applied forward and backward (zero phase, "
-        "scipy.signal.sosfiltfilt); statistics over the central spans; loss of contact from the unfiltered force; "
-        "uplift = largest dynamic uplift of the contact wire at the supports of the assessed spans.\n"
-    )
+    md.append(_MODEL_TEXT.format(kc=config.contact_stiffness_N_per_m / 1e3, dt=config.time_step_s * 1e3, h=config.element_size_m))
     md.append("## Assumptions ([?] in the parameter files)\n")
     for run_cfg in config.catenaries:
         ps = load_parameter_set(run_cfg.parameter_set)
-        assumed = ps.provenance[ps.provenance["mark"] == "[?]"]
         md.append(f"**{ps.title}**\n")
-        for r in assumed.itertuples():
+        for r in ps.provenance[ps.provenance["mark"] == "[?]"].itertuples():
             md.append(f"- `{r.key}` = {r.value} {r.unit}: {r.note}")
         md.append("")
     md.append("In the EN 50318 model the encumbrance has no effect on the dynamics: the droppers are massless and "
@@ -378,14 +393,37 @@ def run(config: Config, context: StudyContext) -> None:
     md += sections
     md.append("## Runs\n")
     md.append(_markdown(runs))
-    md.append(f"\nWhole study: {time.perf_counter() - t_start:.1f} s wall.\n")
-    md.append("## Sources\n")
-    md.append("- EN 50318:2002 reference case and ranges: secondary sources, see workbench/catenary/parameters/en50318.yaml "
-              "and /work/shared/reference/en50318-2002.md (marks [2], [1], [?]).\n"
-              "- Bruni S. et al., The results of the pantograph–catenary interaction benchmark, Vehicle System Dynamics "
-              "53(3), 2015 (parameters as held in a public UI's defaults).\n"
-              "- EN 50367: mean contact-force curve for AC lines, 0.00097 v² + 70 N.\n")
+    md.append(f"\nWhole study: {time.perf_counter() - t_start:.1f} s wall ({config.workers} worker processes).\n")
+    md.append(_SOURCES)
     out.report("\n".join(m for m in md if m is not None), title="EN 50318 validation")
+
+
+_MODEL_TEXT = (
+    "## Model and numerics\n\n"
+    "Contact and messenger wires: tensioned Euler–Bernoulli beams (2-node Hermite elements, bending + geometric "
+    "stiffness, consistent mass), on one mesh; droppers: axial springs that go slack in compression; messenger "
+    "supports and steady arms: vertical springs; wires pinned at the first and last supports. Static state "
+    "designed: the contact wire held at its designed height and pre-sag at every dropper gives the dropper "
+    "tensions, the messenger held at every support under them gives its shape, and the dropper lengths follow. "
+    "Dynamic displacements from that state; Rayleigh damping on the catenary. Pantograph: lumped-mass chain, "
+    "uplift as a constant force on the frame. Contact: one-sided penalty, k_c = {kc:g} kN/m. Time integration: "
+    "Newmark average acceleration, dt = {dt:g} ms, effective matrix factorised once per catenary (banded "
+    "Cholesky); element size {h:g} m. Halving either the element size or the time step changes the contact-force "
+    "standard deviation at 300 km/h by well under 2 % (tests/catenary/test_catenary_convergence.py, and the "
+    "convergence table below when `convergence_check` is on). Post-processing: Butterworth low-pass, 20 Hz, "
+    "order 4 applied forward and backward (zero phase, scipy.signal.sosfiltfilt); statistics over the central "
+    "spans; loss of contact from the unfiltered force; uplift = largest dynamic uplift of the contact wire at "
+    "the supports of the assessed spans.\n"
+)
+
+_SOURCES = (
+    "## Sources\n\n"
+    "- EN 50318:2002 reference case and ranges: secondary sources, see workbench/catenary/parameters/en50318.yaml "
+    "and /work/shared/reference/en50318-2002.md (marks [2], [1], [?]).\n"
+    "- Bruni S. et al., The results of the pantograph–catenary interaction benchmark, Vehicle System Dynamics "
+    "53(3), 2015 (parameters as held in a public UI's defaults).\n"
+    "- EN 50367: mean contact-force curve for AC lines, 0.00097 v² + 70 N.\n"
+)
 
 
 __all__ = ["Config", "check", "run", "SENSITIVITY_CASES"]
