@@ -148,24 +148,38 @@ class DaskExecutor:
             self.client.close()
 
 
-def make_executor(spec: str | None):
-    """``None``/"local", "processes[:N]", or a Dask scheduler address ("dask://host:port", "tcp://...")."""
+def parse_executor(spec: str | None) -> tuple[str, object]:
+    """Check an executor spec without connecting: ("local", None), ("processes", N) or ("dask", address)."""
     if spec in (None, "", "local"):
-        return LocalExecutor()
+        return "local", None
+    if not isinstance(spec, str):
+        raise InputError(f"executor must be a string, got {spec!r}")
     if spec.startswith("processes"):
-        _, _, n = spec.partition(":")
+        head, _, n = spec.partition(":")
+        if head != "processes":
+            raise InputError(f"executor must be 'local', 'processes[:N]' or 'dask://host:port', got {spec!r}")
         try:
             workers = int(n) if n else (os.cpu_count() or 1)
         except ValueError:
             raise InputError(f"executor {spec!r}: the number of processes must be an integer, e.g. 'processes:2'") from None
         if workers < 1:
             raise InputError(f"executor {spec!r}: need at least one process")
-        return ProcessExecutor(workers)
-    if spec.startswith("dask://"):
-        return DaskExecutor("tcp://" + spec[len("dask://"):])
+        return "processes", workers
+    if spec.startswith("dask://") and len(spec) > len("dask://"):
+        return "dask", "tcp://" + spec[len("dask://"):]
     if spec.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
-        return DaskExecutor(spec)
+        return "dask", spec
     raise InputError(f"executor must be 'local', 'processes[:N]' or a Dask scheduler address 'dask://host:port', got {spec!r}")
+
+
+def make_executor(spec: str | None):
+    """``None``/"local", "processes[:N]", or a Dask scheduler address ("dask://host:port", "tcp://...")."""
+    kind, arg = parse_executor(spec)
+    if kind == "local":
+        return LocalExecutor()
+    if kind == "processes":
+        return ProcessExecutor(arg)
+    return DaskExecutor(arg)
 
 
 def run_chunks(fn: Callable, payloads: Sequence, keys: Sequence[str], *, executor=None,

@@ -58,15 +58,14 @@ def test_results_do_not_depend_on_the_chunk_size_and_progress_counts_every_desig
 
 
 def test_a_failed_solve_gives_nan_and_is_counted(batch, monkeypatch):
-    real = ev.map_chunks
+    real = ev.simulate
 
-    def failing(designs, excitation, reduce, solver, chunk_size, progress):
-        def broken(res):
-            res.converged[:] = np.arange(res.n) != 1  # design 1 "did not converge"
-            return reduce(res)
-        return real(designs, excitation, broken, solver, chunk_size=chunk_size, progress=progress)
+    def failing(designs, excitation, solver, chunk_size):
+        res = real(designs, excitation, solver, chunk_size=chunk_size)
+        res.converged[:] = np.arange(res.n) != 1  # design 1 "did not converge"
+        return res
 
-    monkeypatch.setattr(ev, "map_chunks", failing)
+    monkeypatch.setattr(ev, "simulate", failing)
     e = evaluate_outputs(batch, OUTS[:2], excitations=EXC)
     assert np.isnan(e.values.iloc[1]).all() and np.isfinite(e.values.drop(index=1)).all().all()
     miss = e.missing().set_index("output")

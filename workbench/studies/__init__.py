@@ -46,6 +46,14 @@ def load_study(path: str | Path):
         raise StudyFileError(path, "kind", None, f"required key 'kind' is missing; one of {sorted(KINDS)}")
     module = study_module(kind, path)
     config = validate(module.Config, data, path)
+    if getattr(config, "executor", None) is not None:
+        from workbench.errors import InputError
+        from workbench.execution import parse_executor
+
+        try:
+            parse_executor(config.executor)
+        except InputError as exc:
+            raise StudyFileError(path, "executor", config.executor, str(exc)) from None
     if hasattr(module, "check"):
         module.check(config, path)  # cross-field checks that need files or the model
     return module, config
@@ -62,11 +70,20 @@ def run_study(path: str | Path, out_dir: str | Path | None = None, options: dict
     """
     path = Path(path)
     module, config = load_study(path)
+    if options and options.get("executor"):
+        from workbench.errors import InputError
+        from workbench.execution import parse_executor
+
+        try:
+            parse_executor(options["executor"])
+        except InputError as exc:
+            raise InputError(f"--executor: {exc}") from None
     name = default_name(path, config)
     final = Path(out_dir) if out_dir is not None else Path("reports") / name
     final.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{final.name}.staging-", dir=final.parent))
-    ctx = StudyContext(study_path=path, out_dir=staging, name=name, options=options or {})
+    ctx = StudyContext(study_path=path, out_dir=staging, name=name, options=options or {},
+                       cache_dir=final.parent / ".cache" / final.name)
     try:
         module.run(config, ctx)
         final.mkdir(parents=True, exist_ok=True)

@@ -32,6 +32,7 @@ class StudyConfig(StudyModel):
     name: str | None = None
     description: str = ""
     seed: int = 12345
+    executor: str | None = None  # "local" (default), "processes[:N]" or "dask://host:port"
 
 
 @dataclass
@@ -42,6 +43,18 @@ class StudyContext:
     out_dir: Path
     name: str
     options: dict = field(default_factory=dict)
+    cache_dir: Path | None = None  # finished evaluations, kept across runs (resume after a kill)
+
+    def executor(self, config):
+        """The executor the CLI option or the study file asks for (CLI first)."""
+        from workbench.execution import make_executor
+
+        return make_executor(self.options.get("executor") or getattr(config, "executor", None))
+
+    def cache(self):
+        from workbench.execution import EvaluationCache
+
+        return EvaluationCache(self.cache_dir)
 
     def resolve(self, relative: str | Path) -> Path:
         """A path from the study file, relative to the file's own folder."""

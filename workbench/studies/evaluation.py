@@ -33,11 +33,12 @@ from collections.abc import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from workbench.damper import map_chunks
+from workbench.damper import map_chunks, simulate
 from workbench.damper import metrics as damper_metrics
 from workbench.damper.design import DamperDesigns
 from workbench.errors import InputError, unknown_name_message
 from workbench.excitation import Excitation
+from workbench.execution import EvaluationCache, designs_digest, digest, run_chunks
 
 LOOP = "damper F-x loop"
 LOWERING = "pantograph lowering"
@@ -261,7 +262,9 @@ def evaluate_outputs(designs: DamperDesigns, outputs: Sequence[OutputSpec], *,
                      solver: str = "dynamic", chunk_size: int = 2048,
                      progress: Callable[[int], None] | None = None,
                      on_chunk: Callable[[str, object, int], None] | None = None,
-                     pantograph_options: Mapping[str, object] | None = None) -> Evaluation:
+                     pantograph_options: Mapping[str, object] | None = None,
+                     bands: Mapping[str, LoopBand] | None = None, executor=None,
+                     cache: EvaluationCache | None = None) -> Evaluation:
     """Evaluate named outputs for every design of a batch.
 
     Parameters
@@ -277,6 +280,11 @@ def evaluate_outputs(designs: DamperDesigns, outputs: Sequence[OutputSpec], *,
         simulated chunk, e.g. to accumulate F-x bands without keeping the histories
     pantograph_options : keyword arguments passed to ``lowering_metrics`` / ``raising_metrics``
         (e.g. ``params`` overrides, ``dt``, ``t_end``)
+    bands : {excitation name: LoopBand} to fill with the F-x loops of that pass (computed inside
+        each chunk, so it works with any executor and with the cache)
+    executor : where the loop chunks run (:func:`workbench.execution.make_executor`; default local)
+    cache : an :class:`~workbench.execution.EvaluationCache`: finished chunks are stored and not
+        recomputed when the same evaluation runs again (a study resumed after being killed)
 
     Returns
     -------
@@ -308,26 +316,34 @@ def evaluate_outputs(designs: DamperDesigns, outputs: Sequence[OutputSpec], *,
 
     for exc_name, specs in by_excitation.items():
         excitation = excitations[exc_name]
-        offset = [0]
+        names = tuple(sorted({s.metric for s in specs if s.metric != "envelope_violation"}))
+        used_envelopes = {s.envelope: envelopes[s.envelope] for s in specs if s.metric == "envelope_violation"}
+        band = (bands or {}).get(exc_name)
+        if on_chunk is not None:
+            if executor is not None or cache is not None:
+                raise InputError("on_chunk needs the simulated histories in this process: it cannot be "
+                                 "combined with an executor or a cache (use bands=)")
+            offset = [0]
 
-        def reduce(res, specs=specs, exc_name=exc_name, offset=offset):
-            out = {"__converged__": res.converged.copy()}
-            names = sorted({s.metric for s in specs if s.metric != "envelope_violation"
-                            and s.metric not in EXTRA_LOOP_METRICS})
-            out.update(damper_metrics.evaluate(res, names))
-            for name in sorted({s.metric for s in specs if s.metric in EXTRA_LOOP_METRICS}):
-                val = np.asarray(EXTRA_LOOP_METRICS[name][1](res), dtype=float)
-                out[name] = np.where(res.converged, val, np.nan)
-            for s in specs:
-                if s.metric == "envelope_violation":
-                    v = damper_metrics.envelope_violation(res, envelopes[s.envelope])
-                    out[f"__env__{s.envelope}"] = np.where(res.converged, v, np.nan)
-            if on_chunk is not None:
+            def reduce(res, names=names, envs=used_envelopes, exc_name=exc_name, offset=offset):
+                out = _loop_outputs(res, names, envs, None)
                 on_chunk(exc_name, res, offset[0])
-            offset[0] += res.n
-            return out
+                offset[0] += res.n
+                return out
 
-        red = map_chunks(designs, excitation, reduce, solver, chunk_size=chunk_size, progress=progress)
+            red = map_chunks(designs, excitation, reduce, solver, chunk_size=chunk_size, progress=progress)
+        else:
+            chunks = [designs[lo:lo + chunk_size] for lo in range(0, n, chunk_size)]
+            weights = None if band is None else band.weights
+            payloads = [(c, excitation, names, used_envelopes, solver, weights) for c in chunks]
+            keys = [digest("loop-outputs", designs_digest(c), excitation.t, excitation.x, excitation.v, list(names),
+                           {k: (e.x, e.lower, e.upper, e.branch) for k, e in used_envelopes.items()}, solver,
+                           None if band is None else band.edges) for c in chunks]
+            parts = run_chunks(_loop_chunk, payloads, keys, executor=executor, cache=cache,
+                               progress=None if progress is None else (lambda i, chunks=chunks: progress(len(chunks[i]))))
+            red = {k: np.concatenate([np.asarray(p[k]) for p in parts]) for k in parts[0]} if parts else {}
+            if band is not None:
+                band.add({b: red.pop(f"__band__{b}") for b in ("extension", "compression")}, 0)
         converged[exc_name] = red["__converged__"].astype(bool)
         for s in specs:
             key = f"__env__{s.envelope}" if s.metric == "envelope_violation" else s.metric
@@ -359,6 +375,42 @@ def evaluate_outputs(designs: DamperDesigns, outputs: Sequence[OutputSpec], *,
     frame = pd.DataFrame({c: values[c] for c in cols}, index=pd.RangeIndex(n, name="design"))
     conv = pd.DataFrame(converged, index=frame.index)
     return Evaluation(frame, conv, outputs)
+
+
+def _loop_outputs(res, names, envelopes, band_weights) -> dict[str, np.ndarray]:
+    """One simulated chunk reduced to its loop outputs (NaN where a design did not converge)."""
+    out = {"__converged__": res.converged.copy()}
+    out.update(damper_metrics.evaluate(res, [k for k in names if k not in EXTRA_LOOP_METRICS]))
+    for name in names:
+        if name in EXTRA_LOOP_METRICS:
+            val = np.asarray(EXTRA_LOOP_METRICS[name][1](res), dtype=float)
+            out[name] = np.where(res.converged, val, np.nan)
+    for env_name, env in envelopes.items():
+        v = damper_metrics.envelope_violation(res, env)
+        out[f"__env__{env_name}"] = np.where(res.converged, v, np.nan)
+    if band_weights is not None:
+        for branch, binned in _bin_loops(res, band_weights).items():
+            out[f"__band__{branch}"] = binned
+    return out
+
+
+def _loop_chunk(payload) -> dict[str, np.ndarray]:
+    """Simulate one chunk of designs and reduce it (top level: picklable for processes and Dask)."""
+    designs, excitation, names, envelopes, solver, band_weights = payload
+    res = simulate(designs, excitation, solver, chunk_size=max(len(designs), 1))
+    return _loop_outputs(res, names, envelopes, band_weights)
+
+
+def _bin_loops(res, weights) -> dict[str, np.ndarray]:
+    """Each design's force averaged in displacement bins on each branch: {branch: (n, bins)}."""
+    out = {}
+    ok = np.asarray(res.converged)
+    for branch, (m, w, filled) in weights.items():
+        binned = res.force[:, m] @ w
+        binned[:, ~filled] = np.nan
+        binned[~ok] = np.nan
+        out[branch] = binned
+    return out
 
 
 # --- F-x bands ---------------------------------------------------------------------------------
@@ -396,20 +448,23 @@ class LoopBand:
     def centres(self) -> np.ndarray:
         return 0.5 * (self.edges[1:] + self.edges[:-1])
 
+    @property
+    def weights(self):
+        """The binning (masks and weights per branch): what a chunk needs to bin its own loops."""
+        return self._weights
+
     def update(self, res, first: int = 0) -> None:
         """Add the designs of one simulated chunk; ``first`` is its first design's batch index."""
-        take = slice(None)
-        if self.rows is not None:
-            take = self.rows[first:first + res.n]
-            if not take.any():
-                return
-        force = res.force[take]
-        ok = np.asarray(res.converged)[take]
-        for branch, (m, w, filled) in self._weights.items():
-            binned = force[:, m] @ w
-            binned[:, ~filled] = np.nan
-            binned[~ok] = np.nan
-            self._parts[branch].append(binned)
+        self.add(_bin_loops(res, self._weights), first)
+
+    def add(self, binned: Mapping[str, np.ndarray], first: int = 0) -> None:
+        """Add binned loops ``{branch: (k, bins)}`` of designs ``first .. first + k``."""
+        k = next(iter(binned.values())).shape[0]
+        take = slice(None) if self.rows is None else self.rows[first:first + k]
+        if self.rows is not None and not take.any():
+            return
+        for branch in self._parts:
+            self._parts[branch].append(np.asarray(binned[branch])[take])
 
     def binned(self, branch: str) -> np.ndarray:
         parts = self._parts[branch]

@@ -930,6 +930,8 @@ def run(config: Config, context) -> None:
     uq = config.uncertainty
     state: dict[str, Any] = {}
     show = context.options.get("progress", True)
+    executor = context.executor(config)
+    cache = context.cache()
 
     def model_fn(X: pd.DataFrame) -> pd.DataFrame:
         try:
@@ -951,9 +953,8 @@ def run(config: Config, context) -> None:
             result = ev.evaluate_outputs(
                 batch, plan.outputs, excitations=plan.excitations, envelopes=plan.envelopes,
                 solver=config.solver, chunk_size=config.chunk_size, progress=bar.update,
-                on_chunk=(lambda name, res, first: band.update(res, first)
-                          if name == plan.nominal_excitation else None) if band is not None else None,
-                pantograph_options=config.pantograph)
+                bands=None if band is None else {plan.nominal_excitation: band},
+                pantograph_options=config.pantograph, executor=executor, cache=cache)
         state["evaluation"] = result
         return result.values
 
