@@ -26,13 +26,12 @@ def short_line():
 
 
 def test_free_vibration_conserves_energy_without_damping(short_line):
+    import scipy.sparse.linalg as spla
+
     cat = short_line
-    u0 = cat.static_elasticity  # noqa: F841  (static solve below uses the same factorisation)
     dofs, N = cat.contact_interpolation([90.0])
     b = np.zeros(cat.n_dof)
     np.add.at(b, dofs[0], 100.0 * N[0])
-    import scipy.sparse.linalg as spla
-
     u0 = spla.spsolve(cat.K, b)  # released from the static deflection under 100 N
     undamped = free_vibration(cat, u0, time_step_s=1e-3, n_steps=400, damping=False)
     E = undamped["total_J"]

@@ -602,7 +602,9 @@ def simulate_passage(
                 loose = T_lin < 0.0
                 needs = np.flatnonzero(loose.any(axis=0))
                 if needs.size:
-                    Fs, tau, act, ok = _slack_batch(dstar[:, needs], q, delta0[needs], cp[needs], kc, T0, kd, H, F[needs] > 0, loose[:, needs])
+                    Fs, tau, act, ok = _slack_batch(
+                        dstar[:, needs], q, delta0[needs], cp[needs], kc, T0, kd, H, F[needs] > 0, loose[:, needs]
+                    )
                     n_unconverged += not ok
                     F[needs] = Fs
                     tau_cols = (needs, tau, act)

@@ -169,7 +169,10 @@ class Catenary:
         self.n_nodes = n_nodes = x.size
         self.support_nodes = np.searchsorted(x, self.support_positions_m - 1e-9)
         self.dropper_nodes = np.searchsorted(x, self.dropper_positions_m - 1e-9)
-        if not (np.allclose(x[self.support_nodes], self.support_positions_m) and np.allclose(x[self.dropper_nodes], self.dropper_positions_m)):
+        on_nodes = np.allclose(x[self.support_nodes], self.support_positions_m) and np.allclose(
+            x[self.dropper_nodes], self.dropper_positions_m
+        )
+        if not on_nodes:
             raise AssertionError("mesh does not contain the supports and droppers")  # internal invariant
         self.element_lengths_m = lengths = np.diff(x)
         ne = lengths.size
@@ -301,7 +304,9 @@ class Catenary:
 
     # ------------------------------------------------------------------ construction
     @classmethod
-    def from_parameters(cls, parameters: CatenaryParameters | ParameterSet | str, *, element_size_m: float = 0.25, **overrides) -> "Catenary":
+    def from_parameters(
+        cls, parameters: CatenaryParameters | ParameterSet | str, *, element_size_m: float = 0.25, **overrides
+    ) -> "Catenary":
         """Build a catenary from a parameter set.
 
         Parameters

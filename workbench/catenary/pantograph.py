@@ -18,11 +18,14 @@ only mass touching the contact wire) and index ``n-1`` the lowest (lower frame),
   mass [m/s] as an array of shape ``(n_variants,)`` and returns, vectorised, the damping force
   [N] of shape ``(n_variants,)`` *with the sign convention of a linear damper* (``F = c v`` for a
   linear one): the force on the lowest mass is ``-F``. It is evaluated implicitly, at the end of
-  each time step (secant iteration on ``F(v(F_guess)) - F_guess``, from the previous step's
-  force), so a stiff law is fine and any law continuous in ``v`` converges — e.g. an extension-only damper ``lambda v: c * np.maximum(v, 0.0)``, or a hydraulic
-  damper's force law mapped to the head through the lever ratio ``r = dx_damper/dz_head``:
-  ``lambda v: r * damper_force(r * v)`` (then the equivalent linear damping is ``C r^2``).
-  Set the corresponding entry of ``dampings_N_s_per_m`` to zero when the callable replaces it.
+  each time step, by secant iterations on ``F(v(F_guess)) - F_guess`` from the previous step's
+  force (a linear law of any stiffness converges in two; ``simulate_passage`` warns when a law
+  does not converge within its tolerance). Examples: the conventional damper that acts only in
+  extension — lowering the frame extends it — ``lambda v: c * np.minimum(v, 0.0)``; a hydraulic
+  damper's force law ``damper_force(x_dot)`` mapped through the lever ratio
+  ``r = dx_damper/dy_lowest`` at the working height: ``lambda v: r * damper_force(r * v)`` (the
+  equivalent linear damping is then ``C r^2``). Set the last entry of ``dampings_N_s_per_m`` to
+  zero when the callable replaces the linear lower-frame damper.
 
 Coordinates: ``y[i]`` is the upward displacement of mass ``i`` [m], zero for all masses when the
 head is at the designed contact-wire height and every spring is at rest. The contact force acts
@@ -243,7 +246,9 @@ class LumpedPantograph:
         )
 
 
-def reference_pantograph(parameter_set, speed_kmh: float, *, uplift_force_N: float | None = None, name: str | None = None) -> LumpedPantograph:
+def reference_pantograph(
+    parameter_set, speed_kmh: float, *, uplift_force_N: float | None = None, name: str | None = None
+) -> LumpedPantograph:
     """The reference pantograph of a parameter set, with its uplift at the run's speed.
 
     Parameters
