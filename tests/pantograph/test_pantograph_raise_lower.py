@@ -51,9 +51,9 @@ def test_energy_balance_of_a_lowering_run(kind, lowering_runs):
     assert 200 < lost < 350  # [J] ~ 218 N of weight at the head over 1.2 m
     assert abs(e["residual"][0]) <= 1e-7 * lost
     assert abs(e["contact_residual"][0]) <= 1e-7 * lost
-    assert e["damper"][0] > 0.05 * lost        # the damper dissipates a good share
-    assert e["buffer"][0] > 0                  # the buffer took the touchdown
-    assert e["bellows"][0] < 0                 # the venting bellows still holds the frame back
+    assert e["damper_dissipated"][0] > 0.05 * lost        # the damper dissipates a good share
+    assert e["buffer_absorbed"][0] > 0                  # the buffer took the touchdown
+    assert e["bellows_work"][0] < 0                 # the venting bellows still holds the frame back
     assert e["kinetic"][0] < 1e-6 * lost       # at rest at the end
 
 

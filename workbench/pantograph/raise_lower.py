@@ -344,8 +344,8 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
     E_kin = 0.5 * pmom**2 / M0
     E_springs = 0.5 * k_c * w**2 + 0.5 * k_s * np.maximum(z0 - z_wire - w, 0.0) ** 2
     energy = {
-        "kinetic": E_kin, "potential_lost": E0 - V0, "damper": -W_damper, "bellows": W_bellows,
-        "buffer": -W_buffer, "contact_on_frame": W_contact, "wire_dissipated": D_wire,
+        "kinetic": E_kin, "potential_lost": E0 - V0, "damper_dissipated": -W_damper, "bellows_work": W_bellows,
+        "buffer_absorbed": -W_buffer, "contact_on_frame": W_contact, "wire_dissipated": D_wire,
         "contact_springs_change": E_springs - E_springs0,
         "buffer_stored": 0.5 * k_b * np.maximum(-z0, 0.0) ** 2,
     }
@@ -425,13 +425,15 @@ def _pass_update(th0, p0, th1, p1, w0, x0, z0, M0, V0, geo1, Fd, pi_m, pc, fc, d
 def energy_balance(result: RaiseLowerResult) -> dict:
     """Per-design energy accounts [J] and the residual of the balance.
 
-    ``potential_lost + bellows = kinetic + damper + buffer + contact`` where ``contact`` is
-    the work the frame did on the contact (springs' change plus the wire's dissipation).
-    Returns the terms and ``residual`` (left minus right).
+    ``potential_lost + bellows_work = kinetic + damper_dissipated + buffer_absorbed + contact``
+    where ``contact = -contact_on_frame`` is the work the frame did on the contact (its springs'
+    change plus the wire's dissipation, checked by ``contact_residual``) and ``buffer_absorbed``
+    is what the buffer stored (``buffer_stored``) and dissipated. Returns the terms and
+    ``residual`` (left minus right).
     """
     e = result.energy
-    left = e["potential_lost"] + e["bellows"]
-    right = e["kinetic"] + e["damper"] + e["buffer"] - e["contact_on_frame"]
+    left = e["potential_lost"] + e["bellows_work"]
+    right = e["kinetic"] + e["damper_dissipated"] + e["buffer_absorbed"] - e["contact_on_frame"]
     return {**e, "residual": left - right,
             "contact_residual": -e["contact_on_frame"] - e["contact_springs_change"] - e["wire_dissipated"]}
 

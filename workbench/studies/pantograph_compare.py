@@ -201,7 +201,7 @@ def run(config: Config, context: StudyContext) -> None:
     lower_tab["meets_clear_requirement"] = lower_tab["clear_time_s"] <= requirement
     op_tab = pd.concat([operation[k].figures.assign(damper=k) for k in dampers], ignore_index=True)
     op_tab = op_tab[["damper"] + [c for c in op_tab.columns if c != "damper"]]
-    energy_tab = pd.DataFrame([{"damper": k, **{e: float(v[0]) for e, v in energy_balance(r).items()}}
+    energy_tab = pd.DataFrame([{"case": k, **{e: float(v[0]) for e, v in energy_balance(r).items()}}
                                for k, r in lowering.items()])
     speeds_tab = _speed_table(dampers, params, oc, cat_model, cat_kw, operation)
     cross = None
@@ -476,6 +476,7 @@ def _report(config, params, claims, md_claims, md_raise, md_lower, md_op, md_spe
     opf = {k: r.figures.iloc[0] for k, r in operation.items()}
     frame = Frame(params)
     st_w = frame.state(wp.theta)
+    levers = -1.0 / frame.lever_ratio(np.linspace(frame.theta_housed, frame.theta_top, 200))
     mech = _mechanisms(raising, lowering, operation, params)
     verdict = dict(zip(claims["claim"].str[:1], claims["verdict"]))
     cat_note = ("stiffness model k(s) = k0 [1 + a cos(2 pi s/L) + b cos(2 pi (s - s_d)/L_d)], "
@@ -499,11 +500,15 @@ fill {params.fill_time_constant:g} s, contact damping {params.contact_wire_imped
 Lowering (`sensitivity_lowering.csv`):
 
 {md_sens.get('lowering', '')}
-Raising (`sensitivity_raising.csv`):
+Raising (`sensitivity_raising.csv`; blank: the force had not settled by the end of the run):
 
 {md_sens.get('raising', '')}"""
     cross_txt = ""
     if cross is not None:
+        cf = {k: r.figures.iloc[0] for k, r in cross.items()}
+        cross_sentence = (f"On it the nonlinear damper's standard deviation is {_change(cf['nonlinear'].std_N, cf['linear'].std_N)} "
+                          f"than the linear one's, its in-band share {cf['nonlinear'].in_band_percent - cf['linear'].in_band_percent:+.1f} "
+                          f"points and its actual maximum {_change(cf['nonlinear'].actual_max_N, cf['linear'].actual_max_N)}.")
         how = ("the damper enters quasi-statically at its working-point displacement: the FE passage's "
                "lower-frame callback sees only the lower frame's velocity" if oc.cross_check.model == "finite_element" else "")
         cross_txt = f"""
@@ -511,7 +516,9 @@ Raising (`sensitivity_raising.csv`):
 Same pantograph and dampers at {oc.speed_km_h:g} km/h on the `{oc.cross_check.parameter_set}` catenary of
 `workbench.catenary`; {how}. Statistics over its central spans (`operation_cross_check.csv`):
 
-{md_cross}"""
+{md_cross}
+{cross_sentence}
+"""
     op_damper = ""
     if "op_damper_N" in mech:
         op_damper = (f" In this run its stroke stays within {mech['op_x_mm'][0]:.1f}..{mech['op_x_mm'][1]:.1f} mm and its force "
@@ -591,8 +598,9 @@ buffer.
 
 {md_lower}
 Energy balance of the lowering runs [J] (`lowering_energy.csv`): potential energy lost + bellows
-work = kinetic energy + damper dissipation + buffer + work on the contact; `residual` is what is
-left over (round-off and the step iteration's tolerance).
+work = kinetic energy + damper dissipation + buffer (stored and dissipated) + work on the contact
+(`-contact_on_frame`: the contact springs' change and the wire's dissipation); `residual` is what
+is left over (round-off and the step iteration's tolerance).
 
 {md_energy}
 ## Operation (`operation.csv`, `operation_speeds.csv`)
@@ -617,8 +625,8 @@ Across speeds:
   three-mass model sums to 18.9 kg) and gravity referred to the head is {st_w.head_weight:.0f} N.
 - Damper: between the base frame and a crank on the lower-arm shaft; its stroke
   ({1e3 * params.damper_stroke:.0f} mm) spans the {params.max_extension_height:g} m head travel with 1 mm to spare at
-  each end; lever ratio |dx/dz| from 1/{1 / -frame.state(frame.theta_housed).lever_ratio:.0f} (housed) to
-  1/{1 / -frame.state(frame.theta_top).lever_ratio:.0f} (top), 1/{1 / wp.lever:.1f} at the working height.
+  each end; lever ratio |dx/dz| between 1/{levers.max():.0f} and 1/{levers.min():.0f} over the travel
+  (1/{1 / -frame.state(frame.theta_housed).lever_ratio:.0f} housed), 1/{1 / wp.lever:.1f} at the working height.
   The nonlinear damper with its oil compressibility (implicit pressure step every time step).
 - Bellows through an ideal constant-force cam: static force {params.static_contact_force:g} N at every height at
   the set pressure; pressure first order, fill {params.fill_time_constant:g} s, vent {params.vent_time_constant:g} s.
