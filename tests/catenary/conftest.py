@@ -12,6 +12,12 @@ TIME_STEP_S = 1e-3
 
 
 @pytest.fixture(scope="session")
+def stated_numerics():
+    """(element size [m], time step [s]) the workbench states as converged."""
+    return ELEMENT_SIZE_M, TIME_STEP_S
+
+
+@pytest.fixture(scope="session")
 def en50318():
     return Catenary.from_parameters("en50318", element_size_m=ELEMENT_SIZE_M)
 
