@@ -116,7 +116,10 @@ class ProcessExecutor:
     def map(self, fn, payloads, on_result) -> None:
         from concurrent.futures import as_completed
 
-        with ProcessPoolExecutor(max_workers=self.workers) as pool:
+        import multiprocessing
+
+        # spawn, not fork: the parent may already run numba's worker threads
+        with ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
             futures = {pool.submit(fn, p): i for i, p in enumerate(payloads)}
             for fut in as_completed(futures):
                 on_result(futures[fut], fut.result())

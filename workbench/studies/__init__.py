@@ -95,5 +95,6 @@ def run_study(path: str | Path, out_dir: str | Path | None = None, options: dict
                 target.parent.mkdir(parents=True, exist_ok=True)
                 os.replace(item, target)
     finally:
+        ctx.close()
         shutil.rmtree(staging, ignore_errors=True)
     return final

@@ -45,11 +45,21 @@ class StudyContext:
     options: dict = field(default_factory=dict)
     cache_dir: Path | None = None  # finished evaluations, kept across runs (resume after a kill)
 
+    _executor: object = None
+
     def executor(self, config):
-        """The executor the CLI option or the study file asks for (CLI first)."""
+        """The executor the CLI option or the study file asks for (CLI first); closed by
+        :meth:`close` when the study ends."""
         from workbench.execution import make_executor
 
-        return make_executor(self.options.get("executor") or getattr(config, "executor", None))
+        if self._executor is None:
+            self._executor = make_executor(self.options.get("executor") or getattr(config, "executor", None))
+        return self._executor
+
+    def close(self) -> None:
+        if self._executor is not None:
+            self._executor.close()
+            self._executor = None
 
     def cache(self):
         from workbench.execution import EvaluationCache

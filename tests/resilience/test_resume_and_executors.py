@@ -1,0 +1,98 @@
+"""Interrupted studies resume without recomputation; executors give identical tables."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from workbench.studies import run_study
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def small_sobol(tmp_path, *, chunk_size=64, N=64, name="sobol_small"):
+    data = yaml.safe_load((ROOT / "studies" / "j6h36_sobol.yaml").read_text())
+    data["name"] = name
+    data["chunk_size"] = chunk_size
+    data["method"]["N"] = N
+    data["method"].pop("convergence", None)
+    keep = ["d0", "d1", "T", "Cd1"]
+    data["parameters"] = {k: v for k, v in data["parameters"].items() if k in keep}
+    for ex in data["excitations"].values():
+        ex["samples_per_cycle"] = 400
+    data["excitations"] = {"v010": data["excitations"]["v010"]}
+    data["outputs"] = ["peak_extension_force@v010", "compression_plateau@v010", "energy_per_cycle@v010"]
+    data.pop("envelopes", None)
+    data.pop("limits", None)
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def csv_bytes(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(folder.glob("*.csv"))}
+
+
+@pytest.mark.slow
+def test_a_killed_study_resumes_without_recomputing(tmp_path):
+    study = small_sobol(tmp_path, chunk_size=16, N=128)
+    reports = tmp_path / "reports"
+    out = reports / "sobol_small"
+    cache = reports / ".cache" / "sobol_small"
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    cmd = [sys.executable, "-m", "workbench.cli", "run", str(study), "--out", str(out)]
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        if cache.exists() and len(list(cache.glob("*.npz"))) >= 3:
+            break
+        time.sleep(0.05)
+    if proc.poll() is not None:
+        pytest.skip("the study finished before it could be killed (machine too fast for this size)")
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not out.exists()  # nothing half-written: the report only appears when the study is done
+    done_before = {p.name: p.stat().st_mtime_ns for p in cache.glob("*.npz")}
+    assert 3 <= len(done_before)
+    total_chunks = 128 * (4 + 2) // 16
+    assert len(done_before) < total_chunks
+    # resume in this process
+    run_study(study, out)
+    after = {p.name: p.stat().st_mtime_ns for p in cache.glob("*.npz")}
+    assert len(after) == total_chunks
+    assert all(after[k] == v for k, v in done_before.items())  # finished chunks were not recomputed
+    # and the tables equal those of an uninterrupted run without any cache
+    fresh = run_study(study, tmp_path / "elsewhere" / "sobol_small")
+    assert csv_bytes(out) == csv_bytes(fresh)
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_gives_byte_identical_tables(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    study = small_sobol(tmp_path, chunk_size=64, N=32)
+    local = run_study(study, tmp_path / "local" / "s")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        address = cluster.scheduler_address.replace("tcp://", "dask://")
+        remote = run_study(study, tmp_path / "dask" / "s", {"executor": address})
+    assert csv_bytes(local) == csv_bytes(remote)
+
+
+def test_processes_executor_gives_byte_identical_tables(tmp_path):
+    study = small_sobol(tmp_path, chunk_size=64, N=16)
+    a = run_study(study, tmp_path / "a" / "s")
+    b = run_study(study, tmp_path / "b" / "s", {"executor": "processes:2"})
+    assert csv_bytes(a) == csv_bytes(b)
+
+
+def test_bad_executor_option_is_a_clean_error(tmp_path, capsys):
+    from workbench.cli import main
+
+    study = small_sobol(tmp_path, N=8)
+    assert main(["run", str(study), "--out", str(tmp_path / "o"), "--executor", "cluster!"]) == 2
+    assert "--executor" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
