@@ -365,10 +365,23 @@ def run(config: Config, context: StudyContext) -> None:
             sens = pd.concat(sens_rows, ignore_index=True)
             sens = sens[["case", "speed_kmh", "uplift_force_N"] + list(STATISTICS)]
             sens = sens.sort_values(["speed_kmh"], kind="stable").reset_index(drop=True)
+            # how many statistics each case puts inside the ranges, and which
+            tally = []
+            for case, g in sens.groupby("case", sort=False):
+                row = {"case": case}
+                for speed in speeds:
+                    r = g[g.speed_kmh == speed]
+                    if len(r) and (speed, "low") in ranges.columns:
+                        c = compare_with_ranges(r.iloc[0], ranges, speed)
+                        row[f"inside at {speed:g} km/h"] = f"{int(c['pass'].sum())}/{len(c)}"
+                        row[f"outside at {speed:g} km/h"] = ", ".join(c.loc[~c["pass"], "quantity"]) or "-"
+                tally.append(row)
             sec += ["### What the assumptions do (diagnostic runs, one [?] assumption changed at a time)\n",
                     "None of these is adopted: each changes one assumption marked [?] in the parameter file, to show "
                     "how far the figures move with it.\n",
-                    out.table(f"{name}_sensitivity", sens)]
+                    out.table(f"{name}_sensitivity", sens),
+                    "\nThe same runs against the acceptance ranges:\n",
+                    out.table(f"{name}_sensitivity_ranges", pd.DataFrame(tally))]
         sections.append("\n".join(sec))
 
     out.table("runs", runs)
