@@ -220,6 +220,13 @@ def run(config: Config, context: StudyContext) -> None:
     md_speeds = writer.table("operation_speeds", speeds_tab)
     md_energy = writer.table("lowering_energy", energy_tab, float_format=".6g")
     md_cross = writer.table("operation_cross_check", cross_tab) if cross is not None else ""
+    if cross is not None and len(oc.speeds_km_h) > 1:
+        # the issue's "damper on the FE catenary": the same comparison against speed
+        cross_speeds = _speed_table(dampers, params, oc, cm, ckw, cross)
+        md_cross += ("\nAcross speeds on the same catenary (`operation_cross_check_speeds.csv`):\n\n"
+                     + writer.table("operation_cross_check_speeds", cross_speeds)
+                     + "\n![contact quality against speed](operation_vs_speed.png)\n")
+        writer.figure("operation_vs_speed", _fig_speeds(plt, labels, speeds_tab, cross_speeds, oc))
     md_params = writer.table("pantograph_parameters", params.table())
     md_sens = {k: writer.table(f"sensitivity_{k}", v) for k, v in (sens or {}).items()}
 
@@ -240,6 +247,22 @@ def run(config: Config, context: StudyContext) -> None:
 # --- helpers ------------------------------------------------------------------------------------
 def _rows(results: dict, columns: list[str]) -> pd.DataFrame:
     return pd.DataFrame([{"damper": k, **r.metrics.iloc[0][columns].to_dict()} for k, r in results.items()])
+
+
+def _fig_speeds(plt, labels, stiffness_tab, fe_tab, oc):
+    """Contact-force standard deviation and share in the normal band against speed, both catenaries."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for tab, style, cat in ((stiffness_tab, "--", oc.catenary.model.replace("_", "-")),
+                            (fe_tab, "-", oc.cross_check.model.replace("_", "-"))):
+        for k, g in tab.groupby("damper", sort=False):
+            axes[0].plot(g["speed_km_h"], g["std_N"], style, marker="o", label=f"{labels.get(k, k)}, {cat}")
+            axes[1].plot(g["speed_km_h"], g["in_band_percent"], style, marker="o", label=f"{labels.get(k, k)}, {cat}")
+    axes[0].set(xlabel="speed [km/h]", ylabel="contact-force std [N]", title="standard deviation (20 Hz)")
+    axes[1].set(xlabel="speed [km/h]", ylabel="time in the normal band [%]", title="share in the normal band")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[1].legend(fontsize=8)
+    return fig
 
 
 def _speed_table(dampers, params, oc: OperationSpec, cat_model, cat_kw, headline) -> pd.DataFrame:
