@@ -21,7 +21,7 @@ import time
 
 import numpy as np
 
-from workbench.damper import make_batch, metrics, reference_design, simulate
+from workbench.damper import make_batch, reference_design, simulate
 from workbench.damper.reference_ivp import simulate_ivp
 from workbench.excitation import sinusoid
 

@@ -114,9 +114,8 @@ class ProcessExecutor:
         self.name = f"processes:{workers}"
 
     def map(self, fn, payloads, on_result) -> None:
-        from concurrent.futures import as_completed
-
         import multiprocessing
+        from concurrent.futures import as_completed
 
         # spawn, not fork: the parent may already run numba's worker threads
         with ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn")) as pool:

@@ -6,7 +6,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from workbench.catenary import central_span_window, compare_with_ranges, contact_statistics, lowpass_filter, share_in_band
+from workbench.catenary import (
+    central_span_window,
+    compare_with_ranges,
+    contact_statistics,
+    lowpass_filter,
+    share_in_band,
+)
 from workbench.catenary.dynamics import PassageResult
 from workbench.errors import InputError
 

@@ -4,8 +4,7 @@ integrator, and the features of the paper's Fig. 8."""
 import numpy as np
 import pytest
 
-from workbench.damper import linear_damper, make_batch, model, oil, reference_design, simulate
-from workbench.damper import metrics
+from workbench.damper import linear_damper, make_batch, metrics, model, oil, reference_design, simulate
 from workbench.damper.coupled import DamperStepper
 from workbench.damper.reference_ivp import simulate_ivp
 from workbench.errors import InputError

@@ -10,8 +10,8 @@ import pytest
 from workbench.damper import reference_design
 from workbench.errors import InputError
 from workbench.identification import (
-    BenchTest,
     VALVE_GAIN,
+    BenchTest,
     bench_test,
     calibrate,
     calibration_parameters,

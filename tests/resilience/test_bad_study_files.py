@@ -1,8 +1,8 @@
 """Property-based: broken study files always get one clear message, exit code 2, nothing written."""
 
+import contextlib
 import copy
 import io
-import contextlib
 from pathlib import Path
 
 import yaml

@@ -9,7 +9,14 @@ from scipy import stats
 
 from workbench.errors import InputError
 from workbench.studies.distributions import (
-    U_CLIP, Discrete, LogUniform, Normal, ParameterSpec, TruncNormal, Uniform, map_unit_samples,
+    U_CLIP,
+    Discrete,
+    LogUniform,
+    Normal,
+    ParameterSpec,
+    TruncNormal,
+    Uniform,
+    map_unit_samples,
 )
 
 U = np.linspace(0.0, 1.0, 101)

@@ -9,7 +9,13 @@ import pytest
 from workbench.errors import InputError
 from workbench.studies.distributions import Uniform
 from workbench.studies.sensitivity import (
-    SensitivityWarning, analyze_sobol, run_morris, run_sobol, sobol_block_size, sobol_row_kind, sobol_samples,
+    SensitivityWarning,
+    analyze_sobol,
+    run_morris,
+    run_sobol,
+    sobol_block_size,
+    sobol_row_kind,
+    sobol_samples,
     wilson_interval,
 )
 

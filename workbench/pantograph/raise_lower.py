@@ -35,11 +35,10 @@ and commits on the last pass.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 import time
-
-import contextlib
 
 import numba
 import numpy as np

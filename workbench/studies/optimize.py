@@ -166,8 +166,16 @@ class Problem:
     """Everything the search needs, built from a validated config (errors name file and key)."""
 
     def __init__(self, config: Config, study_path: Path):
-        from workbench.optimization import (Constraints, DesignSpace, Evaluator, Objective, OutputLimit,
-                                            TargetEnvelope, Values, Variable)
+        from workbench.optimization import (
+            Constraints,
+            DesignSpace,
+            Evaluator,
+            Objective,
+            OutputLimit,
+            TargetEnvelope,
+            Values,
+            Variable,
+        )
 
         self.config = config
         self.path = Path(study_path)
@@ -341,7 +349,7 @@ def worker(config: Config, study_path, n_trials: int | None = None) -> dict:
 
 
 def run(config: Config, context: StudyContext) -> None:
-    from workbench.optimization.convex_seed import convex_seed, seed_summary
+    from workbench.optimization.convex_seed import convex_seed
 
     problem = Problem(config, context.study_path)
     search = problem.search(seed=config.seed, options=context.options)

@@ -24,7 +24,6 @@ from workbench.errors import InputError, StudyFileError
 from workbench.pantograph import (
     Frame,
     aerodynamic_uplift,
-    catenary_stiffness,
     energy_balance,
     load_parameters,
     simulate,
