@@ -628,6 +628,9 @@ def simulate_passage(
                 step[ok] = -r[ok] * (f_nl[ok] - f_prev[ok]) / dr[ok]
             f_prev, r_prev = f_nl, r
             f_nl = f_nl + step
+        if damper is not None and hasattr(damper, "end_step"):
+            # a damper with a state (chamber pressure, stroke) advances it once the step is settled
+            damper.end_step(a1 * (y_new[:, -1] - y[:, -1]) - yd[:, -1])
         us[lo:hi] += phi[lo:hi, None] * F[None, :]
         if tau_cols is not None:
             needs, tau, act = tau_cols

@@ -25,7 +25,10 @@ only mass touching the contact wire) and index ``n-1`` the lowest (lower frame),
   damper's force law ``damper_force(x_dot)`` mapped through the lever ratio
   ``r = dx_damper/dy_lowest`` at the working height: ``lambda v: r * damper_force(r * v)`` (the
   equivalent linear damping is then ``C r^2``). Set the last entry of ``dampings_N_s_per_m`` to
-  zero when the callable replaces the linear lower-frame damper.
+  zero when the callable replaces the linear lower-frame damper. A damper with a state (a
+  hydraulic chamber pressure, its stroke) may also have a method ``end_step(velocity)``: it is
+  called once per time step with the settled velocity, after the iterations, to advance the
+  state; the calls of ``lower_frame_damping_force`` within the step must not change it.
 
 Coordinates: ``y[i]`` is the upward displacement of mass ``i`` [m], zero for all masses when the
 head is at the designed contact-wire height and every spring is at rest. The contact force acts

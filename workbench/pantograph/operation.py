@@ -25,10 +25,11 @@ Catenary, ``model``:
   catenary) and, as an option, a dashpot ``c`` (default 0: the classic stiffness model),
   ``F_c = max(0, k(s) y1 + c y1')`` while ``y1 > 0``: a massless wire that follows the head.
 - ``"finite_element"``: :func:`workbench.catenary.simulate_passage` on a parameter set of
-  :mod:`workbench.catenary` (default EN 50318). Its lower-frame damping callback receives only
-  the lower frame's velocity, not its displacement, and is iterated within a step, so the damper
-  enters there quasi-statically at the working-point displacement ``x_w``: the full nonlinear
-  force law, without the oil-compressibility lag and the (sub-millimetre) stroke variation.
+  :mod:`workbench.catenary` (default EN 50318). The damper enters through its lower-frame
+  damping callback with its full force law: the stroke ``x = x_w + integral x' dt`` (trapezoidal,
+  as the Newmark step) from the working-point displacement ``x_w``, and the chamber pressure with
+  the oil's compressibility, advanced once per settled step (``end_step``) by the backward-Euler
+  pressure step of :class:`~workbench.damper.coupled.DamperStepper`.
 
 Integration (stiffness model): implicit midpoint rule for the linear chain (one 3 x 3 matrix,
 shared by the batch), contact force at the step's midpoint, damper force at the step's end
@@ -155,7 +156,7 @@ def simulate_operation(designs: DamperDesigns | LinearDampers, params=None, *, s
     dt : time step [s]
     n_spans, skip_spans : stiffness model: spans run, and spans left out of the assessment (the
         start-up transient)
-    dynamic : damper with oil compressibility (stiffness model; FE: always quasi-static)
+    dynamic : damper with oil compressibility (both catenary models)
     iterations : at most this many fixed-point passes per step
     catenary_damping : stiffness model: dashpot at the contact point [N s/m]
     band, cutoff_Hz : normal band (relative half-width) and low-pass cut-off [Hz]
@@ -170,7 +171,7 @@ def simulate_operation(designs: DamperDesigns | LinearDampers, params=None, *, s
         raise InputError(f"speed_kmh must be > 0, got {speed_kmh!r}")
     with _numba_threads(numba_threads):
         if model == "finite_element":
-            return _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options)
+            return _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options, dynamic)
         if options:
             raise InputError(f"the stiffness catenary takes no options {sorted(options)}; "
                              "set catenary stiffness values through the pantograph parameters")
@@ -279,7 +280,34 @@ def _fe_api():
     return Catenary, LumpedPantograph, simulate_passage
 
 
-def _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options) -> OperationResult:
+class _FEDamper:
+    """The damper as the FE passage's lower-frame element, with its state.
+
+    Interface sign convention: the force on the lower frame is ``-F``; the damper pushes it up by
+    ``r F_d`` with ``F_d(x, x' = -r v_up)`` (upward frame motion compresses the damper), so
+    ``F = -r F_d``. Calls within a step evaluate without committing; :meth:`end_step` advances the
+    stroke and the chamber pressure once the step has settled.
+    """
+
+    def __init__(self, stepper: DamperStepper, x0: np.ndarray, lever: float, dt: float):
+        self.stepper, self.x, self.r, self.dt = stepper, x0.copy(), lever, dt
+        self.xdot = np.zeros_like(x0)
+
+    def _state(self, v_up):
+        xdot = -self.r * np.asarray(v_up, dtype=float)
+        return self.x + 0.5 * self.dt * (self.xdot + xdot), xdot
+
+    def __call__(self, v_up):
+        x, xdot = self._state(v_up)
+        return -self.r * self.stepper.force(x, xdot, self.dt, commit=False)
+
+    def end_step(self, v_up) -> None:
+        x, xdot = self._state(v_up)
+        self.stepper.force(x, xdot, self.dt, commit=True)
+        self.x, self.xdot = x, xdot
+
+
+def _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options, dynamic=True) -> OperationResult:
     start = time.perf_counter()
     unknown = set(options) - set(_FE_OPTIONS)
     if unknown:
@@ -291,14 +319,8 @@ def _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options) -> Operati
     F_a = float(aerodynamic_uplift(speed_kmh, p))
     masses = np.diag(three_mass_matrices(p)[0])
     n = len(designs)
-    stepper = DamperStepper(designs, dynamic=False)
-    x_w = np.full(n, wp.damper_x)
-
-    def lower_frame_damping(v_up):
-        # linear-damper sign convention of the interface: the force on the lower frame is -F;
-        # the damper pushes it up by r F_d, F_d(x_w, x' = -r v_up), so F = -r F_d
-        return -r * stepper.force(x_w, -r * np.asarray(v_up, dtype=float), 0.0, commit=False)
-
+    stepper = DamperStepper(designs, dynamic=dynamic)
+    lower_frame_damping = _FEDamper(stepper, np.full(n, wp.damper_x), r, dt)
     panto = LumpedPantograph(
         masses_kg=np.tile(masses, (n, 1)),
         stiffnesses_N_per_m=np.tile([p.head_stiffness, p.op_upper_frame_stiffness, p.op_lower_frame_stiffness], (n, 1)),

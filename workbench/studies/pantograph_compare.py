@@ -531,8 +531,9 @@ Raising (`sensitivity_raising.csv`; blank: the force had not settled by the end 
         cross_sentence = (f"On it the nonlinear damper's standard deviation is {_change(cf['nonlinear'].std_N, cf['linear'].std_N)} "
                           f"than the linear one's, its in-band share {cf['nonlinear'].in_band_percent - cf['linear'].in_band_percent:+.1f} "
                           f"points and its actual maximum {_change(cf['nonlinear'].actual_max_N, cf['linear'].actual_max_N)}.")
-        how = ("the damper enters quasi-statically at its working-point displacement: the FE passage's "
-               "lower-frame callback sees only the lower frame's velocity" if oc.cross_check.model == "finite_element" else "")
+        how = ("the damper enters as the lower-frame element with its full force law: stroke from the working "
+               "point and chamber pressure with the oil's compressibility, advanced once per time step"
+               if oc.cross_check.model == "finite_element" else "")
         cross_txt = f"""
 ### Cross-check on the {oc.cross_check.model.replace('_', '-')} catenary
 Same pantograph and dampers at {oc.speed_km_h:g} km/h on the `{oc.cross_check.parameter_set}` catenary of
