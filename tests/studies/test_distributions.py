@@ -8,7 +8,7 @@ from pydantic import ValidationError
 from scipy import stats
 
 from workbench.errors import InputError
-from workbench.studies.distributions import (
+from workbench.sensitivity.distributions import (
     U_CLIP,
     Discrete,
     LogUniform,

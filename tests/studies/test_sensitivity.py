@@ -7,8 +7,8 @@ import pandas as pd
 import pytest
 
 from workbench.errors import InputError
-from workbench.studies.distributions import Uniform
-from workbench.studies.sensitivity import (
+from workbench.sensitivity.distributions import Uniform
+from workbench.sensitivity.methods import (
     SensitivityWarning,
     analyze_sobol,
     run_morris,
@@ -163,8 +163,8 @@ def test_morris_ranks_the_ishigami_inputs():
 
 
 def test_morris_screens_a_normal_between_finite_quantiles():
-    from workbench.studies.distributions import Normal
-    from workbench.studies.sensitivity import MORRIS_UNBOUNDED_RANGE
+    from workbench.sensitivity.distributions import Normal
+    from workbench.sensitivity.methods import MORRIS_UNBOUNDED_RANGE
 
     res = run_morris(["a", "b"], [Normal(0.0, 1.0), Uniform(0, 1)], lambda X: X[["a"]] * 2.0, trajectories=10, seed=2)
     a = res.samples["a"]
