@@ -213,3 +213,17 @@ def test_tidy_forms(ref):
     fv = force_velocity_characteristic(ref, amplitude=NOMINAL["amplitude"], velocity_amplitudes=[0.05, 0.1],
                                        samples_per_cycle=500)
     assert fv["peak_extension_force_N"].is_monotonic_increasing and len(fv) == 2
+
+
+def test_a_design_that_cannot_converge_is_flagged_alone(ref):
+    # a 1 nm constant orifice, no leakage, holes covered: no finite pressure passes the flow;
+    # that design is flagged (its metrics NaN with the flag), its neighbour is untouched
+    batch = make_batch(ref, {"d0": [6e-4, 1e-9], "delta1": [1e-5, 0.0], "delta2": [1e-5, 0.0], "delta3": [5e-6, 0.0]})
+    ex = sinusoid(**NOMINAL, samples_per_cycle=500)
+    with np.errstate(all="ignore"):  # the failed design overflows in post-processing, by design
+        res = simulate(batch, ex, "quasi_static")
+    assert res.converged.tolist() == [True, False]
+    values = metrics.evaluate(res, ["peak_extension_force"])["peak_extension_force"]
+    assert np.isfinite(values[0]) and np.isnan(values[1])
+    alone = simulate(batch[0], ex, "quasi_static")
+    np.testing.assert_array_equal(alone.force[0], res.force[0])
