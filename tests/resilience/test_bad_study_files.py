@@ -5,6 +5,7 @@ import copy
 import io
 from pathlib import Path
 
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -78,3 +79,53 @@ def test_broken_study_files_fail_cleanly(tmp_path_factory, case):
     text = err.getvalue()
     assert "Traceback" not in text and text.count("\n") == 1 and str(study) in text
     assert not out.exists()
+
+
+def _load(name):
+    return yaml.safe_load((ROOT / "studies" / name).read_text())
+
+
+def _sobol(edit):
+    d = _load("j6h36_sobol.yaml")
+    edit(d)
+    return "j6h36_sobol.yaml", d
+
+
+def _calibrate(edit):
+    d = _load("j6h36_calibrate.yaml")
+    d["data"]["path"] = str(ROOT / "studies" / d["data"]["path"])
+    edit(d)
+    return "j6h36_calibrate.yaml", d
+
+
+NAMED_CASES = {
+    "second order without Sobol": (_sobol(lambda d: d["method"].update(name="morris", second_order=True)), "method"),
+    "N not a power of two": (_sobol(lambda d: d["method"].update(N=6)), "method.N"),
+    "bounds reversed": (_sobol(lambda d: d["parameters"].update(T={"bounds": [70, 20], "unit": "degC"})), "parameters.T"),
+    "no parameters": (_sobol(lambda d: d.update(parameters={})), "parameters"),
+    "unknown parameter": (_sobol(lambda d: d["parameters"].update(dO={"bounds": [1, 2]})), "parameters"),
+    "missing data file": (_calibrate(lambda d: d["data"].update(path="/nonexistent/bench.csv")), "data"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(NAMED_CASES))
+def test_named_kinds_of_broken_files(tmp_path, case, capsys):
+    (name, data), key = NAMED_CASES[case]
+    study = tmp_path / name
+    study.write_text(yaml.safe_dump(data))
+    assert main(["run", str(study), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err and str(study) in err and key in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_malformed_csv_names_file_line_and_column(tmp_path, capsys):
+    bad = tmp_path / "bench.csv"
+    bad.write_text("t_s,x_m,F_N\n0.0,0.0,1.0\n0.1,abc,2.0\n0.2,0.001,3.0\n")
+    (name, data), _ = _calibrate(lambda d: d["data"].update(path=str(bad))), None
+    study = tmp_path / name
+    study.write_text(yaml.safe_dump(data))
+    assert main(["run", str(study), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert str(bad) in err and "x_m" in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()
