@@ -82,17 +82,23 @@ def path_split(inlet_area, outlet_area, d0_area, literal=False):
     return share_d0, 1.0 - share_d0
 
 
+@numba.njit(cache=True, inline="always")
+def _inlet_area_at(x, positions, diameters, partial):
+    """Open area of one design's inlet holes (rows of the padded arrays) at displacement x."""
+    a = 0.0
+    for k in range(positions.shape[0]):
+        if np.isfinite(positions[k]) and np.isfinite(diameters[k]):
+            a += hole_open_area(x, positions[k], diameters[k], partial)
+    return a
+
+
 @numba.njit(cache=True, parallel=True)
 def _open_areas(x, positions, diameters, partial):
     n, m = x.shape
     out = np.zeros((n, m))
     for i in numba.prange(n):
         for j in range(m):
-            a = 0.0
-            for k in range(positions.shape[1]):
-                if np.isfinite(positions[i, k]) and np.isfinite(diameters[i, k]):
-                    a += hole_open_area(x[i, j], positions[i, k], diameters[i, k], partial)
-            out[i, j] = a
+            out[i, j] = _inlet_area_at(x[i, j], positions[i], diameters[i], partial)
     return out
 
 
@@ -103,10 +109,7 @@ def _extension_coefficients(x, positions, diameters, outlet_area, d0_area, cd1, 
     out = np.empty((n, m))
     for i in numba.prange(n):
         for j in range(m):
-            a = 0.0
-            for k in range(positions.shape[1]):
-                if np.isfinite(positions[i, k]) and np.isfinite(diameters[i, k]):
-                    a += hole_open_area(x[j], positions[i, k], diameters[i, k], partial)
+            a = _inlet_area_at(x[j], positions[i], diameters[i], partial)
             out[i, j] = cd1[i] * extension_effective_area(a, outlet_area[i], d0_area[i], literal)
     return out
 
