@@ -12,6 +12,8 @@ import numpy as np
 
 from workbench.errors import InputError
 
+BRANCHES = ("extension", "compression")
+
 
 @dataclasses.dataclass(frozen=True)
 class Excitation:
@@ -39,6 +41,21 @@ class Excitation:
             return np.ones(self.samples, dtype=bool)
         period = 1.0 / self.frequency
         return self.t >= self.t[-1] - period - 1e-12
+
+    def branch(self, which: str, *, last_cycle: bool = True) -> np.ndarray:
+        """Boolean mask (samples,) of one stroke: ``"extension"`` (``v > 0``) or
+        ``"compression"`` (``v < 0``), over the last cycle unless ``last_cycle=False``.
+
+        Samples with ``|v|`` below ``1e-9`` of the velocity amplitude belong to neither stroke:
+        ``sin(2 pi k)`` is not exactly zero in floating point, so a reversal sample would otherwise
+        fall on either side by rounding. This is the one definition every metric, report and
+        study uses.
+        """
+        if which not in BRANCHES:
+            raise InputError(f"branch must be one of {BRANCHES}, got {which!r}")
+        eps = 1e-9 * self.velocity_amplitude
+        mask = (self.v > eps) if which == "extension" else (self.v < -eps)
+        return mask & self.last_cycle() if last_cycle else mask
 
 
 def sinusoid(*, amplitude: float, frequency: float | None = None, velocity_amplitude: float | None = None,

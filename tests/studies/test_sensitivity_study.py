@@ -12,7 +12,6 @@ import yaml
 from workbench import studies
 from workbench.cli import main
 from workbench.errors import StudyFileError
-from workbench.studies import evaluation as ev
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -80,11 +79,7 @@ def test_the_shipped_sensitivity_studies_validate():
     assert set(config.parameters) >= {"d0", "d1", "d2", "d3", "d4", "s1", "ds1", "ds2", "h1", "h5", "T", "eps0",
                                       "Cd1", "Cd2"}
     lowering = ROOT / "studies" / "j6h36_sobol_lowering.yaml"
-    if ev.pantograph_available():
-        studies.load_study(lowering)
-    else:
-        with pytest.raises(StudyFileError, match="lowering_metrics"):
-            studies.load_study(lowering)
+    studies.load_study(lowering)
 
 
 # --- study-file checks: file, key path, value, suggestion ------------------------------------------
@@ -127,16 +122,6 @@ def test_parameter_both_fixed_and_varied_is_refused(tmp_path):
                                       "design: {base: J6H36-02-00, shielding: partial, overrides: {T: 45.0}}"))
     with pytest.raises(StudyFileError, match="both fixed"):
         studies.load_study(p)
-
-
-def test_lowering_outputs_without_the_pantograph_model_name_what_is_missing(tmp_path, monkeypatch):
-    import importlib
-
-    monkeypatch.delattr(importlib.import_module("workbench.pantograph"), "lowering_metrics", raising=False)
-    p = write(tmp_path, SMALL.replace("  - envelope_violation\n", "  - envelope_violation\n  - lowering_time\n"))
-    with pytest.raises(StudyFileError) as err:
-        studies.load_study(p)
-    assert err.value.key_path == "outputs[4]" and "workbench.pantograph.lowering_metrics" in str(err.value)
 
 
 def test_cli_on_a_broken_study_exits_2_with_one_clear_line_and_writes_nothing(tmp_path):
@@ -267,7 +252,6 @@ uncertainty: {band: null}
 """
 
 
-@pytest.mark.skipif(not ev.pantograph_available(), reason="needs workbench.pantograph.lowering_metrics")
 def test_lowering_outputs_from_the_pantograph_model(tmp_path):
     import warnings
 

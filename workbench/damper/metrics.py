@@ -27,35 +27,33 @@ class Metric:
     fn: Callable
 
 
-def _branch(res, extension: bool):
-    """Masks (samples,) of the extension (v > 0) or compression (v < 0) samples of the last cycle."""
-    last = res.excitation.last_cycle()
-    v = res.excitation.v
-    eps = 1e-9 * res.excitation.velocity_amplitude  # rounding: sin(2 pi k) is not exactly 0
-    return last & ((v > eps) if extension else (v < -eps))
+def branch_mask(res, branch: str) -> np.ndarray:
+    """Mask (samples,) of the ``"extension"`` or ``"compression"`` samples of the last cycle
+    (:meth:`workbench.excitation.Excitation.branch`)."""
+    return res.excitation.branch(branch)
 
 
 def peak_extension_force(res):
     """Largest tension force during extension [N]."""
-    m = _branch(res, True)
+    m = branch_mask(res, "extension")
     return res.force[:, m].max(axis=1)
 
 
 def peak_compression_force(res):
     """Largest compression force magnitude during compression [N]."""
-    m = _branch(res, False)
+    m = branch_mask(res, "compression")
     return (-res.force[:, m]).max(axis=1)
 
 
 def compression_plateau(res):
     """Median compression force magnitude while |v| >= half its amplitude [N] (section d-e-a)."""
-    m = _branch(res, False) & (np.abs(res.excitation.v) >= 0.5 * res.excitation.velocity_amplitude)
+    m = branch_mask(res, "compression") & (np.abs(res.excitation.v) >= 0.5 * res.excitation.velocity_amplitude)
     return np.median(-res.force[:, m], axis=1)
 
 
 def compression_plateau_spread(res):
     """(max - min) / median of the compression force while |v| >= half its amplitude [-]."""
-    m = _branch(res, False) & (np.abs(res.excitation.v) >= 0.5 * res.excitation.velocity_amplitude)
+    m = branch_mask(res, "compression") & (np.abs(res.excitation.v) >= 0.5 * res.excitation.velocity_amplitude)
     f = -res.force[:, m]
     return (f.max(axis=1) - f.min(axis=1)) / np.median(f, axis=1)
 
@@ -78,7 +76,7 @@ def last_hole_position(res):
 
 def open_holes_force(res):
     """Largest extension force while every inlet hole is open (section a-b) [N]."""
-    m = _branch(res, True)
+    m = branch_mask(res, "extension")
     x = res.excitation.x[m]
     first = first_hole_position(res)
     inside = x[None, :] < first[:, None]
@@ -88,7 +86,7 @@ def open_holes_force(res):
 
 def _first_crossing_x(res, level):
     """First extension displacement where the force reaches ``level`` (designs,) [m]."""
-    m = _branch(res, True)
+    m = branch_mask(res, "extension")
     f = res.force[:, m]
     x = res.excitation.x[m]
     hit = f >= level[:, None]
@@ -105,7 +103,7 @@ def cushion_onset(res):
 
 def cushion_peak_position(res):
     """Displacement of the peak extension force [m] (end of the rise, start of c-d)."""
-    m = _branch(res, True)
+    m = branch_mask(res, "extension")
     return res.excitation.x[m][np.argmax(res.force[:, m], axis=1)]
 
 
@@ -116,7 +114,7 @@ def energy_per_cycle(res):
 
 def extension_energy(res):
     """Energy dissipated in the extension stroke of the last cycle [J]."""
-    return res.dissipated_energy(_branch(res, True))
+    return res.dissipated_energy(branch_mask(res, "extension"))
 
 
 def max_pressure(res):
@@ -126,8 +124,39 @@ def max_pressure(res):
 
 def end_of_stroke_force(res):
     """Extension force at the end of the extension stroke, where v returns to 0 (point d) [N]."""
-    idx = np.flatnonzero(_branch(res, True))
+    idx = np.flatnonzero(branch_mask(res, "extension"))
     return res.force[:, idx[-1]]
+
+
+def cushion_onset_interpolated(res):
+    """Displacement where the extension force has risen 5 % of the way from the a-b level to its
+    peak, interpolated linearly between the two samples that bracket the crossing [m].
+
+    The same definition as :func:`cushion_onset`, which reports the first sample past the crossing
+    and so moves in steps of the sample spacing (about 0.08 mm at 2000 samples per cycle): too
+    coarse for hole-position tolerances of +-0.05 mm.
+    """
+    m = branch_mask(res, "extension")
+    low = np.nan_to_num(open_holes_force(res), nan=0.0)
+    level = low + 0.05 * (peak_extension_force(res) - low)
+    f = res.force[:, m]
+    x = res.excitation.x[m]
+    hit = f >= level[:, None]
+    j = np.argmax(hit, axis=1)
+    rows = np.arange(f.shape[0])
+    j0 = np.maximum(j - 1, 0)
+    f0, f1 = f[rows, j0], f[rows, j]
+    rise = f1 - f0
+    frac = np.clip(np.divide(level - f0, rise, out=np.ones_like(rise), where=rise > 0), 0.0, 1.0)
+    xi = np.where(j > 0, x[j0] + frac * (x[j] - x[j0]), x[j])
+    return np.where(hit.any(axis=1), xi, np.nan)
+
+
+def peak_compression_pressure(res):
+    """Largest chamber pressure (gauge) during the compression stroke of the last cycle [Pa]:
+    the pressure that lifts the shim stack, eq. (17)."""
+    m = branch_mask(res, "compression")
+    return res.pressure[:, m].max(axis=1) if m.any() else np.zeros(res.n)
 
 
 CATALOGUE: dict[str, Metric] = {
@@ -146,6 +175,7 @@ CATALOGUE: dict[str, Metric] = {
         Metric("extension_energy", "J", extension_energy.__doc__, extension_energy),
         Metric("max_pressure", "Pa", max_pressure.__doc__, max_pressure),
         Metric("end_of_stroke_force", "N", end_of_stroke_force.__doc__, end_of_stroke_force),
+        Metric("cushion_onset_interpolated", "m", cushion_onset_interpolated.__doc__, cushion_onset_interpolated),
     ]
 }
 
@@ -168,8 +198,10 @@ def evaluate(res, names) -> dict[str, np.ndarray]:
 
 
 def catalogue_table() -> pd.DataFrame:
-    return pd.DataFrame([{"metric": m.name, "unit": m.unit, "definition": " ".join(m.description.split())}
-                         for m in CATALOGUE.values()])
+    """The catalogue as a table: metric, unit and definition (the docstring's first paragraph)."""
+    rows = [{"metric": m.name, "unit": m.unit, "definition": " ".join(m.description.split("\n\n")[0].split())}
+            for m in CATALOGUE.values()]
+    return pd.DataFrame(rows)
 
 
 # --- target envelopes ----------------------------------------------------------------------
@@ -189,16 +221,31 @@ class Envelope:
     def __post_init__(self):
         x, lo, up = (np.asarray(a, dtype=float) for a in (self.x, self.lower, self.upper))
         if x.ndim != 1 or x.size < 2 or lo.shape != x.shape or up.shape != x.shape:
-            raise InputError(f"envelope needs x, lower, upper of the same length >= 2, got {x.shape}, {lo.shape}, {up.shape}")
+            raise InputError("envelope needs x, lower, upper of the same length >= 2, "
+                             f"got {x.shape}, {lo.shape}, {up.shape}")
         if not np.all(np.diff(x) > 0):
             raise InputError(f"envelope x must be strictly increasing, got {x.tolist()}")
         if np.any(lo > up):
             k = int(np.argmax(lo > up))
-            raise InputError(f"envelope lower bound above upper bound at x = {x[k]!r} m: lower={lo[k]!r}, upper={up[k]!r} N")
+            raise InputError(f"envelope lower bound above upper bound at x = {x[k]!r} m: "
+                             f"lower={lo[k]!r}, upper={up[k]!r} N")
         if self.branch not in ("extension", "compression"):
             raise InputError(f"envelope branch must be 'extension' or 'compression', got {self.branch!r}")
         for k, a in (("x", x), ("lower", lo), ("upper", up)):
             object.__setattr__(self, k, a)
+
+
+def envelope_margin(res, envelope: Envelope) -> np.ndarray:
+    """Smallest distance of the loop to the nearer bound, as a fraction of the band width [-],
+    per design: positive inside (0.5 = on the centre line everywhere), negative outside."""
+    m = branch_mask(res, envelope.branch)
+    x = res.excitation.x
+    m &= (x >= envelope.x[0]) & (x <= envelope.x[-1])
+    up = np.interp(x[m], envelope.x, envelope.upper)
+    lo = np.interp(x[m], envelope.x, envelope.lower)
+    width = np.maximum(up - lo, 1e-9)
+    f = res.force[:, m]
+    return np.min(np.minimum(up - f, f - lo) / width, axis=1)
 
 
 def envelope_violation(res, envelope: Envelope) -> np.ndarray:
@@ -207,7 +254,7 @@ def envelope_violation(res, envelope: Envelope) -> np.ndarray:
     ``sqrt(mean((F - upper)_+^2 + (lower - F)_+^2))`` over the samples of the branch with
     ``x`` in the envelope's range; zero exactly when the loop stays inside.
     """
-    m = _branch(res, envelope.branch == "extension")
+    m = branch_mask(res, envelope.branch)
     x = res.excitation.x
     m &= (x >= envelope.x[0]) & (x <= envelope.x[-1])
     if not m.any():
@@ -217,3 +264,49 @@ def envelope_violation(res, envelope: Envelope) -> np.ndarray:
     f = res.force[:, m]
     excess = np.maximum(f - up, 0.0) ** 2 + np.maximum(lo - f, 0.0) ** 2
     return np.sqrt(excess.mean(axis=1))
+
+
+# --- the paper's Fig. 8 sections -----------------------------------------------------------
+SECTION_NAMES = {
+    "a-b": "all rod orifices open",
+    "b-c": "orifices covered one after another",
+    "c-d": "only d0 left, to the end of stroke",
+    "d-e-a": "compression: shim-stack valve plateau",
+}
+
+
+def section_masks(res, design: int = 0) -> dict[str, np.ndarray]:
+    """Sample masks (samples,) of the Fig. 8 sections of one design's last cycle: a-b before the
+    first inlet hole, b-c while the holes are being covered, c-d after the last one, d-e-a the
+    compression stroke."""
+    x = res.excitation.x
+    first = first_hole_position(res)[design]
+    last = last_hole_position(res)[design]
+    ext = branch_mask(res, "extension")
+    return {"a-b": ext & (x < first), "b-c": ext & (x >= first) & (x < last), "c-d": ext & (x >= last),
+            "d-e-a": branch_mask(res, "compression")}
+
+
+def section_table(res, design: int = 0) -> pd.DataFrame:
+    """Force levels of the Fig. 8 sections of one design [m, N]: displacement range and the
+    minimum, maximum and mean force (magnitude in compression, section d-e-a)."""
+    x, force = res.excitation.x, res.force[design]
+    rows = []
+    for name, m in section_masks(res, design).items():
+        f = np.abs(force[m]) if name == "d-e-a" else force[m]
+        rows.append({"section": name, "meaning": SECTION_NAMES[name], "x_from_m": x[m].min(), "x_to_m": x[m].max(),
+                     "force_min_N": f.min(), "force_max_N": f.max(), "force_mean_N": f.mean()})
+    return pd.DataFrame(rows)
+
+
+def section_points(res, design: int = 0) -> dict[str, int]:
+    """Sample indices of the points a-e of Fig. 8 for one design: a start of extension, b the
+    first hole reached, c the last hole covered, d end of extension, e fastest compression."""
+    ex = res.excitation
+    ext = np.flatnonzero(branch_mask(res, "extension"))
+    cmp_ = np.flatnonzero(branch_mask(res, "compression"))
+    first = first_hole_position(res)[design]
+    last = last_hole_position(res)[design]
+    return {"a": int(ext[0]), "b": int(ext[np.searchsorted(ex.x[ext], first)]),
+            "c": int(ext[min(np.searchsorted(ex.x[ext], last), len(ext) - 1)]), "d": int(ext[-1]),
+            "e": int(cmp_[np.argmax(np.abs(ex.v[cmp_]))])}

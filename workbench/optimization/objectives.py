@@ -167,15 +167,9 @@ class BatchOutcome:
         return self.ok & (self.constraints <= 0.0).all(axis=1)
 
 
-def _evaluation_module():
-    from workbench.studies import evaluation
-
-    return evaluation
-
-
 def pantograph_outputs() -> dict[str, str]:
     """{output name: source} of the pantograph outputs of the shared catalogue."""
-    ev = _evaluation_module()
+    from workbench import evaluation as ev
     return {k: v.source for k, v in ev.output_catalogue().items() if v.source != ev.LOOP}
 
 
@@ -202,25 +196,6 @@ def shim_stress_per_pascal(designs: DamperDesigns) -> np.ndarray:
     h = designs.shim_thicknesses
     per_shim = sig_ref[inverse.ravel()][:, None] * h_ref**2 * h / np.nansum(h**3, axis=1, keepdims=True)
     return np.nanmax(per_shim, axis=1)
-
-
-def envelope_margin(res, envelope: damper_metrics.Envelope) -> np.ndarray:
-    """Smallest distance of the loop to the nearer bound, as a fraction of the band width [-],
-    per design: positive inside (0.5 = on the centre line everywhere), negative outside."""
-    m = damper_metrics._branch(res, envelope.branch == "extension")
-    x = res.excitation.x
-    m &= (x >= envelope.x[0]) & (x <= envelope.x[-1])
-    up = np.interp(x[m], envelope.x, envelope.upper)
-    lo = np.interp(x[m], envelope.x, envelope.lower)
-    width = np.maximum(up - lo, 1e-9)
-    f = res.force[:, m]
-    return np.min(np.minimum(up - f, f - lo) / width, axis=1)
-
-
-def _compression_max_pressure(res) -> np.ndarray:
-    last = res.excitation.last_cycle()
-    m = last & (res.excitation.v < 0)
-    return res.pressure[:, m].max(axis=1) if m.any() else np.zeros(res.n)
 
 
 class Evaluator:
@@ -257,7 +232,7 @@ class Evaluator:
 
     # ------------------------------------------------------------------------------------------
     def _check(self) -> None:
-        ev = _evaluation_module()
+        from workbench import evaluation as ev
         cat = ev.output_catalogue()
         cols = [o.column for o in self.objectives]
         dup = sorted({c for c in cols if cols.count(c) > 1})
@@ -292,9 +267,6 @@ class Evaluator:
                     raise InputError(f"robust condition {j}: " + unknown_name_message("design parameter", k, names))
                 if k in self.space.variables:
                     raise InputError(f"robust condition {j}: {k!r} is a design variable")
-        if self.pantograph_sources():
-            for src in self.pantograph_sources():
-                ev.pantograph_function(src)  # raises PantographUnavailable, naming what is missing
 
     @property
     def objective_names(self) -> list[str]:
@@ -312,7 +284,7 @@ class Evaluator:
         return list(obj.envelopes) or list(self.envelopes)
 
     def pantograph_sources(self) -> set[str]:
-        ev = _evaluation_module()
+        from workbench import evaluation as ev
         cat = ev.output_catalogue()
         return {cat[i.output].source for i in [*self.objectives, *self.constraints.limits]
                 if cat[i.output].source != ev.LOOP}
@@ -359,7 +331,7 @@ class Evaluator:
         """As :meth:`evaluate` for a batch of ``n * m`` designs (point-major, ``m`` conditions),
         e.g. the baseline design. ``positions`` = (positions, diameters) of the holes before they
         were clipped into the stroke (default: the designs' own)."""
-        ev = _evaluation_module()
+        from workbench import evaluation as ev
         excitations = {**self.excitations, **dict(excitations or {})}
         solver = solver or self.solver
         m = len(self.conditions)
@@ -395,9 +367,9 @@ class Evaluator:
             for e in self.envelopes.values():
                 if e.excitation == exc_name:
                     arr = extras.setdefault(f"margin:{e.name}", np.full(N, np.nan))
-                    arr[sl] = np.where(res.converged, envelope_margin(res, e.envelope), np.nan)
+                    arr[sl] = np.where(res.converged, damper_metrics.envelope_margin(res, e.envelope), np.nan)
             arr = extras.setdefault(f"compression_pressure@{exc_name}", np.full(N, np.nan))
-            arr[sl] = np.where(res.converged, _compression_max_pressure(res), np.nan)
+            arr[sl] = np.where(res.converged, damper_metrics.peak_compression_pressure(res), np.nan)
 
         loop_specs = [s for s in specs]
         evaluation = ev.evaluate_outputs(designs, loop_specs, excitations={k: excitations[k] for k in used},
@@ -514,4 +486,4 @@ def robust_reduce(vals: np.ndarray, objective: Objective) -> np.ndarray:
 
 
 __all__ = ["BatchOutcome", "Constraints", "Evaluator", "FAILED_CONSTRAINT", "Objective", "OutputLimit",
-           "TargetEnvelope", "envelope_margin", "pantograph_outputs", "robust_reduce", "shim_stress_per_pascal"]
+           "TargetEnvelope", "pantograph_outputs", "robust_reduce", "shim_stress_per_pascal"]

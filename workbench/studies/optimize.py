@@ -611,36 +611,31 @@ def write_report(problem: Problem, search, stats, seed_info, context: StudyConte
         md += [f"![F-x loops at {exname}](fx_loops_{exname}.png)", ""]
 
     # lowering-time comparison
-    from workbench.studies import evaluation as evmod
 
     if cfg.pantograph.compare:
-        if evmod.pantograph_available(evmod.LOWERING):
-            from workbench.damper import linear_damper
-            from workbench.pantograph import lowering_metrics
+        from workbench.damper import linear_damper
+        from workbench.pantograph import lowering_metrics
 
-            pd_list = [problem.baseline] + prop_designs
-            batch = make_batch(problem.baseline, {
-                f: np.vstack([_pad(getattr(d, f), max(getattr(x, f).shape[1] for x in pd_list)) for d in pd_list])
-                for f in ("inlet_positions", "inlet_diameters", "outlet_diameters", "shim_thicknesses")
-            } | {"d0": np.concatenate([d.params["d0"] for d in pd_list])})
-            low = lowering_metrics(batch, **dict(cfg.pantograph.options)).reset_index(drop=True)
-            lin = lowering_metrics(linear_damper(), **dict(cfg.pantograph.options)).reset_index(drop=True)
-            low.insert(0, "design", ["baseline"] + [f"P{k + 1}" for k in range(len(prop_designs))])
-            lin.insert(0, "design", ["linear 172 kN s/m"])
-            low = pd.concat([low, lin], ignore_index=True)
-            keep = ["design", "lowering_time_s", "clear_time_s", "touchdown_velocity_m_s", "peak_deceleration_m_s2",
-                    "touchdown_deceleration_m_s2", "converged"]
-            low = low[[c for c in keep if c in low.columns]]
-            md += ["## Lowering (pantograph model)", "", out.table("lowering", low), ""]
-            fig, ax = plt.subplots(figsize=(7, 4))
-            ax.bar(low["design"], low["lowering_time_s"], color=["tab:orange"] + ["tab:blue"] * len(prop_designs) + ["tab:gray"])
-            ax.set(ylabel="lowering time [s]", title="lowering time: command to housed position")
-            ax.grid(alpha=0.3, axis="y")
-            out.figure("lowering_time", fig)
-            md += ["![lowering time](lowering_time.png)", ""]
-        else:
-            md += ["## Lowering (pantograph model)", "", "Pending: `workbench.pantograph.lowering_metrics` is not "
-                   "available in this checkout.", ""]
+        pd_list = [problem.baseline] + prop_designs
+        batch = make_batch(problem.baseline, {
+            f: np.vstack([_pad(getattr(d, f), max(getattr(x, f).shape[1] for x in pd_list)) for d in pd_list])
+            for f in ("inlet_positions", "inlet_diameters", "outlet_diameters", "shim_thicknesses")
+        } | {"d0": np.concatenate([d.params["d0"] for d in pd_list])})
+        low = lowering_metrics(batch, **dict(cfg.pantograph.options)).reset_index(drop=True)
+        lin = lowering_metrics(linear_damper(), **dict(cfg.pantograph.options)).reset_index(drop=True)
+        low.insert(0, "design", ["baseline"] + [f"P{k + 1}" for k in range(len(prop_designs))])
+        lin.insert(0, "design", ["linear 172 kN s/m"])
+        low = pd.concat([low, lin], ignore_index=True)
+        keep = ["design", "lowering_time_s", "clear_time_s", "touchdown_velocity_m_s", "peak_deceleration_m_s2",
+                "touchdown_deceleration_m_s2", "converged"]
+        low = low[[c for c in keep if c in low.columns]]
+        md += ["## Lowering (pantograph model)", "", out.table("lowering", low), ""]
+        fig, ax = plt.subplots(figsize=(7, 4))
+        ax.bar(low["design"], low["lowering_time_s"], color=["tab:orange"] + ["tab:blue"] * len(prop_designs) + ["tab:gray"])
+        ax.set(ylabel="lowering time [s]", title="lowering time: command to housed position")
+        ax.grid(alpha=0.3, axis="y")
+        out.figure("lowering_time", fig)
+        md += ["![lowering time](lowering_time.png)", ""]
 
     # parameter importances
     if cfg.proposals.importance.enabled and len(complete) >= 10:

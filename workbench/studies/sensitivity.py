@@ -350,8 +350,8 @@ _GROUP_MEMBERS = {"d1": r"inlet_diameters\[\d+\]", "h": r"(h\d+|shim_thicknesses
 
 def build_plan(config: Config, path: str | Path) -> Plan:
     """Resolve and check the study against the model; raise StudyFileError(file, key, value)."""
+    from workbench import evaluation as ev
     from workbench.damper import make_batch
-    from workbench.studies import evaluation as ev
 
     path = Path(path)
     # --- base design -------------------------------------------------------------------------
@@ -453,11 +453,6 @@ def build_plan(config: Config, path: str | Path) -> Plan:
             if entry.excitation is not None:
                 _fail(path, key, entry.excitation, f"output {entry.metric!r} comes from the {kind.source} and "
                                                    "takes no excitation")
-            if not ev.pantograph_available(kind.source):
-                try:
-                    ev.pantograph_function(kind.source)
-                except ev.PantographUnavailable as exc:
-                    _fail(path, key, entry.metric, str(exc))
             outputs.append(ev.OutputSpec(entry.metric, name=entry.name))
             continue
         if entry.metric == "envelope_violation":
@@ -539,9 +534,9 @@ def run(config: Config, context) -> None:
     """Run the study: sample, evaluate (with a progress bar on stderr), analyse, write the report."""
     from tqdm import tqdm
 
+    from workbench import evaluation as ev
     from workbench.damper import make_batch
     from workbench.reports.writer import ReportWriter
-    from workbench.studies import evaluation as ev
 
     t_start = time.perf_counter()
     plan = build_plan(config, context.study_path)
@@ -772,9 +767,9 @@ def _morris_figure(plt, indices: pd.DataFrame):
 def write_report(config: Config, context, plan: Plan, res, state: dict, nominal: dict, writer, *,
                  evaluation_s: float, started: float) -> None:
     """Tables (CSV + Markdown), figures and report.md/.html of a sensitivity study."""
+    from workbench import evaluation as ev
     from workbench.damper import simulate
     from workbench.reports.plotting import pyplot
-    from workbench.studies import evaluation as ev
 
     plt = pyplot()
     m = config.method

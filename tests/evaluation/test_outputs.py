@@ -4,11 +4,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from workbench import evaluation as ev
 from workbench.damper import make_batch, metrics, reference_design, simulate
 from workbench.errors import InputError
+from workbench.evaluation import LoopBand, OutputSpec, evaluate_outputs
 from workbench.excitation import sinusoid
-from workbench.studies import evaluation as ev
-from workbench.studies.evaluation import LoopBand, OutputSpec, evaluate_outputs
 
 EXC = {"v010": sinusoid(amplitude=24.619e-3, velocity_amplitude=0.10, samples_per_cycle=400),
        "v005": sinusoid(amplitude=24.619e-3, velocity_amplitude=0.05, samples_per_cycle=300)}
@@ -58,14 +58,14 @@ def test_results_do_not_depend_on_the_chunk_size_and_progress_counts_every_desig
 
 
 def test_a_failed_solve_gives_nan_and_is_counted(batch, monkeypatch):
-    real = ev.simulate
+    real = ev.outputs.simulate
 
     def failing(designs, excitation, solver, chunk_size):
         res = real(designs, excitation, solver, chunk_size=chunk_size)
         res.converged[:] = np.arange(res.n) != 1  # design 1 "did not converge"
         return res
 
-    monkeypatch.setattr(ev, "simulate", failing)
+    monkeypatch.setattr(ev.outputs, "simulate", failing)
     e = evaluate_outputs(batch, OUTS[:2], excitations=EXC)
     assert np.isnan(e.values.iloc[1]).all() and np.isfinite(e.values.drop(index=1)).all().all()
     miss = e.missing().set_index("output")
@@ -98,35 +98,7 @@ def test_duplicate_columns_are_refused(batch):
         evaluate_outputs(batch, [OUTS[0], OUTS[0]], excitations=EXC)
 
 
-def _lowering_model(monkeypatch):
-    """The pantograph package's lowering_metrics, or (while its package front is not there yet)
-    the function from its module, plugged where the package will expose it."""
-    import importlib
-
-    if ev.pantograph_available():
-        return
-    try:
-        raise_lower = importlib.import_module("workbench.pantograph.raise_lower")
-    except ImportError:
-        pytest.skip("no pantograph model in this checkout")
-    package = importlib.import_module("workbench.pantograph")
-    monkeypatch.setattr(package, "lowering_metrics", raise_lower.lowering_metrics, raising=False)
-    monkeypatch.setattr(package, "raising_metrics", raise_lower.raising_metrics, raising=False)
-
-
-def test_missing_pantograph_model_is_named(batch, monkeypatch):
-    import importlib
-
-    package = importlib.import_module("workbench.pantograph")
-    monkeypatch.delattr(package, "lowering_metrics", raising=False)
-    with pytest.raises(ev.PantographUnavailable, match=r"workbench.pantograph.lowering_metrics\(designs"):
-        evaluate_outputs(batch, [OutputSpec("lowering_time")])
-    with pytest.raises(ev.PantographUnavailable, match="lowering_time_s, clear_time_s"):
-        ev.pantograph_function()
-
-
-def test_pantograph_outputs_come_from_lowering_metrics(batch, monkeypatch):
-    _lowering_model(monkeypatch)
+def test_pantograph_outputs_come_from_lowering_metrics(batch):
     import workbench.pantograph as pantograph
 
     outs = [OutputSpec("lowering_time"), OutputSpec("touchdown_velocity"), OutputSpec("peak_extension_force", "v010")]
@@ -174,11 +146,11 @@ def test_interpolated_cushion_onset_is_the_fine_sampled_one_between_samples():
     b = make_batch(ref, {"s1": 21e-3 + np.linspace(-0.1e-3, 0.1e-3, 9)})
     coarse = simulate(b, sinusoid(amplitude=24.619e-3, velocity_amplitude=0.1, samples_per_cycle=1000))
     fine = simulate(b, sinusoid(amplitude=24.619e-3, velocity_amplitude=0.1, samples_per_cycle=16000))
-    xi = ev.cushion_onset_interpolated(coarse)
+    xi = metrics.cushion_onset_interpolated(coarse)
     spacing = 2 * np.pi * 24.619e-3 / 16000
     gap = metrics.cushion_onset(fine) - xi
     assert np.all(gap >= -2e-6) and np.all(gap <= spacing + 2e-6)
-    np.testing.assert_allclose(xi, ev.cushion_onset_interpolated(fine), atol=3e-6)
+    np.testing.assert_allclose(xi, metrics.cushion_onset_interpolated(fine), atol=3e-6)
     steps = np.diff(xi)
     assert np.all(steps < 0) and steps.max() / steps.min() < 1.5  # s1 up -> holes earlier -> onset earlier
     e = evaluate_outputs(b, [OutputSpec("cushion_onset_interpolated", "v010")], excitations=EXC)
