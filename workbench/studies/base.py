@@ -14,25 +14,10 @@ from pathlib import Path
 
 import pydantic
 import yaml
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel
 
 from workbench.errors import StudyFileError, closest_names
-
-
-class StudyModel(BaseModel):
-    """Base of every study-file section: unknown keys are refused."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class StudyConfig(StudyModel):
-    """Keys common to every study file."""
-
-    kind: str
-    name: str | None = None
-    description: str = ""
-    seed: int = 12345
-    executor: str | None = None  # "local" (default), "processes[:N]" or "dask://host:port"
+from workbench.studies.schema import StudyConfig, StudyModel  # noqa: F401  (the kinds import them from here too)
 
 
 @dataclass

@@ -1,0 +1,105 @@
+"""Figures several study kinds draw: one implementation each, labelled the same everywhere.
+
+Every function takes plain arrays in SI units (metres, newtons, seconds) and converts to display
+units (mm, kN, N) itself, so a figure reads the same in every report:
+
+- :func:`fx_loop_figure`: the F-x loop (kN against mm) with the compression stroke in detail
+  (force magnitude in N, where the shim-stack valve plateau of a few hundred newtons is visible),
+  target envelopes on their branch and the inlet-hole positions;
+- :func:`mark_holes`: the inlet-hole positions as vertical lines with one legend entry.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+
+import numpy as np
+
+from workbench.reports.plotting import pyplot
+
+
+@dataclasses.dataclass(frozen=True)
+class LoopCurve:
+    """One loop to draw: displacement ``x`` [m], force ``force`` [N] (tension positive) and velocity
+    ``v`` [m/s] (its sign picks the compression samples), with matplotlib ``style`` keywords."""
+
+    label: str
+    x: np.ndarray
+    force: np.ndarray
+    v: np.ndarray
+    style: dict = dataclasses.field(default_factory=dict)
+    markers: bool = False  # points (measured data) instead of a line
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvelopeBand:
+    """A target envelope to shade: ``x`` [m], ``lower`` / ``upper`` [N] (signed), on ``branch``."""
+
+    label: str
+    x: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    branch: str = "extension"
+
+
+def format_value(value, digits: int = 4) -> str:
+    """A number for report prose: ``digits`` significant figures, empty for None/NaN."""
+    if value is None or (isinstance(value, float) and not np.isfinite(value)):
+        return ""
+    return f"{value:.{digits}g}"
+
+
+def mark_holes(ax, positions_m: Sequence[float], *, label: str = "inlet-hole positions", scale: float = 1e3) -> None:
+    """Vertical dotted lines at the inlet-hole positions [m] (drawn in mm), one legend entry."""
+    first = True
+    for p in positions_m:
+        if np.isfinite(p):
+            ax.axvline(p * scale, color="0.55", ls=":", lw=0.8, label=label if first else None)
+            first = False
+
+
+def _draw(ax, c: LoopCurve, x, y):
+    if c.markers:
+        ax.plot(x, y, ".", ms=2, label=c.label, **({"color": "0.6"} | c.style))
+    else:
+        ax.plot(x, y, label=c.label, **c.style)
+
+
+def fx_loop_figure(curves: Sequence[LoopCurve], *, title: str, envelopes: Sequence[EnvelopeBand] = (),
+                   holes_m: Sequence[float] = (), compression_detail: bool = True):
+    """The F-x loop (left, F [kN] against x [mm]) and, if ``compression_detail``, the compression
+    stroke alone (right, force magnitude |F| [N] — positive numbers — against x [mm]).
+
+    Returns the matplotlib figure (the caller writes it with the report writer)."""
+    plt = pyplot()
+    ncols = 2 if compression_detail else 1
+    fig, axes = plt.subplots(1, ncols, figsize=(6.5 * ncols, 4.8), squeeze=False)
+    ax_loop = axes[0, 0]
+    for c in curves:
+        _draw(ax_loop, c, np.asarray(c.x) * 1e3, np.asarray(c.force) / 1e3)
+    for e in envelopes:
+        ax_loop.fill_between(e.x * 1e3, np.maximum(e.lower, -1e9) / 1e3, np.minimum(e.upper, 1e9) / 1e3,
+                             alpha=0.15, color="tab:green", label=f"envelope {e.label} ({e.branch})")
+    mark_holes(ax_loop, holes_m)
+    ax_loop.axhline(0.0, color="0.3", lw=0.5)
+    ax_loop.set(xlabel="damper displacement x [mm] (extension →)", ylabel="damper force F [kN] (tension +)",
+                title=title)
+    if compression_detail:
+        ax_c = axes[0, 1]
+        for c in curves:
+            m = np.asarray(c.v) < 0
+            x = np.where(m, np.asarray(c.x) * 1e3, np.nan)  # NaN breaks the line between strokes
+            _draw(ax_c, c, x, np.where(m, -np.asarray(c.force), np.nan))
+        for e in envelopes:
+            if e.branch == "compression":
+                ax_c.fill_between(e.x * 1e3, np.maximum(-e.upper, 0.0), np.minimum(-e.lower, 1e9), alpha=0.15,
+                                  color="tab:green", label=f"envelope {e.label}")
+        ax_c.set_ylim(bottom=0.0)
+        ax_c.set(xlabel="damper displacement x [mm]", ylabel="compression force |F| [N]",
+                 title="compression stroke (shim-stack valve plateau)")
+    for ax in axes[0]:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
