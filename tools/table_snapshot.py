@@ -43,7 +43,7 @@ def snapshot(studies: list[Path], keep: Path | None) -> dict[str, dict[str, str]
 
 def compare(before: dict, after: dict) -> list[str]:
     lines = []
-    for study in sorted(set(before) | set(after)):
+    for study in sorted(after):  # the studies run this time
         b, a = before.get(study, {}), after.get(study, {})
         for table in sorted(set(b) | set(a)):
             if table not in a:

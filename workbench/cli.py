@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 
 from workbench.errors import WorkbenchError
 
@@ -17,7 +18,9 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a study file and write its report")
     run.add_argument("study", help="path to a study YAML file")
     run.add_argument("--out", default=None, help="report folder (default reports/<study name>)")
-    run.add_argument("--executor", default=None, help="override the study's executor (local, dask://host:port)")
+    run.add_argument("--executor", default=None,
+                     help="override the study's executor: local, processes:N (N worker processes) or "
+                          "dask://host:port (a running Dask scheduler)")
     val = sub.add_parser("validate", help="check a study file without running it")
     val.add_argument("study")
     wk = sub.add_parser("worker", help="join a running optimisation study through its storage")
@@ -26,8 +29,15 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Warnings as one plain line (no source line that looks like a crash)."""
+    text = " ".join(str(message).split())
+    print(f"workbench: warning: {text}", file=file or sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    warnings.showwarning = _one_line_warning
     from workbench import studies
 
     try:
@@ -36,13 +46,16 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{args.study}: valid")
         elif args.command == "run":
             options = {"executor": args.executor} if args.executor else {}
-            out = studies.run_study(args.study, args.out, options)
-            print(f"report written to {out}/")
+            outcome = studies.execute_study(args.study, args.out, options)
+            if outcome.headline:
+                print(outcome.headline)
+            print(f"report: {outcome.report_html}")
         elif args.command == "worker":
             module, config = studies.load_study(args.study)
             if not hasattr(module, "worker"):
                 raise WorkbenchError(f"{args.study}: 'workbench worker' needs a study of kind 'optimize'")
-            module.worker(config, args.study, n_trials=args.trials)
+            stats = module.worker(config, args.study, n_trials=args.trials)
+            print(f"worker finished: {stats}" if stats else "worker finished")
     except WorkbenchError as exc:
         print(f"workbench: error: {exc}", file=sys.stderr)
         return 2

@@ -174,6 +174,30 @@ def parse_executor(spec: str | None) -> tuple[str, object]:
     raise InputError(f"executor must be 'local', 'processes[:N]' or a Dask scheduler address 'dask://host:port', got {spec!r}")
 
 
+def check_reachable(spec: str | None, timeout: float = 3.0) -> None:
+    """Raise :class:`InputError` within ``timeout`` seconds if a Dask scheduler address does not
+    answer (nothing listening, wrong host): a study must not wait or fail half-way for that."""
+    kind, address = parse_executor(spec)
+    if kind != "dask" or not str(address).startswith(("tcp://", "tls://")):
+        return
+    import socket
+
+    hostport = str(address).split("://", 1)[1]
+    host, _, port = hostport.rpartition(":")
+    try:
+        port_number = int(port)
+    except ValueError:
+        raise InputError(f"executor {spec!r}: a Dask scheduler address is 'dask://host:port' with a numeric port") \
+            from None
+    try:
+        with socket.create_connection((host or "localhost", port_number), timeout=timeout):
+            pass
+    except OSError as exc:
+        raise InputError(f"executor {spec!r}: no Dask scheduler answers at {host}:{port_number} within {timeout:g} s "
+                         f"({exc.strerror or exc}); start one (`dask scheduler`) or use 'local' or 'processes:N'") \
+            from None
+
+
 def make_executor(spec: str | None):
     """``None``/"local", "processes[:N]", or a Dask scheduler address ("dask://host:port", "tcp://...")."""
     kind, arg = parse_executor(spec)

@@ -46,13 +46,13 @@ def peak_compression_force(res):
 
 
 def compression_plateau(res):
-    """Median compression force magnitude while |v| >= half its amplitude [N] (section d-e-a)."""
+    """Median compression force magnitude while |v| ≥ half its amplitude [N] (section d-e-a)."""
     m = branch_mask(res, "compression") & (np.abs(res.excitation.v) >= 0.5 * res.excitation.velocity_amplitude)
     return np.median(-res.force[:, m], axis=1)
 
 
 def compression_plateau_spread(res):
-    """(max - min) / median of the compression force while |v| >= half its amplitude [-]."""
+    """(max − min) / median of the compression force while |v| ≥ half its amplitude [-]."""
     m = branch_mask(res, "compression") & (np.abs(res.excitation.v) >= 0.5 * res.excitation.velocity_amplitude)
     f = -res.force[:, m]
     return (f.max(axis=1) - f.min(axis=1)) / np.median(f, axis=1)
@@ -108,7 +108,7 @@ def cushion_peak_position(res):
 
 
 def energy_per_cycle(res):
-    """Energy dissipated over the last cycle, ``oint F dx = int F v dt`` [J]."""
+    """Energy dissipated over the last cycle, ∮F dx = ∫F v dt [J]."""
     return res.dissipated_energy()
 
 

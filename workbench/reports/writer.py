@@ -9,6 +9,7 @@ from __future__ import annotations
 import io
 import os
 import tempfile
+from html import escape as html_escape
 from pathlib import Path
 
 import pandas as pd
@@ -38,13 +39,14 @@ def atomic_write_text(path: Path, text: str) -> Path:
 def _format_cell(value, float_format: str) -> str:
     if isinstance(value, float):
         return "" if value != value else format(value, float_format)
-    return str(value)
+    # a "|" inside a cell would end it ("|v|" in a definition): escape it; a cell is one line
+    return " ".join(str(value).split("\n")).replace("|", "\\|")
 
 
 def markdown_table(df: pd.DataFrame, float_format: str = ".4g", index: bool = False) -> str:
     """A GitHub-flavoured Markdown table (no optional dependency such as tabulate)."""
     frame = df.reset_index() if index else df
-    header = [str(c) for c in frame.columns]
+    header = [_format_cell(str(c), float_format) for c in frame.columns]
     rows = [[_format_cell(v, float_format) for v in row] for row in frame.itertuples(index=False)]
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
@@ -99,11 +101,17 @@ class ReportWriter:
 
         path = self.text(f"{name}.md", markdown_text)
         body = md.markdown(markdown_text, extensions=["tables", "fenced_code"])
+        # every table scrolls sideways inside its own box when it is wider than the page
+        body = body.replace("<table>", '<div class="table-scroll"><table>').replace("</table>", "</table></div>")
         html = (
             "<!DOCTYPE html>\n<html><head><meta charset='utf-8'>"
-            f"<title>{title}</title><style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}"
-            "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px}"
-            "img{max-width:100%}</style></head><body>\n" + body + "\n</body></html>\n"
+            "<meta name='viewport' content='width=device-width, initial-scale=1'>"
+            f"<title>{html_escape(title)}</title><style>"
+            "body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;line-height:1.4}"
+            ".table-scroll{overflow-x:auto;max-width:100%;margin:0.5em 0}"
+            "table{border-collapse:collapse;font-size:0.9em}td,th{border:1px solid #ccc;padding:2px 6px;"
+            "vertical-align:top}th{text-align:left;white-space:nowrap}"
+            "img{max-width:100%}code{background:#f4f4f4}</style></head><body>\n" + body + "\n</body></html>\n"
         )
         self.text(f"{name}.html", html)
         return path

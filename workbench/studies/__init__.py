@@ -6,6 +6,7 @@ Each kind lives in its own module exposing ``Config`` (a pydantic model) and
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import os
 import shutil
@@ -63,21 +64,47 @@ def default_name(path: Path, config) -> str:
     return getattr(config, "name", None) or Path(path).stem
 
 
+@dataclasses.dataclass(frozen=True)
+class StudyOutcome:
+    """Where a study's report went and its one-line headline (the study's main result)."""
+
+    report_dir: Path
+    headline: str = ""
+
+    @property
+    def report_html(self) -> Path:
+        return (self.report_dir / "report.html").resolve()
+
+
 def run_study(path: str | Path, out_dir: str | Path | None = None, options: dict | None = None) -> Path:
-    """Validate, run in a staging folder, then move the report into place.
+    """Validate, run in a staging folder, then move the report into place; returns the report
+    folder. On any error nothing is left in ``out_dir``: the staging folder is removed."""
+    return execute_study(path, out_dir, options).report_dir
 
-    On any error nothing is left in ``out_dir``: the staging folder is removed.
-    """
-    path = Path(path)
-    module, config = load_study(path)
+
+def _check_executor(path: Path, config, options: dict | None) -> None:
+    """Executor specs from the CLI and the file are valid and, for Dask, answer (within seconds)."""
+    from workbench.errors import InputError
+    from workbench.execution import check_reachable, parse_executor
+
     if options and options.get("executor"):
-        from workbench.errors import InputError
-        from workbench.execution import parse_executor
-
         try:
             parse_executor(options["executor"])
+            check_reachable(options["executor"])
         except InputError as exc:
             raise InputError(f"--executor: {exc}") from None
+    elif getattr(config, "executor", None):
+        try:
+            check_reachable(config.executor)
+        except InputError as exc:
+            raise StudyFileError(path, "executor", config.executor, str(exc)) from None
+
+
+def execute_study(path: str | Path, out_dir: str | Path | None = None, options: dict | None = None) -> StudyOutcome:
+    """:func:`run_study`, returning the report folder and the study's headline."""
+    path = Path(path)
+    module, config = load_study(path)
+    _check_executor(path, config, options)
     name = default_name(path, config)
     final = Path(out_dir) if out_dir is not None else Path("reports") / name
     final.parent.mkdir(parents=True, exist_ok=True)
@@ -97,4 +124,4 @@ def run_study(path: str | Path, out_dir: str | Path | None = None, options: dict
     finally:
         ctx.close()
         shutil.rmtree(staging, ignore_errors=True)
-    return final
+    return StudyOutcome(final, ctx.headline)

@@ -29,6 +29,7 @@ class StudyContext:
     name: str
     options: dict = field(default_factory=dict)
     cache_dir: Path | None = None  # finished evaluations, kept across runs (resume after a kill)
+    headline: str = ""  # one line the CLI prints at the end (the study's main result)
 
     _executor: object = None
 

@@ -95,6 +95,40 @@ class DesignSpec(StudyModel):
             raise StudyFileError(study_path, path, self.overrides.get(name) if name else self.overrides, str(exc)) from None
 
 
+    def base_design(self, study_path: Path, key: str = "design") -> DamperDesigns:
+        """The base parameter set, before overrides (built-in or file)."""
+        if self.base in BUILTIN_DESIGNS:
+            return BUILTIN_DESIGNS[self.base]()
+        path = Path(self.base)
+        path = path if path.is_absolute() else Path(study_path).parent / path
+        if not path.is_file():
+            raise StudyFileError(study_path, f"{key}.base", self.base,
+                                 f"neither a built-in design ({', '.join(BUILTIN_DESIGNS)}) nor an existing file")
+        return load_design(path)
+
+    def label(self, study_path: Path) -> str:
+        """The design's name and every override with its base value, in display units:
+        "J6H36-02-00 with d0 = 0.7 mm (base 0.6 mm)"."""
+        from workbench.reports.sections import design_title
+        from workbench.sensitivity.methods import parameter_display
+
+        base = self.base_design(study_path)
+        changes = {}
+        for name, value in self.overrides.items():
+            if isinstance(value, list):
+                changes[name] = None
+                continue
+            unit = base.info[name].unit if name in base.info else ""
+            du, f = parameter_display(unit, name)
+            try:
+                old = float(base.value(name)[0]) * f
+            except InputError:
+                old = float("nan")
+            changes[name] = (float(value) * f, old, du)
+        title = design_title(base.name, {k: v for k, v in changes.items() if v is not None})
+        lists = [k for k, v in changes.items() if v is None]
+        return title + (f" (and {', '.join(lists)} changed)" if lists else "")
+
     def _valve_coefficients(self, design: DamperDesigns, study_path: Path, key: str) -> DamperDesigns:
         """Resolve ``Ce`` (number, "plate", table) and ``Cw`` (number, "plate") for eq. (17)."""
         from workbench.shim import resolve_ce, resolve_cw

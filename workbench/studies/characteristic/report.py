@@ -1,0 +1,259 @@
+"""Report of a characteristic study: tables, figures and the Markdown/HTML text, from the Result.
+
+Tables keep SI values in CSV columns whose names give the display unit they are written in
+(mm, kN, MPa) — the same units as the prose. Every number in the prose is read from the Result."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from workbench.damper import metrics, parameter_table
+from workbench.reports import ReportWriter
+from workbench.reports.figures import mark_holes
+from workbench.reports.plotting import pyplot
+from workbench.reports.sections import relative_path
+
+
+def section_display(sections: pd.DataFrame) -> pd.DataFrame:
+    """A Fig. 8 section table in display units (mm, kN)."""
+    return pd.DataFrame({"section": sections["section"], "meaning": sections["meaning"],
+                         "x_from_mm": sections["x_from_m"] * 1e3, "x_to_mm": sections["x_to_m"] * 1e3,
+                         "force_min_kN": sections["force_min_N"] / 1e3, "force_max_kN": sections["force_max_N"] / 1e3,
+                         "force_mean_kN": sections["force_mean_N"] / 1e3})
+
+
+def sweep_display(fv: pd.DataFrame) -> pd.DataFrame:
+    return pd.DataFrame({"velocity_amplitude_m_s": fv["velocity_amplitude_m_s"], "frequency_Hz": fv["frequency_Hz"],
+                         "peak_extension_force_kN": fv["peak_extension_force"] / 1e3,
+                         "compression_plateau_kN": fv["compression_plateau"] / 1e3,
+                         "energy_per_cycle_J": fv["energy_per_cycle"],
+                         "peak_position_mm": fv["cushion_peak_position"] * 1e3,
+                         "max_pressure_MPa": fv["max_pressure"] / 1e6,
+                         "linear_peak_force_kN": fv["linear_peak_force"] / 1e3, "converged": fv["converged"]})
+
+
+def readings_display(readings: pd.DataFrame) -> pd.DataFrame:
+    if readings.empty:
+        return readings
+    return pd.DataFrame({"flow_network": readings["flow_network"], "shielding": readings["shielding"],
+                         "peak_extension_force_kN": readings["peak_extension_force"] / 1e3,
+                         "cushion_onset_mm": readings["cushion_onset"] * 1e3,
+                         "peak_position_mm": readings["cushion_peak_position"] * 1e3,
+                         "energy_per_cycle_J": readings["energy_per_cycle"]})
+
+
+def section_at(sections: pd.DataFrame, x: float) -> str:
+    """The extension section whose displacement range holds ``x`` [m]."""
+    ext = sections[sections["section"] != "d-e-a"]
+    for r in ext.itertuples():
+        if r.x_from_m - 1e-12 <= x <= r.x_to_m + 1e-12:
+            return r.section
+    return "?"
+
+
+# --- figures -------------------------------------------------------------------------------------
+def _linear_label(result) -> str:
+    kind = "bidirectional" if result.linear_bidirectional else "extension only"
+    return f"linear C = {result.linear_C_N_s_m / 1e3:.0f} kN s/m ({kind})"
+
+
+def _nominal_figure(plt, result):
+    ex, dyn, qs = result.excitation, result.dynamic, result.quasi_static
+    last = ex.last_cycle()
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.plot(ex.x[last] * 1e3, qs.force[0, last] / 1e3, "--", color="tab:gray", label="quasi-static")
+    ax.plot(ex.x[last] * 1e3, dyn.force[0, last] / 1e3, color="tab:blue", label="dynamic (compressible oil)")
+    for label, j in result.section_points.items():
+        ax.annotate(label, (ex.x[j] * 1e3, dyn.force[0, j] / 1e3), textcoords="offset points", xytext=(6, 6),
+                    fontsize=11, fontweight="bold")
+        ax.plot(ex.x[j] * 1e3, dyn.force[0, j] / 1e3, "ko", ms=4)
+    mark_holes(ax, result.design.inlet_positions[0], label="inlet holes: position where each starts to be covered")
+    ax.set(xlabel="damper displacement x [mm] (extension →)", ylabel="damper force F [kN] (tension +)",
+           title=f"{result.design_label}: F-x loop, {ex.label}")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def _low_force_figure(plt, result):
+    ex, dyn, qs = result.excitation, result.dynamic, result.quasi_static
+    last = ex.last_cycle()
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.plot(ex.x[last] * 1e3, qs.force[0, last], "--", color="tab:gray", label="quasi-static")
+    ax.plot(ex.x[last] * 1e3, dyn.force[0, last], color="tab:blue", label="dynamic")
+    lim = 3 * max(abs(metrics.open_holes_force(dyn)[0]), metrics.peak_compression_force(dyn)[0])
+    ax.set_ylim(-lim, lim)
+    ax.set(xlabel="damper displacement x [mm]", ylabel="damper force F [N] (tension +)",
+           title="low-force detail (Fig. 8(b)): dynamic hysteresis")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def _sweep_figure(plt, result):
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for r, _ in result.sweep:
+        sx = r.excitation
+        m = sx.last_cycle()
+        ax.plot(sx.x[m] * 1e3, r.force[0, m] / 1e3, label=f"{sx.velocity_amplitude:.2f} m/s")
+    mark_holes(ax, result.design.inlet_positions[0])
+    ax.set(xlabel="damper displacement x [mm]", ylabel="damper force F [kN] (tension +)",
+           title="F-x loops at several velocity amplitudes (Fig. 9)")
+    ax.legend(title="velocity amplitude", fontsize=8)
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def _peak_force_figure(plt, result):
+    """Peak force against velocity amplitude: extension (kN) and compression (N, its own panel, so
+    the plateau of a few hundred newtons is visible)."""
+    fv = result.sweep_figures
+    va = fv["velocity_amplitude_m_s"]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5))
+    ax1.plot(va, fv["peak_extension_force"] / 1e3, "o-", label=f"{result.design.name}: peak extension force")
+    ax1.plot(va, fv["linear_peak_force"] / 1e3, "k--", label=_linear_label(result) + ": peak force")
+    ax1.set(xlabel="velocity amplitude of the sinusoid [m/s]", ylabel="peak extension force [kN]",
+            title="extension: peak force against velocity amplitude")
+    ax2.plot(va, fv["compression_plateau"], "s-", color="tab:red", label=f"{result.design.name}: compression plateau")
+    ax2.set_ylim(bottom=0.0)
+    ax2.set(xlabel="velocity amplitude of the sinusoid [m/s]", ylabel="compression force |F| [N]",
+            title="compression: valve plateau against velocity amplitude")
+    for ax in (ax1, ax2):
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def _linear_figure(plt, result):
+    ex = result.excitation
+    last = ex.last_cycle()
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.plot(ex.x[last] * 1e3, result.dynamic.force[0, last] / 1e3, label=f"nonlinear {result.design.name}")
+    ax.plot(ex.x[last] * 1e3, result.linear.force[0, last] / 1e3, "k--", label=_linear_label(result))
+    mark_holes(ax, result.design.inlet_positions[0])
+    ax.set(xlabel="damper displacement x [mm]", ylabel="damper force F [kN] (tension +)",
+           title="nonlinear against conventional linear damper")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return fig
+
+
+# --- the text ------------------------------------------------------------------------------------
+def _loop_text(result, fd) -> str:
+    design = result.design
+    peak_d, peak_q = fd.loc["peak_extension_force", "dynamic"], fd.loc["peak_extension_force", "quasi_static"]
+    x_peak_d = fd.loc["cushion_peak_position", "dynamic"]
+    x_peak_q = fd.loc["cushion_peak_position", "quasi_static"]
+    sec_d = section_at(result.sections, x_peak_d)
+    sec_q = section_at(result.sections_quasi_static, x_peak_q)
+    first, lastpos = fd.loc["first_hole_position", "dynamic"], fd.loc["last_hole_position", "dynamic"]
+    where = ("after the last hole has closed, in section c-d: the pressure is still building up when the "
+             "rod path is shut" if sec_d == "c-d" else f"in section {sec_d}")
+    return f"""## What the loop shows (the paper's Fig. 8)
+- **a-b** (all rod orifices open, x < {first * 1e3:.1f} mm): the force stays low,
+  at most {fd.loc['open_holes_force', 'dynamic']:.0f} N, though the speed rises — the pantograph may fall fast.
+- **b-c** (holes covered one after another, {first * 1e3:.1f} to {lastpos * 1e3:.1f} mm): the force rises
+  steeply; it reaches 5 % of its rise at x = {fd.loc['cushion_onset', 'dynamic'] * 1e3:.2f} mm.
+- The dynamic peak, **{peak_d / 1e3:.1f} kN at x = {x_peak_d * 1e3:.2f} mm**, lies {where}.
+  Quasi-statically the peak is {peak_q / 1e3:.1f} kN at {x_peak_q * 1e3:.2f} mm (section {sec_q}):
+  the oil's compressibility ({design.eps0[0] * 100:.3g} % entrained air, bulk modulus
+  {design.beta_e0[0] / 1e9:.1f} GPa) delays the pressure build-up in the shrinking extension chamber and
+  changes the peak by {100 * (peak_d / peak_q - 1):+.0f} % — the paper's "dynamic hysteresis".
+- **c-d** (only d0 left, x > {lastpos * 1e3:.1f} mm): the speed falls to zero at the end of stroke and the
+  force with it ({fd.loc['end_of_stroke_force', 'dynamic']:.0f} N at point d).
+- **d-e-a** (compression): the shim-stack valve acts as a relief valve; the force is low,
+  {fd.loc['compression_plateau', 'dynamic']:.0f} N (median over \\|v\\| ≥ v_max/2), spread
+  {100 * fd.loc['compression_plateau_spread', 'dynamic']:.0f} % over that window (valve flow ~ P^1.5).
+
+Energy dissipated per cycle: {fd.loc['energy_per_cycle', 'dynamic']:.1f} J (dynamic).
+"""
+
+
+def _sweep_text(result) -> str:
+    fv = result.sweep_figures
+    lo, hi = fv.iloc[0], fv.iloc[-1]
+    return (f"From {lo['velocity_amplitude_m_s']:.2f} to {hi['velocity_amplitude_m_s']:.2f} m/s the peak extension "
+            f"force goes from {lo['peak_extension_force'] / 1e3:.1f} to {hi['peak_extension_force'] / 1e3:.1f} kN "
+            f"and the compression plateau from {lo['compression_plateau']:.0f} to {hi['compression_plateau']:.0f} N; "
+            f"the largest chamber pressure is {fv['max_pressure'].max() / 1e6:.1f} MPa "
+            f"(at {fv.loc[fv['max_pressure'].idxmax(), 'velocity_amplitude_m_s']:.2f} m/s).\n")
+
+
+ASSUMPTIONS = """## Assumptions
+- The equations are the paper's (1)-(18) as read in `shared/design/damper-model.md`; the parameter
+  provenance is in `parameters.csv` (Table 2, sec. 2.2.5.2, or "assumed" with the reason).
+- The paper's bench curves are not available (figures lost), so this is the model's loop, not a
+  comparison with the JS-30 test; the paper claims agreement "in a macro sense".
+- Friction sign regularised with tanh(v / 1 mm/s) in dynamic runs; isothermal oil.
+- The figures are over the last simulated cycle.
+"""
+
+
+def write(result, context) -> None:
+    plt = pyplot()
+    out = ReportWriter(context.out_dir)
+    design, ex = result.design, result.excitation
+    for name, fn in (("fx_loop_nominal", _nominal_figure), ("fx_loop_low_force_detail", _low_force_figure),
+                     ("fx_loops_velocity_sweep", _sweep_figure), ("fv_characteristic", _peak_force_figure),
+                     ("fx_linear_vs_nonlinear", _linear_figure)):
+        out.figure(name, fn(plt, result))
+
+    md_sections = out.table("sections_dynamic", section_display(result.sections))
+    out.table("sections_quasi_static", section_display(result.sections_quasi_static))
+    md_metrics = out.table("loop_figures", result.loop_figures)
+    md_fv = out.table("fv_characteristic", sweep_display(result.sweep_figures))
+    out.table("parameters", parameter_table(design))
+    out.table("loop_nominal", pd.DataFrame({"t_s": ex.t, "x_m": ex.x, "v_m_s": ex.v,
+                                            "force_dynamic_N": result.dynamic.force[0],
+                                            "force_quasi_static_N": result.quasi_static.force[0],
+                                            "pressure_dynamic_Pa": result.dynamic.pressure[0],
+                                            "force_linear_N": result.linear.force[0]}), markdown=False)
+    md_readings = "" if result.readings.empty else out.table("readings_of_eq12", readings_display(result.readings))
+    fd = result.loop_figures.set_index("metric")
+    text = f"""# {result.design_label}: the damper characteristic
+
+Study file: `{relative_path(context.study_path)}`. Excitation: {ex.label} (velocity amplitude
+{ex.velocity_amplitude:.3f} m/s), T = {design.T[0]:.1f} °C, eps0 = {design.eps0[0] * 100:.3f} %. Reading of eq. (12):
+**{design.flow_network}** network, **{design.shielding}** shielding law.
+Valve coefficients used: Ce = {design.Ce[0]:.4f} ({design.info['Ce'].provenance}); Cw = {design.Cw[0]:.4g} m⁴
+({design.info['Cw'].provenance}).
+
+![F-x loop](fx_loop_nominal.png)
+
+{_loop_text(result, fd)}
+### Sections (dynamic solver)
+{md_sections}
+### Figures of the loop (SI units, see the unit column)
+{md_metrics}
+![low-force detail](fx_loop_low_force_detail.png)
+
+## Velocity amplitudes (the paper's Fig. 9) and the peak force against velocity amplitude
+![sweep](fx_loops_velocity_sweep.png)
+![peak force against velocity amplitude](fv_characteristic.png)
+
+{_sweep_text(result)}
+{md_fv}
+## The conventional linear damper beside it
+![linear vs nonlinear](fx_linear_vs_nonlinear.png)
+
+The {_linear_label(result)} peaks at {result.linear.force[0].max() / 1e3:.1f} kN at mid-stroke, where the
+nonlinear damper gives {abs(fd.loc['open_holes_force', 'dynamic']):.0f} N.
+"""
+    if md_readings:
+        text += f"""
+## Readings of eq. (12)
+The paper's literal form puts d0 in parallel with the inlet holes before the outlets; the physical
+reading (default) lets d0 see the full pressure drop. The step law is the paper's; the partial-coverage
+law closes each hole as a circular segment.
+
+{md_readings}"""
+    text += "\n" + ASSUMPTIONS
+    out.report(text, title=f"{result.design_label} characteristic")
+    context.headline = (f"peak {fd.loc['peak_extension_force', 'dynamic'] / 1e3:.1f} kN at "
+                        f"{fd.loc['cushion_peak_position', 'dynamic'] * 1e3:.1f} mm; compression plateau "
+                        f"{fd.loc['compression_plateau', 'dynamic']:.0f} N; "
+                        f"{fd.loc['energy_per_cycle', 'dynamic']:.0f} J per cycle")
+
+
+__all__ = ["section_at", "section_display", "write"]
