@@ -140,7 +140,10 @@ def validate(model: type[BaseModel], data: dict, path: Path):
     try:
         return model.model_validate(data)
     except pydantic.ValidationError as exc:
-        err = exc.errors(include_url=False)[0]
+        errors = exc.errors(include_url=False)
+        # a misspelt required key shows as "missing" and as "unknown key": name the typo first,
+        # with its closest valid names
+        err = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
         # pydantic puts union members' tags (type or model names) in loc; they are not keys
         loc = tuple(p for p in err["loc"] if not _is_union_tag(p))
         value = err.get("input")
@@ -151,7 +154,7 @@ def validate(model: type[BaseModel], data: dict, path: Path):
             hint = f"; did you mean {', '.join(repr(h) for h in hints)}?" if hints else ""
             msg = f"unknown key {key!r}{hint} Valid keys here: {', '.join(valid)}"
             raise StudyFileError(path, _key_path(loc), value, msg) from None
-        msg = err["msg"]
+        msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "missing":
             valid = _valid_keys_at(model, loc)
             msg = f"required key {loc[-1]!r} is missing"

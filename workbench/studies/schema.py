@@ -23,6 +23,7 @@ from typing import Literal
 
 import numpy as np
 import pandas as pd
+import yaml
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from workbench.damper import DamperDesigns, load_design, make_batch, reference_design
@@ -73,27 +74,26 @@ class DesignSpec(StudyModel):
     Cw: float | str | None = Field(default=None, description='a number [m^4] or "plate"')
 
     def build(self, study_path: Path, key: str = "design") -> DamperDesigns:
-        """The design (batch of one); errors name the study file and key path."""
-        if self.base in BUILTIN_DESIGNS:
-            base = BUILTIN_DESIGNS[self.base]()
-        else:
-            path = Path(self.base)
-            path = path if path.is_absolute() else study_path.parent / path
-            if not path.is_file():
-                raise StudyFileError(study_path, f"{key}.base", self.base,
-                                     f"neither a built-in design ({', '.join(BUILTIN_DESIGNS)}) nor an existing file")
-            base = load_design(path)
+        """The design (batch of one); errors name the study file and key path. Values that pass
+        the parameter rules but cannot be built (a hole wider than the rod, a unit slip) are refused
+        (:mod:`workbench.damper.plausibility`)."""
+        from workbench.damper.plausibility import check_buildable
+
+        base = self.base_design(study_path, key)
         base = base.with_options(flow_network=self.flow_network, shielding=self.shielding)
         overrides = {k: (np.array([np.nan if a is None else a for a in v], dtype=float)[None, :]
                          if isinstance(v, list) else v) for k, v in self.overrides.items()}
         try:
             design = make_batch(base, overrides, n=1)
+            check_buildable(design)
             return self._valve_coefficients(design, study_path, key)
         except InputError as exc:
             name = next((k for k in self.overrides if repr(k) in str(exc)), None)
             path = f"{key}.overrides" + (f".{name}" if name else "")
-            raise StudyFileError(study_path, path, self.overrides.get(name) if name else self.overrides, str(exc)) from None
-
+            if name is None and self.base not in BUILTIN_DESIGNS:
+                path = f"{key}.base"
+            value = self.overrides.get(name) if name else (self.overrides or self.base)
+            raise StudyFileError(study_path, path, value, str(exc)) from None
 
     def base_design(self, study_path: Path, key: str = "design") -> DamperDesigns:
         """The base parameter set, before overrides (built-in or file)."""
@@ -104,7 +104,15 @@ class DesignSpec(StudyModel):
         if not path.is_file():
             raise StudyFileError(study_path, f"{key}.base", self.base,
                                  f"neither a built-in design ({', '.join(BUILTIN_DESIGNS)}) nor an existing file")
-        return load_design(path)
+        try:
+            return load_design(path)
+        except InputError as exc:
+            raise StudyFileError(study_path, f"{key}.base", self.base, f"not a usable parameter set: {exc}") from None
+        except (KeyError, TypeError, ValueError, AttributeError, IndexError, yaml.YAMLError) as exc:
+            what = f"missing key {exc}" if isinstance(exc, KeyError) else str(exc)
+            raise StudyFileError(study_path, f"{key}.base", self.base,
+                                 f"not a damper parameter set in the format of the built-in ones "
+                                 f"(workbench/damper/parameters/j6h36_02_00.yaml): {what}") from None
 
     def label(self, study_path: Path) -> str:
         """The design's name and every override with its base value, in display units:
