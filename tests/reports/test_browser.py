@@ -1,0 +1,120 @@
+"""The HTML reports as a reader sees them: headless Chromium opens them and checks that every
+table is fully visible or scrolls, every image loads and no cell holds a stray "|".
+
+Needs Debian's ``chromium`` and ``chromium-driver`` (``.ci/run`` installs them) and selenium; the
+test is skipped, saying why, where they cannot be had."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from workbench.studies import run_study
+
+ROOT = Path(__file__).resolve().parents[2]
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+DRIVER = shutil.which("chromedriver")
+
+SENSITIVITY = """
+kind: sensitivity
+name: small_sobol
+design: {base: J6H36-02-00, overrides: {T: 45.0}, shielding: partial}
+excitations:
+  v010: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.1, cycles: 1, samples_per_cycle: 400}
+parameters:
+  d0: {distribution: normal, tolerance: 0.02, sigmas: 3, unit: mm}
+  Cd1: {distribution: uniform, relative_tolerance: 0.10}
+outputs:
+  - peak_extension_force@v010
+  - compression_plateau@v010
+method: {name: sobol, N: 8, bootstrap: 20, convergence: false, wide_interval: 10}
+uncertainty: {band: {bins: 20}}
+"""
+
+REDESIGN_TRIALS = 24
+
+
+def _driver():
+    if CHROMIUM is None or DRIVER is None:
+        pytest.skip("headless Chromium is not installed (apt-get install chromium chromium-driver)")
+    webdriver = pytest.importorskip("selenium.webdriver", reason="selenium is not installed")
+    from selenium.webdriver.chrome.service import Service
+
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = CHROMIUM
+    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                 "--window-size=1280,900"):
+        opts.add_argument(flag)
+    try:
+        return webdriver.Chrome(service=Service(DRIVER), options=opts)
+    except Exception as exc:  # a broken browser install: say so rather than fail the suite
+        pytest.skip(f"headless Chromium does not start here: {exc}")
+
+
+CHECK = """
+const out = {tables: [], images: [], pipes: []};
+document.querySelectorAll('table').forEach((t, i) => {
+  const box = t.parentElement;
+  const scrolls = box && box.classList.contains('table-scroll') && getComputedStyle(box).overflowX === 'auto';
+  const right = t.getBoundingClientRect().right;
+  const visible = right <= document.documentElement.clientWidth + 1;
+  out.tables.push({i: i, visible: visible, scrolls: scrolls, fits: box ? t.scrollWidth <= box.scrollWidth + 1 : true});
+});
+document.querySelectorAll('img').forEach(img => out.images.push({src: img.getAttribute('src'),
+  ok: img.complete && img.naturalWidth > 0}));
+document.querySelectorAll('td, th').forEach(c => { if (/(^|[^\\\\])\\|/.test(c.textContent) && !/\\|.*\\|/.test(c.textContent))
+  out.pipes.push(c.textContent); });
+return out;
+"""
+
+
+def _check(driver, html: Path):
+    driver.get(html.resolve().as_uri())
+    got = driver.execute_script(CHECK)
+    assert got["tables"], f"{html}: no table"
+    for t in got["tables"]:
+        assert t["visible"] or t["scrolls"], f"{html}: table {t['i']} runs off the page without a scrollbar"
+    bad = [i["src"] for i in got["images"] if not i["ok"]]
+    assert got["images"] and not bad, f"{html}: images not loaded: {bad}"
+    assert not got["pipes"], f"{html}: stray '|' in cells: {got['pipes'][:3]}"
+
+
+@pytest.fixture(scope="module")
+def driver():
+    d = _driver()
+    yield d
+    d.quit()
+
+
+@pytest.mark.slow
+def test_main_study_report_reads_in_a_browser(driver, tmp_path):
+    out = run_study(ROOT / "studies" / "j6h36_characteristic.yaml", tmp_path / "characteristic")
+    _check(driver, out / "report.html")
+
+
+@pytest.mark.slow
+def test_sensitivity_report_reads_in_a_browser(driver, tmp_path):
+    study = tmp_path / "small_sobol.yaml"
+    study.write_text(SENSITIVITY)
+    out = run_study(study, tmp_path / "sobol")
+    _check(driver, out / "report.html")
+
+
+@pytest.mark.slow
+def test_redesign_report_reads_in_a_browser(driver, tmp_path, monkeypatch):
+    import yaml
+
+    cfg = yaml.safe_load((ROOT / "studies" / "j6h36_redesign.yaml").read_text())
+    cfg["search"].update(trials=REDESIGN_TRIALS, batch_size=12)
+    cfg["name"] = "small_redesign"
+    for env in cfg.get("envelopes", []):
+        if "csv" in env:
+            env["csv"] = str(ROOT / "studies" / env["csv"])
+    study = tmp_path / "small_redesign.yaml"
+    study.write_text(yaml.safe_dump(cfg))
+    monkeypatch.chdir(tmp_path)  # the optuna journal goes to runs/ here
+    out = run_study(study, tmp_path / "redesign")
+    _check(driver, out / "report.html")
