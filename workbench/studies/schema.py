@@ -132,6 +132,8 @@ class DesignSpec(StudyModel):
                 old = float(base.value(name)[0]) * f
             except InputError:
                 old = float("nan")
+            if np.isclose(float(value) * f, old, rtol=1e-12, atol=0.0):
+                continue  # set to the base value: not a change
             changes[name] = (float(value) * f, old, du)
         title = design_title(base.name, {k: v for k, v in changes.items() if v is not None})
         lists = [k for k, v in changes.items() if v is None]
