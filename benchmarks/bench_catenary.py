@@ -41,16 +41,20 @@ def main(argv=None) -> None:
     sim = res.simulated_time_s
     st = contact_statistics(res).iloc[0]
     print(f"EN 50318, {cat.parameters.n_spans} spans x {cat.parameters.span_length_m:g} m, {args.speed:g} km/h, "
-          f"{cat.n_dof} free DOFs, element {args.element_size} m, dt {args.time_step * 1e3:g} ms, {res.time_s.size} steps")
-    print(f"  build (mesh, static design, matrices): {t_build:.2f} s; factorisation: {res.factorisation_time_s * 1e3:.1f} ms")
+          f"{cat.n_dof} free DOFs, element {args.element_size} m, dt {args.time_step * 1e3:g} ms, "
+          f"{res.time_s.size} steps")
+    print(f"  build (mesh, static design, matrices): {t_build:.2f} s; "
+          f"factorisation: {res.factorisation_time_s * 1e3:.1f} ms")
     print(f"  passage: wall {wall:.2f} s, simulated {sim:.2f} s, wall/simulated = {wall / sim:.2f} "
           f"({'meets' if wall < 30 else 'misses'} the 30 s target)")
-    print(f"  Fm = {st['mean_N']:.1f} N, sigma = {st['std_N']:.1f} N, max uplift at a support {st['max_support_uplift_mm']:.1f} mm")
+    print(f"  Fm = {st['mean_N']:.1f} N, sigma = {st['std_N']:.1f} N, "
+          f"max uplift at a support {st['max_support_uplift_mm']:.1f} mm")
 
     n = args.variants
     dampings = np.linspace(30.0, 150.0, n)
     F0 = float(panto.total_uplift_N[0])
-    variants = [LumpedPantograph.chain([7.2, 15.0], [4200.0, 50.0], [10.0, c], F0, names=[f"c2={c:.0f}"]) for c in dampings]
+    variants = [LumpedPantograph.chain([7.2, 15.0], [4200.0, 50.0], [10.0, c], F0, names=[f"c2={c:.0f}"])
+                for c in dampings]
 
     t0 = time.perf_counter()
     batch_cat = Catenary.from_parameters("en50318", element_size_m=args.element_size)

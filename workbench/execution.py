@@ -163,7 +163,8 @@ def parse_executor(spec: str | None) -> tuple[str, object]:
         try:
             workers = int(n) if n else (os.cpu_count() or 1)
         except ValueError:
-            raise InputError(f"executor {spec!r}: the number of processes must be an integer, e.g. 'processes:2'") from None
+            raise InputError(f"executor {spec!r}: the number of processes must be an integer, "
+                             "e.g. 'processes:2'") from None
         if workers < 1:
             raise InputError(f"executor {spec!r}: need at least one process")
         return "processes", workers
@@ -171,7 +172,8 @@ def parse_executor(spec: str | None) -> tuple[str, object]:
         return "dask", "tcp://" + spec[len("dask://"):]
     if spec.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
         return "dask", spec
-    raise InputError(f"executor must be 'local', 'processes[:N]' or a Dask scheduler address 'dask://host:port', got {spec!r}")
+    raise InputError("executor must be 'local', 'processes[:N]' or a Dask scheduler address 'dask://host:port', "
+                     f"got {spec!r}")
 
 
 def check_reachable(spec: str | None, timeout: float = 3.0) -> None:

@@ -65,8 +65,10 @@ document.querySelectorAll('table').forEach((t, i) => {
 });
 document.querySelectorAll('img').forEach(img => out.images.push({src: img.getAttribute('src'),
   ok: img.complete && img.naturalWidth > 0}));
-document.querySelectorAll('td, th').forEach(c => { if (/(^|[^\\\\])\\|/.test(c.textContent) && !/\\|.*\\|/.test(c.textContent))
-  out.pipes.push(c.textContent); });
+// a "|" that split a row (a cell "a | b") or a table that did not render (a paragraph of "| ... |")
+document.querySelectorAll('td, th').forEach(c => { if (c.textContent.includes(' | ')) out.pipes.push(c.textContent); });
+document.querySelectorAll('p').forEach(p => {
+  if (/^\\s*\\|.*\\|\\s*$/m.test(p.textContent)) out.pipes.push(p.textContent); });
 return out;
 """
 

@@ -16,7 +16,8 @@ ROOT = Path(__file__).resolve().parents[2]
 STUDIES = sorted((ROOT / "studies").glob("*.yaml"))
 
 junk = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6), st.floats(allow_nan=True, allow_infinity=True),
-                 st.text(max_size=8), st.lists(st.integers(), max_size=3), st.dictionaries(st.text(max_size=4), st.integers(), max_size=2))
+                 st.text(max_size=8), st.lists(st.integers(), max_size=3),
+                 st.dictionaries(st.text(max_size=4), st.integers(), max_size=2))
 
 
 def _paths(node, prefix=()):
@@ -101,7 +102,8 @@ def _calibrate(edit):
 NAMED_CASES = {
     "second order without Sobol": (_sobol(lambda d: d["method"].update(name="morris", second_order=True)), "method"),
     "N not a power of two": (_sobol(lambda d: d["method"].update(N=6)), "method.N"),
-    "bounds reversed": (_sobol(lambda d: d["parameters"].update(T={"bounds": [70, 20], "unit": "degC"})), "parameters.T"),
+    "bounds reversed": (_sobol(lambda d: d["parameters"].update(T={"bounds": [70, 20], "unit": "degC"})),
+                        "parameters.T"),
     "no parameters": (_sobol(lambda d: d.update(parameters={})), "parameters"),
     "unknown parameter": (_sobol(lambda d: d["parameters"].update(dO={"bounds": [1, 2]})), "parameters"),
     "missing data file": (_calibrate(lambda d: d["data"].update(path="/nonexistent/bench.csv")), "data"),

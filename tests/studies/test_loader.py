@@ -95,7 +95,8 @@ def test_valve_coefficients_from_number_plate_or_table(tmp_path, spec):
             pytest.skip("shared Table 1 not available")
         (tmp_path / "t1.csv").write_text(SHARED_TABLE.read_text())
         spec = "t1.csv"
-    p = write(tmp_path, GOOD.replace("  flow_network: physical", f"  Ce: {spec}\n  Cw: plate\n  flow_network: physical"))
+    valve = f"  Ce: {spec}\n  Cw: plate\n  flow_network: physical"
+    p = write(tmp_path, GOOD.replace("  flow_network: physical", valve))
     _, config = studies.load_study(p)
     design = config.design.build(p)
     expected = {"plate": (0.70, 0.80), "t1.csv": (0.3152, 0.3154), 0.31: (0.31, 0.31)}[spec]
