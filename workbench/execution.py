@@ -61,10 +61,14 @@ def designs_digest(designs) -> str:
 
 
 class EvaluationCache:
-    """Finished chunk results as ``<key>.npz`` files in ``directory`` (atomic rename on write)."""
+    """Finished chunk results as ``<key>.npz`` files in ``directory`` (atomic rename on write).
+
+    ``lookups`` and ``hits`` count the chunks looked up and found (reused) since it was made."""
 
     def __init__(self, directory: str | Path | None):
         self.directory = None if directory is None else Path(directory)
+        self.lookups = 0
+        self.hits = 0
         if self.directory is not None:
             self.directory.mkdir(parents=True, exist_ok=True)
 
@@ -72,11 +76,16 @@ class EvaluationCache:
         return self.directory / f"{key}.npz"
 
     def get(self, key: str) -> dict[str, np.ndarray] | None:
-        if self.directory is None or not self._path(key).exists():
+        if self.directory is None:
+            return None
+        self.lookups += 1
+        if not self._path(key).exists():
             return None
         try:
             with np.load(self._path(key), allow_pickle=False) as data:
-                return {k: data[k] for k in data.files}
+                found = {k: data[k] for k in data.files}
+            self.hits += 1
+            return found
         except (OSError, ValueError):  # a damaged file counts as missing
             return None
 

@@ -1,0 +1,559 @@
+"""The report of a sensitivity study: CSV/Markdown tables, figures and report.md/.html, written
+from a :class:`~.result.Result` alone (every number in the prose is formatted from it).
+
+Display units: mm, kN, MPa (:func:`workbench.sensitivity.methods.display_unit`); the CSV tables
+name the unit of each column or carry it in a unit column.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import time
+
+import numpy as np
+import pandas as pd
+
+from workbench import evaluation as ev
+from workbench.reports.figures import LoopCurve, format_value, fx_loop_figure
+from workbench.reports.plotting import pyplot
+from workbench.reports.sections import assumptions_section, design_title, failures_section, relative_path
+from workbench.reports.writer import ReportWriter
+from workbench.sensitivity.methods import MORRIS_UNBOUNDED_RANGE, display_unit, parameter_display
+from workbench.studies.schema import BIG_FORCE, BUILTIN_DESIGNS
+from workbench.studies.sensitivity.result import Result
+from workbench.studies.sensitivity.schema import parameter_unit
+
+
+def file_part(column: str) -> str:
+    """An output column as a file-name part: ``peak_extension_force@v010`` -> ``..._at_v010``."""
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", column.replace("@", "_at_"))
+
+
+def _pct(p: float) -> str:
+    return f"{100 * p:g}"
+
+
+# =============================================================================================
+# Tables
+# =============================================================================================
+def parameter_table(result: Result) -> pd.DataFrame:
+    """The varied parameters in display units: nominal, distribution, reachable range, provenance."""
+    plan = result.plan
+    rows = []
+    for name, spec, dist in zip(plan.names, plan.specs, plan.distributions):
+        du, f = parameter_display(parameter_unit(plan.base, name), name)
+        lo, hi = dist.support
+        info = plan.base.info.get(name)
+        rows.append({"parameter": name, "unit": du, "nominal": float(plan.base.value(name)[0]) * f,
+                     "distribution": dist.describe(1.0 / f, du), "low": lo * f, "high": hi * f,
+                     "range_provenance": spec.provenance or "study file",
+                     "nominal_provenance": info.provenance if info is not None else "",
+                     "description": info.description if info is not None else ""})
+    return pd.DataFrame(rows)
+
+
+def output_table(result: Result) -> pd.DataFrame:
+    """The output columns: what each is, at which excitation, its SI unit (the one of its
+    definition and of samples.csv) and the display unit of the report's tables and figures."""
+    plan = result.plan
+    rows = []
+    for o in plan.outputs:
+        exc = ""
+        if o.excitation is not None:
+            exc = f"{o.excitation} ({plan.excitations[o.excitation].velocity_amplitude:.3g} m/s)"
+        rows.append({"output": o.column, "metric": o.metric, "excitation": exc, "envelope": o.envelope or "",
+                     "si_unit": o.unit, "display_unit": display_unit(o.unit)[0], "definition": o.kind.description})
+    return pd.DataFrame(rows)
+
+
+def excitation_table(result: Result) -> pd.DataFrame:
+    plan = result.plan
+    rows = []
+    for name, spec in result.config.excitations.items():
+        e = plan.excitations[name]
+        rows.append({"excitation": name, "amplitude_mm": spec.amplitude_m * 1e3, "frequency_Hz": e.frequency,
+                     "velocity_amplitude_m_s": e.velocity_amplitude, "cycles": spec.cycles,
+                     "samples_per_cycle": spec.samples_per_cycle,
+                     "nominal": "yes" if name == plan.nominal_excitation else ""})
+    return pd.DataFrame(rows)
+
+
+def ranking_table(indices: pd.DataFrame, key: str = "ST") -> pd.DataFrame:
+    """One column per output: its parameters by rank, ``parameter (index ± half-width)``."""
+    cols = {}
+    for out, sub in indices.groupby("output", sort=False):
+        sub = sub.sort_values("rank", kind="stable")
+        conf = f"{key}_conf" if f"{key}_conf" in sub else None
+        cols[out] = [f"{p} ({v:.3f}" + (f" ± {c:.3f})" if conf else ")")
+                     for p, v, c in zip(sub["parameter"], sub[key], sub[conf] if conf else sub[key])]
+    if not cols:
+        return pd.DataFrame()
+    depth = max(len(v) for v in cols.values())
+    frame = pd.DataFrame({"rank": range(1, depth + 1)})
+    for k, v in cols.items():
+        frame[k] = v + [""] * (depth - len(v))
+    return frame
+
+
+def band_table(result: Result) -> pd.DataFrame:
+    """The F-x band in display units: x [mm], quantiles and the nominal design [kN]."""
+    band = result.band
+    table = pd.DataFrame({"branch": band["branch"], "x_mm": band["x_m"] * 1e3})
+    for c in [c for c in band.columns if c.startswith("q")]:
+        table[f"{c}_kN"] = band[c] * 1e-3
+    table["nominal_kN"] = band["nominal"] * 1e-3
+    return table
+
+
+# =============================================================================================
+# Figures
+# =============================================================================================
+def bar_figure(sub: pd.DataFrame, title: str, conf_level: float):
+    plt = pyplot()
+    sub = sub.sort_values("ST", ascending=True, kind="stable")
+    y = np.arange(len(sub))
+    fig, ax = plt.subplots(figsize=(6.4, 0.32 * len(sub) + 1.4))
+    ax.barh(y - 0.2, sub["S1"], 0.4, xerr=sub["S1_conf"], label="first order S1", color="#4c72b0", capsize=2)
+    ax.barh(y + 0.2, sub["ST"], 0.4, xerr=sub["ST_conf"], label="total ST", color="#dd8452", capsize=2)
+    ax.set_yticks(y, sub["parameter"])
+    ax.axvline(0, color="k", lw=0.6)
+    ax.set_xlabel(f"Sobol index [-] (bars: {_pct(conf_level)} % bootstrap interval)")
+    ax.set_title(title)
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def convergence_figure(sub: pd.DataFrame, title: str, top: int = 6):
+    plt = pyplot()
+    final = sub[sub["N"] == sub["N"].max()].sort_values("ST", ascending=False, kind="stable")
+    keep = list(final["parameter"][:top])
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), sharex=True)
+    for ax, key in zip(axes, ("S1", "ST")):
+        for p in keep:
+            s = sub[sub["parameter"] == p]
+            n, v, c = s["N"].to_numpy(), s[key].to_numpy(), s[f"{key}_conf"].to_numpy()
+            line, = ax.plot(n, v, marker="o", ms=3, label=p)
+            ax.fill_between(n, v - c, v + c, color=line.get_color(), alpha=0.15, lw=0)
+        ax.set_xscale("log", base=2)
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_xlabel("base samples N (nested prefix of the Sobol' sequence)")
+        ax.set_ylabel(f"{key} [-] (band: bootstrap interval)")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(title)
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.14, top=0.88, wspace=0.22)
+    return fig
+
+
+def histogram_figure(result: Result, values: pd.DataFrame, band_q):
+    plt = pyplot()
+    units, nominal, bins = result.plan.units, result.nominal, result.config.uncertainty.histogram_bins
+    cols = list(values.columns)
+    ncol = min(3, len(cols))
+    nrow = math.ceil(len(cols) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.0 * nrow), squeeze=False)
+    for ax, col in zip(axes.flat, cols):
+        unit, f = display_unit(units[col])
+        y = values[col].to_numpy(dtype=float)
+        y = y[np.isfinite(y)] * f
+        if y.size:
+            ax.hist(y, bins=bins, color="#8da0cb", edgecolor="white")
+            for q in np.quantile(y, band_q):
+                ax.axvline(q, color="#555555", ls="--", lw=1)
+        if np.isfinite(nominal.get(col, np.nan)):
+            ax.axvline(nominal[col] * f, color="k", lw=1.5, label="nominal")
+        for lim in result.plan.limits:
+            if lim.output == col:
+                for v in (lim.low, lim.high):
+                    if v is not None:
+                        ax.axvline(v * f, color="#d62728", lw=1.5, label="limit")
+        ax.set_title(col, fontsize=9)
+        ax.set_xlabel(f"[{unit}]")
+    for ax in list(axes.flat)[len(cols):]:
+        ax.set_visible(False)
+    fig.tight_layout()
+    return fig
+
+
+def _draw_envelope(ax, env, label: str, *, magnitude: bool) -> None:
+    """Shade the allowed region of a target envelope and draw its finite bounds.
+
+    ``magnitude``: the axis shows |F| [N] of the compression stroke (bounds mirrored), else the
+    signed force F [kN]. An unbounded side (``BIG_FORCE``) is clipped to the axis limits already set
+    by the data, so it never rescales the axis."""
+    x = np.linspace(env.x[0], env.x[-1], 2000)  # dense: an unbounded side meets a finite one steeply
+    lo, up = np.interp(x, env.x, env.lower), np.interp(x, env.x, env.upper)
+    unbounded_lo, unbounded_up = lo <= -BIG_FORCE / 2, up >= BIG_FORCE / 2
+    if magnitude:
+        lo, up, unbounded_lo, unbounded_up = -up, -lo, unbounded_up, unbounded_lo
+        scale = 1.0
+    else:
+        scale = 1e-3
+    ymin, ymax = ax.get_ylim()
+    lo_d = np.where(unbounded_lo, ymin, np.clip(lo * scale, ymin, ymax))
+    up_d = np.where(unbounded_up, ymax, np.clip(up * scale, ymin, ymax))
+    ax.fill_between(x * 1e3, lo_d, up_d, color="tab:green", alpha=0.12, lw=0, label=f"target envelope {label}")
+    for bound, free in ((lo, unbounded_lo), (up, unbounded_up)):
+        ax.plot(x * 1e3, np.where(free, np.nan, bound * scale), color="tab:green", lw=1.2)
+    ax.set_ylim(ymin, ymax)
+
+
+def band_figure(result: Result, title: str):
+    """The F-x band (quantiles across the sampled designs) with the nominal loop, the inlet-hole
+    positions and the study's target envelopes at this excitation; the compression stroke in
+    detail (|F| in N) on the right."""
+    plan, band, loop = result.plan, result.band, result.nominal_loop
+    spec = result.config.uncertainty.band
+    qlo, qhi = f"q{_pct(spec.quantiles[0])}", f"q{_pct(spec.quantiles[1])}"
+    holes = np.asarray(plan.base.inlet_positions[0], dtype=float)
+    fig = fx_loop_figure([LoopCurve("nominal design", loop.x_m, loop.force_N, loop.v_m_s,
+                                    style={"color": "k", "lw": 0.8, "ls": "--"})],
+                         title=title, holes_m=holes, compression_detail=True)
+    ax_loop, ax_c = fig.axes[0], fig.axes[1]
+    colours = {"extension": "#4c72b0", "compression": "#dd8452"}
+    for branch, sub in band.groupby("branch", sort=False):
+        x = sub["x_m"].to_numpy() * 1e3
+        ax_loop.fill_between(x, sub[qlo] * 1e-3, sub[qhi] * 1e-3, color=colours[branch], alpha=0.3,
+                             label=f"{branch}: {qlo[1:]}-{qhi[1:]} % band")
+        ax_loop.plot(x, sub["q50"] * 1e-3, color=colours[branch], lw=1.2, label=f"{branch}: median")
+        if branch == "compression":
+            ax_c.fill_between(x, -sub[qhi], -sub[qlo], color=colours[branch], alpha=0.3,
+                              label=f"{qlo[1:]}-{qhi[1:]} % band")
+            ax_c.plot(x, -sub["q50"], color=colours[branch], lw=1.2, label="median")
+    ax_c.set_ylim(bottom=0.0)
+    for name, env in plan.envelopes.items():
+        if plan.envelope_excitation[name] == plan.nominal_excitation:
+            magnitude = env.branch == "compression"
+            _draw_envelope(ax_c if magnitude else ax_loop, env, f"{name} ({env.branch})", magnitude=magnitude)
+    for ax in (ax_loop, ax_c):
+        ax.legend(fontsize=7)
+    return fig
+
+
+def morris_figure(indices: pd.DataFrame):
+    plt = pyplot()
+    outs = list(dict.fromkeys(indices["output"]))
+    ncol = min(3, len(outs))
+    nrow = math.ceil(len(outs) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.4 * ncol, 3.6 * nrow), squeeze=False)
+    for ax, out in zip(axes.flat, outs):
+        sub = indices[indices["output"] == out]
+        scale = sub["mu_star_over_std"].max() / max(1e-300, sub["mu_star"].max())  # sigma on the mu*/std scale
+        ax.scatter(sub["mu_star_over_std"], sub["sigma"] * scale, s=12)
+        for _, r in sub.sort_values("rank").head(6).iterrows():
+            ax.annotate(r["parameter"], (r["mu_star_over_std"], r["sigma"] * scale), fontsize=7)
+        ax.set_xlabel("mu* / std(output) [-]")
+        ax.set_ylabel("sigma (same scale) [-]")
+        ax.set_title(out, fontsize=9)
+    for ax in list(axes.flat)[len(outs):]:
+        ax.set_visible(False)
+    fig.tight_layout()
+    return fig
+
+
+# =============================================================================================
+# Sections
+# =============================================================================================
+def title(result: Result, ctx) -> str:
+    """"Sensitivity study: <name> — <design>", the design with every value the study changed."""
+    base, name = result.plan.base, result.config.design.base
+    if name not in BUILTIN_DESIGNS:
+        name = relative_path(ctx.resolve(name))
+    changes = {}
+    for k, (new, old) in result.design_changes.items():
+        unit, f = parameter_display(parameter_unit(base, k), k)
+        changes[k] = (new * f, old * f, unit if unit != "1" else "")
+    return f"Sensitivity study: {ctx.name} — {design_title(name, changes)}"
+
+
+def _cache_sentence(result: Result) -> str:
+    n, reused = result.cache_chunks_looked_up, result.cache_chunks_reused
+    if n == 0:
+        return ""
+    pant = any(o.excitation is None for o in result.plan.outputs)
+    tail = " The pantograph outputs are not cached: they were computed in this run." if pant else ""
+    if reused == 0:
+        return f" None of the {n} chunks of loop evaluations came from the evaluation cache: all were computed.{tail}"
+    return (f" {reused} of the {n} chunks of loop evaluations were reused from the evaluation cache (an earlier "
+            f"run of the same designs and conditions), {n - reused} computed in this run.{tail}")
+
+
+def method_paragraph(result: Result) -> str:
+    res, m, plan = result.analysis, result.config.method, result.plan
+    tail = (f"Seeds: sampling {res.seed}, analysis {res.analysis_seed}. Evaluation took {result.evaluation_s:.1f} s."
+            + _cache_sentence(result) + "\n")
+    if m.name == "morris":
+        return (f"**Method**: Morris elementary-effects screening (SALib {result.salib_version}: `sample.morris`, "
+                f"`analyze.morris`), {res.trajectories} trajectories on a {res.levels}-level grid, "
+                f"{len(plan.names)} parameters: {result.designs} designs. " + tail)
+    n_exc = len({o.excitation for o in plan.outputs if o.excitation})
+    pant = " and the pantograph model" if any(o.excitation is None for o in plan.outputs) else ""
+    orders = "first, second and total" if res.second_order else "first and total"
+    return (f"**Method**: Sobol' variance-based sensitivity (SALib {result.salib_version}: `sample.sobol`, "
+            f"`analyze.sobol`), N = {res.N} base samples, {len(plan.names)} parameters, {orders} order indices: "
+            f"{result.designs} designs, each simulated at {n_exc} excitation(s){pant}. Bootstrap intervals: "
+            f"{m.bootstrap} resamples at {_pct(m.conf_level)} %; the study asks for half-widths of at most "
+            f"{m.wide_interval:g} (`method.wide_interval`). " + tail)
+
+
+def sobol_section(result: Result, writer: ReportWriter) -> list[str]:
+    res, m = result.analysis, result.config.method
+    idx = res.indices.copy()
+    writer.table("sobol_indices", idx)
+    md = ["## Sobol' indices\n",
+          "`S1` is the share of an output's variance caused by a parameter alone, `ST` the share it takes part in "
+          "(alone or through interactions); `ST - S1` measures interactions and `ST` ~ 0 means the parameter can be "
+          "fixed at any value within its range without changing the output. Intervals are bootstrap estimates of "
+          f"the estimator noise ({_pct(m.conf_level)} %). Full table: `sobol_indices.csv`. Ranking by `ST` "
+          "(`parameter (ST ± half-width)`):\n",
+          writer.table("ranking", ranking_table(idx, "ST"))]
+    if res.second is not None:
+        writer.table("sobol_second_order", res.second)
+        top = res.second.reindex(res.second["S2"].abs().sort_values(ascending=False).index).head(10)
+        md.append(f"Second-order indices `S2` (the {len(top)} largest; all in `sobol_second_order.csv`):\n")
+        md.append(writer.table("sobol_second_order_top", top))
+    figs = []
+    for out in dict.fromkeys(idx["output"]):
+        name = f"sobol_{file_part(out)}"
+        writer.figure(name, bar_figure(idx[idx["output"] == out], out, m.conf_level))
+        figs.append(f"![{out}]({name}.png)")
+    md.append("\n".join(figs) + "\n")
+    if res.convergence is not None and len(res.convergence):
+        writer.table("sobol_convergence", res.convergence)
+        md.append("## Convergence of the indices\n")
+        md.append("The indices recomputed on the first 2^k base samples (Sobol' sequences are nested, so these "
+                  "prefixes are balanced designs in their own right: no extra evaluations). The estimates should "
+                  "settle and their intervals shrink roughly as 1/sqrt(N); an index that still moves or an interval "
+                  "that is still wide asks for a larger N. Table: `sobol_convergence.csv`.\n")
+        for out in dict.fromkeys(res.convergence["output"]):
+            name = f"convergence_{file_part(out)}"
+            writer.figure(name, convergence_figure(res.convergence[res.convergence["output"] == out],
+                                                   f"{out}: indices as N doubles"))
+            md.append(f"![convergence {out}]({name}.png)\n")
+    return md
+
+
+def morris_section(result: Result, writer: ReportWriter) -> list[str]:
+    indices = result.analysis.indices
+    writer.table("morris_indices", indices)
+    rank_md = writer.table("ranking", ranking_table(indices, "mu_star_over_std"))
+    writer.figure("morris", morris_figure(indices))
+    lo, hi = MORRIS_UNBOUNDED_RANGE
+    return ["## Morris screening\n",
+            "`mu*` is the mean absolute elementary effect (the change of the output for a step across the parameter's "
+            "range, in the output's unit; shown divided by the output's standard deviation), `sigma` the spread of "
+            "the effects: a large `sigma` against `mu*` signals non-linearity or interactions. Parameters with a "
+            "small `mu*` can be left out of a Sobol' study. The grid spans each bounded distribution's whole range "
+            f"(classic Morris); a normal one between its {_pct(lo)} and {_pct(hi)} % quantiles. Ranking by "
+            "`mu*/std` (full table: `morris_indices.csv`):\n",
+            rank_md, "![Morris mu* and sigma](morris.png)\n",
+            "## Uncertainty propagation\n",
+            "Not computed: Morris trajectories sample a grid, not the input distributions. Run the study with "
+            "`method: {name: sobol}` for quantiles, the F-x band and limit probabilities.\n"]
+
+
+def _limit_words(result: Result) -> list[str]:
+    """Each limit in words: how often the samples break it, and whether the nominal design does."""
+    lines = []
+    conf = _pct(result.config.method.conf_level)
+    for lim, row in zip(result.plan.limits, result.limit_probabilities.itertuples(index=False)):
+        unit, f = display_unit(result.plan.units[lim.output])
+        bounds = " and ".join(s for s in (
+            "" if lim.low is None else f"below its minimum {format_value(lim.low * f)} {unit}",
+            "" if lim.high is None else f"above its maximum {format_value(lim.high * f)} {unit}") if s)
+        nominal = result.nominal.get(lim.output, math.nan)
+        outside = (lim.low is not None and nominal < lim.low) or (lim.high is not None and nominal > lim.high)
+        nominal_words = ("the nominal design itself is outside this limit" if outside else
+                         "the nominal design is within it" if math.isfinite(nominal) else
+                         "the nominal design has no value")
+        lines.append(f"- `{lim.output}` is {bounds} in {row.broken} of {row.valid} samples "
+                     f"({format_value(100 * row.probability, 3)} %, {conf} % interval "
+                     f"{format_value(100 * row.ci_low, 3)}-{format_value(100 * row.ci_high, 3)} %); {nominal_words} "
+                     f"({format_value(nominal * f)} {unit}).")
+    return lines
+
+
+def uncertainty_section(result: Result, writer: ReportWriter) -> list[str]:
+    uq, m = result.config.uncertainty, result.config.method
+    values = result.independent_outputs()
+    band_q = uq.band.quantiles if uq.band is not None else (0.05, 0.95)
+    writer.figure("histograms", histogram_figure(result, values, band_q))
+    md = ["## Uncertainty propagation\n",
+          f"From the {result.independent_rows} independent rows (the `A` and `B` matrices) of the same Sobol' design: "
+          "each is a draw from the joint input distribution (a scrambled quasi-random one, so the statistics converge "
+          "faster than for plain Monte Carlo). Missing values are excluded and counted. Values in the unit of the "
+          "`unit` column (display units); `cov` is the coefficient of variation std/|mean| [-], `q<p>` the "
+          "p % quantile.\n",
+          writer.table("uncertainty", result.uncertainty),
+          f"![output histograms](histograms.png)\n\nHistograms: dashed lines at the {_pct(band_q[0])} and "
+          f"{_pct(band_q[1])} % quantiles, black the nominal design, red the limits.\n"]
+    if result.limit_probabilities is not None:
+        md.append("### Probability of breaking a limit\n")
+        md.append(f"Share of the samples outside the limits (`broken` of `valid`), with a {_pct(m.conf_level)} % "
+                  "Wilson interval (`ci_low`-`ci_high`; binomial, conservative for quasi-random samples); `min` and "
+                  "`max` in the `unit` column's unit.\n")
+        md.append(writer.table("limits", result.limit_probabilities))
+        md.append("\n".join(_limit_words(result)) + "\n")
+    if result.band is not None:
+        md += band_section(result, writer)
+    return md
+
+
+def band_section(result: Result, writer: ReportWriter) -> list[str]:
+    plan, spec = result.plan, result.config.uncertainty.band
+    exc = plan.excitations[plan.nominal_excitation]
+    writer.table("fx_band", band_table(result))
+    drawn = [n for n in plan.envelopes if plan.envelope_excitation[n] == plan.nominal_excitation]
+    fig_title = (f"F-x loops at {plan.nominal_excitation} ({exc.velocity_amplitude:.3g} m/s): "
+                 f"{result.band_designs} samples")
+    writer.figure("fx_band", band_figure(result, fig_title))
+    envelope_words = (f" The target envelope{'s' if len(drawn) > 1 else ''} "
+                      f"{', '.join(f'`{n}`' for n in drawn)} checked at this excitation "
+                      f"{'are' if len(drawn) > 1 else 'is'} shaded green (bounds as lines)." if drawn else "")
+    return ["### Band of F-x loops\n",
+            f"The loops of {result.band_designs} sampled designs at the nominal excitation `{plan.nominal_excitation}`, "
+            f"each averaged in {spec.bins} displacement bins per branch; per bin the {_pct(spec.quantiles[0])}, 50 and "
+            f"{_pct(spec.quantiles[1])} % quantiles across the designs ({result.band_failed} failed designs excluded). "
+            "Only these bin averages are kept, never the time histories, so memory stays bounded. Table: "
+            f"`fx_band.csv` (x in mm, forces in kN). Right: the compression stroke as |F| in N.{envelope_words}\n",
+            "![F-x band](fx_band.png)\n"]
+
+
+def failures_words(result: Result) -> list[str]:
+    """Per output with missing values: how many designs, and what it cost the analysis."""
+    unit_name = "base samples" if result.method == "sobol" else "trajectories"
+    total = "base_samples" if result.method == "sobol" else "trajectories"
+    lines = []
+    dropped = result.analysis.dropped.set_index("output")
+    for row in result.missing.itertuples(index=False):
+        if row.valid == row.designs:
+            continue
+        d = dropped.loc[row.output]
+        lines.append(f"- `{row.output}`: {row.designs - row.valid} of {row.designs} designs without a value "
+                     f"({format_value(100 * (row.designs - row.valid) / row.designs, 2)} %: {row.not_converged} not "
+                     f"converged, {row.undefined} undefined); {d['dropped']} of {d[total]} {unit_name} "
+                     f"({format_value(100 * d['dropped'] / d[total], 2)} %) dropped from its analysis.")
+    return lines
+
+
+def failures_md(result: Result, writer: ReportWriter) -> list[str]:
+    md = failures_section(result.not_converged, result.designs)
+    md.append("A design whose solve did not converge gives no value (NaN), and some metrics are undefined for some "
+              "loops. SALib's estimators need complete samples, so for each output the base samples (Sobol': the "
+              "whole block A, AB_j, [BA_j], B of one base sample; Morris: the whole trajectory) holding a missing "
+              "value are dropped from that output's analysis; the estimators stay consistent with a smaller N. "
+              "Nothing is imputed. The uncertainty statistics exclude missing values and count them.\n")
+    md.append(writer.table("failures", result.missing))
+    words = failures_words(result)
+    if words:
+        md.append("\n".join(words) + "\n")
+    return md
+
+
+def _design_description(result: Result) -> str:
+    design = result.config.design
+    if design.base in BUILTIN_DESIGNS:
+        text = (f"the built-in {design.base} parameter set (the paper's Table 2 and the design note's assumed "
+                "values; every nominal value with its provenance in `design_parameters.csv`)")
+    else:
+        text = (f"the parameter file `{relative_path(design.base)}` (nominal values and provenance in "
+                "`design_parameters.csv`)")
+    if design.overrides:
+        text += f", with {', '.join(f'{k} = {v}' for k, v in design.overrides.items())} set by the study"
+    if design.Ce is not None or design.Cw is not None:
+        text += f"; Ce = {design.Ce!r}, Cw = {design.Cw!r} as the study file sets them"
+    return text
+
+
+def assumption_lines(result: Result, exc_md: str) -> list[str]:
+    config, plan = result.config, result.plan
+    shield = plan.base.shielding
+    cycles = {s.cycles for s in config.excitations.values()}
+    lines = [
+        f"Model: {_design_description(result)}; flow network `{plan.base.flow_network}`, shielding law `{shield}`"
+        + (" (partial coverage: a hole's open area shrinks continuously as the guide seat covers it; the paper's step "
+           "law would make the outputs jump at the sample spacing and quantise the effect of hole-position "
+           "tolerances)" if shield == "partial" else " (the paper's step law: outputs that depend on hole positions "
+           "change in steps of the sample spacing)") + ".",
+        f"Solver: `{config.solver}`" + (" (compressible oil, implicit BDF2: shows the paper's dynamic hysteresis)"
+                                         if config.solver == "dynamic" else
+                                         " (incompressible oil: no dynamic hysteresis)") + ".",
+        "Excitations: sinusoids starting at full compression, at rest with P = 0; outputs from "
+        + ("the single cycle" if cycles == {1} else "the last cycle") + ":\n\n" + exc_md,
+        "Parameters are sampled independently (no correlation between them); ranges and their provenance are in the "
+        "parameter table above.",
+    ]
+    if "d1" in plan.names:
+        lines.append("`d1` sets every inlet hole of a design to one diameter (one drill for all of them).")
+    shims = [n for n in plan.names if n in plan.base.shim_symbols]
+    if shims:
+        lines.append(f"The shims {', '.join(f'`{n}`' for n in shims)} vary independently of each other.")
+    if any(o.metric in ("cushion_onset", "cushion_peak_position", "first_hole_position", "last_hole_position",
+                        "open_holes_force") for o in plan.outputs):
+        lines.append("Displacement-located metrics (`cushion_onset`, `open_holes_force`, ...) are resolved to the "
+                     "sample spacing of their excitation (2 pi a / samples_per_cycle at mid-stroke).")
+    for src in sorted({o.kind.source for o in plan.outputs if o.excitation is None}):
+        fn = "lowering_metrics" if src == ev.LOWERING else "raising_metrics"
+        lines.append(f"{src.capitalize()} outputs from `workbench.pantograph.{fn}` (its representative parameter set "
+                     f"unless the study's `pantograph` options say otherwise) with options "
+                     f"{config.pantograph.keyword_arguments() or '(defaults)'}; designs it flags as not converged "
+                     "count as missing.")
+    return lines
+
+
+def warnings_md(result: Result) -> list[str]:
+    notes = result.analysis.warnings
+    if notes:
+        return ["\n## Warnings\n", "\n".join(f"- {w}" for w in notes) + "\n"]
+    return ["\n## Warnings\n", "None: every output had complete samples, intervals below "
+            f"{result.config.method.wide_interval:g} and no index negative beyond its interval.\n"]
+
+
+# =============================================================================================
+# The report
+# =============================================================================================
+def write(result: Result, ctx) -> None:
+    """Tables (CSV + Markdown), figures and report.md/.html of a sensitivity study into ``ctx.out_dir``."""
+    started = time.perf_counter()
+    writer = ReportWriter(ctx.out_dir)
+    config = result.config
+    par_md = writer.table("parameters", parameter_table(result))
+    out_md = writer.table("outputs", output_table(result))
+    exc_md = writer.table("excitations", excitation_table(result))
+    if config.write_samples:
+        writer.table("samples", pd.concat([result.analysis.samples, result.analysis.outputs], axis=1))
+    heading = title(result, ctx)
+    md = [f"# {heading}\n"]
+    if config.description:
+        md.append(config.description.strip() + "\n")
+    md.append(method_paragraph(result))
+    overrides = (f", with {', '.join(f'{k} = {v}' for k, v in config.design.overrides.items())} fixed"
+                 if config.design.overrides else "")
+    md += ["## Parameters\n",
+           "Every parameter is sampled independently of the others from the distribution below (display units); the "
+           "unit-hypercube samples of SALib are mapped through each inverse CDF, so the indices are those of the "
+           "distributed inputs. `low`/`high` are the extreme values the sampling can reach. Everything not listed "
+           f"keeps the nominal value of the base design (`{config.design.base}`{overrides}).\n",
+           par_md, "## Outputs\n",
+           "Outputs in SI inside the code (`si_unit`, the unit of the definitions and of `samples.csv`), shown in the "
+           "report's tables and figures in `display_unit`; the whole catalogue of outputs a study can ask for is in "
+           "`output_catalogue.md`.\n",
+           out_md]
+    if result.method == "sobol":
+        md += sobol_section(result, writer)
+        if result.uncertainty is not None:
+            md += uncertainty_section(result, writer)
+    else:
+        md += morris_section(result, writer)
+    md += failures_md(result, writer)
+    writer.table("design_parameters", result.design_parameters)
+    md += assumptions_section(result.design_parameters, assumption_lines(result, exc_md))
+    md += ["## Output catalogue\n",
+           "Every output a sensitivity study can ask for (`outputs:` in the study file; loop outputs take an "
+           "excitation as `name@excitation`):\n",
+           writer.table("output_catalogue", ev.catalogue_table())]
+    md += warnings_md(result)
+    total = result.elapsed_s + time.perf_counter() - started
+    md.append(f"\n---\nRun time {total:.1f} s (evaluation {result.evaluation_s:.1f} s), {result.designs} designs.\n")
+    writer.report("\n".join(md), title=heading)

@@ -1,0 +1,176 @@
+"""Run a sensitivity study: sample, evaluate (with a progress bar on stderr), analyse.
+
+Orchestration only: the SALib methods and statistics are :mod:`workbench.sensitivity.methods`,
+the outputs :mod:`workbench.evaluation`, the physics :mod:`workbench.damper` and
+:mod:`workbench.pantograph`. Returns a frozen :class:`~.result.Result`; writes nothing but the
+evaluation cache.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+import warnings
+from importlib.metadata import PackageNotFoundError, version
+
+import numpy as np
+import pandas as pd
+
+from workbench import evaluation as ev
+from workbench.damper import make_batch, parameter_table, simulate
+from workbench.errors import InputError, StudyFileError
+from workbench.sensitivity.methods import (
+    SensitivityWarning,
+    limit_table,
+    run_morris,
+    run_sobol,
+    sobol_row_kind,
+    uncertainty_summary,
+)
+from workbench.studies.sensitivity.result import NominalLoop, Result
+from workbench.studies.sensitivity.schema import Config, Plan, build_plan
+
+
+def _band_rows(config: Config, plan: Plan, n_rows: int) -> np.ndarray | None:
+    """Rows of the Sobol design whose loops enter the F-x band (the independent A and B rows)."""
+    m, uq = config.method, config.uncertainty
+    if m.name != "sobol" or not uq.enabled or uq.band is None:
+        return None
+    kind = sobol_row_kind(n_rows, len(plan.names), m.with_second_order)
+    rows = (kind == "A") | (kind == "B")
+    if uq.band.max_designs is not None:
+        rows &= np.cumsum(rows) <= uq.band.max_designs
+    return rows
+
+
+def _model(config: Config, plan: Plan, ctx, state: dict):
+    """The vectorised model SALib's seam calls: parameter samples -> output columns [SI]."""
+    from tqdm import tqdm
+
+    executor = ctx.executor(config)
+    cache = ctx.cache()
+    state["cache"] = cache
+    show = ctx.options.get("progress", True)
+
+    def model_fn(X: pd.DataFrame) -> pd.DataFrame:
+        try:
+            batch = make_batch(plan.base, {c: X[c].to_numpy() for c in X.columns})
+        except InputError as exc:
+            raise StudyFileError(ctx.study_path, "parameters", list(X.columns),
+                                 f"a combination of sampled values is not a valid design: {exc}") from None
+        rows = _band_rows(config, plan, len(X))
+        band = None if rows is None else ev.LoopBand(plan.excitations[plan.nominal_excitation],
+                                                      config.uncertainty.band.bins, rows)
+        state["band"] = band
+        total = ev.work_units(len(batch), plan.outputs)
+        with tqdm(total=total, desc=f"{ctx.name}: evaluating", unit="design", file=sys.stderr,
+                  disable=not show, dynamic_ncols=True, leave=False) as bar:
+            result = ev.evaluate_outputs(
+                batch, plan.outputs, excitations=plan.excitations, envelopes=plan.envelopes,
+                solver=config.solver, chunk_size=config.chunk_size, progress=bar.update,
+                bands=None if band is None else {plan.nominal_excitation: band},
+                pantograph_options=config.pantograph.keyword_arguments(), executor=executor, cache=cache)
+        state["evaluation"] = result
+        return result.values
+
+    return model_fn
+
+
+def _analyse(config: Config, plan: Plan, model_fn):
+    """SALib: sample, evaluate once, analyse; the method's notes re-emitted as warnings."""
+    m = config.method
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SensitivityWarning)
+        if m.name == "sobol":
+            res = run_sobol(plan.names, plan.distributions, model_fn, N=m.base_samples,
+                            second_order=m.with_second_order, seed=config.seed, analysis_seed=m.analysis_seed,
+                            num_resamples=m.bootstrap, conf_level=m.conf_level, convergence=m.with_convergence,
+                            wide_interval=m.wide_interval)
+        else:
+            res = run_morris(plan.names, plan.distributions, model_fn, trajectories=m.trajectories or 20,
+                             levels=m.levels or 4, seed=config.seed, analysis_seed=m.analysis_seed,
+                             num_resamples=m.bootstrap, conf_level=m.conf_level)
+    for w in caught:
+        if not issubclass(w.category, SensitivityWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    for w in res.warnings:
+        warnings.warn(w, SensitivityWarning, stacklevel=3)
+    return res
+
+
+def _band(config: Config, plan: Plan, band) -> tuple[pd.DataFrame, NominalLoop] | tuple[None, None]:
+    """The band quantiles [N] and, beside them, the nominal design's binned loop and its history."""
+    if band is None or not band.designs:
+        return None, None
+    spec = config.uncertainty.band
+    table = band.quantiles((spec.quantiles[0], 0.5, spec.quantiles[1]))
+    exc = plan.excitations[plan.nominal_excitation]
+    nominal_res = simulate(plan.base, exc, config.solver)
+    nominal_band = ev.LoopBand(exc, spec.bins)
+    nominal_band.update(nominal_res)
+    table["nominal"] = nominal_band.quantiles([0.5])["q50"]
+    last = exc.last_cycle()
+    loop = NominalLoop(exc.x[last], nominal_res.force[0, last], exc.v[last])
+    return table, loop
+
+
+def design_changes(config: Config, plan: Plan) -> dict[str, tuple[float, float]]:
+    """{parameter: (study value, base value)} [SI] for each value the study's design section sets."""
+    names = []
+    for key, value in config.design.overrides.items():
+        names += [f"{key}[{k}]" for k in range(len(value))] if isinstance(value, list) else [key]
+    names += [k for k in ("Ce", "Cw") if getattr(config.design, k) is not None]
+    out = {}
+    for name in names:
+        try:
+            new, old = float(plan.base.value(name)[0]), float(plan.unmodified.value(name)[0])
+        except InputError:  # a group name (h) with no single value: its members are listed instead
+            continue
+        if not (new == old or (math.isnan(new) and math.isnan(old))):
+            out[name] = (new, old)
+    return out
+
+
+def _salib_version() -> str:
+    try:
+        return version("SALib")
+    except PackageNotFoundError:  # pragma: no cover
+        return "(version unknown)"
+
+
+def execute(config: Config, ctx) -> Result:
+    """Run the study of ``config`` in the context ``ctx`` (paths, CLI options, executor, cache)."""
+    t_start = time.perf_counter()
+    plan = build_plan(config, ctx.study_path)
+    state: dict = {}
+    res = _analyse(config, plan, _model(config, plan, ctx, state))
+
+    # the nominal design: its outputs (one design: cheap)
+    nominal_eval = ev.evaluate_outputs(plan.base, plan.outputs, excitations=plan.excitations,
+                                       envelopes=plan.envelopes, solver=config.solver,
+                                       pantograph_options=config.pantograph.keyword_arguments())
+    nominal = {c: float(nominal_eval.values[c].iloc[0]) for c in nominal_eval.values.columns}
+    missing = state["evaluation"].missing().merge(
+        res.dropped.rename(columns={"dropped": "dropped_from_analysis"}), on="output", how="left")
+
+    uncertainty = limits = None
+    band, loop = None, None
+    uq = config.uncertainty
+    if config.method.name == "sobol" and uq.enabled:
+        values = res.outputs[res.independent_rows()].reset_index(drop=True)
+        uncertainty = uncertainty_summary(values, plan.units, nominal, uq.quantiles)
+        if plan.limits:
+            limits = limit_table(values, plan.limits, plan.units, config.method.conf_level)
+        band, loop = _band(config, plan, state.get("band"))
+    converged = state["evaluation"].converged
+    binned = state.get("band")
+    cache = state["cache"]
+    return Result(
+        config=config, plan=plan, analysis=res, missing=missing, nominal=nominal,
+        not_converged={k: int((~converged[k].to_numpy()).sum()) for k in converged.columns},
+        design_changes=design_changes(config, plan), design_parameters=parameter_table(plan.base),
+        uncertainty=uncertainty, limit_probabilities=limits, band=band,
+        band_designs=0 if binned is None else binned.designs, band_failed=0 if binned is None else binned.failed,
+        nominal_loop=loop, evaluation_s=res.elapsed_evaluation_s, elapsed_s=time.perf_counter() - t_start,
+        cache_chunks_reused=cache.hits, cache_chunks_looked_up=cache.lookups, salib_version=_salib_version())
