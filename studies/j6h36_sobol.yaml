@@ -86,12 +86,18 @@ limits:
   - {output: compression_plateau@v010, max: 0.30, unit: kN}
   - {output: cushion_onset_interpolated@v010, min: 10.6, max: 11.0, unit: mm}
 
+# Precision: the study ranks the parameters, and one threshold covers its eight outputs: every index
+# to within +-0.3 (95 % bootstrap half-width). At N = 512 all half-widths are below 0.11 except
+# envelope_violation's (0.26): that output is zero for at least three quarters of the samples (its
+# 75 % quantile is 0), so its variance rests on few of them; its ranking (Cd1 0.92, T 0.37, d0 0.26,
+# every other parameter below 0.01) holds at that precision. Halving a half-width takes four times N.
 method:
   name: sobol
   N: 512                 # base samples: 512 x (17 + 2) = 9728 designs
   second_order: false
   bootstrap: 100
   conf_level: 0.95
+  wide_interval: 0.3
 
 uncertainty:
   quantiles: [0.05, 0.25, 0.5, 0.75, 0.95]

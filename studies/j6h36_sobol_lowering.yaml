@@ -50,16 +50,22 @@ limits:
 # (clear_time, also in the catalogue, is set by the bellows venting: it varies by < 0.01 % here.)
 
 # Keyword arguments of workbench.pantograph.lowering_metrics (its defaults: dt 1 ms, 8 s simulated,
-# 2 fixed-point passes per step). About 5 % of the lowerings come back flagged not converged (the
-# model's fixed-point check, per step over the whole run); they are excluded and counted in the report.
+# 2 fixed-point passes per step). 6 of the 2048 lowerings (0.29 %) come back flagged not converged
+# (the model's fixed-point check, per step over the whole run); they are excluded, which drops 6 of
+# the 256 base samples (2.3 %) from the Sobol analysis of the four lowering outputs, and counted in
+# the report.
 pantograph:
   t_end: 4.0                 # the slowest lowering here takes under 1.5 s
 
+# Precision: the study ranks the parameters. It is meant to give every index to within +-0.2 (95 %
+# bootstrap half-width): d0 carries ST >= 0.9 of every lowering output, the others 0.1 or less. At
+# N = 256 the largest half-width is 0.15 (peak_deceleration); below 0.1 would take N = 1024.
 method:
   name: sobol
   N: 256                     # 256 x (6 + 2) = 2048 designs, each lowered once and cycled once
   second_order: false
   bootstrap: 100
+  wide_interval: 0.2
 
 uncertainty:
   band: {bins: 60}

@@ -1,182 +1,401 @@
-"""The SALib seams: Sobol' and Morris on the Ishigami function, the design layout, failures, seeds."""
+"""The sensitivity study end to end: study-file checks, the CLI on broken files, determinism, physics."""
 
-import warnings
+import contextlib
+import io
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
-from workbench.errors import InputError
-from workbench.sensitivity.distributions import Uniform
-from workbench.sensitivity.methods import (
-    SensitivityWarning,
-    analyze_sobol,
-    run_morris,
-    run_sobol,
-    sobol_block_size,
-    sobol_row_kind,
-    sobol_samples,
-    wilson_interval,
-)
+from workbench import studies
+from workbench.cli import main
+from workbench.errors import StudyFileError
 
-A, B = 7.0, 0.1
-NAMES = ["x1", "x2", "x3"]
-DISTS = [Uniform(-np.pi, np.pi)] * 3
+ROOT = Path(__file__).resolve().parents[2]
+
+SMALL = """\
+kind: sensitivity
+name: small_sobol
+seed: 4242
+design: {base: J6H36-02-00, shielding: partial}
+solver: dynamic
+chunk_size: 64
+excitations:
+  v010: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.10, samples_per_cycle: 300}
+  v005: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.05, samples_per_cycle: 200}
+parameters:
+  d0:  {distribution: normal, tolerance: 0.02, unit: mm, provenance: "test: drill tolerance"}
+  d1:  {distribution: normal, tolerance: 0.03, unit: mm}
+  Cd1: {distribution: uniform, relative_tolerance: 0.1}
+  Cd2: {distribution: uniform, relative_tolerance: 0.1}
+  h1:  {distribution: truncnormal, tolerance: 0.015, sigmas: 2, unit: mm}
+  T:   {bounds: [20, 70], unit: degC}
+outputs:
+  - peak_extension_force
+  - compression_plateau@v010
+  - energy_per_cycle@v010
+  - envelope_violation
+envelopes:
+  target:
+    points: [[-24.6, null, 1.0], [6.0, null, 1.0], [12.0, null, 35.0], [24.6, null, 35.0]]
+limits:
+  - {output: peak_extension_force@v010, max: 34, unit: kN}
+method: {name: sobol, N: 64, bootstrap: 50}
+uncertainty:
+  band: {bins: 30, max_designs: 100}
+write_samples: true
+"""
 
 
-def ishigami(X: pd.DataFrame) -> pd.DataFrame:
-    x1, x2, x3 = (X[c].to_numpy() for c in NAMES)
-    return pd.DataFrame({"ishigami": np.sin(x1) + A * np.sin(x2) ** 2 + B * x3 ** 4 * np.sin(x1)})
+def write(tmp_path, text, name="study.yaml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
 
 
-def ishigami_indices(a=A, b=B):
-    """Analytic first and total indices of the Ishigami function (Saltelli et al. 2008, sec. 4.4)."""
-    v1 = 0.5 * (1 + b * np.pi ** 4 / 5) ** 2
-    v2 = a ** 2 / 8
-    v13 = b ** 2 * np.pi ** 8 * (1 / 18 - 1 / 50)
-    v = v1 + v2 + v13
-    return np.array([v1, v2, 0.0]) / v, np.array([v1 + v13, v2, v13]) / v
+def edited(**changes):
+    data = yaml.safe_load(SMALL)
+    for path, value in changes.items():
+        node = data
+        keys = path.split("__")
+        for k in keys[:-1]:
+            node = node[int(k)] if isinstance(node, list) else node[k]
+        if value is DELETE:
+            del node[keys[-1]]
+        else:
+            node[keys[-1]] = value
+    return yaml.safe_dump(data, sort_keys=False)
 
 
-def test_analytic_ishigami_indices_are_the_published_ones():
-    s1, st = ishigami_indices()
-    np.testing.assert_allclose(s1, [0.3139, 0.4424, 0.0], atol=5e-5)
-    np.testing.assert_allclose(st, [0.5576, 0.4424, 0.2437], atol=5e-5)
+DELETE = object()
+
+
+# --- the shipped studies ------------------------------------------------------------------------
+def test_the_shipped_sensitivity_studies_validate():
+    module, config = studies.load_study(ROOT / "studies" / "j6h36_sobol.yaml")
+    assert config.method.name == "sobol" and config.method.N & (config.method.N - 1) == 0
+    assert set(config.parameters) >= {"d0", "d1", "d2", "d3", "d4", "s1", "ds1", "ds2", "h1", "h5", "T", "eps0",
+                                      "Cd1", "Cd2"}
+    lowering = ROOT / "studies" / "j6h36_sobol_lowering.yaml"
+    studies.load_study(lowering)
+
+
+# --- study-file checks: file, key path, value, suggestion ------------------------------------------
+@pytest.mark.parametrize("text, key, value_or_hint", [
+    (SMALL.replace("  d1:  {", "  d1x: {"), "parameters.d1x", "did you mean 'd1'"),
+    (SMALL.replace("bounds: [20, 70]", "bounds: [70, 20]"), "parameters.T", "bounds[0] < bounds[1]"),
+    (SMALL.replace("N: 64", "N: 100"), "method.N", "power of two"),
+    (SMALL.replace("{name: sobol, N: 64, bootstrap: 50}", "{name: morris, second_order: true}"), "method",
+     "second-order indices need the sobol method"),
+    (SMALL.replace("{name: sobol, N: 64, bootstrap: 50}", "{name: sobol, N: 64, trajectories: 10}"), "method",
+     "morris method only"),
+    (SMALL.replace("seed: 4242", "seed: 0"), "seed", "SALib treats seed 0"),
+    (SMALL.replace("compression_plateau@v010", "compresion_plateau@v010"), "outputs[1]",
+     "did you mean 'compression_plateau'"),
+    (SMALL.replace("energy_per_cycle@v010", "energy_per_cycle@v999"), "outputs[2]", "unknown excitation 'v999'"),
+    (SMALL.replace("output: peak_extension_force@v010", "output: peak_force@v010"), "limits[0].output",
+     "unknown output column"),
+    (SMALL.replace("max: 34, unit: kN", "max: 34, unit: mm"), "limits[0].unit", "is in 'N'"),
+    (SMALL.replace("bounds: [20, 70], unit: degC", "bounds: [20, 70], unit: mm"), "parameters.T.unit", "degC"),
+    (SMALL.replace("tolerance: 0.02, unit: mm, provenance", "tolerance: 2.0, unit: mm, provenance"),
+     "parameters.d0", "non-physical"),
+    (SMALL.replace("relative_tolerance: 0.1}\n  Cd2", "relative_tolerence: 0.1}\n  Cd2"),
+     "parameters.Cd1.relative_tolerence", "did you mean 'relative_tolerance'"),
+    (SMALL.replace("amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.10",
+                   "amplitude_m: 30.0e-3, velocity_amplitude_m_s: 0.10"), "excitations.v010.amplitude_m", "stroke"),
+    (SMALL.replace("method: {name: sobol", "methd: {name: sobol"), "methd", "did you mean 'method'"),
+])
+def test_inconsistent_study_files_are_refused_naming_file_key_and_value(tmp_path, text, key, value_or_hint):
+    p = write(tmp_path, text)
+    with pytest.raises(StudyFileError) as err:
+        studies.load_study(p)
+    e = err.value
+    assert e.path == str(p)
+    assert e.key_path == key, str(e)
+    assert value_or_hint in str(e)
+
+
+def test_parameter_both_fixed_and_varied_is_refused(tmp_path):
+    p = write(tmp_path, SMALL.replace("design: {base: J6H36-02-00, shielding: partial}",
+                                      "design: {base: J6H36-02-00, shielding: partial, overrides: {T: 45.0}}"))
+    with pytest.raises(StudyFileError, match="both fixed"):
+        studies.load_study(p)
+
+
+def test_cli_on_a_broken_study_exits_2_with_one_clear_line_and_writes_nothing(tmp_path):
+    p = write(tmp_path, SMALL.replace("  d0:  {", "  d00: {"))
+    out = tmp_path / "reports" / "small"
+    before = sorted(tmp_path.rglob("*"))
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = main(["run", str(p), "--out", str(out)])
+    text = err.getvalue()
+    assert code == 2
+    assert str(p) in text and "parameters.d00" in text and "'d00'" in text and "did you mean 'd0'" in text
+    assert "Traceback" not in text and text.count("\n") == 1
+    assert sorted(tmp_path.rglob("*")) == before and not out.exists()
+
+
+# --- running it ---------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def two_runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("sens")
+    study = write(tmp, SMALL)
+    opts = {"progress": False}
+    with pytest.warns(Warning):  # N = 64 is small: the study warns about wide intervals
+        a = studies.run_study(study, tmp / "a", opts)
+    b = studies.run_study(study, tmp / "b", opts)
+    return a, b
+
+
+def test_same_file_and_seed_give_byte_identical_csv_tables(two_runs):
+    a, b = two_runs
+    csvs = sorted(p.name for p in a.glob("*.csv"))
+    assert {"sobol_indices.csv", "sobol_convergence.csv", "uncertainty.csv", "fx_band.csv", "limits.csv",
+            "ranking.csv", "parameters.csv", "outputs.csv", "failures.csv", "samples.csv",
+            "design_parameters.csv", "output_catalogue.csv"} <= set(csvs)
+    assert csvs == sorted(p.name for p in b.glob("*.csv"))
+    for name in csvs:
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+
+
+def test_report_has_the_tables_figures_and_explanations(two_runs):
+    out, _ = two_runs
+    for name in ("report.md", "report.html", "fx_band.png", "histograms.png", "sobol_indices.md",
+                 "sobol_peak_extension_force_at_v010.png", "convergence_compression_plateau_at_v010.png",
+                 "output_catalogue.md"):
+        assert (out / name).exists(), name
+    md = (out / "report.md").read_text()
+    for phrase in ("## Sobol' indices", "## Convergence of the indices", "## Uncertainty propagation",
+                   "### Band of F-x loops", "### Probability of breaking a limit", "## Numerical failures",
+                   "## Assumptions", "Solver: `dynamic`", "test: drill tolerance", "## Warnings"):
+        assert phrase in md, phrase
+    idx = pd.read_csv(out / "sobol_indices.csv")
+    assert len(idx) == 5 * 6 and set(idx["parameter"]) == {"d0", "d1", "Cd1", "Cd2", "h1", "T"}
+    conv = pd.read_csv(out / "sobol_convergence.csv")
+    assert sorted(conv["N"].unique()) == [8, 16, 32, 64]
+    unc = pd.read_csv(out / "uncertainty.csv").set_index("output")
+    assert (unc["valid"] + unc["missing"] == 2 * 64).all()  # the A and B rows
+    assert unc.loc["peak_extension_force@v010", "unit"] == "kN"
+    assert unc.loc["peak_extension_force@v010", "q5"] < unc.loc["peak_extension_force@v010", "q95"]
+    assert "The loops of 100 sampled designs" in md  # band.max_designs
+    samples = pd.read_csv(out / "samples.csv")
+    assert len(samples) == 64 * 8 and {"d0", "T", "peak_extension_force@v010"} <= set(samples.columns)
+    band = pd.read_csv(out / "fx_band.csv")
+    ext = band[band["branch"] == "extension"]
+    assert (ext["q5_kN"] <= ext["q50_kN"] + 1e-12).all() and (ext["q50_kN"] <= ext["q95_kN"] + 1e-12).all()
+    lim = pd.read_csv(out / "limits.csv")
+    assert 0 <= lim.loc[0, "probability"] <= 1 and lim.loc[0, "ci_low"] <= lim.loc[0, "probability"]
+    # the limit is said in words with the counts of the table
+    assert f"above its maximum 34 kN in {lim.loc[0, 'broken']} of {lim.loc[0, 'valid']} samples" in md
+
+
+def test_output_table_units_agree_with_the_definitions(two_runs):
+    """Each output's SI unit is the one its definition states; the display unit is the one of the
+    uncertainty and limit tables."""
+    out, _ = two_runs
+    outputs = pd.read_csv(out / "outputs.csv", keep_default_na=False).set_index("output")
+    unc = pd.read_csv(out / "uncertainty.csv").set_index("output")
+    for col, row in outputs.iterrows():
+        assert row["definition"].rstrip(".").endswith(f"[{row['si_unit']}]") or f"[{row['si_unit']}]" in \
+            row["definition"], (col, row["definition"])
+        assert unc.loc[col, "unit"] == row["display_unit"], col
+    assert outputs.loc["peak_extension_force@v010", ["si_unit", "display_unit"]].tolist() == ["N", "kN"]
+
+
+def test_physics_inlet_holes_do_not_act_in_compression(two_runs):
+    """In compression the rod orifices carry no flow (eqs. 14-18: d0 and the shim valve only), so the
+    total index of the inlet-hole diameter d1 on the compression plateau is zero within its interval."""
+    out, _ = two_runs
+    idx = pd.read_csv(out / "sobol_indices.csv").set_index(["output", "parameter"])
+    row = idx.loc[("compression_plateau@v010", "d1")]
+    assert abs(row["ST"]) <= max(row["ST_conf"], 0.01)
+    # ... while d0, Cd1 (the d0 orifice) and Cd2 (the valve) carry it
+    plateau = idx.loc["compression_plateau@v010"]
+    assert set(plateau.sort_values("ST", ascending=False).index[:3]) == {"d0", "Cd1", "Cd2"}
+    # and the peak extension force is set by d0 and Cd1 (only d0 is left beyond the last hole)
+    peak = idx.loc["peak_extension_force@v010"]
+    assert set(peak.sort_values("ST", ascending=False).index[:2]) <= {"d0", "Cd1", "T"}
+    assert peak.loc["d1", "ST"] < 0.05
+
+
+def test_morris_study_runs_and_ranks(tmp_path):
+    text = SMALL.replace("method: {name: sobol, N: 64, bootstrap: 50}", "method: {name: morris, trajectories: 8}")
+    text = text.replace("limits:\n  - {output: peak_extension_force@v010, max: 34, unit: kN}\n", "")
+    out = studies.run_study(write(tmp_path, text), tmp_path / "m", {"progress": False})
+    mor = pd.read_csv(out / "morris_indices.csv")
+    assert len(mor) == 5 * 6 and (mor["mu_star"] >= 0).all()
+    top = mor[mor["output"] == "peak_extension_force@v010"].sort_values("rank")["parameter"].iloc[0]
+    assert top in {"d0", "Cd1"}
+    assert "## Morris screening" in (out / "report.md").read_text()
+
+
+def test_morris_with_limits_is_refused(tmp_path):
+    text = SMALL.replace("method: {name: sobol, N: 64, bootstrap: 50}", "method: {name: morris, trajectories: 8}")
+    with pytest.raises(StudyFileError, match="needs the sobol method"):
+        studies.load_study(write(tmp_path, text))
+
+
+def test_no_band_and_the_quasi_static_solver(tmp_path):
+    text = SMALL.replace("band: {bins: 30, max_designs: 100}", "band: null").replace(
+        "solver: dynamic", "solver: quasi_static").replace(
+        "N: 64", "N: 16").replace("limits:\n  - {output: peak_extension_force@v010, max: 34, unit: kN}\n", "")
+    out = studies.run_study(write(tmp_path, text), tmp_path / "nb", {"progress": False})
+    assert (out / "uncertainty.csv").exists() and not (out / "fx_band.csv").exists()
+    assert np.isfinite(pd.read_csv(out / "sobol_indices.csv")["ST"]).all()
+    assert "Solver: `quasi_static`" in (out / "report.md").read_text()
+
+
+LOWERING = """\
+kind: sensitivity
+seed: 77
+design: {base: J6H36-02-00, shielding: partial}
+excitations:
+  v010: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.10, samples_per_cycle: 200}
+parameters:
+  d0:  {values: [0.55, 0.6, 0.65], unit: mm}
+  T:   {bounds: [20, 70], unit: degC}
+  Cd1: {distribution: uniform, relative_tolerance: 0.1}
+outputs: [lowering_time, touchdown_velocity, peak_extension_force@v010]
+limits:
+  - {output: touchdown_velocity, max: 2.0}
+pantograph: {t_end: 3.0}
+method: {name: sobol, N: 8, bootstrap: 20, convergence: false}
+uncertainty: {band: null}
+"""
+
+
+def test_lowering_outputs_from_the_pantograph_model(tmp_path):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        out = studies.run_study(write(tmp_path, LOWERING, "lowering.yaml"), tmp_path / "low", {"progress": False})
+    idx = pd.read_csv(out / "sobol_indices.csv")
+    fail = pd.read_csv(out / "failures.csv").set_index("output")
+    assert fail.loc["lowering_time", "designs"] == 8 * 5
+    # the pantograph's own convergence flags are honoured: missing values are counted, never analysed
+    used = fail.loc["lowering_time", "used"]
+    assert used + fail.loc["lowering_time", "dropped_from_analysis"] == 8
+    assert ("lowering_time" in set(idx["output"])) == (used >= 8)  # SALib needs 8 complete blocks
+    unc = pd.read_csv(out / "uncertainty.csv").set_index("output")
+    assert 1.0 < unc.loc["lowering_time", "q50"] < 3.0  # seconds: the head falls ~1.5 m
+    assert (out / "limits.csv").exists()
+    md = (out / "report.md").read_text()
+    assert "workbench.pantograph.lowering_metrics" in md and "{'t_end': 3.0}" in md
+
+
+# --- the Result and the report items of issue 12 -------------------------------------------------
+TINY = """\
+kind: sensitivity
+seed: 31
+design: {base: J6H36-02-00, shielding: partial, overrides: {T: 30.0}}
+chunk_size: 16
+excitations:
+  v010: {amplitude_m: 24.619e-3, velocity_amplitude_m_s: 0.10, samples_per_cycle: 200}
+parameters:
+  d0:  {distribution: normal, tolerance: 0.02, unit: mm}
+  Cd1: {distribution: uniform, relative_tolerance: 0.1}
+outputs: [peak_extension_force@v010, compression_plateau@v010]
+envelopes:
+  target:
+    points: [[-24.6, null, 1.0], [6.0, null, 1.0], [12.0, null, 35.0], [14.0, 20.0, 35.0], [24.6, null, 35.0]]
+method: {name: sobol, N: 8, bootstrap: 20, convergence: false, wide_interval: 10.0}
+uncertainty:
+  band: {bins: 20}
+"""
 
 
 @pytest.fixture(scope="module")
-def ishigami_sobol():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", SensitivityWarning)
-        return run_sobol(NAMES, DISTS, ishigami, N=2 ** 13, seed=12345, num_resamples=200, convergence=True)
+def tiny(tmp_path_factory):
+    """Two executions of a tiny study sharing one evaluation cache: (results, contexts)."""
+    from workbench.studies.base import StudyContext
+    from workbench.studies.sensitivity import execute
+
+    tmp = tmp_path_factory.mktemp("tiny")
+    path = write(tmp, TINY, "tiny.yaml")
+    _, config = studies.load_study(path)
+    results, contexts = [], []
+    for k in range(2):
+        ctx = StudyContext(study_path=path, out_dir=tmp / f"out{k}", name="tiny", options={"progress": False},
+                           cache_dir=tmp / "cache")
+        results.append(execute(config, ctx))
+        contexts.append(ctx)
+    return results, contexts
 
 
-def test_sobol_pipeline_reproduces_the_ishigami_indices_within_their_intervals(ishigami_sobol):
-    s1, st = ishigami_indices()
-    idx = ishigami_sobol.indices.set_index("parameter")
-    for j, name in enumerate(NAMES):
-        row = idx.loc[name]
-        # the analytic value lies within the 95 % bootstrap interval of the estimate
-        assert abs(row["S1"] - s1[j]) <= row["S1_conf"], (name, row["S1"], s1[j], row["S1_conf"])
-        assert abs(row["ST"] - st[j]) <= row["ST_conf"], (name, row["ST"], st[j], row["ST_conf"])
-        # and at N = 8192 the scrambled Sobol' estimate is much closer than that (QMC): 0.01
-        assert abs(row["S1"] - s1[j]) < 0.01 and abs(row["ST"] - st[j]) < 0.01
-    assert list(idx.sort_values("rank").index) == ["x1", "x2", "x3"]
+def test_result_is_frozen_and_the_cache_counts_reused_chunks(tiny):
+    import dataclasses
+
+    (first, second), _ = tiny
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        first.elapsed_s = 0.0
+    chunks = -(-first.designs // 16)  # one loop pass, chunk_size 16
+    assert (first.cache_chunks_looked_up, first.cache_chunks_reused) == (chunks, 0)
+    assert (second.cache_chunks_looked_up, second.cache_chunks_reused) == (chunks, chunks)
+    pd.testing.assert_frame_equal(first.analysis.outputs, second.analysis.outputs, check_exact=True)
 
 
-def test_convergence_table_uses_nested_prefixes_and_intervals_shrink(ishigami_sobol):
-    conv = ishigami_sobol.convergence
-    ns = sorted(conv["N"].unique())
-    assert ns == [2 ** k for k in range(7, 14)]
-    st_x3 = conv[conv["parameter"] == "x3"].set_index("N")
-    assert st_x3.loc[ns[-1], "ST_conf"] < 0.5 * st_x3.loc[ns[0], "ST_conf"]
-    # the final level is the full analysis
-    final = conv[conv["N"] == ns[-1]].set_index("parameter")["ST"]
-    np.testing.assert_allclose(final.to_numpy(), ishigami_sobol.indices.set_index("parameter")["ST"].to_numpy())
+def test_report_says_how_many_chunks_came_from_the_cache(tiny):
+    from workbench.studies.sensitivity import report
+
+    (first, second), (ctx1, ctx2) = tiny
+    for result, ctx in ((first, ctx1), (second, ctx2)):
+        report.write(result, ctx)
+    n = second.cache_chunks_looked_up
+    assert f"{n} of the {n} chunks of loop evaluations were reused from the evaluation cache" in \
+        (ctx2.out_dir / "report.md").read_text()
+    assert f"None of the {n} chunks" in (ctx1.out_dir / "report.md").read_text()
 
 
-def test_sobol_prefixes_are_themselves_sobol_designs():
-    """Why the convergence study needs no extra evaluations: the first 2^k blocks of a design with
-    N base samples are exactly the design with 2^k base samples (same seed)."""
-    block = sobol_block_size(3, False)
-    u_small, _ = sobol_samples(NAMES, DISTS, 16, seed=7)
-    u_big, _ = sobol_samples(NAMES, DISTS, 64, seed=7)
-    np.testing.assert_array_equal(u_big[:16 * block], u_small)
+def test_title_names_the_values_the_study_changed(tiny):
+    from workbench.studies.sensitivity import report
+
+    (result, _), (ctx, _) = tiny
+    base_T = float(result.plan.unmodified.value("T")[0])
+    assert result.design_changes == {"T": (30.0, base_T)} and base_T != 30.0
+    expected = f"Sensitivity study: tiny — J6H36-02-00 with T = 30 degC (base {base_T:.4g} degC)"
+    assert report.title(result, ctx) == expected
 
 
-def test_row_kinds_follow_salibs_layout():
-    u, X = sobol_samples(NAMES, DISTS, 8, second_order=True, seed=3)
-    kind = sobol_row_kind(len(u), 3, True)
-    assert list(kind[:8]) == ["A", "AB", "AB", "AB", "BA", "BA", "BA", "B"]
-    a, b = u[kind == "A"], u[kind == "B"]
-    ab = u[kind == "AB"].reshape(8, 3, 3)
-    for j in range(3):  # AB_j is A with column j taken from B
-        expect = a.copy()
-        expect[:, j] = b[:, j]
-        np.testing.assert_array_equal(ab[:, j], expect)
+def test_fx_band_figure_draws_the_target_envelope_without_rescaling(tiny):
+    from workbench.studies.sensitivity import report
+
+    (result, _), _ = tiny
+    fig = report.band_figure(result, "test")
+    ax = fig.axes[0]
+    labels = [c.get_label() for c in ax.collections] + [line.get_label() for line in ax.lines]
+    assert "envelope target (extension)" in labels
+    # the unbounded sides (1e12 N) are clipped to the data: the force axis stays within the loops' scale
+    lo, hi = ax.get_ylim()
+    peak_kN = result.band["q95"].max() * 1e-3
+    assert -5 < lo < 0 < peak_kN < hi < 2 * max(peak_kN, 35.0)
+    # the finite bounds are drawn as lines in kN: the 1 kN of the open holes and the 35 kN ceiling
+    drawn = [line for line in ax.lines if line.get_color() == "tab:green"]
+    y = np.concatenate([np.asarray(line.get_ydata(), float) for line in drawn])
+    assert np.isclose(y, 1.0).any() and np.isclose(y, 35.0).any() and np.nanmax(y) <= hi
 
 
-def test_second_order_indices_of_ishigami():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", SensitivityWarning)
-        res = run_sobol(NAMES, DISTS, ishigami, N=2 ** 12, second_order=True, seed=5, convergence=False)
-    s2 = res.second.set_index(["parameter_1", "parameter_2"])
-    s1, st = ishigami_indices()
-    # only x1 and x3 interact: S13 = ST3 = 0.2437; the other pairs are zero
-    assert abs(s2.loc[("x1", "x3"), "S2"] - st[2]) <= max(s2.loc[("x1", "x3"), "S2_conf"], 0.02)
-    for pair in (("x1", "x2"), ("x2", "x3")):
-        assert abs(s2.loc[pair, "S2"]) <= max(s2.loc[pair, "S2_conf"], 0.02)
+@pytest.mark.slow
+@pytest.mark.parametrize("stem", ["j6h36_sobol", "j6h36_sobol_lowering"])
+def test_shipped_studies_do_not_warn_about_their_own_settings_and_their_comments_hold(tmp_path, stem):
+    import re
+    import warnings
 
+    from workbench.sensitivity.methods import SensitivityWarning
 
-def test_same_seed_same_numbers_other_seed_other_numbers():
-    a = run_sobol(NAMES, DISTS, ishigami, N=64, seed=11, convergence=False)
-    b = run_sobol(NAMES, DISTS, ishigami, N=64, seed=11, convergence=False)
-    c = run_sobol(NAMES, DISTS, ishigami, N=64, seed=12, convergence=False)
-    pd.testing.assert_frame_equal(a.indices, b.indices, check_exact=True)
-    assert not np.allclose(a.indices["S1"], c.indices["S1"])
-    assert a.analysis_seed == 12  # default: sampling seed + 1, passed explicitly to SALib
-
-
-@pytest.mark.parametrize("seed", [0, -3])
-def test_seed_zero_is_refused(seed):
-    # SALib's analyze treats seed 0 as "no seed" (non-reproducible intervals): refuse it
-    with pytest.raises(InputError, match="positive"):
-        run_sobol(NAMES, DISTS, ishigami, N=16, seed=seed)
-
-
-def test_missing_values_drop_whole_blocks_with_a_warning():
-    def flaky(X):
-        y = ishigami(X)
-        y.loc[X["x1"] > 2.9, "ishigami"] = np.nan  # a "solver failure" in a corner of the space
-        return y
-
-    with pytest.warns(SensitivityWarning, match="base samples had a missing value"):
-        res = run_sobol(NAMES, DISTS, flaky, N=256, seed=9, convergence=False)
-    d = res.dropped.set_index("output").loc["ishigami"]
-    y = res.outputs["ishigami"].to_numpy().reshape(256, -1)
-    assert d["dropped"] == int((~np.isfinite(y)).any(axis=1).sum()) > 0
-    assert d["used"] == 256 - d["dropped"]
-    assert np.isfinite(res.indices[["S1", "ST", "S1_conf", "ST_conf"]].to_numpy()).all()
-
-
-def test_constant_output_gives_zero_indices_and_says_so():
-    _, X = sobol_samples(NAMES, DISTS, 16, seed=1)
-    Y = pd.DataFrame({"flat": np.ones(len(X))})
-    idx, _, _, _, notes = analyze_sobol(Y, NAMES, seed=2, convergence=False)
-    assert (idx[["S1", "ST"]] == 0).all().all() and any("constant" in n for n in notes)
-
-
-def test_wide_intervals_and_negative_indices_are_warned():
-    _, X = sobol_samples(NAMES, DISTS, 8, seed=1)
-    idx, _, _, _, notes = analyze_sobol(ishigami(X), NAMES, seed=2, convergence=False, wide_interval=0.05)
-    assert any("still wide" in n for n in notes)
-
-
-def test_morris_ranks_the_ishigami_inputs():
-    # the classic 4-level design over the whole range: mu* ranks x1 > x2 > x3 (Campolongo et al. 2007)
-    res = run_morris(NAMES, DISTS, ishigami, trajectories=100, levels=4, seed=4)
-    idx = res.indices.set_index("parameter")
-    assert list(idx.sort_values("rank").index) == ["x1", "x2", "x3"]
-    assert (idx["mu_star"] > 0).all()
-    # x3 acts only through its interaction with x1: its effects change sign, mu ~ 0, sigma large
-    assert abs(idx.loc["x3", "mu"]) < 0.2 * idx.loc["x3", "sigma"]
-
-
-def test_morris_screens_a_normal_between_finite_quantiles():
-    from workbench.sensitivity.distributions import Normal
-    from workbench.sensitivity.methods import MORRIS_UNBOUNDED_RANGE
-
-    res = run_morris(["a", "b"], [Normal(0.0, 1.0), Uniform(0, 1)], lambda X: X[["a"]] * 2.0, trajectories=10, seed=2)
-    a = res.samples["a"]
-    from scipy import stats
-
-    assert a.min() >= stats.norm.ppf(MORRIS_UNBOUNDED_RANGE[0]) - 1e-9
-    assert np.isfinite(a).all() and a.max() <= stats.norm.ppf(MORRIS_UNBOUNDED_RANGE[1]) + 1e-9
-    assert res.samples["b"].min() >= 0 and res.samples["b"].max() <= 1
-
-
-def test_wilson_interval():
-    lo, hi = wilson_interval(0, 100)
-    assert lo == 0 and 0.03 < hi < 0.04
-    lo, hi = wilson_interval(50, 100)
-    assert lo < 0.5 < hi and hi - lo == pytest.approx(0.192, abs=0.005)
+    path = ROOT / "studies" / f"{stem}.yaml"
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SensitivityWarning)
+        out = studies.run_study(path, tmp_path / stem, {"progress": False})
+    wide = [str(w.message) for w in caught if "still wide" in str(w.message) or "negative beyond" in str(w.message)]
+    assert not wide
+    text = path.read_text()
+    if stem == "j6h36_sobol_lowering":
+        # the comment's failure count is the one the run finds
+        k, n, pct = re.search(r"(\d+) of the (\d+) lowerings \(([\d.]+) %\)", text).groups()
+        fail = pd.read_csv(out / "failures.csv").set_index("output").loc["lowering_time"]
+        assert (int(k), int(n)) == (fail["not_converged"], fail["designs"])
+        assert float(pct) == pytest.approx(100 * int(k) / int(n), abs=0.005)

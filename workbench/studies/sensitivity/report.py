@@ -193,7 +193,7 @@ def _draw_envelope(ax, env, label: str, *, magnitude: bool) -> None:
     ymin, ymax = ax.get_ylim()
     lo_d = np.where(unbounded_lo, ymin, np.clip(lo * scale, ymin, ymax))
     up_d = np.where(unbounded_up, ymax, np.clip(up * scale, ymin, ymax))
-    ax.fill_between(x * 1e3, lo_d, up_d, color="tab:green", alpha=0.12, lw=0, label=f"target envelope {label}")
+    ax.fill_between(x * 1e3, lo_d, up_d, color="tab:green", alpha=0.12, lw=0, label=f"envelope {label}")
     for bound, free in ((lo, unbounded_lo), (up, unbounded_up)):
         ax.plot(x * 1e3, np.where(free, np.nan, bound * scale), color="tab:green", lw=1.2)
     ax.set_ylim(ymin, ymax)
@@ -273,10 +273,11 @@ def _cache_sentence(result: Result) -> str:
         return ""
     pant = any(o.excitation is None for o in result.plan.outputs)
     tail = " The pantograph outputs are not cached: they were computed in this run." if pant else ""
+    chunks = f"{n} chunk{'s' if n > 1 else ''} of loop evaluations"
     if reused == 0:
-        return f" None of the {n} chunks of loop evaluations came from the evaluation cache: all were computed.{tail}"
-    return (f" {reused} of the {n} chunks of loop evaluations were reused from the evaluation cache (an earlier "
-            f"run of the same designs and conditions), {n - reused} computed in this run.{tail}")
+        return f" None of the {chunks} came from the evaluation cache: all were computed in this run.{tail}"
+    return (f" {reused} of the {chunks} {'were' if reused > 1 else 'was'} reused from the evaluation cache (an "
+            f"earlier run of the same designs and conditions), {n - reused} computed in this run.{tail}")
 
 
 def method_paragraph(result: Result) -> str:
@@ -421,19 +422,23 @@ def band_section(result: Result, writer: ReportWriter) -> list[str]:
 
 
 def failures_words(result: Result) -> list[str]:
-    """Per output with missing values: how many designs, and what it cost the analysis."""
+    """The outputs with missing values, grouped by count: how many designs, what it cost the analysis."""
     unit_name = "base samples" if result.method == "sobol" else "trajectories"
     total = "base_samples" if result.method == "sobol" else "trajectories"
-    lines = []
     dropped = result.analysis.dropped.set_index("output")
+    groups: dict[tuple, list[str]] = {}
     for row in result.missing.itertuples(index=False):
-        if row.valid == row.designs:
-            continue
-        d = dropped.loc[row.output]
-        lines.append(f"- `{row.output}`: {row.designs - row.valid} of {row.designs} designs without a value "
-                     f"({format_value(100 * (row.designs - row.valid) / row.designs, 2)} %: {row.not_converged} not "
-                     f"converged, {row.undefined} undefined); {d['dropped']} of {d[total]} {unit_name} "
-                     f"({format_value(100 * d['dropped'] / d[total], 2)} %) dropped from its analysis.")
+        if row.valid < row.designs:
+            d = dropped.loc[row.output]
+            key = (row.designs, row.designs - row.valid, row.not_converged, row.undefined, int(d["dropped"]),
+                   int(d[total]))
+            groups.setdefault(key, []).append(f"`{row.output}`")
+    lines = []
+    for (designs, gone, not_conv, undefined, drop, blocks), outs in groups.items():
+        lines.append(f"- {', '.join(outs)}: {gone} of {designs} designs without a value "
+                     f"({format_value(100 * gone / designs, 2)} %: {not_conv} not converged, {undefined} undefined); "
+                     f"{drop} of {blocks} {unit_name} ({format_value(100 * drop / blocks, 2)} %) dropped from "
+                     f"{'its analysis' if len(outs) == 1 else 'the analysis of each'}.")
     return lines
 
 
@@ -464,6 +469,15 @@ def _design_description(result: Result) -> str:
     if design.Ce is not None or design.Cw is not None:
         text += f"; Ce = {design.Ce!r}, Cw = {design.Cw!r} as the study file sets them"
     return text
+
+
+def displayed_parameters(table: pd.DataFrame) -> pd.DataFrame:
+    """The design's parameter table (SI) with values in display units (mm, kN, MPa)."""
+    shown = table.copy()
+    pairs = [display_unit(u) for u in shown["unit"]]
+    shown["value"] = [format_value(v * f) for v, (_, f) in zip(shown["value"], pairs)]
+    shown["unit"] = [u for u, _ in pairs]
+    return shown
 
 
 def assumption_lines(result: Result, exc_md: str) -> list[str]:
@@ -548,7 +562,7 @@ def write(result: Result, ctx) -> None:
         md += morris_section(result, writer)
     md += failures_md(result, writer)
     writer.table("design_parameters", result.design_parameters)
-    md += assumptions_section(result.design_parameters, assumption_lines(result, exc_md))
+    md += assumptions_section(displayed_parameters(result.design_parameters), assumption_lines(result, exc_md))
     md += ["## Output catalogue\n",
            "Every output a sensitivity study can ask for (`outputs:` in the study file; loop outputs take an "
            "excitation as `name@excitation`):\n",
