@@ -45,14 +45,14 @@ def per_design_estimate(data: dict, designs: int, repeat: int = 3) -> dict:
 
     from workbench.damper import make_batch, metrics, simulate
     from workbench.damper.reference_ivp import simulate_ivp
-    from workbench.studies.common import DesignSpec, SinusoidSpec
+    from workbench.studies.schema import DesignSpec, ExcitationSpec
 
     base = DesignSpec(**data["design"]).build(STUDY)
     rng = np.random.default_rng(5)
     batch = make_batch(base, {"d0": 0.6e-3 + rng.uniform(-2e-5, 2e-5, repeat), "T": rng.uniform(20, 70, repeat)})
     single, ivp = 0.0, 0.0
     for spec in data["excitations"].values():
-        ex = SinusoidSpec(**spec).build()
+        ex = ExcitationSpec(**spec).build()
         simulate(batch[0], ex, data["solver"])  # compiled already; warm the caches
         t0 = time.perf_counter()
         for i in range(repeat):

@@ -287,6 +287,17 @@ class ParameterSpec(BaseModel):
         if extra:
             raise ValueError(f"key(s) {sorted(extra)} do not apply to a {kind} distribution; "
                              f"it takes {sorted(_ALLOWED[kind])}")
+        self._check_numbers(kind)
+        if kind in ("normal", "truncnormal"):
+            self._check_normal(kind)
+        elif kind == "discrete":
+            self._check_discrete()
+        else:
+            self._check_range(kind)
+        return self
+
+    def _check_numbers(self, kind: str) -> None:
+        """Unit, bounds and positive spreads, whatever the distribution."""
         if self.unit is not None and self.unit not in UNITS:
             from workbench.errors import unknown_name_message
             raise ValueError(unknown_name_message("unit", self.unit, UNITS))
@@ -302,18 +313,24 @@ class ParameterSpec(BaseModel):
             v = getattr(self, key)
             if v is not None and not (math.isfinite(v) and v > 0):
                 raise ValueError(f"`{key} > 0` must hold, but got {key}={v!r}")
-        if kind == "normal" and self.std is None and self.tolerance is None and self.relative_tolerance is None:
+
+    def _check_normal(self, kind: str) -> None:
+        no_spread = self.std is None and self.tolerance is None and self.relative_tolerance is None
+        if kind == "normal" and no_spread:
             raise ValueError("a normal distribution needs `std` or a `tolerance` (at `sigmas`, default 3)")
         if kind == "normal" and self.std is not None and (self.tolerance or self.relative_tolerance or self.sigmas):
             raise ValueError("give `std`, or `tolerance` with `sigmas`, not both")
         if kind == "truncnormal":
-            if self.std is None and self.tolerance is None and self.relative_tolerance is None:
+            if no_spread:
                 raise ValueError("a truncnormal distribution needs `std` or a `tolerance` (at `sigmas`)")
             if self.std is not None and (self.tolerance or self.relative_tolerance):
                 raise ValueError("give `std`, or `tolerance` with `sigmas`, not both")
             if self.bounds is None and self.tolerance is None and self.relative_tolerance is None:
                 raise ValueError("a truncnormal distribution needs `bounds`, or a `tolerance` at `sigmas` "
                                  "standard deviations (then it is truncated at the tolerance)")
+
+    def _check_range(self, kind: str) -> None:
+        """uniform and loguniform."""
         if kind == "uniform" and self.bounds is None and self.tolerance is None and self.relative_tolerance is None:
             raise ValueError("a uniform distribution needs `bounds` or a `tolerance` band around the nominal")
         if kind == "uniform" and self.bounds is not None and (self.tolerance or self.relative_tolerance or
@@ -321,16 +338,16 @@ class ParameterSpec(BaseModel):
             raise ValueError("a uniform distribution takes `bounds`, or a `tolerance` around `nominal`, not both")
         if kind == "loguniform" and self.bounds is None:
             raise ValueError("a loguniform distribution needs `bounds`")
-        if kind == "discrete":
-            if self.values is None or len(self.values) < 2:
-                raise ValueError(f"a discrete distribution needs at least two `values`, got {self.values!r}")
-            if any(b <= a for a, b in zip(self.values, self.values[1:])):
-                raise ValueError(f"discrete `values` must be strictly increasing, got {list(self.values)!r}")
-            if self.weights is not None and (len(self.weights) != len(self.values) or min(self.weights) < 0
-                                             or sum(self.weights) <= 0):
-                raise ValueError(f"`weights` must be {len(self.values)} non-negative numbers with a positive sum, "
-                                 f"got {list(self.weights)!r}")
-        return self
+
+    def _check_discrete(self) -> None:
+        if self.values is None or len(self.values) < 2:
+            raise ValueError(f"a discrete distribution needs at least two `values`, got {self.values!r}")
+        if any(b <= a for a, b in zip(self.values, self.values[1:])):
+            raise ValueError(f"discrete `values` must be strictly increasing, got {list(self.values)!r}")
+        if self.weights is not None and (len(self.weights) != len(self.values) or min(self.weights) < 0
+                                         or sum(self.weights) <= 0):
+            raise ValueError(f"`weights` must be {len(self.values)} non-negative numbers with a positive sum, "
+                             f"got {list(self.weights)!r}")
 
     def resolved_distribution(self, given: set | None = None) -> str:
         """The distribution name; left out, it is inferred only in the two unambiguous cases:

@@ -381,6 +381,20 @@ def uncertainty_summary(values: pd.DataFrame, units: dict[str, str], nominal: di
     return pd.DataFrame(rows)
 
 
+def exceedance_counts(values: pd.DataFrame, columns: Sequence[str],
+                      threshold: float = 0.0) -> dict[str, tuple[int, int]]:
+    """Per column: ``(samples above threshold, samples with a value)`` (missing values excluded).
+
+    Used for outputs that are zero when a design meets a criterion, such as the RMS force outside a
+    target envelope (``envelope_violation`` [N]): the count is the samples that break it."""
+    out = {}
+    for col in columns:
+        y = values[col].to_numpy(dtype=float)
+        ok = np.isfinite(y)
+        out[col] = (int((y[ok] > threshold).sum()), int(ok.sum()))
+    return out
+
+
 @dataclasses.dataclass
 class ResolvedLimit:
     output: str

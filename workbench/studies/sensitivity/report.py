@@ -375,6 +375,24 @@ def _limit_words(result: Result) -> list[str]:
     return lines
 
 
+def envelope_words(result: Result) -> list[str]:
+    """Each target envelope in words: how many samples leave it, and whether the nominal design does."""
+    lines = []
+    for o in result.plan.outputs:
+        if o.column not in result.envelope_exceedances:
+            continue
+        k, n = result.envelope_exceedances[o.column]
+        unit, f = display_unit(o.unit)
+        nominal = result.nominal.get(o.column, math.nan)
+        where = ("the nominal design stays inside it" if nominal == 0 else
+                 f"the nominal design itself leaves it (RMS force outside {format_value(nominal * f)} {unit})"
+                 if math.isfinite(nominal) else "the nominal design has no value")
+        share = format_value(100 * k / n, 3) if n else ""
+        lines.append(f"- Target envelope `{o.envelope}` at `{o.excitation}`: {k} of {n} samples leave it ({share} %; "
+                     f"column `{o.column}`); {where}.")
+    return ["\n".join(lines) + "\n"] if lines else []
+
+
 def uncertainty_section(result: Result, writer: ReportWriter) -> list[str]:
     uq, m = result.config.uncertainty, result.config.method
     values = result.independent_outputs()
@@ -389,6 +407,7 @@ def uncertainty_section(result: Result, writer: ReportWriter) -> list[str]:
           writer.table("uncertainty", result.uncertainty),
           f"![output histograms](histograms.png)\n\nHistograms: dashed lines at the {_pct(band_q[0])} and "
           f"{_pct(band_q[1])} % quantiles, black the nominal design, red the limits.\n"]
+    md += envelope_words(result)
     if result.limit_probabilities is not None:
         md.append("### Probability of breaking a limit\n")
         md.append(f"Share of the samples outside the limits (`broken` of `valid`), with a {_pct(m.conf_level)} % "

@@ -41,6 +41,8 @@ class Result:
     design_parameters : the base design's parameter table (name, value [SI], unit, provenance)
     uncertainty : per output, display units (``unit`` column): quantiles, mean, std of the
         independent Sobol rows (None for Morris or when disabled)
+    envelope_exceedances : {envelope_violation column: (samples outside the envelope, samples
+        with a value)} over the independent rows (empty for Morris or when disabled)
     limit_probabilities : per limit: samples outside it and the probability with its Wilson
         interval (None without limits)
     band : the F-x band at the nominal excitation: branch, ``x_m`` [m], one ``q<percent>`` [N]
@@ -62,6 +64,7 @@ class Result:
     design_changes: dict[str, tuple[float, float]]
     design_parameters: pd.DataFrame
     uncertainty: pd.DataFrame | None
+    envelope_exceedances: dict[str, tuple[int, int]]
     limit_probabilities: pd.DataFrame | None
     band: pd.DataFrame | None
     band_designs: int

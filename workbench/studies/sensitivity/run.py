@@ -22,6 +22,7 @@ from workbench.damper import make_batch, parameter_table, simulate
 from workbench.errors import InputError, StudyFileError
 from workbench.sensitivity.methods import (
     SensitivityWarning,
+    exceedance_counts,
     limit_table,
     run_morris,
     run_sobol,
@@ -155,11 +156,13 @@ def execute(config: Config, ctx) -> Result:
         res.dropped.rename(columns={"dropped": "dropped_from_analysis"}), on="output", how="left")
 
     uncertainty = limits = None
+    exceedances: dict[str, tuple[int, int]] = {}
     band, loop = None, None
     uq = config.uncertainty
     if config.method.name == "sobol" and uq.enabled:
         values = res.outputs[res.independent_rows()].reset_index(drop=True)
         uncertainty = uncertainty_summary(values, plan.units, nominal, uq.quantiles)
+        exceedances = exceedance_counts(values, [o.column for o in plan.outputs if o.metric == "envelope_violation"])
         if plan.limits:
             limits = limit_table(values, plan.limits, plan.units, config.method.conf_level)
         band, loop = _band(config, plan, state.get("band"))
@@ -170,7 +173,7 @@ def execute(config: Config, ctx) -> Result:
         config=config, plan=plan, analysis=res, missing=missing, nominal=nominal,
         not_converged={k: int((~converged[k].to_numpy()).sum()) for k in converged.columns},
         design_changes=design_changes(config, plan), design_parameters=parameter_table(plan.base),
-        uncertainty=uncertainty, limit_probabilities=limits, band=band,
+        uncertainty=uncertainty, envelope_exceedances=exceedances, limit_probabilities=limits, band=band,
         band_designs=0 if binned is None else binned.designs, band_failed=0 if binned is None else binned.failed,
         nominal_loop=loop, evaluation_s=res.elapsed_evaluation_s, elapsed_s=time.perf_counter() - t_start,
         cache_chunks_reused=cache.hits, cache_chunks_looked_up=cache.lookups, salib_version=_salib_version())
