@@ -360,9 +360,12 @@ def _limit_words(result: Result) -> list[str]:
     conf = _pct(result.config.method.conf_level)
     for lim, row in zip(result.plan.limits, result.limit_probabilities.itertuples(index=False)):
         unit, f = display_unit(result.plan.units[lim.output])
-        bounds = " and ".join(s for s in (
-            "" if lim.low is None else f"below its minimum {format_value(lim.low * f)} {unit}",
-            "" if lim.high is None else f"above its maximum {format_value(lim.high * f)} {unit}") if s)
+        if lim.low is not None and lim.high is not None:
+            bounds = f"outside its range {format_value(lim.low * f)}-{format_value(lim.high * f)} {unit}"
+        elif lim.low is not None:
+            bounds = f"below its minimum {format_value(lim.low * f)} {unit}"
+        else:
+            bounds = f"above its maximum {format_value(lim.high * f)} {unit}"
         nominal = result.nominal.get(lim.output, math.nan)
         outside = (lim.low is not None and nominal < lim.low) or (lim.high is not None and nominal > lim.high)
         nominal_words = ("the nominal design itself is outside this limit" if outside else
@@ -494,7 +497,7 @@ def displayed_parameters(table: pd.DataFrame) -> pd.DataFrame:
     """The design's parameter table (SI) with values in display units (mm, kN, MPa)."""
     shown = table.copy()
     pairs = [display_unit(u) for u in shown["unit"]]
-    shown["value"] = [format_value(v * f) for v, (_, f) in zip(shown["value"], pairs)]
+    shown["value"] = [format_value(v * f) if np.isfinite(v) else str(v) for v, (_, f) in zip(shown["value"], pairs)]
     shown["unit"] = [u for u, _ in pairs]
     return shown
 
