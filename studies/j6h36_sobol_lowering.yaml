@@ -47,8 +47,8 @@ limits:
   - {output: lowering_time, max: 1.3}
   - {output: touchdown_velocity, max: 2.0}
 
-# (clear_time, also in the catalogue, is set by the bellows venting: over the 512 independent samples
-# of this design it spans 0.7699-0.7701 s, 0.03 % of its nominal 0.770 s.)
+# (clear_time, also in the catalogue, is set by the bellows venting: over the 511 converged independent
+# samples of this design it spans 0.7699-0.7701 s, 0.03 % of its nominal 0.770 s.)
 
 # Keyword arguments of workbench.pantograph.lowering_metrics (its defaults: dt 1 ms, 8 s simulated,
 # 2 fixed-point passes per step). 6 of the 2048 lowerings (0.29 %) come back flagged not converged
