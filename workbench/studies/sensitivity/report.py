@@ -221,7 +221,8 @@ def band_figure(result: Result, title: str):
             ax_c.fill_between(x, -sub[qhi], -sub[qlo], color=colours[branch], alpha=0.3,
                               label=f"{qlo[1:]}-{qhi[1:]} % band")
             ax_c.plot(x, -sub["q50"], color=colours[branch], lw=1.2, label="median")
-    ax_c.set_ylim(bottom=0.0)
+            # fx_loop_figure fixed this axis to the nominal loop: widen it to the whole band
+            ax_c.set_ylim(0.0, max(ax_c.get_ylim()[1], 1.05 * float(np.nanmax(-sub[qlo]))))
     for name, env in plan.envelopes.items():
         if plan.envelope_excitation[name] == plan.nominal_excitation:
             magnitude = env.branch == "compression"
@@ -275,7 +276,9 @@ def _cache_sentence(result: Result) -> str:
     tail = " The pantograph outputs are not cached: they were computed in this run." if pant else ""
     chunks = f"{n} chunk{'s' if n > 1 else ''} of loop evaluations"
     if reused == 0:
-        return f" None of the {chunks} came from the evaluation cache: all were computed in this run.{tail}"
+        none = "None of the" if n > 1 else "The one"
+        return f" {none} {chunks} came from the evaluation cache: computed in this run.{tail}" if n > 1 else \
+            f" {none} {chunks} was not in the evaluation cache: computed in this run.{tail}"
     return (f" {reused} of the {chunks} {'were' if reused > 1 else 'was'} reused from the evaluation cache (an "
             f"earlier run of the same designs and conditions), {n - reused} computed in this run.{tail}")
 
