@@ -78,8 +78,12 @@ def fx_loop_figure(curves: Sequence[LoopCurve], *, title: str, envelopes: Sequen
     ax_loop = axes[0, 0]
     for c in curves:
         _draw(ax_loop, c, np.asarray(c.x) * 1e3, np.asarray(c.force) / 1e3)
+    # an unbounded side of an envelope (stored as +-1e12 N) is drawn to just beyond the curves
+    reach = max([float(np.nanmax(np.abs(c.force))) for c in curves] + [1.0]) * 1.2
     for e in envelopes:
-        ax_loop.fill_between(e.x * 1e3, np.maximum(e.lower, -1e9) / 1e3, np.minimum(e.upper, 1e9) / 1e3,
+        if compression_detail and e.branch == "compression":
+            continue  # drawn on the compression panel, where its scale of newtons is visible
+        ax_loop.fill_between(e.x * 1e3, np.clip(e.lower, -reach, reach) / 1e3, np.clip(e.upper, -reach, reach) / 1e3,
                              alpha=0.15, color="tab:green", label=f"envelope {e.label} ({e.branch})")
     mark_holes(ax_loop, holes_m)
     ax_loop.axhline(0.0, color="0.3", lw=0.5)
@@ -93,9 +97,11 @@ def fx_loop_figure(curves: Sequence[LoopCurve], *, title: str, envelopes: Sequen
             _draw(ax_c, c, x, np.where(m, -np.asarray(c.force), np.nan))
         for e in envelopes:
             if e.branch == "compression":
-                ax_c.fill_between(e.x * 1e3, np.maximum(-e.upper, 0.0), np.minimum(-e.lower, 1e9), alpha=0.15,
+                top = max([float(np.nanmax(np.where(np.asarray(c.v) < 0, -np.asarray(c.force), 0.0))) for c in curves]
+                          + [1.0]) * 1.5
+                ax_c.fill_between(e.x * 1e3, np.clip(-e.upper, 0.0, top), np.clip(-e.lower, 0.0, top), alpha=0.15,
                                   color="tab:green", label=f"envelope {e.label}")
-        ax_c.set_ylim(bottom=0.0)
+        ax_c.set_ybound(lower=0.0)  # magnitudes: the axis starts at zero and still grows with later curves
         ax_c.set(xlabel="damper displacement x [mm]", ylabel="compression force |F| [N]",
                  title="compression stroke (shim-stack valve plateau)")
     for ax in axes[0]:
