@@ -16,6 +16,7 @@ from workbench.catenary import (
     simulate_passage,
 )
 from workbench.catenary.dynamics import _static_start
+from workbench.catenary.parameter_sets import parabolic_presag
 from workbench.errors import InputError
 
 
@@ -186,12 +187,24 @@ def _static_with_slack(cat, panto, x, kc):
     raise AssertionError("static slack set did not settle")
 
 
-def test_quasi_static_passage_with_slack_droppers_matches_a_static_solution(short_line):
-    """300 N on the wire lifts it ~0.1 m: the droppers round the head go slack (carry nothing)."""
-    cat = short_line
-    panto = reference_pantograph("en50318", 250.0, uplift_force_N=300.0)
+@pytest.mark.parametrize("presag_mid_span_m, uplift_N", [(0.0, 400.0), (0.055, 300.0)])
+def test_quasi_static_passage_with_slack_droppers_matches_a_static_solution(short_line, presag_mid_span_m, uplift_N):
+    """A large force lifts the wire by 0.1-0.2 m: the droppers round the head go slack (carry nothing).
+
+    Without pre-sag (the adopted EN 50318 inputs) 400 N slackens one to three droppers along the run
+    (300 N only one, briefly); with the 2015 benchmark's 55 mm pre-sag 300 N slackens one or two, the
+    wire starting lower between the droppers.
+    """
+    if presag_mid_span_m:
+        p = short_line.parameters
+        cat = Catenary.from_parameters("en50318", element_size_m=0.25, n_spans=4,
+                                       presag_at_droppers_m=parabolic_presag(p.dropper_positions_m, presag_mid_span_m))
+    else:
+        cat = short_line
+    panto = reference_pantograph("en50318", 250.0, uplift_force_N=uplift_N)
     res = simulate_passage(cat, panto, 3.6, time_step_s=5e-3, start_m=100.0, end_m=106.0, dropper_slack=True)
     assert res.slack_droppers[-1, 0] >= 1
+    assert res.slack_droppers[:, 0].min() < res.slack_droppers[:, 0].max()  # the slack set changes along the run
     kc = res.contact_stiffness_N_per_m
     for i in range(0, res.time_s.size, 300):
         F, w, slack = _static_with_slack(cat, panto, float(res.position_m[i]), kc)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from workbench.catenary import Catenary, load_parameter_set
+from workbench.catenary.parameter_sets import parabolic_presag
 from workbench.errors import InputError
 
 
@@ -57,14 +58,20 @@ def test_support_reactions_carry_the_total_weight(name, hold):
     )
 
 
-def test_contact_wire_sags_like_a_tensioned_beam_between_droppers():
+@pytest.mark.parametrize("presag_mid_span_m", [0.0, 0.055])
+def test_contact_wire_sags_like_a_tensioned_beam_between_droppers(presag_mid_span_m):
     """Between two droppers (6.5 m apart) the wire hangs under its own weight.
 
     The string sag is ``q a^2 / (8 T)``; bending stiffness lowers it by ``8/(lam a)^2`` (0.2 %)
     with hinged ends, by ``4 tanh(lam a/4)/(lam a)`` (6 %) with clamped ends, ``lam = sqrt(T/EI)``.
-    The wire is continuous over a dropper, so the sag must lie between the two.
+    The wire is continuous over a dropper, so the sag lies between the two. Without pre-sag and
+    with equal dropper spacing either side the wire is level over the droppers (zero slope by
+    symmetry): the sag is the clamped one (to 1e-4, the spacing is not equal at the span's ends).
+    With a pre-sag the wire has a slope there and the sag lies strictly between the bounds.
     """
-    cat = Catenary.from_parameters("en50318", element_size_m=0.125)
+    p0 = load_parameter_set("en50318").catenary
+    cat = Catenary.from_parameters("en50318", element_size_m=0.125,
+                                   presag_at_droppers_m=parabolic_presag(p0.dropper_positions_m, presag_mid_span_m))
     p = cat.parameters
     a, b = 240.0 + 23.5, 240.0 + 30.0
     chord = 0.5 * (cat.contact_wire_static_height([a])[0] + cat.contact_wire_static_height([b])[0])
@@ -74,7 +81,10 @@ def test_contact_wire_sags_like_a_tensioned_beam_between_droppers():
     lam = np.sqrt(T / EI)
     string = q * span**2 / (8 * T)
     clamped = string - q * span / (2 * T * lam) * np.tanh(lam * span / 4)
-    assert clamped < sag < string
+    if presag_mid_span_m == 0.0:
+        assert sag == pytest.approx(clamped, rel=1e-3)  # the string bound is 6 % away
+    else:
+        assert clamped * (1 + 1e-3) < sag < string
 
 
 def test_elasticity_is_symmetric_and_largest_mid_span(en50318):

@@ -41,6 +41,7 @@ from workbench.catenary.parameter_sets import (
     ParameterSet,
     WireParameters,
     load_parameter_set,
+    parabolic_presag,
     parameter_set_names,
 )
 from workbench.catenary.postprocess import (
@@ -68,6 +69,7 @@ __all__ = [
     "free_vibration",
     "load_parameter_set",
     "lowpass_filter",
+    "parabolic_presag",
     "parameter_set_names",
     "reference_pantograph",
     "share_in_band",
