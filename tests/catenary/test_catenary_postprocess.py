@@ -109,3 +109,18 @@ def test_compare_with_ranges():
 
 def test_share_in_band():
     assert share_in_band(np.array([0, 50, 100, 150]), 40, 120) == 0.5
+
+
+def test_one_way_and_ideal_filters():
+    """One-way Butterworth: gain 1/sqrt(1 + (f/fc)^8) and a phase lag; ideal: exact cut at fc."""
+    t = np.arange(0, 4.0, 1 / FS)  # 4 s: 5, 19 and 21 Hz are whole periods, the FFT bins exact
+    mid = (t > 0.5) & (t < 3.5)
+    s5, s19, s21 = (np.sin(2 * np.pi * f * t) for f in (5, 19, 21))
+    one5 = lowpass_filter(s5, FS, method="one_way")
+    assert _amplitude(one5[mid], 5, t[mid]) == pytest.approx(1 / np.sqrt(1 + (5 / 20) ** 8), abs=1e-3)
+    assert np.abs(one5[mid] - s5[mid]).max() > 0.05  # delayed, unlike the zero-phase pass
+    ideal = lowpass_filter(np.stack([s19, s21], axis=1), FS, method="ideal")
+    np.testing.assert_allclose(ideal[:, 0], s19, atol=1e-9)
+    np.testing.assert_allclose(ideal[:, 1], 0.0, atol=1e-9)
+    with pytest.raises(InputError, match="method"):
+        lowpass_filter(s5, FS, method="fft")

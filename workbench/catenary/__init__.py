@@ -49,6 +49,7 @@ from workbench.catenary.postprocess import (
     compare_with_ranges,
     contact_statistics,
     lowpass_filter,
+    refiltered,
     share_in_band,
 )
 
@@ -72,6 +73,7 @@ __all__ = [
     "parabolic_presag",
     "parameter_set_names",
     "reference_pantograph",
+    "refiltered",
     "share_in_band",
     "simulate_passage",
 ]

@@ -25,7 +25,9 @@ from scipy import signal
 from workbench.errors import InputError
 
 __all__ = [
+    "FILTER_METHODS",
     "lowpass_filter",
+    "refiltered",
     "central_span_window",
     "contact_statistics",
     "compare_with_ranges",
@@ -46,8 +48,13 @@ STATISTICS = {
 }
 
 
-def lowpass_filter(values, sample_rate_Hz: float, cutoff_Hz: float = 20.0, order: int = 4, axis: int = 0):
-    """Zero-phase Butterworth low-pass filter.
+#: Low-pass filter methods of :func:`lowpass_filter`.
+FILTER_METHODS = ("zero_phase", "one_way", "ideal")
+
+
+def lowpass_filter(values, sample_rate_Hz: float, cutoff_Hz: float = 20.0, order: int = 4, axis: int = 0,
+                   *, method: str = "zero_phase"):
+    """Low-pass filter of a uniformly sampled signal.
 
     Parameters
     ----------
@@ -56,11 +63,17 @@ def lowpass_filter(values, sample_rate_Hz: float, cutoff_Hz: float = 20.0, order
     sample_rate_Hz : float
         Sampling rate [Hz]; must exceed twice the cut-off.
     cutoff_Hz : float, optional
-        Cut-off (−3 dB of one pass) [Hz], default 20 Hz (EN 50318).
+        Cut-off (−3 dB of one Butterworth pass; the edge of the ideal filter) [Hz], default 20 Hz
+        (EN 50318).
     order : int, optional
-        Butterworth order of one pass (default 4; forward-backward doubles it).
+        Butterworth order of one pass (default 4; forward-backward doubles it; unused by ``ideal``).
     axis : int, optional
         Time axis.
+    method : {"zero_phase", "one_way", "ideal"}, optional
+        ``zero_phase`` (default): Butterworth run forward and backward (:func:`scipy.signal.sosfiltfilt`);
+        ``one_way``: the same Butterworth run forward only (:func:`scipy.signal.sosfilt`, a phase lag);
+        ``ideal``: a brick-wall filter in the frequency domain (every FFT component above the cut-off
+        set to zero; the record is treated as periodic, so its ends ring).
 
     Returns
     -------
@@ -71,8 +84,44 @@ def lowpass_filter(values, sample_rate_Hz: float, cutoff_Hz: float = 20.0, order
         raise InputError(f"`cutoff_Hz` must be in (0, sample_rate_Hz/2), got ({cutoff_Hz=}, {sample_rate_Hz=})")
     if int(order) != order or order < 1:
         raise InputError(f"`order` must be a positive integer, got {order!r}")
+    if method not in FILTER_METHODS:
+        raise InputError(f"`method` must be one of {FILTER_METHODS}, got {method!r}")
+    x = np.asarray(values, dtype=float)
+    if method == "ideal":
+        spectrum = np.fft.rfft(x, axis=axis)
+        freq = np.fft.rfftfreq(x.shape[axis], d=1.0 / sample_rate_Hz)
+        keep = (freq <= cutoff_Hz).reshape([-1 if a == axis % x.ndim else 1 for a in range(x.ndim)])
+        return np.fft.irfft(spectrum * keep, n=x.shape[axis], axis=axis)
     sos = signal.butter(int(order), cutoff_Hz, btype="low", fs=sample_rate_Hz, output="sos")
-    return signal.sosfiltfilt(sos, np.asarray(values, dtype=float), axis=axis)
+    if method == "one_way":
+        return signal.sosfilt(sos, x, axis=axis)
+    return signal.sosfiltfilt(sos, x, axis=axis)
+
+
+def refiltered(result, *, cutoff_Hz: float | None = None, order: int | None = None, method: str = "zero_phase"):
+    """A passage with its contact force filtered again, another way (the raw force is kept).
+
+    Parameters
+    ----------
+    result : workbench.catenary.dynamics.PassageResult
+        A simulated passage.
+    cutoff_Hz, order : float, int, optional
+        Cut-off [Hz] and Butterworth order; default the passage's own.
+    method : {"zero_phase", "one_way", "ideal"}
+        See :func:`lowpass_filter`.
+
+    Returns
+    -------
+    workbench.catenary.dynamics.PassageResult
+        A copy whose ``contact_force_filtered_N`` and ``filter`` follow the new filter.
+    """
+    import dataclasses
+
+    cutoff = float(result.filter.get("cutoff_Hz", 20.0) if cutoff_Hz is None else cutoff_Hz)
+    order = int(result.filter.get("order", 4) if order is None else order)
+    filtered = lowpass_filter(result.contact_force_N, 1.0 / result.time_step_s, cutoff, order, axis=0, method=method)
+    return dataclasses.replace(result, contact_force_filtered_N=filtered,
+                               filter={"cutoff_Hz": cutoff, "order": order, "type": method})
 
 
 def central_span_window(support_positions_m, central_spans: int = 2) -> tuple[float, float]:
