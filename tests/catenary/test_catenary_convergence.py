@@ -13,7 +13,8 @@ from workbench.catenary import Catenary, contact_statistics, reference_pantograp
 
 
 @pytest.mark.slow
-def test_halving_element_size_and_time_step_changes_std_by_less_than_2_percent(en50318, en50318_run_300, stated_numerics):
+def test_halving_element_size_and_time_step_changes_std_by_less_than_2_percent(en50318, en50318_run_300,
+                                                                               stated_numerics):
     h, dt = stated_numerics
     assert en50318_run_300.element_size_m == h and en50318_run_300.time_step_s == dt
     panto = reference_pantograph("en50318", 300.0)

@@ -57,7 +57,8 @@ def test_quasi_static_passage_follows_the_static_contact_force(short_line):
         F_static.append(_static_start(cat, panto, float(xi), float(z0), kc, slack=False)[1][0])
     np.testing.assert_allclose(res.contact_force_N[::100, 0], F_static, rtol=5e-3)
     # the wire is lifted by F times its static elasticity
-    np.testing.assert_allclose(res.contact_wire_uplift_m[::100, 0], np.array(F_static) * cat.static_elasticity(x), rtol=5e-3)
+    np.testing.assert_allclose(res.contact_wire_uplift_m[::100, 0], np.array(F_static) * cat.static_elasticity(x),
+                               rtol=5e-3)
 
 
 def test_tiny_uplift_loses_contact(short_line):
@@ -108,7 +109,8 @@ def test_linear_damper_as_callback_reproduces_the_linear_pantograph(short_line):
     np.testing.assert_allclose(r_stiff.contact_force_N, r_stiff_lin.contact_force_N, rtol=1e-6, atol=1e-6)
     # an extension-only damper (no damping while the frame rises) is a different pantograph
     one_way = LumpedPantograph.chain(
-        [7.2, 15.0], [4200.0, 50.0], [10.0, 0.0], linear.total_uplift_N[0], lower_frame_damping_force=lambda v: c2 * np.minimum(v, 0.0)
+        [7.2, 15.0], [4200.0, 50.0], [10.0, 0.0], linear.total_uplift_N[0],
+        lower_frame_damping_force=lambda v: c2 * np.minimum(v, 0.0)
     )
     r_ow = simulate_passage(short_line, one_way, 250.0, end_m=100.0)
     assert np.max(np.abs(r_ow.contact_force_N - r_lin.contact_force_N)) > 1.0

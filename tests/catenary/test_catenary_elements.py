@@ -86,7 +86,8 @@ def test_natural_frequencies_give_the_wave_speed():
 
 def test_element_matrices_are_symmetric_and_rigid_modes_are_free():
     le = np.array([0.3, 0.25])
-    for mat in (elements.bending_stiffness(EI, le), elements.geometric_stiffness(T, le), elements.consistent_mass(MASS, le)):
+    for mat in (elements.bending_stiffness(EI, le), elements.geometric_stiffness(T, le),
+                elements.consistent_mass(MASS, le)):
         np.testing.assert_allclose(mat, np.swapaxes(mat, 1, 2), atol=1e-12)
     K = elements.bending_stiffness(EI, le) + elements.geometric_stiffness(T, le)
     translation = np.array([1.0, 0.0, 1.0, 0.0])

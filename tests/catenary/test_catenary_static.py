@@ -25,7 +25,8 @@ def test_contact_wire_at_designed_height_and_presag(name):
     )
     s = cat.static
     np.testing.assert_allclose(
-        s.dropper_length_m, s.messenger_height_m[cat.dropper_nodes] - s.contact_wire_height_m[cat.dropper_nodes], atol=1e-12
+        s.dropper_length_m, s.messenger_height_m[cat.dropper_nodes] - s.contact_wire_height_m[cat.dropper_nodes],
+        atol=1e-12
     )
     assert np.all(s.dropper_length_m > 0.3) and np.all(s.dropper_tension_N > 0)
 
@@ -35,7 +36,8 @@ def test_contact_wire_at_designed_height_and_presag(name):
 def test_support_reactions_carry_the_total_weight(name, hold):
     cat = Catenary.from_parameters(name, element_size_m=0.25, steady_arms_hold_design_height=hold)
     s = cat.static
-    reactions = s.messenger_support_reaction_N.sum() + s.contact_wire_anchor_reaction_N.sum() + s.steady_arm_reaction_N.sum()
+    reactions = (s.messenger_support_reaction_N.sum() + s.contact_wire_anchor_reaction_N.sum()
+                 + s.steady_arm_reaction_N.sum())
     assert reactions == pytest.approx(s.total_weight_N, rel=1e-9)
     p = cat.parameters
     at_supports = s.contact_wire_height_m[cat.support_nodes[1:-1]]
@@ -53,9 +55,8 @@ def test_support_reactions_carry_the_total_weight(name, hold):
         + cat.dropper_nodes.size * p.dropper_clamp_mass_contact_kg
         + 0.5 * p.dropper_mass_per_length_kg_per_m * s.dropper_length_m.sum()
     )
-    assert s.dropper_tension_N.sum() + s.contact_wire_anchor_reaction_N.sum() + s.steady_arm_reaction_N.sum() == pytest.approx(
-        cw_weight, rel=1e-9
-    )
+    cw_reactions = s.dropper_tension_N.sum() + s.contact_wire_anchor_reaction_N.sum() + s.steady_arm_reaction_N.sum()
+    assert cw_reactions == pytest.approx(cw_weight, rel=1e-9)
 
 
 @pytest.mark.parametrize("presag_mid_span_m", [0.0, 0.055])
@@ -119,7 +120,8 @@ def test_parameter_sets_mark_every_value():
         ps = load_parameter_set(name)
         assert set(ps.provenance["mark"]) <= {"[2]", "[1]", "[?]"}
         assumed = set(ps.provenance.loc[ps.provenance["mark"] == "[?]", "key"])
-        assert all(ps.provenance.loc[ps.provenance["mark"] == "[?]", "note"].str.len() > 0), "an assumption needs a reason"
+        notes = ps.provenance.loc[ps.provenance["mark"] == "[?]", "note"]
+        assert all(notes.str.len() > 0), "an assumption needs a reason"
         if name == "en50318":
             assert {"catenary.encumbrance_m", "pantograph.uplift", "analysis.central_spans"} <= assumed
             assert ps.acceptance is not None and ps.acceptance.shape == (8, 4)

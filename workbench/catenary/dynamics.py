@@ -318,7 +318,8 @@ class PassageResult:
         return float(self.time_s[-1] - self.time_s[0])
 
 
-def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z0: float, kc: float, slack: bool = False):
+def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z0: float, kc: float,
+                  slack: bool = False):
     """Static equilibrium of catenary + pantograph with the head at ``x0``.
 
     With ``slack``, droppers shortened past their static stretch are removed (their stiffness from
@@ -344,7 +345,8 @@ def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z
         for _ in range(50):
             if loose.any():
                 m = int(loose.sum())
-                D = sp.csc_matrix((np.r_[np.ones(m), -np.ones(m)], (np.r_[dc[loose], dm[loose]], np.r_[np.arange(m), np.arange(m)])),
+                D = sp.csc_matrix((np.r_[np.ones(m), -np.ones(m)],
+                                   (np.r_[dc[loose], dm[loose]], np.r_[np.arange(m), np.arange(m)])),
                                   shape=(catenary.n_dof, m))
                 lu = spla.splu((catenary.K - D @ sp.diags(kd[loose]) @ D.T).tocsc())
                 u_T = lu.solve(-(D @ T0[loose]))  # a slack dropper no longer holds its pre-tension
@@ -681,7 +683,8 @@ def simulate_passage(
         contact_stiffness_N_per_m=kc,
         variant_names=pantograph.names,
         catenary_name=p.name,
-        filter={"cutoff_Hz": float(filter_cutoff_Hz), "order": int(filter_order), "type": "Butterworth, sosfiltfilt (zero phase)"},
+        filter={"cutoff_Hz": float(filter_cutoff_Hz), "order": int(filter_order),
+                "type": "Butterworth, sosfiltfilt (zero phase)"},
         wall_time_s=time.perf_counter() - t_wall,
         factorisation_time_s=solver.factorisation_time_s,
     )

@@ -179,11 +179,12 @@ class Catenary:
         g = p.gravity_m_per_s2
 
         # --- per-wire matrices (DOFs w_i = 2i, theta_i = 2i+1) for the static design
-        wire_dofs = np.stack([2 * np.arange(ne), 2 * np.arange(ne) + 1, 2 * np.arange(ne) + 2, 2 * np.arange(ne) + 3], axis=1)
+        wire_dofs = 2 * np.arange(ne)[:, None] + np.arange(4)[None, :]  # (w_i, theta_i, w_i+1, theta_i+1)
         nw = 2 * n_nodes
 
         def wire_matrices(w):
-            ke = elements.bending_stiffness(w.bending_stiffness_N_m2, lengths) + elements.geometric_stiffness(w.tension_N, lengths)
+            ke = (elements.bending_stiffness(w.bending_stiffness_N_m2, lengths)
+                  + elements.geometric_stiffness(w.tension_N, lengths))
             me = elements.consistent_mass(w.mass_per_length_kg_per_m, lengths)
             fe = elements.uniform_load_vector(-w.mass_per_length_kg_per_m * g, lengths)
             return _assemble(ke, wire_dofs, nw), _assemble(me, wire_dofs, nw), _assemble_vector(fe, wire_dofs, nw)
@@ -226,7 +227,8 @@ class Catenary:
         if np.any(dropper_length <= 0):
             j = int(np.argmin(dropper_length))
             raise InputError(
-                f"static design gives a dropper of length {dropper_length[j]:.3g} m at x={self.dropper_positions_m[j]} m: "
+                f"static design gives a dropper of length {dropper_length[j]:.3g} m "
+                f"at x={self.dropper_positions_m[j]} m: "
                 f"the encumbrance {p.encumbrance_m} m is too small for the messenger's sag"
             )
         total_weight = (
@@ -243,7 +245,8 @@ class Catenary:
             dropper_tension_N=tension,
             messenger_support_reaction_N=r_mw,
             contact_wire_anchor_reaction_N=r_cw[[nd, -1]],
-            steady_arm_reaction_N=(r_cw[nd + 1 : -1] if p.steady_arms_hold_design_height else np.zeros(self.support_nodes.size - 2)),
+            steady_arm_reaction_N=(r_cw[nd + 1 : -1] if p.steady_arms_hold_design_height
+                                   else np.zeros(self.support_nodes.size - 2)),
             total_weight_N=total_weight,
         )
         if p.dropper_stiffness_N_per_m is not None:
@@ -394,7 +397,8 @@ class Catenary:
         N = elements.hermite_shape_functions(xi, self.element_lengths_m[e])
         s = self.static
         vals = np.stack(
-            [s.contact_wire_height_m[e], s.contact_wire_slope[e], s.contact_wire_height_m[e + 1], s.contact_wire_slope[e + 1]],
+            [s.contact_wire_height_m[e], s.contact_wire_slope[e],
+             s.contact_wire_height_m[e + 1], s.contact_wire_slope[e + 1]],
             axis=1,
         )
         return np.sum(N * vals, axis=1)

@@ -119,10 +119,12 @@ class LumpedPantograph:
         if np.any(self.masses_kg <= 0):
             raise InputError(f"`masses_kg` must be > 0, got {self.masses_kg.tolist()}")
         if np.any(self.stiffnesses_N_per_m[:, :-1] <= 0):
-            raise InputError(f"`stiffnesses_N_per_m` between masses must be > 0, got {self.stiffnesses_N_per_m.tolist()}")
+            raise InputError(
+                f"`stiffnesses_N_per_m` between masses must be > 0, got {self.stiffnesses_N_per_m.tolist()}")
         if np.any(self.stiffnesses_N_per_m[:, -1] < 0) or np.any(self.dampings_N_s_per_m < 0):
             raise InputError(
-                f"stiffnesses and dampings must be >= 0, got {self.stiffnesses_N_per_m.tolist()}, {self.dampings_N_s_per_m.tolist()}"
+                f"stiffnesses and dampings must be >= 0, got {self.stiffnesses_N_per_m.tolist()}, "
+                f"{self.dampings_N_s_per_m.tolist()}"
             )
         names = tuple(self.names) if self.names else tuple(f"variant {i}" for i in range(shape[0]))
         if len(names) != shape[0]:
@@ -164,7 +166,8 @@ class LumpedPantograph:
         c = np.atleast_2d(np.asarray(dampings_N_s_per_m, dtype=float))
         n = m.shape[1]
         if k.shape[-1] != n or c.shape[-1] != n:
-            raise InputError(f"need one stiffness and one damping per mass: masses {m.shape}, stiffnesses {k.shape}, dampings {c.shape}")
+            raise InputError(f"need one stiffness and one damping per mass: masses {m.shape}, "
+                             f"stiffnesses {k.shape}, dampings {c.shape}")
         n_var = max(m.shape[0], k.shape[0], c.shape[0], np.size(uplift_force_N))
         F = np.broadcast_to(np.asarray(uplift_force_N, dtype=float).reshape(-1), (n_var,))
         f = np.zeros((n_var, n))
@@ -190,7 +193,8 @@ class LumpedPantograph:
             raise InputError(f"cannot stack pantographs with different numbers of masses: {sorted(n)}")
         cbs = {id(p.lower_frame_damping_force) for p in pantographs}
         if len(cbs) != 1:
-            raise InputError("cannot stack pantographs with different `lower_frame_damping_force` callables; use one vectorised callable")
+            raise InputError("cannot stack pantographs with different `lower_frame_damping_force` callables; "
+                             "use one vectorised callable")
         return cls(
             np.concatenate([p.masses_kg for p in pantographs]),
             np.concatenate([p.stiffnesses_N_per_m for p in pantographs]),

@@ -377,7 +377,8 @@ def load_parameter_set(name_or_path: str | Path) -> ParameterSet:
     if "presag_mid_span_m" in values:
         if "presag_at_droppers_m" in values:
             raise InputError(f"{path}: catenary: give `presag_at_droppers_m` or `presag_mid_span_m`, not both")
-        values["presag_at_droppers_m"] = parabolic_presag(values["dropper_positions_m"], float(values.pop("presag_mid_span_m")))
+        values["presag_at_droppers_m"] = parabolic_presag(values["dropper_positions_m"],
+                                                          float(values.pop("presag_mid_span_m")))
     values.setdefault("dropper_stiffness_N_per_m", None)
     values.setdefault("dropper_axial_rigidity_N", None)
     values["dropper_positions_m"] = tuple(float(v) for v in values.get("dropper_positions_m", ()))
@@ -401,7 +402,8 @@ def load_parameter_set(name_or_path: str | Path) -> ParameterSet:
     analysis = {"central_spans": 2, "filter_cutoff_Hz": 20.0, "filter_order": 4}
     analysis.update({k: _leaf(v, f"analysis.{k}", path, rows) for k, v in analysis_raw.items()})
 
-    speeds = tuple(float(s) for s in _leaf(data["speeds_kmh"], "speeds_kmh", path, rows)) if "speeds_kmh" in data else ()
+    speeds = (tuple(float(s) for s in _leaf(data["speeds_kmh"], "speeds_kmh", path, rows))
+              if "speeds_kmh" in data else ())
 
     acceptance = None
     acc = data.get("acceptance")
@@ -414,13 +416,15 @@ def load_parameter_set(name_or_path: str | Path) -> ParameterSet:
         for quantity, by_speed in ranges.items():
             for speed, bounds in by_speed.items():
                 if not (isinstance(bounds, list) and len(bounds) == 2 and bounds[0] <= bounds[1]):
-                    raise InputError(f"{path}: acceptance.ranges.{quantity}.{speed}: expected [low, high], got {bounds!r}")
+                    raise InputError(
+                        f"{path}: acceptance.ranges.{quantity}.{speed}: expected [low, high], got {bounds!r}")
                 records[(quantity, float(speed), "low")] = float(bounds[0])
                 records[(quantity, float(speed), "high")] = float(bounds[1])
         s = pd.Series(records)
         acceptance = s.unstack([1, 2])
         acceptance = acceptance.reindex(list(ranges))
-        rows.append({"key": "acceptance.ranges", "value": "table", "unit": "", "mark": mark, "note": acc.get("note", "")})
+        rows.append({"key": "acceptance.ranges", "value": "table", "unit": "", "mark": mark,
+                     "note": acc.get("note", "")})
 
     return ParameterSet(
         name=path.stem,

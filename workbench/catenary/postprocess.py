@@ -231,5 +231,6 @@ def compare_with_ranges(statistics_row, ranges: pd.DataFrame, speed_kmh: float) 
         # loss of contact "0 %": a tolerance of half a sample is not meaningful; require exactly 0
         ok = bool(lo <= v <= hi)
         dev = 0.0 if ok else (v - hi if v > hi else v - lo)
-        rows.append({"quantity": q, "unit": STATISTICS.get(q, ""), "value": v, "low": lo, "high": hi, "pass": ok, "deviation": dev})
+        rows.append({"quantity": q, "unit": STATISTICS.get(q, ""), "value": v, "low": lo, "high": hi, "pass": ok,
+                     "deviation": dev})
     return pd.DataFrame(rows)
