@@ -35,7 +35,7 @@ from workbench.catenary.dynamics import (
     simulate_passage,
 )
 from workbench.catenary.model import Catenary, StaticState
-from workbench.catenary.pantograph import LumpedPantograph, en50367_ac_mean_force, reference_pantograph
+from workbench.catenary.pantograph import UPLIFT_LAWS, LumpedPantograph, en50367_ac_mean_force, reference_pantograph
 from workbench.catenary.parameter_sets import (
     CatenaryParameters,
     ParameterSet,
@@ -45,6 +45,8 @@ from workbench.catenary.parameter_sets import (
     parameter_set_names,
 )
 from workbench.catenary.postprocess import (
+    FILTER_METHODS,
+    STATISTICS,
     central_span_window,
     compare_with_ranges,
     contact_statistics,
@@ -54,6 +56,9 @@ from workbench.catenary.postprocess import (
 )
 
 __all__ = [
+    "FILTER_METHODS",
+    "STATISTICS",
+    "UPLIFT_LAWS",
     "Catenary",
     "CatenaryParameters",
     "DEFAULT_CONTACT_STIFFNESS_N_PER_M",

@@ -13,6 +13,8 @@ import numpy as np
 import pandas as pd
 
 from workbench.catenary import (
+    STATISTICS,
+    UPLIFT_LAWS,
     Catenary,
     LumpedPantograph,
     central_span_window,
@@ -24,8 +26,6 @@ from workbench.catenary import (
     refiltered,
     simulate_passage,
 )
-from workbench.catenary.pantograph import UPLIFT_LAWS
-from workbench.catenary.postprocess import STATISTICS
 from workbench.studies.base import StudyContext
 from workbench.studies.en50318_validation.result import CatenaryOutcome, Result, StaticGeometry
 from workbench.studies.en50318_validation.schema import CASES, Config
