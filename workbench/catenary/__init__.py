@@ -11,7 +11,8 @@ A small public API over four modules:
   (the interface the damper plugs into is documented there);
 * :mod:`~workbench.catenary.dynamics` — :func:`simulate_passage`: Newmark average
   acceleration, effective matrix factorised once per (catenary, time step), penalty contact and
-  slack droppers solved exactly per step, many pantograph variants per pass;
+  slack droppers solved exactly per step, many pantograph variants per pass (its linear algebra,
+  :class:`~workbench.catenary.solver.NewmarkSolver`, in :mod:`~workbench.catenary.solver`);
 * :mod:`~workbench.catenary.postprocess` — 20 Hz zero-phase low-pass and the EN 50318
   statistics over the central spans (:func:`contact_statistics`).
 
