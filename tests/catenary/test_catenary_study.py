@@ -114,3 +114,10 @@ def test_shipped_and_older_study_files_validate(tmp_path):
     older_cases = "[uplift_mid_range, no_presag, linear_droppers, benchmark_masses, steady_arms_hold]"
     older.write_text(SHORT.replace("[uplift_en50367, no_presag, presag_55mm, ideal_filter]", older_cases))
     load_study(older)
+
+
+def test_more_central_spans_than_spans_is_refused(tmp_path):
+    study = tmp_path / "bad.yaml"
+    study.write_text(SHORT.replace("ideal_filter", "four_central_spans").replace("n_spans: 4", "n_spans: 3"))
+    with pytest.raises(StudyFileError, match=r"catenaries\[0\].n_spans.*4 central spans"):
+        load_study(study)

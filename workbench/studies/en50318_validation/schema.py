@@ -134,3 +134,11 @@ def check(config: Config, path) -> None:
     for i, case in enumerate(config.sensitivity):
         if case not in CASES:
             raise StudyFileError(path, f"sensitivity[{i}]", case, unknown_name_message("sensitivity case", case, CASES))
+    from workbench.catenary import load_parameter_set
+
+    wanted = [config.central_spans or 0] + [CASES[c].settings.get("central_spans", 0) for c in config.sensitivity]
+    for i, run in enumerate(config.catenaries):
+        n = run.n_spans or load_parameter_set(run.parameter_set).catenary.n_spans
+        if max(wanted) > n:
+            raise StudyFileError(path, f"catenaries[{i}].n_spans", n,
+                                 f"statistics over {max(wanted)} central spans need at least as many spans")
