@@ -25,9 +25,10 @@ catenary:
       No pre-sag, inferred: the "up to 55 mm at mid-span" seen for this case [1] most likely belongs
       to the 2015 benchmark (its listed pre-sags are 0/24/41/52/55 mm) and the 2018 edition, not to the
       2002 reference case. With 55 mm in the benchmark's parabolic shape and this catenary's elasticity
-      (about 0.20 mm/N at the first dropper, 0.46 mm/N at mid-span) the pre-sag over-compensates: the
-      head travels about 42 mm peak to peak per span and sigma at 300 km/h is about 48 N against the
-      32-40 N range, about 34 N without it. Alternative run: sensitivity case `presag_55mm`.
+      (about 0.20 mm/N at the first dropper, 0.46 mm/N at mid-span) the pre-sag over-compensates: over
+      the central spans the head travels 43-45 mm peak to peak at 250-300 km/h (30-33 mm without it)
+      and sigma at 300 km/h is about 47 N against the 32-40 N range, about 34 N without it.
+      Alternative run: sensitivity case `presag_55mm`.
   encumbrance_m:
     value: 1.2
     unit: m
