@@ -258,6 +258,36 @@ def _slack_batch(dstar, q, delta0, cp, kc, T0, kd, H, contact, active, max_iter=
     return np.maximum(F, 0.0), tau, active, False
 
 
+def _check_passage(catenary: Catenary, speed_kmh, contact_stiffness_N_per_m, start_m, end_m) -> float:
+    """Refuse a non-physical passage, warn above the EN 50119 speed limit; returns ``end_m`` [m]."""
+    if not speed_kmh > 0:
+        raise InputError(f"`speed_kmh` must be > 0, got {speed_kmh!r}")
+    if not contact_stiffness_N_per_m > 0:
+        raise InputError(f"`contact_stiffness_N_per_m` must be > 0, got {contact_stiffness_N_per_m!r}")
+    wave = catenary.parameters.contact_wire.wave_speed_m_per_s
+    if speed_kmh / 3.6 > 0.7 * wave:
+        warnings.warn(
+            f"speed {speed_kmh} km/h is above 70 % of the contact wire's wave speed ({3.6 * wave:.0f} km/h): "
+            "outside the EN 50119 limit, expect a poor contact",
+            stacklevel=3,
+        )
+    end_m = catenary.length_m if end_m is None else float(end_m)
+    if not (0.0 <= start_m < end_m <= catenary.length_m + 1e-9):
+        raise InputError(f"need 0 <= start_m < end_m <= {catenary.length_m} m, got ({start_m=}, {end_m=})")
+    return end_m
+
+
+def _windowed_phi(phi_pad, d, Nk, rowmap, columns, B: int, ndof: int) -> tuple[int, int]:
+    """``phi = K_eff^-1 b`` at a contact point from the probed columns, written into ``phi_pad``
+    (phi on the reduced DOFs shifted by ``B``); returns the DOF range ``[lo, hi)`` where it is nonzero."""
+    lo_pad, hi_pad = int(d.min()), int(d.max()) + 2 * B + 1
+    phi_pad[lo_pad:hi_pad] = 0.0
+    for i in range(4):
+        if Nk[i] != 0.0:
+            phi_pad[d[i] : d[i] + 2 * B + 1] += Nk[i] * columns[rowmap[d[i]]]
+    return max(lo_pad - B, 0), min(hi_pad - B, ndof)
+
+
 def simulate_passage(
     catenary: Catenary,
     pantograph: LumpedPantograph,
@@ -311,22 +341,9 @@ def simulate_passage(
     PassageResult
     """
     t_wall = time.perf_counter()
-    if not speed_kmh > 0:
-        raise InputError(f"`speed_kmh` must be > 0, got {speed_kmh!r}")
-    if not contact_stiffness_N_per_m > 0:
-        raise InputError(f"`contact_stiffness_N_per_m` must be > 0, got {contact_stiffness_N_per_m!r}")
+    end_m = _check_passage(catenary, speed_kmh, contact_stiffness_N_per_m, start_m, end_m)
     p = catenary.parameters
     v = speed_kmh / 3.6
-    wave = p.contact_wire.wave_speed_m_per_s
-    if v > 0.7 * wave:
-        warnings.warn(
-            f"speed {speed_kmh} km/h is above 70 % of the contact wire's wave speed ({3.6 * wave:.0f} km/h): "
-            "outside the EN 50119 limit, expect a poor contact",
-            stacklevel=2,
-        )
-    end_m = catenary.length_m if end_m is None else float(end_m)
-    if not (0.0 <= start_m < end_m <= catenary.length_m + 1e-9):
-        raise InputError(f"need 0 <= start_m < end_m <= {catenary.length_m} m, got ({start_m=}, {end_m=})")
     slack = p.dropper_slack if dropper_slack is None else bool(dropper_slack)
     solver = get_solver(catenary, time_step_s, factorisation)
     dt, a0, a1, a2 = solver.dt, solver.a0, solver.a1, solver.a2
@@ -402,12 +419,7 @@ def simulate_passage(
         us = lu.solve(P_mat @ X)  # predictor: contact and slack forces zero
         # phi = K_eff^-1 b: from the windowed columns, or a solve
         if influence is not None:
-            lo_pad, hi_pad = int(d.min()), int(d.max()) + 2 * B + 1
-            phi_pad[lo_pad:hi_pad] = 0.0
-            for i in range(4):
-                if Nk[i] != 0.0:
-                    phi_pad[d[i] : d[i] + 2 * B + 1] += Nk[i] * columns[rowmap[d[i]]]
-            lo, hi = max(lo_pad - B, 0), min(hi_pad - B, ndof)
+            lo, hi = _windowed_phi(phi_pad, d, Nk, rowmap, columns, B, ndof)
         else:
             Rb[:] = 0.0
             np.add.at(Rb[:, 0], d, Nk)
