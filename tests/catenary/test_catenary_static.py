@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from workbench.catenary import Catenary, load_parameter_set
+from workbench.catenary.parameter_sets import parabolic_presag
 from workbench.errors import InputError
 
 
@@ -24,7 +25,8 @@ def test_contact_wire_at_designed_height_and_presag(name):
     )
     s = cat.static
     np.testing.assert_allclose(
-        s.dropper_length_m, s.messenger_height_m[cat.dropper_nodes] - s.contact_wire_height_m[cat.dropper_nodes], atol=1e-12
+        s.dropper_length_m, s.messenger_height_m[cat.dropper_nodes] - s.contact_wire_height_m[cat.dropper_nodes],
+        atol=1e-12
     )
     assert np.all(s.dropper_length_m > 0.3) and np.all(s.dropper_tension_N > 0)
 
@@ -34,7 +36,8 @@ def test_contact_wire_at_designed_height_and_presag(name):
 def test_support_reactions_carry_the_total_weight(name, hold):
     cat = Catenary.from_parameters(name, element_size_m=0.25, steady_arms_hold_design_height=hold)
     s = cat.static
-    reactions = s.messenger_support_reaction_N.sum() + s.contact_wire_anchor_reaction_N.sum() + s.steady_arm_reaction_N.sum()
+    reactions = (s.messenger_support_reaction_N.sum() + s.contact_wire_anchor_reaction_N.sum()
+                 + s.steady_arm_reaction_N.sum())
     assert reactions == pytest.approx(s.total_weight_N, rel=1e-9)
     p = cat.parameters
     at_supports = s.contact_wire_height_m[cat.support_nodes[1:-1]]
@@ -52,19 +55,24 @@ def test_support_reactions_carry_the_total_weight(name, hold):
         + cat.dropper_nodes.size * p.dropper_clamp_mass_contact_kg
         + 0.5 * p.dropper_mass_per_length_kg_per_m * s.dropper_length_m.sum()
     )
-    assert s.dropper_tension_N.sum() + s.contact_wire_anchor_reaction_N.sum() + s.steady_arm_reaction_N.sum() == pytest.approx(
-        cw_weight, rel=1e-9
-    )
+    cw_reactions = s.dropper_tension_N.sum() + s.contact_wire_anchor_reaction_N.sum() + s.steady_arm_reaction_N.sum()
+    assert cw_reactions == pytest.approx(cw_weight, rel=1e-9)
 
 
-def test_contact_wire_sags_like_a_tensioned_beam_between_droppers():
+@pytest.mark.parametrize("presag_mid_span_m", [0.0, 0.055])
+def test_contact_wire_sags_like_a_tensioned_beam_between_droppers(presag_mid_span_m):
     """Between two droppers (6.5 m apart) the wire hangs under its own weight.
 
     The string sag is ``q a^2 / (8 T)``; bending stiffness lowers it by ``8/(lam a)^2`` (0.2 %)
     with hinged ends, by ``4 tanh(lam a/4)/(lam a)`` (6 %) with clamped ends, ``lam = sqrt(T/EI)``.
-    The wire is continuous over a dropper, so the sag must lie between the two.
+    The wire is continuous over a dropper, so the sag lies between the two. Without pre-sag and
+    with equal dropper spacing either side the wire is level over the droppers (zero slope by
+    symmetry): the sag is the clamped one (to 1e-4, the spacing is not equal at the span's ends).
+    With a pre-sag the wire has a slope there and the sag lies strictly between the bounds.
     """
-    cat = Catenary.from_parameters("en50318", element_size_m=0.125)
+    p0 = load_parameter_set("en50318").catenary
+    cat = Catenary.from_parameters("en50318", element_size_m=0.125,
+                                   presag_at_droppers_m=parabolic_presag(p0.dropper_positions_m, presag_mid_span_m))
     p = cat.parameters
     a, b = 240.0 + 23.5, 240.0 + 30.0
     chord = 0.5 * (cat.contact_wire_static_height([a])[0] + cat.contact_wire_static_height([b])[0])
@@ -74,7 +82,10 @@ def test_contact_wire_sags_like_a_tensioned_beam_between_droppers():
     lam = np.sqrt(T / EI)
     string = q * span**2 / (8 * T)
     clamped = string - q * span / (2 * T * lam) * np.tanh(lam * span / 4)
-    assert clamped < sag < string
+    if presag_mid_span_m == 0.0:
+        assert sag == pytest.approx(clamped, rel=1e-3)  # the string bound is 6 % away
+    else:
+        assert clamped * (1 + 1e-3) < sag < string
 
 
 def test_elasticity_is_symmetric_and_largest_mid_span(en50318):
@@ -109,7 +120,8 @@ def test_parameter_sets_mark_every_value():
         ps = load_parameter_set(name)
         assert set(ps.provenance["mark"]) <= {"[2]", "[1]", "[?]"}
         assumed = set(ps.provenance.loc[ps.provenance["mark"] == "[?]", "key"])
-        assert all(ps.provenance.loc[ps.provenance["mark"] == "[?]", "note"].str.len() > 0), "an assumption needs a reason"
+        notes = ps.provenance.loc[ps.provenance["mark"] == "[?]", "note"]
+        assert all(notes.str.len() > 0), "an assumption needs a reason"
         if name == "en50318":
             assert {"catenary.encumbrance_m", "pantograph.uplift", "analysis.central_spans"} <= assumed
             assert ps.acceptance is not None and ps.acceptance.shape == (8, 4)

@@ -11,7 +11,8 @@ A small public API over four modules:
   (the interface the damper plugs into is documented there);
 * :mod:`~workbench.catenary.dynamics` — :func:`simulate_passage`: Newmark average
   acceleration, effective matrix factorised once per (catenary, time step), penalty contact and
-  slack droppers solved exactly per step, many pantograph variants per pass;
+  slack droppers solved exactly per step, many pantograph variants per pass (its linear algebra,
+  :class:`~workbench.catenary.solver.NewmarkSolver`, in :mod:`~workbench.catenary.solver`);
 * :mod:`~workbench.catenary.postprocess` — 20 Hz zero-phase low-pass and the EN 50318
   statistics over the central spans (:func:`contact_statistics`).
 
@@ -35,23 +36,30 @@ from workbench.catenary.dynamics import (
     simulate_passage,
 )
 from workbench.catenary.model import Catenary, StaticState
-from workbench.catenary.pantograph import LumpedPantograph, en50367_ac_mean_force, reference_pantograph
+from workbench.catenary.pantograph import UPLIFT_LAWS, LumpedPantograph, en50367_ac_mean_force, reference_pantograph
 from workbench.catenary.parameter_sets import (
     CatenaryParameters,
     ParameterSet,
     WireParameters,
     load_parameter_set,
+    parabolic_presag,
     parameter_set_names,
 )
 from workbench.catenary.postprocess import (
+    FILTER_METHODS,
+    STATISTICS,
     central_span_window,
     compare_with_ranges,
     contact_statistics,
     lowpass_filter,
+    refiltered,
     share_in_band,
 )
 
 __all__ = [
+    "FILTER_METHODS",
+    "STATISTICS",
+    "UPLIFT_LAWS",
     "Catenary",
     "CatenaryParameters",
     "DEFAULT_CONTACT_STIFFNESS_N_PER_M",
@@ -68,8 +76,10 @@ __all__ = [
     "free_vibration",
     "load_parameter_set",
     "lowpass_filter",
+    "parabolic_presag",
     "parameter_set_names",
     "reference_pantograph",
+    "refiltered",
     "share_in_band",
     "simulate_passage",
 ]

@@ -63,11 +63,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from scipy.linalg.lapack import dpbtrs as _dpbtrs
 
 from workbench.catenary.model import Catenary
 from workbench.catenary.pantograph import LumpedPantograph
 from workbench.catenary.postprocess import central_span_window, lowpass_filter
+from workbench.catenary.solver import Factorisation, NewmarkSolver, get_solver
 from workbench.errors import InputError
 
 __all__ = [
@@ -84,179 +84,6 @@ __all__ = [
 DEFAULT_CONTACT_STIFFNESS_N_PER_M = 50e3
 #: Default time step [s]; see the convergence test in tests/catenary/test_convergence.py.
 DEFAULT_TIME_STEP_S = 1e-3
-#: Offset added to every solution (see :class:`Factorisation`) [m]; far below any physical value.
-_OFFSET = 1e-100
-
-
-class Factorisation:
-    """A symmetric positive definite sparse matrix factorised once, solved many times.
-
-    Parameters
-    ----------
-    matrix : scipy.sparse matrix
-        Symmetric positive definite ``(n, n)``.
-    method : {"banded", "splu"}
-        ``"banded"``: LAPACK banded Cholesky (``dpbtrf``/``dpbtrs``), used by default because the
-        catenary's DOFs are numbered node by node so the bandwidth is 5 and a banded solve costs
-        about a quarter of a SuperLU solve; ``"splu"``: :func:`scipy.sparse.linalg.splu` (any
-        sparsity pattern).
-
-    Notes
-    -----
-    The response to a point force decays very fast along the line, through the *subnormal*
-    floating-point range, where every arithmetic operation is some 50 times slower. Each solve
-    therefore solves for ``x + c`` with the constant ``c = 1e-100`` (``A (x + c) = b + A c``) and
-    subtracts ``c``: the far field becomes exact zeros or ~1e-116 instead of subnormals, and the
-    physical values (> 1e-20) are untouched.
-    """
-
-    def __init__(self, matrix, method: str = "banded"):
-        from scipy.linalg import cholesky_banded
-
-        A = sp.csc_matrix(matrix)
-        n = A.shape[0]
-        self.method = method
-        t0 = time.perf_counter()
-        if method == "banded":
-            coo = sp.triu(A).tocoo()
-            kd = int(np.max(coo.col - coo.row)) if coo.nnz else 0
-            ab = np.zeros((kd + 1, n))
-            ab[kd + coo.row - coo.col, coo.col] = coo.data
-            self._cb = np.asfortranarray(cholesky_banded(ab, lower=False, check_finite=False))
-            self.bandwidth = kd
-        elif method == "splu":
-            # symmetric positive definite: diagonal pivots and a symmetric ordering keep the fill low
-            self._lu = spla.splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-        else:
-            raise InputError(f"unknown factorisation method {method!r}; valid: 'banded', 'splu'")
-        self.factorisation_time_s = time.perf_counter() - t0
-        self._offset = np.full(n, _OFFSET)
-        self._A_offset = A @ self._offset
-
-    def solve(self, B: np.ndarray) -> np.ndarray:
-        """``A^-1 B`` for ``B`` of shape ``(n,)`` or ``(n, k)``."""
-        B = np.asarray(B, dtype=float)
-        if B.ndim == 1:
-            return self.solve(B[:, None])[:, 0]
-        rhs = np.asfortranarray(B + self._A_offset[:, None])
-        if self.method == "banded":
-            x, info = _dpbtrs(self._cb, rhs, lower=0, overwrite_b=1)
-            if info != 0:
-                raise RuntimeError(f"LAPACK dpbtrs failed (info={info})")
-        else:
-            x = self._lu.solve(rhs)
-        x -= self._offset[:, None]
-        return x
-
-
-class NewmarkSolver:
-    """The factorised Newmark effective matrix of a catenary for one time step.
-
-    Parameters
-    ----------
-    catenary : Catenary
-    time_step_s : float
-        Time step ``dt`` [s].
-    damping : bool, optional
-        Include the catenary's Rayleigh damping (default True).
-    method : {"banded", "splu"}, optional
-        Factorisation (see :class:`Factorisation`).
-
-    Attributes
-    ----------
-    lu : Factorisation
-        Factorisation of ``K + 4/dt^2 M + 2/dt C``.
-    factorisation_time_s : float
-        Wall time of the factorisation [s].
-    """
-
-    def __init__(self, catenary: Catenary, time_step_s: float, *, damping: bool = True, method: str = "banded"):
-        if not time_step_s > 0:
-            raise InputError(f"`time_step_s` must be > 0, got {time_step_s!r}")
-        self.catenary = catenary
-        self.dt = float(time_step_s)
-        self.a0 = 4.0 / self.dt**2
-        self.a1 = 2.0 / self.dt
-        self.a2 = 4.0 / self.dt
-        self.C = catenary.C if damping else sp.csc_matrix(catenary.K.shape)
-        K_eff = (catenary.K + self.a0 * catenary.M + self.a1 * self.C).tocsc()
-        self.lu = Factorisation(K_eff, method)
-        self.factorisation_time_s = self.lu.factorisation_time_s
-        self._dropper = None
-        self._influence = None
-        M, C = catenary.M, self.C
-        # r = M (a0 u + a2 v + a) + C (a1 u + v) as one product with the stacked state [u; v; a]
-        self.predictor_matrix = sp.hstack([self.a0 * M + self.a1 * C, self.a2 * M + C, M]).tocsr()
-
-    def contact_influence(self):
-        """Columns of ``K_eff^-1`` at the contact wire's DOFs, each kept on a window (cached).
-
-        The response of ``K_eff = K + 4/dt^2 M + 2/dt C`` to a point force decays by a factor of
-        ~20 per node at dt = 1 ms (the mass term dominates), so each column is exact, to 1e-20 of
-        its peak, on a window of ``2B + 1`` DOFs. All columns come from one solve with ``2B + 2``
-        right-hand sides, each holding unit forces ``2B + 2`` DOFs apart ("probing"): their
-        windows do not overlap. Returns ``None`` when the windows would not be short (a long
-        time step); the dynamics then solve for ``K_eff^-1 b`` at every step instead.
-
-        Returns
-        -------
-        (rowmap, columns, B) or None
-            ``rowmap[j]``: row of reduced DOF ``j`` in ``columns`` (−1 if not a contact-wire
-            DOF); ``columns[row]``: values on reduced DOFs ``j − B ... j + B``.
-        """
-        if self._influence is None:
-            c = self.catenary
-            n = c.n_dof
-            J = self._contact_wire_dofs()
-            mid = J[J.size // 2]
-            E = np.zeros((n, 2))
-            E[mid, 0] = 1.0
-            E[mid + 1 if mid + 1 < n else mid, 1] = 1.0
-            probe = np.abs(self.lu.solve(E))
-            big = np.flatnonzero((probe > 1e-20 * probe.max(axis=0)).any(axis=1))
-            B = int(max(mid - big.min(), big.max() - mid)) + 8
-            if 2 * B + 2 > n // 4:
-                self._influence = False
-            else:
-                P = 2 * B + 2
-                E = np.zeros((n, P))
-                E[J, J % P] = 1.0
-                sol = np.zeros((n + 2 * B, P))
-                sol[B : B + n] = self.lu.solve(E)
-                columns = sol[J[:, None] + np.arange(2 * B + 1)[None, :], (J % P)[:, None]]
-                rowmap = np.full(n, -1, dtype=int)
-                rowmap[J] = np.arange(J.size)
-                self._influence = (rowmap, np.ascontiguousarray(columns), B)
-        return self._influence or None
-
-    def _contact_wire_dofs(self):
-        """Reduced DOFs of the contact wire (w and theta)."""
-        full = np.flatnonzero(self.catenary.full_to_reduced >= 0)
-        return np.flatnonzero((full % 4) < 2)  # node DOF layout: (cw w, cw theta, mw w, mw theta)
-
-    def dropper_compliance(self):
-        """``G = K_eff^-1 D`` (n_dof, n_droppers) and ``H = D^T G`` (computed once, cached)."""
-        if self._dropper is None:
-            c = self.catenary
-            nd = c.dropper_contact_dofs.size
-            D = np.zeros((c.n_dof, nd))
-            D[c.dropper_contact_dofs, np.arange(nd)] = 1.0
-            D[c.dropper_messenger_dofs, np.arange(nd)] = -1.0
-            G = self.lu.solve(D)
-            H = G[c.dropper_contact_dofs] - G[c.dropper_messenger_dofs]
-            self._dropper = (np.ascontiguousarray(G), 0.5 * (H + H.T))
-        return self._dropper
-
-
-def get_solver(catenary: Catenary, time_step_s: float, method: str = "banded") -> NewmarkSolver:
-    """The (cached) solver of a catenary for a time step: one factorisation per (catenary, dt)."""
-    cache = catenary.__dict__.setdefault("_solvers", {})
-    key = (float(time_step_s), method)
-    if key not in cache:
-        cache[key] = NewmarkSolver(catenary, key[0], method=method)
-    return cache[key]
-
-
 @dataclass
 class PassageResult:
     """A pantograph passage along a catenary (arrays have a trailing variant axis).
@@ -318,7 +145,8 @@ class PassageResult:
         return float(self.time_s[-1] - self.time_s[0])
 
 
-def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z0: float, kc: float, slack: bool = False):
+def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z0: float, kc: float,
+                  slack: bool = False):
     """Static equilibrium of catenary + pantograph with the head at ``x0``.
 
     With ``slack``, droppers shortened past their static stretch are removed (their stiffness from
@@ -344,7 +172,8 @@ def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z
         for _ in range(50):
             if loose.any():
                 m = int(loose.sum())
-                D = sp.csc_matrix((np.r_[np.ones(m), -np.ones(m)], (np.r_[dc[loose], dm[loose]], np.r_[np.arange(m), np.arange(m)])),
+                D = sp.csc_matrix((np.r_[np.ones(m), -np.ones(m)],
+                                   (np.r_[dc[loose], dm[loose]], np.r_[np.arange(m), np.arange(m)])),
                                   shape=(catenary.n_dof, m))
                 lu = spla.splu((catenary.K - D @ sp.diags(kd[loose]) @ D.T).tocsc())
                 u_T = lu.solve(-(D @ T0[loose]))  # a slack dropper no longer holds its pre-tension
@@ -429,6 +258,36 @@ def _slack_batch(dstar, q, delta0, cp, kc, T0, kd, H, contact, active, max_iter=
     return np.maximum(F, 0.0), tau, active, False
 
 
+def _check_passage(catenary: Catenary, speed_kmh, contact_stiffness_N_per_m, start_m, end_m) -> float:
+    """Refuse a non-physical passage, warn above the EN 50119 speed limit; returns ``end_m`` [m]."""
+    if not speed_kmh > 0:
+        raise InputError(f"`speed_kmh` must be > 0, got {speed_kmh!r}")
+    if not contact_stiffness_N_per_m > 0:
+        raise InputError(f"`contact_stiffness_N_per_m` must be > 0, got {contact_stiffness_N_per_m!r}")
+    wave = catenary.parameters.contact_wire.wave_speed_m_per_s
+    if speed_kmh / 3.6 > 0.7 * wave:
+        warnings.warn(
+            f"speed {speed_kmh} km/h is above 70 % of the contact wire's wave speed ({3.6 * wave:.0f} km/h): "
+            "outside the EN 50119 limit, expect a poor contact",
+            stacklevel=3,
+        )
+    end_m = catenary.length_m if end_m is None else float(end_m)
+    if not (0.0 <= start_m < end_m <= catenary.length_m + 1e-9):
+        raise InputError(f"need 0 <= start_m < end_m <= {catenary.length_m} m, got ({start_m=}, {end_m=})")
+    return end_m
+
+
+def _windowed_phi(phi_pad, d, Nk, rowmap, columns, B: int, ndof: int) -> tuple[int, int]:
+    """``phi = K_eff^-1 b`` at a contact point from the probed columns, written into ``phi_pad``
+    (phi on the reduced DOFs shifted by ``B``); returns the DOF range ``[lo, hi)`` where it is nonzero."""
+    lo_pad, hi_pad = int(d.min()), int(d.max()) + 2 * B + 1
+    phi_pad[lo_pad:hi_pad] = 0.0
+    for i in range(4):
+        if Nk[i] != 0.0:
+            phi_pad[d[i] : d[i] + 2 * B + 1] += Nk[i] * columns[rowmap[d[i]]]
+    return max(lo_pad - B, 0), min(hi_pad - B, ndof)
+
+
 def simulate_passage(
     catenary: Catenary,
     pantograph: LumpedPantograph,
@@ -482,22 +341,9 @@ def simulate_passage(
     PassageResult
     """
     t_wall = time.perf_counter()
-    if not speed_kmh > 0:
-        raise InputError(f"`speed_kmh` must be > 0, got {speed_kmh!r}")
-    if not contact_stiffness_N_per_m > 0:
-        raise InputError(f"`contact_stiffness_N_per_m` must be > 0, got {contact_stiffness_N_per_m!r}")
+    end_m = _check_passage(catenary, speed_kmh, contact_stiffness_N_per_m, start_m, end_m)
     p = catenary.parameters
     v = speed_kmh / 3.6
-    wave = p.contact_wire.wave_speed_m_per_s
-    if v > 0.7 * wave:
-        warnings.warn(
-            f"speed {speed_kmh} km/h is above 70 % of the contact wire's wave speed ({3.6 * wave:.0f} km/h): "
-            "outside the EN 50119 limit, expect a poor contact",
-            stacklevel=2,
-        )
-    end_m = catenary.length_m if end_m is None else float(end_m)
-    if not (0.0 <= start_m < end_m <= catenary.length_m + 1e-9):
-        raise InputError(f"need 0 <= start_m < end_m <= {catenary.length_m} m, got ({start_m=}, {end_m=})")
     slack = p.dropper_slack if dropper_slack is None else bool(dropper_slack)
     solver = get_solver(catenary, time_step_s, factorisation)
     dt, a0, a1, a2 = solver.dt, solver.a0, solver.a1, solver.a2
@@ -573,12 +419,7 @@ def simulate_passage(
         us = lu.solve(P_mat @ X)  # predictor: contact and slack forces zero
         # phi = K_eff^-1 b: from the windowed columns, or a solve
         if influence is not None:
-            lo_pad, hi_pad = int(d.min()), int(d.max()) + 2 * B + 1
-            phi_pad[lo_pad:hi_pad] = 0.0
-            for i in range(4):
-                if Nk[i] != 0.0:
-                    phi_pad[d[i] : d[i] + 2 * B + 1] += Nk[i] * columns[rowmap[d[i]]]
-            lo, hi = max(lo_pad - B, 0), min(hi_pad - B, ndof)
+            lo, hi = _windowed_phi(phi_pad, d, Nk, rowmap, columns, B, ndof)
         else:
             Rb[:] = 0.0
             np.add.at(Rb[:, 0], d, Nk)
@@ -681,7 +522,8 @@ def simulate_passage(
         contact_stiffness_N_per_m=kc,
         variant_names=pantograph.names,
         catenary_name=p.name,
-        filter={"cutoff_Hz": float(filter_cutoff_Hz), "order": int(filter_order), "type": "Butterworth, sosfiltfilt (zero phase)"},
+        filter={"cutoff_Hz": float(filter_cutoff_Hz), "order": int(filter_order),
+                "type": "Butterworth, sosfiltfilt (zero phase)"},
         wall_time_s=time.perf_counter() - t_wall,
         factorisation_time_s=solver.factorisation_time_s,
     )
