@@ -75,12 +75,36 @@ def test_recovery_on_another_seed_at_99_percent(bench):
 def test_refinement_improves_on_the_first_pass_and_start(fit):
     t = fit.tests
     assert (t["rms_fitted_N"] < t["rms_initial_N"]).all()
-    assert (t["rms_fitted_N"] < t["rms_first_pass_N"]).all()
+    assert (t["rms_fitted_N"] < t["rms_first_pass_dynamic_N"]).all()
+    assert (t["rms_fitted_N"] < t["rms_first_pass_quasi_static_N"]).all()
     assert "CLARABEL" in fit.optimizer["first_pass_solver"]
     assert "least_squares" in fit.optimizer["refinement"]
     assert np.isfinite(fit.fitted["force_fitted_N"]).all()
     assert fit.design.params["f_c"][0] == pytest.approx(fit.values["f_c"])
     assert fit.design.params["Ce"][0] * fit.design.params["Cw"][0] == pytest.approx(fit.values[VALVE_GAIN])
+
+
+def test_refinement_starts_from_the_better_of_first_pass_and_start(fit):
+    """On the shipped data the first-pass values, simulated with the refinement's (dynamic)
+    model, fit better than the starting values (weighted cost and per-test RMS), so the
+    refinement starts there; in the quasi-static model they fit worse than the starting values
+    in the dynamic one (the quasi-static force jumps where the last hole closes)."""
+    c = fit.start_choice
+    assert c["cost_first_pass"] < c["cost_initial"] and c["start"] == "first pass"
+    t = fit.tests
+    assert (t["rms_first_pass_dynamic_N"] < t["rms_initial_N"]).all()
+    assert (t["rms_first_pass_quasi_static_N"] > t["rms_initial_N"]).all()
+
+
+def test_a_worse_first_pass_is_not_used(bench):
+    """Started at the true values, nothing beats the start: the (biased) first pass costs more in
+    the dynamic model, so the refinement starts from the starting values and says so."""
+    specs = {name: {"initial": value} for name, value in TRUTH.items()}
+    res = calibrate(REF, bench[:1], specs, max_step=STEP, max_nfev=2)
+    c = res.start_choice
+    assert c["cost_first_pass"] > c["cost_initial"]
+    assert c["start"] == "starting values"
+    assert any("fit worse than the starting values" in m for m in res.messages)
 
 
 def test_extension_only_data_flag_the_valve_gain_unidentifiable(bench):

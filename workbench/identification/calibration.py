@@ -81,7 +81,10 @@ class CalibrationResult:
     covariance : ndarray
         Covariance of the identified parameters (SI units), in the order of ``identified``.
     tests : pandas.DataFrame
-        Per test: samples, peak force, sigma (residual RMS), weight, RMS before and after.
+        Per test: samples, peak force [N], RMS of the residuals [N] with the starting values,
+        with the first-pass values in the quasi-static model and in the refinement's model,
+        and with the fitted values, the mean residual [N], and ``residual_scale_sigma_N``, the
+        sigma_test [N] the test's residuals are divided by in the fit (1 / weight).
     fitted : pandas.DataFrame
         Per used sample: test_id, t_s, x_m, v_m_s, measured, initial (starting values, dynamic),
         first pass (quasi-static with the convex estimates), fitted force and residual [N].
@@ -94,6 +97,10 @@ class CalibrationResult:
         The calibrated design (batch of one).
     optimizer : dict
         Settings and counters of the refinement (solver, evaluations, status, time).
+    start_choice : dict
+        Where the refinement started: ``start`` ("first pass" or "starting values") and the
+        weighted sums of squared residuals of both sets in the refinement's model at the
+        starting weights (``cost_initial``, ``cost_first_pass``; NaN without a first pass).
     """
 
     estimates: pd.DataFrame
@@ -108,6 +115,7 @@ class CalibrationResult:
     messages: list
     design: DamperDesigns
     optimizer: dict = field(default_factory=dict)
+    start_choice: dict = field(default_factory=dict)
 
 
 class _Problem:
@@ -332,6 +340,204 @@ def _hold_collinear(names, J, tol, messages, held, stage):
     return names
 
 
+def _check_options(tests, weighting, confidence, max_relative_ci):
+    if weighting not in WEIGHTINGS:
+        raise InputError(f"weighting must be one of {WEIGHTINGS}, got {weighting!r}")
+    if not (0.0 < confidence < 1.0):
+        raise InputError(f"`0 < confidence < 1` must hold, got {confidence=}")
+    if not (max_relative_ci > 0.0):
+        raise InputError(f"`max_relative_ci > 0` must hold, got {max_relative_ci=}")
+    if not tests:
+        raise InputError("no bench tests to calibrate against")
+
+
+def _weighted_costs(problem: _Problem, weights: np.ndarray, names, rows) -> tuple[np.ndarray, np.ndarray]:
+    """Weighted sum of squared residuals of each parameter set in ``rows`` (one batch), and the
+    simulated forces (n_sets, N) [N]; a set whose simulation did not converge costs ``inf``."""
+    F, ok = problem.forces(names, rows)
+    cost = np.sum(((F - problem.measured) * weights) ** 2, axis=1)
+    return np.where(ok, cost, np.inf), F
+
+
+def _choose_start(problem: _Problem, params, weights, convex: ConvexPass, first_pass: bool, messages):
+    """The refinement's starting point: the better of the starting values and the first pass.
+
+    Both sets are simulated with the refinement's own model (one batch of two designs) and
+    compared by the weighted sum of squared residuals at the starting weights; the first pass
+    wins ties. Returns the start values, the choice record, and the simulated force of the
+    starting values and of the first-pass values (NaN without a first pass) [N], shape (N,).
+    """
+    names = [p.name for p in params]
+    initial = {p.name: p.initial for p in params}
+    clipped = {p.name: float(np.clip(convex.values[p.name], p.lower, p.upper)) for p in params}
+    rows = np.array([[initial[n] for n in names], [clipped[n] for n in names]])
+    if not first_pass:
+        cost, F = _weighted_costs(problem, weights, names, rows[:1])
+        return dict(initial), {"start": "starting values", "cost_initial": float(cost[0]),
+                               "cost_first_pass": np.nan}, F[0], np.full(problem.n, np.nan)
+    cost, F = _weighted_costs(problem, weights, names, rows)
+    use_first = bool(cost[1] <= cost[0])
+    choice = {"start": "first pass" if use_first else "starting values",
+              "cost_initial": float(cost[0]), "cost_first_pass": float(cost[1])}
+    if not use_first:
+        messages.append(f"first pass: its values fit worse than the starting values in the {problem.solver} "
+                        f"model (weighted sum of squares {cost[1]:.4g} against {cost[0]:.4g}); the "
+                        "refinement starts from the starting values")
+    return (clipped if use_first else dict(initial)), choice, F[0], F[1]
+
+
+def _refine(fitter: _Fitter, problem: _Problem, names, initial, *, weighting, confidence,
+            max_relative_ci, collinearity_tol, max_nfev, messages):
+    """Steps 2-4 of the method: hold the structurally unidentifiable parameters, fit, re-weight,
+    and hold the practically unidentifiable ones (worst first) until every interval is narrow.
+
+    Returns (free names, held {name: reason}, least-squares solutions, singular values at the
+    start, last (names, Jacobian, residuals))."""
+    held: dict[str, str] = {}
+    J0, _ = fitter.jac_at(names, fitter.theta(names), central=True)
+    _, s_start, _ = _normalised_svd(J0)
+    free = _hold_collinear(names, J0, collinearity_tol, messages, held, "at the start")
+    for n in held:
+        fitter.values[n] = initial[n]
+    sols = []
+    final_jacobian = ([], None, None)
+    while True:
+        sols += _fit_and_reweight(fitter, problem, free, weighting, max_nfev)
+        if not free:
+            break
+        J, r = fitter.jac_at(free, fitter.theta(free), central=True)
+        final_jacobian = (list(free), J, r)
+        again = _hold_collinear(free, J, collinearity_tol, messages, held, "at the optimum")
+        if len(again) < len(free):
+            for n in held:
+                fitter.values[n] = initial[n]
+            free = again
+            continue
+        worst, rel = _widest_interval(fitter, problem, free, J, r, confidence)
+        if rel > max_relative_ci:
+            n = free[worst]
+            held[n] = (f"{confidence:.0%} interval half-width {rel:.0%} of the estimate "
+                       f"exceeds max_relative_ci = {max_relative_ci:.0%}")
+            messages.append(f"{n}: unidentifiable (practically): {held[n]}; held at its starting "
+                            "value and the rest refitted")
+            fitter.values[n] = initial[n]
+            free = [f for f in free if f != n]
+            continue
+        break
+    return free, held, sols, s_start, final_jacobian
+
+
+def _fit_and_reweight(fitter: _Fitter, problem: _Problem, free, weighting, max_nfev) -> list:
+    """One fit; with per-test weighting, re-estimate the weights and refit until they settle."""
+    sols = []
+    sol = fitter.fit(free, max_nfev)
+    if sol is not None:
+        sols.append(sol)
+    if weighting != "per_test":
+        return sols
+    n_tests = len(problem.tests)
+    for _ in range(_REWEIGHTINGS):
+        F, _ = fitter.simulate([], np.zeros((1, 0)))
+        r = F[0] - problem.measured
+        sig = np.array([np.sqrt(np.mean(r[problem.test_index == k] ** 2)) for k in range(n_tests)])
+        sig = np.maximum(sig, 1e-9 * max(t.peak_force for t in problem.tests))
+        new_weights = 1.0 / sig[problem.test_index]
+        change = float(np.max(np.abs(new_weights / fitter.weights - 1.0)))
+        fitter.weights = new_weights
+        if change <= _WEIGHT_CHANGE:
+            break  # the weights have settled: the last fit stands (the scale is irrelevant)
+        sol = fitter.fit(free, max_nfev)
+        if sol is not None:
+            sols.append(sol)
+    return sols
+
+
+def _widest_interval(fitter: _Fitter, problem: _Problem, free, J, r, confidence) -> tuple[int, float]:
+    """Index and relative half-width of the widest interval of the free parameters."""
+    dof = problem.n - len(free)
+    s2 = float(r @ r) / max(dof, 1)
+    cov_theta = _covariance(J, s2)
+    scales = np.array([fitter.params[n].scale for n in free])
+    std = np.sqrt(np.diag(cov_theta)) * scales
+    est = np.array([fitter.values[n] for n in free])
+    rel = _student(confidence, dof) * std / np.maximum(np.abs(est), 1e-300)
+    worst = int(np.argmax(rel))
+    return worst, float(rel[worst])
+
+
+def _final_statistics(fitter: _Fitter, problem: _Problem, free, final_jacobian):
+    """Covariance [SI], residual variance, degrees of freedom and end singular values."""
+    if not free:
+        r = fitter.residual_sets([], np.zeros((1, 0)))[0]
+        return np.zeros((0, 0)), float(r @ r) / max(problem.n, 1), problem.n, np.array([])
+    names_j, J, r = final_jacobian
+    if names_j != free:  # pragma: no cover - the loop always ends on the final free set
+        J, r = fitter.jac_at(free, fitter.theta(free), central=True)
+    dof = problem.n - len(free)
+    s2 = float(r @ r) / max(dof, 1)
+    scales = np.array([fitter.params[n].scale for n in free])
+    cov = _covariance(J, s2) * np.outer(scales, scales)
+    _, s_end, _ = _normalised_svd(J)
+    return cov, s2, dof, s_end
+
+
+def _estimates_table(params, convex: ConvexPass, values, free, held, cov, tq, boot, confidence):
+    std = np.sqrt(np.diag(cov)) if free else np.array([])
+    rows = []
+    for p in params:
+        row = {"parameter": p.name, "unit": p.unit, "initial": p.initial,
+               "first_pass": convex.values[p.name] if convex.estimated.get(p.name) else np.nan,
+               "estimate": values[p.name]}
+        if p.name in free:
+            j = free.index(p.name)
+            row.update(std_error=std[j], ci_low=values[p.name] - tq * std[j],
+                       ci_high=values[p.name] + tq * std[j],
+                       relative_ci=tq * std[j] / abs(values[p.name]),
+                       status="identified", reason="")
+            if boot is not None:
+                q = np.quantile(boot[:, j], [0.5 - confidence / 2, 0.5 + confidence / 2])
+                row.update(bootstrap_ci_low=q[0], bootstrap_ci_high=q[1],
+                           bootstrap_std=float(np.std(boot[:, j], ddof=1)))
+        else:
+            row.update(std_error=np.nan, ci_low=np.nan, ci_high=np.nan, relative_ci=np.nan,
+                       status="unidentifiable", reason=held.get(p.name, ""))
+            if boot is not None:
+                row.update(bootstrap_ci_low=np.nan, bootstrap_ci_high=np.nan, bootstrap_std=np.nan)
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _rms(a) -> float:
+    return float(np.sqrt(np.mean(a**2)))
+
+
+def _series_and_tests(fitter: _Fitter, problem: _Problem, names, convex: ConvexPass, F_init, F_first):
+    """Per-sample series and per-test summary (forces and RMS in N)."""
+    tests = problem.tests
+    F_fit = fitter.simulate([], np.zeros((1, 0)))[0][0]
+    F_qs = problem.forces(names, np.array([[convex.values[n] for n in names]]), solver="quasi_static")[0][0]
+    fitted = pd.DataFrame({
+        "test_id": [tests[k].test_id for k in problem.test_index], "t_s": problem.t, "x_m": problem.x,
+        "v_m_s": problem.v, "force_measured_N": problem.measured, "force_initial_N": F_init,
+        "force_first_pass_N": F_qs, "force_fitted_N": F_fit, "residual_N": F_fit - problem.measured,
+    })
+    trows = []
+    for k, test in enumerate(tests):
+        m = problem.test_index == k
+        meas = problem.measured[m]
+        res = F_fit[m] - meas
+        trows.append({"test_id": test.test_id, "samples_fitted": int(m.sum()),
+                      "velocity_amplitude_m_s": test.velocity_amplitude,
+                      "peak_force_N": test.peak_force, "time_source": test.time_source,
+                      "rms_initial_N": _rms(F_init[m] - meas),
+                      "rms_first_pass_quasi_static_N": _rms(F_qs[m] - meas),
+                      f"rms_first_pass_{problem.solver}_N": _rms(F_first[m] - meas),
+                      "rms_fitted_N": _rms(res),
+                      "mean_residual_N": float(np.mean(res)),
+                      "residual_scale_sigma_N": float(1.0 / fitter.weights[m][0])})
+    return fitted, pd.DataFrame(trows)
+
+
 def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_step: float = 1e-4,
               solver: str = "dynamic", weighting: str = "per_test", confidence: float = 0.95,
               max_relative_ci: float = 0.5, collinearity_tol: float = 1e-6,
@@ -365,7 +571,7 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
         columns count as collinear.
     skip_initial_s : float
         Samples in the first ``skip_initial_s`` seconds of each test are simulated but not fitted
-        (the model starts from P = 0).
+        (the model starts from P = 0) [s].
     bootstrap : int
         Number of residual-bootstrap refits (0: Jacobian intervals only).
     seed : int, optional
@@ -379,14 +585,7 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
     -------
     CalibrationResult
     """
-    if weighting not in WEIGHTINGS:
-        raise InputError(f"weighting must be one of {WEIGHTINGS}, got {weighting!r}")
-    if not (0.0 < confidence < 1.0):
-        raise InputError(f"`0 < confidence < 1` must hold, got {confidence=}")
-    if not (max_relative_ci > 0.0):
-        raise InputError(f"`max_relative_ci > 0` must hold, got {max_relative_ci=}")
-    if not tests:
-        raise InputError("no bench tests to calibrate against")
+    _check_options(tests, weighting, confidence, max_relative_ci)
     started = time.perf_counter()
     if parameters and isinstance(next(iter(parameters)), CalibrationParameter):
         params = list(parameters)
@@ -397,155 +596,36 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
     initial = {p.name: p.initial for p in params}
     messages: list[str] = []
 
-    # 1. convex first pass -------------------------------------------------------------------
+    # 1. convex first pass, and the better of it and the starting values ---------------------
     weights0 = [1.0 / max(t.peak_force, 1e-9) for t in tests]
     if first_pass:
         convex = convex_first_pass(design, tests, problem.velocities, params, weights0)
         messages += [f"first pass: {n}" for n in convex.notes]
     else:
         convex = ConvexPass(dict(initial), {n: False for n in names}, pd.DataFrame(), ["not run"])
-    start = {}
-    for p in params:
-        v = convex.values[p.name]
-        start[p.name] = float(np.clip(v, p.lower, p.upper))
-    fitter = _Fitter(problem, params, start)
     if weighting == "per_test":
-        fitter.weights = np.asarray(weights0)[problem.test_index] * 100.0  # ~1/(1 % of peak) to start
+        weights = np.asarray(weights0)[problem.test_index] * 100.0  # ~1/(1 % of peak) to start
     else:
-        fitter.weights = np.ones(problem.n)
+        weights = np.ones(problem.n)
+    start, choice, F_init, F_first = _choose_start(problem, params, weights, convex, first_pass, messages)
+    fitter = _Fitter(problem, params, start)
+    fitter.weights = weights
 
-    # 2. structural identifiability at the start ---------------------------------------------
-    held: dict[str, str] = {}
-    J0, _ = fitter.jac_at(names, fitter.theta(names), central=True)
-    _, s_start, _ = _normalised_svd(J0)
-    free = _hold_collinear(names, J0, collinearity_tol, messages, held, "at the start")
-    for n in held:
-        fitter.values[n] = initial[n]
-
-    # 3-4. refine, re-weight, check the intervals; drop the worst unidentifiable and repeat --
-    sols = []
-    dof = problem.n
-    final_jacobian = ([], None, None)
-    while True:
-        sol = fitter.fit(free, max_nfev)
-        if sol is not None:
-            sols.append(sol)
-        if weighting == "per_test":
-            for _ in range(_REWEIGHTINGS):
-                F, _ = fitter.simulate([], np.zeros((1, 0)))
-                r = F[0] - problem.measured
-                sig = np.array([np.sqrt(np.mean(r[problem.test_index == k] ** 2))
-                                for k in range(len(tests))])
-                sig = np.maximum(sig, 1e-9 * max(t.peak_force for t in tests))
-                new_weights = 1.0 / sig[problem.test_index]
-                change = float(np.max(np.abs(new_weights / fitter.weights - 1.0)))
-                fitter.weights = new_weights
-                if change <= _WEIGHT_CHANGE:
-                    break  # the weights have settled: the last fit stands (the scale is irrelevant)
-                sol = fitter.fit(free, max_nfev)
-                if sol is not None:
-                    sols.append(sol)
-        if not free:
-            break
-        J, r = fitter.jac_at(free, fitter.theta(free), central=True)
-        final_jacobian = (list(free), J, r)
-        again = _hold_collinear(free, J, collinearity_tol, messages, held, "at the optimum")
-        if len(again) < len(free):
-            for n in held:
-                fitter.values[n] = initial[n]
-            free = again
-            continue
-        dof = problem.n - len(free)
-        s2 = float(r @ r) / max(dof, 1)
-        cov_theta = _covariance(J, s2)
-        scales = np.array([fitter.params[n].scale for n in free])
-        std = np.sqrt(np.diag(cov_theta)) * scales
-        est = np.array([fitter.values[n] for n in free])
-        half = _student(confidence, dof) * std
-        rel = half / np.maximum(np.abs(est), 1e-300)
-        worst = int(np.argmax(rel))
-        if rel[worst] > max_relative_ci:
-            n = free[worst]
-            held[n] = (f"{confidence:.0%} interval half-width {rel[worst]:.0%} of the estimate "
-                       f"exceeds max_relative_ci = {max_relative_ci:.0%}")
-            messages.append(f"{n}: unidentifiable (practically): {held[n]}; held at its starting "
-                            "value and the rest refitted")
-            fitter.values[n] = initial[n]
-            free = [f for f in free if f != n]
-            continue
-        break
-
-    # final quantities ------------------------------------------------------------------------
-    if free:
-        names_j, J, r = final_jacobian
-        if names_j != free:  # pragma: no cover - the loop always ends on the final free set
-            J, r = fitter.jac_at(free, fitter.theta(free), central=True)
-        dof = problem.n - len(free)
-        s2 = float(r @ r) / max(dof, 1)
-        scales = np.array([fitter.params[n].scale for n in free])
-        cov = _covariance(J, s2) * np.outer(scales, scales)
-        _, s_end, _ = _normalised_svd(J)
-    else:
-        cov = np.zeros((0, 0))
-        s_end = np.array([])
-        r = fitter.residual_sets([], np.zeros((1, 0)))[0]
-        s2 = float(r @ r) / max(problem.n, 1)
-    std = np.sqrt(np.diag(cov)) if free else np.array([])
-    tq = _student(confidence, dof)
-
-    boot = None
-    if bootstrap and free:
-        boot = _bootstrap(fitter, free, problem, bootstrap, seed, max_nfev)
-
-    rows = []
-    for p in params:
-        row = {"parameter": p.name, "unit": p.unit, "initial": p.initial,
-               "first_pass": convex.values[p.name] if convex.estimated.get(p.name) else np.nan,
-               "estimate": fitter.values[p.name]}
-        if p.name in free:
-            j = free.index(p.name)
-            row.update(std_error=std[j], ci_low=fitter.values[p.name] - tq * std[j],
-                       ci_high=fitter.values[p.name] + tq * std[j],
-                       relative_ci=tq * std[j] / abs(fitter.values[p.name]),
-                       status="identified", reason="")
-            if boot is not None:
-                q = np.quantile(boot[:, j], [0.5 - confidence / 2, 0.5 + confidence / 2])
-                row.update(bootstrap_ci_low=q[0], bootstrap_ci_high=q[1],
-                           bootstrap_std=float(np.std(boot[:, j], ddof=1)))
-        else:
-            row.update(std_error=np.nan, ci_low=np.nan, ci_high=np.nan, relative_ci=np.nan,
-                       status="unidentifiable", reason=held.get(p.name, ""))
-            if boot is not None:
-                row.update(bootstrap_ci_low=np.nan, bootstrap_ci_high=np.nan, bootstrap_std=np.nan)
-        rows.append(row)
-    estimates = pd.DataFrame(rows)
+    # 2-4. identifiability, refinement, re-weighting, intervals -----------------------------
+    free, held, sols, s_start, final_jacobian = _refine(
+        fitter, problem, names, initial, weighting=weighting, confidence=confidence,
+        max_relative_ci=max_relative_ci, collinearity_tol=collinearity_tol, max_nfev=max_nfev,
+        messages=messages)
+    cov, s2, dof, s_end = _final_statistics(fitter, problem, free, final_jacobian)
+    boot = _bootstrap(fitter, free, problem, bootstrap, seed, max_nfev) if bootstrap and free else None
+    estimates = _estimates_table(params, convex, fitter.values, free, held, cov, _student(confidence, dof),
+                                 boot, confidence)
     if free:
         d = np.sqrt(np.diag(cov))
         corr = pd.DataFrame(cov / np.outer(d, d), index=free, columns=free)
     else:
         corr = pd.DataFrame()
-
-    # per-sample series and per-test figures ---------------------------------------------------
-    F_fit = fitter.simulate([], np.zeros((1, 0)))[0][0]
-    F_init = problem.forces(names, np.array([[initial[n] for n in names]]))[0][0]
-    F_qs = problem.forces(names, np.array([[convex.values[n] for n in names]]), solver="quasi_static")[0][0]
-    fitted = pd.DataFrame({
-        "test_id": [tests[k].test_id for k in problem.test_index], "t_s": problem.t, "x_m": problem.x,
-        "v_m_s": problem.v, "force_measured_N": problem.measured, "force_initial_N": F_init,
-        "force_first_pass_N": F_qs, "force_fitted_N": F_fit, "residual_N": F_fit - problem.measured,
-    })
-    trows = []
-    for k, test in enumerate(tests):
-        m = problem.test_index == k
-        res = F_fit[m] - problem.measured[m]
-        trows.append({"test_id": test.test_id, "samples_fitted": int(m.sum()),
-                      "velocity_amplitude_m_s": test.velocity_amplitude,
-                      "peak_force_N": test.peak_force, "time_source": test.time_source,
-                      "rms_initial_N": float(np.sqrt(np.mean((F_init[m] - problem.measured[m]) ** 2))),
-                      "rms_first_pass_N": float(np.sqrt(np.mean((F_qs[m] - problem.measured[m]) ** 2))),
-                      "rms_fitted_N": float(np.sqrt(np.mean(res**2))),
-                      "mean_residual_N": float(np.mean(res)),
-                      "weight_1_N": float(fitter.weights[m][0])})
+    fitted, tests_df = _series_and_tests(fitter, problem, names, convex, F_init, F_first)
     ident = pd.DataFrame({
         "where": ["start"] * len(s_start) + ["optimum"] * len(s_end),
         "index": list(range(1, len(s_start) + 1)) + list(range(1, len(s_end) + 1)),
@@ -564,8 +644,8 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
         "samples": problem.n, "degrees_of_freedom": dof, "seconds": time.perf_counter() - started,
         "bootstrap": int(bootstrap) if free else 0,
     }
-    return CalibrationResult(estimates, dict(fitter.values), list(free), corr, cov, pd.DataFrame(trows),
-                             fitted, convex, ident, messages, final_design, optimizer)
+    return CalibrationResult(estimates, dict(fitter.values), list(free), corr, cov, tests_df,
+                             fitted, convex, ident, messages, final_design, optimizer, choice)
 
 
 def _bootstrap(fitter: _Fitter, free, problem: _Problem, n_boot: int, seed, max_nfev):

@@ -196,6 +196,21 @@ def storage_flow(design: DamperDesigns, test, v, friction):
     return volume * kappa * dp, displaced
 
 
+@dataclass
+class _PassState:
+    """What the two stages share: the requested parameters, the current values, the records."""
+
+    design: DamperDesigns
+    spec: dict
+    values: dict
+    estimated: dict
+    notes: list = field(default_factory=list)
+    rows: list = field(default_factory=list)
+
+    def current(self, name):
+        return self.values[name] if name in self.values else parameter_value(self.design, name)
+
+
 def convex_first_pass(design: DamperDesigns, tests, velocities, parameters: list[CalibrationParameter],
                       weights=None, *, storage_correction: bool = True) -> ConvexPass:
     """Estimate f_c, Cd1 and the valve gain (or Cd2) by the two convex stages above.
@@ -211,7 +226,7 @@ def convex_first_pass(design: DamperDesigns, tests, velocities, parameters: list
         The requested parameters; only ``f_c``, ``Cd1``, ``Cd2``, ``valve_gain`` are estimated
         here, the others keep their initial values.
     weights : list of float, optional
-        Per-test weight of the force residuals (default ``1 / peak |F|``).
+        Per-test weight of the force residuals [1/N] (default ``1 / peak |F|``).
     storage_correction : bool
         Correct stage 1 for the storage flow and screen the samples where it is large (default,
         for data from a real or dynamic damper); ``False``: the plain quasi-static
@@ -222,87 +237,94 @@ def convex_first_pass(design: DamperDesigns, tests, velocities, parameters: list
     -------
     ConvexPass
     """
-    spec = {p.name: p for p in parameters}
-    values = {p.name: p.initial for p in parameters}
-    estimated = {p.name: False for p in parameters}
-    notes: list[str] = []
-    rows: list[dict] = []
+    state = _PassState(design, {p.name: p for p in parameters}, {p.name: p.initial for p in parameters},
+                       {p.name: False for p in parameters})
     weights = [1.0 / max(t.peak_force, 1e-9) for t in tests] if weights is None else list(weights)
+    stage1_done = _extension_stage(state, tests, velocities, weights, storage_correction)
+    _compression_stage(state, tests, velocities, fit_cd1_here="Cd1" in state.spec and not stage1_done)
+    return ConvexPass(state.values, state.estimated, pd.DataFrame(state.rows), state.notes)
 
-    def current(name):
-        return values[name] if name in values else parameter_value(design, name)
 
-    # --- stage 1: extension, F = f_c + theta1 * phi ------------------------------------------
-    ext = []
+def _extension_samples(state: _PassState, tests, velocities, weights, storage_correction):
+    """Stage-1 samples (x, v, F, weight, storage flow), concatenated over the tests."""
+    design = state.design
     if storage_correction:
-        storage = [storage_flow(design, test, v, current("f_c")) for test, v in zip(tests, velocities)]
+        storage = [storage_flow(design, test, v, state.current("f_c")) for test, v in zip(tests, velocities)]
     else:
         storage = [(np.zeros(test.samples), np.ones(test.samples)) for test in tests]
     quasi = [np.abs(q) <= STORAGE_FRACTION_MAX * d for q, d in storage]
+    ext = []
     for test, v, w, q, (sq, _) in zip(tests, velocities, weights, quasi, storage):
         vmax = np.max(np.abs(v))
         m = (v >= EXTENSION_VELOCITY_FRACTION * vmax) & q
         if m.sum() > 0:
             ext.append((test.x[m], v[m], test.force[m], np.full(m.sum(), w), sq[m]))
-    fit_fc, fit_cd1 = "f_c" in spec, "Cd1" in spec
-    p_d = design.params
-    a_ann = float(geometry.annulus_area(p_d["D"], p_d["d"])[0])
-    a_rod = float(geometry.rod_area(p_d["d"])[0])
-    stage1_done = False
-    if ext and (fit_fc or fit_cd1):
-        x = np.concatenate([e[0] for e in ext])
-        v = np.concatenate([e[1] for e in ext])
-        F = np.concatenate([e[2] for e in ext])
-        w = np.concatenate([e[3] for e in ext])
-        sq = np.concatenate([e[4] for e in ext])
-        scale = 1.0 / np.sqrt(np.mean((w * F) ** 2))  # residuals O(1)
-        for it in range(_FIXED_POINT_ITERATIONS):
-            fc_prev = current("f_c")
-            p_hat = np.maximum(F - fc_prev, 0.0) / a_ann
-            phi = _extension_regressor(design, x, v, p_hat, sq)
-            th = cp.Variable(name="theta1") if fit_cd1 else None
-            fc = cp.Variable(name="f_c") if fit_fc else None
-            th_e = th if fit_cd1 else 1.0 / current("Cd1") ** 2
-            fc_e = fc if fit_fc else current("f_c")
-            resid = cp.multiply(w * scale, F - fc_e - cp.multiply(phi, th_e) if fit_cd1
-                                else F - fc_e - phi * th_e)
-            cons = []
-            if fit_cd1:
-                lo, hi = spec["Cd1"].lower, spec["Cd1"].upper
-                cons += [th >= 1.0 / hi**2, th <= 1.0 / lo**2]
-            if fit_fc:
-                cons += [fc >= spec["f_c"].lower]
-                if np.isfinite(spec["f_c"].upper):
-                    cons += [fc <= spec["f_c"].upper]
-            prob = cp.Problem(cp.Minimize(cp.sum_squares(resid) / F.size), cons)
-            status = _solve(prob)
-            if status not in ("optimal", "optimal_inaccurate"):
-                notes.append(f"stage 1 (extension) solve {it + 1}: solver status {status!r}; "
-                             "starting values kept")
-                break
-            if fit_cd1:
-                values["Cd1"] = float(1.0 / np.sqrt(th.value))
-                estimated["Cd1"] = True
-            if fit_fc:
-                values["f_c"] = float(fc.value)
-                estimated["f_c"] = True
-            rms = float(np.sqrt(prob.value)) / scale
-            rows.append({"stage": "1 extension", "iteration": it + 1, "samples": int(F.size),
-                         "unknowns": ", ".join(n for n, f in (("f_c", fit_fc), ("theta1=1/Cd1^2", fit_cd1)) if f),
-                         "solver": SOLVER, "status": status, "weighted_rms": rms,
-                         "f_c_N": current("f_c"), "Cd1": current("Cd1")})
-            stage1_done = True
-            if abs(current("f_c") - fc_prev) <= 1e-6 * max(1.0, abs(fc_prev)):
-                break
-    elif fit_fc or fit_cd1:
-        notes.append("no extension samples: stage 1 skipped; f_c and Cd1 keep their starting values "
-                     "in the first pass")
+    if not ext:
+        return None
+    return tuple(np.concatenate([e[k] for e in ext]) for k in range(5))
 
-    # --- stage 2: compression flow balance, linear in (Cd1, K = Cd2 G) ----------------------
-    fit_k = VALVE_GAIN in spec or "Cd2" in spec
-    fit_cd1_here = fit_cd1 and not stage1_done
-    cmp_bins = []
-    fc_now = current("f_c")
+
+def _extension_stage(state: _PassState, tests, velocities, weights, storage_correction) -> bool:
+    """Stage 1, ``F = f_c + theta1 phi`` on the extension samples; True if it was solved."""
+    spec, values, design = state.spec, state.values, state.design
+    fit_fc, fit_cd1 = "f_c" in spec, "Cd1" in spec
+    if not (fit_fc or fit_cd1):
+        return False
+    samples = _extension_samples(state, tests, velocities, weights, storage_correction)
+    if samples is None:
+        state.notes.append("no extension samples: stage 1 skipped; f_c and Cd1 keep their starting values "
+                           "in the first pass")
+        return False
+    x, v, F, w, sq = samples
+    a_ann = float(geometry.annulus_area(design.params["D"], design.params["d"])[0])
+    scale = 1.0 / np.sqrt(np.mean((w * F) ** 2))  # residuals O(1)
+    done = False
+    for it in range(_FIXED_POINT_ITERATIONS):
+        fc_prev = state.current("f_c")
+        p_hat = np.maximum(F - fc_prev, 0.0) / a_ann
+        phi = _extension_regressor(design, x, v, p_hat, sq)
+        th = cp.Variable(name="theta1") if fit_cd1 else None
+        fc = cp.Variable(name="f_c") if fit_fc else None
+        th_e = th if fit_cd1 else 1.0 / state.current("Cd1") ** 2
+        fc_e = fc if fit_fc else state.current("f_c")
+        resid = cp.multiply(w * scale, F - fc_e - cp.multiply(phi, th_e) if fit_cd1
+                            else F - fc_e - phi * th_e)
+        cons = []
+        if fit_cd1:
+            lo, hi = spec["Cd1"].lower, spec["Cd1"].upper
+            cons += [th >= 1.0 / hi**2, th <= 1.0 / lo**2]
+        if fit_fc:
+            cons += [fc >= spec["f_c"].lower]
+            if np.isfinite(spec["f_c"].upper):
+                cons += [fc <= spec["f_c"].upper]
+        prob = cp.Problem(cp.Minimize(cp.sum_squares(resid) / F.size), cons)
+        status = _solve(prob)
+        if status not in ("optimal", "optimal_inaccurate"):
+            state.notes.append(f"stage 1 (extension) solve {it + 1}: solver status {status!r}; "
+                               "starting values kept")
+            break
+        if fit_cd1:
+            values["Cd1"] = float(1.0 / np.sqrt(th.value))
+            state.estimated["Cd1"] = True
+        if fit_fc:
+            values["f_c"] = float(fc.value)
+            state.estimated["f_c"] = True
+        state.rows.append({"stage": "1 extension", "iteration": it + 1, "samples": int(F.size),
+                           "unknowns": ", ".join(n for n, f in (("f_c", fit_fc), ("theta1=1/Cd1^2", fit_cd1)) if f),
+                           "solver": SOLVER, "status": status, "weighted_rms": float(np.sqrt(prob.value)) / scale,
+                           "f_c_N": state.current("f_c"), "Cd1": state.current("Cd1")})
+        done = True
+        if abs(state.current("f_c") - fc_prev) <= 1e-6 * max(1.0, abs(fc_prev)):
+            break
+    return done
+
+
+def _compression_bins(state: _PassState, tests, velocities):
+    """Per test: |v| bins [m/s], pressure from the binned force [Pa], its noise [Pa]."""
+    p_d = state.design.params
+    a_rod = float(geometry.rod_area(p_d["d"])[0])
+    fc_now = state.current("f_c")
+    bins = []
     for test, v in zip(tests, velocities):
         vmax = np.max(np.abs(v))
         m = v <= -COMPRESSION_VELOCITY_FRACTION * vmax
@@ -313,63 +335,70 @@ def convex_first_pass(design: DamperDesigns, tests, velocities, parameters: list
             pb = (fb - fc_now) / a_rod
             keep = pb > 0.0
             if keep.any():
-                cmp_bins.append((vb[keep], pb[keep], sigma / (a_rod * np.sqrt(nb[keep]))))
-    if cmp_bins and (fit_k or fit_cd1_here):
-        cd2_0, g_0 = current("Cd2"), current(VALVE_GAIN)
-        y_all, a_all, b_all, w_all = [], [], [], []
-        for vb, pb, sig_p in cmp_bins:
-            y, a, b = _compression_regressors(design, vb, pb)
-            # effective variance: the error of P^ carried through the (fixed-weight) model
-            slope = current("Cd1") * a / (2.0 * pb) + cd2_0 * g_0 * 1.5 * b / pb
-            y_all.append(y)
-            a_all.append(a)
-            b_all.append(b)
-            w_all.append(1.0 / np.maximum(slope * sig_p, 1e-6 * np.abs(y)))
-        y, a, b, w = (np.concatenate(z) for z in (y_all, a_all, b_all, w_all))
-        w = w / np.sqrt(np.mean(w**2 * y**2))  # residuals O(1)
-        cd2_0, g_0 = current("Cd2"), current(VALVE_GAIN)
-        k_ref = cd2_0 * g_0
-        kap = cp.Variable(name="K_over_Kref") if fit_k else None
-        cd1 = cp.Variable(name="Cd1") if fit_cd1_here else None
-        k_e = kap * k_ref if fit_k else k_ref
-        cd1_e = cd1 if fit_cd1_here else current("Cd1")
-        resid = cp.multiply(w, y - cd1_e * a - cp.multiply(b, k_e)) if fit_k else \
-            cp.multiply(w, y - cp.multiply(a, cd1_e) - b * k_e)
-        cons = []
+                bins.append((vb[keep], pb[keep], sigma / (a_rod * np.sqrt(nb[keep]))))
+    return bins
+
+
+def _compression_stage(state: _PassState, tests, velocities, *, fit_cd1_here: bool) -> None:
+    """Stage 2, the compression flow balance linear in (Cd1, K = Cd2 G), on |v|-bins."""
+    spec, values = state.spec, state.values
+    fit_k = VALVE_GAIN in spec or "Cd2" in spec
+    cmp_bins = _compression_bins(state, tests, velocities)
+    if not (cmp_bins and (fit_k or fit_cd1_here)):
         if fit_k:
-            carrier = VALVE_GAIN if VALVE_GAIN in spec else "Cd2"
-            lo, hi = spec[carrier].lower, spec[carrier].upper
-            other = cd2_0 if carrier == VALVE_GAIN else g_0
-            cons += [kap >= max(lo * other, 1e-9 * k_ref) / k_ref]
-            if np.isfinite(hi):
-                cons += [kap <= hi * other / k_ref]
+            state.notes.append("no compression samples: stage 2 skipped; the valve gain (Cd2*G) keeps its "
+                               "starting value in the first pass")
+        return
+    cd2_0, g_0 = state.current("Cd2"), state.current(VALVE_GAIN)
+    y_all, a_all, b_all, w_all = [], [], [], []
+    for vb, pb, sig_p in cmp_bins:
+        y, a, b = _compression_regressors(state.design, vb, pb)
+        # effective variance: the error of P^ carried through the (fixed-weight) model
+        slope = state.current("Cd1") * a / (2.0 * pb) + cd2_0 * g_0 * 1.5 * b / pb
+        y_all.append(y)
+        a_all.append(a)
+        b_all.append(b)
+        w_all.append(1.0 / np.maximum(slope * sig_p, 1e-6 * np.abs(y)))
+    y, a, b, w = (np.concatenate(z) for z in (y_all, a_all, b_all, w_all))
+    w = w / np.sqrt(np.mean(w**2 * y**2))  # residuals O(1)
+    k_ref = cd2_0 * g_0
+    kap = cp.Variable(name="K_over_Kref") if fit_k else None
+    cd1 = cp.Variable(name="Cd1") if fit_cd1_here else None
+    k_e = kap * k_ref if fit_k else k_ref
+    cd1_e = cd1 if fit_cd1_here else state.current("Cd1")
+    resid = cp.multiply(w, y - cd1_e * a - cp.multiply(b, k_e)) if fit_k else \
+        cp.multiply(w, y - cp.multiply(a, cd1_e) - b * k_e)
+    cons = []
+    carrier = VALVE_GAIN if VALVE_GAIN in spec else "Cd2"
+    if fit_k:
+        lo, hi = spec[carrier].lower, spec[carrier].upper
+        other = cd2_0 if carrier == VALVE_GAIN else g_0
+        cons += [kap >= max(lo * other, 1e-9 * k_ref) / k_ref]
+        if np.isfinite(hi):
+            cons += [kap <= hi * other / k_ref]
+    if fit_cd1_here:
+        cons += [cd1 >= spec["Cd1"].lower, cd1 <= spec["Cd1"].upper]
+    prob = cp.Problem(cp.Minimize(cp.sum_squares(resid) / y.size), cons)
+    status = _solve(prob)
+    if status in ("optimal", "optimal_inaccurate"):
+        if fit_k:
+            k = float(kap.value) * k_ref
+            if carrier == VALVE_GAIN:
+                values[VALVE_GAIN] = k / cd2_0
+                state.estimated[VALVE_GAIN] = True
+                if "Cd2" in spec:
+                    state.notes.append("stage 2 gives only K = Cd2*G; Cd2 held at its starting value "
+                                       f"{cd2_0:.4g} in the first pass")
+            else:
+                values["Cd2"] = k / g_0
+                state.estimated["Cd2"] = True
         if fit_cd1_here:
-            cons += [cd1 >= spec["Cd1"].lower, cd1 <= spec["Cd1"].upper]
-        prob = cp.Problem(cp.Minimize(cp.sum_squares(resid) / y.size), cons)
-        status = _solve(prob)
-        if status in ("optimal", "optimal_inaccurate"):
-            if fit_k:
-                k = float(kap.value) * k_ref
-                if carrier == VALVE_GAIN:
-                    values[VALVE_GAIN] = k / cd2_0
-                    estimated[VALVE_GAIN] = True
-                    if "Cd2" in spec:
-                        notes.append("stage 2 gives only K = Cd2*G; Cd2 held at its starting value "
-                                     f"{cd2_0:.4g} in the first pass")
-                else:
-                    values["Cd2"] = k / g_0
-                    estimated["Cd2"] = True
-            if fit_cd1_here:
-                values["Cd1"] = float(cd1.value)
-                estimated["Cd1"] = True
-        else:
-            notes.append(f"stage 2 (compression) solver status {status!r}; starting values kept")
-        rows.append({"stage": "2 compression", "iteration": 1, "samples": int(y.size),
-                     "unknowns": ", ".join(n for n, f in (("K=Cd2*G", fit_k), ("Cd1", fit_cd1_here)) if f),
-                     "solver": SOLVER, "status": status,
-                     "weighted_rms": float(np.sqrt(prob.value)) if prob.value is not None else np.nan,
-                     "f_c_N": fc_now, "Cd1": current("Cd1")})
-    elif fit_k:
-        notes.append("no compression samples: stage 2 skipped; the valve gain (Cd2*G) keeps its "
-                     "starting value in the first pass")
-    return ConvexPass(values, estimated, pd.DataFrame(rows), notes)
+            values["Cd1"] = float(cd1.value)
+            state.estimated["Cd1"] = True
+    else:
+        state.notes.append(f"stage 2 (compression) solver status {status!r}; starting values kept")
+    state.rows.append({"stage": "2 compression", "iteration": 1, "samples": int(y.size),
+                       "unknowns": ", ".join(n for n, f in (("K=Cd2*G", fit_k), ("Cd1", fit_cd1_here)) if f),
+                       "solver": SOLVER, "status": status,
+                       "weighted_rms": float(np.sqrt(prob.value)) if prob.value is not None else np.nan,
+                       "f_c_N": state.current("f_c"), "Cd1": state.current("Cd1")})
