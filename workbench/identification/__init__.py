@@ -14,19 +14,30 @@ Modules: :mod:`~workbench.identification.bench` (bench files, segments),
 :mod:`~workbench.identification.parameters` (what can be calibrated, the valve gain),
 :mod:`~workbench.identification.convex` (convex first pass, cvxpy/Clarabel),
 :mod:`~workbench.identification.calibration` (dynamic refinement, intervals, identifiability),
-:mod:`~workbench.identification.synthetic` (synthetic bench data from the model).
+:mod:`~workbench.identification.synthetic` (synthetic bench data from the model),
+:mod:`~workbench.identification.design_file` (a design written as a parameter file),
+:mod:`~workbench.identification.diagnostics` (where a fit's error sits).
 """
 
 from workbench.identification.bench import (
     BenchTest,
     Segment,
     bench_test,
+    header_comments,
     read_bench_csv,
     reconstruct_time,
     segments,
 )
 from workbench.identification.calibration import WEIGHTINGS, CalibrationResult, calibrate
-from workbench.identification.convex import ConvexPass, convex_first_pass
+from workbench.identification.convex import (
+    COMPRESSION_VELOCITY_FRACTION,
+    EXTENSION_VELOCITY_FRACTION,
+    STORAGE_FRACTION_MAX,
+    ConvexPass,
+    convex_first_pass,
+)
+from workbench.identification.design_file import changes_from_base, parameter_file, parameter_file_text
+from workbench.identification.diagnostics import ErrorConcentration, error_concentration, recovery_table
 from workbench.identification.parameters import (
     VALVE_GAIN,
     CalibrationParameter,
@@ -37,21 +48,31 @@ from workbench.identification.parameters import (
 from workbench.identification.synthetic import synthetic_bench_tests, tests_frame, write_bench_csv
 
 __all__ = [
+    "COMPRESSION_VELOCITY_FRACTION",
+    "EXTENSION_VELOCITY_FRACTION",
+    "STORAGE_FRACTION_MAX",
     "VALVE_GAIN",
     "WEIGHTINGS",
     "BenchTest",
     "CalibrationParameter",
     "CalibrationResult",
     "ConvexPass",
+    "ErrorConcentration",
     "Segment",
     "apply_parameters",
     "bench_test",
     "calibrate",
     "calibration_parameters",
+    "changes_from_base",
     "convex_first_pass",
+    "error_concentration",
+    "header_comments",
+    "parameter_file",
+    "parameter_file_text",
     "parameter_value",
     "read_bench_csv",
     "reconstruct_time",
+    "recovery_table",
     "segments",
     "synthetic_bench_tests",
     "tests_frame",

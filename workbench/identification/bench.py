@@ -41,6 +41,7 @@ __all__ = [
     "bench_test",
     "segments",
     "reconstruct_time",
+    "header_comments",
     "MIN_SAMPLES",
 ]
 
@@ -231,6 +232,28 @@ def read_bench_csv(path, *, sample_rate_Hz: float | None = None) -> list[BenchTe
         d = {k: np.asarray(v, dtype=float if k != "line" else int) for k, v in data[tid].items()}
         tests.append(_make_test(tid, d, path, sample_rate_Hz))
     return tests
+
+
+def header_comments(path) -> list[str]:
+    """The ``#`` comment lines at the top of a bench (or any CSV) file, without the ``#``, in order.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+
+    Returns
+    -------
+    list of str
+        One entry per comment line before the first other line (blank comment lines give "").
+    """
+    out = []
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            if not line.lstrip().startswith("#"):
+                break
+            out.append(line.strip().lstrip("#").strip())
+    return out
 
 
 def _make_test(tid, d, path, sample_rate_Hz):

@@ -1,8 +1,8 @@
 """Shim-stack valve plates: the Kirchhoff annular-plate solver (eqs. 15-17) and Ce identification.
 
 :mod:`workbench.shim.plate` solves the clamped-free annular shim (stack) under any axisymmetric,
-piecewise-polynomial pressure; :mod:`workbench.shim.ce` identifies the equivalent-pressure
-correction factor Ce (sec. 2.2.5.2) from plate theory or an external FEA table, and resolves
+piecewise-polynomial pressure (:mod:`workbench.shim.pressure`); :mod:`workbench.shim.ce`
+identifies the equivalent-pressure correction factor Ce (sec. 2.2.5.2) from plate theory or an external FEA table, and resolves
 a study's choice of Ce and Cw (:func:`resolve_ce`, :func:`resolve_cw`).
 """
 
@@ -10,7 +10,9 @@ from workbench.shim.ce import (
     REFERENCE_FIELDS,
     TABLE1_PRESSURES,
     CeEstimate,
+    CeTableError,
     ce_from_fields,
+    mean_lift_per_pressure,
     paper_pressure_field,
     plate_ce,
     read_ce_table,
@@ -23,6 +25,7 @@ from workbench.shim.plate import (
     STACK_MODES,
     PressureProfile,
     ShimStackDeflection,
+    bending_thickness,
     deflection_coefficient,
     flexural_rigidity,
     linear_ramp,
@@ -40,12 +43,15 @@ __all__ = [
     "STACK_MODES",
     "TABLE1_PRESSURES",
     "CeEstimate",
+    "CeTableError",
     "PressureProfile",
     "ShimStackDeflection",
+    "bending_thickness",
     "ce_from_fields",
     "deflection_coefficient",
     "flexural_rigidity",
     "linear_ramp",
+    "mean_lift_per_pressure",
     "outer_lift",
     "paper_pressure_field",
     "plate_ce",

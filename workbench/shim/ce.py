@@ -45,19 +45,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from workbench.errors import InputError, closest_names, unknown_name_message
-from workbench.shim.plate import (
-    QUADRATIC_FLAT_AT,
-    PressureProfile,
-    outer_lift,
-    quadratic_ramp,
-    uniform_pressure,
-)
+from workbench.errors import InputError, StudyFileError, closest_names, unknown_name_message
+from workbench.shim.plate import outer_lift
+from workbench.shim.pressure import QUADRATIC_FLAT_AT, PressureProfile, quadratic_ramp, uniform_pressure
 
 __all__ = [
     "REFERENCE_FIELDS",
     "TABLE1_PRESSURES",
     "CeEstimate",
+    "CeTableError",
+    "mean_lift_per_pressure",
     "paper_pressure_field",
     "reference_pressure_field",
     "ce_from_fields",
@@ -302,6 +299,55 @@ def plate_ce(r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio, *, flat
 # ---------------------------------------------------------------------------------------------
 
 
+class CeTableError(StudyFileError, InputError):
+    """A Ce table that cannot be read: names the table file, the line and column, and the value.
+
+    A :class:`~workbench.errors.StudyFileError` (a study stops at validation, exit code 2, with the
+    table's file, line and value) and an :class:`~workbench.errors.InputError` (for callers of the
+    library functions).
+    """
+
+
+def _table_rows(path: Path):
+    """The non-comment lines of a Ce table as (line number, fields); the header first."""
+    if not path.is_file():
+        raise CeTableError(path, "", str(path), "Ce table: no such file")
+    try:
+        with path.open(newline="", encoding="utf-8") as fh:
+            lines = [(i, line) for i, line in enumerate(fh, start=1)
+                     if line.strip() and not line.lstrip().startswith("#")]
+    except UnicodeDecodeError:
+        raise CeTableError(path, "", "binary data", "a Ce table must be a UTF-8 text (CSV) file") from None
+    if not lines:
+        raise CeTableError(path, "", "(empty)", "Ce table: no header line (only comments or empty)")
+    rows = list(csv.reader([line for _, line in lines]))
+    return [(n, row) for (n, _), row in zip(lines, rows)]
+
+
+def _table_header(path: Path, lineno: int, row) -> list[str]:
+    header = [h.strip() for h in row]
+    missing = [c for c in _REQUIRED_COLUMNS if c not in header]
+    if missing:
+        raise CeTableError(path, f"line {lineno} (header)", header,
+                           f"missing column(s) {', '.join(repr(m) for m in missing)}; a Ce table needs "
+                           f"{', '.join(_REQUIRED_COLUMNS)} (and optionally ce)")
+    dup = [h for h in header if header.count(h) > 1]
+    if dup:
+        raise CeTableError(path, f"line {lineno} (header)", header, f"column {dup[0]!r} appears twice")
+    return header
+
+
+def _table_cell(path: Path, lineno: int, column: str, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise CeTableError(path, f"line {lineno}, column {column!r}", text, "not a number") from None
+    if not math.isfinite(value) or value <= 0.0:
+        raise CeTableError(path, f"line {lineno}, column {column!r}", value,
+                           "must be positive and finite (a pressure [MPa], a lift [mm] or a ratio)")
+    return value
+
+
 def read_ce_table(path) -> pd.DataFrame:
     """Read a table of FEA and uniform-pressure lifts (the paper's Table 1 layout).
 
@@ -323,50 +369,33 @@ def read_ce_table(path) -> pd.DataFrame:
 
     Raises
     ------
-    InputError
-        Missing file or column, a non-numeric, non-finite or non-positive value (naming the file,
-        line and column), or no data rows.
+    CeTableError
+        Missing file or column, a row with the wrong number of fields, a non-numeric,
+        non-finite or non-positive value, a pressure given twice, or no data rows; naming the
+        file, the line and the column.
     """
     path = Path(path)
-    if not path.is_file():
-        raise InputError(f"Ce table {str(path)!r}: no such file")
-    with path.open(newline="", encoding="utf-8") as fh:
-        lines = [(i, line) for i, line in enumerate(fh, start=1)
-                 if line.strip() and not line.lstrip().startswith("#")]
-    if not lines:
-        raise InputError(f"Ce table {str(path)!r}: no header line (only comments or empty)")
-    rows = list(csv.reader([line for _, line in lines]))
-    header = [h.strip() for h in rows[0]]
-    missing = [c for c in _REQUIRED_COLUMNS if c not in header]
-    if missing:
-        raise InputError(
-            f"Ce table {str(path)!r} (header on line {lines[0][0]}): missing column(s) "
-            f"{', '.join(repr(m) for m in missing)}; found {header!r}, need "
-            f"{', '.join(_REQUIRED_COLUMNS)} (and optionally ce)"
-        )
+    rows = _table_rows(path)
+    header_line, header_row = rows[0]
+    header = _table_header(path, header_line, header_row)
     if len(rows) < 2:
-        raise InputError(f"Ce table {str(path)!r}: no data rows below the header")
+        raise CeTableError(path, "", "(no data)", "Ce table: no data rows below the header")
     columns = [c for c in (*_REQUIRED_COLUMNS, "ce") if c in header]
     data = {c: [] for c in columns}
     line_numbers = []
-    for (lineno, _), row in zip(lines[1:], rows[1:]):
+    for lineno, row in rows[1:]:
+        if len(row) != len(header):
+            raise CeTableError(path, f"line {lineno}", row, f"expected {len(header)} fields like the header "
+                               f"on line {header_line}, got {len(row)}")
         line_numbers.append(lineno)
         for c in columns:
-            j = header.index(c)
-            text = row[j].strip() if j < len(row) else ""
-            try:
-                value = float(text)
-            except ValueError:
-                raise InputError(
-                    f"Ce table {str(path)!r}, line {lineno}, column {c!r}: not a number, "
-                    f"got {text!r}"
-                ) from None
-            if not math.isfinite(value) or value <= 0.0:
-                raise InputError(
-                    f"Ce table {str(path)!r}, line {lineno}, column {c!r}: must be positive and "
-                    f"finite, got {value!r}"
-                )
-            data[c].append(value)
+            data[c].append(_table_cell(path, lineno, c, row[header.index(c)].strip()))
+    seen = {}
+    for lineno, p in zip(line_numbers, data["pressure_MPa"]):
+        if p in seen:
+            raise CeTableError(path, f"line {lineno}, column 'pressure_MPa'", p,
+                               f"pressure given twice (also on line {seen[p]})")
+        seen[p] = lineno
     df = pd.DataFrame(
         {
             "pressure": np.array(data["pressure_MPa"]) * 1e6,
@@ -388,6 +417,18 @@ def read_ce_table(path) -> pd.DataFrame:
                 stacklevel=2,
             )
     return df
+
+
+def mean_lift_per_pressure(table: pd.DataFrame) -> tuple[float, float]:
+    """Mean lift per unit pressure of a Ce table's two columns [m/Pa]: (FEA field, uniform).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        As :func:`read_ce_table` returns it.
+    """
+    return (float(np.mean(table["fea_lift"] / table["pressure"])),
+            float(np.mean(table["uniform_lift"] / table["pressure"])))
 
 
 def table_ce(path) -> CeEstimate:
