@@ -2,8 +2,9 @@
 
 :mod:`workbench.shim.plate` solves the clamped-free annular shim (stack) under any axisymmetric,
 piecewise-polynomial pressure (:mod:`workbench.shim.pressure`); :mod:`workbench.shim.ce`
-identifies the equivalent-pressure correction factor Ce (sec. 2.2.5.2) from plate theory or an external FEA table, and resolves
-a study's choice of Ce and Cw (:func:`resolve_ce`, :func:`resolve_cw`).
+identifies the equivalent-pressure correction factor Ce (sec. 2.2.5.2) from plate theory or an
+external FEA table, and resolves a study's choice of Ce and Cw (:func:`resolve_ce`,
+:func:`resolve_cw`).
 """
 
 from workbench.shim.ce import (
