@@ -431,13 +431,16 @@ def mean_lift_per_pressure(table: pd.DataFrame) -> tuple[float, float]:
             float(np.mean(table["uniform_lift"] / table["pressure"])))
 
 
-def table_ce(path) -> CeEstimate:
+def table_ce(path, *, name: str | None = None) -> CeEstimate:
     """Ce from an external FEA table: mean of the recomputed ratios fea/uniform.
 
     Parameters
     ----------
     path : str or path-like
         CSV in the layout of :func:`read_ce_table`.
+    name : str, optional
+        How :attr:`CeEstimate.source` names the table (default the path as given); reports pass
+        a path relative to the repository, never a machine path.
 
     Returns
     -------
@@ -449,7 +452,7 @@ def table_ce(path) -> CeEstimate:
     df = read_ce_table(path)
     printed = float(df["ce_printed"].mean()) if "ce_printed" in df else None
     return _estimate(df["ce"].to_numpy(), df["pressure"].to_numpy(),
-                     f"table {str(path)!r} (mean of fea/uniform over {len(df)} pressures)",
+                     f"table {str(path) if name is None else name!r} (mean of fea/uniform over {len(df)} pressures)",
                      printed_mean=printed)
 
 
@@ -488,7 +491,7 @@ def _as_value(x):
 
 
 def resolve_ce(spec, r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio, *,
-               flat_at: str = "peak", reference: str = "whole_face"):
+               flat_at: str = "peak", reference: str = "whole_face", table_name: str | None = None):
     """Ce for eq. (17) from a study's choice, with where it came from.
 
     Parameters
@@ -506,6 +509,8 @@ def resolve_ce(spec, r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio,
         nu [-].
     flat_at, reference : str
         Options of :func:`plate_ce` (used with ``"plate"`` only).
+    table_name : str, optional
+        How the provenance names a table ``spec`` (default the path as given).
 
     Returns
     -------
@@ -522,13 +527,13 @@ def resolve_ce(spec, r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio,
         est = plate_ce(r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio,
                        flat_at=flat_at, reference=reference)
         return _as_value(est.value), f"Ce = {_fmt(est.value)} from {est.source}"
-    est = table_ce(spec)
+    est = table_ce(spec, name=table_name)
     return est.value, (f"Ce = {est.value:.4f} from {est.source}; spread "
                        f"{est.minimum:.4f}..{est.maximum:.4f}")
 
 
 def resolve_cw(spec, r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio, *,
-               reference: str = "whole_face", stack: str = "free"):
+               reference: str = "whole_face", stack: str = "free", table_name: str | None = None):
     """Cw for eq. (17) from a study's choice, with where it came from.
 
     Parameters
@@ -550,6 +555,8 @@ def resolve_cw(spec, r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio,
         Ce is identified against, so that Ce*Cw is the lift under the real field.
     stack : {"free", "locked"}
         Stack mode (``"plate"`` only). With free shims Cw depends on the radii and nu only.
+    table_name : str, optional
+        How the provenance names a table ``spec`` (default the path as given).
 
     Returns
     -------
@@ -576,7 +583,8 @@ def resolve_cw(spec, r0, r1, r2, rs, thicknesses, youngs_modulus, poisson_ratio,
     mean_w_per_p = float(np.mean(df["uniform_lift"].to_numpy() / df["pressure"].to_numpy()))
     cw = mean_w_per_p * np.asarray(youngs_modulus, dtype=float) * sum_h3
     value = _as_value(cw)
-    return value, (f"Cw = {_fmt(value)} m^4 from the uniform_mm column of table {str(spec)!r} "
+    name = str(spec) if table_name is None else table_name
+    return value, (f"Cw = {_fmt(value)} m^4 from the uniform_mm column of table {name!r} "
                    f"(mean of w E sum(h^3)/P over {len(df)} pressures)")
 
 

@@ -1,0 +1,44 @@
+"""Study kind ``calibrate``: identify damper parameters from bench tests (force vs x and v).
+
+Reads a bench CSV (:func:`workbench.identification.read_bench_csv`), runs
+:func:`workbench.identification.calibrate` (convex first pass with cvxpy/Clarabel, then the
+dynamic model with ``scipy.optimize.least_squares``, started from the better of the two), and
+writes the estimates with their intervals, what was found unidentifiable and why, the measured
+and fitted F-x loops, residual plots, the calibrated design as a parameter file
+(``designs/calibrated.yaml``) and a report. A ``known_truth`` section (for synthetic data) is only
+compared with the estimates in the report; the calibration never sees it.
+
+Study file::
+
+    kind: calibrate
+    name: j6h36_calibrate
+    design: {base: J6H36-02-00, overrides: {...}}   # the starting design
+    data:
+      path: data/bench.csv        # test_id, t_s, x_m, F_N (or x_m, v_m_s, F_N); SI units
+      sample_rate_Hz: 500         # only for a file without t_s (else time is rebuilt from x, v)
+      skip_initial_s: 0.0         # simulated but not fitted at the start of each test
+    parameters:                   # name: {initial, lower, upper} (SI), each defaulting from the design
+      f_c: {}
+      valve_gain: {}              # G = Ce*Cw [m^4]
+    solver: dynamic               # or quasi_static: the refinement's model
+    max_step_s: 1.0e-4            # simulation step between the samples [s]
+    weighting: per_test           # or uniform
+    confidence: 0.95
+    identifiability: {max_relative_ci: 0.5, collinearity_tol: 1.0e-6}
+    bootstrap: 0                  # residual-bootstrap refits
+    max_evaluations: 50           # per least-squares refinement
+    first_pass: true
+    known_truth: {f_c: 80.0}      # report only
+"""
+
+from workbench.studies.calibrate import report
+from workbench.studies.calibrate.result import Result
+from workbench.studies.calibrate.run import execute
+from workbench.studies.calibrate.schema import Config, check
+
+__all__ = ["Config", "Result", "check", "execute", "run"]
+
+
+def run(config: Config, ctx) -> None:
+    """Run the study and write its report (the registry's entry point)."""
+    report.write(execute(config, ctx), ctx)

@@ -1,0 +1,330 @@
+"""The ``calibrate`` report: tables, figures, the calibrated parameter file and the Markdown text.
+
+Every number in the prose is formatted from the :class:`~workbench.studies.calibrate.result.Result`.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pandas as pd
+
+from workbench.damper.simulate import DEFAULT_FRICTION_VELOCITY
+from workbench.identification import (
+    COMPRESSION_VELOCITY_FRACTION,
+    EXTENSION_VELOCITY_FRACTION,
+    STORAGE_FRACTION_MAX,
+    VALVE_GAIN,
+    parameter_file,
+    parameter_file_text,
+)
+from workbench.reports import ReportWriter
+from workbench.reports.figures import LoopCurve, fx_loop_figure
+from workbench.reports.plotting import pyplot
+from workbench.reports.sections import design_title, relative_path
+from workbench.studies.base import StudyContext
+from workbench.studies.calibrate.result import Result
+
+#: where the calibrated design is written, relative to the report folder
+CALIBRATED_FILE = "designs/calibrated.yaml"
+_BINS = 25  # compression-stroke means of the measured force: one per 1/25 of the stroke
+
+
+def _unit(u: str) -> str:
+    return "" if u in ("1", "") else f" {u}"
+
+
+def _tables(result: Result, out: ReportWriter) -> dict[str, str]:
+    md = {"estimates": out.table("estimates", result.estimates, float_format=".5g"),
+          "tests": out.table("tests", result.tests),
+          "stages": out.table("first_pass_stages", result.stages) if len(result.stages) else "",
+          "correlation": out.table("correlation", result.correlation, index=True) if len(result.correlation) else "",
+          "identifiability": out.table("identifiability", result.identifiability, float_format=".3e"),
+          "recovery": ""}
+    out.table("fitted_series", result.fitted, markdown=False)
+    out.table("parameters_calibrated_design", result.calibrated_parameters)
+    if result.recovery is not None:
+        md["recovery"] = out.table("recovery_against_known_truth", result.recovery, float_format=".5g")
+    return md
+
+
+# --- figures ----------------------------------------------------------------------------------
+def _figure_name(test_id: str) -> str:
+    return "fx_loop_" + re.sub(r"[^A-Za-z0-9_.-]+", "_", str(test_id))
+
+
+def _compression_means(g: pd.DataFrame) -> LoopCurve | None:
+    """Measured compression force averaged over 1/25 of the stroke: the valve plateau under the noise."""
+    m = (g["v_m_s"] < 0).to_numpy()
+    if m.sum() < _BINS:
+        return None
+    x = g["x_m"].to_numpy()[m]
+    f = g["force_measured_N"].to_numpy()[m]
+    edges = np.linspace(x.min(), x.max(), _BINS + 1)
+    k = np.clip(np.digitize(x, edges) - 1, 0, _BINS - 1)
+    count = np.bincount(k, minlength=_BINS)
+    mean = np.bincount(k, weights=f, minlength=_BINS) / np.maximum(count, 1)
+    keep = count > 0
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    return LoopCurve(f"measured, mean per 1/{_BINS} of the stroke", centres[keep], mean[keep],
+                     np.full(keep.sum(), -1.0), style={"marker": "s", "ms": 4, "ls": "none", "color": "k"})
+
+
+def _loop_figures(result: Result, out: ReportWriter) -> list[tuple[str, str]]:
+    """One F-x loop with its compression detail per test; returns (test id, file stem)."""
+    names = []
+    for tid, g in result.fitted.groupby("test_id", sort=False):
+        x, v = g["x_m"].to_numpy(), g["v_m_s"].to_numpy()
+        curves = [LoopCurve("measured", x, g["force_measured_N"].to_numpy(), v, markers=True),
+                  LoopCurve("starting values", x, g["force_initial_N"].to_numpy(), v,
+                            style={"ls": "--", "lw": 0.8, "color": "tab:orange"}),
+                  LoopCurve(f"fitted ({result.config.solver})", x, g["force_fitted_N"].to_numpy(), v,
+                            style={"lw": 1.2, "color": "tab:blue"})]
+        means = _compression_means(g)
+        if means is not None:
+            curves.insert(1, means)
+        fig = fx_loop_figure(curves, title=f"test {tid}: F-x loop, measured and fitted")
+        name = _figure_name(tid)
+        out.figure(name, fig)
+        names.append((tid, name))
+    return names
+
+
+def _residual_figures(result: Result, out: ReportWriter) -> None:
+    plt = pyplot()
+    f = result.fitted
+    ids = list(dict.fromkeys(f["test_id"]))
+    fig, axes = plt.subplots(len(ids), 2, figsize=(12, 3.2 * len(ids)), squeeze=False)
+    for (ax_t, ax_x), tid in zip(axes, ids):
+        g = f[f["test_id"] == tid]
+        ax_t.plot(g["t_s"], g["residual_N"], lw=0.5)
+        ax_t.set(xlabel="time t [s]", ylabel="fitted - measured force [N]", title=f"test {tid}: residual in time")
+        ax_x.plot(g["x_m"] * 1e3, g["residual_N"], ".", ms=2)
+        ax_x.set(xlabel="damper displacement x [mm]", ylabel="fitted - measured force [N]",
+                 title=f"test {tid}: residual against x")
+        for ax in (ax_t, ax_x):
+            ax.axhline(0, color="k", lw=0.5)
+            ax.grid(alpha=0.3)
+    fig.tight_layout()
+    out.figure("residuals", fig)
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    sigma = result.tests.set_index("test_id")["residual_scale_sigma_N"]
+    z = f["residual_N"] / f["test_id"].map(sigma)
+    ax.hist(z, bins=60, density=True, alpha=0.7, label="residual / sigma_test")
+    xs = np.linspace(-4, 4, 200)
+    ax.plot(xs, np.exp(-xs**2 / 2) / np.sqrt(2 * np.pi), "k", label="standard normal")
+    ax.set(xlabel="residual / sigma_test [-]", ylabel="probability density [-]",
+           title="distribution of the weighted residuals")
+    ax.legend()
+    out.figure("residual_histogram", fig)
+
+
+# --- the calibrated parameter file --------------------------------------------------------------
+def _provenance(result: Result, study: str, data: str) -> dict[str, str]:
+    """Provenance of every calibrated (or held) value in the calibrated parameter file."""
+    conf = result.config.confidence
+    design, start = result.calibrated_design, result.start_design
+    out = {}
+    for _, r in result.estimates.iterrows():
+        name = "Ce" if r["parameter"] == VALVE_GAIN else r["parameter"]
+        if r["status"] == "identified":
+            half = r["ci_high"] - r["estimate"]
+            text = (f"calibrated by study {study} on {data}, {r['estimate']:.5g} ± {half:.2g}{_unit(r['unit'])} "
+                    f"({conf:.0%} interval [{r['ci_low']:.5g}, {r['ci_high']:.5g}])")
+            if r["parameter"] == VALVE_GAIN:
+                text = (f"{text.replace(' on ', ' (valve gain G = Ce*Cw) on ', 1)}; Ce = G / Cw with Cw = "
+                        f"{float(design.params['Cw'][0]):.4g} m^4 kept")
+        else:
+            base = start.info[name].provenance if name in start.info else ""
+            text = (f"{base}; held at this value by study {study} (unidentifiable from {data}: "
+                    f"{r['reason']})").lstrip("; ")
+        out[name] = text
+    return out
+
+
+def _write_design_file(result: Result, ctx: StudyContext, out: ReportWriter) -> str:
+    study, data = ctx.name, relative_path(result.data_file)
+    content = parameter_file(result.calibrated_design, name=f"{result.design_name} calibrated by {study}",
+                             source=(f"study {study} ({relative_path(ctx.study_path)}) on {data}; every value not "
+                                     f"calibrated from design {result.config.design.base}"),
+                             provenance=_provenance(result, study, data))
+    header = [f"{result.design_name} calibrated by study {study} on the bench data {data}.",
+              "Values in SI units; load with `design: {base: <this file>}` in a study, or",
+              "workbench.damper.load_design(<this file>)."]
+    out.text(CALIBRATED_FILE, parameter_file_text(content, header))
+    return CALIBRATED_FILE
+
+
+# --- prose --------------------------------------------------------------------------------------
+def _estimate_lines(result: Result) -> list[str]:
+    conf = result.config.confidence
+    lines = []
+    for _, r in result.estimates.iterrows():
+        name = r["parameter"]
+        if r["status"] == "identified":
+            lines.append(f"- **{name}** = {r['estimate']:.5g}{_unit(r['unit'])}, {conf:.0%} interval "
+                         f"[{r['ci_low']:.5g}, {r['ci_high']:.5g}] (+/- {100 * r['relative_ci']:.2g} %)")
+        else:
+            lines.append(f"- **{name}: unidentifiable** from these data — {r['reason']}; held at "
+                         f"{r['estimate']:.5g}{_unit(r['unit'])} (its starting value), not fitted")
+    e = result.estimates.set_index("parameter")
+    if "Cd2" in e.index and VALVE_GAIN in e.index:
+        lines += ["", "Cd2 and the valve gain G enter the model only as their product (eq. 18 times eq. 17): "
+                  f"the data determine Cd2*G = {e.loc['Cd2', 'estimate'] * e.loc[VALVE_GAIN, 'estimate']:.5g} m^4; "
+                  "the unidentifiable one is held at its starting value and the other carries the product."]
+    return lines
+
+
+def _recovery_lines(result: Result, md: str) -> list[str]:
+    if result.recovery is None:
+        return []
+    lines = ["## Recovery of the known (synthetic) parameters",
+             "The calibration was not given these values; they come from the study file's `known_truth`",
+             "(the values the synthetic data were made with).", "", md]
+    rec = result.recovery
+    missed = rec[rec["true_inside_interval"].eq(False)]
+    if len(missed):
+        lines += [f"**The true value lies outside the {result.config.confidence:.0%} interval for "
+                  f"{', '.join(missed['parameter'])}** ({', '.join(f'{e:.2g}' for e in missed['error_in_std_errors'])} "
+                  "standard errors off).", ""]
+    elif rec["true_inside_interval"].eq(True).all():
+        lines += [f"Every true value lies inside its {result.config.confidence:.0%} interval.", ""]
+    return lines
+
+
+def _start_lines(result: Result) -> list[str]:
+    """The first pass against the starting values: which fits better, in which model, and why."""
+    if not result.config.first_pass:
+        return ["## Start of the refinement", "No convex first pass (`first_pass: false`): the refinement starts "
+                "from the starting values.", ""]
+    t = result.tests.set_index("test_id")
+    solver = result.config.solver
+    own = f"rms_first_pass_{solver}_N"
+    c = result.start_choice
+    lines = ["## Start of the refinement: first pass or starting values", ""]
+    worse = t[t["rms_first_pass_quasi_static_N"] > t["rms_initial_N"]]
+    if len(worse):
+        err = result.first_pass_error.set_index("test_id")
+        items = ", ".join(f"{tid}: {r['rms_first_pass_quasi_static_N']:.4g} N against {r['rms_initial_N']:.4g} N"
+                          for tid, r in worse.iterrows())
+        lines += [f"**The convex first pass fits worse than the starting values** on {len(worse)} of {len(t)} "
+                  f"test(s) when each is simulated the way it was made — the first-pass values in the quasi-static "
+                  f"model, the starting values in the {solver} model (RMS {items}).", ""]
+        why = []
+        for tid in worse.index:
+            e = err.loc[tid]
+            near = (e["x_low_m"] - 1e-3 <= result.last_hole_m <= e["x_high_m"] + 1e-3)
+            where = (f"at x = {1e3 * e['x_low_m']:.3g}..{1e3 * e['x_high_m']:.3g} mm"
+                     + (f", just past the last inlet hole (x = {1e3 * result.last_hole_m:.3g} mm)" if near else ""))
+            why.append(f"{tid}: {100 * e['share']:.0f} % of the squared error in {100 * e['sample_fraction']:.2g} % "
+                       f"of the samples, {where}")
+        lines += ["Why: the quasi-static model has no oil compressibility, so its force follows the orifice "
+                  "area at once, while the measured force (like the dynamic model's) builds up over the time the "
+                  "oil needs to compress. The error sits in a few samples where the area changes fast (" +
+                  "; ".join(why) + "). The first pass needs only the steady parts of the record, which is why its "
+                  "parameter values can be good while its own model fits badly.", ""]
+    if np.isfinite(c.get("cost_first_pass", np.nan)):
+        items = ", ".join(f"{tid}: {r[own]:.4g} N (starting values {r['rms_initial_N']:.4g} N)" for tid, r in t.iterrows())
+        better = c["cost_first_pass"] <= c["cost_initial"]
+        lines += [f"Simulated with the refinement's {solver} model, the first-pass values give RMS {items}; "
+                  f"weighted sum of squares {c['cost_first_pass']:.4g} against {c['cost_initial']:.4g} for the "
+                  f"starting values. The refinement starts from the better of the two: **{c['start']}**"
+                  + ("." if better else " (the first pass is worse in this model too, and is not used)."), ""]
+    return lines
+
+
+def _fit_lines(result: Result, md: dict, figures) -> list[str]:
+    t = result.tests.set_index("test_id")
+    lines = ["## Fit", ""]
+    lines += [f"![test {tid}: F-x loop]({name}.png)" for tid, name in figures]
+    lines += ["In the compression panels the axis starts at zero: measured samples whose noise puts them below it are",
+              f"off the axis, but each mean per 1/{_BINS} of the stroke includes them.", "", md["tests"]]
+    worse = t[t["rms_fitted_N"] > t["rms_initial_N"]]
+    if len(worse):
+        lines += [f"**The fit is worse than the starting values on {', '.join(worse.index)}** (RMS "
+                  + ", ".join(f"{r['rms_fitted_N']:.4g} N against {r['rms_initial_N']:.4g} N" for _, r in worse.iterrows())
+                  + "): the tests are weighted against each other, and these lose to the others.", ""]
+    lines += ["`residual_scale_sigma_N` is the sigma_test each test's residuals are divided by in the fit "
+              f"({result.config.weighting} weighting).", "", "Residuals (fitted minus measured):", "",
+              "![residuals](residuals.png)", "![histogram](residual_histogram.png)", ""]
+    if md["correlation"]:
+        lines += ["Correlation of the estimates:", "", md["correlation"]]
+    lines += ["Singular values of the column-normalised, weighted Jacobian (relative to the largest):", "",
+              md["identifiability"]]
+    return lines
+
+
+def _method_lines(result: Result, md_stages: str) -> list[str]:
+    cfg, opt = result.config, result.optimizer
+    return [
+        "## Method",
+        f"1. **Convex first pass** (quasi-static model; solver **{opt['first_pass_solver']}**,",
+        "   `prob.solve(solver=cp.CLARABEL)`), each stage a constrained linear least-squares problem:",
+        f"   - *extension* (v >= {EXTENSION_VELOCITY_FRACTION:.0%} of the peak velocity): F = A_ann P + f_c with",
+        "     A_ann v = Cd1 A_eff(x) sqrt(2P/rho) + Q_leak + Q_store gives",
+        "     **F = f_c + theta1 * phi, theta1 = 1/Cd1^2, phi = A_ann rho/2 ((A_ann v - Q_leak - Q_store)/A_eff(x))^2**,",
+        "     linear in (f_c, theta1); rho, the leakage and the storage flow V kappa dP/dt are known corrections at",
+        "     the pressure from the measured force, iterated on f_c (2-4 convex solves); samples whose storage flow",
+        f"     exceeds {STORAGE_FRACTION_MAX:.0%} of A v are left out. Bounds 1 <= theta1 (Cd1 <= 1), f_c >= 0.",
+        f"   - *compression* (|v| >= {COMPRESSION_VELOCITY_FRACTION:.0%} of the peak): with P^ = (|F| - f_c)/A_rod,",
+        "     **A_rod|v| - Q_leak = Cd1 [A0 sqrt(2P^/rho)] + (Cd2 G) [2 pi r_s P^ sqrt(2P^/rho)/(E sum h^3)]**, linear in",
+        "     (Cd1, Cd2*G) given P^ (Cd1 from the extension stage), on |v|-bins of averaged force with",
+        "     effective-variance weights; K = Cd2*G > 0.",
+        "   Stage results:", "", md_stages,
+        f"2. **Refinement on the full dynamic model** (compressible oil, implicit BDF2, step <= {cfg.max_step_s:g} s",
+        f"   between the samples, x interpolated by a cubic spline): {opt['refinement']}; residual = simulated",
+        "   minus measured force at every measured sample, weighted per test by 1/sigma_test",
+        f"   ({cfg.weighting}); the perturbed parameter sets of each Jacobian are simulated as one batch of",
+        f"   designs. {opt['function_evaluations']} residual and {opt['jacobian_evaluations']} Jacobian evaluations,",
+        f"   {opt['simulated_designs']} simulated design-segments, {opt['seconds']:.1f} s; last status: {opt['message']}",
+        "",
+    ]
+
+
+def write(result: Result, ctx: StudyContext) -> None:
+    """Write the tables, figures, the calibrated parameter file and the report of a calibration."""
+    out = ReportWriter(ctx.out_dir)
+    cfg, opt = result.config, result.optimizer
+    md = _tables(result, out)
+    figures = _loop_figures(result, out)
+    _residual_figures(result, out)
+    design_file = _write_design_file(result, ctx, out)
+    title = design_title(result.design_name, result.design_changes)
+    header = "\n".join(result.data_header) if result.data_header else "(no comment header)"
+    boot = (f"Bootstrap: {opt['bootstrap']} residual-bootstrap refits (seed {cfg.seed}); percentile intervals "
+            "in the `bootstrap_*` columns." if opt["bootstrap"] else
+            "No bootstrap (set `bootstrap: N` for residual-bootstrap refits).")
+    flags = [f"- {m}" for m in result.messages] or ["- none"]
+    lines = [
+        f"# {title}: calibration against bench tests", "",
+        f"Study file: `{relative_path(ctx.study_path)}`. Bench data: `{cfg.data.path}` ({result.n_tests} test(s),",
+        f"{result.n_samples} samples; time {', '.join(result.time_sources)}). The file's header:", "",
+        "```text", header, "```", "",
+        "## Estimates", *_estimate_lines(result), "", md["estimates"],
+        "Intervals: from the Jacobian at the optimum, cov = s^2 (J^T J)^-1 (weighted residuals, s^2 =",
+        f"{opt['residual_variance']:.4g}, {opt['degrees_of_freedom']} degrees of freedom), two-sided Student-t.",
+        f"{boot} A parameter whose interval half-width exceeds {cfg.identifiability.max_relative_ci:.0%} of its",
+        "estimate, or whose Jacobian column is zero or collinear with others (smallest singular value of the",
+        f"column-normalised Jacobian below {cfg.identifiability.collinearity_tol:g} of the largest), is reported",
+        "unidentifiable and held at its starting value rather than fitted to noise.", "",
+        "What was flagged:", "", *flags, "",
+        *_recovery_lines(result, md["recovery"]),
+        *_start_lines(result),
+        *_fit_lines(result, md, figures),
+        *_method_lines(result, md["stages"]),
+        "## The calibrated design",
+        f"`{design_file}`: the calibrated design as a parameter file in the layout of the built-in sets, each",
+        "calibrated value with its interval in its provenance, every other value with the base's provenance;",
+        "a study uses it with `design: {base: <path of the file>}`. Its parameter table:",
+        "`parameters_calibrated_design.csv`.", "",
+        "## Assumptions",
+        "- The model is the paper's (eqs. 1-18) as read in `shared/design/damper-model.md`; every parameter",
+        "  not calibrated keeps the design's value (`parameters_calibrated_design.csv`, with provenance).",
+        "- Each test (and each contiguous segment of it) is simulated from P = 0 at its first sample.",
+        "- The intervals assume independent residuals; on real bench data model error makes residuals",
+        "  correlated in time and the Jacobian intervals optimistic.",
+        f"- Friction sign regularised as tanh(v / {1e3 * DEFAULT_FRICTION_VELOCITY:g} mm/s) (dynamic solver).", "",
+    ]
+    out.report("\n".join(lines), title=f"{title} calibration")

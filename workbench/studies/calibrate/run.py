@@ -1,0 +1,55 @@
+"""Orchestration of a ``calibrate`` study: read, calibrate, collect (no prose, no figures)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from workbench.damper import parameter_table
+from workbench.identification import (
+    calibrate,
+    changes_from_base,
+    error_concentration,
+    header_comments,
+    recovery_table,
+)
+from workbench.studies.base import StudyContext
+from workbench.studies.calibrate.result import Result
+from workbench.studies.calibrate.schema import Config, load
+
+
+def _first_pass_error(fitted: pd.DataFrame) -> pd.DataFrame:
+    """Per test, where half of the first pass's (quasi-static) squared error sits."""
+    rows = []
+    for tid, g in fitted.groupby("test_id", sort=False):
+        c = error_concentration(g["x_m"].to_numpy(), (g["force_first_pass_N"] - g["force_measured_N"]).to_numpy())
+        rows.append({"test_id": tid, "share": c.share, "sample_fraction": c.sample_fraction,
+                     "x_low_m": c.x_low, "x_high_m": c.x_high})
+    return pd.DataFrame(rows)
+
+
+def execute(config: Config, ctx: StudyContext) -> Result:
+    """Calibrate the study's design against its bench data (method in
+    :mod:`workbench.identification.calibration`)."""
+    design, tests, params, data_file = load(config, ctx.study_path)
+    base = config.design.model_copy(update={"overrides": {}, "Ce": None, "Cw": None}).build(ctx.study_path)
+    res = calibrate(design, tests, params, max_step=config.max_step_s, solver=config.solver,
+                    weighting=config.weighting, confidence=config.confidence,
+                    max_relative_ci=config.identifiability.max_relative_ci,
+                    collinearity_tol=config.identifiability.collinearity_tol,
+                    skip_initial_s=config.data.skip_initial_s, bootstrap=config.bootstrap,
+                    seed=config.seed, max_nfev=config.max_evaluations, first_pass=config.first_pass)
+    holes = design.inlet_positions[0]
+    holes = holes[np.isfinite(holes)]
+    return Result(
+        config=config, design_name=design.name, start_design=design, design_changes=changes_from_base(design, base),
+        data_file=data_file, data_header=tuple(header_comments(data_file)), n_tests=len(tests),
+        n_samples=sum(t.samples for t in tests), time_sources=tuple(sorted({t.time_source for t in tests})),
+        estimates=res.estimates, tests=res.tests, stages=res.convex.stages, correlation=res.correlation,
+        identifiability=res.identifiability, fitted=res.fitted,
+        recovery=recovery_table(res.estimates, config.known_truth) if config.known_truth else None,
+        calibrated_design=res.design, calibrated_parameters=parameter_table(res.design),
+        messages=tuple(res.messages), optimizer=dict(res.optimizer), start_choice=dict(res.start_choice),
+        first_pass_error=_first_pass_error(res.fitted) if config.first_pass else pd.DataFrame(),
+        last_hole_m=float(holes.max()) if holes.size else float("nan"),
+    )
