@@ -50,7 +50,8 @@ def main() -> Path:
         f"excitation: x = -a cos(2 pi f t), a = {AMPLITUDE * 1e3:g} mm, velocity amplitudes "
         f"{', '.join(f'{v:g}' for v in VELOCITY_AMPLITUDES)} m/s, {CYCLES} cycles each from full compression,"
         f" sampled at {SAMPLE_RATE:g} Hz",
-        f"noise: Gaussian on the force, sd = {NOISE:.0%} of each test's noise-free peak |F| (about {sigmas}), seed {SEED}",
+        f"noise: Gaussian on the force, sd = {NOISE:.0%} of each test's noise-free peak |F| (about {sigmas}),"
+        f" seed {SEED}",
         "columns: test_id, t_s [s], x_m [m, extension positive], F_N [N, tension positive]",
     ]
     write_bench_csv(tests, OUT, comments)
