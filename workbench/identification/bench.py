@@ -42,6 +42,7 @@ __all__ = [
     "segments",
     "reconstruct_time",
     "header_comments",
+    "split_points",
     "MIN_SAMPLES",
 ]
 
@@ -365,7 +366,8 @@ def reconstruct_time(x, v) -> np.ndarray:
 # ---------------------------------------------------------------------------------------------
 
 
-def _split_points(t: np.ndarray) -> np.ndarray:
+def split_points(t: np.ndarray) -> np.ndarray:
+    """Indices where a new contiguous segment starts: a time step larger than 5 median steps."""
     steps = np.diff(t)
     typical = np.median(steps)
     return np.flatnonzero(steps > _GAP_FACTOR * typical) + 1
@@ -388,7 +390,7 @@ def segments(test: BenchTest, *, max_step: float = 1e-4) -> list[Segment]:
     """
     if not (max_step > 0.0):
         raise InputError(f"`max_step > 0` must hold [s], got {max_step!r}")
-    bounds = np.concatenate([[0], _split_points(test.t), [test.samples]])
+    bounds = np.concatenate([[0], split_points(test.t), [test.samples]])
     out = []
     for lo, hi in zip(bounds[:-1], bounds[1:]):
         if hi - lo < 3:

@@ -56,7 +56,7 @@ import pandas as pd
 from scipy.signal import savgol_filter
 
 from workbench.damper import DamperDesigns, geometry, leakage, model, oil, orifices
-from workbench.identification.bench import _split_points
+from workbench.identification.bench import split_points
 from workbench.identification.parameters import VALVE_GAIN, CalibrationParameter, parameter_value
 
 __all__ = ["ConvexPass", "convex_first_pass", "storage_flow", "storage_fraction", "noise_level",
@@ -179,7 +179,7 @@ def storage_flow(design: DamperDesigns, test, v, friction):
     ext = v >= 0.0
     p_hat = np.maximum(np.where(ext, (test.force - friction) / a_ann, (-test.force - friction) / a_rod), 0.0)
     dp = np.zeros_like(p_hat)
-    bounds = np.concatenate([[0], _split_points(test.t), [test.samples]])
+    bounds = np.concatenate([[0], split_points(test.t), [test.samples]])
     for lo, hi in zip(bounds[:-1], bounds[1:]):
         n = hi - lo
         if n < 5:

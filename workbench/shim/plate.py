@@ -384,6 +384,22 @@ def _fibre_factor(h, stack):
     return np.where(np.isnan(h), np.nan, 12.0 * z_far / H**3)
 
 
+def _sample_radii(radii, r0b, rsb, n_radii):
+    """The sample radii [m], shape (..., n_r): the default grid, or the given ones checked to lie
+    on the plate (within round-off) and clipped to it."""
+    if radii is None:
+        return _default_radii(r0b, rsb, n_radii)
+    radii = np.asarray(radii, dtype=float)
+    if radii.ndim == 0:
+        radii = radii[None]
+    if (np.any(radii < r0b[..., None] * (1 - _RADIUS_SLACK))
+            or np.any(radii > rsb[..., None] * (1 + _RADIUS_SLACK))):
+        raise InputError(
+            f"sample `radii` must lie in inner_radius..outer_radius, got radii={radii!r}"
+        )
+    return np.clip(radii, r0b[..., None], rsb[..., None])
+
+
 def shim_stack_deflection(
     pressure,
     profile: PressureProfile,
@@ -462,20 +478,7 @@ def shim_stack_deflection(
     profile = _validate_profile(profile, r0, rs)
     geometry_batch = np.broadcast_shapes(profile.batch_shape, r0.shape, rs.shape, h.shape[:-1],
                                          E.shape, nu.shape)
-    r0b, rsb = np.broadcast_to(r0, geometry_batch), np.broadcast_to(rs, geometry_batch)
-    if radii is None:
-        radii = _default_radii(r0b, rsb, n_radii)
-    else:
-        radii = np.asarray(radii, dtype=float)
-        if radii.ndim == 0:
-            radii = radii[None]
-        if (np.any(radii < r0b[..., None] * (1 - _RADIUS_SLACK))
-                or np.any(radii > rsb[..., None] * (1 + _RADIUS_SLACK))):
-            raise InputError(
-                f"sample `radii` must lie in inner_radius..outer_radius, got radii={radii!r}"
-            )
-        radii = np.clip(radii, r0b[..., None], rsb[..., None])
-
+    radii = _sample_radii(radii, np.broadcast_to(r0, geometry_batch), np.broadcast_to(rs, geometry_batch), n_radii)
     unit = _unit_response(profile, r0, rs, nu, radii)
     D = stack_flexural_rigidity(E, h, nu, stack)
     Pn = P[..., None]
