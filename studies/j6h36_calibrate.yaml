@@ -1,5 +1,7 @@
 # Calibration of the J6H36-02-00 damper model against bench tests (force vs displacement and time).
 # Run: workbench run studies/j6h36_calibrate.yaml   ->  reports/j6h36_calibrate/
+# The calibrated design is written as a parameter file, reports/j6h36_calibrate/designs/calibrated.yaml
+# (the layout of the built-in sets, each calibrated value with its interval); use it as `design: {base: <file>}`.
 #
 # The data file shipped here is SYNTHETIC (see its comment header and data/make_synthetic_bench.py):
 # the model with f_c = 80 N, Cd1 = 0.68 and 1.3 x the reference valve gain, 1 % noise. The
