@@ -106,6 +106,8 @@ def test_calibrated_design_file_loads_with_the_estimates(report):
     assert prov.startswith("calibrated by study j6h36_calibrate on ") and BENCH in prov and "±" in prov
     assert f"[{est.loc['f_c', 'ci_low']:.5g}, {est.loc['f_c', 'ci_high']:.5g}]" in prov
     assert "held at this value" in design.info["Cd2"].provenance
+    table = pd.read_csv(report / "parameters_calibrated_design.csv").set_index("name")["provenance"]
+    assert table["f_c"] == prov and table["Cd2"] == design.info["Cd2"].provenance  # not "user"
     ref = reference_design()
     assert design.params["d0"][0] == ref.params["d0"][0]
     assert design.info["d0"].provenance == ref.info["d0"].provenance

@@ -35,7 +35,7 @@ def _unit(u: str) -> str:
     return "" if u in ("1", "") else f" {u}"
 
 
-def _tables(result: Result, out: ReportWriter) -> dict[str, str]:
+def _tables(result: Result, out: ReportWriter, provenance: dict[str, str]) -> dict[str, str]:
     md = {"estimates": out.table("estimates", result.estimates, float_format=".5g"),
           "tests": out.table("tests", result.tests),
           "stages": out.table("first_pass_stages", result.stages) if len(result.stages) else "",
@@ -43,7 +43,9 @@ def _tables(result: Result, out: ReportWriter) -> dict[str, str]:
           "identifiability": out.table("identifiability", result.identifiability, float_format=".3e"),
           "recovery": ""}
     out.table("fitted_series", result.fitted, markdown=False)
-    out.table("parameters_calibrated_design", result.calibrated_parameters)
+    params = result.calibrated_parameters.copy()
+    params["provenance"] = [provenance.get(n, p) for n, p in zip(params["name"], params["provenance"])]
+    out.table("parameters_calibrated_design", params)
     if result.recovery is not None:
         md["recovery"] = out.table("recovery_against_known_truth", result.recovery, float_format=".5g")
     return md
@@ -144,12 +146,12 @@ def _provenance(result: Result, study: str, data: str) -> dict[str, str]:
     return out
 
 
-def _write_design_file(result: Result, ctx: StudyContext, out: ReportWriter) -> str:
+def _write_design_file(result: Result, ctx: StudyContext, out: ReportWriter, provenance: dict[str, str]) -> str:
     study, data = ctx.name, relative_path(result.data_file)
     content = parameter_file(result.calibrated_design, name=f"{result.design_name} calibrated by {study}",
                              source=(f"study {study} ({relative_path(ctx.study_path)}) on {data}; every value not "
                                      f"calibrated from design {result.config.design.base}"),
-                             provenance=_provenance(result, study, data))
+                             provenance=provenance)
     header = [f"{result.design_name} calibrated by study {study} on the bench data {data}.",
               "Values in SI units; load with `design: {base: <this file>}` in a study, or",
               "workbench.damper.load_design(<this file>)."]
@@ -239,7 +241,7 @@ def _fit_lines(result: Result, md: dict, figures) -> list[str]:
     t = result.tests.set_index("test_id")
     lines = ["## Fit", ""]
     lines += [f"![test {tid}: F-x loop]({name}.png)" for tid, name in figures]
-    lines += ["In the compression panels the axis starts at zero: measured samples whose noise puts them below it are",
+    lines += ["", "In the compression panels the axis starts at zero: measured samples whose noise puts them below it are",
               f"off the axis, but each mean per 1/{_BINS} of the stroke includes them.", "", md["tests"]]
     worse = t[t["rms_fitted_N"] > t["rms_initial_N"]]
     if len(worse):
@@ -287,10 +289,11 @@ def write(result: Result, ctx: StudyContext) -> None:
     """Write the tables, figures, the calibrated parameter file and the report of a calibration."""
     out = ReportWriter(ctx.out_dir)
     cfg, opt = result.config, result.optimizer
-    md = _tables(result, out)
+    provenance = _provenance(result, ctx.name, relative_path(result.data_file))
+    md = _tables(result, out, provenance)
     figures = _loop_figures(result, out)
     _residual_figures(result, out)
-    design_file = _write_design_file(result, ctx, out)
+    design_file = _write_design_file(result, ctx, out, provenance)
     title = design_title(result.design_name, result.design_changes)
     header = "\n".join(result.data_header) if result.data_header else "(no comment header)"
     boot = (f"Bootstrap: {opt['bootstrap']} residual-bootstrap refits (seed {cfg.seed}); percentile intervals "
