@@ -6,7 +6,12 @@ gain ``valve_gain = Ce*Cw``; any scalar design parameter) from one or several be
 1. **convex first pass** (:mod:`workbench.identification.convex`): the quasi-static model,
    reparametrised so that the parameters enter linearly (``F = f_c + phi / Cd1^2`` in
    extension; the compression flow balance linear in ``Cd1`` and ``Cd2*G`` given the pressure
-   from the measured force), solved with cvxpy/Clarabel under the bounds;
+   from the measured force), solved with cvxpy/Clarabel under the bounds. Its values and the
+   starting values are then both simulated with the refinement's model (one batch of two
+   designs) and the refinement starts from the one with the lower weighted sum of squares: the
+   quasi-static model itself can fit far worse than the starting values in the dynamic model
+   (it has no oil compressibility, so its force jumps where a hole closes), while its parameter
+   values are usually the better start;
 2. **structural identifiability** at the start: the Jacobian of the simulated force with
    respect to the (scaled) parameters, columns normalised. A column that is zero (the
    parameter does not act on these samples, e.g. the valve gain on extension-only data) or a
