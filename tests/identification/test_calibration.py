@@ -77,8 +77,9 @@ def test_refinement_improves_on_the_first_pass_and_start(fit):
     assert (t["rms_fitted_N"] < t["rms_initial_N"]).all()
     assert (t["rms_fitted_N"] < t["rms_first_pass_dynamic_N"]).all()
     assert (t["rms_fitted_N"] < t["rms_first_pass_quasi_static_N"]).all()
-    assert "CLARABEL" in fit.optimizer["first_pass_solver"]
-    assert "least_squares" in fit.optimizer["refinement"]
+    stages = fit.convex.stages
+    assert set(stages["solver"]) == {"CLARABEL"} and set(stages["status"]) <= {"optimal", "optimal_inaccurate"}
+    assert fit.optimizer["function_evaluations"] >= 1 and fit.optimizer["status"] > 0  # least_squares converged
     assert np.isfinite(fit.fitted["force_fitted_N"]).all()
     assert fit.design.params["f_c"][0] == pytest.approx(fit.values["f_c"])
     assert fit.design.params["Ce"][0] * fit.design.params["Cw"][0] == pytest.approx(fit.values[VALVE_GAIN])
