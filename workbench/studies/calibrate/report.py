@@ -260,6 +260,7 @@ def _fit_lines(result: Result, md: dict, figures) -> list[str]:
 
 def _method_lines(result: Result, md_stages: str) -> list[str]:
     cfg, opt = result.config, result.optimizer
+    n_ext = int((result.stages["stage"] == "1 extension").sum()) if len(result.stages) else 0
     return [
         "## Method",
         f"1. **Convex first pass** (quasi-static model; solver **{opt['first_pass_solver']}**,",
@@ -268,7 +269,7 @@ def _method_lines(result: Result, md_stages: str) -> list[str]:
         "     A_ann v = Cd1 A_eff(x) sqrt(2P/rho) + Q_leak + Q_store gives",
         "     **F = f_c + theta1 * phi, theta1 = 1/Cd1^2, phi = A_ann rho/2 ((A_ann v - Q_leak - Q_store)/A_eff(x))^2**,",
         "     linear in (f_c, theta1); rho, the leakage and the storage flow V kappa dP/dt are known corrections at",
-        "     the pressure from the measured force, iterated on f_c (2-4 convex solves); samples whose storage flow",
+        f"     the pressure from the measured force, iterated on f_c ({n_ext} convex solve(s) here); samples whose storage flow",
         f"     exceeds {STORAGE_FRACTION_MAX:.0%} of A v are left out. Bounds 1 <= theta1 (Cd1 <= 1), f_c >= 0.",
         f"   - *compression* (|v| >= {COMPRESSION_VELOCITY_FRACTION:.0%} of the peak): with P^ = (|F| - f_c)/A_rod,",
         "     **A_rod|v| - Q_leak = Cd1 [A0 sqrt(2P^/rho)] + (Cd2 G) [2 pi r_s P^ sqrt(2P^/rho)/(E sum h^3)]**, linear in",
