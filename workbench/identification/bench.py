@@ -41,6 +41,8 @@ __all__ = [
     "bench_test",
     "segments",
     "reconstruct_time",
+    "header_comments",
+    "split_points",
     "MIN_SAMPLES",
 ]
 
@@ -233,6 +235,28 @@ def read_bench_csv(path, *, sample_rate_Hz: float | None = None) -> list[BenchTe
     return tests
 
 
+def header_comments(path) -> list[str]:
+    """The ``#`` comment lines at the top of a bench (or any CSV) file, without the ``#``, in order.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+
+    Returns
+    -------
+    list of str
+        One entry per comment line before the first other line (blank comment lines give "").
+    """
+    out = []
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            if not line.lstrip().startswith("#"):
+                break
+            out.append(line.strip().lstrip("#").strip())
+    return out
+
+
 def _make_test(tid, d, path, sample_rate_Hz):
     lines = d["line"]
     if lines.size < MIN_SAMPLES:
@@ -342,7 +366,8 @@ def reconstruct_time(x, v) -> np.ndarray:
 # ---------------------------------------------------------------------------------------------
 
 
-def _split_points(t: np.ndarray) -> np.ndarray:
+def split_points(t: np.ndarray) -> np.ndarray:
+    """Indices where a new contiguous segment starts: a time step larger than 5 median steps."""
     steps = np.diff(t)
     typical = np.median(steps)
     return np.flatnonzero(steps > _GAP_FACTOR * typical) + 1
@@ -365,7 +390,7 @@ def segments(test: BenchTest, *, max_step: float = 1e-4) -> list[Segment]:
     """
     if not (max_step > 0.0):
         raise InputError(f"`max_step > 0` must hold [s], got {max_step!r}")
-    bounds = np.concatenate([[0], _split_points(test.t), [test.samples]])
+    bounds = np.concatenate([[0], split_points(test.t), [test.samples]])
     out = []
     for lo, hi in zip(bounds[:-1], bounds[1:]):
         if hi - lo < 3:
