@@ -65,5 +65,6 @@ def design_title(name: str, overrides: Mapping[str, tuple[float, float, str]] | 
     base value. ``overrides``: {parameter: (value, base value, display unit)} in display units."""
     if not overrides:
         return name
-    parts = [f"{k} = {v:.4g} {u} (base {b:.4g} {u})".replace("  ", " ") for k, (v, b, u) in overrides.items()]
+    parts = [f"{k} = {v:.4g}{' ' + u if u and u != '1' else ''} (base {b:.4g}{' ' + u if u and u != '1' else ''})"
+             for k, (v, b, u) in overrides.items()]
     return f"{name} with " + ", ".join(parts)
