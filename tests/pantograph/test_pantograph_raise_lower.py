@@ -13,12 +13,13 @@ DAMPERS = {"linear": linear_damper(), "nonlinear": reference_design()}
 
 @pytest.fixture(scope="module")
 def lowering_runs():
-    return {k: simulate(d, "lowering", record=True, t_end=3.0) for k, d in DAMPERS.items()}
+    # the valve plate's lowering throttle sets a normal lowering of ~3-4 s: 5 s to rest on the stops
+    return {k: simulate(d, "lowering", record=True, t_end=5.0) for k, d in DAMPERS.items()}
 
 
 @pytest.fixture(scope="module")
 def raising_runs():
-    return {k: simulate(d, "raising", record=True, t_end=10.0) for k, d in DAMPERS.items()}
+    return {k: simulate(d, "raising", record=True, t_end=12.0) for k, d in DAMPERS.items()}
 
 
 @pytest.mark.parametrize("kind", DAMPERS)
@@ -35,10 +36,12 @@ def test_static_equilibrium_at_the_working_height(kind):
 
 
 def test_raising_ends_at_the_static_contact_force():
-    # after raising the contact force tends to 70 N as the bellows fills, 1 - exp(-t/tau): with
-    # tau = 1 s, at 15 s the bellows is 3e-7 short of its set pressure, ~1e-4 N at the head
-    r = simulate(DAMPERS["linear"], "raising", {"fill_time_constant": 1.0}, t_end=15.0, stop_early=False)
+    # after contact the bellows fills to the regulator's set pressure through the raising throttle;
+    # near it the flow is laminar (time constant ~0.1 s for 2.5 l through 0.28 dm^3/(s bar)), so 12 s
+    # after first contact the bellows has reached the set pressure and the force is 70 N
+    r = simulate(DAMPERS["linear"], "raising", t_end=18.0, stop_early=False, record=True)
     assert r.metrics.final_contact_force_N[0] == pytest.approx(70.0, abs=0.01)
+    assert r.history["bellows"][0, -1] == pytest.approx(1.0, abs=1e-4)
 
 
 @pytest.mark.parametrize("kind", DAMPERS)
@@ -51,9 +54,10 @@ def test_energy_balance_of_a_lowering_run(kind, lowering_runs):
     assert 200 < lost < 350  # [J] ~ 218 N of weight at the head over 1.2 m
     assert abs(e["residual"][0]) <= 1e-7 * lost
     assert abs(e["contact_residual"][0]) <= 1e-7 * lost
-    assert e["damper_dissipated"][0] > 0.05 * lost        # the damper dissipates a good share
+    assert e["damper_dissipated"][0] > 0.01 * lost      # the damper dissipates a share
     assert e["buffer_absorbed"][0] > 0                  # the buffer took the touchdown
-    assert e["bellows_work"][0] < 0                 # the venting bellows still holds the frame back
+    # the throttled exhaust holds the frame back: the air it compresses takes most of the energy
+    assert -e["bellows_work"][0] > 0.5 * lost
     assert e["kinetic"][0] < 1e-6 * lost       # at rest at the end
 
 
@@ -71,9 +75,10 @@ def test_damper_stroke_stays_within_its_limits(kind, lowering_runs, raising_runs
 def test_events_come_in_order(lowering_runs, raising_runs):
     for kind in DAMPERS:
         lo, ra = lowering_runs[kind].metrics.iloc[0], raising_runs[kind].metrics.iloc[0]
-        assert 0 < lo.clear_time_s < lo.lowering_time_s < 3.0
+        assert 0 < lo.release_time_s < lo.clear_time_s < lo.lowering_time_s < 5.0
         assert lo.touchdown_velocity_m_s > 0 and lo.touchdown_deceleration_m_s2 > lo.peak_deceleration_m_s2 > 0
         assert 0 < ra.time_to_contact_s < ra.settle_time_s
+        assert 0 < ra.contact_speed_m_s and 0 < lo.touchdown_to_peak_speed <= 1.0
         assert ra.impact_force_N > PARAMS.static_contact_force
     # the linear damper is extension only: it never pushes in compression while raising
     assert raising_runs["linear"].history["damper_force"][0].min() >= 0.0

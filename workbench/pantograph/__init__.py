@@ -4,11 +4,12 @@ Public API::
 
     from workbench.damper import reference_design, linear_damper
     from workbench.pantograph import lowering_metrics, raising_metrics, load_parameters
-    lowering_metrics(reference_design())   # one row per design: lowering_time_s, clear_time_s, ...
-    raising_metrics(linear_damper())        # time_to_contact_s, impact_force_N, settle_time_s, ...
+    lowering_metrics(reference_design())   # one row per design: lowering_time_s, touchdown_velocity_m_s, ...
+    raising_metrics(linear_damper())        # time_to_contact_s, contact_speed_m_s, impact_force_N, ...
 
 - :mod:`~workbench.pantograph.parameter_set`: the parameters as data (value, unit, provenance);
 - :mod:`~workbench.pantograph.frame`: geometry, generalised inertia, damper stroke and lever ratio;
+- :mod:`~workbench.pantograph.pneumatic`: the bellows' air, its throttles and quick exhaust;
 - :mod:`~workbench.pantograph.raise_lower`: the one-DOF Lagrange model and its events;
 - :mod:`~workbench.pantograph.operation`: the three-mass model against a catenary;
 - :mod:`~workbench.pantograph.metrics`: contact-force statistics.
@@ -24,6 +25,13 @@ from workbench.pantograph.operation import (
     working_point,
 )
 from workbench.pantograph.parameter_set import PantographParameters, load_parameters
+from workbench.pantograph.pneumatic import (
+    EXHAUSTS,
+    PneumaticDrive,
+    bellows_geometry,
+    pneumatic_drive,
+    throttle_mass_flow,
+)
 from workbench.pantograph.raise_lower import (
     RaiseLowerResult,
     energy_balance,
@@ -33,7 +41,8 @@ from workbench.pantograph.raise_lower import (
 )
 
 __all__ = [
-    "Frame", "FrameState", "OperationResult", "PantographParameters", "RaiseLowerResult", "aerodynamic_uplift",
-    "catenary_stiffness", "contact_force_figures", "energy_balance", "load_parameters", "lowering_metrics",
-    "raising_metrics", "simulate", "simulate_operation", "size_damper_crank", "working_point",
+    "aerodynamic_uplift", "bellows_geometry", "catenary_stiffness", "contact_force_figures", "energy_balance",
+    "EXHAUSTS", "Frame", "FrameState", "load_parameters", "lowering_metrics", "OperationResult",
+    "PantographParameters", "pneumatic_drive", "PneumaticDrive", "RaiseLowerResult", "raising_metrics",
+    "simulate", "simulate_operation", "size_damper_crank", "throttle_mass_flow", "working_point",
 ]

@@ -45,6 +45,7 @@ import time
 import numpy as np
 import pandas as pd
 
+from workbench.catenary import Catenary, LumpedPantograph, simulate_passage
 from workbench.catenary.postprocess import lowpass_filter
 from workbench.damper.coupled import DamperStepper
 from workbench.damper.design import DamperDesigns
@@ -270,16 +271,6 @@ def _simulate_stiffness(designs, p, speed_kmh, dt, n_spans, skip_spans, dynamic,
 _FE_OPTIONS = ("parameter_set", "element_size_m", "contact_stiffness_N_per_m", "central_spans")
 
 
-def _fe_api():
-    """The FE catenary's passage API, or a clear error if it is not there (yet)."""
-    try:
-        from workbench.catenary import Catenary, LumpedPantograph, simulate_passage
-    except ImportError as exc:  # pragma: no cover - depends on the state of workbench.catenary
-        raise InputError("catenary model 'finite_element' is not available yet: workbench.catenary does not "
-                         f"expose Catenary, LumpedPantograph and simulate_passage ({exc})") from None
-    return Catenary, LumpedPantograph, simulate_passage
-
-
 class _FEDamper:
     """The damper as the FE passage's lower-frame element, with its state.
 
@@ -312,8 +303,7 @@ def _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options, dynamic=Tr
     unknown = set(options) - set(_FE_OPTIONS)
     if unknown:
         raise InputError(unknown_name_message("finite-element catenary option", sorted(unknown)[0], _FE_OPTIONS))
-    Catenary, LumpedPantograph, simulate_passage = _fe_api()
-    cat = _fe_catenary(Catenary, options.get("parameter_set", "en50318"), float(options.get("element_size_m", 0.25)))
+    cat = _fe_catenary(options.get("parameter_set", "en50318"), float(options.get("element_size_m", 0.25)))
     wp = working_point(p)
     r = wp.lever
     F_a = float(aerodynamic_uplift(speed_kmh, p))
@@ -354,7 +344,7 @@ def _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options, dynamic=Tr
 _CATENARY_CACHE: dict = {}
 
 
-def _fe_catenary(Catenary, parameter_set: str, element_size_m: float):
+def _fe_catenary(parameter_set: str, element_size_m: float):
     """One FE catenary per (parameter set, element size) per process: its factorisation is cached on it."""
     key = (str(parameter_set), element_size_m)
     if key not in _CATENARY_CACHE:

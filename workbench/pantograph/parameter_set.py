@@ -26,13 +26,17 @@ DEFAULT_FILE = PARAMETER_DIR / "dsa_representative.yaml"
 # values that must be > 0, >= 0, or in [0, 1)
 _POSITIVE = ("lower_arm_length", "upper_arm_length", "max_extension_height", "working_height",
              "lower_arm_mass", "upper_arm_mass", "head_mass", "damper_crank_radius", "damper_stroke",
-             "static_contact_force", "fill_time_constant", "vent_time_constant", "buffer_stiffness",
-             "head_stiffness", "catenary_stiffness", "buffer_damping_ramp", "span_length", "dropper_spacing", "op_head_mass",
+             "static_contact_force", "bellows_set_pressure", "bellows_dead_volume", "bellows_effective_area",
+             "raising_throttle_conductance", "lowering_throttle_conductance", "polytropic_exponent",
+             "atmospheric_pressure", "air_gas_constant", "air_temperature", "air_reference_density",
+             "air_reference_temperature", "buffer_stiffness",
+             "head_stiffness", "catenary_stiffness", "buffer_damping_ramp", "span_length", "dropper_spacing",
+             "op_head_mass",
              "op_upper_frame_mass", "op_upper_frame_stiffness", "op_lower_frame_mass",
              "clearance_distance", "clear_time_requirement", "settle_band", "impact_window", "gravity")
 _NONNEGATIVE = ("elbow_mass", "buffer_damping", "contact_wire_impedance", "op_head_damping",
                 "op_upper_frame_damping", "op_lower_frame_stiffness", "damper_housed_margin",
-                "catenary_dropper_variation")
+                "catenary_dropper_variation", "quick_exhaust_conductance", "throttle_critical_ratio")
 _RATIOS = ("lower_arm_cg_ratio", "upper_arm_cg_ratio")
 
 
@@ -105,7 +109,8 @@ class PantographParameters:
                              f"{v['max_extension_height']!r} m, got {v['working_height']!r} m")
         for name in ("housed_lower_arm_angle", "housed_upper_arm_angle"):
             if not 0 < v[name] < math.pi / 2:
-                raise InputError(f"pantograph parameter {name!r} must be in (0, 90) deg, got {math.degrees(v[name])!r} deg")
+                raise InputError(f"pantograph parameter {name!r} must be in (0, 90) deg, "
+                                 f"got {math.degrees(v[name])!r} deg")
         return self
 
     def table(self) -> pd.DataFrame:
@@ -145,7 +150,8 @@ def _read(path: Path, mtime_ns: int) -> PantographParameters:
         if entry["unit"] == "deg":
             value = math.radians(value)
         values[name] = value
-        info[name] = ParameterInfo(name, str(entry["unit"]), str(entry["provenance"]), str(entry.get("description", "")))
+        info[name] = ParameterInfo(name, str(entry["unit"]), str(entry["provenance"]),
+                                   str(entry.get("description", "")))
     missing = (set(_POSITIVE) | set(_NONNEGATIVE) | set(_RATIOS)) - set(values)
     if missing:
         raise InputError(f"{path}: missing pantograph parameters {sorted(missing)}")
@@ -161,4 +167,5 @@ def as_parameters(params: PantographParameters | Mapping | None) -> PantographPa
         return params
     if isinstance(params, Mapping):
         return load_parameters(**params)
-    raise InputError(f"params must be PantographParameters, a mapping of overrides or None, got {type(params).__name__}")
+    raise InputError("params must be PantographParameters, a mapping of overrides or None, "
+                     f"got {type(params).__name__}")

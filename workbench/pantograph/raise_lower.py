@@ -5,12 +5,15 @@ the generalised momentum ``p = M(theta) theta'`` and the Hamiltonian
 ``H = p^2 / (2 M(theta)) + V(theta)``, driven by the generalised force
 ``Q = Q_bellows + Q_damper + Q_buffer + Q_contact``:
 
-- bellows (air spring) through the cam on the lower-arm shaft. The cam of a single-arm pantograph
-  is profiled so that the static force is the same at every height; taken as ideal, the bellows
-  torque at relative pressure ``pi`` is ``pi (V'(theta) + F_s z'(theta))``, so that at the set
-  pressure (``pi = 1``) the frame presses the wire with ``F_s`` (70 N) at any height. ``pi``
-  rises as ``1 - exp(-t/tau_fill)`` after a raise command and falls as ``exp(-t/tau_vent)``
-  after a lower command;
+- bellows (air spring) through the cam on the lower-arm shaft
+  (:mod:`workbench.pantograph.pneumatic`): its air mass changes with the flow through the valve
+  plate's raising throttle (from the regulator at the set pressure) or through the exhaust (the
+  lowering throttle, or the automatic dropping device's quick exhaust), and its pressure follows
+  that mass and the bellows volume ``V_b(theta)`` (polytropic air). The torque at gauge pressure
+  ``p_g`` is ``p_g dV_b/dtheta = pi (V'(theta) + F_s z'(theta))`` with ``pi = p_g / p_set``: at
+  the set pressure (``pi = 1``) the frame presses the wire with ``F_s`` (70 N) at any height (the
+  ideal constant-force cam). Before the command the bellows is vented (raising) or held at the set
+  pressure (lowering);
 - damper: its force ``F`` (positive in tension) acts against the extension ``x(theta)``:
   ``Q = -F dx/dtheta``; :class:`workbench.damper.coupled.DamperStepper` gives ``F`` for each
   design's own ``(x, v)`` (implicit step of the chamber pressure);
@@ -26,12 +29,15 @@ the generalised momentum ``p = M(theta) theta'`` and the Hamiltonian
 Time integration (fixed step, every design at once): a symmetric discrete-gradient scheme
 (Gonzalez type) for the Hamiltonian part, second order, with the non-conservative forces
 evaluated so that each one's work over a step is exactly ``force x displacement`` (damper:
-its end-of-step force times the step's ``x`` increment; buffer and contact at the step's
-midpoint). The discrete energy balance then holds to round-off and to the convergence of the
-step's fixed-point iteration, which is what the energy test checks. The damper's pressure step
+its end-of-step force times the step's ``x`` increment; buffer, contact and bellows at the step's
+midpoint: the air's work is its mid-step gauge pressure times the step's volume change). The
+bellows pressure takes an implicit midpoint step of its mass balance inside every pass. The
+discrete energy balance then holds to round-off and to the convergence of the step's
+fixed-point iteration, which is what the energy test checks. The damper's pressure step
 is backward Euler inside :class:`DamperStepper`; the iteration calls it with ``commit=False``
 and commits on the last pass.
 """
+
 
 from __future__ import annotations
 
@@ -51,12 +57,14 @@ from workbench.damper.linear import LinearDampers
 from workbench.errors import InputError
 from workbench.pantograph.frame import Frame, FrameState, kinematics, kinematics_scalar
 from workbench.pantograph.parameter_set import PantographParameters, as_parameters
+from workbench.pantograph.pneumatic import EXHAUSTS, bellows_pressure_step, pneumatic_drive
 
 MODES = ("raising", "lowering")
-DEFAULT_T_END = {"raising": 15.0, "lowering": 8.0}
+DEFAULT_T_END = {"raising": 25.0, "lowering": 8.0}
 DEFAULT_DT = 1.0e-3
 SETTLE_HOLD = 1.0
 TOUCHDOWN_HOLD = 0.5  # [s] after the last touchdown a metrics-only lowering run stops
+RAISING_SPEED_SPAN = (0.25, 0.75)  # raising speed measured between these fractions of the working height
 # fixed-point passes per step: the damper's pressure is committed on the pass after the one that
 # moved theta by less than _TOL_ABS + _COMMIT_REL of the step's own change (each pass contracts the
 # error by dt c/M ~ 0.01-0.1 here, so the committed pass is ~1e-5 of the step off); a step whose
@@ -65,6 +73,7 @@ TOUCHDOWN_HOLD = 0.5  # [s] after the last touchdown a metrics-only lowering run
 # ~0.3 micrometre at the head) the turnarounds where the damper's force law switches chamber at
 # v = 0 with pressure left in it and the passes chatter at that amplitude.
 _TOL_ABS, _COMMIT_REL, _FLAG_ABS = 1e-9, 1e-4, 1e-7
+_HISTORY = ("z", "vz", "az", "contact_force", "damper_x", "damper_force", "wire", "bellows", "bellows_pressure")
 
 
 @dataclasses.dataclass
@@ -75,7 +84,8 @@ class RaiseLowerResult:
     ``record_every`` steps) are present when recorded: ``t`` [s], head height ``z`` [m] above
     housed, head velocity ``vz`` [m/s] and acceleration ``az`` [m/s^2] (up positive), contact
     force ``contact_force`` [N], damper displacement ``damper_x`` [m] and force
-    ``damper_force`` [N], wire uplift ``wire`` [m], bellows level ``bellows`` [-] (t only).
+    ``damper_force`` [N], wire uplift ``wire`` [m], bellows level ``bellows`` [-] (gauge pressure
+    over the set pressure) and gauge pressure ``bellows_pressure`` [Pa].
     ``energy`` holds per-design totals [J] (see :func:`energy_balance`).
     """
 
@@ -88,27 +98,13 @@ class RaiseLowerResult:
     dt: float = DEFAULT_DT
     elapsed_s: float = 0.0
     passes_per_step: float = 0.0
+    exhaust: str = "lowering_throttle"
 
 
 def _stroke(designs, params: PantographParameters) -> np.ndarray:
     if isinstance(designs, DamperDesigns):
         return np.asarray(designs.params["s_a"], dtype=float)
     return np.full(len(designs), params.damper_stroke)
-
-
-def _bellows_scalar(tau: float, raising: bool, time_constant: float) -> float:
-    """``pi`` at ``tau`` [s] after the command: ``1 - exp(-tau/tau_fill)`` or ``exp(-tau/tau_vent)``."""
-    if tau <= 0.0:
-        return 0.0 if raising else 1.0
-    return -math.expm1(-tau / time_constant) if raising else math.exp(-tau / time_constant)
-
-
-def bellows_level(t, mode: str, params: PantographParameters, command_time: float = 0.0) -> np.ndarray:
-    """Relative bellows pressure ``pi`` [-] at times ``t`` [s] (first order; 1 = set pressure)."""
-    raising = mode == "raising"
-    tau = params.fill_time_constant if raising else params.vent_time_constant
-    t = np.asarray(t, dtype=float)
-    return np.array([_bellows_scalar(ti - command_time, raising, tau) for ti in t.ravel()]).reshape(t.shape)
 
 
 def initial_theta(frame: Frame, mode: str) -> tuple[float, float]:
@@ -127,7 +123,7 @@ def initial_theta(frame: Frame, mode: str) -> tuple[float, float]:
     return float(frame.theta_at_height(z)), w
 
 
-def _check_options(mode, dt, t_end, iterations, record_every):
+def _check_options(mode, dt, t_end, iterations, record_every, exhaust):
     if mode not in MODES:
         raise InputError(f"mode must be one of {MODES}, got {mode!r}")
     if not (dt > 0 and math.isfinite(dt)) or dt > 5e-3:
@@ -138,6 +134,8 @@ def _check_options(mode, dt, t_end, iterations, record_every):
         raise InputError(f"iterations must be >= 1, got {iterations!r}")
     if int(record_every) < 1:
         raise InputError(f"record_every must be >= 1, got {record_every!r}")
+    if exhaust not in EXHAUSTS:
+        raise InputError(f"exhaust must be one of {EXHAUSTS}, got {exhaust!r}")
 
 
 def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, dt: float = DEFAULT_DT,
@@ -145,7 +143,7 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
              command_time: float = 0.0, record: bool = False, record_every: int = 10,
              settle_band: float | None = None, impact_window: float | None = None,
              clearance: float | None = None, stop_early: bool | None = None,
-             numba_threads: int | None = 1) -> RaiseLowerResult:
+             exhaust: str = "lowering_throttle", numba_threads: int | None = 1) -> RaiseLowerResult:
     """Raise or lower the pantograph once for every damper design; per-design events by masks.
 
     Parameters
@@ -155,7 +153,7 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
         static contact at the working height, lower command at ``command_time``)
     params : PantographParameters, a mapping of overrides, or None (the representative set)
     dt : [s] fixed time step (<= 1 ms resolves the damper's compressibility lag)
-    t_end : [s] simulated time (default 15 s raising, 8 s lowering)
+    t_end : [s] simulated time (default 25 s raising, 8 s lowering)
     dynamic : keep the damper's oil-compressibility storage (else quasi-static damper)
     iterations : at most this many fixed-point passes per step (two suffice on most steps; the
         pass after the change in theta falls below 1e-4 of the step's own change is the last)
@@ -163,6 +161,8 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
     settle_band, impact_window, clearance : override the parameter set's figure definitions
     stop_early : stop once every design's figures are final (all settled ``SETTLE_HOLD`` in
         band, or all housed ``TOUCHDOWN_HOLD`` ago); default: when not recording
+    exhaust : lowering path, ``"lowering_throttle"`` (the valve plate's, a normal lowering) or
+        ``"quick_exhaust"`` (the automatic dropping device's valve opened as well)
     numba_threads : threads for the damper kernel during the run (restored after). One step of
         the kernel is too small to share out; on a busy machine thread hand-offs cost more than
         they gain. ``None`` leaves numba's setting alone.
@@ -171,7 +171,7 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
         return _simulate(designs, mode, params, dt=dt, t_end=t_end, dynamic=dynamic, iterations=iterations,
                          command_time=command_time, record=record, record_every=record_every,
                          settle_band=settle_band, impact_window=impact_window, clearance=clearance,
-                         stop_early=(not record) if stop_early is None else bool(stop_early))
+                         stop_early=(not record) if stop_early is None else bool(stop_early), exhaust=exhaust)
 
 
 @contextlib.contextmanager
@@ -187,23 +187,119 @@ def _numba_threads(n: int | None):
         numba.set_num_threads(before)
 
 
+class _Events:
+    """Per-design event figures of a run, updated step by step with masks (no loop over designs)."""
+
+    def __init__(self, mode, n, p: PantographParameters, band, window, clearance, command_time, Fc0):
+        self.raising = mode == "raising"
+        self.F_s, self.band, self.window, self.clear = p.static_contact_force, band, window, clearance
+        self.z_wire, self.cmd = p.working_height, command_time
+        self.z_lo, self.z_hi = (f * p.working_height for f in RAISING_SPEED_SPAN)
+        nan = np.full(n, np.nan)
+        self.t_contact, self.v_contact, self.t_last_out = nan.copy(), nan.copy(), nan.copy()
+        self.t_lo, self.t_hi = nan.copy(), nan.copy()
+        self.impact, self.peak_force = np.zeros(n), np.zeros(n)
+        self.t_release, self.t_clear, self.t_housed, self.v_touch = nan.copy(), nan.copy(), nan.copy(), nan.copy()
+        self.peak_brake, self.peak_touch, self.peak_speed = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.ever_contact = np.zeros(n, dtype=bool)
+        self.housed = np.zeros(n, dtype=bool)
+        self.Fc_prev = Fc0
+
+    @staticmethod
+    def _crossing(t0, dt, a0, a1, level):
+        """Time of the crossing of ``level`` between ``a0`` (at t0) and ``a1`` (at t0 + dt), linear."""
+        d = a1 - a0
+        return t0 + dt * np.clip((level - a0) / np.where(d != 0, d, 1.0), 0.0, 1.0)
+
+    def update(self, t0, dt, z0, z1, w0, w1, vz0, vz1, az, az_prev, Fc_end):
+        t1, rel0 = t0 + dt, t0 - self.cmd
+        after = t1 > self.cmd
+        gap0, gap1 = self.z_wire + w0 - z0, self.z_wire + w1 - z1  # > 0 off the wire
+        if self.raising:
+            for level, attr in ((self.z_lo, "t_lo"), (self.z_hi, "t_hi")):
+                up = after & np.isnan(getattr(self, attr)) & (z1 >= level)
+                if up.any():
+                    setattr(self, attr, np.where(up, self._crossing(rel0, dt, z0, z1, level), getattr(self, attr)))
+            hit = after & ~self.ever_contact & (Fc_end > 0.0)
+            if hit.any():
+                tc = self._crossing(rel0, dt, gap0, gap1, 0.0)
+                self.t_contact = np.where(hit, tc, self.t_contact)
+                self.v_contact = np.where(hit, vz0 + (tc - rel0) / dt * (vz1 - vz0), self.v_contact)
+                self.ever_contact |= hit
+            in_window = self.ever_contact & (t1 - self.cmd <= self.t_contact + self.window)
+            self.impact = np.where(in_window, np.maximum(self.impact, Fc_end), self.impact)
+            self.peak_force = np.where(self.ever_contact, np.maximum(self.peak_force, Fc_end), self.peak_force)
+            out = self.ever_contact & (np.abs(Fc_end - self.F_s) > self.band * self.F_s)
+            self.t_last_out = np.where(out, t1 - self.cmd, self.t_last_out)
+            return
+        released = after & np.isnan(self.t_release) & (Fc_end <= 0.0)
+        if released.any():
+            self.t_release = np.where(released, self._crossing(rel0, dt, self.Fc_prev, Fc_end, 0.0), self.t_release)
+        self.Fc_prev = Fc_end
+        cleared = after & np.isnan(self.t_clear) & (gap1 >= self.clear)
+        if cleared.any():
+            self.t_clear = np.where(cleared, self._crossing(rel0, dt, gap0, gap1, self.clear), self.t_clear)
+        touch = after & ~self.housed & (z1 <= 0.0)
+        if touch.any():
+            th = self._crossing(rel0, dt, z0, z1, 0.0)
+            self.t_housed = np.where(touch, th, self.t_housed)
+            # the speed at the crossing, from the step's start and the acceleration before the
+            # buffer acted (the touchdown step's own acceleration already includes the buffer)
+            self.v_touch = np.where(touch, -(vz0 + (th - rel0) * az_prev), self.v_touch)
+            self.housed |= touch
+        self.peak_brake = np.where(after & ~self.housed, np.maximum(self.peak_brake, az), self.peak_brake)
+        self.peak_touch = np.where(self.housed, np.maximum(self.peak_touch, az), self.peak_touch)
+        self.peak_speed = np.maximum(self.peak_speed, -vz1)
+
+    def done(self, t1) -> bool:
+        """Every design's figures are final (metrics-only runs stop here)."""
+        if self.raising:
+            return bool(np.all(self.ever_contact
+                               & (t1 - self.cmd - np.nan_to_num(self.t_last_out, nan=0.0) >= SETTLE_HOLD)))
+        return bool(np.all(self.housed & (t1 - self.cmd - self.t_housed >= TOUCHDOWN_HOLD)))
+
+    def metrics(self, t_end, final_force) -> pd.DataFrame:
+        if self.raising:
+            hold = (t_end - self.cmd) - self.t_last_out >= SETTLE_HOLD
+            settle = np.where(self.ever_contact & hold, self.t_last_out, np.nan)
+            settle = np.where(self.ever_contact & np.isnan(self.t_last_out), self.t_contact, settle)  # never out
+            peak = np.where(self.ever_contact, self.peak_force, np.nan)
+            return pd.DataFrame({
+                "time_to_contact_s": self.t_contact, "impact_force_N": np.where(self.ever_contact, self.impact, np.nan),
+                "settle_time_s": settle, "final_contact_force_N": final_force,
+                "contact_speed_m_s": self.v_contact,
+                "raising_speed_m_s": (self.z_hi - self.z_lo) / (self.t_hi - self.t_lo),
+                "peak_contact_force_N": peak, "overshoot_percent": 100.0 * (peak / self.F_s - 1.0),
+            })
+        return pd.DataFrame({
+            "lowering_time_s": self.t_housed, "clear_time_s": self.t_clear, "touchdown_velocity_m_s": self.v_touch,
+            "peak_deceleration_m_s2": np.where(np.isnan(self.t_housed) & (self.peak_brake == 0), np.nan,
+                                               self.peak_brake),
+            "touchdown_deceleration_m_s2": np.where(self.housed, self.peak_touch, np.nan),
+            "peak_speed_m_s": self.peak_speed, "release_time_s": self.t_release,
+            "touchdown_to_peak_speed": self.v_touch / np.where(self.peak_speed > 0, self.peak_speed, np.nan),
+        })
+
+
 def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_time, record, record_every,
-              settle_band, impact_window, clearance, stop_early) -> RaiseLowerResult:
+              settle_band, impact_window, clearance, stop_early, exhaust) -> RaiseLowerResult:
     p = as_parameters(params)
     t_end = DEFAULT_T_END.get(mode, 0.0) if t_end is None else float(t_end)
-    _check_options(mode, dt, t_end, iterations, record_every)
-    band = p.settle_band if settle_band is None else float(settle_band)
-    window = p.impact_window if impact_window is None else float(impact_window)
-    d_clear = p.clearance_distance if clearance is None else float(clearance)
+    _check_options(mode, dt, t_end, iterations, record_every, exhaust)
     start = time.perf_counter()
 
     frame = Frame(p)
+    drive = pneumatic_drive(p)
     n = len(designs)
     stepper = DamperStepper(designs, dynamic=dynamic)
     stroke = _stroke(designs, p)
     F_s, k_s, k_c, c_c = p.static_contact_force, p.head_stiffness, p.catenary_stiffness, p.contact_wire_impedance
-    k_b, c_b = p.buffer_stiffness, p.buffer_damping
-    z_wire = p.working_height
+    k_b, z_wire = p.buffer_stiffness, p.working_height
+    raising = mode == "raising"
+    # the bellows' port before and after the command: (port pressure [Pa abs], conductance)
+    vent = (drive.atmospheric_pressure, drive.exhaust_conductance(exhaust))
+    feed = (drive.supply_pressure, drive.raising_conductance)
+    ports = (vent, feed) if raising else (feed, vent)
 
     th0_scalar, w0_scalar = initial_theta(frame, mode)
     th = np.full(n, th0_scalar)
@@ -212,6 +308,7 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
     pmom = np.zeros(n)
     x = s0.x.copy()
     vz = np.zeros(n)
+    pb = np.full(n, ports[0][0])  # vented housed, or at the set pressure pressing the wire
     # energy bookkeeping (work done on the frame by each force, and the wire's dissipation)
     W_damper, W_bellows, W_buffer, W_contact, D_wire = (np.zeros(n) for _ in range(5))
     E0 = s0.V.copy()  # kinetic energy is zero at the start
@@ -219,34 +316,23 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
 
     converged = np.ones(n, dtype=bool)
     x_min, x_max = x.copy(), x.copy()
-    nan = np.full(n, np.nan)
-    # event figures
-    t_contact, impact, t_last_out = nan.copy(), np.zeros(n), nan.copy()
-    t_housed, v_touch, t_clear = nan.copy(), nan.copy(), nan.copy()
-    peak_brake, peak_touch, peak_speed = np.zeros(n), np.zeros(n), np.zeros(n)
-    ever_contact = np.zeros(n, dtype=bool)
-    housed = np.zeros(n, dtype=bool)
-    contact_force_prev = k_s * np.maximum(s0.z - z_wire - w, 0.0)
+    events = _Events(mode, n, p, p.settle_band if settle_band is None else float(settle_band),
+                     p.impact_window if impact_window is None else float(impact_window),
+                     p.clearance_distance if clearance is None else float(clearance), command_time,
+                     k_s * np.maximum(s0.z - z_wire - w, 0.0))
 
     steps = int(round(t_end / dt))
-    raising = mode == "raising"
-    tau = p.fill_time_constant if raising else p.vent_time_constant
-    finished = False
-    rec_idx = list(range(0, steps + 1, int(record_every))) if record else []
-    hist = None
-    if record:
-        m = len(rec_idx)
-        hist = {k: np.empty((n, m)) for k in ("z", "vz", "az", "contact_force", "damper_x", "damper_force", "wire")}
-        rec_t = np.empty(m)
-        hist["z"][:, 0], hist["vz"][:, 0], hist["az"][:, 0] = s0.z, 0.0, 0.0
-        hist["contact_force"][:, 0], hist["damper_x"][:, 0], hist["damper_force"][:, 0] = contact_force_prev, x, 0.0
-        hist["wire"][:, 0] = w
-        rec_t[0] = 0.0
-        ri = 1
+    rec = _Recorder(n, steps, record_every) if record else None
+    if rec is not None:
+        rec.put(0, 0.0, z=s0.z, vz=0.0, az=0.0, contact_force=events.Fc_prev, damper_x=x, damper_force=0.0, wire=w,
+                bellows=(pb - drive.atmospheric_pressure) / drive.set_pressure,
+                bellows_pressure=pb - drive.atmospheric_pressure)
 
     M0, V0, z0 = s0.M, s0.V, s0.z
+    Vb0 = drive.volume(V0, z0, F_s)
     fc = frame.constants
-    pc = np.array([F_s, k_s, k_c, c_c, k_b, c_b, z_wire, p.buffer_damping_ramp])
+    pc = np.array([F_s, k_s, k_c, c_c, k_b, p.buffer_damping, z_wire, p.buffer_damping_ramp,
+                   drive.atmospheric_pressure, drive.set_pressure, drive.dead_volume])
     Fd = np.zeros(n)
     az_prev = np.zeros(n)
     p_prev = pmom.copy()
@@ -254,8 +340,7 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
     passes = 0
     for step in range(1, steps + 1):
         t0 = (step - 1) * dt
-        tm = t0 + 0.5 * dt
-        pi_m = _bellows_scalar(tm - command_time, raising, tau)
+        port, C_port = ports[1] if t0 + 0.5 * dt > command_time else ports[0]
         # predictor: extrapolated momentum, then theta from it
         p1 = 2.0 * pmom - p_prev
         th1 = th + dt * 0.5 * (pmom + p1) / M0
@@ -263,16 +348,17 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
         for it in range(int(iterations)):
             # commit the damper's pressure on the pass that will be the last: once the previous
             # pass moved theta by less than the tolerance (or at the last allowed pass)
-            if it == int(iterations) - 1 or (it >= 1 and bool(np.all(change <= _TOL_ABS + _COMMIT_REL * np.abs(th1 - th)))):
-                commit = True
+            settled = it >= 1 and bool(np.all(change <= _TOL_ABS + _COMMIT_REL * np.abs(th1 - th)))
+            commit = commit or settled or it == int(iterations) - 1
             geo1 = kinematics(th1, fc)
             # damper at the end of the step, velocity from the step's increment
             Fd = stepper.force(geo1[6], (geo1[6] - x) / dt, dt, commit=commit)
-            p1, th1, change, w1, Fc, Fb = _pass_update(th, pmom, th1, p1, w, x, z0, M0, V0, geo1, Fd, pi_m, pc, fc, dt)
+            p1, th1, change, w1, Fc, Fb, pb1, pi_m, air_ok = _pass_update(
+                th, pmom, th1, p1, w, x, z0, M0, V0, geo1, Fd, pb, Vb0, port, C_port, drive.air, pc, fc, dt)
             if commit:
                 break
         passes += it + 1
-        converged &= change <= np.maximum(_FLAG_ABS, _TOL_ABS + _COMMIT_REL * np.abs(th1 - th))
+        converged &= (change <= np.maximum(_FLAG_ABS, _TOL_ABS + _COMMIT_REL * np.abs(th1 - th))) & air_ok
         s1 = FrameState(th1, *kinematics(th1, fc))  # NaN beyond the frame's reach: flagged at the end
         dz_step = s1.z - z0
         W_damper += -Fd * (s1.x - x)
@@ -282,98 +368,62 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
         D_wire += c_c * (w1 - w) ** 2 / dt
         vz1 = s1.dz * p1 / s1.M
         az = (vz1 - vz) / dt
-        t1 = t0 + dt
-        after = t1 > command_time
-
-        # --- events (masks; no loop over designs) ------------------------------------------------
         Fc_end = k_s * np.maximum(s1.z - z_wire - w1, 0.0)
-        if mode == "raising":
-            hit = after & ~ever_contact & (Fc_end > 0.0)
-            if hit.any():
-                gap0 = z_wire + w - z0  # > 0 before contact
-                gap1 = z_wire + w1 - s1.z
-                frac = np.clip(gap0 / np.where(gap0 - gap1 != 0, gap0 - gap1, 1.0), 0.0, 1.0)
-                t_contact = np.where(hit, t0 + frac * dt - command_time, t_contact)
-                ever_contact |= hit
-            in_window = ever_contact & (t1 - command_time <= t_contact + window)
-            impact = np.where(in_window, np.maximum(impact, Fc_end), impact)
-            out = ever_contact & (np.abs(Fc_end - F_s) > band * F_s)
-            t_last_out = np.where(out, t1 - command_time, t_last_out)
-        else:
-            gap1 = z_wire + w1 - s1.z
-            cleared = after & np.isnan(t_clear) & (gap1 >= d_clear)
-            if cleared.any():
-                gap0 = z_wire + w - z0
-                frac = np.clip((d_clear - gap0) / np.where(gap1 - gap0 != 0, gap1 - gap0, 1.0), 0.0, 1.0)
-                t_clear = np.where(cleared, t0 + frac * dt - command_time, t_clear)
-            touch = after & ~housed & (s1.z <= 0.0)
-            if touch.any():
-                frac = np.clip(z0 / np.where(z0 - s1.z != 0, z0 - s1.z, 1.0), 0.0, 1.0)
-                t_housed = np.where(touch, t0 + frac * dt - command_time, t_housed)
-                # the speed at the crossing, from the step's start and the acceleration before the
-                # buffer acted (the touchdown step's own acceleration already includes the buffer)
-                v_touch = np.where(touch, -(vz + frac * dt * az_prev), v_touch)
-                housed |= touch
-            peak_brake = np.where(after & ~housed, np.maximum(peak_brake, az), peak_brake)
-            peak_touch = np.where(housed, np.maximum(peak_touch, az), peak_touch)
-            peak_speed = np.maximum(peak_speed, -vz1)
-
-        if stop_early:  # every design's figures are final: stop (metrics-only runs)
-            if raising:
-                done = ever_contact & (t1 - command_time - np.nan_to_num(t_last_out, nan=0.0) >= SETTLE_HOLD)
-            else:
-                done = housed & (t1 - command_time - t_housed >= TOUCHDOWN_HOLD)
-            finished = bool(done.all())
+        events.update(t0, dt, z0, s1.z, w, w1, vz, vz1, az, az_prev, Fc_end)
+        finished = stop_early and events.done(t0 + dt)
         x_min = np.minimum(x_min, s1.x)
         x_max = np.maximum(x_max, s1.x)
-        p_prev, pmom, th, w, vz, az_prev = pmom, p1, th1, w1, vz1, az
+        p_prev, pmom, th, w, vz, az_prev, pb = pmom, p1, th1, w1, vz1, az, pb1
         M0, V0, z0, x = s1.M, s1.V, s1.z, s1.x
-        if record and ri < len(rec_idx) and step == rec_idx[ri]:
-            hist["z"][:, ri], hist["vz"][:, ri], hist["az"][:, ri] = s1.z, vz1, az
-            hist["contact_force"][:, ri], hist["damper_x"][:, ri], hist["damper_force"][:, ri] = Fc_end, s1.x, Fd
-            hist["wire"][:, ri] = w
-            rec_t[ri] = t1
-            ri += 1
+        Vb0 = drive.volume(V0, z0, F_s)
+        if rec is not None:
+            rec.put(step, t0 + dt, z=z0, vz=vz1, az=az, contact_force=Fc_end, damper_x=x, damper_force=Fd, wire=w,
+                    bellows=(pb - drive.atmospheric_pressure) / drive.set_pressure,
+                    bellows_pressure=pb - drive.atmospheric_pressure)
         if finished:
-            t_end, steps = t1, step
+            t_end, steps = t0 + dt, step
             break
 
-    finite = np.isfinite(th) & np.isfinite(pmom)
+    finite = np.isfinite(th) & np.isfinite(pmom) & np.isfinite(pb)
     converged &= finite & stepper.converged
-    E_kin = 0.5 * pmom**2 / M0
     E_springs = 0.5 * k_c * w**2 + 0.5 * k_s * np.maximum(z0 - z_wire - w, 0.0) ** 2
     energy = {
-        "kinetic": E_kin, "potential_lost": E0 - V0, "damper_dissipated": -W_damper, "bellows_work": W_bellows,
-        "buffer_absorbed": -W_buffer, "contact_on_frame": W_contact, "wire_dissipated": D_wire,
-        "contact_springs_change": E_springs - E_springs0,
+        "kinetic": 0.5 * pmom**2 / M0, "potential_lost": E0 - V0, "damper_dissipated": -W_damper,
+        "bellows_work": W_bellows, "buffer_absorbed": -W_buffer, "contact_on_frame": W_contact,
+        "wire_dissipated": D_wire, "contact_springs_change": E_springs - E_springs0,
         "buffer_stored": 0.5 * k_b * np.maximum(-z0, 0.0) ** 2,
     }
-    stroke_ok = (x_min >= -0.5 * stroke) & (x_max <= 0.5 * stroke)
-    if mode == "raising":
-        hold = (t_end - command_time) - t_last_out >= SETTLE_HOLD
-        settle = np.where(ever_contact & hold, t_last_out, np.nan)
-        settle = np.where(ever_contact & np.isnan(t_last_out), t_contact, settle)  # never out of band
-        metrics = pd.DataFrame({
-            "time_to_contact_s": t_contact, "impact_force_N": np.where(ever_contact, impact, np.nan),
-            "settle_time_s": settle, "final_contact_force_N": k_s * np.maximum(z0 - z_wire - w, 0.0),
-        })
-    else:
-        metrics = pd.DataFrame({
-            "lowering_time_s": t_housed, "clear_time_s": t_clear, "touchdown_velocity_m_s": v_touch,
-            "peak_deceleration_m_s2": np.where(np.isnan(t_housed) & (peak_brake == 0), np.nan, peak_brake),
-            "touchdown_deceleration_m_s2": np.where(housed, peak_touch, np.nan),
-            "peak_speed_m_s": peak_speed,
-        })
+    metrics = events.metrics(t_end, k_s * np.maximum(z0 - z_wire - w, 0.0))
     metrics["damper_x_min_m"] = x_min
     metrics["damper_x_max_m"] = x_max
-    metrics["stroke_ok"] = stroke_ok
+    metrics["stroke_ok"] = (x_min >= -0.5 * stroke) & (x_max <= 0.5 * stroke)
     metrics["converged"] = converged
     out = RaiseLowerResult(mode=mode, metrics=metrics, energy=energy, converged=converged, dt=dt,
-                           elapsed_s=time.perf_counter() - start, passes_per_step=passes / max(steps, 1))
-    if record:
-        hist["bellows"] = bellows_level(rec_t, mode, p, command_time)
-        out.t, out.history = rec_t, hist
+                           elapsed_s=time.perf_counter() - start, passes_per_step=passes / max(steps, 1),
+                           exhaust=exhaust)
+    if rec is not None:
+        out.t, out.history = rec.result()
     return out
+
+
+class _Recorder:
+    """Histories every ``every`` steps, (n, samples) per quantity."""
+
+    def __init__(self, n, steps, every):
+        self.idx = list(range(0, steps + 1, int(every)))
+        self.hist = {k: np.empty((n, len(self.idx))) for k in _HISTORY}
+        self.t = np.empty(len(self.idx))
+        self.i = 0
+
+    def put(self, step, t, **values):
+        if self.i < len(self.idx) and step == self.idx[self.i]:
+            for k, v in values.items():
+                self.hist[k][:, self.i] = v
+            self.t[self.i] = t
+            self.i += 1
+
+    def result(self):
+        return self.t[: self.i], {k: v[:, : self.i] for k, v in self.hist.items()}
 
 
 @numba.njit(cache=True, inline="always")
@@ -384,13 +434,16 @@ def _wire_step(w, zm, z_wire, K, k_c, c_c, dt):
 
 
 @numba.njit(cache=True)
-def _pass_update(th0, p0, th1, p1, w0, x0, z0, M0, V0, geo1, Fd, pi_m, pc, fc, dt):
+def _pass_update(th0, p0, th1, p1, w0, x0, z0, M0, V0, geo1, Fd, pb0, Vb0, port, C_port, air, pc, fc, dt):
     """One fixed-point pass of the step for every design: new (p1, theta1), |change of theta1|,
-    and the wire uplift, contact force and buffer force used (see the module docstring)."""
+    the wire uplift, contact force and buffer force used, and the bellows pressure at the step's
+    end [Pa abs], its mid-step level ``pi_m`` and whether its step converged (module docstring)."""
     F_s, k_s, k_c, c_c, k_b, c_b, z_wire, d_ramp = pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], pc[6], pc[7]
+    p_atm, p_set, V_dead = pc[8], pc[9], pc[10]
     n = th0.shape[0]
     p_new, th_new, change = np.empty(n), np.empty(n), np.empty(n)
     w1, Fc, Fb = np.empty(n), np.empty(n), np.empty(n)
+    pb1, pi_m, ok = np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_)
     for i in range(n):
         z1, M1, V1, x1 = geo1[0, i], geo1[2, i], geo1[4, i], geo1[6, i]
         dth = th1[i] - th0[i]
@@ -413,12 +466,17 @@ def _pass_update(th0, p0, th1, p1, w0, x0, z0, M0, V0, geo1, Fd, pi_m, pc, fc, d
         f_buf = 0.0
         if zm < 0.0:  # damping ramps up over the first d_ramp of penetration: no force jump at contact
             f_buf = max(0.0, -k_b * zm - c_b * min(-zm / d_ramp, 1.0) * vzm)
-        Q = pi_m * (dV + F_s * dz) - Fd[i] * dx + (f_buf - f_con) * dz
+        # the bellows: its volume at the step's end through the cam, its pressure by the mass balance
+        Vb1 = V_dead + (V1 + F_s * z1) / p_set
+        pb, ok_i = bellows_pressure_step(pb0[i], Vb0[i], Vb1, dt, port, C_port, air)
+        pim = (0.5 * (pb0[i] + pb) - p_atm) / p_set
+        Q = pim * (dV + F_s * dz) - Fd[i] * dx + (f_buf - f_con) * dz
         pn = p0[i] + dt * (Q - dH)
         tn = th0[i] + dt * 0.5 * (p0[i] + pn) * 0.5 * (1.0 / M0[i] + 1.0 / M1)
         change[i] = abs(tn - th1[i])
         p_new[i], th_new[i], w1[i], Fc[i], Fb[i] = pn, tn, wi, f_con, f_buf
-    return p_new, th_new, change, w1, Fc, Fb
+        pb1[i], pi_m[i], ok[i] = pb, pim, ok_i and pb > 0.0
+    return p_new, th_new, change, w1, Fc, Fb, pb1, pi_m, ok
 
 
 def energy_balance(result: RaiseLowerResult) -> dict:
@@ -427,7 +485,8 @@ def energy_balance(result: RaiseLowerResult) -> dict:
     ``potential_lost + bellows_work = kinetic + damper_dissipated + buffer_absorbed + contact``
     where ``contact = -contact_on_frame`` is the work the frame did on the contact (its springs'
     change plus the wire's dissipation, checked by ``contact_residual``) and ``buffer_absorbed``
-    is what the buffer stored (``buffer_stored``) and dissipated. Returns the terms and
+    is what the buffer stored (``buffer_stored``) and dissipated; ``bellows_work`` is the air's
+    work on the frame, its gauge pressure times the bellows' volume change. Returns the terms and
     ``residual`` (left minus right).
     """
     e = result.energy
@@ -438,21 +497,29 @@ def energy_balance(result: RaiseLowerResult) -> dict:
 
 
 def raising_metrics(designs: DamperDesigns | LinearDampers, params=None, **options) -> pd.DataFrame:
-    """Raising figures per design (one row each): ``time_to_contact_s`` (from the raise command),
-    ``impact_force_N`` (peak contact force within ``impact_window`` of first contact),
-    ``settle_time_s`` (from the command until the contact force stays within
-    ``settle_band`` of the static force; NaN if not settled ``SETTLE_HOLD`` before the end),
-    plus damper stroke range, ``stroke_ok`` and ``converged``. Options as :func:`simulate`."""
+    """Raising figures per design (one row each), times from the raise command:
+    ``time_to_contact_s``; ``contact_speed_m_s`` (head speed at first contact, up);
+    ``impact_force_N`` (peak contact force within ``impact_window`` of first contact);
+    ``settle_time_s`` (until the contact force stays within ``settle_band`` of the static force;
+    NaN if not settled ``SETTLE_HOLD`` before the end); ``final_contact_force_N``;
+    ``raising_speed_m_s`` (mean head speed between 25 % and 75 % of the working height: the
+    steady rise the throttle allows); ``peak_contact_force_N`` and ``overshoot_percent`` (its excess
+    over the static force, any time after contact); damper stroke range, ``stroke_ok`` and
+    ``converged``. Options as :func:`simulate`."""
     options.pop("record", None)
     return simulate(designs, "raising", params, **options).metrics
 
 
 def lowering_metrics(designs: DamperDesigns | LinearDampers, params=None, **options) -> pd.DataFrame:
-    """Lowering figures per design (one row each): ``lowering_time_s`` (command to the housed
-    position, first buffer contact), ``clear_time_s`` (command until the head is
-    ``clearance`` below the wire), ``touchdown_velocity_m_s`` (downward speed at touchdown),
-    ``peak_deceleration_m_s2`` (largest upward head acceleration before touchdown: the damper's
-    braking), ``touchdown_deceleration_m_s2`` (on the buffer), ``peak_speed_m_s``, damper stroke
-    range, ``stroke_ok`` and ``converged``. Options as :func:`simulate`."""
+    """Lowering figures per design (one row each), times from the lower command:
+    ``lowering_time_s`` (to the housed position, first contact with the rubber stops),
+    ``clear_time_s`` (until the head is ``clearance`` below the wire), ``touchdown_velocity_m_s``
+    (downward speed at touchdown), ``peak_deceleration_m_s2`` (largest upward head acceleration
+    before touchdown: the damper's braking), ``touchdown_deceleration_m_s2`` (on the stops),
+    ``peak_speed_m_s``, ``release_time_s`` (the contact force reaches zero),
+    ``touchdown_to_peak_speed`` (touchdown over peak speed: near 0 when the damper's cushion brings
+    the head nearly to rest before the stops, the paper's Fig. 12 c-d), damper stroke range,
+    ``stroke_ok`` and ``converged``. Options as :func:`simulate` (``exhaust`` picks the valve
+    plate's lowering throttle or the automatic dropping device's quick exhaust)."""
     options.pop("record", None)
     return simulate(designs, "lowering", params, **options).metrics

@@ -1,0 +1,206 @@
+"""The pneumatic drive: the air in the bellows, fed and vented through throttles of the valve plate.
+
+The bellows (air spring) acts on the lower-arm shaft through a cam. Its air obeys a mass balance
+and a polytropic law, and its volume follows the frame angle:
+
+- **flow through a throttle** (ISO 6358-1, sonic conductance ``C`` [m^3/(s Pa)] and critical
+  pressure ratio ``b``), from the higher pressure ``p_up`` to the lower ``p_dn``, ``r = p_dn/p_up``::
+
+      m' = C p_up rho_0 sqrt(T_0/T_up)                          r <= b      (choked)
+      m' = C p_up rho_0 sqrt(T_0/T_up) sqrt(1 - ((r - b)/(1 - b))^2)  b < r <= r_lam
+      m' linear in (1 - r) down to zero at r = 1                 r > r_lam   (laminar)
+
+  ``rho_0 = 1.185 kg/m^3`` and ``T_0 = 293.15 K`` are the standard's reference conditions; the
+  laminar branch (ISO 6358-1:2013 treats ``r > 0.999`` as laminar) removes the infinite slope of
+  the square root at ``r = 1``, which no implicit step could settle.
+- **polytropic air** (Richer & Hurmuzlu 2000, their Eq. 18 with one exponent ``n`` for filling and
+  venting): ``p' = (n / V) (R T m' - p V')``. Written for ``P = p V^n`` it reads
+  ``P' = n R T V^(n-1) m'``, so a closed bellows keeps ``p V^n`` exactly, whatever the step.
+- **bellows volume through the cam.** The cam of a single-arm pantograph is profiled so that the
+  static contact force is the same at every height. Ideal, that fixes the bellows volume as a
+  function of the frame angle: at the set gauge pressure ``p_set`` the virtual work of the air,
+  ``p_set dV_b``, equals that of gravity and the static force, ``dV + F_s dz``, so
+  ``V_b(theta) = V_0 + (V(theta) + F_s z(theta)) / p_set`` (``V`` and ``z`` from the housed
+  position, :mod:`workbench.pantograph.frame`). The torque of the air at gauge pressure ``p_g`` is
+  ``p_g dV_b/dtheta``; with the bellows' effective area ``A_e`` the cam's lever arm is
+  ``dV_b/dtheta / A_e`` and the bellows stroke ``(V_b - V_0) / A_e``.
+
+As the frame rises the bellows grows and its pressure sags unless the throttle keeps up: a
+throttled supply holds the head to a slow, steady rise, and the exhaust throttle does the same
+when lowering (the weight compresses the air it has to let out).
+
+References
+----------
+ISO 6358-1:2013, Pneumatic fluid power -- Determination of flow-rate characteristics of
+components using compressible fluids -- Part 1 (quoted from memory: check the laminar limit).
+J. Richer, Y. Hurmuzlu, "A high performance pneumatic force actuator system: Part I -- nonlinear
+mathematical model", ASME J. Dyn. Syst. Meas. Control 122 (2000) 416-425.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numba
+import numpy as np
+
+from workbench.errors import InputError
+from workbench.pantograph.parameter_set import PantographParameters, as_parameters
+
+LAMINAR_RATIO = 0.999   # ISO 6358-1:2013: above this pressure ratio the flow is laminar (linear in dp)
+EXHAUSTS = ("lowering_throttle", "quick_exhaust")
+
+
+@numba.njit(cache=True, inline="always")
+def throttle_flow_scalar(p_a, p_b, C, b, T, rho0, T0):
+    """Mass flow [kg/s] through one throttle from ``p_a`` to ``p_b`` [Pa abs] (negative: b to a)."""
+    if C <= 0.0 or p_a == p_b:
+        return 0.0
+    sign = 1.0
+    up, dn = p_a, p_b
+    if p_b > p_a:
+        sign, up, dn = -1.0, p_b, p_a
+    r = dn / up
+    scale = C * up * rho0 * math.sqrt(T0 / T)
+    if r <= b:
+        return sign * scale
+    if r <= LAMINAR_RATIO:
+        u = (r - b) / (1.0 - b)
+        return sign * scale * math.sqrt(1.0 - u * u)
+    u = (LAMINAR_RATIO - b) / (1.0 - b)
+    return sign * scale * math.sqrt(1.0 - u * u) * (1.0 - r) / (1.0 - LAMINAR_RATIO)
+
+
+def throttle_mass_flow(p_from, p_to, conductance, critical_ratio, temperature=293.15, reference_density=1.185,
+                       reference_temperature=293.15) -> np.ndarray:
+    """Mass flow through a throttle, ISO 6358-1 (see the module docstring); broadcasts.
+
+    Parameters
+    ----------
+    p_from, p_to : [Pa] absolute pressures on either side; the flow is positive from ``p_from`` to ``p_to``
+    conductance : [m^3/(s Pa)] sonic conductance C (1 dm^3/(s bar) = 1e-8 m^3/(s Pa))
+    critical_ratio : [-] critical pressure ratio b, in [0, 1)
+    temperature : [K] upstream stagnation temperature
+    reference_density, reference_temperature : [kg/m^3], [K] the standard's reference conditions
+
+    Returns
+    -------
+    mass flow [kg/s]
+    """
+    if not 0.0 <= float(critical_ratio) < LAMINAR_RATIO:
+        raise InputError(f"critical pressure ratio b must be in [0, {LAMINAR_RATIO}), got {critical_ratio!r}")
+    a, bb, c = np.broadcast_arrays(np.asarray(p_from, float), np.asarray(p_to, float), np.asarray(conductance, float))
+    out = np.empty(a.shape)
+    for i in np.ndindex(a.shape):  # scalar kernel shared with the time loop: one law, one place
+        out[i] = throttle_flow_scalar(a[i], bb[i], c[i], float(critical_ratio), float(temperature),
+                                      float(reference_density), float(reference_temperature))
+    return out
+
+
+@numba.njit(cache=True, inline="always")
+def bellows_pressure_step(p0, V0, V1, dt, p_port, C, a):
+    """Bellows pressure [Pa abs] at the end of a step in which the volume goes ``V0 -> V1`` [m^3].
+
+    Implicit midpoint rule of ``(p V^n)' = n R T V^(n-1) m'(p)`` with the flow through a throttle of
+    conductance ``C`` to a port at ``p_port`` evaluated at the mid-step pressure. ``a`` holds
+    ``(n, R, T, b, rho0, T0)``. The residual is strictly increasing in ``p1`` (more pressure, less
+    inflow or more outflow), so a safeguarded Newton/bisection finds the one root. Returns
+    ``(p1, ok)``.
+    """
+    n, R, T, b, rho0, T0 = a[0], a[1], a[2], a[3], a[4], a[5]
+    P0 = p0 * V0**n
+    Vm = 0.5 * (V0 + V1)
+    g = dt * n * R * T * Vm ** (n - 1.0)
+    V1n = V1**n
+    if C <= 0.0:
+        return P0 / V1n, True
+    lo, hi = 0.0, 2.0 * max(P0 / V1n, p_port) + 1.0
+    p1 = min(max(P0 / V1n, lo), hi)
+    for _ in range(80):
+        f = p1 * V1n - P0 - g * throttle_flow_scalar(p_port, 0.5 * (p0 + p1), C, b, T, rho0, T0)
+        if f > 0.0:
+            hi = p1
+        else:
+            lo = p1
+        # numerical slope of the flow (the law is piecewise; its slope is finite everywhere)
+        h = 1e-6 * max(p1, 1.0)
+        dm = (throttle_flow_scalar(p_port, 0.5 * (p0 + p1 + h), C, b, T, rho0, T0)
+              - throttle_flow_scalar(p_port, 0.5 * (p0 + p1), C, b, T, rho0, T0)) / h
+        df = V1n - g * dm
+        step_ok = df > 0.0
+        nxt = p1 - f / df if step_ok else 0.5 * (lo + hi)
+        if not (lo < nxt < hi):
+            nxt = 0.5 * (lo + hi)
+        if abs(nxt - p1) <= 1e-12 * p1 + 1e-9:
+            return nxt, True
+        p1 = nxt
+    return p1, False
+
+
+@dataclasses.dataclass(frozen=True)
+class PneumaticDrive:
+    """The drive's constants for one parameter set, SI; build with :func:`pneumatic_drive`.
+
+    ``set_pressure`` is gauge [Pa]; pressures in the time loop are absolute.
+    """
+
+    atmospheric_pressure: float     # [Pa]
+    set_pressure: float             # [Pa] gauge: the bellows pressure of the static contact force
+    dead_volume: float              # [m^3] bellows and pipework in the housed position
+    effective_area: float           # [m^2] of the bellows (fixes the cam lever and the stroke)
+    raising_conductance: float      # [m^3/(s Pa)]
+    lowering_conductance: float     # [m^3/(s Pa)]
+    quick_exhaust_conductance: float  # [m^3/(s Pa)]
+    air: np.ndarray                 # (n, R, T, b, rho0, T0) for the compiled step
+
+    @property
+    def supply_pressure(self) -> float:
+        """Absolute pressure behind the raising throttle [Pa]: the regulator's set pressure."""
+        return self.atmospheric_pressure + self.set_pressure
+
+    def exhaust_conductance(self, exhaust: str) -> float:
+        """Conductance [m^3/(s Pa)] of the lowering path: the valve plate's lowering throttle, or the
+        automatic dropping device's quick-exhaust valve in parallel with it."""
+        if exhaust not in EXHAUSTS:
+            raise InputError(f"exhaust must be one of {EXHAUSTS}, got {exhaust!r}")
+        if exhaust == "lowering_throttle":
+            return self.lowering_conductance
+        return self.lowering_conductance + self.quick_exhaust_conductance
+
+    def volume(self, potential, height, static_force) -> np.ndarray:
+        """Bellows volume [m^3] from the frame's potential energy [J] and head height [m] above
+        housed, through the ideal constant-force cam: ``V_0 + (V + F_s z) / p_set``."""
+        return self.dead_volume + (np.asarray(potential) + static_force * np.asarray(height)) / self.set_pressure
+
+
+def pneumatic_drive(params: PantographParameters | None = None) -> PneumaticDrive:
+    """The pneumatic drive of a pantograph parameter set."""
+    p = as_parameters(params)
+    if not 0.0 <= p.throttle_critical_ratio < LAMINAR_RATIO:
+        raise InputError(f"pantograph parameter 'throttle_critical_ratio' must be in [0, {LAMINAR_RATIO}), "
+                         f"got {p.throttle_critical_ratio!r}")
+    if not 1.0 <= p.polytropic_exponent <= 1.4:
+        raise InputError("pantograph parameter 'polytropic_exponent' must be in [1.0, 1.4] (isothermal .. "
+                         f"adiabatic air), got {p.polytropic_exponent!r}")
+    air = np.array([p.polytropic_exponent, p.air_gas_constant, p.air_temperature, p.throttle_critical_ratio,
+                    p.air_reference_density, p.air_reference_temperature])
+    return PneumaticDrive(atmospheric_pressure=p.atmospheric_pressure, set_pressure=p.bellows_set_pressure,
+                          dead_volume=p.bellows_dead_volume, effective_area=p.bellows_effective_area,
+                          raising_conductance=p.raising_throttle_conductance,
+                          lowering_conductance=p.lowering_throttle_conductance,
+                          quick_exhaust_conductance=p.quick_exhaust_conductance, air=air)
+
+
+def bellows_geometry(frame, theta) -> dict[str, np.ndarray]:
+    """Bellows volume [m^3], stroke [m] and cam lever arm [m] at frame angles ``theta`` [rad].
+
+    ``frame`` is a :class:`~workbench.pantograph.frame.Frame`; the cam is the ideal constant-force
+    one (module docstring), the lever arm ``dV_b/dtheta / A_e`` and the stroke ``(V_b - V_0) / A_e``.
+    """
+    drive = pneumatic_drive(frame.params)
+    st = frame.state(theta)
+    F_s = frame.params.static_contact_force
+    vol = drive.volume(st.V, st.z, F_s)
+    return {"volume_m3": vol, "stroke_m": (vol - drive.dead_volume) / drive.effective_area,
+            "cam_lever_m": (st.dV + F_s * st.dz) / drive.set_pressure / drive.effective_area}
