@@ -88,11 +88,11 @@ def test_batch_gives_the_single_design_results():
     ref = reference_design()
     batch = make_batch(ref, {"d0": np.array([0.5e-3, 0.6e-3, 0.7e-3])})
     together = lowering_metrics(batch)
+    cols = ["lowering_time_s", "clear_time_s", "touchdown_velocity_m_s"]
     for i in range(3):
         alone = lowering_metrics(batch[i])
-        np.testing.assert_allclose(together.iloc[i][["lowering_time_s", "clear_time_s", "touchdown_velocity_m_s"]].astype(float),
-                                   alone.iloc[0][["lowering_time_s", "clear_time_s", "touchdown_velocity_m_s"]].astype(float),
-                                   rtol=1e-6)  # the batch shares the step's fixed-point passes: equal to their tolerance
+        # the batch shares the step's fixed-point passes: equal to their tolerance
+        np.testing.assert_allclose(together.iloc[i][cols].astype(float), alone.iloc[0][cols].astype(float), rtol=1e-6)
     assert together.lowering_time_s.is_monotonic_decreasing  # a larger constant orifice -> faster
 
 
@@ -106,9 +106,11 @@ def test_time_step_converged():
 
 def test_metrics_api_columns_and_options():
     lo = lowering_metrics(DAMPERS["linear"])
-    assert {"lowering_time_s", "clear_time_s", "touchdown_velocity_m_s", "peak_deceleration_m_s2", "converged"} <= set(lo)
+    assert {"lowering_time_s", "clear_time_s", "touchdown_velocity_m_s", "peak_deceleration_m_s2", "release_time_s",
+            "touchdown_to_peak_speed", "converged"} <= set(lo)
     ra = raising_metrics(DAMPERS["linear"], t_end=10.0)
-    assert {"time_to_contact_s", "impact_force_N", "settle_time_s", "converged"} <= set(ra)
+    assert {"time_to_contact_s", "contact_speed_m_s", "impact_force_N", "settle_time_s", "raising_speed_m_s",
+            "overshoot_percent", "rebound_time_s", "converged"} <= set(ra)
     # a larger clearance takes longer to reach
     far = lowering_metrics(DAMPERS["linear"], clearance=0.5)
     assert far.clear_time_s[0] > lo.clear_time_s[0]

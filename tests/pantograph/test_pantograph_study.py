@@ -27,8 +27,11 @@ def _write(tmp_path, changes: dict) -> Path:
 
 def test_shipped_study_file_validates():
     _, config = load_study(STUDY)
-    assert config.operation.catenary.model == "stiffness"
+    # claim 2 is decided on the FE catenary; the lumped stiffness one is the quick cross-check
+    assert config.operation.catenary.model == "finite_element"
+    assert config.operation.cross_check.model == "stiffness"
     assert config.dampers.linear_C_N_s_per_m == 172e3
+    assert config.lowering.exhausts[0] == "lowering_throttle"
 
 
 @pytest.mark.parametrize("key, value, where", [
@@ -37,6 +40,10 @@ def test_shipped_study_file_validates():
     ("operation.catenary.model", "beam", "operation.catenary.model"),
     ("operation.skip_spans", 20, "operation.skip_spans"),
     ("raising.t_end", 3.0, "raising.t_end"),
+    ("lowering.exhausts", ["add"], "lowering.exhausts"),
+    ("sensitivity.vent_time_constants_s", [1.0], "sensitivity.vent_time_constants_s"),
+    ("sensitivity.crank_radius_scales", [0.0], "sensitivity.crank_radius_scales[0]"),
+    ("claim_thresholds", {"softer_impact": 0.9}, "claim_thresholds"),
 ])
 def test_bad_study_files_name_the_key(tmp_path, key, value, where):
     with pytest.raises(StudyFileError) as err:
@@ -45,17 +52,30 @@ def test_bad_study_files_name_the_key(tmp_path, key, value, where):
 
 
 def test_short_run_writes_figures_tables_and_verdicts(tmp_path):
+    # the quick lumped catenary keeps this test short (the FE runs are the study's own)
     path = _write(tmp_path, {
-        "raising.t_end_s": 7.0, "lowering.t_end_s": 2.0,
+        "raising.t_end_s": 10.0, "lowering.t_end_s": 4.5,
         "operation.n_spans": 3, "operation.skip_spans": 1, "operation.speeds_km_h": [300.0],
-        "operation.cross_check": None, "sensitivity.enabled": False,
+        "operation.catenary": {"model": "stiffness"}, "operation.cross_check": None, "sensitivity.enabled": False,
     })
     out = run_study(path, tmp_path / "report")
     for name in ("fig10_raising.png", "fig11_operation.png", "fig12_lowering.png", "report.md", "report.html",
-                 "raising.csv", "lowering.csv", "operation.csv", "claims.csv", "pantograph_parameters.csv"):
+                 "raising.csv", "lowering.csv", "operation.csv", "claims.csv", "pantograph_parameters.csv",
+                 "working_point.csv", "energy_balance.csv"):
         assert (out / name).exists(), name
     claims = pd.read_csv(out / "claims.csv")
     assert len(claims) == 3
     assert set(claims["verdict"]) <= {"reproduced", "partly", "not reproduced"}
+    # claim 3's ratio is the lowering table's (normal lowering through the throttle), and the
+    # report states the same number
+    low = pd.read_csv(out / "lowering.csv").query("exhaust == 'lowering_throttle'").set_index("damper")
+    ratio = low.loc["nonlinear", "lowering_time_s"] / low.loc["linear", "lowering_time_s"]
+    measure = claims.loc[claims["claim"].str.startswith("3."), "measure"].iloc[0]
+    assert f"{ratio:.3f}" in measure
+    expected = "reproduced" if 0.4 <= ratio <= 0.6 else ("partly" if ratio < 1 else "not reproduced")
+    assert claims.loc[claims["claim"].str.startswith("3."), "verdict"].iloc[0] == expected
     text = (out / "report.md").read_text()
-    assert "lowering-time ratio" in text and "nearly in half" in text
+    assert f"ratio {ratio:.3f}" in text
+    # the linear damper's lower-frame damping in the prose is C r^2 of the study's damper
+    wp = pd.read_csv(out / "working_point.csv").iloc[0]
+    assert f"C r^2 = {172e3 / wp.lever_dz_per_dx**2:.0f} N s/m" in text

@@ -8,6 +8,7 @@ from workbench.damper import linear_damper, reference_design
 from workbench.errors import InputError
 from workbench.pantograph import (
     Frame,
+    air_spring_stiffness,
     bellows_geometry,
     energy_balance,
     load_parameters,
@@ -79,8 +80,8 @@ def test_raising_speed_follows_the_throttle():
     # so the head speed is proportional to the throttle's conductance (subsonic at a fixed pressure
     # ratio). Halve the conductance: half the speed, within the drift of that ratio (10 %)
     full = raising_metrics(linear_damper(), PARAMS)
-    half = raising_metrics(linear_damper(), PARAMS.replace(raising_throttle_conductance=0.5 * PARAMS.raising_throttle_conductance),
-                           t_end=40.0)
+    halved = PARAMS.replace(raising_throttle_conductance=0.5 * PARAMS.raising_throttle_conductance)
+    half = raising_metrics(linear_damper(), halved, t_end=40.0)
     ratio = half.raising_speed_m_s[0] / full.raising_speed_m_s[0]
     assert ratio == pytest.approx(0.5, rel=0.1)
     assert half.time_to_contact_s[0] == pytest.approx(2.0 * full.time_to_contact_s[0], rel=0.1)
@@ -124,3 +125,26 @@ def test_quick_exhaust_lowers_faster_than_the_throttle():
     assert slow.clear_time_s[0] < PARAMS.clear_time_requirement  # a normal lowering clears in time
     with pytest.raises(InputError, match="exhaust"):
         lowering_metrics(reference_design(), exhaust="add")
+
+
+def test_air_spring_stiffness_is_the_closed_bellows_force_gradient():
+    # independent of the formula: the force at the head, p_g dV_b/dz, of a closed bellows moved by
+    # +-1 mm from the working height (p V^n kept), by central differences
+    frame = Frame()
+    drive = pneumatic_drive()
+    th0 = frame.theta_at_height(PARAMS.working_height)
+    level = 0.8
+    p0 = drive.atmospheric_pressure + level * drive.set_pressure
+    F_s = PARAMS.static_contact_force
+
+    def head_force(dz):
+        st0, st = frame.state(th0), frame.state(frame.theta_at_height(PARAMS.working_height + dz))
+        V0, V1 = drive.volume(st0.V, st0.z, F_s), drive.volume(st.V, st.z, F_s)
+        p = p0 * (V0 / V1) ** drive.air[0]
+        return (p - drive.atmospheric_pressure) * (st.head_weight + F_s) / drive.set_pressure
+
+    h = 1e-3
+    k_fd = -(head_force(h) - head_force(-h)) / (2 * h)
+    # the formula is the air's part; the cam's lever also changes with height (p_g d2V_b/dz2, the
+    # weight referred to the head varying along the travel), ~1 % here: agreement to 2 %
+    assert float(air_spring_stiffness(frame, th0, level)) == pytest.approx(k_fd, rel=2e-2)

@@ -131,8 +131,8 @@ def test_pantograph_outputs_come_from_lowering_metrics(batch, monkeypatch):
 
     outs = [OutputSpec("lowering_time"), OutputSpec("touchdown_velocity"), OutputSpec("peak_extension_force", "v010")]
     seen = []
-    e = evaluate_outputs(batch[:3], outs, excitations=EXC, pantograph_options={"t_end": 3.0}, progress=seen.append)
-    direct = pantograph.lowering_metrics(batch[:3], t_end=3.0)
+    e = evaluate_outputs(batch[:3], outs, excitations=EXC, pantograph_options={"t_end": 5.0}, progress=seen.append)
+    direct = pantograph.lowering_metrics(batch[:3], t_end=5.0)
     ok = direct["converged"].to_numpy()
     np.testing.assert_array_equal(e.values["lowering_time"].to_numpy(),
                                   np.where(ok, direct["lowering_time_s"].to_numpy(), np.nan))

@@ -261,7 +261,7 @@ parameters:
 outputs: [lowering_time, touchdown_velocity, peak_extension_force@v010]
 limits:
   - {output: touchdown_velocity, max: 2.0}
-pantograph: {t_end: 3.0}
+pantograph: {t_end: 6.0}
 method: {name: sobol, N: 8, bootstrap: 20, convergence: false}
 uncertainty: {band: null}
 """
@@ -281,7 +281,7 @@ def test_lowering_outputs_from_the_pantograph_model(tmp_path):
     if fail.loc["lowering_time", "used"] >= 8:
         assert set(idx["output"]) >= {"lowering_time", "touchdown_velocity"}
     unc = pd.read_csv(out / "uncertainty.csv").set_index("output")
-    assert 1.0 < unc.loc["lowering_time", "q50"] < 3.0  # seconds: the head falls ~1.5 m
+    assert 1.0 < unc.loc["lowering_time", "q50"] < 5.0  # seconds: the throttled exhaust lowers in a few
     assert (out / "limits.csv").exists()
     md = (out / "report.md").read_text()
-    assert "workbench.pantograph.lowering_metrics" in md and "{'t_end': 3.0}" in md
+    assert "workbench.pantograph.lowering_metrics" in md and "{'t_end': 6.0}" in md

@@ -28,6 +28,7 @@ from workbench.pantograph.parameter_set import PantographParameters, load_parame
 from workbench.pantograph.pneumatic import (
     EXHAUSTS,
     PneumaticDrive,
+    air_spring_stiffness,
     bellows_geometry,
     pneumatic_drive,
     throttle_mass_flow,
@@ -41,8 +42,9 @@ from workbench.pantograph.raise_lower import (
 )
 
 __all__ = [
-    "aerodynamic_uplift", "bellows_geometry", "catenary_stiffness", "contact_force_figures", "energy_balance",
-    "EXHAUSTS", "Frame", "FrameState", "load_parameters", "lowering_metrics", "OperationResult",
-    "PantographParameters", "pneumatic_drive", "PneumaticDrive", "RaiseLowerResult", "raising_metrics",
-    "simulate", "simulate_operation", "size_damper_crank", "throttle_mass_flow", "working_point",
+    "aerodynamic_uplift", "air_spring_stiffness", "bellows_geometry", "catenary_stiffness",
+    "contact_force_figures", "energy_balance", "EXHAUSTS", "Frame", "FrameState", "load_parameters",
+    "lowering_metrics", "OperationResult", "PantographParameters", "pneumatic_drive", "PneumaticDrive",
+    "RaiseLowerResult", "raising_metrics", "simulate", "simulate_operation", "size_damper_crank",
+    "throttle_mass_flow", "working_point",
 ]

@@ -333,11 +333,15 @@ def _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options, dynamic=Tr
     sup = (res.support_positions_m >= x0 - 1e-9) & (res.support_positions_m <= x1 + 1e-9)
     figures["max_support_uplift_mm"] = 1e3 * res.support_uplift_m[:, sup, :].max(axis=(0, 1))
     figures["converged"] = stepper.converged.copy()
+    # the damper's stroke from the lower frame's displacement: x = x_w - r (y3 - y3(0)), the same
+    # trapezoid as the damper element's own (Newmark average acceleration integrates y3 so)
+    y3 = res.pantograph_displacement_m[:, :, 2].T
+    damper_x = wp.damper_x - r * (y3 - y3[:, :1])
     return OperationResult(model="finite_element", speed_kmh=float(speed_kmh), t=res.time_s, position_m=res.position_m,
                            contact_force=force, contact_force_filtered=filtered,
                            head_displacement=res.head_displacement_m.T, window=window, figures=figures,
                            nominal_force_N=nominal, working_point=wp, converged=stepper.converged.copy(),
-                           elapsed_s=time.perf_counter() - start,
+                           damper_x=damper_x, elapsed_s=time.perf_counter() - start,
                            extra={"catenary": cat.parameters.name, "wall_time_s": res.wall_time_s})
 
 

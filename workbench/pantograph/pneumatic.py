@@ -204,3 +204,20 @@ def bellows_geometry(frame, theta) -> dict[str, np.ndarray]:
     vol = drive.volume(st.V, st.z, F_s)
     return {"volume_m3": vol, "stroke_m": (vol - drive.dead_volume) / drive.effective_area,
             "cam_lever_m": (st.dV + F_s * st.dz) / drive.set_pressure / drive.effective_area}
+
+
+def air_spring_stiffness(frame, theta, level) -> np.ndarray:
+    """Stiffness [N/m] of the closed bellows referred to the head, at angle ``theta`` [rad] and
+    bellows level ``level`` [-] (gauge over set pressure).
+
+    A closed bellows keeps ``p V^n``; a head displacement ``dz`` changes the volume by
+    ``dV_b = (dV_b/dz) dz`` and the pressure by ``-n p dV_b / V_b``, so the force at the head,
+    ``p_g dV_b/dz``, changes by ``-n p (dV_b/dz)^2 / V_b`` per metre (``p`` absolute). With the
+    frame's inertia at the head this is the air spring on which the frame rises and falls.
+    """
+    drive = pneumatic_drive(frame.params)
+    st = frame.state(theta)
+    F_s = frame.params.static_contact_force
+    dVdz = (st.head_weight + F_s) / drive.set_pressure
+    p_abs = drive.atmospheric_pressure + np.asarray(level, dtype=float) * drive.set_pressure
+    return drive.air[0] * p_abs * dVdz**2 / drive.volume(st.V, st.z, F_s)

@@ -198,7 +198,7 @@ class _Events:
         nan = np.full(n, np.nan)
         self.t_contact, self.v_contact, self.t_last_out = nan.copy(), nan.copy(), nan.copy()
         self.t_lo, self.t_hi = nan.copy(), nan.copy()
-        self.impact, self.peak_force = np.zeros(n), np.zeros(n)
+        self.impact, self.peak_force, self.rebound = np.zeros(n), np.zeros(n), np.zeros(n)
         self.t_release, self.t_clear, self.t_housed, self.v_touch = nan.copy(), nan.copy(), nan.copy(), nan.copy()
         self.peak_brake, self.peak_touch, self.peak_speed = np.zeros(n), np.zeros(n), np.zeros(n)
         self.ever_contact = np.zeros(n, dtype=bool)
@@ -229,6 +229,7 @@ class _Events:
             in_window = self.ever_contact & (t1 - self.cmd <= self.t_contact + self.window)
             self.impact = np.where(in_window, np.maximum(self.impact, Fc_end), self.impact)
             self.peak_force = np.where(self.ever_contact, np.maximum(self.peak_force, Fc_end), self.peak_force)
+            self.rebound = np.where(self.ever_contact & (Fc_end <= 0.0), self.rebound + dt, self.rebound)
             out = self.ever_contact & (np.abs(Fc_end - self.F_s) > self.band * self.F_s)
             self.t_last_out = np.where(out, t1 - self.cmd, self.t_last_out)
             return
@@ -270,6 +271,7 @@ class _Events:
                 "contact_speed_m_s": self.v_contact,
                 "raising_speed_m_s": (self.z_hi - self.z_lo) / (self.t_hi - self.t_lo),
                 "peak_contact_force_N": peak, "overshoot_percent": 100.0 * (peak / self.F_s - 1.0),
+                "rebound_time_s": np.where(self.ever_contact, self.rebound, np.nan),
             })
         return pd.DataFrame({
             "lowering_time_s": self.t_housed, "clear_time_s": self.t_clear, "touchdown_velocity_m_s": self.v_touch,
@@ -504,7 +506,8 @@ def raising_metrics(designs: DamperDesigns | LinearDampers, params=None, **optio
     NaN if not settled ``SETTLE_HOLD`` before the end); ``final_contact_force_N``;
     ``raising_speed_m_s`` (mean head speed between 25 % and 75 % of the working height: the
     steady rise the throttle allows); ``peak_contact_force_N`` and ``overshoot_percent`` (its excess
-    over the static force, any time after contact); damper stroke range, ``stroke_ok`` and
+    over the static force, any time after contact); ``rebound_time_s`` (time off the wire after first
+    contact: the head bouncing); damper stroke range, ``stroke_ok`` and
     ``converged``. Options as :func:`simulate`."""
     options.pop("record", None)
     return simulate(designs, "raising", params, **options).metrics

@@ -1,0 +1,387 @@
+"""``write(result, ctx)``: the tables, figures and report of a ``pantograph_compare`` run.
+
+Every number in the prose is formatted from the :class:`~.result.Result`; nothing here runs physics.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from workbench.pantograph import aerodynamic_uplift
+from workbench.reports import ReportWriter
+from workbench.reports.plotting import pyplot
+from workbench.studies.base import StudyContext
+from workbench.studies.pantograph_compare import figures
+from workbench.studies.pantograph_compare.result import Result
+
+CATENARY_NAMES = {"finite_element": "finite-element", "stiffness": "lumped stiffness"}
+CLAIM_TITLES = {1: "1. raising: softer first contact, raising time not longer",
+                2: "2. operation: better contact quality",
+                3: "3. lowering: lowering time cut nearly in half"}
+
+
+def labels_of(result: Result) -> dict[str, str]:
+    d = result.config.dampers
+    return {"linear": f"linear ({d.linear_C_N_s_per_m / 1e3:g} kN s/m, "
+                      f"{'both ways' if d.linear_bidirectional else 'extension only'})",
+            "nonlinear": f"nonlinear ({d.nonlinear.base})"}
+
+
+def _change(new: float, old: float) -> str:
+    """'12.3 % lower' / '4.0 % higher' of ``new`` against ``old``."""
+    if not (np.isfinite(new) and np.isfinite(old)) or old == 0:
+        return "not comparable"
+    d = 100.0 * (new / old - 1.0)
+    return f"{abs(d):.1f} % {'lower' if d < 0 else 'higher'}"
+
+
+def claims_table(result: Result) -> pd.DataFrame:
+    """claims.csv: claim, verdict, measure and criterion in words, from the numbers of the result."""
+    th, c = result.config.thresholds(), result.claims.set_index("claim")
+    speeds = sorted(result.speeds_table["speed_km_h"].unique())
+    cat = CATENARY_NAMES[result.config.operation.catenary.model]
+    m2 = "; ".join(f"{v:g} km/h: std ratio {c.loc[2, f'std_ratio@{v:g}']:.3f}, in-band "
+                   f"{c.loc[2, f'in_band_gain_points@{v:g}']:+.1f} points, actual-max ratio "
+                   f"{c.loc[2, f'actual_max_ratio@{v:g}']:.3f}" for v in speeds)
+    ex = result.config.lowering.exhausts[0].replace("_", " ")
+    return pd.DataFrame([
+        {"claim": CLAIM_TITLES[1], "verdict": c.loc[1, "verdict"],
+         "measure": f"impact force ratio {c.loc[1, 'impact_ratio']:.3f}; time-to-contact ratio "
+                    f"{c.loc[1, 'contact_time_ratio']:.3f}; settle-time ratio {c.loc[1, 'settle_time_ratio']:.3f}",
+         "criterion": f"impact ratio <= {th['softer_impact_ratio']:g} and time ratios <= {th['raising_time_ratio']:g}"},
+        {"claim": CLAIM_TITLES[2], "verdict": c.loc[2, "verdict"],
+         "measure": f"{cat} catenary, {int(c.loc[2, 'criteria_met'])}/{int(c.loc[2, 'criteria_total'])} criteria met; {m2}",
+         "criterion": f"at every speed: std ratio <= {th['contact_std_ratio']:g}, in-band share "
+                      f">= +{th['in_band_gain_points']:g} points, actual-max ratio <= {th['actual_max_ratio']:g} "
+                      "('partly': all three at some speed, or half of them)"},
+        {"claim": CLAIM_TITLES[3], "verdict": c.loc[3, "verdict"],
+         "measure": f"lowering-time ratio {c.loc[3, 'lowering_time_ratio']:.3f} ({ex})",
+         "criterion": f"{th['half_low']:g} <= ratio <= {th['half_high']:g} ('partly' if shorter but not by that much)"},
+    ])
+
+
+def _raising_text(r: Result) -> str:
+    ra = r.raising_table.set_index("damper")
+    lin, non = ra.loc["linear"], ra.loc["nonlinear"]
+    mech, p, verdict = r.mechanisms, r.params, r.claims.set_index("claim").verdict
+    F_s = p.static_contact_force
+    return f"""- **1. Raising ({verdict[1]}).** First contact {lin.time_to_contact_s:.2f} s (linear) and
+  {non.time_to_contact_s:.2f} s (nonlinear) after the raise command, the head rising at a mean
+  {lin.raising_speed_m_s:.2f} and {non.raising_speed_m_s:.2f} m/s (between 25 and 75 % of the working height) and meeting the wire at {lin.contact_speed_m_s:.2f} and
+  {non.contact_speed_m_s:.2f} m/s. Peak contact force within {p.impact_window:g} s of contact {lin.impact_force_N:.0f} N and
+  {non.impact_force_N:.0f} N ({lin.impact_force_N / F_s:.2f} and {non.impact_force_N / F_s:.2f} times the static
+  {F_s:g} N): the nonlinear damper's is {_change(non.impact_force_N, lin.impact_force_N)}. The force settles within
+  ±{r.settle_band:.0%} of {F_s:g} N at {lin.settle_time_s:.2f} s and {non.settle_time_s:.2f} s. Why: the raising throttle
+  limits the air the bellows receives; as the bellows grows its pressure stays near the level that just
+  carries the frame ({mech['lift_off_level']:.2f} of the set pressure at the working height; at contact
+  {mech['bellows_at_contact_linear']:.3f} and {mech['bellows_at_contact_nonlinear']:.3f}), so on average the head rises
+  at the speed the throttle's flow allows, not faster. The frame rides on
+  the bellows' air as on a spring ({mech['air_spring_N_per_m']:.0f} N/m at the head, a period of
+  {mech['air_spring_period_s']:.1f} s with the frame's {mech['inertia_at_head_kg']:.1f} kg), which nothing damps on the way up: the
+  rise surges at that period and the head meets the wire at whatever phase of the surge it is in
+  (the working-height rows of the sensitivity table). The impact is the head's momentum against the
+  head suspension and the wire; the head then leaves the wire again for {lin.rebound_time_s:.2f} s (linear)
+  and {non.rebound_time_s:.2f} s (nonlinear) before the rising pressure holds it there. On the way up the nonlinear damper is in
+  compression, where its force reached at most {mech['raise_damper_N']:.0f} N at the damper,
+  {mech['raise_damper_at_head_N']:.1f} N at the head through the lever 1/{1 / mech['lever_at_contact']:.0f}; the
+  linear damper is extension only and gives none (`fig10_raising.png`)."""
+
+
+def _operation_text(r: Result) -> str:
+    oc, verdict = r.config.operation, r.claims.set_index("claim").verdict
+    cat = CATENARY_NAMES[oc.catenary.model]
+    s = r.speeds_table
+    lines = []
+    for v, g in s.groupby("speed_km_h", sort=True):
+        x = g.set_index("damper")
+        lin, non = x.loc["linear"], x.loc["nonlinear"]
+        lines.append(f"  - {v:g} km/h: σ {lin.std_N:.1f} N (linear) and {non.std_N:.1f} N (nonlinear, "
+                     f"{_change(non.std_N, lin.std_N)}); in the normal band {lin.in_band_percent:.1f} % and "
+                     f"{non.in_band_percent:.1f} % ({non.in_band_percent - lin.in_band_percent:+.1f} points); actual maximum "
+                     f"{lin.actual_max_N:.0f} N and {non.actual_max_N:.0f} N ({_change(non.actual_max_N, lin.actual_max_N)}); "
+                     f"actual minimum {lin.actual_min_N:.0f} N and {non.actual_min_N:.0f} N.")
+    wp = r.working_point_table
+    head = wp[wp["speed_km_h"] == oc.speed_km_h].set_index("damper")
+    mech = r.mechanisms
+    reach = wp[wp["band_reaches_first_hole"]]
+    reach_txt = ("In no run does the band reach the first hole: every inlet hole stays open in operation."
+                 if reach.empty else
+                 "The band reaches the first hole in " + ", ".join(f"{k} at {v:g} km/h" for v, k in
+                                                                  zip(reach["speed_km_h"], reach["damper"])) + ".")
+    band = " and ".join(f"{head.loc[k, 'x_min_mm']:.2f}..{head.loc[k, 'x_max_mm']:.2f} mm ({k})" for k in head.index)
+    quick = ""
+    if r.cross_speeds_table is not None:
+        c = r.cross_speeds_table.set_index(["speed_km_h", "damper"])
+        v = oc.speed_km_h
+        if (v, "linear") in c.index:
+            std_q = c.loc[(v, "nonlinear"), "std_N"]
+            std_v = s[(s.speed_km_h == v) & (s.damper == "nonlinear")].std_N.iloc[0]
+            quick = (f" On the {CATENARY_NAMES[oc.cross_check.model]} catenary (a quick option, not used for the verdict) "
+                     f"the same runs give σ {c.loc[(v, 'linear'), 'std_N']:.1f} N and {std_q:.1f} N at "
+                     f"{v:g} km/h and an actual minimum of {c.loc[(v, 'nonlinear'), 'actual_min_N']:.0f} N (nonlinear): "
+                     f"the lumped model {'overstates' if std_q > std_v else 'understates'} the variation "
+                     f"({_change(std_q, std_v)} than on the {cat} catenary).")
+    return (f"""- **2. Operation ({verdict[2]}), decided on the {cat} catenary at every speed.**
+""" + "\n".join(lines) + f"""
+  Where the damper works: at the working height it sits at x = {mech['x_w_mm']:.1f} mm,
+  {head['gap_to_first_hole_mm'].iloc[0]:.1f} mm short of its first inlet hole ({head['first_hole_mm'].iloc[0]:.1f} mm);
+  at {oc.speed_km_h:g} km/h its stroke moves within {band} (`working_point.csv`, all speeds). {reach_txt}
+  The linear damper gives the lower frame C r^2 = {mech['linear_lower_frame_damping_N_s_per_m']:.0f} N s/m through
+  the lever 1/{1 / mech['lever_at_working_point']:.1f} (the published DSA380 lower-frame damping is
+  {r.params.op_published_lower_frame_damping:g} N s/m).{quick}""")
+
+
+def _lowering_text(r: Result) -> str:
+    lo = r.lowering_table.set_index(["exhaust", "damper"])
+    exhausts = r.config.lowering.exhausts
+    verdict = r.claims.set_index("claim").verdict
+    ex0 = exhausts[0]
+    lin, non = lo.loc[(ex0, "linear")], lo.loc[(ex0, "nonlinear")]
+    meets = [k for k in ("linear", "nonlinear") if lo.loc[(ex0, k), "clear_time_s"] <= r.requirement_s]
+    meets_txt = {2: "met by both", 1: f"met by the {meets[0]} damper only" if meets else "", 0: "met by neither"}[len(meets)]
+    out = f"""- **3. Lowering ({verdict[3]}), through the {ex0.replace('_', ' ')}.** The head leaves the wire
+  {lin.release_time_s:.2f} s (linear) and {non.release_time_s:.2f} s (nonlinear) after the command, is clear of it
+  ({r.clearance_m * 1e3:.0f} mm below) after {lin.clear_time_s:.2f} s and {non.clear_time_s:.2f} s (requirement
+  {r.requirement_s:g} s: {meets_txt}) and on the housed stops after {lin.lowering_time_s:.2f} s and
+  {non.lowering_time_s:.2f} s: ratio {non.lowering_time_s / lin.lowering_time_s:.3f}. Touchdown at
+  {lin.touchdown_velocity_m_s:.2f} and {non.touchdown_velocity_m_s:.2f} m/s ({lin.touchdown_deceleration_m_s2:.0f} and
+  {non.touchdown_deceleration_m_s2:.0f} m/s² on the stops) after a peak speed of {lin.peak_speed_m_s:.2f} and
+  {non.peak_speed_m_s:.2f} m/s."""
+    for ex in exhausts[1:]:
+        a, b = lo.loc[(ex, "linear")], lo.loc[(ex, "nonlinear")]
+        out += f"""
+  Through the {ex.replace('_', ' ')} (the automatic dropping device): housed after {a.lowering_time_s:.2f} s and
+  {b.lowering_time_s:.2f} s (ratio {b.lowering_time_s / a.lowering_time_s:.3f}), clear after {a.clear_time_s:.2f} s and
+  {b.clear_time_s:.2f} s, touchdown at {a.touchdown_velocity_m_s:.2f} and {b.touchdown_velocity_m_s:.2f} m/s."""
+    share, air = r.mechanisms["lowering_damper_energy_share"], r.mechanisms["lowering_air_energy_share"]
+    pace = ("the exhaust, not the damper, sets the pace" if air > share else
+            "the damper, more than the exhaust, sets the pace")
+    out += f"""
+  Why: through a throttle the weight has to push the air out. In the {ex0.replace('_', ' ')} lowering with the
+  nonlinear damper the air takes {air:.0%} of the potential energy lost and the damper dissipates
+  {share:.0%} (`energy_balance.csv`): {pace}."""
+    cushion = ", ".join(f"{k} {lo.loc[(ex, k), 'touchdown_to_peak_speed']:.2f} ({ex.replace('_', ' ')})"
+                        for ex in exhausts for k in ("linear", "nonlinear"))
+    out += f"""
+  The paper's Fig. 12 (quick descent a–b, sharp reduction b–c, zero speed c–d before the base frame):
+  touchdown over peak speed {cushion}; a value near 0 would be the damper's cushion bringing the head
+  nearly to rest before the stops, near 1 a head that lands at full speed (`fig12_lowering.png`)."""
+    return out
+
+
+def _sensitivity_text(r: Result, md: dict) -> str:
+    if not md:
+        return ""
+    p = r.params
+    return f"""
+## How robust the verdicts are to the installation
+One value at a time, every other at the parameter file's value: the damper's position at the working
+height (`working_height`, file {p.working_height:g} m), the lever ratio (`damper_crank_radius`, file
+{p.damper_crank_radius * 1e3:.1f} mm; scaled), the throttles (`raising_throttle_conductance` /
+`lowering_throttle_conductance`, file {p.raising_throttle_conductance:.3g} / {p.lowering_throttle_conductance:.3g} m³/(s Pa);
+scaled) and the wire's damping at the contact point (`contact_wire_impedance`, file
+{p.contact_wire_impedance:g} N s/m). Each row carries the verdict it gives.
+
+Lowering (`sensitivity_lowering.csv`):
+
+{md.get('lowering', '')}
+Raising (`sensitivity_raising.csv`; blank: the force had not settled by the end of the run):
+
+{md.get('raising', '')}"""
+
+
+def _flags(r: Result) -> str:
+    """Every figure outside a limit, said in words."""
+    out = []
+    for name, tab in (("raising", r.raising_table), ("lowering", r.lowering_table)):
+        for _, row in tab.iterrows():
+            tag = f"{name} ({row['damper']}{', ' + row['exhaust'] if 'exhaust' in row else ''})"
+            if not bool(row["converged"]):
+                out.append(f"- {tag}: the time step's iteration did not converge everywhere (flagged run).")
+            if not bool(row["stroke_ok"]):
+                out.append(f"- {tag}: the damper left its stroke.")
+    for _, row in r.lowering_table.iterrows():
+        if not row["meets_clear_requirement"]:
+            out.append(f"- lowering ({row['damper']}, {row['exhaust']}): clear after {row['clear_time_s']:.2f} s, "
+                       f"beyond the {r.requirement_s:g} s requirement.")
+    bad = r.speeds_table[~r.speeds_table["converged"].astype(bool)]
+    out += [f"- operation ({row['damper']}, {row['speed_km_h']:g} km/h): not converged." for _, row in bad.iterrows()]
+    lost = r.speeds_table[r.speeds_table["loss_of_contact_percent"] > 0]
+    out += [f"- operation ({row['damper']}, {row['speed_km_h']:g} km/h): contact lost {row['loss_of_contact_percent']:.2f} % "
+            "of the time." for _, row in lost.iterrows()]
+    neg = r.speeds_table[r.speeds_table["statistical_min_N"] <= 0]
+    out += [f"- operation ({row['damper']}, {row['speed_km_h']:g} km/h): statistical minimum {row['statistical_min_N']:.0f} N "
+            "is not above zero." for _, row in neg.iterrows()]
+    return "\n".join(out) if out else "- none: every run converged, kept its stroke and met the requirements above."
+
+
+def _model_text(r: Result) -> str:
+    p, g, mech = r.params, r.geometry, r.mechanisms
+    oc = r.config.operation
+    housed_lever = g["lever"].iloc[0]
+    return f"""## The model, and what it rests on
+- Frame: one degree of freedom (lower-arm angle), Lagrange's equation with the generalised inertia
+  of the lower arm, upper arm, elbow and head (`workbench/pantograph/frame.py`); the upper arm is
+  guided so that the head moves vertically (the coupling rod's four-bar idealised). At the
+  working height the inertia referred to the head is {mech['inertia_at_head_kg']:.1f} kg and gravity referred to
+  the head {mech['weight_at_head_N']:.0f} N.
+- Damper: between the base frame and a crank on the lower-arm shaft; its stroke
+  ({1e3 * p.damper_stroke:.0f} mm) spans the {p.max_extension_height:g} m head travel; lever ratio |dz/dx| between
+  {g['lever'].min():.0f} and {g['lever'].max():.0f} over the travel ({housed_lever:.0f} housed),
+  {1 / mech['lever_at_working_point']:.1f} at the working height.
+- Pneumatic drive (`workbench/pantograph/pneumatic.py`): the bellows' air mass changes with the flow
+  through the valve plate's raising throttle (from the regulator at {p.bellows_set_pressure / 1e5:g} bar gauge,
+  sonic conductance {p.raising_throttle_conductance:.3g} m³/(s Pa)), its lowering throttle
+  ({p.lowering_throttle_conductance:.3g} m³/(s Pa)) or the automatic dropping device's quick exhaust
+  ({p.quick_exhaust_conductance:.3g} m³/(s Pa)), ISO 6358 law with b = {p.throttle_critical_ratio:g}; polytropic air
+  (n = {p.polytropic_exponent:g}); the bellows volume grows with the frame angle through an ideal
+  constant-force cam, from {g['bellows_volume_l'].iloc[0]:.2f} l housed to {g['bellows_volume_l'].iloc[-1]:.2f} l at the
+  top (a stroke of {g['bellows_stroke_mm'].iloc[-1]:.0f} mm with the {p.bellows_effective_area:g} m² effective area).
+- Housed stops: one-sided rubber spring–damper at the head ({p.buffer_stiffness:g} N/m, {p.buffer_damping:g} N s/m).
+  Contact when raising: the head suspension ({p.head_stiffness:g} N/m) against the wire (stiffness
+  {p.catenary_stiffness:g} N/m in parallel with its point impedance {p.contact_wire_impedance:g} N s/m; massless).
+- Operation: the DSA380 three-mass data (shared/reference/en50318-2002.md), the damper through the
+  lever ratio at the working height with its full force law, static uplift on the lower frame and
+  aerodynamic uplift on the head ({float(aerodynamic_uplift(oc.speed_km_h, p)):.1f} N at {oc.speed_km_h:g} km/h); the
+  verdict catenary is `{oc.catenary.parameter_set}` of `workbench.catenary`
+  ({CATENARY_NAMES[oc.catenary.model]}), assessed over its central spans, 20 Hz low-pass.
+- Integration: fixed step, every design at once; a symmetric discrete-gradient scheme for the frame
+  with the bellows' mass balance stepped implicitly inside each step (energy balance to round-off,
+  `energy_balance.csv`), midpoint rule / Newmark for the three-mass chain."""
+
+
+def write(result: Result, ctx: StudyContext) -> None:
+    """Write the tables, figures and the report of ``result`` into ``ctx.out_dir``."""
+    r, cfg = result, result.config
+    writer = ReportWriter(ctx.out_dir)
+    plt = pyplot()
+    labels = labels_of(r)
+    claims = claims_table(r)
+    md = {
+        "claims": writer.table("claims", claims),
+        "raising": writer.table("raising", r.raising_table),
+        "lowering": writer.table("lowering", r.lowering_table),
+        "energy": writer.table("energy_balance", r.energy_table, float_format=".6g"),
+        "operation": writer.table("operation", r.operation_table),
+        "speeds": writer.table("operation_speeds", r.speeds_table),
+        "working_point": writer.table("working_point", r.working_point_table),
+        "params": writer.table("pantograph_parameters", r.params.table()),
+    }
+    speed_tabs = {CATENARY_NAMES[cfg.operation.catenary.model]: r.speeds_table}
+    cross = ""
+    if r.cross_table is not None:
+        name = CATENARY_NAMES[cfg.operation.cross_check.model]
+        speed_tabs[name] = r.cross_speeds_table
+        cross = (f"\n### The same runs on the {name} catenary (quick option, not used for the verdict)\n"
+                 f"`operation_cross_check.csv` at {cfg.operation.speed_km_h:g} km/h and across speeds "
+                 "(`operation_cross_check_speeds.csv`):\n\n" + writer.table("operation_cross_check", r.cross_table)
+                 + "\n" + writer.table("operation_cross_check_speeds", r.cross_speeds_table))
+    sens_md = {k: writer.table(f"sensitivity_{k}", v) for k, v in r.sensitivity.items()}
+    writer.figure("fig10_raising", figures.fig_raising(plt, labels, r))
+    writer.figure("fig11_operation", figures.fig_operation(plt, labels, r))
+    writer.figure("fig12_lowering", figures.fig_lowering(plt, labels, r))
+    writer.figure("lowering_stroke", figures.fig_lowering_stroke(plt, labels, r))
+    writer.figure("frame_geometry", figures.fig_geometry(plt, r))
+    writer.figure("operation_vs_speed", figures.fig_speeds(plt, labels, speed_tabs))
+    writer.report(_text(r, md, cross, sens_md), title="Pantograph: linear vs nonlinear damper")
+
+
+def _text(r: Result, md: dict, cross: str, sens_md: dict) -> str:
+    cfg, p = r.config, r.params
+    oc = cfg.operation
+    wall = sum(r.phase_times_s.values())
+    return f"""# The pantograph around the damper: linear vs nonlinear (the paper's section 4)
+
+{cfg.description}
+
+The paper compares, in its Figs. 10–12, a conventional linear damper with its nonlinear J6H36-02-00
+damper in a pantograph it does not publish. This study puts both dampers — here the
+{labels_of(r)['linear']} and the {labels_of(r)['nonlinear']} one — into **our** representative high-speed
+single-arm pantograph with a pneumatic drive, whose every parameter was chosen from physics and
+published data before the comparison was run (table at the end;
+`workbench/pantograph/parameters/dsa_representative.yaml`), and reports what follows.
+
+## Verdicts on the paper's three claims
+
+{md['claims']}
+{_raising_text(r)}
+{_operation_text(r)}
+{_lowering_text(r)}
+
+### Outside a limit or flagged
+{_flags(r)}
+
+## Figures
+- `fig10_raising.png` — the paper's Fig. 10: (a) head height, (b) contact force, (c) bellows pressure.
+- `fig11_operation.png` — the paper's Fig. 11: contact force in operation with the normal band.
+- `fig12_lowering.png` — the paper's Fig. 12: (a) velocity, (b) acceleration of the head-suspension
+  joint while lowering, through each exhaust.
+- `lowering_stroke.png` — head height and damper stroke while lowering, with the inlet-hole zone.
+- `frame_geometry.png` — damper stroke with the operating band, lever ratio, bellows volume and cam.
+- `operation_vs_speed.png` — contact-force σ and share in the normal band against speed.
+
+![raising](fig10_raising.png)
+
+![operation](fig11_operation.png)
+
+![lowering](fig12_lowering.png)
+
+![stroke](lowering_stroke.png)
+
+![geometry](frame_geometry.png)
+
+![speeds](operation_vs_speed.png)
+
+## Raising (`raising.csv`)
+Time from the raise command; impact force = peak contact force within {p.impact_window:g} s of first
+contact; overshoot = the peak contact force after contact over the static {p.static_contact_force:g} N;
+settle time = until the force stays within ±{r.settle_band:.0%} of it (for at least 1 s before the end of
+the run); raising speed = mean head speed between 25 % and 75 % of the working height.
+
+{md['raising']}
+## Lowering (`lowering.csv`)
+Time from the lower command; release = the contact force reaches zero; clear time = head
+{r.clearance_m * 1e3:.0f} mm below the (relaxing) contact wire; lowering time = first contact with the housed
+stops; peak deceleration = largest upward head acceleration before touchdown (the damper's braking);
+touchdown deceleration = on the stops.
+
+{md['lowering']}
+Energy balance of every run [J] (`energy_balance.csv`): potential energy lost + the air's work
+(its gauge pressure times the bellows' volume change) = kinetic energy + damper dissipation + stops
+(stored and dissipated) + work on the contact (`-contact_on_frame`); `residual` is what is left over
+(round-off and the step iteration's tolerance).
+
+{md['energy']}
+## Operation (`operation.csv`, `operation_speeds.csv`, `working_point.csv`)
+{CATENARY_NAMES[oc.catenary.model]} catenary `{oc.catenary.parameter_set}` at {oc.speed_km_h:g} km/h (and every speed below);
+contact force low-pass filtered at {oc.lowpass_Hz:g} Hz; loss of contact from the raw force. Normal band: nominal
+mean force (static {p.static_contact_force:g} N + aerodynamic) × (1 ∓ {oc.band:g}) — the paper's "normal contact
+zone" comes from a reference not in hand; the half-width matches the TSI limit σ ≤ 0.3 Fm. The
+mean force can differ between dampers: an extension-only damper rectifies the frame's oscillation
+into a net upward force.
+
+{md['operation']}
+Across speeds:
+
+{md['speeds']}
+The damper at the working height and its band in operation (x + = extended; inlet holes are covered
+as x grows past them):
+
+{md['working_point']}{cross}
+{_sensitivity_text(r, sens_md)}
+{_model_text(r)}
+
+Parameters (`pantograph_parameters.csv`):
+
+{md['params']}
+## Left open
+- The paper's own pantograph is not in hand; a different frame, lever ratio or drive gives other
+  numbers (see the sensitivity tables).
+- The drive's set pressure, volumes, throttle diameters and the quick exhaust's conductance are
+  assumptions marked in the parameter table; the cam is ideal (constant static force), the air
+  temperature constant in the flow law, the frame joints frictionless.
+- The FE catenary's EN 50318 inputs are being revised (pre-sag, steady arms): the operation figures
+  follow whatever `{oc.catenary.parameter_set}` holds when the study runs.
+- Wall time of this run's phases: {wall:.0f} s (the FE passages take most of it).
+"""
