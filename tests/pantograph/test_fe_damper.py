@@ -32,3 +32,7 @@ def test_fe_operation_with_the_dynamic_damper():
     assert np.isfinite([fd.mean_N, fd.std_N]).all()
     # the mean contact force is set by the uplift, not by the damper's compressibility
     assert fd.mean_N == pytest.approx(fq.mean_N, rel=0.05)
+    # the damper's stroke starts at the working point and stays within a few mm of it
+    assert dyn.damper_x.shape == dyn.contact_force.shape
+    assert dyn.damper_x[0, 0] == pytest.approx(dyn.working_point.damper_x, abs=1e-12)
+    assert np.ptp(dyn.damper_x[0, dyn.window]) < 5e-3

@@ -51,6 +51,7 @@ def test_bad_study_files_name_the_key(tmp_path, key, value, where):
     assert where in str(err.value)
 
 
+@pytest.mark.slow
 def test_short_run_writes_figures_tables_and_verdicts(tmp_path):
     # the quick lumped catenary keeps this test short (the FE runs are the study's own)
     path = _write(tmp_path, {

@@ -75,6 +75,7 @@ def test_bellows_volume_grows_with_the_frame_angle_through_the_constant_force_ca
     assert 0.05 < g["stroke_m"][-1] < 0.3  # [m] an air-spring stroke, not a cylinder's
 
 
+@pytest.mark.slow
 def test_raising_speed_follows_the_throttle():
     # steady rise: the supply's mass flow fills the growing bellows at a nearly constant pressure,
     # so the head speed is proportional to the throttle's conductance (subsonic at a fixed pressure

@@ -16,6 +16,7 @@ from workbench.studies.pantograph_compare import figures
 from workbench.studies.pantograph_compare.result import Result
 
 CATENARY_NAMES = {"finite_element": "finite-element", "stiffness": "lumped stiffness"}
+NEAR_REST = 0.2  # touchdown at most this share of the peak speed counts as "nearly at rest" (Fig. 12 c-d)
 CLAIM_TITLES = {1: "1. raising: softer first contact, raising time not longer",
                 2: "2. operation: better contact quality",
                 3: "3. lowering: lowering time cut nearly in half"}
@@ -167,6 +168,12 @@ def _lowering_text(r: Result) -> str:
   The paper's Fig. 12 (quick descent a–b, sharp reduction b–c, zero speed c–d before the base frame):
   touchdown over peak speed {cushion}; a value near 0 would be the damper's cushion bringing the head
   nearly to rest before the stops, near 1 a head that lands at full speed (`fig12_lowering.png`)."""
+    ratios = {ex: lo.loc[(ex, "nonlinear"), "touchdown_to_peak_speed"] for ex in exhausts}
+    rest = [ex.replace("_", " ") for ex, v in ratios.items() if v <= NEAR_REST]
+    out += (f" Taking 'nearly at rest' as at most {NEAR_REST:.0%} of the peak speed, the nonlinear damper's cushion "
+            + (f"does so through the {' and the '.join(rest)}." if rest else
+               f"does not bring the head nearly to rest before the stops through any exhaust: it lands at "
+               f"{min(ratios.values()):.0%} of its peak speed or more."))
     return out
 
 
@@ -354,7 +361,7 @@ Energy balance of every run [J] (`energy_balance.csv`): potential energy lost + 
 
 {md['energy']}
 ## Operation (`operation.csv`, `operation_speeds.csv`, `working_point.csv`)
-{CATENARY_NAMES[oc.catenary.model]} catenary `{oc.catenary.parameter_set}` at {oc.speed_km_h:g} km/h (and every speed below);
+The {CATENARY_NAMES[oc.catenary.model]} catenary `{oc.catenary.parameter_set}` at {oc.speed_km_h:g} km/h (and every speed below);
 contact force low-pass filtered at {oc.lowpass_Hz:g} Hz; loss of contact from the raw force. Normal band: nominal
 mean force (static {p.static_contact_force:g} N + aerodynamic) × (1 ∓ {oc.band:g}) — the paper's "normal contact
 zone" comes from a reference not in hand; the half-width matches the TSI limit σ ≤ 0.3 Fm. The
