@@ -41,26 +41,28 @@ outputs:
   - peak_extension_force@v010
   - open_holes_force@v010
 
-# Limits for illustration (assumed, not from a standard): a lowering within 1.3 s and a touchdown
-# below 2 m/s on the buffers.
+# Limits for illustration (assumed, not from a standard): a quick-exhaust lowering within 0.8 s and a
+# touchdown below 2 m/s on the buffers. (With this drive the nominal design lowers in 0.76 s and
+# touches down at 2.4 m/s: most samples break the touchdown limit, which the report says.)
 limits:
-  - {output: lowering_time, max: 1.3}
+  - {output: lowering_time, max: 0.8}
   - {output: touchdown_velocity, max: 2.0}
 
-# (clear_time, also in the catalogue, is set by the bellows venting: over the 511 converged independent
-# samples of this design it spans 0.7699-0.7701 s, 0.03 % of its nominal 0.770 s.)
-
-# Keyword arguments of workbench.pantograph.lowering_metrics (its defaults: dt 1 ms, 8 s simulated,
-# 2 fixed-point passes per step). 6 of the 2048 lowerings (0.29 %) come back flagged not converged
-# (the model's fixed-point check, per step over the whole run); they are excluded, which drops 6 of
-# the 256 base samples (2.3 %) from the Sobol analysis of the four lowering outputs, and counted in
+# Keyword arguments of workbench.pantograph.lowering_metrics (its defaults: dt 1 ms, 2 fixed-point
+# passes per step). 29 of the 2048 lowerings (1.42 %, quick exhaust) come back flagged not converged
+# (the model's fixed-point check, per step over the whole run); they are excluded, which drops 25 of
+# the 256 base samples (9.8 %) from the Sobol analysis of the four lowering outputs, and counted in
 # the report.
 pantograph:
-  t_end: 4.0                 # the slowest lowering here takes under 1.5 s
+  t_end: 4.0
+  # the automatic dropping device's quick exhaust: the bellows empties at once and the damper alone
+  # brakes the fall, which is what this study is about (through the normal lowering throttle the
+  # air sets the pace and the damper barely matters; workbench.pantograph.lowering_metrics default)
+  options: {exhaust: quick_exhaust}
 
 # Precision: the study ranks the parameters. It is meant to give every index to within +-0.2 (95 %
-# bootstrap half-width): d0 carries ST >= 0.9 of every lowering output, the others 0.1 or less. At
-# N = 256 the largest half-width is 0.15 (peak_deceleration); below 0.1 would take N = 1024.
+# bootstrap half-width): d0 carries ST >= 0.86 of every lowering output. At N = 256 the largest
+# half-width is 0.16 (S1 of d0 on lowering_time); below 0.1 would take N = 1024.
 method:
   name: sobol
   N: 256                     # 256 x (6 + 2) = 2048 designs, each lowered once and cycled once

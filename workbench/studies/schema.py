@@ -338,7 +338,7 @@ class PantographSpec(StudyModel):
     t_end: float | None = Field(default=None, gt=0)
     dt: float | None = Field(default=None, gt=0)
     params: dict[str, float] | None = None
-    options: dict[str, float | int | bool | dict] = Field(default_factory=dict)
+    options: dict[str, float | int | bool | str | dict] = Field(default_factory=dict)
     compare: bool = True
 
     def keyword_arguments(self) -> dict:
