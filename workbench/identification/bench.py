@@ -181,7 +181,12 @@ def read_bench_csv(path, *, sample_rate_Hz: float | None = None) -> list[BenchTe
         raise StudyFileError(path, "", "binary data", "bench data must be a UTF-8 text (CSV) file") from None
     if not lines:
         raise StudyFileError(path, "", "(empty)", "no header line (the file holds only comments or nothing)")
-    rows = list(csv.reader([line for _, line in lines]))
+    rows = []
+    for lineno, line in lines:  # one record per line: a stray quote must not swallow the lines after it
+        try:
+            rows.append(next(csv.reader([line], strict=True)))
+        except csv.Error as exc:
+            raise StudyFileError(path, f"line {lineno}", line.strip()[:80], f"not a CSV record ({exc})") from None
     header_line = lines[0][0]
     header = [h.strip() for h in rows[0]]
     need = [_X, _FORCE]

@@ -105,7 +105,12 @@ class DesignSpec(StudyModel):
             raise StudyFileError(study_path, f"{key}.base", self.base,
                                  f"neither a built-in design ({', '.join(BUILTIN_DESIGNS)}) nor an existing file")
         try:
-            return load_design(path)
+            design = load_design(path)
+            missing = sorted(set(reference_design().params) - set(design.params))
+            if missing:
+                raise InputError(f"the parameter file lacks {', '.join(missing)} (every parameter of the built-in "
+                                 "set is needed, each with value, unit and provenance)")
+            return design
         except InputError as exc:
             raise StudyFileError(study_path, f"{key}.base", self.base, f"not a usable parameter set: {exc}") from None
         except (KeyError, TypeError, ValueError, AttributeError, IndexError, yaml.YAMLError) as exc:
