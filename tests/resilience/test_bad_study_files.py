@@ -131,3 +131,89 @@ def test_malformed_csv_names_file_line_and_column(tmp_path, capsys):
     err = capsys.readouterr().err
     assert str(bad) in err and "x_m" in err and "Traceback" not in err
     assert not (tmp_path / "out").exists()
+
+
+# --- the files a study reads: design files, envelope, bench and Ce tables -------------------------
+DESIGN_FILE = ROOT / "workbench" / "damper" / "parameters" / "j6h36_02_00.yaml"
+DATA = ROOT / "studies" / "data"
+cell_junk = st.one_of(st.sampled_from(["", "abc", "nan", "inf", "-1e300", "1e308", "1,2", "\"", "0x10", "--"]),
+                      st.floats(allow_nan=True, allow_infinity=True).map(repr), st.text(max_size=6))
+
+
+def _validate_cleanly(study: Path, data_file: Path | None = None) -> None:
+    """Valid, or exit 2 with one line naming the study file or the data file at fault."""
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = main(["validate", str(study)])
+    text = err.getvalue()
+    assert code in (0, 2), text
+    if code == 2:
+        assert "Traceback" not in text and text.count("\n") == 1, text
+        assert str(study) in text or (data_file is not None and data_file.name in text), text
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_broken_design_files_fail_cleanly(tmp_path_factory, data):
+    design = yaml.safe_load(DESIGN_FILE.read_text())
+    path = data.draw(st.sampled_from([p for p in _paths(design) if p]))
+    if data.draw(st.booleans()):
+        _set(design, path, data.draw(junk))
+    else:
+        parent = design
+        for p in path[:-1]:
+            parent = parent[p]
+        if isinstance(parent, dict):
+            parent.pop(path[-1], None)
+    tmp = tmp_path_factory.mktemp("design")
+    (tmp / "mine.yaml").write_text(yaml.safe_dump(design))
+    study = tmp / "study.yaml"
+    study.write_text("kind: characteristic\ndesign: {base: mine.yaml}\n")
+    _validate_cleanly(study)
+
+
+def _mutated_csv(data, source: Path) -> str:
+    lines = source.read_text().splitlines()
+    body = [k for k, line in enumerate(lines) if line and not line.startswith("#")][1:]  # after the header
+    k = data.draw(st.sampled_from(body[:40]))
+    cells = lines[k].split(",")
+    j = data.draw(st.integers(0, len(cells) - 1))
+    how = data.draw(st.sampled_from(["cell", "drop_cell", "drop_row_tail"]))
+    if how == "cell":
+        cells[j] = data.draw(cell_junk)
+    elif how == "drop_cell":
+        cells.pop(j)
+    else:
+        lines = lines[:k + 1]
+    lines[k] = ",".join(cells)
+    return "\n".join(lines) + "\n"
+
+
+@settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data(), which=st.sampled_from(["envelope", "bench", "ce_table"]))
+def test_broken_data_files_fail_cleanly(tmp_path_factory, data, which):
+    tmp = tmp_path_factory.mktemp("data")
+    if which == "envelope":
+        study_data = _load("j6h36_redesign.yaml")
+        (tmp / "env.csv").write_text(_mutated_csv(data, DATA / "j6h36_redesign_envelope.csv"))
+        for env in study_data.get("envelopes", []):
+            if "csv" in env:
+                env["csv"] = "env.csv"
+        name = "j6h36_redesign.yaml"
+    elif which == "bench":
+        study_data = _load("j6h36_calibrate.yaml")
+        (tmp / "bench.csv").write_text(_mutated_csv(data, DATA / "j6h36_bench_synthetic.csv"))
+        study_data["data"]["path"] = "bench.csv"
+        name = "j6h36_calibrate.yaml"
+    else:
+        study_data = _load("j6h36_ce.yaml")
+        (tmp / "table.csv").write_text(_mutated_csv(data, DATA / "table1_ce.csv"))
+        study_data["ce_table"] = "table.csv"
+        for case in study_data.get("damper_cases", []):
+            for key in ("Ce", "Cw"):
+                if str(case.get(key, "")).endswith(".csv"):
+                    case[key] = "table.csv"
+        name = "j6h36_ce.yaml"
+    study = tmp / name
+    study.write_text(yaml.safe_dump(study_data))
+    _validate_cleanly(study, tmp / {"envelope": "env.csv", "bench": "bench.csv", "ce_table": "table.csv"}[which])
