@@ -5,15 +5,18 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from workbench.damper import load_design
 from workbench.errors import StudyFileError
 from workbench.studies import load_study, run_study
+from workbench.studies.optimize import Problem
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 def small_study(tmp_path, *, trials=100, extra=""):
     text = (ROOT / "studies" / "j6h36_redesign.yaml").read_text()
-    text = text.replace("trials: 2000", f"trials: {trials}").replace("samples_per_cycle: 2000", "samples_per_cycle: 500")
+    text = text.replace("trials: 2000", f"trials: {trials}")
+    text = text.replace("samples_per_cycle: 2000", "samples_per_cycle: 500")
     text = text.replace("csv: data/", f"csv: {ROOT / 'studies' / 'data'}/")
     text = text.replace("storage: null", f"storage: {tmp_path / 'opt.journal'}")
     text = text.replace("candidates: 12", "candidates: 4").replace("count: 3", "count: 2")
@@ -23,8 +26,19 @@ def small_study(tmp_path, *, trials=100, extra=""):
 
 
 def test_default_study_is_valid_and_the_baseline_violates_its_envelope():
-    _, config = load_study(ROOT / "studies" / "j6h36_redesign.yaml")
+    path = ROOT / "studies" / "j6h36_redesign.yaml"
+    _, config = load_study(path)
     assert config.kind == "optimize" and len(config.objectives) == 2
+    problem = Problem(config, path)
+    out = problem.evaluator.evaluate_designs(problem.expand(problem.baseline), 1)  # search resolution
+    # the baseline's cushion (27-32 kN over 14-19 mm) is above the target's 20 kN on every condition
+    ext = [out.details[f"violation:extension_v010|c{j}"].iloc[0] for j in range(len(config.robust.conditions))]
+    assert min(ext) > 1000.0
+    assert out.details["violation:compression_v010|c0"].iloc[0] == 0.0  # its compression plateau meets it
+    # and its chamber pressure (about 40 MPa) is above the study's own 35 MPa limit
+    k = problem.evaluator.constraint_names.index("chamber_pressure")
+    assert out.constraints[0, k] > 0.0 and out.details["max_pressure_Pa"].iloc[0] > 3.5e7
+    assert not out.feasible[0]
 
 
 @pytest.mark.parametrize("edit, key", [
@@ -40,13 +54,27 @@ def test_broken_study_files_name_the_key(tmp_path, edit, key):
     assert key in str(err.value)
 
 
-def test_small_run_writes_proposals_and_a_worker_joins(tmp_path):
+def test_small_run_writes_proposals_and_a_worker_joins(tmp_path, capfd):
     path = small_study(tmp_path)
     out = run_study(path, tmp_path / "report")
     for name in ("report.md", "report.html", "pareto.csv", "proposals.csv", "robust_set.csv", "trials.csv",
                  "convex_seed.csv", "history.png", "pareto.png", "fx_loops_v010.png", "lowering.csv",
-                 "search_stats.csv"):
+                 "search_stats.csv", "signoff.csv", "designs/P1.yaml"):
         assert (out / name).exists(), name
+    err = capfd.readouterr().err
+    assert "optimize: 100/100 trials" in err  # progress on stderr, the last line at the end
+    text = (out / "report.md").read_text()
+    pareto = pd.read_csv(out / "pareto.csv")
+    assert f"{len(pareto)} feasible non-dominated trials" in text  # the count is what the CSV holds
+    # the baseline's chamber pressure above the study's limit is said in words, with its value
+    signoff = pd.read_csv(out / "signoff.csv").set_index("criterion")
+    row = signoff.loc["peak chamber pressure at v010 (worst condition)"]
+    assert row["baseline"] > row["limit_max"]
+    assert (f"The baseline is outside the study's limit on peak chamber pressure at v010 (worst condition): "
+            f"{row['baseline'] / 1e6:.4g} MPa") in text
+    # every criterion on which P1 is worse than the baseline has its sentence
+    for crit in signoff.index[signoff["P1 vs baseline"] == "worse"]:
+        assert f"P1 is worse than the baseline on {crit}:" in text
     trials = pd.read_csv(out / "trials.csv")
     assert len(trials) == 100 and (trials["origin"] == "convex_seed").sum() == 1
     props = pd.read_csv(out / "proposals.csv")
@@ -65,3 +93,55 @@ def test_small_run_writes_proposals_and_a_worker_joins(tmp_path):
                               storage=optuna.storages.JournalStorage(
                                   optuna.storages.journal.JournalFileBackend(str(tmp_path / "opt.journal"))))
     assert len(study.trials) == 120
+
+
+def test_a_constraint_at_its_bound_is_met_within_the_tolerance():
+    """A ligament a round-off short of the minimum wall (the shipped convex seed: 1.7e-15) meets
+    it; one short by 1e-6 relative does not."""
+    from workbench.optimization import CONSTRAINT_TOLERANCE, Constraints, Evaluator, Objective
+
+    path = ROOT / "studies" / "j6h36_redesign.yaml"
+    _, config = load_study(path)
+    problem = Problem(config, path)
+    point = problem.space.random_points(1, 3)[0]
+    point.update({"inlet_count": 3, "inlet_first": 2.0e-3, "inlet_gap_1": 1.0e-3, "inlet_gap_2": 1.0e-3,
+                  "inlet_diameter_0": 1.5e-3, "inlet_diameter_1": 0.6e-3, "inlet_diameter_2": 1.5e-3})
+    pos, dia = problem.space.holes(point)
+    wall = (pos[2] - pos[0]) - (dia[0] + dia[2]) / 2  # holes 0 and 2 share a row (rows = 2)
+    values = {}
+    for rel in (1e-12, 1e-6):
+        ev = Evaluator(problem.space, [Objective("envelope_violation")],
+                       Constraints(ligament_min=wall * (1 + rel), ligament_rows=2, stroke_clearance=None),
+                       excitations=problem.search_excitations, envelopes=problem.envelopes)
+        out = ev.evaluate([point])
+        values[rel] = (out.constraints[0, 0], bool(out.feasible[0]))
+    assert 1e-12 < CONSTRAINT_TOLERANCE < 1e-6
+    assert values[1e-12] == (0.0, True)
+    assert values[1e-6][0] == pytest.approx(1e-6, rel=1e-3) and not values[1e-6][1]
+
+
+@pytest.mark.slow
+def test_a_proposal_file_runs_in_the_characteristic_study(tmp_path):
+    """designs/P1.yaml loads as a design and the characteristic study draws the loop the redesign
+    report drew for P1."""
+    path = small_study(tmp_path, trials=60)
+    out = run_study(path, tmp_path / "report")
+    p1 = load_design(out / "designs" / "P1.yaml")
+    props = pd.read_csv(out / "proposals.csv")
+    assert props["inlet_positions_mm"].iloc[1] == " ".join(f"{x * 1e3:.1f}" for x in p1.inlet_positions[0])
+    study = tmp_path / "char.yaml"
+    study.write_text(f"""kind: characteristic
+name: p1_characteristic
+design: {{base: {out / 'designs' / 'P1.yaml'}}}
+excitation: {{amplitude_m: 0.024619, velocity_amplitude_m_s: 0.1, cycles: 2, samples_per_cycle: 500}}
+sweep: {{velocity_amplitudes_m_s: [0.1]}}
+compare_readings: false
+""")
+    char = run_study(study, tmp_path / "char")
+    loop = pd.read_csv(char / "loop_nominal.csv")
+    drawn = pd.read_csv(out / "fx_loops_v010.csv")
+    drawn = drawn[drawn["design"] == "P1"]
+    tail = loop.tail(len(drawn))
+    assert tail["x_m"].to_numpy() == pytest.approx(drawn["x_m"].to_numpy(), abs=1e-12)
+    peak = float(drawn["force_N"].abs().max())
+    assert tail["force_dynamic_N"].to_numpy() == pytest.approx(drawn["force_N"].to_numpy(), abs=1e-6 * peak)

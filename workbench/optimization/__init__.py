@@ -18,6 +18,7 @@ optuna and cvxpy are imported only where they are used.
 """
 
 from workbench.optimization.objectives import (
+    CONSTRAINT_TOLERANCE,
     BatchOutcome,
     Constraints,
     Evaluator,
@@ -25,9 +26,17 @@ from workbench.optimization.objectives import (
     OutputLimit,
     TargetEnvelope,
 )
-from workbench.optimization.space import DesignSpace, Values, Variable, ligament_widths, stroke_clearances
+from workbench.optimization.space import (
+    DesignSpace,
+    Values,
+    Variable,
+    ligament_widths,
+    stroke_clearances,
+    working_point_clearances,
+)
 
 __all__ = [
-    "BatchOutcome", "Constraints", "DesignSpace", "Evaluator", "Objective", "OutputLimit", "TargetEnvelope",
-    "Values", "Variable", "ligament_widths", "stroke_clearances",
+    "BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints", "DesignSpace", "Evaluator", "Objective", "OutputLimit",
+    "TargetEnvelope",
+    "Values", "Variable", "ligament_widths", "stroke_clearances", "working_point_clearances",
 ]

@@ -249,7 +249,8 @@ def schedule_score(schedule: InletSchedule, positions, diameters, *, area_scale:
     a_max = np.where(np.isfinite(schedule.inlet_area_max), np.minimum(schedule.inlet_area_max / area_scale, big), big)
     centre = schedule.inlet_area / area_scale
     centre = np.where(np.isfinite(centre), np.minimum(centre, big), a_max)
-    w = 1.0 / (centre + np.pi / 4 * schedule.d0**2 / area_scale)  # relative error of the effective area ~ force error / 2
+    # relative error of the effective area ~ force error / 2
+    w = 1.0 / (centre + np.pi / 4 * schedule.d0**2 / area_scale)
     band = np.mean((w * np.maximum(a_min - open_area, 0)) ** 2 + (w * np.maximum(open_area - a_max, 0)) ** 2)
     return float(band + centre_weight * np.mean((w * (open_area - centre)) ** 2))
 

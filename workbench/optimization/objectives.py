@@ -3,13 +3,15 @@
 A batch of ``n`` points becomes one batch of ``n * m`` designs (each point under each of the
 ``m`` operating conditions of the robust set, :meth:`DesignSpace.batch`), which is simulated once
 per excitation through the shared evaluation layer
-(:func:`workbench.studies.evaluation.evaluate_outputs`); pantograph outputs (lowering time,
+(:func:`workbench.evaluation.evaluate_outputs`); pantograph outputs (lowering time,
 touchdown velocity, raising impact force) come through the same layer. Robust objectives reduce
 the ``m`` values of a point (worst case, mean or a quantile).
 
 Constraint values follow optuna's convention: feasible when ``<= 0``. Each is scaled to be
 dimensionless (relative excess over its limit), so that the constraint-dominance of NSGA-II and
-the infeasibility score of TPE weigh them alike.
+the infeasibility score of TPE weigh them alike. A value within :data:`CONSTRAINT_TOLERANCE`
+above zero is set to zero: a design exactly at a bound (a ligament of exactly the minimum wall
+on the drill grid computes as 1e-15 m short of it) meets the constraint.
 """
 
 from __future__ import annotations
@@ -24,11 +26,15 @@ from workbench.damper import metrics as damper_metrics
 from workbench.damper.design import DamperDesigns
 from workbench.errors import InputError, unknown_name_message
 from workbench.excitation import Excitation
-from workbench.optimization.space import DesignSpace, ligament_widths, stroke_clearances
+from workbench.optimization.space import DesignSpace, ligament_widths, stroke_clearances, working_point_clearances
 
 ROBUST_STATISTICS = ("nominal", "worst", "mean", "quantile")
 DIRECTIONS = ("minimize", "maximize")
 FAILED_CONSTRAINT = 1.0e3  # constraint value given to a design whose simulation failed
+#: constraint values (relative excess over the limit, dimensionless) up to this count as met:
+#: far above float round-off (~1e-12 relative for a ligament on the 0.05 mm grid), far below any
+#: manufacturing tolerance (1e-9 of a 0.5 mm ligament is 0.5 pm)
+CONSTRAINT_TOLERANCE = 1.0e-9
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,7 +52,7 @@ class Objective:
 
     Attributes
     ----------
-    output : an output of :func:`workbench.studies.evaluation.output_catalogue` (loop metrics,
+    output : an output of :func:`workbench.evaluation.output_catalogue` (loop metrics,
         ``envelope_violation``, ``lowering_time``, ``touchdown_velocity``, ``impact_force``, ...)
     direction : "minimize" or "maximize"
     excitation : the excitation of a loop output (not for ``envelope_violation``: each envelope
@@ -100,7 +106,8 @@ class OutputLimit:
         if self.max is None and self.min is None:
             raise InputError(f"output limit on {self.output!r} needs max, min or both")
         if self.max is not None and self.min is not None and self.min > self.max:
-            raise InputError(f"output limit on {self.output!r}: `min <= max` must hold, got ({self.min!r}, {self.max!r})")
+            raise InputError(f"output limit on {self.output!r}: `min <= max` must hold, "
+                             f"got ({self.min!r}, {self.max!r})")
 
     @property
     def column(self) -> str:
@@ -121,6 +128,10 @@ class Constraints:
     shim_stress_allowable : largest shim bending stress at the largest compression-chamber
         pressure [Pa] (Kirchhoff plate solution under the paper's pressure field)
     limits : bounds on outputs (:class:`OutputLimit`)
+    working_point_x : the damper's displacement at the pantograph's working height [m]
+        (:func:`workbench.pantograph.working_point`); with it the details hold each design's
+        ``working_point_clearance_m`` (:func:`~workbench.optimization.space.working_point_clearances`)
+    working_point_clearance : no inlet-hole edge within this distance of ``working_point_x`` [m]
     """
 
     ligament_min: float | None = 0.5e-3
@@ -129,6 +140,12 @@ class Constraints:
     max_chamber_pressure: float | None = None
     shim_stress_allowable: float | None = None
     limits: tuple[OutputLimit, ...] = ()
+    working_point_x: float | None = None
+    working_point_clearance: float | None = None
+
+    def __post_init__(self):
+        if self.working_point_clearance is not None and self.working_point_x is None:
+            raise InputError("a working-point clearance needs the damper's x at the working height (working_point_x)")
 
     def names(self) -> list[str]:
         out = []
@@ -140,6 +157,8 @@ class Constraints:
             out.append("chamber_pressure")
         if self.shim_stress_allowable is not None:
             out.append("shim_stress")
+        if self.working_point_clearance is not None:
+            out.append("working_point")
         for lim in self.limits:
             if lim.max is not None:
                 out.append(f"{lim.column}<=max")
@@ -240,7 +259,8 @@ class Evaluator:
             raise InputError(f"objectives must be distinct, got {dup} twice (give them names)")
         for e in self.envelopes.values():
             if e.excitation not in self.excitations:
-                raise InputError(f"envelope {e.name!r}: " + unknown_name_message("excitation", e.excitation, self.excitations))
+                raise InputError(f"envelope {e.name!r}: "
+                                 + unknown_name_message("excitation", e.excitation, self.excitations))
         for item in [*self.objectives, *self.constraints.limits]:
             if item.output not in cat:
                 raise InputError(unknown_name_message("output", item.output, cat))
@@ -252,10 +272,12 @@ class Evaluator:
                     if name not in self.envelopes:
                         raise InputError(unknown_name_message("envelope", name, self.envelopes))
                 if item.excitation is not None:
-                    raise InputError("'envelope_violation' takes its excitations from its envelopes; give no excitation")
+                    raise InputError("'envelope_violation' takes its excitations from its envelopes; "
+                                     "give no excitation")
             elif kind.source == ev.LOOP:
                 if item.excitation is None:
-                    raise InputError(f"loop output {item.output!r} needs an excitation; one of {sorted(self.excitations)}")
+                    raise InputError(f"loop output {item.output!r} needs an excitation; "
+                                     f"one of {sorted(self.excitations)}")
                 if item.excitation not in self.excitations:
                     raise InputError(unknown_name_message("excitation", item.excitation, self.excitations))
             elif item.excitation is not None:
@@ -354,7 +376,8 @@ class Evaluator:
                 add(ev.OutputSpec(o.output, excitation=o.excitation))
         for e in self.envelopes.values():  # every envelope's violation, for the report
             if e.excitation in used:
-                add(ev.OutputSpec("envelope_violation", excitation=e.excitation, envelope=e.name, name=f"violation:{e.name}"))
+                add(ev.OutputSpec("envelope_violation", excitation=e.excitation, envelope=e.name,
+                                  name=f"violation:{e.name}"))
         for ex in used:
             add(ev.OutputSpec("peak_extension_force", excitation=ex))
             add(ev.OutputSpec("peak_compression_force", excitation=ex))
@@ -376,10 +399,38 @@ class Evaluator:
                                          envelopes={k: v.envelope for k, v in self.envelopes.items()},
                                          solver=solver, on_chunk=on_chunk) if loop_specs else None
         values = {} if evaluation is None else {c: evaluation.values[c].to_numpy() for c in evaluation.values}
-        ok = np.ones(N, bool) if evaluation is None else np.array(evaluation.converged.all(axis=1).to_numpy(), dtype=bool)
+        ok = (np.ones(N, bool) if evaluation is None
+              else np.array(evaluation.converged.all(axis=1).to_numpy(), dtype=bool))
         values.update(extras)
 
-        # pantograph outputs: only on the conditions they need
+        values.update(self._pantograph_values(designs, m))
+
+        per_point = {k: np.asarray(v, float).reshape(n, m) for k, v in values.items()}
+        ok_pt = ok.reshape(n, m).all(axis=1)
+
+        obj = self._objective_values(per_point, ok_pt, n)
+        con, details = self._constraint_values(designs, per_point, positions, used, ok_pt, n, m)
+
+        for k, v in per_point.items():
+            if m == 1:
+                details[k] = v[:, 0]
+            else:
+                for j in range(m):
+                    details[f"{k}|c{j}"] = v[:, j]
+        for j, name in enumerate(self.objective_names):
+            details[f"objective:{name}"] = obj[:, j]
+        margins = [k for k in per_point if k.startswith("margin:")]
+        if margins:
+            details["envelope_margin"] = np.min(np.stack([per_point[k] for k in margins]), axis=(0, 2))
+        return BatchOutcome(obj, con, ok_pt, pd.DataFrame(details), self.objective_names, self.constraint_names)
+
+    def _pantograph_values(self, designs: DamperDesigns, m: int) -> dict[str, np.ndarray]:
+        """Pantograph outputs (one value per design, NaN where not run or failed): only on the
+        conditions they need (the nominal one unless a robust statistic asks for all)."""
+        from workbench import evaluation as ev
+
+        N = len(designs)
+        values: dict[str, np.ndarray] = {}
         pant = [o for o in [*self.objectives, *self.constraints.limits]
                 if ev.output_catalogue()[o.output].source != ev.LOOP]
         if pant:
@@ -395,11 +446,10 @@ class Evaluator:
                 values[s.column] = full
             # a pantograph run that failed leaves NaN in its outputs: an objective that needs it fails,
             # a limit on it counts as violated; the damper's own figures of the point stay valid
+        return values
 
-        per_point = {k: np.asarray(v, float).reshape(n, m) for k, v in values.items()}
-        ok_pt = ok.reshape(n, m).all(axis=1)
-
-        # objectives
+    def _objective_values(self, per_point: dict[str, np.ndarray], ok_pt: np.ndarray, n: int) -> np.ndarray:
+        """Objectives (n, objectives) from the per-point values (n, m); NaN where a point failed."""
         obj = np.empty((n, len(self.objectives)))
         for j, o in enumerate(self.objectives):
             if o.output == "envelope_violation":
@@ -411,7 +461,11 @@ class Evaluator:
         obj[~ok_pt] = np.nan
         obj[~np.isfinite(obj)] = np.nan
 
-        # constraints
+        return obj
+
+    def _constraint_values(self, designs, per_point, positions, used, ok_pt, n: int, m: int):
+        """Constraint values (n, constraints), feasible <= 0 (values within CONSTRAINT_TOLERANCE
+        above zero set to zero), and the raw constraint quantities [SI] for the details."""
         c = self.constraints
         details = {}
         cons = []
@@ -425,7 +479,8 @@ class Evaluator:
             details["stroke_clearance_m"] = room
             cons.append((c.stroke_clearance - room) / 1.0e-3)
         if c.max_chamber_pressure is not None or c.shim_stress_allowable is not None:
-            pmax = np.nanmax(np.stack([per_point[f"max_pressure@{e}"] for e in used]), axis=(0, 2)) if used else np.zeros(n)
+            pmax = (np.nanmax(np.stack([per_point[f"max_pressure@{e}"] for e in used]), axis=(0, 2)) if used
+                    else np.zeros(n))
             details["max_pressure_Pa"] = pmax
             if c.max_chamber_pressure is not None:
                 cons.append(pmax / c.max_chamber_pressure - 1.0)
@@ -434,6 +489,11 @@ class Evaluator:
             sigma = shim_stress_per_pascal(designs[::m]) * pc
             details["shim_stress_Pa"] = sigma
             cons.append(sigma / c.shim_stress_allowable - 1.0)
+        if c.working_point_x is not None:
+            wp = working_point_clearances(P, D, c.working_point_x)
+            details["working_point_clearance_m"] = wp
+            if c.working_point_clearance is not None:
+                cons.append((c.working_point_clearance - np.minimum(wp, 1.0)) / 1.0e-3)
         for lim in c.limits:
             vals = per_point[lim.column]
             allnan = ~np.isfinite(vals).any(axis=1)
@@ -450,20 +510,9 @@ class Evaluator:
                 cons.append((lim.min - worst) / max(abs(lim.min), 1e-12))
         con = np.stack(cons, axis=1) if cons else np.zeros((n, 0))
         con = np.where(np.isfinite(con) & ok_pt[:, None], con, FAILED_CONSTRAINT)
+        con = np.where((con > 0.0) & (con <= CONSTRAINT_TOLERANCE), 0.0, con)  # at the bound: met
 
-        for k, v in per_point.items():
-            if m == 1:
-                details[k] = v[:, 0]
-            else:
-                for j in range(m):
-                    details[f"{k}|c{j}"] = v[:, j]
-        for j, name in enumerate(self.objective_names):
-            details[f"objective:{name}"] = obj[:, j]
-        margins = [k for k in per_point if k.startswith("margin:")]
-        if margins:
-            details["envelope_margin"] = np.min(np.stack([per_point[k] for k in margins]), axis=(0, 2))
-        return BatchOutcome(obj, con, ok_pt, pd.DataFrame(details), self.objective_names, self.constraint_names)
-
+        return con, details
 
 def _reduce(vals: np.ndarray, o: Objective) -> np.ndarray:
     """Values (n, m) over the robust set -> (n,) by the objective's statistic."""
@@ -485,5 +534,5 @@ def robust_reduce(vals: np.ndarray, objective: Objective) -> np.ndarray:
     return _reduce(np.asarray(vals, dtype=float), objective)
 
 
-__all__ = ["BatchOutcome", "Constraints", "Evaluator", "FAILED_CONSTRAINT", "Objective", "OutputLimit",
-           "TargetEnvelope", "pantograph_outputs", "robust_reduce", "shim_stress_per_pascal"]
+__all__ = ["BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints", "Evaluator", "FAILED_CONSTRAINT", "Objective",
+           "OutputLimit", "TargetEnvelope", "pantograph_outputs", "robust_reduce", "shim_stress_per_pascal"]

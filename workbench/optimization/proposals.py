@@ -1,6 +1,6 @@
 """From trials to proposals: Pareto set, ranking, and change lists against the baseline design.
 
-Nothing here plots or writes files; the study runner (:mod:`workbench.studies.optimize`) does.
+Nothing here plots or writes files; the study kind ``optimize`` does.
 """
 
 from __future__ import annotations
@@ -10,12 +10,32 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
+from workbench.damper import make_batch
 from workbench.damper.design import DamperDesigns
+from workbench.optimization.objectives import CONSTRAINT_TOLERANCE
 
 
-def feasible(trial) -> bool:
-    """All constraint values of an optuna trial ``<= 0`` (optuna's convention)."""
-    return all(v <= 0.0 for v in trial.constraints.values())
+def feasible(trial, tolerance: float = CONSTRAINT_TOLERANCE) -> bool:
+    """All constraint values of an optuna trial ``<= tolerance`` (optuna's convention, feasible
+    when ``<= 0``, with the evaluator's tolerance for values at a bound)."""
+    return all(v <= tolerance for v in trial.constraints.values())
+
+
+def _pad(a: np.ndarray, k: int) -> np.ndarray:
+    if a.shape[1] >= k:
+        return a[:, :k]
+    return np.hstack([a, np.full((a.shape[0], k - a.shape[1]), np.nan)])
+
+
+def stack_designs(designs: Sequence[DamperDesigns]) -> DamperDesigns:
+    """One batch of the given designs (each a batch of one, on the first one's options and
+    provenance): every scalar parameter, the inlet holes, outlets and shims (NaN-padded to the
+    largest count), so that baseline and proposals are simulated in one vectorised call."""
+    first = designs[0]
+    arrays = {f: np.vstack([_pad(getattr(d, f), max(getattr(x, f).shape[1] for x in designs)) for d in designs])
+              for f in ("inlet_positions", "inlet_diameters", "outlet_diameters", "shim_thicknesses")}
+    scalars = {k: np.concatenate([d.params[k] for d in designs]) for k in first.params}
+    return make_batch(first, arrays | scalars, n=len(designs))
 
 
 def pareto_mask(values: np.ndarray, directions: Sequence[str]) -> np.ndarray:
@@ -102,7 +122,8 @@ def _holes_text(pos, dia) -> str:
     return f"{len(pos)} holes " + ", ".join(f"Ø{_fmt_mm(d)}@{_fmt_mm(p, 1)}" for p, d in zip(pos, dia)) + " mm"
 
 
-def change_list(baseline: DamperDesigns, proposal: DamperDesigns, *, i: int = 0, scalars: Sequence[str] = ()) -> list[str]:
+def change_list(baseline: DamperDesigns, proposal: DamperDesigns, *, i: int = 0,
+                scalars: Sequence[str] = ()) -> list[str]:
     """What changes from the baseline (design 0) to the proposal (design ``i``), in words:
     ``["d0 0.60 → 0.65 mm", "first inlet hole 2.1 mm later", "shims 5 × 0.50 → 4 × 0.45 mm", ...]``."""
     out = []
@@ -164,3 +185,70 @@ def trials_frame(trials, objective_names: Sequence[str]) -> pd.DataFrame:
         row.update(t.params)
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _entry(value, unit: str, provenance: str, description: str = "") -> dict:
+    out = {"value": value, "unit": unit, "provenance": provenance}
+    if description:
+        out["description"] = description
+    return out
+
+
+def parameter_file(design: DamperDesigns, baseline: DamperDesigns, *, name: str, origin: str,
+                   notes: dict[str, str] | None = None, i: int = 0) -> dict:
+    """Design ``i`` as a parameter file in the format of the built-in sets
+    (``workbench/damper/parameters/j6h36_02_00.yaml``; :func:`workbench.damper.load_design` reads
+    it back), every value with its provenance: the baseline's own where the value is the
+    baseline's, else ``origin`` (e.g. "proposal P1 of study j6h36_redesign, trial 1293") with the
+    grid note of that quantity (``notes``: {"d0" | "inlet_positions" | "inlet_diameters" |
+    "shim_thicknesses" | parameter: "rounded to the 0.05 mm drill grid"}).
+
+    The inlet holes are written as explicit positions (a changed layout is no longer the
+    paper's pattern), with one diameter per hole."""
+    notes = dict(notes or {})
+
+    def prov(key: str, same: bool, base_prov: str) -> str:
+        if same:
+            return base_prov
+        note = notes.get(key, "")
+        return f"{origin}; {note}" if note else origin
+
+    params = {}
+    for k in design.params:
+        v, b = float(design.params[k][i]), float(baseline.params[k][0])
+        inf = baseline.info.get(k)
+        same = (v == b) or (np.isnan(v) and np.isnan(b))
+        params[k] = _entry(v, inf.unit if inf else "", prov(k, same, inf.provenance if inf else ""),
+                           inf.description if inf else "")
+    pos = design.inlet_positions[i]
+    dia = design.inlet_diameters[i]
+    ok = np.isfinite(pos)
+    order = np.argsort(pos[ok], kind="stable")
+    pos, dia = pos[ok][order], dia[ok][order]
+    bpos = np.sort(baseline.inlet_positions[0][np.isfinite(baseline.inlet_positions[0])])
+    bdia = baseline.inlet_diameters[0][np.isfinite(baseline.inlet_diameters[0])]
+    d1 = baseline.info.get("d1")
+    pos_prov = baseline.info["s1"].provenance if "s1" in baseline.info else (d1.provenance if d1 else "")
+    same_pos = len(pos) == len(bpos) and np.allclose(pos, bpos, rtol=0, atol=1e-12)
+    same_dia = len(dia) == len(bdia) and np.allclose(dia, bdia, rtol=0, atol=1e-12)
+    inlet = {"positions": _entry([float(p) for p in pos], "m", prov("inlet_positions", same_pos, pos_prov),
+                                 "displacement at which each inlet hole is covered"),
+             "diameter": {"symbol": "d1", **_entry([float(d) for d in dia], "m",
+                                                   prov("inlet_diameters", same_dia, d1.provenance if d1 else ""),
+                                                   "inlet orifice diameter of each hole")}}
+    outlets = []
+    for sym, idx in design.outlet_groups.items():
+        v = float(design.outlet_diameters[i, idx[0]])
+        b = float(baseline.outlet_diameters[0, idx[0]])
+        inf = baseline.info.get(sym)
+        outlets.append({"symbol": sym, "count": len(idx),
+                        **_entry(v, "m", prov(sym, v == b, inf.provenance if inf else ""))})
+    t = design.shim_thicknesses[i]
+    t = [float(x) for x in t[np.isfinite(t)]]
+    bt = baseline.shim_thicknesses[0]
+    bt = [float(x) for x in bt[np.isfinite(bt)]]
+    hprov = baseline.info[baseline.shim_symbols[0]].provenance if baseline.shim_symbols else ""
+    shims = {"symbols": [f"h{k + 1}" for k in range(len(t))],
+             **_entry(t, "m", prov("shim_thicknesses", t == bt, hprov))}
+    return {"name": name, "source": origin, "parameters": params, "inlet_orifices": inlet,
+            "outlet_orifices": outlets, "shim_stack": {"thicknesses": shims}}

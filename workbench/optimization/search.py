@@ -174,6 +174,8 @@ class BatchSearch:
         self._suggest = suggest
         self._evaluate = evaluate
         self.stats = SearchStats()
+        #: best value of each objective among the feasible trials this worker told (NaN: none yet)
+        self.best_feasible = [math.nan] * len(self.directions)
         self.sync()
 
     # ------------------------------------------------------------------------------------------
@@ -215,7 +217,8 @@ class BatchSearch:
     def run(self, n_trials: int, batch_size: int, *, until_total: int | None = None,
             progress: Callable[[int, int], None] | None = None) -> SearchStats:
         """Run ``n_trials`` trials in batches of ``batch_size`` (fewer if the persistent study
-        reaches ``until_total`` finished trials first, counting other workers' trials)."""
+        reaches ``until_total`` finished trials first, counting other workers' trials);
+        ``progress(done, n_trials)`` is called after each batch."""
         from optuna.trial import TrialState
 
         if batch_size < 1:
@@ -251,6 +254,8 @@ class BatchSearch:
                     for name, c in zip(outcome.constraint_names, outcome.constraints[i]):
                         tr.set_constraint(name, float(c))
                     frozen = self.mirror.tell(tr, [float(v) for v in vals])
+                    if np.all(outcome.constraints[i] <= 0.0):
+                        self._update_best(vals)
                 else:
                     frozen = self.mirror.tell(tr, state=TrialState.FAIL)
                 finished.append(frozen)
@@ -267,6 +272,12 @@ class BatchSearch:
                 progress(done, n_trials)
         self.stats.wall_s += time.perf_counter() - start
         return self.stats
+
+    def _update_best(self, values) -> None:
+        for j, (v, d) in enumerate(zip(values, self.directions)):
+            b = self.best_feasible[j]
+            if math.isnan(b) or (v < b if d == "minimize" else v > b):
+                self.best_feasible[j] = float(v)
 
     def _push(self, frozen_trials) -> None:
         import optuna

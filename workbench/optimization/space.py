@@ -197,7 +197,8 @@ class DesignSpace:
     # --- validation ---------------------------------------------------------------------------
     def _check(self) -> None:
         valid = set(self.base.names()) | set(SPECIAL_NAMES)
-        scalar_ok = set(self.base.params) | set(PATTERN_NAMES) | set(self.base.outlet_groups) | set(self.base.shim_symbols)
+        scalar_ok = (set(self.base.params) | set(PATTERN_NAMES) | set(self.base.outlet_groups)
+                     | set(self.base.shim_symbols))
         for name, var in self.variables.items():
             if name not in valid:
                 raise InputError(unknown_name_message("design variable", name, sorted(valid - {"inlet_positions",
@@ -219,14 +220,17 @@ class DesignSpace:
         if free and free != {"inlet_first", "inlet_gap"}:
             raise InputError(f"a free layout needs both inlet_first and inlet_gap, got only {sorted(free)}")
         if pattern and self.base.pattern is None and pattern != set(PATTERN_NAMES):
-            raise InputError(f"the base design has no s1/ds1/ds2 pattern: give all of s1, ds1, ds2, got {sorted(pattern)}")
+            raise InputError("the base design has no s1/ds1/ds2 pattern: give all of s1, ds1, ds2, "
+                             f"got {sorted(pattern)}")
         shim_symbols = set(self.base.shim_symbols) & set(self.variables)
         if shim_symbols and ({"shim_count", "shim_thickness"} & set(self.variables)):
-            raise InputError(f"single shims {sorted(shim_symbols)} cannot be varied together with shim_count/shim_thickness")
+            raise InputError(f"single shims {sorted(shim_symbols)} cannot be varied together with "
+                             "shim_count/shim_thickness")
         if self.layout == "fixed" and "inlet_count" in self.variables:
             if self.max_inlets > self.base.n_inlets[0]:
                 raise InputError(f"inlet_count up to {self.max_inlets} needs a free (inlet_first, inlet_gap) or "
-                                 f"pattern (s1, ds1, ds2) layout: the base design has only {self.base.n_inlets[0]} holes")
+                                 "pattern (s1, ds1, ds2) layout: the base design has only "
+                                 f"{self.base.n_inlets[0]} holes")
 
     # --- structure ----------------------------------------------------------------------------
     @property
@@ -433,3 +437,16 @@ def stroke_clearances(positions: np.ndarray, diameters: np.ndarray, stroke) -> n
     room = np.minimum(half - (positions + r), (positions - r) + half)
     room = np.where(np.isfinite(positions), room, np.inf)
     return room.min(axis=1)
+
+
+def working_point_clearances(positions: np.ndarray, diameters: np.ndarray, x_working) -> np.ndarray:
+    """Distance from the damper's displacement at the pantograph's working height ``x_working``
+    [m] to the nearest inlet-hole edge [m], per design (negative: the working point lies over a
+    hole, whose coverage then changes with every oscillation in operation; +inf: no hole).
+
+    A hole at ``p`` of diameter ``d`` spans ``p - d/2 .. p + d/2`` along the stroke."""
+    positions = np.atleast_2d(np.asarray(positions, dtype=float))
+    diameters = np.atleast_2d(np.asarray(diameters, dtype=float))
+    xw = np.asarray(x_working, dtype=float).reshape(-1, 1)
+    gap = np.abs(positions - xw) - diameters / 2.0
+    return np.where(np.isfinite(positions), gap, np.inf).min(axis=1)

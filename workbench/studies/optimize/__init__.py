@@ -1,0 +1,41 @@
+"""Study kind ``optimize``: a redesign search over orifice layouts and shim stacks with optuna.
+
+Study file (SI units in the key names and values)::
+
+    kind: optimize
+    design:      {base: J6H36-02-00 | <parameter file>, overrides: {...}}   # the baseline
+    variables:   {d0: {low, high, step}, inlet_count: {low, high}, inlet_first, inlet_gap: {..., each: true},
+                  inlet_diameter, shim_count, shim_thickness: {choices: [...], each: true}, ...}
+    excitations: {name: {amplitude_m, velocity_amplitude_m_s | frequency_Hz, cycles, samples_per_cycle}}
+    envelopes:   [{name, excitation, branch, csv | table | points}]          # target F-x envelopes
+    robust:      {conditions: [{T: 45, eps0: 5e-4}, {T: 20}, ...]}          # the first is nominal
+    objectives:  [{output, direction, excitation, envelopes, robust: nominal|worst|mean|quantile}]
+    constraints: {ligament_min_m, ligament_rows, stroke_clearance_m, max_chamber_pressure_Pa,
+                  shim_stress_allowable_Pa, limits: [{output, excitation, min, max, unit}]}
+    search:      {sampler, trials, batch_size, population_size, solver, samples_per_cycle, cycles,
+                  storage, study_name, convex_seed: {...}}
+    proposals:   {count, candidates, violation_tolerance_N, importance: {...}, design_files: true}
+    pantograph:  {compare, t_end, dt, params, options}
+
+``run`` seeds the search with the convex start, runs it in batches (one vectorised simulation per
+batch) on a journal-file optuna storage, re-evaluates baseline and proposals at full sampling and
+writes the report, a sign-off table against the baseline and each proposal as a parameter file
+``designs/P<k>.yaml``; ``worker`` joins the same storage (``workbench worker <study.yaml>
+--trials N``).
+"""
+
+from __future__ import annotations
+
+from workbench.studies.base import StudyContext
+from workbench.studies.optimize import report
+from workbench.studies.optimize.problem import Problem
+from workbench.studies.optimize.result import Result
+from workbench.studies.optimize.run import execute, worker
+from workbench.studies.optimize.schema import Config, check
+
+
+def run(config: Config, ctx: StudyContext) -> None:
+    report.write(execute(config, ctx), ctx)
+
+
+__all__ = ["Config", "Problem", "Result", "check", "execute", "run", "worker"]

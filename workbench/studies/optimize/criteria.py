@@ -1,0 +1,129 @@
+"""The sign-off table of a redesign: every criterion the study knows, baseline and proposals
+side by side, each with the direction that is better and the study's own limit on it.
+
+Numbers only (SI units, as in the evaluator's details): the report turns the rows into words.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+#: pantograph lowering columns on the sign-off table: (column, unit, better)
+LOWERING_CRITERIA = (
+    ("lowering_time_s", "s", "lower"),
+    ("clear_time_s", "s", "lower"),
+    ("touchdown_velocity_m_s", "m/s", "lower"),
+    ("peak_deceleration_m_s2", "m/s^2", "lower"),   # gentler braking of the frame before touchdown
+    ("touchdown_deceleration_m_s2", "m/s^2", "lower"),
+)
+
+
+def _row(criterion, unit, better, values, *, limit_min=np.nan, limit_max=np.nan, abs_tol=0.0) -> dict:
+    return {"criterion": criterion, "unit": unit, "better": better, "limit_min": limit_min,
+            "limit_max": limit_max, "abs_tol": abs_tol, **values}
+
+
+def _worst(details: pd.DataFrame, i: int, key: str, m: int, how) -> float:
+    cols = [key] if m == 1 else [f"{key}|c{j}" for j in range(m)]
+    vals = np.array([details[c].iloc[i] for c in cols if c in details], float)
+    vals = vals[np.isfinite(vals)]
+    return float(how(vals)) if len(vals) else np.nan
+
+
+def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_label) -> pd.DataFrame:
+    """One row per criterion, a column per design.
+
+    Parameters
+    ----------
+    problem : the study's :class:`~workbench.studies.optimize.problem.Problem`
+    outcomes : ``[(label, BatchOutcome, row), ...]``, the baseline first (full re-evaluations)
+    lowering : the lowering table (``design`` column: the same labels), or None
+    condition_label : ``condition -> str``
+
+    Columns: ``criterion``, ``unit``, ``better`` ("lower"/"higher"), ``limit_min``, ``limit_max``
+    (NaN: none), ``abs_tol`` (differences up to it are no change, e.g. the envelope-violation
+    tolerance [N]), then one column per design label.
+    """
+    cfg = problem.config
+    ev = problem.evaluator
+    m = len(ev.conditions)
+    labels = [lab for lab, _, _ in outcomes]
+    rows = []
+
+    def per_design(fn):
+        return {lab: fn(outc, i) for lab, outc, i in outcomes}
+
+    from workbench import evaluation
+
+    catalogue = evaluation.output_catalogue()
+    for j, (name, o) in enumerate(zip(ev.objective_names, problem.objectives)):
+        better = "lower" if problem.directions()[j] == "minimize" else "higher"
+        rows.append(_row(f"objective {name}", catalogue[o.output].unit, better, per_design(lambda o, i, j=j: float(o.objectives[i, j]))))
+    tol = cfg.proposals.violation_tolerance_N
+    for e in problem.envelopes:
+        for c, cond in enumerate(ev.conditions):
+            col = f"violation:{e.name}" + (f"|c{c}" if m > 1 else "")
+            if col in outcomes[0][1].details:
+                rows.append(_row(f"envelope {e.name} violation ({condition_label(cond)})", "N", "lower",
+                                 per_design(lambda o, i, col=col: float(o.details[col].iloc[i])),
+                                 limit_max=tol, abs_tol=tol))
+    c = problem.constraints
+    for ex in ev.used_excitations():
+        rows.append(_row(f"peak extension force at {ex} (worst condition)", "N", "lower",
+                         per_design(lambda o, i, ex=ex: _worst(o.details, i, f"peak_extension_force@{ex}", m, np.max))))
+        rows.append(_row(f"peak chamber pressure at {ex} (worst condition)", "Pa", "lower",
+                         per_design(lambda o, i, ex=ex: _worst(o.details, i, f"max_pressure@{ex}", m, np.max)),
+                         limit_max=np.nan if c.max_chamber_pressure is None else c.max_chamber_pressure))
+    details = [("shim_stress_Pa", "shim bending stress", "Pa", "lower", None, c.shim_stress_allowable),
+               ("ligament_m", "ligament between inlet holes", "m", "higher", c.ligament_min, None),
+               ("stroke_clearance_m", "inlet-hole edge clearance to the stroke ends", "m", "higher",
+                c.stroke_clearance, None)]
+    for key, text, unit, better, lo, hi in details:
+        if key in outcomes[0][1].details:
+            rows.append(_row(text, unit, better, per_design(lambda o, i, key=key: float(o.details[key].iloc[i])),
+                             limit_min=np.nan if lo is None else lo, limit_max=np.nan if hi is None else hi))
+    for lim in c.limits:
+        if lim.max is not None:
+            key = f"{lim.column}[max]"
+            rows.append(_row(f"{lim.column} (worst condition)", catalogue[lim.output].unit, "lower",
+                             per_design(lambda o, i, key=key: float(o.details[key].iloc[i])), limit_max=lim.max))
+        if lim.min is not None:
+            key = f"{lim.column}[min]"
+            rows.append(_row(f"{lim.column} (worst condition)", catalogue[lim.output].unit, "higher",
+                             per_design(lambda o, i, key=key: float(o.details[key].iloc[i])), limit_min=lim.min))
+    if lowering is not None:
+        by = lowering.set_index("design")
+        for col, unit, better in LOWERING_CRITERIA:
+            if col in by.columns:
+                rows.append(_row(f"pantograph {col}", unit, better,
+                                 {lab: float(by.loc[lab, col]) if lab in by.index else np.nan for lab in labels}))
+    return pd.DataFrame(rows)
+
+
+def assessments(criteria: pd.DataFrame, labels: list[str], rel_tol: float) -> pd.DataFrame:
+    """Per criterion and design: ``worse`` than the baseline (beyond ``rel_tol`` relative and the
+    row's ``abs_tol``), ``better``, or ``same``; and whether the value is outside its limit.
+
+    Returns a long table: ``criterion``, ``design``, ``value``, ``baseline``, ``verdict``
+    ("better"/"worse"/"same"/""), ``outside_limit`` (bool), ``limit`` (the bound broken, NaN if none).
+    """
+    rows = []
+    for _, r in criteria.iterrows():
+        base = r["baseline"]
+        for lab in ["baseline", *labels]:
+            v = r[lab]
+            verdict = ""
+            if lab != "baseline" and r["better"] and np.isfinite(v) and np.isfinite(base):
+                diff = (v - base) if r["better"] == "lower" else (base - v)
+                band = max(rel_tol * max(abs(v), abs(base)), float(r["abs_tol"]))
+                verdict = "worse" if diff > band else ("better" if diff < -band else "same")
+            lo, hi = r["limit_min"], r["limit_max"]
+            scale = max(abs(lo) if np.isfinite(lo) else 0.0, abs(hi) if np.isfinite(hi) else 0.0, 1e-300)
+            over = np.isfinite(hi) and np.isfinite(v) and v > hi + rel_tol * scale
+            under = np.isfinite(lo) and np.isfinite(v) and v < lo - rel_tol * scale
+            rows.append({"criterion": r["criterion"], "unit": r["unit"], "design": lab, "value": v, "baseline": base,
+                         "verdict": verdict, "outside_limit": bool(over or under),
+                         "limit": hi if over else (lo if under else np.nan), "bound": "max" if over else
+                         ("min" if under else "")})
+    return pd.DataFrame(rows)

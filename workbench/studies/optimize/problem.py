@@ -1,0 +1,193 @@
+"""The search problem of an ``optimize`` study: the validated file turned into a design space,
+objectives, constraints and an evaluator (:mod:`workbench.optimization`), with every error naming
+the study file and key."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import numpy as np
+
+from workbench.damper import make_batch
+from workbench.errors import InputError, StudyFileError
+from workbench.optimization import (
+    Constraints,
+    DesignSpace,
+    Evaluator,
+    Objective,
+    OutputLimit,
+    TargetEnvelope,
+    Values,
+    Variable,
+)
+from workbench.studies.optimize.schema import Config
+from workbench.studies.schema import LimitSpec, check_stroke
+
+INTEGER_VARIABLES = ("inlet_count", "shim_count")
+
+
+def _limit(lim: LimitSpec) -> OutputLimit:
+    """An :class:`OutputLimit` in SI units (``output@excitation`` is accepted for the output)."""
+    output, excitation = lim.output, lim.excitation
+    if "@" in output and excitation is None:
+        output, excitation = output.split("@", 1)
+    low, high = lim.bounds_si()
+    return OutputLimit(output, excitation, high, low)
+
+
+class Problem:
+    """Everything the search needs, built from a validated config (errors name file and key)."""
+
+    def __init__(self, config: Config, study_path: Path):
+        self.config = config
+        self.path = path = Path(study_path)
+        self.baseline = config.design.build(path)
+        self.space = self._space()
+        self.excitations = {}      # as given: for re-evaluating proposals (dynamic solver)
+        self.search_excitations = {}
+        for name, ex in config.excitations.items():
+            full = ex.build()
+            check_stroke(self.baseline, full, path, f"excitations.{name}.amplitude_m")
+            self.excitations[name] = full
+            coarse = ex.model_copy(update={"samples_per_cycle": config.search.samples_per_cycle,
+                                           "cycles": config.search.cycles})
+            self.search_excitations[name] = coarse.build()
+        self.envelopes = self._envelopes()
+        self.objectives = []
+        for k, o in enumerate(config.objectives):
+            try:
+                self.objectives.append(Objective(o.output, o.direction, o.excitation, tuple(o.envelopes), o.robust,
+                                                 o.quantile, o.name))
+            except InputError as exc:
+                raise StudyFileError(path, f"objectives[{k}]", o.model_dump(exclude_none=True), str(exc)) from None
+        c = config.constraints
+        try:
+            limits = tuple(_limit(lim) for lim in c.limits)
+        except InputError as exc:
+            raise StudyFileError(path, "constraints.limits", [lim.model_dump() for lim in c.limits], str(exc)) from None
+        self.constraints = Constraints(c.ligament_min_m, c.ligament_rows, c.stroke_clearance_m,
+                                       c.max_chamber_pressure_Pa, c.shim_stress_allowable_Pa, limits)
+        try:
+            self.evaluator = Evaluator(self.space, self.objectives, self.constraints,
+                                       excitations=self.search_excitations, envelopes=self.envelopes,
+                                       conditions=config.robust.conditions, solver=config.search.solver,
+                                       pantograph_options=self.pantograph_options)
+        except InputError as exc:
+            raise StudyFileError(path, "objectives", [o.output for o in config.objectives], str(exc)) from None
+        self.seed_envelope = self._seed_envelope()
+
+    @property
+    def pantograph_options(self) -> dict:
+        """Keyword arguments of the pantograph model (``pantograph:`` section)."""
+        return self.config.pantograph.keyword_arguments()
+
+    def _space(self) -> DesignSpace:
+        variables = []
+        for name, spec in self.config.variables.items():
+            try:
+                if spec.choices is not None:
+                    vals = Values(choices=tuple(spec.choices))
+                else:
+                    vals = Values(low=spec.low, high=spec.high, step=spec.step, integer=name in INTEGER_VARIABLES)
+                variables.append(Variable(name, vals, each=spec.each))
+            except InputError as exc:
+                raise StudyFileError(self.path, f"variables.{name}", spec.model_dump(exclude_none=True), str(exc)) from None
+        try:
+            return DesignSpace(self.baseline, variables)
+        except InputError as exc:
+            raise StudyFileError(self.path, "variables", sorted(self.config.variables), str(exc)) from None
+
+    def _envelopes(self) -> list[TargetEnvelope]:
+        out = []
+        for k, spec in enumerate(self.config.envelopes):
+            key = f"envelopes[{k}]"
+            if spec.name is None:
+                raise StudyFileError(self.path, f"{key}.name", None, "an envelope of a redesign study needs a name")
+            if spec.excitation not in self.excitations:
+                raise StudyFileError(self.path, f"{key}.excitation", spec.excitation,
+                                     f"unknown excitation; one of {sorted(self.excitations)}")
+            out.append(TargetEnvelope(spec.name, spec.excitation, spec.build(self.path, key)))
+        names = [e.name for e in out]
+        if len(set(names)) != len(names):
+            raise StudyFileError(self.path, "envelopes", names, "envelope names must be distinct")
+        return out
+
+    def _seed_envelope(self) -> TargetEnvelope | None:
+        seed = self.config.search.convex_seed
+        if not seed.enabled:
+            return None
+        ext = [e for e in self.envelopes if e.envelope.branch == "extension"]
+        if seed.envelope is not None:
+            ext = [e for e in self.envelopes if e.name == seed.envelope]
+            if not ext or ext[0].envelope.branch != "extension":
+                raise StudyFileError(self.path, "search.convex_seed.envelope", seed.envelope,
+                                     "must name an extension envelope of this study")
+        return ext[0] if ext else None
+
+    # ------------------------------------------------------------------------------------------
+    def fingerprint(self) -> str:
+        """Hash of what defines the search problem (a changed problem is a new optuna study)."""
+        c = self.config
+        dump = c.model_dump()
+        keep = {k: dump[k] for k in ("design", "variables", "excitations", "envelopes", "robust",
+                                     "objectives", "constraints")}
+        # keys the shared sections added with their defaults do not change the problem: drop
+        # them so that a journal written before the shared schema still resumes
+        for env in keep["envelopes"]:
+            for k, default in (("x_unit", "mm"), ("force_unit", "kN"), ("points", None)):
+                if env.get(k) == default:
+                    env.pop(k, None)
+        for lim in keep["constraints"]["limits"]:
+            if lim.get("unit") is None:
+                lim.pop("unit", None)
+        keep["search"] = {k: getattr(c.search, k) for k in ("solver", "samples_per_cycle", "cycles")}
+        keep["envelope_data"] = [[e.envelope.x.tolist(), e.envelope.lower.tolist(), e.envelope.upper.tolist()]
+                                 for e in self.envelopes]
+        return hashlib.sha256(json.dumps(keep, sort_keys=True, default=str).encode()).hexdigest()[:10]
+
+    def study_name(self) -> str:
+        return self.config.search.study_name or f"{self.config.name or self.path.stem}-{self.fingerprint()}"
+
+    def storage_location(self, options: dict | None = None) -> str:
+        """The storage: ``search.storage`` (a journal-file path or a storage URL), else the
+        ``storage`` CLI option, else ``runs/<study name>.journal`` under the working directory."""
+        text = self.config.search.storage or (options or {}).get("storage")
+        if text is None:
+            return str(Path("runs") / f"{self.config.name or self.path.stem}.journal")
+        return str(text)
+
+    def directions(self) -> list[str]:
+        return [o.direction for o in self.objectives]
+
+    def outcome(self, points):
+        """Evaluate points for the search (coarse excitations, search solver)."""
+        from workbench.optimization.search import Outcome
+
+        res = self.evaluator.evaluate(points)
+        attrs = res.details.to_dict(orient="records")
+        return Outcome(res.objectives, res.constraints, res.constraint_names, attrs)
+
+    def search(self, *, seed: int, options: dict | None = None):
+        from workbench.optimization.search import BatchSearch, create_sampler
+
+        s = self.config.search
+        sampler = create_sampler(s.sampler, seed=seed, n_objectives=len(self.objectives),
+                                 population_size=s.population_size, n_startup_trials=s.n_startup_trials)
+        return BatchSearch(storage=self.storage_location(options), study_name=self.study_name(),
+                           directions=self.directions(), metric_names=self.evaluator.objective_names,
+                           sampler=sampler, suggest=self.space.suggest, evaluate=self.outcome,
+                           study_attrs={"workbench_study": str(self.path), "constraints": self.evaluator.constraint_names})
+
+    def expand(self, designs):
+        """A batch of n designs repeated over the robust conditions (point-major)."""
+        conds = self.evaluator.conditions
+        m = len(conds)
+        idx = np.repeat(np.arange(len(designs)), m)
+        rep = designs[idx]
+        over = {}
+        for name in sorted({k for c in conds for k in c}):
+            nominal = designs.value(name)
+            over[name] = np.array([c.get(name, nominal[i // m]) for i, c in zip(idx, conds * len(designs))])
+        return make_batch(rep, over) if over else rep

@@ -1,0 +1,318 @@
+"""The report of an ``optimize`` study: tables (CSV and Markdown), figures, design files and the
+Markdown/HTML report, all from a :class:`~workbench.studies.optimize.result.Result`."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from workbench.optimization.proposals import change_list
+from workbench.reports import ReportWriter
+from workbench.reports.figures import EnvelopeBand, LoopCurve, format_value, fx_loop_figure
+from workbench.reports.plotting import pyplot
+from workbench.reports.sections import design_title, relative_path
+from workbench.reports.writer import markdown_table
+from workbench.studies.base import StudyContext
+from workbench.studies.optimize.criteria import assessments
+from workbench.studies.optimize.result import Result
+
+PARETO_SHOWN = 40      # rows of the Pareto set shown in the report (pareto.csv holds them all)
+SAME_REL = 1.0e-3      # relative difference below which a criterion counts as unchanged
+DISPLAY = {"Pa": (1e-6, "MPa"), "m": (1e3, "mm"), "N": (1.0, "N")}  # SI -> display units in prose
+
+
+def _label(c: dict) -> str:
+    return ", ".join(f"{k}={v:g}" for k, v in c.items()) or "nominal"
+
+
+def _quantity(value: float, unit: str) -> str:
+    scale, shown = DISPLAY.get(unit, (1.0, unit))
+    text = format_value(float(value) * scale, 4)
+    return f"{text} {shown}".strip()
+
+
+def _sampler_label(result: Result) -> str:
+    from workbench.optimization.search import sampler_kind
+
+    s = result.config.search
+    kind = sampler_kind(s.sampler, len(result.objective_names))
+    return {"tpe": "TPE (multivariate, constant liar)", "nsga2": f"NSGA-II (population {s.population_size})",
+            "gp": "GP", "random": "random"}[kind]
+
+
+def _axis_label(result: Result, j: int) -> str:
+    unit = result.objective_units[j]
+    return f"{result.objective_names[j]} [{unit}]" if unit else result.objective_names[j]
+
+
+def _title(result: Result) -> str:
+    name = design_title(result.baseline_name, result.design_overrides)
+    lists = [k for k, v in result.config.design.overrides.items() if isinstance(v, list)]
+    if lists:
+        name += (" and " if result.design_overrides else " with ") + ", ".join(f"{k} changed" for k in lists)
+    return name
+
+
+# --- sections -------------------------------------------------------------------------------------
+def _search_section(result: Result, out: ReportWriter) -> list[str]:
+    cfg, st = result.config, result.stats
+    cons = ", ".join(f"`{c}`" for c in result.constraint_names)
+    out.table("search_stats", pd.DataFrame([st]))
+    return ["## Search", "",
+            f"- optuna study `{result.study_name}` in `{result.storage}` (open it with `optuna-dashboard "
+            f"{result.storage}`); {result.n_finished} finished trials ({result.n_complete} complete, "
+            f"{result.n_finished - result.n_complete} failed), {result.n_feasible} feasible.",
+            f"- sampler: {_sampler_label(result)}, seed {cfg.seed}; batches of {cfg.search.batch_size} trials, each one "
+            f"vectorised simulation of {cfg.search.batch_size} × {len(result.conditions)} designs (robust set) per "
+            "excitation.",
+            f"- search solver: {cfg.search.solver}, {cfg.search.samples_per_cycle} samples per cycle, "
+            f"{cfg.search.cycles} cycle(s); proposals re-evaluated with the dynamic solver at the excitations as given.",
+            f"- time this run: {st['wall_s']:.1f} s for {st['trials']} trials: sampler {st['sampler_s']:.1f} s "
+            f"({100 * st['sampler_share']:.0f} %), evaluation {st['evaluation_s']:.1f} s "
+            f"({100 * st['evaluation_share']:.0f} %), storage {st['storage_s']:.1f} s.",
+            f"- constraints (optuna 5 `Trial.set_constraint`, feasible when <= 0, relative excess over the limit; "
+            f"a value up to {result.constraint_tolerance:g} counts as met, e.g. a ligament exactly at its minimum "
+            f"that round-off puts a femtometre short): {cons}", ""]
+
+
+def _seed_section(result: Result, out: ReportWriter, plt) -> list[str]:
+    sc = result.seed_curves
+    if result.seed is None or sc is None:
+        return []
+    cfg = result.config.search.convex_seed
+    md = ["## Convex seed", "",
+          "From the extension envelope the quasi-static inversion gives the inlet open area the target needs "
+          "(centre line) and the band it allows; a sparse set of holes on a grid of candidate positions is fitted to "
+          f"it by a convex QP (cvxpy, `cp.{sc.solver}`, status {sc.status}), d0 chosen by a scan over the drill "
+          "sizes, then rounded to drill sizes with the ligament enforced, and enqueued as the first trial "
+          "(`study.enqueue_trial`)." + (" The oil-compressibility storage term of eq. (8) is kept in the inversion."
+                                       if cfg.storage_term else ""), "",
+          out.table("convex_seed", result.seed), ""]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.plot(sc.x_m * 1e3, sc.needed_m2 * 1e6, label="needed (envelope centre line)")
+    ax.fill_between(sc.x_m * 1e3, sc.allowed_min_m2 * 1e6, np.minimum(sc.allowed_max_m2, 10 * sc.needed_m2.max()) * 1e6,
+                    alpha=0.2, label="allowed by the envelope")
+    ax.plot(sc.fit_x_m * 1e3, sc.fitted_m2 * 1e6, "--", label="convex fit (continuous areas)")
+    ax.plot(sc.fit_x_m * 1e3, sc.rounded_m2 * 1e6, "k", lw=1.2, label="seed after rounding to drills")
+    ax.set_ylim(0, max(1.2 * sc.needed_m2[np.isfinite(sc.needed_m2)].max() * 1e6, 1e-3))
+    ax.set(xlabel="damper displacement x [mm]", ylabel="inlet open area [mm²]",
+           title=f"convex seed, d0 = {sc.d0_m * 1e3:.2f} mm")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    out.figure("convex_seed_schedule", fig)
+    return md
+
+
+def _history_figure(result: Result, out: ReportWriter, plt) -> None:
+    h = result.history
+    name = result.objective_names[0]
+    nums, vals, feas = h["trial"].to_numpy(), h[name].to_numpy(float), h["feasible"].to_numpy(bool)
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.scatter(nums[~feas], vals[~feas], s=6, c="tab:gray", alpha=0.5, label="infeasible")
+    ax.scatter(nums[feas], vals[feas], s=6, c="tab:blue", alpha=0.6, label="feasible")
+    sign = 1 if result.directions[0] == "minimize" else -1
+    best = np.minimum.accumulate(np.where(feas, sign * vals, np.inf)) * sign
+    ax.plot(nums, best, "k-", lw=1.5, label="best feasible so far")
+    if result.seed_trial is not None and result.seed_trial_values:
+        ax.plot([result.seed_trial], [result.seed_trial_values[0]], "r*", ms=14, label="convex seed")
+    ax.axhline(result.baseline_objectives[0], color="tab:orange", ls="--", label=f"baseline {result.baseline_name}")
+    _nonnegative_axis(ax, "y", np.append(vals, result.baseline_objectives[0]), result)
+    ax.set(xlabel="trial", ylabel=_axis_label(result, 0), title="optimisation history")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    out.figure("history", fig)
+
+
+def _nonnegative_axis(ax, which: str, values: np.ndarray, result: Result) -> None:
+    """A non-negative quantity spanning decades (an envelope violation of 0 to a few kN): linear
+    up to the violation tolerance, logarithmic above, starting at zero; else a linear axis."""
+    v = values[np.isfinite(values)]
+    if len(v) and v.min() >= 0 and v.max() > 100 * max(result.config.proposals.violation_tolerance_N, 1e-12):
+        thresh = max(1.0, result.config.proposals.violation_tolerance_N)
+        getattr(ax, f"set_{which}scale")("symlog", linthresh=thresh, linscale=0.5)
+        getattr(ax, f"set_{which}lim")(0.0, 1.5 * v.max())
+
+
+def _pareto_figure(result: Result, out: ReportWriter, plt) -> None:
+    h = result.history
+    n0, n1 = result.objective_names[:2]
+    v0, v1 = h[n0].to_numpy(float), h[n1].to_numpy(float)
+    feas, par = h["feasible"].to_numpy(bool), h["pareto"].to_numpy(bool)
+    fig, ax = plt.subplots(figsize=(7.5, 5.5))
+    ax.scatter(v0[~feas], v1[~feas], s=5, c="tab:gray", alpha=0.4, label="infeasible")
+    ax.scatter(v0[feas], v1[feas], s=6, c="tab:blue", alpha=0.5, label="feasible")
+    ax.scatter(v0[par], v1[par], s=25, c="tab:red", label="Pareto set")
+    ax.plot(result.baseline_objectives[0], result.baseline_objectives[1], "ks", ms=9, label="baseline (full dynamic)")
+    # proposals often sit on one point: labels fanned out with leader lines so that none overlaps
+    for k, lab in enumerate(result.proposal_labels):
+        x, y = result.proposal_objectives[k, :2]
+        ax.annotate(lab, (x, y), xytext=(18 + 6 * k, 14 + 16 * k), textcoords="offset points", fontsize=9,
+                    fontweight="bold", arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.8})
+    _nonnegative_axis(ax, "x", np.append(v0, result.baseline_objectives[0]), result)
+    ax.set(xlabel=_axis_label(result, 0), ylabel=_axis_label(result, 1), title="objective space")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    out.figure("pareto", fig)
+
+
+def _pareto_section(result: Result, out: ReportWriter) -> list[str]:
+    p = result.pareto
+    out.table("pareto", p, markdown=False)
+    if not len(p):
+        return ["## Pareto set", "", "No feasible trial.", ""]
+    shown = p.head(PARETO_SHOWN)
+    cut = (f" The {len(shown)} best by {result.objective_names[0]} are shown; `pareto.csv` holds all {len(p)}."
+           if len(shown) < len(p) else "")
+    return ["## Pareto set", "", f"{len(p)} feasible non-dominated trials (search resolution).{cut}", "",
+            markdown_table(shown), ""]
+
+
+def _proposals_section(result: Result, out: ReportWriter) -> list[str]:
+    md = ["## Proposals", "",
+          "Top trials rounded to manufacturable values (drill and shim grids) and re-evaluated with the dynamic "
+          f"solver at full sampling over the robust set. Baseline {result.baseline_name} for comparison.", "",
+          out.table("proposals", result.proposals), ""]
+    scalars = list(result.config.variables)
+    for lab, d in zip(result.proposal_labels, result.proposal_designs):
+        md += [f"**{lab}** against the baseline:", ""] + [f"- {c}" for c in change_list(result.baseline, d,
+                                                                                     scalars=scalars)] + [""]
+    md += ["### Across the robust set", "", out.table("robust_set", result.robust_set), ""]
+    return md
+
+
+def _signoff_section(result: Result, out: ReportWriter) -> list[str]:
+    """The sign-off table and a sentence for every criterion outside a limit or worse than the
+    baseline."""
+    crit = result.criteria
+    if crit.empty:
+        return []
+    labels = result.proposal_labels
+    a = assessments(crit, labels, SAME_REL)
+    table = crit.drop(columns=["abs_tol"]).copy()
+    for lab in labels:
+        verdicts = a[a["design"] == lab].set_index("criterion")["verdict"]
+        table[f"{lab} vs baseline"] = table["criterion"].map(verdicts)
+    md = ["## Sign-off: every criterion against the baseline", "",
+          "Full re-evaluation (dynamic solver, excitations as given) and the pantograph model; `better` is the "
+          f"direction that is better; a difference within {SAME_REL:g} relative (and within the envelope tolerance "
+          f"of {format_value(result.config.proposals.violation_tolerance_N)} N for the violations) counts as the same. "
+          "Peak deceleration before touchdown is counted better when lower (gentler on the frame).", "",
+          out.table("signoff", table), ""]
+    lines = []
+    for _, r in a.iterrows():
+        if r["outside_limit"]:
+            who = "The baseline" if r["design"] == "baseline" else r["design"]
+            word = "above the maximum" if r["bound"] == "max" else "below the minimum"
+            lines.append(f"- {who} is outside the study's limit on {r['criterion']}: "
+                         f"{_quantity(r['value'], r['unit'])}, {word} of {_quantity(r['limit'], r['unit'])}.")
+    for _, r in a[a["verdict"] == "worse"].iterrows():
+        rel = (r["value"] - r["baseline"]) / abs(r["baseline"]) if r["baseline"] else np.nan
+        change = f" ({100 * rel:+.0f} %)" if np.isfinite(rel) else ""
+        lines.append(f"- {r['design']} is worse than the baseline on {r['criterion']}: "
+                     f"{_quantity(r['value'], r['unit'])} against {_quantity(r['baseline'], r['unit'])}{change}.")
+    if not lines:
+        lines = ["- Every proposal is at least as good as the baseline on every criterion, and inside every limit."]
+    return md + lines + [""]
+
+
+def _loops_section(result: Result, out: ReportWriter) -> list[str]:
+    md = []
+    styles = {"P1": {"lw": 2}}
+    for exname, loops in result.loops.items():
+        curves = [LoopCurve(lp.label, lp.x_m, lp.force_N, lp.v_m_s, styles.get(lp.label, {"lw": 1})) for lp in loops]
+        bands = [EnvelopeBand(e.name, e.envelope.x, e.envelope.lower, e.envelope.upper, e.envelope.branch)
+                 for e in result.envelopes if e.excitation == exname]
+        holes = [p for d in result.proposal_designs[:1] for p in d.inlet_positions[0]]
+        fig = fx_loop_figure(curves, title=f"F-x loops at {exname} ({result.excitation_labels[exname]})",
+                             envelopes=bands, holes_m=holes)
+        out.figure(f"fx_loops_{exname}", fig)
+        out.table(f"fx_loops_{exname}", pd.concat([pd.DataFrame({"design": lp.label, "x_m": lp.x_m, "v_m_s": lp.v_m_s,
+                                                                 "force_N": lp.force_N}) for lp in loops]),
+                  markdown=False)
+        md += [f"![F-x loops at {exname}](fx_loops_{exname}.png)", "",
+               f"Inlet-hole positions of {result.proposal_labels[0]} dotted." if result.proposal_labels else "", ""]
+    return md
+
+
+def _lowering_section(result: Result, out: ReportWriter, plt) -> list[str]:
+    low = result.lowering
+    if low is None:
+        return []
+    md = ["## Lowering (pantograph model)", "", out.table("lowering", low), ""]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    n = len(result.proposal_labels)
+    ax.bar(low["design"], low["lowering_time_s"], color=["tab:orange"] + ["tab:blue"] * n + ["tab:gray"])
+    ax.set(ylabel="lowering time [s]", title="lowering time: command to housed position")
+    ax.grid(alpha=0.3, axis="y")
+    out.figure("lowering_time", fig)
+    return md + ["![lowering time](lowering_time.png)", ""]
+
+
+def _importance_section(result: Result, out: ReportWriter, plt) -> list[str]:
+    imp = result.importances
+    if imp is None:
+        return []
+    md = ["## Parameter importances", "", out.table("importances", imp.head(25)), ""]
+    fig, ax = plt.subplots(figsize=(7, max(3, 0.25 * min(25, len(imp)))))
+    top = imp.head(25).iloc[::-1]
+    ax.barh(top["parameter"], top["importance"])
+    ax.set(xlabel=f"importance for {result.objective_names[0]}", title=f"parameter importances ({result.importance_how})")
+    out.figure("importances", fig)
+    return md
+
+
+def _design_files_section(result: Result, out: ReportWriter) -> list[str]:
+    if not result.design_files:
+        return []
+    md = ["## Design files", "",
+          "Each proposal as a parameter file in the format of the built-in sets; `design: {base: "
+          "designs/P1.yaml}` in any study (path relative to that study file) runs it. Values the search changed "
+          "carry the proposal as provenance, the others keep the baseline's.", ""]
+    for lab, data in result.design_files.items():
+        out.text(f"designs/{lab}.yaml", f"# {data['source']}\n" + yaml.safe_dump(data, sort_keys=False, width=200, default_flow_style=None))
+        md.append(f"- [`designs/{lab}.yaml`](designs/{lab}.yaml)")
+    return md + [""]
+
+
+def _sources_section(result: Result) -> list[str]:
+    c = result.config.constraints
+    return ["## Sources and assumptions", "",
+            f"- study file: `{relative_path(result.study_path)}`;",
+            "- damper model: the design note's reading of the paper (eqs. 1-18), the parameters of "
+            f"{result.baseline_name} (its parameter file: provenance of every value);",
+            "- shim stress: Kirchhoff clamped-free annulus (workbench.shim) under the paper's pressure field, at the "
+            "largest compression-chamber pressure of the loop;",
+            f"- ligament: holes drilled in {c.ligament_rows} angular rows taken in turn; the wall between the edges of "
+            "neighbouring holes of a row must be at least the stated minimum;",
+            "- robust set: " + "; ".join(_label(x) for x in result.conditions) + ".", ""]
+
+
+def write(result: Result, ctx: StudyContext) -> None:
+    """Write every table, figure, design file and the report into ``ctx.out_dir``."""
+    plt = pyplot()
+    out = ReportWriter(ctx.out_dir)
+    cfg = result.config
+    name = cfg.name or result.study_path.stem
+    out.table("trials", result.trials, markdown=False)
+    md = [f"# Redesign search: {name} ({_title(result)})", "", cfg.description or "", ""]
+    md += _search_section(result, out)
+    md += _seed_section(result, out, plt)
+    _history_figure(result, out, plt)
+    if len(result.objective_names) >= 2:
+        _pareto_figure(result, out, plt)
+    md += _pareto_section(result, out)
+    md += _proposals_section(result, out)
+    md += _loops_section(result, out)
+    md += _lowering_section(result, out, plt)
+    md += _signoff_section(result, out)
+    md += _design_files_section(result, out)
+    md += _importance_section(result, out, plt)
+    md += ["## Figures", "", "![history](history.png)", ""]
+    if len(result.objective_names) >= 2:
+        md += ["![objective space](pareto.png)", ""]
+    if result.seed is not None:
+        md += ["![convex seed](convex_seed_schedule.png)", ""]
+    md += _sources_section(result)
+    out.report("\n".join(md), title=f"Redesign search {name}: {_title(result)}")

@@ -1,0 +1,374 @@
+"""Running an ``optimize`` study: the convex seed, the batched search on its optuna storage, and
+the re-evaluation of the baseline and the proposals. Orchestration only: the physics and the
+search live in :mod:`workbench.damper`, :mod:`workbench.pantograph` and
+:mod:`workbench.optimization`; nothing here writes a report."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from workbench.errors import InputError
+from workbench.optimization import CONSTRAINT_TOLERANCE
+from workbench.optimization.proposals import (
+    design_summary,
+    feasible,
+    parameter_file,
+    pareto_mask,
+    rank_trials,
+    stack_designs,
+    trials_frame,
+)
+from workbench.studies.base import StudyContext
+from workbench.studies.optimize.criteria import criteria_table
+from workbench.studies.optimize.problem import Problem
+from workbench.studies.optimize.result import Loop, Result, SeedCurves
+from workbench.studies.optimize.schema import Config, ImportanceSpec
+
+PROGRESS_STEPS = 10  # progress lines on stderr per search (and one per batch at most)
+
+
+def condition_label(c: dict) -> str:
+    """``"T=45, eps0=0.0005"`` for a robust condition (``"nominal"`` for no override)."""
+    return ", ".join(f"{k}={v:g}" for k, v in c.items()) or "nominal"
+
+
+def _progress(search, total: int, label: str, unit: str):
+    """A callback printing ``optimize: 400/2000 trials, best violation 12 N`` to stderr at each
+    tenth of the run (the best feasible value of the first objective so far)."""
+    step = max(1, total // PROGRESS_STEPS)
+    state = {"next": step}
+
+    def report(done: int, n: int) -> None:
+        if done < state["next"] and done < n:
+            return
+        state["next"] = (done // step + 1) * step
+        best = search.best_feasible[0] if search.best_feasible else math.nan
+        best_text = "no feasible trial yet" if not math.isfinite(best) else f"best feasible {label} {best:.4g} {unit}"
+        print(f"optimize: {done}/{n} trials, {best_text}", file=sys.stderr, flush=True)
+
+    return report
+
+
+def _units(problem: Problem) -> list[str]:
+    from workbench import evaluation as ev
+
+    cat = ev.output_catalogue()
+    return [cat[o.output].unit for o in problem.objectives]
+
+
+def worker(config: Config, study_path, n_trials: int | None = None) -> dict:
+    """Join the study's storage and run ``n_trials`` trials (default: until the study has
+    ``search.trials`` finished trials). Each worker seeds its sampler with ``seed + pid``; prints
+    progress and a closing line on stderr."""
+    problem = Problem(config, Path(study_path))
+    search = problem.search(seed=config.seed + os.getpid())
+    total = config.search.trials
+    todo = n_trials if n_trials is not None else max(0, total - search.completed())
+    names = problem.evaluator.objective_names
+    stats = search.run(todo, config.search.batch_size, until_total=None if n_trials is not None else total,
+                       progress=_progress(search, todo, names[0], _units(problem)[0]))
+    print(f"optimize worker {os.getpid()}: {stats.trials} trials in {stats.wall_s:.1f} s; study "
+          f"{problem.study_name()} now holds {search.completed()} finished trials", file=sys.stderr, flush=True)
+    return stats.as_dict()
+
+
+def execute(config: Config, ctx: StudyContext) -> Result:
+    """Seed, search (resuming the storage), re-evaluate the baseline and the proposals."""
+    from workbench.optimization.convex_seed import convex_seed
+
+    problem = Problem(config, ctx.study_path)
+    search = problem.search(seed=config.seed, options=ctx.options)
+    seed_info = None
+    if problem.seed_envelope is not None:
+        te, c, s = problem.seed_envelope, problem.constraints, config.search.convex_seed
+        seed_info = convex_seed(problem.space, te.envelope, problem.excitations[te.excitation],
+                                ligament=c.ligament_min or 0.0, rows=c.ligament_rows, l1_weight=s.l1_weight,
+                                centre_weight=s.centre_weight, storage=s.storage_term, solver=s.solver)
+        if not search.has_origin("convex_seed"):
+            search.enqueue(seed_info.point, "convex_seed")
+    left = max(0, config.search.trials - search.completed())
+    names = problem.evaluator.objective_names
+    stats = search.run(left, config.search.batch_size, until_total=config.search.trials,
+                       progress=_progress(search, left, names[0], _units(problem)[0]))
+    search.sync()
+    return collect(problem, search, stats, seed_info, ctx.options)
+
+
+# --- from the finished search to a Result -------------------------------------------------------
+def _choose(problem: Problem, complete: list):
+    """Candidates (ranked feasible trials, rounded, distinct), their full re-evaluation, and the
+    proposals: the candidates that stay feasible, best by the full values."""
+    cfg = problem.config
+    names = problem.evaluator.objective_names
+    ranked = rank_trials(complete, problem.directions(), tolerance=cfg.proposals.violation_tolerance_N)
+    chosen, seen = [], set()
+    for t in ranked:
+        pt = problem.space.round(t.params)
+        key = json.dumps(pt, sort_keys=True)
+        if key in seen:
+            continue
+        seen.add(key)
+        chosen.append((t, pt))
+        if len(chosen) >= cfg.proposals.candidates:
+            break
+    if not chosen:
+        return None, []
+    fine = problem.evaluator.evaluate([p for _, p in chosen], excitations=problem.excitations, solver="dynamic")
+    tol = cfg.proposals.violation_tolerance_N
+    signs = np.array([1 if d == "minimize" else -1 for d in problem.directions()])
+
+    def fine_key(i):
+        v = fine.objectives[i] * signs
+        first = 0.0 if (names[0].startswith("envelope_violation") and v[0] <= tol) else v[0]
+        margin = -float(fine.details["envelope_margin"].iloc[i]) if "envelope_margin" in fine.details else 0.0
+        return (not fine.feasible[i], first, *v[1:], margin)
+
+    order = sorted(range(len(chosen)), key=fine_key)
+    return fine, [(chosen[i][0], chosen[i][1], i) for i in order[:cfg.proposals.count]]
+
+
+def _pareto(problem: Problem, complete: list, names: list[str]):
+    vals = np.array([t.values for t in complete], float)
+    feas = np.array([feasible(t) for t in complete])
+    par = np.zeros(len(complete), bool)  # non-dominated among the feasible trials
+    if feas.any():
+        par[feas] = pareto_mask(vals[feas], problem.directions())
+    history = pd.DataFrame({"trial": [t.number for t in complete], **{n: vals[:, j] for j, n in enumerate(names)},
+                            "feasible": feas, "pareto": par & feas})
+    rows = []
+    for t, p_, f_ in zip(complete, par, feas):
+        if p_ and f_:
+            row = {"trial": t.number, "origin": t.user_attrs.get("origin", "sampler")}
+            row.update({n: v for n, v in zip(names, t.values)})
+            row.update(design_summary(problem.space.design(problem.space.round(t.params))))
+            rows.append(row)
+    pareto = pd.DataFrame(rows).sort_values(names[0]) if rows else pd.DataFrame(columns=["trial", "origin", *names])
+    return history, pareto
+
+
+def _seed(problem: Problem, seed_info, seed_trial, names):
+    from workbench.optimization.convex_seed import seed_summary
+
+    if seed_info is None:
+        return None, None
+    seed_fine = problem.evaluator.evaluate([problem.space.round(seed_info.point)],
+                                           excitations=problem.excitations, solver="dynamic")
+    has = seed_trial is not None and seed_trial.values
+    table = pd.DataFrame([{**seed_summary(seed_info),
+                           **{f"{n} (search)": (seed_trial.values[j] if has else np.nan) for j, n in enumerate(names)},
+                           **{f"{n} (dynamic, full)": seed_fine.objectives[0, j] for j, n in enumerate(names)},
+                           "feasible (full)": bool(seed_fine.feasible[0])}])
+    sc = seed_info.schedule
+    xs = np.linspace(sc.x.min(), sc.x.max(), 600)
+    fit = seed_info.fit
+    curves = SeedCurves(
+        x_m=sc.x, needed_m2=sc.inlet_area, allowed_min_m2=sc.inlet_area_min, allowed_max_m2=sc.inlet_area_max,
+        fit_x_m=xs, fitted_m2=((xs[:, None] < fit.candidates[None, :]) * fit.areas[None, :]).sum(axis=1),
+        rounded_m2=((xs[:, None] < seed_info.positions[None, :])
+                    * (np.pi / 4 * seed_info.diameters**2)[None, :]).sum(axis=1),
+        d0_m=float(sc.d0), solver=fit.solver, status=fit.status)
+    return table, curves
+
+
+PROPOSAL_DETAILS = ("envelope_margin", "max_pressure_Pa", "shim_stress_Pa", "ligament_m")
+
+
+def _proposal_table(problem, base_out, fine, proposals, designs, names) -> pd.DataFrame:
+    rows = [{"design": "baseline", **{n: base_out.objectives[0, j] for j, n in enumerate(names)},
+             "feasible": bool(base_out.feasible[0]),
+             **{k: base_out.details[k].iloc[0] for k in base_out.details if k in PROPOSAL_DETAILS},
+             **design_summary(problem.baseline)}]
+    for k, ((t, _, i), d) in enumerate(zip(proposals, designs)):
+        rows.append({"design": f"P{k + 1} (trial {t.number})",
+                     **{n: fine.objectives[i, j] for j, n in enumerate(names)}, "feasible": bool(fine.feasible[i]),
+                     **{c: fine.details[c].iloc[i] for c in fine.details if c in PROPOSAL_DETAILS},
+                     **design_summary(d)})
+    return pd.DataFrame(rows)
+
+
+def _robust_table(problem, outcomes) -> pd.DataFrame:
+    ev = problem.evaluator
+    m = len(ev.conditions)
+    rows = []
+    for label, outc, i in outcomes:
+        for j, cond in enumerate(ev.conditions):
+            r = {"design": label, "condition": condition_label(cond)}
+            for e in problem.envelopes:
+                col = f"violation:{e.name}" + (f"|c{j}" if m > 1 else "")
+                if col in outc.details:
+                    r[f"violation {e.name} [N]"] = outc.details[col].iloc[i]
+            for ex in ev.used_excitations():
+                col = f"peak_extension_force@{ex}" + (f"|c{j}" if m > 1 else "")
+                if col in outc.details:
+                    r[f"peak extension force {ex} [kN]"] = outc.details[col].iloc[i] / 1e3
+            rows.append(r)
+    return pd.DataFrame(rows)
+
+
+def _loops(problem, batch, labels) -> dict[str, list[Loop]]:
+    """The last-cycle F-x loops of baseline and proposals at each excitation the search uses (one
+    vectorised dynamic simulation of the whole batch per excitation)."""
+    from workbench.damper import simulate
+
+    out = {}
+    for exname in problem.evaluator.used_excitations():
+        exc = problem.excitations[exname]
+        last = exc.last_cycle()
+        res = simulate(batch, exc, "dynamic")
+        out[exname] = [Loop(lab, exc.x[last], res.force[k, last], exc.v[last]) for k, lab in enumerate(labels)]
+    return out
+
+
+LOWERING_COLUMNS = ["design", "lowering_time_s", "clear_time_s", "touchdown_velocity_m_s", "peak_deceleration_m_s2",
+                    "touchdown_deceleration_m_s2", "converged"]
+
+
+def _lowering(problem, batch, labels) -> pd.DataFrame | None:
+    """Pantograph lowering of baseline and proposals (one batch) and of the paper's linear damper."""
+    if not problem.config.pantograph.compare:
+        return None
+    from workbench.damper import linear_damper
+    from workbench.pantograph import lowering_metrics
+
+    options = problem.pantograph_options
+    low = lowering_metrics(batch, **options).reset_index(drop=True)
+    lin_damper = linear_damper()
+    lin = lowering_metrics(lin_damper, **options).reset_index(drop=True)
+    low.insert(0, "design", labels)
+    lin.insert(0, "design", [f"linear {float(lin_damper.C[0]) / 1e3:g} kN s/m"])
+    low = pd.concat([low, lin], ignore_index=True)
+    return low[[c for c in LOWERING_COLUMNS if c in low.columns]]
+
+
+def _grid_note(problem: Problem, name: str) -> str:
+    var = problem.space.variables.get(name)
+    if var is None:
+        return ""
+    v = var.values
+    if v.choices:
+        return f"from the stock {', '.join(f'{c * 1e3:g}' for c in v.choices)} mm"
+    if v.step:
+        return f"rounded to the {v.step * 1e3:g} mm grid"
+    return ""
+
+
+def _design_files(problem: Problem, designs, labels, trials) -> dict[str, dict]:
+    name = problem.config.name or problem.path.stem
+    notes = {"d0": _grid_note(problem, "d0"),
+             "inlet_positions": _grid_note(problem, "inlet_gap") or _grid_note(problem, "inlet_first"),
+             "inlet_diameters": _grid_note(problem, "inlet_diameter"),
+             "shim_thicknesses": _grid_note(problem, "shim_thickness")}
+    out = {}
+    for d, lab, tn in zip(designs, labels, trials):
+        origin = f"proposal {lab} of study {name}, trial {tn}"
+        out[lab] = parameter_file(d, problem.baseline, name=f"{name} {lab}", origin=origin, notes=notes)
+    return out
+
+
+def _overrides(problem: Problem) -> dict[str, tuple[float, float, str]]:
+    """Scalar overrides of the design section, {name: (value, base value, unit)} (m shown in mm)."""
+    spec = problem.config.design
+    if not spec.overrides:
+        return {}
+    base = spec.model_copy(update={"overrides": {}}).build(problem.path)
+    out = {}
+    for k, v in spec.overrides.items():
+        if isinstance(v, list) or k not in base.params:
+            continue
+        unit = base.info[k].unit if k in base.info else ""
+        scale, unit = (1e3, "mm") if unit == "m" else (1.0, unit)
+        out[k] = (float(v) * scale, float(base.params[k][0]) * scale, unit)
+    return out
+
+
+def collect(problem: Problem, search, stats, seed_info, options: dict | None = None) -> Result:
+    """The Result of a finished search (re-evaluates baseline and proposals at full sampling)."""
+    from optuna.trial import TrialState
+
+    cfg = problem.config
+    ev = problem.evaluator
+    names = ev.objective_names
+    trials = search.persistent.get_trials(deepcopy=False)
+    finished = [t for t in trials if t.state in (TrialState.COMPLETE, TrialState.FAIL)]
+    complete = [t for t in finished if t.state == TrialState.COMPLETE]
+    if not complete:
+        raise InputError("the search finished no trial: nothing to propose")
+    base_out = ev.evaluate_designs(problem.expand(problem.baseline), 1, excitations=problem.excitations,
+                                   solver="dynamic")
+    fine, proposals = _choose(problem, complete)
+    history, pareto = _pareto(problem, complete, names)
+    seed_trial = next((t for t in finished if t.user_attrs.get("origin") == "convex_seed"), None)
+    seed_table, seed_curves = _seed(problem, seed_info, seed_trial, names)
+    designs = [problem.space.design(pt) for _, pt, _ in proposals]
+    labels = [f"P{k + 1}" for k in range(len(proposals))]
+    batch = stack_designs([problem.baseline, *designs])
+    loops = _loops(problem, batch, [f"baseline {problem.baseline.name}", *labels])
+    lowering = _lowering(problem, batch, ["baseline", *labels])
+    prop_obj = np.array([fine.objectives[i] for _, _, i in proposals]).reshape(len(proposals), len(names))
+    outcomes = [("baseline", base_out, 0)] + [(lab, fine, i) for lab, (_, _, i) in zip(labels, proposals)]
+    criteria = criteria_table(problem, outcomes, lowering, condition_label)
+    imp, how = (None, "")
+    if cfg.proposals.importance.enabled and len(complete) >= 10:
+        imp, how = _importances(search, complete, cfg.proposals.importance, cfg.seed)
+    trial_numbers = [t.number for t, _, _ in proposals]
+    return Result(
+        config=cfg, study_path=problem.path, study_name=problem.study_name(),
+        storage=problem.storage_location(options), baseline_name=problem.baseline.name,
+        design_overrides=_overrides(problem), objective_names=names, objective_units=_units(problem),
+        directions=problem.directions(), constraint_names=ev.constraint_names,
+        constraint_tolerance=CONSTRAINT_TOLERANCE, conditions=ev.conditions, envelopes=problem.envelopes,
+        excitation_labels={k: v.label for k, v in problem.excitations.items()}, stats=stats.as_dict(),
+        n_finished=len(finished), n_complete=len(complete), n_feasible=int(history["feasible"].sum()),
+        trials=trials_frame(finished, names), history=history, pareto=pareto, seed=seed_table,
+        seed_curves=seed_curves, seed_trial=None if seed_trial is None else seed_trial.number,
+        seed_trial_values=tuple(seed_trial.values) if seed_trial is not None and seed_trial.values else None,
+        baseline=problem.baseline, baseline_objectives=base_out.objectives[0],
+        baseline_feasible=bool(base_out.feasible[0]),
+        proposals=_proposal_table(problem, base_out, fine, proposals, designs, names),
+        proposal_labels=labels, proposal_trials=trial_numbers, proposal_designs=designs,
+        proposal_objectives=prop_obj, robust_set=_robust_table(problem, outcomes), loops=loops,
+        lowering=lowering, criteria=criteria, importances=imp, importance_how=how,
+        design_files=_design_files(problem, designs, labels, trial_numbers) if cfg.proposals.design_files else {})
+
+
+def _importances(search, complete, spec: ImportanceSpec, seed: int):
+    """Parameter importances for the first objective on the last ``max_trials`` complete trials
+    (a capped copy of the study: fANOVA cost grows with the trials); returns (table, how)."""
+    import optuna
+
+    sub = [t for t in complete if t.values is not None][-spec.max_trials:]
+    if len(sub) < 10:
+        return None, ""
+    study = optuna.create_study(directions=search.directions)
+    study.add_trials(sub)
+    how = spec.evaluator
+    try:
+        if how == "fanova":
+            evaluator = optuna.importance.FanovaImportanceEvaluator(n_trees=32, seed=seed)
+        elif how == "mean_decrease_impurity":
+            evaluator = optuna.importance.MeanDecreaseImpurityImportanceEvaluator(n_trees=32, seed=seed)
+        else:
+            evaluator = optuna.importance.PedAnovaImportanceEvaluator()
+    except ImportError:  # fANOVA and MDI need scikit-learn
+        how = f"ped_anova (scikit-learn for {spec.evaluator} is not installed)"
+        evaluator = optuna.importance.PedAnovaImportanceEvaluator()
+    try:
+        with warnings.catch_warnings():  # PED-ANOVA warns that it ranks for low targets: ours are minimised
+            warnings.simplefilter("ignore", UserWarning)
+            sign = 1.0 if search.directions[0] == "minimize" else -1.0
+            imp = optuna.importance.get_param_importances(study, evaluator=evaluator,
+                                                          target=lambda t: sign * t.values[0])
+    except (RuntimeError, ValueError) as exc:  # e.g. a constant objective
+        return pd.DataFrame({"parameter": [f"(not computed: {exc})"], "importance": [math.nan]}), how
+    return (pd.DataFrame({"parameter": list(imp), "importance": list(imp.values())}),
+            f"{how}, last {len(sub)} trials")
+
+

@@ -1,0 +1,144 @@
+"""Study-file schema of the ``optimize`` kind (see the package docstring for the sections).
+
+The shared sections (design, excitations, envelopes, limits, pantograph options) are the ones
+of :mod:`workbench.studies.schema`; what only a redesign search has (variables, objectives,
+robust set, constraints, search and proposal settings) is defined here. Cross-field checks that
+need the files or the model are in :func:`check`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from workbench.studies.schema import (
+    DesignSpec,
+    EnvelopeSpec,
+    ExcitationSpec,
+    LimitSpec,
+    PantographSpec,
+    StudyConfig,
+    StudyModel,
+)
+
+
+class VariableSpec(StudyModel):
+    """Values of one design variable [SI units]: ``low``/``high`` (with ``step`` for a grid such as
+    0.05 mm drills), or ``choices`` (e.g. shim stock); ``each``: one value per hole or shim."""
+
+    low: float | None = None
+    high: float | None = None
+    step: float | None = Field(default=None, gt=0)
+    choices: list[float] | None = Field(default=None, min_length=1)
+    each: bool = False
+
+    @model_validator(mode="after")
+    def _shape(self):
+        if self.choices is None and (self.low is None or self.high is None):
+            raise ValueError("give low and high (optionally step), or choices")
+        if self.choices is not None and (self.low is not None or self.high is not None or self.step is not None):
+            raise ValueError("give either choices or low/high/step, not both")
+        if self.low is not None and self.high is not None and self.low > self.high:
+            raise ValueError(f"`low <= high` must hold, but got (low={self.low!r}, high={self.high!r})")
+        return self
+
+
+class ObjectiveSpec(StudyModel):
+    """An objective: a catalogue ``output`` (:func:`workbench.evaluation.output_catalogue`), its
+    ``direction``, the ``excitation`` of a loop output, the ``envelopes`` of
+    ``envelope_violation`` (default all) and the ``robust`` statistic over the conditions."""
+
+    output: str
+    direction: Literal["minimize", "maximize"] = "minimize"
+    excitation: str | None = None
+    envelopes: list[str] = Field(default_factory=list)
+    robust: Literal["nominal", "worst", "mean", "quantile"] = "nominal"
+    quantile: float = Field(default=0.9, gt=0, lt=1)
+    name: str | None = None
+
+
+class ConstraintSpec(StudyModel):
+    """Manufacturing and strength constraints [SI units]; ``null`` switches one off."""
+
+    ligament_min_m: float | None = Field(default=0.5e-3, ge=0)
+    ligament_rows: int = Field(default=2, ge=1, le=12)
+    stroke_clearance_m: float | None = 0.0
+    max_chamber_pressure_Pa: float | None = Field(default=None, gt=0)
+    shim_stress_allowable_Pa: float | None = Field(default=None, gt=0)
+    limits: list[LimitSpec] = Field(default_factory=list)
+
+
+class RobustSpec(StudyModel):
+    """The robust set: parameter overrides per condition; the first is the nominal condition."""
+
+    conditions: list[dict[str, float]] = Field(default_factory=lambda: [{}], min_length=1)
+
+
+class SeedSpec(StudyModel):
+    """The convex start (:func:`workbench.optimization.convex_seed.convex_seed`)."""
+
+    enabled: bool = True
+    envelope: str | None = None
+    l1_weight: float = Field(default=1e-3, ge=0)
+    centre_weight: float = Field(default=0.1, ge=0)
+    storage_term: bool = True
+    solver: Literal["CLARABEL", "SCS", "OSQP"] = "CLARABEL"
+
+
+class SearchSpec(StudyModel):
+    """Sampler, budget, batch size, the damper solver and sampling during the search, storage."""
+
+    sampler: Literal["auto", "tpe", "nsga2", "gp", "random"] = "auto"
+    trials: int = Field(default=500, ge=1)
+    batch_size: int = Field(default=50, ge=1, le=5000)
+    population_size: int = Field(default=50, ge=2)
+    n_startup_trials: int | None = Field(default=None, ge=1)
+    solver: Literal["dynamic", "quasi_static"] = "dynamic"
+    samples_per_cycle: int = Field(default=250, ge=50, le=200000)
+    cycles: int = Field(default=1, ge=1, le=50)
+    storage: str | None = None
+    study_name: str | None = None
+    convex_seed: SeedSpec = Field(default_factory=SeedSpec)
+
+
+class ImportanceSpec(StudyModel):
+    enabled: bool = True
+    max_trials: int = Field(default=800, ge=10)
+    evaluator: Literal["fanova", "ped_anova", "mean_decrease_impurity"] = "ped_anova"
+
+
+class ProposalSpec(StudyModel):
+    """How many proposals, from how many re-evaluated candidates; ``violation_tolerance_N``: an
+    envelope violation below it counts as inside [N]; ``design_files``: write each proposal as a
+    parameter file ``designs/P<k>.yaml``."""
+
+    count: int = Field(default=3, ge=1, le=20)
+    candidates: int = Field(default=12, ge=1, le=200)
+    violation_tolerance_N: float = Field(default=1.0, ge=0)
+    importance: ImportanceSpec = Field(default_factory=ImportanceSpec)
+    design_files: bool = True
+
+
+class Config(StudyConfig):
+    kind: Literal["optimize"] = "optimize"
+    design: DesignSpec = Field(default_factory=DesignSpec)
+    variables: dict[str, VariableSpec] = Field(min_length=1)
+    excitations: dict[str, ExcitationSpec] = Field(min_length=1)
+    envelopes: list[EnvelopeSpec] = Field(default_factory=list)
+    robust: RobustSpec = Field(default_factory=RobustSpec)
+    objectives: list[ObjectiveSpec] = Field(min_length=1)
+    constraints: ConstraintSpec = Field(default_factory=ConstraintSpec)
+    search: SearchSpec = Field(default_factory=SearchSpec)
+    proposals: ProposalSpec = Field(default_factory=ProposalSpec)
+    pantograph: PantographSpec = Field(default_factory=PantographSpec)
+
+
+def check(config: Config, path) -> None:
+    """Everything that can be checked before a run: names, envelopes, the pantograph if needed
+    (building the search problem raises a :class:`~workbench.errors.StudyFileError` naming the
+    key)."""
+    from workbench.studies.optimize.problem import Problem
+
+    Problem(config, Path(path))
