@@ -2,6 +2,7 @@
 
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -145,3 +146,41 @@ compare_readings: false
     assert tail["x_m"].to_numpy() == pytest.approx(drawn["x_m"].to_numpy(), abs=1e-12)
     peak = float(drawn["force_N"].abs().max())
     assert tail["force_dynamic_N"].to_numpy() == pytest.approx(drawn["force_N"].to_numpy(), abs=1e-6 * peak)
+
+
+def test_working_point_clearance_is_the_distance_to_the_nearest_hole_edge():
+    from workbench.optimization import working_point_clearances
+
+    pos = np.array([[-1.1e-3, 4.0e-3, np.nan], [0.5e-3, 8.0e-3, np.nan]])
+    dia = np.array([[1.2e-3, 1.0e-3, np.nan], [1.2e-3, 1.0e-3, np.nan]])
+    # x_w = 1 mm: the first design's nearest edge is at -0.5 mm (1.5 mm away); the second's hole
+    # spans -0.1 .. 1.1 mm, over the working point (negative clearance)
+    got = working_point_clearances(pos, dia, 1.0e-3)
+    assert got == pytest.approx([1.5e-3, -0.1e-3], abs=1e-15)
+
+
+@pytest.mark.slow
+def test_a_limit_bounded_by_the_baseline_and_the_working_point_clearance(tmp_path):
+    from workbench.pantograph import lowering_metrics, working_point
+
+    path = small_study(tmp_path)
+    text = path.read_text().replace("  limits:\n", "  working_point_clearance_m: 0.5e-3\n  limits:\n"
+                                    "    - {output: touchdown_velocity, max: baseline}\n")
+    path.write_text(text)
+    _, config = load_study(path)
+    problem = Problem(config, path)
+    # the bound is the baseline's own touchdown velocity, worst over the robust set (hot oil lands
+    # hardest), computed here independently
+    side, bound = problem.baseline_bounds["touchdown_velocity[max]"]
+    direct = float(lowering_metrics(problem.expand(problem.baseline))["touchdown_velocity_m_s"].max())
+    assert side == "max" and bound == pytest.approx(direct, rel=1e-9)
+    names = problem.evaluator.constraint_names
+    assert "working_point" in names and "touchdown_velocity<=max" in names
+    out = problem.evaluator.evaluate_designs(problem.expand(problem.baseline), 1)
+    assert out.constraints[0, names.index("touchdown_velocity<=max")] == 0.0  # the baseline meets its own bound
+    xw = working_point().damper_x
+    pos, dia = problem.baseline.inlet_positions[0], problem.baseline.inlet_diameters[0]
+    clearance = np.min(np.abs(pos - xw) - dia / 2)
+    assert out.details["working_point_clearance_m"].iloc[0] == pytest.approx(clearance, abs=1e-15)
+    k = names.index("working_point")
+    assert (out.constraints[0, k] <= 0.0) == (clearance >= 0.5e-3)

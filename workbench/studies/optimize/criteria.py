@@ -17,6 +17,11 @@ LOWERING_CRITERIA = (
     ("peak_deceleration_m_s2", "m/s^2", "lower"),   # gentler braking of the frame before touchdown
     ("touchdown_deceleration_m_s2", "m/s^2", "lower"),
 )
+#: pantograph raising columns on the sign-off table
+RAISING_CRITERIA = (
+    ("time_to_contact_s", "s", "lower"),
+    ("impact_force_N", "N", "lower"),      # the strike on the contact wire
+)
 
 
 def _row(criterion, unit, better, values, *, limit_min=np.nan, limit_max=np.nan, abs_tol=0.0) -> dict:
@@ -31,14 +36,15 @@ def _worst(details: pd.DataFrame, i: int, key: str, m: int, how) -> float:
     return float(how(vals)) if len(vals) else np.nan
 
 
-def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_label) -> pd.DataFrame:
+def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_label, *,
+                   raising: pd.DataFrame | None = None) -> pd.DataFrame:
     """One row per criterion, a column per design.
 
     Parameters
     ----------
     problem : the study's :class:`~workbench.studies.optimize.problem.Problem`
     outcomes : ``[(label, BatchOutcome, row), ...]``, the baseline first (full re-evaluations)
-    lowering : the lowering table (``design`` column: the same labels), or None
+    lowering, raising : the pantograph tables (``design`` column: the same labels), or None
     condition_label : ``condition -> str``
 
     Columns: ``criterion``, ``unit``, ``better`` ("lower"/"higher"), ``limit_min``, ``limit_max``
@@ -78,7 +84,9 @@ def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_l
     details = [("shim_stress_Pa", "shim bending stress", "Pa", "lower", None, c.shim_stress_allowable),
                ("ligament_m", "ligament between inlet holes", "m", "higher", c.ligament_min, None),
                ("stroke_clearance_m", "inlet-hole edge clearance to the stroke ends", "m", "higher",
-                c.stroke_clearance, None)]
+                c.stroke_clearance, None),
+               ("working_point_clearance_m", "working-point clearance of the nearest inlet-hole edge", "m", "higher",
+                c.working_point_clearance, None)]
     for key, text, unit, better, lo, hi in details:
         if key in outcomes[0][1].details:
             rows.append(_row(text, unit, better, per_design(lambda o, i, key=key: float(o.details[key].iloc[i])),
@@ -92,9 +100,11 @@ def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_l
             key = f"{lim.column}[min]"
             rows.append(_row(f"{lim.column} (worst condition)", catalogue[lim.output].unit, "higher",
                              per_design(lambda o, i, key=key: float(o.details[key].iloc[i])), limit_min=lim.min))
-    if lowering is not None:
-        by = lowering.set_index("design")
-        for col, unit, better in LOWERING_CRITERIA:
+    for table, which in ((lowering, LOWERING_CRITERIA), (raising, RAISING_CRITERIA)):
+        if table is None:
+            continue
+        by = table.set_index("design")
+        for col, unit, better in which:
             if col in by.columns:
                 rows.append(_row(f"pantograph {col}", unit, better,
                                  {lab: float(by.loc[lab, col]) if lab in by.index else np.nan for lab in labels}))

@@ -4,8 +4,10 @@ the study file and key."""
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -22,19 +24,22 @@ from workbench.optimization import (
     Values,
     Variable,
 )
-from workbench.studies.optimize.schema import Config
-from workbench.studies.schema import LimitSpec, check_stroke
+from workbench.studies.optimize.schema import BoundSpec, Config
+from workbench.studies.schema import check_stroke
 
 INTEGER_VARIABLES = ("inlet_count", "shim_count")
+BASELINE = "baseline"
 
 
-def _limit(lim: LimitSpec) -> OutputLimit:
-    """An :class:`OutputLimit` in SI units (``output@excitation`` is accepted for the output)."""
+def _limit(lim: BoundSpec) -> OutputLimit:
+    """An :class:`OutputLimit` in SI units (``output@excitation`` is accepted for the output); a
+    ``baseline`` bound is a placeholder (+-inf) until :meth:`Problem._baseline_bounds` sets it."""
     output, excitation = lim.output, lim.excitation
     if "@" in output and excitation is None:
         output, excitation = output.split("@", 1)
     low, high = lim.bounds_si()
-    return OutputLimit(output, excitation, high, low)
+    return OutputLimit(output, excitation, math.inf if high == BASELINE else high,
+                       -math.inf if low == BASELINE else low)
 
 
 class Problem:
@@ -67,16 +72,59 @@ class Problem:
             limits = tuple(_limit(lim) for lim in c.limits)
         except InputError as exc:
             raise StudyFileError(path, "constraints.limits", [lim.model_dump() for lim in c.limits], str(exc)) from None
+        self.working_point_x = self._working_point_x()
         self.constraints = Constraints(c.ligament_min_m, c.ligament_rows, c.stroke_clearance_m,
-                                       c.max_chamber_pressure_Pa, c.shim_stress_allowable_Pa, limits)
-        try:
-            self.evaluator = Evaluator(self.space, self.objectives, self.constraints,
-                                       excitations=self.search_excitations, envelopes=self.envelopes,
-                                       conditions=config.robust.conditions, solver=config.search.solver,
-                                       pantograph_options=self.pantograph_options)
-        except InputError as exc:
-            raise StudyFileError(path, "objectives", [o.output for o in config.objectives], str(exc)) from None
+                                       c.max_chamber_pressure_Pa, c.shim_stress_allowable_Pa, limits,
+                                       working_point_x=self.working_point_x,
+                                       working_point_clearance=c.working_point_clearance_m)
+        self.evaluator = self._evaluator()
+        #: {limit column: (bound, value)} of the limits given as ``baseline`` [SI]
+        self.baseline_bounds: dict[str, tuple[str, float]] = {}
+        if any(BASELINE in (lim.max, lim.min) for lim in c.limits):
+            self._baseline_bounds()
         self.seed_envelope = self._seed_envelope()
+
+    def _evaluator(self) -> Evaluator:
+        config = self.config
+        try:
+            return Evaluator(self.space, self.objectives, self.constraints, excitations=self.search_excitations,
+                             envelopes=self.envelopes, conditions=config.robust.conditions,
+                             solver=config.search.solver, pantograph_options=self.pantograph_options)
+        except InputError as exc:
+            raise StudyFileError(self.path, "objectives", [o.output for o in config.objectives], str(exc)) from None
+
+    def _working_point_x(self) -> float | None:
+        """The damper's x at the pantograph's working height [m] (None if the pantograph model is
+        not asked for: no comparison and no working-point clearance)."""
+        c = self.config
+        if not (c.pantograph.compare or c.constraints.working_point_clearance_m is not None):
+            return None
+        from workbench.pantograph import working_point
+
+        try:
+            return float(working_point(c.pantograph.params).damper_x)
+        except InputError as exc:
+            raise StudyFileError(self.path, "pantograph.params", c.pantograph.params, str(exc)) from None
+
+    def _baseline_bounds(self) -> None:
+        """Replace the ``baseline`` bounds by the baseline's own worst value over the robust set
+        (search resolution: the trials are measured the same way)."""
+        with np.errstate(invalid="ignore"):  # the placeholder bounds (inf) give inf/inf in the constraints
+            out = self.evaluator.evaluate_designs(self.expand(self.baseline), 1)
+        limits = []
+        for k, (spec, lim) in enumerate(zip(self.config.constraints.limits, self.constraints.limits)):
+            new = {}
+            for side, key in (("max", "max"), ("min", "min")):
+                if getattr(spec, side) == BASELINE:
+                    value = float(out.details[f"{lim.column}[{key}]"].iloc[0])
+                    if not math.isfinite(value):
+                        raise StudyFileError(self.path, f"constraints.limits[{k}].{side}", BASELINE,
+                                             f"the baseline's {lim.column} could not be computed ({value})")
+                    new[side] = value
+                    self.baseline_bounds[f"{lim.column}[{key}]"] = (side, value)
+            limits.append(dataclasses.replace(lim, **new))
+        self.constraints = dataclasses.replace(self.constraints, limits=tuple(limits))
+        self.evaluator = self._evaluator()
 
     @property
     def pantograph_options(self) -> dict:
@@ -139,6 +187,8 @@ class Problem:
             for k, default in (("x_unit", "mm"), ("force_unit", "kN"), ("points", None)):
                 if env.get(k) == default:
                     env.pop(k, None)
+        if keep["constraints"].get("working_point_clearance_m") is None:
+            keep["constraints"].pop("working_point_clearance_m", None)
         for lim in keep["constraints"]["limits"]:
             if lim.get("unit") is None:
                 lim.pop("unit", None)

@@ -73,7 +73,12 @@ def _search_section(result: Result, out: ReportWriter) -> list[str]:
             f"({100 * st['evaluation_share']:.0f} %), storage {st['storage_s']:.1f} s.",
             f"- constraints (optuna 5 `Trial.set_constraint`, feasible when <= 0, relative excess over the limit; "
             f"a value up to {result.constraint_tolerance:g} counts as met, e.g. a ligament exactly at its minimum "
-            f"that round-off puts a femtometre short): {cons}", ""]
+            f"that round-off puts a femtometre short): {cons}"] + [
+            f"- `{col}` bounded by the baseline's own value ({side} {format_value(v)}, worst over the robust set at "
+            "the search resolution)" for col, (side, v) in result.baseline_bounds.items()] + ([
+            f"- working point: the damper's x at the pantograph's working height is "
+            f"{format_value(result.working_point_x_m * 1e3)} mm (`workbench.pantograph.working_point`)"]
+            if result.working_point_x_m is not None else []) + [""]
 
 
 def _seed_section(result: Result, out: ReportWriter, plt) -> list[str]:
@@ -247,7 +252,10 @@ def _lowering_section(result: Result, out: ReportWriter, plt) -> list[str]:
     ax.set(ylabel="lowering time [s]", title="lowering time: command to housed position")
     ax.grid(alpha=0.3, axis="y")
     out.figure("lowering_time", fig)
-    return md + ["![lowering time](lowering_time.png)", ""]
+    md += ["![lowering time](lowering_time.png)", ""]
+    if result.raising is not None:
+        md += ["## Raising (pantograph model)", "", out.table("raising", result.raising), ""]
+    return md
 
 
 def _importance_section(result: Result, out: ReportWriter, plt) -> list[str]:

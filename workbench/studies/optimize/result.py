@@ -55,6 +55,7 @@ class Result:
       design summary in mm);
     - ``robust_set``: envelope violations [N] and peak extension force [kN] per condition;
     - ``lowering``: pantograph lowering figures of baseline, proposals and the linear damper;
+    - ``raising``: pantograph raising figures (contact time [s], impact force [N]) of baseline and proposals;
     - ``criteria``: the sign-off table: one row per criterion (``criterion``, ``unit``, ``better``
       "lower"/"higher"/"", ``limit_min``, ``limit_max`` in ``unit``), a column per design
       (``baseline``, ``P1``, ...);
@@ -97,7 +98,10 @@ class Result:
     robust_set: pd.DataFrame
     loops: dict[str, list[Loop]]
     lowering: pd.DataFrame | None
+    raising: pd.DataFrame | None
     criteria: pd.DataFrame
     importances: pd.DataFrame | None
     importance_how: str
     design_files: dict[str, dict]       # {label: parameter-file mapping} (written by the report)
+    working_point_x_m: float | None     # the damper's x at the pantograph's working height [m]
+    baseline_bounds: dict[str, tuple[str, float]]  # {limit column: ("max"|"min", value [SI])} set from the baseline

@@ -248,6 +248,20 @@ def _lowering(problem, batch, labels) -> pd.DataFrame | None:
     return low[[c for c in LOWERING_COLUMNS if c in low.columns]]
 
 
+RAISING_COLUMNS = ["design", "time_to_contact_s", "impact_force_N", "settle_time_s", "converged"]
+
+
+def _raising(problem, batch, labels) -> pd.DataFrame | None:
+    """Pantograph raising of baseline and proposals (one batch): contact time and impact force."""
+    if not problem.config.pantograph.compare:
+        return None
+    from workbench.pantograph import raising_metrics
+
+    up = raising_metrics(batch, **problem.pantograph_options).reset_index(drop=True)
+    up.insert(0, "design", labels)
+    return up[[c for c in RAISING_COLUMNS if c in up.columns]]
+
+
 def _grid_note(problem: Problem, name: str) -> str:
     var = problem.space.variables.get(name)
     if var is None:
@@ -312,9 +326,10 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
     batch = stack_designs([problem.baseline, *designs])
     loops = _loops(problem, batch, [f"baseline {problem.baseline.name}", *labels])
     lowering = _lowering(problem, batch, ["baseline", *labels])
+    raising = _raising(problem, batch, ["baseline", *labels])
     prop_obj = np.array([fine.objectives[i] for _, _, i in proposals]).reshape(len(proposals), len(names))
     outcomes = [("baseline", base_out, 0)] + [(lab, fine, i) for lab, (_, _, i) in zip(labels, proposals)]
-    criteria = criteria_table(problem, outcomes, lowering, condition_label)
+    criteria = criteria_table(problem, outcomes, lowering, condition_label, raising=raising)
     imp, how = (None, "")
     if cfg.proposals.importance.enabled and len(complete) >= 10:
         imp, how = _importances(search, complete, cfg.proposals.importance, cfg.seed)
@@ -335,8 +350,9 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
         proposals=_proposal_table(problem, base_out, fine, proposals, designs, names),
         proposal_labels=labels, proposal_trials=trial_numbers, proposal_designs=designs,
         proposal_objectives=prop_obj, robust_set=_robust_table(problem, outcomes), loops=loops,
-        lowering=lowering, criteria=criteria, importances=imp, importance_how=how,
-        design_files=_design_files(problem, designs, labels, trial_numbers) if cfg.proposals.design_files else {})
+        lowering=lowering, raising=raising, criteria=criteria, importances=imp, importance_how=how,
+        design_files=_design_files(problem, designs, labels, trial_numbers) if cfg.proposals.design_files else {},
+        working_point_x_m=problem.working_point_x, baseline_bounds=dict(problem.baseline_bounds))
 
 
 def _importances(search, complete, spec: ImportanceSpec, seed: int):

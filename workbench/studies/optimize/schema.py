@@ -8,6 +8,7 @@ need the files or the model are in :func:`check`.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Literal
 
@@ -59,15 +60,52 @@ class ObjectiveSpec(StudyModel):
     name: str | None = None
 
 
+class BoundSpec(LimitSpec):
+    """A limit on an output (:class:`workbench.studies.schema.LimitSpec`) whose ``max`` or ``min``
+    may also be ``baseline``: the baseline design's own value (worst over the robust set, at the
+    search's resolution), e.g. ``{output: touchdown_velocity, max: baseline}``: no harder landing
+    than the baseline."""
+
+    max: float | Literal["baseline"] | None = None
+    min: float | Literal["baseline"] | None = None
+
+    @model_validator(mode="after")
+    def _bounds(self):
+        if self.max is None and self.min is None:
+            raise ValueError("a limit needs `max`, `min` or both")
+        for v in (self.max, self.min):
+            if isinstance(v, float) and not math.isfinite(v):
+                raise ValueError(f"limits must be finite numbers or 'baseline', got {v!r}")
+        if isinstance(self.max, float) and isinstance(self.min, float) and not self.min < self.max:
+            raise ValueError(f"`min < max` must hold, but got (min={self.min!r}, max={self.max!r})")
+        if self.unit is not None:
+            from workbench.errors import unknown_name_message
+            from workbench.sensitivity.distributions import UNITS
+
+            if self.unit not in UNITS:
+                raise ValueError(unknown_name_message("unit", self.unit, UNITS))
+        return self
+
+    def bounds_si(self) -> tuple[float | str | None, float | str | None]:
+        """``(min, max)`` in SI units; ``"baseline"`` and ``None`` (unbounded) as given."""
+        from workbench.sensitivity.distributions import UNITS
+
+        scale = 1.0 if self.unit is None else UNITS[self.unit][1]
+        return tuple(v if v is None or v == "baseline" else v * scale for v in (self.min, self.max))
+
+
 class ConstraintSpec(StudyModel):
-    """Manufacturing and strength constraints [SI units]; ``null`` switches one off."""
+    """Manufacturing and strength constraints [SI units]; ``null`` switches one off.
+    ``working_point_clearance_m``: no inlet-hole edge within this distance of the damper's x at
+    the pantograph's working height (:func:`workbench.pantograph.working_point`)."""
 
     ligament_min_m: float | None = Field(default=0.5e-3, ge=0)
     ligament_rows: int = Field(default=2, ge=1, le=12)
     stroke_clearance_m: float | None = 0.0
     max_chamber_pressure_Pa: float | None = Field(default=None, gt=0)
     shim_stress_allowable_Pa: float | None = Field(default=None, gt=0)
-    limits: list[LimitSpec] = Field(default_factory=list)
+    working_point_clearance_m: float | None = Field(default=None, ge=0)
+    limits: list[BoundSpec] = Field(default_factory=list)
 
 
 class RobustSpec(StudyModel):
