@@ -82,3 +82,11 @@ proposals:
   importance: {enabled: true, max_trials: 800, evaluator: ped_anova}
 pantograph:
   compare: true
+tolerances:                    # deviations from each drawing value, every hole and shim independently
+  samples: 32                  # copies per trial if the yield is an objective or min_yield is set
+  proposal_samples: 1024       # copies for the baseline and each proposal (scrambled Sobol')
+  parameters:
+    inlet_diameter: {distribution: uniform, tolerance: 0.03, unit: mm, provenance: "assumed: drilled, not reamed: about IT11 (60 um) for 1-3 mm"}
+    d0:             {distribution: uniform, tolerance: 0.03, unit: mm, provenance: "assumed: drilled, about IT11 for 0.4-1 mm"}
+    inlet_position: {distribution: normal, tolerance: 0.05, sigmas: 3, unit: mm, provenance: "assumed: CNC hole position along the inner tube, +-0.05 mm at 3 sigma"}
+    shim_thickness: {distribution: truncnormal, tolerance: 0.01, sigmas: 2, unit: mm, provenance: "assumed: precision spring-steel strip, about +-0.01 mm (EN 10140 class for 0.1-0.5 mm)"}

@@ -102,3 +102,36 @@ def test_pareto_mask():
     v = np.array([[0.0, 2.0], [1.0, 1.0], [1.0, 2.0], [np.nan, 0.0]])
     assert pareto_mask(v, ["minimize", "minimize"]).tolist() == [True, True, False, False]
     assert pareto_mask(v, ["minimize", "maximize"]).tolist() == [True, False, False, False]  # (0, 2) dominates (1, 2)
+
+
+def test_manufactured_copies_carry_one_deviation_per_hole_and_the_same_under_every_condition():
+    from workbench.optimization import ToleranceSet, expand_conditions
+    from workbench.sensitivity.distributions import Uniform
+
+    base = reference_design()
+    tol = ToleranceSet({"inlet_diameter": Uniform(-3e-5, 3e-5), "inlet_position": Uniform(-5e-5, 5e-5)})
+    M = 16
+    drawn = expand_conditions(base, [{"T": 45.0}, {"T": 20.0}])          # one drawing, two conditions
+    copies = tol.manufacture(drawn, M, seed=7)
+    assert len(copies) == 2 * M
+    dev_d = copies.inlet_diameters - base.inlet_diameters
+    dev_p = copies.inlet_positions - base.inlet_positions
+    assert np.abs(dev_d).max() <= 3e-5 and np.abs(dev_p).max() <= 5e-5
+    assert np.abs(dev_d).max() > 2e-5                       # the band is filled, not collapsed to 0
+    assert np.ptp(dev_d[0]) > 0                             # each hole its own deviation
+    assert np.array_equal(dev_d[:M], dev_d[M:])             # copy s is the same damper under both conditions
+    assert np.array_equal(copies.params["T"][:M], np.full(M, 45.0))
+    assert np.array_equal(copies.params["T"][M:], np.full(M, 20.0))
+    # a scrambled Sobol' sample of a uniform deviation: mean close to 0 (within 5 % of the half-width)
+    assert abs(dev_d.mean()) < 0.05 * 3e-5
+
+
+def test_yield_interval_is_wilson():
+    from workbench.optimization import yield_estimate
+    from workbench.sensitivity.methods import wilson_interval
+
+    passed = np.zeros((2, 64), bool)
+    passed[0, :48] = True
+    y, lo, hi = yield_estimate(passed)
+    assert y[0] == 0.75 and (lo[0], hi[0]) == wilson_interval(48, 64)
+    assert (y[1], lo[1]) == (0.0, 0.0) and 0.0 < hi[1] < 0.1

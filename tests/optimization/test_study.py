@@ -184,3 +184,23 @@ def test_a_limit_bounded_by_the_baseline_and_the_working_point_clearance(tmp_pat
     assert out.details["working_point_clearance_m"].iloc[0] == pytest.approx(clearance, abs=1e-15)
     k = names.index("working_point")
     assert (out.constraints[0, k] <= 0.0) == (clearance >= 0.5e-3)
+
+
+def test_yield_as_objective_and_constraint_in_one_batch(tmp_path):
+    """With `output: yield` and `min_yield`, every point's copies are evaluated and the yield is the
+    share that passes; the constraint is the relative shortfall."""
+    path = small_study(tmp_path)
+    text = path.read_text().replace("  - {output: lowering_time}", "  - {output: yield, direction: maximize}")
+    text = text.replace("  samples: 32 ", "  samples: 8 ").replace("tolerances:", "tolerances:\n  min_yield: 0.5")
+    path.write_text(text)
+    _, config = load_study(path)
+    problem = Problem(config, path)
+    ev = problem.evaluator
+    assert ev.needs_yield and "yield>=min" in ev.constraint_names and ev.objective_names[1] == "yield"
+    points = problem.space.random_points(2, 5) + [problem.space.round(p) for p in problem.space.random_points(1, 9)]
+    out = ev.evaluate(points)
+    y, passed = ev.yield_of(problem.space.batch(points, ev.conditions), len(points))
+    assert passed.shape == (3, 8)
+    assert out.objectives[:, 1] == pytest.approx(y)
+    k = ev.constraint_names.index("yield>=min")
+    assert out.constraints[:, k] == pytest.approx((0.5 - y) / 0.5)

@@ -25,6 +25,8 @@ from workbench.optimization.objectives import (
     Objective,
     OutputLimit,
     TargetEnvelope,
+    YieldSettings,
+    expand_conditions,
 )
 from workbench.optimization.space import (
     DesignSpace,
@@ -34,9 +36,10 @@ from workbench.optimization.space import (
     stroke_clearances,
     working_point_clearances,
 )
+from workbench.optimization.tolerances import ToleranceSet, yield_estimate
 
 __all__ = [
     "BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints", "DesignSpace", "Evaluator", "Objective", "OutputLimit",
-    "TargetEnvelope",
+    "TargetEnvelope", "ToleranceSet", "YieldSettings", "expand_conditions", "yield_estimate",
     "Values", "Variable", "ligament_widths", "stroke_clearances", "working_point_clearances",
 ]

@@ -29,6 +29,7 @@ from workbench.excitation import Excitation
 from workbench.optimization.space import DesignSpace, ligament_widths, stroke_clearances, working_point_clearances
 
 ROBUST_STATISTICS = ("nominal", "worst", "mean", "quantile")
+YIELD = "yield"  # the manufacturing-tolerance yield (:mod:`workbench.optimization.tolerances`) [1]
 DIRECTIONS = ("minimize", "maximize")
 FAILED_CONSTRAINT = 1.0e3  # constraint value given to a design whose simulation failed
 #: constraint values (relative excess over the limit, dimensionless) up to this count as met:
@@ -167,6 +168,38 @@ class Constraints:
         return out
 
 
+@dataclasses.dataclass(frozen=True)
+class YieldSettings:
+    """Manufacturing-tolerance yield during the search: the tolerance set
+    (:class:`~workbench.optimization.tolerances.ToleranceSet`), ``samples`` manufactured copies
+    per drawing (a power of two), the Sobol' ``seed``, the envelope-violation tolerance [N] a copy
+    may have and still pass, and ``min_yield`` (a constraint ``yield >= min_yield``, or None)."""
+
+    tolerances: object
+    samples: int = 32
+    seed: int = 1
+    violation_tolerance: float = 1.0
+    min_yield: float | None = None
+
+
+def expand_conditions(designs: DamperDesigns, conditions: Sequence[Mapping[str, float]]) -> DamperDesigns:
+    """A batch of n designs repeated over the robust conditions, point-major (design ``i * m + j``
+    is design ``i`` under condition ``j``; a parameter a condition does not name keeps the
+    design's own value)."""
+    from workbench.damper import make_batch
+
+    conds = [dict(c) for c in conditions]
+    m = len(conds)
+    idx = np.repeat(np.arange(len(designs)), m)
+    rep = designs[idx]
+    over = {}
+    for name in sorted({k for c in conds for k in c}):
+        nominal = designs.value(name)[idx]
+        col = np.array([c.get(name, np.nan) for c in conds] * len(designs), dtype=float)
+        over[name] = np.where(np.isnan(col), nominal, col)
+    return make_batch(rep, over) if over else rep
+
+
 @dataclasses.dataclass
 class BatchOutcome:
     """What a batch of points gave: objective values ``(n, objectives)`` (NaN where a simulation
@@ -236,7 +269,8 @@ class Evaluator:
     def __init__(self, space: DesignSpace, objectives: Sequence[Objective], constraints: Constraints, *,
                  excitations: Mapping[str, Excitation], envelopes: Sequence[TargetEnvelope] = (),
                  conditions: Sequence[Mapping[str, float]] | None = None, solver: str = "dynamic",
-                 pantograph_options: Mapping[str, object] | None = None):
+                 pantograph_options: Mapping[str, object] | None = None,
+                 yield_settings: YieldSettings | None = None):
         if not objectives:
             raise InputError("a search needs at least one objective")
         self.space = space
@@ -247,6 +281,7 @@ class Evaluator:
         self.conditions = [dict(c) for c in (conditions or [{}])] or [{}]
         self.solver = solver
         self.pantograph_options = dict(pantograph_options or {})
+        self.yield_settings = yield_settings
         self._check()
 
     # ------------------------------------------------------------------------------------------
@@ -261,7 +296,10 @@ class Evaluator:
             if e.excitation not in self.excitations:
                 raise InputError(f"envelope {e.name!r}: "
                                  + unknown_name_message("excitation", e.excitation, self.excitations))
+        self._check_yield()
         for item in [*self.objectives, *self.constraints.limits]:
+            if item.output == YIELD:
+                continue
             if item.output not in cat:
                 raise InputError(unknown_name_message("output", item.output, cat))
             kind = cat[item.output]
@@ -290,13 +328,61 @@ class Evaluator:
                 if k in self.space.variables:
                     raise InputError(f"robust condition {j}: {k!r} is a design variable")
 
+    def _check_yield(self) -> None:
+        if any(lim.output == YIELD for lim in self.constraints.limits):
+            raise InputError("bound the yield with the tolerances' `min_yield`, not as an output limit")
+        for o in self.objectives:
+            if o.output != YIELD:
+                continue
+            if self.yield_settings is None:
+                raise InputError("output 'yield' needs manufacturing tolerances (a `tolerances:` section)")
+            if o.robust != "nominal" or o.excitation is not None:
+                raise InputError("'yield' already covers every robust condition and envelope: give no robust "
+                                 "statistic and no excitation")
+
     @property
     def objective_names(self) -> list[str]:
         return [o.column for o in self.objectives]
 
     @property
     def constraint_names(self) -> list[str]:
-        return self.constraints.names()
+        ys = self.yield_settings
+        return self.constraints.names() + (["yield>=min"] if ys is not None and ys.min_yield is not None else [])
+
+    @property
+    def needs_yield(self) -> bool:
+        """Whether the search itself evaluates the yield (an objective or a constraint)."""
+        ys = self.yield_settings
+        return ys is not None and (ys.min_yield is not None or any(o.output == YIELD for o in self.objectives))
+
+    def yield_of(self, designs: DamperDesigns, n: int, *, samples: int | None = None,
+                 excitations: Mapping[str, Excitation] | None = None, solver: str | None = None):
+        """Manufacturing-tolerance yield of ``n`` drawings given as ``n * m`` designs (point-major
+        over the ``m`` conditions): ``(yield (n,), passed (n, M))``. All ``n * M * m`` copies go
+        through one evaluation; copy ``s`` of a drawing has the same deviations under every
+        condition (it is one damper)."""
+        ys = self.yield_settings
+        if ys is None:
+            raise InputError("no manufacturing tolerances given: the yield is not defined")
+        M = samples or ys.samples
+        m = len(self.conditions)
+        copies = ys.tolerances.manufacture(designs, M, ys.seed)          # ((i*m + j)*M + s)
+        i, j, s = np.meshgrid(np.arange(n), np.arange(m), np.arange(M), indexing="ij")
+        order = ((i * m + j) * M + s).transpose(0, 2, 1).ravel()          # -> ((i*M + s)*m + j)
+        out = self.evaluate_designs(copies[order], n * M, excitations=excitations, solver=solver,
+                                    with_yield=False)
+        ok = out.ok.copy()
+        for e in self.envelopes.values():
+            for c in range(m):
+                col = f"violation:{e.name}" + (f"|c{c}" if m > 1 else "")
+                if col in out.details:
+                    ok &= out.details[col].to_numpy() <= ys.violation_tolerance
+        functional = [k for k, name in enumerate(out.constraint_names)
+                      if name not in ("ligament", "stroke", "working_point", "yield>=min")]
+        if functional:
+            ok &= (out.constraints[:, functional] <= 0.0).all(axis=1)
+        passed = ok.reshape(n, M)
+        return passed.mean(axis=1), passed
 
     @property
     def directions(self) -> list[str]:
@@ -309,7 +395,7 @@ class Evaluator:
         from workbench import evaluation as ev
         cat = ev.output_catalogue()
         return {cat[i.output].source for i in [*self.objectives, *self.constraints.limits]
-                if cat[i.output].source != ev.LOOP}
+                if i.output != YIELD and cat[i.output].source != ev.LOOP}
 
     def used_excitations(self) -> list[str]:
         """Excitations the search simulates (loop outputs, envelopes, limits; pressure and shim
@@ -349,10 +435,11 @@ class Evaluator:
 
     def evaluate_designs(self, designs: DamperDesigns, n: int, *, positions=None,
                          excitations: Mapping[str, Excitation] | None = None,
-                         solver: str | None = None) -> BatchOutcome:
+                         solver: str | None = None, with_yield: bool = True) -> BatchOutcome:
         """As :meth:`evaluate` for a batch of ``n * m`` designs (point-major, ``m`` conditions),
         e.g. the baseline design. ``positions`` = (positions, diameters) of the holes before they
-        were clipped into the stroke (default: the designs' own)."""
+        were clipped into the stroke (default: the designs' own). With tolerances that the search
+        uses (``needs_yield``), the yield of each point is evaluated too (``with_yield``)."""
         from workbench import evaluation as ev
         excitations = {**self.excitations, **dict(excitations or {})}
         solver = solver or self.solver
@@ -372,7 +459,7 @@ class Evaluator:
                 for e in self._envelopes_of(o):
                     add(ev.OutputSpec("envelope_violation", excitation=self.envelopes[e].excitation, envelope=e,
                                       name=f"violation:{e}"))
-            elif ev.output_catalogue()[o.output].source == ev.LOOP:
+            elif o.output != YIELD and ev.output_catalogue()[o.output].source == ev.LOOP:
                 add(ev.OutputSpec(o.output, excitation=o.excitation))
         for e in self.envelopes.values():  # every envelope's violation, for the report
             if e.excitation in used:
@@ -403,13 +490,17 @@ class Evaluator:
               else np.array(evaluation.converged.all(axis=1).to_numpy(), dtype=bool))
         values.update(extras)
 
-        values.update(self._pantograph_values(designs, m))
+        # manufactured copies (with_yield=False) need only the pantograph outputs a limit bounds
+        values.update(self._pantograph_values(designs, m, limits_only=not with_yield))
+        yield_values = None
+        if with_yield and self.needs_yield:
+            yield_values, _ = self.yield_of(designs, n, excitations=excitations, solver=solver)
 
         per_point = {k: np.asarray(v, float).reshape(n, m) for k, v in values.items()}
         ok_pt = ok.reshape(n, m).all(axis=1)
 
-        obj = self._objective_values(per_point, ok_pt, n)
-        con, details = self._constraint_values(designs, per_point, positions, used, ok_pt, n, m)
+        obj = self._objective_values(per_point, ok_pt, n, yield_values)
+        con, details = self._constraint_values(designs, per_point, positions, used, ok_pt, n, m, yield_values)
 
         for k, v in per_point.items():
             if m == 1:
@@ -424,15 +515,15 @@ class Evaluator:
             details["envelope_margin"] = np.min(np.stack([per_point[k] for k in margins]), axis=(0, 2))
         return BatchOutcome(obj, con, ok_pt, pd.DataFrame(details), self.objective_names, self.constraint_names)
 
-    def _pantograph_values(self, designs: DamperDesigns, m: int) -> dict[str, np.ndarray]:
+    def _pantograph_values(self, designs: DamperDesigns, m: int, limits_only: bool = False) -> dict[str, np.ndarray]:
         """Pantograph outputs (one value per design, NaN where not run or failed): only on the
         conditions they need (the nominal one unless a robust statistic asks for all)."""
         from workbench import evaluation as ev
 
         N = len(designs)
         values: dict[str, np.ndarray] = {}
-        pant = [o for o in [*self.objectives, *self.constraints.limits]
-                if ev.output_catalogue()[o.output].source != ev.LOOP]
+        pant = [o for o in [*([] if limits_only else self.objectives), *self.constraints.limits]
+                if o.output != YIELD and ev.output_catalogue()[o.output].source != ev.LOOP]
         if pant:
             robust = any(getattr(o, "robust", "worst") != "nominal" for o in pant)
             rows = np.arange(N) if robust else np.arange(0, N, m)
@@ -448,14 +539,21 @@ class Evaluator:
             # a limit on it counts as violated; the damper's own figures of the point stay valid
         return values
 
-    def _objective_values(self, per_point: dict[str, np.ndarray], ok_pt: np.ndarray, n: int) -> np.ndarray:
+    def _objective_values(self, per_point: dict[str, np.ndarray], ok_pt: np.ndarray, n: int,
+                          yield_values: np.ndarray | None = None) -> np.ndarray:
         """Objectives (n, objectives) from the per-point values (n, m); NaN where a point failed."""
         obj = np.empty((n, len(self.objectives)))
         for j, o in enumerate(self.objectives):
+            if o.output == YIELD:
+                obj[:, j] = yield_values
+                continue
             if o.output == "envelope_violation":
                 vals = np.sqrt(sum(per_point[f"violation:{e}"] ** 2 for e in self._envelopes_of(o)))
             else:
                 col = o.output if o.excitation is None else f"{o.output}@{o.excitation}"
+                if col not in per_point:  # a pantograph objective not run on manufactured copies
+                    obj[:, j] = np.nan
+                    continue
                 vals = per_point[col]
             obj[:, j] = _reduce(vals, o)
         obj[~ok_pt] = np.nan
@@ -463,7 +561,7 @@ class Evaluator:
 
         return obj
 
-    def _constraint_values(self, designs, per_point, positions, used, ok_pt, n: int, m: int):
+    def _constraint_values(self, designs, per_point, positions, used, ok_pt, n: int, m: int, yield_values=None):
         """Constraint values (n, constraints), feasible <= 0 (values within CONSTRAINT_TOLERANCE
         above zero set to zero), and the raw constraint quantities [SI] for the details."""
         c = self.constraints
@@ -508,6 +606,10 @@ class Evaluator:
                 worst = np.where(allnan, -np.inf, worst)
                 details[f"{lim.column}[min]"] = worst
                 cons.append((lim.min - worst) / max(abs(lim.min), 1e-12))
+        if yield_values is not None:
+            details["yield"] = yield_values
+            if self.yield_settings.min_yield is not None:
+                cons.append((self.yield_settings.min_yield - yield_values) / self.yield_settings.min_yield)
         con = np.stack(cons, axis=1) if cons else np.zeros((n, 0))
         con = np.where(np.isfinite(con) & ok_pt[:, None], con, FAILED_CONSTRAINT)
         con = np.where((con > 0.0) & (con <= CONSTRAINT_TOLERANCE), 0.0, con)  # at the bound: met
@@ -534,5 +636,6 @@ def robust_reduce(vals: np.ndarray, objective: Objective) -> np.ndarray:
     return _reduce(np.asarray(vals, dtype=float), objective)
 
 
-__all__ = ["BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints", "Evaluator", "FAILED_CONSTRAINT", "Objective",
-           "OutputLimit", "TargetEnvelope", "pantograph_outputs", "robust_reduce", "shim_stress_per_pascal"]
+__all__ = ["YIELD", "YieldSettings", "expand_conditions", "BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints",
+           "Evaluator", "FAILED_CONSTRAINT", "Objective", "OutputLimit", "TargetEnvelope", "pantograph_outputs",
+           "robust_reduce", "shim_stress_per_pascal"]

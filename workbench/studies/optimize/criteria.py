@@ -37,7 +37,7 @@ def _worst(details: pd.DataFrame, i: int, key: str, m: int, how) -> float:
 
 
 def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_label, *,
-                   raising: pd.DataFrame | None = None) -> pd.DataFrame:
+                   raising: pd.DataFrame | None = None, yields: pd.DataFrame | None = None) -> pd.DataFrame:
     """One row per criterion, a column per design.
 
     Parameters
@@ -65,7 +65,7 @@ def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_l
     catalogue = evaluation.output_catalogue()
     for j, (name, o) in enumerate(zip(ev.objective_names, problem.objectives)):
         better = "lower" if problem.directions()[j] == "minimize" else "higher"
-        rows.append(_row(f"objective {name}", catalogue[o.output].unit, better, per_design(lambda o, i, j=j: float(o.objectives[i, j]))))
+        rows.append(_row(f"objective {name}", catalogue[o.output].unit if o.output in catalogue else "1", better, per_design(lambda o, i, j=j: float(o.objectives[i, j]))))
     tol = cfg.proposals.violation_tolerance_N
     for e in problem.envelopes:
         for c, cond in enumerate(ev.conditions):
@@ -108,6 +108,12 @@ def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_l
             if col in by.columns:
                 rows.append(_row(f"pantograph {col}", unit, better,
                                  {lab: float(by.loc[lab, col]) if lab in by.index else np.nan for lab in labels}))
+    if yields is not None:
+        y = yields[yields["halved"] == ""].set_index("design")["yield"]
+        spec = cfg.tolerances
+        rows.append(_row("manufacturing-tolerance yield", "1", "higher",
+                         {lab: float(y.get(lab, np.nan)) for lab in labels},
+                         limit_min=np.nan if spec.min_yield is None else spec.min_yield))
     return pd.DataFrame(rows)
 
 

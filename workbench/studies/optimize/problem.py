@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 
-from workbench.damper import make_batch
 from workbench.errors import InputError, StudyFileError
 from workbench.optimization import (
     Constraints,
@@ -21,8 +20,11 @@ from workbench.optimization import (
     Objective,
     OutputLimit,
     TargetEnvelope,
+    ToleranceSet,
     Values,
     Variable,
+    YieldSettings,
+    expand_conditions,
 )
 from workbench.studies.optimize.schema import BoundSpec, Config
 from workbench.studies.schema import check_stroke
@@ -77,6 +79,7 @@ class Problem:
                                        c.max_chamber_pressure_Pa, c.shim_stress_allowable_Pa, limits,
                                        working_point_x=self.working_point_x,
                                        working_point_clearance=c.working_point_clearance_m)
+        self.tolerances = self._tolerances()
         self.evaluator = self._evaluator()
         #: {limit column: (bound, value)} of the limits given as ``baseline`` [SI]
         self.baseline_bounds: dict[str, tuple[str, float]] = {}
@@ -84,12 +87,49 @@ class Problem:
             self._baseline_bounds()
         self.seed_envelope = self._seed_envelope()
 
+    def _tolerances(self, halve: str | None = None):
+        """The tolerance set of the ``tolerances:`` section (deviations in SI units), with the
+        tolerance ``halve`` at half its width (tolerance allocation); None without the section."""
+        spec = self.config.tolerances
+        if spec is None:
+            return None
+        dists = {}
+        for name, p in spec.parameters.items():
+            if name == halve:
+                p = p.model_copy(update={k: (None if getattr(p, k) is None else
+                                             (tuple(0.5 * b for b in p.bounds) if k == "bounds" else
+                                              0.5 * getattr(p, k)))
+                                         for k in ("tolerance", "std", "bounds")}
+                                 | ({"values": tuple(0.5 * v for v in p.values)} if p.values else {}))
+            try:
+                dists[name] = p.to_distribution(0.0)
+            except InputError as exc:
+                raise StudyFileError(self.path, f"tolerances.parameters.{name}", p.model_dump(exclude_none=True),
+                                     str(exc)) from None
+        try:
+            return ToleranceSet(dists)
+        except InputError as exc:
+            raise StudyFileError(self.path, "tolerances.parameters", sorted(spec.parameters), str(exc)) from None
+
+    def tolerances_halved(self, name: str) -> ToleranceSet:
+        """The tolerance set with tolerance ``name`` at half its width."""
+        return self._tolerances(halve=name)
+
+    def yield_settings(self, tolerances=None) -> YieldSettings | None:
+        spec = self.config.tolerances
+        if spec is None:
+            return None
+        return YieldSettings(tolerances or self.tolerances, samples=spec.samples, seed=spec.seed,
+                             violation_tolerance=self.config.proposals.violation_tolerance_N,
+                             min_yield=spec.min_yield)
+
     def _evaluator(self) -> Evaluator:
         config = self.config
         try:
             return Evaluator(self.space, self.objectives, self.constraints, excitations=self.search_excitations,
                              envelopes=self.envelopes, conditions=config.robust.conditions,
-                             solver=config.search.solver, pantograph_options=self.pantograph_options)
+                             solver=config.search.solver, pantograph_options=self.pantograph_options,
+                             yield_settings=self.yield_settings())
         except InputError as exc:
             raise StudyFileError(self.path, "objectives", [o.output for o in config.objectives], str(exc)) from None
 
@@ -192,6 +232,8 @@ class Problem:
         for lim in keep["constraints"]["limits"]:
             if lim.get("unit") is None:
                 lim.pop("unit", None)
+        if c.tolerances is not None:  # the yield is part of the problem (objective, constraint)
+            keep["tolerances"] = dump["tolerances"]
         keep["search"] = {k: getattr(c.search, k) for k in ("solver", "samples_per_cycle", "cycles")}
         keep["envelope_data"] = [[e.envelope.x.tolist(), e.envelope.lower.tolist(), e.envelope.upper.tolist()]
                                  for e in self.envelopes]
@@ -232,12 +274,4 @@ class Problem:
 
     def expand(self, designs):
         """A batch of n designs repeated over the robust conditions (point-major)."""
-        conds = self.evaluator.conditions
-        m = len(conds)
-        idx = np.repeat(np.arange(len(designs)), m)
-        rep = designs[idx]
-        over = {}
-        for name in sorted({k for c in conds for k in c}):
-            nominal = designs.value(name)
-            over[name] = np.array([c.get(name, nominal[i // m]) for i, c in zip(idx, conds * len(designs))])
-        return make_batch(rep, over) if over else rep
+        return expand_conditions(designs, self.evaluator.conditions)

@@ -271,6 +271,58 @@ def _importance_section(result: Result, out: ReportWriter, plt) -> list[str]:
     return md
 
 
+def _tolerance_text(spec, name: str, halve: bool = False) -> str:
+    """A tolerance as written in the study file (``+-0.02 mm``, ``normal, +-0.05 mm at 3 sigma``),
+    optionally at half its width."""
+    p = spec.parameters[name]
+    f = 0.5 if halve else 1.0
+    unit = p.unit or "m"
+    if p.tolerance is not None:
+        band = f"±{format_value(f * p.tolerance)} {unit}"
+        kind = p.resolved_distribution()
+        return band if kind == "uniform" else f"{band} ({kind}, {format_value(p.sigmas or 3.0)} sigma)"
+    if p.bounds is not None:
+        return f"{format_value(f * p.bounds[0])} .. {format_value(f * p.bounds[1])} {unit}"
+    if p.std is not None:
+        return f"std {format_value(f * p.std)} {unit}"
+    return ", ".join(format_value(f * v) for v in (p.values or ())) + f" {unit}"
+
+
+def _yield_section(result: Result, out: ReportWriter) -> list[str]:
+    spec = result.config.tolerances
+    if spec is None or result.yields is None:
+        return []
+    y = result.yields
+    stated = y[y["halved"] == ""]
+    md = ["## Manufacturing-tolerance yield", "",
+          "Share of manufactured dampers that meet every envelope (violation at most "
+          f"{format_value(result.config.proposals.violation_tolerance_N)} N) under every robust condition and every "
+          "functional constraint (chamber pressure, shim stress, output limits), each drawing made "
+          f"{spec.proposal_samples} times with deviations from a scrambled Sobol' sequence (the same copies for every "
+          f"design), at the search resolution; Wilson interval at {100 * spec.conf_level:g} %. Every hole and shim "
+          "deviates independently. Tolerances:", ""]
+    md += [f"- `{k}`: {_tolerance_text(spec, k)}" + (f" ({p.provenance})" if p.provenance else "")
+           for k, p in spec.parameters.items()]
+    md += ["", out.table("yield", y), ""]
+    for _, r in stated.iterrows():
+        md.append(f"- {r['design']}: yield {100 * r['yield']:.0f} % ({100 * r['yield_low']:.0f}-"
+                  f"{100 * r['yield_high']:.0f} %, {r['passed']} of {r['samples']}).")
+    halved = y[y["halved"] != ""]
+    if len(halved):
+        md += ["", "Tolerance allocation: each proposal's yield with one tolerance halved, the best one first:", ""]
+        for lab in result.proposal_labels:
+            base = stated.set_index("design").loc[lab, "yield"]
+            h = halved[halved["design"] == lab].sort_values("yield", ascending=False)
+            if not len(h):
+                continue
+            best = h.iloc[0]
+            md.append(f"- {lab}: tighten `{best['halved']}` from {_tolerance_text(spec, best['halved'])} to "
+                      f"{_tolerance_text(spec, best['halved'], halve=True)}: yield {100 * base:.0f} % → "
+                      f"{100 * best['yield']:.0f} % (others: " + ", ".join(
+                          f"`{r['halved']}` {100 * r['yield']:.0f} %" for _, r in h.iloc[1:].iterrows()) + ").")
+    return md + [""]
+
+
 def _design_files_section(result: Result, out: ReportWriter) -> list[str]:
     if not result.design_files:
         return []
@@ -314,6 +366,7 @@ def write(result: Result, ctx: StudyContext) -> None:
     md += _proposals_section(result, out)
     md += _loops_section(result, out)
     md += _lowering_section(result, out, plt)
+    md += _yield_section(result, out)
     md += _signoff_section(result, out)
     md += _design_files_section(result, out)
     md += _importance_section(result, out, plt)

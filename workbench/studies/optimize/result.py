@@ -99,6 +99,7 @@ class Result:
     loops: dict[str, list[Loop]]
     lowering: pd.DataFrame | None
     raising: pd.DataFrame | None
+    yields: pd.DataFrame | None          # yield [1] of baseline and proposals, and with one tolerance halved
     criteria: pd.DataFrame
     importances: pd.DataFrame | None
     importance_how: str

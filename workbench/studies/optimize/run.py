@@ -61,7 +61,7 @@ def _units(problem: Problem) -> list[str]:
     from workbench import evaluation as ev
 
     cat = ev.output_catalogue()
-    return [cat[o.output].unit for o in problem.objectives]
+    return [cat[o.output].unit if o.output in cat else "1" for o in problem.objectives]  # yield: [1]
 
 
 def worker(config: Config, study_path, n_trials: int | None = None) -> dict:
@@ -262,6 +262,38 @@ def _raising(problem, batch, labels) -> pd.DataFrame | None:
     return up[[c for c in RAISING_COLUMNS if c in up.columns]]
 
 
+def _yields(problem: Problem, batch, labels) -> pd.DataFrame | None:
+    """Manufacturing-tolerance yield of baseline and proposals (``proposal_samples`` copies each,
+    search resolution, every robust condition), and of each proposal with one tolerance halved
+    (tolerance allocation). Columns: design, halved ("" = as stated), samples, passed, yield,
+    yield_low, yield_high (Wilson interval at ``conf_level``)."""
+    import copy
+
+    from workbench.optimization import expand_conditions, yield_estimate
+
+    spec = problem.config.tolerances
+    if spec is None:
+        return None
+    ev = problem.evaluator
+    M = spec.proposal_samples
+    expanded = expand_conditions(batch, ev.conditions)
+    runs = [("", ev, expanded, labels)]
+    if len(labels) > 1:
+        props = expand_conditions(batch[np.arange(1, len(labels))], ev.conditions)
+        for name in spec.parameters:
+            halved = copy.copy(ev)
+            halved.yield_settings = problem.yield_settings(problem.tolerances_halved(name))
+            runs.append((name, halved, props, labels[1:]))
+    rows = []
+    for name, evaluator, designs, labs in runs:
+        _, passed = evaluator.yield_of(designs, len(labs), samples=M)
+        y, lo, hi = yield_estimate(passed, spec.conf_level)
+        for k, lab in enumerate(labs):
+            rows.append({"design": lab, "halved": name, "samples": M, "passed": int(passed[k].sum()),
+                         "yield": y[k], "yield_low": lo[k], "yield_high": hi[k]})
+    return pd.DataFrame(rows)
+
+
 def _grid_note(problem: Problem, name: str) -> str:
     var = problem.space.variables.get(name)
     if var is None:
@@ -327,9 +359,10 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
     loops = _loops(problem, batch, [f"baseline {problem.baseline.name}", *labels])
     lowering = _lowering(problem, batch, ["baseline", *labels])
     raising = _raising(problem, batch, ["baseline", *labels])
+    yields = _yields(problem, batch, ["baseline", *labels])
     prop_obj = np.array([fine.objectives[i] for _, _, i in proposals]).reshape(len(proposals), len(names))
     outcomes = [("baseline", base_out, 0)] + [(lab, fine, i) for lab, (_, _, i) in zip(labels, proposals)]
-    criteria = criteria_table(problem, outcomes, lowering, condition_label, raising=raising)
+    criteria = criteria_table(problem, outcomes, lowering, condition_label, raising=raising, yields=yields)
     imp, how = (None, "")
     if cfg.proposals.importance.enabled and len(complete) >= 10:
         imp, how = _importances(search, complete, cfg.proposals.importance, cfg.seed)
@@ -350,7 +383,7 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
         proposals=_proposal_table(problem, base_out, fine, proposals, designs, names),
         proposal_labels=labels, proposal_trials=trial_numbers, proposal_designs=designs,
         proposal_objectives=prop_obj, robust_set=_robust_table(problem, outcomes), loops=loops,
-        lowering=lowering, raising=raising, criteria=criteria, importances=imp, importance_how=how,
+        lowering=lowering, raising=raising, yields=yields, criteria=criteria, importances=imp, importance_how=how,
         design_files=_design_files(problem, designs, labels, trial_numbers) if cfg.proposals.design_files else {},
         working_point_x_m=problem.working_point_x, baseline_bounds=dict(problem.baseline_bounds))
 

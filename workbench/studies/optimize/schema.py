@@ -14,6 +14,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
+from workbench.sensitivity.distributions import ParameterSpec
 from workbench.studies.schema import (
     DesignSpec,
     EnvelopeSpec,
@@ -141,6 +142,42 @@ class SearchSpec(StudyModel):
     convex_seed: SeedSpec = Field(default_factory=SeedSpec)
 
 
+class ToleranceSpec(StudyModel):
+    """Manufacturing tolerances and the yield (:mod:`workbench.optimization.tolerances`).
+
+    ``parameters``: one deviation distribution per kind (``d0``, ``inlet_diameter``,
+    ``inlet_position``, ``outlet_diameter``, ``shim_thickness``), drawn independently for every
+    hole and shim, in the vocabulary of the sensitivity parameters
+    (:class:`workbench.sensitivity.distributions.ParameterSpec`) centred on the drawing value:
+    ``{distribution: uniform, tolerance: 0.02, unit: mm}`` is +-0.02 mm,
+    ``{distribution: uniform, bounds: [0, 0.05], unit: mm}`` an H-type band,
+    ``{distribution: normal, tolerance: 0.05, sigmas: 3, unit: mm}``. ``samples``: manufactured
+    copies per trial during the search, ``proposal_samples`` for the proposals and the baseline
+    (powers of two, scrambled Sobol'); ``min_yield``: a constraint ``yield >= min_yield`` (the
+    output ``yield`` is also an objective, ``direction: maximize``); ``conf_level`` of the
+    Wilson interval."""
+
+    parameters: dict[str, ParameterSpec] = Field(min_length=1)
+    samples: int = Field(default=32, ge=2, le=4096)
+    proposal_samples: int = Field(default=1024, ge=2, le=65536)
+    seed: int = Field(default=1, ge=1)
+    min_yield: float | None = Field(default=None, gt=0, le=1)
+    conf_level: float = Field(default=0.95, gt=0, lt=1)
+
+    @model_validator(mode="after")
+    def _deviations(self):
+        for n in (self.samples, self.proposal_samples):
+            if n & (n - 1):
+                raise ValueError(f"tolerance samples must be powers of two (Sobol' points), got {n}")
+        for name, spec in self.parameters.items():
+            if spec.nominal is not None or spec.relative_tolerance is not None:
+                raise ValueError(f"tolerance {name!r}: a deviation from each drawing value takes `tolerance`, "
+                                 "`std` or `bounds` (absolute), not `nominal` or `relative_tolerance`")
+            if spec.resolved_distribution() == "loguniform":
+                raise ValueError(f"tolerance {name!r}: a deviation cannot be log-uniform")
+        return self
+
+
 class ImportanceSpec(StudyModel):
     enabled: bool = True
     max_trials: int = Field(default=800, ge=10)
@@ -171,6 +208,7 @@ class Config(StudyConfig):
     search: SearchSpec = Field(default_factory=SearchSpec)
     proposals: ProposalSpec = Field(default_factory=ProposalSpec)
     pantograph: PantographSpec = Field(default_factory=PantographSpec)
+    tolerances: ToleranceSpec | None = None
 
 
 def check(config: Config, path) -> None:
