@@ -21,6 +21,7 @@ def small_study(tmp_path, *, trials=100, extra=""):
     text = text.replace("csv: data/", f"csv: {ROOT / 'studies' / 'data'}/")
     text = text.replace("storage: null", f"storage: {tmp_path / 'opt.journal'}")
     text = text.replace("candidates: 12", "candidates: 4").replace("count: 3", "count: 2")
+    text = text.replace("proposal_samples: 1024", "proposal_samples: 128")
     path = tmp_path / "redesign.yaml"
     path.write_text(text + extra)
     return path
@@ -73,6 +74,17 @@ def test_small_run_writes_proposals_and_a_worker_joins(tmp_path, capfd):
     assert row["baseline"] > row["limit_max"]
     assert (f"The baseline is outside the study's limit on peak chamber pressure at v010 (worst condition): "
             f"{row['baseline'] / 1e6:.4g} MPa") in text
+    # the yield: one row per design as stated, one per proposal and halved tolerance; on the sign-off table
+    yields = pd.read_csv(out / "yield.csv", keep_default_na=False)
+    stated = yields[yields["halved"] == ""].set_index("design")
+    assert list(stated.index) == ["baseline", "P1", "P2"] and (stated["samples"] == 128).all()
+    assert stated.loc["baseline", "yield"] == 0.0  # the baseline misses the envelope: no copy passes
+    assert (stated["yield"] == stated["passed"] / 128).all()
+    row = signoff.loc["manufacturing-tolerance yield"]
+    assert row["P1"] == pytest.approx(stated.loc["P1", "yield"])
+    assert len(yields) == 3 + 2 * 4  # 4 tolerances halved for each of the 2 proposals
+    sob = pd.read_csv(out / "tolerance_sobol.csv")
+    assert set(sob["tolerance"]) <= {"d0", "inlet_diameter", "inlet_position", "shim_thickness"}
     # every criterion on which P1 is worse than the baseline has its sentence
     for crit in signoff.index[signoff["P1 vs baseline"] == "worse"]:
         assert f"P1 is worse than the baseline on {crit}:" in text

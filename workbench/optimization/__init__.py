@@ -28,6 +28,7 @@ from workbench.optimization.objectives import (
     YieldSettings,
     expand_conditions,
 )
+from workbench.optimization.proposals import stack_designs
 from workbench.optimization.space import (
     DesignSpace,
     Values,
@@ -40,6 +41,6 @@ from workbench.optimization.tolerances import ToleranceSet, yield_estimate
 
 __all__ = [
     "BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints", "DesignSpace", "Evaluator", "Objective", "OutputLimit",
-    "TargetEnvelope", "ToleranceSet", "YieldSettings", "expand_conditions", "yield_estimate",
+    "TargetEnvelope", "ToleranceSet", "YieldSettings", "expand_conditions", "stack_designs", "yield_estimate",
     "Values", "Variable", "ligament_widths", "stroke_clearances", "working_point_clearances",
 ]

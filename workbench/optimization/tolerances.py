@@ -67,13 +67,34 @@ class ToleranceSet:
             raise InputError(f"tolerance samples must be a power of two >= 2, got {M!r}")
         return qmc.Sobol(d, scramble=True, seed=seed).random(M)
 
+    def names(self, designs: DamperDesigns) -> list[str]:
+        """One name per Sobol' dimension, in the order :meth:`apply` reads them
+        (``inlet_diameter_0`` ... for per-hole tolerances)."""
+        out = []
+        for name, k in self.dimensions(designs).items():
+            each = TOLERANCE_TARGETS[name][1]
+            out += [f"{name}_{j}" for j in range(k)] if each else [name]
+        return out
+
+    def distributions_per_dimension(self, designs: DamperDesigns) -> list[Distribution]:
+        """The deviation distribution of each dimension of :meth:`names`."""
+        return [self.distributions[name] for name, k in self.dimensions(designs).items() for _ in range(k)]
+
     def manufacture(self, designs: DamperDesigns, M: int, seed: int) -> DamperDesigns:
         """``len(designs) * M`` manufactured copies, design-major (copy ``i * M + s`` is sample
-        ``s`` of design ``i``): each drawing value plus its deviation, sizes kept above
-        :data:`MIN_SIZE` and hole positions inside the stroke."""
+        ``s`` of design ``i``), from ``M`` scrambled Sobol' points (:meth:`apply`)."""
+        return self.apply(designs, self.unit_samples(M, max(1, sum(self.dimensions(designs).values())), seed))
+
+    def apply(self, designs: DamperDesigns, u: np.ndarray) -> DamperDesigns:
+        """Copies of every design for each row of unit samples ``u`` (M, dimensions of
+        :meth:`names`), design-major: each drawing value plus its deviation (inverse CDF of
+        ``u``), sizes kept above :data:`MIN_SIZE` and hole positions inside the stroke."""
         n = len(designs)
         dims = self.dimensions(designs)
-        u = self.unit_samples(M, max(1, sum(dims.values())), seed)
+        u = np.atleast_2d(np.asarray(u, dtype=float))
+        M = len(u)
+        if u.shape[1] < sum(dims.values()):
+            raise InputError(f"unit samples need {sum(dims.values())} columns, got {u.shape[1]}")
         rep = designs[np.repeat(np.arange(n), M)]
         over: dict[str, np.ndarray] = {}
         col = 0

@@ -307,6 +307,12 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     for _, r in stated.iterrows():
         md.append(f"- {r['design']}: yield {100 * r['yield']:.0f} % ({100 * r['yield_low']:.0f}-"
                   f"{100 * r['yield_high']:.0f} %, {r['passed']} of {r['samples']}).")
+    ts = result.tolerance_sobol
+    if ts is not None and len(ts):
+        md += ["", "Sobol' indices of each proposal's envelope violation (root-sum-square over the envelopes, worst "
+               f"condition) over the tolerances, {int(ts['base_samples'].iloc[0])} Saltelli base samples, every hole and "
+               "shim its own input, summed per kind (`S1_sum`, `ST_sum`; `ST_max`: the most influential single "
+               "hole or shim):", "", out.table("tolerance_sobol", ts), ""]
     halved = y[y["halved"] != ""]
     if len(halved):
         md += ["", "Tolerance allocation: each proposal's yield with one tolerance halved, the best one first:", ""]

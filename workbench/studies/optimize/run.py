@@ -294,6 +294,44 @@ def _yields(problem: Problem, batch, labels) -> pd.DataFrame | None:
     return pd.DataFrame(rows)
 
 
+SOBOL_BASE_SAMPLES = 64  # Saltelli base samples N of the tolerance Sobol' indices (N (d + 2) copies)
+
+
+def _tolerance_sobol(problem: Problem, designs, labels) -> pd.DataFrame | None:
+    """First-order and total Sobol' indices of each proposal's envelope violation (root-sum-square
+    over the envelopes, worst robust condition [N]) over its manufacturing tolerances (the
+    sensitivity machinery: Saltelli design, SALib analysis), summed per kind of tolerance (every
+    hole and shim is its own input). One evaluation of all proposals' copies."""
+    spec = problem.config.tolerances
+    if spec is None or not designs:
+        return None
+    from workbench.optimization import expand_conditions, stack_designs
+    from workbench.sensitivity.methods import analyze_sobol, sobol_samples
+
+    ev, ts = problem.evaluator, problem.tolerances
+    m = len(ev.conditions)
+    batch = stack_designs(designs)
+    names = ts.names(batch)
+    u, _ = sobol_samples(names, ts.distributions_per_dimension(batch), SOBOL_BASE_SAMPLES, seed=spec.seed)
+    copies = ts.apply(batch, u)                                   # (i * rows + r)
+    out = ev.evaluate_designs(expand_conditions(copies, ev.conditions), len(copies), with_yield=False)
+    cols = [[f"violation:{e.name}" + (f"|c{j}" if m > 1 else "") for e in problem.envelopes] for j in range(m)]
+    rss = np.stack([np.sqrt(sum(out.details[c].to_numpy() ** 2 for c in cj)) for cj in cols], axis=1)
+    viol = rss.max(axis=1).reshape(len(designs), len(u))
+    rows = []
+    for k, lab in enumerate(labels):
+        idx, _, _, _, notes = analyze_sobol(pd.DataFrame({"violation": viol[k]}), names, convergence=False,
+                                            seed=spec.seed + 1)
+        if idx.empty:
+            continue
+        idx["tolerance"] = [n if n in ts.distributions else n.rsplit("_", 1)[0] for n in idx["parameter"]]
+        for name, g in idx.groupby("tolerance", sort=False):
+            rows.append({"design": lab, "tolerance": name, "inputs": len(g), "S1_sum": float(g["S1"].sum()),
+                         "ST_sum": float(g["ST"].sum()), "ST_max": float(g["ST"].max()),
+                         "violation_mean_N": float(viol[k].mean()), "base_samples": SOBOL_BASE_SAMPLES})
+    return pd.DataFrame(rows)
+
+
 def _grid_note(problem: Problem, name: str) -> str:
     var = problem.space.variables.get(name)
     if var is None:
@@ -360,6 +398,7 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
     lowering = _lowering(problem, batch, ["baseline", *labels])
     raising = _raising(problem, batch, ["baseline", *labels])
     yields = _yields(problem, batch, ["baseline", *labels])
+    tolerance_sobol = _tolerance_sobol(problem, designs, labels)
     prop_obj = np.array([fine.objectives[i] for _, _, i in proposals]).reshape(len(proposals), len(names))
     outcomes = [("baseline", base_out, 0)] + [(lab, fine, i) for lab, (_, _, i) in zip(labels, proposals)]
     criteria = criteria_table(problem, outcomes, lowering, condition_label, raising=raising, yields=yields)
@@ -383,7 +422,7 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
         proposals=_proposal_table(problem, base_out, fine, proposals, designs, names),
         proposal_labels=labels, proposal_trials=trial_numbers, proposal_designs=designs,
         proposal_objectives=prop_obj, robust_set=_robust_table(problem, outcomes), loops=loops,
-        lowering=lowering, raising=raising, yields=yields, criteria=criteria, importances=imp, importance_how=how,
+        lowering=lowering, raising=raising, yields=yields, tolerance_sobol=tolerance_sobol, criteria=criteria, importances=imp, importance_how=how,
         design_files=_design_files(problem, designs, labels, trial_numbers) if cfg.proposals.design_files else {},
         working_point_x_m=problem.working_point_x, baseline_bounds=dict(problem.baseline_bounds))
 
