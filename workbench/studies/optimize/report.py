@@ -304,6 +304,12 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     md += [f"- `{k}`: {_tolerance_text(spec, k)}" + (f" ({p.provenance})" if p.provenance else "")
            for k, p in spec.parameters.items()]
     md += ["", out.table("yield", y), ""]
+    if "inlet_position" in spec.parameters and result.config.design.shielding == "step":
+        md += [f"At the search resolution the damper moves up to {format_value(result.search_x_step_m * 1e3, 3)} mm "
+               "between samples, and the step coverage model (`shielding: step`) opens or closes a hole only at a "
+               f"sample: hole-position deviations of {_tolerance_text(spec, 'inlet_position')} are below that and "
+               "mostly unresolved, so their effect on the yield (and their Sobol' indices) reads as about zero. "
+               "`shielding: partial` or a finer `search.samples_per_cycle` resolves them.", ""]
     for _, r in stated.iterrows():
         md.append(f"- {r['design']}: yield {100 * r['yield']:.0f} % ({100 * r['yield_low']:.0f}-"
                   f"{100 * r['yield_high']:.0f} %, {r['passed']} of {r['samples']}).")

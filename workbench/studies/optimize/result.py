@@ -100,6 +100,7 @@ class Result:
     lowering: pd.DataFrame | None
     raising: pd.DataFrame | None
     yields: pd.DataFrame | None          # yield [1] of baseline and proposals, and with one tolerance halved
+    search_x_step_m: float               # largest displacement step between samples of the search excitations [m]
     tolerance_sobol: pd.DataFrame | None  # Sobol' indices of each proposal's violation, summed per tolerance kind
     criteria: pd.DataFrame
     importances: pd.DataFrame | None

@@ -424,7 +424,8 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
         proposal_objectives=prop_obj, robust_set=_robust_table(problem, outcomes), loops=loops,
         lowering=lowering, raising=raising, yields=yields, tolerance_sobol=tolerance_sobol, criteria=criteria, importances=imp, importance_how=how,
         design_files=_design_files(problem, designs, labels, trial_numbers) if cfg.proposals.design_files else {},
-        working_point_x_m=problem.working_point_x, baseline_bounds=dict(problem.baseline_bounds))
+        working_point_x_m=problem.working_point_x,
+        search_x_step_m=max(float(np.max(np.abs(np.diff(e.x)))) for e in problem.search_excitations.values()), baseline_bounds=dict(problem.baseline_bounds))
 
 
 def _importances(search, complete, spec: ImportanceSpec, seed: int):
