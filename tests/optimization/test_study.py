@@ -32,6 +32,9 @@ def test_default_study_is_valid_and_the_baseline_violates_its_envelope():
     _, config = load_study(path)
     assert config.kind == "optimize" and len(config.objectives) == 2
     problem = Problem(config, path)
+    # the optuna study name of the shipped file is the one journals written before the restructure
+    # carry (shared schema defaults and report-only tolerances leave the problem's hash alone)
+    assert problem.study_name() == "j6h36_redesign-3f4ffd8679"
     out = problem.evaluator.evaluate_designs(problem.expand(problem.baseline), 1)  # search resolution
     # the baseline's cushion (27-32 kN over 14-19 mm) is above the target's 20 kN on every condition
     ext = [out.details[f"violation:extension_v010|c{j}"].iloc[0] for j in range(len(config.robust.conditions))]

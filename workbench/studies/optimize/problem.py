@@ -232,8 +232,9 @@ class Problem:
         for lim in keep["constraints"]["limits"]:
             if lim.get("unit") is None:
                 lim.pop("unit", None)
-        if c.tolerances is not None:  # the yield is part of the problem (objective, constraint)
-            keep["tolerances"] = dump["tolerances"]
+        uses_yield = any(o.output == "yield" for o in c.objectives)
+        if c.tolerances is not None and (uses_yield or c.tolerances.min_yield is not None):
+            keep["tolerances"] = dump["tolerances"]  # the yield steers the search (objective, constraint)
         keep["search"] = {k: getattr(c.search, k) for k in ("solver", "samples_per_cycle", "cycles")}
         keep["envelope_data"] = [[e.envelope.x.tolist(), e.envelope.lower.tolist(), e.envelope.upper.tolist()]
                                  for e in self.envelopes]
