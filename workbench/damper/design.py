@@ -287,7 +287,8 @@ def load_design(path: str | Path) -> DamperDesigns:
     else:
         positions = np.array([inlet["positions"]["value"]], dtype=float)
     dia = inlet["diameter"]
-    diameters = np.broadcast_to(np.asarray(dia["value"], dtype=float), positions.shape).copy()  # one or per hole
+    # one diameter for every hole, or one per hole (a redesign's parameter file)
+    diameters = np.broadcast_to(np.asarray(dia["value"], dtype=float), positions.shape).copy()
     info["d1"] = ParameterInfo("d1", dia["unit"], dia["provenance"], dia.get("description", ""))
     outlets, groups = [], {}
     for entry in data["outlet_orifices"]:
