@@ -18,16 +18,29 @@ optuna and cvxpy are imported only where they are used.
 """
 
 from workbench.optimization.objectives import (
+    CONSTRAINT_TOLERANCE,
     BatchOutcome,
     Constraints,
     Evaluator,
     Objective,
     OutputLimit,
     TargetEnvelope,
+    YieldSettings,
+    expand_conditions,
 )
-from workbench.optimization.space import DesignSpace, Values, Variable, ligament_widths, stroke_clearances
+from workbench.optimization.proposals import stack_designs
+from workbench.optimization.space import (
+    DesignSpace,
+    Values,
+    Variable,
+    ligament_widths,
+    stroke_clearances,
+    working_point_clearances,
+)
+from workbench.optimization.tolerances import ToleranceSet, yield_estimate
 
 __all__ = [
-    "BatchOutcome", "Constraints", "DesignSpace", "Evaluator", "Objective", "OutputLimit", "TargetEnvelope",
-    "Values", "Variable", "ligament_widths", "stroke_clearances",
+    "BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints", "DesignSpace", "Evaluator", "Objective", "OutputLimit",
+    "TargetEnvelope", "ToleranceSet", "YieldSettings", "expand_conditions", "stack_designs", "yield_estimate",
+    "Values", "Variable", "ligament_widths", "stroke_clearances", "working_point_clearances",
 ]

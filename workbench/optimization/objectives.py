@@ -3,13 +3,15 @@
 A batch of ``n`` points becomes one batch of ``n * m`` designs (each point under each of the
 ``m`` operating conditions of the robust set, :meth:`DesignSpace.batch`), which is simulated once
 per excitation through the shared evaluation layer
-(:func:`workbench.studies.evaluation.evaluate_outputs`); pantograph outputs (lowering time,
+(:func:`workbench.evaluation.evaluate_outputs`); pantograph outputs (lowering time,
 touchdown velocity, raising impact force) come through the same layer. Robust objectives reduce
 the ``m`` values of a point (worst case, mean or a quantile).
 
 Constraint values follow optuna's convention: feasible when ``<= 0``. Each is scaled to be
 dimensionless (relative excess over its limit), so that the constraint-dominance of NSGA-II and
-the infeasibility score of TPE weigh them alike.
+the infeasibility score of TPE weigh them alike. A value within :data:`CONSTRAINT_TOLERANCE`
+above zero is set to zero: a design exactly at a bound (a ligament of exactly the minimum wall
+on the drill grid computes as 1e-15 m short of it) meets the constraint.
 """
 
 from __future__ import annotations
@@ -24,11 +26,16 @@ from workbench.damper import metrics as damper_metrics
 from workbench.damper.design import DamperDesigns
 from workbench.errors import InputError, unknown_name_message
 from workbench.excitation import Excitation
-from workbench.optimization.space import DesignSpace, ligament_widths, stroke_clearances
+from workbench.optimization.space import DesignSpace, ligament_widths, stroke_clearances, working_point_clearances
 
 ROBUST_STATISTICS = ("nominal", "worst", "mean", "quantile")
+YIELD = "yield"  # the manufacturing-tolerance yield (:mod:`workbench.optimization.tolerances`) [1]
 DIRECTIONS = ("minimize", "maximize")
 FAILED_CONSTRAINT = 1.0e3  # constraint value given to a design whose simulation failed
+#: constraint values (relative excess over the limit, dimensionless) up to this count as met:
+#: far above float round-off (~1e-12 relative for a ligament on the 0.05 mm grid), far below any
+#: manufacturing tolerance (1e-9 of a 0.5 mm ligament is 0.5 pm)
+CONSTRAINT_TOLERANCE = 1.0e-9
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,7 +53,7 @@ class Objective:
 
     Attributes
     ----------
-    output : an output of :func:`workbench.studies.evaluation.output_catalogue` (loop metrics,
+    output : an output of :func:`workbench.evaluation.output_catalogue` (loop metrics,
         ``envelope_violation``, ``lowering_time``, ``touchdown_velocity``, ``impact_force``, ...)
     direction : "minimize" or "maximize"
     excitation : the excitation of a loop output (not for ``envelope_violation``: each envelope
@@ -100,7 +107,8 @@ class OutputLimit:
         if self.max is None and self.min is None:
             raise InputError(f"output limit on {self.output!r} needs max, min or both")
         if self.max is not None and self.min is not None and self.min > self.max:
-            raise InputError(f"output limit on {self.output!r}: `min <= max` must hold, got ({self.min!r}, {self.max!r})")
+            raise InputError(f"output limit on {self.output!r}: `min <= max` must hold, "
+                             f"got ({self.min!r}, {self.max!r})")
 
     @property
     def column(self) -> str:
@@ -121,6 +129,10 @@ class Constraints:
     shim_stress_allowable : largest shim bending stress at the largest compression-chamber
         pressure [Pa] (Kirchhoff plate solution under the paper's pressure field)
     limits : bounds on outputs (:class:`OutputLimit`)
+    working_point_x : the damper's displacement at the pantograph's working height [m]
+        (:func:`workbench.pantograph.working_point`); with it the details hold each design's
+        ``working_point_clearance_m`` (:func:`~workbench.optimization.space.working_point_clearances`)
+    working_point_clearance : no inlet-hole edge within this distance of ``working_point_x`` [m]
     """
 
     ligament_min: float | None = 0.5e-3
@@ -129,6 +141,12 @@ class Constraints:
     max_chamber_pressure: float | None = None
     shim_stress_allowable: float | None = None
     limits: tuple[OutputLimit, ...] = ()
+    working_point_x: float | None = None
+    working_point_clearance: float | None = None
+
+    def __post_init__(self):
+        if self.working_point_clearance is not None and self.working_point_x is None:
+            raise InputError("a working-point clearance needs the damper's x at the working height (working_point_x)")
 
     def names(self) -> list[str]:
         out = []
@@ -140,12 +158,46 @@ class Constraints:
             out.append("chamber_pressure")
         if self.shim_stress_allowable is not None:
             out.append("shim_stress")
+        if self.working_point_clearance is not None:
+            out.append("working_point")
         for lim in self.limits:
             if lim.max is not None:
                 out.append(f"{lim.column}<=max")
             if lim.min is not None:
                 out.append(f"{lim.column}>=min")
         return out
+
+
+@dataclasses.dataclass(frozen=True)
+class YieldSettings:
+    """Manufacturing-tolerance yield during the search: the tolerance set
+    (:class:`~workbench.optimization.tolerances.ToleranceSet`), ``samples`` manufactured copies
+    per drawing (a power of two), the Sobol' ``seed``, the envelope-violation tolerance [N] a copy
+    may have and still pass, and ``min_yield`` (a constraint ``yield >= min_yield``, or None)."""
+
+    tolerances: object
+    samples: int = 32
+    seed: int = 1
+    violation_tolerance: float = 1.0
+    min_yield: float | None = None
+
+
+def expand_conditions(designs: DamperDesigns, conditions: Sequence[Mapping[str, float]]) -> DamperDesigns:
+    """A batch of n designs repeated over the robust conditions, point-major (design ``i * m + j``
+    is design ``i`` under condition ``j``; a parameter a condition does not name keeps the
+    design's own value)."""
+    from workbench.damper import make_batch
+
+    conds = [dict(c) for c in conditions]
+    m = len(conds)
+    idx = np.repeat(np.arange(len(designs)), m)
+    rep = designs[idx]
+    over = {}
+    for name in sorted({k for c in conds for k in c}):
+        nominal = designs.value(name)[idx]
+        col = np.array([c.get(name, np.nan) for c in conds] * len(designs), dtype=float)
+        over[name] = np.where(np.isnan(col), nominal, col)
+    return make_batch(rep, over) if over else rep
 
 
 @dataclasses.dataclass
@@ -217,7 +269,8 @@ class Evaluator:
     def __init__(self, space: DesignSpace, objectives: Sequence[Objective], constraints: Constraints, *,
                  excitations: Mapping[str, Excitation], envelopes: Sequence[TargetEnvelope] = (),
                  conditions: Sequence[Mapping[str, float]] | None = None, solver: str = "dynamic",
-                 pantograph_options: Mapping[str, object] | None = None):
+                 pantograph_options: Mapping[str, object] | None = None,
+                 yield_settings: YieldSettings | None = None):
         if not objectives:
             raise InputError("a search needs at least one objective")
         self.space = space
@@ -228,6 +281,7 @@ class Evaluator:
         self.conditions = [dict(c) for c in (conditions or [{}])] or [{}]
         self.solver = solver
         self.pantograph_options = dict(pantograph_options or {})
+        self.yield_settings = yield_settings
         self._check()
 
     # ------------------------------------------------------------------------------------------
@@ -240,8 +294,12 @@ class Evaluator:
             raise InputError(f"objectives must be distinct, got {dup} twice (give them names)")
         for e in self.envelopes.values():
             if e.excitation not in self.excitations:
-                raise InputError(f"envelope {e.name!r}: " + unknown_name_message("excitation", e.excitation, self.excitations))
+                raise InputError(f"envelope {e.name!r}: "
+                                 + unknown_name_message("excitation", e.excitation, self.excitations))
+        self._check_yield()
         for item in [*self.objectives, *self.constraints.limits]:
+            if item.output == YIELD:
+                continue
             if item.output not in cat:
                 raise InputError(unknown_name_message("output", item.output, cat))
             kind = cat[item.output]
@@ -252,10 +310,12 @@ class Evaluator:
                     if name not in self.envelopes:
                         raise InputError(unknown_name_message("envelope", name, self.envelopes))
                 if item.excitation is not None:
-                    raise InputError("'envelope_violation' takes its excitations from its envelopes; give no excitation")
+                    raise InputError("'envelope_violation' takes its excitations from its envelopes; "
+                                     "give no excitation")
             elif kind.source == ev.LOOP:
                 if item.excitation is None:
-                    raise InputError(f"loop output {item.output!r} needs an excitation; one of {sorted(self.excitations)}")
+                    raise InputError(f"loop output {item.output!r} needs an excitation; "
+                                     f"one of {sorted(self.excitations)}")
                 if item.excitation not in self.excitations:
                     raise InputError(unknown_name_message("excitation", item.excitation, self.excitations))
             elif item.excitation is not None:
@@ -268,13 +328,61 @@ class Evaluator:
                 if k in self.space.variables:
                     raise InputError(f"robust condition {j}: {k!r} is a design variable")
 
+    def _check_yield(self) -> None:
+        if any(lim.output == YIELD for lim in self.constraints.limits):
+            raise InputError("bound the yield with the tolerances' `min_yield`, not as an output limit")
+        for o in self.objectives:
+            if o.output != YIELD:
+                continue
+            if self.yield_settings is None:
+                raise InputError("output 'yield' needs manufacturing tolerances (a `tolerances:` section)")
+            if o.robust != "nominal" or o.excitation is not None:
+                raise InputError("'yield' already covers every robust condition and envelope: give no robust "
+                                 "statistic and no excitation")
+
     @property
     def objective_names(self) -> list[str]:
         return [o.column for o in self.objectives]
 
     @property
     def constraint_names(self) -> list[str]:
-        return self.constraints.names()
+        ys = self.yield_settings
+        return self.constraints.names() + (["yield>=min"] if ys is not None and ys.min_yield is not None else [])
+
+    @property
+    def needs_yield(self) -> bool:
+        """Whether the search itself evaluates the yield (an objective or a constraint)."""
+        ys = self.yield_settings
+        return ys is not None and (ys.min_yield is not None or any(o.output == YIELD for o in self.objectives))
+
+    def yield_of(self, designs: DamperDesigns, n: int, *, samples: int | None = None,
+                 excitations: Mapping[str, Excitation] | None = None, solver: str | None = None):
+        """Manufacturing-tolerance yield of ``n`` drawings given as ``n * m`` designs (point-major
+        over the ``m`` conditions): ``(yield (n,), passed (n, M))``. All ``n * M * m`` copies go
+        through one evaluation; copy ``s`` of a drawing has the same deviations under every
+        condition (it is one damper)."""
+        ys = self.yield_settings
+        if ys is None:
+            raise InputError("no manufacturing tolerances given: the yield is not defined")
+        M = samples or ys.samples
+        m = len(self.conditions)
+        copies = ys.tolerances.manufacture(designs, M, ys.seed)          # ((i*m + j)*M + s)
+        i, j, s = np.meshgrid(np.arange(n), np.arange(m), np.arange(M), indexing="ij")
+        order = ((i * m + j) * M + s).transpose(0, 2, 1).ravel()          # -> ((i*M + s)*m + j)
+        out = self.evaluate_designs(copies[order], n * M, excitations=excitations, solver=solver,
+                                    with_yield=False)
+        ok = out.ok.copy()
+        for e in self.envelopes.values():
+            for c in range(m):
+                col = f"violation:{e.name}" + (f"|c{c}" if m > 1 else "")
+                if col in out.details:
+                    ok &= out.details[col].to_numpy() <= ys.violation_tolerance
+        functional = [k for k, name in enumerate(out.constraint_names)
+                      if name not in ("ligament", "stroke", "working_point", "yield>=min")]
+        if functional:
+            ok &= (out.constraints[:, functional] <= 0.0).all(axis=1)
+        passed = ok.reshape(n, M)
+        return passed.mean(axis=1), passed
 
     @property
     def directions(self) -> list[str]:
@@ -287,7 +395,7 @@ class Evaluator:
         from workbench import evaluation as ev
         cat = ev.output_catalogue()
         return {cat[i.output].source for i in [*self.objectives, *self.constraints.limits]
-                if cat[i.output].source != ev.LOOP}
+                if i.output != YIELD and cat[i.output].source != ev.LOOP}
 
     def used_excitations(self) -> list[str]:
         """Excitations the search simulates (loop outputs, envelopes, limits; pressure and shim
@@ -327,10 +435,11 @@ class Evaluator:
 
     def evaluate_designs(self, designs: DamperDesigns, n: int, *, positions=None,
                          excitations: Mapping[str, Excitation] | None = None,
-                         solver: str | None = None) -> BatchOutcome:
+                         solver: str | None = None, with_yield: bool = True) -> BatchOutcome:
         """As :meth:`evaluate` for a batch of ``n * m`` designs (point-major, ``m`` conditions),
         e.g. the baseline design. ``positions`` = (positions, diameters) of the holes before they
-        were clipped into the stroke (default: the designs' own)."""
+        were clipped into the stroke (default: the designs' own). With tolerances that the search
+        uses (``needs_yield``), the yield of each point is evaluated too (``with_yield``)."""
         from workbench import evaluation as ev
         excitations = {**self.excitations, **dict(excitations or {})}
         solver = solver or self.solver
@@ -350,11 +459,12 @@ class Evaluator:
                 for e in self._envelopes_of(o):
                     add(ev.OutputSpec("envelope_violation", excitation=self.envelopes[e].excitation, envelope=e,
                                       name=f"violation:{e}"))
-            elif ev.output_catalogue()[o.output].source == ev.LOOP:
+            elif o.output != YIELD and ev.output_catalogue()[o.output].source == ev.LOOP:
                 add(ev.OutputSpec(o.output, excitation=o.excitation))
         for e in self.envelopes.values():  # every envelope's violation, for the report
             if e.excitation in used:
-                add(ev.OutputSpec("envelope_violation", excitation=e.excitation, envelope=e.name, name=f"violation:{e.name}"))
+                add(ev.OutputSpec("envelope_violation", excitation=e.excitation, envelope=e.name,
+                                  name=f"violation:{e.name}"))
         for ex in used:
             add(ev.OutputSpec("peak_extension_force", excitation=ex))
             add(ev.OutputSpec("peak_compression_force", excitation=ex))
@@ -376,80 +486,21 @@ class Evaluator:
                                          envelopes={k: v.envelope for k, v in self.envelopes.items()},
                                          solver=solver, on_chunk=on_chunk) if loop_specs else None
         values = {} if evaluation is None else {c: evaluation.values[c].to_numpy() for c in evaluation.values}
-        ok = np.ones(N, bool) if evaluation is None else np.array(evaluation.converged.all(axis=1).to_numpy(), dtype=bool)
+        ok = (np.ones(N, bool) if evaluation is None
+              else np.array(evaluation.converged.all(axis=1).to_numpy(), dtype=bool))
         values.update(extras)
 
-        # pantograph outputs: only on the conditions they need
-        pant = [o for o in [*self.objectives, *self.constraints.limits]
-                if ev.output_catalogue()[o.output].source != ev.LOOP]
-        if pant:
-            robust = any(getattr(o, "robust", "worst") != "nominal" for o in pant)
-            rows = np.arange(N) if robust else np.arange(0, N, m)
-            sub = designs[rows] if len(rows) < N else designs
-            pspecs = list({o.output: ev.OutputSpec(o.output) for o in pant}.values())
-            pev = ev.evaluate_outputs(sub, pspecs, pantograph_options=self.pantograph_options)
-            pok = pev.converged.all(axis=1).to_numpy()
-            for s in pspecs:
-                full = np.full(N, np.nan)
-                full[rows] = np.where(pok, pev.values[s.column].to_numpy(), np.nan)
-                values[s.column] = full
-            # a pantograph run that failed leaves NaN in its outputs: an objective that needs it fails,
-            # a limit on it counts as violated; the damper's own figures of the point stay valid
+        # manufactured copies (with_yield=False) need only the pantograph outputs a limit bounds
+        values.update(self._pantograph_values(designs, m, limits_only=not with_yield))
+        yield_values = None
+        if with_yield and self.needs_yield:
+            yield_values, _ = self.yield_of(designs, n, excitations=excitations, solver=solver)
 
         per_point = {k: np.asarray(v, float).reshape(n, m) for k, v in values.items()}
         ok_pt = ok.reshape(n, m).all(axis=1)
 
-        # objectives
-        obj = np.empty((n, len(self.objectives)))
-        for j, o in enumerate(self.objectives):
-            if o.output == "envelope_violation":
-                vals = np.sqrt(sum(per_point[f"violation:{e}"] ** 2 for e in self._envelopes_of(o)))
-            else:
-                col = o.output if o.excitation is None else f"{o.output}@{o.excitation}"
-                vals = per_point[col]
-            obj[:, j] = _reduce(vals, o)
-        obj[~ok_pt] = np.nan
-        obj[~np.isfinite(obj)] = np.nan
-
-        # constraints
-        c = self.constraints
-        details = {}
-        cons = []
-        P, D = positions if positions is not None else (designs.inlet_positions[::m], designs.inlet_diameters[::m])
-        if c.ligament_min is not None:
-            lig = ligament_widths(P, D, c.ligament_rows)
-            details["ligament_m"] = lig
-            cons.append((c.ligament_min - np.where(np.isfinite(lig), lig, 1.0)) / c.ligament_min)
-        if c.stroke_clearance is not None:
-            room = stroke_clearances(P, D, designs.params["s_a"][::m])
-            details["stroke_clearance_m"] = room
-            cons.append((c.stroke_clearance - room) / 1.0e-3)
-        if c.max_chamber_pressure is not None or c.shim_stress_allowable is not None:
-            pmax = np.nanmax(np.stack([per_point[f"max_pressure@{e}"] for e in used]), axis=(0, 2)) if used else np.zeros(n)
-            details["max_pressure_Pa"] = pmax
-            if c.max_chamber_pressure is not None:
-                cons.append(pmax / c.max_chamber_pressure - 1.0)
-        if c.shim_stress_allowable is not None:
-            pc = np.nanmax(np.stack([per_point[f"compression_pressure@{e}"] for e in used]), axis=(0, 2))
-            sigma = shim_stress_per_pascal(designs[::m]) * pc
-            details["shim_stress_Pa"] = sigma
-            cons.append(sigma / c.shim_stress_allowable - 1.0)
-        for lim in c.limits:
-            vals = per_point[lim.column]
-            allnan = ~np.isfinite(vals).any(axis=1)
-            vals = np.where(allnan[:, None], np.inf if lim.max is not None else -np.inf, vals)
-            if lim.max is not None:
-                worst = np.nanmax(np.where(np.isfinite(vals), vals, -np.inf), axis=1)
-                worst = np.where(allnan, np.inf, worst)
-                details[f"{lim.column}[max]"] = worst
-                cons.append((worst - lim.max) / max(abs(lim.max), 1e-12))
-            if lim.min is not None:
-                worst = np.nanmin(np.where(np.isfinite(vals), vals, np.inf), axis=1)
-                worst = np.where(allnan, -np.inf, worst)
-                details[f"{lim.column}[min]"] = worst
-                cons.append((lim.min - worst) / max(abs(lim.min), 1e-12))
-        con = np.stack(cons, axis=1) if cons else np.zeros((n, 0))
-        con = np.where(np.isfinite(con) & ok_pt[:, None], con, FAILED_CONSTRAINT)
+        obj = self._objective_values(per_point, ok_pt, n, yield_values)
+        con, details = self._constraint_values(designs, per_point, positions, used, ok_pt, n, m, yield_values)
 
         for k, v in per_point.items():
             if m == 1:
@@ -464,6 +515,106 @@ class Evaluator:
             details["envelope_margin"] = np.min(np.stack([per_point[k] for k in margins]), axis=(0, 2))
         return BatchOutcome(obj, con, ok_pt, pd.DataFrame(details), self.objective_names, self.constraint_names)
 
+    def _pantograph_values(self, designs: DamperDesigns, m: int, limits_only: bool = False) -> dict[str, np.ndarray]:
+        """Pantograph outputs (one value per design, NaN where not run or failed): only on the
+        conditions they need (the nominal one unless a robust statistic asks for all)."""
+        from workbench import evaluation as ev
+
+        N = len(designs)
+        values: dict[str, np.ndarray] = {}
+        pant = [o for o in [*([] if limits_only else self.objectives), *self.constraints.limits]
+                if o.output != YIELD and ev.output_catalogue()[o.output].source != ev.LOOP]
+        if pant:
+            robust = any(getattr(o, "robust", "worst") != "nominal" for o in pant)
+            rows = np.arange(N) if robust else np.arange(0, N, m)
+            sub = designs[rows] if len(rows) < N else designs
+            pspecs = list({o.output: ev.OutputSpec(o.output) for o in pant}.values())
+            pev = ev.evaluate_outputs(sub, pspecs, pantograph_options=self.pantograph_options)
+            pok = pev.converged.all(axis=1).to_numpy()
+            for s in pspecs:
+                full = np.full(N, np.nan)
+                full[rows] = np.where(pok, pev.values[s.column].to_numpy(), np.nan)
+                values[s.column] = full
+            # a pantograph run that failed leaves NaN in its outputs: an objective that needs it fails,
+            # a limit on it counts as violated; the damper's own figures of the point stay valid
+        return values
+
+    def _objective_values(self, per_point: dict[str, np.ndarray], ok_pt: np.ndarray, n: int,
+                          yield_values: np.ndarray | None = None) -> np.ndarray:
+        """Objectives (n, objectives) from the per-point values (n, m); NaN where a point failed."""
+        obj = np.empty((n, len(self.objectives)))
+        for j, o in enumerate(self.objectives):
+            if o.output == YIELD:
+                obj[:, j] = yield_values
+                continue
+            if o.output == "envelope_violation":
+                vals = np.sqrt(sum(per_point[f"violation:{e}"] ** 2 for e in self._envelopes_of(o)))
+            else:
+                col = o.output if o.excitation is None else f"{o.output}@{o.excitation}"
+                if col not in per_point:  # a pantograph objective not run on manufactured copies
+                    obj[:, j] = np.nan
+                    continue
+                vals = per_point[col]
+            obj[:, j] = _reduce(vals, o)
+        obj[~ok_pt] = np.nan
+        obj[~np.isfinite(obj)] = np.nan
+
+        return obj
+
+    def _constraint_values(self, designs, per_point, positions, used, ok_pt, n: int, m: int, yield_values=None):
+        """Constraint values (n, constraints), feasible <= 0 (values within CONSTRAINT_TOLERANCE
+        above zero set to zero), and the raw constraint quantities [SI] for the details."""
+        c = self.constraints
+        details = {}
+        cons = []
+        P, D = positions if positions is not None else (designs.inlet_positions[::m], designs.inlet_diameters[::m])
+        if c.ligament_min is not None:
+            lig = ligament_widths(P, D, c.ligament_rows)
+            details["ligament_m"] = lig
+            cons.append((c.ligament_min - np.where(np.isfinite(lig), lig, 1.0)) / c.ligament_min)
+        if c.stroke_clearance is not None:
+            room = stroke_clearances(P, D, designs.params["s_a"][::m])
+            details["stroke_clearance_m"] = room
+            cons.append((c.stroke_clearance - room) / 1.0e-3)
+        if c.max_chamber_pressure is not None or c.shim_stress_allowable is not None:
+            pmax = (np.nanmax(np.stack([per_point[f"max_pressure@{e}"] for e in used]), axis=(0, 2)) if used
+                    else np.zeros(n))
+            details["max_pressure_Pa"] = pmax
+            if c.max_chamber_pressure is not None:
+                cons.append(pmax / c.max_chamber_pressure - 1.0)
+        if c.shim_stress_allowable is not None:
+            pc = np.nanmax(np.stack([per_point[f"compression_pressure@{e}"] for e in used]), axis=(0, 2))
+            sigma = shim_stress_per_pascal(designs[::m]) * pc
+            details["shim_stress_Pa"] = sigma
+            cons.append(sigma / c.shim_stress_allowable - 1.0)
+        if c.working_point_x is not None:
+            wp = working_point_clearances(P, D, c.working_point_x)
+            details["working_point_clearance_m"] = wp
+            if c.working_point_clearance is not None:
+                cons.append((c.working_point_clearance - np.minimum(wp, 1.0)) / 1.0e-3)
+        for lim in c.limits:
+            vals = per_point[lim.column]
+            allnan = ~np.isfinite(vals).any(axis=1)
+            vals = np.where(allnan[:, None], np.inf if lim.max is not None else -np.inf, vals)
+            if lim.max is not None:
+                worst = np.nanmax(np.where(np.isfinite(vals), vals, -np.inf), axis=1)
+                worst = np.where(allnan, np.inf, worst)
+                details[f"{lim.column}[max]"] = worst
+                cons.append((worst - lim.max) / max(abs(lim.max), 1e-12))
+            if lim.min is not None:
+                worst = np.nanmin(np.where(np.isfinite(vals), vals, np.inf), axis=1)
+                worst = np.where(allnan, -np.inf, worst)
+                details[f"{lim.column}[min]"] = worst
+                cons.append((lim.min - worst) / max(abs(lim.min), 1e-12))
+        if yield_values is not None:
+            details["yield"] = yield_values
+            if self.yield_settings.min_yield is not None:
+                cons.append((self.yield_settings.min_yield - yield_values) / self.yield_settings.min_yield)
+        con = np.stack(cons, axis=1) if cons else np.zeros((n, 0))
+        con = np.where(np.isfinite(con) & ok_pt[:, None], con, FAILED_CONSTRAINT)
+        con = np.where((con > 0.0) & (con <= CONSTRAINT_TOLERANCE), 0.0, con)  # at the bound: met
+
+        return con, details
 
 def _reduce(vals: np.ndarray, o: Objective) -> np.ndarray:
     """Values (n, m) over the robust set -> (n,) by the objective's statistic."""
@@ -485,5 +636,6 @@ def robust_reduce(vals: np.ndarray, objective: Objective) -> np.ndarray:
     return _reduce(np.asarray(vals, dtype=float), objective)
 
 
-__all__ = ["BatchOutcome", "Constraints", "Evaluator", "FAILED_CONSTRAINT", "Objective", "OutputLimit",
-           "TargetEnvelope", "pantograph_outputs", "robust_reduce", "shim_stress_per_pascal"]
+__all__ = ["YIELD", "YieldSettings", "expand_conditions", "BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints",
+           "Evaluator", "FAILED_CONSTRAINT", "Objective", "OutputLimit", "TargetEnvelope", "pantograph_outputs",
+           "robust_reduce", "shim_stress_per_pascal"]
