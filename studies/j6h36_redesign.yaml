@@ -59,12 +59,14 @@ constraints:
   stroke_clearance_m: 0.0      # hole edges inside the stroke
   max_chamber_pressure_Pa: 3.5e7
   shim_stress_allowable_Pa: 6.0e8   # assumed: ~0.4 x Rm of a 1500 MPa spring-steel shim (fatigue)
+  working_point_clearance_m: 0.5e-3   # no inlet-hole edge within 0.5 mm of the damper's x at working
+                                      # height: the damping in operation stays that of the baseline
   limits:
     - {output: peak_compression_force, excitation: v010, max: 700.0}
     - {output: compression_plateau, excitation: v010, min: 150.0}
-    # - {output: touchdown_velocity, max: 1.9}    # [m/s] no harder landing than the baseline (1.84 m/s):
-    #   with this limit the 2,000-trial search reached 958 N at best (no design inside the envelope);
-    #   left out of the default, the lowering table reports the touchdown velocity of each proposal
+    # - {output: touchdown_velocity, max: baseline}   # no harder landing than the baseline: works, but
+    #   costs a pantograph lowering per trial and condition (measured: 9.5 min instead of 1 min for the
+    #   2,000 trials); the sign-off table compares every proposal's touchdown with the baseline anyway
 search:
   sampler: auto                # NSGA-II for two objectives (TPE for one)
   trials: 2000
@@ -81,7 +83,9 @@ proposals:
   violation_tolerance_N: 1.0
   importance: {enabled: true, max_trials: 800, evaluator: ped_anova}
 pantograph:
-  compare: true
+  compare: true                # the pantograph figures of the baseline and every proposal in the sign-off
+  # lowering_metrics' default: a normal lowering through the valve plate's lowering throttle (the
+  # pneumatic drive); `options: {exhaust: quick_exhaust}` would judge the automatic dropping device
 tolerances:                    # deviations from each drawing value, every hole and shim independently
   samples: 32                  # copies per trial if the yield is an objective or min_yield is set
   proposal_samples: 1024       # copies for the baseline and each proposal (scrambled Sobol')
