@@ -183,8 +183,11 @@ class DamperDesigns:
 
 # --- validation ------------------------------------------------------------------------------
 _POSITIVE = ("D", "d", "s_a", "H", "H_p", "d0", "E", "r0", "r1", "r2", "r_s", "Cw", "Ce", "P0",
-             "mu0", "rho0", "beta_e0", "L", "l_r", "R1", "R2", "valve_max_lift")
-_NONNEGATIVE = ("delta1", "delta2", "delta3", "alpha_p", "lambda_T", "alpha_T", "f_c")
+             "mu0", "rho0", "beta_e0", "L", "l_r", "R1", "R2", "valve_max_lift",
+             "check_gain", "foot_gain", "relief_pressure", "relief_gain", "vapour_pressure", "p_transition",
+             "rated_pressure")
+_NONNEGATIVE = ("delta1", "delta2", "delta3", "alpha_p", "lambda_T", "alpha_T", "f_c", "check_crack", "foot_crack")
+_MAY_BE_INFINITE = ("valve_max_lift", "relief_pressure", "rated_pressure")  # +inf = "no stop / off / unrated"
 
 
 def _fail(designs: DamperDesigns, name: str, values: np.ndarray, bad: np.ndarray, rule: str):
@@ -199,8 +202,8 @@ def _fail(designs: DamperDesigns, name: str, values: np.ndarray, bad: np.ndarray
 def _validate(ds: DamperDesigns) -> None:
     p = ds.params
     for name, values in p.items():
-        if name == "valve_max_lift":
-            bad = np.isnan(values)
+        if name in _MAY_BE_INFINITE:
+            bad = np.isnan(values) | (values == -np.inf)
         else:
             bad = ~np.isfinite(values)
         if bad.any():
@@ -224,6 +227,10 @@ def _validate(ds: DamperDesigns) -> None:
         bad = (p[name] < -60) | (p[name] > 200)
         if bad.any():
             _fail(ds, name, p[name], bad, "must be a plausible oil temperature in [-60, 200] degC")
+    if "vapour_pressure" in p and (p["vapour_pressure"] >= p["P0"]).any():
+        bad = p["vapour_pressure"] >= p["P0"]
+        _fail(ds, "vapour_pressure", p["vapour_pressure"], bad,
+              f"(absolute cavitation floor) must be below the reservoir pressure P0 = {p['P0'][0]!r} Pa")
     if (p["d"] >= p["D"]).any():
         _fail(ds, "d", p["d"], p["d"] >= p["D"], f"(rod diameter) must be smaller than D = {p['D'][0]!r} m")
     travel = p["H"] - p["H_p"]

@@ -18,3 +18,21 @@ def extension_leak_conductance(D, d, delta1, L, delta2, l_r, delta3, R1, R2):
 def compression_leak_conductance(d, delta2, l_r, delta3, R1, R2):
     """``c`` [m^3] with ``Q_leak = c P / mu`` in compression, eq. (10)."""
     return np.pi / 3.0 * (d * delta2**3 / (4 * l_r) + delta3**3 / np.log(R2 / R1))
+
+
+def leak_path_conductances(D, d, delta1, L, delta2, l_r, delta3, R1, R2):
+    """The three leak paths of eq. (10) apart, for the two-chamber model, each ``c`` [m^3] in ``Q = c dP / mu``.
+
+    Returns ``(piston_seal, rod_guide, port)``:
+    - piston seal, annulus chamber -> bore chamber: ``pi D delta1^3 / (12 L)`` (annular clearance);
+    - rod guide, annulus chamber -> reservoir: ``pi d delta2^3 / (12 l_r)``;
+    - port restriction: ``pi delta3^3 / (6 ln(R2/R1))`` (radial flow between parallel faces).
+
+    With the annulus at P and the bore chamber at the reservoir's pressure (extension) the sum is
+    :func:`extension_leak_conductance`; with both chambers at P (compression) the rod guide plus the
+    port from each chamber (the paper's compression form counts the port term twice) is
+    :func:`compression_leak_conductance`. The two-chamber model therefore connects the port from
+    the annulus and from the bore chamber to the reservoir.
+    """
+    return (np.pi * D * delta1**3 / (12 * L), np.pi * d * delta2**3 / (12 * l_r),
+            np.pi * delta3**3 / (6 * np.log(R2 / R1)))

@@ -16,7 +16,10 @@ from workbench.damper.design import DamperDesigns
 # columns of the per-design constant table handed to the compiled kernel
 CONSTANTS = ("A_ann", "A_rod", "A_bore", "travel", "K0", "valve_coef", "lift_gain", "max_lift",
              "leak_ext", "leak_cmp", "P0", "eps0", "beta_e0", "mu0", "rho0", "alpha_p", "lambda_T",
-             "alpha_T", "T", "T0")
+             "alpha_T", "T", "T0",
+             # two-chamber model (appended: the single-pressure kernel's columns keep their places)
+             "leak_seal", "leak_annulus", "leak_bore", "check_crack", "check_gain", "foot_crack", "foot_gain",
+             "relief_pressure", "relief_gain", "p_floor", "p_transition", "f_c", "rho_T", "mu_T")
 IDX = {name: i for i, name in enumerate(CONSTANTS)}
 
 
@@ -38,6 +41,16 @@ def design_constants(ds: DamperDesigns) -> np.ndarray:
                                                          p["R1"], p["R2"]),
     }
     for name in ("P0", "eps0", "beta_e0", "mu0", "rho0", "alpha_p", "lambda_T", "alpha_T", "T", "T0"):
+        cols[name] = p[name]
+    seal, guide, port = leakage.leak_path_conductances(p["D"], p["d"], p["delta1"], p["L"], p["delta2"], p["l_r"],
+                                                       p["delta3"], p["R1"], p["R2"])
+    cols.update(leak_seal=seal, leak_annulus=guide + port, leak_bore=port,
+                p_floor=p["vapour_pressure"] - p["P0"],  # gauge value of the absolute cavitation floor
+                # temperature factors of eqs. (5)-(6), once per design rather than per Newton iteration
+                rho_T=p["rho0"] * np.exp(-p["alpha_T"] * (p["T"] - p["T0"])),
+                mu_T=p["mu0"] * np.exp(-p["lambda_T"] * (p["T"] - p["T0"])))
+    for name in ("check_crack", "check_gain", "foot_crack", "foot_gain", "relief_pressure", "relief_gain",
+                 "p_transition", "f_c"):
         cols[name] = p[name]
     return np.ascontiguousarray(np.stack([np.asarray(cols[c], dtype=float) for c in CONSTANTS], axis=1))
 

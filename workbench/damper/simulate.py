@@ -1,6 +1,14 @@
 """Simulate batches of dampers under an excitation: the public entry point of the evaluator.
 
-``simulate(designs, excitation, solver=...)`` returns arrays of shape (designs, samples). Large
+``simulate(designs, excitation, solver=...)`` returns arrays of shape (designs, samples). Solvers:
+
+- ``"dynamic"`` (default): the two-chamber model (:mod:`workbench.damper.chambers`): annulus and
+  bore chamber pressures with the piston and foot check valves, compressible oil, implicit BDF2;
+- ``"dynamic_single_pressure"``: the paper's own form, one chamber pressure whose loaded area
+  switches on the sign of v (eqs. 1-2), compressible oil, implicit BDF2 (:mod:`workbench.damper.solvers`);
+- ``"quasi_static"``: one pressure, no storage (solves the flow balance at each sample).
+
+Large
 batches are evaluated in chunks of designs (bounded memory, results independent of the chunk
 size); :func:`map_chunks` reduces each chunk to per-design figures without keeping the histories.
 """
@@ -20,7 +28,8 @@ from workbench.damper.linear import LinearDampers
 from workbench.errors import InputError
 from workbench.excitation import Excitation
 
-SOLVERS = ("dynamic", "quasi_static")
+SOLVERS = ("dynamic", "dynamic_single_pressure", "quasi_static")
+SINGLE_PRESSURE = ("dynamic_single_pressure", "quasi_static")
 DEFAULT_FRICTION_VELOCITY = 1e-3  # [m/s] tanh regularisation of the friction sign (dynamic runs)
 
 
@@ -35,6 +44,16 @@ class SimulationResult:
     force: np.ndarray
     converged: np.ndarray
     newton_iterations: np.ndarray
+    #: two-chamber model only (None otherwise): annulus and bore chamber gauge pressures [Pa],
+    #: Newton iterations summed over the steps, samples with a chamber on the cavitation floor
+    pressure_extension: np.ndarray | None = None
+    pressure_compression: np.ndarray | None = None
+    newton_iterations_total: np.ndarray | None = None
+    floor_samples: np.ndarray | None = None
+
+    @property
+    def two_chamber(self) -> bool:
+        return self.pressure_extension is not None
 
     @property
     def n(self) -> int:
@@ -54,10 +73,31 @@ class SimulationResult:
 
     @cached_property
     def flows(self) -> dict[str, np.ndarray]:
-        """Flow through each path [m^3/s] (see :func:`workbench.damper.model.flows`)."""
+        """Flow through each path [m^3/s], (designs, samples) each.
+
+        Single pressure: see :func:`workbench.damper.model.flows`. Two chambers: the paths of
+        :data:`workbench.damper.chambers.FLOW_NAMES` (each positive in its named direction), the
+        displaced flows ``displaced_annulus = A_ann v`` and ``displaced_bore = -A_bore v`` (the
+        chambers' ``-dV/dt``), and ``storage_annulus``, ``storage_bore``: the net inflow of each
+        chamber, i.e. what its oil stores by compressibility, eq. (8).
+        """
         if isinstance(self.designs, LinearDampers):
             raise InputError("a linear damper has no flow paths")
-        return model.flows(self.designs, self.excitation.x, self.excitation.v, self.pressure)
+        if not self.two_chamber:
+            return model.flows(self.designs, self.excitation.x, self.excitation.v, self.pressure)
+        from workbench.damper import chambers
+
+        ds, ex = self.designs, self.excitation
+        consts = model.design_constants(ds)
+        q = chambers.path_flows(ex.v, model.extension_orifice_coefficient(ds, ex.x), consts,
+                                self.pressure_extension, self.pressure_compression)
+        q["displaced_annulus"] = consts[:, model.IDX["A_ann"], None] * ex.v
+        q["displaced_bore"] = -consts[:, model.IDX["A_bore"], None] * ex.v
+        q["storage_annulus"] = (q["displaced_annulus"] - q["d0"] - q["rod"] + q["check"] - q["leak_seal"]
+                                - q["leak_annulus"] - q["relief_annulus"])
+        q["storage_bore"] = (q["displaced_bore"] + q["rod"] - q["check"] + q["foot"] + q["leak_seal"]
+                             - q["valve"] - q["leak_bore"] - q["relief_bore"])
+        return q
 
     def dissipated_energy(self, mask: np.ndarray | None = None) -> np.ndarray:
         """``integral F v dt`` [J] per design over the masked samples (trapezoidal rule)."""
@@ -139,14 +179,17 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
     ----------
     designs : a batch (:func:`make_batch`) or :class:`LinearDampers`
     excitation : :func:`workbench.excitation.sinusoid` or another :class:`Excitation`
-    solver : "dynamic" (compressible oil, implicit BDF2) or "quasi_static"
+    solver : "dynamic" (two chambers with check valves, compressible oil, implicit BDF2),
+        "dynamic_single_pressure" (the paper's one-pressure form, compressible oil) or "quasi_static"
     chunk_size : designs per compiled-kernel call (bounds the temporary memory)
     friction_velocity : [m/s] regularisation of the friction sign in dynamic runs
 
     Returns
     -------
     SimulationResult with ``t, x, v, pressure, force`` of shape (designs, samples) and a
-    per-design ``converged`` flag (False where a Newton solve did not converge).
+    per-design ``converged`` flag (False where a Newton solve did not converge). With two chambers
+    ``pressure`` is the higher of the two chamber pressures (the note's high-pressure chamber), and
+    ``pressure_extension``, ``pressure_compression`` hold each chamber's.
     """
     _check(designs, excitation, solver)
     if isinstance(designs, LinearDampers):
@@ -154,11 +197,13 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
         n = len(designs)
         return SimulationResult(designs, excitation, solver, np.zeros_like(F), F, np.ones(n, bool), np.zeros(n, int))
     n, m = len(designs), excitation.samples
+    if solver == "dynamic":
+        return _simulate_two_chamber(designs, excitation, chunk_size, friction_velocity)
     P = np.empty((n, m))
     F = np.empty((n, m))
     ok = np.empty(n, dtype=bool)
     iters = np.empty(n, dtype=np.int64)
-    fv = friction_velocity if solver == "dynamic" else None
+    fv = friction_velocity if solver != "quasi_static" else None
     for lo in range(0, n, chunk_size):
         part = designs[lo:lo + chunk_size]
         sl = slice(lo, lo + len(part))
@@ -171,9 +216,30 @@ def _chunk_pressure(part: DamperDesigns, excitation: Excitation, solver: str):
     k_ext = model.extension_orifice_coefficient(part, excitation.x)
     consts = model.design_constants(part)
     P, it, ok = solvers.pressure_history(excitation.t, excitation.x, excitation.v, k_ext, consts,
-                                         dynamic=solver == "dynamic")
+                                         dynamic=solver != "quasi_static")
     ok &= np.isfinite(P).all(axis=1)
     return P, it, ok
+
+
+def _simulate_two_chamber(designs: DamperDesigns, excitation: Excitation, chunk_size: int,
+                          friction_velocity: float) -> SimulationResult:
+    from workbench.damper import chambers
+
+    n, m = len(designs), excitation.samples
+    Pe, Pc, F = (np.empty((n, m)) for _ in range(3))
+    ok = np.empty(n, dtype=bool)
+    it_max, it_sum, floor = (np.empty(n, dtype=np.int64) for _ in range(3))
+    fsign = np.tanh(excitation.v / friction_velocity)  # shared by every design
+    for lo in range(0, n, chunk_size):
+        part = designs[lo:lo + chunk_size]
+        sl = slice(lo, lo + len(part))
+        k_ext = model.extension_orifice_coefficient(part, excitation.x)
+        Pe[sl], Pc[sl], F[sl], it_max[sl], it_sum[sl], floor[sl], ok[sl] = chambers.pressure_history(
+            excitation.t, excitation.x, excitation.v, fsign, k_ext, model.design_constants(part))
+    ok &= np.isfinite(F).all(axis=1)
+    return SimulationResult(designs, excitation, "dynamic", np.maximum(Pe, Pc), F, ok, it_max,
+                            pressure_extension=Pe, pressure_compression=Pc, newton_iterations_total=it_sum,
+                            floor_samples=floor)
 
 
 def force_velocity_characteristic(designs, *, amplitude: float, velocity_amplitudes, solver: str = "dynamic",

@@ -42,6 +42,19 @@ parameters:
   R1:      {value: 1.8e-2,   unit: m,      provenance: "assumed: inner radius of the port restriction", description: port restriction inner radius}
   R2:      {value: 2.1e-2,   unit: m,      provenance: "assumed: outer radius of the port restriction", description: port restriction outer radius}
   f_c:     {value: 50.0,     unit: N,      provenance: "assumed: seal friction", description: Coulomb friction force}
+  # --- the two-chamber reading (design note "Two chambers"): check valves, relief, cavitation, rating.
+  # None of these is in the paper; each is assumed, with its reason. Flows are linear in the pressure
+  # above cracking (the opening law of a spring-loaded poppet past its cracking point), C1-smoothed
+  # over p_transition so that the implicit step stays smooth.
+  check_crack:  {value: 1.0e4,  unit: Pa,       provenance: "assumed: light return spring of a damper piston check valve, 0.01-0.05 MPa", description: cracking pressure of the piston check valve (bore chamber to annulus)}
+  check_gain:   {value: 1.0e-8, unit: m^3/(s Pa), provenance: "assumed: about 20 mm^2 of open poppet area, 0.1 L/s per 10 kPa above cracking", description: flow gain of the piston check valve above its cracking pressure}
+  foot_crack:   {value: 1.0e4,  unit: Pa,       provenance: "assumed: light return spring of a damper foot (refill) valve, 0.01-0.05 MPa", description: cracking pressure of the foot valve (reservoir to bore chamber)}
+  foot_gain:    {value: 1.0e-8, unit: m^3/(s Pa), provenance: "assumed: same poppet size as the piston check valve", description: flow gain of the foot valve above its cracking pressure}
+  relief_pressure: {value: .inf, unit: Pa,      provenance: "assumed: no relief valve (off by default, issue 14)", description: cracking pressure of a relief valve from each chamber to the reservoir}
+  relief_gain:  {value: 1.0e-10, unit: m^3/(s Pa), provenance: "assumed: a relief valve that passes 0.1 L/s per 1 MPa above its setting", description: flow gain of the relief valve above its setting}
+  vapour_pressure: {value: 3.0e3, unit: Pa,     provenance: "assumed: gas-release (pseudo-cavitation) floor of mineral oil with dissolved air, a few kPa absolute; the true vapour pressure is ~10 Pa", description: lowest absolute chamber pressure (cavitation floor)}
+  p_transition: {value: 1.0e2,  unit: Pa,       provenance: "assumed: laminar-turbulent transition of the d0 orifice (Re ~ 10 at 45 degC is a drop of ~80 Pa)", description: pressure drop below which the orifice laws are smoothed (two-chamber model)}
+  rated_pressure: {value: 2.5e7, unit: Pa,      provenance: "assumed: the 25 MPa nominal-pressure series of ISO 6022 hydraulic cylinders; the paper gives no rating", description: rated (maximum working) chamber pressure}
 inlet_orifices:
   # The paper's pattern (eq. 12 as read in the design note): hole k is covered once x passes
   # (s_a/2 - s1) + offset_k, offsets {0, ds1, ds2, ds1+ds2, 2 ds2, ds1+2 ds2}.
