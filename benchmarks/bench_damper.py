@@ -56,18 +56,22 @@ def numpy_vectorised(designs, ex):
     for j in range(1, ex.samples):
         dt = ex.t[j] - ex.t[j - 1]
         ext = ex.v[j] >= 0
-        vol = col["A_ann"] * (col["travel"] / 2 - ex.x[j]) + (0 if ext else col["A_bore"] * (col["travel"] / 2 + ex.x[j]))
+        vol = col["A_ann"] * (col["travel"] / 2 - ex.x[j])
+        vol = vol + (0 if ext else col["A_bore"] * (col["travel"] / 2 + ex.x[j]))
         disp = (col["A_ann"] if ext else col["A_rod"]) * abs(ex.v[j])
         for _ in range(12):
             Pn = u * u
             pa = Pn + col["P0"]
-            rho = oil.density(pa, col["T"], col["rho0"], col["eps0"], col["P0"], col["beta_e0"], col["alpha_T"], col["T0"])
-            mu = oil.viscosity(pa, col["T"], col["mu0"], col["eps0"], col["P0"], col["alpha_p"], col["lambda_T"], col["T0"])
+            rho = oil.density(pa, col["T"], col["rho0"], col["eps0"], col["P0"], col["beta_e0"], col["alpha_T"],
+                              col["T0"])
+            mu = oil.viscosity(pa, col["T"], col["mu0"], col["eps0"], col["P0"], col["alpha_p"], col["lambda_T"],
+                               col["T0"])
             s2r = np.sqrt(2 / rho)
             leak = col["leak_ext"] if ext else col["leak_cmp"]
             k = k_ext[:, j] if ext else col["K0"] + col["valve_coef"] * col["lift_gain"] * Pn
             r = dt * (k * s2r * u + leak * Pn / mu - disp) + vol * (S(Pn) - s_old)
-            dr = dt * (k * s2r + 2 * leak * u / mu) + vol * oil.storage_coefficient(pa, col["eps0"], col["P0"], col["beta_e0"]) * 2 * u
+            kappa = oil.storage_coefficient(pa, col["eps0"], col["P0"], col["beta_e0"])
+            dr = dt * (k * s2r + 2 * leak * u / mu) + vol * kappa * 2 * u
             u = np.maximum(u - r / dr, 0.0)
         P[:, j] = u * u
         s_old = S(P[:, j])

@@ -21,7 +21,8 @@ def test_storage_integral_differentiates_to_kappa():
     h = 1e-4 * P_ABS
     S = lambda p: oil.storage_integral(p, REF["eps0"], REF["P0"], REF["beta_e0"])  # noqa: E731
     numeric = (S(P_ABS + h) - S(P_ABS - h)) / (2 * h)
-    np.testing.assert_allclose(numeric, oil.storage_coefficient(P_ABS, REF["eps0"], REF["P0"], REF["beta_e0"]), rtol=1e-6)
+    exact = oil.storage_coefficient(P_ABS, REF["eps0"], REF["P0"], REF["beta_e0"])
+    np.testing.assert_allclose(numeric, exact, rtol=1e-6)
 
 
 def test_air_free_oil_has_the_bulk_modulus_of_pure_oil():
@@ -38,8 +39,9 @@ def test_entrained_air_softens_the_oil_most_at_low_pressure():
 
 def test_reference_state_values():
     # at P = P0 and T = T0: mu = mu0 (1 + 1.5 eps0), rho = rho0 / (1 + eps0) (eqs. 5-6)
-    mu = oil.viscosity(REF["P0"], REF["T0"], REF["mu0"], REF["eps0"], REF["P0"], REF["alpha_p"], REF["lambda_T"], REF["T0"])
-    rho = oil.density(REF["P0"], REF["T0"], REF["rho0"], REF["eps0"], REF["P0"], REF["beta_e0"], REF["alpha_T"], REF["T0"])
+    r = REF
+    mu = oil.viscosity(r["P0"], r["T0"], r["mu0"], r["eps0"], r["P0"], r["alpha_p"], r["lambda_T"], r["T0"])
+    rho = oil.density(r["P0"], r["T0"], r["rho0"], r["eps0"], r["P0"], r["beta_e0"], r["alpha_T"], r["T0"])
     assert mu == pytest.approx(REF["mu0"] * (1 + 1.5 * REF["eps0"]), rel=1e-14)
     assert rho == pytest.approx(REF["rho0"] / (1 + REF["eps0"]), rel=1e-14)
     hot = oil.viscosity(REF["P0"], 45.0, REF["mu0"], REF["eps0"], REF["P0"], REF["alpha_p"], REF["lambda_T"], REF["T0"])

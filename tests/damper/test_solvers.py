@@ -21,7 +21,7 @@ def ref():
 @pytest.fixture(scope="module")
 def nominal(ref):
     ex = sinusoid(**NOMINAL)
-    return {s: simulate(ref, ex, s) for s in ("dynamic", "quasi_static")}
+    return {s: simulate(ref, ex, s) for s in ("dynamic", "dynamic_single_pressure", "quasi_static")}
 
 
 def test_shapes_and_flags(ref):
@@ -30,7 +30,8 @@ def test_shapes_and_flags(ref):
     for name in ("t", "x", "v", "pressure", "force"):
         assert getattr(res, name).shape == (5, 401)
     assert res.converged.shape == (5,) and res.converged.all()
-    assert np.isfinite(res.pressure).all() and (res.pressure >= 0).all()
+    # gauge pressures: the two-chamber model may dip below the reservoir's, never below the cavitation floor
+    assert np.isfinite(res.pressure).all() and (res.pressure >= ref.vapour_pressure[0] - ref.P0[0]).all()
 
 
 def test_quasi_static_solves_continuity_exactly(nominal):
@@ -42,8 +43,9 @@ def test_quasi_static_solves_continuity_exactly(nominal):
 
 def test_volume_balance_over_a_cycle(ref, nominal):
     # displaced volume = outflow + volume stored by compressibility (sum of V dS), to 0.1 %:
-    # trapezoidal outflow against the solver's BDF2 storage differ at O(dt^2)
-    res = nominal["dynamic"]
+    # trapezoidal outflow against the solver's BDF2 storage differ at O(dt^2) (single pressure;
+    # the two-chamber balance per chamber is in test_chambers.py)
+    res = nominal["dynamic_single_pressure"]
     ex, q = res.excitation, res.flows
     out = q["d0"] + q["rod"] + q["valve"] + q["leak"]
     p = {k: float(v[0]) for k, v in ref.params.items()}
@@ -56,8 +58,8 @@ def test_volume_balance_over_a_cycle(ref, nominal):
 
 
 def test_loop_area_equals_dissipated_energy(ref, nominal):
-    # oint F dx = orifice + leak dissipation + friction + net compression work, to 0.1 %
-    res = nominal["dynamic"]
+    # oint F dx = orifice + leak dissipation + friction + net compression work, to 0.1 % (single pressure)
+    res = nominal["dynamic_single_pressure"]
     ex, q, P = res.excitation, res.flows, res.pressure[0]
     out = q["d0"] + q["rod"] + q["valve"] + q["leak"]
     friction = ref.f_c[0] * np.tanh(ex.v / 1e-3) * ex.v
@@ -203,7 +205,8 @@ def test_tidy_forms(ref):
     assert len(peaks) == 2 * 4  # two designs, two cycles of two strokes
     assert set(peaks["direction"]) == {"extension", "compression"}
     ext = peaks[peaks["direction"] == "extension"]
-    assert (ext["peak_force_N"] > 0).all() and (peaks.loc[peaks["direction"] == "compression", "peak_force_N"] < 0).all()
+    assert (ext["peak_force_N"] > 0).all()
+    assert (peaks.loc[peaks["direction"] == "compression", "peak_force_N"] < 0).all()
     # the second cycle's peak is the metric's peak (metrics use the last cycle)
     last = ext[ext["stroke"] == ext["stroke"].max()]
     np.testing.assert_allclose(last["peak_force_N"].to_numpy(), metrics.peak_extension_force(res))

@@ -22,6 +22,7 @@ from workbench.damper.linear import PAPER_DAMPING, LinearDampers, linear_damper
 from workbench.damper.simulate import SimulationResult, force_velocity_characteristic, map_chunks, simulate
 
 __all__ = [
-    "DamperDesigns", "LinearDampers", "force_velocity_characteristic", "PAPER_DAMPING", "SimulationResult", "linear_damper", "load_design",
+    "DamperDesigns", "LinearDampers", "force_velocity_characteristic", "PAPER_DAMPING", "SimulationResult",
+    "linear_damper", "load_design",
     "make_batch", "map_chunks", "parameter_table", "pattern_positions", "reference_design", "simulate",
 ]

@@ -53,7 +53,6 @@ import math
 import numba
 import numpy as np
 
-from workbench.damper import oil
 from workbench.damper.model import IDX
 
 _NEWTON_MAX_ITER = 60

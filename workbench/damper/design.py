@@ -264,7 +264,8 @@ def _validate(ds: DamperDesigns) -> None:
     if (np.isfinite(ds.outlet_diameters).sum(axis=1) < 1).any() and (ds.n_inlets > 0).any():
         bad = (np.isfinite(ds.outlet_diameters).sum(axis=1) < 1) & (ds.n_inlets > 0)
         if bad.any():
-            _fail(ds, "outlet_diameters", ds.outlet_diameters, bad, "must hold at least one outlet hole when there are inlet holes")
+            _fail(ds, "outlet_diameters", ds.outlet_diameters, bad,
+                  "must hold at least one outlet hole when there are inlet holes")
 
 
 # --- construction ----------------------------------------------------------------------------
@@ -300,7 +301,8 @@ def load_design(path: str | Path) -> DamperDesigns:
     for entry in data["outlet_orifices"]:
         groups[entry["symbol"]] = tuple(range(len(outlets), len(outlets) + int(entry["count"])))
         outlets += [float(entry["value"])] * int(entry["count"])
-        info[entry["symbol"]] = ParameterInfo(entry["symbol"], entry["unit"], entry["provenance"], "outlet orifice diameter")
+        info[entry["symbol"]] = ParameterInfo(entry["symbol"], entry["unit"], entry["provenance"],
+                                              "outlet orifice diameter")
     shims = data["shim_stack"]["thicknesses"]
     symbols = tuple(shims["symbols"])
     for s in symbols:
@@ -413,7 +415,8 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
             pattern[name] = _as_column(name, value, n)
             user(name)
             regenerate = True
-        elif name == "d1" or name == "h" or name in base.outlet_groups or name in base.shim_symbols or _INDEXED.match(name):
+        elif (name in ("d1", "h") or name in base.outlet_groups or name in base.shim_symbols
+              or _INDEXED.match(name)):
             continue
         else:
             raise InputError(unknown_name_message("design parameter", name, valid))
@@ -442,7 +445,8 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
                 continue
             field, k = m.group(1), int(m.group(2))
             if k >= arrays[field].shape[1]:
-                raise InputError(f"override {name!r}: index {k} out of range, the design has {arrays[field].shape[1]} entries")
+                raise InputError(f"override {name!r}: index {k} out of range, "
+                                 f"the design has {arrays[field].shape[1]} entries")
             arrays[field][:, k] = _as_column(name, value, n)
             if field == "inlet_positions":
                 pattern = None

@@ -189,12 +189,14 @@ class Envelope:
     def __post_init__(self):
         x, lo, up = (np.asarray(a, dtype=float) for a in (self.x, self.lower, self.upper))
         if x.ndim != 1 or x.size < 2 or lo.shape != x.shape or up.shape != x.shape:
-            raise InputError(f"envelope needs x, lower, upper of the same length >= 2, got {x.shape}, {lo.shape}, {up.shape}")
+            raise InputError(f"envelope needs x, lower, upper of the same length >= 2, "
+                             f"got {x.shape}, {lo.shape}, {up.shape}")
         if not np.all(np.diff(x) > 0):
             raise InputError(f"envelope x must be strictly increasing, got {x.tolist()}")
         if np.any(lo > up):
             k = int(np.argmax(lo > up))
-            raise InputError(f"envelope lower bound above upper bound at x = {x[k]!r} m: lower={lo[k]!r}, upper={up[k]!r} N")
+            raise InputError(f"envelope lower bound above upper bound at x = {x[k]!r} m: "
+                             f"lower={lo[k]!r}, upper={up[k]!r} N")
         if self.branch not in ("extension", "compression"):
             raise InputError(f"envelope branch must be 'extension' or 'compression', got {self.branch!r}")
         for k, a in (("x", x), ("lower", lo), ("upper", up)):
@@ -217,3 +219,48 @@ def envelope_violation(res, envelope: Envelope) -> np.ndarray:
     f = res.force[:, m]
     excess = np.maximum(f - up, 0.0) ** 2 + np.maximum(lo - f, 0.0) ** 2
     return np.sqrt(excess.mean(axis=1))
+
+
+# --- chamber pressures against the rating (issue 14) -------------------------------------------
+# Not registered in CATALOGUE here (the lead wires them into the studies): CHAMBER_METRICS below.
+def _chamber_pressures(res):
+    """(P_e, P_c) [Pa gauge], (designs, samples): the two chambers' histories, or for a single-pressure
+    result its one pressure as the loaded chamber's (annulus in extension, both chambers in compression)."""
+    if getattr(res, "pressure_extension", None) is not None:
+        return res.pressure_extension, res.pressure_compression
+    ext = res.excitation.v >= 0.0
+    return res.pressure, np.where(ext, 0.0, res.pressure)
+
+
+def max_extension_chamber_pressure(res):
+    """Largest gauge pressure of the extension (annulus) chamber over the last cycle [Pa]."""
+    pe, _ = _chamber_pressures(res)
+    return pe[:, res.excitation.last_cycle()].max(axis=1)
+
+
+def max_compression_chamber_pressure(res):
+    """Largest gauge pressure of the compression (bore) chamber over the last cycle [Pa]."""
+    _, pc = _chamber_pressures(res)
+    return pc[:, res.excitation.last_cycle()].max(axis=1)
+
+
+def _rated(res):
+    params = getattr(res.designs, "params", {})
+    return params["rated_pressure"] if "rated_pressure" in params else np.full(res.n, np.inf)
+
+
+def rated_pressure_ratio(res):
+    """Largest chamber pressure over the last cycle divided by the design's rated pressure [-]
+    (> 1: the excitation overloads the damper; 0 for an unrated design)."""
+    return np.maximum(max_extension_chamber_pressure(res), max_compression_chamber_pressure(res)) / _rated(res)
+
+
+def exceeds_rated_pressure(res):
+    """1 where a chamber pressure exceeds the design's rated pressure in the last cycle, else 0 [-]."""
+    return (rated_pressure_ratio(res) > 1.0).astype(float)
+
+
+CHAMBER_METRICS: tuple[Metric, ...] = tuple(
+    Metric(fn.__name__, unit, fn.__doc__, fn)
+    for fn, unit in ((max_extension_chamber_pressure, "Pa"), (max_compression_chamber_pressure, "Pa"),
+                     (rated_pressure_ratio, "1"), (exceeds_rated_pressure, "1")))

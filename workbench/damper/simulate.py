@@ -258,7 +258,8 @@ def force_velocity_characteristic(designs, *, amplitude: float, velocity_amplitu
         res = simulate(designs, ex, solver)
         vals = metrics.evaluate(res, ["peak_extension_force", "peak_compression_force", "energy_per_cycle"])
         rows.append(pd.DataFrame({"design": np.arange(res.n), "velocity_amplitude_m_s": ex.velocity_amplitude,
-                                  "frequency_Hz": ex.frequency, **{f"{k}_{metrics.metric(k).unit}": v for k, v in vals.items()},
+                                  "frequency_Hz": ex.frequency,
+                                  **{f"{k}_{metrics.metric(k).unit}": v for k, v in vals.items()},
                                   "converged": res.converged}))
     return pd.concat(rows, ignore_index=True)
 
