@@ -53,11 +53,13 @@ import math
 import numba
 import numpy as np
 
+from workbench.damper import orifices
 from workbench.damper.model import IDX
 
 _NEWTON_MAX_ITER = 60
 _LINE_SEARCH = 12
 _TOL = 1e-10  # relative step tolerance on (P_e, P_c), scaled by |P_e| + |P_c| + P0
+_ACCEPT = 1e-6  # a Newton step this small is the last one: its square is below _TOL
 
 _A_ANN, _A_BORE, _TRAVEL = IDX["A_ann"], IDX["A_bore"], IDX["travel"]
 _K0, _VC, _LG, _WMAX = IDX["K0"], IDX["valve_coef"], IDX["lift_gain"], IDX["max_lift"]
@@ -72,7 +74,7 @@ FLOW_NAMES = ("d0", "rod", "check", "foot", "valve", "leak_seal", "leak_annulus"
               "relief_annulus", "relief_bore")
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _oil(pa, c):
     """Oil state at absolute pressure ``pa``: sqrt(2/rho), 1/mu, kappa, d ln(mu)/dP, S (eqs. 5-8).
 
@@ -91,7 +93,7 @@ def _oil(pa, c):
     return math.sqrt(2.0 / rho), inv_mu, kappa, dlnmu, S
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _orifice(dp, pt):
     """Smoothed orifice shape ``dp / (dp^2 + pt^2)^(1/4)`` and its slope (times sqrt(2/rho) = flow/(Cd A))."""
     a = dp * dp + pt * pt
@@ -99,7 +101,7 @@ def _orifice(dp, pt):
     return dp / r4, (0.5 * dp * dp + pt * pt) / (a * r4)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _hinge(z, w):
     """C1 ramp ``max(z, 0)`` smoothed over ``0 < z < w``; value and slope."""
     if z <= 0.0:
@@ -109,7 +111,7 @@ def _hinge(z, w):
     return z - 0.5 * w, 1.0
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
     """Step residuals (r_e, r_c) [m^3] and their Jacobian with respect to (P_e, P_c) [m^3/Pa].
 
@@ -172,7 +174,7 @@ def _system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
     return re, rc, jee, jec, jce, jcc, se, sc
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _merit(pe, pc, re, rc, floor):
     """Squared residual, where a chamber on the floor with r >= 0 satisfies its condition."""
     if pe <= floor and re > 0.0:
@@ -182,20 +184,34 @@ def _merit(pe, pc, re, rc, floor):
     return re * re + rc * rc
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _storage(pa, c):
+    """S(P) alone (eq. 8 integrated, :func:`workbench.damper.oil.storage_integral`): two logs, no exp."""
+    P0 = c[_P0]
+    cc = c[_EPS0] * P0
+    return (pa - P0) / c[_BE0] + 2.0 * math.log(pa / P0) - (2.0 + cc / c[_BE0]) * math.log((pa + cc) / P0)
+
+
+@numba.njit(cache=True, error_model="numpy")
 def _solve_step(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
-    """Newton with line search for (P_e, P_c) >= floor; returns (P_e, P_c, S_e, S_c, iterations, converged)."""
+    """Newton with line search for (P_e, P_c) >= floor.
+
+    Returns (P_e, P_c, S_e, S_c, residual evaluations, converged). Converged when the Newton step
+    is below ``_TOL`` (relative, scaled by |P_e| + |P_c| + P0); a step below ``_ACCEPT`` is taken
+    without evaluating the system again: Newton converges quadratically, so the error after it
+    is of order step^2 / P, far below ``_TOL`` (the storage S is evaluated there, logs only).
+    """
     floor = c[_FLOOR]
     pe = max(pe, floor)
     pc = max(pc, floor)
     re, rc, jee, jec, jce, jcc, se, sc = _system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt)
     m0 = _merit(pe, pc, re, rc, floor)
-    scale = _TOL * c[_P0]
-    for it in range(1, _NEWTON_MAX_ITER + 1):
+    evals = 1
+    for _ in range(_NEWTON_MAX_ITER):
         fe = pe <= floor and re >= 0.0   # held at the cavitation floor
         fc = pc <= floor and rc >= 0.0
         if fe and fc:
-            return pe, pc, se, sc, it, True
+            return pe, pc, se, sc, evals, True
         if fe:
             de = 0.0
             dc = -rc / jcc
@@ -206,113 +222,178 @@ def _solve_step(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
             det = jee * jcc - jec * jce
             de = (-re * jcc + rc * jec) / det
             dc = (-rc * jee + re * jce) / det
-        tol = _TOL * (abs(pe) + abs(pc)) + scale
-        if abs(de) + abs(dc) <= tol:  # converged: the full Newton step is below the tolerance
-            return pe, pc, se, sc, it, True
+        size = abs(pe) + abs(pc) + c[_P0]
+        step = abs(de) + abs(dc)
+        if step <= _TOL * size:  # converged: the full Newton step is below the tolerance
+            return pe, pc, se, sc, evals, True
+        # the last, quadratically small step: take it. Its error is ~ step^2 times the curvature,
+        # at most 1/(2 p_transition) (the smoothed laws), which the second condition keeps below _TOL
+        if step <= _ACCEPT * size and step * step <= _TOL * size * c[_PT]:
+            ne = max(pe + de, floor)
+            nc = max(pc + dc, floor)
+            return ne, nc, _storage(ne + c[_P0], c), _storage(nc + c[_P0], c), evals, True
         lam = 1.0
         for _ in range(_LINE_SEARCH):
             ne = max(pe + lam * de, floor)
             nc = max(pc + lam * dc, floor)
             re2, rc2, jee2, jec2, jce2, jcc2, se2, sc2 = _system(ne, nc, c, k_rod, v, ve, vc, a0, he, hc, dt)
+            evals += 1
             m2 = _merit(ne, nc, re2, rc2, floor)
             if m2 < m0 or m2 == 0.0:
                 break
             lam *= 0.5
         pe, pc, re, rc, jee, jec, jce, jcc, se, sc, m0 = ne, nc, re2, rc2, jee2, jec2, jce2, jcc2, se2, sc2, m2
-    return pe, pc, se, sc, _NEWTON_MAX_ITER, False
+    return pe, pc, se, sc, evals, False
 
 
-@numba.njit(cache=True, parallel=True)
-def _history(t, x, v, friction_sign, k_ext, consts, pe_initial, pc_initial):
-    """Integrate (P_e, P_c) over the samples of every design and the force on the rod.
+@numba.njit(cache=True, error_model="numpy")
+def _step_coefficients(t):
+    """Per-sample BDF2 weights (a0, (1+w), w^2/(1+w)) and quadratic-extrapolation weights, shared by
+    every design. Sample 1: backward Euler; sample 2: linear extrapolation."""
+    m = t.shape[0]
+    co = np.zeros((m, 6))
+    for j in range(1, m):
+        dt = t[j] - t[j - 1]
+        if j == 1:
+            co[j, 0] = 1.0
+            co[j, 1] = 1.0
+            co[j, 3] = 1.0
+            continue
+        w = dt / (t[j - 1] - t[j - 2])
+        co[j, 0] = (1.0 + 2.0 * w) / (1.0 + w)
+        co[j, 1] = 1.0 + w
+        co[j, 2] = w * w / (1.0 + w)
+        if j == 2:
+            co[j, 3] = 1.0 + w
+            co[j, 4] = -w
+            continue
+        # Lagrange extrapolation through t[j-1], t[j-2], t[j-3] to t[j]
+        t1, t2, t3, tj = t[j - 1], t[j - 2], t[j - 3], t[j]
+        co[j, 3] = (tj - t2) * (tj - t3) / ((t1 - t2) * (t1 - t3))
+        co[j, 4] = (tj - t1) * (tj - t3) / ((t2 - t1) * (t2 - t3))
+        co[j, 5] = (tj - t1) * (tj - t2) / ((t3 - t1) * (t3 - t2))
+    return co
 
-    Shapes: t, x, v, friction_sign (m,); k_ext (n, m) the extension network's ``Cd1 A_eff(x)``.
+
+@numba.njit(cache=True, parallel=True, error_model="numpy")
+def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
+             pe_initial, pc_initial, keep_chambers, P, F, Pe, Pc, it_max, it_sum, on_floor, ok):
+    """Integrate (P_e, P_c) over the samples of every design and the force on the rod, in one pass.
+
+    Shapes: t, x, v, friction_sign (m,); positions, diameters (n, holes); outlet_area, d0_area,
+    cd1 (n,). The extension network's ``Cd1 A_eff(x)`` (eqs. 12-13) is evaluated per sample here;
+    P (max of the chambers) and F are written into (n, m) outputs, P_e and P_c too if
+    ``keep_chambers``.
     """
-    n, m = k_ext.shape
-    Pe = np.empty((n, m))
-    Pc = np.empty((n, m))
-    F = np.empty((n, m))
-    it_max = np.zeros(n, dtype=np.int64)
-    it_sum = np.zeros(n, dtype=np.int64)
-    on_floor = np.zeros(n, dtype=np.int64)
-    ok = np.ones(n, dtype=np.bool_)
+    n = consts.shape[0]
+    m = t.shape[0]
+    co = _step_coefficients(t)
     for i in numba.prange(n):
         c = consts[i]
         pe = max(pe_initial[i], c[_FLOOR])
         pc = max(pc_initial[i], c[_FLOOR])
-        Pe[i, 0] = pe
-        Pc[i, 0] = pc
+        P[i, 0] = max(pe, pc)
         F[i, 0] = c[_A_ANN] * pe - c[_A_BORE] * pc + c[_FRIC] * friction_sign[0]
-        _, _, _, _, se1 = _oil(pe + c[_P0], c)
-        _, _, _, _, sc1 = _oil(pc + c[_P0], c)
+        if keep_chambers:
+            Pe[i, 0] = pe
+            Pc[i, 0] = pc
+        se1 = _storage(pe + c[_P0], c)
+        sc1 = _storage(pc + c[_P0], c)
         se2 = se1
         sc2 = sc1
-        pe_old = pe
-        pc_old = pc
+        pe2 = pe
+        pc2 = pc
+        pe3 = pe
+        pc3 = pc
         half = 0.5 * c[_TRAVEL]
+        it_top = 0
+        it_all = 0
+        floors = 0
+        conv_all = True
+        pos = positions[i]
+        dia = diameters[i]
         for j in range(1, m):
             dt = t[j] - t[j - 1]
-            if j >= 2:  # variable-step BDF2: a0 S_n - (1+w) S_{n-1} + w^2/(1+w) S_{n-2}
-                w = dt / (t[j - 1] - t[j - 2])
-                a0 = (1.0 + 2.0 * w) / (1.0 + w)
-                b2 = w * w / (1.0 + w)
-                he = (1.0 + w) * se1 - b2 * se2
-                hc = (1.0 + w) * sc1 - b2 * sc2
-                ge = pe + w * (pe - pe_old)  # linear extrapolation of the last two steps
-                gc = pc + w * (pc - pc_old)
-            else:
-                a0 = 1.0
-                he = se1
-                hc = sc1
-                ge = pe
-                gc = pc
+            a0 = co[j, 0]
+            he = co[j, 1] * se1 - co[j, 2] * se2
+            hc = co[j, 1] * sc1 - co[j, 2] * sc2
+            ge = co[j, 3] * pe + co[j, 4] * pe2 + co[j, 5] * pe3
+            gc = co[j, 3] * pc + co[j, 4] * pc2 + co[j, 5] * pc3
             ve = c[_A_ANN] * (half - x[j])
             vc = c[_A_BORE] * (half + x[j])
-            k_rod = k_ext[i, j] - c[_K0]
+            a_in = orifices._inlet_area_at(x[j], pos, dia, partial)
+            k_rod = cd1[i] * orifices.extension_effective_area(a_in, outlet_area[i], d0_area[i], literal) - c[_K0]
             if k_rod < 0.0:
                 k_rod = 0.0
-            pe_old = pe
-            pc_old = pc
+            pe3 = pe2
+            pc3 = pc2
+            pe2 = pe
+            pc2 = pc
             pe, pc, se, sc, it, conv = _solve_step(ge, gc, c, k_rod, v[j], ve, vc, a0, he, hc, dt)
-            Pe[i, j] = pe
-            Pc[i, j] = pc
+            P[i, j] = max(pe, pc)
             F[i, j] = c[_A_ANN] * pe - c[_A_BORE] * pc + c[_FRIC] * friction_sign[j]
-            it_sum[i] += it
-            if it > it_max[i]:
-                it_max[i] = it
+            if keep_chambers:
+                Pe[i, j] = pe
+                Pc[i, j] = pc
+            it_all += it
+            if it > it_top:
+                it_top = it
             if pe <= c[_FLOOR] or pc <= c[_FLOOR]:
-                on_floor[i] += 1
-            if not conv:
-                ok[i] = False
+                floors += 1
+            conv_all = conv_all and conv and math.isfinite(F[i, j])  # never a silent NaN
             se2 = se1
             sc2 = sc1
             se1 = se
             sc1 = sc
-    return Pe, Pc, F, it_max, it_sum, on_floor, ok
+        it_max[i] = it_top
+        it_sum[i] = it_all
+        on_floor[i] = floors
+        ok[i] = conv_all
 
 
-def pressure_history(t, x, v, friction_sign, k_ext, consts, pe_initial=None, pc_initial=None):
-    """Two-chamber histories of a batch.
+def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial=None, pc_initial=None,
+                     keep_chambers: bool = True, out=None):
+    """Two-chamber histories of a batch, in one compiled pass per design.
 
     Parameters
     ----------
     t, x, v : arrays (samples,) [s, m, m/s], shared by every design
     friction_sign : array (samples,) [-], the regularised sign of v that multiplies f_c
-    k_ext : array (designs, samples) [m^2], ``Cd1 A_eff(x)`` of the extension network, eqs. (12)-(13)
-    consts : array (designs, len(model.CONSTANTS)), :func:`workbench.damper.model.design_constants`
-    pe_initial, pc_initial : arrays (designs,) [Pa gauge], default 0
+    designs : DamperDesigns (n designs): holes, network and shielding law
+    consts : array (n, len(model.CONSTANTS)), default :func:`workbench.damper.model.design_constants`
+    pe_initial, pc_initial : arrays (n,) [Pa gauge], default 0
+    keep_chambers : store P_e and P_c histories (else they come back as None)
+    out : optional dict of preallocated C-contiguous outputs ``P, F, Pe, Pc`` (n, m) to write into
 
     Returns
     -------
-    P_e, P_c, F : arrays (designs, samples) [Pa gauge, Pa gauge, N]
-    iterations_max, iterations_total, floor_samples : int arrays (designs,)
-    converged : bool array (designs,)
+    dict with ``P`` (the higher chamber pressure), ``F``, ``Pe``, ``Pc`` (n, m) [Pa gauge, N] and
+    ``iterations_max``, ``iterations_total`` (residual evaluations), ``floor_samples`` (n,) ints,
+    ``converged`` (n,) bools.
     """
-    n = k_ext.shape[0]
+    from workbench.damper import model
+
+    n, m = len(designs), np.shape(t)[0]
     f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    consts = model.design_constants(designs) if consts is None else f(consts)
     pe0 = np.zeros(n) if pe_initial is None else f(pe_initial)
     pc0 = np.zeros(n) if pc_initial is None else f(pc_initial)
-    return _history(f(t), f(x), f(v), f(friction_sign), f(k_ext), f(consts), pe0, pc0)
+    out = dict(out or {})
+    for k in ("P", "F") + (("Pe", "Pc") if keep_chambers else ()):
+        if out.get(k) is None:
+            out[k] = np.empty((n, m))
+    dummy = np.empty((0, 0))
+    res = {"iterations_max": np.empty(n, np.int64), "iterations_total": np.empty(n, np.int64),
+           "floor_samples": np.empty(n, np.int64), "converged": np.empty(n, np.bool_)}
+    _history(f(t), f(x), f(v), f(friction_sign), f(designs.inlet_positions), f(designs.inlet_diameters),
+             f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])), f(designs.params["Cd1"]),
+             designs.shielding == "partial", designs.flow_network == "literal", consts, pe0, pc0,
+             bool(keep_chambers), out["P"], out["F"], out.get("Pe", dummy) if keep_chambers else dummy,
+             out.get("Pc", dummy) if keep_chambers else dummy, res["iterations_max"], res["iterations_total"],
+             res["floor_samples"], res["converged"])
+    res.update(P=out["P"], F=out["F"], Pe=out.get("Pe") if keep_chambers else None,
+               Pc=out.get("Pc") if keep_chambers else None)
+    return res
 
 
 @numba.njit(cache=True, parallel=True)

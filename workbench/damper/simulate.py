@@ -83,6 +83,9 @@ class SimulationResult:
         """
         if isinstance(self.designs, LinearDampers):
             raise InputError("a linear damper has no flow paths")
+        if self.solver == "dynamic" and not self.two_chamber:
+            raise InputError("this two-chamber result was simulated with keep_chambers=False: no chamber "
+                             "pressures to compute the flows from")
         if not self.two_chamber:
             return model.flows(self.designs, self.excitation.x, self.excitation.v, self.pressure)
         from workbench.damper import chambers
@@ -222,22 +225,26 @@ def _chunk_pressure(part: DamperDesigns, excitation: Excitation, solver: str):
 
 
 def _simulate_two_chamber(designs: DamperDesigns, excitation: Excitation, chunk_size: int,
-                          friction_velocity: float) -> SimulationResult:
+                          friction_velocity: float, keep_chambers: bool = True) -> SimulationResult:
     from workbench.damper import chambers
 
     n, m = len(designs), excitation.samples
-    Pe, Pc, F = (np.empty((n, m)) for _ in range(3))
+    P, F = np.empty((n, m)), np.empty((n, m))
+    Pe, Pc = (np.empty((n, m)), np.empty((n, m))) if keep_chambers else (None, None)
     ok = np.empty(n, dtype=bool)
     it_max, it_sum, floor = (np.empty(n, dtype=np.int64) for _ in range(3))
     fsign = np.tanh(excitation.v / friction_velocity)  # shared by every design
     for lo in range(0, n, chunk_size):
         part = designs[lo:lo + chunk_size]
         sl = slice(lo, lo + len(part))
-        k_ext = model.extension_orifice_coefficient(part, excitation.x)
-        Pe[sl], Pc[sl], F[sl], it_max[sl], it_sum[sl], floor[sl], ok[sl] = chambers.pressure_history(
-            excitation.t, excitation.x, excitation.v, fsign, k_ext, model.design_constants(part))
-    ok &= np.isfinite(F).all(axis=1)
-    return SimulationResult(designs, excitation, "dynamic", np.maximum(Pe, Pc), F, ok, it_max,
+        # rows of a C-ordered array are contiguous: the kernel writes into the outputs directly
+        out = {"P": P[sl], "F": F[sl], "Pe": Pe[sl] if keep_chambers else None,
+               "Pc": Pc[sl] if keep_chambers else None}
+        r = chambers.pressure_history(excitation.t, excitation.x, excitation.v, fsign, part,
+                                      keep_chambers=keep_chambers, out=out)
+        ok[sl], it_max[sl], it_sum[sl], floor[sl] = (r["converged"], r["iterations_max"], r["iterations_total"],
+                                                     r["floor_samples"])
+    return SimulationResult(designs, excitation, "dynamic", P, F, ok, it_max,
                             pressure_extension=Pe, pressure_compression=Pc, newton_iterations_total=it_sum,
                             floor_samples=floor)
 
