@@ -1,31 +1,48 @@
-"""Benchmark of the damper evaluator (issue: speed targets), run with ``python benchmarks/bench_damper.py``.
+"""Benchmark of the damper evaluator (issues 14 and 16), run with ``python benchmarks/bench_damper.py``.
 
-In one run, on one machine:
-1. the dynamic F-x cycle (2,000 samples) for 1, 100 and 10,000 designs with ``simulate``;
-2. the same model integrated design by design with ``scipy.integrate.solve_ivp`` (LSODA), the
-   baseline a user would otherwise write (a few designs, extrapolated per design);
-3. the same implicit scheme vectorised with numpy over designs (a Python loop over time), to
-   show what the numba kernel buys;
-4. 100,000 designs through ``map_chunks`` in a child process: peak memory, and results independent
-   of the chunk size.
-Targets: >= 5e6 design-steps/s at 10,000 designs; >= 1,000x the per-design baseline;
-100,000 designs under 2 GB peak.
+In one run, on one machine (wall and CPU seconds; the load average is printed, the machine is shared):
+1. throughput of ``simulate`` for the three models: ``dynamic`` (two chambers, the default),
+   ``dynamic_single_pressure`` (the paper's form) and ``quasi_static``, at 1, 100 and 10,000 designs
+   x one 2,000-sample cycle;
+2. a profile at 10,000 designs: time per phase, Newton residual evaluations per step (mean, max)
+   and transcendental calls per evaluation;
+3. two per-design baselines: the package's ``simulate_ivp`` (LSODA on the package's numpy
+   functions) and a lean one: ``solve_ivp(method="LSODA", rtol=1e-8)`` with a plain-float Python
+   right-hand side of the same single-pressure ODE (what a user would write); the ratio is taken
+   against the lean one;
+4. the same implicit scheme vectorised with numpy over designs (a Python loop over time);
+5. 100,000 designs through ``map_chunks`` in a child process: peak memory, results independent of
+   the chunk size.
+Targets (issue 16): >= 1.2e7 design-steps/s at 10,000 designs for the default model on 2 cores and
+>= 2,000x the lean LSODA baseline; 100,000 designs under 2 GB peak.
 """
 
 from __future__ import annotations
 
 import json
+import math
+import os
 import subprocess
 import sys
 import time
 
 import numpy as np
+from scipy.integrate import solve_ivp
 
-from workbench.damper import make_batch, reference_design, simulate
+from workbench.damper import geometry, leakage, make_batch, model, reference_design, simulate
 from workbench.damper.reference_ivp import simulate_ivp
 from workbench.excitation import sinusoid
 
 EXC = dict(amplitude=24.619e-3, frequency=0.64, samples_per_cycle=2000)
+MODELS = ("dynamic", "dynamic_single_pressure", "quasi_static")
+# transcendental calls per residual evaluation, counted in the kernels' source:
+# two chambers (chambers._system): per chamber exp x2 (eqs. 5, 6), log x2 (S), sqrt x1 (sqrt(2/rho));
+# three smoothed orifices (d0, rod path, shim valve) sqrt(sqrt()) each; an accepted last step
+# costs the two chambers' S only (log x4).
+# single pressure (solvers._residual): exp x2, log x2 (S, dynamic only), sqrt x1.
+TRANSCENDENTALS = {"dynamic": "4 exp + 4 log + 8 sqrt per evaluation (+ 4 log per accepted last step)",
+                   "dynamic_single_pressure": "2 exp + 2 log + 1 sqrt per evaluation (+ 2 log per step)",
+                   "quasi_static": "2 exp + 2 log + 1 sqrt per evaluation (the unused S is computed as well)"}
 
 
 def batch(n: int):
@@ -33,18 +50,79 @@ def batch(n: int):
     return make_batch(reference_design(), {"d0": rng.uniform(0.5e-3, 0.7e-3, n), "T": rng.uniform(20, 70, n)})
 
 
-def best_of(fn, repeat=3):
-    times = []
+def timed(fn, repeat=3):
+    """(best wall seconds, CPU seconds of that run, result)."""
+    best = (math.inf, math.inf, None)
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+        w0, c0 = time.perf_counter(), time.process_time()
+        out = fn()
+        w, c = time.perf_counter() - w0, time.process_time() - c0
+        if w < best[0]:
+            best = (w, c, out)
+    return best
+
+
+# --- the lean per-design baseline ----------------------------------------------------------------
+def lean_lsoda(design, amplitude: float, frequency: float, t_eval: np.ndarray):
+    """Single-pressure ODE of one design by LSODA with a plain-float right-hand side (step law,
+    physical network), the baseline of issue 16. Returns (force (samples,), seconds)."""
+    p = {k: float(v[0]) for k, v in design.params.items()}
+    holes = [(float(a), 0.5 * float(d)) for a, d in zip(design.inlet_positions[0], design.inlet_diameters[0])
+             if np.isfinite(a)]
+    a_out = float(design.outlet_area[0])
+    a0 = math.pi / 4 * p["d0"] ** 2
+    cd1 = p["Cd1"]
+    a_ann, a_rod, a_bore = (float(geometry.annulus_area(p["D"], p["d"])), float(geometry.rod_area(p["d"])),
+                            float(geometry.bore_area(p["D"])))
+    half = 0.5 * (p["H"] - p["H_p"])
+    leak_e = float(leakage.extension_leak_conductance(p["D"], p["d"], p["delta1"], p["L"], p["delta2"], p["l_r"],
+                                                      p["delta3"], p["R1"], p["R2"]))
+    leak_c = float(leakage.compression_leak_conductance(p["d"], p["delta2"], p["l_r"], p["delta3"], p["R1"], p["R2"]))
+    k0 = cd1 * a0
+    vc = p["Cd2"] * 2 * math.pi * p["r_s"]
+    lg = p["Ce"] * p["Cw"] / (p["E"] * float(design.sum_h3[0]))
+    wmax = p["valve_max_lift"]
+    P0, eps0, be0, ap = p["P0"], p["eps0"], p["beta_e0"], p["alpha_p"]
+    rho_t = p["rho0"] * math.exp(-p["alpha_T"] * (p["T"] - p["T0"]))
+    mu_t = p["mu0"] * math.exp(-p["lambda_T"] * (p["T"] - p["T0"]))
+    w = 2 * math.pi * frequency
+
+    def rhs(t, y):
+        P = y[0] if y[0] > 0.0 else 0.0
+        x = -amplitude * math.cos(w * t)
+        v = amplitude * w * math.sin(w * t)
+        pa = P + P0
+        air = eps0 * P0 / pa
+        beta = (1 + eps0 * be0 * P0 / (pa * pa)) / (1 + air) / be0
+        rho = rho_t / (1 + air) * math.exp(beta * (pa - P0))
+        mu = mu_t * (1 + 1.5 * air) * math.exp(ap * (pa - P0))
+        kappa = beta + eps0 * P0 / (pa * (pa + eps0 * P0))
+        root = math.sqrt(2 * P / rho)
+        if v >= 0.0:
+            a_in = sum(math.pi * r * r for pos, r in holes if x < pos)
+            k = cd1 * (a0 + a_in * a_out / math.sqrt(a_in * a_in + a_out * a_out + 1e-300))
+            q = k * root + leak_e * P / mu
+            disp = a_ann * v
+            vol = a_ann * (half - x)
+        else:
+            q = (k0 + vc * min(lg * P, wmax)) * root + leak_c * P / mu
+            disp = -a_rod * v
+            vol = a_ann * (half - x) + a_bore * (half + x)
+        rate = (disp - q) / (vol * kappa)
+        return [rate if P > 0.0 or rate > 0.0 else 0.0]
+
+    t0 = time.perf_counter()
+    sol = solve_ivp(rhs, (t_eval[0], t_eval[-1]), [0.0], method="LSODA", rtol=1e-8, atol=1.0, t_eval=t_eval)
+    seconds = time.perf_counter() - t0
+    P = np.maximum(sol.y[0], 0.0)
+    v = amplitude * w * np.sin(w * t_eval)
+    F = np.where(v >= 0, a_ann, -a_rod) * P + p["f_c"] * np.sign(v)
+    return F, seconds
 
 
 def numpy_vectorised(designs, ex):
     """Backward-Euler in S, Newton on u = sqrt(P) vectorised over designs with numpy (no numba)."""
-    from workbench.damper import model, oil
+    from workbench.damper import oil
 
     c = model.design_constants(designs)
     col = {k: c[:, i] for i, k in enumerate(model.CONSTANTS)}
@@ -91,41 +169,82 @@ ex = sinusoid(amplitude=24.619e-3, frequency=0.64, samples_per_cycle=2000)
 t0 = time.perf_counter()
 out = map_chunks(b, ex, lambda r: metrics.evaluate(r, ["peak_extension_force", "energy_per_cycle"]), chunk_size={chunk})
 dt = time.perf_counter() - t0
+peak = out["peak_extension_force"]
 print(json.dumps({{"seconds": dt, "peak_rss_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-                   "peak_force": out["peak_extension_force"].tolist()[:50], "n_ok": int(np.isfinite(out["peak_extension_force"]).sum())}}))
+                   "peak_force": peak.tolist()[:50], "n_ok": int(np.isfinite(peak).sum())}}))
 """
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
+def profile(b, ex) -> None:
+    """Time per phase of the two dynamic models at len(b) designs, and Newton statistics."""
+    from workbench.damper import chambers, solvers
+
+    steps = len(b) * (ex.samples - 1)
+    t_const, _, consts = timed(lambda: model.design_constants(b), 2)
+    fsign = np.tanh(ex.v / 1e-3)
+    t_kern, c_kern, r = timed(lambda: chambers.pressure_history(ex.t, ex.x, ex.v, fsign, b, consts), 2)
+    t_sim, c_sim, res = timed(lambda: simulate(b, ex, "dynamic"), 2)
+    print(f"  profile, dynamic (two chambers), {len(b)} designs: simulate {t_sim:.3f} s (CPU {c_sim:.2f} s) = "
+          f"constants {t_const:.3f} + compiled pass (network, Newton, force) {t_kern:.3f} (CPU {c_kern:.2f}) "
+          f"+ rest {max(t_sim - t_kern - t_const, 0):.3f} s")
+    print(f"    residual evaluations per step: mean {r['iterations_total'].sum() / steps:.3f}, "
+          f"max {r['iterations_max'].max()}; {TRANSCENDENTALS['dynamic']}")
+    t_k, _, k_ext = timed(lambda: model.extension_orifice_coefficient(b, ex.x), 2)
+    for name, dyn in (("dynamic_single_pressure", True), ("quasi_static", False)):
+        t_kern1, c_kern1, (P, it, _) = timed(lambda d=dyn: solvers.pressure_history(ex.t, ex.x, ex.v, k_ext, consts,
+                                                                                     dynamic=d), 2)
+        t_force, _, _ = timed(lambda P=P, d=dyn: model.force(b, ex.v, P, 1e-3 if d else None), 2)
+        t_sim1, c_sim1, _ = timed(lambda n=name: simulate(b, ex, n), 2)
+        print(f"  profile, {name}: simulate {t_sim1:.3f} s (CPU {c_sim1:.2f} s) = constants {t_const:.3f} "
+              f"+ extension network {t_k:.3f} + kernel {t_kern1:.3f} (CPU {c_kern1:.2f}) + force (numpy) {t_force:.3f} "
+              f"+ rest {max(t_sim1 - t_kern1 - t_k - t_force - t_const, 0):.3f} s; Newton iterations per step max "
+              f"{it.max()}; {TRANSCENDENTALS[name]}")
+    del res
+
+
 def main():
     ex = sinusoid(**EXC)
     steps = ex.samples - 1
-    simulate(batch(2), ex)  # compile (cached on disk after the first run)
-    print(f"dynamic F-x cycle, {ex.samples} samples, {ex.label}")
+    for m in MODELS:
+        simulate(batch(2), ex, m)  # compile (cached on disk after the first run)
+    print(f"one F-x cycle, {ex.samples} samples, {ex.label}; {os.cpu_count()} cores, load average "
+          f"{os.getloadavg()[0]:.1f} at start")
     rates = {}
-    for n in (1, 100, 10_000):
-        b = batch(n)
-        t = best_of(lambda: simulate(b, ex, "dynamic"), repeat=3 if n < 10_000 else 2)
-        rates[n] = n * steps / t
-        print(f"  simulate      {n:>6} designs: {t:8.3f} s  {rates[n]:12.3e} design-steps/s")
+    for m in MODELS:
+        for n in (1, 100, 10_000):
+            b = batch(n)
+            t, c, _ = timed(lambda b=b, m=m: simulate(b, ex, m), repeat=3 if n < 10_000 else 2)
+            rates[m, n] = n * steps / t
+            print(f"  {m:24s} {n:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) {rates[m, n]:12.3e} design-steps/s")
+    profile(batch(10_000), ex)
     b3 = batch(3)
-    t_ivp = [best_of(lambda i=i: simulate_ivp(b3[i], ex), repeat=1) for i in range(3)]
-    per_design = float(np.mean(t_ivp))
-    ivp_rate = steps / per_design
-    print(f"  solve_ivp LSODA, per design: {per_design:8.3f} s  {ivp_rate:12.3e} design-steps/s (mean of 3)")
+    t_ivp = [timed(lambda i=i: simulate_ivp(b3[i], ex), repeat=1)[0] for i in range(3)]
+    pkg = float(np.mean(t_ivp))
+    lean = [lean_lsoda(b3[i], EXC["amplitude"], EXC["frequency"], ex.t) for i in range(3)]
+    lean_s = float(np.mean([s for _, s in lean]))
+    F_pkg = simulate_ivp(b3[0], ex)[1]
+    agree = abs(lean[0][0].max() / F_pkg.max() - 1)
+    print(f"  per design: package simulate_ivp (LSODA) {pkg:.3f} s; lean plain-float LSODA {lean_s:.3f} s "
+          f"(mean of 3; its peak within {agree:.1e} of the package's)")
     b1k = batch(1000)
-    t_np = best_of(lambda: numpy_vectorised(b1k, ex), repeat=1)
-    t_nb = best_of(lambda: simulate(b1k, ex), repeat=2)
-    print(f"  numpy-vectorised scheme, 1000 designs: {t_np:.3f} s; numba simulate: {t_nb:.3f} s -> numba gain {t_np / t_nb:.1f}x")
-    ratio = rates[10_000] / ivp_rate
-    print(f"ratio at 10,000 designs against the per-design solve_ivp baseline: {ratio:,.0f}x (target >= 1,000x)")
-    print(f"design-steps per second at 10,000 designs: {rates[10_000]:.3e} (target >= 5e6)")
+    t_np = timed(lambda: numpy_vectorised(b1k, ex), repeat=1)[0]
+    t_nb = timed(lambda: simulate(b1k, ex, "dynamic_single_pressure"), repeat=2)[0]
+    print(f"  numpy-vectorised single-pressure scheme, 1000 designs: {t_np:.3f} s; numba: {t_nb:.3f} s "
+          f"-> numba gain {t_np / t_nb:.1f}x")
+    for m in MODELS:
+        print(f"{m}: {rates[m, 10_000]:.3e} design-steps/s at 10,000 designs; "
+              f"{rates[m, 10_000] * lean_s / steps:,.0f}x the lean LSODA baseline, "
+              f"{rates[m, 10_000] * pkg / steps:,.0f}x the package simulate_ivp")
+    print("targets (issue 16, default model): >= 1.2e7 design-steps/s and >= 2,000x the lean LSODA baseline")
     a = memory_child(100_000, 4096)
     c = memory_child(2_000, 512)
     same = a["peak_force"][:50] == c["peak_force"][:50]
-    print(f"100,000 designs in chunks of 4096: {a['seconds']:.1f} s, peak RSS {a['peak_rss_MB']:.0f} MB (target < 2048 MB), "
-          f"{a['n_ok']} converged; first 50 results identical with chunks of 512: {same}")
+    print(f"100,000 designs in chunks of 4096 (map_chunks, default model): {a['seconds']:.1f} s, peak RSS "
+          f"{a['peak_rss_MB']:.0f} MB (target < 2048 MB), {a['n_ok']} converged; "
+          f"first 50 results identical with chunks of 512: {same}")
+    print(f"load average at the end: {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":

@@ -24,9 +24,9 @@ Paths (each flow positive in the direction named):
 
 Valves open linearly in the pressure above cracking (``q = g (dP - p_crack)``), smoothed C1 over
 ``p_transition``; the sharp-edged orifice law ``Cd A sqrt(2 dP / rho)`` is smoothed below
-``|dP| ~ p_transition`` as ``Cd A sqrt(2/rho) dP / (dP^2 + p_t^2)^(1/4)`` (laminar transition;
-relative change < 3e-5 above 100 p_t). Smooth laws keep the implicit step's Newton iteration
-quadratic.
+``|dP| ~ p_transition`` as ``Cd A sqrt(2/rho) dP (|dP| + 1.5 p_t) / (|dP| + p_t)^1.5`` (laminar
+transition; relative change 0.375 (p_t/dP)^2, < 4e-5 above 100 p_t). Smooth laws keep the
+implicit step's Newton iteration quadratic.
 
 Force on the rod, tension positive: ``F = A_ann P_e - A_bore P_c + f_c tanh(v / v_eps)``, which is
 eq. (1) with ``P_c = 0`` and eq. (2) with ``P_e = P_c``.
@@ -59,12 +59,11 @@ from workbench.damper.model import IDX
 _NEWTON_MAX_ITER = 60
 _LINE_SEARCH = 12
 _TOL = 1e-10  # relative step tolerance on (P_e, P_c), scaled by |P_e| + |P_c| + P0
-_ACCEPT = 1e-6  # a Newton step this small is the last one: its square is below _TOL
 
 _A_ANN, _A_BORE, _TRAVEL = IDX["A_ann"], IDX["A_bore"], IDX["travel"]
 _K0, _VC, _LG, _WMAX = IDX["K0"], IDX["valve_coef"], IDX["lift_gain"], IDX["max_lift"]
 _P0, _EPS0, _BE0, _AP = IDX["P0"], IDX["eps0"], IDX["beta_e0"], IDX["alpha_p"]
-_RHO_T, _MU_T = IDX["rho_T"], IDX["mu_T"]
+_TWO_RHO_T, _IMU_T, _IBE0, _IP0 = IDX["two_over_rho_T"], IDX["inv_mu_T"], IDX["inv_beta_e0"], IDX["inv_P0"]
 _LS, _LA, _LB = IDX["leak_seal"], IDX["leak_annulus"], IDX["leak_bore"]
 _CC, _CG, _FC, _FG = IDX["check_crack"], IDX["check_gain"], IDX["foot_crack"], IDX["foot_gain"]
 _RP, _RG, _FLOOR, _PT, _FRIC = (IDX["relief_pressure"], IDX["relief_gain"], IDX["p_floor"], IDX["p_transition"],
@@ -78,27 +77,41 @@ FLOW_NAMES = ("d0", "rod", "check", "foot", "valve", "leak_seal", "leak_annulus"
 def _oil(pa, c):
     """Oil state at absolute pressure ``pa``: sqrt(2/rho), 1/mu, kappa, d ln(mu)/dP, S (eqs. 5-8).
 
-    The same laws as :mod:`workbench.damper.oil`, fused so that beta (eq. 7) is computed once and
-    the temperature factors come from the constant table.
+    The same laws as :mod:`workbench.damper.oil`, fused: beta (eq. 7) once, the temperature
+    factors and reciprocals from the constant table, three divisions, two exp, two log, one sqrt.
+    With ``air = eps0 P0 / P``: ``P + eps0 P0 = P (1 + air)``, which gives the partial fractions of
+    kappa and d ln(mu)/dP without dividing again.
     """
     P0 = c[_P0]
     cc = c[_EPS0] * P0
-    air = cc / pa
-    beta = (1.0 + c[_EPS0] * c[_BE0] * P0 / (pa * pa)) / (1.0 + air) / c[_BE0]        # eq. (7)
-    rho = c[_RHO_T] / (1.0 + air) * math.exp(beta * (pa - P0))                          # eq. (6)
-    inv_mu = 1.0 / (c[_MU_T] * (1.0 + 1.5 * air) * math.exp(c[_AP] * (pa - P0)))        # eq. (5)
-    kappa = beta + cc / (pa * (pa + cc))                                                  # eq. (8)
-    dlnmu = c[_AP] - 1.5 * cc / (pa * (pa + 1.5 * cc))
-    S = (pa - P0) / c[_BE0] + 2.0 * math.log(pa / P0) - (2.0 + cc / c[_BE0]) * math.log((pa + cc) / P0)
-    return math.sqrt(2.0 / rho), inv_mu, kappa, dlnmu, S
+    ipa = 1.0 / pa
+    air = cc * ipa
+    i1a = 1.0 / (1.0 + air)
+    i15 = 1.0 / (1.0 + 1.5 * air)
+    ibe = c[_IBE0]
+    dp = pa - P0
+    beta = (1.0 + cc * c[_BE0] * ipa * ipa) * i1a * ibe                        # eq. (7)
+    s2r = math.sqrt(c[_TWO_RHO_T] * (1.0 + air) * math.exp(-beta * dp))       # sqrt(2/rho), eq. (6)
+    inv_mu = c[_IMU_T] * i15 * math.exp(-c[_AP] * dp)                          # 1/mu, eq. (5)
+    kappa = beta + air * ipa * i1a                                              # eq. (8)
+    dlnmu = c[_AP] - 1.5 * air * ipa * i15
+    S = dp * ibe + 2.0 * math.log(pa * c[_IP0]) - (2.0 + cc * ibe) * math.log((pa + cc) * c[_IP0])
+    return s2r, inv_mu, kappa, dlnmu, S
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
 def _orifice(dp, pt):
-    """Smoothed orifice shape ``dp / (dp^2 + pt^2)^(1/4)`` and its slope (times sqrt(2/rho) = flow/(Cd A))."""
-    a = dp * dp + pt * pt
-    r4 = math.sqrt(math.sqrt(a))
-    return dp / r4, (0.5 * dp * dp + pt * pt) / (a * r4)
+    """Smoothed orifice shape ``g = dp (|dp| + 1.5 pt) / (|dp| + pt)^1.5`` and its slope.
+
+    ``g -> sign(dp) sqrt(|dp|) (1 - 0.375 (pt/dp)^2)`` for ``|dp| >> pt`` (the 1.5 cancels the
+    first-order term), linear through 0 with slope ``1.5 / sqrt(pt)``: flow = Cd A sqrt(2/rho) g.
+    One sqrt and one division.
+    """
+    ad = abs(dp)
+    a = ad + pt
+    sq = math.sqrt(a)
+    inv = 1.0 / (a * sq)
+    return dp * (ad + 1.5 * pt) * inv, (0.5 * ad * ad + 1.25 * ad * pt + 1.5 * pt * pt) * inv * inv * sq
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -125,11 +138,15 @@ def _system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
     f, df = _orifice(pe, pt)
     q0 = c[_K0] * s2e * f
     d0_e = c[_K0] * s2e * (df - 0.5 * ke * f)
-    # rod path, annulus -> bore chamber
-    f, df = _orifice(pe - pc, pt)
-    qr = k_rod * s2e * f
-    dr_e = k_rod * s2e * (df - 0.5 * ke * f)
-    dr_c = -k_rod * s2e * df
+    # rod path, annulus -> bore chamber (closed once the guide seat covers the last inlet)
+    qr = 0.0
+    dr_e = 0.0
+    dr_c = 0.0
+    if k_rod > 0.0:
+        f, df = _orifice(pe - pc, pt)
+        qr = k_rod * s2e * f
+        dr_e = k_rod * s2e * (df - 0.5 * ke * f)
+        dr_c = -k_rod * s2e * df
     # piston check valve, bore chamber -> annulus
     h, dh = _hinge(pc - pe - c[_CC], pt)
     qk = c[_CG] * h
@@ -145,9 +162,12 @@ def _system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
     if lift > c[_WMAX]:
         lift = c[_WMAX]
         dlift = 0.0
-    f, df = _orifice(pc, pt)
-    qv = c[_VC] * lift * s2c * f
-    dv_c = c[_VC] * (dlift * s2c * f + lift * s2c * (df - 0.5 * kc * f))
+    qv = 0.0
+    dv_c = 0.0
+    if lift > 0.0:  # shut at P_c <= 0
+        f, df = _orifice(pc, pt)
+        qv = c[_VC] * lift * s2c * f
+        dv_c = c[_VC] * (dlift * s2c * f + lift * s2c * (df - 0.5 * kc * f))
     # leaks, eq. (10): piston seal (annulus -> bore chamber, annulus viscosity), annulus and bore ports
     qs = c[_LS] * (pe - pc) * ime
     ds_e = c[_LS] * ime * (1.0 - (pe - pc) * dme)
@@ -187,9 +207,38 @@ def _merit(pe, pc, re, rc, floor):
 @numba.njit(cache=True, inline="always", error_model="numpy")
 def _storage(pa, c):
     """S(P) alone (eq. 8 integrated, :func:`workbench.damper.oil.storage_integral`): two logs, no exp."""
-    P0 = c[_P0]
-    cc = c[_EPS0] * P0
-    return (pa - P0) / c[_BE0] + 2.0 * math.log(pa / P0) - (2.0 + cc / c[_BE0]) * math.log((pa + cc) / P0)
+    cc = c[_EPS0] * c[_P0]
+    ibe = c[_IBE0]
+    return (pa - c[_P0]) * ibe + 2.0 * math.log(pa * c[_IP0]) - (2.0 + cc * ibe) * math.log((pa + cc) * c[_IP0])
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _crosses(z, dz, lo, hi):
+    """Whether the step z -> z + dz touches the interval [lo, hi] where a law bends."""
+    a = z if dz >= 0.0 else z + dz
+    b = z + dz if dz >= 0.0 else z
+    return b >= lo and a <= hi
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _step_error(pe, pc, de, dc, c):
+    """Estimated error [Pa] left after the Newton step (de, dc): ``sum dz^2 / (2 d)`` over the
+    laws' arguments z (an orifice's drop, an absolute pressure) whose curvature is ~ 1/(2 d), d the
+    distance to where the law bends (at least p_transition); inf if the step crosses a valve's
+    opening band or a lift stop (there the error is first order: evaluate again)."""
+    pt = c[_PT]
+    for z, dz, lo, hi in ((pc - pe - c[_CC], dc - de, 0.0, pt), (-pc - c[_FC], -dc, 0.0, pt),
+                          (pe - c[_RP], de, 0.0, pt), (pc - c[_RP], dc, 0.0, pt),
+                          (c[_LG] * pc, c[_LG] * dc, c[_WMAX], c[_WMAX])):
+        if _crosses(z, dz, lo, hi):
+            return math.inf
+    err = 0.0
+    for z, dz in ((pe, de), (pe - pc, de - dc), (pc, dc), (pe + c[_P0], de), (pc + c[_P0], dc)):
+        az = abs(z)
+        if az < abs(dz) and az > pt:
+            return math.inf  # crosses an orifice's zero drop
+        err += dz * dz / (2.0 * max(az, pt))
+    return err
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -226,11 +275,11 @@ def _solve_step(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
         step = abs(de) + abs(dc)
         if step <= _TOL * size:  # converged: the full Newton step is below the tolerance
             return pe, pc, se, sc, evals, True
-        # the last, quadratically small step: take it. Its error is ~ step^2 times the curvature,
-        # at most 1/(2 p_transition) (the smoothed laws), which the second condition keeps below _TOL
-        if step <= _ACCEPT * size and step * step <= _TOL * size * c[_PT]:
-            ne = max(pe + de, floor)
-            nc = max(pc + dc, floor)
+        # the last, quadratically small step: take it without evaluating again when the error it
+        # leaves (second order, estimated from the laws' curvature) is below the tolerance
+        ne = pe + de
+        nc = pc + dc
+        if ne > floor and nc > floor and _step_error(pe, pc, de, dc, c) <= _TOL * size:
             return ne, nc, _storage(ne + c[_P0], c), _storage(nc + c[_P0], c), evals, True
         lam = 1.0
         for _ in range(_LINE_SEARCH):
@@ -248,10 +297,11 @@ def _solve_step(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
 
 @numba.njit(cache=True, error_model="numpy")
 def _step_coefficients(t):
-    """Per-sample BDF2 weights (a0, (1+w), w^2/(1+w)) and quadratic-extrapolation weights, shared by
-    every design. Sample 1: backward Euler; sample 2: linear extrapolation."""
+    """Per-sample BDF2 weights (a0, (1+w), w^2/(1+w)) and the predictor's extrapolation weights of
+    the last four pressures (cubic; sample 1: backward Euler and the last value, 2: linear, 3: quadratic),
+    shared by every design."""
     m = t.shape[0]
-    co = np.zeros((m, 6))
+    co = np.zeros((m, 7))
     for j in range(1, m):
         dt = t[j] - t[j - 1]
         if j == 1:
@@ -267,11 +317,14 @@ def _step_coefficients(t):
             co[j, 3] = 1.0 + w
             co[j, 4] = -w
             continue
-        # Lagrange extrapolation through t[j-1], t[j-2], t[j-3] to t[j]
-        t1, t2, t3, tj = t[j - 1], t[j - 2], t[j - 3], t[j]
-        co[j, 3] = (tj - t2) * (tj - t3) / ((t1 - t2) * (t1 - t3))
-        co[j, 4] = (tj - t1) * (tj - t3) / ((t2 - t1) * (t2 - t3))
-        co[j, 5] = (tj - t1) * (tj - t2) / ((t3 - t1) * (t3 - t2))
+        # Lagrange extrapolation to t[j] through the last three (j = 3) or four samples
+        k = 3 if j == 3 else 4
+        for a in range(k):
+            w_a = 1.0
+            for b in range(k):
+                if b != a:
+                    w_a *= (t[j] - t[j - 1 - b]) / (t[j - 1 - a] - t[j - 1 - b])
+            co[j, 3 + a] = w_a
     return co
 
 
@@ -305,6 +358,8 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
         pc2 = pc
         pe3 = pe
         pc3 = pc
+        pe4 = pe
+        pc4 = pc
         half = 0.5 * c[_TRAVEL]
         it_top = 0
         it_all = 0
@@ -317,14 +372,16 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
             a0 = co[j, 0]
             he = co[j, 1] * se1 - co[j, 2] * se2
             hc = co[j, 1] * sc1 - co[j, 2] * sc2
-            ge = co[j, 3] * pe + co[j, 4] * pe2 + co[j, 5] * pe3
-            gc = co[j, 3] * pc + co[j, 4] * pc2 + co[j, 5] * pc3
+            ge = co[j, 3] * pe + co[j, 4] * pe2 + co[j, 5] * pe3 + co[j, 6] * pe4
+            gc = co[j, 3] * pc + co[j, 4] * pc2 + co[j, 5] * pc3 + co[j, 6] * pc4
             ve = c[_A_ANN] * (half - x[j])
             vc = c[_A_BORE] * (half + x[j])
             a_in = orifices._inlet_area_at(x[j], pos, dia, partial)
             k_rod = cd1[i] * orifices.extension_effective_area(a_in, outlet_area[i], d0_area[i], literal) - c[_K0]
             if k_rod < 0.0:
                 k_rod = 0.0
+            pe4 = pe3
+            pc4 = pc3
             pe3 = pe2
             pc3 = pc2
             pe2 = pe

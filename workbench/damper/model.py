@@ -19,7 +19,8 @@ CONSTANTS = ("A_ann", "A_rod", "A_bore", "travel", "K0", "valve_coef", "lift_gai
              "alpha_T", "T", "T0",
              # two-chamber model (appended: the single-pressure kernel's columns keep their places)
              "leak_seal", "leak_annulus", "leak_bore", "check_crack", "check_gain", "foot_crack", "foot_gain",
-             "relief_pressure", "relief_gain", "p_floor", "p_transition", "f_c", "rho_T", "mu_T")
+             "relief_pressure", "relief_gain", "p_floor", "p_transition", "f_c", "rho_T", "mu_T",
+             "two_over_rho_T", "inv_mu_T", "inv_beta_e0", "inv_P0")
 IDX = {name: i for i, name in enumerate(CONSTANTS)}
 
 
@@ -49,6 +50,8 @@ def design_constants(ds: DamperDesigns) -> np.ndarray:
                 # temperature factors of eqs. (5)-(6), once per design rather than per Newton iteration
                 rho_T=p["rho0"] * np.exp(-p["alpha_T"] * (p["T"] - p["T0"])),
                 mu_T=p["mu0"] * np.exp(-p["lambda_T"] * (p["T"] - p["T0"])))
+    cols.update(two_over_rho_T=2.0 / cols["rho_T"], inv_mu_T=1.0 / cols["mu_T"], inv_beta_e0=1.0 / p["beta_e0"],
+                inv_P0=1.0 / p["P0"])
     for name in ("check_crack", "check_gain", "foot_crack", "foot_gain", "relief_pressure", "relief_gain",
                  "p_transition", "f_c"):
         cols[name] = p[name]
