@@ -202,26 +202,18 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
     n, m = len(designs), excitation.samples
     if solver == "dynamic":
         return _simulate_two_chamber(designs, excitation, chunk_size, friction_velocity)
-    P = np.empty((n, m))
-    F = np.empty((n, m))
+    P, F = np.empty((n, m)), np.empty((n, m))
     ok = np.empty(n, dtype=bool)
-    iters = np.empty(n, dtype=np.int64)
-    fv = friction_velocity if solver != "quasi_static" else None
+    it_max, it_sum = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+    dynamic = solver != "quasi_static"
+    fsign = np.tanh(excitation.v / friction_velocity) if dynamic else np.sign(excitation.v)
     for lo in range(0, n, chunk_size):
         part = designs[lo:lo + chunk_size]
         sl = slice(lo, lo + len(part))
-        P[sl], iters[sl], ok[sl] = _chunk_pressure(part, excitation, solver)
-        F[sl] = model.force(part, excitation.v, P[sl], fv)
-    return SimulationResult(designs, excitation, solver, P, F, ok, iters)
-
-
-def _chunk_pressure(part: DamperDesigns, excitation: Excitation, solver: str):
-    k_ext = model.extension_orifice_coefficient(part, excitation.x)
-    consts = model.design_constants(part)
-    P, it, ok = solvers.pressure_history(excitation.t, excitation.x, excitation.v, k_ext, consts,
-                                         dynamic=solver != "quasi_static")
-    ok &= np.isfinite(P).all(axis=1)
-    return P, it, ok
+        r = solvers.history(excitation.t, excitation.x, excitation.v, fsign, part, dynamic=dynamic,
+                            out={"P": P[sl], "F": F[sl]})
+        ok[sl], it_max[sl], it_sum[sl] = r["converged"], r["iterations_max"], r["iterations_total"]
+    return SimulationResult(designs, excitation, solver, P, F, ok, it_max, newton_iterations_total=it_sum)
 
 
 def _simulate_two_chamber(designs: DamperDesigns, excitation: Excitation, chunk_size: int,

@@ -22,7 +22,7 @@ import math
 import numba
 import numpy as np
 
-from workbench.damper import oil
+from workbench.damper import oil, orifices
 from workbench.damper.model import IDX
 
 _NEWTON_MAX_ITER = 80
@@ -34,9 +34,10 @@ _K0, _VC, _LG, _WMAX = IDX["K0"], IDX["valve_coef"], IDX["lift_gain"], IDX["max_
 _LEXT, _LCMP = IDX["leak_ext"], IDX["leak_cmp"]
 _P0, _EPS0, _BE0, _MU0, _RHO0 = IDX["P0"], IDX["eps0"], IDX["beta_e0"], IDX["mu0"], IDX["rho0"]
 _AP, _LAM, _AT, _T, _T0 = IDX["alpha_p"], IDX["lambda_T"], IDX["alpha_T"], IDX["T"], IDX["T0"]
+_FRIC = IDX["f_c"]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt):
     """Step residual r(u) and dr/du (the pressure dependence of rho and mu included, with
     d ln(rho)/dP taken as kappa: beta's own slope is negligible), so Newton converges quadratically."""
@@ -71,29 +72,46 @@ def _residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt):
     return r, dr
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _solve_step(u_guess, c, ext, k_ext, displaced, volume, a0, hist, dt):
-    """Root u >= 0 of the monotone step residual; returns (u, iterations, converged)."""
-    r_lo, _ = _residual(0.0, c, ext, k_ext, displaced, volume, a0, hist, dt)
-    if r_lo >= 0.0:
-        return 0.0, 1, True  # no pressure can build: P = 0 (refilled from the reservoir)
+    """Root u >= 0 of the monotone step residual; returns (u, residual evaluations, converged).
+
+    Bracketed Newton from the guess. ``u = 0`` (no pressure can build: the chamber refills from
+    the reservoir) is tested only when Newton heads below zero. A step with
+    ``|du| <= _TOL max(u, 1)`` ends the iteration; so does a Newton step whose second-order error
+    ``~ 5 du^2 / u`` (the residual's relative curvature in u is below 5/u: the valve's u^3, the
+    leak's u^2 and the storage S(u^2)) is below that tolerance, without evaluating again.
+    """
     lo = 0.0
     hi = math.inf
-    u = u_guess if u_guess > 0.0 else 1.0
+    u = u_guess if u_guess > 0.0 else 0.0
+    zero_tested = False
     for it in range(1, _NEWTON_MAX_ITER + 1):
         r, dr = _residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt)
+        if u == 0.0:
+            if r >= 0.0:
+                return 0.0, it, True  # no pressure can build: P = 0 (refilled from the reservoir)
+            zero_tested = True
         if r < 0.0:
             lo = u
         else:
             hi = u
-        if dr > 0.0:
-            u_new = u - r / dr
-        else:
-            u_new = -1.0
-        if not (lo < u_new < hi):
-            u_new = 0.5 * (lo + hi) if hi < math.inf else 2.0 * u + 1.0
-        if abs(u_new - u) <= _TOL * max(u_new, 1.0) or (hi < math.inf and hi - lo <= _TOL * max(hi, 1.0)):
+        u_new = u - r / dr if dr > 0.0 else -1.0
+        newton = lo < u_new < hi
+        if not newton:
+            if u_new <= lo and lo == 0.0 and not zero_tested:
+                u_new = 0.0
+            elif hi < math.inf:
+                u_new = 0.5 * (lo + hi)
+            else:
+                u_new = 2.0 * u + 1.0
+        du = abs(u_new - u)
+        scale = max(u_new, 1.0)
+        if du <= _TOL * scale or (hi < math.inf and hi - lo <= _TOL * max(hi, 1.0)):
             return u_new, it, True
+        if newton and 5.0 * du * du <= _TOL * scale * scale and (
+                (c[_LG] * u * u <= c[_WMAX]) == (c[_LG] * u_new * u_new <= c[_WMAX])):
+            return u_new, it, True  # quadratically small last step (not across the lift stop)
         u = u_new
     return u, _NEWTON_MAX_ITER, False
 
@@ -189,3 +207,129 @@ def pressure_step(p_prev, x, v, k_ext, consts, dt: float):
     return _pressure_step(np.ascontiguousarray(p_prev, float), np.ascontiguousarray(x, float),
                           np.ascontiguousarray(v, float), np.ascontiguousarray(k_ext, float),
                           np.ascontiguousarray(consts, float), float(dt))
+
+
+@numba.njit(cache=True, parallel=True, error_model="numpy")
+def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
+                   dynamic, p_initial, P, F, it_max, it_sum, ok):
+    """The single-pressure history and force of every design in one compiled pass.
+
+    As :func:`_pressure_history`, with the extension network ``Cd1 A_eff(x)`` (eqs. 12-13)
+    evaluated per sample, the force of eqs. (1)-(2) written beside P (``friction_sign`` (m,) is
+    the sign factor of f_c: tanh(v / v_eps) or sign(v)), the outputs written in place, and a
+    cubic extrapolation of u = sqrt(P) from the last four samples as the Newton guess (the
+    pressure history is smooth between reversals and hole coverings).
+    """
+    n = consts.shape[0]
+    m = t.shape[0]
+    co = np.zeros((m, 4))  # extrapolation weights of the last four samples, shared by every design
+    for j in range(2, m):
+        k = min(j - 1, 4) if dynamic else min(j, 4)
+        for a in range(k):
+            w_a = 1.0
+            for b in range(k):
+                if b != a:
+                    w_a *= (t[j] - t[j - 1 - b]) / (t[j - 1 - a] - t[j - 1 - b])
+            co[j, a] = w_a
+    if m > 1:
+        co[1, 0] = 1.0
+    for i in numba.prange(n):
+        c = consts[i]
+        pos = positions[i]
+        dia = diameters[i]
+        u1 = math.sqrt(p_initial[i])
+        u2 = u1
+        u3 = u1
+        u4 = u1
+        s1 = 0.0
+        s2 = 0.0
+        if dynamic:
+            s1 = oil.storage_integral(p_initial[i] + c[_P0], c[_EPS0], c[_P0], c[_BE0])
+            s2 = s1
+            P[i, 0] = p_initial[i]
+            F[i, 0] = (c[_A_ANN] if v[0] >= 0.0 else -c[_A_ROD]) * P[i, 0] + c[_FRIC] * friction_sign[0]
+        top = 0
+        total = 0
+        conv_all = True
+        for j in range(1 if dynamic else 0, m):
+            ext = v[j] >= 0.0
+            xj = x[j]
+            k_ext = 0.0
+            if ext:
+                displaced = c[_A_ANN] * v[j]
+                volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - xj)
+                a_in = orifices._inlet_area_at(xj, pos, dia, partial)
+                k_ext = cd1[i] * orifices.extension_effective_area(a_in, outlet_area[i], d0_area[i], literal)
+            else:
+                displaced = c[_A_ROD] * (-v[j])
+                volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - xj) + c[_A_BORE] * (0.5 * c[_TRAVEL] + xj)
+            if dynamic:
+                dt = t[j] - t[j - 1]
+                if j >= 2:  # variable-step BDF2: a0 S_n - (1+w) S_{n-1} + w^2/(1+w) S_{n-2}
+                    w = dt / (t[j - 1] - t[j - 2])
+                    a0 = (1.0 + 2.0 * w) / (1.0 + w)
+                    hist = (1.0 + w) * s1 - w * w / (1.0 + w) * s2
+                else:
+                    a0 = 1.0
+                    hist = s1
+            else:
+                dt = 1.0
+                volume = 0.0
+                a0 = 1.0
+                hist = 0.0
+            guess = co[j, 0] * u1 + co[j, 1] * u2 + co[j, 2] * u3 + co[j, 3] * u4
+            u, it, conv = _solve_step(guess, c, ext, k_ext, displaced, volume, a0, hist, dt)
+            u4 = u3
+            u3 = u2
+            u2 = u1
+            u1 = u
+            p = u * u
+            P[i, j] = p
+            F[i, j] = (c[_A_ANN] if ext else -c[_A_ROD]) * p + c[_FRIC] * friction_sign[j]
+            total += it
+            if it > top:
+                top = it
+            conv_all = conv_all and conv and math.isfinite(F[i, j])
+            if dynamic:
+                s2 = s1
+                s1 = oil.storage_integral(p + c[_P0], c[_EPS0], c[_P0], c[_BE0])
+        it_max[i] = top
+        it_sum[i] = total
+        ok[i] = conv_all
+
+
+def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_initial=None, out=None):
+    """Single-pressure pressure and force histories of a batch in one compiled pass.
+
+    Parameters
+    ----------
+    t, x, v, friction_sign : arrays (samples,) [s, m, m/s, -]; friction_sign multiplies f_c
+    designs : DamperDesigns (n designs)
+    consts : (n, len(model.CONSTANTS)) array, default :func:`workbench.damper.model.design_constants`
+    dynamic : keep the storage term (BDF2) or solve quasi-statically
+    p_initial : (n,) [Pa gauge], default 0 (dynamic only)
+    out : optional dict of preallocated C-contiguous ``P``, ``F`` (n, m) to write into
+
+    Returns
+    -------
+    dict: ``P`` [Pa gauge], ``F`` [N] (n, m); ``iterations_max``, ``iterations_total`` (n,) ints
+    (residual evaluations); ``converged`` (n,) bools.
+    """
+    from workbench.damper import model
+
+    n, m = len(designs), np.shape(t)[0]
+    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    consts = model.design_constants(designs) if consts is None else f(consts)
+    out = dict(out or {})
+    for k in ("P", "F"):
+        if out.get(k) is None:
+            out[k] = np.empty((n, m))
+    res = {"iterations_max": np.empty(n, np.int64), "iterations_total": np.empty(n, np.int64),
+           "converged": np.empty(n, np.bool_)}
+    p0 = np.zeros(n) if p_initial is None else f(p_initial)
+    _history_fused(f(t), f(x), f(v), f(friction_sign), f(designs.inlet_positions), f(designs.inlet_diameters),
+                   f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])), f(designs.params["Cd1"]),
+                   designs.shielding == "partial", designs.flow_network == "literal", consts, bool(dynamic), p0,
+                   out["P"], out["F"], res["iterations_max"], res["iterations_total"], res["converged"])
+    res.update(P=out["P"], F=out["F"])
+    return res
