@@ -191,7 +191,7 @@ def _system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
     jec = dt * (dr_c - dk + ds_c)
     jce = dt * (-dr_e - dk - ds_e)
     jcc = vc * a0 * kc + dt * (-dr_c + dk - df_c - ds_c + dv_c + db_c + drc)
-    return re, rc, jee, jec, jce, jcc, se, sc
+    return re, rc, jee, jec, jce, jcc, se, sc, ke, kc
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -233,12 +233,13 @@ def _step_error(pe, pc, de, dc, c):
         if _crosses(z, dz, lo, hi):
             return math.inf
     err = 0.0
-    for z, dz in ((pe, de), (pe - pc, de - dc), (pc, dc), (pe + c[_P0], de), (pc + c[_P0], dc)):
+    for z, dz in ((pe, de), (pe - pc, de - dc), (pc, dc)):
         az = abs(z)
         if az < abs(dz) and az > pt:
             return math.inf  # crosses an orifice's zero drop
         err += dz * dz / (2.0 * max(az, pt))
-    return err
+    # the air term of the oil laws and the first-order S of the accepted point: ~ dP^2 / P_abs each
+    return err + de * de / (pe + c[_P0]) + dc * dc / (pc + c[_P0])
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -253,7 +254,7 @@ def _solve_step(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
     floor = c[_FLOOR]
     pe = max(pe, floor)
     pc = max(pc, floor)
-    re, rc, jee, jec, jce, jcc, se, sc = _system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt)
+    re, rc, jee, jec, jce, jcc, se, sc, ke, kc = _system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt)
     m0 = _merit(pe, pc, re, rc, floor)
     evals = 1
     for _ in range(_NEWTON_MAX_ITER):
@@ -280,18 +281,23 @@ def _solve_step(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
         ne = pe + de
         nc = pc + dc
         if ne > floor and nc > floor and _step_error(pe, pc, de, dc, c) <= _TOL * size:
-            return ne, nc, _storage(ne + c[_P0], c), _storage(nc + c[_P0], c), evals, True
+            # S at the new point to first order (dS/dP = kappa): its error kappa' dP^2 / 2 is a pressure
+            # error ~ dP^2 / P_abs, which the estimate counts (twice the orifice weight)
+            return ne, nc, se + ke * de, sc + kc * dc, evals, True
         lam = 1.0
         for _ in range(_LINE_SEARCH):
             ne = max(pe + lam * de, floor)
             nc = max(pc + lam * dc, floor)
-            re2, rc2, jee2, jec2, jce2, jcc2, se2, sc2 = _system(ne, nc, c, k_rod, v, ve, vc, a0, he, hc, dt)
+            re2, rc2, jee2, jec2, jce2, jcc2, se2, sc2, ke2, kc2 = _system(ne, nc, c, k_rod, v, ve, vc, a0, he, hc,
+                                                                           dt)
             evals += 1
             m2 = _merit(ne, nc, re2, rc2, floor)
             if m2 < m0 or m2 == 0.0:
                 break
             lam *= 0.5
         pe, pc, re, rc, jee, jec, jce, jcc, se, sc, m0 = ne, nc, re2, rc2, jee2, jec2, jce2, jcc2, se2, sc2, m2
+        ke = ke2
+        kc = kc2
     return pe, pc, se, sc, evals, False
 
 
