@@ -170,3 +170,23 @@ def test_rated_pressure_metrics(ref):
     single = simulate(ref, ex, "dynamic_single_pressure")
     assert metrics.max_extension_chamber_pressure(single)[0] == pytest.approx(single.pressure.max())
     assert {m.name for m in metrics.CHAMBER_METRICS} >= {"rated_pressure_ratio", "exceeds_rated_pressure"}
+
+
+@pytest.mark.parametrize("solver", ["dynamic", "dynamic_single_pressure", "quasi_static"])
+def test_metrics_only_path_gives_the_same_figures(ref, solver):
+    # last cycle only, no chamber histories: the catalogue's figures are those of the full run (to the
+    # rounding of sums over differently laid-out arrays)
+    batch = make_batch(ref, {"d0": [0.55e-3, 0.65e-3]})
+    ex = sinusoid(**NOMINAL, cycles=2, samples_per_cycle=500)
+    names = list(metrics.CATALOGUE)
+    full = metrics.evaluate(simulate(batch, ex, solver), names)
+    lean = simulate(batch, ex, solver, keep_chambers=False, last_cycle_only=True)
+    assert lean.force.shape == (2, 501) and lean.pressure_extension is None
+    part = metrics.evaluate(lean, names)
+    for name in names:
+        np.testing.assert_allclose(part[name], full[name], rtol=1e-12, err_msg=name)
+    from workbench.damper import map_chunks
+
+    red = map_chunks(batch, ex, lambda r: metrics.evaluate(r, ["energy_per_cycle"]), solver, chunk_size=1,
+                     keep_chambers=False, last_cycle_only=True)
+    np.testing.assert_allclose(red["energy_per_cycle"], full["energy_per_cycle"], rtol=1e-12)

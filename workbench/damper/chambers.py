@@ -336,13 +336,13 @@ def _step_coefficients(t):
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
-             pe_initial, pc_initial, keep_chambers, P, F, Pe, Pc, it_max, it_sum, on_floor, ok):
+             pe_initial, pc_initial, keep_chambers, j0, P, F, Pe, Pc, it_max, it_sum, on_floor, ok):
     """Integrate (P_e, P_c) over the samples of every design and the force on the rod, in one pass.
 
     Shapes: t, x, v, friction_sign (m,); positions, diameters (n, holes); outlet_area, d0_area,
     cd1 (n,). The extension network's ``Cd1 A_eff(x)`` (eqs. 12-13) is evaluated per sample here;
-    P (max of the chambers) and F are written into (n, m) outputs, P_e and P_c too if
-    ``keep_chambers``.
+    P (max of the chambers) and F are written into (n, m - j0) outputs from sample ``j0`` on,
+    P_e and P_c too if ``keep_chambers``.
     """
     n = consts.shape[0]
     m = t.shape[0]
@@ -351,11 +351,12 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
         c = consts[i]
         pe = max(pe_initial[i], c[_FLOOR])
         pc = max(pc_initial[i], c[_FLOOR])
-        P[i, 0] = max(pe, pc)
-        F[i, 0] = c[_A_ANN] * pe - c[_A_BORE] * pc + c[_FRIC] * friction_sign[0]
-        if keep_chambers:
-            Pe[i, 0] = pe
-            Pc[i, 0] = pc
+        if j0 == 0:
+            P[i, 0] = max(pe, pc)
+            F[i, 0] = c[_A_ANN] * pe - c[_A_BORE] * pc + c[_FRIC] * friction_sign[0]
+            if keep_chambers:
+                Pe[i, 0] = pe
+                Pc[i, 0] = pc
         se1 = _storage(pe + c[_P0], c)
         sc1 = _storage(pc + c[_P0], c)
         se2 = se1
@@ -393,17 +394,19 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
             pe2 = pe
             pc2 = pc
             pe, pc, se, sc, it, conv = _solve_step(ge, gc, c, k_rod, v[j], ve, vc, a0, he, hc, dt)
-            P[i, j] = max(pe, pc)
-            F[i, j] = c[_A_ANN] * pe - c[_A_BORE] * pc + c[_FRIC] * friction_sign[j]
-            if keep_chambers:
-                Pe[i, j] = pe
-                Pc[i, j] = pc
+            force = c[_A_ANN] * pe - c[_A_BORE] * pc + c[_FRIC] * friction_sign[j]
+            if j >= j0:
+                P[i, j - j0] = max(pe, pc)
+                F[i, j - j0] = force
+                if keep_chambers:
+                    Pe[i, j - j0] = pe
+                    Pc[i, j - j0] = pc
             it_all += it
             if it > it_top:
                 it_top = it
             if pe <= c[_FLOOR] or pc <= c[_FLOOR]:
                 floors += 1
-            conv_all = conv_all and conv and math.isfinite(F[i, j])  # never a silent NaN
+            conv_all = conv_all and conv and math.isfinite(force)  # never a silent NaN
             se2 = se1
             sc2 = sc1
             se1 = se
@@ -415,7 +418,7 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
 
 
 def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial=None, pc_initial=None,
-                     keep_chambers: bool = True, out=None):
+                     keep_chambers: bool = True, store_from: int = 0, out=None):
     """Two-chamber histories of a batch, in one compiled pass per design.
 
     Parameters
@@ -426,7 +429,8 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
     consts : array (n, len(model.CONSTANTS)), default :func:`workbench.damper.model.design_constants`
     pe_initial, pc_initial : arrays (n,) [Pa gauge], default 0
     keep_chambers : store P_e and P_c histories (else they come back as None)
-    out : optional dict of preallocated C-contiguous outputs ``P, F, Pe, Pc`` (n, m) to write into
+    store_from : first sample stored (the histories have m - store_from samples)
+    out : optional dict of preallocated C-contiguous outputs ``P, F, Pe, Pc`` (n, m - store_from)
 
     Returns
     -------
@@ -444,14 +448,14 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
     out = dict(out or {})
     for k in ("P", "F") + (("Pe", "Pc") if keep_chambers else ()):
         if out.get(k) is None:
-            out[k] = np.empty((n, m))
+            out[k] = np.empty((n, m - store_from))
     dummy = np.empty((0, 0))
     res = {"iterations_max": np.empty(n, np.int64), "iterations_total": np.empty(n, np.int64),
            "floor_samples": np.empty(n, np.int64), "converged": np.empty(n, np.bool_)}
     _history(f(t), f(x), f(v), f(friction_sign), f(designs.inlet_positions), f(designs.inlet_diameters),
              f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])), f(designs.params["Cd1"]),
              designs.shielding == "partial", designs.flow_network == "literal", consts, pe0, pc0,
-             bool(keep_chambers), out["P"], out["F"], out.get("Pe", dummy) if keep_chambers else dummy,
+             bool(keep_chambers), int(store_from), out["P"], out["F"], out.get("Pe", dummy) if keep_chambers else dummy,
              out.get("Pc", dummy) if keep_chambers else dummy, res["iterations_max"], res["iterations_total"],
              res["floor_samples"], res["converged"])
     res.update(P=out["P"], F=out["F"], Pe=out.get("Pe") if keep_chambers else None,

@@ -175,7 +175,8 @@ def _check(designs, excitation, solver):
 
 
 def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, solver: str = "dynamic", *,
-             chunk_size: int = 2048, friction_velocity: float = DEFAULT_FRICTION_VELOCITY) -> SimulationResult:
+             chunk_size: int = 2048, friction_velocity: float = DEFAULT_FRICTION_VELOCITY,
+             keep_chambers: bool = True, last_cycle_only: bool = False) -> SimulationResult:
     """Chamber pressure and force of every design under ``excitation``.
 
     Parameters
@@ -186,6 +187,11 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
         "dynamic_single_pressure" (the paper's one-pressure form, compressible oil) or "quasi_static"
     chunk_size : designs per compiled-kernel call (bounds the temporary memory)
     friction_velocity : [m/s] regularisation of the friction sign in dynamic runs
+    keep_chambers : two chambers only: store each chamber's pressure history (needed by
+        ``flows`` and the per-chamber metrics); False keeps the higher one as ``pressure``
+    last_cycle_only : store the histories of the excitation's last cycle only (what the metric
+        catalogue reads); the result's ``excitation`` is then that last cycle. For metrics-only
+        runs (sensitivity, search) of multi-cycle excitations.
 
     Returns
     -------
@@ -195,13 +201,15 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
     ``pressure_extension``, ``pressure_compression`` hold each chamber's.
     """
     _check(designs, excitation, solver)
+    j0 = int(np.argmax(excitation.last_cycle())) if last_cycle_only else 0
+    stored = _trimmed(excitation, j0)
     if isinstance(designs, LinearDampers):
-        F = designs.force(excitation.v)
+        F = designs.force(stored.v)
         n = len(designs)
-        return SimulationResult(designs, excitation, solver, np.zeros_like(F), F, np.ones(n, bool), np.zeros(n, int))
-    n, m = len(designs), excitation.samples
+        return SimulationResult(designs, stored, solver, np.zeros_like(F), F, np.ones(n, bool), np.zeros(n, int))
+    n, m = len(designs), excitation.samples - j0
     if solver == "dynamic":
-        return _simulate_two_chamber(designs, excitation, chunk_size, friction_velocity)
+        return _simulate_two_chamber(designs, excitation, chunk_size, friction_velocity, keep_chambers, j0, stored)
     P, F = np.empty((n, m)), np.empty((n, m))
     ok = np.empty(n, dtype=bool)
     it_max, it_sum = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
@@ -210,17 +218,26 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
     for lo in range(0, n, chunk_size):
         part = designs[lo:lo + chunk_size]
         sl = slice(lo, lo + len(part))
-        r = solvers.history(excitation.t, excitation.x, excitation.v, fsign, part, dynamic=dynamic,
+        r = solvers.history(excitation.t, excitation.x, excitation.v, fsign, part, dynamic=dynamic, store_from=j0,
                             out={"P": P[sl], "F": F[sl]})
         ok[sl], it_max[sl], it_sum[sl] = r["converged"], r["iterations_max"], r["iterations_total"]
-    return SimulationResult(designs, excitation, solver, P, F, ok, it_max, newton_iterations_total=it_sum)
+    return SimulationResult(designs, stored, solver, P, F, ok, it_max, newton_iterations_total=it_sum)
+
+
+def _trimmed(excitation: Excitation, j0: int) -> Excitation:
+    """The excitation from sample j0 on (one cycle when j0 starts the last one)."""
+    if j0 == 0:
+        return excitation
+    return dataclasses.replace(excitation, t=excitation.t[j0:], x=excitation.x[j0:], v=excitation.v[j0:],
+                               label=f"{excitation.label}, last cycle", cycles=1)
 
 
 def _simulate_two_chamber(designs: DamperDesigns, excitation: Excitation, chunk_size: int,
-                          friction_velocity: float, keep_chambers: bool = True) -> SimulationResult:
+                          friction_velocity: float, keep_chambers: bool = True, j0: int = 0,
+                          stored: Excitation | None = None) -> SimulationResult:
     from workbench.damper import chambers
 
-    n, m = len(designs), excitation.samples
+    n, m = len(designs), excitation.samples - j0
     P, F = np.empty((n, m)), np.empty((n, m))
     Pe, Pc = (np.empty((n, m)), np.empty((n, m))) if keep_chambers else (None, None)
     ok = np.empty(n, dtype=bool)
@@ -233,10 +250,10 @@ def _simulate_two_chamber(designs: DamperDesigns, excitation: Excitation, chunk_
         out = {"P": P[sl], "F": F[sl], "Pe": Pe[sl] if keep_chambers else None,
                "Pc": Pc[sl] if keep_chambers else None}
         r = chambers.pressure_history(excitation.t, excitation.x, excitation.v, fsign, part,
-                                      keep_chambers=keep_chambers, out=out)
+                                      keep_chambers=keep_chambers, store_from=j0, out=out)
         ok[sl], it_max[sl], it_sum[sl], floor[sl] = (r["converged"], r["iterations_max"], r["iterations_total"],
                                                      r["floor_samples"])
-    return SimulationResult(designs, excitation, "dynamic", P, F, ok, it_max,
+    return SimulationResult(designs, stored if stored is not None else excitation, "dynamic", P, F, ok, it_max,
                             pressure_extension=Pe, pressure_compression=Pc, newton_iterations_total=it_sum,
                             floor_samples=floor)
 
@@ -265,16 +282,20 @@ def force_velocity_characteristic(designs, *, amplitude: float, velocity_amplitu
 
 def map_chunks(designs: DamperDesigns, excitation: Excitation, reduce: Callable[[SimulationResult], dict],
                solver: str = "dynamic", *, chunk_size: int = 2048, progress: Callable[[int], None] | None = None,
-               friction_velocity: float = DEFAULT_FRICTION_VELOCITY) -> dict[str, np.ndarray]:
+               friction_velocity: float = DEFAULT_FRICTION_VELOCITY, keep_chambers: bool = True,
+               last_cycle_only: bool = False) -> dict[str, np.ndarray]:
     """Simulate chunk by chunk and keep only ``reduce(result) -> {name: (chunk,) array}``.
 
     Memory stays bounded by the chunk, whatever the batch size; the output does not depend on
     ``chunk_size``. ``progress(k)`` is called with the number of designs finished in each chunk.
+    ``keep_chambers=False, last_cycle_only=True`` is the metrics-only path (see :func:`simulate`):
+    no chamber histories, only the last cycle stored.
     """
     out: dict[str, list] = {}
     for lo in range(0, len(designs), chunk_size):
         res = simulate(designs[lo:lo + chunk_size], excitation, solver, chunk_size=chunk_size,
-                       friction_velocity=friction_velocity)
+                       friction_velocity=friction_velocity, keep_chambers=keep_chambers,
+                       last_cycle_only=last_cycle_only)
         for k, val in reduce(res).items():
             out.setdefault(k, []).append(np.asarray(val))
         if progress is not None:

@@ -211,7 +211,7 @@ def pressure_step(p_prev, x, v, k_ext, consts, dt: float):
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
-                   dynamic, p_initial, P, F, it_max, it_sum, ok):
+                   dynamic, p_initial, j0, P, F, it_max, it_sum, ok):
     """The single-pressure history and force of every design in one compiled pass.
 
     As :func:`_pressure_history`, with the extension network ``Cd1 A_eff(x)`` (eqs. 12-13)
@@ -246,8 +246,9 @@ def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0
         if dynamic:
             s1 = oil.storage_integral(p_initial[i] + c[_P0], c[_EPS0], c[_P0], c[_BE0])
             s2 = s1
-            P[i, 0] = p_initial[i]
-            F[i, 0] = (c[_A_ANN] if v[0] >= 0.0 else -c[_A_ROD]) * P[i, 0] + c[_FRIC] * friction_sign[0]
+            if j0 == 0:
+                P[i, 0] = p_initial[i]
+                F[i, 0] = (c[_A_ANN] if v[0] >= 0.0 else -c[_A_ROD]) * p_initial[i] + c[_FRIC] * friction_sign[0]
         top = 0
         total = 0
         conv_all = True
@@ -284,12 +285,14 @@ def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0
             u2 = u1
             u1 = u
             p = u * u
-            P[i, j] = p
-            F[i, j] = (c[_A_ANN] if ext else -c[_A_ROD]) * p + c[_FRIC] * friction_sign[j]
+            force = (c[_A_ANN] if ext else -c[_A_ROD]) * p + c[_FRIC] * friction_sign[j]
+            if j >= j0:
+                P[i, j - j0] = p
+                F[i, j - j0] = force
             total += it
             if it > top:
                 top = it
-            conv_all = conv_all and conv and math.isfinite(F[i, j])
+            conv_all = conv_all and conv and math.isfinite(force)
             if dynamic:
                 s2 = s1
                 s1 = oil.storage_integral(p + c[_P0], c[_EPS0], c[_P0], c[_BE0])
@@ -298,7 +301,8 @@ def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0
         ok[i] = conv_all
 
 
-def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_initial=None, out=None):
+def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_initial=None, store_from: int = 0,
+            out=None):
     """Single-pressure pressure and force histories of a batch in one compiled pass.
 
     Parameters
@@ -308,7 +312,8 @@ def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_in
     consts : (n, len(model.CONSTANTS)) array, default :func:`workbench.damper.model.design_constants`
     dynamic : keep the storage term (BDF2) or solve quasi-statically
     p_initial : (n,) [Pa gauge], default 0 (dynamic only)
-    out : optional dict of preallocated C-contiguous ``P``, ``F`` (n, m) to write into
+    store_from : first sample stored (the histories have m - store_from samples)
+    out : optional dict of preallocated C-contiguous ``P``, ``F`` (n, m - store_from) to write into
 
     Returns
     -------
@@ -323,13 +328,14 @@ def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_in
     out = dict(out or {})
     for k in ("P", "F"):
         if out.get(k) is None:
-            out[k] = np.empty((n, m))
+            out[k] = np.empty((n, m - store_from))
     res = {"iterations_max": np.empty(n, np.int64), "iterations_total": np.empty(n, np.int64),
            "converged": np.empty(n, np.bool_)}
     p0 = np.zeros(n) if p_initial is None else f(p_initial)
     _history_fused(f(t), f(x), f(v), f(friction_sign), f(designs.inlet_positions), f(designs.inlet_diameters),
                    f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])), f(designs.params["Cd1"]),
                    designs.shielding == "partial", designs.flow_network == "literal", consts, bool(dynamic), p0,
+                   int(store_from),
                    out["P"], out["F"], res["iterations_max"], res["iterations_total"], res["converged"])
     res.update(P=out["P"], F=out["F"])
     return res
