@@ -39,10 +39,11 @@ MODELS = ("dynamic", "dynamic_single_pressure", "quasi_static")
 # two chambers (chambers._system): per chamber exp x2 (eqs. 5, 6), log x2 (S), sqrt x1 (sqrt(2/rho));
 # three smoothed orifices (d0, rod path, shim valve) sqrt(sqrt()) each; an accepted last step
 # costs the two chambers' S only (log x4).
-# single pressure (solvers._residual): exp x2, log x2 (S, dynamic only), sqrt x1.
+# single pressure (solvers._residual): exp x2 (eqs. 5, 6), log x2 (S, dynamic only), sqrt x1; the
+# dynamic one evaluates S once more per step for the BDF2 history.
 TRANSCENDENTALS = {"dynamic": "4 exp + 4 log + 8 sqrt per evaluation (+ 4 log per accepted last step)",
                    "dynamic_single_pressure": "2 exp + 2 log + 1 sqrt per evaluation (+ 2 log per step)",
-                   "quasi_static": "2 exp + 2 log + 1 sqrt per evaluation (the unused S is computed as well)"}
+                   "quasi_static": "2 exp + 1 sqrt per evaluation (no storage, no log)"}
 
 
 def batch(n: int):
@@ -178,30 +179,42 @@ print(json.dumps({{"seconds": dt, "peak_rss_MB": resource.getrusage(resource.RUS
 
 
 def profile(b, ex) -> None:
-    """Time per phase of the two dynamic models at len(b) designs, and Newton statistics."""
+    """Time per phase at len(b) designs, Newton statistics, and the rate of one core."""
+    import numba
+
     from workbench.damper import chambers, solvers
 
     steps = len(b) * (ex.samples - 1)
     t_const, _, consts = timed(lambda: model.design_constants(b), 2)
     fsign = np.tanh(ex.v / 1e-3)
     t_kern, c_kern, r = timed(lambda: chambers.pressure_history(ex.t, ex.x, ex.v, fsign, b, consts), 2)
-    t_sim, c_sim, res = timed(lambda: simulate(b, ex, "dynamic"), 2)
-    print(f"  profile, dynamic (two chambers), {len(b)} designs: simulate {t_sim:.3f} s (CPU {c_sim:.2f} s) = "
-          f"constants {t_const:.3f} + compiled pass (network, Newton, force) {t_kern:.3f} (CPU {c_kern:.2f}) "
-          f"+ rest {max(t_sim - t_kern - t_const, 0):.3f} s")
+    t_sim, c_sim, _ = timed(lambda: simulate(b, ex, "dynamic"), 2)
+    print(f"  profile, dynamic (two chambers), {len(b)} designs: simulate {t_sim:.3f} s (CPU {c_sim:.2f} s); "
+          f"its parts: constants {t_const:.3f} s, the one compiled pass (network, Newton, force) {t_kern:.3f} s "
+          f"(CPU {c_kern:.2f} s)")
     print(f"    residual evaluations per step: mean {r['iterations_total'].sum() / steps:.3f}, "
           f"max {r['iterations_max'].max()}; {TRANSCENDENTALS['dynamic']}")
     t_k, _, k_ext = timed(lambda: model.extension_orifice_coefficient(b, ex.x), 2)
     for name, dyn in (("dynamic_single_pressure", True), ("quasi_static", False)):
-        t_kern1, c_kern1, (P, it, _) = timed(lambda d=dyn: solvers.pressure_history(ex.t, ex.x, ex.v, k_ext, consts,
-                                                                                     dynamic=d), 2)
+        sign = fsign if dyn else np.sign(ex.v)
+        t_fused, c_fused, rf = timed(lambda d=dyn, s=sign: solvers.history(ex.t, ex.x, ex.v, s, b, consts,
+                                                                           dynamic=d), 2)
+        # the structure before issue 16, kept for comparison: network, kernel and force in three passes
+        t_kern1, c_kern1, (P, _, _) = timed(lambda d=dyn: solvers.pressure_history(ex.t, ex.x, ex.v, k_ext, consts,
+                                                                                    dynamic=d), 2)
         t_force, _, _ = timed(lambda P=P, d=dyn: model.force(b, ex.v, P, 1e-3 if d else None), 2)
-        t_sim1, c_sim1, _ = timed(lambda n=name: simulate(b, ex, n), 2)
-        print(f"  profile, {name}: simulate {t_sim1:.3f} s (CPU {c_sim1:.2f} s) = constants {t_const:.3f} "
-              f"+ extension network {t_k:.3f} + kernel {t_kern1:.3f} (CPU {c_kern1:.2f}) + force (numpy) {t_force:.3f} "
-              f"+ rest {max(t_sim1 - t_kern1 - t_k - t_force - t_const, 0):.3f} s; Newton iterations per step max "
-              f"{it.max()}; {TRANSCENDENTALS[name]}")
-    del res
+        print(f"  profile, {name}: one fused pass {t_fused:.3f} s (CPU {c_fused:.2f} s); three passes as before: "
+              f"network {t_k:.3f} + kernel {t_kern1:.3f} (CPU {c_kern1:.2f}) + force (numpy) {t_force:.3f} s; "
+              f"residual evaluations per step: mean {rf['iterations_total'].sum() / steps:.3f}, "
+              f"max {rf['iterations_max'].max()}; {TRANSCENDENTALS[name]}")
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        for name in MODELS:
+            t1, _, _ = timed(lambda n=name: simulate(b, ex, n), 2)
+            print(f"  one core ({name}): {t1:.3f} s, {steps / t1:.3e} design-steps/s per core")
+    finally:
+        numba.set_num_threads(threads)
 
 
 def main():
