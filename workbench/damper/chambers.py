@@ -58,7 +58,8 @@ from workbench.damper.model import IDX
 
 _NEWTON_MAX_ITER = 60
 _LINE_SEARCH = 12
-_TOL = 1e-10  # relative step tolerance on (P_e, P_c), scaled by |P_e| + |P_c| + P0
+_TOL = 1e-12  # relative step tolerance on (P_e, P_c), scaled by |P_e| + |P_c| + P0; 1e-10 left
+# ~1e-7 relative noise in the results, too much for the finite-difference Jacobians of identification
 
 _A_ANN, _A_BORE, _TRAVEL = IDX["A_ann"], IDX["A_bore"], IDX["travel"]
 _K0, _VC, _LG, _WMAX = IDX["K0"], IDX["valve_coef"], IDX["lift_gain"], IDX["max_lift"]
