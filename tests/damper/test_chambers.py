@@ -190,3 +190,23 @@ def test_metrics_only_path_gives_the_same_figures(ref, solver):
     red = map_chunks(batch, ex, lambda r: metrics.evaluate(r, ["energy_per_cycle"]), solver, chunk_size=1,
                      keep_chambers=False, last_cycle_only=True)
     np.testing.assert_allclose(red["energy_per_cycle"], full["energy_per_cycle"], rtol=1e-12)
+
+
+def test_a_parameter_file_without_the_two_chamber_parameters_gets_the_reference_values(tmp_path):
+    import yaml
+
+    from workbench.damper import load_design
+    from workbench.damper.design import PARAMETER_DIR, TWO_CHAMBER_PARAMETERS
+
+    data = yaml.safe_load((PARAMETER_DIR / "j6h36_02_00.yaml").read_text(encoding="utf-8"))
+    for k in TWO_CHAMBER_PARAMETERS:
+        del data["parameters"][k]
+    path = tmp_path / "old_style.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    old = load_design(path)
+    ref = reference_design()
+    for k in TWO_CHAMBER_PARAMETERS:
+        assert old.params[k][0] == ref.params[k][0]
+        assert "not in old_style.yaml" in old.info[k].provenance
+    ex = sinusoid(**NOMINAL, samples_per_cycle=400)
+    np.testing.assert_array_equal(simulate(old, ex).force, simulate(ref, ex).force)

@@ -58,6 +58,7 @@ from workbench.damper.model import IDX
 
 _NEWTON_MAX_ITER = 60
 _LINE_SEARCH = 12
+_STALL = 1e-9  # a Newton step this small that no longer lowers the residual: rounding, converged
 _TOL = 1e-12  # relative step tolerance on (P_e, P_c), scaled by |P_e| + |P_c| + P0; 1e-10 left
 # ~1e-7 relative noise in the results, too much for the finite-difference Jacobians of identification
 
@@ -96,7 +97,9 @@ def _oil(pa, c):
     inv_mu = c[_IMU_T] * i15 * math.exp(-c[_AP] * dp)                          # 1/mu, eq. (5)
     kappa = beta + air * ipa * i1a                                              # eq. (8)
     dlnmu = c[_AP] - 1.5 * air * ipa * i15
-    S = dp * ibe + 2.0 * math.log(pa * c[_IP0]) - (2.0 + cc * ibe) * math.log((pa + cc) * c[_IP0])
+    # S of oil.storage_integral rearranged: 2 ln(P/P0) - 2 ln((P + c)/P0) = -2 ln(1 + air) does not
+    # cancel (with little air the two logs of the printed form are equal to the last digits)
+    S = dp * ibe - 2.0 * math.log1p(air) - cc * ibe * math.log((pa + cc) * c[_IP0])
     return s2r, inv_mu, kappa, dlnmu, S
 
 
@@ -210,7 +213,7 @@ def _storage(pa, c):
     """S(P) alone (eq. 8 integrated, :func:`workbench.damper.oil.storage_integral`): two logs, no exp."""
     cc = c[_EPS0] * c[_P0]
     ibe = c[_IBE0]
-    return (pa - c[_P0]) * ibe + 2.0 * math.log(pa * c[_IP0]) - (2.0 + cc * ibe) * math.log((pa + cc) * c[_IP0])
+    return (pa - c[_P0]) * ibe - 2.0 * math.log1p(cc / pa) - cc * ibe * math.log((pa + cc) * c[_IP0])
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -296,6 +299,10 @@ def _solve_step(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
             if m2 < m0 or m2 == 0.0:
                 break
             lam *= 0.5
+        else:
+            # no decrease along the Newton direction: the residual is at its rounding floor
+            if step <= _STALL * size:
+                return pe, pc, se, sc, evals, True
         pe, pc, re, rc, jee, jec, jce, jcc, se, sc, m0 = ne, nc, re2, rc2, jee2, jec2, jce2, jcc2, se2, sc2, m2
         ke = ke2
         kc = kc2

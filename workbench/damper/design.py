@@ -33,6 +33,9 @@ from workbench.errors import InputError, unknown_name_message
 PARAMETER_DIR = Path(__file__).parent / "parameters"
 ARRAY_FIELDS = ("inlet_positions", "inlet_diameters", "outlet_diameters", "shim_thicknesses")
 PATTERN_NAMES = ("s1", "ds1", "ds2")
+# parameters of the two-chamber model (issue 14); files that predate it get the reference set's values
+TWO_CHAMBER_PARAMETERS = ("check_crack", "check_gain", "foot_crack", "foot_gain", "relief_pressure", "relief_gain",
+                          "vapour_pressure", "p_transition", "rated_pressure")
 _INDEXED = re.compile(r"^(inlet_positions|inlet_diameters|outlet_diameters|shim_thicknesses)\[(\d+)\]$")
 
 
@@ -279,7 +282,14 @@ def load_design(path: str | Path) -> DamperDesigns:
     data = _load_parameter_file(str(path))
     info: dict[str, ParameterInfo] = {}
     params = {}
-    for name, entry in data["parameters"].items():
+    entries = dict(data["parameters"])
+    missing = [k for k in TWO_CHAMBER_PARAMETERS if k not in entries]
+    if missing:  # a parameter file written before the two-chamber model: the reference set's values
+        ref = _load_parameter_file(str(PARAMETER_DIR / "j6h36_02_00.yaml"))["parameters"]
+        for k in missing:
+            note = f"{ref[k]['provenance']} (reference default; not in {Path(path).name})"
+            entries[k] = {**ref[k], "provenance": note}
+    for name, entry in entries.items():
         params[name] = np.array([float(entry["value"])])
         info[name] = ParameterInfo(name, entry["unit"], entry["provenance"], entry.get("description", ""))
     inlet = data["inlet_orifices"]
