@@ -170,9 +170,12 @@ ex = sinusoid(amplitude=24.619e-3, frequency=0.64, samples_per_cycle=2000)
 t0 = time.perf_counter()
 out = map_chunks(b, ex, lambda r: metrics.evaluate(r, ["peak_extension_force", "energy_per_cycle"]), chunk_size={chunk})
 dt = time.perf_counter() - t0
-peak = out["peak_extension_force"]
-print(json.dumps({{"seconds": dt, "peak_rss_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-                   "peak_force": peak.tolist()[:50], "n_ok": int(np.isfinite(peak).sum())}}))
+force = out["peak_extension_force"]
+# VmHWM: this process's own peak; ru_maxrss keeps the parent's peak across fork and exec
+hwm = [int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmHWM")]
+peak = hwm[0] / 1024 if hwm else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+print(json.dumps({{"seconds": dt, "peak_rss_MB": peak,
+                   "peak_force": force.tolist()[:50], "n_ok": int(np.isfinite(force).sum())}}))
 """
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return json.loads(proc.stdout.strip().splitlines()[-1])
