@@ -16,6 +16,7 @@ size); :func:`map_chunks` reduces each chunk to per-design figures without keepi
 from __future__ import annotations
 
 import dataclasses
+import mmap
 from collections.abc import Callable
 from functools import cached_property
 
@@ -27,6 +28,26 @@ from workbench.damper.design import DamperDesigns
 from workbench.damper.linear import LinearDampers
 from workbench.errors import InputError
 from workbench.excitation import Excitation
+
+_HUGE = 4 << 20  # [bytes] outputs above this size are backed by transparent huge pages where offered
+
+
+def _empty(shape) -> np.ndarray:
+    """An uninitialised float array; large ones on anonymous memory advised for huge pages.
+
+    The kernels write every element once, so the cost of a large output is its first-touch page
+    faults: on this machine ~1.4 s for 640 MB of 4 KB pages, 0.1 s with 2 MB pages (measured).
+    """
+    size = int(np.prod(shape)) * 8
+    if size < _HUGE or not hasattr(mmap, "MADV_HUGEPAGE"):
+        return np.empty(shape)
+    buf = mmap.mmap(-1, size, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
+    try:
+        buf.madvise(mmap.MADV_HUGEPAGE)
+    except OSError:  # not offered by this kernel: 4 KB pages, as np.empty
+        pass
+    return np.frombuffer(buf, dtype=float).reshape(shape)
+
 
 SOLVERS = ("dynamic", "dynamic_single_pressure", "quasi_static")
 SINGLE_PRESSURE = ("dynamic_single_pressure", "quasi_static")
@@ -210,7 +231,7 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
     n, m = len(designs), excitation.samples - j0
     if solver == "dynamic":
         return _simulate_two_chamber(designs, excitation, chunk_size, friction_velocity, keep_chambers, j0, stored)
-    P, F = np.empty((n, m)), np.empty((n, m))
+    P, F = _empty((n, m)), _empty((n, m))
     ok = np.empty(n, dtype=bool)
     it_max, it_sum = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
     dynamic = solver != "quasi_static"
@@ -238,8 +259,8 @@ def _simulate_two_chamber(designs: DamperDesigns, excitation: Excitation, chunk_
     from workbench.damper import chambers
 
     n, m = len(designs), excitation.samples - j0
-    P, F = np.empty((n, m)), np.empty((n, m))
-    Pe, Pc = (np.empty((n, m)), np.empty((n, m))) if keep_chambers else (None, None)
+    P, F = _empty((n, m)), _empty((n, m))
+    Pe, Pc = (_empty((n, m)), _empty((n, m))) if keep_chambers else (None, None)
     ok = np.empty(n, dtype=bool)
     it_max, it_sum, floor = (np.empty(n, dtype=np.int64) for _ in range(3))
     fsign = np.tanh(excitation.v / friction_velocity)  # shared by every design
