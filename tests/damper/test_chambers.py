@@ -210,3 +210,19 @@ def test_a_parameter_file_without_the_two_chamber_parameters_gets_the_reference_
         assert "not in old_style.yaml" in old.info[k].provenance
     ex = sinusoid(**NOMINAL, samples_per_cycle=400)
     np.testing.assert_array_equal(simulate(old, ex).force, simulate(ref, ex).force)
+
+
+def test_a_step_newton_cannot_solve_falls_back_to_gauss_seidel(ref):
+    # an extreme design of a random search: almost no air, a 124 Pa floor, a weak piston check valve
+    # and a relief valve; Newton stalls where the annulus sits near the floor in compression
+    # (checked: flagged before the fallback), the Gauss-Seidel sweeps of bracketed 1-D solves converge
+    from workbench.damper import chambers
+
+    extreme = make_batch(ref, {"d0": 4.8776e-4, "T": 37.52, "eps0": 1.8664e-5, "check_gain": 2.8357e-11,
+                               "foot_gain": 7.1143e-7, "check_crack": 93120.8, "foot_crack": 84255.9,
+                               "relief_pressure": 1.0827e6, "relief_gain": 3.9023e-10, "vapour_pressure": 123.93,
+                               "beta_e0": 5.5414e9, "f_c": 283.41, "d1": 1.95892e-3})
+    res = simulate(extreme, sinusoid(amplitude=24.619e-3, velocity_amplitude=0.3, cycles=2, samples_per_cycle=1000))
+    assert res.newton_iterations[0] > chambers._NEWTON_MAX_ITER  # the fallback ran
+    assert res.converged.all() and np.isfinite(res.force).all()
+    assert res.pressure_extension.min() >= 123.93 - ref.P0[0] - 1e-9  # never below the floor

@@ -58,6 +58,7 @@ from workbench.damper.model import IDX
 
 _NEWTON_MAX_ITER = 60
 _LINE_SEARCH = 12
+_GS_SWEEPS = 400  # Gauss-Seidel sweeps of the fallback
 _STALL = 1e-9  # a Newton step this small that no longer lowers the residual: rounding, converged
 _TOL = 1e-12  # relative step tolerance on (P_e, P_c), scaled by |P_e| + |P_c| + P0; 1e-10 left
 # ~1e-7 relative noise in the results, too much for the finite-difference Jacobians of identification
@@ -247,13 +248,74 @@ def _step_error(pe, pc, de, dc, c):
 
 
 @numba.njit(cache=True, error_model="numpy")
+def _solve_1d(which, pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
+    """One chamber's pressure (which: 0 annulus, 1 bore) with the other held: its residual is
+    increasing in its own pressure, so a bracketed Newton (bisection where Newton leaves the
+    bracket) always converges; the floor where the root lies below it. Returns (P, evaluations)."""
+    floor = c[_FLOOR]
+    lo = floor
+    hi = math.inf
+    p = max(pe if which == 0 else pc, floor)
+    for it in range(1, 201):
+        if which == 0:
+            r, _, d, _, _, _, _, _, _, _ = _system(p, pc, c, k_rod, v, ve, vc, a0, he, hc, dt)
+        else:
+            _, r, _, _, _, d, _, _, _, _ = _system(pe, p, c, k_rod, v, ve, vc, a0, he, hc, dt)
+        if r >= 0.0:
+            if p <= floor:
+                return floor, it
+            hi = p
+        else:
+            lo = p
+        p_new = p - r / d if d > 0.0 else math.nan
+        if not (lo < p_new < hi):
+            p_new = 0.5 * (lo + hi) if hi < math.inf else p + max(abs(p), c[_P0])
+        if abs(p_new - p) <= _TOL * (abs(p_new) + c[_P0]):
+            return p_new, it
+        p = p_new
+    return p, 200
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _gauss_seidel(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
+    """Fallback when Newton fails: nonlinear Gauss-Seidel over the two chambers, each a bracketed
+    1-D solve. For the M-function of the step (each residual increasing in its own pressure,
+    decreasing in the other's, diagonally dominant) the sweeps converge; slowly only when the
+    chambers are tightly coupled, where Newton does not fail. Returns as :func:`_solve_step`."""
+    floor = c[_FLOOR]
+    pe = max(pe, floor)
+    pc = max(pc, floor)
+    evals = 0
+    for _ in range(_GS_SWEEPS):
+        ne, k1 = _solve_1d(0, pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt)
+        nc, k2 = _solve_1d(1, ne, pc, c, k_rod, v, ve, vc, a0, he, hc, dt)
+        evals += k1 + k2
+        done = abs(ne - pe) + abs(nc - pc) <= 10.0 * _TOL * (abs(ne) + abs(nc) + c[_P0])
+        pe = ne
+        pc = nc
+        if done:
+            return pe, pc, _storage(pe + c[_P0], c), _storage(pc + c[_P0], c), evals, True
+    return pe, pc, _storage(pe + c[_P0], c), _storage(pc + c[_P0], c), evals, False
+
+
+@numba.njit(cache=True, error_model="numpy")
 def _solve_step(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
+    """The step's (P_e, P_c) >= floor: Newton, and Gauss-Seidel where Newton does not converge."""
+    ne, nc, se, sc, evals, ok = _newton(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt)
+    if ok:
+        return ne, nc, se, sc, evals, ok
+    ne, nc, se, sc, more, ok = _gauss_seidel(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt)
+    return ne, nc, se, sc, evals + more, ok
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _newton(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
     """Newton with line search for (P_e, P_c) >= floor.
 
     Returns (P_e, P_c, S_e, S_c, residual evaluations, converged). Converged when the Newton step
-    is below ``_TOL`` (relative, scaled by |P_e| + |P_c| + P0); a step below ``_ACCEPT`` is taken
-    without evaluating the system again: Newton converges quadratically, so the error after it
-    is of order step^2 / P, far below ``_TOL`` (the storage S is evaluated there, logs only).
+    is below ``_TOL`` (relative, scaled by |P_e| + |P_c| + P0); a smaller step whose estimated
+    second-order error (:func:`_step_error`) is below the tolerance is taken without evaluating
+    the system again (S there to first order).
     """
     floor = c[_FLOOR]
     pe = max(pe, floor)
