@@ -33,6 +33,9 @@ from workbench.errors import InputError, unknown_name_message
 PARAMETER_DIR = Path(__file__).parent / "parameters"
 ARRAY_FIELDS = ("inlet_positions", "inlet_diameters", "outlet_diameters", "shim_thicknesses")
 PATTERN_NAMES = ("s1", "ds1", "ds2")
+# parameters of the two-chamber model (issue 14); files that predate it get the reference set's values
+TWO_CHAMBER_PARAMETERS = ("check_crack", "check_gain", "foot_crack", "foot_gain", "relief_pressure", "relief_gain",
+                          "vapour_pressure", "p_transition", "rated_pressure")
 _INDEXED = re.compile(r"^(inlet_positions|inlet_diameters|outlet_diameters|shim_thicknesses)\[(\d+)\]$")
 
 
@@ -183,8 +186,11 @@ class DamperDesigns:
 
 # --- validation ------------------------------------------------------------------------------
 _POSITIVE = ("D", "d", "s_a", "H", "H_p", "d0", "E", "r0", "r1", "r2", "r_s", "Cw", "Ce", "P0",
-             "mu0", "rho0", "beta_e0", "L", "l_r", "R1", "R2", "valve_max_lift")
-_NONNEGATIVE = ("delta1", "delta2", "delta3", "alpha_p", "lambda_T", "alpha_T", "f_c")
+             "mu0", "rho0", "beta_e0", "L", "l_r", "R1", "R2", "valve_max_lift",
+             "check_gain", "foot_gain", "relief_pressure", "relief_gain", "vapour_pressure", "p_transition",
+             "rated_pressure")
+_NONNEGATIVE = ("delta1", "delta2", "delta3", "alpha_p", "lambda_T", "alpha_T", "f_c", "check_crack", "foot_crack")
+_MAY_BE_INFINITE = ("valve_max_lift", "relief_pressure", "rated_pressure")  # +inf = "no stop / off / unrated"
 
 
 def _fail(designs: DamperDesigns, name: str, values: np.ndarray, bad: np.ndarray, rule: str):
@@ -199,8 +205,8 @@ def _fail(designs: DamperDesigns, name: str, values: np.ndarray, bad: np.ndarray
 def _validate(ds: DamperDesigns) -> None:
     p = ds.params
     for name, values in p.items():
-        if name == "valve_max_lift":
-            bad = np.isnan(values)
+        if name in _MAY_BE_INFINITE:
+            bad = np.isnan(values) | (values == -np.inf)
         else:
             bad = ~np.isfinite(values)
         if bad.any():
@@ -224,6 +230,10 @@ def _validate(ds: DamperDesigns) -> None:
         bad = (p[name] < -60) | (p[name] > 200)
         if bad.any():
             _fail(ds, name, p[name], bad, "must be a plausible oil temperature in [-60, 200] degC")
+    if "vapour_pressure" in p and (p["vapour_pressure"] >= p["P0"]).any():
+        bad = p["vapour_pressure"] >= p["P0"]
+        _fail(ds, "vapour_pressure", p["vapour_pressure"], bad,
+              f"(absolute cavitation floor) must be below the reservoir pressure P0 = {p['P0'][0]!r} Pa")
     if (p["d"] >= p["D"]).any():
         _fail(ds, "d", p["d"], p["d"] >= p["D"], f"(rod diameter) must be smaller than D = {p['D'][0]!r} m")
     travel = p["H"] - p["H_p"]
@@ -257,7 +267,8 @@ def _validate(ds: DamperDesigns) -> None:
     if (np.isfinite(ds.outlet_diameters).sum(axis=1) < 1).any() and (ds.n_inlets > 0).any():
         bad = (np.isfinite(ds.outlet_diameters).sum(axis=1) < 1) & (ds.n_inlets > 0)
         if bad.any():
-            _fail(ds, "outlet_diameters", ds.outlet_diameters, bad, "must hold at least one outlet hole when there are inlet holes")
+            _fail(ds, "outlet_diameters", ds.outlet_diameters, bad,
+                  "must hold at least one outlet hole when there are inlet holes")
 
 
 # --- construction ----------------------------------------------------------------------------
@@ -271,7 +282,14 @@ def load_design(path: str | Path) -> DamperDesigns:
     data = _load_parameter_file(str(path))
     info: dict[str, ParameterInfo] = {}
     params = {}
-    for name, entry in data["parameters"].items():
+    entries = dict(data["parameters"])
+    missing = [k for k in TWO_CHAMBER_PARAMETERS if k not in entries]
+    if missing:  # a parameter file written before the two-chamber model: the reference set's values
+        ref = _load_parameter_file(str(PARAMETER_DIR / "j6h36_02_00.yaml"))["parameters"]
+        for k in missing:
+            note = f"{ref[k]['provenance']} (reference default; not in {Path(path).name})"
+            entries[k] = {**ref[k], "provenance": note}
+    for name, entry in entries.items():
         params[name] = np.array([float(entry["value"])])
         info[name] = ParameterInfo(name, entry["unit"], entry["provenance"], entry.get("description", ""))
     inlet = data["inlet_orifices"]
@@ -294,7 +312,8 @@ def load_design(path: str | Path) -> DamperDesigns:
     for entry in data["outlet_orifices"]:
         groups[entry["symbol"]] = tuple(range(len(outlets), len(outlets) + int(entry["count"])))
         outlets += [float(entry["value"])] * int(entry["count"])
-        info[entry["symbol"]] = ParameterInfo(entry["symbol"], entry["unit"], entry["provenance"], "outlet orifice diameter")
+        info[entry["symbol"]] = ParameterInfo(entry["symbol"], entry["unit"], entry["provenance"],
+                                              "outlet orifice diameter")
     shims = data["shim_stack"]["thicknesses"]
     symbols = tuple(shims["symbols"])
     for s in symbols:
@@ -407,7 +426,8 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
             pattern[name] = _as_column(name, value, n)
             user(name)
             regenerate = True
-        elif name == "d1" or name == "h" or name in base.outlet_groups or name in base.shim_symbols or _INDEXED.match(name):
+        elif (name in ("d1", "h") or name in base.outlet_groups or name in base.shim_symbols
+              or _INDEXED.match(name)):
             continue
         else:
             raise InputError(unknown_name_message("design parameter", name, valid))
@@ -436,7 +456,8 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
                 continue
             field, k = m.group(1), int(m.group(2))
             if k >= arrays[field].shape[1]:
-                raise InputError(f"override {name!r}: index {k} out of range, the design has {arrays[field].shape[1]} entries")
+                raise InputError(f"override {name!r}: index {k} out of range, "
+                                 f"the design has {arrays[field].shape[1]} entries")
             arrays[field][:, k] = _as_column(name, value, n)
             if field == "inlet_positions":
                 pattern = None

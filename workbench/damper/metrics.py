@@ -310,3 +310,48 @@ def section_points(res, design: int = 0) -> dict[str, int]:
     return {"a": int(ext[0]), "b": int(ext[np.searchsorted(ex.x[ext], first)]),
             "c": int(ext[min(np.searchsorted(ex.x[ext], last), len(ext) - 1)]), "d": int(ext[-1]),
             "e": int(cmp_[np.argmax(np.abs(ex.v[cmp_]))])}
+
+
+# --- chamber pressures against the rating (issue 14) -------------------------------------------
+def _chamber_pressures(res):
+    """(P_e, P_c) [Pa gauge], (designs, samples): the two chambers' histories, or for a single-pressure
+    result its one pressure as the loaded chamber's (annulus in extension, both chambers in compression)."""
+    if getattr(res, "pressure_extension", None) is not None:
+        return res.pressure_extension, res.pressure_compression
+    ext = res.excitation.v >= 0.0
+    return res.pressure, np.where(ext, 0.0, res.pressure)
+
+
+def max_extension_chamber_pressure(res):
+    """Largest gauge pressure of the extension (annulus) chamber over the last cycle [Pa]."""
+    pe, _ = _chamber_pressures(res)
+    return pe[:, res.excitation.last_cycle()].max(axis=1)
+
+
+def max_compression_chamber_pressure(res):
+    """Largest gauge pressure of the compression (bore) chamber over the last cycle [Pa]."""
+    _, pc = _chamber_pressures(res)
+    return pc[:, res.excitation.last_cycle()].max(axis=1)
+
+
+def _rated(res):
+    params = getattr(res.designs, "params", {})
+    return params["rated_pressure"] if "rated_pressure" in params else np.full(res.n, np.inf)
+
+
+def rated_pressure_ratio(res):
+    """Largest chamber pressure over the last cycle divided by the design's rated pressure [-]
+    (> 1: the excitation overloads the damper; 0 for an unrated design)."""
+    return np.maximum(max_extension_chamber_pressure(res), max_compression_chamber_pressure(res)) / _rated(res)
+
+
+def exceeds_rated_pressure(res):
+    """1 where a chamber pressure exceeds the design's rated pressure in the last cycle, else 0 [-]."""
+    return (rated_pressure_ratio(res) > 1.0).astype(float)
+
+
+CHAMBER_METRICS: tuple[Metric, ...] = tuple(
+    Metric(fn.__name__, unit, fn.__doc__, fn)
+    for fn, unit in ((max_extension_chamber_pressure, "Pa"), (max_compression_chamber_pressure, "Pa"),
+                     (rated_pressure_ratio, "1"), (exceeds_rated_pressure, "1")))
+CATALOGUE.update({m.name: m for m in CHAMBER_METRICS})

@@ -1,6 +1,14 @@
 """Simulate batches of dampers under an excitation: the public entry point of the evaluator.
 
-``simulate(designs, excitation, solver=...)`` returns arrays of shape (designs, samples). Large
+``simulate(designs, excitation, solver=...)`` returns arrays of shape (designs, samples). Solvers:
+
+- ``"dynamic"`` (default): the two-chamber model (:mod:`workbench.damper.chambers`): annulus and
+  bore chamber pressures with the piston and foot check valves, compressible oil, implicit BDF2;
+- ``"dynamic_single_pressure"``: the paper's own form, one chamber pressure whose loaded area
+  switches on the sign of v (eqs. 1-2), compressible oil, implicit BDF2 (:mod:`workbench.damper.solvers`);
+- ``"quasi_static"``: one pressure, no storage (solves the flow balance at each sample).
+
+Large
 batches are evaluated in chunks of designs (bounded memory, results independent of the chunk
 size); :func:`map_chunks` reduces each chunk to per-design figures without keeping the histories.
 """
@@ -8,6 +16,7 @@ size); :func:`map_chunks` reduces each chunk to per-design figures without keepi
 from __future__ import annotations
 
 import dataclasses
+import mmap
 from collections.abc import Callable
 from functools import cached_property
 
@@ -20,7 +29,28 @@ from workbench.damper.linear import LinearDampers
 from workbench.errors import InputError
 from workbench.excitation import Excitation
 
-SOLVERS = ("dynamic", "quasi_static")
+_HUGE = 4 << 20  # [bytes] outputs above this size are backed by transparent huge pages where offered
+
+
+def _empty(shape) -> np.ndarray:
+    """An uninitialised float array; large ones on anonymous memory advised for huge pages.
+
+    The kernels write every element once, so the cost of a large output is its first-touch page
+    faults: on this machine ~1.4 s for 640 MB of 4 KB pages, 0.1 s with 2 MB pages (measured).
+    """
+    size = int(np.prod(shape)) * 8
+    if size < _HUGE or not hasattr(mmap, "MADV_HUGEPAGE"):
+        return np.empty(shape)
+    buf = mmap.mmap(-1, size, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
+    try:
+        buf.madvise(mmap.MADV_HUGEPAGE)
+    except OSError:  # not offered by this kernel: 4 KB pages, as np.empty
+        pass
+    return np.frombuffer(buf, dtype=float).reshape(shape)
+
+
+SOLVERS = ("dynamic", "dynamic_single_pressure", "quasi_static")
+SINGLE_PRESSURE = ("dynamic_single_pressure", "quasi_static")
 DEFAULT_FRICTION_VELOCITY = 1e-3  # [m/s] tanh regularisation of the friction sign (dynamic runs)
 
 
@@ -35,6 +65,16 @@ class SimulationResult:
     force: np.ndarray
     converged: np.ndarray
     newton_iterations: np.ndarray
+    #: two-chamber model only (None otherwise): annulus and bore chamber gauge pressures [Pa],
+    #: Newton iterations summed over the steps, samples with a chamber on the cavitation floor
+    pressure_extension: np.ndarray | None = None
+    pressure_compression: np.ndarray | None = None
+    newton_iterations_total: np.ndarray | None = None
+    floor_samples: np.ndarray | None = None
+
+    @property
+    def two_chamber(self) -> bool:
+        return self.pressure_extension is not None
 
     @property
     def n(self) -> int:
@@ -54,10 +94,34 @@ class SimulationResult:
 
     @cached_property
     def flows(self) -> dict[str, np.ndarray]:
-        """Flow through each path [m^3/s] (see :func:`workbench.damper.model.flows`)."""
+        """Flow through each path [m^3/s], (designs, samples) each.
+
+        Single pressure: see :func:`workbench.damper.model.flows`. Two chambers: the paths of
+        :data:`workbench.damper.chambers.FLOW_NAMES` (each positive in its named direction), the
+        displaced flows ``displaced_annulus = A_ann v`` and ``displaced_bore = -A_bore v`` (the
+        chambers' ``-dV/dt``), and ``storage_annulus``, ``storage_bore``: the net inflow of each
+        chamber, i.e. what its oil stores by compressibility, eq. (8).
+        """
         if isinstance(self.designs, LinearDampers):
             raise InputError("a linear damper has no flow paths")
-        return model.flows(self.designs, self.excitation.x, self.excitation.v, self.pressure)
+        if self.solver == "dynamic" and not self.two_chamber:
+            raise InputError("this two-chamber result was simulated with keep_chambers=False: no chamber "
+                             "pressures to compute the flows from")
+        if not self.two_chamber:
+            return model.flows(self.designs, self.excitation.x, self.excitation.v, self.pressure)
+        from workbench.damper import chambers
+
+        ds, ex = self.designs, self.excitation
+        consts = model.design_constants(ds)
+        q = chambers.path_flows(ex.v, model.extension_orifice_coefficient(ds, ex.x), consts,
+                                self.pressure_extension, self.pressure_compression)
+        q["displaced_annulus"] = consts[:, model.IDX["A_ann"], None] * ex.v
+        q["displaced_bore"] = -consts[:, model.IDX["A_bore"], None] * ex.v
+        q["storage_annulus"] = (q["displaced_annulus"] - q["d0"] - q["rod"] + q["check"] - q["leak_seal"]
+                                - q["leak_annulus"] - q["relief_annulus"])
+        q["storage_bore"] = (q["displaced_bore"] + q["rod"] - q["check"] + q["foot"] + q["leak_seal"]
+                             - q["valve"] - q["leak_bore"] - q["relief_bore"])
+        return q
 
     def dissipated_energy(self, mask: np.ndarray | None = None) -> np.ndarray:
         """``integral F v dt`` [J] per design over the masked samples (trapezoidal rule)."""
@@ -132,48 +196,87 @@ def _check(designs, excitation, solver):
 
 
 def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, solver: str = "dynamic", *,
-             chunk_size: int = 2048, friction_velocity: float = DEFAULT_FRICTION_VELOCITY) -> SimulationResult:
+             chunk_size: int = 2048, friction_velocity: float = DEFAULT_FRICTION_VELOCITY,
+             keep_chambers: bool = True, last_cycle_only: bool = False) -> SimulationResult:
     """Chamber pressure and force of every design under ``excitation``.
 
     Parameters
     ----------
     designs : a batch (:func:`make_batch`) or :class:`LinearDampers`
     excitation : :func:`workbench.excitation.sinusoid` or another :class:`Excitation`
-    solver : "dynamic" (compressible oil, implicit BDF2) or "quasi_static"
+    solver : "dynamic" (two chambers with check valves, compressible oil, implicit BDF2),
+        "dynamic_single_pressure" (the paper's one-pressure form, compressible oil) or "quasi_static"
     chunk_size : designs per compiled-kernel call (bounds the temporary memory)
     friction_velocity : [m/s] regularisation of the friction sign in dynamic runs
+    keep_chambers : two chambers only: store each chamber's pressure history (needed by
+        ``flows`` and the per-chamber metrics); False keeps the higher one as ``pressure``
+    last_cycle_only : store the histories of the excitation's last cycle only (what the metric
+        catalogue reads); the result's ``excitation`` is then that last cycle. For metrics-only
+        runs (sensitivity, search) of multi-cycle excitations.
 
     Returns
     -------
     SimulationResult with ``t, x, v, pressure, force`` of shape (designs, samples) and a
-    per-design ``converged`` flag (False where a Newton solve did not converge).
+    per-design ``converged`` flag (False where a Newton solve did not converge). With two chambers
+    ``pressure`` is the higher of the two chamber pressures (the note's high-pressure chamber), and
+    ``pressure_extension``, ``pressure_compression`` hold each chamber's.
     """
     _check(designs, excitation, solver)
+    j0 = int(np.argmax(excitation.last_cycle())) if last_cycle_only else 0
+    stored = _trimmed(excitation, j0)
     if isinstance(designs, LinearDampers):
-        F = designs.force(excitation.v)
+        F = designs.force(stored.v)
         n = len(designs)
-        return SimulationResult(designs, excitation, solver, np.zeros_like(F), F, np.ones(n, bool), np.zeros(n, int))
-    n, m = len(designs), excitation.samples
-    P = np.empty((n, m))
-    F = np.empty((n, m))
+        return SimulationResult(designs, stored, solver, np.zeros_like(F), F, np.ones(n, bool), np.zeros(n, int))
+    n, m = len(designs), excitation.samples - j0
+    if solver == "dynamic":
+        return _simulate_two_chamber(designs, excitation, chunk_size, friction_velocity, keep_chambers, j0, stored)
+    P, F = _empty((n, m)), _empty((n, m))
     ok = np.empty(n, dtype=bool)
-    iters = np.empty(n, dtype=np.int64)
-    fv = friction_velocity if solver == "dynamic" else None
+    it_max, it_sum = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+    dynamic = solver != "quasi_static"
+    fsign = np.tanh(excitation.v / friction_velocity) if dynamic else np.sign(excitation.v)
     for lo in range(0, n, chunk_size):
         part = designs[lo:lo + chunk_size]
         sl = slice(lo, lo + len(part))
-        P[sl], iters[sl], ok[sl] = _chunk_pressure(part, excitation, solver)
-        F[sl] = model.force(part, excitation.v, P[sl], fv)
-    return SimulationResult(designs, excitation, solver, P, F, ok, iters)
+        r = solvers.history(excitation.t, excitation.x, excitation.v, fsign, part, dynamic=dynamic, store_from=j0,
+                            out={"P": P[sl], "F": F[sl]})
+        ok[sl], it_max[sl], it_sum[sl] = r["converged"], r["iterations_max"], r["iterations_total"]
+    return SimulationResult(designs, stored, solver, P, F, ok, it_max, newton_iterations_total=it_sum)
 
 
-def _chunk_pressure(part: DamperDesigns, excitation: Excitation, solver: str):
-    k_ext = model.extension_orifice_coefficient(part, excitation.x)
-    consts = model.design_constants(part)
-    P, it, ok = solvers.pressure_history(excitation.t, excitation.x, excitation.v, k_ext, consts,
-                                         dynamic=solver == "dynamic")
-    ok &= np.isfinite(P).all(axis=1)
-    return P, it, ok
+def _trimmed(excitation: Excitation, j0: int) -> Excitation:
+    """The excitation from sample j0 on (one cycle when j0 starts the last one)."""
+    if j0 == 0:
+        return excitation
+    return dataclasses.replace(excitation, t=excitation.t[j0:], x=excitation.x[j0:], v=excitation.v[j0:],
+                               label=f"{excitation.label}, last cycle", cycles=1)
+
+
+def _simulate_two_chamber(designs: DamperDesigns, excitation: Excitation, chunk_size: int,
+                          friction_velocity: float, keep_chambers: bool = True, j0: int = 0,
+                          stored: Excitation | None = None) -> SimulationResult:
+    from workbench.damper import chambers
+
+    n, m = len(designs), excitation.samples - j0
+    P, F = _empty((n, m)), _empty((n, m))
+    Pe, Pc = (_empty((n, m)), _empty((n, m))) if keep_chambers else (None, None)
+    ok = np.empty(n, dtype=bool)
+    it_max, it_sum, floor = (np.empty(n, dtype=np.int64) for _ in range(3))
+    fsign = np.tanh(excitation.v / friction_velocity)  # shared by every design
+    for lo in range(0, n, chunk_size):
+        part = designs[lo:lo + chunk_size]
+        sl = slice(lo, lo + len(part))
+        # rows of a C-ordered array are contiguous: the kernel writes into the outputs directly
+        out = {"P": P[sl], "F": F[sl], "Pe": Pe[sl] if keep_chambers else None,
+               "Pc": Pc[sl] if keep_chambers else None}
+        r = chambers.pressure_history(excitation.t, excitation.x, excitation.v, fsign, part,
+                                      keep_chambers=keep_chambers, store_from=j0, out=out)
+        ok[sl], it_max[sl], it_sum[sl], floor[sl] = (r["converged"], r["iterations_max"], r["iterations_total"],
+                                                     r["floor_samples"])
+    return SimulationResult(designs, stored if stored is not None else excitation, "dynamic", P, F, ok, it_max,
+                            pressure_extension=Pe, pressure_compression=Pc, newton_iterations_total=it_sum,
+                            floor_samples=floor)
 
 
 def force_velocity_characteristic(designs, *, amplitude: float, velocity_amplitudes, solver: str = "dynamic",
@@ -192,23 +295,28 @@ def force_velocity_characteristic(designs, *, amplitude: float, velocity_amplitu
         res = simulate(designs, ex, solver)
         vals = metrics.evaluate(res, ["peak_extension_force", "peak_compression_force", "energy_per_cycle"])
         rows.append(pd.DataFrame({"design": np.arange(res.n), "velocity_amplitude_m_s": ex.velocity_amplitude,
-                                  "frequency_Hz": ex.frequency, **{f"{k}_{metrics.metric(k).unit}": v for k, v in vals.items()},
+                                  "frequency_Hz": ex.frequency,
+                                  **{f"{k}_{metrics.metric(k).unit}": v for k, v in vals.items()},
                                   "converged": res.converged}))
     return pd.concat(rows, ignore_index=True)
 
 
 def map_chunks(designs: DamperDesigns, excitation: Excitation, reduce: Callable[[SimulationResult], dict],
                solver: str = "dynamic", *, chunk_size: int = 2048, progress: Callable[[int], None] | None = None,
-               friction_velocity: float = DEFAULT_FRICTION_VELOCITY) -> dict[str, np.ndarray]:
+               friction_velocity: float = DEFAULT_FRICTION_VELOCITY, keep_chambers: bool = True,
+               last_cycle_only: bool = False) -> dict[str, np.ndarray]:
     """Simulate chunk by chunk and keep only ``reduce(result) -> {name: (chunk,) array}``.
 
     Memory stays bounded by the chunk, whatever the batch size; the output does not depend on
     ``chunk_size``. ``progress(k)`` is called with the number of designs finished in each chunk.
+    ``keep_chambers=False, last_cycle_only=True`` is the metrics-only path (see :func:`simulate`):
+    no chamber histories, only the last cycle stored.
     """
     out: dict[str, list] = {}
     for lo in range(0, len(designs), chunk_size):
         res = simulate(designs[lo:lo + chunk_size], excitation, solver, chunk_size=chunk_size,
-                       friction_velocity=friction_velocity)
+                       friction_velocity=friction_velocity, keep_chambers=keep_chambers,
+                       last_cycle_only=last_cycle_only)
         for k, val in reduce(res).items():
             out.setdefault(k, []).append(np.asarray(val))
         if progress is not None:
