@@ -203,6 +203,14 @@ def _fail(designs: DamperDesigns, name: str, values: np.ndarray, bad: np.ndarray
 
 
 def _validate(ds: DamperDesigns) -> None:
+    """Every rule of a batch, in three groups; the first broken one raises :class:`InputError`."""
+    _validate_values(ds)
+    _validate_geometry(ds)
+    _validate_holes(ds)
+
+
+def _validate_values(ds: DamperDesigns) -> None:
+    """Each parameter on its own: finite, signs, ranges of coefficients and temperatures."""
     p = ds.params
     for name, values in p.items():
         if name in _MAY_BE_INFINITE:
@@ -217,6 +225,12 @@ def _validate(ds: DamperDesigns) -> None:
     for name in _NONNEGATIVE:
         if name in p and (p[name] < 0).any():
             _fail(ds, name, p[name], p[name] < 0, "must be >= 0")
+    _validate_ranges(ds)
+
+
+def _validate_ranges(ds: DamperDesigns) -> None:
+    """Coefficients and temperatures within their physical ranges."""
+    p = ds.params
     for name in ("Cd1", "Cd2"):
         bad = (p[name] <= 0) | (p[name] > 1)
         if bad.any():
@@ -234,6 +248,11 @@ def _validate(ds: DamperDesigns) -> None:
         bad = p["vapour_pressure"] >= p["P0"]
         _fail(ds, "vapour_pressure", p["vapour_pressure"], bad,
               f"(absolute cavitation floor) must be below the reservoir pressure P0 = {p['P0'][0]!r} Pa")
+
+
+def _validate_geometry(ds: DamperDesigns) -> None:
+    """Parts against each other: rod in bore, travel and stroke, port and valve radii in order."""
+    p = ds.params
     if (p["d"] >= p["D"]).any():
         _fail(ds, "d", p["d"], p["d"] >= p["D"], f"(rod diameter) must be smaller than D = {p['D'][0]!r} m")
     travel = p["H"] - p["H_p"]
@@ -249,6 +268,11 @@ def _validate(ds: DamperDesigns) -> None:
         for name in PATTERN_NAMES:
             if (ds.pattern[name] <= 0).any():
                 _fail(ds, name, ds.pattern[name], ds.pattern[name] <= 0, "must be > 0")
+
+
+def _validate_holes(ds: DamperDesigns) -> None:
+    """The hole and shim lists: positive entries, matching absences, holes inside the stroke."""
+    p = ds.params
     for field in ("inlet_diameters", "outlet_diameters", "shim_thicknesses"):
         arr = getattr(ds, field)
         bad = np.isfinite(arr) & (arr <= 0)
@@ -392,8 +416,6 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
     pattern = None if base.pattern is None else {k: rep(v) for k, v in base.pattern.items()}
     info = dict(base.info)
     valid = base.names()
-    regenerate = False
-
     provenance = dict(provenance or {})
 
     def user(name):
@@ -402,6 +424,21 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
                                    old.description if old else "")
 
     # whole arrays first, then scalars, then the pattern, then groups / single entries
+    pattern = _override_arrays(overrides, arrays, pattern, n, user)
+    pattern, regenerate = _override_scalars(base, overrides, params, pattern, n, user, valid)
+    if regenerate and pattern is not None:
+        pos = pattern_positions(params["s_a"], pattern["s1"], pattern["ds1"], pattern["ds2"], base.pattern_pairs)
+        width = arrays["inlet_positions"].shape[1]
+        if pos.shape[1] == width:
+            arrays["inlet_positions"] = np.where(np.isfinite(arrays["inlet_positions"]), pos, np.nan)
+        else:
+            arrays["inlet_positions"] = pos
+    pattern = _override_entries(base, overrides, arrays, pattern, n, user)
+    batch = dataclasses.replace(base, params=params, pattern=pattern, info=info, **arrays)
+    return batch.validate() if validate else batch
+
+def _override_arrays(overrides, arrays, pattern, n, user):
+    """Whole-array overrides ``(n, k)`` (hole and shim lists); an explicit hole list drops the pattern."""
     for name, value in overrides.items():
         if name in ARRAY_FIELDS:
             arr = np.asarray(value, dtype=float)
@@ -413,6 +450,12 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
             if name == "inlet_positions":
                 pattern = None
             user(name)
+    return pattern
+
+
+def _override_scalars(base, overrides, params, pattern, n, user, valid):
+    """Scalar parameters and the s1/ds1/ds2 pattern; returns (pattern, whether to regenerate positions)."""
+    regenerate = False
     for name, value in overrides.items():
         if name in ARRAY_FIELDS:
             continue
@@ -431,13 +474,11 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
             continue
         else:
             raise InputError(unknown_name_message("design parameter", name, valid))
-    if regenerate and pattern is not None:
-        pos = pattern_positions(params["s_a"], pattern["s1"], pattern["ds1"], pattern["ds2"], base.pattern_pairs)
-        width = arrays["inlet_positions"].shape[1]
-        if pos.shape[1] == width:
-            arrays["inlet_positions"] = np.where(np.isfinite(arrays["inlet_positions"]), pos, np.nan)
-        else:
-            arrays["inlet_positions"] = pos
+    return pattern, regenerate
+
+
+def _override_entries(base, overrides, arrays, pattern, n, user):
+    """Groups and single entries: d1 (every inlet), h (every shim), outlet groups, h1.., name[k]."""
     for name, value in overrides.items():
         if name == "d1":
             col = _as_column(name, value, n)[:, None]
@@ -462,5 +503,5 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
             if field == "inlet_positions":
                 pattern = None
         user(name)
-    batch = dataclasses.replace(base, params=params, pattern=pattern, info=info, **arrays)
-    return batch.validate() if validate else batch
+    return pattern
+
