@@ -29,6 +29,10 @@ def sweep_display(fv: pd.DataFrame) -> pd.DataFrame:
                          "energy_per_cycle_J": fv["energy_per_cycle"],
                          "peak_position_mm": fv["cushion_peak_position"] * 1e3,
                          "max_pressure_MPa": fv["max_pressure"] / 1e6,
+                         "max_extension_chamber_pressure_MPa": fv["max_extension_chamber_pressure"] / 1e6,
+                         "max_compression_chamber_pressure_MPa": fv["max_compression_chamber_pressure"] / 1e6,
+                         "rated_pressure_ratio": fv["rated_pressure_ratio"],
+                         "above_rated_pressure": fv["rated_pressure_ratio"] > 1.0,
                          "linear_peak_force_kN": fv["linear_peak_force"] / 1e3, "converged": fv["converged"]})
 
 
@@ -167,7 +171,30 @@ def _loop_text(result, fd) -> str:
   {100 * fd.loc['compression_plateau_spread', 'dynamic']:.0f} % over that window (valve flow ~ P^1.5).
 
 Energy dissipated per cycle: {fd.loc['energy_per_cycle', 'dynamic']:.1f} J (dynamic).
-"""
+
+{_rated_text(result)}"""
+
+
+def _rated_text(result) -> str:
+    """Every excitation whose chamber pressure exceeds the rated pressure, said in words."""
+    design = result.design
+    rated = float(design.params["rated_pressure"][0])
+    source = design.info["rated_pressure"].provenance if "rated_pressure" in design.info else ""
+    fv = result.sweep_figures
+    over = fv[fv["rated_pressure_ratio"] > 1.0]
+    nominal = float(result.loop_figures.set_index("metric").loc["rated_pressure_ratio", "dynamic"])
+    lines = []
+    if nominal > 1.0:
+        lines.append(f"**At the nominal excitation the chamber pressure reaches {nominal * rated / 1e6:.1f} MPa, "
+                     f"{nominal:.2f} × the rated pressure of {rated / 1e6:.0f} MPa** ({source}).")
+    if len(over):
+        speeds = ", ".join(f"{v:.2f}" for v in over["velocity_amplitude_m_s"])
+        lines.append(f"**Above the rated pressure of {rated / 1e6:.0f} MPa** in the sweep at {speeds} m/s "
+                     f"(up to {over['rated_pressure_ratio'].max():.2f} × rated): the damper would need a relief "
+                     "valve (`relief_pressure`) or a higher rating there.")
+    if not lines:
+        lines.append(f"Every excitation stays below the rated pressure of {rated / 1e6:.0f} MPa ({source}).")
+    return " ".join(lines) + "\n"
 
 
 def _sweep_text(result) -> str:
@@ -177,7 +204,7 @@ def _sweep_text(result) -> str:
             f"force goes from {lo['peak_extension_force'] / 1e3:.1f} to {hi['peak_extension_force'] / 1e3:.1f} kN "
             f"and the compression plateau from {lo['compression_plateau']:.0f} to {hi['compression_plateau']:.0f} N; "
             f"the largest chamber pressure is {fv['max_pressure'].max() / 1e6:.1f} MPa "
-            f"(at {fv.loc[fv['max_pressure'].idxmax(), 'velocity_amplitude_m_s']:.2f} m/s).\n")
+            f"(at {fv.loc[fv['max_pressure'].idxmax(), 'velocity_amplitude_m_s']:.2f} m/s).\n\n" + _rated_text(result))
 
 
 ASSUMPTIONS = """## Assumptions
@@ -185,7 +212,11 @@ ASSUMPTIONS = """## Assumptions
   provenance is in `parameters.csv` (Table 2, sec. 2.2.5.2, or "assumed" with the reason).
 - The paper's bench curves are not available (figures lost), so this is the model's loop, not a
   comparison with the JS-30 test; the paper claims agreement "in a macro sense".
-- Friction sign regularised with tanh(v / 1 mm/s) in dynamic runs; isothermal oil.
+- The dynamic solver carries two chamber pressures (annulus and bore) joined by the piston and foot
+  check valves (`workbench/damper/chambers.py`), so the force stays continuous at each stroke
+  reversal; the quasi-static solver is the paper's single-pressure form (1)-(2).
+- Friction sign regularised with tanh(v / 1 mm/s) in dynamic runs; isothermal oil; absolute pressure
+  never below the vapour pressure (`vapour_pressure`).
 - The figures are over the last simulated cycle.
 """
 

@@ -13,9 +13,11 @@ from workbench.studies.characteristic.result import Result
 #: the loop figures the report tabulates, in this order
 LOOP_FIGURES = ["open_holes_force", "cushion_onset", "cushion_peak_position", "peak_extension_force",
                 "end_of_stroke_force", "compression_plateau", "compression_plateau_spread", "peak_compression_force",
-                "energy_per_cycle", "max_pressure", "first_hole_position", "last_hole_position"]
+                "energy_per_cycle", "max_pressure", "max_extension_chamber_pressure", "max_compression_chamber_pressure",
+                "rated_pressure_ratio", "first_hole_position", "last_hole_position"]
 SWEEP_FIGURES = ["peak_extension_force", "compression_plateau", "energy_per_cycle", "cushion_peak_position",
-                 "max_pressure"]
+                 "max_pressure", "max_extension_chamber_pressure", "max_compression_chamber_pressure",
+                 "rated_pressure_ratio"]
 READING_FIGURES = ["peak_extension_force", "cushion_onset", "cushion_peak_position", "energy_per_cycle"]
 
 
