@@ -43,7 +43,7 @@ class Config(StudyConfig):
     design: DesignSpec = Field(default_factory=DesignSpec)
     data: DataSpec
     parameters: dict[str, ParameterSpec | None] = Field(min_length=1)
-    solver: Literal["dynamic", "quasi_static"] = "dynamic"
+    solver: Literal["dynamic", "dynamic_single_pressure", "quasi_static"] = "dynamic"  # single pressure: eqs. (1)-(2) as printed
     max_step_s: float = Field(default=1e-4, gt=0, le=1e-2)
     weighting: Literal["per_test", "uniform"] = "per_test"
     confidence: float = Field(default=0.95, gt=0, lt=1)

@@ -134,7 +134,7 @@ class SearchSpec(StudyModel):
     batch_size: int = Field(default=50, ge=1, le=5000)
     population_size: int = Field(default=50, ge=2)
     n_startup_trials: int | None = Field(default=None, ge=1)
-    solver: Literal["dynamic", "quasi_static"] = "dynamic"
+    solver: Literal["dynamic", "dynamic_single_pressure", "quasi_static"] = "dynamic"  # single pressure: eqs. (1)-(2) as printed
     samples_per_cycle: int = Field(default=250, ge=50, le=200000)
     cycles: int = Field(default=1, ge=1, le=50)
     storage: str | None = None

@@ -24,6 +24,15 @@ from workbench.studies.schema import BIG_FORCE, BUILTIN_DESIGNS
 from workbench.studies.sensitivity.result import Result
 from workbench.studies.sensitivity.schema import parameter_unit
 
+#: what each solver models, for the method paragraph
+SOLVER_WORDS = {
+    "dynamic": " (compressible oil in two chambers joined by check valves, implicit BDF2: shows the paper's dynamic "
+               "hysteresis and reverses without a force jump)",
+    "dynamic_single_pressure": " (compressible oil, one pressure as eqs. (1)-(2) are printed: the dynamic "
+                               "hysteresis, with a force jump where pressure is stored at a reversal)",
+    "quasi_static": " (incompressible oil: no dynamic hysteresis)",
+}
+
 
 def file_part(column: str) -> str:
     """An output column as a file-name part: ``peak_extension_force@v010`` -> ``..._at_v010``."""
@@ -515,9 +524,7 @@ def assumption_lines(result: Result, exc_md: str) -> list[str]:
            "law would make the outputs jump at the sample spacing and quantise the effect of hole-position "
            "tolerances)" if shield == "partial" else " (the paper's step law: outputs that depend on hole positions "
            "change in steps of the sample spacing)") + ".",
-        f"Solver: `{config.solver}`" + (" (compressible oil, implicit BDF2: shows the paper's dynamic hysteresis)"
-                                         if config.solver == "dynamic" else
-                                         " (incompressible oil: no dynamic hysteresis)") + ".",
+        f"Solver: `{config.solver}`" + SOLVER_WORDS[config.solver] + ".",
         "Excitations: sinusoids starting at full compression, at rest with P = 0; outputs from "
         + ("the single cycle" if cycles == {1} else "the last cycle") + ":\n\n" + exc_md,
         "Parameters are sampled independently (no correlation between them); ranges and their provenance are in the "

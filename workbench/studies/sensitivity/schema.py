@@ -131,7 +131,7 @@ class Config(StudyConfig):
 
     kind: Literal["sensitivity"] = "sensitivity"
     design: DesignSpec = Field(default_factory=DesignSpec)
-    solver: Literal["dynamic", "quasi_static"] = "dynamic"
+    solver: Literal["dynamic", "dynamic_single_pressure", "quasi_static"] = "dynamic"  # single pressure: eqs. (1)-(2) as printed
     chunk_size: int = Field(default=2048, ge=1)
     excitations: dict[str, ExcitationSpec] = Field(min_length=1)
     nominal_excitation: str | None = None
