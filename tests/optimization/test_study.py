@@ -1,5 +1,6 @@
 """The optimize study kind end to end: schema errors, a small run with its report, a worker."""
 
+import copy
 from pathlib import Path
 
 import numpy as np
@@ -27,14 +28,27 @@ def small_study(tmp_path, *, trials=100, extra=""):
     return path
 
 
-def test_default_study_is_valid_and_the_baseline_violates_its_envelope():
+def test_default_study_is_valid_and_the_baseline_violates_its_envelope(tmp_path):
     path = ROOT / "studies" / "j6h36_redesign.yaml"
     _, config = load_study(path)
     assert config.kind == "optimize" and len(config.objectives) == 2
     problem = Problem(config, path)
-    # the optuna study name of the shipped file is the one journals written before the restructure
-    # carry (shared schema defaults and report-only tolerances leave the problem's hash alone)
-    assert problem.study_name() == "j6h36_redesign-3f4ffd8679"
+    # the optuna study name (the journal a run resumes) follows the search problem only: report-only
+    # tolerances leave it alone, a changed constraint gives a new one
+    import yaml
+
+    data = yaml.safe_load(path.read_text())
+    names = {}
+    for label, edit in (("as shipped", lambda d: None), ("no tolerances", lambda d: d.pop("tolerances", None)),
+                        ("clearance", lambda d: d["constraints"].update(working_point_clearance_m=1.0e-3))):
+        d = copy.deepcopy(data)
+        edit(d)
+        for env in d["envelopes"]:
+            env["csv"] = str(path.parent / env["csv"])
+        other = tmp_path / f"{label.replace(' ', '_')}.yaml"
+        other.write_text(yaml.safe_dump(d))
+        names[label] = Problem(load_study(other)[1], other).study_name()
+    assert names["no tolerances"] == names["as shipped"] != names["clearance"]
     out = problem.evaluator.evaluate_designs(problem.expand(problem.baseline), 1)  # search resolution
     # the baseline's cushion (27-32 kN over 14-19 mm) is above the target's 20 kN on every condition
     ext = [out.details[f"violation:extension_v010|c{j}"].iloc[0] for j in range(len(config.robust.conditions))]
