@@ -49,7 +49,7 @@ limits:
   - {output: touchdown_velocity, max: 2.0}
 
 # Keyword arguments of workbench.pantograph.lowering_metrics (its defaults: dt 1 ms, 2 fixed-point
-# passes per step). 29 of the 2048 lowerings (1.42 %, quick exhaust) come back flagged not converged
+# passes per step). 29 of the 2048 lowerings (1.42 %) with the quick exhaust come back flagged not converged
 # (the model's fixed-point check, per step over the whole run); they are excluded, which drops 25 of
 # the 256 base samples (9.8 %) from the Sobol analysis of the four lowering outputs, and counted in
 # the report.
