@@ -332,3 +332,7 @@ def write(result: Result, ctx: StudyContext) -> None:
         f"- Friction sign regularised as tanh(v / {1e3 * DEFAULT_FRICTION_VELOCITY:g} mm/s) (dynamic solver).", "",
     ]
     out.report("\n".join(lines), title=f"{title} calibration")
+    est = result.estimates[result.estimates["status"] == "identified"]
+    ctx.headline = "calibrated: " + "; ".join(
+        f"{r['parameter']} = {r['estimate']:.4g} [{r['ci_low']:.4g}, {r['ci_high']:.4g}]"
+        + ("" if str(r["unit"]) == "1" else f" {r['unit']}") for _, r in est.iterrows())

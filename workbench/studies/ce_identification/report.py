@@ -241,3 +241,6 @@ def write(result: Result, ctx: StudyContext) -> None:
         "  compression force while |v| >= half its amplitude.", "",
     ]
     out.report("\n".join(lines), title=f"{design_title(result.design.name, result.design_changes)} Ce identification")
+    plate = result.ce.iloc[0]
+    ctx.headline = (f"Ce: Table 1 {result.table_ce:.4f}, {plate['source']} {plate['Ce']:.4f} "
+                    f"({plate['decay shape (flat_at)']} decay, {plate['uniform reference']} reference)")

@@ -337,3 +337,15 @@ def write(result: Result, context: StudyContext) -> None:
     md += ["## Runs\n", markdown_table(result.runs, float_format=".4g"),
            f"\nAll passages: {result.wall_time_s:.1f} s wall ({result.workers} worker processes).\n", _SOURCES]
     out.report("\n".join(md), title="EN 50318 validation")
+    context.headline = _headline(result)
+
+
+def _headline(result: Result) -> str:
+    """"EN 50318: 8/8 inside at 250 km/h, 8/8 at 300 km/h" from the validation table."""
+    parts = []
+    for o in result.catenaries:
+        if o.validation is None:
+            continue
+        for speed, g in o.validation.groupby("speed_kmh"):
+            parts.append(f"{int(g['pass'].sum())}/{len(g)} inside at {speed:g} km/h")
+    return "EN 50318: " + ", ".join(parts) if parts else ""

@@ -20,6 +20,7 @@ LOWERING_CRITERIA = (
 #: pantograph raising columns on the sign-off table
 RAISING_CRITERIA = (
     ("time_to_contact_s", "s", "lower"),
+    ("contact_speed_m_s", "m/s", "lower"),  # head speed at first contact (pneumatic drive)
     ("impact_force_N", "N", "lower"),      # the strike on the contact wire
 )
 

@@ -319,6 +319,15 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
                f"condition) over the tolerances, {int(ts['base_samples'].iloc[0])} Saltelli base samples, every hole and "
                "shim its own input, summed per kind (`S1_sum`, `ST_sum`; `ST_max`: the most influential single "
                "hole or shim):", "", out.table("tolerance_sobol", ts), ""]
+    target = spec.signoff_yield
+    short = [(r["design"], r["yield"]) for _, r in stated.iterrows()
+             if r["design"] in result.proposal_labels and r["yield"] < target]
+    if short:
+        md += ["", f"**Below the sign-off yield of {100 * target:.0f} %** at the stated tolerances: "
+               + ", ".join(f"{lab} ({100 * v:.0f} %)" for lab, v in short)
+               + (". No proposal can be signed off as drawn and toleranced: a tolerance has to be tightened "
+                  "(the allocation below says which and by how much) or the yield target relaxed."
+                  if len(short) == len(result.proposal_labels) else ".")]
     halved = y[y["halved"] != ""]
     if len(halved):
         md += ["", "Tolerance allocation: each proposal's yield with one tolerance halved, the best one first:", ""]
@@ -389,3 +398,14 @@ def write(result: Result, ctx: StudyContext) -> None:
         md += ["![convex seed](convex_seed_schedule.png)", ""]
     md += _sources_section(result)
     out.report("\n".join(md), title=f"Redesign search {name}: {_title(result)}")
+    ctx.headline = _headline(result)
+
+
+def _headline(result: Result) -> str:
+    """"P1 (trial 1913): envelope_violation[worst] 0 N (baseline 3902 N), ..." for the best proposal."""
+    if not result.proposal_labels:
+        return f"no proposal: {result.n_feasible} feasible of {result.n_complete} trials"
+    parts = [f"{n} {format_value(float(v), 4)} {u} (baseline {format_value(float(b), 4)} {u})"
+             for n, u, v, b in zip(result.objective_names, result.objective_units, result.proposal_objectives[0],
+                                   result.baseline_objectives)]
+    return f"{result.proposal_labels[0]} (trial {result.proposal_trials[0]}): " + ", ".join(parts)

@@ -248,7 +248,8 @@ def _lowering(problem, batch, labels) -> pd.DataFrame | None:
     return low[[c for c in LOWERING_COLUMNS if c in low.columns]]
 
 
-RAISING_COLUMNS = ["design", "time_to_contact_s", "impact_force_N", "settle_time_s", "converged"]
+RAISING_COLUMNS = ["design", "time_to_contact_s", "contact_speed_m_s", "impact_force_N", "settle_time_s",
+                   "converged"]
 
 
 def _raising(problem, batch, labels) -> pd.DataFrame | None:

@@ -155,8 +155,10 @@ class ToleranceSpec(StudyModel):
     copies per trial during the search, ``proposal_samples`` for the proposals and the baseline
     (powers of two, scrambled Sobol'); ``min_yield``: a constraint ``yield >= min_yield`` (the
     output ``yield`` is also an objective, ``direction: maximize``); ``conf_level`` of the
-    Wilson interval."""
+    Wilson interval; ``signoff_yield``: the yield the report judges each proposal against
+    (0.95 by default; it does not steer the search)."""
 
+    signoff_yield: float = Field(default=0.95, gt=0, le=1)  # the yield a sign-off asks for (report only)
     parameters: dict[str, ParameterSpec] = Field(min_length=1)
     samples: int = Field(default=32, ge=2, le=4096)
     proposal_samples: int = Field(default=1024, ge=2, le=65536)

@@ -292,6 +292,8 @@ def write(result: Result, ctx: StudyContext) -> None:
     writer.figure("frame_geometry", figures.fig_geometry(plt, r))
     writer.figure("operation_vs_speed", figures.fig_speeds(plt, labels, speed_tabs))
     writer.report(_text(r, md, cross, sens_md), title="Pantograph: linear vs nonlinear damper")
+    ctx.headline = "paper's claims: " + "; ".join(
+        f"{str(c).split(':')[0].strip()} {v}" for c, v in zip(claims["claim"], claims["verdict"]))
 
 
 def _text(r: Result, md: dict, cross: str, sens_md: dict) -> str:

@@ -603,3 +603,17 @@ def write(result: Result, ctx) -> None:
     total = result.elapsed_s + time.perf_counter() - started
     md.append(f"\n---\nRun time {total:.1f} s (evaluation {result.evaluation_s:.1f} s), {result.designs} designs.\n")
     writer.report("\n".join(md), title=heading)
+    ctx.headline = _headline(result)
+
+
+def _headline(result: Result) -> str:
+    """The dominant parameter of each of the first outputs: "peak_extension_force@v010: Cd1 (ST 0.78)"."""
+    idx = result.analysis.indices
+    key = "ST" if "ST" in idx.columns else "mu_star" if "mu_star" in idx.columns else None
+    if key is None or idx.empty:
+        return ""
+    top = idx.sort_values(key, ascending=False).groupby("output", sort=False).head(1)
+    order = {c: k for k, c in enumerate(result.analysis.outputs.columns)}
+    top = top.sort_values("output", key=lambda c: c.map(order))
+    parts = [f"{r['output']}: {r['parameter']} ({key} {r[key]:.2f})" for _, r in top.head(3).iterrows()]
+    return "largest effect — " + "; ".join(parts)
