@@ -25,7 +25,24 @@ IDX = {name: i for i, name in enumerate(CONSTANTS)}
 
 
 def design_constants(ds: DamperDesigns) -> np.ndarray:
-    """Per-design constants ``(n, len(CONSTANTS))`` used by the kernel (SI units)."""
+    """Per-design constants ``(n, len(CONSTANTS))`` used by the kernel (SI units).
+
+    Parameters
+    ----------
+    ds : DamperDesigns
+        Batch of n designs [SI]: every parameter in the SI unit of :func:`~workbench.damper.design.parameter_table`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, len(CONSTANTS))
+        Column ``IDX[name]`` holds constant ``name`` in SI units: areas [m^2], lengths [m],
+        conductances [m^3], pressures [Pa] (``p_floor``, ``check_crack``, ... gauge; ``P0`` absolute),
+        gains [m^3/(s Pa)], densities [kg/m^3], viscosities [Pa s], temperatures [degC].
+
+    Notes
+    -----
+    Assembles eqs. (1)-(4), (10), (12), (17)-(18) of the paper per design.
+    """
     p = ds.params
     cols = {
         "A_ann": geometry.annulus_area(p["D"], p["d"]),
@@ -59,7 +76,24 @@ def design_constants(ds: DamperDesigns) -> np.ndarray:
 
 
 def inlet_area(ds: DamperDesigns, x) -> np.ndarray:
-    """Open inlet area [m^2], shape (designs, samples), from the guide-seat shielding law."""
+    """Open inlet area [m^2], shape (designs, samples), from the guide-seat shielding law.
+
+    Parameters
+    ----------
+    ds : DamperDesigns
+        Batch of n designs [SI]: every parameter in the SI unit of :func:`~workbench.damper.design.parameter_table`.
+    x : array_like, shape (samples,) or (designs, samples)
+        Piston displacement from mid-stroke, positive in extension [m].
+
+    Returns
+    -------
+    numpy.ndarray, shape (designs, samples)
+        Open inlet area [m^2].
+
+    Notes
+    -----
+    Eq. (12) of the paper (step law) or the design note's partial-coverage law.
+    """
     return orifices.inlet_open_area(x, ds.inlet_positions, ds.inlet_diameters, ds.shielding)
 
 
@@ -67,6 +101,22 @@ def extension_orifice_coefficient(ds: DamperDesigns, x) -> np.ndarray:
     """``Cd1 A_eff(x)`` [m^2] of the extension paths, shape (designs, samples), eqs. (12)-(13).
 
     ``x`` has shape (samples,): one excitation shared by the batch.
+
+    Parameters
+    ----------
+    ds : DamperDesigns
+        Batch of n designs [SI]: every parameter in the SI unit of :func:`~workbench.damper.design.parameter_table`.
+    x : array_like, shape (samples,)
+        Piston displacement from mid-stroke, positive in extension, shared by the batch [m].
+
+    Returns
+    -------
+    numpy.ndarray, shape (designs, samples)
+        ``Cd1 A_eff`` [m^2]; the extension flow is this times ``sqrt(2 P / rho)``.
+
+    Notes
+    -----
+    Eqs. (12)-(13) of the paper.
     """
     return orifices.extension_coefficients(x, ds.inlet_positions, ds.inlet_diameters, ds.outlet_area,
                                            orifices.circle_area(ds.params["d0"]), ds.params["Cd1"],
@@ -74,7 +124,24 @@ def extension_orifice_coefficient(ds: DamperDesigns, x) -> np.ndarray:
 
 
 def oil_state(ds: DamperDesigns, P):
-    """Density and viscosity at gauge pressure ``P`` (designs, samples) [Pa] (eqs. 5-7)."""
+    """Density and viscosity at gauge pressure ``P`` (designs, samples) [Pa] (eqs. 5-7).
+
+    Parameters
+    ----------
+    ds : DamperDesigns
+        Batch of n designs [SI]: every parameter in the SI unit of :func:`~workbench.damper.design.parameter_table`.
+    P : array_like, shape (designs, samples)
+        Chamber pressure, gauge (above the reservoir's P0) [Pa].
+
+    Returns
+    -------
+    rho, mu : tuple of numpy.ndarray, shape (designs, samples)
+        Density [kg/m^3] and dynamic viscosity [Pa s] at the absolute pressure ``P + P0``.
+
+    Notes
+    -----
+    Eqs. (5)-(7) of the paper.
+    """
     p = {k: ds.params[k][:, None] for k in ("P0", "eps0", "beta_e0", "mu0", "rho0", "alpha_p",
                                             "lambda_T", "alpha_T", "T", "T0")}
     p_abs = P + p["P0"]
@@ -89,6 +156,26 @@ def flows(ds: DamperDesigns, x, v, P) -> dict[str, np.ndarray]:
     Keys: ``displaced`` (A|v|, eqs. 3-4), ``d0`` (constant orifice), ``rod`` (inlets/outlets,
     extension only), ``valve`` (shim stack, compression only), ``leak`` (eq. 10) and
     ``storage`` (the remainder, stored by compressibility, eq. 8).
+
+    Parameters
+    ----------
+    ds : DamperDesigns
+        Batch of n designs [SI]: every parameter in the SI unit of :func:`~workbench.damper.design.parameter_table`.
+    x : array_like, shape (samples,) or (designs, samples)
+        Piston displacement from mid-stroke, positive in extension [m].
+    v : array_like, shape (samples,) or (designs, samples)
+        Piston velocity, positive in extension [m/s].
+    P : array_like, shape (designs, samples)
+        Chamber pressure, gauge (above the reservoir's P0) [Pa].
+
+    Returns
+    -------
+    dict of str to numpy.ndarray, shape (designs, samples)
+        Volume flow of each path [m^3/s], keys as above.
+
+    Notes
+    -----
+    Eqs. (3)-(4), (8), (10), (12)-(13) and (17)-(18) of the paper.
     """
     n = len(ds)
     x = np.broadcast_to(np.asarray(x, float), (n, np.shape(x)[-1]))
@@ -123,7 +210,26 @@ def flows(ds: DamperDesigns, x, v, P) -> dict[str, np.ndarray]:
 
 
 def pressurised_volume(ds: DamperDesigns, x, v) -> np.ndarray:
-    """Volume under pressure [m^3]: V_ext in extension, V_ext + V_cmp in compression (design note)."""
+    """Volume under pressure [m^3]: V_ext in extension, V_ext + V_cmp in compression (design note).
+
+    Parameters
+    ----------
+    ds : DamperDesigns
+        Batch of n designs [SI]: every parameter in the SI unit of :func:`~workbench.damper.design.parameter_table`.
+    x : array_like, shape (samples,) or (designs, samples)
+        Piston displacement from mid-stroke, positive in extension [m].
+    v : array_like, shape (samples,) or (designs, samples)
+        Piston velocity, positive in extension [m/s].
+
+    Returns
+    -------
+    numpy.ndarray, shape (designs, samples)
+        Pressurised oil volume [m^3].
+
+    Notes
+    -----
+    Eq. (9) of the paper, read as in the design note (:func:`~workbench.damper.geometry.chamber_volumes`).
+    """
     p = ds.params
     x = np.asarray(x, float)
     v_ext, v_cmp = geometry.chamber_volumes(x, p["D"][:, None], p["d"][:, None], p["H"][:, None], p["H_p"][:, None])
@@ -136,6 +242,26 @@ def force(ds: DamperDesigns, v, P, friction_velocity: float | None = None) -> np
     Extension: ``A_ann P + f_c``; compression: ``-(A_rod P + f_c)``. The friction sign is
     ``tanh(v / friction_velocity)`` when a regularisation velocity is given (dynamic runs,
     coupled dynamics), else ``sign(v)``.
+
+    Parameters
+    ----------
+    ds : DamperDesigns
+        Batch of n designs [SI]: every parameter in the SI unit of :func:`~workbench.damper.design.parameter_table`.
+    v : array_like, shape (samples,) or (designs, samples)
+        Piston velocity, positive in extension [m/s].
+    P : array_like, shape (designs, samples)
+        Chamber pressure, gauge (above the reservoir's P0) [Pa].
+    friction_velocity : float, optional
+        Regularisation velocity of the friction sign [m/s]; None (or 0) for ``sign(v)``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (designs, samples)
+        Damper force, positive in tension [N].
+
+    Notes
+    -----
+    Eqs. (1)-(2) of the paper.
     """
     p = ds.params
     v = np.asarray(v, float)
