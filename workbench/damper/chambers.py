@@ -493,20 +493,39 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
 
     Parameters
     ----------
-    t, x, v : arrays (samples,) [s, m, m/s], shared by every design
-    friction_sign : array (samples,) [-], the regularised sign of v that multiplies f_c
-    designs : DamperDesigns (n designs): holes, network and shielding law
-    consts : array (n, len(model.CONSTANTS)), default :func:`workbench.damper.model.design_constants`
-    pe_initial, pc_initial : arrays (n,) [Pa gauge], default 0
-    keep_chambers : store P_e and P_c histories (else they come back as None)
-    store_from : first sample stored (the histories have m - store_from samples)
-    out : optional dict of preallocated C-contiguous outputs ``P, F, Pe, Pc`` (n, m - store_from)
+    t : array_like, shape (samples,)
+        Sample times, increasing, shared by every design [s].
+    x : array_like, shape (samples,)
+        Piston displacement from mid-stroke, positive in extension [m].
+    v : array_like, shape (samples,)
+        Piston velocity, positive in extension [m/s].
+    friction_sign : array_like, shape (samples,)
+        The regularised sign of v that multiplies f_c [-].
+    designs : DamperDesigns
+        Batch of n designs [SI]: holes, network and shielding law.
+    consts : array_like, shape (n, len(model.CONSTANTS)), optional
+        Per-design constants [SI, per column]; default :func:`workbench.damper.model.design_constants`.
+    pe_initial, pc_initial : array_like, shape (n,), optional
+        Initial annulus and bore chamber pressures [Pa gauge]; default 0.
+    keep_chambers : bool
+        Store the P_e and P_c histories (else they come back as None) [-].
+    store_from : int
+        First sample stored [-]; the histories have m - store_from samples.
+    out : dict, optional
+        Preallocated C-contiguous outputs ``P`` [Pa gauge], ``F`` [N], ``Pe``, ``Pc`` [Pa gauge],
+        each (n, m - store_from), written in place.
 
     Returns
     -------
-    dict with ``P`` (the higher chamber pressure), ``F``, ``Pe``, ``Pc`` (n, m) [Pa gauge, N] and
-    ``iterations_max``, ``iterations_total`` (residual evaluations), ``floor_samples`` (n,) ints,
-    ``converged`` (n,) bools.
+    dict
+        ``P`` (the higher chamber pressure), ``Pe``, ``Pc`` [Pa gauge] and ``F`` [N, tension positive],
+        each (n, m - store_from); ``iterations_max``, ``iterations_total`` (residual evaluations) and
+        ``floor_samples`` (samples on the cavitation floor), (n,) ints [-]; ``converged``, (n,) bools.
+
+    Notes
+    -----
+    Continuity per chamber, eqs. (3)-(4) and (8) with (5)-(7); force from eqs. (1)-(2); the paths as in
+    the module docstring (design note, "Two chambers and their check valves").
     """
     from workbench.damper import model
 
@@ -562,7 +581,32 @@ def _flows(v, k_ext, consts, Pe, Pc):
 
 def path_flows(v, k_ext, consts, Pe, Pc) -> dict[str, np.ndarray]:
     """Flow through every path [m^3/s], (designs, samples) each, at the chamber pressures (same laws
-    as the kernel). Keys :data:`FLOW_NAMES`, each positive in the direction the module docstring names."""
+    as the kernel). Keys :data:`FLOW_NAMES`, each positive in the direction the module docstring names.
+
+    Parameters
+    ----------
+    v : array_like, shape (samples,)
+        Piston velocity, positive in extension [m/s].
+    k_ext : array_like, shape (designs, samples)
+        Extension network coefficient ``Cd1 A_eff(x)`` [m^2]
+        (:func:`workbench.damper.model.extension_orifice_coefficient`).
+    consts : array_like, shape (designs, len(model.CONSTANTS))
+        Per-design constants [SI, per column] (:func:`workbench.damper.model.design_constants`).
+    Pe : array_like, shape (designs, samples)
+        Annulus (extension) chamber pressure [Pa gauge].
+    Pc : array_like, shape (designs, samples)
+        Bore (compression) chamber pressure [Pa gauge].
+
+    Returns
+    -------
+    dict of str to numpy.ndarray, shape (designs, samples)
+        Volume flow of each path of :data:`FLOW_NAMES` [m^3/s].
+
+    Notes
+    -----
+    Orifice laws eqs. (12)-(14), shim valve eqs. (17)-(18), leaks eq. (10) split by path; check,
+    foot and relief valves from the design note.
+    """
     f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
     out = _flows(f(v), f(k_ext), f(consts), f(Pe), f(Pc))
     return {k: out[i] for i, k in enumerate(FLOW_NAMES)}

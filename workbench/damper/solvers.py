@@ -194,7 +194,40 @@ def _pressure_step(p_prev, x, v, k_ext, consts, dt):
 
 
 def pressure_history(t, x, v, k_ext, consts, *, dynamic: bool, p_initial=None):
-    """Chamber pressure (n, m) [Pa gauge], max Newton iterations (n,) and convergence flags (n,)."""
+    """Chamber pressure (n, m) [Pa gauge], max Newton iterations (n,) and convergence flags (n,).
+
+    Parameters
+    ----------
+    t : array_like, shape (m,)
+        Sample times, increasing [s].
+    x : array_like, shape (m,)
+        Piston displacement from mid-stroke, positive in extension [m].
+    v : array_like, shape (m,)
+        Piston velocity, positive in extension [m/s].
+    k_ext : array_like, shape (n, m)
+        Extension network coefficient ``Cd1 A_eff(x)`` [m^2]
+        (:func:`workbench.damper.model.extension_orifice_coefficient`).
+    consts : array_like, shape (n, len(model.CONSTANTS))
+        Per-design constants [SI, per column] (:func:`workbench.damper.model.design_constants`).
+    dynamic : bool
+        Keep the storage term (implicit BDF2) or solve quasi-statically [-].
+    p_initial : array_like, shape (n,), optional
+        Initial pressure [Pa gauge]; default 0 (dynamic only).
+
+    Returns
+    -------
+    P : numpy.ndarray, shape (n, m)
+        Chamber pressure [Pa gauge].
+    iterations : numpy.ndarray, shape (n,)
+        Largest Newton iteration count of each design [-].
+    converged : numpy.ndarray, shape (n,)
+        Convergence flag of each design [-].
+
+    Notes
+    -----
+    Continuity of eqs. (3)-(4), (8), (11) as a rate (module docstring), with the flows of
+    eqs. (10), (12)-(18).
+    """
     n = k_ext.shape[0]
     p0 = np.zeros(n) if p_initial is None else np.ascontiguousarray(p_initial, dtype=float)
     return _pressure_history(np.ascontiguousarray(t, float), np.ascontiguousarray(x, float),
@@ -203,7 +236,34 @@ def pressure_history(t, x, v, k_ext, consts, *, dynamic: bool, p_initial=None):
 
 
 def pressure_step(p_prev, x, v, k_ext, consts, dt: float):
-    """One implicit (backward Euler) step of every design; ``dt = 0`` gives the quasi-static P."""
+    """One implicit (backward Euler) step of every design; ``dt = 0`` gives the quasi-static P.
+
+    Parameters
+    ----------
+    p_prev : array_like, shape (n,)
+        Pressure at the start of the step [Pa gauge].
+    x : array_like, shape (n,)
+        Piston displacement of each design at the end of the step, positive in extension [m].
+    v : array_like, shape (n,)
+        Piston velocity of each design, positive in extension [m/s].
+    k_ext : array_like, shape (n,)
+        Extension network coefficient ``Cd1 A_eff(x)`` [m^2].
+    consts : array_like, shape (n, len(model.CONSTANTS))
+        Per-design constants [SI, per column] (:func:`workbench.damper.model.design_constants`).
+    dt : float
+        Step length [s]; 0 or less drops the storage term (quasi-static).
+
+    Returns
+    -------
+    P : numpy.ndarray, shape (n,)
+        Pressure at the end of the step [Pa gauge].
+    converged : numpy.ndarray, shape (n,)
+        Convergence flag of each design [-].
+
+    Notes
+    -----
+    Continuity of eqs. (3)-(4), (8), (11) as a rate (module docstring), backward Euler on ``V dS/dt``.
+    """
     return _pressure_step(np.ascontiguousarray(p_prev, float), np.ascontiguousarray(x, float),
                           np.ascontiguousarray(v, float), np.ascontiguousarray(k_ext, float),
                           np.ascontiguousarray(consts, float), float(dt))
@@ -307,18 +367,36 @@ def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_in
 
     Parameters
     ----------
-    t, x, v, friction_sign : arrays (samples,) [s, m, m/s, -]; friction_sign multiplies f_c
-    designs : DamperDesigns (n designs)
-    consts : (n, len(model.CONSTANTS)) array, default :func:`workbench.damper.model.design_constants`
-    dynamic : keep the storage term (BDF2) or solve quasi-statically
-    p_initial : (n,) [Pa gauge], default 0 (dynamic only)
-    store_from : first sample stored (the histories have m - store_from samples)
-    out : optional dict of preallocated C-contiguous ``P``, ``F`` (n, m - store_from) to write into
+    t : array_like, shape (samples,)
+        Sample times, increasing, shared by every design [s].
+    x : array_like, shape (samples,)
+        Piston displacement from mid-stroke, positive in extension [m].
+    v : array_like, shape (samples,)
+        Piston velocity, positive in extension [m/s].
+    friction_sign : array_like, shape (samples,)
+        The sign factor that multiplies f_c: tanh(v / v_eps) or sign(v) [-].
+    designs : DamperDesigns
+        Batch of n designs [SI].
+    consts : array_like, shape (n, len(model.CONSTANTS)), optional
+        Per-design constants [SI, per column]; default :func:`workbench.damper.model.design_constants`.
+    dynamic : bool
+        Keep the storage term (BDF2) or solve quasi-statically [-].
+    p_initial : array_like, shape (n,), optional
+        Initial pressure [Pa gauge]; default 0 (dynamic only).
+    store_from : int
+        First sample stored [-]; the histories have m - store_from samples.
+    out : dict, optional
+        Preallocated C-contiguous ``P`` [Pa gauge], ``F`` [N], each (n, m - store_from), to write into.
 
     Returns
     -------
-    dict: ``P`` [Pa gauge], ``F`` [N] (n, m); ``iterations_max``, ``iterations_total`` (n,) ints
-    (residual evaluations); ``converged`` (n,) bools.
+    dict
+        ``P`` [Pa gauge], ``F`` [N, tension positive], each (n, m - store_from); ``iterations_max``,
+        ``iterations_total`` (residual evaluations), (n,) ints [-]; ``converged``, (n,) bools.
+
+    Notes
+    -----
+    Continuity of eqs. (3)-(4), (8), (11), extension network eqs. (12)-(13), force eqs. (1)-(2).
     """
     from workbench.damper import model
 
