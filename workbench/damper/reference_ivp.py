@@ -17,7 +17,29 @@ from workbench.excitation import Excitation
 
 
 def pressure_rate(design: DamperDesigns, t: float, P: float, excitation: Excitation) -> float:
-    """dP/dt [Pa/s] of a single design at time ``t``; x, v interpolated from the excitation."""
+    """dP/dt [Pa/s] of a single design at time ``t``; x, v interpolated from the excitation.
+
+    Parameters
+    ----------
+    design : DamperDesigns
+        A batch of one design [SI].
+    t : float
+        Time [s].
+    P : float
+        Chamber pressure [Pa gauge]; negative values are taken as 0 (the reservoir's pressure).
+    excitation : Excitation
+        Displacement [m] and velocity [m/s] against time [s]; a sinusoid is evaluated exactly.
+
+    Returns
+    -------
+    float
+        dP/dt [Pa/s]; not negative at P <= 0 (P cannot fall below the reservoir's).
+
+    Notes
+    -----
+    ``dP/dt = (A|v| - Q_work - Q_leak) / (V kappa)``: continuity of eqs. (3)-(4) and (8) with the
+    flows of eqs. (10)-(18).
+    """
     if excitation.frequency is not None:
         w = 2 * np.pi * excitation.frequency
         x = -excitation.amplitude * np.cos(w * t)
@@ -40,6 +62,39 @@ def simulate_ivp(design: DamperDesigns, excitation: Excitation, *, method: str =
     """Pressure and force histories (samples,) of ONE design, by ``solve_ivp``.
 
     Returns (pressure [Pa], force [N], solve_ivp result). ``atol`` is in Pa.
+
+    Parameters
+    ----------
+    design : DamperDesigns
+        A batch of one design [SI].
+    excitation : Excitation
+        Displacement [m] and velocity [m/s] at the sample times [s].
+    method : str
+        ``scipy.integrate.solve_ivp`` method [-].
+    rtol : float
+        Relative tolerance of the integrator [-].
+    atol : float
+        Absolute tolerance of the integrator [Pa].
+    max_step : float, optional
+        Largest step of the integrator [s]; default: the integrator's own.
+
+    Returns
+    -------
+    P : numpy.ndarray, shape (samples,)
+        Chamber pressure [Pa gauge].
+    F : numpy.ndarray, shape (samples,)
+        Damper force, positive in tension [N].
+    sol : scipy.integrate OdeResult
+        The integrator's result (status, number of evaluations).
+
+    Raises
+    ------
+    ValueError
+        When ``design`` holds more than one design.
+
+    Notes
+    -----
+    The single-pressure ODE of eqs. (3)-(4), (8), (10)-(18); force from eqs. (1)-(2).
     """
     if len(design) != 1:
         raise ValueError("simulate_ivp integrates one design at a time")

@@ -202,24 +202,39 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
 
     Parameters
     ----------
-    designs : a batch (:func:`make_batch`) or :class:`LinearDampers`
-    excitation : :func:`workbench.excitation.sinusoid` or another :class:`Excitation`
-    solver : "dynamic" (two chambers with check valves, compressible oil, implicit BDF2),
-        "dynamic_single_pressure" (the paper's one-pressure form, compressible oil) or "quasi_static"
-    chunk_size : designs per compiled-kernel call (bounds the temporary memory)
-    friction_velocity : [m/s] regularisation of the friction sign in dynamic runs
-    keep_chambers : two chambers only: store each chamber's pressure history (needed by
-        ``flows`` and the per-chamber metrics); False keeps the higher one as ``pressure``
-    last_cycle_only : store the histories of the excitation's last cycle only (what the metric
-        catalogue reads); the result's ``excitation`` is then that last cycle. For metrics-only
-        runs (sensitivity, search) of multi-cycle excitations.
+    designs : DamperDesigns or LinearDampers
+        A batch (:func:`make_batch`) [SI] or :class:`LinearDampers` (damping ``C`` [N s/m]).
+    excitation : Excitation
+        Displacement [m] and velocity [m/s] at the sample times [s]
+        (:func:`workbench.excitation.sinusoid` or another :class:`Excitation`).
+    solver : {"dynamic", "dynamic_single_pressure", "quasi_static"}
+        Model [-]: two chambers with check valves, compressible oil, implicit BDF2 ("dynamic"); the
+        paper's one-pressure form, compressible oil ("dynamic_single_pressure"); or no storage term.
+    chunk_size : int
+        Designs per compiled-kernel call [-] (bounds the temporary memory).
+    friction_velocity : float
+        Regularisation velocity of the friction sign in dynamic runs [m/s].
+    keep_chambers : bool
+        Two chambers only [-]: store each chamber's pressure history (needed by ``flows`` and the
+        per-chamber metrics); False keeps the higher one as ``pressure``.
+    last_cycle_only : bool
+        Store the histories of the excitation's last cycle only [-] (what the metric catalogue reads);
+        the result's ``excitation`` is then that last cycle. For metrics-only runs (sensitivity,
+        search) of multi-cycle excitations.
 
     Returns
     -------
-    SimulationResult with ``t, x, v, pressure, force`` of shape (designs, samples) and a
-    per-design ``converged`` flag (False where a Newton solve did not converge). With two chambers
-    ``pressure`` is the higher of the two chamber pressures (the note's high-pressure chamber), and
-    ``pressure_extension``, ``pressure_compression`` hold each chamber's.
+    SimulationResult
+        ``t`` [s], ``x`` [m], ``v`` [m/s], ``pressure`` [Pa gauge], ``force`` [N, tension positive] of
+        shape (designs, samples) and a per-design ``converged`` flag (False where a Newton solve did
+        not converge). With two chambers ``pressure`` is the higher of the two chamber pressures (the
+        note's high-pressure chamber), and ``pressure_extension``, ``pressure_compression`` hold each
+        chamber's [Pa gauge].
+
+    Notes
+    -----
+    Continuity of eqs. (3)-(4), (8) with the flows of eqs. (10)-(18) and the force of eqs. (1)-(2),
+    per chamber for the two-chamber model (design note).
     """
     _check(designs, excitation, solver)
     j0 = int(np.argmax(excitation.last_cycle())) if last_cycle_only else 0
@@ -285,6 +300,32 @@ def force_velocity_characteristic(designs, *, amplitude: float, velocity_amplitu
 
     One row per (design, velocity amplitude): peak extension force, peak compression force and
     the energy per cycle, each over the last cycle.
+
+    Parameters
+    ----------
+    designs : DamperDesigns or LinearDampers
+        The batch to sweep [SI].
+    amplitude : float
+        Displacement amplitude of every sinusoid [m].
+    velocity_amplitudes : array_like
+        Peak velocities of the sweep [m/s]; the frequency of each is ``v / (2 pi amplitude)``.
+    solver : {"dynamic", "dynamic_single_pressure", "quasi_static"}
+        Model [-]: two chambers with check valves, compressible oil, implicit BDF2 ("dynamic"); the
+        paper's one-pressure form, compressible oil ("dynamic_single_pressure"); or no storage term.
+    cycles : int
+        Cycles of each sinusoid [-]; the metrics are read on the last.
+    samples_per_cycle : int
+        Samples per cycle [-].
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``design``, ``velocity_amplitude_m_s`` [m/s], ``frequency_Hz`` [Hz], one column per
+        metric named with its unit (peak forces [N], energy per cycle [J]) and ``converged``.
+
+    Notes
+    -----
+    The paper's Fig. 9 (force-velocity characteristic).
     """
     from workbench.damper import metrics
     from workbench.excitation import velocity_sweep
@@ -311,6 +352,40 @@ def map_chunks(designs: DamperDesigns, excitation: Excitation, reduce: Callable[
     ``chunk_size``. ``progress(k)`` is called with the number of designs finished in each chunk.
     ``keep_chambers=False, last_cycle_only=True`` is the metrics-only path (see :func:`simulate`):
     no chamber histories, only the last cycle stored.
+
+    Parameters
+    ----------
+    designs : DamperDesigns
+        The batch [SI].
+    excitation : Excitation
+        Displacement [m] and velocity [m/s] at the sample times [s].
+    reduce : callable
+        ``SimulationResult -> {name: (chunk,) array}`` [units of its own outputs].
+    solver : {"dynamic", "dynamic_single_pressure", "quasi_static"}
+        Model [-]: two chambers with check valves, compressible oil, implicit BDF2 ("dynamic"); the
+        paper's one-pressure form, compressible oil ("dynamic_single_pressure"); or no storage term.
+    chunk_size : int
+        Designs per compiled-kernel call [-] (bounds the temporary memory).
+    friction_velocity : float
+        Regularisation velocity of the friction sign in dynamic runs [m/s].
+    keep_chambers : bool
+        Two chambers only [-]: store each chamber's pressure history (needed by ``flows`` and the
+        per-chamber metrics); False keeps the higher one as ``pressure``.
+    last_cycle_only : bool
+        Store the histories of the excitation's last cycle only [-] (what the metric catalogue reads);
+        the result's ``excitation`` is then that last cycle. For metrics-only runs (sensitivity,
+        search) of multi-cycle excitations.
+    progress : callable, optional
+        Called with the number of designs finished in each chunk [-].
+
+    Returns
+    -------
+    dict of str to numpy.ndarray, shape (designs,)
+        The outputs of ``reduce``, concatenated over the chunks, in their own units.
+
+    Notes
+    -----
+    Orchestration only: the physics is :func:`simulate`'s.
     """
     out: dict[str, list] = {}
     for lo in range(0, len(designs), chunk_size):
