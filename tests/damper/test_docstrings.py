@@ -56,9 +56,9 @@ def _parameter_blocks(doc: str) -> dict[str, str]:
 def test_every_argument_has_a_unit(fn):
     doc = fn.__doc__ or ""
     blocks = _parameter_blocks(doc)
-    assert blocks, f"{fn.__qualname__}: no numpydoc Parameters section"
     args = [p.name for p in inspect.signature(fn).parameters.values()
             if p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)]
+    assert blocks or not args, f"{fn.__qualname__}: no numpydoc Parameters section"
     missing = [a for a in args if a not in blocks]
     assert not missing, f"{fn.__qualname__}: arguments not in Parameters: {missing}"
     unitless = [a for a in args if not UNIT.search(blocks[a])]

@@ -51,6 +51,24 @@ def pattern_offsets(ds1, ds2, pairs: int):
     """Offsets of the inlet holes from the first, eq. (12): pairs ``ds2`` apart, ``ds1`` within a pair.
 
     ``{0, ds1, ds2, ds1+ds2, 2 ds2, ds1+2 ds2}`` for three pairs. Arrays ``(n,)`` -> ``(n, 2 pairs)``.
+
+    Parameters
+    ----------
+    ds1 : array_like, shape (n,)
+        Spacing of the two holes of a pair [m].
+    ds2 : array_like, shape (n,)
+        Spacing of the pairs [m].
+    pairs : int
+        Number of hole pairs [-].
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 2 pairs)
+        Offset of each hole from the first [m].
+
+    Notes
+    -----
+    The hole pattern of eq. (12) and Table 2 of the paper.
     """
     ds1 = np.asarray(ds1, dtype=float)[..., None]
     ds2 = np.asarray(ds2, dtype=float)[..., None]
@@ -60,7 +78,30 @@ def pattern_offsets(ds1, ds2, pairs: int):
 
 
 def pattern_positions(s_a, s1, ds1, ds2, pairs: int):
-    """Inlet-hole positions [m]: ``x_k = (s_a/2 - s1) + offset_k`` (design note's reading of eq. 12)."""
+    """Inlet-hole positions [m]: ``x_k = (s_a/2 - s1) + offset_k`` (design note's reading of eq. 12).
+
+    Parameters
+    ----------
+    s_a : array_like, shape (n,)
+        Damper stroke [m].
+    s1 : array_like, shape (n,)
+        Distance of the first inlet hole from the extended end [m].
+    ds1 : array_like, shape (n,)
+        Spacing of the two holes of a pair [m].
+    ds2 : array_like, shape (n,)
+        Spacing of the pairs [m].
+    pairs : int
+        Number of hole pairs [-].
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 2 pairs)
+        Displacement from mid-stroke at which the seat edge passes each hole's centre [m].
+
+    Notes
+    -----
+    Eq. (12) of the paper, read as in the design note.
+    """
     first = np.asarray(s_a, dtype=float) / 2.0 - np.asarray(s1, dtype=float)
     return first[..., None] + pattern_offsets(ds1, ds2, pairs)
 
@@ -302,7 +343,23 @@ def _load_parameter_file(path: str) -> dict:
 
 
 def load_design(path: str | Path) -> DamperDesigns:
-    """A single design (batch of one) from a parameter file like ``parameters/j6h36_02_00.yaml``."""
+    """A single design (batch of one) from a parameter file like ``parameters/j6h36_02_00.yaml``.
+
+    Parameters
+    ----------
+    path : str or Path
+        Parameter file [-]: every value with its unit (SI) and provenance.
+
+    Returns
+    -------
+    DamperDesigns
+        A batch of one design [SI].
+
+    Raises
+    ------
+    InputError
+        For a file, key or value that cannot be read (the message names it).
+    """
     data = _load_parameter_file(str(path))
     info: dict[str, ParameterInfo] = {}
     params = {}
@@ -359,12 +416,34 @@ def load_design(path: str | Path) -> DamperDesigns:
 
 
 def reference_design() -> DamperDesigns:
-    """The J6H36-02-00 damper of the paper (Table 2, sec. 2.2.5.2, assumed values of the design note)."""
+    """The J6H36-02-00 damper of the paper (Table 2, sec. 2.2.5.2, assumed values of the design note).
+
+    Returns
+    -------
+    DamperDesigns
+        A batch of one design [SI], from ``parameters/j6h36_02_00.yaml``.
+
+    Notes
+    -----
+    Values from Table 2 and sec. 2.2.5.2 of the paper; the rest assumed, each with its reason, in
+    the parameter file.
+    """
     return load_design(PARAMETER_DIR / "j6h36_02_00.yaml")
 
 
 def parameter_table(design: DamperDesigns | None = None) -> pd.DataFrame:
-    """Glossary and provenance of every named parameter: name, value(s), unit, provenance."""
+    """Glossary and provenance of every named parameter: name, value(s), unit, provenance.
+
+    Parameters
+    ----------
+    design : DamperDesigns, optional
+        The batch whose first design is tabulated [SI]; default :func:`reference_design`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``name``, ``value`` (in ``unit``, SI), ``unit``, ``provenance``, ``description``.
+    """
     design = design if design is not None else reference_design()
     rows = []
     for name, inf in design.info.items():
@@ -392,10 +471,28 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
 
     Parameters
     ----------
-    base : a batch of one design (e.g. :func:`reference_design`), or of ``n`` designs.
-    overrides : mapping name -> scalar or array ``(n,)``; whole-array names take ``(n, k)``.
-    n : batch size (default: the length of the override arrays).
-    provenance : where overridden values came from, by name (default "user").
+    base : DamperDesigns
+        A batch of one design (e.g. :func:`reference_design`), or of ``n`` designs [SI].
+    overrides : mapping of str to array_like, optional
+        Name -> scalar or array ``(n,)`` in the parameter's SI unit [unit of :func:`parameter_table`];
+        whole-array names (hole positions and diameters [m], shim thicknesses [m]) take ``(n, k)``.
+    n : int, optional
+        Batch size [-] (default: the length of the override arrays).
+    validate : bool
+        Check the values (finite, within their physical bounds, geometrically consistent) [-]; default True.
+    provenance : mapping of str to str, optional
+        Where overridden values came from, by name [-] (default "user").
+
+    Returns
+    -------
+    DamperDesigns
+        A batch of ``n`` designs [SI].
+
+    Raises
+    ------
+    InputError
+        For an unknown name (with the closest valid names), a shape that does not fit or, with
+        ``validate``, a value that breaks a physical bound or a geometric rule.
 
     Examples
     --------

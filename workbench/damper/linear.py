@@ -45,5 +45,27 @@ class LinearDampers:
 
 
 def linear_damper(C: float | np.ndarray = PAPER_DAMPING, *, bidirectional: bool = False) -> LinearDampers:
-    """The paper's conventional damper (default ``C = 172 kN s/m``, extension only)."""
+    """The paper's conventional damper (default ``C = 172 kN s/m``, extension only).
+
+    Parameters
+    ----------
+    C : float or array_like, shape (n,)
+        Damping coefficient(s) [N s/m]; one damper per value. Default: the paper's 172e3.
+    bidirectional : bool
+        Damp both strokes [-]; default False (``F = C v`` in extension, 0 in compression).
+
+    Returns
+    -------
+    LinearDampers
+        A batch of n linear dampers.
+
+    Raises
+    ------
+    InputError
+        When a coefficient is negative or not finite.
+
+    Notes
+    -----
+    The paper's Fig. 2(a) and section 4 (C = 172 kN s/m).
+    """
     return LinearDampers(C=np.atleast_1d(np.asarray(C, dtype=float)), bidirectional=bidirectional)

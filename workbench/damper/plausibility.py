@@ -56,7 +56,23 @@ def _first(name, values, bad, rule, ok=None, columns=None) -> Problem | None:
 
 
 def buildability_problems(ds) -> list[Problem]:
-    """Every rule a batch of designs breaks (first offending value of each), in SI units."""
+    """Every rule a batch of designs breaks (first offending value of each), in SI units.
+
+    Parameters
+    ----------
+    ds : DamperDesigns
+        The batch to check [SI]: lengths in metres.
+
+    Returns
+    -------
+    list of Problem
+        One per broken rule, with the first offending value [SI] and, where the value read in
+        millimetres would pass, a hint saying so; empty when the batch can be built.
+
+    Notes
+    -----
+    Geometric consistency (module docstring); no equation of the paper.
+    """
     p = ds.params
     D, d = p["D"], p["d"]
     out = [
@@ -84,7 +100,23 @@ def buildability_problems(ds) -> list[Problem]:
 
 
 def check_buildable(ds) -> None:
-    """Raise :class:`InputError` naming the first value that cannot be built."""
+    """Raise :class:`InputError` naming the first value that cannot be built.
+
+    Parameters
+    ----------
+    ds : DamperDesigns
+        The batch to check [SI]: lengths in metres.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    InputError
+        Naming the parameter, its value [m] and the rule, for the first problem of
+        :func:`buildability_problems`.
+    """
     problems = buildability_problems(ds)
     if problems:
         raise InputError(problems[0].message())
