@@ -41,7 +41,7 @@ def design_constants(ds: DamperDesigns) -> np.ndarray:
 
     Notes
     -----
-    Assembles eqs. (1)-(4), (10), (12), (17)-(18) of the paper per design.
+    Assembles eqs. (1)-(4), (10), (12), (14), (17)-(18) of the paper per design.
     """
     p = ds.params
     cols = {
@@ -175,7 +175,7 @@ def flows(ds: DamperDesigns, x, v, P) -> dict[str, np.ndarray]:
 
     Notes
     -----
-    Eqs. (3)-(4), (8), (10), (12)-(13) and (17)-(18) of the paper.
+    Eqs. (3)-(4), (8), (10), (12)-(14) and (17)-(18) of the paper.
     """
     n = len(ds)
     x = np.broadcast_to(np.asarray(x, float), (n, np.shape(x)[-1]))

@@ -31,7 +31,7 @@ def viscosity(p_abs, T, mu0, eps0, P0, alpha_p, lambda_T, T0):
     alpha_p : array_like
         Pressure-viscosity coefficient [1/Pa].
     lambda_T : array_like
-        Temperature-viscosity coefficient [1/degC].
+        Temperature-viscosity coefficient [1/K] (only T - T0 enters).
     T0 : array_like
         Reference temperature of the oil data [degC].
 
@@ -121,7 +121,7 @@ def density(p_abs, T, rho0, eps0, P0, beta_e0, alpha_T, T0):
     beta_e0 : array_like
         Bulk modulus of the pure oil [Pa].
     alpha_T : array_like
-        Thermal expansion coefficient [1/degC].
+        Thermal expansion coefficient [1/K] (only T - T0 enters).
     T0 : array_like
         Reference temperature of the oil data [degC].
 
@@ -223,7 +223,7 @@ def eq8_bracket(p_abs, T, rho0, eps0, P0, beta_e0, alpha_T, T0):
     beta_e0 : array_like
         Bulk modulus of the pure oil [Pa].
     alpha_T : array_like
-        Thermal expansion coefficient [1/degC].
+        Thermal expansion coefficient [1/K] (only T - T0 enters).
     T0 : array_like
         Reference temperature of the oil data [degC].
 
