@@ -615,5 +615,6 @@ def _headline(result: Result) -> str:
     top = idx.sort_values(key, ascending=False).groupby("output", sort=False).head(1)
     order = {c: k for k, c in enumerate(result.analysis.outputs.columns)}
     top = top.sort_values("output", key=lambda c: c.map(order))
+    top = top.loc[~top["output"].str.split("@").str[0].duplicated()]  # one per metric, not per excitation
     parts = [f"{r['output']}: {r['parameter']} ({key} {r[key]:.2f})" for _, r in top.head(3).iterrows()]
     return "largest effect — " + "; ".join(parts)
