@@ -17,7 +17,7 @@ import yaml
 from pydantic import BaseModel
 
 from workbench.errors import StudyFileError, closest_names
-from workbench.studies.schema import StudyConfig, StudyModel  # noqa: F401  (the kinds import them from here too)
+from workbench.studies.schema import StudyConfig, StudyModel  # noqa: F401  (re-exported for validate callers)
 
 
 @dataclass

@@ -9,7 +9,7 @@ from pydantic import Field
 
 from workbench.catenary import parameter_set_names
 from workbench.errors import StudyFileError, unknown_name_message
-from workbench.studies.base import StudyConfig, StudyModel
+from workbench.studies.schema import StudyConfig, StudyModel
 
 __all__ = ["CatenaryRun", "Config", "SensitivityCase", "CASES", "SENSITIVITY_CASES", "DEFAULT_SENSITIVITY", "check"]
 

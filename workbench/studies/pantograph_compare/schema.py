@@ -11,8 +11,7 @@ from pydantic import Field
 from workbench.errors import InputError, StudyFileError
 from workbench.pantograph import EXHAUSTS, load_parameters
 from workbench.pantograph.parameter_set import PantographParameters
-from workbench.studies.base import StudyConfig, StudyModel
-from workbench.studies.common import DesignSpec
+from workbench.studies.schema import DesignSpec, StudyConfig, StudyModel
 
 #: claim thresholds and their defaults (what counts as reproducing a claim; the report quotes them)
 CLAIM_THRESHOLDS = {
