@@ -21,7 +21,7 @@ from workbench.shim.ce import (
 )
 from workbench.shim.plate import outer_lift, tabulated_pressure, uniform_pressure
 
-TABLE1 = Path("/work/shared/reference/table1-ce.csv")
+TABLE1 = Path(__file__).resolve().parents[3] / "shared" / "reference" / "table1-ce.csv"  # beside the checkout
 # Fall back to a copy of Table 1 written by the test if the shared file is not mounted.
 TABLE1_TEXT = """\
 # Table 1 of the paper (copy for the tests)

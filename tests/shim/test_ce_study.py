@@ -40,7 +40,7 @@ def test_shipped_study_validates():
 
 
 def test_table_copy_is_the_papers_table_1():
-    shared = Path("/work/shared/reference/table1-ce.csv")
+    shared = ROOT.parent / "shared" / "reference" / "table1-ce.csv"  # shared/ lies beside the checkout
     ours = DATA / TABLE
     assert "Table 1 of the paper" in ours.read_text()
     if shared.is_file():
