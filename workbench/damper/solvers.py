@@ -116,6 +116,18 @@ def _solve_step(u_guess, c, ext, k_ext, displaced, volume, a0, hist, dt):
     return u, _NEWTON_MAX_ITER, False
 
 
+@numba.njit(cache=True, inline="always")
+def _bdf2(t, j, s1, s2):
+    """Step ``j`` of the variable-step BDF2 rule ``a0 S_n - (1+w) S_{n-1} + w^2/(1+w) S_{n-2}``
+    (backward Euler on the first step): ``(dt [s], a0 [-], hist)`` with ``hist`` the known part in
+    the units of ``S``."""
+    dt = t[j] - t[j - 1]
+    if j >= 2:
+        w = dt / (t[j - 1] - t[j - 2])
+        return dt, (1.0 + 2.0 * w) / (1.0 + w), (1.0 + w) * s1 - w * w / (1.0 + w) * s2
+    return dt, 1.0, s1
+
+
 @numba.njit(cache=True, parallel=True)
 def _pressure_history(t, x, v, k_ext, consts, dynamic, p_initial):
     """Integrate P over the samples for every design. Shapes: t, x, v (m,); k_ext (n, m)."""
@@ -142,14 +154,7 @@ def _pressure_history(t, x, v, k_ext, consts, dynamic, p_initial):
                 displaced = c[_A_ROD] * (-v[j])
                 volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - xj) + c[_A_BORE] * (0.5 * c[_TRAVEL] + xj)
             if dynamic:
-                dt = t[j] - t[j - 1]
-                if j >= 2:  # variable-step BDF2: a0 S_n - (1+w) S_{n-1} + w^2/(1+w) S_{n-2}
-                    w = dt / (t[j - 1] - t[j - 2])
-                    a0 = (1.0 + 2.0 * w) / (1.0 + w)
-                    hist = (1.0 + w) * s1 - w * w / (1.0 + w) * s2
-                else:
-                    a0 = 1.0
-                    hist = s1
+                dt, a0, hist = _bdf2(t, j, s1, s2)
             else:
                 dt = 1.0
                 volume = 0.0
@@ -325,14 +330,7 @@ def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0
                 displaced = c[_A_ROD] * (-v[j])
                 volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - xj) + c[_A_BORE] * (0.5 * c[_TRAVEL] + xj)
             if dynamic:
-                dt = t[j] - t[j - 1]
-                if j >= 2:  # variable-step BDF2: a0 S_n - (1+w) S_{n-1} + w^2/(1+w) S_{n-2}
-                    w = dt / (t[j - 1] - t[j - 2])
-                    a0 = (1.0 + 2.0 * w) / (1.0 + w)
-                    hist = (1.0 + w) * s1 - w * w / (1.0 + w) * s2
-                else:
-                    a0 = 1.0
-                    hist = s1
+                dt, a0, hist = _bdf2(t, j, s1, s2)
             else:
                 dt = 1.0
                 volume = 0.0
