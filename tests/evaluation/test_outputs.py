@@ -60,8 +60,8 @@ def test_results_do_not_depend_on_the_chunk_size_and_progress_counts_every_desig
 def test_a_failed_solve_gives_nan_and_is_counted(batch, monkeypatch):
     real = ev.outputs.simulate
 
-    def failing(designs, excitation, solver, chunk_size):
-        res = real(designs, excitation, solver, chunk_size=chunk_size)
+    def failing(designs, excitation, solver, **options):
+        res = real(designs, excitation, solver, **options)
         res.converged[:] = np.arange(res.n) != 1  # design 1 "did not converge"
         return res
 
@@ -155,3 +155,25 @@ def test_interpolated_cushion_onset_is_the_fine_sampled_one_between_samples():
     assert np.all(steps < 0) and steps.max() / steps.min() < 1.5  # s1 up -> holes earlier -> onset earlier
     e = evaluate_outputs(b, [OutputSpec("cushion_onset_interpolated", "v010")], excitations=EXC)
     assert np.isfinite(e.values.iloc[:, 0]).all()
+
+
+def test_the_metrics_only_simulation_gives_the_figures_of_the_full_histories(batch):
+    # evaluate_outputs stores the last cycle only and no chamber histories (issue 16): every loop
+    # output, envelope violation and F-x band of a two-cycle excitation equals the full run's
+    two = sinusoid(amplitude=24.619e-3, velocity_amplitude=0.10, cycles=2, samples_per_cycle=300)
+    outs = [OutputSpec("peak_extension_force", "two"), OutputSpec("energy_per_cycle", "two"),
+            OutputSpec("max_compression_chamber_pressure", "two"),
+            OutputSpec("envelope_violation", "two", envelope="target")]
+    band = LoopBand(two, bins=15)
+    e = evaluate_outputs(batch, outs, excitations={"two": two}, envelopes=ENV, bands={"two": band})
+    full = simulate(batch, two, "dynamic")
+    assert full.force.shape[1] == two.samples  # the reference keeps both cycles
+    want = metrics.evaluate(full, ["peak_extension_force", "energy_per_cycle", "max_compression_chamber_pressure"])
+    for name, w in want.items():
+        np.testing.assert_allclose(e.values[f"{name}@two"], w, rtol=1e-12, err_msg=name)
+    np.testing.assert_allclose(e.values["envelope_violation@two"], metrics.envelope_violation(full, ENV["target"]),
+                               rtol=1e-12)
+    direct = LoopBand(two, bins=15)
+    direct.update(full)
+    for branch in ("extension", "compression"):
+        np.testing.assert_allclose(band.binned(branch), direct.binned(branch), rtol=1e-12)

@@ -135,3 +135,21 @@ def test_yield_interval_is_wilson():
     y, lo, hi = yield_estimate(passed)
     assert y[0] == 0.75 and (lo[0], hi[0]) == wilson_interval(48, 64)
     assert (y[1], lo[1]) == (0.0, 0.0) and 0.0 < hi[1] < 0.1
+
+
+def test_points_that_differ_only_in_unused_variables_are_one_drawing():
+    # the proposals are distinct drawings: a gap after the last hole, the diameter of a hole beyond
+    # the count or the thickness of a shim beyond the stack do not make another damper
+    from workbench.optimization.proposals import drawing_key
+
+    space = free_space()
+    pt = space.round(space.random_points(1, seed=11)[0])
+    pt.update(inlet_count=3.0, shim_count=2.0)
+    other = dict(pt, inlet_gap_5=pt["inlet_gap_5"] + 1e-3 if pt["inlet_gap_5"] < 4e-3 else 0.5e-3,
+                 inlet_diameter_6=1.5e-3 if pt["inlet_diameter_6"] != 1.5e-3 else 0.5e-3,
+                 shim_thickness_4=5e-4 if pt["shim_thickness_4"] != 5e-4 else 1e-4)
+    assert other != pt and drawing_key(space.design(other)) == drawing_key(space.design(pt))
+    used = dict(pt, inlet_diameter_2=1.5e-3 if pt["inlet_diameter_2"] != 1.5e-3 else 0.5e-3)
+    assert drawing_key(space.design(used)) != drawing_key(space.design(pt))
+    thinner = dict(pt, shim_thickness_1=5e-4 if pt["shim_thickness_1"] != 5e-4 else 1e-4)
+    assert drawing_key(space.design(thinner)) != drawing_key(space.design(pt))

@@ -16,12 +16,12 @@ def bin_loops(res, weights) -> dict[str, np.ndarray]:
     out = {}
     ok = np.asarray(res.converged)
     for branch, (m, w, filled) in weights.items():
-        binned = res.force[:, m] @ w
+        # a metrics-only result stores the last cycle only: the tail of the full-length mask
+        binned = res.force[:, m[m.size - res.force.shape[1]:]] @ w
         binned[:, ~filled] = np.nan
         binned[~ok] = np.nan
         out[branch] = binned
     return out
-
 
 
 class LoopBand:

@@ -137,7 +137,8 @@ def evaluate_outputs(designs: DamperDesigns, outputs: Sequence[OutputSpec], *,
                 offset[0] += res.n
                 return out
 
-            red = map_chunks(designs, excitation, reduce, solver, chunk_size=chunk_size, progress=progress)
+            red = map_chunks(designs, excitation, reduce, solver, chunk_size=chunk_size, progress=progress,
+                             **_metrics_only(names))
         else:
             chunks = [designs[lo:lo + chunk_size] for lo in range(0, n, chunk_size)]
             weights = None if band is None else band.weights
@@ -195,8 +196,15 @@ def _loop_outputs(res, names, envelopes, band_weights) -> dict[str, np.ndarray]:
     return out
 
 
+def _metrics_only(names) -> dict[str, bool]:
+    """The lean simulation the outputs need (issue 16): every metric, envelope and band reads the
+    last cycle only, and only the per-chamber metrics need both chambers' histories."""
+    chambers = {m.name for m in damper_metrics.CHAMBER_METRICS}
+    return {"keep_chambers": any(n in chambers for n in names), "last_cycle_only": True}
+
+
 def _loop_chunk(payload) -> dict[str, np.ndarray]:
     """Simulate one chunk of designs and reduce it (top level: picklable for processes and Dask)."""
     designs, excitation, names, envelopes, solver, band_weights = payload
-    res = simulate(designs, excitation, solver, chunk_size=max(len(designs), 1))
+    res = simulate(designs, excitation, solver, chunk_size=max(len(designs), 1), **_metrics_only(names))
     return _loop_outputs(res, names, envelopes, band_weights)

@@ -81,6 +81,22 @@ def rank_trials(trials, directions: Sequence[str], *, tolerance: float = 1e-6, m
     return [done[i] for i in order]
 
 
+def drawing_key(design: DamperDesigns, i: int = 0) -> tuple:
+    """What a workshop would make of design ``i``: every parameter, the holes (position, diameter)
+    in order of position, the outlets and the shim stack, rounded to 1e-10 m. Two search points that
+    differ only in variables the design does not use (the gap after the last hole, the thickness of a
+    shim beyond the count) have the same key."""
+    def r(a):
+        return tuple(np.round(np.asarray(a, dtype=float), 10).tolist())
+
+    pos, dia = design.inlet_positions[i], design.inlet_diameters[i]
+    ok = np.isfinite(pos)
+    order = np.argsort(pos[ok])
+    params = tuple((k, r([v[i]])) for k, v in sorted(design.params.items()))
+    return (params, r(pos[ok][order]), r(dia[ok][order]), r(_finite(design.outlet_diameters[i])),
+            r(_finite(design.shim_thicknesses[i])))
+
+
 def _fmt_mm(v: float, digits: int = 2) -> str:
     return f"{v * 1e3:.{digits}f}"
 

@@ -5,7 +5,6 @@ search live in :mod:`workbench.damper`, :mod:`workbench.pantograph` and
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import sys
@@ -19,6 +18,7 @@ from workbench.errors import InputError
 from workbench.optimization import CONSTRAINT_TOLERANCE
 from workbench.optimization.proposals import (
     design_summary,
+    drawing_key,
     feasible,
     parameter_file,
     pareto_mask,
@@ -112,7 +112,7 @@ def _choose(problem: Problem, complete: list):
     chosen, seen = [], set()
     for t in ranked:
         pt = problem.space.round(t.params)
-        key = json.dumps(pt, sort_keys=True)
+        key = drawing_key(problem.space.design(pt))  # the same drawing from different unused variables
         if key in seen:
             continue
         seen.add(key)
