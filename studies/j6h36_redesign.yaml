@@ -32,7 +32,7 @@ seed: 20240611
 design:
   base: J6H36-02-00
 variables:                     # SI units; steps are the standard grids
-  d0:             {low: 0.40e-3, high: 1.00e-3, step: 0.05e-3}     # metric drills, 0.05 mm steps
+  d0:             {low: 0.40e-3, high: 1.00e-3, step: 0.01e-3}     # reamed: reamers come in 0.01 mm steps
   inlet_count:    {low: 3, high: 8}
   inlet_first:    {low: -2.0e-3, high: 14.0e-3, step: 0.1e-3}      # x at which the first hole is covered
   inlet_gap:      {low: 0.5e-3, high: 5.0e-3, step: 0.1e-3, each: true}   # centre spacing to the next hole
@@ -86,11 +86,18 @@ pantograph:
   compare: true                # the pantograph figures of the baseline and every proposal in the sign-off
   # lowering_metrics' default: a normal lowering through the valve plate's lowering throttle (the
   # pneumatic drive); `options: {exhaust: quick_exhaust}` would judge the automatic dropping device
+# Why d0 is reamed: with a drilled d0 (uniform +-0.03 mm, 0.05 mm drill grid) and min_yield 0.95 this
+# search found no feasible trial in 2,000 (best: 21 of 32 copies). The copies that fail are those with
+# d0 more than ~0.012 mm over size, whose cushion at 70 degC drops below the 8 kN floor: the d0 window
+# that meets the envelope under every condition is ~0.04 mm wide, narrower than a drilled hole's
+# 0.06 mm band. Reamed (+-0.02 mm at 3 sigma, the j6h36_sobol assumption) on the 0.01 mm reamer grid,
+# the search finds designs with a yield above 99 %. Workshop: ream d0 (or flow-test and sort).
 tolerances:                    # deviations from each drawing value, every hole and shim independently
   samples: 32                  # copies per trial if the yield is an objective or min_yield is set
+  min_yield: 0.95              # the search keeps only designs of which >= 95 % of the copies pass
   proposal_samples: 1024       # copies for the baseline and each proposal (scrambled Sobol')
   parameters:
     inlet_diameter: {distribution: uniform, tolerance: 0.03, unit: mm, provenance: "assumed: drilled, not reamed: about IT11 (60 um) for 1-3 mm"}
-    d0:             {distribution: uniform, tolerance: 0.03, unit: mm, provenance: "assumed: drilled, about IT11 for 0.4-1 mm"}
+    d0:             {distribution: normal, tolerance: 0.02, sigmas: 3, unit: mm, provenance: "assumed: drilled and reamed, +-0.02 mm at 3 sigma (as in j6h36_sobol)"}
     inlet_position: {distribution: normal, tolerance: 0.05, sigmas: 3, unit: mm, provenance: "assumed: CNC hole position along the inner tube, +-0.05 mm at 3 sigma"}
     shim_thickness: {distribution: truncnormal, tolerance: 0.01, sigmas: 2, unit: mm, provenance: "assumed: precision spring-steel strip, about +-0.01 mm (EN 10140 class for 0.1-0.5 mm)"}

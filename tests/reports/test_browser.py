@@ -111,6 +111,7 @@ def test_redesign_report_reads_in_a_browser(driver, tmp_path, monkeypatch):
 
     cfg = yaml.safe_load((ROOT / "studies" / "j6h36_redesign.yaml").read_text())
     cfg["search"].update(trials=REDESIGN_TRIALS, batch_size=12)
+    cfg["tolerances"].pop("min_yield", None)  # a few trials: proposals (and their sign-off tables) to look at
     cfg["name"] = "small_redesign"
     for env in cfg.get("envelopes", []):
         if "csv" in env:

@@ -68,15 +68,16 @@ class ReportWriter:
         return self.out_dir / name
 
     def table(self, name: str, df: pd.DataFrame, *, index: bool = False, float_format: str = ".4g",
-              markdown: bool = True) -> str:
+              markdown: bool = True, shown: pd.DataFrame | None = None) -> str:
         """Write ``name.csv`` (and ``name.md`` unless ``markdown=False``, for long series); return
-        the Markdown text for embedding."""
+        the Markdown text for embedding. ``shown``: what the reader sees instead of ``df`` (the same
+        rows in display units, e.g. MPa and mm); the CSV keeps ``df`` in SI units."""
         buf = io.StringIO()
         df.to_csv(buf, index=index, float_format="%.10g", lineterminator="\n")
         self.written.append(atomic_write_text(self._path(f"{name}.csv"), buf.getvalue()))
         if not markdown:
             return ""
-        md = markdown_table(df, float_format=float_format, index=index)
+        md = markdown_table(df if shown is None else shown, float_format=float_format, index=index)
         self.written.append(atomic_write_text(self._path(f"{name}.md"), md))
         return md
 

@@ -9,25 +9,32 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-#: pantograph lowering columns on the sign-off table: (column, unit, better)
+#: pantograph lowering columns on the sign-off table: (column, criterion, unit, better)
 LOWERING_CRITERIA = (
-    ("lowering_time_s", "s", "lower"),
-    ("clear_time_s", "s", "lower"),
-    ("touchdown_velocity_m_s", "m/s", "lower"),
-    ("peak_deceleration_m_s2", "m/s^2", "lower"),   # gentler braking of the frame before touchdown
-    ("touchdown_deceleration_m_s2", "m/s^2", "lower"),
+    ("lowering_time_s", "lowering: time to the stops", "s", "lower"),
+    ("clear_time_s", "lowering: time to clear 200 mm", "s", "lower"),
+    ("touchdown_velocity_m_s", "lowering: touchdown speed", "m/s", "lower"),
+    ("peak_deceleration_m_s2", "lowering: peak deceleration before touchdown", "m/s^2", "lower"),  # gentler braking
+    ("touchdown_deceleration_m_s2", "lowering: deceleration on the stops", "m/s^2", "lower"),
 )
 #: pantograph raising columns on the sign-off table
 RAISING_CRITERIA = (
-    ("time_to_contact_s", "s", "lower"),
-    ("contact_speed_m_s", "m/s", "lower"),  # head speed at first contact (pneumatic drive)
-    ("impact_force_N", "N", "lower"),      # the strike on the contact wire
+    ("time_to_contact_s", "raising: time to contact", "s", "lower"),
+    ("contact_speed_m_s", "raising: head speed at contact", "m/s", "lower"),  # pneumatic drive
+    ("impact_force_N", "raising: impact force on the wire", "N", "lower"),    # the strike on the contact wire
 )
+YIELD_CRITERION = "manufacturing-tolerance yield"
 
 
 def _row(criterion, unit, better, values, *, limit_min=np.nan, limit_max=np.nan, abs_tol=0.0) -> dict:
     return {"criterion": criterion, "unit": unit, "better": better, "limit_min": limit_min,
             "limit_max": limit_max, "abs_tol": abs_tol, **values}
+
+
+def _limit_text(lim) -> str:
+    """``compression plateau at v010 (worst condition)`` for a limit on ``compression_plateau@v010``."""
+    where = f" at {lim.excitation}" if lim.excitation else ""
+    return f"{lim.output.replace('_', ' ')}{where} (worst condition)"
 
 
 def _worst(details: pd.DataFrame, i: int, key: str, m: int, how) -> float:
@@ -95,24 +102,24 @@ def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_l
     for lim in c.limits:
         if lim.max is not None:
             key = f"{lim.column}[max]"
-            rows.append(_row(f"{lim.column} (worst condition)", catalogue[lim.output].unit, "lower",
+            rows.append(_row(_limit_text(lim), catalogue[lim.output].unit, "lower",
                              per_design(lambda o, i, key=key: float(o.details[key].iloc[i])), limit_max=lim.max))
         if lim.min is not None:
             key = f"{lim.column}[min]"
-            rows.append(_row(f"{lim.column} (worst condition)", catalogue[lim.output].unit, "higher",
+            rows.append(_row(_limit_text(lim), catalogue[lim.output].unit, "higher",
                              per_design(lambda o, i, key=key: float(o.details[key].iloc[i])), limit_min=lim.min))
     for table, which in ((lowering, LOWERING_CRITERIA), (raising, RAISING_CRITERIA)):
         if table is None:
             continue
         by = table.set_index("design")
-        for col, unit, better in which:
+        for col, text, unit, better in which:
             if col in by.columns:
-                rows.append(_row(f"pantograph {col}", unit, better,
+                rows.append(_row(text, unit, better,
                                  {lab: float(by.loc[lab, col]) if lab in by.index else np.nan for lab in labels}))
     if yields is not None:
         y = yields[yields["halved"] == ""].set_index("design")["yield"]
         spec = cfg.tolerances
-        rows.append(_row("manufacturing-tolerance yield", "1", "higher",
+        rows.append(_row(YIELD_CRITERION, "1", "higher",
                          {lab: float(y.get(lab, np.nan)) for lab in labels},
                          limit_min=np.nan if spec.min_yield is None else spec.min_yield))
     return pd.DataFrame(rows)

@@ -11,10 +11,10 @@ from workbench.optimization.proposals import change_list
 from workbench.reports import ReportWriter
 from workbench.reports.figures import EnvelopeBand, LoopCurve, format_value, fx_loop_figure
 from workbench.reports.plotting import pyplot
-from workbench.reports.sections import design_title, relative_path
+from workbench.reports.sections import design_title, display_columns, relative_path
 from workbench.reports.writer import markdown_table
 from workbench.studies.base import StudyContext
-from workbench.studies.optimize.criteria import assessments
+from workbench.studies.optimize.criteria import YIELD_CRITERION, assessments
 from workbench.studies.optimize.result import Result
 
 PARETO_SHOWN = 40      # rows of the Pareto set shown in the report (pareto.csv holds them all)
@@ -26,10 +26,41 @@ def _label(c: dict) -> str:
     return ", ".join(f"{k}={v:g}" for k, v in c.items()) or "nominal"
 
 
-def _quantity(value: float, unit: str) -> str:
+def _percent(share: float) -> str:
+    """A share as a percentage, with a decimal where a whole number would read 0 or 100 %."""
+    p = 100.0 * float(share)
+    return f"{p:.1f} %" if (99.0 <= p < 100.0 or 0.0 < p < 1.0) else f"{p:.0f} %"
+
+
+def _quantity(value: float, unit: str, criterion: str = "") -> str:
+    if criterion == YIELD_CRITERION:
+        return _percent(value)
     scale, shown = DISPLAY.get(unit, (1.0, unit))
     text = format_value(float(value) * scale, 4)
     return f"{text} {shown}".strip()
+
+
+def _display_row_scale(r, labels) -> tuple[float, str]:
+    """(factor, unit) a sign-off row is shown in: MPa, mm, kN for forces of 10 kN or more, % for the yield."""
+    if r["criterion"] == YIELD_CRITERION:
+        return 100.0, "%"
+    if r["unit"] == "N":
+        big = max((abs(float(r[c])) for c in ["baseline", *labels] if np.isfinite(float(r[c]))), default=0.0)
+        return (1e-3, "kN") if big >= 1e4 else (1.0, "N")
+    return DISPLAY.get(r["unit"], (1.0, r["unit"]))
+
+
+def _signoff_shown(table: pd.DataFrame, labels) -> pd.DataFrame:
+    """The sign-off table as the reader sees it: each row in its display unit (the CSV keeps SI)."""
+    shown = table.copy()
+    numeric = ["limit_min", "limit_max", "baseline", *labels]
+    shown[numeric] = shown[numeric].astype(object)
+    for k, r in table.iterrows():
+        factor, unit = _display_row_scale(r, labels)
+        shown.at[k, "unit"] = unit
+        for c in numeric:
+            shown.at[k, c] = format_value(float(r[c]) * factor, 4)
+    return shown
 
 
 def _sampler_label(result: Result) -> str:
@@ -178,7 +209,7 @@ def _proposals_section(result: Result, out: ReportWriter) -> list[str]:
     md = ["## Proposals", "",
           "Top trials rounded to manufacturable values (drill and shim grids) and re-evaluated with the dynamic "
           f"solver at full sampling over the robust set. Baseline {result.baseline_name} for comparison.", "",
-          out.table("proposals", result.proposals), ""]
+          out.table("proposals", result.proposals, shown=display_columns(result.proposals)), ""]
     scalars = list(result.config.variables)
     for lab, d in zip(result.proposal_labels, result.proposal_designs):
         md += [f"**{lab}** against the baseline:", ""] + [f"- {c}" for c in change_list(result.baseline, d,
@@ -204,19 +235,21 @@ def _signoff_section(result: Result, out: ReportWriter) -> list[str]:
           f"direction that is better; a difference within {SAME_REL:g} relative (and within the envelope tolerance "
           f"of {format_value(result.config.proposals.violation_tolerance_N)} N for the violations) counts as the same. "
           "Peak deceleration before touchdown is counted better when lower (gentler on the frame).", "",
-          out.table("signoff", table), ""]
+          out.table("signoff", table, shown=_signoff_shown(table, labels)), ""]
     lines = []
     for _, r in a.iterrows():
         if r["outside_limit"]:
             who = "The baseline" if r["design"] == "baseline" else r["design"]
             word = "above the maximum" if r["bound"] == "max" else "below the minimum"
             lines.append(f"- {who} is outside the study's limit on {r['criterion']}: "
-                         f"{_quantity(r['value'], r['unit'])}, {word} of {_quantity(r['limit'], r['unit'])}.")
+                         f"{_quantity(r['value'], r['unit'], r['criterion'])}, {word} of "
+                         f"{_quantity(r['limit'], r['unit'], r['criterion'])}.")
     for _, r in a[a["verdict"] == "worse"].iterrows():
         rel = (r["value"] - r["baseline"]) / abs(r["baseline"]) if r["baseline"] else np.nan
         change = f" ({100 * rel:+.0f} %)" if np.isfinite(rel) else ""
         lines.append(f"- {r['design']} is worse than the baseline on {r['criterion']}: "
-                     f"{_quantity(r['value'], r['unit'])} against {_quantity(r['baseline'], r['unit'])}{change}.")
+                     f"{_quantity(r['value'], r['unit'], r['criterion'])} against "
+                     f"{_quantity(r['baseline'], r['unit'], r['criterion'])}{change}.")
     if not lines:
         lines = ["- Every proposal is at least as good as the baseline on every criterion, and inside every limit."]
     return md + lines + [""]
@@ -311,8 +344,8 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
                "mostly unresolved, so their effect on the yield (and their Sobol' indices) reads as about zero. "
                "`shielding: partial` or a finer `search.samples_per_cycle` resolves them.", ""]
     for _, r in stated.iterrows():
-        md.append(f"- {r['design']}: yield {100 * r['yield']:.0f} % ({100 * r['yield_low']:.0f}-"
-                  f"{100 * r['yield_high']:.0f} %, {r['passed']} of {r['samples']}).")
+        md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({100 * r['yield_low']:.1f}-"
+                  f"{100 * r['yield_high']:.1f} %, {r['passed']} of {r['samples']}).")
     ts = result.tolerance_sobol
     if ts is not None and len(ts):
         md += ["", "Sobol' indices of each proposal's envelope violation (root-sum-square over the envelopes, worst "
@@ -324,10 +357,16 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
              if r["design"] in result.proposal_labels and r["yield"] < target]
     if short:
         md += ["", f"**Below the sign-off yield of {100 * target:.0f} %** at the stated tolerances: "
-               + ", ".join(f"{lab} ({100 * v:.0f} %)" for lab, v in short)
+               + ", ".join(f"{lab} ({_percent(v)})" for lab, v in short)
                + (". No proposal can be signed off as drawn and toleranced: a tolerance has to be tightened "
                   "(the allocation below says which and by how much) or the yield target relaxed."
                   if len(short) == len(result.proposal_labels) else ".")]
+    reached = [r for _, r in stated.iterrows() if r["design"] in result.proposal_labels and r["yield"] >= target]
+    if reached:
+        sure = [r["design"] for r in reached if r["yield_low"] >= target]
+        md += ["", f"At the stated tolerances {', '.join(r['design'] for r in reached)} reach the sign-off yield of "
+               f"{100 * target:.0f} %" + (f"; for {', '.join(sure)} the whole {100 * spec.conf_level:g} % interval lies "
+                                          "above it." if sure else ", but no interval lies wholly above it.")]
     halved = y[y["halved"] != ""]
     if len(halved):
         md += ["", "Tolerance allocation: each proposal's yield with one tolerance halved, the best one first:", ""]
@@ -338,9 +377,9 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
                 continue
             best = h.iloc[0]
             md.append(f"- {lab}: tighten `{best['halved']}` from {_tolerance_text(spec, best['halved'])} to "
-                      f"{_tolerance_text(spec, best['halved'], halve=True)}: yield {100 * base:.0f} % → "
-                      f"{100 * best['yield']:.0f} % (others: " + ", ".join(
-                          f"`{r['halved']}` {100 * r['yield']:.0f} %" for _, r in h.iloc[1:].iterrows()) + ").")
+                      f"{_tolerance_text(spec, best['halved'], halve=True)}: yield {_percent(base)} → "
+                      f"{_percent(best['yield'])} (others: " + ", ".join(
+                          f"`{r['halved']}` {_percent(r['yield'])}" for _, r in h.iloc[1:].iterrows()) + ").")
     return md + [""]
 
 
