@@ -226,3 +226,30 @@ def test_a_step_newton_cannot_solve_falls_back_to_gauss_seidel(ref):
     assert res.newton_iterations[0] > chambers._NEWTON_MAX_ITER  # the fallback ran
     assert res.converged.all() and np.isfinite(res.force).all()
     assert res.pressure_extension.min() >= 123.93 - ref.P0[0] - 1e-9  # never below the floor
+
+
+def test_reused_output_buffers_never_overwrite_a_result_still_held(ref, monkeypatch):
+    # large outputs come from a pool of buffers (issue 16: first touch of fresh memory costs system
+    # time on this VM); a buffer is handed out again only once no array of an earlier result uses it
+    import importlib
+
+    sim_module = importlib.import_module("workbench.damper.simulate")
+    monkeypatch.setattr(sim_module, "_HUGE", 1 << 12)  # pool even these small outputs
+    monkeypatch.setattr(sim_module, "_POOL", [])
+    ex = sinusoid(**NOMINAL, samples_per_cycle=400)
+    a = simulate(make_batch(ref, {"d0": [0.55e-3, 0.60e-3]}), ex)
+    kept = a.force.copy(), a.pressure_extension.copy()
+    view = a.pressure_compression[:, ::7]            # a view keeps its buffer in use too
+    view_copy = view.copy()
+    b = simulate(make_batch(ref, {"d0": [0.65e-3, 0.70e-3]}), ex)
+    np.testing.assert_array_equal(a.force, kept[0])
+    np.testing.assert_array_equal(a.pressure_extension, kept[1])
+    assert not np.shares_memory(a.force, b.force) and not np.shares_memory(view, b.pressure_compression)
+    held = {id(buf) for buf in sim_module._POOL}
+    del a
+    c = simulate(make_batch(ref, {"d0": [0.65e-3, 0.70e-3]}), ex)
+    np.testing.assert_array_equal(view, view_copy)    # the view still holds its buffer
+    assert not np.shares_memory(view, c.pressure_compression)
+    np.testing.assert_array_equal(c.force, b.force)   # a reused buffer gives the same results
+    # c reused a's three released buffers and needed one new one (the view holds the fourth)
+    assert len({id(buf) for buf in sim_module._POOL} - held) == 1

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import mmap
+import sys
 from collections.abc import Callable
 from functools import cached_property
 
@@ -30,22 +31,36 @@ from workbench.errors import InputError
 from workbench.excitation import Excitation
 
 _HUGE = 4 << 20  # [bytes] outputs above this size are backed by transparent huge pages where offered
+_POOL_BYTES = 2 << 30  # [bytes] released output buffers kept for reuse (see _empty)
+_POOL: list[mmap.mmap] = []
 
 
 def _empty(shape) -> np.ndarray:
-    """An uninitialised float array; large ones on anonymous memory advised for huge pages.
+    """An uninitialised float array; large ones on anonymous memory advised for huge pages, and
+    reused once the result that held them is gone.
 
-    The kernels write every element once, so the cost of a large output is its first-touch page
-    faults: on this machine ~1.4 s for 640 MB of 4 KB pages, 0.1 s with 2 MB pages (measured).
+    The kernels write every element once, so the cost of a large output is its first touch: on
+    this machine (a virtual machine) ~1.4 s for 640 MB of 4 KB pages, 0.1 s with 2 MB pages, and
+    still 0.3-0.6 s of system time per 320 MB of fresh huge pages, against none for memory touched
+    before (measured, issue 16). So a buffer whose arrays have all been freed is kept (up to
+    ``_POOL_BYTES`` in all) and handed to the next output of the same size.
     """
     size = int(np.prod(shape)) * 8
     if size < _HUGE or not hasattr(mmap, "MADV_HUGEPAGE"):
         return np.empty(shape)
+    for buf in _POOL:
+        # referenced only by the pool (and this call's argument): no array uses it any more
+        if len(buf) == size and sys.getrefcount(buf) <= 3:
+            return np.frombuffer(buf, dtype=float).reshape(shape)
     buf = mmap.mmap(-1, size, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
     try:
         buf.madvise(mmap.MADV_HUGEPAGE)
     except OSError:  # not offered by this kernel: 4 KB pages, as np.empty
         pass
+    while _POOL and sum(len(b) for b in _POOL) + size > _POOL_BYTES:
+        _POOL.pop(0)  # the oldest leaves the pool (freed with its last array)
+    if size <= _POOL_BYTES:
+        _POOL.append(buf)
     return np.frombuffer(buf, dtype=float).reshape(shape)
 
 
