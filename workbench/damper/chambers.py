@@ -404,6 +404,15 @@ def _step_coefficients(t):
     return co
 
 
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _rod_coefficient(x, pos, dia, partial, cd1, outlet_area, d0_area, literal, c):
+    """Cd1 A [m^2] of the rod path (annulus -> bore chamber) at displacement x: the extension
+    network of eqs. (12)-(13) less the d0 orifice, which is its own path; 0 once covered."""
+    a_in = orifices._inlet_area_at(x, pos, dia, partial)
+    k_rod = cd1 * orifices.extension_effective_area(a_in, outlet_area, d0_area, literal) - c[_K0]
+    return k_rod if k_rod > 0.0 else 0.0
+
+
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
              pe_initial, pc_initial, keep_chambers, j0, P, F, Pe, Pc, it_max, it_sum, on_floor, ok):
@@ -444,6 +453,10 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
         conv_all = True
         pos = positions[i]
         dia = diameters[i]
+        # outside the holes' span the rod path is a constant of the design: computed once
+        lo, hi = orifices._hole_span(pos, dia)
+        k_open = _rod_coefficient(lo - 1.0, pos, dia, partial, cd1[i], outlet_area[i], d0_area[i], literal, c)
+        k_covered = _rod_coefficient(hi + 1.0, pos, dia, partial, cd1[i], outlet_area[i], d0_area[i], literal, c)
         for j in range(1, m):
             dt = t[j] - t[j - 1]
             a0 = co[j, 0]
@@ -453,10 +466,12 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
             gc = co[j, 3] * pc + co[j, 4] * pc2 + co[j, 5] * pc3 + co[j, 6] * pc4
             ve = c[_A_ANN] * (half - x[j])
             vc = c[_A_BORE] * (half + x[j])
-            a_in = orifices._inlet_area_at(x[j], pos, dia, partial)
-            k_rod = cd1[i] * orifices.extension_effective_area(a_in, outlet_area[i], d0_area[i], literal) - c[_K0]
-            if k_rod < 0.0:
-                k_rod = 0.0
+            if x[j] < lo:
+                k_rod = k_open
+            elif x[j] > hi:
+                k_rod = k_covered
+            else:
+                k_rod = _rod_coefficient(x[j], pos, dia, partial, cd1[i], outlet_area[i], d0_area[i], literal, c)
             pe4 = pe3
             pc4 = pc3
             pe3 = pe2

@@ -201,6 +201,21 @@ def _inlet_area_at(x, positions, diameters, partial):
     return a
 
 
+@numba.njit(cache=True, inline="always")
+def _hole_span(positions, diameters):
+    """(lo, hi) [m]: every hole is wholly open for x < lo and wholly covered for x > hi, under
+    either coverage law; (inf, -inf) without holes. Outside the span the inlet area is a constant
+    the kernels compute once per design (issue 16)."""
+    lo = math.inf
+    hi = -math.inf
+    for k in range(positions.shape[0]):
+        if np.isfinite(positions[k]) and np.isfinite(diameters[k]):
+            r = 0.5 * diameters[k]
+            lo = min(lo, positions[k] - r)
+            hi = max(hi, positions[k] + r)
+    return lo, hi
+
+
 @numba.njit(cache=True, parallel=True)
 def _open_areas(x, positions, diameters, partial):
     n, m = x.shape

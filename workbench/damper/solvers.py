@@ -302,6 +302,12 @@ def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0
         c = consts[i]
         pos = positions[i]
         dia = diameters[i]
+        # outside the holes' span the extension network is a constant of the design: computed once
+        lo, hi = orifices._hole_span(pos, dia)
+        k_open = cd1[i] * orifices.extension_effective_area(orifices._inlet_area_at(lo - 1.0, pos, dia, partial),
+                                                            outlet_area[i], d0_area[i], literal)
+        k_covered = cd1[i] * orifices.extension_effective_area(orifices._inlet_area_at(hi + 1.0, pos, dia, partial),
+                                                               outlet_area[i], d0_area[i], literal)
         u1 = math.sqrt(p_initial[i])
         u2 = u1
         u3 = u1
@@ -324,8 +330,13 @@ def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0
             if ext:
                 displaced = c[_A_ANN] * v[j]
                 volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - xj)
-                a_in = orifices._inlet_area_at(xj, pos, dia, partial)
-                k_ext = cd1[i] * orifices.extension_effective_area(a_in, outlet_area[i], d0_area[i], literal)
+                if xj < lo:
+                    k_ext = k_open
+                elif xj > hi:
+                    k_ext = k_covered
+                else:
+                    a_in = orifices._inlet_area_at(xj, pos, dia, partial)
+                    k_ext = cd1[i] * orifices.extension_effective_area(a_in, outlet_area[i], d0_area[i], literal)
             else:
                 displaced = c[_A_ROD] * (-v[j])
                 volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - xj) + c[_A_BORE] * (0.5 * c[_TRAVEL] + xj)
