@@ -191,7 +191,7 @@ def profile(b, ex) -> None:
     t_const, _, consts = timed(lambda: model.design_constants(b), 2)
     fsign = np.tanh(ex.v / 1e-3)
     t_kern, c_kern, r = timed(lambda: chambers.pressure_history(ex.t, ex.x, ex.v, fsign, b, consts), 2)
-    t_sim, c_sim, _ = timed(lambda: simulate(b, ex, "dynamic"), 2)
+    t_sim, c_sim, _ = timed(lambda: simulate(b, ex, "dynamic"), 3)
     print(f"  profile, dynamic (two chambers), {len(b)} designs: simulate {t_sim:.3f} s (CPU {c_sim:.2f} s); "
           f"its parts: constants {t_const:.3f} s, the one compiled pass (network, Newton, force) {t_kern:.3f} s "
           f"(CPU {c_kern:.2f} s)")
@@ -231,9 +231,15 @@ def main():
     for m in MODELS:
         for n in (1, 100, 10_000):
             b = batch(n)
-            t, c, _ = timed(lambda b=b, m=m: simulate(b, ex, m), repeat=3 if n < 10_000 else 2)
+            t, c, _ = timed(lambda b=b, m=m: simulate(b, ex, m), repeat=3)
             rates[m, n] = n * steps / t
             print(f"  {m:24s} {n:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) {rates[m, n]:12.3e} design-steps/s")
+    # what the studies run (evaluation.evaluate_outputs): force and the higher pressure only
+    b = batch(10_000)
+    t, c, _ = timed(lambda: simulate(b, ex, "dynamic", keep_chambers=False, last_cycle_only=True), repeat=3)
+    rates["metrics_only", 10_000] = 10_000 * steps / t
+    print(f"  {'dynamic, metrics-only':24s} {10_000:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) "
+          f"{rates['metrics_only', 10_000]:12.3e} design-steps/s (keep_chambers=False: what the studies run)")
     profile(batch(10_000), ex)
     b3 = batch(3)
     t_ivp = [timed(lambda i=i: simulate_ivp(b3[i], ex), repeat=1)[0] for i in range(3)]
@@ -253,7 +259,13 @@ def main():
         print(f"{m}: {rates[m, 10_000]:.3e} design-steps/s at 10,000 designs; "
               f"{rates[m, 10_000] * lean_s / steps:,.0f}x the lean LSODA baseline, "
               f"{rates[m, 10_000] * pkg / steps:,.0f}x the package simulate_ivp")
-    print("targets (issue 16, default model): >= 1.2e7 design-steps/s and >= 2,000x the lean LSODA baseline")
+    r = rates["metrics_only", 10_000]
+    print(f"dynamic, metrics-only: {r:.3e} design-steps/s at 10,000 designs; {r * lean_s / steps:,.0f}x the lean "
+          f"LSODA baseline")
+    need = 2000 * steps / lean_s
+    print("targets (issue 16, default model): >= 1.2e7 design-steps/s and >= 2,000x the lean LSODA baseline "
+          f"(2,000x would take {need:.2e} design-steps/s, {1e9 * os.cpu_count() / need:.1f} ns per design-step "
+          "and core)")
     a = memory_child(100_000, 4096)
     c = memory_child(2_000, 512)
     same = a["peak_force"][:50] == c["peak_force"][:50]

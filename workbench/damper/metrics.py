@@ -33,28 +33,37 @@ def branch_mask(res, branch: str) -> np.ndarray:
     return res.excitation.branch(branch)
 
 
+def columns(a: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """``a[:, mask]`` for a (designs, samples) history: a view when the masked samples are one
+    contiguous run (a stroke, the last cycle), a copy otherwise. The same numbers either way."""
+    idx = np.flatnonzero(mask)
+    if len(idx) and idx[-1] - idx[0] + 1 == len(idx):
+        return a[:, idx[0]:idx[-1] + 1]
+    return a[:, mask]
+
+
 def peak_extension_force(res):
     """Largest tension force during extension [N]."""
     m = branch_mask(res, "extension")
-    return res.force[:, m].max(axis=1)
+    return columns(res.force, m).max(axis=1)
 
 
 def peak_compression_force(res):
     """Largest compression force magnitude during compression [N]."""
     m = branch_mask(res, "compression")
-    return (-res.force[:, m]).max(axis=1)
+    return (-columns(res.force, m)).max(axis=1)
 
 
 def compression_plateau(res):
     """Median compression force magnitude while |v| ≥ half its amplitude [N] (section d-e-a)."""
     m = branch_mask(res, "compression") & (np.abs(res.excitation.v) >= 0.5 * res.excitation.velocity_amplitude)
-    return np.median(-res.force[:, m], axis=1)
+    return np.median(-columns(res.force, m), axis=1)
 
 
 def compression_plateau_spread(res):
     """(max − min) / median of the compression force while |v| ≥ half its amplitude [-]."""
     m = branch_mask(res, "compression") & (np.abs(res.excitation.v) >= 0.5 * res.excitation.velocity_amplitude)
-    f = -res.force[:, m]
+    f = -columns(res.force, m)
     return (f.max(axis=1) - f.min(axis=1)) / np.median(f, axis=1)
 
 
@@ -80,14 +89,14 @@ def open_holes_force(res):
     x = res.excitation.x[m]
     first = first_hole_position(res)
     inside = x[None, :] < first[:, None]
-    f = np.where(inside, res.force[:, m], -np.inf)
+    f = np.where(inside, columns(res.force, m), -np.inf)
     return np.where(inside.any(axis=1), f.max(axis=1), np.nan)
 
 
 def _first_crossing_x(res, level):
     """First extension displacement where the force reaches ``level`` (designs,) [m]."""
     m = branch_mask(res, "extension")
-    f = res.force[:, m]
+    f = columns(res.force, m)
     x = res.excitation.x[m]
     hit = f >= level[:, None]
     j = np.argmax(hit, axis=1)
@@ -104,7 +113,7 @@ def cushion_onset(res):
 def cushion_peak_position(res):
     """Displacement of the peak extension force [m] (end of the rise, start of c-d)."""
     m = branch_mask(res, "extension")
-    return res.excitation.x[m][np.argmax(res.force[:, m], axis=1)]
+    return res.excitation.x[m][np.argmax(columns(res.force, m), axis=1)]
 
 
 def energy_per_cycle(res):
@@ -119,7 +128,7 @@ def extension_energy(res):
 
 def max_pressure(res):
     """Largest chamber pressure (gauge) over the last cycle [Pa]."""
-    return res.pressure[:, res.excitation.last_cycle()].max(axis=1)
+    return columns(res.pressure, res.excitation.last_cycle()).max(axis=1)
 
 
 def end_of_stroke_force(res):
@@ -139,7 +148,7 @@ def cushion_onset_interpolated(res):
     m = branch_mask(res, "extension")
     low = np.nan_to_num(open_holes_force(res), nan=0.0)
     level = low + 0.05 * (peak_extension_force(res) - low)
-    f = res.force[:, m]
+    f = columns(res.force, m)
     x = res.excitation.x[m]
     hit = f >= level[:, None]
     j = np.argmax(hit, axis=1)
@@ -156,7 +165,7 @@ def peak_compression_pressure(res):
     """Largest chamber pressure (gauge) during the compression stroke of the last cycle [Pa]:
     the pressure that lifts the shim stack, eq. (17)."""
     m = branch_mask(res, "compression")
-    return res.pressure[:, m].max(axis=1) if m.any() else np.zeros(res.n)
+    return columns(res.pressure, m).max(axis=1) if m.any() else np.zeros(res.n)
 
 
 CATALOGUE: dict[str, Metric] = {
@@ -244,7 +253,7 @@ def envelope_margin(res, envelope: Envelope) -> np.ndarray:
     up = np.interp(x[m], envelope.x, envelope.upper)
     lo = np.interp(x[m], envelope.x, envelope.lower)
     width = np.maximum(up - lo, 1e-9)
-    f = res.force[:, m]
+    f = columns(res.force, m)
     return np.min(np.minimum(up - f, f - lo) / width, axis=1)
 
 
@@ -261,9 +270,15 @@ def envelope_violation(res, envelope: Envelope) -> np.ndarray:
         raise InputError("the excitation never reaches the envelope's displacement range on its branch")
     up = np.interp(x[m], envelope.x, envelope.upper)
     lo = np.interp(x[m], envelope.x, envelope.lower)
-    f = res.force[:, m]
-    excess = np.maximum(f - up, 0.0) ** 2 + np.maximum(lo - f, 0.0) ** 2
-    return np.sqrt(excess.mean(axis=1))
+    f = columns(res.force, m)
+    over = f - up                      # (F - upper)_+^2 + (lower - F)_+^2 in two temporaries
+    np.maximum(over, 0.0, out=over)
+    over *= over
+    under = lo - f
+    np.maximum(under, 0.0, out=under)
+    under *= under
+    over += under
+    return np.sqrt(over.mean(axis=1))
 
 
 # --- the paper's Fig. 8 sections -----------------------------------------------------------
@@ -325,13 +340,13 @@ def _chamber_pressures(res):
 def max_extension_chamber_pressure(res):
     """Largest gauge pressure of the extension (annulus) chamber over the last cycle [Pa]."""
     pe, _ = _chamber_pressures(res)
-    return pe[:, res.excitation.last_cycle()].max(axis=1)
+    return columns(pe, res.excitation.last_cycle()).max(axis=1)
 
 
 def max_compression_chamber_pressure(res):
     """Largest gauge pressure of the compression (bore) chamber over the last cycle [Pa]."""
     _, pc = _chamber_pressures(res)
-    return pc[:, res.excitation.last_cycle()].max(axis=1)
+    return columns(pc, res.excitation.last_cycle()).max(axis=1)
 
 
 def _rated(res):

@@ -140,9 +140,16 @@ class SimulationResult:
 
     def dissipated_energy(self, mask: np.ndarray | None = None) -> np.ndarray:
         """``integral F v dt`` [J] per design over the masked samples (trapezoidal rule)."""
+        from workbench.damper.metrics import columns
+
         mask = self.excitation.last_cycle() if mask is None else mask
         t = self.excitation.t[mask]
-        return np.trapezoid(self.force[:, mask] * self.excitation.v[mask], t, axis=1)
+        # the trapezoidal rule as weights: one matrix-vector product, no (designs, samples) temporary
+        w = np.zeros(len(t))
+        dt = np.diff(t)
+        w[:-1] += 0.5 * dt
+        w[1:] += 0.5 * dt
+        return columns(self.force, mask) @ (w * self.excitation.v[mask])
 
     def loop_area(self, mask: np.ndarray | None = None) -> np.ndarray:
         """Area of the F-x loop ``oint F dx`` [J] per design (trapezoidal rule in x)."""

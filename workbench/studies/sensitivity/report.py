@@ -135,6 +135,8 @@ def bar_figure(sub: pd.DataFrame, title: str, conf_level: float):
 
 
 def convergence_figure(sub: pd.DataFrame, title: str, top: int = 6):
+    from matplotlib.ticker import FixedFormatter, FixedLocator, NullLocator
+
     plt = pyplot()
     final = sub[sub["N"] == sub["N"].max()].sort_values("ST", ascending=False, kind="stable")
     keep = list(final["parameter"][:top])
@@ -146,6 +148,11 @@ def convergence_figure(sub: pd.DataFrame, title: str, top: int = 6):
             line, = ax.plot(n, v, marker="o", ms=3, label=p)
             ax.fill_between(n, v - c, v + c, color=line.get_color(), alpha=0.15, lw=0)
         ax.set_xscale("log", base=2)
+        # ticks at the prefixes themselves, no minor ticks: the N the table holds, and a cheaper draw
+        ns = sorted(sub["N"].unique())
+        ax.xaxis.set_major_locator(FixedLocator(ns))
+        ax.xaxis.set_major_formatter(FixedFormatter([f"{n:g}" for n in ns]))
+        ax.xaxis.set_minor_locator(NullLocator())
         ax.axhline(0, color="k", lw=0.6)
         ax.set_xlabel("base samples N (nested prefix of the Sobol' sequence)")
         ax.set_ylabel(f"{key} [-] (band: bootstrap interval)")
