@@ -6,13 +6,61 @@ Each file is written to a temporary file in the same directory and renamed into 
 
 from __future__ import annotations
 
+import atexit
 import io
+import multiprocessing
 import os
+import pickle
+import sys
 import tempfile
+from concurrent.futures import Future, ProcessPoolExecutor
 from html import escape as html_escape
 from pathlib import Path
 
 import pandas as pd
+
+#: PNG settings of every report figure
+SAVEFIG = {"format": "png", "dpi": 110, "bbox_inches": "tight", "metadata": {"Software": None}}
+_POOL: ProcessPoolExecutor | None = None
+
+
+def figure_workers() -> int:
+    """Processes that render report figures beside the study (``WORKBENCH_FIGURE_WORKERS``; 0:
+    render in the study's own process). Default: one per core where fork is available, since
+    matplotlib's rendering is pure Python and a study's figures are independent (issue 16: about a
+    quarter of a Sobol study's time)."""
+    env = os.environ.get("WORKBENCH_FIGURE_WORKERS")
+    if env is not None:
+        try:
+            return max(0, int(env))
+        except ValueError:
+            return 0
+    if sys.platform != "linux" or (os.cpu_count() or 1) < 2:
+        return 0
+    return os.cpu_count() or 1
+
+
+def _png(fig) -> bytes:
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.savefig(buf, **SAVEFIG)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def _render(blob: bytes) -> bytes:
+    """A pickled figure rendered to PNG (in a worker process)."""
+    return _png(pickle.loads(blob))
+
+
+def _pool() -> ProcessPoolExecutor:
+    global _POOL
+    if _POOL is None:
+        # fork: the workers start with matplotlib already imported and render only (no numba)
+        _POOL = ProcessPoolExecutor(max_workers=figure_workers(), mp_context=multiprocessing.get_context("fork"))
+        atexit.register(_POOL.shutdown, wait=False, cancel_futures=True)
+    return _POOL
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> Path:
@@ -63,6 +111,7 @@ class ReportWriter:
     def __init__(self, out_dir: Path):
         self.out_dir = Path(out_dir)
         self.written: list[Path] = []
+        self._pending: list[tuple[Path, Future]] = []
 
     def _path(self, name: str) -> Path:
         return self.out_dir / name
@@ -82,14 +131,29 @@ class ReportWriter:
         return md
 
     def figure(self, name: str, fig) -> Path:
-        import matplotlib.pyplot as plt
+        """Write ``name.png``. With figure workers (:func:`figure_workers`) the figure is pickled and
+        rendered in another process while the study goes on; :meth:`finish` (called by
+        :meth:`report`) waits for every figure, so the report is complete when it appears."""
+        path = self._path(f"{name}.png")
+        if figure_workers() > 0:
+            try:
+                blob = pickle.dumps(fig)
+            except Exception:  # an artist that does not pickle: render here
+                blob = None
+            if blob is not None:
+                import matplotlib.pyplot as plt
 
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=110, bbox_inches="tight", metadata={"Software": None})
-        plt.close(fig)
-        path = atomic_write_bytes(self._path(f"{name}.png"), buf.getvalue())
-        self.written.append(path)
+                plt.close(fig)
+                self._pending.append((path, _pool().submit(_render, blob)))
+                return path
+        self.written.append(atomic_write_bytes(path, _png(fig)))
         return path
+
+    def finish(self) -> None:
+        """Wait for the figures rendered in other processes and write them."""
+        pending, self._pending = self._pending, []
+        for path, future in pending:
+            self.written.append(atomic_write_bytes(path, future.result()))
 
     def text(self, name: str, text: str) -> Path:
         path = atomic_write_text(self._path(name), text)
@@ -97,8 +161,10 @@ class ReportWriter:
         return path
 
     def report(self, markdown_text: str, name: str = "report", title: str = "Report") -> Path:
-        """Write ``name.md`` and a standalone ``name.html`` rendered from it."""
+        """Write ``name.md`` and a standalone ``name.html`` rendered from it (after every figure)."""
         import markdown as md
+
+        self.finish()
 
         path = self.text(f"{name}.md", markdown_text)
         body = md.markdown(markdown_text, extensions=["tables", "fenced_code"])

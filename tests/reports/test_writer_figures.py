@@ -1,0 +1,47 @@
+"""Report figures rendered in worker processes: the same bytes as in the study's process, all
+written before the report appears."""
+
+import os
+
+import pytest
+
+from workbench.reports import writer as writer_module
+from workbench.reports.writer import ReportWriter
+
+
+def _figure(k: int):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(3, 2))
+    ax = fig.add_subplot()
+    ax.plot([0, 1, 2], [0, k, 2 * k], label=f"line {k}")
+    ax.set(xlabel="x [mm]", ylabel="F [kN]", title=f"figure {k}")
+    ax.legend()
+    return fig
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="figure workers need fork")
+def test_figures_from_workers_equal_the_in_process_ones_and_report_waits_for_them(tmp_path, monkeypatch):
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "0")
+    serial = ReportWriter(tmp_path / "serial")
+    for k in range(4):
+        serial.figure(f"f{k}", _figure(k))
+    serial.report("# serial\n")
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "2")
+    parallel = ReportWriter(tmp_path / "parallel")
+    for k in range(4):
+        parallel.figure(f"f{k}", _figure(k))
+    assert len(parallel._pending) == 4  # rendering elsewhere while the study goes on
+    parallel.report("# parallel\n")
+    assert not parallel._pending
+    for k in range(4):
+        a = (tmp_path / "serial" / f"f{k}.png").read_bytes()
+        b = (tmp_path / "parallel" / f"f{k}.png").read_bytes()
+        assert a[:8] == b"\x89PNG\r\n\x1a\n" and a == b
+    assert {p.name for p in parallel.written} >= {f"f{k}.png" for k in range(4)} | {"report.html"}
+    assert not list((tmp_path / "parallel").glob(".*.tmp"))  # nothing half-written left behind
+
+
+def test_a_bad_worker_count_renders_in_process(monkeypatch):
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "two")
+    assert writer_module.figure_workers() == 0
