@@ -51,15 +51,20 @@ def batch(n: int):
     return make_batch(reference_design(), {"d0": rng.uniform(0.5e-3, 0.7e-3, n), "T": rng.uniform(20, 70, n)})
 
 
-def timed(fn, repeat=3):
-    """(best wall seconds, CPU seconds of that run, result)."""
+def timed(fn, repeat=3, keep=True):
+    """(best wall seconds, CPU seconds of that run, result). ``keep=False`` drops each result
+    before the next run, as a study drops a chunk's histories once reduced (the simulation's
+    released output buffers are then reused, simulate._empty); the result returned is None."""
     best = (math.inf, math.inf, None)
     for _ in range(repeat):
         w0, c0 = time.perf_counter(), time.process_time()
         out = fn()
         w, c = time.perf_counter() - w0, time.process_time() - c0
+        if not keep:
+            out = None
         if w < best[0]:
             best = (w, c, out)
+        del out
     return best
 
 
@@ -231,12 +236,17 @@ def main():
     for m in MODELS:
         for n in (1, 100, 10_000):
             b = batch(n)
-            t, c, _ = timed(lambda b=b, m=m: simulate(b, ex, m), repeat=3)
+            first = time.perf_counter()
+            simulate(b, ex, m)  # the first call of this size: outputs on fresh memory
+            first = time.perf_counter() - first
+            t, c, _ = timed(lambda b=b, m=m: simulate(b, ex, m), repeat=3, keep=False)
             rates[m, n] = n * steps / t
-            print(f"  {m:24s} {n:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) {rates[m, n]:12.3e} design-steps/s")
+            cold = f"; first call {first:.3f} s = {n * steps / first:.3e} (fresh memory)" if n >= 10_000 else ""
+            print(f"  {m:24s} {n:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) {rates[m, n]:12.3e} design-steps/s{cold}")
     # what the studies run (evaluation.evaluate_outputs): force and the higher pressure only
     b = batch(10_000)
-    t, c, _ = timed(lambda: simulate(b, ex, "dynamic", keep_chambers=False, last_cycle_only=True), repeat=3)
+    t, c, _ = timed(lambda: simulate(b, ex, "dynamic", keep_chambers=False, last_cycle_only=True), repeat=3,
+                    keep=False)
     rates["metrics_only", 10_000] = 10_000 * steps / t
     print(f"  {'dynamic, metrics-only':24s} {10_000:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) "
           f"{rates['metrics_only', 10_000]:12.3e} design-steps/s (keep_chambers=False: what the studies run)")
