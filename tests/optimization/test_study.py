@@ -106,6 +106,10 @@ def test_small_run_writes_proposals_and_a_worker_joins(tmp_path, capfd):
     assert len(yields) == 3 + 2 * 4  # 4 tolerances halved for each of the 2 proposals
     sob = pd.read_csv(out / "tolerance_sobol.csv")
     assert set(sob["tolerance"]) <= {"d0", "inlet_diameter", "inlet_position", "shim_thickness"}
+    assert (sob["samples_outside"] <= sob["samples"]).all()
+    for lab, g in sob.groupby("design"):  # a proposal no tolerance moves out of the envelope is said so
+        said = f"- {lab}: the loop stays inside the envelope" in text
+        assert said == (g["samples_outside"].iloc[0] == 0)
     # every criterion on which P1 is worse than the baseline has its sentence
     for crit in signoff.index[signoff["P1 vs baseline"] == "worse"]:
         assert f"P1 is worse than the baseline on {crit}:" in text

@@ -351,7 +351,18 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
         md += ["", "Sobol' indices of each proposal's envelope violation (root-sum-square over the envelopes, worst "
                f"condition) over the tolerances, {int(ts['base_samples'].iloc[0])} Saltelli base samples, every hole and "
                "shim its own input, summed per kind (`S1_sum`, `ST_sum`; `ST_max`: the most influential single "
-               "hole or shim):", "", out.table("tolerance_sobol", ts), ""]
+               "hole or shim; a drawing with fewer holes or shims than the longest stack has inputs without "
+               "effect):", "", out.table("tolerance_sobol", ts), ""]
+        for lab, g in ts.groupby("design", sort=False):
+            r = g.iloc[0]
+            if r["samples_outside"] == 0:
+                md += [f"- {lab}: the loop stays inside the envelope (violation at most "
+                       f"{format_value(result.config.proposals.violation_tolerance_N)} N) on all {r['samples']} "
+                       "Saltelli samples, so no tolerance has an effect to apportion"
+                       + (f" ({r['note']})" if r["note"] else "") + "; the yield above is the measure."]
+            elif r["note"]:
+                md += [f"- {lab}: {r['note']}."]
+        md += [""]
     target = spec.signoff_yield
     short = [(r["design"], r["yield"]) for _, r in stated.iterrows()
              if r["design"] in result.proposal_labels and r["yield"] < target]

@@ -320,6 +320,7 @@ def _tolerance_sobol(problem: Problem, designs, labels) -> pd.DataFrame | None:
     rss = np.stack([np.sqrt(sum(out.details[c].to_numpy() ** 2 for c in cj)) for cj in cols], axis=1)
     viol = rss.max(axis=1).reshape(len(designs), len(u))
     rows = []
+    tol = problem.config.proposals.violation_tolerance_N
     for k, lab in enumerate(labels):
         idx, _, _, _, notes = analyze_sobol(pd.DataFrame({"violation": viol[k]}), names, convergence=False,
                                             seed=spec.seed + 1)
@@ -329,7 +330,9 @@ def _tolerance_sobol(problem: Problem, designs, labels) -> pd.DataFrame | None:
         for name, g in idx.groupby("tolerance", sort=False):
             rows.append({"design": lab, "tolerance": name, "inputs": len(g), "S1_sum": float(g["S1"].sum()),
                          "ST_sum": float(g["ST"].sum()), "ST_max": float(g["ST"].max()),
-                         "violation_mean_N": float(viol[k].mean()), "base_samples": SOBOL_BASE_SAMPLES})
+                         "violation_mean_N": float(viol[k].mean()), "base_samples": SOBOL_BASE_SAMPLES,
+                         "samples": int(viol.shape[1]), "samples_outside": int((viol[k] > tol).sum()),
+                         "note": "; ".join(n.split(": ", 1)[-1] for n in notes)})
     return pd.DataFrame(rows)
 
 
