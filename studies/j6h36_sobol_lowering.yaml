@@ -48,11 +48,11 @@ limits:
   - {output: lowering_time, max: 0.8}
   - {output: touchdown_velocity, max: 2.0}
 
-# Keyword arguments of workbench.pantograph.lowering_metrics (its defaults: dt 1 ms, 2 fixed-point
-# passes per step). 29 of the 2048 lowerings (1.42 %) with the quick exhaust come back flagged not converged
-# (the model's fixed-point check, per step over the whole run); they are excluded, which drops 25 of
-# the 256 base samples (9.8 %) from the Sobol analysis of the four lowering outputs, and counted in
-# the report.
+# Keyword arguments of workbench.pantograph.lowering_metrics (its defaults: dt 1 ms, up to 8 fixed-point
+# passes per step). At 1 ms, 29 of the 2048 quick-exhaust lowerings (1.4 %) are flagged by the model's
+# fixed-point check (the passes chatter at a turnaround of the hard fall); lowering_metrics runs those
+# again at 0.5 ms, where all converge (figures within 1e-4 s of the flagged runs), so no base sample
+# is dropped from the analysis.
 pantograph:
   t_end: 4.0
   # the automatic dropping device's quick exhaust: the bellows empties at once and the damper alone

@@ -152,6 +152,16 @@ def test_wide_intervals_and_negative_indices_are_warned():
     assert any("still wide" in n for n in notes)
 
 
+def test_a_negative_index_is_warned_only_beyond_what_the_study_could_resolve():
+    from workbench.sensitivity.methods import negative_beyond_interval
+
+    S = {"S1": np.array([-0.0019, -0.05, 0.3]), "S1_conf": np.array([0.0018, 0.01, 0.05]),
+         "ST": np.array([0.0001, 0.02, 0.4]), "ST_conf": np.array([0.00003, 0.01, 0.05])}
+    # -0.0001 beyond its interval is far below a +-0.2 study's precision; -0.04 is not
+    assert negative_beyond_interval(S, ["a", "b", "c"], 0.2) == ["b"]
+    assert negative_beyond_interval(S, ["a", "b", "c"], 0.0) == ["a", "b"]
+
+
 def test_morris_ranks_the_ishigami_inputs():
     # the classic 4-level design over the whole range: mu* ranks x1 > x2 > x3 (Campolongo et al. 2007)
     res = run_morris(NAMES, DISTS, ishigami, trajectories=100, levels=4, seed=4)

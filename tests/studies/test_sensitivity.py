@@ -394,8 +394,19 @@ def test_shipped_studies_do_not_warn_about_their_own_settings_and_their_comments
     assert not wide
     text = path.read_text()
     if stem == "j6h36_sobol_lowering":
-        # the comment's failure count is the one the run finds
-        k, n, pct = re.search(r"(\d+) of the (\d+) lowerings \(([\d.]+) %\)", text).groups()
+        # the comment's count of runs flagged at 1 ms is what the pantograph model gives on the study's
+        # designs, and after the repeat at half the step none is left out of the analysis
+        k, n, pct = re.search(r"(\d+) of the (\d+) quick-exhaust lowerings \(([\d.]+) %\)", text).groups()
         fail = pd.read_csv(out / "failures.csv").set_index("output").loc["lowering_time"]
-        assert (int(k), int(n)) == (fail["not_converged"], fail["designs"])
-        assert float(pct) == pytest.approx(100 * int(k) / int(n), abs=0.005)
+        assert fail["not_converged"] == 0 and fail["designs"] == int(n)
+        from workbench.damper import make_batch
+        from workbench.pantograph.raise_lower import simulate as lower_once
+        from workbench.sensitivity.methods import sobol_samples
+        from workbench.studies.sensitivity.schema import build_plan
+
+        _, config = studies.load_study(path)
+        plan = build_plan(config, path)
+        _, samples = sobol_samples(plan.names, plan.distributions, config.method.N, seed=config.seed)
+        batch = make_batch(plan.base, {c: samples[c].to_numpy() for c in samples.columns})
+        flagged = int((~lower_once(batch, "lowering", **config.pantograph.keyword_arguments()).converged).sum())
+        assert flagged == int(k) and float(pct) == pytest.approx(100 * flagged / int(n), abs=0.05)

@@ -510,7 +510,7 @@ def raising_metrics(designs: DamperDesigns | LinearDampers, params=None, **optio
     contact: the head bouncing); damper stroke range, ``stroke_ok`` and
     ``converged``. Options as :func:`simulate`."""
     options.pop("record", None)
-    return simulate(designs, "raising", params, **options).metrics
+    return _metrics_retrying(designs, "raising", params, options)
 
 
 def lowering_metrics(designs: DamperDesigns | LinearDampers, params=None, **options) -> pd.DataFrame:
@@ -525,4 +525,33 @@ def lowering_metrics(designs: DamperDesigns | LinearDampers, params=None, **opti
     ``stroke_ok`` and ``converged``. Options as :func:`simulate` (``exhaust`` picks the valve
     plate's lowering throttle or the automatic dropping device's quick exhaust)."""
     options.pop("record", None)
-    return simulate(designs, "lowering", params, **options).metrics
+    return _metrics_retrying(designs, "lowering", params, options)
+
+
+#: a design flagged unconverged is run again with the step halved, at most this many times
+STEP_RETRIES = 2
+
+
+def _metrics_retrying(designs, mode: str, params, options: dict) -> pd.DataFrame:
+    """The figures of :func:`simulate`, with the designs its fixed-point check flags run again at
+    half the step (up to :data:`STEP_RETRIES` times; the step each row used is ``dt_s``).
+
+    At 1 ms the passes can chatter at a turnaround of the quick exhaust's hard fall (1.4 % of the
+    ``j6h36_sobol_lowering`` designs); at 0.5 ms they converge, and the figures of the flagged runs
+    differ from the converged ones by ~1e-4 s (measured, issue 16 session): a finer step, not a
+    different answer. A design still flagged at the finest step stays flagged."""
+    res = simulate(designs, mode, params, **options)
+    table = res.metrics.copy()
+    table["dt_s"] = res.dt
+    dt = res.dt
+    for _ in range(STEP_RETRIES):
+        bad = np.flatnonzero(~table["converged"].to_numpy(dtype=bool))
+        if not len(bad):
+            break
+        dt *= 0.5
+        again = simulate(designs[bad], mode, params, **{**options, "dt": dt}).metrics
+        for col in again.columns:
+            table[col] = table[col].astype(np.result_type(table[col].dtype, again[col].dtype), copy=False)
+            table.iloc[bad, table.columns.get_loc(col)] = again[col].to_numpy()
+        table.iloc[bad, table.columns.get_loc("dt_s")] = dt
+    return table

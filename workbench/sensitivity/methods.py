@@ -101,6 +101,15 @@ def _sobol_indices(y: np.ndarray, names, second_order, num_resamples, conf_level
     return {k: np.asarray(S[k], dtype=float) for k in S if k in ("S1", "S1_conf", "ST", "ST_conf", "S2", "S2_conf")}, ""
 
 
+def negative_beyond_interval(S: dict, names: Sequence[str], wide_interval: float) -> list[str]:
+    """Parameters with an index below zero by more than its bootstrap half-width plus a tenth of
+    the precision the study asks for (``wide_interval``): estimator noise that could change a
+    conclusion. An index of -0.002 +- 0.0018 in a study meant to give +-0.2 could not."""
+    slack = 0.1 * wide_interval
+    return [n for j, n in enumerate(names)
+            if S["S1"][j] + S["S1_conf"][j] < -slack or S["ST"][j] + S["ST_conf"][j] < -slack]
+
+
 def analyze_sobol(outputs: pd.DataFrame, names: Sequence[str], *, second_order: bool = False,
                   num_resamples: int = 100, conf_level: float = 0.95, seed: int = DEFAULT_SEED + 1,
                   convergence: bool = True, wide_interval: float = 0.1):
@@ -152,7 +161,7 @@ def analyze_sobol(outputs: pd.DataFrame, names: Sequence[str], *, second_order: 
         if wide > wide_interval:
             notes.append(f"{col}: confidence intervals still wide (largest half-width {wide:.3f} > "
                          f"{wide_interval:g}); increase N")
-        neg = [names[j] for j in range(d) if S["S1"][j] + S["S1_conf"][j] < 0 or S["ST"][j] + S["ST_conf"][j] < 0]
+        neg = negative_beyond_interval(S, names, wide_interval)
         if neg:
             notes.append(f"{col}: indices negative beyond their interval for {', '.join(neg)} (estimator noise); "
                          "increase N")

@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 
 from workbench import evaluation as ev
+from workbench.pantograph.raise_lower import STEP_RETRIES
 from workbench.reports.figures import LoopCurve, format_value, fx_loop_figure
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import assumptions_section, design_title, failures_section, relative_path
@@ -550,8 +551,9 @@ def assumption_lines(result: Result, exc_md: str) -> list[str]:
         fn = "lowering_metrics" if src == ev.LOWERING else "raising_metrics"
         lines.append(f"{src.capitalize()} outputs from `workbench.pantograph.{fn}` (its representative parameter set "
                      f"unless the study's `pantograph` options say otherwise) with options "
-                     f"{config.pantograph.keyword_arguments() or '(defaults)'}; designs it flags as not converged "
-                     "count as missing.")
+                     f"{config.pantograph.keyword_arguments() or '(defaults)'}; a run its fixed-point check flags is "
+                     f"repeated with the time step halved (up to {STEP_RETRIES} times), and a design still flagged "
+                     "counts as missing.")
     return lines
 
 
@@ -560,7 +562,8 @@ def warnings_md(result: Result) -> list[str]:
     if notes:
         return ["\n## Warnings\n", "\n".join(f"- {w}" for w in notes) + "\n"]
     return ["\n## Warnings\n", "None: every output had complete samples, intervals below "
-            f"{result.config.method.wide_interval:g} and no index negative beyond its interval.\n"]
+            f"{result.config.method.wide_interval:g} and no index negative beyond its interval by more than a "
+            f"tenth of that.\n"]
 
 
 # =============================================================================================
