@@ -49,10 +49,10 @@ limits:
   - {output: touchdown_velocity, max: 2.0}
 
 # Keyword arguments of workbench.pantograph.lowering_metrics (its defaults: dt 1 ms, up to 8 fixed-point
-# passes per step). At 1 ms, 29 of the 2048 quick-exhaust lowerings (1.4 %) are flagged by the model's
-# fixed-point check (the passes chatter at a turnaround of the hard fall); lowering_metrics runs those
-# again at 0.5 ms, where all converge (figures within 1e-4 s of the flagged runs), so no base sample
-# is dropped from the analysis.
+# passes per step). With the two-chamber damper none of the 2048 quick-exhaust lowerings is flagged by
+# the model's fixed-point check at 1 ms. (With the paper's single-pressure damper 29 were, 1.4 %: its
+# force jumps at v = 0 with pressure left in the chamber and the passes chatter at that turnaround.)
+# A flagged run would be repeated at half the step, so no base sample is dropped from the analysis.
 pantograph:
   t_end: 4.0
   # the automatic dropping device's quick exhaust: the bellows empties at once and the damper alone

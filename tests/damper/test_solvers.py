@@ -230,3 +230,22 @@ def test_a_design_that_cannot_converge_is_flagged_alone(ref):
     assert np.isfinite(values[0]) and np.isnan(values[1])
     alone = simulate(batch[0], ex, "quasi_static")
     np.testing.assert_array_equal(alone.force[0], res.force[0])
+
+
+def test_coupled_stepper_has_two_chambers_and_a_continuous_reversal(ref):
+    # the stepper the pantograph and catenary runs use is the two-chamber model of simulate: at
+    # 0.3 m/s the force passes the extension -> compression reversal without the single-pressure
+    # jump (issue 14: ~49 kN there), and its loop follows simulate's two-chamber one
+    ex = sinusoid(amplitude=NOMINAL["amplitude"], velocity_amplitude=0.3, samples_per_cycle=4000)
+    runs = {}
+    for two in (True, False):
+        stepper = DamperStepper(ref, two_chambers=two)
+        runs[two] = np.array([stepper.force(ex.x[j], ex.v[j], ex.t[j] - ex.t[j - 1])[0] for j in range(1, ex.samples)])
+        assert stepper.converged.all()
+    turn = int(np.argmax(ex.x[1:]))  # the extension stroke ends here
+    window = slice(turn - 3, turn + 4)
+    jump_two = np.max(np.abs(np.diff(runs[True][window])))
+    jump_one = np.max(np.abs(np.diff(runs[False][window])))
+    assert jump_one > 2.0e4 and jump_two < 0.05 * jump_one
+    two = simulate(ref, ex).force[0, 1:]
+    assert np.max(runs[True]) == pytest.approx(two.max(), rel=5e-3)  # backward Euler against BDF2

@@ -122,27 +122,32 @@ def test_metrics_api_columns_and_options():
         lowering_metrics(DAMPERS["linear"], {"vent_time_konstant": 1.0})
 
 
-def test_a_run_flagged_unconverged_is_repeated_at_half_the_step():
-    # a design of j6h36_sobol_lowering whose quick-exhaust lowering chatters at 1 ms (the fixed-point
-    # check flags it); lowering_metrics runs it again at 0.5 ms, where it converges to the same figures
-    from pathlib import Path
+def test_a_run_flagged_unconverged_is_repeated_at_half_the_step(monkeypatch):
+    # the fixed-point check flags design 0 at 1 ms (as the single-pressure damper's force jump at
+    # v = 0 made it chatter in j6h36_sobol_lowering): lowering_metrics runs it again at 0.5 ms and
+    # keeps every other design's 1 ms figures
+    from workbench.pantograph import raise_lower
 
-    from workbench.studies import load_study
-    from workbench.studies.sensitivity.schema import build_plan
+    real = raise_lower.simulate
+    calls = []
 
-    path = Path(__file__).resolve().parents[2] / "studies" / "j6h36_sobol_lowering.yaml"
-    _, cfg = load_study(path)
-    base = build_plan(cfg, path).base
-    batch = make_batch(base, {"d0": [0.5e-3, 0.6e-3], "d1": [1.2e-3, 1.2e-3], "s1": [0.021124440578743815, 0.021],
-                              "T": [48.05927591398358, 45.0], "eps0": [0.008783343624518894, 5e-4],
-                              "Cd1": [0.788901496052742, 0.72]})
+    def flagging(designs, mode, params=None, **options):
+        res = real(designs, mode, params, **options)
+        calls.append((len(designs), options.get("dt", raise_lower.DEFAULT_DT)))
+        if options.get("dt", raise_lower.DEFAULT_DT) >= 1e-3:
+            res.metrics.loc[0, "converged"] = False
+        return res
+
+    monkeypatch.setattr(raise_lower, "simulate", flagging)
+    batch = make_batch(reference_design(), {"d0": [0.5e-3, 0.6e-3, 0.7e-3]})
     opts = {"exhaust": "quick_exhaust", "t_end": 4.0}
-    raw = simulate(batch, "lowering", **opts)
-    assert list(raw.converged) == [False, True], "the regression case no longer chatters at 1 ms: pick another"
     m = lowering_metrics(batch, **opts)
-    assert m["converged"].all() and list(m["dt_s"]) == [0.5e-3, 1e-3]
-    # the converged design keeps its 1 ms figures; the repeated one moves by a fraction of a step
+    assert calls == [(3, 1e-3), (1, 0.5e-3)]
+    assert m["converged"].all() and list(m["dt_s"]) == [0.5e-3, 1e-3, 1e-3]
+    once = real(batch, "lowering", **opts).metrics
+    fine = real(batch[[0]], "lowering", dt=0.5e-3, **opts).metrics
     cols = ["lowering_time_s", "touchdown_velocity_m_s", "clear_time_s"]
-    np.testing.assert_array_equal(m.loc[1, cols].to_numpy(float), raw.metrics.loc[1, cols].to_numpy(float))
-    assert abs(m.loc[0, "lowering_time_s"] - raw.metrics.loc[0, "lowering_time_s"]) < 1e-3
-    assert m.loc[0, "touchdown_velocity_m_s"] == pytest.approx(raw.metrics.loc[0, "touchdown_velocity_m_s"], rel=0.02)
+    np.testing.assert_array_equal(m.loc[1:, cols].to_numpy(float), once.loc[1:, cols].to_numpy(float))
+    np.testing.assert_array_equal(m.loc[0, cols].to_numpy(float), fine.loc[0, cols].to_numpy(float))
+    # a finer step, not another answer: the two steps agree to a fraction of a step
+    assert abs(fine.loc[0, "lowering_time_s"] - once.loc[0, "lowering_time_s"]) < 1e-3

@@ -396,7 +396,7 @@ def test_shipped_studies_do_not_warn_about_their_own_settings_and_their_comments
     if stem == "j6h36_sobol_lowering":
         # the comment's count of runs flagged at 1 ms is what the pantograph model gives on the study's
         # designs, and after the repeat at half the step none is left out of the analysis
-        k, n, pct = re.search(r"(\d+) of the (\d+) quick-exhaust lowerings \(([\d.]+) %\)", text).groups()
+        n = re.search(r"none of the (\d+) quick-exhaust lowerings is flagged", text).group(1)
         fail = pd.read_csv(out / "failures.csv").set_index("output").loc["lowering_time"]
         assert fail["not_converged"] == 0 and fail["designs"] == int(n)
         from workbench.damper import make_batch
@@ -409,4 +409,4 @@ def test_shipped_studies_do_not_warn_about_their_own_settings_and_their_comments
         _, samples = sobol_samples(plan.names, plan.distributions, config.method.N, seed=config.seed)
         batch = make_batch(plan.base, {c: samples[c].to_numpy() for c in samples.columns})
         flagged = int((~lower_once(batch, "lowering", **config.pantograph.keyword_arguments()).converged).sum())
-        assert flagged == int(k) and float(pct) == pytest.approx(100 * flagged / int(n), abs=0.05)
+        assert flagged == 0

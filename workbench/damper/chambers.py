@@ -567,6 +567,69 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
     return res
 
 
+@numba.njit(cache=True, error_model="numpy")
+def _step_all(pe_prev, pc_prev, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial,
+              literal, consts, dt, pe, pc, F, ok):
+    """One backward-Euler step of every design to its own (x, v): (P_e, P_c), force, convergence,
+    written into pe, pc, F, ok (n,). The residual of :func:`_system` with a0 = 1 and the history
+    S(P) at the start of the step."""
+    for i in range(consts.shape[0]):
+        c = consts[i]
+        k_rod = _rod_coefficient(x[i], positions[i], diameters[i], partial, cd1[i], outlet_area[i], d0_area[i],
+                                 literal, c)
+        half = 0.5 * c[_TRAVEL]
+        ve = c[_A_ANN] * (half - x[i])
+        vc = c[_A_BORE] * (half + x[i])
+        he = _storage(max(pe_prev[i], c[_FLOOR]) + c[_P0], c)
+        hc = _storage(max(pc_prev[i], c[_FLOOR]) + c[_P0], c)
+        a, b, _, _, _, conv = _solve_step(pe_prev[i], pc_prev[i], c, k_rod, v[i], ve, vc, 1.0, he, hc, dt)
+        pe[i] = a
+        pc[i] = b
+        F[i] = c[_A_ANN] * a - c[_A_BORE] * b + c[_FRIC] * friction_sign[i]
+        ok[i] = conv and math.isfinite(F[i])
+
+
+def pressure_step(pe_prev, pc_prev, x, v, friction_sign, designs, consts, dt: float):
+    """One implicit (backward Euler) step of both chambers of every design, for a host model that
+    supplies each design's displacement and velocity (:class:`workbench.damper.coupled.DamperStepper`).
+
+    Parameters
+    ----------
+    pe_prev, pc_prev : array_like, shape (n,)
+        Annulus and bore chamber pressures at the start of the step [Pa gauge].
+    x : array_like, shape (n,)
+        Piston displacement of each design at the end of the step, positive in extension [m].
+    v : array_like, shape (n,)
+        Piston velocity of each design, positive in extension [m/s].
+    friction_sign : array_like, shape (n,)
+        The regularised sign of v that multiplies f_c [-].
+    designs : DamperDesigns
+        The batch [SI]: holes, network and shielding law.
+    consts : array_like, shape (n, len(model.CONSTANTS))
+        Per-design constants [SI, per column] (:func:`workbench.damper.model.design_constants`).
+    dt : float
+        Step length [s], > 0.
+
+    Returns
+    -------
+    tuple of numpy.ndarray, shape (n,)
+        ``P_e``, ``P_c`` [Pa gauge] at the end of the step, the force [N, tension positive] and the
+        per-design convergence flag [-].
+
+    Notes
+    -----
+    The two-chamber continuity of the module docstring, backward Euler on ``V dS/dt``.
+    """
+    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    n = len(designs)
+    pe, pc, F, ok = np.empty(n), np.empty(n), np.empty(n), np.empty(n, np.bool_)
+    _step_all(f(pe_prev), f(pc_prev), f(x), f(v), f(friction_sign), f(designs.inlet_positions),
+              f(designs.inlet_diameters), f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])),
+              f(designs.params["Cd1"]), designs.shielding == "partial", designs.flow_network == "literal", f(consts),
+              float(dt), pe, pc, F, ok)
+    return pe, pc, F, ok
+
+
 @numba.njit(cache=True, parallel=True)
 def _flows(v, k_ext, consts, Pe, Pc):
     n, m = Pe.shape

@@ -1,17 +1,18 @@
 """The damper as a force element inside another simulation (pantograph, catenary runs).
 
-A :class:`DamperStepper` keeps the chamber pressure of every design and advances it one implicit
-(backward Euler) step at a time for displacements and velocities that the host model supplies,
-one per design. The same equations as :func:`workbench.damper.simulate`; the host's time step
-sets the accuracy of the compressibility lag (use ``dt <= 1 ms`` to resolve it, or
-``dynamic=False`` for the quasi-static force).
+A :class:`DamperStepper` keeps the chamber pressures of every design and advances them one
+implicit (backward Euler) step at a time for displacements and velocities that the host model
+supplies, one per design. The same equations as :func:`workbench.damper.simulate`: two chambers
+with their check valves (the default ``dynamic`` model) or the paper's single pressure; the host's
+time step sets the accuracy of the compressibility lag (use ``dt <= 1 ms`` to resolve it, or
+``dynamic=False`` for the quasi-static single-pressure force).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from workbench.damper import model, orifices, solvers
+from workbench.damper import chambers, model, orifices, solvers
 from workbench.damper.design import DamperDesigns
 from workbench.damper.linear import LinearDampers
 from workbench.damper.simulate import DEFAULT_FRICTION_VELOCITY
@@ -25,15 +26,25 @@ class DamperStepper:
     designs : DamperDesigns or LinearDampers (n designs)
     dynamic : keep the oil-compressibility storage (True) or solve quasi-statically (False)
     friction_velocity : [m/s] tanh regularisation of the friction sign
+    two_chambers : with ``dynamic``, the two-chamber model (the default of
+        :func:`workbench.damper.simulate`); False: the paper's single pressure
+
+    Attributes
+    ----------
+    pressure : [Pa gauge] the higher chamber pressure of each design (the single pressure)
+    pressure_extension, pressure_compression : [Pa gauge] each chamber's (two chambers)
     """
 
     def __init__(self, designs: DamperDesigns | LinearDampers, *, dynamic: bool = True,
-                 friction_velocity: float = DEFAULT_FRICTION_VELOCITY):
+                 friction_velocity: float = DEFAULT_FRICTION_VELOCITY, two_chambers: bool = True):
         self.designs = designs
         self.dynamic = dynamic
+        self.two_chambers = bool(two_chambers and dynamic)
         self.friction_velocity = friction_velocity
         self.n = len(designs)
         self.pressure = np.zeros(self.n)
+        self.pressure_extension = np.zeros(self.n)
+        self.pressure_compression = np.zeros(self.n)
         self.converged = np.ones(self.n, dtype=bool)
         if isinstance(designs, DamperDesigns):
             self._consts = model.design_constants(designs)
@@ -41,6 +52,8 @@ class DamperStepper:
 
     def reset(self) -> None:
         self.pressure[:] = 0.0
+        self.pressure_extension[:] = 0.0
+        self.pressure_compression[:] = 0.0
         self.converged[:] = True
 
     def _k_ext(self, x: np.ndarray) -> np.ndarray:
@@ -60,6 +73,15 @@ class DamperStepper:
         v = np.broadcast_to(np.asarray(v, float), (self.n,))
         if isinstance(self.designs, LinearDampers):
             return self.designs.force(v[:, None])[:, 0]
+        if self.two_chambers:
+            pe, pc, F, ok = chambers.pressure_step(self.pressure_extension, self.pressure_compression, x, v,
+                                                   np.tanh(v / self.friction_velocity), self.designs, self._consts,
+                                                   dt)
+            if commit:
+                self.pressure_extension, self.pressure_compression = pe, pc
+                self.pressure = np.maximum(pe, pc)
+                self.converged &= ok
+            return F
         # shifting the holes by -x and evaluating at 0 gives each design its own displacement
         k = self._k_ext(x)
         P, ok = solvers.pressure_step(self.pressure, x, v, k, self._consts, dt if self.dynamic else 0.0)
