@@ -153,3 +153,15 @@ def test_points_that_differ_only_in_unused_variables_are_one_drawing():
     assert drawing_key(space.design(used)) != drawing_key(space.design(pt))
     thinner = dict(pt, shim_thickness_1=5e-4 if pt["shim_thickness_1"] != 5e-4 else 1e-4)
     assert drawing_key(space.design(thinner)) != drawing_key(space.design(pt))
+
+
+def test_the_yield_constraint_ranks_drawings_no_copy_of_which_passes_by_their_distance_to_the_envelope():
+    from workbench.optimization.objectives import yield_shortfall
+
+    y = np.array([0.0, 0.0, 0.5, 0.95, 1.0])
+    v = np.array([3000.0, 10.0, 50.0, 0.0, np.inf])
+    c = yield_shortfall(y, 0.95, v)
+    assert c[1] < c[0]                          # both without a passing copy: the nearer ranks better
+    assert (c[:3] > 0).all() and (c[3:] <= 0).all()  # feasibility is the yield's alone
+    np.testing.assert_allclose(c[3:], (0.95 - y[3:]) / 0.95)
+    np.testing.assert_allclose(yield_shortfall(y, 0.95), (0.95 - y) / 0.95)

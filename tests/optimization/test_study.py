@@ -236,8 +236,31 @@ def test_yield_as_objective_and_constraint_in_one_batch(tmp_path):
     assert ev.needs_yield and "yield>=min" in ev.constraint_names and ev.objective_names[1] == "yield"
     points = problem.space.random_points(2, 5) + [problem.space.round(p) for p in problem.space.random_points(1, 9)]
     out = ev.evaluate(points)
-    y, passed = ev.yield_of(problem.space.batch(points, ev.conditions), len(points))
+    y, passed, v = ev.yield_of(problem.space.batch(points, ev.conditions), len(points), with_violation=True)
     assert passed.shape == (3, 8)
     assert out.objectives[:, 1] == pytest.approx(y)
     k = ev.constraint_names.index("yield>=min")
-    assert out.constraints[:, k] == pytest.approx((0.5 - y) / 0.5)
+    # the relative shortfall, and for a drawing short of the yield how far its copies are from the
+    # envelope (mean worst violation v [N], as v / (v + 1 kN)): a way towards it for the sampler
+    near = np.where(np.isfinite(v), v / (v + 1000.0), 1.0)
+    want = np.where(y < 0.5, (0.5 - y) / 0.5 + near, (0.5 - y) / 0.5)
+    assert out.constraints[:, k] == pytest.approx(want)
+    assert ((out.constraints[:, k] <= 0) == (y >= 0.5)).all()
+
+
+def test_without_a_feasible_trial_the_nearest_ones_are_proposed_and_what_they_miss_is_said(tmp_path):
+    # a chamber-pressure limit no design can meet: the study still proposes, names the trials as the
+    # nearest to feasible, and the sign-off says the limit each misses, with its value
+    path = small_study(tmp_path, trials=40)
+    path.write_text(path.read_text().replace("max_chamber_pressure_Pa: 3.5e7", "max_chamber_pressure_Pa: 1.0e5"))
+    from workbench.studies import execute_study
+
+    outcome = execute_study(path, tmp_path / "report")
+    out = outcome.report_dir
+    text = (out / "report.md").read_text()
+    assert "No trial meets every constraint" in text
+    assert outcome.headline.startswith("no feasible trial of 40; nearest P1 (trial")
+    signoff = pd.read_csv(out / "signoff.csv").set_index("criterion")
+    row = signoff.loc["peak chamber pressure at v010 (worst condition)"]
+    assert row["P1"] > row["limit_max"] == 1.0e5
+    assert "- P1 is outside the study's limit on peak chamber pressure at v010 (worst condition): " in text

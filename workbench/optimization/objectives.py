@@ -356,11 +356,13 @@ class Evaluator:
         return ys is not None and (ys.min_yield is not None or any(o.output == YIELD for o in self.objectives))
 
     def yield_of(self, designs: DamperDesigns, n: int, *, samples: int | None = None,
-                 excitations: Mapping[str, Excitation] | None = None, solver: str | None = None):
+                 excitations: Mapping[str, Excitation] | None = None, solver: str | None = None,
+                 with_violation: bool = False):
         """Manufacturing-tolerance yield of ``n`` drawings given as ``n * m`` designs (point-major
-        over the ``m`` conditions): ``(yield (n,), passed (n, M))``. All ``n * M * m`` copies go
-        through one evaluation; copy ``s`` of a drawing has the same deviations under every
-        condition (it is one damper)."""
+        over the ``m`` conditions): ``(yield (n,), passed (n, M))``, and with ``with_violation`` also
+        each drawing's mean over its copies of the worst envelope violation [N] (inf where a copy's
+        solve failed). All ``n * M * m`` copies go through one evaluation; copy ``s`` of a drawing has
+        the same deviations under every condition (it is one damper)."""
         ys = self.yield_settings
         if ys is None:
             raise InputError("no manufacturing tolerances given: the yield is not defined")
@@ -372,16 +374,22 @@ class Evaluator:
         out = self.evaluate_designs(copies[order], n * M, excitations=excitations, solver=solver,
                                     with_yield=False)
         ok = out.ok.copy()
+        worst = np.zeros(len(ok))
         for e in self.envelopes.values():
             for c in range(m):
                 col = f"violation:{e.name}" + (f"|c{c}" if m > 1 else "")
                 if col in out.details:
-                    ok &= out.details[col].to_numpy() <= ys.violation_tolerance
+                    v = out.details[col].to_numpy()
+                    ok &= v <= ys.violation_tolerance
+                    worst = np.fmax(worst, v)
+        violation = np.where(out.ok, worst, np.inf).reshape(n, M).mean(axis=1)
         functional = [k for k, name in enumerate(out.constraint_names)
                       if name not in ("ligament", "stroke", "working_point", "yield>=min")]
         if functional:
             ok &= (out.constraints[:, functional] <= 0.0).all(axis=1)
         passed = ok.reshape(n, M)
+        if with_violation:
+            return passed.mean(axis=1), passed, violation
         return passed.mean(axis=1), passed
 
     @property
@@ -492,15 +500,17 @@ class Evaluator:
 
         # manufactured copies (with_yield=False) need only the pantograph outputs a limit bounds
         values.update(self._pantograph_values(designs, m, limits_only=not with_yield))
-        yield_values = None
+        yield_values = copy_violation = None
         if with_yield and self.needs_yield:
-            yield_values, _ = self.yield_of(designs, n, excitations=excitations, solver=solver)
+            yield_values, _, copy_violation = self.yield_of(designs, n, excitations=excitations, solver=solver,
+                                                            with_violation=True)
 
         per_point = {k: np.asarray(v, float).reshape(n, m) for k, v in values.items()}
         ok_pt = ok.reshape(n, m).all(axis=1)
 
         obj = self._objective_values(per_point, ok_pt, n, yield_values)
-        con, details = self._constraint_values(designs, per_point, positions, used, ok_pt, n, m, yield_values)
+        con, details = self._constraint_values(designs, per_point, positions, used, ok_pt, n, m, yield_values,
+                                               copy_violation)
 
         for k, v in per_point.items():
             if m == 1:
@@ -561,7 +571,8 @@ class Evaluator:
 
         return obj
 
-    def _constraint_values(self, designs, per_point, positions, used, ok_pt, n: int, m: int, yield_values=None):
+    def _constraint_values(self, designs, per_point, positions, used, ok_pt, n: int, m: int, yield_values=None,
+                           copy_violation=None):
         """Constraint values (n, constraints), feasible <= 0 (values within CONSTRAINT_TOLERANCE
         above zero set to zero), and the raw constraint quantities [SI] for the details."""
         c = self.constraints
@@ -609,12 +620,32 @@ class Evaluator:
         if yield_values is not None:
             details["yield"] = yield_values
             if self.yield_settings.min_yield is not None:
-                cons.append((self.yield_settings.min_yield - yield_values) / self.yield_settings.min_yield)
+                cons.append(yield_shortfall(yield_values, self.yield_settings.min_yield, copy_violation))
         con = np.stack(cons, axis=1) if cons else np.zeros((n, 0))
         con = np.where(np.isfinite(con) & ok_pt[:, None], con, FAILED_CONSTRAINT)
         con = np.where((con > 0.0) & (con <= CONSTRAINT_TOLERANCE), 0.0, con)  # at the bound: met
 
         return con, details
+
+#: [N] scale of the copies' mean envelope violation in the yield constraint (:func:`yield_shortfall`)
+YIELD_VIOLATION_SCALE = 1000.0
+
+
+def yield_shortfall(yield_values, min_yield: float, copy_violation=None) -> np.ndarray:
+    """The ``yield >= min_yield`` constraint (feasible <= 0): the relative shortfall
+    ``(min_yield - yield) / min_yield``, and for a drawing short of it also ``v / (v + 1 kN)`` with
+    ``v`` its copies' mean worst envelope violation [N]. Without that term every drawing none of
+    whose copies passes scores the same 1, and a constrained NSGA-II (which ranks infeasible trials by
+    their total violation) has no way towards the envelope; the term is in [0, 1), so it never
+    makes a drawing that meets the yield infeasible nor one that misses it feasible."""
+    y = np.asarray(yield_values, dtype=float)
+    short = (min_yield - y) / min_yield
+    if copy_violation is None:
+        return short
+    v = np.asarray(copy_violation, dtype=float)
+    near = np.where(np.isfinite(v), v / (v + YIELD_VIOLATION_SCALE), 1.0)
+    return np.where(short > 0.0, short + near, short)
+
 
 def _reduce(vals: np.ndarray, o: Objective) -> np.ndarray:
     """Values (n, m) over the robust set -> (n,) by the objective's statistic."""

@@ -97,6 +97,22 @@ def drawing_key(design: DamperDesigns, i: int = 0) -> tuple:
             r(_finite(design.shim_thicknesses[i])))
 
 
+def nearest_trials(trials, directions: Sequence[str]):
+    """Complete trials ranked by how far they are from feasible: the total excess of their
+    constraints (sum of the positive values, optuna's measure for infeasible trials), then the
+    objectives. What a study proposes when no trial meets every constraint."""
+    from optuna.trial import TrialState
+
+    done = [t for t in trials if t.state == TrialState.COMPLETE and t.values is not None]
+    signs = [1.0 if d == "minimize" else -1.0 for d in directions]
+
+    def key(t):
+        excess = sum(max(0.0, v) for v in t.constraints.values())
+        return (excess, *[s * v for s, v in zip(signs, t.values)], t.number)
+
+    return sorted(done, key=key)
+
+
 def _fmt_mm(v: float, digits: int = 2) -> str:
     return f"{v * 1e3:.{digits}f}"
 

@@ -206,9 +206,13 @@ def _pareto_section(result: Result, out: ReportWriter) -> list[str]:
 
 
 def _proposals_section(result: Result, out: ReportWriter) -> list[str]:
-    md = ["## Proposals", "",
-          "Top trials rounded to manufacturable values (drill and shim grids) and re-evaluated with the dynamic "
-          f"solver at full sampling over the robust set. Baseline {result.baseline_name} for comparison.", "",
+    which = ("**No trial meets every constraint.** The proposals are the trials nearest to it (smallest total "
+             "constraint excess), rounded to manufacturable values (drill and shim grids) and re-evaluated with the "
+             "dynamic solver at full sampling over the robust set: the sign-off below says which requirement each "
+             "misses and by how much." if result.proposals_nearest else
+             "Top trials rounded to manufacturable values (drill and shim grids) and re-evaluated with the dynamic "
+             "solver at full sampling over the robust set.")
+    md = ["## Proposals", "", f"{which} Baseline {result.baseline_name} for comparison.", "",
           out.table("proposals", result.proposals, shown=display_columns(result.proposals)), ""]
     scalars = list(result.config.variables)
     for lab, d in zip(result.proposal_labels, result.proposal_designs):
@@ -455,7 +459,13 @@ def _headline(result: Result) -> str:
     """"P1 (trial 1913): envelope_violation[worst] 0 N (baseline 3902 N), ..." for the best proposal."""
     if not result.proposal_labels:
         return f"no proposal: {result.n_feasible} feasible of {result.n_complete} trials"
-    parts = [f"{n} {format_value(float(v), 4)} {u} (baseline {format_value(float(b), 4)} {u})"
+    def shown(v, u):
+        return _percent(v) if u == "1" else f"{format_value(float(v), 4)} {u}"
+
+    parts = [f"{n} {shown(v, u)} (baseline {shown(b, u)})"
              for n, u, v, b in zip(result.objective_names, result.objective_units, result.proposal_objectives[0],
                                    result.baseline_objectives)]
-    return f"{result.proposal_labels[0]} (trial {result.proposal_trials[0]}): " + ", ".join(parts)
+    head = f"{result.proposal_labels[0]} (trial {result.proposal_trials[0]}): " + ", ".join(parts)
+    if result.proposals_nearest:
+        return f"no feasible trial of {result.n_complete}; nearest {head} (the sign-off says what it misses)"
+    return head

@@ -108,3 +108,4 @@ class Result:
     design_files: dict[str, dict]       # {label: parameter-file mapping} (written by the report)
     working_point_x_m: float | None     # the damper's x at the pantograph's working height [m]
     baseline_bounds: dict[str, tuple[str, float]]  # {limit column: ("max"|"min", value [SI])} set from the baseline
+    proposals_nearest: bool = False     # no trial was feasible: the proposals are the trials nearest to it

@@ -20,6 +20,7 @@ from workbench.optimization.proposals import (
     design_summary,
     drawing_key,
     feasible,
+    nearest_trials,
     parameter_file,
     pareto_mask,
     rank_trials,
@@ -105,10 +106,13 @@ def execute(config: Config, ctx: StudyContext) -> Result:
 # --- from the finished search to a Result -------------------------------------------------------
 def _choose(problem: Problem, complete: list):
     """Candidates (ranked feasible trials, rounded, distinct), their full re-evaluation, and the
-    proposals: the candidates that stay feasible, best by the full values."""
+    proposals: the candidates that stay feasible, best by the full values. Without a feasible
+    trial, the trials nearest to feasible (smallest total constraint excess) are the candidates."""
     cfg = problem.config
     names = problem.evaluator.objective_names
     ranked = rank_trials(complete, problem.directions(), tolerance=cfg.proposals.violation_tolerance_N)
+    if not ranked:
+        ranked = nearest_trials(complete, problem.directions())
     chosen, seen = [], set()
     for t in ranked:
         pt = problem.space.round(t.params)
@@ -429,7 +433,8 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
         lowering=lowering, raising=raising, yields=yields, tolerance_sobol=tolerance_sobol, criteria=criteria, importances=imp, importance_how=how,
         design_files=_design_files(problem, designs, labels, trial_numbers) if cfg.proposals.design_files else {},
         working_point_x_m=problem.working_point_x,
-        search_x_step_m=max(float(np.max(np.abs(np.diff(e.x)))) for e in problem.search_excitations.values()), baseline_bounds=dict(problem.baseline_bounds))
+        search_x_step_m=max(float(np.max(np.abs(np.diff(e.x)))) for e in problem.search_excitations.values()),
+        baseline_bounds=dict(problem.baseline_bounds), proposals_nearest=int(history["feasible"].sum()) == 0)
 
 
 def _importances(search, complete, spec: ImportanceSpec, seed: int):
