@@ -26,8 +26,9 @@ kind: optimize
 name: j6h36_redesign
 description: >-
   Soften the J6H36-02-00 extension cushion (peak <= 20 kN instead of 31.8 kN) while it still
-  brakes (>= 8 kN over 13-21 mm), robustly over oil temperature and entrained air, and shorten
-  the pantograph's lowering time.
+  brakes (>= 8 kN over 13-21 mm), robustly over oil temperature and entrained air, with a
+  manufacturing yield a workshop can sign (>= 95 % at the stated tolerances), and shorten the
+  pantograph's lowering time.
 seed: 20240611
 design:
   base: J6H36-02-00
@@ -52,6 +53,7 @@ robust:
     - {eps0: 5.0e-3}           # aerated oil, 0.5 % air
 objectives:
   - {output: envelope_violation, robust: worst}      # RMS force outside the envelopes [N], worst condition
+  - {output: yield, direction: maximize}             # manufacturing-tolerance yield [1] (tolerances below)
   - {output: lowering_time}                          # pantograph model, nominal condition [s]
 constraints:
   ligament_min_m: 0.5e-3       # wall between hole edges within a row
@@ -86,15 +88,21 @@ pantograph:
   compare: true                # the pantograph figures of the baseline and every proposal in the sign-off
   # lowering_metrics' default: a normal lowering through the valve plate's lowering throttle (the
   # pneumatic drive); `options: {exhaust: quick_exhaust}` would judge the automatic dropping device
-# Why d0 is reamed: with a drilled d0 (uniform +-0.03 mm, 0.05 mm drill grid) and min_yield 0.95 this
-# search found no feasible trial in 2,000 (best: 21 of 32 copies). The copies that fail are those with
-# d0 more than ~0.012 mm over size, whose cushion at 70 degC drops below the 8 kN floor: the d0 window
-# that meets the envelope under every condition is ~0.04 mm wide, narrower than a drilled hole's
-# 0.06 mm band. Reamed (+-0.02 mm at 3 sigma, the j6h36_sobol assumption) on the 0.01 mm reamer grid,
-# the search finds designs with a yield above 99 %. Workshop: ream d0 (or flow-test and sort).
+# Why d0 is reamed: with a drilled d0 (uniform +-0.03 mm on the 0.05 mm drill grid) this search's best
+# proposal reaches a yield of 68 % (1,024 copies; 62 % at the search's 32), and halving the d0
+# tolerance only brings it to 88 %. The copies that fail have d0 more than ~0.012 mm over size: their
+# cushion at 70 degC drops below the 8 kN floor. The d0 window that meets the envelope under every
+# condition is ~0.04 mm wide, narrower than a drilled hole's 0.06 mm band. Reamed (+-0.02 mm at 3 sigma,
+# the j6h36_sobol assumption) on the 0.01 mm reamer grid, the search finds designs with a yield above
+# 99 %. Workshop: ream d0 (or flow-test and sort).
 tolerances:                    # deviations from each drawing value, every hole and shim independently
   samples: 32                  # copies per trial if the yield is an objective or min_yield is set
-  min_yield: 0.95              # the search keeps only designs of which >= 95 % of the copies pass
+  # The yield is an objective, not the `min_yield: 0.95` constraint: until some trial meets a
+  # constraint, a constrained NSGA-II ranks trials by their constraint excess alone and ignores the
+  # objectives, and here it stalled on designs with 30 of 32 passing copies (measured: 2,000 and 3,000
+  # trials, population 50 and 100, no feasible trial). Maximised, the yield takes the search to
+  # designs with every copy passing; the report judges each proposal against signoff_yield (95 %)
+  # with 1,024 copies.
   proposal_samples: 1024       # copies for the baseline and each proposal (scrambled Sobol')
   parameters:
     inlet_diameter: {distribution: uniform, tolerance: 0.03, unit: mm, provenance: "assumed: drilled, not reamed: about IT11 (60 um) for 1-3 mm"}

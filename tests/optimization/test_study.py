@@ -23,8 +23,10 @@ def small_study(tmp_path, *, trials=100, extra=""):
     text = text.replace("storage: null", f"storage: {tmp_path / 'opt.journal'}")
     text = text.replace("candidates: 12", "candidates: 4").replace("count: 3", "count: 2")
     text = text.replace("proposal_samples: 1024", "proposal_samples: 128")
-    # the yield constraint multiplies each trial by its copies: the tests that need it set it themselves
-    text = "".join(line for line in text.splitlines(keepends=True) if not line.lstrip().startswith("min_yield:"))
+    # the yield multiplies each trial by its copies: the tests that need it as an objective or a
+    # constraint set it themselves (the report-level yield of the proposals stays)
+    text = "".join(line for line in text.splitlines(keepends=True)
+                   if not line.lstrip().startswith(("min_yield:", "- {output: yield")))
     path = tmp_path / "redesign.yaml"
     path.write_text(text + extra)
     return path
@@ -33,17 +35,18 @@ def small_study(tmp_path, *, trials=100, extra=""):
 def test_default_study_is_valid_and_the_baseline_violates_its_envelope(tmp_path):
     path = ROOT / "studies" / "j6h36_redesign.yaml"
     _, config = load_study(path)
-    assert config.kind == "optimize" and len(config.objectives) == 2
+    assert config.kind == "optimize" and [o.output for o in config.objectives] == [
+        "envelope_violation", "yield", "lowering_time"]  # the shipped search maximises the yield
     problem = Problem(config, path)
     # the optuna study name (the journal a run resumes) follows the search problem only: report-only
-    # tolerances leave it alone, the yield constraint or a changed constraint gives a new one
+    # tolerance settings leave it alone, the search's copies or a changed constraint give a new one
     import yaml
 
     data = yaml.safe_load(path.read_text())
-    assert data["tolerances"]["min_yield"] == 0.95  # the shipped search steers by the yield
     names = {}
-    for label, edit in (("as shipped", lambda d: None), ("no tolerances", lambda d: d.pop("tolerances", None)),
-                        ("report only", lambda d: d["tolerances"].pop("min_yield")),
+    for label, edit in (("as shipped", lambda d: None),
+                        ("report only", lambda d: d["tolerances"].update(proposal_samples=512)),
+                        ("search copies", lambda d: d["tolerances"].update(samples=64)),
                         ("clearance", lambda d: d["constraints"].update(working_point_clearance_m=1.0e-3))):
         d = copy.deepcopy(data)
         edit(d)
@@ -52,7 +55,8 @@ def test_default_study_is_valid_and_the_baseline_violates_its_envelope(tmp_path)
         other = tmp_path / f"{label.replace(' ', '_')}.yaml"
         other.write_text(yaml.safe_dump(d))
         names[label] = Problem(load_study(other)[1], other).study_name()
-    assert names["no tolerances"] == names["report only"] != names["as shipped"] != names["clearance"]
+    assert names["report only"] == names["as shipped"]
+    assert len({names["as shipped"], names["search copies"], names["clearance"]}) == 3
     out = problem.evaluator.evaluate_designs(problem.expand(problem.baseline), 1)  # search resolution
     # the baseline's cushion (27-32 kN over 14-19 mm) is above the target's 20 kN on every condition
     ext = [out.details[f"violation:extension_v010|c{j}"].iloc[0] for j in range(len(config.robust.conditions))]

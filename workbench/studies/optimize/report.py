@@ -462,9 +462,16 @@ def _headline(result: Result) -> str:
     def shown(v, u):
         return _percent(v) if u == "1" else f"{format_value(float(v), 4)} {u}"
 
+    values = list(result.proposal_objectives[0])
+    base = list(result.baseline_objectives)
+    if "yield" in result.objective_names and result.yields is not None:
+        # the yield as the report states it (proposal_samples copies), not the search's estimate
+        stated = result.yields[result.yields["halved"] == ""].set_index("design")["yield"]
+        j = result.objective_names.index("yield")
+        values[j] = stated.get(result.proposal_labels[0], values[j])
+        base[j] = stated.get("baseline", base[j])
     parts = [f"{n} {shown(v, u)} (baseline {shown(b, u)})"
-             for n, u, v, b in zip(result.objective_names, result.objective_units, result.proposal_objectives[0],
-                                   result.baseline_objectives)]
+             for n, u, v, b in zip(result.objective_names, result.objective_units, values, base)]
     head = f"{result.proposal_labels[0]} (trial {result.proposal_trials[0]}): " + ", ".join(parts)
     if result.proposals_nearest:
         return f"no feasible trial of {result.n_complete}; nearest {head} (the sign-off says what it misses)"
