@@ -72,6 +72,8 @@ def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_l
 
     catalogue = evaluation.output_catalogue()
     for j, (name, o) in enumerate(zip(ev.objective_names, problem.objectives)):
+        if o.output == "yield" and yields is not None:
+            continue  # the yield row below, from the proposals' copies, not the search's estimate
         better = "lower" if problem.directions()[j] == "minimize" else "higher"
         rows.append(_row(f"objective {name}", catalogue[o.output].unit if o.output in catalogue else "1", better, per_design(lambda o, i, j=j: float(o.objectives[i, j]))))
     tol = cfg.proposals.violation_tolerance_N
