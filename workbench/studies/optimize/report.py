@@ -356,7 +356,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
                f"condition) over the tolerances, {int(ts['base_samples'].iloc[0])} Saltelli base samples, every hole and "
                "shim its own input, summed per kind (`S1_sum`, `ST_sum`; `ST_max`: the most influential single "
                "hole or shim; a drawing with fewer holes or shims than the longest stack has inputs without "
-               "effect):", "", out.table("tolerance_sobol", ts), ""]
+               "effect):", "", out.table("tolerance_sobol", ts, shown=ts.drop(columns=["note"], errors="ignore")), ""]
         for lab, g in ts.groupby("design", sort=False):
             r = g.iloc[0]
             if r["samples_outside"] == 0:
