@@ -336,7 +336,8 @@ def _tolerance_sobol(problem: Problem, designs, labels) -> pd.DataFrame | None:
                          "ST_sum": float(g["ST"].sum()), "ST_max": float(g["ST"].max()),
                          "violation_mean_N": float(viol[k].mean()), "base_samples": SOBOL_BASE_SAMPLES,
                          "samples": int(viol.shape[1]), "samples_outside": int((viol[k] > tol).sum()),
-                         "note": "; ".join(n.split(": ", 1)[-1] for n in notes)})
+                         "note": "; ".join(n.split(": ", 1)[-1].replace("; increase N", f" at {SOBOL_BASE_SAMPLES} "
+                                                                       "base samples") for n in notes)})
     return pd.DataFrame(rows)
 
 
