@@ -309,7 +309,10 @@ damper in a pantograph it does not publish. This study puts both dampers — her
 {labels_of(r)['linear']} and the {labels_of(r)['nonlinear']} one — into **our** representative high-speed
 single-arm pantograph with a pneumatic drive, whose every parameter was chosen from physics and
 published data before the comparison was run (table at the end;
-`workbench/pantograph/parameters/dsa_representative.yaml`), and reports what follows.
+`workbench/pantograph/parameters/dsa_representative.yaml`), and reports what follows. The nonlinear
+damper is the two-chamber model of every other study (`workbench.damper.chambers`: annulus and bore
+chambers with their check valves, compressible oil), stepped with the frame one backward-Euler step at a
+time (`workbench.damper.coupled.DamperStepper`).
 
 ## Verdicts on the paper's three claims
 
