@@ -274,6 +274,13 @@ def pressure_step(p_prev, x, v, k_ext, consts, dt: float):
                           np.ascontiguousarray(consts, float), float(dt))
 
 
+@numba.njit(cache=True, inline="always")
+def _extension_coefficient(x, pos, dia, partial, cd1, outlet_area, d0_area, literal):
+    """Cd1 A_eff [m^2] of the extension network at displacement x, eqs. (12)-(13)."""
+    return cd1 * orifices.extension_effective_area(orifices._inlet_area_at(x, pos, dia, partial), outlet_area,
+                                                   d0_area, literal)
+
+
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
                    dynamic, p_initial, j0, P, F, it_max, it_sum, ok):
@@ -304,10 +311,8 @@ def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0
         dia = diameters[i]
         # outside the holes' span the extension network is a constant of the design: computed once
         lo, hi = orifices._hole_span(pos, dia)
-        k_open = cd1[i] * orifices.extension_effective_area(orifices._inlet_area_at(lo - 1.0, pos, dia, partial),
-                                                            outlet_area[i], d0_area[i], literal)
-        k_covered = cd1[i] * orifices.extension_effective_area(orifices._inlet_area_at(hi + 1.0, pos, dia, partial),
-                                                               outlet_area[i], d0_area[i], literal)
+        k_open = _extension_coefficient(lo - 1.0, pos, dia, partial, cd1[i], outlet_area[i], d0_area[i], literal)
+        k_covered = _extension_coefficient(hi + 1.0, pos, dia, partial, cd1[i], outlet_area[i], d0_area[i], literal)
         u1 = math.sqrt(p_initial[i])
         u2 = u1
         u3 = u1
@@ -335,8 +340,7 @@ def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0
                 elif xj > hi:
                     k_ext = k_covered
                 else:
-                    a_in = orifices._inlet_area_at(xj, pos, dia, partial)
-                    k_ext = cd1[i] * orifices.extension_effective_area(a_in, outlet_area[i], d0_area[i], literal)
+                    k_ext = _extension_coefficient(xj, pos, dia, partial, cd1[i], outlet_area[i], d0_area[i], literal)
             else:
                 displaced = c[_A_ROD] * (-v[j])
                 volume = c[_A_ANN] * (0.5 * c[_TRAVEL] - xj) + c[_A_BORE] * (0.5 * c[_TRAVEL] + xj)
