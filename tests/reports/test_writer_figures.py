@@ -45,3 +45,26 @@ def test_figures_from_workers_equal_the_in_process_ones_and_report_waits_for_the
 def test_a_bad_worker_count_renders_in_process(monkeypatch):
     monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "two")
     assert writer_module.figure_workers() == 0
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="figure workers need fork")
+def test_a_figure_whose_worker_died_is_rendered_in_process(tmp_path, monkeypatch):
+    from concurrent.futures import Future
+    from concurrent.futures.process import BrokenProcessPool
+
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "0")
+    serial = ReportWriter(tmp_path / "serial")
+    serial.figure("f", _figure(3))
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "2")
+
+    class DeadPool:
+        def submit(self, fn, blob):
+            f = Future()
+            f.set_exception(BrokenProcessPool("a worker died"))
+            return f
+
+    monkeypatch.setattr(writer_module, "_pool", lambda: DeadPool())
+    w = ReportWriter(tmp_path / "dead")
+    w.figure("f", _figure(3))
+    w.report("# dead pool\n")
+    assert (tmp_path / "dead" / "f.png").read_bytes() == (tmp_path / "serial" / "f.png").read_bytes()

@@ -111,7 +111,7 @@ class ReportWriter:
     def __init__(self, out_dir: Path):
         self.out_dir = Path(out_dir)
         self.written: list[Path] = []
-        self._pending: list[tuple[Path, Future]] = []
+        self._pending: list[tuple[Path, Future, bytes]] = []
 
     def _path(self, name: str) -> Path:
         return self.out_dir / name
@@ -144,16 +144,25 @@ class ReportWriter:
                 import matplotlib.pyplot as plt
 
                 plt.close(fig)
-                self._pending.append((path, _pool().submit(_render, blob)))
+                self._pending.append((path, _pool().submit(_render, blob), blob))
                 return path
         self.written.append(atomic_write_bytes(path, _png(fig)))
         return path
 
     def finish(self) -> None:
-        """Wait for the figures rendered in other processes and write them."""
+        """Wait for the figures rendered in other processes and write them (a figure whose worker
+        died is rendered here from its pickle)."""
+        from concurrent.futures.process import BrokenProcessPool
+
+        global _POOL
         pending, self._pending = self._pending, []
-        for path, future in pending:
-            self.written.append(atomic_write_bytes(path, future.result()))
+        for path, future, blob in pending:
+            try:
+                png = future.result()
+            except BrokenProcessPool:
+                _POOL = None  # a new pool for the next study
+                png = _render(blob)
+            self.written.append(atomic_write_bytes(path, png))
 
     def text(self, name: str, text: str) -> Path:
         path = atomic_write_text(self._path(name), text)
