@@ -6,7 +6,7 @@ name: j6h36_ce
 description: Cw from plate theory, Ce from plate theory and from Table 1, lift profiles, shim stresses, Mindlin correction, effect on the damper.
 design:
   base: J6H36-02-00              # the shim geometry (r0, r1, r2, r_s, h1..h5, E, nu) comes from here
-ce_table: data/table1_ce.csv     # the paper's Table 1 (copy of shared/reference/table1-ce.csv), path relative to this file
+ce_table: data/table1_ce.csv     # the paper's Table 1 (FEA and uniform-pressure lifts), path relative to this file
 ce_table_label: the paper's Table 1 (FEA of the J6H36-02-00 compression valve)
 flat_at: [peak, zero]            # shapes of the quadratic decay: p = P(1 - x^2) and p = P(1 - x)^2
 references: [whole_face, plateau]  # uniform reference pressure over r0..r_s, or over r1..r2

@@ -21,17 +21,7 @@ from workbench.shim.ce import (
 )
 from workbench.shim.plate import outer_lift, tabulated_pressure, uniform_pressure
 
-TABLE1 = Path(__file__).resolve().parents[3] / "shared" / "reference" / "table1-ce.csv"  # beside the checkout
-# Fall back to a copy of Table 1 written by the test if the shared file is not mounted.
-TABLE1_TEXT = """\
-# Table 1 of the paper (copy for the tests)
-pressure_MPa,fea_mm,uniform_mm,ce
-0.5,0.000090,0.000285,0.3158
-1.0,0.000179,0.000569,0.3146
-1.5,0.000269,0.000854,0.3149
-2.0,0.000359,0.001138,0.3155
-2.5,0.000449,0.001423,0.3155
-"""
+TABLE1 = Path(__file__).resolve().parents[1] / "data" / "table1_ce.csv"  # the paper's Table 1
 
 R0, R1, R2, RS = 2.6e-3, 3.75e-3, 6.5e-3, 8.0e-3
 H5 = np.full(5, 0.5e-3)
@@ -40,12 +30,8 @@ GEOMETRY = (R0, R1, R2, RS, H5, E, NU)
 
 
 @pytest.fixture
-def table1(tmp_path):
-    if TABLE1.is_file():
-        return TABLE1
-    path = tmp_path / "table1-ce.csv"
-    path.write_text(TABLE1_TEXT)
-    return path
+def table1():
+    return TABLE1
 
 
 def _write(tmp_path, text, name="t.csv"):

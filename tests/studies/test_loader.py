@@ -85,15 +85,13 @@ def test_cli_in_a_subprocess_has_no_traceback(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-SHARED_TABLE = ROOT.parent / "shared" / "reference" / "table1-ce.csv"
+TABLE1 = ROOT / "tests" / "data" / "table1_ce.csv"  # the paper's Table 1
 
 
 @pytest.mark.parametrize("spec", ["plate", "table", 0.31])
 def test_valve_coefficients_from_number_plate_or_table(tmp_path, spec):
     if spec == "table":
-        if not SHARED_TABLE.exists():
-            pytest.skip("shared Table 1 not available")
-        (tmp_path / "t1.csv").write_text(SHARED_TABLE.read_text())
+        (tmp_path / "t1.csv").write_text(TABLE1.read_text())
         spec = "t1.csv"
     valve = f"  Ce: {spec}\n  Cw: plate\n  flow_network: physical"
     p = write(tmp_path, GOOD.replace("  flow_network: physical", valve))

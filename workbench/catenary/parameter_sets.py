@@ -2,7 +2,7 @@
 
 A parameter set is data (``workbench/catenary/parameters/*.yaml``, one file per source). Every
 leaf value is written as ``{value: ..., unit: ..., mark: ..., note: ...}`` where ``mark`` is the
-confidence mark of the project's shared EN 50318 reference notes (``en50318-2002.md``):
+confidence mark of ``docs/en50318-reference.md``:
 
 * ``[2]`` seen in two independent secondary sources that agree;
 * ``[1]`` one secondary source;

@@ -1,8 +1,8 @@
 """Post-processing of contact forces the EN 50318 way: 20 Hz low-pass, statistics over central spans.
 
-EN 50318 assesses a simulation by the contact force low-pass filtered at 20 Hz [1 in the shared
-reference file], taken over the central spans of the modelled section, away from the transients
-of the ends [1, section 6]. The statistics are the mean ``Fm``, the standard deviation ``sigma``,
+EN 50318 assesses a simulation by the contact force low-pass filtered at 20 Hz [1 in
+docs/en50318-reference.md], taken over the central spans of the modelled section, away from the
+transients of the ends [1, section 6]. The statistics are the mean ``Fm``, the standard deviation ``sigma``,
 the statistical maximum and minimum ``Fm +/- 3 sigma``, the actual maximum and minimum of the
 filtered force, the share of time without contact, and the largest uplift at a support.
 

@@ -21,7 +21,7 @@ Two sources of the two lifts:
   The plate is linear, so this Ce does not depend on P: the average over pressures only
   confirms it (spread ~1e-16).
 * **external FEA** (:func:`table_ce`): a table of FEA and uniform-pressure lifts per pressure,
-  like the paper's Table 1 (``shared/reference/table1-ce.csv``); its mean ratio is 0.3153.
+  like the paper's Table 1 (``studies/data/table1_ce.csv``); its mean ratio is 0.3153.
 
 Plate theory does not reproduce 0.3153, and is not tuned to. Table 1's absolute lifts are about
 17 times smaller than Kirchhoff theory gives for the stated geometry (0.569 um per MPa "uniform"

@@ -1,6 +1,6 @@
 # The 2015 pantograph-catenary interaction benchmark: Bruni S. et al., "The results of the
 # pantograph-catenary interaction benchmark", Vehicle System Dynamics 53(3) (2015) 412-435.
-# Marks as in the project's shared EN 50318 reference notes (en50318-2002.md): [1] = parameters as held in a public UI's
+# Marks as in docs/en50318-reference.md: [1] = parameters as held in a public UI's
 # defaults; [?] = assumption of this workbench (reason in `note`). The benchmark's result bands
 # are not in hand: this set has no acceptance ranges.
 title: "2015 pantograph-catenary benchmark (Bruni et al., VSD 53(3), 2015)"

@@ -1,6 +1,6 @@
 # EN 50318:2002 reference case: simple catenary, ten spans, two-mass pantograph.
-# Every value carries a confidence mark (the marks of the project's shared EN 50318 reference notes,
-# en50318-2002.md, kept with the paper outside the repository):
+# Every value carries a confidence mark (the marks of docs/en50318-reference.md, which lists the
+# values with their sources):
 #   [2] two independent secondary sources agree; [1] one secondary source;
 #   [?] not verified anywhere: an assumption of this workbench, reason in `note`.
 # Values marked [?] are chosen from physics and sources, NOT tuned to pass the acceptance ranges;
