@@ -13,7 +13,15 @@ from workbench.errors import WorkbenchError
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="workbench", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="workbench",
+        description="Run, check or join a pantograph-damper study described in a YAML file.",
+        epilog="examples:\n"
+               "  workbench run studies/j6h36_characteristic.yaml   writes reports/j6h36_characteristic/\n"
+               "  workbench validate studies/j6h36_sobol.yaml       checks the file, runs nothing\n"
+               "  workbench worker studies/j6h36_redesign.yaml      adds a worker to a running search\n"
+               "errors in a study file exit with code 2 and one message naming the file, key and value.",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run a study file and write its report")
     run.add_argument("study", help="path to a study YAML file")
@@ -22,9 +30,9 @@ def _parser() -> argparse.ArgumentParser:
                      help="override the study's executor: local, processes:N (N worker processes) or "
                           "dask://host:port (a running Dask scheduler)")
     val = sub.add_parser("validate", help="check a study file without running it")
-    val.add_argument("study")
+    val.add_argument("study", help="path to a study YAML file")
     wk = sub.add_parser("worker", help="join a running optimisation study through its storage")
-    wk.add_argument("study")
+    wk.add_argument("study", help="path to the optimize study YAML file of the running search")
     wk.add_argument("--trials", type=int, default=None, help="trials this worker runs")
     return p
 
