@@ -80,10 +80,14 @@ envelopes:
       - [ 18.0, 20.0, 35.0]
       - [ 24.6, null, 35.0]
 
+# Limits the nominal design meets; the study gives the probability that a damper built within the
+# tolerances above, in the operating range above, does not.
 limits:
   - {output: peak_extension_force@v010, max: 38, unit: kN}
   - {output: open_holes_force@v010, max: 0.4, unit: kN}
-  - {output: compression_plateau@v010, max: 0.30, unit: kN}
+  # as the redesign study's compression envelope (studies/j6h36_redesign.yaml): at least 150 N of damping
+  # while raising, at most 700 N so that the raising is not slowed
+  - {output: compression_plateau@v010, min: 0.15, max: 0.70, unit: kN}
   - {output: cushion_onset_interpolated@v010, min: 10.6, max: 11.0, unit: mm}
 
 # Precision: the study ranks the parameters, and one threshold covers its eight outputs: every index
