@@ -10,6 +10,7 @@ Public API::
     res.force  # (100, 2001) [N]
 """
 
+from workbench.damper.compilation import announce_compilation
 from workbench.damper.design import (
     DamperDesigns,
     load_design,
@@ -20,6 +21,8 @@ from workbench.damper.design import (
 )
 from workbench.damper.linear import PAPER_DAMPING, LinearDampers, linear_damper
 from workbench.damper.simulate import SimulationResult, force_velocity_characteristic, map_chunks, simulate
+
+announce_compilation()  # a cold kernel cache says so on stderr instead of a silent minute
 
 __all__ = [
     "DamperDesigns", "LinearDampers", "force_velocity_characteristic", "PAPER_DAMPING", "SimulationResult",
