@@ -4,12 +4,16 @@
 # (the layout of the built-in sets, each calibrated value with its interval); use it as `design: {base: <file>}`.
 #
 # The data file shipped here is SYNTHETIC (see its comment header and data/make_synthetic_bench.py):
-# the model with f_c = 80 N, Cd1 = 0.68 and 1.3 x the reference valve gain, 1 % noise. The
-# calibration starts from the reference values and is not told the true ones; `known_truth` is only
-# compared with the estimates in the report.
+# the model with f_c = 80 N, Cd1 = 0.68 and 1.3 x the reference valve gain, noise 1 % of each test's
+# peak force. Its tests stay inside the damper's rating (largest chamber pressure 12.7 MPa against
+# the assumed 25 MPa): one full stroke at the paper's amplitude at 0.05 m/s, two +-12 mm strokes at
+# 0.1 and 0.2 m/s for the compression plateau at raising speeds. The calibration starts from the
+# reference values and is not told the true ones; `known_truth` is only compared with the estimates
+# in the report.
 kind: calibrate
 name: j6h36_calibrate
-description: f_c, Cd1, Cd2 and the valve gain from three sinusoidal bench tests (0.05, 0.1, 0.2 m/s).
+description: f_c, Cd1, Cd2 and the valve gain from three sinusoidal bench tests (24.6 mm at 0.05 m/s,
+  12 mm at 0.1 and 0.2 m/s).
 design:
   base: J6H36-02-00            # every parameter not calibrated keeps this set's value
 data:

@@ -83,6 +83,8 @@ envelopes:
 # Limits the nominal design meets; the study gives the probability that a damper built within the
 # tolerances above, in the operating range above, does not.
 limits:
+  # a force limit only: at the paper's 0.1 m/s the nominal chamber pressure (38 MPa) is already above the
+  # assumed 25 MPa rating, which the characteristic study reports
   - {output: peak_extension_force@v010, max: 38, unit: kN}
   - {output: open_holes_force@v010, max: 0.4, unit: kN}
   # as the redesign study's compression envelope (studies/j6h36_redesign.yaml): at least 150 N of damping

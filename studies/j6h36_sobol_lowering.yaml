@@ -41,9 +41,10 @@ outputs:
   - peak_extension_force@v010
   - open_holes_force@v010
 
-# Limits for illustration (assumed, not from a standard): a quick-exhaust lowering within 0.8 s and a
-# touchdown below 2 m/s on the buffers. (With this drive the nominal design lowers in 0.76 s and
-# touches down at 2.4 m/s: most samples break the touchdown limit, which the report says.)
+# Limits (assumed, not from a standard): a quick-exhaust lowering within 0.8 s and a touchdown below
+# 2 m/s on the buffers. The nominal design meets the first (0.76 s) and breaks the second on purpose
+# (2.4 m/s): the point of this study is which tolerances and conditions decide the touchdown, and
+# the report gives the share of samples that break it.
 limits:
   - {output: lowering_time, max: 0.8}
   - {output: touchdown_velocity, max: 2.0}

@@ -220,7 +220,8 @@ def test_shipped_bench_file_is_what_its_generator_makes(tmp_path, monkeypatch):
     header = [line for line in (DATA / BENCH).read_text().splitlines() if line.startswith("#")]
     assert "SYNTHETIC" in header[0]
     assert any("f_c = 80 N, Cd1 = 0.68" in line and "1.3 x reference" in line for line in header)
-    assert any("1%" in line and "seed" in line for line in header)
+    assert any("sd = 1%" in line for line in header) and any("seed 20240603" in line for line in header)
+    assert any("inside the rating" in line for line in header)
     spec = importlib.util.spec_from_file_location("make_synthetic_bench", DATA / "make_synthetic_bench.py")
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
@@ -229,6 +230,11 @@ def test_shipped_bench_file_is_what_its_generator_makes(tmp_path, monkeypatch):
     shipped = read_bench_csv(DATA / BENCH)
     again = read_bench_csv(tmp_path / "regenerated.csv")
     assert [t.test_id for t in shipped] == ["v0.050", "v0.100", "v0.200"]
+    # bench tests inside the damper's rating: no recorded force (noise included) beyond the rated
+    # pressure on the annulus, 20.5 kN at 25 MPa (the old file reached 99 kN)
+    p = reference_design().params
+    rated_force = float(p["rated_pressure"][0] * np.pi / 4 * (p["D"][0] ** 2 - p["d"][0] ** 2))
+    assert all(t.peak_force < rated_force for t in shipped), [(t.test_id, t.peak_force) for t in shipped]
     for a, b in zip(shipped, again):
         np.testing.assert_allclose(a.force, b.force, rtol=1e-9, atol=1e-6)
         np.testing.assert_allclose(a.x, b.x, rtol=1e-9)

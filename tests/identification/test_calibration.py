@@ -52,10 +52,13 @@ def test_recovers_the_true_parameters_within_their_intervals(fit):
     for name, true in TRUTH.items():
         row = est.loc[name]
         assert row["ci_low"] <= true <= row["ci_high"], (name, true, row["ci_low"], row["ci_high"])
-    # and the intervals are informative: Cd1 to < 0.2 %, f_c to < 15 %, G to < 40 % (95 %)
+    # and the intervals are informative: Cd1 to < 0.2 %, f_c and G to < 5 % (95 %; measured 0.07 %,
+    # 1.2 %, 1.4 %). The short strokes at 0.1-0.2 m/s carry the compression plateau well above their
+    # noise: with the earlier file (0.05/0.1/0.2 m/s full strokes, up to 99 kN, noise sd up to 1 kN)
+    # G came to +-20 % and f_c to +-5.5 %.
     assert est.loc["Cd1", "relative_ci"] < 2e-3
-    assert est.loc["f_c", "relative_ci"] < 0.15
-    assert est.loc[VALVE_GAIN, "relative_ci"] < 0.4
+    assert est.loc["f_c", "relative_ci"] < 0.05
+    assert est.loc[VALVE_GAIN, "relative_ci"] < 0.05
     # the residuals are the noise: per-test RMS within 10 % of the 1 % noise level
     for _, row in fit.tests.iterrows():
         assert row["rms_fitted_N"] == pytest.approx(0.01 * row["peak_force_N"], rel=0.1)

@@ -82,6 +82,25 @@ def test_the_shipped_sensitivity_studies_validate():
     studies.load_study(lowering)
 
 
+def test_the_shipped_sobol_limits_are_met_by_the_nominal_design():
+    """A worked example: the probability of breaking a limit is about the tolerances, so the nominal
+    design meets every limit of j6h36_sobol.yaml (nominal plateau 302 N against 150-700 N, peak 31.6
+    kN against 38 kN, onset 10.75 mm in 10.6-11.0 mm, open-holes force 333 N against 400 N)."""
+    import workbench.evaluation as ev
+    from workbench.studies.sensitivity.schema import build_plan
+
+    path = ROOT / "studies" / "j6h36_sobol.yaml"
+    _, config = studies.load_study(path)
+    plan = build_plan(config, path)
+    assert plan.limits
+    outputs = [o for o in plan.outputs if o.column in {lim.output for lim in plan.limits}]
+    nominal = ev.evaluate_outputs(plan.base, outputs, excitations=plan.excitations, envelopes=plan.envelopes,
+                                  solver=config.solver).values.iloc[0]
+    for lim in plan.limits:
+        value = nominal[lim.output]
+        assert (lim.low is None or value >= lim.low) and (lim.high is None or value <= lim.high), (lim, value)
+
+
 # --- study-file checks: file, key path, value, suggestion ------------------------------------------
 @pytest.mark.parametrize("text, key, value_or_hint", [
     (SMALL.replace("  d1:  {", "  d1x: {"), "parameters.d1x", "did you mean 'd1'"),

@@ -26,7 +26,7 @@ NOMINAL_AMPLITUDE = 24.619e-3
 
 
 def synthetic_bench_tests(truth: dict, *, design: DamperDesigns | None = None,
-                          velocity_amplitudes=(0.05, 0.1, 0.2), amplitude: float = NOMINAL_AMPLITUDE,
+                          velocity_amplitudes=(0.05, 0.1, 0.2), amplitude=NOMINAL_AMPLITUDE,
                           cycles: int = 2, sample_rate_Hz: float = 500.0, noise_fraction: float = 0.01,
                           seed: int = 0, max_step: float = 2e-5) -> list[BenchTest]:
     """Bench tests made by the model: sinusoids ``x = -a cos(2 pi f t)`` from full compression.
@@ -40,8 +40,8 @@ def synthetic_bench_tests(truth: dict, *, design: DamperDesigns | None = None,
         Base design (default the J6H36-02-00 reference).
     velocity_amplitudes : sequence of float
         One test per velocity amplitude ``2 pi f a`` [m/s].
-    amplitude : float
-        Displacement amplitude a [m].
+    amplitude : float or sequence of float
+        Displacement amplitude a [m]: one for every test, or one per velocity amplitude.
     cycles : int
         Cycles per test.
     sample_rate_Hz : float
@@ -63,9 +63,11 @@ def synthetic_bench_tests(truth: dict, *, design: DamperDesigns | None = None,
     base = reference_design() if design is None else design
     names = list(truth)
     true_design = apply_parameters(base, names, np.array([[float(truth[n]) for n in names]]))
+    amplitudes = np.broadcast_to(np.asarray(amplitude, dtype=float), (len(velocity_amplitudes),))
     rng = np.random.default_rng(seed)
     tests = []
-    for va in velocity_amplitudes:
+    for va, amplitude in zip(velocity_amplitudes, amplitudes):
+        amplitude = float(amplitude)
         f = float(va) / (2.0 * np.pi * amplitude)
         w = 2.0 * np.pi * f
         n = int(np.floor(cycles / f * sample_rate_Hz)) + 1
