@@ -33,7 +33,7 @@ from workbench.errors import InputError, unknown_name_message
 PARAMETER_DIR = Path(__file__).parent / "parameters"
 ARRAY_FIELDS = ("inlet_positions", "inlet_diameters", "outlet_diameters", "shim_thicknesses")
 PATTERN_NAMES = ("s1", "ds1", "ds2")
-# parameters of the two-chamber model (issue 14); files that predate it get the reference set's values
+# parameters of the two-chamber model (docs/damper-model.md); files that predate it get the reference set's values
 TWO_CHAMBER_PARAMETERS = ("check_crack", "check_gain", "foot_crack", "foot_gain", "relief_pressure", "relief_gain",
                           "vapour_pressure", "p_transition", "rated_pressure")
 _INDEXED = re.compile(r"^(inlet_positions|inlet_diameters|outlet_diameters|shim_thicknesses)\[(\d+)\]$")

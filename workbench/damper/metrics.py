@@ -327,7 +327,7 @@ def section_points(res, design: int = 0) -> dict[str, int]:
             "e": int(cmp_[np.argmax(np.abs(ex.v[cmp_]))])}
 
 
-# --- chamber pressures against the rating (issue 14) -------------------------------------------
+# --- chamber pressures against the rating ------------------------------------------------------
 def _chamber_pressures(res):
     """(P_e, P_c) [Pa gauge], (designs, samples): the two chambers' histories, or for a single-pressure
     result its one pressure as the loaded chamber's (annulus in extension, both chambers in compression)."""

@@ -205,7 +205,7 @@ def _inlet_area_at(x, positions, diameters, partial):
 def _hole_span(positions, diameters):
     """(lo, hi) [m]: every hole is wholly open for x < lo and wholly covered for x > hi, under
     either coverage law; (inf, -inf) without holes. Outside the span the inlet area is a constant
-    the kernels compute once per design (issue 16)."""
+    the kernels compute once per design (a speed-up: see workbench/damper/NOTES.md)."""
     lo = math.inf
     hi = -math.inf
     for k in range(positions.shape[0]):

@@ -42,7 +42,7 @@ def _empty(shape) -> np.ndarray:
     The kernels write every element once, so the cost of a large output is its first touch: on
     this machine (a virtual machine) ~1.4 s for 640 MB of 4 KB pages, 0.1 s with 2 MB pages, and
     still 0.3-0.6 s of system time per 320 MB of fresh huge pages, against none for memory touched
-    before (measured, issue 16). So a buffer whose arrays have all been freed is kept (up to
+    before (measured, workbench/damper/NOTES.md). So a buffer whose arrays have all been freed is kept (up to
     ``_POOL_BYTES`` in all) and handed to the next output of the same size.
     """
     size = int(np.prod(shape)) * 8

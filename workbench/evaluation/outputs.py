@@ -197,7 +197,7 @@ def _loop_outputs(res, names, envelopes, band_weights) -> dict[str, np.ndarray]:
 
 
 def _metrics_only(names) -> dict[str, bool]:
-    """The lean simulation the outputs need (issue 16): every metric, envelope and band reads the
+    """The lean simulation the outputs need: every metric, envelope and band reads the
     last cycle only, and only the per-chamber metrics need both chambers' histories."""
     chambers = {m.name for m in damper_metrics.CHAMBER_METRICS}
     return {"keep_chambers": any(n in chambers for n in names), "last_cycle_only": True}
