@@ -45,3 +45,16 @@ def test_the_readme_links_exist():
             if not (doc.parent / target).exists():
                 missing.append(f"{doc.relative_to(ROOT)} -> {target}")
     assert not missing, missing
+
+
+def test_cli_help_is_plain_text(capsys):
+    """``workbench --help`` and each command's help read as plain text: no reST markup."""
+    from workbench.cli import main
+
+    for argv in (["--help"], ["run", "--help"], ["validate", "--help"], ["worker", "--help"]):
+        with pytest.raises(SystemExit) as done:
+            main(argv)
+        assert done.value.code == 0
+        out = capsys.readouterr().out
+        assert "``" not in out and ":func:" not in out, (argv, out)
+        assert "usage: workbench" in out
