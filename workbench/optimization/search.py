@@ -9,11 +9,17 @@ optuna-dashboard can open it (``optuna-dashboard <path>``).
 
 The samplers run on an in-memory mirror of that study. Each batch: pull the trials other workers
 have added to the persistent study into the mirror, ``ask()`` the batch on the mirror, evaluate
-it, ``tell()`` the mirror, then write each finished trial to the persistent study in one
-operation (``Study.add_trial``). The reason is speed: the journal file backend appends and
-``fsync``\\ s one log record per suggested parameter (about 25 per trial here, 2 ms each: ~55 s per
-2,000 trials on this machine), while a finished trial is one record. A run that is stopped loses
-at most the batch in flight; no trial is left RUNNING in the persistent study.
+it, ``tell()`` the mirror, then write the batch's finished trials to the persistent study (``Study.add_trial``, one
+record per trial; on a journal file the batch's records go out in one write). The reason is
+speed: the journal file backend appends and ``fsync``\\ s one log record per suggested parameter
+(about 25 per trial here, 2 ms each: ~55 s per 2,000 trials on this machine). A run that is
+stopped loses at most the batch in flight; no trial is left RUNNING in the persistent study.
+
+Resume and concurrency: each batch reseeds the sampler from the study seed and the number of
+trials in the storage (:func:`batch_seed`), so a resumed search draws what an uninterrupted one
+would have drawn at that point, not its first batches again; the trial budget is shared by every
+process on the storage (:class:`~workbench.optimization.storage.TrialClaims`). The journal file
+repairs a torn last record (:class:`~workbench.optimization.storage.CheckedJournalBackend`).
 
 Constraints use optuna 5's ``Trial.set_constraint(key, value)`` (feasible when ``<= 0``), which
 TPE, NSGA-II and GP read from the trial (the ``constraints_func`` sampler argument is deprecated
@@ -22,8 +28,12 @@ in optuna 5.0).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import hashlib
 import math
+import os
+import sys
 import time
 import uuid
 import warnings
@@ -71,18 +81,58 @@ def create_sampler(kind: str, *, seed: int, n_objectives: int, population_size: 
 
 
 def open_storage(storage: str | Path):
-    """An optuna storage from a journal-file path (any path without ``://``) or a storage URL
-    (``sqlite:///...``, ``postgresql://...``, ``journal+file:///...`` is not needed: give the path)."""
+    """An optuna storage from a journal-file path (any path without ``://``; a
+    :class:`~workbench.optimization.storage.CheckedJournalBackend`) or a storage URL
+    (``sqlite:///...``, ``postgresql://...``). The folder of a local file is checked first: one
+    line naming it if it cannot be written."""
     import optuna
     from optuna.storages import JournalStorage
-    from optuna.storages.journal import JournalFileBackend
+
+    from workbench.optimization.storage import CheckedJournalBackend, check_writable_folder, local_file
 
     text = str(storage)
+    path = local_file(text)
+    if path is not None:
+        check_writable_folder(path.parent if str(path.parent) else Path("."), "search storage folder")
+        if path.exists() and not os.access(path, os.R_OK | os.W_OK):
+            raise InputError(f"search storage {path}: not readable and writable; fix its permissions")
     if "://" in text:
         return optuna.storages.get_storage(text)
-    path = Path(text)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    return JournalStorage(JournalFileBackend(str(path)))
+    backend = CheckedJournalBackend(path)
+    journal = JournalStorage(backend)
+    journal.batch_backend = backend  # for BatchSearch: one write per batch
+    # optuna 5.1 reads this after each create_new_trial, but sets it only once a record of this
+    # process has been read back (not yet, while a batch is buffered); add_trial ignores the value
+    replay = getattr(journal, "_replay_result", None)
+    if replay is not None and not hasattr(replay, "_last_created_trial_id_by_this_process"):
+        replay._last_created_trial_id_by_this_process = -1
+    return journal
+
+
+def reseed_sampler(sampler, seed: int) -> None:
+    """Seed every random state of an optuna sampler (and of the samplers it holds) from
+    ``seed``: optuna's own ``reseed_rng`` draws a fresh, unrepeatable seed."""
+    from optuna.samplers import BaseSampler
+
+    stack, seen, k = [sampler], set(), 0
+    while stack:
+        obj = stack.pop()
+        if id(obj) in seen:
+            continue
+        seen.add(id(obj))
+        for value in vars(obj).values():
+            if isinstance(value, BaseSampler):
+                stack.append(value)
+            elif isinstance(getattr(value, "rng", None), np.random.RandomState):  # optuna's LazyRandomState
+                value.rng.seed((seed + k) % 2**32)
+                k += 1
+
+
+def batch_seed(seed: int, finished: int) -> int:
+    """The sampler seed of a batch that starts with ``finished`` trials in the storage: a
+    resumed search draws what an uninterrupted one would have drawn there, not the first
+    batch again."""
+    return int.from_bytes(hashlib.sha256(f"{seed}:{finished}".encode()).digest()[:4], "little")
 
 
 @dataclasses.dataclass
@@ -144,17 +194,29 @@ class BatchSearch:
     sampler : an optuna sampler (runs on the in-memory mirror)
     suggest : ``suggest(trial) -> point`` (e.g. :meth:`DesignSpace.suggest`)
     evaluate : ``evaluate(points) -> Outcome``
+    seed : the sampler's seed; each batch reseeds it from ``seed`` and the number of trials in
+        the storage (:func:`batch_seed`), so that a resumed search continues where it stopped
+        instead of repeating its first batches. ``None``: the sampler runs on its own state.
     """
 
     def __init__(self, *, storage, study_name: str, directions: Sequence[str], metric_names: Sequence[str],
                  sampler, suggest: Callable, evaluate: Callable[[list[dict]], Outcome],
-                 study_attrs: Mapping[str, object] | None = None):
+                 study_attrs: Mapping[str, object] | None = None, seed: int | None = None):
         import optuna
 
+        from workbench.optimization.storage import TrialClaims, local_file
+
         optuna.logging.set_verbosity(optuna.logging.WARNING)
+        base, self._batch = None, contextlib.nullcontext
         if isinstance(storage, (str, Path)):
+            base = local_file(str(storage))
             storage = open_storage(storage)
+            if getattr(storage, "batch_backend", None) is not None:
+                self._batch = storage.batch_backend.batch
         self.storage = storage
+        self.claims = TrialClaims(base, study_name)
+        self.seed = seed
+        self.sampler = sampler
         self.directions = list(directions)
         self.metric_names = list(metric_names)
         self.persistent = optuna.create_study(storage=storage, study_name=study_name, directions=self.directions,
@@ -216,62 +278,75 @@ class BatchSearch:
     # ------------------------------------------------------------------------------------------
     def run(self, n_trials: int, batch_size: int, *, until_total: int | None = None,
             progress: Callable[[int, int], None] | None = None) -> SearchStats:
-        """Run ``n_trials`` trials in batches of ``batch_size`` (fewer if the persistent study
-        reaches ``until_total`` finished trials first, counting other workers' trials);
+        """Run ``n_trials`` trials in batches of ``batch_size`` (fewer if the storage reaches
+        ``until_total`` finished trials first, counting every process's trials: each batch claims
+        its slots first, :class:`~workbench.optimization.storage.TrialClaims`);
         ``progress(done, n_trials)`` is called after each batch."""
-        from optuna.trial import TrialState
-
         if batch_size < 1:
             raise InputError(f"batch_size must be >= 1, got {batch_size!r}")
         start = time.perf_counter()
-        done = 0
+        done, waiting = 0, False
         while done < n_trials:
             self.sync()
-            size = min(batch_size, n_trials - done)
-            if until_total is not None:
-                left = until_total - len(self._known)
-                if left <= 0:
+            size, others = self.claims.claim(min(batch_size, n_trials - done), until_total, self.completed)
+            if size == 0:
+                if until_total is None or self.completed() >= until_total or not others:
                     break
-                size = min(size, left)
-            t0 = time.perf_counter()
-            trials, points = [], []
-            for _ in range(size):
-                tr = self.mirror.ask()
-                points.append(self._suggest(tr))
-                trials.append(tr)
-            t1 = time.perf_counter()
-            outcome = self._evaluate(points)
-            t2 = time.perf_counter()
-            finished = []
-            for i, tr in enumerate(trials):
-                uid = uuid.uuid4().hex
-                self._known.add(uid)
-                tr.set_user_attr(UID_ATTR, uid)
-                for k, v in outcome.user_attrs[i].items():
-                    tr.set_user_attr(k, _clean(v))
-                vals = outcome.objectives[i]
-                if np.all(np.isfinite(vals)):
-                    for name, c in zip(outcome.constraint_names, outcome.constraints[i]):
-                        tr.set_constraint(name, float(c))
-                    frozen = self.mirror.tell(tr, [float(v) for v in vals])
-                    if np.all(outcome.constraints[i] <= 0.0):
-                        self._update_best(vals)
-                else:
-                    frozen = self.mirror.tell(tr, state=TrialState.FAIL)
-                finished.append(frozen)
-            t3 = time.perf_counter()
-            self._push(finished)
-            t4 = time.perf_counter()
-            self.stats.sampler_s += (t1 - t0) + (t3 - t2)
-            self.stats.evaluation_s += t2 - t1
-            self.stats.storage_s += t4 - t3
-            self.stats.batches += 1
-            self.stats.trials += size
+                if not waiting:  # the budget's last slots are held by other live processes
+                    print(f"optimize: waiting for {others} trials other processes are running", file=sys.stderr,
+                          flush=True)
+                    waiting = True
+                time.sleep(0.5)
+                continue
+            try:
+                self._batch_run(size)
+            finally:
+                self.claims.release()
             done += size
             if progress is not None:
                 progress(done, n_trials)
         self.stats.wall_s += time.perf_counter() - start
         return self.stats
+
+    def _batch_run(self, size: int) -> None:
+        from optuna.trial import TrialState
+
+        t0 = time.perf_counter()
+        if self.seed is not None:
+            reseed_sampler(self.sampler, batch_seed(self.seed, len(self._known)))
+        trials, points = [], []
+        for _ in range(size):
+            tr = self.mirror.ask()
+            points.append(self._suggest(tr))
+            trials.append(tr)
+        t1 = time.perf_counter()
+        outcome = self._evaluate(points)
+        t2 = time.perf_counter()
+        finished = []
+        for i, tr in enumerate(trials):
+            uid = uuid.uuid4().hex
+            self._known.add(uid)
+            tr.set_user_attr(UID_ATTR, uid)
+            for k, v in outcome.user_attrs[i].items():
+                tr.set_user_attr(k, _clean(v))
+            vals = outcome.objectives[i]
+            if np.all(np.isfinite(vals)):
+                for name, c in zip(outcome.constraint_names, outcome.constraints[i]):
+                    tr.set_constraint(name, float(c))
+                frozen = self.mirror.tell(tr, [float(v) for v in vals])
+                if np.all(outcome.constraints[i] <= 0.0):
+                    self._update_best(vals)
+            else:
+                frozen = self.mirror.tell(tr, state=TrialState.FAIL)
+            finished.append(frozen)
+        t3 = time.perf_counter()
+        self._push(finished)
+        t4 = time.perf_counter()
+        self.stats.sampler_s += (t1 - t0) + (t3 - t2)
+        self.stats.evaluation_s += t2 - t1
+        self.stats.storage_s += t4 - t3
+        self.stats.batches += 1
+        self.stats.trials += size
 
     def _update_best(self, values) -> None:
         for j, (v, d) in enumerate(zip(values, self.directions)):
@@ -280,9 +355,12 @@ class BatchSearch:
                 self.best_feasible[j] = float(v)
 
     def _push(self, frozen_trials) -> None:
+        """Write a batch's trials; on a journal file in one write, so a killed run keeps the
+        batch whole or not at all."""
         import optuna
 
-        for ft in frozen_trials:
-            self.persistent.add_trial(optuna.trial.create_trial(
-                state=ft.state, values=ft.values, params=ft.params, distributions=ft.distributions,
-                user_attrs=ft.user_attrs, system_attrs=ft.system_attrs))
+        with self._batch():
+            for ft in frozen_trials:
+                self.persistent.add_trial(optuna.trial.create_trial(
+                    state=ft.state, values=ft.values, params=ft.params, distributions=ft.distributions,
+                    user_attrs=ft.user_attrs, system_attrs=ft.system_attrs))

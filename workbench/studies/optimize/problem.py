@@ -273,7 +273,7 @@ class Problem:
                                  population_size=s.population_size, n_startup_trials=s.n_startup_trials)
         return BatchSearch(storage=self.storage_location(options), study_name=self.study_name(),
                            directions=self.directions(), metric_names=self.evaluator.objective_names,
-                           sampler=sampler, suggest=self.space.suggest, evaluate=self.outcome,
+                           sampler=sampler, suggest=self.space.suggest, evaluate=self.outcome, seed=seed,
                            study_attrs={"workbench_study": str(self.path), "constraints": self.evaluator.constraint_names})
 
     def expand(self, designs):

@@ -74,7 +74,7 @@ def worker(config: Config, study_path, n_trials: int | None = None) -> dict:
     total = config.search.trials
     todo = n_trials if n_trials is not None else max(0, total - search.completed())
     names = problem.evaluator.objective_names
-    stats = search.run(todo, config.search.batch_size, until_total=None if n_trials is not None else total,
+    stats = search.run(todo, config.search.batch_size, until_total=total,
                        progress=_progress(search, todo, names[0], _units(problem)[0]))
     print(f"optimize worker {os.getpid()}: {stats.trials} trials in {stats.wall_s:.1f} s; study "
           f"{problem.study_name()} now holds {search.completed()} finished trials", file=sys.stderr, flush=True)
