@@ -1,11 +1,15 @@
 """The ``workbench`` command: run, validate and (optimisation) join studies.
 
-User errors exit with code 2 and one message on stderr, without a traceback.
+User errors and errors of the environment (a folder that cannot be written, a full disk) exit
+with code 2 and one message on stderr, without a traceback; a Dask scheduler lost during a run
+exits with 1 (the cache keeps what was finished). Ctrl-C ends the run and its child processes
+within seconds with 130; SIGTERM and SIGHUP the same way with 128 + the signal number.
 """
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import warnings
 
@@ -18,6 +22,8 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a study file and write its report")
     run.add_argument("study", help="path to a study YAML file")
     run.add_argument("--out", default=None, help="report folder (default reports/<study name>)")
+    run.add_argument("--force", action="store_true",
+                     help="replace the report folder even if it holds another kind of study's report or other files")
     run.add_argument("--executor", default=None,
                      help="override the study's executor: local, processes:N (N worker processes) or "
                           "dask://host:port (a running Dask scheduler)")
@@ -35,9 +41,34 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
     print(f"workbench: warning: {text}", file=file or sys.stderr)
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP: unwinds like Ctrl-C (staging folders removed, trial claims released)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _terminate(signum, frame) -> None:
+    raise Terminated(signum)
+
+
+def _os_error_line(exc: OSError) -> str:
+    import errno
+
+    where = f" {exc.filename}" if exc.filename else ""
+    if exc.errno in (errno.ENOSPC, errno.EDQUOT):
+        return f"the disk is full writing{where}; free some space (finished evaluations are kept) and run again"
+    if exc.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
+        return f"cannot write{where} ({exc.strerror}); fix its permissions or choose another --out"
+    return f"{exc.strerror or exc}{':' if where else ''}{where}"
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     warnings.showwarning = _one_line_warning
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _terminate)
     from workbench import studies
 
     try:
@@ -46,6 +77,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{args.study}: valid")
         elif args.command == "run":
             options = {"executor": args.executor} if args.executor else {}
+            if args.force:
+                options["force"] = True
             outcome = studies.execute_study(args.study, args.out, options)
             if outcome.headline:
                 print(outcome.headline)
@@ -58,10 +91,22 @@ def main(argv: list[str] | None = None) -> int:
             print(f"worker finished: {stats}" if stats else "worker finished")
     except WorkbenchError as exc:
         print(f"workbench: error: {exc}", file=sys.stderr)
+        return getattr(exc, "exit_code", 2)
+    except KeyboardInterrupt as exc:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C does not interrupt the tidying
+        from workbench.processes import end_children
+
+        end_children()
+        signum = getattr(exc, "signum", signal.SIGINT)
+        what = "interrupted" if signum == signal.SIGINT else f"stopped by {signal.Signals(signum).name}"
+        print(f"workbench: {what}; finished evaluations are kept in the cache and a rerun resumes", file=sys.stderr)
+        sys.stderr.flush()
+        return 130 if signum == signal.SIGINT else 128 + signum
+    except OSError as exc:
+        print(f"workbench: error: {_os_error_line(exc)}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("workbench: interrupted; finished evaluations are kept in the cache", file=sys.stderr)
-        return 130
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     return 0
 
 

@@ -26,7 +26,14 @@ from pathlib import Path
 import numpy as np
 
 from workbench import __version__
-from workbench.errors import InputError
+from workbench.errors import InputError, WorkbenchError
+
+
+class SchedulerLostError(WorkbenchError):
+    """The Dask cluster went away during a run (the CLI exits with 1: the input was fine)."""
+
+    exit_code = 1
+
 
 MODEL_VERSION = f"workbench-{__version__}-damper-1"
 
@@ -60,8 +67,20 @@ def designs_digest(designs) -> str:
     return digest(arrays, designs.flow_network, designs.shielding)
 
 
+KEY_FIELD = "__cache_key__"
+CHECKSUM_FIELD = "__checksum__"
+
+
+def _checksum(result: dict[str, np.ndarray]) -> str:
+    return digest({k: np.asarray(v) for k, v in result.items()})
+
+
 class EvaluationCache:
     """Finished chunk results as ``<key>.npz`` files in ``directory`` (atomic rename on write).
+
+    Each entry holds its key (a hash of the chunk's designs, conditions and the model version)
+    and a checksum of its arrays; an entry that does not load, whose checksum fails, or that
+    holds another key counts as missing: it is recomputed, with a one-line warning naming it.
 
     ``lookups`` and ``hits`` count the chunks looked up and found (reused) since it was made."""
 
@@ -79,23 +98,39 @@ class EvaluationCache:
         if self.directory is None:
             return None
         self.lookups += 1
-        if not self._path(key).exists():
+        path = self._path(key)
+        if not path.exists():
             return None
         try:
-            with np.load(self._path(key), allow_pickle=False) as data:
+            with np.load(path, allow_pickle=False) as data:
                 found = {k: data[k] for k in data.files}
-            self.hits += 1
-            return found
-        except (OSError, ValueError):  # a damaged file counts as missing
-            return None
+        except Exception as exc:  # noqa: BLE001  (zip, zlib, EOF, OS errors: all mean "damaged")
+            return self._reject(path, f"it does not load ({type(exc).__name__}: {exc})")
+        stored_key = str(found.pop(KEY_FIELD, ""))
+        stored_sum = str(found.pop(CHECKSUM_FIELD, ""))
+        if stored_key != key:
+            return self._reject(path, "it holds another chunk's result" if stored_key else
+                                "it has no key (written by an older version)")
+        if stored_sum != _checksum(found):
+            return self._reject(path, "its checksum does not match its data")
+        self.hits += 1
+        return found
+
+    @staticmethod
+    def _reject(path: Path, why: str) -> None:
+        import warnings
+
+        warnings.warn(f"cache entry {path}: {why}; recomputing it", stacklevel=3)
+        return None
 
     def put(self, key: str, result: dict[str, np.ndarray]) -> None:
         if self.directory is None:
             return
         from workbench.reports.writer import atomic_write_bytes
 
+        arrays = {k: np.asarray(v) for k, v in result.items()}
         buf = io.BytesIO()
-        np.savez(buf, **{k: np.asarray(v) for k, v in result.items()})
+        np.savez(buf, **arrays, **{KEY_FIELD: np.array(key), CHECKSUM_FIELD: np.array(_checksum(arrays))})
         atomic_write_bytes(self._path(key), buf.getvalue())
 
     def __len__(self) -> int:
@@ -127,7 +162,10 @@ class ProcessExecutor:
         from concurrent.futures import as_completed
 
         # spawn, not fork: the parent may already run numba's worker threads
-        with ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        from workbench.processes import die_with_parent
+
+        with ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
+                                 initializer=die_with_parent) as pool:
             futures = {pool.submit(fn, p): i for i, p in enumerate(payloads)}
             for fut in as_completed(futures):
                 on_result(futures[fut], fut.result())
@@ -149,10 +187,21 @@ class DaskExecutor:
     def map(self, fn, payloads, on_result) -> None:
         from distributed import as_completed
 
-        futures = self.client.map(fn, list(payloads), pure=False)
-        index = {f.key: i for i, f in enumerate(futures)}
-        for fut in as_completed(futures):
-            on_result(index[fut.key], fut.result())
+        try:
+            futures = self.client.map(fn, list(payloads), pure=False)
+            index = {f.key: i for i, f in enumerate(futures)}
+            for fut in as_completed(futures):
+                on_result(index[fut.key], fut.result())
+        except (KeyboardInterrupt, WorkbenchError):
+            raise
+        except Exception as exc:  # noqa: BLE001  (CancelledError, CommClosedError, OSError: the cluster is gone)
+            if self.client.status == "running" and not isinstance(exc, (OSError, TimeoutError)) \
+                    and type(exc).__name__ not in ("FutureCancelledError", "CancelledError", "CommClosedError"):
+                raise
+            raise SchedulerLostError(
+                f"the Dask scheduler {self.client.scheduler.address} was lost during the run ({type(exc).__name__}); "
+                "every chunk finished so far is kept in the cache: run the same command again (with a "
+                "running scheduler, or --executor local) and it resumes from there") from None
 
     def close(self) -> None:
         if self._own:

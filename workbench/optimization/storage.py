@@ -39,7 +39,7 @@ from pathlib import Path
 
 from optuna.storages.journal import JournalFileBackend
 
-from workbench.errors import InputError
+from workbench.reports.writer import check_writable_folder, umask  # noqa: F401  (re-exported)
 
 TORN_SUFFIX = ".torn"
 RECORD_START = b'{"op_code":'  # how every optuna journal record begins (json.dumps of its dict)
@@ -91,16 +91,10 @@ def split_intact(data: bytes) -> tuple[bytes, bytes, int]:
     return b"".join(keep), b"".join(aside), salvaged
 
 
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
 def _chmod_default(path: Path) -> None:
     """``path`` readable as the user's umask says (0644 by default), whoever created it."""
     with contextlib.suppress(OSError):
-        os.chmod(path, 0o666 & ~_umask())
+        os.chmod(path, 0o666 & ~umask())
 
 
 class CheckedJournalBackend(JournalFileBackend):
@@ -190,18 +184,6 @@ def local_file(storage: str) -> Path | None:
     if storage.startswith("sqlite:///"):
         return Path(storage[len("sqlite:///"):])
     return None
-
-
-def check_writable_folder(folder: Path, what: str) -> None:
-    """Raise :class:`InputError` now if ``folder`` cannot be created or written (one line)."""
-    folder = Path(folder)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"{what} {folder}: cannot create it ({exc.strerror}); "
-                         "choose a writable place or fix its permissions") from None
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise InputError(f"{what} {folder}: not writable; fix its permissions or choose another place")
 
 
 def _alive(pid: int) -> bool:

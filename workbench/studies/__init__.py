@@ -6,11 +6,12 @@ Each kind lives in its own module exposing ``Config`` (a pydantic model) and
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import importlib
 import os
 import shutil
-import tempfile
+import time
 from pathlib import Path
 
 from workbench.errors import StudyFileError, unknown_name_message
@@ -100,28 +101,84 @@ def _check_executor(path: Path, config, options: dict | None) -> None:
             raise StudyFileError(path, "executor", config.executor, str(exc)) from None
 
 
+def _check_out_folder(final: Path, kind: str, force: bool) -> None:
+    """Before the study runs: the report folder's parent can be written, an existing report
+    folder can be replaced (writable, holding a report of the same kind), the disk is not full."""
+    from workbench.errors import InputError
+    from workbench.reports.writer import check_free_space, check_writable_folder, folder_kind
+
+    check_writable_folder(final.parent, "output folder")
+    check_free_space(final.parent, "output folder")
+    if not final.exists():
+        return
+    if not final.is_dir():
+        raise InputError(f"report folder {final}: exists and is not a folder; remove it or choose another --out")
+    for folder, _dirs, _files in os.walk(final):
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise InputError(f"report folder {final}: {folder} is not writable, so the old report cannot be "
+                             "replaced; fix its permissions or choose another --out")
+    if force:
+        return
+    found = folder_kind(final)
+    if found is None and any(final.iterdir()) and not (final / "report.html").exists():
+        raise InputError(f"report folder {final}: holds files that are not a workbench report, and the report "
+                         "replaces the folder as a whole; choose another --out, or add --force to replace it")
+    if found is not None and found != kind:
+        raise InputError(f"report folder {final}: holds a report of a '{found}' study, not '{kind}'; choose "
+                         "another name or --out, or add --force to replace it")
+
+
+@contextlib.contextmanager
+def _run_lock(final: Path, study: Path):
+    """Held while a study writes ``final``: a second run of it is refused in one line (the kernel
+    drops the lock when the run ends, however it ends)."""
+    import fcntl
+
+    from workbench.errors import InputError
+
+    lock = final.parent / ".cache" / f"{final.name}.lock"
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 200, 0).decode(errors="replace").strip() or "another process"
+            raise InputError(f"{final}: another run of this study is writing it ({holder}); wait for it to "
+                             f"finish (an optimize study's search takes more processes with `workbench worker "
+                             f"{study}`)") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"pid {os.getpid()}, started {time.strftime('%Y-%m-%d %H:%M:%S')}".encode(), 0)
+        yield
+    finally:
+        os.close(fd)
+
+
 def execute_study(path: str | Path, out_dir: str | Path | None = None, options: dict | None = None) -> StudyOutcome:
-    """:func:`run_study`, returning the report folder and the study's headline."""
+    """:func:`run_study`, returning the report folder and the study's headline. The report
+    replaces ``out_dir`` as a whole (:func:`~workbench.reports.writer.replace_folder`); a folder
+    holding another kind's report is refused unless ``options["force"]``."""
+    from workbench.reports.writer import check_writable_folder, remove_leftovers, replace_folder, staging_folder
+
     path = Path(path)
     module, config = load_study(path)
+    options = dict(options or {})
+    force = bool(options.pop("force", False))
     _check_executor(path, config, options)
     name = default_name(path, config)
+    kind = getattr(config, "kind", module.__name__.rsplit(".", 1)[-1])
     final = Path(out_dir) if out_dir is not None else Path("reports") / name
-    final.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{final.name}.staging-", dir=final.parent))
-    ctx = StudyContext(study_path=path, out_dir=staging, name=name, options=options or {},
-                       cache_dir=final.parent / ".cache" / final.name)
-    try:
-        module.run(config, ctx)
-        final.mkdir(parents=True, exist_ok=True)
-        for item in sorted(staging.rglob("*")):
-            target = final / item.relative_to(staging)
-            if item.is_dir():
-                target.mkdir(parents=True, exist_ok=True)
-            else:
-                target.parent.mkdir(parents=True, exist_ok=True)
-                os.replace(item, target)
-    finally:
-        ctx.close()
-        shutil.rmtree(staging, ignore_errors=True)
+    _check_out_folder(final, kind, force)
+    cache_dir = final.parent / ".cache" / final.name
+    check_writable_folder(cache_dir, "cache folder")
+    with _run_lock(final, path):
+        remove_leftovers(final)
+        staging = staging_folder(final)
+        ctx = StudyContext(study_path=path, out_dir=staging, name=name, options=options, cache_dir=cache_dir)
+        try:
+            module.run(config, ctx)
+            replace_folder(staging, final, kind)
+        finally:
+            ctx.close()
+            shutil.rmtree(staging, ignore_errors=True)
     return StudyOutcome(final, ctx.headline)
