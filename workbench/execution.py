@@ -102,7 +102,7 @@ class EvaluationCache:
         if not path.exists():
             return None
         try:
-            with np.load(path, allow_pickle=False) as data:
+            with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as data:
                 found = {k: data[k] for k in data.files}
         except Exception as exc:  # noqa: BLE001  (zip, zlib, EOF, OS errors: all mean "damaged")
             return self._reject(path, f"it does not load ({type(exc).__name__}: {exc})")

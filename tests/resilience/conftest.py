@@ -1,0 +1,29 @@
+"""Small copies of the shipped studies for the fault and concurrency tests."""
+
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def small_redesign(tmp_path: Path, *, trials: int = 30, batch: int = 10, name: str = "redesign_small",
+                   storage: str | None = None, sampler: str = "auto") -> Path:
+    """The shipped redesign at a few trials: one objective (envelope violation), nominal condition
+    only, coarse sampling, no tolerances, no pantograph, no convex seed (seconds per run)."""
+    data = yaml.safe_load((ROOT / "studies" / "j6h36_redesign.yaml").read_text())
+    data["name"] = name
+    for env in data["envelopes"]:
+        env["csv"] = str(ROOT / "studies" / "data" / Path(env["csv"]).name)
+    data["excitations"]["v010"]["samples_per_cycle"] = 400
+    data["robust"] = {"conditions": [data["robust"]["conditions"][0]]}
+    data["objectives"] = [{"output": "envelope_violation", "robust": "worst"}]
+    data.pop("tolerances", None)
+    data["pantograph"] = {"compare": False}
+    data["search"].update({"trials": trials, "batch_size": batch, "samples_per_cycle": 100, "sampler": sampler,
+                           "storage": storage or str(tmp_path / "runs" / f"{name}.journal")})
+    data["search"]["convex_seed"] = {"enabled": False}
+    data["proposals"].update({"count": 1, "candidates": 2, "importance": {"enabled": False}})
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
