@@ -25,6 +25,7 @@ def small_redesign(tmp_path: Path, *, trials: int = 30, batch: int = 10, name: s
                            "storage": storage or str(tmp_path / "runs" / f"{name}.journal")})
     data["search"]["convex_seed"] = {"enabled": False}
     data["proposals"].update({"count": 1, "candidates": 2, "importance": {"enabled": False}})
+    tmp_path.mkdir(parents=True, exist_ok=True)
     path = tmp_path / f"{name}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
