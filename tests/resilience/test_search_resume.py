@@ -143,3 +143,17 @@ def test_sqlite_run_and_two_workers_make_exactly_the_budget(tmp_path, make_redes
         assert p.returncode == 0, err[-2000:]
     trials = _finished(study)
     assert len(trials) == 60 and _repeats(trials) == 0
+
+
+def test_a_storage_folder_that_cannot_be_written_is_one_line(tmp_path, make_redesign, capsys, monkeypatch):
+    from workbench.cli import main
+
+    study = make_redesign(tmp_path, trials=10, batch=10)
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode, _r=real: False if str(p) == str(runs) else _r(p, mode))
+    assert main(["run", str(study), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(runs) in err[0] and "not writable" in err[0]
+    assert not (tmp_path / "out").exists() and list(runs.iterdir()) == []

@@ -63,8 +63,9 @@ def test_figure_workers_end_with_their_parent(tmp_path, sig):
 
 @pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
-@pytest.mark.parametrize("attempt", range(3))
-def test_ctrl_c_during_the_figures_ends_the_run_with_130(tmp_path, attempt, make_sobol):
+@pytest.mark.parametrize("attempt,sig", [(0, signal.SIGINT), (1, signal.SIGINT), (2, signal.SIGINT),
+                                         (0, signal.SIGTERM)])
+def test_ctrl_c_during_the_figures_ends_the_run_with_130(tmp_path, attempt, sig, make_sobol):
     study = make_sobol(tmp_path, chunk_size=64, N=16)
     env = dict(os.environ, WORKBENCH_FIGURE_WORKERS="2")
     proc = subprocess.Popen([sys.executable, "-m", "workbench.cli", "run", str(study), "--out", str(tmp_path / "o")],
@@ -81,14 +82,17 @@ def test_ctrl_c_during_the_figures_ends_the_run_with_130(tmp_path, attempt, make
         pytest.skip("the study finished before its figure stage could be interrupted")
     time.sleep(0.1 * attempt)
     t0 = time.time()
-    os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C does: the whole foreground group
+    if sig == signal.SIGINT:
+        os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C does: the whole foreground group
+    else:
+        proc.send_signal(sig)  # what `kill` does: the run alone
     _, err = proc.communicate(timeout=15)
     took = time.time() - t0
     if proc.returncode == 0:
         pytest.skip("the study finished before the interrupt arrived")
-    assert proc.returncode == 130, err[-2000:]
+    assert proc.returncode == (130 if sig == signal.SIGINT else 128 + sig), err[-2000:]
     assert took < 5.0
-    assert "interrupted" in err and "Traceback" not in err
+    assert ("interrupted" if sig == signal.SIGINT else "SIGTERM") in err and "Traceback" not in err
     time.sleep(0.5)
     assert not any(_alive(k) for k in kids)
     assert not (tmp_path / "o").exists()

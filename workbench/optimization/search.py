@@ -128,11 +128,12 @@ def reseed_sampler(sampler, seed: int) -> None:
                 k += 1
 
 
-def batch_seed(seed: int, finished: int) -> int:
-    """The sampler seed of a batch that starts with ``finished`` trials in the storage: a
-    resumed search draws what an uninterrupted one would have drawn there, not the first
-    batch again."""
-    return int.from_bytes(hashlib.sha256(f"{seed}:{finished}".encode()).digest()[:4], "little")
+def batch_seed(seed: int, position: int) -> int:
+    """The sampler seed of a batch whose first trial is the study's ``position``-th (finished
+    trials in the storage plus those other processes are running): a resumed search draws what
+    an uninterrupted one would have drawn there, not its first batch again, and two processes
+    never draw with the same seed."""
+    return int.from_bytes(hashlib.sha256(f"{seed}:{position}".encode()).digest()[:4], "little")
 
 
 @dataclasses.dataclass
@@ -194,8 +195,8 @@ class BatchSearch:
     sampler : an optuna sampler (runs on the in-memory mirror)
     suggest : ``suggest(trial) -> point`` (e.g. :meth:`DesignSpace.suggest`)
     evaluate : ``evaluate(points) -> Outcome``
-    seed : the sampler's seed; each batch reseeds it from ``seed`` and the number of trials in
-        the storage (:func:`batch_seed`), so that a resumed search continues where it stopped
+    seed : the sampler's seed; each batch reseeds it from ``seed`` and its position in the
+        study (:func:`batch_seed`), so that a resumed search continues where it stopped
         instead of repeating its first batches. ``None``: the sampler runs on its own state.
     """
 
@@ -288,7 +289,7 @@ class BatchSearch:
         done, waiting = 0, False
         while done < n_trials:
             self.sync()
-            size, others = self.claims.claim(min(batch_size, n_trials - done), until_total, self.completed)
+            size, others, position = self.claims.claim(min(batch_size, n_trials - done), until_total, self.completed)
             if size == 0:
                 if until_total is None or self.completed() >= until_total or not others:
                     break
@@ -299,7 +300,7 @@ class BatchSearch:
                 time.sleep(0.5)
                 continue
             try:
-                self._batch_run(size)
+                self._batch_run(size, position)
             finally:
                 self.claims.release()
             done += size
@@ -308,12 +309,12 @@ class BatchSearch:
         self.stats.wall_s += time.perf_counter() - start
         return self.stats
 
-    def _batch_run(self, size: int) -> None:
+    def _batch_run(self, size: int, position: int) -> None:
         from optuna.trial import TrialState
 
         t0 = time.perf_counter()
         if self.seed is not None:
-            reseed_sampler(self.sampler, batch_seed(self.seed, len(self._known)))
+            reseed_sampler(self.sampler, batch_seed(self.seed, position))
         trials, points = [], []
         for _ in range(size):
             tr = self.mirror.ask()

@@ -237,22 +237,23 @@ class TrialClaims:
                 del mine[token]
         return sum(c["n"] for t, c in mine.items() if t != self.token)
 
-    def claim(self, want: int, total: int | None, finished: callable) -> tuple[int, int]:
-        """Slots granted now (0..want) and slots other processes hold; ``finished()`` counts the
-        storage's finished trials (called under the lock)."""
-        if total is None:
-            self.held = want
-            return want, 0
+    def claim(self, want: int, total: int | None, finished) -> tuple[int, int, int]:
+        """(slots granted now, 0..want; slots other live processes hold; the position of the
+        first granted slot: finished trials + slots held by others). ``finished()`` counts the
+        storage's finished trials (called under the lock). Positions are handed out once each,
+        so every batch of every process gets its own sampler seed."""
         if self.path is None:
-            self.held = max(0, min(want, total - finished()))
-            return self.held, 0
+            done = finished()
+            self.held = want if total is None else max(0, min(want, total - done))
+            return self.held, 0, done
         with self._locked() as claims:
             others = self._others(claims)
-            self.held = max(0, min(want, total - finished() - others))
+            done = finished()
+            self.held = want if total is None else max(0, min(want, total - done - others))
             if self.held:
                 claims[self.study][self.token] = {"n": self.held, "pid": os.getpid(), "host": socket.gethostname(),
                                                   "time": time.time()}
-        return self.held, others
+        return self.held, others, done + others
 
     def release(self) -> None:
         if self.path is None or not self.held:
