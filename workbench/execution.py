@@ -198,14 +198,28 @@ class DaskExecutor:
             if self.client.status == "running" and not isinstance(exc, (OSError, TimeoutError)) \
                     and type(exc).__name__ not in ("FutureCancelledError", "CancelledError", "CommClosedError"):
                 raise
+            self._quiet()
             raise SchedulerLostError(
                 f"the Dask scheduler {self.client.scheduler.address} was lost during the run ({type(exc).__name__}); "
                 "every chunk finished so far is kept in the cache: run the same command again (with a "
                 "running scheduler, or --executor local) and it resumes from there") from None
 
+    @staticmethod
+    def _quiet() -> None:
+        """The scheduler is gone: the client's reconnect attempts and their cancellation at close
+        would print tracebacks after the one line that says so."""
+        import logging
+
+        for name in ("distributed", "distributed.client", "distributed.comm", "distributed.core",
+                     "distributed.batched", "distributed.utils"):
+            logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+
     def close(self) -> None:
         if self._own:
-            self.client.close()
+            import contextlib
+
+            with contextlib.suppress(Exception):
+                self.client.close(timeout=5)
 
 
 def parse_executor(spec: str | None) -> tuple[str, object]:

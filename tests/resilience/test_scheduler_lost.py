@@ -91,7 +91,7 @@ def test_killing_the_scheduler_mid_run_then_a_local_rerun(tmp_path, make_sobol):
         assert proc.returncode == 1, err[-2000:]
         assert time.time() - t0 < 60
         lines = [x for x in err.splitlines() if x.startswith("workbench:")]
-        assert len(lines) == 1 and "cache" in lines[0] and "Traceback" not in err
+        assert len(lines) == 1 and "cache" in lines[0] and "Traceback" not in err, err
         kept = len(list(cache.glob("*.npz")))
         assert kept >= 2 and not out.exists()
         rerun = subprocess.run([sys.executable, "-m", "workbench.cli", "run", str(study), "--out", str(out)],
