@@ -128,13 +128,18 @@ def test_small_run_writes_proposals_and_a_worker_joins(tmp_path, capfd):
     from workbench.studies import optimize
 
     module, config = load_study(path)
-    optimize.worker(config, path, n_trials=20)
     import optuna
 
-    study = optuna.load_study(study_name=optimize.Problem(config, path).study_name(),
-                              storage=optuna.storages.JournalStorage(
-                                  optuna.storages.journal.JournalFileBackend(str(tmp_path / "opt.journal"))))
-    assert len(study.trials) == 120
+    def n_trials():
+        return len(optuna.load_study(study_name=optimize.Problem(config, path).study_name(),
+                                     storage=optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(
+                                         str(tmp_path / "opt.journal")))).trials)
+
+    optimize.worker(config, path, n_trials=20)
+    assert n_trials() == 100  # the budget (search.trials) is the study's, whichever process runs it
+    bigger = config.model_copy(update={"search": config.search.model_copy(update={"trials": 120})})
+    optimize.worker(bigger, path, n_trials=20)  # a larger budget extends the same study
+    assert n_trials() == 120
 
 
 def test_a_constraint_at_its_bound_is_met_within_the_tolerance():
