@@ -162,11 +162,12 @@ class ProcessExecutor:
         from concurrent.futures import as_completed
 
         # spawn, not fork: the parent may already run numba's worker threads
-        from workbench.processes import die_with_parent
+        from workbench.processes import deferred_signals, die_with_parent
 
         with ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
                                  initializer=die_with_parent) as pool:
-            futures = {pool.submit(fn, p): i for i, p in enumerate(payloads)}
+            with deferred_signals():  # the first submit starts the workers
+                futures = {pool.submit(fn, p): i for i, p in enumerate(payloads)}
             for fut in as_completed(futures):
                 on_result(futures[fut], fut.result())
 

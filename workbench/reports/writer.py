@@ -265,7 +265,11 @@ class ReportWriter:
                 import matplotlib.pyplot as plt
 
                 plt.close(fig)
-                self._pending.append((path, _pool().submit(_render, blob), blob))
+                from workbench.processes import deferred_signals
+
+                with deferred_signals():  # the first submit forks the workers
+                    future = _pool().submit(_render, blob)
+                self._pending.append((path, future, blob))
                 return path
         self.written.append(atomic_write_bytes(path, _png(fig)))
         return path
