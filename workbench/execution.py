@@ -88,6 +88,7 @@ class EvaluationCache:
         self.directory = None if directory is None else Path(directory)
         self.lookups = 0
         self.hits = 0
+        self._old_said = False
         if self.directory is not None:
             self.directory.mkdir(parents=True, exist_ok=True)
 
@@ -108,9 +109,14 @@ class EvaluationCache:
             return self._reject(path, f"it does not load ({type(exc).__name__}: {exc})")
         stored_key = str(found.pop(KEY_FIELD, ""))
         stored_sum = str(found.pop(CHECKSUM_FIELD, ""))
+        if not stored_key:  # written by an older version: one warning for the folder, not one per entry
+            if not self._old_said:
+                self._old_said = True
+                self._reject(path, "written by an older version (no key, no checksum); it and the folder's other "
+                             "such entries are")
+            return None
         if stored_key != key:
-            return self._reject(path, "it holds another chunk's result" if stored_key else
-                                "it has no key (written by an older version)")
+            return self._reject(path, "it holds another chunk's result")
         if stored_sum != _checksum(found):
             return self._reject(path, "its checksum does not match its data")
         self.hits += 1
@@ -120,7 +126,8 @@ class EvaluationCache:
     def _reject(path: Path, why: str) -> None:
         import warnings
 
-        warnings.warn(f"cache entry {path}: {why}; recomputing it", stacklevel=3)
+        plural = why.endswith(" are")
+        warnings.warn(f"cache entry {path}: {why}{' recomputed' if plural else '; recomputing it'}", stacklevel=3)
         return None
 
     def put(self, key: str, result: dict[str, np.ndarray]) -> None:

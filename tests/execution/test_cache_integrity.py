@@ -73,3 +73,13 @@ def test_cache_entries_get_the_users_umask(tmp_path):
         os.umask(old)
     modes = {p.stat().st_mode & 0o777 for p in cache.directory.glob("*.npz")}
     assert modes == {0o644}
+
+
+def test_entries_of_an_older_version_are_recomputed_with_one_warning(tmp_path):
+    cache = EvaluationCache(tmp_path / "c")
+    for key in KEYS:  # the format before entries held their key
+        np.savez(cache.directory / f"{key}.npz", y=np.zeros(5))
+    out, messages = _run(cache)
+    for got, want in zip(out, EXPECTED):
+        np.testing.assert_array_equal(got["y"], want)
+    assert len(messages) == 1 and "older version" in messages[0] and "recomputed" in messages[0]
