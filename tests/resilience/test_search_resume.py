@@ -135,7 +135,7 @@ def test_sqlite_run_and_two_workers_make_exactly_the_budget(tmp_path, make_redes
     base = [sys.executable, "-m", "workbench.cli"]
     procs = [subprocess.Popen(base + ["run", str(study), "--out", str(tmp_path / "out")], env=env,
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)]
-    time.sleep(2.0)  # the run creates the study first
+    time.sleep(0.5)  # all three start together: one creates the study, the others load it
     procs += [subprocess.Popen(base + ["worker", str(study)], env=env, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True) for _ in range(2)]
     for p in procs:

@@ -220,15 +220,16 @@ class BatchSearch:
         self.sampler = sampler
         self.directions = list(directions)
         self.metric_names = list(metric_names)
-        self.persistent = optuna.create_study(storage=storage, study_name=study_name, directions=self.directions,
-                                              load_if_exists=True)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-            if list(self.persistent.metric_names or []) != self.metric_names:
-                self.persistent.set_metric_names(self.metric_names)
-        for k, v in (study_attrs or {}).items():
-            if self.persistent.user_attrs.get(k) != v:
-                self.persistent.set_user_attr(k, v)
+        with self.claims.exclusive():  # processes starting at once create the study once (sqlite races)
+            self.persistent = optuna.create_study(storage=storage, study_name=study_name,
+                                                  directions=self.directions, load_if_exists=True)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+                if list(self.persistent.metric_names or []) != self.metric_names:
+                    self.persistent.set_metric_names(self.metric_names)
+            for k, v in (study_attrs or {}).items():
+                if self.persistent.user_attrs.get(k) != v:
+                    self.persistent.set_user_attr(k, v)
         self.mirror = optuna.create_study(sampler=sampler, directions=self.directions)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)

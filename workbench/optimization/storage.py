@@ -227,6 +227,15 @@ class TrialClaims:
         finally:
             os.close(fd)
 
+    @contextlib.contextmanager
+    def exclusive(self):
+        """The claims lock held for the block (no claim made); nothing without a claims file."""
+        if self.path is None:
+            yield
+            return
+        with self._locked():
+            yield
+
     def _others(self, claims: dict) -> int:
         host, now = socket.gethostname(), time.time()
         mine = claims.setdefault(self.study, {})
