@@ -443,11 +443,14 @@ class Evaluator:
 
     def evaluate_designs(self, designs: DamperDesigns, n: int, *, positions=None,
                          excitations: Mapping[str, Excitation] | None = None,
-                         solver: str | None = None, with_yield: bool = True) -> BatchOutcome:
+                         solver: str | None = None, with_yield: bool = True,
+                         pantograph_objectives: bool | None = None) -> BatchOutcome:
         """As :meth:`evaluate` for a batch of ``n * m`` designs (point-major, ``m`` conditions),
         e.g. the baseline design. ``positions`` = (positions, diameters) of the holes before they
         were clipped into the stroke (default: the designs' own). With tolerances that the search
-        uses (``needs_yield``), the yield of each point is evaluated too (``with_yield``)."""
+        uses (``needs_yield``), the yield of each point is evaluated too (``with_yield``).
+        ``pantograph_objectives``: run the pantograph outputs of the objectives, not only those a
+        limit bounds (default: ``with_yield``; manufactured copies need only the limits)."""
         from workbench import evaluation as ev
         excitations = {**self.excitations, **dict(excitations or {})}
         solver = solver or self.solver
@@ -499,7 +502,8 @@ class Evaluator:
         values.update(extras)
 
         # manufactured copies (with_yield=False) need only the pantograph outputs a limit bounds
-        values.update(self._pantograph_values(designs, m, limits_only=not with_yield))
+        with_pantograph = with_yield if pantograph_objectives is None else pantograph_objectives
+        values.update(self._pantograph_values(designs, m, limits_only=not with_pantograph))
         yield_values = copy_violation = None
         if with_yield and self.needs_yield:
             yield_values, _, copy_violation = self.yield_of(designs, n, excitations=excitations, solver=solver,

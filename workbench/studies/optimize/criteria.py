@@ -24,6 +24,14 @@ RAISING_CRITERIA = (
     ("impact_force_N", "raising: impact force on the wire", "N", "lower"),    # the strike on the contact wire
 )
 YIELD_CRITERION = "manufacturing-tolerance yield"
+#: relative floor of every criterion's threshold: a difference from the baseline below this share
+#: of the larger value reads "same" even where the resolution check moves it less (the pantograph
+#: outputs, which the damper's samples per cycle do not change, and the exact drawing geometry)
+REL_FLOOR = 5.0e-3
+BASIS_RESOLUTION = "resolution"   # the change from the sign-off's samples per cycle to twice as many
+BASIS_FLOOR = "relative floor"
+BASIS_TOLERANCE = "envelope tolerance"
+BASIS_INTERVAL = "yield interval"  # the largest Wilson half-width of the designs' yields
 
 
 def _row(criterion, unit, better, values, *, limit_min=np.nan, limit_max=np.nan, abs_tol=0.0) -> dict:
@@ -127,9 +135,49 @@ def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_l
     return pd.DataFrame(rows)
 
 
+def significance(criteria: pd.DataFrame, refined: pd.DataFrame, yields: pd.DataFrame | None,
+                 labels: list[str]) -> pd.DataFrame:
+    """The sign-off table with each row's ``threshold`` (absolute, in the row's unit): a difference
+    from the baseline within it reads "same". It is the largest of the change of the row's values
+    when the excitations are sampled twice as finely (``refined``: the same table at twice the
+    samples per cycle; the largest change over the designs), :data:`REL_FLOOR` of the larger value,
+    the row's ``abs_tol`` (the envelope tolerance), and for the yield the largest half-width of
+    the designs' Wilson intervals. ``threshold_basis`` names the one that sets it;
+    ``resolution_change`` is the measured change (NaN where the row has no damper resolution)."""
+    out = criteria.copy()
+    designs = ["baseline", *labels]
+    ref = refined.set_index("criterion") if refined is not None and len(refined) else None
+    stated = None if yields is None else yields[yields["halved"] == ""]
+    thresholds, bases, changes = [], [], []
+    for _, r in out.iterrows():
+        vals = np.array([r[d] for d in designs], float)
+        fin = vals[np.isfinite(vals)]
+        parts = {BASIS_FLOOR: REL_FLOOR * (float(np.max(np.abs(fin))) if len(fin) else 0.0),
+                 BASIS_TOLERANCE: float(r["abs_tol"])}
+        change = np.nan
+        if ref is not None and r["criterion"] in ref.index:
+            new = np.array([ref.loc[r["criterion"], d] for d in designs], float)
+            diff = np.abs(new - vals)
+            diff = diff[np.isfinite(diff)]
+            if len(diff):
+                change = float(diff.max())
+                parts[BASIS_RESOLUTION] = change
+        if r["criterion"] == YIELD_CRITERION and stated is not None and len(stated):
+            parts[BASIS_INTERVAL] = float(((stated["yield_high"] - stated["yield_low"]) / 2).max())
+        basis = max(parts, key=parts.get)
+        thresholds.append(parts[basis])
+        bases.append(basis)
+        changes.append(change)
+    out["threshold"] = thresholds
+    out["threshold_basis"] = bases
+    out["resolution_change"] = changes
+    return out
+
+
 def assessments(criteria: pd.DataFrame, labels: list[str], rel_tol: float) -> pd.DataFrame:
-    """Per criterion and design: ``worse`` than the baseline (beyond ``rel_tol`` relative and the
-    row's ``abs_tol``), ``better``, or ``same``; and whether the value is outside its limit.
+    """Per criterion and design: ``worse`` than the baseline (beyond the row's ``threshold``, see
+    :func:`significance`; without one beyond ``rel_tol`` relative and the row's ``abs_tol``),
+    ``better``, or ``same``; and whether the value is outside its limit (beyond ``rel_tol`` of it).
 
     Returns a long table: ``criterion``, ``design``, ``value``, ``baseline``, ``verdict``
     ("better"/"worse"/"same"/""), ``outside_limit`` (bool), ``limit`` (the bound broken, NaN if none).
@@ -142,7 +190,8 @@ def assessments(criteria: pd.DataFrame, labels: list[str], rel_tol: float) -> pd
             verdict = ""
             if lab != "baseline" and r["better"] and np.isfinite(v) and np.isfinite(base):
                 diff = (v - base) if r["better"] == "lower" else (base - v)
-                band = max(rel_tol * max(abs(v), abs(base)), float(r["abs_tol"]))
+                band = (float(r["threshold"]) if "threshold" in r and np.isfinite(r["threshold"])
+                        else max(rel_tol * max(abs(v), abs(base)), float(r["abs_tol"])))
                 verdict = "worse" if diff > band else ("better" if diff < -band else "same")
             lo, hi = r["limit_min"], r["limit_max"]
             scale = max(abs(lo) if np.isfinite(lo) else 0.0, abs(hi) if np.isfinite(hi) else 0.0, 1e-300)

@@ -62,6 +62,7 @@ class Problem:
                                            "cycles": config.search.cycles})
             self.search_excitations[name] = coarse.build()
         self.envelopes = self._envelopes()
+        self._excitation_specs = dict(config.excitations)
         self.objectives = []
         for k, o in enumerate(config.objectives):
             try:
@@ -75,8 +76,9 @@ class Problem:
         except InputError as exc:
             raise StudyFileError(path, "constraints.limits", [lim.model_dump() for lim in c.limits], str(exc)) from None
         self.working_point_x = self._working_point_x()
+        self.pressure_rating = self._pressure_rating()
         self.constraints = Constraints(c.ligament_min_m, c.ligament_rows, c.stroke_clearance_m,
-                                       c.max_chamber_pressure_Pa, c.shim_stress_allowable_Pa, limits,
+                                       self.pressure_rating["limit_Pa"], c.shim_stress_allowable_Pa, limits,
                                        working_point_x=self.working_point_x,
                                        working_point_clearance=c.working_point_clearance_m)
         self.tolerances = self._tolerances()
@@ -86,6 +88,12 @@ class Problem:
         if any(BASELINE in (lim.max, lim.min) for lim in c.limits):
             self._baseline_bounds()
         self.seed_envelope = self._seed_envelope()
+
+    def excitations_refined(self, factor: int) -> dict:
+        """The excitations as given at ``factor`` times their samples per cycle (the resolution
+        check of the sign-off)."""
+        return {name: ex.model_copy(update={"samples_per_cycle": int(factor * ex.samples_per_cycle)}).build()
+                for name, ex in self._excitation_specs.items()}
 
     def _tolerances(self, halve: str | None = None):
         """The tolerance set of the ``tolerances:`` section (deviations in SI units), with the
@@ -132,6 +140,23 @@ class Problem:
                              yield_settings=self.yield_settings())
         except InputError as exc:
             raise StudyFileError(self.path, "objectives", [o.output for o in config.objectives], str(exc)) from None
+
+    def _pressure_rating(self) -> dict:
+        """The chamber-pressure limit and where it comes from: {"rated_Pa": the design's
+        ``rated_pressure`` (inf: unrated), "provenance": of the rating, "limit_Pa": the limit the
+        search applies (None: off), "source": "rated" | "study" | "off" | "unrated"}."""
+        b = self.baseline
+        rated = float(b.params["rated_pressure"][0]) if "rated_pressure" in b.params else math.inf
+        prov = b.info["rated_pressure"].provenance if "rated_pressure" in b.info else ""
+        given = self.config.constraints.max_chamber_pressure_Pa
+        if given is None:
+            return {"rated_Pa": rated, "provenance": prov, "limit_Pa": None, "source": "off"}
+        if given == "rated":
+            if not math.isfinite(rated):
+                return {"rated_Pa": rated, "provenance": prov, "limit_Pa": None, "source": "unrated"}
+            return {"rated_Pa": rated, "provenance": prov, "limit_Pa": rated, "source": "rated"}
+        return {"rated_Pa": rated, "provenance": prov, "limit_Pa": float(given),
+                "source": "rated" if float(given) == rated else "study"}
 
     def _working_point_x(self) -> float | None:
         """The damper's x at the pantograph's working height [m] (None if the pantograph model is

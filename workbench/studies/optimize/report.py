@@ -14,11 +14,13 @@ from workbench.reports.plotting import pyplot
 from workbench.reports.sections import design_title, display_columns, relative_path
 from workbench.reports.writer import markdown_table
 from workbench.studies.base import StudyContext
-from workbench.studies.optimize.criteria import YIELD_CRITERION, assessments
+from workbench.studies.optimize.criteria import REL_FLOOR, YIELD_CRITERION, assessments
 from workbench.studies.optimize.result import Result
+from workbench.studies.optimize.selection import YIELD_REQUIREMENT
 
+SOBOL_NEGLIGIBLE = 0.05  # total-index sums below this apportion nothing
 PARETO_SHOWN = 40      # rows of the Pareto set shown in the report (pareto.csv holds them all)
-SAME_REL = 1.0e-3      # relative difference below which a criterion counts as unchanged
+SAME_REL = 1.0e-3      # relative slack of the limit checks (a value this close to its bound is at it)
 DISPLAY = {"Pa": (1e-6, "MPa"), "m": (1e3, "mm"), "N": (1.0, "N")}  # SI -> display units in prose
 
 
@@ -53,7 +55,8 @@ def _display_row_scale(r, labels) -> tuple[float, str]:
 def _signoff_shown(table: pd.DataFrame, labels) -> pd.DataFrame:
     """The sign-off table as the reader sees it: each row in its display unit (the CSV keeps SI)."""
     shown = table.copy()
-    numeric = ["limit_min", "limit_max", "baseline", *labels]
+    numeric = [c for c in ["limit_min", "limit_max", "baseline", *labels, "threshold", "resolution_change"]
+               if c in table.columns]
     shown[numeric] = shown[numeric].astype(object)
     for k, r in table.iterrows():
         factor, unit = _display_row_scale(r, labels)
@@ -61,6 +64,33 @@ def _signoff_shown(table: pd.DataFrame, labels) -> pd.DataFrame:
         for c in numeric:
             shown.at[k, c] = format_value(float(r[c]) * factor, 4)
     return shown
+
+
+def _resolution(spc: dict) -> str:
+    """``2000 samples per cycle`` (per excitation where they differ)."""
+    vals = sorted(set(spc.values()))
+    if len(vals) == 1:
+        return f"{vals[0]} samples per cycle"
+    return ", ".join(f"{v} samples per cycle at {k}" for k, v in spc.items())
+
+
+def _pressure_text(result: Result) -> str:
+    """Which chamber-pressure limit the study applies, against the design's rating."""
+    pr = result.pressure_rating
+    if not pr:
+        return ""
+    rated = pr["rated_Pa"]
+    rated_text = (f"the design's rated pressure of {format_value(rated / 1e6)} MPa"
+                  + (f" ({pr['provenance']})" if pr.get("provenance") else "")) if np.isfinite(rated) else ""
+    if pr["source"] == "rated":
+        return f"Chamber pressure is judged against {rated_text}, as in every study."
+    if pr["source"] == "study":
+        return (f"**Chamber-pressure limit: this study sets {format_value(pr['limit_Pa'] / 1e6)} MPa, not "
+                f"{rated_text or 'a rating (the design has none)'}**: a design between the two passes here and is "
+                "over the rating in every other study.")
+    if pr["source"] == "unrated":
+        return "The design has no rated pressure: chamber pressure is not limited."
+    return f"**This study does not limit chamber pressure**; {rated_text} is the rating the other studies use."
 
 
 def _sampler_label(result: Result) -> str:
@@ -214,11 +244,76 @@ def _proposals_section(result: Result, out: ReportWriter) -> list[str]:
              "solver at full sampling over the robust set.")
     md = ["## Proposals", "", f"{which} Baseline {result.baseline_name} for comparison.", "",
           out.table("proposals", result.proposals, shown=display_columns(result.proposals)), ""]
-    scalars = list(result.config.variables)
-    for lab, d in zip(result.proposal_labels, result.proposal_designs):
-        md += [f"**{lab}** against the baseline:", ""] + [f"- {c}" for c in change_list(result.baseline, d,
-                                                                                     scalars=scalars)] + [""]
+    md += _change_lists(result)
+    md += _families_text(result, out)
     md += ["### Across the robust set", "", out.table("robust_set", result.robust_set), ""]
+    return md
+
+
+def _requirement_text(req: str, result: Result) -> str:
+    """A requirement label of the simplification in words."""
+    if req == YIELD_REQUIREMENT:
+        return f"the sign-off yield of {_percent(result.config.tolerances.signoff_yield)}"
+    if req.startswith("envelope "):
+        return f"the {req.split(' ', 1)[1]} envelope"
+    c = result.config.constraints
+    words = {"ligament": "the ligament between inlet holes", "stroke": "the hole edges inside the stroke",
+             "chamber_pressure": "the chamber-pressure limit", "shim_stress": "the shim-stress allowable",
+             "working_point": f"the working-point clearance of {format_value((c.working_point_clearance_m or 0) * 1e3)} mm"}
+    if req in words:
+        return words[req]
+    if req.endswith("<=max") or req.endswith(">=min"):
+        return f"the limit on {req[:-5].replace('_', ' ').replace('@', ' at ')} ({'max' if req.endswith('max') else 'min'})"
+    return req
+
+
+def _change_lists(result: Result) -> list[str]:
+    """Each proposal's kept changes with what each buys, and what was put back to the baseline."""
+    md = []
+    scalars = list(result.config.variables)
+    for lab, d, simp in zip(result.proposal_labels, result.proposal_designs, result.simplified or
+                            [None] * len(result.proposal_labels)):
+        if simp is None:
+            changes = change_list(result.baseline, d, scalars=scalars)
+            md += [f"**{lab}** against the baseline ({len(changes)} changes; not simplified: it does not meet every "
+                   "requirement as drawn):", ""] + [f"- {c}" for c in changes] + [""]
+            continue
+        md += [f"**{lab}** against the baseline: **{simp.change_count} change"
+               f"{'' if simp.change_count == 1 else 's'}**, each needed (put back alone, it breaks what follows it):", ""]
+        for g, reqs in simp.kept:
+            md.append(f"- {g.text}: buys " + ", ".join(_requirement_text(r, result) for r in reqs))
+        if simp.reverted:
+            md += ["", f"Put back to the baseline (the search's drawing changed them; without them {lab} still meets "
+                   "every envelope, constraint and the sign-off yield):"]
+            md += [f"- {g.text}" for g in simp.reverted]
+        md.append("")
+    return md
+
+
+def _families_text(result: Result, out: ReportWriter) -> list[str]:
+    """How distinct the proposals are, and how many families the candidates fall into."""
+    from workbench.optimization.simplify import FAMILY_DISTANCE
+
+    fam = result.families
+    if fam is None or not len(fam):
+        return []
+    out.table("families", fam, markdown=False)
+    n, k = result.n_families, len(result.proposal_labels)
+    meets = fam[fam["meets_requirements"]]
+    md = [f"Families: two drawings are of one family when the RMS over the stroke of ln(A₁/A₂), A the extension "
+          "open area (d0 plus every inlet hole still open at x), combined with ln(K₁/K₂), K the shim stack's "
+          f"Σh³, is below {format_value(FAMILY_DISTANCE)} (about {format_value(200 * FAMILY_DISTANCE)} % in "
+          f"orifice force). Of {len(fam)} candidates after simplification, {len(meets)} meet every requirement at "
+          f"full resolution; they form {n} famil{'y' if n == 1 else 'ies'}; each proposal leads one (the best "
+          "ranked of it; `families.csv`)."]
+    if n < result.config.proposals.count and len(meets):
+        others = meets[meets["proposal"] < 0]
+        near = (f" The other {len(others)} that meet every requirement are within "
+                f"{format_value(float(others['distance_to_family_lead'].max()), 3)} of their family's proposal."
+                if len(others) else "")
+        md[-1] += (f" **Only {n} famil{'y' if n == 1 else 'ies'} found**, not the {result.config.proposals.count} "
+                   f"asked for: {k} proposal{'' if k == 1 else 's'}.{near}")
+    md.append("")
     return md
 
 
@@ -235,10 +330,15 @@ def _signoff_section(result: Result, out: ReportWriter) -> list[str]:
         verdicts = a[a["design"] == lab].set_index("criterion")["verdict"]
         table[f"{lab} vs baseline"] = table["criterion"].map(verdicts)
     md = ["## Sign-off: every criterion against the baseline", "",
-          "Full re-evaluation (dynamic solver, excitations as given) and the pantograph model; `better` is the "
-          f"direction that is better; a difference within {SAME_REL:g} relative (and within the envelope tolerance "
-          f"of {format_value(result.config.proposals.violation_tolerance_N)} N for the violations) counts as the same. "
-          "Peak deceleration before touchdown is counted better when lower (gentler on the frame).", "",
+          f"Everything here is at the proposals' resolution ({_resolution(result.signoff_samples_per_cycle)}; dynamic "
+          f"solver, excitations as given; the search ran at {result.search_samples_per_cycle}), with the pantograph "
+          "model; `better` is the direction that is better. A difference from the baseline within the row's "
+          "`threshold` reads `same`; the threshold (`threshold_basis`) is the largest of: the change of the row when "
+          f"the excitations are sampled at {_resolution(result.resolution_check_samples_per_cycle)} (`resolution`, "
+          f"measured: what the model resolves), {format_value(100 * REL_FLOOR)} % of the larger value (`relative "
+          f"floor`), the envelope tolerance of {format_value(result.config.proposals.violation_tolerance_N)} N, and "
+          "for the yield the largest half-width of the designs' intervals. Peak deceleration before touchdown is "
+          "counted better when lower (gentler on the frame).", "", _pressure_text(result), "",
           out.table("signoff", table, shown=_signoff_shown(table, labels)), ""]
     lines = []
     for _, r in a.iterrows():
@@ -325,6 +425,26 @@ def _tolerance_text(spec, name: str, halve: bool = False) -> str:
     return ", ".join(format_value(f * v) for v in (p.values or ())) + f" {unit}"
 
 
+def _resolution_text(result: Result, spec) -> list[str]:
+    """The yield at the sign-off's resolution against the search's, and what a hole-position
+    tolerance means at each."""
+    md = []
+    yr = result.yield_resolutions
+    if yr is not None and len(yr):
+        md += [f"The same copies at the search's resolution ({result.search_samples_per_cycle} samples per cycle): "
+               + "; ".join(f"{r['design']} {_percent(r['yield_search'])} against {_percent(r['yield_full'])} "
+                           f"({100 * r['difference']:+.1f} points)" for _, r in yr.iterrows())
+               + ". The yield signed is the one at the proposals' resolution.", ""]
+    if "inlet_position" in spec.parameters and result.config.design.shielding == "step":
+        md += [f"With the step coverage model (`shielding: step`) a hole opens or closes only at a sample: the damper "
+               f"moves up to {format_value(result.signoff_x_step_m * 1e3, 3)} mm between samples at the proposals' "
+               f"resolution ({format_value(result.search_x_step_m * 1e3, 3)} mm at the search's), against hole-position "
+               f"deviations of {_tolerance_text(spec, 'inlet_position')}: a deviation moves the sample at which its hole "
+               "closes in proportion to its size, so over the copies its effect on the yield is resolved on average, "
+               "not copy by copy.", ""]
+    return md
+
+
 def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     spec = result.config.tolerances
     if spec is None or result.yields is None:
@@ -336,17 +456,12 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
           f"{format_value(result.config.proposals.violation_tolerance_N)} N) under every robust condition and every "
           "functional constraint (chamber pressure, shim stress, output limits), each drawing made "
           f"{spec.proposal_samples} times with deviations from a scrambled Sobol' sequence (the same copies for every "
-          f"design), at the search resolution; Wilson interval at {100 * spec.conf_level:g} %. Every hole and shim "
-          "deviates independently. Tolerances:", ""]
+          f"design), at the proposals' resolution ({_resolution(result.signoff_samples_per_cycle)}); Wilson interval "
+          f"at {100 * spec.conf_level:g} %. Every hole and shim deviates independently. Tolerances:", ""]
     md += [f"- `{k}`: {_tolerance_text(spec, k)}" + (f" ({p.provenance})" if p.provenance else "")
            for k, p in spec.parameters.items()]
     md += ["", out.table("yield", y), ""]
-    if "inlet_position" in spec.parameters and result.config.design.shielding == "step":
-        md += [f"At the search resolution the damper moves up to {format_value(result.search_x_step_m * 1e3, 3)} mm "
-               "between samples, and the step coverage model (`shielding: step`) opens or closes a hole only at a "
-               f"sample: hole-position deviations of {_tolerance_text(spec, 'inlet_position')} are below that and "
-               "mostly unresolved, so their effect on the yield (and their Sobol' indices) reads as about zero. "
-               "`shielding: partial` or a finer `search.samples_per_cycle` resolves them.", ""]
+    md += _resolution_text(result, spec)
     for _, r in stated.iterrows():
         md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({100 * r['yield_low']:.1f}-"
                   f"{100 * r['yield_high']:.1f} %, {r['passed']} of {r['samples']}).")
@@ -364,6 +479,10 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
                        f"{format_value(result.config.proposals.violation_tolerance_N)} N) on all {r['samples']} "
                        "Saltelli samples, so no tolerance has an effect to apportion"
                        + (f" ({r['note']})" if r["note"] else "") + "; the yield above is the measure."]
+            elif float(g["ST_sum"].abs().max()) < SOBOL_NEGLIGIBLE:
+                md += [f"- {lab}: {r['samples_outside']} of {r['samples']} Saltelli samples leave the envelope, too few "
+                       f"for the indices to apportion (every sum below {format_value(SOBOL_NEGLIGIBLE)}); the yield "
+                       "above is the measure" + (f" ({r['note']})." if r["note"] else ".")]
             elif r["note"]:
                 md += [f"- {lab}: {r['note']}."]
         md += [""]

@@ -109,3 +109,21 @@ class Result:
     working_point_x_m: float | None     # the damper's x at the pantograph's working height [m]
     baseline_bounds: dict[str, tuple[str, float]]  # {limit column: ("max"|"min", value [SI])} set from the baseline
     proposals_nearest: bool = False     # no trial was feasible: the proposals are the trials nearest to it
+    #: the stated yield at the sign-off's and at the search's resolution (the same copies):
+    #: design, samples, yield_full, yield_search, difference [1]
+    yield_resolutions: pd.DataFrame | None = None
+    #: per proposal its simplification (:class:`workbench.optimization.simplify.Simplified`), or
+    #: None where the candidate did not meet every requirement as drawn
+    simplified: list = dataclasses.field(default_factory=list)
+    #: every candidate after simplification: trial, rank, meets_requirements, changes, family,
+    #: proposal (index, -1: none), distance_to_family_lead, distance_to_P1, objectives (full)
+    families: pd.DataFrame = dataclasses.field(default_factory=pd.DataFrame)
+    n_families: int = 0                  # families among the candidates that meet every requirement
+    check_samples: int | None = None     # copies of the yield requirement in the simplification
+    signoff_samples_per_cycle: dict[str, int] = dataclasses.field(default_factory=dict)
+    search_samples_per_cycle: int = 0
+    resolution_check_samples_per_cycle: dict[str, int] = dataclasses.field(default_factory=dict)
+    #: the chamber-pressure limit: rated_Pa, provenance, limit_Pa (None: off), source
+    #: ("rated" | "study" | "off" | "unrated"; :meth:`Problem._pressure_rating`)
+    pressure_rating: dict = dataclasses.field(default_factory=dict)
+    signoff_x_step_m: float = float("nan")  # largest displacement step between samples at the sign-off's resolution [m]

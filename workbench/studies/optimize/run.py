@@ -18,27 +18,23 @@ from workbench.errors import InputError
 from workbench.optimization import CONSTRAINT_TOLERANCE
 from workbench.optimization.proposals import (
     design_summary,
-    drawing_key,
     feasible,
-    nearest_trials,
     parameter_file,
     pareto_mask,
-    rank_trials,
     stack_designs,
     trials_frame,
 )
 from workbench.studies.base import StudyContext
-from workbench.studies.optimize.criteria import criteria_table
+from workbench.studies.optimize.criteria import criteria_table, significance
 from workbench.studies.optimize.problem import Problem
 from workbench.studies.optimize.result import Loop, Result, SeedCurves
 from workbench.studies.optimize.schema import Config, ImportanceSpec
+from workbench.studies.optimize.selection import choose, condition_label, full_outcome
 
+#: the sign-off's criteria are re-evaluated at this many times the samples per cycle: the change is
+#: what the model resolves, and a difference from the baseline below it reads "same"
+RESOLUTION_CHECK = 2
 PROGRESS_STEPS = 10  # progress lines on stderr per search (and one per batch at most)
-
-
-def condition_label(c: dict) -> str:
-    """``"T=45, eps0=0.0005"`` for a robust condition (``"nominal"`` for no override)."""
-    return ", ".join(f"{k}={v:g}" for k, v in c.items()) or "nominal"
 
 
 def _progress(search, total: int, label: str, unit: str):
@@ -104,41 +100,6 @@ def execute(config: Config, ctx: StudyContext) -> Result:
 
 
 # --- from the finished search to a Result -------------------------------------------------------
-def _choose(problem: Problem, complete: list):
-    """Candidates (ranked feasible trials, rounded, distinct), their full re-evaluation, and the
-    proposals: the candidates that stay feasible, best by the full values. Without a feasible
-    trial, the trials nearest to feasible (smallest total constraint excess) are the candidates."""
-    cfg = problem.config
-    names = problem.evaluator.objective_names
-    ranked = rank_trials(complete, problem.directions(), tolerance=cfg.proposals.violation_tolerance_N)
-    if not ranked:
-        ranked = nearest_trials(complete, problem.directions())
-    chosen, seen = [], set()
-    for t in ranked:
-        pt = problem.space.round(t.params)
-        key = drawing_key(problem.space.design(pt))  # the same drawing from different unused variables
-        if key in seen:
-            continue
-        seen.add(key)
-        chosen.append((t, pt))
-        if len(chosen) >= cfg.proposals.candidates:
-            break
-    if not chosen:
-        return None, []
-    fine = problem.evaluator.evaluate([p for _, p in chosen], excitations=problem.excitations, solver="dynamic")
-    tol = cfg.proposals.violation_tolerance_N
-    signs = np.array([1 if d == "minimize" else -1 for d in problem.directions()])
-
-    def fine_key(i):
-        v = fine.objectives[i] * signs
-        first = 0.0 if (names[0].startswith("envelope_violation") and v[0] <= tol) else v[0]
-        margin = -float(fine.details["envelope_margin"].iloc[i]) if "envelope_margin" in fine.details else 0.0
-        return (not fine.feasible[i], first, *v[1:], margin)
-
-    order = sorted(range(len(chosen)), key=fine_key)
-    return fine, [(chosen[i][0], chosen[i][1], i) for i in order[:cfg.proposals.count]]
-
-
 def _pareto(problem: Problem, complete: list, names: list[str]):
     vals = np.array([t.values for t in complete], float)
     feas = np.array([feasible(t) for t in complete])
@@ -185,17 +146,41 @@ def _seed(problem: Problem, seed_info, seed_trial, names):
 PROPOSAL_DETAILS = ("envelope_margin", "max_pressure_Pa", "shim_stress_Pa", "ligament_m")
 
 
-def _proposal_table(problem, base_out, fine, proposals, designs, names) -> pd.DataFrame:
-    rows = [{"design": "baseline", **{n: base_out.objectives[0, j] for j, n in enumerate(names)},
-             "feasible": bool(base_out.feasible[0]),
-             **{k: base_out.details[k].iloc[0] for k in base_out.details if k in PROPOSAL_DETAILS},
-             **design_summary(problem.baseline)}]
-    for k, ((t, _, i), d) in enumerate(zip(proposals, designs)):
-        rows.append({"design": f"P{k + 1} (trial {t.number})",
-                     **{n: fine.objectives[i, j] for j, n in enumerate(names)}, "feasible": bool(fine.feasible[i]),
-                     **{c: fine.details[c].iloc[i] for c in fine.details if c in PROPOSAL_DETAILS},
-                     **design_summary(d)})
+def _proposal_table(problem, base_out, fine, labels, trials, designs, names, yields) -> pd.DataFrame:
+    """Baseline and proposals at full resolution. The yield is the sign-off's (percent, interval,
+    copies); an objective ``yield`` is the search's estimate of the drawing (the search's copies
+    and resolution), in its own labelled column, in percent."""
+    spec = problem.config.tolerances
+    stated = None if yields is None else yields[yields["halved"] == ""].set_index("design")
+
+    def columns(outc, i, label):
+        row = {}
+        for j, n in enumerate(names):
+            if n == "yield":
+                row[f"search yield estimate [%] ({spec.samples} copies, search resolution)"] = \
+                    100.0 * outc.objectives[i, j]
+            else:
+                row[n] = outc.objectives[i, j]
+        if stated is not None and label in stated.index:
+            r = stated.loc[label]
+            row.update({"yield [%]": 100.0 * r["yield"], "yield low [%]": 100.0 * r["yield_low"],
+                        "yield high [%]": 100.0 * r["yield_high"], "yield copies": int(r["samples"])})
+        row["feasible"] = bool(outc.feasible[i])
+        row.update({k: outc.details[k].iloc[i] for k in outc.details if k in PROPOSAL_DETAILS})
+        return row
+
+    rows = [{"design": "baseline", **columns(base_out, 0, "baseline"), **design_summary(problem.baseline)}]
+    for k, (lab, t, d) in enumerate(zip(labels, trials, designs)):
+        rows.append({"design": f"{lab} (trial {t.number})", **columns(fine, k, lab), **design_summary(d)})
     return pd.DataFrame(rows)
+
+
+def _rows(outc, first: int):
+    """The rows ``first:`` of a BatchOutcome (the proposals after the baseline)."""
+    import dataclasses
+
+    return dataclasses.replace(outc, objectives=outc.objectives[first:], constraints=outc.constraints[first:],
+                               ok=outc.ok[first:], details=outc.details.iloc[first:].reset_index(drop=True))
 
 
 def _robust_table(problem, outcomes) -> pd.DataFrame:
@@ -267,36 +252,47 @@ def _raising(problem, batch, labels) -> pd.DataFrame | None:
     return up[[c for c in RAISING_COLUMNS if c in up.columns]]
 
 
-def _yields(problem: Problem, batch, labels) -> pd.DataFrame | None:
+def _yields(problem: Problem, batch, labels) -> tuple[pd.DataFrame | None, pd.DataFrame | None]:
     """Manufacturing-tolerance yield of baseline and proposals (``proposal_samples`` copies each,
-    search resolution, every robust condition), and of each proposal with one tolerance halved
-    (tolerance allocation). Columns: design, halved ("" = as stated), samples, passed, yield,
-    yield_low, yield_high (Wilson interval at ``conf_level``)."""
+    every robust condition) at the proposals' full resolution (dynamic solver, excitations as
+    given), and of each proposal with one tolerance halved (tolerance allocation). Columns:
+    design, halved ("" = as stated), samples, passed, yield, yield_low, yield_high (Wilson interval
+    at ``conf_level``). Second table: the stated yield at both resolutions (the same copies):
+    design, samples, yield_full, yield_search, difference (full - search) [1]."""
     import copy
 
     from workbench.optimization import expand_conditions, yield_estimate
 
     spec = problem.config.tolerances
     if spec is None:
-        return None
+        return None, None
     ev = problem.evaluator
     M = spec.proposal_samples
+    full = {"excitations": problem.excitations, "solver": "dynamic"}
     expanded = expand_conditions(batch, ev.conditions)
-    runs = [("", ev, expanded, labels)]
+    runs = [("", ev, expanded, labels, full), ("search", ev, expanded, labels, {})]
     if len(labels) > 1:
         props = expand_conditions(batch[np.arange(1, len(labels))], ev.conditions)
         for name in spec.parameters:
             halved = copy.copy(ev)
             halved.yield_settings = problem.yield_settings(problem.tolerances_halved(name))
-            runs.append((name, halved, props, labels[1:]))
-    rows = []
-    for name, evaluator, designs, labs in runs:
-        _, passed = evaluator.yield_of(designs, len(labs), samples=M)
+            runs.append((name, halved, props, labels[1:], full))
+    rows, search = [], {}
+    for name, evaluator, designs, labs, where in runs:
+        _, passed = evaluator.yield_of(designs, len(labs), samples=M, **where)
         y, lo, hi = yield_estimate(passed, spec.conf_level)
+        if name == "search":
+            search = dict(zip(labs, y))
+            continue
         for k, lab in enumerate(labs):
             rows.append({"design": lab, "halved": name, "samples": M, "passed": int(passed[k].sum()),
                          "yield": y[k], "yield_low": lo[k], "yield_high": hi[k]})
-    return pd.DataFrame(rows)
+    table = pd.DataFrame(rows)
+    stated = table[table["halved"] == ""]
+    res = pd.DataFrame({"design": stated["design"], "samples": M, "yield_full": stated["yield"].to_numpy(),
+                        "yield_search": [search[d] for d in stated["design"]]})
+    res["difference"] = res["yield_full"] - res["yield_search"]
+    return table, res.reset_index(drop=True)
 
 
 SOBOL_BASE_SAMPLES = 64  # Saltelli base samples N of the tolerance Sobol' indices (N (d + 2) copies)
@@ -319,7 +315,8 @@ def _tolerance_sobol(problem: Problem, designs, labels) -> pd.DataFrame | None:
     names = ts.names(batch)
     u, _ = sobol_samples(names, ts.distributions_per_dimension(batch), SOBOL_BASE_SAMPLES, seed=spec.seed)
     copies = ts.apply(batch, u)                                   # (i * rows + r)
-    out = ev.evaluate_designs(expand_conditions(copies, ev.conditions), len(copies), with_yield=False)
+    out = ev.evaluate_designs(expand_conditions(copies, ev.conditions), len(copies), with_yield=False,
+                              excitations=problem.excitations, solver="dynamic")  # the sign-off's resolution
     cols = [[f"violation:{e.name}" + (f"|c{j}" if m > 1 else "") for e in problem.envelopes] for j in range(m)]
     rss = np.stack([np.sqrt(sum(out.details[c].to_numpy() ** 2 for c in cj)) for cj in cols], axis=1)
     viol = rss.max(axis=1).reshape(len(designs), len(u))
@@ -394,27 +391,32 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
     complete = [t for t in finished if t.state == TrialState.COMPLETE]
     if not complete:
         raise InputError("the search finished no trial: nothing to propose")
-    base_out = ev.evaluate_designs(problem.expand(problem.baseline), 1, excitations=problem.excitations,
-                                   solver="dynamic")
-    fine, proposals = _choose(problem, complete)
+    sel = choose(problem, complete)
     history, pareto = _pareto(problem, complete, names)
     seed_trial = next((t for t in finished if t.user_attrs.get("origin") == "convex_seed"), None)
     seed_table, seed_curves = _seed(problem, seed_info, seed_trial, names)
-    designs = [problem.space.design(pt) for _, pt, _ in proposals]
-    labels = [f"P{k + 1}" for k in range(len(proposals))]
+    designs = [] if sel is None else sel.designs
+    ptrials = [] if sel is None else sel.trials
+    labels = [f"P{k + 1}" for k in range(len(designs))]
     batch = stack_designs([problem.baseline, *designs])
+    fine = full_outcome(problem, batch, len(labels) + 1)  # baseline first: one batch for all
     loops = _loops(problem, batch, [f"baseline {problem.baseline.name}", *labels])
     lowering = _lowering(problem, batch, ["baseline", *labels])
     raising = _raising(problem, batch, ["baseline", *labels])
-    yields = _yields(problem, batch, ["baseline", *labels])
+    yields, yield_resolutions = _yields(problem, batch, ["baseline", *labels])
     tolerance_sobol = _tolerance_sobol(problem, designs, labels)
-    prop_obj = np.array([fine.objectives[i] for _, _, i in proposals]).reshape(len(proposals), len(names))
-    outcomes = [("baseline", base_out, 0)] + [(lab, fine, i) for lab, (_, _, i) in zip(labels, proposals)]
+    prop_obj = fine.objectives[1:].reshape(len(labels), len(names))
+    outcomes = [("baseline", fine, 0)] + [(lab, fine, k + 1) for k, lab in enumerate(labels)]
     criteria = criteria_table(problem, outcomes, lowering, condition_label, raising=raising, yields=yields)
+    finer = problem.config.excitations
+    fine2_spc = {k: RESOLUTION_CHECK * v.samples_per_cycle for k, v in finer.items()}
+    fine2 = full_outcome(problem, batch, len(labels) + 1, refine=RESOLUTION_CHECK)
+    criteria = significance(criteria, criteria_table(problem, [(lab, fine2, i) for lab, _, i in outcomes], None,
+                                                     condition_label), yields, labels)
     imp, how = (None, "")
     if cfg.proposals.importance.enabled and len(complete) >= 10:
         imp, how = _importances(search, complete, cfg.proposals.importance, cfg.seed)
-    trial_numbers = [t.number for t, _, _ in proposals]
+    trial_numbers = [t.number for t in ptrials]
     return Result(
         config=cfg, study_path=problem.path, study_name=problem.study_name(),
         storage=problem.storage_location(options), baseline_name=problem.baseline.name,
@@ -426,15 +428,21 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
         trials=trials_frame(finished, names), history=history, pareto=pareto, seed=seed_table,
         seed_curves=seed_curves, seed_trial=None if seed_trial is None else seed_trial.number,
         seed_trial_values=tuple(seed_trial.values) if seed_trial is not None and seed_trial.values else None,
-        baseline=problem.baseline, baseline_objectives=base_out.objectives[0],
-        baseline_feasible=bool(base_out.feasible[0]),
-        proposals=_proposal_table(problem, base_out, fine, proposals, designs, names),
+        baseline=problem.baseline, baseline_objectives=fine.objectives[0],
+        baseline_feasible=bool(fine.feasible[0]),
+        proposals=_proposal_table(problem, fine, _rows(fine, 1), labels, ptrials, designs, names, yields),
         proposal_labels=labels, proposal_trials=trial_numbers, proposal_designs=designs,
         proposal_objectives=prop_obj, robust_set=_robust_table(problem, outcomes), loops=loops,
         lowering=lowering, raising=raising, yields=yields, tolerance_sobol=tolerance_sobol, criteria=criteria, importances=imp, importance_how=how,
         design_files=_design_files(problem, designs, labels, trial_numbers) if cfg.proposals.design_files else {},
-        working_point_x_m=problem.working_point_x,
+        working_point_x_m=problem.working_point_x, yield_resolutions=yield_resolutions,
+        simplified=[] if sel is None else sel.simplified, families=pd.DataFrame([] if sel is None else sel.families),
+        n_families=0 if sel is None else sel.n_families, check_samples=None if sel is None else sel.check_samples,
+        signoff_samples_per_cycle={k: v.samples_per_cycle for k, v in finer.items()},
+        search_samples_per_cycle=cfg.search.samples_per_cycle, resolution_check_samples_per_cycle=fine2_spc,
+        pressure_rating=problem.pressure_rating,
         search_x_step_m=max(float(np.max(np.abs(np.diff(e.x)))) for e in problem.search_excitations.values()),
+        signoff_x_step_m=max(float(np.max(np.abs(np.diff(e.x)))) for e in problem.excitations.values()),
         baseline_bounds=dict(problem.baseline_bounds), proposals_nearest=int(history["feasible"].sum()) == 0)
 
 

@@ -98,15 +98,25 @@ class BoundSpec(LimitSpec):
 class ConstraintSpec(StudyModel):
     """Manufacturing and strength constraints [SI units]; ``null`` switches one off.
     ``working_point_clearance_m``: no inlet-hole edge within this distance of the damper's x at
-    the pantograph's working height (:func:`workbench.pantograph.working_point`)."""
+    the pantograph's working height (:func:`workbench.pantograph.working_point`).
+    ``max_chamber_pressure_Pa``: ``rated`` (the default) is the design's ``rated_pressure``, the
+    rating every study judges chamber pressure against; a number is the study's own limit (its
+    report says it differs from the rating)."""
 
     ligament_min_m: float | None = Field(default=0.5e-3, ge=0)
     ligament_rows: int = Field(default=2, ge=1, le=12)
     stroke_clearance_m: float | None = 0.0
-    max_chamber_pressure_Pa: float | None = Field(default=None, gt=0)
+    max_chamber_pressure_Pa: float | Literal["rated"] | None = "rated"
     shim_stress_allowable_Pa: float | None = Field(default=None, gt=0)
     working_point_clearance_m: float | None = Field(default=None, ge=0)
     limits: list[BoundSpec] = Field(default_factory=list)
+
+    @model_validator(mode="after")
+    def _pressure(self):
+        v = self.max_chamber_pressure_Pa
+        if isinstance(v, float) and not (math.isfinite(v) and v > 0):
+            raise ValueError(f"max_chamber_pressure_Pa must be 'rated', null or a pressure > 0 Pa, got {v!r}")
+        return self
 
 
 class RobustSpec(StudyModel):

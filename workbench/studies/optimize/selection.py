@@ -1,0 +1,206 @@
+"""From the ranked trials to the proposals of an ``optimize`` study: candidates rounded to the
+grids, checked at the proposals' full resolution, simplified back towards the baseline
+(:func:`workbench.optimization.simplify.simplify`: minimal), grouped into families (distinct)
+and ranked. Numbers and labels only; the report says them in words.
+
+Whether the change count belongs in the search: it does not, neither as an objective nor as a
+tie-break there. A count is an integer that the simplification after the search already drives
+to its 1-minimal value at full resolution; as an objective it would spread the population over
+count levels at the coarse resolution (where a change that buys little is not resolved) and
+dilute the search for the envelope and the yield. It is the last key of the ranking of the
+simplified candidates instead (after feasibility and the objectives).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from workbench.optimization import stack_designs
+from workbench.optimization.proposals import drawing_key, nearest_trials, rank_trials
+from workbench.optimization.simplify import Simplified, family_distance, pick_families, simplify
+
+YIELD_REQUIREMENT = "sign-off yield"
+FAILED_REQUIREMENT = "simulation failed"
+
+
+def condition_label(c: dict) -> str:
+    """``"T=45, eps0=0.0005"`` for a robust condition (``"nominal"`` for no override)."""
+    return ", ".join(f"{k}={v:g}" for k, v in c.items()) or "nominal"
+
+
+def requirement_check(problem, samples: int | None):
+    """``check(designs) -> [[failed requirement, ...] per design]`` at the proposals' resolution
+    (dynamic solver, the excitations as given): every envelope under every robust condition
+    (``envelope <name> (<condition>)``), every constraint (its constraint name), and, for a
+    drawing that meets those, the sign-off yield from ``samples`` copies at the same resolution
+    (:data:`YIELD_REQUIREMENT`; ``samples=None``: no yield requirement)."""
+    ev = problem.evaluator
+    cfg = problem.config
+    tol = cfg.proposals.violation_tolerance_N
+    m = len(ev.conditions)
+
+    def check(designs) -> list[list[str]]:
+        n = len(designs)
+        out = ev.evaluate_designs(problem.expand(designs), n, excitations=problem.excitations, solver="dynamic",
+                                  with_yield=False)
+        fails: list[list[str]] = [[] if out.ok[i] else [FAILED_REQUIREMENT] for i in range(n)]
+        for e in problem.envelopes:
+            for j, cond in enumerate(ev.conditions):
+                col = f"violation:{e.name}" + (f"|c{j}" if m > 1 else "")
+                if col in out.details:
+                    v = out.details[col].to_numpy()
+                    for i in np.flatnonzero(~(v <= tol)):
+                        fails[i].append(f"envelope {e.name} ({condition_label(cond)})")
+        for k, name in enumerate(out.constraint_names):
+            for i in np.flatnonzero(out.constraints[:, k] > 0.0):
+                fails[i].append(name)
+        if samples and cfg.tolerances is not None:
+            idx = [i for i in range(n) if not fails[i]]
+            if idx:
+                y, _ = ev.yield_of(problem.expand(designs[np.array(idx)]), len(idx), samples=samples,
+                                   excitations=problem.excitations, solver="dynamic")
+                for i, yi in zip(idx, y):
+                    if yi < cfg.tolerances.signoff_yield:
+                        fails[i].append(YIELD_REQUIREMENT)
+        return [list(dict.fromkeys(f)) for f in fails]
+
+    return check
+
+
+@dataclasses.dataclass
+class Selection:
+    """What :func:`choose` found.
+
+    - ``designs``, ``trials``: the proposals (batches of one) and the trial each came from;
+    - ``simplified``: per proposal its :class:`Simplified` record (None: not simplified, it did not
+      meet every requirement as drawn);
+    - ``fine``: the full-resolution evaluation of the proposals (a BatchOutcome, one row each);
+    - ``families``: the candidates after simplification, one row each: trial, family (index of its
+      proposal), distance to its family's proposal, meets (every requirement), change count, rank;
+    - ``n_families``: the families found among the candidates that meet every requirement.
+    """
+
+    designs: list
+    trials: list
+    simplified: list
+    fine: object
+    families: list[dict]
+    n_families: int
+    check_samples: int | None
+
+
+def _candidates(problem, complete):
+    cfg = problem.config
+    ranked = rank_trials(complete, problem.directions(), tolerance=cfg.proposals.violation_tolerance_N)
+    if not ranked:
+        ranked = nearest_trials(complete, problem.directions())
+    chosen, seen = [], set()
+    for t in ranked:
+        pt = problem.space.round(t.params)
+        key = drawing_key(problem.space.design(pt))  # the same drawing from different unused variables
+        if key in seen:
+            continue
+        seen.add(key)
+        chosen.append((t, problem.space.design(pt)))
+        if len(chosen) >= cfg.proposals.candidates:
+            break
+    return chosen
+
+
+def _rank_key(problem, fine, i, meets, changes):
+    names = problem.evaluator.objective_names
+    tol = problem.config.proposals.violation_tolerance_N
+    signs = np.array([1 if d == "minimize" else -1 for d in problem.directions()])
+    v = np.nan_to_num(fine.objectives[i] * signs, nan=np.inf)
+    first = 0.0 if (names[0].startswith("envelope_violation") and v[0] <= tol) else v[0]
+    margin = -float(fine.details["envelope_margin"].iloc[i]) if "envelope_margin" in fine.details else 0.0
+    return (not meets, not fine.feasible[i], first, *v[1:], changes, margin)
+
+
+def choose(problem, complete) -> Selection | None:
+    """Candidates (the ranked feasible trials, else the nearest to feasible), rounded and distinct;
+    those that meet every requirement at full resolution simplified; all re-evaluated at full
+    resolution (the search's yield estimate on the search's own settings), ranked, and one proposal
+    per family. None without a candidate."""
+    cfg = problem.config
+    chosen = _candidates(problem, complete)
+    if not chosen:
+        return None
+    spec = cfg.tolerances
+    samples = None if spec is None else spec.proposal_samples
+    check = requirement_check(problem, samples)
+    first = check(stack_designs([d for _, d in chosen]))
+    ok = [k for k, f in enumerate(first) if not f]
+    simple = dict(zip(ok, simplify([chosen[k][1] for k in ok], problem.baseline, check,
+                                   scalars=_scalars(problem))))
+    designs, trials, records, seen = [], [], [], {}
+    for k, (t, d) in enumerate(chosen):
+        s = simple.get(k)
+        dd = s.design if s is not None else d
+        key = drawing_key(dd)
+        if key in seen:  # two candidates simplified to one drawing: the better-ranked trial keeps it
+            continue
+        seen[key] = len(designs)
+        designs.append(dd)
+        trials.append(t)
+        records.append(s)
+    fine = full_outcome(problem, stack_designs(designs), len(designs))
+    meets = [r is not None for r in records]
+    changes = [r.change_count if r is not None else len(_groups(problem, d)) for r, d in zip(records, designs)]
+    order = sorted(range(len(designs)), key=lambda i: _rank_key(problem, fine, i, meets[i], changes[i]))
+    dist = family_distance(stack_designs([designs[i] for i in order]))
+    good = [r for r, i in enumerate(order) if meets[i]]
+    leaders, family = pick_families(dist[np.ix_(good, good)]) if good else ([], np.zeros(0, int))
+    leaders = [good[r] for r in leaders]
+    if not leaders:  # nothing meets every requirement: the nearest ones, one per family
+        leaders, family = pick_families(dist)
+        good = list(range(len(order)))
+    chosen_rows = leaders[:cfg.proposals.count]
+    fam_of = {good[r]: int(f) for r, f in enumerate(family)}
+    rows = []
+    for r, i in enumerate(order):
+        f = fam_of.get(r)
+        rows.append({"trial": trials[i].number, "rank": r + 1, "meets_requirements": meets[i], "changes": changes[i],
+                     "family": -1 if f is None else f, "proposal": leaders.index(r) if r in leaders else -1,
+                     "distance_to_family_lead": float(dist[r, leaders[f]]) if f is not None else float("nan"),
+                     "distance_to_P1": float(dist[r, leaders[0]]) if leaders else float("nan"),
+                     **{f"{n} (full)": float(fine.objectives[i, j])
+                        for j, n in enumerate(problem.evaluator.objective_names)}})
+    picked = [order[r] for r in chosen_rows]
+    out_fine = dataclasses.replace(fine, objectives=fine.objectives[picked], constraints=fine.constraints[picked],
+                                   ok=fine.ok[picked], details=fine.details.iloc[picked].reset_index(drop=True))
+    return Selection([designs[i] for i in picked], [trials[i] for i in picked], [records[i] for i in picked],
+                     out_fine, rows, len(leaders), samples)
+
+
+def full_outcome(problem, batch, n: int, refine: int = 1):
+    """Objectives, constraints and details of ``n`` designs at the proposals' resolution (dynamic
+    solver, the excitations as given; ``refine`` times their samples per cycle); an objective ``yield`` is the
+    search's estimate of the drawing (the search's copies and resolution): the sign-off yield is
+    computed separately."""
+    ex = problem.excitations if refine == 1 else problem.excitations_refined(refine)
+    fine = problem.evaluator.evaluate_designs(problem.expand(batch), n, excitations=ex, solver="dynamic",
+                                              with_yield=False, pantograph_objectives=True)
+    if any(o.output == "yield" for o in problem.objectives):
+        search_view = problem.evaluator.evaluate_designs(problem.expand(batch), n)
+        for j, o in enumerate(problem.objectives):
+            if o.output == "yield":
+                fine.objectives[:, j] = search_view.objectives[:, j]
+    return fine
+
+
+def _scalars(problem) -> list[str]:
+    from workbench.optimization.space import PATTERN_NAMES, SPECIAL_NAMES
+
+    return [n for n in problem.space.variables if n not in SPECIAL_NAMES and n not in PATTERN_NAMES]
+
+
+def _groups(problem, design):
+    from workbench.optimization.simplify import changed_groups
+
+    return changed_groups(design, problem.baseline, scalars=_scalars(problem))
+
+
+__all__ = ["Selection", "Simplified", "choose", "full_outcome", "requirement_check", "condition_label"]
