@@ -40,8 +40,10 @@ variables:                     # SI units; steps are the standard grids
   inlet_diameter: {low: 0.50e-3, high: 1.60e-3, step: 0.05e-3, each: true}
   shim_count:     {low: 2, high: 6}
   shim_thickness: {choices: [1.0e-4, 1.5e-4, 2.0e-4, 2.5e-4, 3.0e-4, 4.0e-4, 5.0e-4], each: true}  # shim stock
-excitations:
-  v010: {amplitude_m: 0.024619, velocity_amplitude_m_s: 0.1, cycles: 2, samples_per_cycle: 2000}
+excitations:                   # the proposals' resolution: the sign-off (envelopes, limits, yield, tolerances) is here
+  v010: {amplitude_m: 0.024619, velocity_amplitude_m_s: 0.1, cycles: 1, samples_per_cycle: 2000}
+  # one cycle: starting at full compression with P = 0 the first is already periodic (measured: the
+  # baseline's and P1's violations, peaks, plateau and pressure agree with two cycles to 1e-4)
 envelopes:
   - {name: extension_v010, excitation: v010, branch: extension, csv: data/j6h36_redesign_envelope.csv}
   - {name: compression_v010, excitation: v010, branch: compression, csv: data/j6h36_redesign_envelope.csv}
@@ -59,7 +61,8 @@ constraints:
   ligament_min_m: 0.5e-3       # wall between hole edges within a row
   ligament_rows: 2             # holes drilled in two rows, taken in turn (the paper's pairs)
   stroke_clearance_m: 0.0      # hole edges inside the stroke
-  max_chamber_pressure_Pa: 3.5e7
+  max_chamber_pressure_Pa: rated   # the design's rated_pressure (25 MPa, assumed for J6H36-02-00), the rating
+                                   # every study judges chamber pressure against; the 20 kN cushion cap is ~24 MPa
   shim_stress_allowable_Pa: 6.0e8   # assumed: ~0.4 x Rm of a 1500 MPa spring-steel shim (fatigue)
   working_point_clearance_m: 0.5e-3   # no inlet-hole edge within 0.5 mm of the damper's x at working
                                       # height: the damping in operation stays that of the baseline
@@ -89,7 +92,7 @@ pantograph:
   # lowering_metrics' default: a normal lowering through the valve plate's lowering throttle (the
   # pneumatic drive); `options: {exhaust: quick_exhaust}` would judge the automatic dropping device
 # Why d0 is reamed: with a drilled d0 (uniform +-0.03 mm on the 0.05 mm drill grid) this search's best
-# proposal reaches a yield of 68 % (1,024 copies; 62 % at the search's 32), and halving the d0
+# proposal reached a yield of 68 % (1,024 copies at the search's resolution; 62 % at the search's 32), and halving the d0
 # tolerance only brings it to 88 %. The copies that fail have d0 more than ~0.012 mm over size: their
 # cushion at 70 degC drops below the 8 kN floor. The d0 window that meets the envelope under every
 # condition is ~0.04 mm wide, narrower than a drilled hole's 0.06 mm band. Reamed (+-0.02 mm at 3 sigma,
@@ -102,8 +105,10 @@ tolerances:                    # deviations from each drawing value, every hole 
   # objectives, and here it stalled on designs with 30 of 32 passing copies (measured: 2,000 and 3,000
   # trials, population 50 and 100, no feasible trial). Maximised, the yield takes the search to
   # designs with every copy passing; the report judges each proposal against signoff_yield (95 %)
-  # with 1,024 copies.
-  proposal_samples: 1024       # copies for the baseline and each proposal (scrambled Sobol')
+  # with proposal_samples copies at the proposals' resolution.
+  proposal_samples: 512        # copies for the baseline and each proposal (scrambled Sobol'), at the proposals'
+                               # resolution: 512 of 512 passing is a Wilson interval of 99.3-100 %; the
+                               # simplification checks every revert with the same copies
   parameters:
     inlet_diameter: {distribution: uniform, tolerance: 0.03, unit: mm, provenance: "assumed: drilled, not reamed: about IT11 (60 um) for 1-3 mm"}
     d0:             {distribution: normal, tolerance: 0.02, sigmas: 3, unit: mm, provenance: "assumed: drilled and reamed, +-0.02 mm at 3 sigma (as in j6h36_sobol)"}

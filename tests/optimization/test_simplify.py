@@ -73,7 +73,7 @@ def test_simplify_keeps_exactly_the_changes_a_requirement_needs_and_says_which()
     assert set(kept) == {"d0", "inlet layout", "inlet hole 3"}
     assert kept["d0"] == ("envelope ext",) and kept["inlet hole 3"] == ("yield",)
     assert [g.key for g in s.reverted] == ["shim stack"]
-    assert s.change_count == 3
+    assert s.change_count == 2  # d0 and the inlet layout (hole 3 is a part of it)
     # 1-minimal: the result's every single revert breaks a requirement
     check = _toy_check({"d0": "envelope ext", "inlet hole 3": "yield"})
     for g in changed_groups(s.design, base):

@@ -96,7 +96,7 @@ def test_small_run_writes_proposals_and_a_worker_joins(tmp_path, capfd):
     # the baseline's chamber pressure above the study's limit is said in words, with its value
     signoff = pd.read_csv(out / "signoff.csv").set_index("criterion")
     row = signoff.loc["peak chamber pressure at v010 (worst condition)"]
-    assert row["baseline"] > row["limit_max"]
+    assert row["baseline"] > row["limit_max"] == 25e6  # the design's rating
     assert (f"The baseline is outside the study's limit on peak chamber pressure at v010 (worst condition): "
             f"{row['baseline'] / 1e6:.4g} MPa") in text
     # the yield: one row per design as stated, one per proposal and halved tolerance; on the sign-off table
@@ -114,6 +114,21 @@ def test_small_run_writes_proposals_and_a_worker_joins(tmp_path, capfd):
     for lab, g in sob.groupby("design"):  # a proposal no tolerance moves out of the envelope is said so
         said = f"- {lab}: the loop stays inside the envelope" in text
         assert said == (g["samples_outside"].iloc[0] == 0)
+    # one yield per design: the sign-off's, in percent with its interval and copies, in every table
+    props = pd.read_csv(out / "proposals.csv").set_index("design")
+    p1 = next(i for i in props.index if i.startswith("P1 "))
+    assert props.loc[p1, "yield [%]"] == pytest.approx(100 * stated.loc["P1", "yield"])
+    assert props.loc[p1, "yield copies"] == 128 and "yield" not in props.columns
+    # no sign-off row calls a difference within its threshold better or worse
+    assert signoff["threshold"].notna().all()
+    for lab in ("P1", "P2"):
+        diff = (signoff[lab] - signoff["baseline"]).abs()
+        changed = signoff[f"{lab} vs baseline"].isin(["better", "worse"])
+        assert (diff[changed] > signoff["threshold"][changed]).all()
+        assert (signoff[f"{lab} vs baseline"][diff <= signoff["threshold"]] == "same").all()
+    assert "Chamber pressure is judged against the design's rated pressure of 25 MPa" in text
+    fam = pd.read_csv(out / "families.csv")
+    assert len(fam) >= 2 and set(fam["proposal"]) >= {0, 1}
     # every criterion on which P1 is worse than the baseline has its sentence
     for crit in signoff.index[signoff["P1 vs baseline"] == "worse"]:
         assert f"P1 is worse than the baseline on {crit}:" in text

@@ -45,6 +45,8 @@ class Group:
 
     key: str
     text: str
+    part_of: str = ""  # a part of a larger group ("inlet layout" for a hole): not a change of its own
+
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,16 +54,20 @@ class Simplified:
     """A candidate after :func:`simplify`: the simplified ``design`` (batch of one), the groups
     put back to the baseline (``reverted``, in the order they were), the groups kept with the
     requirements that fail when each alone is put back (``kept``: [(group, [requirement, ...])]),
-    and the rounds the search took."""
+    the rounds the search took, and the requirements the candidate missed as drawn
+    (``missed``: they do not count against a revert)."""
 
     design: DamperDesigns
     reverted: tuple[Group, ...]
     kept: tuple[tuple[Group, tuple[str, ...]], ...]
     rounds: int
+    missed: tuple[str, ...] = ()
 
     @property
     def change_count(self) -> int:
-        return len(self.kept)
+        """Kept changes the workshop sees: the groups that are not parts of another (a new inlet
+        layout is one change however many of its holes it needs)."""
+        return sum(1 for g, _ in self.kept if not g.part_of)
 
 
 def _finite(a: np.ndarray) -> np.ndarray:
@@ -111,15 +117,17 @@ def changed_groups(design: DamperDesigns, baseline: DamperDesigns, *, scalars: S
     uniform = len(bd) > 0 and _same(bd, np.full(len(bd), bd[0]))
     same_count = len(pp) == len(bp)
     if (uniform or same_count) and not _same(pd_, _base_diameters(pd_, bd, same_count)):
-        out.append(Group("inlet diameters", f"inlet diameters {' '.join(_mm(d) for d in pd_)} → "
-                                            f"{' '.join(_mm(d) for d in _base_diameters(pd_, bd, same_count))} mm"))
+        out.append(Group("inlet diameters", "inlet diameters "
+                                            f"{' '.join(_mm(d) for d in _base_diameters(pd_, bd, same_count))} → "
+                                            f"{' '.join(_mm(d) for d in pd_)} mm",
+                         "inlet layout"))
     for k in range(len(pp)):
         if same_count and not (_same(pp[k], bp[k]) and _same(pd_[k], bd[k])):
             out.append(Group(f"inlet hole {k + 1}", f"inlet hole {k + 1} Ø{_mm(bd[k])}@{_mm(bp[k], 1)} → "
-                                                    f"Ø{_mm(pd_[k])}@{_mm(pp[k], 1)} mm"))
+                                                    f"Ø{_mm(pd_[k])}@{_mm(pp[k], 1)} mm", "inlet layout"))
         elif not same_count and uniform and not _same(pd_[k], bd[0]):
             out.append(Group(f"inlet hole {k + 1}", f"inlet hole {k + 1} (at {_mm(pp[k], 1)} mm) "
-                                                    f"Ø{_mm(bd[0])} → Ø{_mm(pd_[k])} mm"))
+                                                    f"Ø{_mm(bd[0])} → Ø{_mm(pd_[k])} mm", "inlet layout"))
     return out
 
 
@@ -199,10 +207,13 @@ Check = Callable[[DamperDesigns], list[list[str]]]
 
 def simplify(candidates: Sequence[DamperDesigns], baseline: DamperDesigns, check: Check, *,
              scalars: Sequence[str] = ("d0",)) -> list[Simplified]:
-    """Each candidate (a batch of one) simplified back towards ``baseline`` (module docstring):
-    every round evaluates every single-group revert of every unfinished candidate in one call of
-    ``check`` and keeps, per candidate, the first that passes; a candidate is finished when none
-    does. The kept groups of a finished candidate come with the requirements their revert broke."""
+    """Each candidate (a batch of one) simplified back towards ``baseline`` (module docstring).
+    The candidates are checked first: a requirement a candidate misses as drawn does not count
+    against its reverts. Then every round evaluates every single-group revert of every unfinished
+    candidate in one call of ``check`` and keeps, per candidate, the first that passes; a
+    candidate is finished when none does. The kept groups of a finished candidate come with the
+    requirements their revert broke."""
+    own = [frozenset(f) for f in check(designs_of([_drawing(c) for c in candidates], baseline))]
     current = [c for c in candidates]
     reverted: list[list[Group]] = [[] for _ in candidates]
     kept: list[tuple | None] = [None] * len(candidates)
@@ -221,7 +232,7 @@ def simplify(candidates: Sequence[DamperDesigns], baseline: DamperDesigns, check
         fails = check(designs_of([t[2] for t in tries], baseline))
         by_candidate: dict[int, list] = {}
         for (c, g, drawing), f in zip(tries, fails):
-            by_candidate.setdefault(c, []).append((g, drawing, tuple(f)))
+            by_candidate.setdefault(c, []).append((g, drawing, tuple(r for r in f if r not in own[c])))
         for c, results in by_candidate.items():
             rounds[c] += 1
             passing = [(g, drawing) for g, drawing, f in results if not f]
@@ -231,7 +242,7 @@ def simplify(candidates: Sequence[DamperDesigns], baseline: DamperDesigns, check
                 reverted[c].append(g)
             else:
                 kept[c] = tuple((g, f) for g, _, f in results)
-    return [Simplified(current[c], tuple(reverted[c]), tuple(kept[c] or ()), rounds[c])
+    return [Simplified(current[c], tuple(reverted[c]), tuple(kept[c] or ()), rounds[c], tuple(sorted(own[c])))
             for c in range(len(candidates))]
 
 

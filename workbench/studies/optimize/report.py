@@ -281,7 +281,12 @@ def _change_lists(result: Result) -> list[str]:
         md += [f"**{lab}** against the baseline: **{simp.change_count} change"
                f"{'' if simp.change_count == 1 else 's'}**, each needed (put back alone, it breaks what follows it):", ""]
         for g, reqs in simp.kept:
-            md.append(f"- {g.text}: buys " + ", ".join(_requirement_text(r, result) for r in reqs))
+            if g.part_of:
+                continue
+            md.append(f"- {g.text}: needed for " + ", ".join(_requirement_text(r, result) for r in reqs))
+            parts = [(p, r) for p, r in simp.kept if p.part_of == g.key]
+            md += [f"  - of it, {p.text}: needed for "
+                   + ", ".join(_requirement_text(x, result) for x in r) for p, r in parts]
         if simp.reverted:
             md += ["", f"Put back to the baseline (the search's drawing changed them; without them {lab} still meets "
                    "every envelope, constraint and the sign-off yield):"]

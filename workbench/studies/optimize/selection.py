@@ -76,16 +76,17 @@ class Selection:
     - ``designs``, ``trials``: the proposals (batches of one) and the trial each came from;
     - ``simplified``: per proposal its :class:`Simplified` record (None: not simplified, it did not
       meet every requirement as drawn);
-    - ``fine``: the full-resolution evaluation of the proposals (a BatchOutcome, one row each);
-    - ``families``: the candidates after simplification, one row each: trial, family (index of its
-      proposal), distance to its family's proposal, meets (every requirement), change count, rank;
+    - ``families``: the candidates after simplification, one row each: trial, rank, status
+      ("simplified", "near a simplified one": not simplified, its drawing within the family distance
+      of one that was, "misses": it misses an envelope or constraint at full resolution),
+      meets_requirements, missed (what the simplified candidate misses as drawn, e.g. the sign-off
+      yield), changes, family (index of its family's lead), proposal (index, -1: none), distances;
     - ``n_families``: the families found among the candidates that meet every requirement.
     """
 
     designs: list
     trials: list
     simplified: list
-    fine: object
     families: list[dict]
     n_families: int
     check_samples: int | None
@@ -119,23 +120,43 @@ def _rank_key(problem, fine, i, meets, changes):
     return (not meets, not fine.feasible[i], first, *v[1:], changes, margin)
 
 
+def _simplify_by_family(problem, chosen, ok, check, tau) -> dict:
+    """Simplify the candidates ``ok`` (indices into ``chosen``, best first) until ``count``
+    families are found: a round simplifies the next best candidates whose drawing as the search
+    found it is not within ``tau`` of a drawing already simplified (those would most likely
+    simplify into the same family), as many as families are missing. {index: Simplified}."""
+    count = problem.config.proposals.count
+    orig = family_distance(stack_designs([d for _, d in chosen])) if chosen else np.zeros((0, 0))
+    simple: dict[int, Simplified] = {}
+    while True:
+        done = sorted(simple)
+        found = pick_families(family_distance(stack_designs([simple[k].design for k in done])), tau)[0] if done else []
+        need = count - len(found)
+        todo = [k for k in ok if k not in simple and all(orig[k, j] >= tau for j in done)]
+        if need <= 0 or not todo:
+            return simple
+        batch = todo[:need]
+        simple.update(zip(batch, simplify([chosen[k][1] for k in batch], problem.baseline, check,
+                                          scalars=_scalars(problem))))
+
+
 def choose(problem, complete) -> Selection | None:
     """Candidates (the ranked feasible trials, else the nearest to feasible), rounded and distinct;
-    those that meet every requirement at full resolution simplified; all re-evaluated at full
-    resolution (the search's yield estimate on the search's own settings), ranked, and one proposal
-    per family. None without a candidate."""
+    those that meet every envelope and constraint at full resolution simplified
+    (:func:`_simplify_by_family`); all re-evaluated at full resolution (the search's yield estimate
+    on the search's own settings), ranked, and one proposal per family. None without a candidate."""
+    from workbench.optimization.simplify import FAMILY_DISTANCE
+
     cfg = problem.config
     chosen = _candidates(problem, complete)
     if not chosen:
         return None
     spec = cfg.tolerances
     samples = None if spec is None else spec.proposal_samples
-    check = requirement_check(problem, samples)
-    first = check(stack_designs([d for _, d in chosen]))
+    first = requirement_check(problem, None)(stack_designs([d for _, d in chosen]))
     ok = [k for k, f in enumerate(first) if not f]
-    simple = dict(zip(ok, simplify([chosen[k][1] for k in ok], problem.baseline, check,
-                                   scalars=_scalars(problem))))
-    designs, trials, records, seen = [], [], [], {}
+    simple = _simplify_by_family(problem, chosen, ok, requirement_check(problem, samples), FAMILY_DISTANCE)
+    designs, trials, records, status, seen = [], [], [], [], {}
     for k, (t, d) in enumerate(chosen):
         s = simple.get(k)
         dd = s.design if s is not None else d
@@ -146,33 +167,41 @@ def choose(problem, complete) -> Selection | None:
         designs.append(dd)
         trials.append(t)
         records.append(s)
+        status.append("simplified" if s is not None else ("near a simplified one" if k in ok else "misses"))
     fine = full_outcome(problem, stack_designs(designs), len(designs))
-    meets = [r is not None for r in records]
-    changes = [r.change_count if r is not None else len(_groups(problem, d)) for r, d in zip(records, designs)]
+    meets = [r is not None and not r.missed for r in records]
+    changes = [r.change_count if r is not None else _count(problem, d) for r, d in zip(records, designs)]
     order = sorted(range(len(designs)), key=lambda i: _rank_key(problem, fine, i, meets[i], changes[i]))
     dist = family_distance(stack_designs([designs[i] for i in order]))
     good = [r for r, i in enumerate(order) if meets[i]]
-    leaders, family = pick_families(dist[np.ix_(good, good)]) if good else ([], np.zeros(0, int))
-    leaders = [good[r] for r in leaders]
-    if not leaders:  # nothing meets every requirement: the nearest ones, one per family
-        leaders, family = pick_families(dist)
-        good = list(range(len(order)))
-    chosen_rows = leaders[:cfg.proposals.count]
+    if good:
+        lead, family = pick_families(dist[np.ix_(good, good)], FAMILY_DISTANCE)
+        leaders = [good[r] for r in lead]
+    else:  # nothing meets every requirement: the nearest ones, one per family
+        good = [r for r, i in enumerate(order) if records[i] is not None] or list(range(len(order)))
+        lead, family = pick_families(dist[np.ix_(good, good)], FAMILY_DISTANCE)
+        leaders = [good[r] for r in lead]
     fam_of = {good[r]: int(f) for r, f in enumerate(family)}
+    picked_rows = leaders[:cfg.proposals.count]
     rows = []
     for r, i in enumerate(order):
-        f = fam_of.get(r)
-        rows.append({"trial": trials[i].number, "rank": r + 1, "meets_requirements": meets[i], "changes": changes[i],
-                     "family": -1 if f is None else f, "proposal": leaders.index(r) if r in leaders else -1,
+        f = fam_of.get(r, int(np.argmin(dist[r, leaders])) if leaders else None)
+        rows.append({"trial": trials[i].number, "rank": r + 1, "status": status[i], "meets_requirements": meets[i],
+                     "missed": "; ".join(records[i].missed) if records[i] is not None else "",
+                     "changes": changes[i], "family": -1 if f is None else f,
+                     "proposal": picked_rows.index(r) if r in picked_rows else -1,
                      "distance_to_family_lead": float(dist[r, leaders[f]]) if f is not None else float("nan"),
                      "distance_to_P1": float(dist[r, leaders[0]]) if leaders else float("nan"),
                      **{f"{n} (full)": float(fine.objectives[i, j])
                         for j, n in enumerate(problem.evaluator.objective_names)}})
-    picked = [order[r] for r in chosen_rows]
-    out_fine = dataclasses.replace(fine, objectives=fine.objectives[picked], constraints=fine.constraints[picked],
-                                   ok=fine.ok[picked], details=fine.details.iloc[picked].reset_index(drop=True))
+    picked = [order[r] for r in picked_rows]
     return Selection([designs[i] for i in picked], [trials[i] for i in picked], [records[i] for i in picked],
-                     out_fine, rows, len(leaders), samples)
+                     rows, len(leaders) if any(meets) else 0, samples)
+
+
+def _count(problem, design) -> int:
+    """Changes of an unsimplified drawing, counted as :attr:`Simplified.change_count` does."""
+    return sum(1 for g in _groups(problem, design) if not g.part_of)
 
 
 def full_outcome(problem, batch, n: int, refine: int = 1):
