@@ -33,10 +33,16 @@ def test_changed_groups_name_every_difference_and_a_revert_puts_it_back():
     base = reference_design()
     pos = list(BASE_POS)
     pos[2] += 0.5e-3
-    dia = [1.1e-3] * 5 + [0.8e-3]
+    dia = [1.1e-3] * 4 + [0.8e-3, 0.8e-3]
     cand = _design(d0=0.65e-3, pos=pos, dia=dia, shims=[5e-4, 5e-4, 4e-4, 1e-4])
     keys = [g.key for g in changed_groups(cand, base)]
-    assert keys == ["shim stack", "d0", "inlet layout", "inlet diameters", "inlet hole 3", "inlet hole 6"]
+    assert keys == ["shim stack", "d0", "inlet layout", "inlet diameters", "inlet hole 3", "inlet hole 5",
+                    "inlet hole 6"]
+    # the parts of the layout are not changes of their own
+    assert [g.part_of for g in changed_groups(cand, base)][3:] == ["inlet layout"] * 4
+    # one diameter changed: no separate "inlet diameters" group (it would be that hole's)
+    one = _design(d0=0.6e-3, pos=BASE_POS, dia=[1.1e-3] * 5 + [0.8e-3])
+    assert [g.key for g in changed_groups(one, base)] == ["inlet layout", "inlet hole 6"]
     assert changed_groups(base, base) == []
     for g in changed_groups(cand, base):
         back = designs_of([revert(cand, base, g)], base)

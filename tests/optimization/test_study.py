@@ -22,7 +22,7 @@ def small_study(tmp_path, *, trials=100, extra=""):
     text = text.replace("csv: data/", f"csv: {ROOT / 'studies' / 'data'}/")
     text = text.replace("storage: null", f"storage: {tmp_path / 'opt.journal'}")
     text = text.replace("candidates: 12", "candidates: 4").replace("count: 3", "count: 2")
-    text = text.replace("proposal_samples: 1024", "proposal_samples: 128")
+    text = text.replace("proposal_samples: 512 ", "proposal_samples: 128 ")
     # the yield multiplies each trial by its copies: the tests that need it as an objective or a
     # constraint set it themselves (the report-level yield of the proposals stays)
     text = "".join(line for line in text.splitlines(keepends=True)
@@ -45,7 +45,7 @@ def test_default_study_is_valid_and_the_baseline_violates_its_envelope(tmp_path)
     data = yaml.safe_load(path.read_text())
     names = {}
     for label, edit in (("as shipped", lambda d: None),
-                        ("report only", lambda d: d["tolerances"].update(proposal_samples=512)),
+                        ("report only", lambda d: d["tolerances"].update(proposal_samples=1024)),
                         ("search copies", lambda d: d["tolerances"].update(samples=64)),
                         ("clearance", lambda d: d["constraints"].update(working_point_clearance_m=1.0e-3))):
         d = copy.deepcopy(data)
@@ -62,7 +62,7 @@ def test_default_study_is_valid_and_the_baseline_violates_its_envelope(tmp_path)
     ext = [out.details[f"violation:extension_v010|c{j}"].iloc[0] for j in range(len(config.robust.conditions))]
     assert min(ext) > 1000.0
     assert out.details["violation:compression_v010|c0"].iloc[0] == 0.0  # its compression plateau meets it
-    # and its chamber pressure (about 40 MPa) is above the study's own 35 MPa limit
+    # and its chamber pressure (about 40 MPa) is above the design's 25 MPa rating, the study's limit
     k = problem.evaluator.constraint_names.index("chamber_pressure")
     assert out.constraints[0, k] > 0.0 and out.details["max_pressure_Pa"].iloc[0] > 3.5e7
     assert not out.feasible[0]

@@ -116,7 +116,8 @@ def changed_groups(design: DamperDesigns, baseline: DamperDesigns, *, scalars: S
     out.append(Group("inlet layout", f"inlet holes {_holes(bp, bd)} → {_holes(pp, pd_)}"))
     uniform = len(bd) > 0 and _same(bd, np.full(len(bd), bd[0]))
     same_count = len(pp) == len(bp)
-    if (uniform or same_count) and not _same(pd_, _base_diameters(pd_, bd, same_count)):
+    base_d = _base_diameters(pd_, bd, same_count) if (uniform or same_count) else None
+    if base_d is not None and int(np.sum(np.abs(pd_ - base_d) > _ATOL)) > 1:  # one hole: its own group below
         out.append(Group("inlet diameters", "inlet diameters "
                                             f"{' '.join(_mm(d) for d in _base_diameters(pd_, bd, same_count))} → "
                                             f"{' '.join(_mm(d) for d in pd_)} mm",

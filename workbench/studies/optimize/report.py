@@ -19,6 +19,7 @@ from workbench.studies.optimize.result import Result
 from workbench.studies.optimize.selection import YIELD_REQUIREMENT
 
 SOBOL_NEGLIGIBLE = 0.05  # total-index sums below this apportion nothing
+SOBOL_FEW = 0.05         # fewer than this share of the Saltelli samples outside the envelope: no apportioning
 PARETO_SHOWN = 40      # rows of the Pareto set shown in the report (pareto.csv holds them all)
 SAME_REL = 1.0e-3      # relative slack of the limit checks (a value this close to its bound is at it)
 DISPLAY = {"Pa": (1e-6, "MPa"), "m": (1e3, "mm"), "N": (1.0, "N")}  # SI -> display units in prose
@@ -240,8 +241,16 @@ def _proposals_section(result: Result, out: ReportWriter) -> list[str]:
              "constraint excess), rounded to manufacturable values (drill and shim grids) and re-evaluated with the "
              "dynamic solver at full sampling over the robust set: the sign-off below says which requirement each "
              "misses and by how much." if result.proposals_nearest else
-             "Top trials rounded to manufacturable values (drill and shim grids) and re-evaluated with the dynamic "
-             "solver at full sampling over the robust set.")
+             "The best-ranked feasible trials, rounded to manufacturable values (drill and shim grids), re-evaluated "
+             "with the dynamic solver at the proposals' resolution over the robust set, then simplified: each group of "
+             "drawing values that differs from the baseline (the shim stack, d0, each outlet, the inlet layout as a "
+             "whole, its diameters, then hole by hole) is put back to the baseline's value, one group at a time, and "
+             "the revert is kept whenever every envelope, constraint and the sign-off yield "
+             + (f"({result.check_samples} copies) " if result.check_samples else "") + "still hold. What is left is "
+             "minimal: put back alone, each remaining change breaks the requirement named beside it. The change "
+             "count is not part of the search (an integer the simplification drives to its minimum at full "
+             "resolution; as an objective it would spread the search over count levels at the coarse resolution); "
+             "it breaks ties in the ranking after the objectives.")
     md = ["## Proposals", "", f"{which} Baseline {result.baseline_name} for comparison.", "",
           out.table("proposals", result.proposals, shown=display_columns(result.proposals)), ""]
     md += _change_lists(result)
@@ -267,6 +276,22 @@ def _requirement_text(req: str, result: Result) -> str:
     return req
 
 
+def _requirements_text(reqs, result: Result) -> str:
+    """Requirements in words, an envelope's robust conditions gathered (``every robust condition``)."""
+    n = len(result.conditions)
+    envelopes: dict[str, list[str]] = {}
+    others = []
+    for r in reqs:
+        if r.startswith("envelope ") and " (" in r:
+            name, cond = r[len("envelope "):].split(" (", 1)
+            envelopes.setdefault(name, []).append(cond.rstrip(")"))
+        else:
+            others.append(_requirement_text(r, result))
+    words = [f"the {name} envelope " + ("under every robust condition" if len(conds) == n and n > 1
+                                        else "at " + "; ".join(conds)) for name, conds in envelopes.items()]
+    return ", ".join(words + others)
+
+
 def _change_lists(result: Result) -> list[str]:
     """Each proposal's kept changes with what each buys, and what was put back to the baseline."""
     md = []
@@ -283,10 +308,9 @@ def _change_lists(result: Result) -> list[str]:
         for g, reqs in simp.kept:
             if g.part_of:
                 continue
-            md.append(f"- {g.text}: needed for " + ", ".join(_requirement_text(r, result) for r in reqs))
+            md.append(f"- {g.text}: needed for {_requirements_text(reqs, result)}")
             parts = [(p, r) for p, r in simp.kept if p.part_of == g.key]
-            md += [f"  - of it, {p.text}: needed for "
-                   + ", ".join(_requirement_text(x, result) for x in r) for p, r in parts]
+            md += [f"  - of it, {p.text}: needed for {_requirements_text(r, result)}" for p, r in parts]
         if simp.reverted:
             md += ["", f"Put back to the baseline (the search's drawing changed them; without them {lab} still meets "
                    "every envelope, constraint and the sign-off yield):"]
@@ -303,21 +327,34 @@ def _families_text(result: Result, out: ReportWriter) -> list[str]:
     if fam is None or not len(fam):
         return []
     out.table("families", fam, markdown=False)
-    n, k = result.n_families, len(result.proposal_labels)
-    meets = fam[fam["meets_requirements"]]
+    n, k, asked = result.n_families, len(result.proposal_labels), result.config.proposals.count
+    simplified = fam[fam["status"] == "simplified"]
+    near = fam[fam["status"] == "near a simplified one"]
+    misses = fam[fam["status"] == "misses"]
     md = [f"Families: two drawings are of one family when the RMS over the stroke of ln(A₁/A₂), A the extension "
           "open area (d0 plus every inlet hole still open at x), combined with ln(K₁/K₂), K the shim stack's "
           f"Σh³, is below {format_value(FAMILY_DISTANCE)} (about {format_value(200 * FAMILY_DISTANCE)} % in "
-          f"orifice force). Of {len(fam)} candidates after simplification, {len(meets)} meet every requirement at "
-          f"full resolution; they form {n} famil{'y' if n == 1 else 'ies'}; each proposal leads one (the best "
-          "ranked of it; `families.csv`)."]
-    if n < result.config.proposals.count and len(meets):
-        others = meets[meets["proposal"] < 0]
-        near = (f" The other {len(others)} that meet every requirement are within "
-                f"{format_value(float(others['distance_to_family_lead'].max()), 3)} of their family's proposal."
-                if len(others) else "")
-        md[-1] += (f" **Only {n} famil{'y' if n == 1 else 'ies'} found**, not the {result.config.proposals.count} "
-                   f"asked for: {k} proposal{'' if k == 1 else 's'}.{near}")
+          f"orifice force). Of the {len(fam)} distinct candidates, {len(misses)} miss an envelope or a constraint at "
+          f"the proposals' resolution; {len(simplified)} were simplified"
+          + (f" and {len(near)} were not, their drawings being within the family distance of one that was"
+             if len(near) else "")
+          + " (`families.csv`). Each proposal leads its family (the best ranked in it)."]
+    if n < asked and result.proposal_labels:
+        others = simplified[simplified["proposal"] < 0]
+        close = (f" The other simplified candidates are within "
+                 f"{format_value(float(others['distance_to_family_lead'].max()), 3)} of their family's proposal."
+                 if len(others) else "")
+        md[-1] += (f" **Only {n} famil{'y' if n == 1 else 'ies'} found** among the candidates that meet every "
+                   f"requirement, not the {asked} asked for: {k} proposal{'' if k == 1 else 's'}.{close}")
+        col = f"{result.objective_names[0]} (full)"
+        if len(misses) and col in misses and result.objective_names[0].startswith("envelope_violation"):
+            v = misses[col].astype(float)
+            md[-1] += (f" How close the others came: those that miss have a worst envelope violation of "
+                       f"{format_value(v.min())}-{format_value(v.max())} N at the proposals' resolution (tolerance "
+                       f"{format_value(result.config.proposals.violation_tolerance_N)} N)")
+            short = simplified[~simplified["meets_requirements"].astype(bool)]
+            md[-1] += ("; " + "; ".join(f"trial {int(r['trial'])} misses {r['missed']} as drawn"
+                                        for _, r in short.iterrows()) if len(short) else "") + "."
     md.append("")
     return md
 
@@ -467,6 +504,8 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
            for k, p in spec.parameters.items()]
     md += ["", out.table("yield", y), ""]
     md += _resolution_text(result, spec)
+    if result.yield_resolutions is not None:
+        out.table("yield_resolutions", result.yield_resolutions, markdown=False)
     for _, r in stated.iterrows():
         md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({100 * r['yield_low']:.1f}-"
                   f"{100 * r['yield_high']:.1f} %, {r['passed']} of {r['samples']}).")
@@ -484,10 +523,10 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
                        f"{format_value(result.config.proposals.violation_tolerance_N)} N) on all {r['samples']} "
                        "Saltelli samples, so no tolerance has an effect to apportion"
                        + (f" ({r['note']})" if r["note"] else "") + "; the yield above is the measure."]
-            elif float(g["ST_sum"].abs().max()) < SOBOL_NEGLIGIBLE:
-                md += [f"- {lab}: {r['samples_outside']} of {r['samples']} Saltelli samples leave the envelope, too few "
-                       f"for the indices to apportion (every sum below {format_value(SOBOL_NEGLIGIBLE)}); the yield "
-                       "above is the measure" + (f" ({r['note']})." if r["note"] else ".")]
+            elif r["samples_outside"] < SOBOL_FEW * r["samples"] or float(g["ST_sum"].abs().max()) < SOBOL_NEGLIGIBLE:
+                md += [f"- {lab}: only {r['samples_outside']} of {r['samples']} Saltelli samples leave the envelope: too "
+                       "few for the indices to apportion the violation among the tolerances (they are noise here, "
+                       "not read as an effect); the yield and the tolerance allocation are the measure."]
             elif r["note"]:
                 md += [f"- {lab}: {r['note']}."]
         md += [""]

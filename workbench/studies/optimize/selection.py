@@ -156,7 +156,7 @@ def choose(problem, complete) -> Selection | None:
     first = requirement_check(problem, None)(stack_designs([d for _, d in chosen]))
     ok = [k for k, f in enumerate(first) if not f]
     simple = _simplify_by_family(problem, chosen, ok, requirement_check(problem, samples), FAMILY_DISTANCE)
-    designs, trials, records, status, seen = [], [], [], [], {}
+    designs, trials, records, status, missed, seen = [], [], [], [], [], {}
     for k, (t, d) in enumerate(chosen):
         s = simple.get(k)
         dd = s.design if s is not None else d
@@ -168,6 +168,7 @@ def choose(problem, complete) -> Selection | None:
         trials.append(t)
         records.append(s)
         status.append("simplified" if s is not None else ("near a simplified one" if k in ok else "misses"))
+        missed.append(tuple(first[k]))
     fine = full_outcome(problem, stack_designs(designs), len(designs))
     meets = [r is not None and not r.missed for r in records]
     changes = [r.change_count if r is not None else _count(problem, d) for r, d in zip(records, designs)]
@@ -187,7 +188,7 @@ def choose(problem, complete) -> Selection | None:
     for r, i in enumerate(order):
         f = fam_of.get(r, int(np.argmin(dist[r, leaders])) if leaders else None)
         rows.append({"trial": trials[i].number, "rank": r + 1, "status": status[i], "meets_requirements": meets[i],
-                     "missed": "; ".join(records[i].missed) if records[i] is not None else "",
+                     "missed": "; ".join(records[i].missed if records[i] is not None else missed[i]),
                      "changes": changes[i], "family": -1 if f is None else f,
                      "proposal": picked_rows.index(r) if r in picked_rows else -1,
                      "distance_to_family_lead": float(dist[r, leaders[f]]) if f is not None else float("nan"),
