@@ -84,7 +84,8 @@ search:
   convex_seed: {enabled: true, envelope: extension_v010, l1_weight: 1.0e-3, storage_term: true}
 proposals:
   count: 3
-  candidates: 12
+  candidates: 40               # the best 40 distinct drawings of the search are checked at the proposals'
+                               # resolution (cheap: one simulation per condition) and, if they meet it, simplified
   violation_tolerance_N: 1.0
   importance: {enabled: true, max_trials: 800, evaluator: ped_anova}
 pantograph:

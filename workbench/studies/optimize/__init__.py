@@ -10,7 +10,7 @@ Study file (SI units in the key names and values)::
     envelopes:   [{name, excitation, branch, csv | table | points}]          # target F-x envelopes
     robust:      {conditions: [{T: 45, eps0: 5e-4}, {T: 20}, ...]}          # the first is nominal
     objectives:  [{output, direction, excitation, envelopes, robust: nominal|worst|mean|quantile}]
-    constraints: {ligament_min_m, ligament_rows, stroke_clearance_m, max_chamber_pressure_Pa,
+    constraints: {ligament_min_m, ligament_rows, stroke_clearance_m, max_chamber_pressure_Pa: rated | <Pa> | null,
                   shim_stress_allowable_Pa, limits: [{output, excitation, min, max, unit}]}
     search:      {sampler, trials, batch_size, population_size, solver, samples_per_cycle, cycles,
                   storage, study_name, convex_seed: {...}}
@@ -18,7 +18,10 @@ Study file (SI units in the key names and values)::
     pantograph:  {compare, t_end, dt, params, options}
 
 ``run`` seeds the search with the convex start, runs it in batches (one vectorised simulation per
-batch) on a journal-file optuna storage, re-evaluates baseline and proposals at full sampling and
+batch) on a journal-file optuna storage, checks the best candidates at the proposals' full
+resolution, simplifies them back towards the baseline (every change a proposal keeps is needed
+for a requirement), takes one proposal per family of drawings, signs each off at the full
+resolution (yield, tolerance allocation, envelopes, limits; thresholds from a resolution check) and
 writes the report, a sign-off table against the baseline and each proposal as a parameter file
 ``designs/P<k>.yaml``; ``worker`` joins the same storage (``workbench worker <study.yaml>
 --trials N``).

@@ -304,7 +304,9 @@ def _change_lists(result: Result) -> list[str]:
                    "requirement as drawn):", ""] + [f"- {c}" for c in changes] + [""]
             continue
         md += [f"**{lab}** against the baseline: **{simp.change_count} change"
-               f"{'' if simp.change_count == 1 else 's'}**, each needed (put back alone, it breaks what follows it):", ""]
+               f"{'' if simp.change_count == 1 else 's'}**, each needed (put back alone, it breaks what follows it)"
+               + (f"; as drawn it misses {_requirements_text(simp.missed, result)}, which no revert is held to"
+                  if simp.missed else "") + ":", ""]
         for g, reqs in simp.kept:
             if g.part_of:
                 continue
@@ -352,6 +354,12 @@ def _families_text(result: Result, out: ReportWriter) -> list[str]:
             md[-1] += (f" How close the others came: those that miss have a worst envelope violation of "
                        f"{format_value(v.min())}-{format_value(v.max())} N at the proposals' resolution (tolerance "
                        f"{format_value(result.config.proposals.violation_tolerance_N)} N)")
+            other = misses[misses["distance_to_P1"] >= FAMILY_DISTANCE]
+            if len(other):
+                r = other.iloc[0]
+                md[-1] += (f"; the best of another family, trial {int(r['trial'])} (family distance "
+                           f"{format_value(float(r['distance_to_P1']), 3)} from {result.proposal_labels[0]}), misses "
+                           f"by {format_value(float(r[col]))} N ({r['missed']})")
             short = simplified[~simplified["meets_requirements"].astype(bool)]
             md[-1] += ("; " + "; ".join(f"trial {int(r['trial'])} misses {r['missed']} as drawn"
                                         for _, r in short.iterrows()) if len(short) else "") + "."
