@@ -315,7 +315,7 @@ def _change_lists(result: Result) -> list[str]:
             md += [f"  - of it, {p.text}: needed for {_requirements_text(r, result)}" for p, r in parts]
         if simp.reverted:
             md += ["", f"Put back to the baseline (the search's drawing changed them; without them {lab} still meets "
-                   "every envelope, constraint and the sign-off yield):"]
+                   "every envelope, constraint and the sign-off yield):", ""]
             md += [f"- {g.text}" for g in simp.reverted]
         md.append("")
     return md
