@@ -336,8 +336,8 @@ def _families_text(result: Result, out: ReportWriter) -> list[str]:
     md = [f"Families: two drawings are of one family when the RMS over the stroke of ln(A₁/A₂), A the extension "
           "open area (d0 plus every inlet hole still open at x), combined with ln(K₁/K₂), K the shim stack's "
           f"Σh³, is below {format_value(FAMILY_DISTANCE)} (about {format_value(200 * FAMILY_DISTANCE)} % in "
-          f"orifice force). Of the {len(fam)} distinct candidates, {len(misses)} miss an envelope or a constraint at "
-          f"the proposals' resolution; {len(simplified)} were simplified"
+          f"orifice force). Of the {len(fam)} distinct candidates, {len(misses)} miss an envelope, a constraint or "
+          f"the sign-off yield at the proposals' resolution; {len(simplified)} were simplified"
           + (f" and {len(near)} were not, their drawings being within the family distance of one that was"
              if len(near) else "")
           + " (`families.csv`). Each proposal leads its family (the best ranked in it)."]

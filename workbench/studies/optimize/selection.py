@@ -78,7 +78,8 @@ class Selection:
       meet every requirement as drawn);
     - ``families``: the candidates after simplification, one row each: trial, rank, status
       ("simplified", "near a simplified one": not simplified, its drawing within the family distance
-      of one that was, "misses": it misses an envelope or constraint at full resolution),
+      of one that was, "misses": it misses an envelope, a constraint or the sign-off yield at full
+      resolution),
       meets_requirements, missed (what the simplified candidate misses as drawn, e.g. the sign-off
       yield), changes, family (index of its family's lead), proposal (index, -1: none), distances;
     - ``n_families``: the families found among the candidates that meet every requirement.
@@ -154,8 +155,10 @@ def choose(problem, complete) -> Selection | None:
     spec = cfg.tolerances
     samples = None if spec is None else spec.proposal_samples
     first = requirement_check(problem, None)(stack_designs([d for _, d in chosen]))
-    ok = [k for k, f in enumerate(first) if not f]
-    simple = _simplify_by_family(problem, chosen, ok, requirement_check(problem, samples), FAMILY_DISTANCE)
+    nominal_ok = [k for k, f in enumerate(first) if not f]
+    check = requirement_check(problem, samples)
+    ok = _meeting_yield(chosen, nominal_ok, check, first)
+    simple = _simplify_by_family(problem, chosen, ok, check, FAMILY_DISTANCE)
     designs, trials, records, status, missed, seen = [], [], [], [], [], {}
     for k, (t, d) in enumerate(chosen):
         s = simple.get(k)
@@ -198,6 +201,22 @@ def choose(problem, complete) -> Selection | None:
     picked = [order[r] for r in picked_rows]
     return Selection([designs[i] for i in picked], [trials[i] for i in picked], [records[i] for i in picked],
                      rows, len(leaders) if any(meets) else 0, samples)
+
+
+def _meeting_yield(chosen, ok, check, first) -> list[int]:
+    """The candidates ``ok`` (they meet every envelope and constraint) that also meet the sign-off
+    yield (one batch). Only these are simplified: a revert is kept when the drawing *still* meets
+    the sign-off yield, which a candidate below it does not. A candidate short of it has the yield
+    added to its misses in ``first``."""
+    if not ok:
+        return []
+    found = []
+    for j, f in zip(ok, check(stack_designs([chosen[i][1] for i in ok]))):
+        if f:
+            first[j] = list(f)
+        else:
+            found.append(j)
+    return found
 
 
 def _count(problem, design) -> int:
