@@ -33,28 +33,27 @@ def test_every_study_judges_chamber_pressure_against_the_design_rating(tmp_path)
     )
     from workbench.studies.optimize.report import _pressure_text
 
-    _, config = load_study(SHIPPED)
-    problem = Problem(config, SHIPPED)
+    # the default, and `rated`: the design's rating, the one the characteristic study's ratio uses
+    path = _study(tmp_path, "  max_chamber_pressure_Pa: 3.5e7", "  # no pressure key")
+    problem = Problem(load_study(path)[1], path)
     rated = float(problem.baseline.params["rated_pressure"][0])
     assert np.isfinite(rated)
-    # the shipped redesign uses the rating; the characteristic study's ratio is against the same one
     assert problem.pressure_rating["source"] == "rated"
     assert problem.constraints.max_chamber_pressure == rated == problem.pressure_rating["limit_Pa"]
     res = simulate(problem.baseline, problem.search_excitations["v010"], "dynamic")
     peak = np.maximum(max_extension_chamber_pressure(res), max_compression_chamber_pressure(res))
     assert rated_pressure_ratio(res)[0] == pytest.approx(peak[0] / problem.pressure_rating["limit_Pa"], rel=1e-12)
-    # the default (no key) is the rating too
-    path = _study(tmp_path, "  max_chamber_pressure_Pa: rated", "  # no pressure key")
+    path = _study(tmp_path, "  max_chamber_pressure_Pa: 3.5e7", "  max_chamber_pressure_Pa: rated")
     assert Problem(load_study(path)[1], path).constraints.max_chamber_pressure == rated
-    # a study that sets its own limit is told apart, and its report says so with both numbers
-    path = _study(tmp_path, "  max_chamber_pressure_Pa: rated", "  max_chamber_pressure_Pa: 3.5e7")
-    own = Problem(load_study(path)[1], path)
+    assert "judged against the design's rated pressure of 25 MPa" in _pressure_text(
+        SimpleNamespace(pressure_rating=problem.pressure_rating))
+    # the shipped redesign sets its own limit (its reason is in the study file): told apart, and its
+    # report says so with both numbers
+    own = Problem(load_study(SHIPPED)[1], SHIPPED)
     assert own.constraints.max_chamber_pressure == 3.5e7 and own.pressure_rating["source"] == "study"
     text = _pressure_text(SimpleNamespace(pressure_rating=own.pressure_rating))
     assert f"this study sets 35 MPa, not the design's rated pressure of {rated / 1e6:g} MPa" in text
-    assert "judged against the design's rated pressure of 25 MPa" in _pressure_text(
-        SimpleNamespace(pressure_rating=problem.pressure_rating))
-    off = _study(tmp_path, "  max_chamber_pressure_Pa: rated", "  max_chamber_pressure_Pa: null")
+    off = _study(tmp_path, "  max_chamber_pressure_Pa: 3.5e7", "  max_chamber_pressure_Pa: null")
     pr = Problem(load_study(off)[1], off).pressure_rating
     assert pr["limit_Pa"] is None
     assert "does not limit chamber pressure" in _pressure_text(SimpleNamespace(pressure_rating=pr))

@@ -62,7 +62,7 @@ def test_default_study_is_valid_and_the_baseline_violates_its_envelope(tmp_path)
     ext = [out.details[f"violation:extension_v010|c{j}"].iloc[0] for j in range(len(config.robust.conditions))]
     assert min(ext) > 1000.0
     assert out.details["violation:compression_v010|c0"].iloc[0] == 0.0  # its compression plateau meets it
-    # and its chamber pressure (about 40 MPa) is above the design's 25 MPa rating, the study's limit
+    # and its chamber pressure (about 40 MPa) is above the study's 35 MPa limit
     k = problem.evaluator.constraint_names.index("chamber_pressure")
     assert out.constraints[0, k] > 0.0 and out.details["max_pressure_Pa"].iloc[0] > 3.5e7
     assert not out.feasible[0]
@@ -96,7 +96,7 @@ def test_small_run_writes_proposals_and_a_worker_joins(tmp_path, capfd):
     # the baseline's chamber pressure above the study's limit is said in words, with its value
     signoff = pd.read_csv(out / "signoff.csv").set_index("criterion")
     row = signoff.loc["peak chamber pressure at v010 (worst condition)"]
-    assert row["baseline"] > row["limit_max"] == 25e6  # the design's rating
+    assert row["baseline"] > row["limit_max"] == 35e6  # the study's own limit, not the design's rating
     assert (f"The baseline is outside the study's limit on peak chamber pressure at v010 (worst condition): "
             f"{row['baseline'] / 1e6:.4g} MPa") in text
     # the yield: one row per design as stated, one per proposal and halved tolerance; on the sign-off table
@@ -126,7 +126,7 @@ def test_small_run_writes_proposals_and_a_worker_joins(tmp_path, capfd):
         changed = signoff[f"{lab} vs baseline"].isin(["better", "worse"])
         assert (diff[changed] > signoff["threshold"][changed]).all()
         assert (signoff[f"{lab} vs baseline"][diff <= signoff["threshold"]] == "same").all()
-    assert "Chamber pressure is judged against the design's rated pressure of 25 MPa" in text
+    assert "this study sets 35 MPa, not the design's rated pressure of 25 MPa" in text
     fam = pd.read_csv(out / "families.csv")
     assert len(fam) >= 2 and set(fam["proposal"]) >= {0, 1}
     # every criterion on which P1 is worse than the baseline has its sentence
