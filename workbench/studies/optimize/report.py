@@ -337,7 +337,8 @@ def _families_text(result: Result, out: ReportWriter) -> list[str]:
           "open area (d0 plus every inlet hole still open at x), combined with ln(K₁/K₂), K the shim stack's "
           f"Σh³, is below {format_value(FAMILY_DISTANCE)} (about {format_value(200 * FAMILY_DISTANCE)} % in "
           f"orifice force). Of the {len(fam)} distinct candidates, {len(misses)} miss an envelope, a constraint or "
-          f"the sign-off yield at the proposals' resolution; {len(simplified)} were simplified"
+          f"the sign-off yield at the proposals' resolution; {len(simplified)} "
+          f"{'was' if len(simplified) == 1 else 'were'} simplified"
           + (f" and {len(near)} were not, their drawings being within the family distance of one that was"
              if len(near) else "")
           + " (`families.csv`). Each proposal leads its family (the best ranked in it)."]
@@ -357,9 +358,10 @@ def _families_text(result: Result, out: ReportWriter) -> list[str]:
             other = misses[misses["distance_to_P1"] >= FAMILY_DISTANCE]
             if len(other):
                 r = other.iloc[0]
+                by = f" by {format_value(float(r[col]))} N" if float(r[col]) > 0 else ""
                 md[-1] += (f"; the best of another family, trial {int(r['trial'])} (family distance "
-                           f"{format_value(float(r['distance_to_P1']), 3)} from {result.proposal_labels[0]}), misses "
-                           f"by {format_value(float(r[col]))} N ({r['missed']})")
+                           f"{format_value(float(r['distance_to_P1']), 3)} from {result.proposal_labels[0]}), misses"
+                           f"{by}: {_requirements_text(str(r['missed']).split('; '), result)}")
             short = simplified[~simplified["meets_requirements"].astype(bool)]
             md[-1] += ("; " + "; ".join(f"trial {int(r['trial'])} misses {r['missed']} as drawn"
                                         for _, r in short.iterrows()) if len(short) else "") + "."
