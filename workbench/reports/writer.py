@@ -84,21 +84,12 @@ def atomic_write_text(path: Path, text: str) -> Path:
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
-def _format_cell(value, float_format: str) -> str:
-    if isinstance(value, float):
-        return "" if value != value else format(value, float_format)
-    # a "|" inside a cell would end it ("|v|" in a definition): escape it; a cell is one line
-    return " ".join(str(value).split("\n")).replace("|", "\\|")
-
-
 def markdown_table(df: pd.DataFrame, float_format: str = ".4g", index: bool = False) -> str:
-    """A GitHub-flavoured Markdown table (no optional dependency such as tabulate)."""
-    frame = df.reset_index() if index else df
-    header = [_format_cell(str(c), float_format) for c in frame.columns]
-    rows = [[_format_cell(v, float_format) for v in row] for row in frame.itertuples(index=False)]
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
-    lines += ["| " + " | ".join(r) + " |" for r in rows]
-    return "\n".join(lines) + "\n"
+    """A GitHub-flavoured Markdown table in the reports' display form (``workbench.reports.display``:
+    display units, fixed notation, at most 8 columns side by side); ``float_format`` is ignored."""
+    from workbench.reports.display import page_table
+
+    return page_table(df, index=index)
 
 
 class ReportWriter:
@@ -176,7 +167,7 @@ class ReportWriter:
         self.finish()
 
         path = self.text(f"{name}.md", markdown_text)
-        body = md.markdown(markdown_text, extensions=["tables", "fenced_code"])
+        body = md.markdown(markdown_text, extensions=["tables", "fenced_code", "md_in_html"])
         # every table scrolls sideways inside its own box when it is wider than the page
         body = body.replace("<table>", '<div class="table-scroll"><table>').replace("</table>", "</table></div>")
         html = (

@@ -6,11 +6,13 @@ Each kind lives in its own module exposing ``Config`` (a pydantic model) and
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import importlib
 import os
 import shutil
 import tempfile
+import warnings
 from pathlib import Path
 
 from workbench.errors import StudyFileError, unknown_name_message
@@ -100,6 +102,21 @@ def _check_executor(path: Path, config, options: dict | None) -> None:
             raise StudyFileError(path, "executor", config.executor, str(exc)) from None
 
 
+@contextlib.contextmanager
+def _warnings_to(ctx: StudyContext):
+    """Every warning shown while the study runs is still shown, and also kept in ``ctx.warnings``
+    so that the report says it."""
+    with warnings.catch_warnings():
+        shown = warnings.showwarning
+
+        def keep(message, category, filename, lineno, file=None, line=None):
+            ctx.warnings.append(str(message))
+            shown(message, category, filename, lineno, file, line)
+
+        warnings.showwarning = keep
+        yield
+
+
 def execute_study(path: str | Path, out_dir: str | Path | None = None, options: dict | None = None) -> StudyOutcome:
     """:func:`run_study`, returning the report folder and the study's headline."""
     path = Path(path)
@@ -112,7 +129,8 @@ def execute_study(path: str | Path, out_dir: str | Path | None = None, options: 
     ctx = StudyContext(study_path=path, out_dir=staging, name=name, options=options or {},
                        cache_dir=final.parent / ".cache" / final.name)
     try:
-        module.run(config, ctx)
+        with _warnings_to(ctx):
+            module.run(config, ctx)
         final.mkdir(parents=True, exist_ok=True)
         for item in sorted(staging.rglob("*")):
             target = final / item.relative_to(staging)

@@ -30,6 +30,7 @@ class StudyContext:
     options: dict = field(default_factory=dict)
     cache_dir: Path | None = None  # finished evaluations, kept across runs (resume after a kill)
     headline: str = ""  # one line the CLI prints at the end (the study's main result)
+    warnings: list = field(default_factory=list)  # every warning the run printed, for its report
 
     _executor: object = None
 

@@ -1,0 +1,114 @@
+"""The page every report is: one skeleton (Jinja2 templates in ``templates/``), filled from data.
+
+A report is a :class:`Page`: a :class:`Summary` box first (the verdict in one sentence, the few numbers
+it rests on beside their limits, what is outside a limit, the next step), then the findings, the
+figures, and an appendix (full tables, provenance, method; collapsed in HTML). The study's report
+module computes the words and numbers; the templates hold the wording of the skeleton and the layout.
+Every warning the run printed (:attr:`Page.warnings`) is listed in the summary and under "Outside a
+limit or flagged".
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from pathlib import Path
+
+import jinja2
+
+TEMPLATES = Path(__file__).resolve().parent / "templates"
+
+
+@dataclasses.dataclass(frozen=True)
+class KeyNumber:
+    """One number the verdict rests on: what it is, its value with unit, its limit ("" if none) and
+    whether it is outside that limit."""
+
+    what: str
+    value: str
+    limit: str = ""
+    outside: bool = False
+
+
+@dataclasses.dataclass(frozen=True)
+class Summary:
+    verdict: str
+    numbers: Sequence[KeyNumber]
+    next_step: str
+    outside: Sequence[str] = ()  # every criterion outside a limit, one sentence each
+
+
+@dataclasses.dataclass(frozen=True)
+class Figure:
+    file: str  # the PNG's name in the report folder
+    caption: str
+
+
+@dataclasses.dataclass(frozen=True)
+class Section:
+    title: str
+    markdown: str
+
+
+@dataclasses.dataclass(frozen=True)
+class Page:
+    title: str
+    summary: Summary
+    findings: str  # Markdown
+    figures: Sequence[Figure] = ()
+    appendix: Sequence[Section] = ()
+    intro: str = ""  # one short paragraph under the title: what was studied
+    warnings: Sequence[str] = ()  # what the run printed
+
+    @property
+    def flags(self) -> list[str]:
+        """Everything outside a limit, then every warning the run printed (once each)."""
+        seen, out = set(), []
+        for text in [*self.summary.outside, *(f"The run warned: {w}" for w in self.warnings)]:
+            if text not in seen:
+                seen.add(text)
+                out.append(text)
+        return out
+
+
+def _environment() -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), autoescape=False,
+                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
+                              trim_blocks=True, lstrip_blocks=True)
+
+
+def render_markdown(page: Page) -> str:
+    return _environment().get_template("report.md.j2").render(page=page, flags=page.flags)
+
+
+def render_html(markdown_text: str, title: str) -> str:
+    import markdown as md
+
+    body = md.markdown(markdown_text, extensions=["tables", "fenced_code", "md_in_html"])
+    # a table wider than its box scrolls inside it (the display policy keeps tables to 8 columns)
+    body = body.replace("<table>", '<div class="table-scroll"><table>').replace("</table>", "</table></div>")
+    return _environment().get_template("report.html.j2").render(title=title, body=body)
+
+
+def write_page(writer, page: Page, name: str = "report") -> Path:
+    """Write ``name.md`` and ``name.html`` of ``page`` with ``writer`` (a ReportWriter), after every
+    figure it is still rendering."""
+    writer.finish()
+    text = render_markdown(page)
+    path = writer.text(f"{name}.md", text)
+    writer.text(f"{name}.html", render_html(text, page.title))
+    return path
+
+
+def run_warnings(context) -> list[str]:
+    """The warnings the study printed so far (collected by the study runner), once each."""
+    out = []
+    for w in getattr(context, "warnings", ()) or ():
+        text = " ".join(str(w).split())
+        if text not in out:
+            out.append(text)
+    return out
+
+
+__all__ = ["Figure", "KeyNumber", "Page", "Section", "Summary", "render_html", "render_markdown", "run_warnings",
+           "write_page"]
