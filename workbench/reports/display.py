@@ -4,8 +4,8 @@ The CSV files keep SI values at full precision; what the reader sees is converte
 
 - a quantity is recognised by the SI unit its column name ends with (``_Pa``, ``_m``, ``_N``, ``_J``,
   ``_s``) or by a ``unit`` column of a long table, and shown in its display unit (:data:`QUANTITIES`:
-  MPa, mm, kN — or N where every value of the column is below 1 kN, so a valve plateau of a few
-  hundred newtons reads as newtons);
+  MPa, mm, kN — or N where a value of the column is below 1 kN, so a valve plateau of a few hundred
+  newtons reads as newtons and a column never holds "0.008926 kN");
 - :func:`number` prints 4 significant digits in fixed notation (no ``e+04``); magnitudes no fixed
   notation can carry (below 1e-4, from 1e7) in powers of ten (``1.2×10⁻¹³``), never in e-notation;
 - round-off prints as 0: a value below its quantity's resolution (:data:`QUANTITIES`), or, for a
@@ -47,7 +47,7 @@ QUANTITIES = {
     "s": Quantity("s", 1.0, 1e-12),
     "W": Quantity("W", 1.0, 1e-12),
 }
-SMALL_FORCE = Quantity("N", 1.0, 1e-9)  # a column of forces all below 1 kN
+SMALL_FORCE = Quantity("N", 1.0, 1e-9)  # a column with a force below 1 kN
 SMALL_FORCE_LIMIT_N = 1e3
 
 
@@ -113,7 +113,8 @@ def _column_quantity(name: str, values: pd.Series) -> tuple[str, Quantity] | Non
         return None
     q = QUANTITIES[m["unit"]]
     finite = values[np.isfinite(values.astype(float))]
-    if m["unit"] == "N" and (finite.empty or float(finite.abs().max()) < SMALL_FORCE_LIMIT_N):
+    nonzero = finite[finite != 0].abs()
+    if m["unit"] == "N" and (nonzero.empty or float(nonzero.min()) < SMALL_FORCE_LIMIT_N):
         q = SMALL_FORCE
     return f"{m['stem']}_{q.unit}", q
 

@@ -11,10 +11,13 @@ limit or flagged".
 from __future__ import annotations
 
 import dataclasses
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
 import jinja2
+
+from workbench.reports.display import number
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 
@@ -63,12 +66,24 @@ class Page:
     @property
     def flags(self) -> list[str]:
         """Everything outside a limit, then every warning the run printed (once each)."""
+        said = {" ".join(t.split()) for t in self.summary.outside}
         seen, out = set(), []
-        for text in [*self.summary.outside, *(f"The run warned: {w}" for w in self.warnings)]:
+        warned = [f"The run warned: {w}" for w in self.warnings if " ".join(w.split()) not in said]
+        for text in [*self.summary.outside, *warned]:
             if text not in seen:
                 seen.add(text)
                 out.append(text)
         return out
+
+
+_IMAGE = re.compile(r"!\[([^\]]*)\]\(([^)\s]+)\)")
+
+
+def take_figures(markdown_text: str) -> tuple[str, list[Figure]]:
+    """The images of a Markdown text moved out of it: (text without them, their :class:`Figure`s),
+    for reports whose sections were written with their figures inline."""
+    figures = [Figure(file, alt) for alt, file in _IMAGE.findall(markdown_text)]
+    return _IMAGE.sub("", markdown_text), figures
 
 
 def _environment() -> jinja2.Environment:
@@ -77,8 +92,29 @@ def _environment() -> jinja2.Environment:
                               trim_blocks=True, lstrip_blocks=True)
 
 
+def _demote(markdown_text: str) -> str:
+    """Headings of a section's body one level below the section's own ("## x" -> "### x")."""
+    return re.sub(r"^(#{2,5}) ", r"#\1 ", markdown_text, flags=re.MULTILINE)
+
+
+_E_NUMBER = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?)[eE]([+-]?\d+)(?![\w.])")
+
+
+def _powers_of_ten(match: re.Match) -> str:
+    return number(float(match.group(0)))
+
+
+def fixed_notation(markdown_text: str) -> str:
+    """Numbers a study module printed in e-notation ("2.66e-10", also in messages of lower layers)
+    in the display policy's form ("2.66×10⁻¹⁰"); code spans and blocks are left as they are."""
+    pieces = re.split(r"(```.*?```|`[^`\n]*`)", markdown_text, flags=re.DOTALL)
+    return "".join(p if p.startswith("`") else _E_NUMBER.sub(_powers_of_ten, p) for p in pieces)
+
+
 def render_markdown(page: Page) -> str:
-    return _environment().get_template("report.md.j2").render(page=page, flags=page.flags)
+    env = _environment()
+    env.filters["demote"] = _demote
+    return fixed_notation(env.get_template("report.md.j2").render(page=page, flags=page.flags))
 
 
 def render_html(markdown_text: str, title: str) -> str:
@@ -111,4 +147,4 @@ def run_warnings(context) -> list[str]:
 
 
 __all__ = ["Figure", "KeyNumber", "Page", "Section", "Summary", "render_html", "render_markdown", "run_warnings",
-           "write_page"]
+           "take_figures", "write_page"]

@@ -20,7 +20,9 @@ from workbench.identification import (
     parameter_file_text,
 )
 from workbench.reports import ReportWriter
-from workbench.reports.figures import LoopCurve, fx_loop_figure
+from workbench.reports.display import percent, quantity
+from workbench.reports.figures import LoopCurve, format_value, fx_loop_figure
+from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import design_title, relative_path
 from workbench.studies.base import StudyContext
@@ -240,8 +242,7 @@ def _start_lines(result: Result) -> list[str]:
 def _fit_lines(result: Result, md: dict, figures) -> list[str]:
     t = result.tests.set_index("test_id")
     lines = ["## Fit", ""]
-    lines += [f"![test {tid}: F-x loop]({name}.png)" for tid, name in figures]
-    lines += ["", "In the compression panels the axis starts at zero: measured samples whose noise puts them below it are",
+    lines += ["In the compression panels the axis starts at zero: measured samples whose noise puts them below it are",
               f"off the axis, but each mean per 1/{_BINS} of the stroke includes them.", "", md["tests"]]
     worse = t[t["rms_fitted_N"] > t["rms_initial_N"]]
     if len(worse):
@@ -249,8 +250,7 @@ def _fit_lines(result: Result, md: dict, figures) -> list[str]:
                   + ", ".join(f"{r['rms_fitted_N']:.4g} N against {r['rms_initial_N']:.4g} N" for _, r in worse.iterrows())
                   + "): the tests are weighted against each other, and these lose to the others.", ""]
     lines += ["`residual_scale_sigma_N` is the sigma_test each test's residuals are divided by in the fit "
-              f"({result.config.weighting} weighting).", "", "Residuals (fitted minus measured):", "",
-              "![residuals](residuals.png)", "![histogram](residual_histogram.png)", ""]
+              f"({result.config.weighting} weighting); residuals (fitted minus measured) under *Figures*.", ""]
     if md["correlation"]:
         lines += ["Correlation of the estimates:", "", md["correlation"]]
     lines += ["Singular values of the column-normalised, weighted Jacobian (relative to the largest):", "",
@@ -286,6 +286,40 @@ def _method_lines(result: Result, md_stages: str) -> list[str]:
     ]
 
 
+def _summary(result: Result, ctx: StudyContext, design_file: str) -> Summary:
+    cfg = result.config
+    est, t = result.estimates, result.tests
+    ok = est[est["status"] == "identified"]
+    held = est[est["status"] != "identified"]
+    limit = cfg.identifiability.max_relative_ci
+    numbers = [KeyNumber(f"{r['parameter']} ({cfg.confidence:.0%} interval)",
+                         f"{format_value(r['estimate'])}{_unit(r['unit'])} (± {percent(r['relative_ci'], 2)})",
+                         f"± {percent(limit, 2)} to count as identified")
+               for _, r in ok.head(4).iterrows()]
+    worse = t[t["rms_fitted_N"] > t["rms_initial_N"]]
+    numbers.append(KeyNumber("RMS force error of the fit, worst test",
+                             quantity(float(t["rms_fitted_N"].max()), "N"),
+                             f"≤ the starting values' {quantity(float(t['rms_initial_N'].max()), 'N')}",
+                             bool(len(worse))))
+    outside = list(result.messages)
+    outside += [f"The fit is worse than the starting values on test {tid} (RMS {quantity(r['rms_fitted_N'], 'N')} "
+                f"against {quantity(r['rms_initial_N'], 'N')})." for tid, r in worse.set_index("test_id").iterrows()]
+    if result.recovery is not None:
+        missed = result.recovery[result.recovery["true_inside_interval"].eq(False)]
+        outside += [f"The known true value of {p} lies outside its {cfg.confidence:.0%} interval." for p in
+                    missed["parameter"]]
+    verdict = (f"{len(ok)} of {len(est)} parameters identified from {result.n_tests} bench test(s) "
+               f"({result.n_samples} samples); the fit's RMS force error is "
+               f"{quantity(float(t['rms_fitted_N'].max()), 'N')} at worst"
+               + (f"; {', '.join(held['parameter'])} could not be identified and keep their starting values."
+                  if len(held) else "."))
+    step = (f"Run the characteristic study on the calibrated design (`{design_file}` in this report's folder: "
+            "`design: {base: <path of that file>}`) and compare its loop with the bench loops here."
+            if len(ok) else "Add bench tests that excite the parameters (other velocity amplitudes) and calibrate "
+                            "again: nothing was identified.")
+    return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
+
+
 def write(result: Result, ctx: StudyContext) -> None:
     """Write the tables, figures, the calibrated parameter file and the report of a calibration."""
     out = ReportWriter(ctx.out_dir)
@@ -300,38 +334,46 @@ def write(result: Result, ctx: StudyContext) -> None:
     boot = (f"Bootstrap: {opt['bootstrap']} residual-bootstrap refits (seed {cfg.seed}); percentile intervals "
             "in the `bootstrap_*` columns." if opt["bootstrap"] else
             "No bootstrap (set `bootstrap: N` for residual-bootstrap refits).")
-    flags = [f"- {m}" for m in result.messages] or ["- none"]
-    lines = [
-        f"# {title}: calibration against bench tests", "",
-        f"Study file: `{relative_path(ctx.study_path)}`. Bench data: `{cfg.data.path}` ({result.n_tests} test(s),",
-        f"{result.n_samples} samples; time {', '.join(result.time_sources)}). The file's header:", "",
-        "```text", header, "```", "",
-        "## Estimates", *_estimate_lines(result), "", md["estimates"],
+    findings = [
+        "### Estimates", *_estimate_lines(result), "", md["estimates"],
         "Intervals: from the Jacobian at the optimum, cov = s^2 (J^T J)^-1 (weighted residuals, s^2 =",
-        f"{opt['residual_variance']:.4g}, {opt['degrees_of_freedom']} degrees of freedom), two-sided Student-t.",
-        f"{boot} A parameter whose interval half-width exceeds {cfg.identifiability.max_relative_ci:.0%} of its",
-        "estimate, or whose Jacobian column is zero or collinear with others (smallest singular value of the",
-        f"column-normalised Jacobian below {cfg.identifiability.collinearity_tol:g} of the largest), is reported",
-        "unidentifiable and held at its starting value rather than fitted to noise.", "",
-        "What was flagged:", "", *flags, "",
+        f"{format_value(opt['residual_variance'])}, {opt['degrees_of_freedom']} degrees of freedom), two-sided "
+        f"Student-t. {boot} A parameter whose interval half-width exceeds {cfg.identifiability.max_relative_ci:.0%} "
+        "of its estimate, or whose Jacobian column is zero or collinear with others (smallest singular value of the",
+        f"column-normalised Jacobian below {format_value(cfg.identifiability.collinearity_tol)} of the largest), is "
+        "reported unidentifiable and held at its starting value rather than fitted to noise.", "",
         *_recovery_lines(result, md["recovery"]),
-        *_start_lines(result),
         *_fit_lines(result, md, figures),
-        *_method_lines(result, md["stages"]),
-        "## The calibrated design",
-        f"`{design_file}`: the calibrated design as a parameter file in the layout of the built-in sets, each",
-        "calibrated value with its interval in its provenance, every other value with the base's provenance;",
-        "a study uses it with `design: {base: <path of the file>}`. Its parameter table:",
-        "`parameters_calibrated_design.csv`.", "",
-        "## Assumptions",
-        "- The model is the paper's (eqs. 1-18) as read in `shared/design/damper-model.md`; every parameter",
-        "  not calibrated keeps the design's value (`parameters_calibrated_design.csv`, with provenance).",
-        "- Each test (and each contiguous segment of it) is simulated from P = 0 at its first sample.",
-        "- The intervals assume independent residuals; on real bench data model error makes residuals",
-        "  correlated in time and the Jacobian intervals optimistic.",
-        f"- Friction sign regularised as tanh(v / {1e3 * DEFAULT_FRICTION_VELOCITY:g} mm/s) (dynamic solver).", "",
     ]
-    out.report("\n".join(lines), title=f"{title} calibration")
+    findings = "\n".join(line.replace("## ", "### ", 1) if line.startswith("## ") else line for line in findings)
+    appendix = [
+        Section("Start of the refinement", "\n".join(_start_lines(result)[1:])),
+        Section("Method", "\n".join(_method_lines(result, md["stages"])[1:])),
+        Section("The bench file's header", "```text\n" + header + "\n```"),
+        Section("The calibrated design", (
+            f"`{design_file}`: the calibrated design as a parameter file in the layout of the built-in sets, each "
+            "calibrated value with its interval in its provenance, every other value with the base's provenance; "
+            "a study uses it with `design: {base: <path of the file>}`. Its parameter table: "
+            "`parameters_calibrated_design.csv`.")),
+        Section("Assumptions", "\n".join([
+            "- The model is the paper's (eqs. 1-18) as read in `shared/design/damper-model.md`; every parameter",
+            "  not calibrated keeps the design's value (`parameters_calibrated_design.csv`, with provenance).",
+            "- Each test (and each contiguous segment of it) is simulated from P = 0 at its first sample.",
+            "- The intervals assume independent residuals; on real bench data model error makes residuals",
+            "  correlated in time and the Jacobian intervals optimistic.",
+            f"- Friction sign regularised as tanh(v / {1e3 * DEFAULT_FRICTION_VELOCITY:g} mm/s) (dynamic solver)."])),
+    ]
+    intro = (f"Study file: `{relative_path(ctx.study_path)}`. Bench data: `{cfg.data.path}` ({result.n_tests} "
+             f"test(s), {result.n_samples} samples; time {', '.join(result.time_sources)}); its header is in the "
+             "appendix.")
+    figs = [Figure(f"{name}.png", f"test {tid}: F-x loop, measured and fitted; in the compression panel the axis "
+                   "starts at zero (noisy samples below it are off the axis, the means include them)")
+            for tid, name in figures]
+    figs += [Figure("residuals.png", "residuals (fitted minus measured) in time and against x"),
+             Figure("residual_histogram.png", "distribution of the weighted residuals")]
+    write_page(out, Page(title=f"{title}: calibration against bench tests", intro=intro,
+                         summary=_summary(result, ctx, design_file), findings=findings, figures=figs,
+                         appendix=appendix, warnings=run_warnings(ctx)))
     est = result.estimates[result.estimates["status"] == "identified"]
     ctx.headline = "calibrated: " + "; ".join(
         f"{r['parameter']} = {r['estimate']:.4g} [{r['ci_low']:.4g}, {r['ci_high']:.4g}]"

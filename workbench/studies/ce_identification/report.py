@@ -9,7 +9,9 @@ from __future__ import annotations
 import pandas as pd
 
 from workbench.reports import ReportWriter
+from workbench.reports.display import number, quantity
 from workbench.reports.figures import LoopCurve, fx_loop_figure
+from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import design_title, relative_path
 from workbench.reports.writer import markdown_table
@@ -26,7 +28,6 @@ SHEAR_ADEQUATE_PERCENT = 5.0
 _DAMPER_COLUMNS = {
     "case": "case",
     "Ce": "Ce [-]",
-    "Cw_m4": "Cw [m^4]",
     "valve_gain_CeCw_m4": "G = Ce Cw [m^4]",
     "compression_plateau_N": "compression plateau [N]",
     "peak_compression_force_N": "peak compression force [N]",
@@ -113,9 +114,9 @@ def _cw_ce_lines(result: Result, md: dict) -> list[str]:
         "## Cw: the deflection coefficient of eq. (17)",
         "`Cw = w(r_s) E sum(h^3) / P` under a uniform pressure P. The paper does not say over which annulus its",
         "\"uniform P\" acts. **This workbench uses the uniform pressure over the whole face r0..r_s** (the design",
-        f"note's choice): **Cw = {result.cw_plate['whole_face']:.4e} m^4**, i.e. w(r_s) = "
+        f"note's choice): **Cw = {number(result.cw_plate['whole_face'])} m^4**, i.e. w(r_s) = "
         f"{result.cw_lift_per_MPa_um:.3f} um per MPa",
-        f"on this stack. Over the plateau r1..r2 only it would be {result.cw_plate['plateau']:.4e} m^4.", "",
+        f"on this stack. Over the plateau r1..r2 only it would be {number(result.cw_plate['plateau'])} m^4.", "",
         md["cw"],
         "## Ce: the equivalent-pressure correction factor",
         f"The paper's field: uniform P on r1..r2 = {r1 * 1e3:g}..{r2 * 1e3:g} mm, falling quadratically to zero on "
@@ -149,7 +150,7 @@ def _cw_ce_lines(result: Result, md: dict) -> list[str]:
 def _profile_stress_lines(result: Result, md: dict) -> list[str]:
     face_um, field_um = result.plate_lift_face * 1e12, result.plate_lift_field * 1e12
     return [
-        "## The lift profile", "![lift profiles](lift_profiles.png)", "",
+        "## The lift profile", "",
         f"Under the paper's field the lift at r_s is {field_um:.2f} um per MPa against",
         f"{face_um:.2f} um per MPa under uniform pressure over the whole face"
         + (": the ramps carry less load, and the load sits nearer the clamp." if field_um < face_um else "."), "",
@@ -198,9 +199,9 @@ def _damper_lines(result: Result, md_damper: str) -> list[str]:
              f"Simulated with the dynamic model at {result.excitation_label} (velocity amplitude "
              f"{result.velocity_amplitude:.3f} m/s), everything",
              f"else as the design; last of {result.cycles} cycles. The design itself (`{cfg.design.base}`) carries",
-             f"Ce = {d.params['Ce'][0]:.4g} ({d.info['Ce'].provenance}) and Cw = {d.params['Cw'][0]:.4g} m^4",
+             f"Ce = {d.params['Ce'][0]:.4g} ({d.info['Ce'].provenance}) and Cw = {number(d.params['Cw'][0])} m^4",
              f"({d.info['Cw'].provenance}); each case below replaces both.", ""]
-    lines += [f"- **{c}**: Ce = {r['Ce']:.4f}, Cw = {r['Cw_m4']:.4g} m^4 (G = Ce*Cw = {r['valve_gain_CeCw_m4']:.4g} "
+    lines += [f"- **{c}**: Ce = {r['Ce']:.4f}, Cw = {number(r['Cw_m4'])} m^4 (G = Ce*Cw = {number(r['valve_gain_CeCw_m4'])} "
               f"m^4): compression plateau **{r['compression_plateau_N']:.0f} N**, peak compression force "
               f"{r['peak_compression_force_N']:.0f} N, chamber pressure up to {r['max_compression_pressure_MPa']:.2f} "
               f"MPa, valve lift {r['valve_lift_at_max_pressure_um']:.1f} um there." for c, r in cf.iterrows()]
@@ -214,9 +215,46 @@ def _damper_lines(result: Result, md_damper: str) -> list[str]:
         lines += ["", f"Going from the first case to the second changes the compression plateau by **{delta:+.0f} %**. "
                   "The valve", "flow grows as G P^1.5 (eq. 18), so the plateau force scales roughly as G^(-2/3) where "
                   "the valve dominates", "(d0 carries the rest)."]
-    lines += ["", md_damper, "![damper effect](damper_effect.png)", "", "Which Ce and Cw each case used:", ""]
+    lines += ["", md_damper, "(Cw of each case: `damper_effect.csv`; its F-x loops under *Figures*.)", "",
+              "Which Ce and Cw each case used:", ""]
     lines += [f"- {c}: {r['Ce_source']}; {r['Cw_source']}" for c, r in cf.iterrows()]
     return lines + [""]
+
+
+def _summary(result: Result) -> Summary:
+    cfg = result.config
+    fa0, ref0 = cfg.flat_at[0], cfg.references[0]
+    plate = float(result.ce_plate.get((fa0, ref0)))
+    face_um, uni_um = result.plate_lift_face * 1e12, result.table_lift_uniform * 1e12
+    cf = result.damper
+    shear = result.shear[result.shear["stack"] == cfg.stack]["shear_over_bending_lift_percent"]
+    numbers = [
+        KeyNumber(f"Ce, plate theory ({ref0} reference, flat_at={fa0!r})", number(plate), f"paper: {PAPER_CE}"),
+        KeyNumber("Ce, the table's own ratio (FEA / uniform)", number(result.table_ce), f"paper: {PAPER_CE}"),
+        KeyNumber("Cw, uniform pressure over the whole face", f"{number(result.cw_plate['whole_face'])} m⁴"),
+        KeyNumber("lift under uniform P: plate theory / the table's", number(face_um / uni_um, 3)),
+        KeyNumber(f"Mindlin shear over bending lift ({cfg.stack} stack)", f"{number(float(shear.max()), 3)} %",
+                  f"< {number(SHEAR_ADEQUATE_PERCENT)} % for thin-plate theory", float(shear.max()) >= SHEAR_ADEQUATE_PERCENT),
+    ]
+    delta = ""
+    if len(cf) > 1:
+        a, b = cf.iloc[0], cf.iloc[1]
+        change = 100 * (b["compression_plateau_N"] / a["compression_plateau_N"] - 1)
+        numbers.append(KeyNumber(f"compression plateau: {a['case']} → {b['case']}",
+                                 f"{quantity(a['compression_plateau_N'], 'N')} → {quantity(b['compression_plateau_N'], 'N')}"
+                                 f" ({change:+.0f} %)"))
+        delta = f"; on the damper the two give compression plateaus {change:+.0f} % apart"
+    outside = [f"The damper simulation did not converge for {c}: its figures are not to be used."
+               for c, ok in zip(cf["case"], cf["converged"]) if not ok]
+    if float(shear.max()) >= SHEAR_ADEQUATE_PERCENT:
+        outside.append(f"Thin-plate theory is not adequate for the {cfg.stack} stack: the shear deflection adds "
+                       f"{number(float(shear.max()), 3)} % to the bending lift.")
+    verdict = (f"Kirchhoff plate theory gives Ce = {number(plate)}, {plate / PAPER_CE:.2f} × the paper's {PAPER_CE}, "
+               f"and nothing is tuned to close the gap: its lift under uniform pressure is {face_um / uni_um:.1f} × "
+               f"the table's, so the paper's FEA model had details it does not give{delta}.")
+    step = ("Keep the paper's Ce in the damper studies, and calibrate the valve gain G = Ce Cw on bench tests "
+            "(`studies/j6h36_calibrate.yaml`) before trusting the compression plateau to better than that spread.")
+    return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
 
 
 def write(result: Result, ctx: StudyContext) -> None:
@@ -226,21 +264,30 @@ def write(result: Result, ctx: StudyContext) -> None:
     _lift_figure(result, out)
     _damper_figure(result, out)
     cfg = result.config
-    lines = [
-        *_intro(result, ctx, md["geometry"]),
-        *_cw_ce_lines(result, md),
-        *_profile_stress_lines(result, md),
-        *shear_lines(result, md["shear"]),
-        *_damper_lines(result, md["damper"]),
-        "## Sources and assumptions",
-        f"- The paper, sec. 2.2.5 (eqs. 14-18), Table 1 (copied to `{cfg.ce_table}`), Table 2 (geometry);",
-        "  `shared/design/damper-model.md` (uniform reference over r0..r_s for Cw; Table 1 not to be tuned to).",
-        "- Kirchhoff plate theory for a clamped-free annulus; free-sliding shims of equal radius; no seat",
-        f"  contact, no preload; the design's lift stop `valve_max_lift` = {result.design.params['valve_max_lift'][0]:g} m.",
-        "- The damper runs use the dynamic solver (compressible oil, implicit BDF2); the plateau is the median",
-        "  compression force while |v| >= half its amplitude.", "",
-    ]
-    out.report("\n".join(lines), title=f"{design_title(result.design.name, result.design_changes)} Ce identification")
+    intro = _intro(result, ctx, "")
+    cw_ce = _cw_ce_lines(result, md)
+    split = cw_ce.index("## Ce: the equivalent-pressure correction factor")
+    i_ce, i_abs = cw_ce.index(md["ce"]), cw_ce.index(md["absolute"])
+    findings = [*_damper_lines(result, md["damper"]), *cw_ce[split:i_ce], *cw_ce[i_ce + 1:i_abs],
+                *shear_lines(result, md["shear"])]
+    appendix = [Section("Geometry", md["geometry"]),
+                Section("Cw: the deflection coefficient of eq. (17)", "\n".join(cw_ce[1:split])),
+                Section("Ce of every field shape and reference", md["ce"]),
+                Section("Absolute lifts and the table as read", "\n".join(cw_ce[i_abs:])),
+                Section("Lift profile and stresses in the shims", "\n".join(_profile_stress_lines(result, md)[1:])),
+                Section("Sources and assumptions", "\n".join([
+                    f"- The paper, sec. 2.2.5 (eqs. 14-18), Table 1 (copied to `{cfg.ce_table}`), Table 2 (geometry);",
+                    "  `shared/design/damper-model.md` (uniform reference over r0..r_s for Cw; Table 1 not to be tuned to).",
+                    "- Kirchhoff plate theory for a clamped-free annulus; free-sliding shims of equal radius; no seat",
+                    "  contact, no preload; the design's lift stop `valve_max_lift` = "
+                    f"{quantity(result.design.params['valve_max_lift'][0], 'm')}.",
+                    "- The damper runs use the dynamic solver (compressible oil, implicit BDF2); the plateau is the median",
+                    "  compression force while |v| >= half its amplitude."]))]
+    page = Page(title=intro[0].removeprefix("# "), intro="\n".join(intro[2:-1]), summary=_summary(result),
+                findings="\n".join(findings), appendix=appendix, warnings=run_warnings(ctx),
+                figures=[Figure("damper_effect.png", f"F-x loop of each case, {result.excitation_label}"),
+                         Figure("lift_profiles.png", "shim-stack pressure fields and lift profiles")])
+    write_page(out, page)
     plate = result.ce.iloc[0]
     ctx.headline = (f"Ce: Table 1 {result.table_ce:.4f}, {plate['source']} {plate['Ce']:.4f} "
                     f"({plate['decay shape (flat_at)']} decay, {plate['uniform reference']} reference)")

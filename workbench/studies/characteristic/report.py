@@ -9,40 +9,42 @@ import pandas as pd
 
 from workbench.damper import metrics, parameter_table
 from workbench.reports import ReportWriter
-from workbench.reports.figures import mark_holes
+from workbench.reports.display import quantity
+from workbench.reports.figures import format_value, mark_holes
+from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import relative_path
 
 
 def section_display(sections: pd.DataFrame) -> pd.DataFrame:
-    """A Fig. 8 section table in display units (mm, kN)."""
-    return pd.DataFrame({"section": sections["section"], "meaning": sections["meaning"],
-                         "x_from_mm": sections["x_from_m"] * 1e3, "x_to_mm": sections["x_to_m"] * 1e3,
-                         "force_min_kN": sections["force_min_N"] / 1e3, "force_max_kN": sections["force_max_N"] / 1e3,
-                         "force_mean_kN": sections["force_mean_N"] / 1e3})
+    """A Fig. 8 section table with SI columns (the page shows them in mm and N/kN)."""
+    return sections[["section", "meaning", "x_from_m", "x_to_m", "force_min_N", "force_max_N", "force_mean_N"]]
 
 
 def sweep_display(fv: pd.DataFrame) -> pd.DataFrame:
-    return pd.DataFrame({"velocity_amplitude_m_s": fv["velocity_amplitude_m_s"], "frequency_Hz": fv["frequency_Hz"],
-                         "peak_extension_force_kN": fv["peak_extension_force"] / 1e3,
-                         "compression_plateau_kN": fv["compression_plateau"] / 1e3,
-                         "energy_per_cycle_J": fv["energy_per_cycle"],
-                         "peak_position_mm": fv["cushion_peak_position"] * 1e3,
-                         "max_pressure_MPa": fv["max_pressure"] / 1e6,
-                         "max_extension_chamber_pressure_MPa": fv["max_extension_chamber_pressure"] / 1e6,
-                         "max_compression_chamber_pressure_MPa": fv["max_compression_chamber_pressure"] / 1e6,
+    """The velocity sweep in SI columns, the ones the verdict is about first (the page shows the
+    first eight side by side and the rest in a second part)."""
+    return pd.DataFrame({"velocity_amplitude_m_s": fv["velocity_amplitude_m_s"],
+                         "peak_extension_force_N": fv["peak_extension_force"],
+                         "compression_plateau_N": fv["compression_plateau"],
+                         "max_pressure_Pa": fv["max_pressure"],
                          "rated_pressure_ratio": fv["rated_pressure_ratio"],
                          "above_rated_pressure": fv["rated_pressure_ratio"] > 1.0,
-                         "linear_peak_force_kN": fv["linear_peak_force"] / 1e3, "converged": fv["converged"]})
+                         "energy_per_cycle_J": fv["energy_per_cycle"], "converged": fv["converged"],
+                         "frequency_Hz": fv["frequency_Hz"],
+                         "peak_position_m": fv["cushion_peak_position"],
+                         "max_extension_chamber_pressure_Pa": fv["max_extension_chamber_pressure"],
+                         "max_compression_chamber_pressure_Pa": fv["max_compression_chamber_pressure"],
+                         "linear_peak_force_N": fv["linear_peak_force"]})
 
 
 def readings_display(readings: pd.DataFrame) -> pd.DataFrame:
     if readings.empty:
         return readings
     return pd.DataFrame({"flow_network": readings["flow_network"], "shielding": readings["shielding"],
-                         "peak_extension_force_kN": readings["peak_extension_force"] / 1e3,
-                         "cushion_onset_mm": readings["cushion_onset"] * 1e3,
-                         "peak_position_mm": readings["cushion_peak_position"] * 1e3,
+                         "peak_extension_force_N": readings["peak_extension_force"],
+                         "cushion_onset_m": readings["cushion_onset"],
+                         "peak_position_m": readings["cushion_peak_position"],
                          "energy_per_cycle_J": readings["energy_per_cycle"]})
 
 
@@ -171,12 +173,11 @@ def _loop_text(result, fd) -> str:
   {100 * fd.loc['compression_plateau_spread', 'dynamic']:.0f} % over that window (valve flow ~ P^1.5).
 
 Energy dissipated per cycle: {fd.loc['energy_per_cycle', 'dynamic']:.1f} J (dynamic).
+"""
 
-{_rated_text(result)}"""
 
-
-def _rated_text(result) -> str:
-    """Every excitation whose chamber pressure exceeds the rated pressure, said in words."""
+def _rated_flags(result) -> list[str]:
+    """Every excitation whose chamber pressure exceeds the rated pressure, said in words (once)."""
     design = result.design
     rated = float(design.params["rated_pressure"][0])
     source = design.info["rated_pressure"].provenance if "rated_pressure" in design.info else ""
@@ -185,16 +186,18 @@ def _rated_text(result) -> str:
     nominal = float(result.loop_figures.set_index("metric").loc["rated_pressure_ratio", "dynamic"])
     lines = []
     if nominal > 1.0:
-        lines.append(f"**At the nominal excitation the chamber pressure reaches {nominal * rated / 1e6:.1f} MPa, "
-                     f"{nominal:.2f} × the rated pressure of {rated / 1e6:.0f} MPa** ({source}).")
+        lines.append(f"At the nominal excitation the chamber pressure reaches {quantity(nominal * rated, 'Pa')}, "
+                     f"{nominal:.2f} × the rated pressure of {quantity(rated, 'Pa')} ({source}).")
     if len(over):
         speeds = ", ".join(f"{v:.2f}" for v in over["velocity_amplitude_m_s"])
-        lines.append(f"**Above the rated pressure of {rated / 1e6:.0f} MPa** in the sweep at {speeds} m/s "
+        lines.append(f"Above the rated pressure of {quantity(rated, 'Pa')} in the velocity sweep at {speeds} m/s "
                      f"(up to {over['rated_pressure_ratio'].max():.2f} × rated): the damper would need a relief "
                      "valve (`relief_pressure`) or a higher rating there.")
-    if not lines:
-        lines.append(f"Every excitation stays below the rated pressure of {rated / 1e6:.0f} MPa ({source}).")
-    return " ".join(lines) + "\n"
+    bad = fv[~fv["converged"].astype(bool)]
+    if len(bad):
+        lines.append("The solver did not converge at " + ", ".join(f"{v:.2f}" for v in bad["velocity_amplitude_m_s"])
+                     + " m/s (velocity sweep).")
+    return lines
 
 
 def _sweep_text(result) -> str:
@@ -204,7 +207,8 @@ def _sweep_text(result) -> str:
             f"force goes from {lo['peak_extension_force'] / 1e3:.1f} to {hi['peak_extension_force'] / 1e3:.1f} kN "
             f"and the compression plateau from {lo['compression_plateau']:.0f} to {hi['compression_plateau']:.0f} N; "
             f"the largest chamber pressure is {fv['max_pressure'].max() / 1e6:.1f} MPa "
-            f"(at {fv.loc[fv['max_pressure'].idxmax(), 'velocity_amplitude_m_s']:.2f} m/s).\n\n" + _rated_text(result))
+            f"(at {fv.loc[fv['max_pressure'].idxmax(), 'velocity_amplitude_m_s']:.2f} m/s); against the rated pressure: "
+            "see *Outside a limit or flagged*.\n")
 
 
 ASSUMPTIONS = """## Assumptions
@@ -221,6 +225,38 @@ ASSUMPTIONS = """## Assumptions
 """
 
 
+def _summary(result, fd) -> Summary:
+    design, fv = result.design, result.sweep_figures
+    rated = float(design.params["rated_pressure"][0])
+    nominal_p = fd.loc["max_pressure", "dynamic"]
+    sweep_p = float(fv["max_pressure"].max())
+    v_sweep = fv.loc[fv["max_pressure"].idxmax(), "velocity_amplitude_m_s"]
+    flags = _rated_flags(result)
+    over = nominal_p > rated or sweep_p > rated
+    numbers = [
+        KeyNumber("peak extension force (dynamic)", f"{quantity(fd.loc['peak_extension_force', 'dynamic'], 'N')} "
+                  f"at x = {quantity(fd.loc['cushion_peak_position', 'dynamic'], 'm')}"),
+        KeyNumber("compression plateau (shim-stack valve)", quantity(fd.loc["compression_plateau", "dynamic"], "N")),
+        KeyNumber("largest chamber pressure, nominal excitation", quantity(nominal_p, "Pa"),
+                  f"≤ {quantity(rated, 'Pa')} (rated)", nominal_p > rated),
+        KeyNumber(f"largest chamber pressure, velocity sweep (at {v_sweep:.2f} m/s)", quantity(sweep_p, "Pa"),
+                  f"≤ {quantity(rated, 'Pa')} (rated)", sweep_p > rated),
+        KeyNumber("energy dissipated per cycle", quantity(fd.loc["energy_per_cycle", "dynamic"], "J")),
+    ]
+    verdict = (f"At {result.excitation.label} the damper peaks at "
+               f"{quantity(fd.loc['peak_extension_force', 'dynamic'], 'N')} near the end of its extension stroke "
+               f"with a {quantity(fd.loc['compression_plateau', 'dynamic'], 'N')} compression plateau; "
+               + (f"its chamber pressure exceeds the rated {quantity(rated, 'Pa')} "
+                  f"(up to {quantity(sweep_p, 'Pa')} in the sweep)." if over else
+                  f"its chamber pressure stays below the rated {quantity(rated, 'Pa')} at every excitation."))
+    step = (f"Fit a relief valve (`relief_pressure` in the design file) or choose a damper rated for at least "
+            f"{quantity(sweep_p, 'Pa')}, and run this study again; then run the sensitivity study "
+            "(`studies/j6h36_sobol.yaml`) for the spread the tolerances give." if over else
+            "Run the sensitivity study (`studies/j6h36_sobol.yaml`) to see how the manufacturing tolerances spread "
+            "these numbers.")
+    return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=flags)
+
+
 def write(result, context) -> None:
     plt = pyplot()
     out = ReportWriter(context.out_dir)
@@ -234,7 +270,7 @@ def write(result, context) -> None:
     out.table("sections_quasi_static", section_display(result.sections_quasi_static))
     md_metrics = out.table("loop_figures", result.loop_figures)
     md_fv = out.table("fv_characteristic", sweep_display(result.sweep_figures))
-    out.table("parameters", parameter_table(design))
+    md_params = out.table("parameters", parameter_table(design))
     out.table("loop_nominal", pd.DataFrame({"t_s": ex.t, "x_m": ex.x, "v_m_s": ex.v,
                                             "force_dynamic_N": result.dynamic.force[0],
                                             "force_quasi_static_N": result.quasi_static.force[0],
@@ -242,45 +278,37 @@ def write(result, context) -> None:
                                             "force_linear_N": result.linear.force[0]}), markdown=False)
     md_readings = "" if result.readings.empty else out.table("readings_of_eq12", readings_display(result.readings))
     fd = result.loop_figures.set_index("metric")
-    text = f"""# {result.design_label}: the damper characteristic
-
-Study file: `{relative_path(context.study_path)}`. Excitation: {ex.label} (velocity amplitude
-{ex.velocity_amplitude:.3f} m/s), T = {design.T[0]:.1f} °C, eps0 = {design.eps0[0] * 100:.3f} %. Reading of eq. (12):
-**{design.flow_network}** network, **{design.shielding}** shielding law.
-Valve coefficients used: Ce = {design.Ce[0]:.4f} ({design.info['Ce'].provenance}); Cw = {design.Cw[0]:.4g} m⁴
-({design.info['Cw'].provenance}).
-
-![F-x loop](fx_loop_nominal.png)
-
-{_loop_text(result, fd)}
-### Sections (dynamic solver)
-{md_sections}
-### Figures of the loop (SI units, see the unit column)
-{md_metrics}
-![low-force detail](fx_loop_low_force_detail.png)
-
-## Velocity amplitudes (the paper's Fig. 9) and the peak force against velocity amplitude
-![sweep](fx_loops_velocity_sweep.png)
-![peak force against velocity amplitude](fv_characteristic.png)
-
+    intro = (f"Study file: `{relative_path(context.study_path)}`. Excitation: {ex.label} (velocity amplitude "
+             f"{ex.velocity_amplitude:.3f} m/s), T = {design.T[0]:.1f} °C, eps0 = {design.eps0[0] * 100:.3f} %. "
+             f"Reading of eq. (12): **{design.flow_network}** network, **{design.shielding}** shielding law. "
+             f"Valve coefficients used: Ce = {design.Ce[0]:.4f} ({design.info['Ce'].provenance}); "
+             f"Cw = {format_value(design.Cw[0])} m⁴ ({design.info['Cw'].provenance}).")
+    findings = f"""{_loop_text(result, fd)}
+### Velocity amplitudes (the paper's Fig. 9)
 {_sweep_text(result)}
 {md_fv}
-## The conventional linear damper beside it
-![linear vs nonlinear](fx_linear_vs_nonlinear.png)
-
-The {_linear_label(result)} peaks at {result.linear.force[0].max() / 1e3:.1f} kN at mid-stroke, where the
-nonlinear damper gives {abs(fd.loc['open_holes_force', 'dynamic']):.0f} N.
+### The conventional linear damper beside it
+The {_linear_label(result)} peaks at {quantity(result.linear.force[0].max(), 'N')} at mid-stroke, where the
+nonlinear damper gives {quantity(abs(fd.loc['open_holes_force', 'dynamic']), 'N')}.
 """
+    appendix = [Section("Sections of the loop (dynamic solver)", md_sections),
+                Section("Figures of the loop (definitions; values in display units)", md_metrics)]
     if md_readings:
-        text += f"""
-## Readings of eq. (12)
-The paper's literal form puts d0 in parallel with the inlet holes before the outlets; the physical
-reading (default) lets d0 see the full pressure drop. The step law is the paper's; the partial-coverage
-law closes each hole as a circular segment.
-
-{md_readings}"""
-    text += "\n" + ASSUMPTIONS
-    out.report(text, title=f"{result.design_label} characteristic")
+        appendix.append(Section("Readings of eq. (12)", (
+            "The paper's literal form puts d0 in parallel with the inlet holes before the outlets; the physical "
+            "reading (default) lets d0 see the full pressure drop. The step law is the paper's; the "
+            "partial-coverage law closes each hole as a circular segment.\n\n" + md_readings)))
+    appendix += [Section("Assumptions", ASSUMPTIONS.removeprefix("## Assumptions\n")),
+                 Section("Design parameters and their provenance (`parameters.csv`)", md_params)]
+    page = Page(title=f"{result.design_label}: the damper characteristic", intro=intro,
+                summary=_summary(result, fd), findings=findings, appendix=appendix, warnings=run_warnings(context),
+                figures=[Figure("fx_loop_nominal.png", f"F-x loop at {ex.label}, dynamic and quasi-static, with the "
+                                "sections of the paper's Fig. 8"),
+                         Figure("fx_loop_low_force_detail.png", "low-force detail (Fig. 8(b)): dynamic hysteresis"),
+                         Figure("fx_loops_velocity_sweep.png", "F-x loops at several velocity amplitudes (Fig. 9)"),
+                         Figure("fv_characteristic.png", "peak force against velocity amplitude"),
+                         Figure("fx_linear_vs_nonlinear.png", "nonlinear against the conventional linear damper")])
+    write_page(out, page)
     context.headline = (f"peak {fd.loc['peak_extension_force', 'dynamic'] / 1e3:.1f} kN at "
                         f"{fd.loc['cushion_peak_position', 'dynamic'] * 1e3:.1f} mm; compression plateau "
                         f"{fd.loc['compression_plateau', 'dynamic']:.0f} N; "

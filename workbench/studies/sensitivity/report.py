@@ -16,7 +16,8 @@ import pandas as pd
 
 from workbench import evaluation as ev
 from workbench.pantograph.raise_lower import STEP_RETRIES
-from workbench.reports.figures import LoopCurve, format_value, fx_loop_figure
+from workbench.reports.figures import LoopCurve, format_value, fx_loop_figure, legend_below
+from workbench.reports.page import Page, Section, run_warnings, take_figures, write_page
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import assumptions_section, design_title, failures_section, relative_path
 from workbench.reports.writer import ReportWriter
@@ -24,6 +25,7 @@ from workbench.sensitivity.methods import MORRIS_UNBOUNDED_RANGE, display_unit, 
 from workbench.studies.schema import BIG_FORCE, BUILTIN_DESIGNS
 from workbench.studies.sensitivity.result import Result
 from workbench.studies.sensitivity.schema import parameter_unit
+from workbench.studies.sensitivity.summary import summary
 
 #: what each solver models, for the method paragraph
 SOLVER_WORDS = {
@@ -157,9 +159,11 @@ def convergence_figure(sub: pd.DataFrame, title: str, top: int = 6):
         ax.axhline(0, color="k", lw=0.6)
         ax.set_xlabel("base samples N (nested prefix of the Sobol' sequence)")
         ax.set_ylabel(f"{key} [-] (band: bootstrap interval)")
-    axes[0].legend(fontsize=7)
+    # one legend under both panels, off the curves
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=min(len(keep), 6), fontsize=8,
+               frameon=False)
     fig.suptitle(title)
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.14, top=0.88, wspace=0.22)
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.25, top=0.88, wspace=0.22)
     return fig
 
 
@@ -197,8 +201,8 @@ def _draw_envelope(ax, env, label: str, *, magnitude: bool) -> None:
     """Shade the allowed region of a target envelope and draw its finite bounds.
 
     ``magnitude``: the axis shows |F| [N] of the compression stroke (bounds mirrored), else the
-    signed force F [kN]. An unbounded side (``BIG_FORCE``) is clipped to the axis limits already set
-    by the data, so it never rescales the axis."""
+    signed force F [kN]. The axis grows to hold every finite bound (the envelope is never clipped);
+    an unbounded side (``BIG_FORCE``) runs to the axis limits, so it never rescales the axis."""
     x = np.linspace(env.x[0], env.x[-1], 2000)  # dense: an unbounded side meets a finite one steeply
     lo, up = np.interp(x, env.x, env.lower), np.interp(x, env.x, env.upper)
     unbounded_lo, unbounded_up = lo <= -BIG_FORCE / 2, up >= BIG_FORCE / 2
@@ -208,8 +212,13 @@ def _draw_envelope(ax, env, label: str, *, magnitude: bool) -> None:
     else:
         scale = 1e-3
     ymin, ymax = ax.get_ylim()
-    lo_d = np.where(unbounded_lo, ymin, np.clip(lo * scale, ymin, ymax))
-    up_d = np.where(unbounded_up, ymax, np.clip(up * scale, ymin, ymax))
+    finite = np.concatenate([lo[~unbounded_lo], up[~unbounded_up]]) * scale
+    if finite.size:
+        pad = 0.05 * (max(ymax, finite.max()) - min(ymin, finite.min()))
+        ymin = min(ymin, finite.min() - pad) if finite.min() < ymin else ymin
+        ymax = max(ymax, finite.max() + pad) if finite.max() > ymax else ymax
+    lo_d = np.where(unbounded_lo, ymin, lo * scale)
+    up_d = np.where(unbounded_up, ymax, up * scale)
     ax.fill_between(x * 1e3, lo_d, up_d, color="tab:green", alpha=0.12, lw=0, label=f"envelope {label}")
     for bound, free in ((lo, unbounded_lo), (up, unbounded_up)):
         ax.plot(x * 1e3, np.where(free, np.nan, bound * scale), color="tab:green", lw=1.2)
@@ -240,12 +249,14 @@ def band_figure(result: Result, title: str):
             ax_c.plot(x, -sub["q50"], color=colours[branch], lw=1.2, label="median")
             # fx_loop_figure fixed this axis to the nominal loop: widen it to the whole band
             ax_c.set_ylim(0.0, max(ax_c.get_ylim()[1], 1.05 * float(np.nanmax(-sub[qlo]))))
+        lo_y, hi_y = ax_loop.get_ylim()  # and the loop axis to the whole band
+        ax_loop.set_ylim(min(lo_y, 1.05e-3 * float(np.nanmin(sub[qlo]))), max(hi_y, 1.05e-3 * float(np.nanmax(sub[qhi]))))
     for name, env in plan.envelopes.items():
         if plan.envelope_excitation[name] == plan.nominal_excitation:
             magnitude = env.branch == "compression"
             _draw_envelope(ax_c if magnitude else ax_loop, env, f"{name} ({env.branch})", magnitude=magnitude)
     for ax in (ax_loop, ax_c):
-        ax.legend(fontsize=7)
+        legend_below(ax)
     return fig
 
 
@@ -580,39 +591,44 @@ def write(result: Result, ctx) -> None:
     if config.write_samples:
         writer.table("samples", pd.concat([result.analysis.samples, result.analysis.outputs], axis=1))
     heading = title(result, ctx)
-    md = [f"# {heading}\n"]
-    if config.description:
-        md.append(config.description.strip() + "\n")
-    md.append(method_paragraph(result))
+    intro = [config.description.strip() + "\n"] if config.description else []
+    intro.append(method_paragraph(result))
     overrides = (f", with {', '.join(f'{k} = {v}' for k, v in config.design.overrides.items())} fixed"
                  if config.design.overrides else "")
-    md += ["## Parameters\n",
-           "Every parameter is sampled independently of the others from the distribution below (display units); the "
-           "unit-hypercube samples of SALib are mapped through each inverse CDF, so the indices are those of the "
-           "distributed inputs. `low`/`high` are the extreme values the sampling can reach. Everything not listed "
-           f"keeps the nominal value of the base design (`{config.design.base}`{overrides}).\n",
-           par_md, "## Outputs\n",
-           "Outputs in SI inside the code (`si_unit`, the unit of the definitions and of `samples.csv`), shown in the "
-           "report's tables and figures in `display_unit`; the whole catalogue of outputs a study can ask for is in "
-           "`output_catalogue.md`.\n",
-           out_md]
+    setup = ["## Parameters\n",
+             "Every parameter is sampled independently of the others from the distribution below (display units); "
+             "the unit-hypercube samples of SALib are mapped through each inverse CDF, so the indices are those of the "
+             "distributed inputs. `low`/`high` are the extreme values the sampling can reach. Everything not listed "
+             f"keeps the nominal value of the base design (`{config.design.base}`{overrides}).\n",
+             par_md, "## Outputs\n",
+             "Outputs in SI inside the code (`si_unit`, the unit of the definitions and of `samples.csv`), shown in "
+             "the report's tables and figures in `display_unit`; the whole catalogue of outputs a study can ask for is "
+             "in `output_catalogue.md`.\n", out_md]
+    findings, more = [], []
     if result.method == "sobol":
-        md += sobol_section(result, writer)
+        indices = sobol_section(result, writer)
+        cut = next((k for k, line in enumerate(indices) if line.startswith("## Convergence")), len(indices))
         if result.uncertainty is not None:
-            md += uncertainty_section(result, writer)
+            findings += uncertainty_section(result, writer)  # the limits first: what the engineer decides on
+        findings += indices[:cut]
+        more += indices[cut:]
     else:
-        md += morris_section(result, writer)
-    md += failures_md(result, writer)
+        findings += morris_section(result, writer)
+    more += failures_md(result, writer)
     writer.table("design_parameters", result.design_parameters)
-    md += assumptions_section(displayed_parameters(result.design_parameters), assumption_lines(result, exc_md))
-    md += ["## Output catalogue\n",
-           "Every output a sensitivity study can ask for (`outputs:` in the study file; loop outputs take an "
-           "excitation as `name@excitation`):\n",
-           writer.table("output_catalogue", ev.catalogue_table())]
-    md += warnings_md(result)
+    more += assumptions_section(displayed_parameters(result.design_parameters), assumption_lines(result, exc_md))
+    more += ["## Output catalogue\n",
+             "Every output a sensitivity study can ask for (`outputs:` in the study file; loop outputs take an "
+             "excitation as `name@excitation`):\n",
+             writer.table("output_catalogue", ev.catalogue_table())]
+    more += warnings_md(result)
     total = result.elapsed_s + time.perf_counter() - started
-    md.append(f"\n---\nRun time {total:.1f} s (evaluation {result.evaluation_s:.1f} s), {result.designs} designs.\n")
-    writer.report("\n".join(md), title=heading)
+    more.append(f"\nRun time {total:.1f} s (evaluation {result.evaluation_s:.1f} s), {result.designs} designs.\n")
+    body, figures = take_figures("\n".join(findings))
+    rest, more_figures = take_figures("\n".join(setup + more))
+    write_page(writer, Page(title=heading, intro="\n".join(intro), summary=summary(result), findings=body,
+                            figures=figures + more_figures, warnings=run_warnings(ctx),
+                            appendix=[Section("Set-up, convergence, failures and assumptions", rest)]))
     ctx.headline = _headline(result)
 
 
