@@ -83,6 +83,12 @@ def legend_below(ax, ncol: int = 2, fontsize: int = 8) -> None:
         ax.legend(fontsize=fontsize, loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=ncol, frameon=False)
 
 
+def legend_right(ax, fontsize: int = 8) -> None:
+    """The legend right of the axes (for panels stacked in a column), outside the data."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=fontsize, loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False)
+
+
 def _draw(ax, c: LoopCurve, x, y):
     if c.markers:
         ax.plot(x, y, ".", ms=2, label=c.label, **({"color": "0.6"} | c.style))

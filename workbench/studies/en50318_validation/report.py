@@ -6,6 +6,9 @@ import numpy as np
 import pandas as pd
 
 from workbench.reports import ReportWriter
+from workbench.reports.display import number, quantity
+from workbench.reports.figures import legend_below, legend_right
+from workbench.reports.page import KeyNumber, Page, Section, Summary, run_warnings, take_figures, write_page
 from workbench.reports.plotting import pyplot
 from workbench.reports.writer import markdown_table
 from workbench.studies.base import StudyContext
@@ -49,7 +52,7 @@ def _force_figure(plt, o: CatenaryOutcome):
         top = 1.25 * float(r.contact_force_N[inner, 0].max())
         ax.set_ylim(min(0.0, float(r.contact_force_N[inner, 0].min())) - 5, top)
         ax.grid(alpha=0.3)
-        ax.legend(loc="upper right", fontsize=8, ncol=3)
+        legend_right(ax)
     fig.tight_layout()
     return fig
 
@@ -67,14 +70,14 @@ def _uplift_figure(plt, o: CatenaryOutcome):
             ax.plot(r.time_s, 1e3 * r.support_uplift_m[:, j, 0], lw=0.9, label=f"support at {r.support_positions_m[j]:g} m")
         ax.set(xlabel="time [s]", ylabel="uplift at the support [mm]", title=f"{o.title}, {speed:g} km/h")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        legend_right(ax)
         peak = 1e3 * r.support_uplift_m[:, :, 0].max(axis=0)
         axb.bar(r.support_positions_m, peak, width=0.4 * np.diff(r.support_positions_m).mean(),
                 color=["tab:blue" if j in inside else "0.7" for j in range(peak.size)])
         if ranges is not None and (speed, "low") in ranges.columns:
             lo, hi = ranges.loc["max_support_uplift_mm", (speed, "low")], ranges.loc["max_support_uplift_mm", (speed, "high")]
             axb.axhspan(lo, hi, color="tab:red", alpha=0.15, label="EN 50318 range")
-            axb.legend(fontsize=8)
+            legend_right(axb)
         axb.set(xlabel="support position [m]", ylabel="max uplift [mm]", title="largest uplift per support")
         axb.grid(alpha=0.3)
     fig.tight_layout()
@@ -89,7 +92,7 @@ def _geometry_figure(plt, o: CatenaryOutcome):
     for xd, zc, zm in zip(g.dropper_positions_m, g.dropper_contact_height_m, g.dropper_messenger_height_m):
         ax1.plot([xd, xd], [zc, zm], color="0.5", lw=0.6)
     ax1.set(ylabel="height [m]", title=f"{o.title}: designed static state (two central spans)")
-    ax1.legend(fontsize=8)
+    legend_right(ax1)
     ax1.grid(alpha=0.3)
     ax2.plot(g.x_m, 1e3 * g.elasticity_m_per_N, color="tab:purple")
     ax2.set(xlabel="position [m]", ylabel="static elasticity [mm/N]")
@@ -115,7 +118,7 @@ def _sensitivity_figure(plt, o: CatenaryOutcome):
         ax.grid(alpha=0.3, axis="x")
     axes[0].set_yticks(y, cases, fontsize=8)
     axes[0].invert_yaxis()
-    axes[1].legend(fontsize=8)
+    legend_below(axes[1])
     fig.suptitle(f"{o.title}: what each alternative input moves, against the adopted model", fontsize=10)
     fig.tight_layout()
     return fig
@@ -315,6 +318,50 @@ _SOURCES = (
 )
 
 
+def _box(result: Result) -> Summary:
+    """The summary box: the reference case against its ranges, speed by speed."""
+    numbers, outside, counts = [], [], []
+    ref = next((o for o in result.catenaries if o.validation is not None), None)
+    if ref is None:
+        o = result.catenaries[0]
+        st = o.statistics[o.statistics.variant == "adopted"]
+        numbers = [KeyNumber(f"contact-force σ at {r.speed_kmh:g} km/h ({o.title})", quantity(r.std_N, "N"))
+                   for r in st.itertuples()][:6]
+        return Summary(verdict="No acceptance ranges are in hand for these catenaries: their figures are reported "
+                       "without a verdict.", numbers=numbers, next_step="Add the EN 50318 reference case "
+                       "(`catenaries: [en50318, ...]`) to validate the model.")
+    v = ref.validation
+    for speed, g in v.groupby("speed_kmh"):
+        counts.append((speed, int(g["pass"].sum()), len(g)))
+        numbers.append(KeyNumber(f"statistics inside their range at {speed:g} km/h", f"{int(g['pass'].sum())} of {len(g)}",
+                                 "all", not bool(g["pass"].all())))
+        for q in ("std_N", "max_support_uplift_mm"):
+            row = g[g.quantity == q]
+            if len(row):
+                r = row.iloc[0]
+                numbers.append(KeyNumber(f"{q.rsplit('_', 1)[0].replace('_', ' ')} at {speed:g} km/h",
+                                         f"{number(r['value'], 3)} {r['unit']}",
+                                         f"{number(r['low'])}–{number(r['high'])} {r['unit']}", not bool(r["pass"])))
+    for r in v[~v["pass"]].to_dict("records"):
+        outside.append(f"{r['quantity']} at {r['speed_kmh']:g} km/h: {number(r['value'], 4)} {r['unit']}, "
+                       f"{_explain(ref, r)}.")
+    if ref.convergence is not None:
+        c = ref.convergence
+        worst = float(np.nanmax(np.abs(c["std_change_percent"].iloc[1:])))
+        if worst >= 2.0:
+            outside.append(f"Convergence: halving the element size or the time step changes σ by up to "
+                           f"{number(worst, 3)} % (criterion: below 2 %).")
+    every = all(k == n for _, k, n in counts)
+    verdict = (f"The finite-element catenary {'reproduces' if every else 'does not fully reproduce'} the EN 50318 "
+               "reference case: " + ", ".join(f"{k} of {n} statistics inside their ranges at {s:g} km/h"
+                                              for s, k, n in counts) + ".")
+    step = ("Use the `en50318` catenary for the pantograph studies (`studies/pantograph_compare.yaml` decides its "
+            "operation claim on it)." if every else
+            "Before trusting the catenary for pantograph studies, check the [?] inputs the sensitivity table names "
+            "for the statistics outside their ranges (*Outside a limit or flagged*).")
+    return Summary(verdict=verdict, numbers=numbers[:6], next_step=step, outside=outside)
+
+
 def write(result: Result, context: StudyContext) -> None:
     """Write the tables, figures and the report of a finished study into ``context.out_dir``."""
     plt = pyplot()
@@ -323,20 +370,24 @@ def write(result: Result, context: StudyContext) -> None:
     out.table("runs", result.runs)
     out.table("statistics", result.statistics)
     reference = next((o for o in result.catenaries if o.is_reference), None)
-    md = ["# EN 50318 validation of the finite-element catenary\n",
-          *([f"{result.description}\n"] if result.description else []), *_summary(result), _model_text(result, reference),
-          "## Assumptions ([?] in the parameter files)\n"]
+    assumptions = []
     for o in result.catenaries:
-        md.append(f"**{o.title}**\n")
-        md += [f"- `{r.key}` = {r.value} {r.unit}: {r.note}" for r in o.parameters[o.parameters["mark"] == "[?]"].itertuples()]
+        assumptions.append(f"**{o.title}**\n")
+        assumptions += [f"- `{r.key}` = {r.value} {r.unit}: {r.note}"
+                        for r in o.parameters[o.parameters["mark"] == "[?]"].itertuples()]
         if not o.encumbrance_affects_dynamics:
-            md.append("- The encumbrance has no effect on the dynamics here: the droppers are massless and their "
-                      "stiffness is given, so it only sets the dropper lengths.")
-        md.append("")
-    md += sections
-    md += ["## Runs\n", markdown_table(result.runs, float_format=".4g"),
-           f"\nAll passages: {result.wall_time_s:.1f} s wall ({result.workers} worker processes).\n", _SOURCES]
-    out.report("\n".join(md), title="EN 50318 validation")
+            assumptions.append("- The encumbrance has no effect on the dynamics here: the droppers are massless and "
+                               "their stiffness is given, so it only sets the dropper lengths.")
+        assumptions.append("")
+    findings, figures = take_figures("\n".join([*_summary(result)[1:], *sections]))
+    appendix = [Section("Model and numerics", _model_text(result, reference).split("\n", 2)[2]),
+                Section("Assumptions ([?] in the parameter files)", "\n".join(assumptions)),
+                Section("Runs", markdown_table(result.runs) + f"\nAll passages: {result.wall_time_s:.1f} s wall "
+                        f"({result.workers} worker processes).\n"),
+                Section("Sources", _SOURCES.split("\n", 2)[2])]
+    write_page(out, Page(title="EN 50318 validation of the finite-element catenary", intro=result.description or "",
+                         summary=_box(result), findings=findings, figures=figures, appendix=appendix,
+                         warnings=run_warnings(context)))
     context.headline = _headline(result)
 
 

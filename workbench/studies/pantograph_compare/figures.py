@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from workbench.reports.figures import legend_below, legend_right
+
 COLORS = {"linear": "tab:blue", "nonlinear": "tab:red"}
 STYLES = {"lowering_throttle": "-", "quick_exhaust": "--"}
 
@@ -29,9 +31,9 @@ def fig_raising(plt, labels, result):
     a.set_title("(a) collector-head height while raising")
     b.set_title("(b) contact force while raising")
     c.set_title("(c) bellows pressure: it sags as the bellows grows, the throttle holds the rise steady")
-    a.legend(loc="lower right", fontsize=8)
-    b.legend(loc="upper left", fontsize=8)
-    c.legend(loc="lower right", fontsize=8)
+    legend_right(a)
+    legend_right(b)
+    legend_right(c)
     fig.tight_layout()
     return fig
 
@@ -53,7 +55,7 @@ def fig_operation(plt, labels, result):
     ax.set_xlabel("position along the line [m] (grey lines: every span length)")
     ax.set_ylabel("contact force, 20 Hz low-pass [N]")
     ax.set_title(f"Contact force in operation at {any_r.speed_kmh:g} km/h ({any_r.model.replace('_', '-')} catenary)")
-    ax.legend(fontsize=8, loc="upper right", ncol=2)
+    legend_below(ax)
     fig.tight_layout()
     return fig
 
@@ -76,7 +78,7 @@ def fig_lowering(plt, labels, result):
     a.set_title("(a) velocity of the head-suspension joint while lowering")
     b.set_title("(b) acceleration while lowering (clipped: the spikes are the rubber stops)")
     b.set_ylim(min(min(los), -1.0) * 1.1, max(3.0 * max(his), 5.0))
-    a.legend(fontsize=7)
+    legend_right(a)
     fig.tight_layout()
     return fig
 
@@ -97,8 +99,8 @@ def fig_lowering_stroke(plt, labels, result):
     a.set_ylabel("head height [m]")
     b.set_ylabel("damper x [mm] (+ = extended)")
     b.set_xlabel("time from the lower command [s]")
-    a.legend(fontsize=7)
-    b.legend(fontsize=7, loc="lower right")
+    legend_right(a)
+    legend_right(b)
     fig.tight_layout()
     return fig
 
@@ -118,7 +120,7 @@ def fig_geometry(plt, result):
             a.axhspan(lo, hi, color="tab:orange", alpha=0.3, label="damper band in operation")
     a.set_xlabel("head height above housed [m]")
     a.set_ylabel("damper x [mm] (red: inlet holes covered above)")
-    a.legend(fontsize=8)
+    legend_below(a)
     b.plot(g["z_m"], g["lever"], color="k")
     b.set_xlabel("head height above housed [m]")
     b.set_ylabel("|dz_head / dx_damper| [-]")
@@ -146,5 +148,5 @@ def fig_speeds(plt, labels, tabs):
     axes[1].set(xlabel="speed [km/h]", ylabel="time in the normal band [%]", title="share in the normal band")
     for ax in axes:
         ax.grid(alpha=0.3)
-    axes[1].legend(fontsize=8)
+    legend_below(axes[1])
     return fig

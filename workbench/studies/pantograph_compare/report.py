@@ -10,6 +10,8 @@ import pandas as pd
 
 from workbench.pantograph import aerodynamic_uplift
 from workbench.reports import ReportWriter
+from workbench.reports.display import number, quantity
+from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
 from workbench.studies.base import StudyContext
 from workbench.studies.pantograph_compare import figures
@@ -29,6 +31,26 @@ def labels_of(result: Result) -> dict[str, str]:
             "nonlinear": f"nonlinear ({d.nonlinear.base})"}
 
 
+def judged_speeds(result: Result) -> list[float]:
+    """The speeds claim 2 is judged at: those within the line's design range."""
+    s = result.speeds_table
+    return sorted(s.loc[s["within_design_range"].astype(bool), "speed_km_h"].unique())
+
+
+def excluded_speeds(result: Result) -> list[float]:
+    s = result.speeds_table
+    return sorted(s.loc[~s["within_design_range"].astype(bool), "speed_km_h"].unique())
+
+
+def _range_words(result: Result) -> str:
+    """"within the line's design range (up to 307 km/h; 350 km/h left out)"."""
+    out = excluded_speeds(result)
+    if not out:
+        return "run"
+    return (f"within the line's design range (up to {result.design_speed_limit_km_h:.0f} km/h, 70 % of the contact "
+            f"wire's wave speed; {', '.join(f'{v:g}' for v in out)} km/h left out)")
+
+
 def _change(new: float, old: float) -> str:
     """'12.3 % lower' / '4.0 % higher' of ``new`` against ``old``."""
     if not (np.isfinite(new) and np.isfinite(old)) or old == 0:
@@ -40,7 +62,7 @@ def _change(new: float, old: float) -> str:
 def claims_table(result: Result) -> pd.DataFrame:
     """claims.csv: claim, verdict, measure and criterion in words, from the numbers of the result."""
     th, c = result.config.thresholds(), result.claims.set_index("claim")
-    speeds = sorted(result.speeds_table["speed_km_h"].unique())
+    speeds = judged_speeds(result)
     cat = CATENARY_NAMES[result.config.operation.catenary.model]
     m2 = "; ".join(f"{v:g} km/h: std ratio {c.loc[2, f'std_ratio@{v:g}']:.3f}, in-band "
                    f"{c.loc[2, f'in_band_gain_points@{v:g}']:+.1f} points, actual-max ratio "
@@ -53,7 +75,7 @@ def claims_table(result: Result) -> pd.DataFrame:
          "criterion": f"impact ratio <= {th['softer_impact_ratio']:g} and time ratios <= {th['raising_time_ratio']:g}"},
         {"claim": CLAIM_TITLES[2], "verdict": c.loc[2, "verdict"],
          "measure": f"{cat} catenary, {int(c.loc[2, 'criteria_met'])}/{int(c.loc[2, 'criteria_total'])} criteria met; {m2}",
-         "criterion": f"at every speed: std ratio <= {th['contact_std_ratio']:g}, in-band share "
+         "criterion": f"at every speed {_range_words(result)}: std ratio <= {th['contact_std_ratio']:g}, in-band share "
                       f">= +{th['in_band_gain_points']:g} points, actual-max ratio <= {th['actual_max_ratio']:g} "
                       "('partly': all three at some speed, or half of them)"},
         {"claim": CLAIM_TITLES[3], "verdict": c.loc[3, "verdict"],
@@ -94,10 +116,12 @@ def _operation_text(r: Result) -> str:
     cat = CATENARY_NAMES[oc.catenary.model]
     s = r.speeds_table
     lines = []
+    judged = judged_speeds(r)
     for v, g in s.groupby("speed_km_h", sort=True):
         x = g.set_index("damper")
         lin, non = x.loc["linear"], x.loc["nonlinear"]
-        lines.append(f"  - {v:g} km/h: σ {lin.std_N:.1f} N (linear) and {non.std_N:.1f} N (nonlinear, "
+        note = "" if v in judged else " *(outside the line's design range: shown, not judged)*"
+        lines.append(f"  - {v:g} km/h{note}: σ {lin.std_N:.1f} N (linear) and {non.std_N:.1f} N (nonlinear, "
                      f"{_change(non.std_N, lin.std_N)}); in the normal band {lin.in_band_percent:.1f} % and "
                      f"{non.in_band_percent:.1f} % ({non.in_band_percent - lin.in_band_percent:+.1f} points); actual maximum "
                      f"{lin.actual_max_N:.0f} N and {non.actual_max_N:.0f} N ({_change(non.actual_max_N, lin.actual_max_N)}); "
@@ -123,7 +147,7 @@ def _operation_text(r: Result) -> str:
                      f"{v:g} km/h and an actual minimum of {c.loc[(v, 'nonlinear'), 'actual_min_N']:.0f} N (nonlinear): "
                      f"the lumped model {'overstates' if std_q > std_v else 'understates'} the variation "
                      f"({_change(std_q, std_v)} than on the {cat} catenary).")
-    return (f"""- **2. Operation ({verdict[2]}), decided on the {cat} catenary at every speed.**
+    return (f"""- **2. Operation ({verdict[2]}), decided on the {cat} catenary at every speed {_range_words(r)}.**
 """ + "\n".join(lines) + f"""
   Where the damper works: at the working height it sits at x = {mech['x_w_mm']:.1f} mm,
   {head['gap_to_first_hole_mm'].iloc[0]:.1f} mm short of its first inlet hole ({head['first_hole_mm'].iloc[0]:.1f} mm);
@@ -198,8 +222,8 @@ Raising (`sensitivity_raising.csv`; blank: the force had not settled by the end 
 {md.get('raising', '')}"""
 
 
-def _flags(r: Result) -> str:
-    """Every figure outside a limit, said in words."""
+def flags(r: Result) -> list[str]:
+    """Every figure outside a limit, said in words (one "- " item each)."""
     out = []
     for name, tab in (("raising", r.raising_table), ("lowering", r.lowering_table)):
         for _, row in tab.iterrows():
@@ -220,7 +244,21 @@ def _flags(r: Result) -> str:
     neg = r.speeds_table[r.speeds_table["statistical_min_N"] <= 0]
     out += [f"- operation ({row['damper']}, {row['speed_km_h']:g} km/h): statistical minimum {row['statistical_min_N']:.0f} N "
             "is not above zero." for _, row in neg.iterrows()]
-    return "\n".join(out) if out else "- none: every run converged, kept its stroke and met the requirements above."
+    for v in excluded_speeds(r):
+        out.append(f"- operation at {v:g} km/h: above the line's design speed of {r.design_speed_limit_km_h:.0f} km/h "
+                   "(70 % of the contact wire's wave speed, EN 50119): expect a poor contact; left out of claim 2.")
+    for v, g in r.speeds_table.groupby("speed_km_h", sort=True):
+        up = g["max_support_uplift_mm"].dropna()
+        if up.empty:
+            continue
+        ref = r.support_uplift_ranges_mm.get(float(v))
+        lo_up, hi_up = float(up.min()), float(up.max())
+        if ref is not None and hi_up > ref[1]:
+            out.append(f"- operation at {v:g} km/h: the contact wire rises {lo_up:.0f}–{hi_up:.0f} mm at the supports, "
+                       f"above the {ref[0]:.0f}–{ref[1]:.0f} mm of the EN 50318 reference case at that speed: the "
+                       "steady arms must allow that uplift.")
+    return out
+
 
 
 def _model_text(r: Result) -> str:
@@ -291,18 +329,54 @@ def write(result: Result, ctx: StudyContext) -> None:
     writer.figure("lowering_stroke", figures.fig_lowering_stroke(plt, labels, r))
     writer.figure("frame_geometry", figures.fig_geometry(plt, r))
     writer.figure("operation_vs_speed", figures.fig_speeds(plt, labels, speed_tabs))
-    writer.report(_text(r, md, cross, sens_md), title="Pantograph: linear vs nonlinear damper")
+    write_page(writer, _page(r, md, cross, sens_md, run_warnings(ctx)))
     ctx.headline = "paper's claims: " + "; ".join(
         f"{str(c).split(':')[0].strip()} {v}" for c, v in zip(claims["claim"], claims["verdict"]))
 
 
-def _text(r: Result, md: dict, cross: str, sens_md: dict) -> str:
+def _summary(r: Result) -> Summary:
+    th, c = r.config.thresholds(), r.claims.set_index("claim")
+    oc, verdict = r.config.operation, c["verdict"]
+    v = oc.speed_km_h
+    lo = r.lowering_table.set_index(["exhaust", "damper"])
+    ex0 = r.config.lowering.exhausts[0]
+    nonlinear_clear = float(lo.loc[(ex0, "nonlinear"), "clear_time_s"])
+    numbers = [
+        KeyNumber("1. raising: impact force, nonlinear / linear", number(c.loc[1, "impact_ratio"], 3),
+                  f"≤ {number(th['softer_impact_ratio'])}", not c.loc[1, "impact_ratio"] <= th["softer_impact_ratio"]),
+    ]
+    if f"std_ratio@{v:g}" in c.columns:
+        std = c.loc[2, f"std_ratio@{v:g}"]
+        numbers.append(KeyNumber(f"2. operation at {v:g} km/h: contact-force σ, nonlinear / linear", number(std, 3),
+                                 f"≤ {number(th['contact_std_ratio'])}", not std <= th["contact_std_ratio"]))
+    numbers += [
+        KeyNumber(f"3. lowering ({ex0.replace('_', ' ')}): lowering time, nonlinear / linear",
+                  number(c.loc[3, "lowering_time_ratio"], 3), f"{number(th['half_low'])} to {number(th['half_high'])}",
+                  not th["half_low"] <= c.loc[3, "lowering_time_ratio"] <= th["half_high"]),
+        KeyNumber("time until clear of the wire (nonlinear)", quantity(nonlinear_clear, "s"),
+                  f"≤ {quantity(r.requirement_s, 's')}", nonlinear_clear > r.requirement_s),
+    ]
+    up = r.speeds_table[r.speeds_table["speed_km_h"] == v]["max_support_uplift_mm"].dropna()
+    ref = r.support_uplift_ranges_mm.get(float(v))
+    if len(up):
+        numbers.append(KeyNumber(f"largest support uplift at {v:g} km/h", f"{number(float(up.max()), 3)} mm",
+                                 f"EN 50318 reference {ref[0]:g}–{ref[1]:g} mm" if ref else "",
+                                 bool(ref and float(up.max()) > ref[1])))
+    verdict_text = ("Of the paper's three claims, in our representative pantograph: "
+                    + "; ".join(f"{k}. {CLAIM_TITLES[k].split(': ')[0].split('. ')[1]} {verdict[k]}" for k in (1, 2, 3))
+                    + (f" (claim 2 judged {_range_words(r)})." if excluded_speeds(r) else "."))
+    step = ("Measure the installation values the sensitivity tables show the verdicts turn on (the damper's position "
+            "at the working height, the lever ratio, the throttles) on the real pantograph, set them in "
+            "`pantograph.overrides`, and run this study again.")
+    return Summary(verdict=verdict_text, numbers=numbers, next_step=step,
+                   outside=[f.removeprefix("- ") for f in flags(r)])
+
+
+def _page(r: Result, md: dict, cross: str, sens_md: dict, warned) -> Page:
     cfg, p = r.config, r.params
     oc = cfg.operation
     wall = sum(r.phase_times_s.values())
-    return f"""# The pantograph around the damper: linear vs nonlinear (the paper's section 4)
-
-{cfg.description}
+    intro = f"""{cfg.description}
 
 The paper compares, in its Figs. 10–12, a conventional linear damper with its nonlinear J6H36-02-00
 damper in a pantograph it does not publish. This study puts both dampers — here the
@@ -312,40 +386,13 @@ published data before the comparison was run (table at the end;
 `workbench/pantograph/parameters/dsa_representative.yaml`), and reports what follows. The nonlinear
 damper is the two-chamber model of every other study (`workbench.damper.chambers`: annulus and bore
 chambers with their check valves, compressible oil), stepped with the frame one backward-Euler step at a
-time (`workbench.damper.coupled.DamperStepper`).
-
-## Verdicts on the paper's three claims
-
-{md['claims']}
+time (`workbench.damper.coupled.DamperStepper`)."""
+    findings = f"""{md['claims']}
 {_raising_text(r)}
 {_operation_text(r)}
 {_lowering_text(r)}
-
-### Outside a limit or flagged
-{_flags(r)}
-
-## Figures
-- `fig10_raising.png` — the paper's Fig. 10: (a) head height, (b) contact force, (c) bellows pressure.
-- `fig11_operation.png` — the paper's Fig. 11: contact force in operation with the normal band.
-- `fig12_lowering.png` — the paper's Fig. 12: (a) velocity, (b) acceleration of the head-suspension
-  joint while lowering, through each exhaust.
-- `lowering_stroke.png` — head height and damper stroke while lowering, with the inlet-hole zone.
-- `frame_geometry.png` — damper stroke with the operating band, lever ratio, bellows volume and cam.
-- `operation_vs_speed.png` — contact-force σ and share in the normal band against speed.
-
-![raising](fig10_raising.png)
-
-![operation](fig11_operation.png)
-
-![lowering](fig12_lowering.png)
-
-![stroke](lowering_stroke.png)
-
-![geometry](frame_geometry.png)
-
-![speeds](operation_vs_speed.png)
-
-## Raising (`raising.csv`)
+"""
+    appendix = f"""## Raising (`raising.csv`)
 Time from the raise command; impact force = peak contact force within {p.impact_window:g} s of first
 contact; overshoot = the peak contact force after contact over the static {p.static_contact_force:g} N;
 settle time = until the force stays within ±{r.settle_band:.0%} of it (for at least 1 s before the end of
@@ -393,7 +440,17 @@ Parameters (`pantograph_parameters.csv`):
 - The drive's set pressure, volumes, throttle diameters and the quick exhaust's conductance are
   assumptions marked in the parameter table; the cam is ideal (constant static force), the air
   temperature constant in the flow law, the frame joints frictionless.
-- The FE catenary's EN 50318 inputs are being revised (pre-sag, steady arms): the operation figures
-  follow whatever `{oc.catenary.parameter_set}` holds when the study runs.
+- The operation figures are those of the catenary parameter set `{oc.catenary.parameter_set}` as it
+  stands in `workbench/catenary/parameters/`.
 - Wall time of this run's phases: {wall:.0f} s (the FE passages take most of it).
 """
+    figs = [Figure("fig10_raising.png", "the paper's Fig. 10: (a) head height, (b) contact force, (c) bellows pressure"),
+            Figure("fig11_operation.png", "the paper's Fig. 11: contact force in operation with the normal band"),
+            Figure("fig12_lowering.png", "the paper's Fig. 12: (a) velocity, (b) acceleration of the head-suspension "
+                   "joint while lowering, through each exhaust"),
+            Figure("lowering_stroke.png", "head height and damper stroke while lowering, with the inlet-hole zone"),
+            Figure("frame_geometry.png", "damper stroke with the operating band, lever ratio, bellows volume and cam"),
+            Figure("operation_vs_speed.png", "contact-force σ and share in the normal band against speed")]
+    return Page(title="The pantograph around the damper: linear vs nonlinear (the paper's section 4)", intro=intro,
+                summary=_summary(r), findings=findings, figures=figs, warnings=warned,
+                appendix=[Section("Tables, model and parameters", appendix)])

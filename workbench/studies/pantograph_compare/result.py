@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -40,6 +41,9 @@ class Result:
     mechanisms : numbers behind the verdicts, read from the runs [SI, names with units]
     requirement_s, clearance_m, settle_band : the figure definitions used [s], [m], [-]
     phase_times_s : wall time of each phase [s]
+    design_speed_limit_km_h : the verdict catenary's design speed (70 % of its wave speed); claim 2
+        is judged at the speeds up to it, ``speeds_table.within_design_range``
+    support_uplift_ranges_mm : the parameter set's reference range of the support uplift per speed
     """
 
     config: Config
@@ -64,3 +68,5 @@ class Result:
     cross_speeds_table: pd.DataFrame | None = None
     sensitivity: dict[str, pd.DataFrame] = field(default_factory=dict)
     phase_times_s: dict[str, float] = field(default_factory=dict)
+    design_speed_limit_km_h: float = math.inf  # 70 % of the verdict catenary's wave speed (EN 50119)
+    support_uplift_ranges_mm: dict = field(default_factory=dict)  # {speed: (low, high)}, EN 50318 reference

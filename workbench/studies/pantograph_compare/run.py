@@ -7,12 +7,14 @@ decides the claims (:mod:`.claims`). A progress line per phase goes to stderr.
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 
 import numpy as np
 import pandas as pd
 
+from workbench.catenary.parameter_sets import load_parameter_set
 from workbench.damper import linear_damper
 from workbench.pantograph import (
     Frame,
@@ -87,7 +89,9 @@ def _operation_runs(dampers, params, oc: OperationSpec, spec, progress, label) -
             rows.append({"speed_km_h": v, "damper": k, "nominal_N": r.nominal_force_N, "mean_N": f.mean_N,
                          "std_N": f.std_N, "statistical_min_N": f.statistical_min_N, "actual_max_N": f.actual_max_N,
                          "actual_min_N": f.actual_min_N, "loss_of_contact_percent": f.loss_of_contact_percent,
-                         "in_band_percent": f.in_band_percent, "converged": bool(f.converged)})
+                         "in_band_percent": f.in_band_percent,
+                         "max_support_uplift_mm": float(f.get("max_support_uplift_mm", np.nan)),
+                         "converged": bool(f.converged)})
     return runs[oc.speed_km_h], pd.DataFrame(rows), runs
 
 
@@ -208,6 +212,22 @@ def _sensitivity(dampers, params, config: Config, progress) -> dict[str, pd.Data
     return out
 
 
+def _line_design_range(oc: OperationSpec) -> tuple[float, dict]:
+    """The verdict catenary's design speed [km/h] (70 % of the contact wire's wave speed, EN 50119;
+    inf for the lumped model, which has no wave speed) and its reference support-uplift ranges [mm]
+    per speed (EN 50318 acceptance ranges of the parameter set, where it has them)."""
+    if oc.catenary.model != "finite_element":
+        return math.inf, {}
+    line = load_parameter_set(oc.catenary.parameter_set)
+    limit = 0.7 * 3.6 * line.catenary.contact_wire.wave_speed_m_per_s
+    acc = line.acceptance
+    ranges = {}
+    if acc is not None and "max_support_uplift_mm" in acc.index:
+        row = acc.loc["max_support_uplift_mm"]
+        ranges = {float(v): (float(row[(v, "low")]), float(row[(v, "high")])) for v in row.index.get_level_values(0)}
+    return float(limit), ranges
+
+
 def execute(config: Config, ctx: StudyContext) -> Result:
     """Run the study (see the package docstring); returns the :class:`Result`."""
     path = ctx.study_path
@@ -242,7 +262,11 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     lower_tab["meets_clear_requirement"] = lower_tab["clear_time_s"] <= requirement
     holes = dampers["nonlinear"].inlet_positions[0]
     holes = holes[np.isfinite(holes)]
-    claims = decide_claims(raise_tab, lower_tab, speeds_tab, config.thresholds(), lc.exhausts[0])
+    limit_kmh, uplift_ranges = _line_design_range(oc)
+    speeds_tab["within_design_range"] = speeds_tab["speed_km_h"] <= limit_kmh
+    # claim 2 is judged where the line is meant to run: a speed past 70 % of the wave speed is reported, not judged
+    claims = decide_claims(raise_tab, lower_tab, speeds_tab[speeds_tab["within_design_range"]], config.thresholds(),
+                           lc.exhausts[0])
     return Result(
         config=config, params=params, raising=raising, lowering=lowering, operation=operation,
         raising_table=raise_tab, lowering_table=lower_tab, energy_table=_energy(raising, lowering),
@@ -253,4 +277,5 @@ def execute(config: Config, ctx: StudyContext) -> Result:
         requirement_s=float(requirement),
         clearance_m=float(lc.clearance_m if lc.clearance_m is not None else params.clearance_distance),
         settle_band=float(rc.settle_band if rc.settle_band is not None else params.settle_band),
-        cross_table=cross_tab, cross_speeds_table=cross_speeds, sensitivity=sens, phase_times_s=progress.done())
+        cross_table=cross_tab, cross_speeds_table=cross_speeds, sensitivity=sens, phase_times_s=progress.done(),
+        design_speed_limit_km_h=limit_kmh, support_uplift_ranges_mm=uplift_ranges)
