@@ -80,8 +80,9 @@ def number(value, digits: int = DIGITS, resolution: float = 0.0) -> str:
         if abs(round(mant, digits - 1)) >= 10:  # 9.9996 -> 10.00: one more power of ten
             mant, exp = mant / 10, exp + 1
         return f"{mant:.{digits - 1}f}".rstrip("0").rstrip(".") + f"×10{_superscript(exp)}"
-    decimals = max(0, digits - 1 - exp)
-    text = f"{round(x, decimals):.{decimals}f}"
+    places = digits - 1 - exp  # negative: round to tens, hundreds (31326 -> 31330)
+    decimals = max(0, places)
+    text = f"{round(x, places):.{decimals}f}"
     if "." in text:
         text = text.rstrip("0").rstrip(".")
     return "0" if text in ("-0", "") else text

@@ -25,9 +25,9 @@ def _limit_numbers(result: Result) -> tuple[list[KeyNumber], list[str]]:
         limit = " and ".join(parts) + f" {unit}"
         nominal = result.nominal.get(lim.output, math.nan)
         nominal_out = (lim.low is not None and nominal < lim.low) or (lim.high is not None and nominal > lim.high)
-        numbers.append(KeyNumber(f"probability that `{lim.output}` breaks its limit",
-                                 f"{number(100 * row.probability, 3)} % ({conf} %: {number(100 * row.ci_low, 3)}–"
-                                 f"{number(100 * row.ci_high, 3)} %)", limit, row.broken > 0))
+        numbers.append(KeyNumber(f"samples outside the limit `{lim.output}` {limit}",
+                                 f"{number(100 * row.probability, 3)} % ({conf} % interval {number(100 * row.ci_low, 3)}–"
+                                 f"{number(100 * row.ci_high, 3)} %)", "0 %", row.broken > 0))
         if nominal_out:
             outside.append(f"The nominal design itself breaks the limit on `{lim.output}` ({limit}): "
                            f"{number(nominal * f)} {unit}, so {number(100 * row.probability, 3)} % of the samples do.")
@@ -44,8 +44,11 @@ def _top_effects(result: Result) -> list[tuple[str, str, float, float]]:
     if idx.empty or key not in idx.columns:
         return []
     conf = f"{key}_conf" if f"{key}_conf" in idx.columns else None
-    out = []
+    out, metrics = [], set()
     for o, sub in idx.groupby("output", sort=False):
+        if o.split("@")[0] in metrics:
+            continue  # one per metric, not per excitation
+        metrics.add(o.split("@")[0])
         r = sub.sort_values(key, ascending=False).iloc[0]
         out.append((o, r["parameter"], float(r[key]), float(r[conf]) if conf else math.nan))
     return out
@@ -82,7 +85,7 @@ def summary(result: Result) -> Summary:
         step = (f"Increase the base samples N from {result.analysis.N} to {2 * result.analysis.N} (`method.N`) and "
                 "run again: some intervals are wider than the study asks for.")
     elif any(n.outside for n in numbers):
-        step = (f"Tighten the tolerance of {', '.join(f'`{p}`' for p in drivers[:2])} (the largest effects) or "
+        step = (f"Narrow the range of {', '.join(f'`{p}`' for p in drivers[:2])} (the largest effects) or "
                 "redesign for the broken limit (`studies/j6h36_redesign.yaml`), and run this study again.")
     elif not sobol:
         step = "Run a Sobol' study (`method: {name: sobol}`) on the parameters with a large μ*, leaving out the rest."

@@ -1,0 +1,88 @@
+"""The display policy: fixed notation, display units, round-off as 0, tables at most 8 columns wide;
+and every shipped report's tables read that way (slow: runs the eight shipped studies)."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from tests.reports.shipped import SHIPPED, shipped_report
+from workbench.reports.display import MAX_COLUMNS, number, page_table, quantity
+from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, render_html, render_markdown
+
+E_NOTATION = re.compile(r"(?<![\w.])\d+(?:\.\d+)?[eE][+-]?\d+(?![\w.])")
+ROUND_OFF = re.compile(r"×10⁻(1[5-9]|[2-9]\d)")  # below 1e-15 in a display unit: round-off, not data
+
+
+def test_numbers_read_in_fixed_notation_and_round_off_is_zero():
+    assert number(31325.7) == "31330" and number(0.010552) == "0.01055" and number(0.3018) == "0.3018"
+    assert quantity(31325.7, "N") == "31.33 kN" and quantity(298.94, "N") == "298.9 N"
+    assert quantity(3.8035376e7, "Pa") == "38.04 MPa" and quantity(0.010552, "m") == "10.55 mm"
+    assert quantity(5.84789e-26, "J") == "0 J"  # a kinetic energy of round-off
+    assert number(1.24e-9) == "1.24×10⁻⁹"  # a valve coefficient: powers of ten, never e-notation
+    assert number(float("nan")) == "" and number(True) == "yes"
+
+
+def test_a_table_in_the_page_is_in_display_units_and_at_most_8_columns():
+    df = pd.DataFrame({"case": ["a", "b", "c"] * 4, **{f"f{k}_N": np.linspace(1e3, 5e4, 12) for k in range(12)},
+                       "spread": [1.11e-16] + [0.05] * 11, "x_m": [0.0106] * 12})
+    md = page_table(df)
+    tables = [t for t in md.split("\n\n") if t.startswith("|")]
+    assert len(tables) == 2
+    for t in tables:
+        header = t.splitlines()[0]
+        assert header.startswith("| case |")  # every part starts with the key column
+        assert header.count("|") - 1 <= MAX_COLUMNS
+    assert "f0_kN" in md and "x_mm" in md and "10.6" in md and "e+" not in md and "e-" not in md
+    assert "| 0 |" in md.replace("| 0 | 10.6", "| 0 |")  # the 1.11e-16 spread is 0
+    few = page_table(df.head(3))  # few rows: transposed, not split
+    assert few.count("\n|") + 1 == df.shape[1] + 1 and few.splitlines()[0].count("|") - 1 == 4
+
+
+def test_the_page_opens_with_the_summary_and_says_every_warning():
+    page = Page(title="T", summary=Summary("verdict in one sentence.", [KeyNumber("p", "38 MPa", "≤ 25 MPa", True)],
+                                           "do this next.", outside=["p above its rating."]),
+                findings="## Details\nmore", figures=[Figure("f.png", "a figure")],
+                appendix=[Section("Full table", page_table(pd.DataFrame({"a": [1.0], "b": [2.0]})))],
+                warnings=["speed 350 km/h is above 70 % of the wave speed"])
+    md = render_markdown(page)
+    box = md[md.index('<div class="summary"'):md.index("</div>")]
+    assert "verdict in one sentence." in box and "do this next." in box and "**38 MPa** (outside)" in box
+    assert "The run warned: speed 350 km/h" in box and md.count("The run warned: speed 350 km/h") == 2
+    assert md.index("## Findings") < md.index("### Details") < md.index("## Figures")
+    html = render_html(md, "T")
+    assert html.index('<div class="summary">') < html.index("<details>") < html.rindex("<table>")
+    assert "<details>" in html and '<div class="summary">' in html and "<table>" in html
+
+
+def check_tables(markdown_text: str, where: str) -> list[str]:
+    """Every display table of a report: at most 8 columns, no e-notation, no round-off as data."""
+    problems = []
+    text = re.sub(r"`[^`\n]*`", "", re.sub(r"```.*?```", "", markdown_text, flags=re.DOTALL))
+    for block in re.split(r"\n\s*\n", text):
+        rows = [r for r in block.splitlines() if r.startswith("|")]
+        if len(rows) < 2:
+            continue
+        cols = len(re.split(r"(?<!\\)\|", rows[0])) - 2
+        if cols > MAX_COLUMNS:
+            problems.append(f"{where}: a table of {cols} columns: {rows[0][:80]}")
+        for r in rows:
+            if E_NOTATION.search(r):
+                problems.append(f"{where}: e-notation in {r[:120]}")
+            if ROUND_OFF.search(r):
+                problems.append(f"{where}: round-off printed as a value in {r[:120]}")
+    return problems
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_shipped_report_reads_in_the_display_policy(name, tmp_path_factory):
+    out = shipped_report(name, tmp_path_factory.getbasetemp())
+    text = (out / "report.md").read_text()
+    problems = check_tables(text, name)
+    assert not problems, "\n".join(problems[:10])
+    assert not E_NOTATION.search(re.sub(r"`[^`\n]*`", "", re.sub(r"```.*?```", "", text, flags=re.DOTALL))), \
+        f"{name}: e-notation in the prose"
