@@ -1,5 +1,7 @@
-"""The HTML reports as a reader sees them: headless Chromium opens them and checks that every
-table is fully visible or scrolls, every image loads and no cell holds a stray "|".
+"""The HTML reports as a reader sees them: headless Chromium opens them at 1,200 px and checks that
+every table is fully visible or scrolls, every image loads and no cell holds a stray "|"; and, for
+each of the eight shipped reports, that its summary box is on the first screen, that no table (the
+appendix opened) is wider than the page and that every table's first column is in view.
 
 Needs Debian's ``chromium`` and ``chromium-driver`` (``.ci/run`` installs them) and selenium; the
 test is skipped, saying why, where they cannot be had."""
@@ -11,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+from tests.reports.shipped import SHIPPED, shipped_report
 from workbench.studies import run_study
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -46,7 +49,7 @@ def _driver():
     opts.binary_location = CHROMIUM
     for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 "--window-size=1280,900"):
+                 "--window-size=1200,900"):
         opts.add_argument(flag)
     try:
         return webdriver.Chrome(service=Service(DRIVER), options=opts)
@@ -121,3 +124,35 @@ def test_redesign_report_reads_in_a_browser(driver, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # the optuna journal goes to runs/ here
     out = run_study(study, tmp_path / "redesign")
     _check(driver, out / "report.html")
+
+
+PAGE = """
+document.querySelectorAll('details').forEach(d => { d.open = false; });
+const box = document.querySelector('.summary');
+const out = {summary: box ? box.getBoundingClientRect().bottom : null, height: window.innerHeight,
+             width: document.documentElement.clientWidth, tables: []};
+document.querySelectorAll('details').forEach(d => { d.open = true; });  // the appendix too
+document.querySelectorAll('table').forEach((t, i) => {
+  const r = t.getBoundingClientRect();
+  const first = t.querySelector('tr > :first-child');
+  const f = first ? first.getBoundingClientRect() : r;
+  out.tables.push({i: i, right: r.right, first_left: f.left, first_right: f.right,
+                   head: (t.querySelector('tr') || t).textContent.trim().slice(0, 60)});
+});
+return out;
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_report_opens_with_its_summary_and_fits_the_page(driver, name, tmp_path_factory):
+    out = shipped_report(name, tmp_path_factory.getbasetemp())
+    _check(driver, out / "report.html")
+    got = driver.execute_script(PAGE)
+    assert got["summary"] is not None, f"{name}: no summary box"
+    assert got["summary"] <= got["height"], (f"{name}: the summary box ends at {got['summary']:.0f} px, below the "
+                                             f"first screen ({got['height']} px)")
+    for t in got["tables"]:
+        assert t["right"] <= got["width"] + 1, f"{name}: table {t['i']} ({t['head']}) is wider than the page"
+        assert 0 <= t["first_left"] and t["first_right"] <= got["width"] + 1, \
+            f"{name}: the first column of table {t['i']} ({t['head']}) is out of view"

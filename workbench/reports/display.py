@@ -160,9 +160,17 @@ def _long_cell(value, unit) -> str:
     return number(value * q.factor, resolution=q.resolution * q.factor)
 
 
+_E_NUMBER = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?)[eE]([+-]?\d+)(?![\w.])")
+
+
+def without_e_notation(text: str) -> str:
+    """``text`` with every number in e-notation ("1.24099e-09", "2.5e-8") in the policy's form."""
+    return _E_NUMBER.sub(lambda m: number(float(m.group(0))), text)
+
+
 def _cell(text: str) -> str:
     # a "|" inside a cell would end it ("|v|" in a definition): escape it; a cell is one line
-    return " ".join(str(text).split("\n")).replace("|", "\\|")
+    return without_e_notation(" ".join(str(text).split("\n"))).replace("|", "\\|")
 
 
 def _markdown(frame: pd.DataFrame) -> str:
@@ -197,4 +205,4 @@ def page_table(df: pd.DataFrame, index: bool = False, max_columns: int = MAX_COL
 
 
 __all__ = ["MAX_COLUMNS", "QUANTITIES", "Quantity", "display_frame", "number", "page_table", "parts", "percent",
-           "quantity"]
+           "quantity", "without_e_notation"]

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import jinja2
 
-from workbench.reports.display import number
+from workbench.reports.display import without_e_notation
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 
@@ -97,18 +97,11 @@ def _demote(markdown_text: str) -> str:
     return re.sub(r"^(#{2,5}) ", r"#\1 ", markdown_text, flags=re.MULTILINE)
 
 
-_E_NUMBER = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?)[eE]([+-]?\d+)(?![\w.])")
-
-
-def _powers_of_ten(match: re.Match) -> str:
-    return number(float(match.group(0)))
-
-
 def fixed_notation(markdown_text: str) -> str:
     """Numbers a study module printed in e-notation ("2.66e-10", also in messages of lower layers)
     in the display policy's form ("2.66×10⁻¹⁰"); code spans and blocks are left as they are."""
     pieces = re.split(r"(```.*?```|`[^`\n]*`)", markdown_text, flags=re.DOTALL)
-    return "".join(p if p.startswith("`") else _E_NUMBER.sub(_powers_of_ten, p) for p in pieces)
+    return "".join(p if p.startswith("`") else without_e_notation(p) for p in pieces)
 
 
 def render_markdown(page: Page) -> str:
