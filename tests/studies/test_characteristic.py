@@ -20,13 +20,21 @@ def test_characteristic_study_writes_its_report(tmp_path):
                  "loop_figures.csv", "fv_characteristic.csv", "parameters.csv", "readings_of_eq12.csv"):
         assert (out / name).exists(), name
     sections = pd.read_csv(out / "sections_dynamic.csv").set_index("section")
-    # a-b low, the cushion in c-d (dynamic lag), the compression plateau low
-    assert sections.loc["a-b", "force_max_kN"] < 1.0
-    assert sections.loc["c-d", "force_max_kN"] > 10 * sections.loc["a-b", "force_max_kN"]
-    assert sections.loc["d-e-a", "force_max_kN"] < 1.0
+    # a-b low, the cushion in c-d (dynamic lag), the compression plateau low (the CSV in SI: N)
+    assert sections.loc["a-b", "force_max_N"] < 1e3
+    assert sections.loc["c-d", "force_max_N"] > 10 * sections.loc["a-b", "force_max_N"]
+    assert sections.loc["d-e-a", "force_max_N"] < 1e3
     fv = pd.read_csv(out / "fv_characteristic.csv")
-    assert fv["peak_extension_force_kN"].is_monotonic_increasing
-    assert "dynamic hysteresis" in (out / "report.md").read_text()
+    assert fv["peak_extension_force_N"].is_monotonic_increasing
+    text = (out / "report.md").read_text()
+    assert "dynamic hysteresis" in text
+    # the report opens with its summary box, and says the rated-pressure overshoot once in the prose
+    assert text.index('<div class="summary"') < text.index("## Findings")
+    over = fv["rated_pressure_ratio"] > 1.0
+    if over.any():
+        findings = text[text.index("## Findings"):text.index("## Outside a limit or flagged")]
+        assert "Above the rated pressure" not in findings
+        assert text.count("Above the rated pressure") == 2  # the summary box and the flags section
 
 
 def test_same_study_gives_byte_identical_tables(tmp_path):
@@ -61,4 +69,4 @@ def test_pressures_above_the_rating_are_said_and_flagged(tmp_path):
     assert "rated_pressure: 1.0e9" not in base
     study.write_text(base.replace("    T: 45.0 ", "    rated_pressure: 1.0e9\n    T: 45.0 ", 1))
     out = run_study(study, tmp_path / "b")
-    assert "Every excitation stays below the rated pressure of 1000 MPa" in (out / "report.md").read_text()
+    assert "chamber pressure stays below the rated 1000 MPa at every excitation" in (out / "report.md").read_text()

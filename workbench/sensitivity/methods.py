@@ -359,7 +359,17 @@ def wilson_interval(k: int, n: int, conf_level: float = 0.95) -> tuple[float, fl
 DISPLAY = {"m": ("mm", 1e3), "N": ("kN", 1e-3), "Pa": ("MPa", 1e-6), "1": ("1", 1.0)}
 
 
-def display_unit(unit: str) -> tuple[str, float]:
+#: loop metrics of a few hundred newtons (the valve plateau, the open-holes force): shown in N, not
+#: as "0.3018 kN"
+SMALL_FORCE_METRICS = frozenset({"compression_plateau", "open_holes_force", "peak_compression_force",
+                                 "end_of_stroke_force"})
+
+
+def display_unit(unit: str, output: str = "") -> tuple[str, float]:
+    """(display unit, factor from SI) of an output's SI ``unit``; ``output`` (``metric@excitation``)
+    picks N for the low-force metrics."""
+    if unit == "N" and output.split("@")[0] in SMALL_FORCE_METRICS:
+        return "N", 1.0
     return DISPLAY.get(unit, (unit, 1.0))
 
 
@@ -376,7 +386,7 @@ def uncertainty_summary(values: pd.DataFrame, units: dict[str, str], nominal: di
     for col in values.columns:
         y = values[col].to_numpy(dtype=float)
         ok = np.isfinite(y)
-        unit, f = display_unit(units[col])
+        unit, f = display_unit(units[col], col)
         yv = y[ok] * f
         row = {"output": col, "unit": unit, "valid": int(ok.sum()), "missing": int((~ok).sum()),
                "nominal": nominal.get(col, math.nan) * f}
@@ -428,7 +438,7 @@ def limit_table(values: pd.DataFrame, limits: Sequence[ResolvedLimit], units: di
             broken |= y < lim.low
         k, n = int(broken.sum()), int(ok.sum())
         lo, hi = wilson_interval(k, n, conf_level)
-        unit, f = display_unit(units[lim.output])
+        unit, f = display_unit(units[lim.output], lim.output)
         rows.append({"output": lim.output, "unit": unit,
                      "min": math.nan if lim.low is None else lim.low * f,
                      "max": math.nan if lim.high is None else lim.high * f,

@@ -75,7 +75,7 @@ def output_table(result: Result) -> pd.DataFrame:
         if o.excitation is not None:
             exc = f"{o.excitation} ({plan.excitations[o.excitation].velocity_amplitude:.3g} m/s)"
         rows.append({"output": o.column, "metric": o.metric, "excitation": exc, "envelope": o.envelope or "",
-                     "si_unit": o.unit, "display_unit": display_unit(o.unit)[0], "definition": o.kind.description})
+                     "si_unit": o.unit, "display_unit": display_unit(o.unit, o.column)[0], "definition": o.kind.description})
     return pd.DataFrame(rows)
 
 
@@ -175,7 +175,7 @@ def histogram_figure(result: Result, values: pd.DataFrame, band_q):
     nrow = math.ceil(len(cols) / ncol)
     fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.0 * nrow), squeeze=False)
     for ax, col in zip(axes.flat, cols):
-        unit, f = display_unit(units[col])
+        unit, f = display_unit(units[col], col)
         y = values[col].to_numpy(dtype=float)
         y = y[np.isfinite(y)] * f
         if y.size:
@@ -390,7 +390,7 @@ def _limit_words(result: Result) -> list[str]:
     lines = []
     conf = _pct(result.config.method.conf_level)
     for lim, row in zip(result.plan.limits, result.limit_probabilities.itertuples(index=False)):
-        unit, f = display_unit(result.plan.units[lim.output])
+        unit, f = display_unit(result.plan.units[lim.output], lim.output)
         if lim.low is not None and lim.high is not None:
             bounds = f"outside its range {format_value(lim.low * f)}-{format_value(lim.high * f)} {unit}"
         elif lim.low is not None:
@@ -416,7 +416,7 @@ def envelope_words(result: Result) -> list[str]:
         if o.column not in result.envelope_exceedances:
             continue
         k, n = result.envelope_exceedances[o.column]
-        unit, f = display_unit(o.unit)
+        unit, f = display_unit(o.unit, o.column)
         nominal = result.nominal.get(o.column, math.nan)
         where = ("the nominal design stays inside it" if nominal == 0 else
                  f"the nominal design itself leaves it (RMS force outside {format_value(nominal * f)} {unit})"

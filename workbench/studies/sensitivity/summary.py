@@ -19,7 +19,7 @@ def _limit_numbers(result: Result) -> tuple[list[KeyNumber], list[str]]:
         return numbers, outside
     conf = f"{100 * result.config.method.conf_level:g}"
     for lim, row in zip(result.plan.limits, result.limit_probabilities.itertuples(index=False)):
-        unit, f = display_unit(result.plan.units[lim.output])
+        unit, f = display_unit(result.plan.units[lim.output], lim.output)
         parts = ([f"≥ {number(lim.low * f)}"] if lim.low is not None else []) + \
                 ([f"≤ {number(lim.high * f)}"] if lim.high is not None else [])
         limit = " and ".join(parts) + f" {unit}"
