@@ -9,7 +9,7 @@ The CSV files keep SI values at full precision; what the reader sees is converte
 - :func:`number` prints 4 significant digits in fixed notation (no ``e+04``); magnitudes no fixed
   notation can carry (below 1e-4, from 1e7) in powers of ten (``1.2×10⁻¹³``), never in e-notation;
 - round-off prints as 0: a value below its quantity's resolution (:data:`QUANTITIES`), or, for a
-  column of no known unit, below 1e-9 of the column's largest value;
+  column of no known unit, below 1e-9 of the column's largest value or below 1e-15;
 - a table shows at most :data:`MAX_COLUMNS` columns side by side: a wider one is transposed when it has
   few rows, otherwise split into parts that each repeat its first (key) column.
 """
@@ -49,6 +49,7 @@ QUANTITIES = {
 }
 SMALL_FORCE = Quantity("N", 1.0, 1e-9)  # a column with a force below 1 kN
 SMALL_FORCE_LIMIT_N = 1e3
+UNITLESS_ROUND_OFF = 1e-15  # a ratio or spread of doubles below this is round-off (a spread of 1.11e-16)
 
 
 def _superscript(n: int) -> str:
@@ -144,7 +145,7 @@ def display_frame(df: pd.DataFrame) -> pd.DataFrame:
         elif pd.api.types.is_float_dtype(s):
             finite = s[np.isfinite(s)]
             scale = float(finite.abs().max()) if len(finite) else 0.0
-            out[str(col)] = [number(v, resolution=1e-9 * scale) for v in s]
+            out[str(col)] = [number(v, resolution=max(1e-9 * scale, UNITLESS_ROUND_OFF)) for v in s]
         else:
             out[str(col)] = [number(v) for v in s]
     if unit_col is not None:

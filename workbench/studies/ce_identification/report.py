@@ -127,7 +127,7 @@ def _cw_ce_lines(result: Result, md: dict) -> list[str]:
         f"uniform reference, at each pressure of {', '.join(f'{p:g}' for p in cfg.pressures_MPa)} MPa, averaged "
         "(the paper's",
         "procedure). The plate is linear, so the ratio does not depend on the pressure (largest spread "
-        f"{spread:.1g}).", "",
+        f"{'0, to round-off' if spread < 1e-12 else number(spread, 2)}).", "",
         md["ce"],
         f"**Plate theory does not give the paper's {PAPER_CE}** (with the {ref0} reference, flat_at={fa0!r}:",
         f"Ce = {plate:.4f}, {plate / PAPER_CE:.2f} times the paper's), **and nothing is tuned to make it.**",
