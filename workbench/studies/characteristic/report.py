@@ -10,7 +10,7 @@ import pandas as pd
 from workbench.damper import metrics, parameter_table
 from workbench.reports import ReportWriter
 from workbench.reports.display import quantity
-from workbench.reports.figures import format_value, mark_holes
+from workbench.reports.figures import format_value, legend_below, mark_holes
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import relative_path
@@ -76,7 +76,7 @@ def _nominal_figure(plt, result):
     mark_holes(ax, result.design.inlet_positions[0], label="inlet holes: position where each starts to be covered")
     ax.set(xlabel="damper displacement x [mm] (extension →)", ylabel="damper force F [kN] (tension +)",
            title=f"{result.design_label}: F-x loop, {ex.label}")
-    ax.legend(fontsize=8)
+    legend_below(ax)
     ax.grid(alpha=0.3)
     return fig
 
@@ -91,7 +91,7 @@ def _low_force_figure(plt, result):
     ax.set_ylim(-lim, lim)
     ax.set(xlabel="damper displacement x [mm]", ylabel="damper force F [N] (tension +)",
            title="low-force detail (Fig. 8(b)): dynamic hysteresis")
-    ax.legend()
+    legend_below(ax)
     ax.grid(alpha=0.3)
     return fig
 
@@ -105,7 +105,7 @@ def _sweep_figure(plt, result):
     mark_holes(ax, result.design.inlet_positions[0])
     ax.set(xlabel="damper displacement x [mm]", ylabel="damper force F [kN] (tension +)",
            title="F-x loops at several velocity amplitudes (Fig. 9)")
-    ax.legend(title="velocity amplitude", fontsize=8)
+    legend_below(ax)
     ax.grid(alpha=0.3)
     return fig
 
@@ -125,7 +125,7 @@ def _peak_force_figure(plt, result):
     ax2.set(xlabel="velocity amplitude of the sinusoid [m/s]", ylabel="compression force |F| [N]",
             title="compression: valve plateau against velocity amplitude")
     for ax in (ax1, ax2):
-        ax.legend(fontsize=8)
+        legend_below(ax)
         ax.grid(alpha=0.3)
     fig.tight_layout()
     return fig
@@ -140,7 +140,7 @@ def _linear_figure(plt, result):
     mark_holes(ax, result.design.inlet_positions[0])
     ax.set(xlabel="damper displacement x [mm]", ylabel="damper force F [kN] (tension +)",
            title="nonlinear against conventional linear damper")
-    ax.legend(fontsize=8)
+    legend_below(ax)
     ax.grid(alpha=0.3)
     return fig
 
