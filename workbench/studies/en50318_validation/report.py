@@ -339,7 +339,8 @@ def _box(result: Result) -> Summary:
             row = g[g.quantity == q]
             if len(row):
                 r = row.iloc[0]
-                numbers.append(KeyNumber(f"{q.rsplit('_', 1)[0].replace('_', ' ')} at {speed:g} km/h",
+                what = {"std_N": "contact-force σ", "max_support_uplift_mm": "largest support uplift"}[q]
+                numbers.append(KeyNumber(f"{what} at {speed:g} km/h",
                                          f"{number(r['value'], 3)} {r['unit']}",
                                          f"{number(r['low'])}–{number(r['high'])} {r['unit']}", not bool(r["pass"])))
     for r in v[~v["pass"]].to_dict("records"):

@@ -364,7 +364,7 @@ def _summary(r: Result) -> Summary:
                                  bool(ref and float(up.max()) > ref[1])))
     verdict_text = ("Of the paper's three claims, in our representative pantograph: "
                     + "; ".join(f"{k}. {CLAIM_TITLES[k].split(': ')[0].split('. ')[1]} {verdict[k]}" for k in (1, 2, 3))
-                    + (f" (claim 2 judged {_range_words(r)})." if excluded_speeds(r) else "."))
+                    + (f" — claim 2 judged {_range_words(r)}." if excluded_speeds(r) else "."))
     step = ("Measure the installation values the sensitivity tables show the verdicts turn on (the damper's position "
             "at the working height, the lever ratio, the throttles) on the real pantograph, set them in "
             "`pantograph.overrides`, and run this study again.")
