@@ -311,7 +311,8 @@ def _summary(result: Result, ctx: StudyContext, design_file: str) -> Summary:
     verdict = (f"{len(ok)} of {len(est)} parameters identified from {result.n_tests} bench test(s) "
                f"({result.n_samples} samples); the fit's RMS force error is "
                f"{quantity(float(t['rms_fitted_N'].max()), 'N')} at worst"
-               + (f"; {', '.join(held['parameter'])} could not be identified and keep their starting values."
+               + (f"; {', '.join(held['parameter'])} could not be identified and "
+                  f"{'keeps its starting value' if len(held) == 1 else 'keep their starting values'}."
                   if len(held) else "."))
     step = (f"Run the characteristic study on the calibrated design (`{design_file}` in this report's folder: "
             "`design: {base: <path of that file>}`) and compare its loop with the bench loops here."

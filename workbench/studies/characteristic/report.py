@@ -244,7 +244,9 @@ def _summary(result, fd) -> Summary:
         KeyNumber("energy dissipated per cycle", quantity(fd.loc["energy_per_cycle", "dynamic"], "J")),
     ]
     verdict = (f"At {result.excitation.label} the damper peaks at "
-               f"{quantity(fd.loc['peak_extension_force', 'dynamic'], 'N')} near the end of its extension stroke "
+               f"{quantity(fd.loc['peak_extension_force', 'dynamic'], 'N')} at x = "
+               f"{quantity(fd.loc['cushion_peak_position', 'dynamic'], 'm')} (section "
+               f"{section_at(result.sections, fd.loc['cushion_peak_position', 'dynamic'])}) "
                f"with a {quantity(fd.loc['compression_plateau', 'dynamic'], 'N')} compression plateau; "
                + (f"its chamber pressure exceeds the rated {quantity(rated, 'Pa')} "
                   f"(up to {quantity(sweep_p, 'Pa')} in the sweep)." if over else
