@@ -205,7 +205,9 @@ def _draw_envelope(ax, env, label: str, *, magnitude: bool) -> None:
     an unbounded side (``BIG_FORCE``) runs to the axis limits, so it never rescales the axis."""
     x = np.linspace(env.x[0], env.x[-1], 2000)  # dense: an unbounded side meets a finite one steeply
     lo, up = np.interp(x, env.x, env.lower), np.interp(x, env.x, env.upper)
-    unbounded_lo, unbounded_up = lo <= -BIG_FORCE / 2, up >= BIG_FORCE / 2
+    # a sample between an unbounded and a finite node is unbounded (its interpolated value is no bound)
+    unbounded_lo = np.interp(x, env.x, (np.asarray(env.lower) <= -BIG_FORCE / 2).astype(float)) > 0
+    unbounded_up = np.interp(x, env.x, (np.asarray(env.upper) >= BIG_FORCE / 2).astype(float)) > 0
     if magnitude:
         lo, up, unbounded_lo, unbounded_up = -up, -lo, unbounded_up, unbounded_lo
         scale = 1.0
