@@ -22,7 +22,7 @@ def small_study(tmp_path, *, trials=100, extra=""):
     text = text.replace("csv: data/", f"csv: {ROOT / 'studies' / 'data'}/")
     text = text.replace("storage: null", f"storage: {tmp_path / 'opt.journal'}")
     text = text.replace("candidates: 12", "candidates: 4").replace("count: 3", "count: 2")
-    text = text.replace("proposal_samples: 1024", "proposal_samples: 128")
+    text = text.replace("proposal_samples: 512 ", "proposal_samples: 128 ")
     # the yield multiplies each trial by its copies: the tests that need it as an objective or a
     # constraint set it themselves (the report-level yield of the proposals stays)
     text = "".join(line for line in text.splitlines(keepends=True)
@@ -45,7 +45,7 @@ def test_default_study_is_valid_and_the_baseline_violates_its_envelope(tmp_path)
     data = yaml.safe_load(path.read_text())
     names = {}
     for label, edit in (("as shipped", lambda d: None),
-                        ("report only", lambda d: d["tolerances"].update(proposal_samples=512)),
+                        ("report only", lambda d: d["tolerances"].update(proposal_samples=1024)),
                         ("search copies", lambda d: d["tolerances"].update(samples=64)),
                         ("clearance", lambda d: d["constraints"].update(working_point_clearance_m=1.0e-3))):
         d = copy.deepcopy(data)
@@ -62,7 +62,7 @@ def test_default_study_is_valid_and_the_baseline_violates_its_envelope(tmp_path)
     ext = [out.details[f"violation:extension_v010|c{j}"].iloc[0] for j in range(len(config.robust.conditions))]
     assert min(ext) > 1000.0
     assert out.details["violation:compression_v010|c0"].iloc[0] == 0.0  # its compression plateau meets it
-    # and its chamber pressure (about 40 MPa) is above the study's own 35 MPa limit
+    # and its chamber pressure (about 40 MPa) is above the study's 35 MPa limit
     k = problem.evaluator.constraint_names.index("chamber_pressure")
     assert out.constraints[0, k] > 0.0 and out.details["max_pressure_Pa"].iloc[0] > 3.5e7
     assert not out.feasible[0]
@@ -96,7 +96,7 @@ def test_small_run_writes_proposals_and_a_worker_joins(tmp_path, capfd):
     # the baseline's chamber pressure above the study's limit is said in words, with its value
     signoff = pd.read_csv(out / "signoff.csv").set_index("criterion")
     row = signoff.loc["peak chamber pressure at v010 (worst condition)"]
-    assert row["baseline"] > row["limit_max"]
+    assert row["baseline"] > row["limit_max"] == 35e6  # the study's own limit, not the design's rating
     assert (f"The baseline is outside the study's limit on peak chamber pressure at v010 (worst condition): "
             f"{row['baseline'] / 1e6:.4g} MPa") in text
     # the yield: one row per design as stated, one per proposal and halved tolerance; on the sign-off table
@@ -114,6 +114,21 @@ def test_small_run_writes_proposals_and_a_worker_joins(tmp_path, capfd):
     for lab, g in sob.groupby("design"):  # a proposal no tolerance moves out of the envelope is said so
         said = f"- {lab}: the loop stays inside the envelope" in text
         assert said == (g["samples_outside"].iloc[0] == 0)
+    # one yield per design: the sign-off's, in percent with its interval and copies, in every table
+    props = pd.read_csv(out / "proposals.csv").set_index("design")
+    p1 = next(i for i in props.index if i.startswith("P1 "))
+    assert props.loc[p1, "yield [%]"] == pytest.approx(100 * stated.loc["P1", "yield"])
+    assert props.loc[p1, "yield copies"] == 128 and "yield" not in props.columns
+    # no sign-off row calls a difference within its threshold better or worse
+    assert signoff["threshold"].notna().all()
+    for lab in ("P1", "P2"):
+        diff = (signoff[lab] - signoff["baseline"]).abs()
+        changed = signoff[f"{lab} vs baseline"].isin(["better", "worse"])
+        assert (diff[changed] > signoff["threshold"][changed]).all()
+        assert (signoff[f"{lab} vs baseline"][diff <= signoff["threshold"]] == "same").all()
+    assert "this study sets 35 MPa, not the design's rated pressure of 25 MPa" in text
+    fam = pd.read_csv(out / "families.csv")
+    assert len(fam) >= 2 and set(fam["proposal"]) >= {0, 1}
     # every criterion on which P1 is worse than the baseline has its sentence
     for crit in signoff.index[signoff["P1 vs baseline"] == "worse"]:
         assert f"P1 is worse than the baseline on {crit}:" in text

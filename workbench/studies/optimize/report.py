@@ -14,11 +14,14 @@ from workbench.reports.plotting import pyplot
 from workbench.reports.sections import design_title, display_columns, relative_path
 from workbench.reports.writer import markdown_table
 from workbench.studies.base import StudyContext
-from workbench.studies.optimize.criteria import YIELD_CRITERION, assessments
+from workbench.studies.optimize.criteria import REL_FLOOR, YIELD_CRITERION, assessments
 from workbench.studies.optimize.result import Result
+from workbench.studies.optimize.selection import YIELD_REQUIREMENT
 
+SOBOL_NEGLIGIBLE = 0.05  # total-index sums below this apportion nothing
+SOBOL_FEW = 0.05         # fewer than this share of the Saltelli samples outside the envelope: no apportioning
 PARETO_SHOWN = 40      # rows of the Pareto set shown in the report (pareto.csv holds them all)
-SAME_REL = 1.0e-3      # relative difference below which a criterion counts as unchanged
+SAME_REL = 1.0e-3      # relative slack of the limit checks (a value this close to its bound is at it)
 DISPLAY = {"Pa": (1e-6, "MPa"), "m": (1e3, "mm"), "N": (1.0, "N")}  # SI -> display units in prose
 
 
@@ -53,7 +56,8 @@ def _display_row_scale(r, labels) -> tuple[float, str]:
 def _signoff_shown(table: pd.DataFrame, labels) -> pd.DataFrame:
     """The sign-off table as the reader sees it: each row in its display unit (the CSV keeps SI)."""
     shown = table.copy()
-    numeric = ["limit_min", "limit_max", "baseline", *labels]
+    numeric = [c for c in ["limit_min", "limit_max", "baseline", *labels, "threshold", "resolution_change"]
+               if c in table.columns]
     shown[numeric] = shown[numeric].astype(object)
     for k, r in table.iterrows():
         factor, unit = _display_row_scale(r, labels)
@@ -61,6 +65,33 @@ def _signoff_shown(table: pd.DataFrame, labels) -> pd.DataFrame:
         for c in numeric:
             shown.at[k, c] = format_value(float(r[c]) * factor, 4)
     return shown
+
+
+def _resolution(spc: dict) -> str:
+    """``2000 samples per cycle`` (per excitation where they differ)."""
+    vals = sorted(set(spc.values()))
+    if len(vals) == 1:
+        return f"{vals[0]} samples per cycle"
+    return ", ".join(f"{v} samples per cycle at {k}" for k, v in spc.items())
+
+
+def _pressure_text(result: Result) -> str:
+    """Which chamber-pressure limit the study applies, against the design's rating."""
+    pr = result.pressure_rating
+    if not pr:
+        return ""
+    rated = pr["rated_Pa"]
+    rated_text = (f"the design's rated pressure of {format_value(rated / 1e6)} MPa"
+                  + (f" ({pr['provenance']})" if pr.get("provenance") else "")) if np.isfinite(rated) else ""
+    if pr["source"] == "rated":
+        return f"Chamber pressure is judged against {rated_text}, as in every study."
+    if pr["source"] == "study":
+        return (f"**Chamber-pressure limit: this study sets {format_value(pr['limit_Pa'] / 1e6)} MPa, not "
+                f"{rated_text or 'a rating (the design has none)'}**: a design between the two passes here and is "
+                "over the rating in every other study.")
+    if pr["source"] == "unrated":
+        return "The design has no rated pressure: chamber pressure is not limited."
+    return f"**This study does not limit chamber pressure**; {rated_text} is the rating the other studies use."
 
 
 def _sampler_label(result: Result) -> str:
@@ -210,15 +241,129 @@ def _proposals_section(result: Result, out: ReportWriter) -> list[str]:
              "constraint excess), rounded to manufacturable values (drill and shim grids) and re-evaluated with the "
              "dynamic solver at full sampling over the robust set: the sign-off below says which requirement each "
              "misses and by how much." if result.proposals_nearest else
-             "Top trials rounded to manufacturable values (drill and shim grids) and re-evaluated with the dynamic "
-             "solver at full sampling over the robust set.")
+             "The best-ranked feasible trials, rounded to manufacturable values (drill and shim grids), re-evaluated "
+             "with the dynamic solver at the proposals' resolution over the robust set, then simplified: each group of "
+             "drawing values that differs from the baseline (the shim stack, d0, each outlet, the inlet layout as a "
+             "whole, its diameters, then hole by hole) is put back to the baseline's value, one group at a time, and "
+             "the revert is kept whenever every envelope, constraint and the sign-off yield "
+             + (f"({result.check_samples} copies) " if result.check_samples else "") + "still hold. What is left is "
+             "minimal: put back alone, each remaining change breaks the requirement named beside it. The change "
+             "count is not part of the search (an integer the simplification drives to its minimum at full "
+             "resolution; as an objective it would spread the search over count levels at the coarse resolution); "
+             "it breaks ties in the ranking after the objectives.")
     md = ["## Proposals", "", f"{which} Baseline {result.baseline_name} for comparison.", "",
           out.table("proposals", result.proposals, shown=display_columns(result.proposals)), ""]
-    scalars = list(result.config.variables)
-    for lab, d in zip(result.proposal_labels, result.proposal_designs):
-        md += [f"**{lab}** against the baseline:", ""] + [f"- {c}" for c in change_list(result.baseline, d,
-                                                                                     scalars=scalars)] + [""]
+    md += _change_lists(result)
+    md += _families_text(result, out)
     md += ["### Across the robust set", "", out.table("robust_set", result.robust_set), ""]
+    return md
+
+
+def _requirement_text(req: str, result: Result) -> str:
+    """A requirement label of the simplification in words."""
+    if req == YIELD_REQUIREMENT:
+        return f"the sign-off yield of {_percent(result.config.tolerances.signoff_yield)}"
+    if req.startswith("envelope "):
+        return f"the {req.split(' ', 1)[1]} envelope"
+    c = result.config.constraints
+    words = {"ligament": "the ligament between inlet holes", "stroke": "the hole edges inside the stroke",
+             "chamber_pressure": "the chamber-pressure limit", "shim_stress": "the shim-stress allowable",
+             "working_point": f"the working-point clearance of {format_value((c.working_point_clearance_m or 0) * 1e3)} mm"}
+    if req in words:
+        return words[req]
+    if req.endswith("<=max") or req.endswith(">=min"):
+        return f"the limit on {req[:-5].replace('_', ' ').replace('@', ' at ')} ({'max' if req.endswith('max') else 'min'})"
+    return req
+
+
+def _requirements_text(reqs, result: Result) -> str:
+    """Requirements in words, an envelope's robust conditions gathered (``every robust condition``)."""
+    n = len(result.conditions)
+    envelopes: dict[str, list[str]] = {}
+    others = []
+    for r in reqs:
+        if r.startswith("envelope ") and " (" in r:
+            name, cond = r[len("envelope "):].split(" (", 1)
+            envelopes.setdefault(name, []).append(cond.rstrip(")"))
+        else:
+            others.append(_requirement_text(r, result))
+    words = [f"the {name} envelope " + ("under every robust condition" if len(conds) == n and n > 1
+                                        else "at " + "; ".join(conds)) for name, conds in envelopes.items()]
+    return ", ".join(words + others)
+
+
+def _change_lists(result: Result) -> list[str]:
+    """Each proposal's kept changes with what each buys, and what was put back to the baseline."""
+    md = []
+    scalars = list(result.config.variables)
+    for lab, d, simp in zip(result.proposal_labels, result.proposal_designs, result.simplified or
+                            [None] * len(result.proposal_labels)):
+        if simp is None:
+            changes = change_list(result.baseline, d, scalars=scalars)
+            md += [f"**{lab}** against the baseline ({len(changes)} changes; not simplified: it does not meet every "
+                   "requirement as drawn):", ""] + [f"- {c}" for c in changes] + [""]
+            continue
+        md += [f"**{lab}** against the baseline: **{simp.change_count} change"
+               f"{'' if simp.change_count == 1 else 's'}**, each needed (put back alone, it breaks what follows it)"
+               + (f"; as drawn it misses {_requirements_text(simp.missed, result)}, which no revert is held to"
+                  if simp.missed else "") + ":", ""]
+        for g, reqs in simp.kept:
+            if g.part_of:
+                continue
+            md.append(f"- {g.text}: needed for {_requirements_text(reqs, result)}")
+            parts = [(p, r) for p, r in simp.kept if p.part_of == g.key]
+            md += [f"  - of it, {p.text}: needed for {_requirements_text(r, result)}" for p, r in parts]
+        if simp.reverted:
+            md += ["", f"Put back to the baseline (the search's drawing changed them; without them {lab} still meets "
+                   "every envelope, constraint and the sign-off yield):", ""]
+            md += [f"- {g.text}" for g in simp.reverted]
+        md.append("")
+    return md
+
+
+def _families_text(result: Result, out: ReportWriter) -> list[str]:
+    """How distinct the proposals are, and how many families the candidates fall into."""
+    from workbench.optimization.simplify import FAMILY_DISTANCE
+
+    fam = result.families
+    if fam is None or not len(fam):
+        return []
+    out.table("families", fam, markdown=False)
+    n, k, asked = result.n_families, len(result.proposal_labels), result.config.proposals.count
+    simplified = fam[fam["status"] == "simplified"]
+    near = fam[fam["status"] == "near a simplified one"]
+    misses = fam[fam["status"] == "misses"]
+    md = [f"Families: two drawings are of one family when the RMS over the stroke of ln(A₁/A₂), A the extension "
+          "open area (d0 plus every inlet hole still open at x), combined with ln(K₁/K₂), K the shim stack's "
+          f"Σh³, is below {format_value(FAMILY_DISTANCE)} (about {format_value(200 * FAMILY_DISTANCE)} % in "
+          f"orifice force). Of the {len(fam)} distinct candidates, {len(misses)} miss an envelope, a constraint or "
+          f"the sign-off yield at the proposals' resolution; {len(simplified)} were simplified"
+          + (f" and {len(near)} were not, their drawings being within the family distance of one that was"
+             if len(near) else "")
+          + " (`families.csv`). Each proposal leads its family (the best ranked in it)."]
+    if n < asked and result.proposal_labels:
+        others = simplified[simplified["proposal"] < 0]
+        close = (f" The other simplified candidates are within "
+                 f"{format_value(float(others['distance_to_family_lead'].max()), 3)} of their family's proposal."
+                 if len(others) else "")
+        md[-1] += (f" **Only {n} famil{'y' if n == 1 else 'ies'} found** among the candidates that meet every "
+                   f"requirement, not the {asked} asked for: {k} proposal{'' if k == 1 else 's'}.{close}")
+        col = f"{result.objective_names[0]} (full)"
+        if len(misses) and col in misses and result.objective_names[0].startswith("envelope_violation"):
+            v = misses[col].astype(float)
+            md[-1] += (f" How close the others came: those that miss have a worst envelope violation of "
+                       f"{format_value(v.min())}-{format_value(v.max())} N at the proposals' resolution (tolerance "
+                       f"{format_value(result.config.proposals.violation_tolerance_N)} N)")
+            other = misses[misses["distance_to_P1"] >= FAMILY_DISTANCE]
+            if len(other):
+                r = other.iloc[0]
+                md[-1] += (f"; the best of another family, trial {int(r['trial'])} (family distance "
+                           f"{format_value(float(r['distance_to_P1']), 3)} from {result.proposal_labels[0]}), misses "
+                           f"by {format_value(float(r[col]))} N ({r['missed']})")
+            short = simplified[~simplified["meets_requirements"].astype(bool)]
+            md[-1] += ("; " + "; ".join(f"trial {int(r['trial'])} misses {r['missed']} as drawn"
+                                        for _, r in short.iterrows()) if len(short) else "") + "."
+    md.append("")
     return md
 
 
@@ -235,10 +380,15 @@ def _signoff_section(result: Result, out: ReportWriter) -> list[str]:
         verdicts = a[a["design"] == lab].set_index("criterion")["verdict"]
         table[f"{lab} vs baseline"] = table["criterion"].map(verdicts)
     md = ["## Sign-off: every criterion against the baseline", "",
-          "Full re-evaluation (dynamic solver, excitations as given) and the pantograph model; `better` is the "
-          f"direction that is better; a difference within {SAME_REL:g} relative (and within the envelope tolerance "
-          f"of {format_value(result.config.proposals.violation_tolerance_N)} N for the violations) counts as the same. "
-          "Peak deceleration before touchdown is counted better when lower (gentler on the frame).", "",
+          f"Everything here is at the proposals' resolution ({_resolution(result.signoff_samples_per_cycle)}; dynamic "
+          f"solver, excitations as given; the search ran at {result.search_samples_per_cycle}), with the pantograph "
+          "model; `better` is the direction that is better. A difference from the baseline within the row's "
+          "`threshold` reads `same`; the threshold (`threshold_basis`) is the largest of: the change of the row when "
+          f"the excitations are sampled at {_resolution(result.resolution_check_samples_per_cycle)} (`resolution`, "
+          f"measured: what the model resolves), {format_value(100 * REL_FLOOR)} % of the larger value (`relative "
+          f"floor`), the envelope tolerance of {format_value(result.config.proposals.violation_tolerance_N)} N, and "
+          "for the yield the largest half-width of the designs' intervals. Peak deceleration before touchdown is "
+          "counted better when lower (gentler on the frame).", "", _pressure_text(result), "",
           out.table("signoff", table, shown=_signoff_shown(table, labels)), ""]
     lines = []
     for _, r in a.iterrows():
@@ -325,6 +475,26 @@ def _tolerance_text(spec, name: str, halve: bool = False) -> str:
     return ", ".join(format_value(f * v) for v in (p.values or ())) + f" {unit}"
 
 
+def _resolution_text(result: Result, spec) -> list[str]:
+    """The yield at the sign-off's resolution against the search's, and what a hole-position
+    tolerance means at each."""
+    md = []
+    yr = result.yield_resolutions
+    if yr is not None and len(yr):
+        md += [f"The same copies at the search's resolution ({result.search_samples_per_cycle} samples per cycle): "
+               + "; ".join(f"{r['design']} {_percent(r['yield_search'])} against {_percent(r['yield_full'])} "
+                           f"({100 * r['difference']:+.1f} points)" for _, r in yr.iterrows())
+               + ". The yield signed is the one at the proposals' resolution.", ""]
+    if "inlet_position" in spec.parameters and result.config.design.shielding == "step":
+        md += [f"With the step coverage model (`shielding: step`) a hole opens or closes only at a sample: the damper "
+               f"moves up to {format_value(result.signoff_x_step_m * 1e3, 3)} mm between samples at the proposals' "
+               f"resolution ({format_value(result.search_x_step_m * 1e3, 3)} mm at the search's), against hole-position "
+               f"deviations of {_tolerance_text(spec, 'inlet_position')}: a deviation moves the sample at which its hole "
+               "closes in proportion to its size, so over the copies its effect on the yield is resolved on average, "
+               "not copy by copy.", ""]
+    return md
+
+
 def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     spec = result.config.tolerances
     if spec is None or result.yields is None:
@@ -336,17 +506,14 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
           f"{format_value(result.config.proposals.violation_tolerance_N)} N) under every robust condition and every "
           "functional constraint (chamber pressure, shim stress, output limits), each drawing made "
           f"{spec.proposal_samples} times with deviations from a scrambled Sobol' sequence (the same copies for every "
-          f"design), at the search resolution; Wilson interval at {100 * spec.conf_level:g} %. Every hole and shim "
-          "deviates independently. Tolerances:", ""]
+          f"design), at the proposals' resolution ({_resolution(result.signoff_samples_per_cycle)}); Wilson interval "
+          f"at {100 * spec.conf_level:g} %. Every hole and shim deviates independently. Tolerances:", ""]
     md += [f"- `{k}`: {_tolerance_text(spec, k)}" + (f" ({p.provenance})" if p.provenance else "")
            for k, p in spec.parameters.items()]
     md += ["", out.table("yield", y), ""]
-    if "inlet_position" in spec.parameters and result.config.design.shielding == "step":
-        md += [f"At the search resolution the damper moves up to {format_value(result.search_x_step_m * 1e3, 3)} mm "
-               "between samples, and the step coverage model (`shielding: step`) opens or closes a hole only at a "
-               f"sample: hole-position deviations of {_tolerance_text(spec, 'inlet_position')} are below that and "
-               "mostly unresolved, so their effect on the yield (and their Sobol' indices) reads as about zero. "
-               "`shielding: partial` or a finer `search.samples_per_cycle` resolves them.", ""]
+    md += _resolution_text(result, spec)
+    if result.yield_resolutions is not None:
+        out.table("yield_resolutions", result.yield_resolutions, markdown=False)
     for _, r in stated.iterrows():
         md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({100 * r['yield_low']:.1f}-"
                   f"{100 * r['yield_high']:.1f} %, {r['passed']} of {r['samples']}).")
@@ -364,6 +531,10 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
                        f"{format_value(result.config.proposals.violation_tolerance_N)} N) on all {r['samples']} "
                        "Saltelli samples, so no tolerance has an effect to apportion"
                        + (f" ({r['note']})" if r["note"] else "") + "; the yield above is the measure."]
+            elif r["samples_outside"] < SOBOL_FEW * r["samples"] or float(g["ST_sum"].abs().max()) < SOBOL_NEGLIGIBLE:
+                md += [f"- {lab}: only {r['samples_outside']} of {r['samples']} Saltelli samples leave the envelope: too "
+                       "few for the indices to apportion the violation among the tolerances (they are noise here, "
+                       "not read as an effect); the yield and the tolerance allocation are the measure."]
             elif r["note"]:
                 md += [f"- {lab}: {r['note']}."]
         md += [""]
