@@ -20,6 +20,7 @@ import jinja2
 from workbench.reports.display import without_e_notation
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
+BOX_FLAGS = 5  # flags the summary box lists before it refers to the section (the box fits one screen)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -62,6 +63,16 @@ class Page:
     appendix: Sequence[Section] = ()
     intro: str = ""  # one short paragraph under the title: what was studied
     warnings: Sequence[str] = ()  # what the run printed
+
+    @property
+    def box_flags(self) -> tuple[list[str], int]:
+        """What the summary box lists: every warning the run printed, then the first of the other
+        flags up to :data:`BOX_FLAGS` in all; and how many more the "Outside a limit" section has."""
+        flags = self.flags
+        warned = [f for f in flags if f.startswith("The run warned: ")]
+        rest = [f for f in flags if not f.startswith("The run warned: ")]
+        shown = warned + rest[:max(0, BOX_FLAGS - len(warned))]
+        return shown, len(flags) - len(shown)
 
     @property
     def flags(self) -> list[str]:
@@ -107,7 +118,8 @@ def fixed_notation(markdown_text: str) -> str:
 def render_markdown(page: Page) -> str:
     env = _environment()
     env.filters["demote"] = _demote
-    return fixed_notation(env.get_template("report.md.j2").render(page=page, flags=page.flags))
+    box, more = page.box_flags
+    return fixed_notation(env.get_template("report.md.j2").render(page=page, flags=page.flags, box=box, more=more))
 
 
 def render_html(markdown_text: str, title: str) -> str:

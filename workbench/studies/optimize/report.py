@@ -9,7 +9,8 @@ import yaml
 
 from workbench.optimization.proposals import change_list
 from workbench.reports import ReportWriter
-from workbench.reports.figures import EnvelopeBand, LoopCurve, format_value, fx_loop_figure
+from workbench.reports.figures import EnvelopeBand, LoopCurve, format_value, fx_loop_figure, legend_below
+from workbench.reports.page import Figure, Page, Section, run_warnings, take_figures, write_page
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import design_title, display_columns, relative_path
 from workbench.reports.writer import markdown_table
@@ -17,6 +18,7 @@ from workbench.studies.base import StudyContext
 from workbench.studies.optimize.criteria import REL_FLOOR, YIELD_CRITERION, assessments
 from workbench.studies.optimize.result import Result
 from workbench.studies.optimize.selection import YIELD_REQUIREMENT
+from workbench.studies.optimize.summary import summary
 
 SOBOL_NEGLIGIBLE = 0.05  # total-index sums below this apportion nothing
 SOBOL_FEW = 0.05         # fewer than this share of the Saltelli samples outside the envelope: no apportioning
@@ -166,7 +168,7 @@ def _seed_section(result: Result, out: ReportWriter, plt) -> list[str]:
     ax.set(xlabel="damper displacement x [mm]", ylabel="inlet open area [mm²]",
            title=f"convex seed, d0 = {sc.d0_m * 1e3:.2f} mm")
     ax.grid(alpha=0.3)
-    ax.legend()
+    legend_below(ax)
     out.figure("convex_seed_schedule", fig)
     return md
 
@@ -187,7 +189,7 @@ def _history_figure(result: Result, out: ReportWriter, plt) -> None:
     _nonnegative_axis(ax, "y", np.append(vals, result.baseline_objectives[0]), result)
     ax.set(xlabel="trial", ylabel=_axis_label(result, 0), title="optimisation history")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    legend_below(ax, ncol=3)
     out.figure("history", fig)
 
 
@@ -198,7 +200,7 @@ def _nonnegative_axis(ax, which: str, values: np.ndarray, result: Result) -> Non
     if len(v) and v.min() >= 0 and v.max() > 100 * max(result.config.proposals.violation_tolerance_N, 1e-12):
         thresh = max(1.0, result.config.proposals.violation_tolerance_N)
         getattr(ax, f"set_{which}scale")("symlog", linthresh=thresh, linscale=0.5)
-        getattr(ax, f"set_{which}lim")(0.0, 1.5 * v.max())
+        getattr(ax, f"set_{which}lim")(-0.5 * thresh, 1.5 * v.max())  # points at 0 clear of the axis line
 
 
 def _pareto_figure(result: Result, out: ReportWriter, plt) -> None:
@@ -211,15 +213,16 @@ def _pareto_figure(result: Result, out: ReportWriter, plt) -> None:
     ax.scatter(v0[feas], v1[feas], s=6, c="tab:blue", alpha=0.5, label="feasible")
     ax.scatter(v0[par], v1[par], s=25, c="tab:red", label="Pareto set")
     ax.plot(result.baseline_objectives[0], result.baseline_objectives[1], "ks", ms=9, label="baseline (full dynamic)")
-    # proposals often sit on one point: labels fanned out with leader lines so that none overlaps
+    # proposals often sit on one point: labels in a column right of the axes, a leader line to each point
     for k, lab in enumerate(result.proposal_labels):
         x, y = result.proposal_objectives[k, :2]
-        ax.annotate(lab, (x, y), xytext=(18 + 6 * k, 14 + 16 * k), textcoords="offset points", fontsize=9,
-                    fontweight="bold", arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.8})
+        ax.annotate(lab, (x, y), xytext=(1.03, 0.95 - 0.08 * k), textcoords="axes fraction", fontsize=9,
+                    fontweight="bold", va="center", annotation_clip=False,
+                    arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.8})
     _nonnegative_axis(ax, "x", np.append(v0, result.baseline_objectives[0]), result)
     ax.set(xlabel=_axis_label(result, 0), ylabel=_axis_label(result, 1), title="objective space")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    legend_below(ax, ncol=4)
     fig.tight_layout()
     out.figure("pareto", fig)
 
@@ -602,27 +605,24 @@ def write(result: Result, ctx: StudyContext) -> None:
     cfg = result.config
     name = cfg.name or result.study_path.stem
     out.table("trials", result.trials, markdown=False)
-    md = [f"# Redesign search: {name} ({_title(result)})", "", cfg.description or "", ""]
-    md += _search_section(result, out)
-    md += _seed_section(result, out, plt)
+    search = _search_section(result, out) + _seed_section(result, out, plt)
     _history_figure(result, out, plt)
+    figs = [Figure("history.png", "optimisation history: every trial's first objective, the best feasible so far")]
     if len(result.objective_names) >= 2:
         _pareto_figure(result, out, plt)
-    md += _pareto_section(result, out)
-    md += _proposals_section(result, out)
-    md += _loops_section(result, out)
-    md += _lowering_section(result, out, plt)
-    md += _yield_section(result, out)
-    md += _signoff_section(result, out)
-    md += _design_files_section(result, out)
-    md += _importance_section(result, out, plt)
-    md += ["## Figures", "", "![history](history.png)", ""]
-    if len(result.objective_names) >= 2:
-        md += ["![objective space](pareto.png)", ""]
+        figs.append(Figure("pareto.png", "objective space: trials, the Pareto set, the baseline and the proposals"))
     if result.seed is not None:
-        md += ["![convex seed](convex_seed_schedule.png)", ""]
-    md += _sources_section(result)
-    out.report("\n".join(md), title=f"Redesign search {name}: {_title(result)}")
+        figs.append(Figure("convex_seed_schedule.png", "convex seed: the inlet open area the envelope needs and the fit"))
+    pareto = _pareto_section(result, out)
+    findings = (_signoff_section(result, out) + _proposals_section(result, out) + _yield_section(result, out)
+                + _loops_section(result, out) + _lowering_section(result, out, plt) + _design_files_section(result, out))
+    more = pareto + search + _importance_section(result, out, plt) + _sources_section(result)
+    findings_md, shown = take_figures("\n".join(findings))
+    more_md, more_shown = take_figures("\n".join(more))
+    write_page(out, Page(title=f"Redesign search: {name} ({_title(result)})", intro=cfg.description or "",
+                         summary=summary(result), findings=findings_md, figures=figs + shown + more_shown,
+                         appendix=[Section("The Pareto set, the search and the sources", more_md)],
+                         warnings=run_warnings(ctx)))
     ctx.headline = _headline(result)
 
 

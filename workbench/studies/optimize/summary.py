@@ -70,7 +70,8 @@ def summary(result: Result) -> Summary:
             numbers.append(KeyNumber(f"{c} ({p1}; baseline)",
                                      f"{shown(r[p1], r['unit'], c)}; {shown(r['baseline'], r['unit'], c)}",
                                      _limit(r.to_dict() | {"criterion": c}), bool(mine.loc[c, "outside_limit"])))
-        outside = flag_sentences(result, a)
+        # the first proposal's own flags first: the summary box lists the first few
+        outside = sorted(flag_sentences(result, a), key=lambda t: not t.startswith(f"{p1} "))
         n_out, n_worse = int(mine["outside_limit"].sum()), int((mine["verdict"] == "worse").sum())
         n_better = int((mine["verdict"] == "better").sum())
         verdict = (f"{p1} (trial {result.proposal_trials[0]}) "
