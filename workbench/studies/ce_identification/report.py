@@ -243,7 +243,7 @@ def _summary(result: Result) -> Summary:
         numbers.append(KeyNumber(f"compression plateau: {a['case']} → {b['case']}",
                                  f"{quantity(a['compression_plateau_N'], 'N')} → {quantity(b['compression_plateau_N'], 'N')}"
                                  f" ({change:+.0f} %)"))
-        delta = f"; on the damper the two give compression plateaus {change:+.0f} % apart"
+        delta = f"; on the damper the two give compression plateaus {abs(change):.0f} % apart"
     outside = [f"The damper simulation did not converge for {c}: its figures are not to be used."
                for c, ok in zip(cf["case"], cf["converged"]) if not ok]
     if float(shear.max()) >= SHEAR_ADEQUATE_PERCENT:
