@@ -12,8 +12,8 @@ import shutil
 from pathlib import Path
 
 import pytest
+from shipped import SHIPPED, shipped_report  # tests/reports/shipped.py
 
-from tests.reports.shipped import SHIPPED, shipped_report
 from workbench.studies import run_study
 
 ROOT = Path(__file__).resolve().parents[2]

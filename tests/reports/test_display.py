@@ -8,8 +8,8 @@ import re
 import numpy as np
 import pandas as pd
 import pytest
+from shipped import SHIPPED, shipped_report  # tests/reports/shipped.py
 
-from tests.reports.shipped import SHIPPED, shipped_report
 from workbench.reports.display import MAX_COLUMNS, number, page_table, quantity
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, render_html, render_markdown
 
