@@ -12,6 +12,7 @@ import importlib
 import os
 import shutil
 import time
+import warnings
 from pathlib import Path
 
 from workbench.errors import StudyFileError, unknown_name_message
@@ -154,6 +155,21 @@ def _run_lock(final: Path, study: Path):
         os.close(fd)
 
 
+@contextlib.contextmanager
+def _warnings_to(ctx: StudyContext):
+    """Every warning shown while the study runs is still shown, and also kept in ``ctx.warnings``
+    so that the report says it."""
+    with warnings.catch_warnings():
+        shown = warnings.showwarning
+
+        def keep(message, category, filename, lineno, file=None, line=None):
+            ctx.warnings.append(str(message))
+            shown(message, category, filename, lineno, file, line)
+
+        warnings.showwarning = keep
+        yield
+
+
 def execute_study(path: str | Path, out_dir: str | Path | None = None, options: dict | None = None) -> StudyOutcome:
     """:func:`run_study`, returning the report folder and the study's headline. The report
     replaces ``out_dir`` as a whole (:func:`~workbench.reports.writer.replace_folder`); a folder
@@ -176,7 +192,8 @@ def execute_study(path: str | Path, out_dir: str | Path | None = None, options: 
         staging = staging_folder(final)
         ctx = StudyContext(study_path=path, out_dir=staging, name=name, options=options, cache_dir=cache_dir)
         try:
-            module.run(config, ctx)
+            with _warnings_to(ctx):
+                module.run(config, ctx)
             replace_folder(staging, final, kind)
         finally:
             ctx.close()
