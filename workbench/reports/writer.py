@@ -28,7 +28,7 @@ _POOL: ProcessPoolExecutor | None = None
 def figure_workers() -> int:
     """Processes that render report figures beside the study (``WORKBENCH_FIGURE_WORKERS``; 0:
     render in the study's own process). Default: one per core where fork is available, since
-    matplotlib's rendering is pure Python and a study's figures are independent (issue 16: about a
+    matplotlib's rendering is pure Python and a study's figures are independent (measured: about a
     quarter of a Sobol study's time)."""
     env = os.environ.get("WORKBENCH_FIGURE_WORKERS")
     if env is not None:

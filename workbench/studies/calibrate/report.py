@@ -357,7 +357,7 @@ def write(result: Result, ctx: StudyContext) -> None:
             "a study uses it with `design: {base: <path of the file>}`. Its parameter table: "
             "`parameters_calibrated_design.csv`.")),
         Section("Assumptions", "\n".join([
-            "- The model is the paper's (eqs. 1-18) as read in `shared/design/damper-model.md`; every parameter",
+            "- The model is the paper's (eqs. 1-18) as read in `docs/damper-model.md`; every parameter",
             "  not calibrated keeps the design's value (`parameters_calibrated_design.csv`, with provenance).",
             "- Each test (and each contiguous segment of it) is simulated from P = 0 at its first sample.",
             "- The intervals assume independent residuals; on real bench data model error makes residuals",

@@ -277,7 +277,7 @@ def write(result: Result, ctx: StudyContext) -> None:
                 Section("Lift profile and stresses in the shims", "\n".join(_profile_stress_lines(result, md)[1:])),
                 Section("Sources and assumptions", "\n".join([
                     f"- The paper, sec. 2.2.5 (eqs. 14-18), Table 1 (copied to `{cfg.ce_table}`), Table 2 (geometry);",
-                    "  `shared/design/damper-model.md` (uniform reference over r0..r_s for Cw; Table 1 not to be tuned to).",
+                    "  `docs/damper-model.md` (uniform reference over r0..r_s for Cw; Table 1 not to be tuned to).",
                     "- Kirchhoff plate theory for a clamped-free annulus; free-sliding shims of equal radius; no seat",
                     "  contact, no preload; the design's lift stop `valve_max_lift` = "
                     f"{quantity(result.design.params['valve_max_lift'][0], 'm')}.",

@@ -212,7 +212,7 @@ def _sweep_text(result) -> str:
 
 
 ASSUMPTIONS = """## Assumptions
-- The equations are the paper's (1)-(18) as read in `shared/design/damper-model.md`; the parameter
+- The equations are the paper's (1)-(18) as read in `docs/damper-model.md`; the parameter
   provenance is in `parameters.csv` (Table 2, sec. 2.2.5.2, or "assumed" with the reason).
 - The paper's bench curves are not available (figures lost), so this is the model's loop, not a
   comparison with the JS-30 test; the paper claims agreement "in a macro sense".

@@ -310,8 +310,7 @@ def _model_text(result: Result, o: CatenaryOutcome | None) -> str:
 _SOURCES = (
     "## Sources\n\n"
     "- EN 50318:2002 reference case and ranges: secondary sources, every value with its mark and every [?] with its "
-    "reasoning in workbench/catenary/parameters/en50318.yaml (marks [2], [1], [?] as in the project's shared EN 50318 "
-    "reference notes).\n"
+    "reasoning in workbench/catenary/parameters/en50318.yaml (marks [2], [1], [?] as in docs/en50318-reference.md).\n"
     "- Bruni S. et al., The results of the pantograph–catenary interaction benchmark, Vehicle System Dynamics "
     "53(3), 2015 (parameters as held in a public UI's defaults): workbench/catenary/parameters/benchmark2015.yaml.\n"
     "- EN 50367: mean contact-force curve for AC lines (workbench/catenary/pantograph.py, `en50367_ac_mean_force`).\n"

@@ -286,7 +286,7 @@ def _model_text(r: Result) -> str:
 - Housed stops: one-sided rubber spring–damper at the head ({p.buffer_stiffness:g} N/m, {p.buffer_damping:g} N s/m).
   Contact when raising: the head suspension ({p.head_stiffness:g} N/m) against the wire (stiffness
   {p.catenary_stiffness:g} N/m in parallel with its point impedance {p.contact_wire_impedance:g} N s/m; massless).
-- Operation: the DSA380 three-mass data (shared/reference/en50318-2002.md), the damper through the
+- Operation: the DSA380 three-mass data (docs/en50318-reference.md), the damper through the
   lever ratio at the working height with its full force law, static uplift on the lower frame and
   aerodynamic uplift on the head ({float(aerodynamic_uplift(oc.speed_km_h, p)):.1f} N at {oc.speed_km_h:g} km/h); the
   verdict catenary is `{oc.catenary.parameter_set}` of `workbench.catenary`
