@@ -647,7 +647,8 @@ def yield_shortfall(yield_values, min_yield: float, copy_violation=None) -> np.n
     if copy_violation is None:
         return short
     v = np.asarray(copy_violation, dtype=float)
-    near = np.where(np.isfinite(v), v / (v + YIELD_VIOLATION_SCALE), 1.0)
+    with np.errstate(invalid="ignore"):  # inf / inf where no copy was evaluated: taken as 1 below
+        near = np.where(np.isfinite(v), v / (v + YIELD_VIOLATION_SCALE), 1.0)
     return np.where(short > 0.0, short + near, short)
 
 
