@@ -51,15 +51,19 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
+from workbench.damper import model, orifices
 from workbench.damper.coupled import DamperStepper
 from workbench.damper.design import DamperDesigns
 from workbench.damper.linear import LinearDampers
+from workbench.damper.simulate import DEFAULT_FRICTION_VELOCITY
 from workbench.errors import InputError
+from workbench.pantograph import compiled
 from workbench.pantograph.frame import Frame, FrameState, kinematics, kinematics_scalar
 from workbench.pantograph.parameter_set import PantographParameters, as_parameters
 from workbench.pantograph.pneumatic import EXHAUSTS, bellows_pressure_step, pneumatic_drive
 
 MODES = ("raising", "lowering")
+ENGINES = ("compiled", "python")
 DEFAULT_T_END = {"raising": 25.0, "lowering": 8.0}
 DEFAULT_DT = 1.0e-3
 SETTLE_HOLD = 1.0
@@ -143,7 +147,8 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
              command_time: float = 0.0, record: bool = False, record_every: int = 10,
              settle_band: float | None = None, impact_window: float | None = None,
              clearance: float | None = None, stop_early: bool | None = None,
-             exhaust: str = "lowering_throttle", numba_threads: int | None = 1) -> RaiseLowerResult:
+             exhaust: str = "lowering_throttle", engine: str = "compiled",
+             numba_threads: int | None = None) -> RaiseLowerResult:
     """Raise or lower the pantograph once for every damper design; per-design events by masks.
 
     Parameters
@@ -163,12 +168,23 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
         band, or all housed ``TOUCHDOWN_HOLD`` ago); default: when not recording
     exhaust : lowering path, ``"lowering_throttle"`` (the valve plate's, a normal lowering) or
         ``"quick_exhaust"`` (the automatic dropping device's valve opened as well)
-    numba_threads : threads for the damper kernel during the run (restored after). One step of
-        the kernel is too small to share out; on a busy machine thread hand-offs cost more than
-        they gain. ``None`` leaves numba's setting alone.
+    engine : ``"compiled"`` (default: one numba pass per design over time, the designs in parallel,
+        :mod:`workbench.pantograph.compiled`) or ``"python"`` (the reference stepper: a Python loop
+        over time steps, numpy over designs). The quasi-static damper (``dynamic=False``) is stepped
+        by the Python stepper either way
+    numba_threads : threads for the numba kernels during the run (restored after). Default: numba's
+        setting for the compiled engine (the designs are shared out); 1 for the Python stepper (one
+        step of its damper kernel is too small to share out, and thread hand-offs cost more than
+        they gain)
     """
+    if engine not in ENGINES:
+        raise InputError(f"engine must be one of {ENGINES}, got {engine!r}")
+    compiled = engine == "compiled" and dynamic
+    if numba_threads is None and not compiled:
+        numba_threads = 1
+    run = _simulate_compiled if compiled else _simulate
     with _numba_threads(numba_threads):
-        return _simulate(designs, mode, params, dt=dt, t_end=t_end, dynamic=dynamic, iterations=iterations,
+        return run(designs, mode, params, dt=dt, t_end=t_end, dynamic=dynamic, iterations=iterations,
                          command_time=command_time, record=record, record_every=record_every,
                          settle_band=settle_band, impact_window=impact_window, clearance=clearance,
                          stop_early=(not record) if stop_early is None else bool(stop_early), exhaust=exhaust)
@@ -400,11 +416,83 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
     metrics["damper_x_max_m"] = x_max
     metrics["stroke_ok"] = (x_min >= -0.5 * stroke) & (x_max <= 0.5 * stroke)
     metrics["converged"] = converged
+    metrics["end_time_s"] = t_end
     out = RaiseLowerResult(mode=mode, metrics=metrics, energy=energy, converged=converged, dt=dt,
                            elapsed_s=time.perf_counter() - start, passes_per_step=passes / max(steps, 1),
                            exhaust=exhaust)
     if rec is not None:
         out.t, out.history = rec.result()
+    return out
+
+
+def _simulate_compiled(designs, mode, params, *, dt, t_end, dynamic, iterations, command_time, record,
+                       record_every, settle_band, impact_window, clearance, stop_early, exhaust) -> RaiseLowerResult:
+    """:func:`_simulate` in one compiled pass per design (:mod:`workbench.pantograph.compiled`)."""
+    p = as_parameters(params)
+    t_end = DEFAULT_T_END.get(mode, 0.0) if t_end is None else float(t_end)
+    _check_options(mode, dt, t_end, iterations, record_every, exhaust)
+    start = time.perf_counter()
+    frame, drive, n = Frame(p), pneumatic_drive(p), len(designs)
+    stroke = _stroke(designs, p)
+    vent = (drive.atmospheric_pressure, drive.exhaust_conductance(exhaust))
+    feed = (drive.supply_pressure, drive.raising_conductance)
+    ports = np.array((vent + feed) if mode == "raising" else (feed + vent), dtype=float)
+    th0, w0 = initial_theta(frame, mode)
+    s0 = frame.state(th0)
+    band = p.settle_band if settle_band is None else float(settle_band)
+    window = p.impact_window if impact_window is None else float(impact_window)
+    clear = p.clearance_distance if clearance is None else float(clearance)
+    z_lo, z_hi = (f * p.working_height for f in RAISING_SPEED_SPAN)
+    steps = int(round(t_end / dt))
+    opts = np.array([th0, w0, dt, command_time, int(iterations), steps, float(stop_early), float(mode == "raising"),
+                     int(record_every), DEFAULT_FRICTION_VELOCITY], dtype=float)
+    eo = np.array([p.static_contact_force, band, window, z_lo, z_hi, SETTLE_HOLD, clear, TOUCHDOWN_HOLD])
+    pc = np.array([p.static_contact_force, p.head_stiffness, p.catenary_stiffness, p.contact_wire_impedance,
+                   p.buffer_stiffness, p.buffer_damping, p.working_height, p.buffer_damping_ramp,
+                   drive.atmospheric_pressure, drive.set_pressure, drive.dead_volume])
+    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    if isinstance(designs, DamperDesigns):
+        kind, lin_C, bidirectional = compiled.TWO_CHAMBER, np.zeros(n), False
+        arrays = (f(designs.inlet_positions), f(designs.inlet_diameters), designs.shielding == "partial",
+                  f(designs.params["Cd1"]), f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])),
+                  designs.flow_network == "literal", f(model.design_constants(designs)))
+    else:
+        kind, lin_C, bidirectional = compiled.LINEAR, f(designs.C), bool(designs.bidirectional)
+        arrays = (np.zeros((n, 1)), np.zeros((n, 1)), False, np.zeros(n), np.zeros(n), np.zeros(n), False,
+                  np.zeros((n, len(model.CONSTANTS))))
+    n_rec = len(range(0, steps + 1, int(record_every))) if record else 0
+    events = np.empty((n, len(compiled.EVENT_FIELDS) + 1))
+    state = np.empty((n, len(compiled.STATE_FIELDS)))
+    hist = np.empty((len(compiled.HISTORY_FIELDS), n, n_rec))
+    compiled.run_designs(kind, lin_C, bidirectional, *arrays, frame.constants, pc, drive.air, ports, opts, eo,
+                         np.array([_TOL_ABS, _COMMIT_REL, _FLAG_ABS]), events, state, hist)
+    ev = _Events(mode, n, p, band, window, clear, command_time, np.zeros(n))
+    for k, name in enumerate(compiled.EVENT_FIELDS):
+        setattr(ev, name, events[:, k] > 0.5 if name in ("ever_contact", "housed") else events[:, k].copy())
+    st = dict(zip(compiled.STATE_FIELDS, state.T))
+    z, w = st["z"], st["w"]
+    k_s, k_c, z_wire = p.head_stiffness, p.catenary_stiffness, p.working_height
+    energy = {
+        "kinetic": 0.5 * st["p"] ** 2 / st["M"], "potential_lost": float(s0.V) - st["V"],
+        "damper_dissipated": -st["W_damper"], "bellows_work": st["W_bellows"], "buffer_absorbed": -st["W_buffer"],
+        "contact_on_frame": st["W_contact"], "wire_dissipated": st["D_wire"],
+        "contact_springs_change": (0.5 * k_c * w**2 + 0.5 * k_s * np.maximum(z - z_wire - w, 0.0) ** 2)
+        - (0.5 * k_c * w0**2 + 0.5 * k_s * max(float(s0.z) - z_wire - w0, 0.0) ** 2),
+        "buffer_stored": 0.5 * p.buffer_stiffness * np.maximum(-z, 0.0) ** 2,
+    }
+    converged = st["converged"] > 0.5
+    metrics = ev.metrics(st["end_time"], st["Fc_end"])
+    metrics["damper_x_min_m"], metrics["damper_x_max_m"] = st["x_min"], st["x_max"]
+    metrics["stroke_ok"] = (st["x_min"] >= -0.5 * stroke) & (st["x_max"] <= 0.5 * stroke)
+    metrics["converged"] = converged
+    metrics["end_time_s"] = st["end_time"]
+    out = RaiseLowerResult(mode=mode, metrics=metrics, energy=energy, converged=converged, dt=dt,
+                           elapsed_s=time.perf_counter() - start,
+                           passes_per_step=float(st["passes"].sum() / max(st["steps"].sum(), 1.0)), exhaust=exhaust)
+    if record:
+        last = int(st["steps"].max()) // int(record_every) + 1
+        out.t = np.arange(last) * int(record_every) * dt
+        out.history = {k: hist[j, :, :last] for j, k in enumerate(compiled.HISTORY_FIELDS)}
     return out
 
 
