@@ -491,7 +491,8 @@ def _simulate_compiled(designs, mode, params, *, dt, t_end, dynamic, iterations,
                            passes_per_step=float(st["passes"].sum() / max(st["steps"].sum(), 1.0)), exhaust=exhaust)
     if record:
         last = int(st["steps"].max()) // int(record_every) + 1
-        out.t = np.arange(last) * int(record_every) * dt
+        idx = np.arange(last) * int(record_every)
+        out.t = np.where(idx > 0, (idx - 1) * dt + dt, 0.0)  # the stepper's step times, to the last bit
         out.history = {k: hist[j, :, :last] for j, k in enumerate(compiled.HISTORY_FIELDS)}
     return out
 
