@@ -568,10 +568,11 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
 
 
 @numba.njit(cache=True, error_model="numpy")
-def step_design(pe_prev, pc_prev, x, v, friction_sign, positions, diameters, partial, cd1, outlet_area, d0_area,
-                literal, c, dt):
-    """One backward-Euler step of one design to (x, v): ``(P_e, P_c, F, converged)``.
+def step_design(pe_prev, pc_prev, pe_guess, pc_guess, x, v, friction_sign, positions, diameters, partial, cd1,
+                outlet_area, d0_area, literal, c, dt):
+    """One backward-Euler step of one design to (x, v) from (pe_prev, pc_prev): ``(P_e, P_c, F, converged)``.
 
+    Newton starts from the guesses (a host iterating on the step passes its last pass's pressures);
     ``positions``, ``diameters`` the design's holes (1-D), ``c`` its constants row; for compiled host
     models (the pantograph's kernel) that advance a design through time in one pass. The residual of
     :func:`_system` with a0 = 1 and the history S(P) at the start of the step.
@@ -582,7 +583,7 @@ def step_design(pe_prev, pc_prev, x, v, friction_sign, positions, diameters, par
     vc = c[_A_BORE] * (half + x)
     he = _storage(max(pe_prev, c[_FLOOR]) + c[_P0], c)
     hc = _storage(max(pc_prev, c[_FLOOR]) + c[_P0], c)
-    a, b, _, _, _, conv = _solve_step(pe_prev, pc_prev, c, k_rod, v, ve, vc, 1.0, he, hc, dt)
+    a, b, _, _, _, conv = _solve_step(pe_guess, pc_guess, c, k_rod, v, ve, vc, 1.0, he, hc, dt)
     F = c[_A_ANN] * a - c[_A_BORE] * b + c[_FRIC] * friction_sign
     return a, b, F, conv and math.isfinite(F)
 
@@ -593,9 +594,9 @@ def _step_all(pe_prev, pc_prev, x, v, friction_sign, positions, diameters, outle
     """One backward-Euler step of every design to its own (x, v) (:func:`step_design`), written into
     pe, pc, F, ok (n,)."""
     for i in range(consts.shape[0]):
-        pe[i], pc[i], F[i], ok[i] = step_design(pe_prev[i], pc_prev[i], x[i], v[i], friction_sign[i], positions[i],
-                                                diameters[i], partial, cd1[i], outlet_area[i], d0_area[i], literal,
-                                                consts[i], dt)
+        pe[i], pc[i], F[i], ok[i] = step_design(pe_prev[i], pc_prev[i], pe_prev[i], pc_prev[i], x[i], v[i],
+                                                friction_sign[i], positions[i], diameters[i], partial, cd1[i],
+                                                outlet_area[i], d0_area[i], literal, consts[i], dt)
 
 
 def pressure_step(pe_prev, pc_prev, x, v, friction_sign, designs, consts, dt: float):

@@ -31,7 +31,7 @@ import numba
 
 from workbench.damper.chambers import step_design
 from workbench.pantograph.frame import kinematics_scalar
-from workbench.pantograph.pneumatic import bellows_pressure_step
+from workbench.pantograph.pneumatic import bellows_pressure_from
 
 #: kinds of damper the kernel steps
 TWO_CHAMBER, LINEAR = 0, 1
@@ -66,8 +66,9 @@ def _wire(w, zm, z_wire, K, k_c, c_c, dt):
 
 
 @numba.njit(cache=True, inline="always")
-def _pass(th0, p0, th1, p1, w0, x0, z0, M0, V0, g1, Fd, pb0, Vb0, port, C_port, air, pc, fc, dt):
-    """One fixed-point pass of one design's step: the stepper's ``_pass_update`` for one design."""
+def _pass(th0, p0, th1, p1, w0, x0, z0, M0, V0, g1, Fd, pb0, Vb0, pb_guess, port, C_port, air, pc, fc, dt):
+    """One fixed-point pass of one design's step: the stepper's ``_pass_update`` for one design
+    (the bellows' Newton from ``pb_guess``)."""
     F_s, k_s, k_c, c_c, k_b, c_b, z_wire, d_ramp = pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], pc[6], pc[7]
     p_atm, p_set, V_dead = pc[8], pc[9], pc[10]
     z1, M1, V1, x1 = g1[0], g1[2], g1[4], g1[6]
@@ -92,7 +93,7 @@ def _pass(th0, p0, th1, p1, w0, x0, z0, M0, V0, g1, Fd, pb0, Vb0, port, C_port, 
     if zm < 0.0:  # damping ramps up over the first d_ramp of penetration: no force jump at contact
         f_buf = max(0.0, -k_b * zm - c_b * min(-zm / d_ramp, 1.0) * vzm)
     Vb1 = V_dead + (V1 + F_s * z1) / p_set
-    pb, ok = bellows_pressure_step(pb0, Vb0, Vb1, dt, port, C_port, air)
+    pb, ok = bellows_pressure_from(pb0, Vb0, Vb1, dt, port, C_port, air, pb_guess)
     pim = (0.5 * (pb0 + pb) - p_atm) / p_set
     Q = pim * (dV + F_s * dz) - Fd * dx + (f_buf - f_con) * dz
     pn = p0 + dt * (Q - dH)
@@ -102,9 +103,12 @@ def _pass(th0, p0, th1, p1, w0, x0, z0, M0, V0, g1, Fd, pb0, Vb0, port, C_port, 
 
 @numba.njit(cache=True, error_model="numpy")
 def _advance(kind, lin_C, bidirectional, positions, diameters, partial, cd1, outlet_area, d0_area, literal, c,
-             th, pmom, p_prev, w, x, z0, M0, V0, pb, Vb0, pe, pcc, port, C_port, air, pc, fc, dt, iters, v_eps, tol):
+             th, pmom, p_prev, w, x, z0, M0, V0, pb, Vb0, pe, pcc, guesses, port, C_port, air, pc, fc, dt, iters, v_eps,
+             tol):
     """One time step of one design: predictor, then fixed-point passes until this design's change
-    is below the tolerance; the damper's pressure from the committed pass. Returns the new
+    is below the tolerance; the damper's pressure from the committed pass. The first pass's
+    Newton iterations start from ``guesses`` (P_e, P_c, bellows), the others from the previous
+    pass's result (the roots are the same to the solvers' tolerance). Returns the new
     (p, theta), the last change, wire, contact and buffer forces, bellows pressure and mid-step
     level, the bellows' and the damper's convergence, the chamber pressures, the damper force and
     the number of passes."""
@@ -114,7 +118,8 @@ def _advance(kind, lin_C, bidirectional, positions, diameters, partial, cd1, out
     commit = False
     change = 0.0
     w1, Fc, Fb, pb1, pim, air_ok = w, 0.0, 0.0, pb, 0.0, True
-    pe1, pc1, Fd, ok_d = pe, pcc, 0.0, True
+    pe1, pc1, Fd, ok_d = guesses[0], guesses[1], 0.0, True
+    pb1 = guesses[2]
     passes = 0
     for it in range(iters):
         passes += 1
@@ -123,12 +128,12 @@ def _advance(kind, lin_C, bidirectional, positions, diameters, partial, cd1, out
         g1 = kinematics_scalar(th1, fc)
         vd = (g1[6] - x) / dt  # the damper at the end of the step, velocity from the step's increment
         if kind == TWO_CHAMBER:
-            pe1, pc1, Fd, ok_d = step_design(pe, pcc, g1[6], vd, math.tanh(vd / v_eps), positions, diameters, partial,
-                                             cd1, outlet_area, d0_area, literal, c, dt)
+            pe1, pc1, Fd, ok_d = step_design(pe, pcc, pe1, pc1, g1[6], vd, math.tanh(vd / v_eps), positions, diameters,
+                                             partial, cd1, outlet_area, d0_area, literal, c, dt)
         else:
             Fd = lin_C * vd if (bidirectional or vd > 0.0) else 0.0
         p1, th1, change, w1, Fc, Fb, pb1, pim, air_ok = _pass(th, pmom, th1, p1, w, x, z0, M0, V0, g1, Fd, pb, Vb0,
-                                                            port, C_port, air, pc, fc, dt)
+                                                            pb1, port, C_port, air, pc, fc, dt)
         if commit:
             break
     return p1, th1, change, w1, Fc, Fb, pb1, pim, air_ok, ok_d, pe1, pc1, Fd, passes
@@ -228,6 +233,7 @@ def run_designs(kind, lin_C, bidirectional, positions, diameters, partial, cd1, 
         vz, az_prev, pb = 0.0, 0.0, ports[0]
         Vb0 = V_dead + (V0 + F_s * z0) / p_set
         pe, pcc = 0.0, 0.0  # the damper's chamber pressures [Pa gauge]
+        pe_old, pc_old, pb_old = pe, pcc, pb  # a step before: the first pass's guesses extrapolate
         W_d, W_b, W_buf, W_c, D_w = 0.0, 0.0, 0.0, 0.0, 0.0
         x_min, x_max, conv = x, x, True
         ev = events[i]
@@ -242,10 +248,12 @@ def run_designs(kind, lin_C, bidirectional, positions, diameters, partial, cd1, 
             t0 = (step - 1) * dt
             after_cmd = t0 + 0.5 * dt > cmd
             port, C_port = (ports[2], ports[3]) if after_cmd else (ports[0], ports[1])
+            guesses = (2.0 * pe - pe_old, 2.0 * pcc - pc_old, 2.0 * pb - pb_old)
+            pe_old, pc_old, pb_old = pe, pcc, pb
             p1, th1, change, w1, Fc, Fb, pb1, pim, air_ok, ok_d, pe, pcc, Fd, k = _advance(
                 kind, lin_C[i], bidirectional, positions[i], diameters[i], partial, cd1[i], outlet_area[i], d0_area[i],
-                literal, consts[i], th, pmom, p_prev, w, x, z0, M0, V0, pb, Vb0, pe, pcc, port, C_port, air, pc, fc,
-                dt, iters, v_eps, tol)
+                literal, consts[i], th, pmom, p_prev, w, x, z0, M0, V0, pb, Vb0, pe, pcc, guesses, port, C_port, air,
+                pc, fc, dt, iters, v_eps, tol)
             passes += k
             conv = conv and ok_d and air_ok and change <= max(tol[2], tol[0] + tol[1] * abs(th1 - th))
             g1 = kinematics_scalar(th1, fc)

@@ -98,15 +98,16 @@ def throttle_mass_flow(p_from, p_to, conductance, critical_ratio, temperature=29
     return out
 
 
-@numba.njit(cache=True, inline="always")
-def bellows_pressure_step(p0, V0, V1, dt, p_port, C, a):
+@numba.njit(cache=True)
+def bellows_pressure_from(p0, V0, V1, dt, p_port, C, a, guess):
     """Bellows pressure [Pa abs] at the end of a step in which the volume goes ``V0 -> V1`` [m^3].
 
     Implicit midpoint rule of ``(p V^n)' = n R T V^(n-1) m'(p)`` with the flow through a throttle of
     conductance ``C`` to a port at ``p_port`` evaluated at the mid-step pressure. ``a`` holds
     ``(n, R, T, b, rho0, T0)``. The residual is strictly increasing in ``p1`` (more pressure, less
     inflow or more outflow), so a safeguarded Newton/bisection finds the one root. Returns
-    ``(p1, ok)``.
+    ``(p1, ok)``. Newton starts from ``guess`` [Pa abs] (a host iterating on the step passes its
+    last pass's pressure); :func:`bellows_pressure_step` from the closed bellows' ``p0 (V0/V1)^n``.
     """
     n, R, T, b, rho0, T0 = a[0], a[1], a[2], a[3], a[4], a[5]
     P0 = p0 * V0**n
@@ -116,17 +117,17 @@ def bellows_pressure_step(p0, V0, V1, dt, p_port, C, a):
     if C <= 0.0:
         return P0 / V1n, True
     lo, hi = 0.0, 2.0 * max(P0 / V1n, p_port) + 1.0
-    p1 = min(max(P0 / V1n, lo), hi)
+    p1 = min(max(guess, lo), hi)
     for _ in range(80):
-        f = p1 * V1n - P0 - g * throttle_flow_scalar(p_port, 0.5 * (p0 + p1), C, b, T, rho0, T0)
+        m1 = throttle_flow_scalar(p_port, 0.5 * (p0 + p1), C, b, T, rho0, T0)
+        f = p1 * V1n - P0 - g * m1
         if f > 0.0:
             hi = p1
         else:
             lo = p1
         # numerical slope of the flow (the law is piecewise; its slope is finite everywhere)
         h = 1e-6 * max(p1, 1.0)
-        dm = (throttle_flow_scalar(p_port, 0.5 * (p0 + p1 + h), C, b, T, rho0, T0)
-              - throttle_flow_scalar(p_port, 0.5 * (p0 + p1), C, b, T, rho0, T0)) / h
+        dm = (throttle_flow_scalar(p_port, 0.5 * (p0 + p1 + h), C, b, T, rho0, T0) - m1) / h
         df = V1n - g * dm
         step_ok = df > 0.0
         nxt = p1 - f / df if step_ok else 0.5 * (lo + hi)
@@ -136,6 +137,12 @@ def bellows_pressure_step(p0, V0, V1, dt, p_port, C, a):
             return nxt, True
         p1 = nxt
     return p1, False
+
+
+@numba.njit(cache=True, inline="always")
+def bellows_pressure_step(p0, V0, V1, dt, p_port, C, a):
+    """:func:`bellows_pressure_from` starting from the closed bellows' pressure ``p0 (V0/V1)^n``."""
+    return bellows_pressure_from(p0, V0, V1, dt, p_port, C, a, p0 * (V0 / V1) ** a[0])
 
 
 @dataclasses.dataclass(frozen=True)
