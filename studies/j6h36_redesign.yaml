@@ -66,9 +66,8 @@ constraints:
   limits:
     - {output: peak_compression_force, excitation: v010, max: 700.0}
     - {output: compression_plateau, excitation: v010, min: 150.0}
-    # - {output: touchdown_velocity, max: baseline}   # no harder landing than the baseline: works, but
-    #   costs a pantograph lowering per trial and condition (measured: 9.5 min instead of 1 min for the
-    #   2,000 trials); the sign-off table compares every proposal's touchdown with the baseline anyway
+    - {output: touchdown_velocity, max: baseline}   # no harder landing than the baseline (a pantograph
+    #   lowering per trial and condition, in the compiled pantograph model)
 search:
   sampler: auto                # NSGA-II for two objectives (TPE for one)
   trials: 2000

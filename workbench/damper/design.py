@@ -199,6 +199,8 @@ class DamperDesigns:
             return self.pattern[name]
         if name == "d1":
             return np.nanmean(self.inlet_diameters, axis=1)
+        if name == "h":  # make_batch's "h" sets every shim: their mean
+            return np.nanmean(self.shim_thicknesses, axis=1)
         if name in self.outlet_groups:
             return self.outlet_diameters[:, self.outlet_groups[name][0]]
         if name in self.shim_symbols:
