@@ -568,22 +568,13 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
 
 
 @numba.njit(cache=True, error_model="numpy")
-def step_design(pe_prev, pc_prev, pe_guess, pc_guess, x, v, friction_sign, positions, diameters, partial, cd1,
-                outlet_area, d0_area, literal, c, dt):
-    """One backward-Euler step of one design to (x, v) from (pe_prev, pc_prev): ``(P_e, P_c, F, converged)``.
-
-    Newton starts from the guesses (a host iterating on the step passes its last pass's pressures);
-    ``positions``, ``diameters`` the design's holes (1-D), ``c`` its constants row; for compiled host
-    models (the pantograph's kernel) that advance a design through time in one pass. The residual of
-    :func:`_system` with a0 = 1 and the history S(P) at the start of the step.
-    """
-    k_rod = _rod_coefficient(x, positions, diameters, partial, cd1, outlet_area, d0_area, literal, c)
+def _step_one(pe_prev, pc_prev, pe_guess, pc_guess, x, v, friction_sign, k_rod, c, dt):
+    """One design's backward-Euler step to (x, v), Newton from the guesses: (P_e, P_c, F, ok)."""
     half = 0.5 * c[_TRAVEL]
-    ve = c[_A_ANN] * (half - x)
-    vc = c[_A_BORE] * (half + x)
     he = _storage(max(pe_prev, c[_FLOOR]) + c[_P0], c)
     hc = _storage(max(pc_prev, c[_FLOOR]) + c[_P0], c)
-    a, b, _, _, _, conv = _solve_step(pe_guess, pc_guess, c, k_rod, v, ve, vc, 1.0, he, hc, dt)
+    a, b, _, _, _, conv = _solve_step(pe_guess, pc_guess, c, k_rod, v, c[_A_ANN] * (half - x), c[_A_BORE] * (half + x),
+                                      1.0, he, hc, dt)
     F = c[_A_ANN] * a - c[_A_BORE] * b + c[_FRIC] * friction_sign
     return a, b, F, conv and math.isfinite(F)
 
@@ -591,12 +582,12 @@ def step_design(pe_prev, pc_prev, pe_guess, pc_guess, x, v, friction_sign, posit
 @numba.njit(cache=True, error_model="numpy")
 def _step_all(pe_prev, pc_prev, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial,
               literal, consts, dt, pe, pc, F, ok):
-    """One backward-Euler step of every design to its own (x, v) (:func:`step_design`), written into
-    pe, pc, F, ok (n,)."""
+    """One backward-Euler step of every design to its own (x, v) (:func:`_step_one`), into pe, pc, F, ok (n,)."""
     for i in range(consts.shape[0]):
-        pe[i], pc[i], F[i], ok[i] = step_design(pe_prev[i], pc_prev[i], pe_prev[i], pc_prev[i], x[i], v[i],
-                                                friction_sign[i], positions[i], diameters[i], partial, cd1[i],
-                                                outlet_area[i], d0_area[i], literal, consts[i], dt)
+        k_rod = _rod_coefficient(x[i], positions[i], diameters[i], partial, cd1[i], outlet_area[i], d0_area[i],
+                                 literal, consts[i])
+        pe[i], pc[i], F[i], ok[i] = _step_one(pe_prev[i], pc_prev[i], pe_prev[i], pc_prev[i], x[i], v[i],
+                                              friction_sign[i], k_rod, consts[i], dt)
 
 
 def pressure_step(pe_prev, pc_prev, x, v, friction_sign, designs, consts, dt: float):

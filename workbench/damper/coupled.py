@@ -10,12 +10,45 @@ time step sets the accuracy of the compressibility lag (use ``dt <= 1 ms`` to re
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from workbench.damper import chambers, model, orifices, solvers
 from workbench.damper.design import DamperDesigns
 from workbench.damper.linear import LinearDampers
 from workbench.damper.simulate import DEFAULT_FRICTION_VELOCITY
+
+# For compiled host models (the pantograph's kernel, workbench.pantograph.compiled) that advance one
+# design through time in a numba loop: the two-chamber step of one design, the same code as
+# chambers.pressure_step's (the module docstring of workbench.damper.chambers gives the equations).
+
+@numba.njit(cache=True, error_model="numpy")
+def rod_span(positions, diameters, partial, cd1, outlet_area, d0_area, literal, c):
+    """(lo, hi, k_open, k_covered): the rod path's ``Cd1 A`` [m^2] (eqs. 12-13 less d0) is
+    ``k_open`` for x < lo [m] and ``k_covered`` for x > hi [m] (:func:`rod_coefficient` between):
+    constants of a design a host computes once. Arguments as :func:`rod_coefficient`."""
+    lo, hi = orifices._hole_span(positions, diameters)
+    k_open = chambers._rod_coefficient(lo - 1.0, positions, diameters, partial, cd1, outlet_area, d0_area, literal, c)
+    k_covered = chambers._rod_coefficient(hi + 1.0, positions, diameters, partial, cd1, outlet_area, d0_area, literal,
+                                          c)
+    return lo, hi, k_open, k_covered
+
+
+@numba.njit(cache=True, error_model="numpy")
+def rod_coefficient(x, positions, diameters, partial, cd1, outlet_area, d0_area, literal, c):
+    """``Cd1 A`` [m^2] of one design's rod path at displacement ``x`` [m]: the holes ``positions``,
+    ``diameters`` [m] (1-D), ``partial`` coverage law, ``cd1`` [-], ``outlet_area`` and ``d0_area``
+    [m^2], ``literal`` network, ``c`` the design's constants row (model.design_constants)."""
+    return chambers._rod_coefficient(x, positions, diameters, partial, cd1, outlet_area, d0_area, literal, c)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def step_design(pe_prev, pc_prev, pe_guess, pc_guess, x, v, friction_sign, k_rod, c, dt):
+    """One backward-Euler step of one design's two chambers from (pe_prev, pc_prev) [Pa gauge] to
+    displacement ``x`` [m] and velocity ``v`` [m/s], the rod path ``k_rod`` [m^2] at x, the friction
+    sign [-], constants ``c``, step ``dt`` [s]; Newton from the guesses [Pa gauge] (a host iterating
+    on its step passes its last pass's pressures). Returns (P_e, P_c [Pa gauge], F [N], converged)."""
+    return chambers._step_one(pe_prev, pc_prev, pe_guess, pc_guess, x, v, friction_sign, k_rod, c, dt)
 
 
 class DamperStepper:

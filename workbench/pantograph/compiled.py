@@ -6,7 +6,7 @@ The same model, the same scheme and the same figures as the Python stepper of
 discrete-gradient step with its fixed-point passes, the bellows' implicit mass balance through
 the port's throttle (:func:`~workbench.pantograph.pneumatic.bellows_pressure_step`), the buffer, the
 wire, and the two-chamber damper's backward-Euler step
-(:func:`workbench.damper.chambers.step_design`) or the linear damper, advanced through time by one
+(:func:`workbench.damper.coupled.step_design`) or the linear damper, advanced through time by one
 numba kernel that runs the designs in parallel (``prange``), as the damper's own kernels do.
 
 Two differences from the Python stepper, both per design where the stepper decides for the batch:
@@ -29,7 +29,7 @@ import math
 
 import numba
 
-from workbench.damper.chambers import step_design
+from workbench.damper.coupled import rod_coefficient, rod_span, step_design
 from workbench.pantograph.frame import kinematics_scalar
 from workbench.pantograph.pneumatic import bellows_pressure_from
 
@@ -102,7 +102,7 @@ def _pass(th0, p0, th1, p1, w0, x0, z0, M0, V0, g1, Fd, pb0, Vb0, pb_guess, port
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _advance(kind, lin_C, bidirectional, positions, diameters, partial, cd1, outlet_area, d0_area, literal, c,
+def _advance(kind, lin_C, bidirectional, positions, diameters, partial, cd1, outlet_area, d0_area, literal, c, span,
              th, pmom, p_prev, w, x, z0, M0, V0, pb, Vb0, pe, pcc, guesses, port, C_port, air, pc, fc, dt, iters, v_eps,
              tol):
     """One time step of one design: predictor, then fixed-point passes until this design's change
@@ -128,8 +128,14 @@ def _advance(kind, lin_C, bidirectional, positions, diameters, partial, cd1, out
         g1 = kinematics_scalar(th1, fc)
         vd = (g1[6] - x) / dt  # the damper at the end of the step, velocity from the step's increment
         if kind == TWO_CHAMBER:
-            pe1, pc1, Fd, ok_d = step_design(pe, pcc, pe1, pc1, g1[6], vd, math.tanh(vd / v_eps), positions, diameters,
-                                             partial, cd1, outlet_area, d0_area, literal, c, dt)
+            x1 = g1[6]
+            if x1 < span[0]:  # outside the holes' span the rod path is a constant of the design
+                k_rod = span[2]
+            elif x1 > span[1]:
+                k_rod = span[3]
+            else:
+                k_rod = rod_coefficient(x1, positions, diameters, partial, cd1, outlet_area, d0_area, literal, c)
+            pe1, pc1, Fd, ok_d = step_design(pe, pcc, pe1, pc1, x1, vd, math.tanh(vd / v_eps), k_rod, c, dt)
         else:
             Fd = lin_C * vd if (bidirectional or vd > 0.0) else 0.0
         p1, th1, change, w1, Fc, Fb, pb1, pim, air_ok = _pass(th, pmom, th1, p1, w, x, z0, M0, V0, g1, Fd, pb, Vb0,
@@ -227,6 +233,9 @@ def run_designs(kind, lin_C, bidirectional, positions, diameters, partial, cd1, 
     p_atm, p_set, V_dead = pc[8], pc[9], pc[10]
     recording = hist.shape[2] > 0
     for i in numba.prange(n):
+        span = (0.0, 0.0, 0.0, 0.0)
+        if kind == TWO_CHAMBER:
+            span = rod_span(positions[i], diameters[i], partial, cd1[i], outlet_area[i], d0_area[i], literal, consts[i])
         g0 = kinematics_scalar(th_start, fc)
         th, w, pmom, p_prev = th_start, w_start, 0.0, 0.0
         z0, M0, V0, x = g0[0], g0[2], g0[4], g0[6]
@@ -252,8 +261,8 @@ def run_designs(kind, lin_C, bidirectional, positions, diameters, partial, cd1, 
             pe_old, pc_old, pb_old = pe, pcc, pb
             p1, th1, change, w1, Fc, Fb, pb1, pim, air_ok, ok_d, pe, pcc, Fd, k = _advance(
                 kind, lin_C[i], bidirectional, positions[i], diameters[i], partial, cd1[i], outlet_area[i], d0_area[i],
-                literal, consts[i], th, pmom, p_prev, w, x, z0, M0, V0, pb, Vb0, pe, pcc, guesses, port, C_port, air,
-                pc, fc, dt, iters, v_eps, tol)
+                literal, consts[i], span, th, pmom, p_prev, w, x, z0, M0, V0, pb, Vb0, pe, pcc, guesses, port, C_port,
+                air, pc, fc, dt, iters, v_eps, tol)
             passes += k
             conv = conv and ok_d and air_ok and change <= max(tol[2], tol[0] + tol[1] * abs(th1 - th))
             g1 = kinematics_scalar(th1, fc)
