@@ -52,6 +52,11 @@ outputs:
 pantograph:
   options: {exhaust: quick_exhaust}
 
+# Not varied here: the pneumatic drive's inputs (throttle conductances, set pressure, bellows volume)
+# are parameters of the pantograph model, one set per study; this study kind samples the damper's
+# parameters only.
+# Cost (measured): 9,216 designs, each raised (~7 s simulated to contact and settling), lowered and
+# cycled once: ~310 s of CPU, about 2.5 min on two otherwise idle cores.
 method:
   name: sobol
   N: 1024                    # 1024 x (7 + 2) = 9216 designs, each raised, lowered and cycled once
