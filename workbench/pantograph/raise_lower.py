@@ -36,6 +36,10 @@ discrete energy balance then holds to round-off and to the convergence of the st
 fixed-point iteration, which is what the energy test checks. The damper's pressure step
 is backward Euler inside :class:`DamperStepper`; the iteration calls it with ``commit=False``
 and commits on the last pass.
+
+Two engines run this scheme: the default, :mod:`workbench.pantograph.compiled`, one numba pass
+per design over time with the designs in parallel; and the Python stepper below (a Python loop
+over time steps, numpy over designs, ``engine="python"``), kept as its reference.
 """
 
 
