@@ -76,7 +76,8 @@ constraints:
     - {output: peak_compression_force, excitation: v010, max: 700.0}
     - {output: compression_plateau, excitation: v010, min: 150.0}
     - {output: touchdown_velocity, max: baseline}   # no harder landing than the baseline: a pantograph
-    #   lowering per trial, condition and manufactured copy (a copy's yield counts every limit)
+    #   lowering per trial and condition; the search's yield judges copies on the damper's criteria, the
+    #   sign-off yield counts this limit on every copy too
 search:
   sampler: auto                # NSGA-II for two objectives (TPE for one)
   trials: 2000

@@ -25,8 +25,11 @@ def small_study(tmp_path, *, trials=100, extra=""):
     text = text.replace("proposal_samples: 512 ", "proposal_samples: 128 ")
     # the yield multiplies each trial by its copies: the tests that need it as an objective or a
     # constraint set it themselves (the report-level yield of the proposals stays)
+    # likewise a pantograph limit puts a lowering per copy into the sign-off yield: the tests that
+    # need one add it
     text = "".join(line for line in text.splitlines(keepends=True)
-                   if not line.lstrip().startswith(("min_yield:", "- {output: yield")))
+                   if not line.lstrip().startswith(("min_yield:", "- {output: yield",
+                                                    "- {output: touchdown_velocity")))
     path = tmp_path / "redesign.yaml"
     path.write_text(text + extra)
     return path
@@ -270,6 +273,35 @@ def test_yield_as_objective_and_constraint_in_one_batch(tmp_path):
     want = np.where(y < 0.5, (0.5 - y) / 0.5 + near, (0.5 - y) / 0.5)
     assert out.constraints[:, k] == pytest.approx(want)
     assert ((out.constraints[:, k] <= 0) == (y >= 0.5)).all()
+
+
+def test_the_search_yield_leaves_pantograph_limits_to_the_drawing_and_the_signoff_counts_them(tmp_path):
+    """In the search, a copy is judged on the damper's criteria (no lowering per copy); the drawing
+    itself is held to the touchdown limit, and the sign-off yield (system limits on) counts it on
+    every copy: with a bound no lowering meets, every copy fails there and none in the search."""
+    path = small_study(tmp_path)
+    text = path.read_text().replace("  limits:\n", "  limits:\n    - {output: touchdown_velocity, max: 0.01}\n")
+    path.write_text(text.replace("  samples: 32 ", "  samples: 4 "))
+    _, config = load_study(path)
+    problem = Problem(config, path)
+    ev = problem.evaluator
+    assert ev.pantograph_limit_names() == {"touchdown_velocity<=max"}
+    designs = problem.expand(problem.baseline)
+    calls = []
+    run = ev._pantograph_values
+    ev._pantograph_values = lambda *a, **k: (calls.append(len(a[0])), run(*a, **k))[1]
+    y_search, _ = ev.yield_of(designs, 1, system_limits=False)
+    assert calls == []  # no pantograph run for the search's copies
+    y_signoff, _ = ev.yield_of(designs, 1)
+    assert calls and calls[0] == 4 * len(ev.conditions)  # every copy under every condition
+    assert y_signoff[0] == 0.0  # no copy lands at 0.01 m/s
+    # without the limit, the search's yield is the same: the limit did not enter it
+    path.write_text(path.read_text().replace("    - {output: touchdown_velocity, max: 0.01}\n", ""))
+    _, config = load_study(path)
+    y_plain, _ = Problem(config, path).evaluator.yield_of(designs, 1)
+    assert y_search == pytest.approx(y_plain)
+    out = ev.evaluate_designs(designs, 1, with_yield=False)
+    assert out.constraints[0, ev.constraint_names.index("touchdown_velocity<=max")] > 0.0  # the drawing fails it
 
 
 def test_without_a_feasible_trial_the_nearest_ones_are_proposed_and_what_they_miss_is_said(tmp_path):

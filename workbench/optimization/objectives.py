@@ -357,12 +357,15 @@ class Evaluator:
 
     def yield_of(self, designs: DamperDesigns, n: int, *, samples: int | None = None,
                  excitations: Mapping[str, Excitation] | None = None, solver: str | None = None,
-                 with_violation: bool = False):
+                 with_violation: bool = False, system_limits: bool = True):
         """Manufacturing-tolerance yield of ``n`` drawings given as ``n * m`` designs (point-major
         over the ``m`` conditions): ``(yield (n,), passed (n, M))``, and with ``with_violation`` also
         each drawing's mean over its copies of the worst envelope violation [N] (inf where a copy's
         solve failed). All ``n * M * m`` copies go through one evaluation; copy ``s`` of a drawing has
-        the same deviations under every condition (it is one damper)."""
+        the same deviations under every condition (it is one damper). ``system_limits=False``: the
+        copies are judged on the damper's own criteria only, not on limits of pantograph outputs
+        (the search's estimate: a lowering per copy would multiply its cost by the copies; the
+        drawing itself is still held to those limits, and the sign-off yield counts them)."""
         ys = self.yield_settings
         if ys is None:
             raise InputError("no manufacturing tolerances given: the yield is not defined")
@@ -372,7 +375,7 @@ class Evaluator:
         i, j, s = np.meshgrid(np.arange(n), np.arange(m), np.arange(M), indexing="ij")
         order = ((i * m + j) * M + s).transpose(0, 2, 1).ravel()          # -> ((i*M + s)*m + j)
         out = self.evaluate_designs(copies[order], n * M, excitations=excitations, solver=solver,
-                                    with_yield=False)
+                                    with_yield=False, pantograph_limits=system_limits)
         ok = out.ok.copy()
         worst = np.zeros(len(ok))
         for e in self.envelopes.values():
@@ -383,8 +386,10 @@ class Evaluator:
                     ok &= v <= ys.violation_tolerance
                     worst = np.fmax(worst, v)
         violation = np.where(out.ok, worst, np.inf).reshape(n, M).mean(axis=1)
-        functional = [k for k, name in enumerate(out.constraint_names)
-                      if name not in ("ligament", "stroke", "working_point", "yield>=min")]
+        skip = {"ligament", "stroke", "working_point", "yield>=min"}
+        if not system_limits:
+            skip |= self.pantograph_limit_names()
+        functional = [k for k, name in enumerate(out.constraint_names) if name not in skip]
         if functional:
             ok &= (out.constraints[:, functional] <= 0.0).all(axis=1)
         passed = ok.reshape(n, M)
@@ -444,13 +449,16 @@ class Evaluator:
     def evaluate_designs(self, designs: DamperDesigns, n: int, *, positions=None,
                          excitations: Mapping[str, Excitation] | None = None,
                          solver: str | None = None, with_yield: bool = True,
-                         pantograph_objectives: bool | None = None) -> BatchOutcome:
+                         pantograph_objectives: bool | None = None,
+                         pantograph_limits: bool = True) -> BatchOutcome:
         """As :meth:`evaluate` for a batch of ``n * m`` designs (point-major, ``m`` conditions),
         e.g. the baseline design. ``positions`` = (positions, diameters) of the holes before they
         were clipped into the stroke (default: the designs' own). With tolerances that the search
         uses (``needs_yield``), the yield of each point is evaluated too (``with_yield``).
         ``pantograph_objectives``: run the pantograph outputs of the objectives, not only those a
-        limit bounds (default: ``with_yield``; manufactured copies need only the limits)."""
+        limit bounds (default: ``with_yield``; manufactured copies need only the limits);
+        ``pantograph_limits=False``: no pantograph run at all (their limits then read as failed:
+        for copies whose yield leaves them out, :meth:`yield_of`)."""
         from workbench import evaluation as ev
         excitations = {**self.excitations, **dict(excitations or {})}
         solver = solver or self.solver
@@ -503,11 +511,15 @@ class Evaluator:
 
         # manufactured copies (with_yield=False) need only the pantograph outputs a limit bounds
         with_pantograph = with_yield if pantograph_objectives is None else pantograph_objectives
-        values.update(self._pantograph_values(designs, m, limits_only=not with_pantograph))
+        if pantograph_limits or with_pantograph:
+            values.update(self._pantograph_values(designs, m, limits_only=not with_pantograph))
+        else:
+            values.update({lim.column: np.full(N, np.nan) for lim in self.constraints.limits
+                           if lim.column in self.pantograph_limit_columns()})
         yield_values = copy_violation = None
         if with_yield and self.needs_yield:
             yield_values, _, copy_violation = self.yield_of(designs, n, excitations=excitations, solver=solver,
-                                                            with_violation=True)
+                                                            with_violation=True, system_limits=False)
 
         per_point = {k: np.asarray(v, float).reshape(n, m) for k, v in values.items()}
         ok_pt = ok.reshape(n, m).all(axis=1)
@@ -528,6 +540,18 @@ class Evaluator:
         if margins:
             details["envelope_margin"] = np.min(np.stack([per_point[k] for k in margins]), axis=(0, 2))
         return BatchOutcome(obj, con, ok_pt, pd.DataFrame(details), self.objective_names, self.constraint_names)
+
+    def pantograph_limit_columns(self) -> set[str]:
+        """Columns of the limits on pantograph outputs (lowering, touchdown, raising)."""
+        from workbench import evaluation as ev
+
+        return {lim.column for lim in self.constraints.limits
+                if ev.output_catalogue()[lim.output].source != ev.LOOP}
+
+    def pantograph_limit_names(self) -> set[str]:
+        """Constraint names (:attr:`constraint_names`) of the limits on pantograph outputs."""
+        cols = self.pantograph_limit_columns()
+        return {n for n in self.constraint_names if n.rsplit("<=", 1)[0].rsplit(">=", 1)[0] in cols}
 
     def _pantograph_values(self, designs: DamperDesigns, m: int, limits_only: bool = False) -> dict[str, np.ndarray]:
         """Pantograph outputs (one value per design, NaN where not run or failed): only on the
