@@ -511,11 +511,8 @@ class Evaluator:
 
         # manufactured copies (with_yield=False) need only the pantograph outputs a limit bounds
         with_pantograph = with_yield if pantograph_objectives is None else pantograph_objectives
-        if pantograph_limits or with_pantograph:
-            values.update(self._pantograph_values(designs, m, limits_only=not with_pantograph))
-        else:
-            values.update({lim.column: np.full(N, np.nan) for lim in self.constraints.limits
-                           if lim.column in self.pantograph_limit_columns()})
+        values.update(self._pantograph_values(designs, m, limits_only=not with_pantograph,
+                                              run=pantograph_limits or with_pantograph))
         yield_values = copy_violation = None
         if with_yield and self.needs_yield:
             yield_values, _, copy_violation = self.yield_of(designs, n, excitations=excitations, solver=solver,
@@ -553,12 +550,16 @@ class Evaluator:
         cols = self.pantograph_limit_columns()
         return {n for n in self.constraint_names if n.rsplit("<=", 1)[0].rsplit(">=", 1)[0] in cols}
 
-    def _pantograph_values(self, designs: DamperDesigns, m: int, limits_only: bool = False) -> dict[str, np.ndarray]:
+    def _pantograph_values(self, designs: DamperDesigns, m: int, limits_only: bool = False,
+                           run: bool = True) -> dict[str, np.ndarray]:
         """Pantograph outputs (one value per design, NaN where not run or failed): only on the
-        conditions they need (the nominal one unless a robust statistic asks for all)."""
+        conditions they need (the nominal one unless a robust statistic asks for all);
+        ``run=False``: none run, the limits' columns all NaN."""
         from workbench import evaluation as ev
 
         N = len(designs)
+        if not run:
+            return {col: np.full(N, np.nan) for col in self.pantograph_limit_columns()}
         values: dict[str, np.ndarray] = {}
         pant = [o for o in [*([] if limits_only else self.objectives), *self.constraints.limits]
                 if o.output != YIELD and ev.output_catalogue()[o.output].source != ev.LOOP]
