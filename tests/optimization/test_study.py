@@ -289,7 +289,7 @@ def test_the_search_yield_leaves_pantograph_limits_to_the_drawing_and_the_signof
     designs = problem.expand(problem.baseline)
     calls = []
     run = ev._pantograph_values
-    ev._pantograph_values = lambda *a, **k: (calls.append(len(a[0])), run(*a, **k))[1]
+    ev._pantograph_values = lambda *a, **k: (k.get("run", True) and calls.append(len(a[0])), run(*a, **k))[1]
     y_search, _ = ev.yield_of(designs, 1, system_limits=False)
     assert calls == []  # no pantograph run for the search's copies
     y_signoff, _ = ev.yield_of(designs, 1)
