@@ -315,8 +315,9 @@ def _tolerance_sobol(problem: Problem, designs, labels) -> pd.DataFrame | None:
     names = ts.names(batch)
     u, _ = sobol_samples(names, ts.distributions_per_dimension(batch), SOBOL_BASE_SAMPLES, seed=spec.seed)
     copies = ts.apply(batch, u)                                   # (i * rows + r)
+    # the sign-off's resolution; only the envelope violation is analysed: no pantograph run
     out = ev.evaluate_designs(expand_conditions(copies, ev.conditions), len(copies), with_yield=False,
-                              excitations=problem.excitations, solver="dynamic")  # the sign-off's resolution
+                              pantograph_limits=False, excitations=problem.excitations, solver="dynamic")
     cols = [[f"violation:{e.name}" + (f"|c{j}" if m > 1 else "") for e in problem.envelopes] for j in range(m)]
     rss = np.stack([np.sqrt(sum(out.details[c].to_numpy() ** 2 for c in cj)) for cj in cols], axis=1)
     viol = rss.max(axis=1).reshape(len(designs), len(u))
