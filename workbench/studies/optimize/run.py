@@ -279,7 +279,10 @@ def _yields(problem: Problem, batch, labels) -> tuple[pd.DataFrame | None, pd.Da
             runs.append((name, halved, props, labels[1:], full))
     rows, search = [], {}
     for name, evaluator, designs, labs, where in runs:
-        _, passed = evaluator.yield_of(designs, len(labs), samples=M, **where)
+        # the stated yield counts every limit on every copy, pantograph limits included (a lowering
+        # per copy and condition); the search's estimate and the halved-tolerance yields judge the
+        # copies on the damper's criteria, as the search does (the drawing meets the pantograph limits)
+        _, passed = evaluator.yield_of(designs, len(labs), samples=M, system_limits=name == "", **where)
         y, lo, hi = yield_estimate(passed, spec.conf_level)
         if name == "search":
             search = dict(zip(labs, y))
