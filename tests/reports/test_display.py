@@ -86,3 +86,18 @@ def test_every_shipped_report_reads_in_the_display_policy(name, tmp_path_factory
     assert not problems, "\n".join(problems[:10])
     assert not E_NOTATION.search(re.sub(r"`[^`\n]*`", "", re.sub(r"```.*?```", "", text, flags=re.DOTALL))), \
         f"{name}: e-notation in the prose"
+
+
+def test_a_unit_column_is_relabelled_only_where_its_values_are_converted():
+    # a table whose values a report already formatted keeps its own units (the sign-off table once
+    # printed "kN" beside values in N); converted rows get their display unit, small forces in N
+    from workbench.reports.display import display_frame
+
+    formatted = pd.DataFrame({"criterion": ["violation", "pressure"], "unit": ["N", "MPa"],
+                              "baseline": ["3908", "40.38"]})
+    assert list(display_frame(formatted)["unit"]) == ["N", "MPa"]
+    si = pd.DataFrame({"criterion": ["peak", "plateau", "pressure"], "unit": ["N", "N", "Pa"],
+                       "baseline": [31330.0, 297.5, 4.038e7]})
+    shown = display_frame(si)
+    assert list(shown["unit"]) == ["kN", "N", "MPa"]
+    assert list(shown["baseline"]) == ["31.33", "297.5", "40.38"]

@@ -131,6 +131,8 @@ def display_frame(df: pd.DataFrame) -> pd.DataFrame:
     row, round-off as 0)."""
     out = pd.DataFrame(index=df.index)
     unit_col = next((c for c in df.columns if isinstance(c, str) and c.lower() == "unit"), None)
+    row_q = None if unit_col is None else _row_quantities(df, unit_col)
+    converted = False  # a unit column is relabelled only where its rows' values were converted
     for col in df.columns:
         s = df[col]
         if not _is_number_column(s):
@@ -141,7 +143,8 @@ def display_frame(df: pd.DataFrame) -> pd.DataFrame:
             name, q = found
             out[name] = [number(v * q.factor, resolution=q.resolution * q.factor) for v in s.astype(float)]
         elif unit_col is not None and col != unit_col and pd.api.types.is_float_dtype(s):
-            out[str(col)] = [_long_cell(v, u) for v, u in zip(s, df[unit_col])]
+            out[str(col)] = [_long_cell(v, q) for v, q in zip(s, row_q)]
+            converted = True
         elif pd.api.types.is_float_dtype(s):
             finite = s[np.isfinite(s)]
             scale = float(finite.abs().max()) if len(finite) else 0.0
@@ -149,13 +152,28 @@ def display_frame(df: pd.DataFrame) -> pd.DataFrame:
         else:
             out[str(col)] = [number(v) for v in s]
     if unit_col is not None:
-        out[str(unit_col)] = [QUANTITIES[u].unit if u in QUANTITIES else ("" if str(u) == "nan" else str(u))
-                              for u in df[unit_col]]
+        out[str(unit_col)] = [q.unit if (converted and q is not None) else ("" if str(u) == "nan" else str(u))
+                              for u, q in zip(df[unit_col], row_q)]
     return out
 
 
-def _long_cell(value, unit) -> str:
-    q = QUANTITIES.get(unit)
+def _row_quantities(df: pd.DataFrame, unit_col) -> list:
+    """Per row of a long table, the :class:`Quantity` its values are shown in (None: as they are);
+    a force row whose values all stay below 1 kN is shown in N."""
+    floats = [c for c in df.columns if c != unit_col and pd.api.types.is_float_dtype(df[c])]
+    out = []
+    for k, u in zip(df.index, df[unit_col]):
+        q = QUANTITIES.get(u)
+        if u == "N" and floats:
+            vals = np.abs(df.loc[k, floats].to_numpy(dtype=float))
+            vals = vals[np.isfinite(vals)]
+            if not vals.size or vals.max() < SMALL_FORCE_LIMIT_N:
+                q = SMALL_FORCE
+        out.append(q)
+    return out
+
+
+def _long_cell(value, q) -> str:
     if q is None:
         return number(value)
     return number(value * q.factor, resolution=q.resolution * q.factor)

@@ -131,7 +131,8 @@ def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_l
         spec = cfg.tolerances
         rows.append(_row(YIELD_CRITERION, "1", "higher",
                          {lab: float(y.get(lab, np.nan)) for lab in labels},
-                         limit_min=np.nan if spec.min_yield is None else spec.min_yield))
+                         # the sign-off asks for signoff_yield (and the search's min_yield, if higher)
+                         limit_min=max(spec.signoff_yield, spec.min_yield or 0.0)))
     return pd.DataFrame(rows)
 
 
