@@ -251,8 +251,9 @@ def _summary(result, fd) -> Summary:
                + (f"its chamber pressure exceeds the rated {quantity(rated, 'Pa')} "
                   f"(up to {quantity(sweep_p, 'Pa')} in the sweep)." if over else
                   f"its chamber pressure stays below the rated {quantity(rated, 'Pa')} at every excitation."))
-    step = (f"Fit a relief valve (`relief_pressure` in the design file) or choose a damper rated for at least "
-            f"{quantity(sweep_p, 'Pa')}, and run this study again; then run the sensitivity study "
+    step = (f"Soften the cushion (the redesign study `studies/j6h36_redesign.yaml` searches for one) or fit a "
+            f"relief valve cracking at or below the rated {quantity(rated, 'Pa')} (`relief_pressure` in the design "
+            "file), and run this study again; then run the sensitivity study "
             "(`studies/j6h36_sobol.yaml`) for the spread the tolerances give." if over else
             "Run the sensitivity study (`studies/j6h36_sobol.yaml`) to see how the manufacturing tolerances spread "
             "these numbers.")

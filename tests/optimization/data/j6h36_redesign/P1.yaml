@@ -43,7 +43,7 @@ parameters:
       pressure}
   foot_crack: {value: 10000.0, unit: Pa, provenance: 'assumed: light return spring of a damper foot (refill) valve, 0.01-0.05 MPa', description: cracking pressure of the foot valve (reservoir to bore chamber)}
   foot_gain: {value: 1.0e-08, unit: m^3/(s Pa), provenance: 'assumed: same poppet size as the piston check valve', description: flow gain of the foot valve above its cracking pressure}
-  relief_pressure: {value: .inf, unit: Pa, provenance: 'assumed: no relief valve (off by default, issue 14)', description: cracking pressure of a relief valve from each chamber to the reservoir}
+  relief_pressure: {value: .inf, unit: Pa, provenance: 'assumed: no relief valve (the paper shows none; off by default, set a cracking pressure to add one)', description: cracking pressure of a relief valve from each chamber to the reservoir}
   relief_gain: {value: 1.0e-10, unit: m^3/(s Pa), provenance: 'assumed: a relief valve that passes 0.1 L/s per 1 MPa above its setting', description: flow gain of the relief valve above its setting}
   vapour_pressure: {value: 3000.0, unit: Pa, provenance: 'assumed: gas-release (pseudo-cavitation) floor of mineral oil with dissolved air, a few kPa absolute; the true vapour pressure is ~10 Pa', description: lowest
       absolute chamber pressure (cavitation floor)}
