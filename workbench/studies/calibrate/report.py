@@ -377,5 +377,5 @@ def write(result: Result, ctx: StudyContext) -> None:
                          appendix=appendix, warnings=run_warnings(ctx)))
     est = result.estimates[result.estimates["status"] == "identified"]
     ctx.headline = "calibrated: " + "; ".join(
-        f"{r['parameter']} = {r['estimate']:.4g} [{r['ci_low']:.4g}, {r['ci_high']:.4g}]"
+        f"{r['parameter']} = {format_value(r['estimate'])} [{format_value(r['ci_low'])}, {format_value(r['ci_high'])}]"
         + ("" if str(r["unit"]) == "1" else f" {r['unit']}") for _, r in est.iterrows())
