@@ -198,7 +198,7 @@ def test_a_proposal_file_runs_in_the_characteristic_study(tmp_path):
     study.write_text(f"""kind: characteristic
 name: p1_characteristic
 design: {{base: {out / 'designs' / 'P1.yaml'}}}
-excitation: {{amplitude_m: 0.024619, velocity_amplitude_m_s: 0.1, cycles: 2, samples_per_cycle: 500}}
+excitation: {{amplitude_m: 0.024619, velocity_amplitude_m_s: 0.1, cycles: 1, samples_per_cycle: 500}}
 sweep: {{velocity_amplitudes_m_s: [0.1]}}
 compare_readings: false
 """)

@@ -457,8 +457,7 @@ class Evaluator:
         uses (``needs_yield``), the yield of each point is evaluated too (``with_yield``).
         ``pantograph_objectives``: run the pantograph outputs of the objectives, not only those a
         limit bounds (default: ``with_yield``; manufactured copies need only the limits);
-        ``pantograph_limits=False``: no pantograph run at all (their limits then read as failed:
-        for copies whose yield leaves them out, :meth:`yield_of`)."""
+        ``pantograph_limits=False``: no pantograph run (those limits read as failed; :meth:`yield_of`)."""
         from workbench import evaluation as ev
         excitations = {**self.excitations, **dict(excitations or {})}
         solver = solver or self.solver
@@ -541,9 +540,7 @@ class Evaluator:
     def pantograph_limit_columns(self) -> set[str]:
         """Columns of the limits on pantograph outputs (lowering, touchdown, raising)."""
         from workbench import evaluation as ev
-
-        return {lim.column for lim in self.constraints.limits
-                if ev.output_catalogue()[lim.output].source != ev.LOOP}
+        return {lim.column for lim in self.constraints.limits if ev.output_catalogue()[lim.output].source != ev.LOOP}
 
     def pantograph_limit_names(self) -> set[str]:
         """Constraint names (:attr:`constraint_names`) of the limits on pantograph outputs."""

@@ -97,7 +97,17 @@ def open_storage(storage: str | Path):
         if path.exists() and not os.access(path, os.R_OK | os.W_OK):
             raise InputError(f"search storage {path}: not readable and writable; fix its permissions")
     if "://" in text:
-        return optuna.storages.get_storage(text)
+        if path is None:
+            return optuna.storages.get_storage(text)
+        import fcntl
+
+        # processes opening a new sqlite file at once would each create its tables: one at a time
+        fd = os.open(path.with_name(f"{path.name}.claims"), os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+            return optuna.storages.get_storage(text)
+        finally:
+            os.close(fd)
     backend = CheckedJournalBackend(path)
     journal = JournalStorage(backend)
     journal.batch_backend = backend  # for BatchSearch: one write per batch
