@@ -8,30 +8,9 @@ import time
 from pathlib import Path
 
 import pytest
-import yaml
 
 from workbench.studies import run_study
 
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def small_sobol(tmp_path, *, chunk_size=64, N=64, name="sobol_small"):
-    data = yaml.safe_load((ROOT / "studies" / "j6h36_sobol.yaml").read_text())
-    data["name"] = name
-    data["chunk_size"] = chunk_size
-    data["method"]["N"] = N
-    data["method"].pop("convergence", None)
-    keep = ["d0", "d1", "T", "Cd1"]
-    data["parameters"] = {k: v for k, v in data["parameters"].items() if k in keep}
-    for ex in data["excitations"].values():
-        ex["samples_per_cycle"] = 400
-    data["excitations"] = {"v010": data["excitations"]["v010"]}
-    data["outputs"] = ["peak_extension_force@v010", "compression_plateau@v010", "energy_per_cycle@v010"]
-    data.pop("envelopes", None)
-    data.pop("limits", None)
-    path = tmp_path / f"{name}.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    return path
 
 
 def csv_bytes(folder: Path) -> dict[str, bytes]:
@@ -39,8 +18,8 @@ def csv_bytes(folder: Path) -> dict[str, bytes]:
 
 
 @pytest.mark.slow
-def test_a_killed_study_resumes_without_recomputing(tmp_path):
-    study = small_sobol(tmp_path, chunk_size=16, N=128)
+def test_a_killed_study_resumes_without_recomputing(tmp_path, make_sobol):
+    study = make_sobol(tmp_path, chunk_size=16, N=128)
     reports = tmp_path / "reports"
     out = reports / "sobol_small"
     cache = reports / ".cache" / "sobol_small"
@@ -72,9 +51,9 @@ def test_a_killed_study_resumes_without_recomputing(tmp_path):
 
 
 @pytest.mark.slow
-def test_dask_local_cluster_gives_byte_identical_tables(tmp_path):
+def test_dask_local_cluster_gives_byte_identical_tables(tmp_path, make_sobol):
     distributed = pytest.importorskip("distributed")
-    study = small_sobol(tmp_path, chunk_size=64, N=32)
+    study = make_sobol(tmp_path, chunk_size=64, N=32)
     local = run_study(study, tmp_path / "local" / "s")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         address = cluster.scheduler_address.replace("tcp://", "dask://")
@@ -82,17 +61,17 @@ def test_dask_local_cluster_gives_byte_identical_tables(tmp_path):
     assert csv_bytes(local) == csv_bytes(remote)
 
 
-def test_processes_executor_gives_byte_identical_tables(tmp_path):
-    study = small_sobol(tmp_path, chunk_size=64, N=16)
+def test_processes_executor_gives_byte_identical_tables(tmp_path, make_sobol):
+    study = make_sobol(tmp_path, chunk_size=64, N=16)
     a = run_study(study, tmp_path / "a" / "s")
     b = run_study(study, tmp_path / "b" / "s", {"executor": "processes:2"})
     assert csv_bytes(a) == csv_bytes(b)
 
 
-def test_bad_executor_option_is_a_clean_error(tmp_path, capsys):
+def test_bad_executor_option_is_a_clean_error(tmp_path, make_sobol, capsys):
     from workbench.cli import main
 
-    study = small_sobol(tmp_path, N=8)
+    study = make_sobol(tmp_path, N=8)
     assert main(["run", str(study), "--out", str(tmp_path / "o"), "--executor", "cluster!"]) == 2
     assert "--executor" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
