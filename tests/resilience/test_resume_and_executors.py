@@ -12,7 +12,6 @@ import pytest
 from workbench.studies import run_study
 
 
-
 def csv_bytes(folder: Path) -> dict[str, bytes]:
     return {p.name: p.read_bytes() for p in sorted(folder.glob("*.csv"))}
 

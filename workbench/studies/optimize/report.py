@@ -18,7 +18,7 @@ from workbench.studies.base import StudyContext
 from workbench.studies.optimize.criteria import REL_FLOOR, YIELD_CRITERION, assessments
 from workbench.studies.optimize.result import Result
 from workbench.studies.optimize.selection import YIELD_REQUIREMENT
-from workbench.studies.optimize.summary import summary
+from workbench.studies.optimize.summary import flag_sentences, summary
 
 SOBOL_NEGLIGIBLE = 0.05  # total-index sums below this apportion nothing
 SOBOL_FEW = 0.05         # fewer than this share of the Saltelli samples outside the envelope: no apportioning
@@ -395,20 +395,7 @@ def _signoff_section(result: Result, out: ReportWriter) -> list[str]:
           "for the yield the largest half-width of the designs' intervals. Peak deceleration before touchdown is "
           "counted better when lower (gentler on the frame).", "", _pressure_text(result), "",
           out.table("signoff", table, shown=_signoff_shown(table, labels)), ""]
-    lines = []
-    for _, r in a.iterrows():
-        if r["outside_limit"]:
-            who = "The baseline" if r["design"] == "baseline" else r["design"]
-            word = "above the maximum" if r["bound"] == "max" else "below the minimum"
-            lines.append(f"- {who} is outside the study's limit on {r['criterion']}: "
-                         f"{_quantity(r['value'], r['unit'], r['criterion'])}, {word} of "
-                         f"{_quantity(r['limit'], r['unit'], r['criterion'])}.")
-    for _, r in a[a["verdict"] == "worse"].iterrows():
-        rel = (r["value"] - r["baseline"]) / abs(r["baseline"]) if r["baseline"] else np.nan
-        change = f" ({100 * rel:+.0f} %)" if np.isfinite(rel) else ""
-        lines.append(f"- {r['design']} is worse than the baseline on {r['criterion']}: "
-                     f"{_quantity(r['value'], r['unit'], r['criterion'])} against "
-                     f"{_quantity(r['baseline'], r['unit'], r['criterion'])}{change}.")
+    lines = [f"- {line}" for line in flag_sentences(result, a)]  # the summary box's sentences, in full
     if not lines:
         lines = ["- Every proposal is at least as good as the baseline on every criterion, and inside every limit."]
     return md + lines + [""]
