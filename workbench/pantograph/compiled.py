@@ -66,6 +66,21 @@ def _wire(w, zm, z_wire, K, k_c, c_c, dt):
 
 
 @numba.njit(cache=True, inline="always")
+def contact_forces(w0, zm, vzm, z_wire, k_s, k_c, c_c, k_b, c_b, d_ramp, dt):
+    """Over one step of the head at mid-step height ``zm`` [m] and speed ``vzm`` [m/s]: the wire's
+    uplift at the step's end [m], the contact force [N] and the buffer force [N] (both engines)."""
+    wi = _wire(w0, zm, z_wire, k_s, k_c, c_c, dt)  # in contact, unless that separates
+    dm = zm - z_wire - 0.5 * (w0 + wi)
+    if dm <= 0.0:
+        wi = _wire(w0, zm, z_wire, 0.0, k_c, c_c, dt)
+        dm = 0.0
+    f_buf = 0.0
+    if zm < 0.0:  # damping ramps up over the first d_ramp of penetration: no force jump at contact
+        f_buf = max(0.0, -k_b * zm - c_b * min(-zm / d_ramp, 1.0) * vzm)
+    return wi, k_s * dm, f_buf
+
+
+@numba.njit(cache=True, inline="always")
 def _pass(th0, p0, th1, p1, w0, x0, z0, M0, V0, g1, Fd, pb0, Vb0, pb_guess, port, C_port, air, pc, fc, dt):
     """One fixed-point pass of one design's step: the stepper's ``_pass_update`` for one design
     (the bellows' Newton from ``pb_guess``)."""
@@ -83,15 +98,7 @@ def _pass(th0, p0, th1, p1, w0, x0, z0, M0, V0, g1, Fd, pb0, Vb0, pb_guess, port
         dV, dz, dx = (V1 - V0) / dth, (z1 - z0) / dth, (x1 - x0) / dth
     zm = 0.5 * (z0 + z1)
     vzm = (z1 - z0) / dt
-    wi = _wire(w0, zm, z_wire, k_s, k_c, c_c, dt)  # in contact, unless that separates
-    dm = zm - z_wire - 0.5 * (w0 + wi)
-    if dm <= 0.0:
-        wi = _wire(w0, zm, z_wire, 0.0, k_c, c_c, dt)
-        dm = 0.0
-    f_con = k_s * dm
-    f_buf = 0.0
-    if zm < 0.0:  # damping ramps up over the first d_ramp of penetration: no force jump at contact
-        f_buf = max(0.0, -k_b * zm - c_b * min(-zm / d_ramp, 1.0) * vzm)
+    wi, f_con, f_buf = contact_forces(w0, zm, vzm, z_wire, k_s, k_c, c_c, k_b, c_b, d_ramp, dt)
     Vb1 = V_dead + (V1 + F_s * z1) / p_set
     pb, ok = bellows_pressure_from(pb0, Vb0, Vb1, dt, port, C_port, air, pb_guess)
     pim = (0.5 * (pb0 + pb) - p_atm) / p_set

@@ -521,13 +521,6 @@ class _Recorder:
         return self.t[: self.i], {k: v[:, : self.i] for k, v in self.hist.items()}
 
 
-@numba.njit(cache=True, inline="always")
-def _wire_step(w, zm, z_wire, K, k_c, c_c, dt):
-    """Wire uplift at the step's end: midpoint rule of ``c w' + k_c w = K (z_m - z_w - w)``."""
-    rhs = c_c * w / dt - 0.5 * (k_c + K) * w + K * (zm - z_wire)
-    return rhs / (c_c / dt + 0.5 * (k_c + K))
-
-
 @numba.njit(cache=True)
 def _pass_update(th0, p0, th1, p1, w0, x0, z0, M0, V0, geo1, Fd, pb0, Vb0, port, C_port, air, pc, fc, dt):
     """One fixed-point pass of the step for every design: new (p1, theta1), |change of theta1|,
@@ -552,15 +545,7 @@ def _pass_update(th0, p0, th1, p1, w0, x0, z0, M0, V0, geo1, Fd, pb0, Vb0, port,
             dV, dz, dx = (V1 - V0[i]) / dth, (z1 - z0[i]) / dth, (x1 - x0[i]) / dth
         zm = 0.5 * (z0[i] + z1)
         vzm = (z1 - z0[i]) / dt
-        wi = _wire_step(w0[i], zm, z_wire, k_s, k_c, c_c, dt)  # in contact, unless that separates
-        dm = zm - z_wire - 0.5 * (w0[i] + wi)
-        if dm <= 0.0:
-            wi = _wire_step(w0[i], zm, z_wire, 0.0, k_c, c_c, dt)
-            dm = 0.0
-        f_con = k_s * dm
-        f_buf = 0.0
-        if zm < 0.0:  # damping ramps up over the first d_ramp of penetration: no force jump at contact
-            f_buf = max(0.0, -k_b * zm - c_b * min(-zm / d_ramp, 1.0) * vzm)
+        wi, f_con, f_buf = compiled.contact_forces(w0[i], zm, vzm, z_wire, k_s, k_c, c_c, k_b, c_b, d_ramp, dt)
         # the bellows: its volume at the step's end through the cam, its pressure by the mass balance
         Vb1 = V_dead + (V1 + F_s * z1) / p_set
         pb, ok_i = bellows_pressure_step(pb0[i], Vb0[i], Vb1, dt, port, C_port, air)
