@@ -131,10 +131,14 @@ def bellows_pressure_from(p0, V0, V1, dt, p_port, C, a, guess):
         df = V1n - g * dm
         step_ok = df > 0.0
         nxt = p1 - f / df if step_ok else 0.5 * (lo + hi)
+        # converged before the bracket test: at the root the residual is round-off of either sign,
+        # and a Newton step of a few ulp onto the bracket's end must not turn into a bisection
+        if step_ok and abs(nxt - p1) <= 1e-12 * p1 + 1e-9:
+            return nxt, True
         if not (lo < nxt < hi):
             nxt = 0.5 * (lo + hi)
-        if abs(nxt - p1) <= 1e-12 * p1 + 1e-9:
-            return nxt, True
+            if abs(nxt - p1) <= 1e-12 * p1 + 1e-9:
+                return nxt, True
         p1 = nxt
     return p1, False
 

@@ -629,7 +629,7 @@ def _metrics_retrying(designs, mode: str, params, options: dict) -> pd.DataFrame
         dt *= 0.5
         again = simulate(designs[bad], mode, params, **{**options, "dt": dt}).metrics
         for col in again.columns:
-            table[col] = table[col].astype(np.result_type(table[col].dtype, again[col].dtype), copy=False)
+            table[col] = table[col].astype(np.result_type(table[col].dtype, again[col].dtype))
             table.iloc[bad, table.columns.get_loc(col)] = again[col].to_numpy()
         table.iloc[bad, table.columns.get_loc("dt_s")] = dt
     return table
