@@ -24,7 +24,7 @@ parameters:                    # starting values and bounds default to the desig
   Cd1: {}
   Cd2: {}                      # Cd2 and valve_gain enter only as Cd2*G: requested together on purpose, to show
   valve_gain: {}               #   the identifiability check (the one listed first, Cd2, is held at 0.61)
-solver: dynamic                # the refinement's model (the convex first pass is always quasi-static)
+solver: [dynamic, dynamic_single_pressure]  # model forms fitted, checked and ranked (the first pass is quasi-static)
 max_step_s: 1.0e-4             # simulation step between the 2 ms samples
 weighting: per_test            # 1/sigma per test, re-estimated from the residuals
 confidence: 0.95

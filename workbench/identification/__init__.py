@@ -16,7 +16,9 @@ Modules: :mod:`~workbench.identification.bench` (bench files, segments),
 :mod:`~workbench.identification.calibration` (dynamic refinement, intervals, identifiability),
 :mod:`~workbench.identification.synthetic` (synthetic bench data from the model),
 :mod:`~workbench.identification.design_file` (a design written as a parameter file),
-:mod:`~workbench.identification.diagnostics` (where a fit's error sits).
+:mod:`~workbench.identification.diagnostics` (where a fit's error sits),
+:mod:`~workbench.identification.model_form` (residual checks, HAC and block-bootstrap intervals),
+:mod:`~workbench.identification.comparison` (model forms fitted, checked, ranked; signed intervals).
 """
 
 from workbench.identification.bench import (
@@ -29,15 +31,23 @@ from workbench.identification.bench import (
     segments,
 )
 from workbench.identification.calibration import WEIGHTINGS, CalibrationResult, calibrate
+from workbench.identification.comparison import AIC_REJECT, FormFit, ModelFormAssessment, assess_model_forms
 from workbench.identification.convex import (
     COMPRESSION_VELOCITY_FRACTION,
     EXTENSION_VELOCITY_FRACTION,
     STORAGE_FRACTION_MAX,
     ConvexPass,
     convex_first_pass,
+    noise_level,
 )
 from workbench.identification.design_file import changes_from_base, parameter_file, parameter_file_text
 from workbench.identification.diagnostics import ErrorConcentration, error_concentration, recovery_table
+from workbench.identification.model_form import (
+    SECTIONS,
+    hac_covariance,
+    loop_sections,
+    residual_diagnostics,
+)
 from workbench.identification.parameters import (
     VALVE_GAIN,
     CalibrationParameter,
@@ -48,6 +58,15 @@ from workbench.identification.parameters import (
 from workbench.identification.synthetic import synthetic_bench_tests, tests_frame, write_bench_csv
 
 __all__ = [
+    "AIC_REJECT",
+    "SECTIONS",
+    "FormFit",
+    "ModelFormAssessment",
+    "assess_model_forms",
+    "hac_covariance",
+    "loop_sections",
+    "noise_level",
+    "residual_diagnostics",
     "COMPRESSION_VELOCITY_FRACTION",
     "EXTENSION_VELOCITY_FRACTION",
     "STORAGE_FRACTION_MAX",

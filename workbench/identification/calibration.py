@@ -28,14 +28,16 @@ gain ``valve_gain = Ce*Cw``; any scalar design parameter) from one or several be
    test and the fit repeated until no weight changes by more than 10 % (at most 3 times;
    feasible weighted least squares; with one test the weights do not matter);
 4. **confidence intervals** from the Jacobian at the optimum, ``cov = s^2 (J^T J)^-1`` with
-   ``s^2 = sum(r^2)/(N - p)`` (weighted), two-sided Student-t at ``confidence``; optionally a
-   residual bootstrap (resampling each test's residuals, refitting). A parameter whose relative
+   ``s^2 = sum(r^2)/(N - p)`` (weighted), two-sided Student-t at ``confidence``; beside it the
+   Newey-West (HAC) sandwich interval, and optionally a residual bootstrap (resampling each
+   test's residuals, in blocks of ``bootstrap_block_s``, refitting;
+   :mod:`workbench.identification.model_form`). A parameter whose relative
    half-width exceeds ``max_relative_ci`` is **practically unidentifiable**: it is held at its
    starting value and the others are refitted (one at a time, the worst first).
 
 The Jacobian intervals assume independent residuals; on real bench data, whose residuals are
-correlated in time (model error), they are optimistic; the bootstrap resamples residuals
-independently too (a block bootstrap would be the next step).
+correlated in time (model error), they are optimistic: the HAC and block-bootstrap intervals
+allow for that correlation, :mod:`workbench.identification.comparison` checks the model form.
 """
 
 from __future__ import annotations
@@ -51,6 +53,7 @@ from workbench.damper import DamperDesigns, simulate
 from workbench.errors import InputError
 from workbench.identification.bench import BenchTest, segments
 from workbench.identification.convex import ConvexPass, convex_first_pass
+from workbench.identification.model_form import hac_covariance, refit_bootstrap
 from workbench.identification.parameters import (
     CalibrationParameter,
     apply_parameters,
@@ -77,7 +80,8 @@ class CalibrationResult:
     estimates : pandas.DataFrame
         One row per requested parameter: name, unit, initial, first_pass, estimate, std_error,
         ci_low, ci_high, relative_ci (half-width / |estimate|), status ("identified" or
-        "unidentifiable"), reason; bootstrap columns if requested.
+        "unidentifiable"), reason; hac_std_error, hac_ci_low, hac_ci_high (Newey-West);
+        bootstrap columns if requested.
     values : dict name -> float
         Final value of each requested parameter (estimate, or the held starting value).
     identified : list of str
@@ -106,6 +110,9 @@ class CalibrationResult:
         Where the refinement started: ``start`` ("first pass" or "starting values") and the
         weighted sums of squared residuals of both sets in the refinement's model at the
         starting weights (``cost_initial``, ``cost_first_pass``; NaN without a first pass).
+    jacobian : ndarray, shape (N, len(identified))
+        Jacobian of the weighted residuals at the optimum with respect to the identified
+        parameters (SI units); ``weighted_residuals`` (N,) are the residuals it goes with.
     """
 
     estimates: pd.DataFrame
@@ -121,6 +128,8 @@ class CalibrationResult:
     design: DamperDesigns
     optimizer: dict = field(default_factory=dict)
     start_choice: dict = field(default_factory=dict)
+    jacobian: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    weighted_residuals: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 class _Problem:
@@ -244,6 +253,9 @@ class _Fitter:
         r = (F - self.problem.measured) * self.weights
         r[~ok] = _FAILED_RESIDUAL
         return r
+
+    def reset_cache(self):
+        self._cache = {}
 
     # least-squares callbacks -------------------------------------------------------------
     def fun(self, names):
@@ -471,10 +483,12 @@ def _widest_interval(fitter: _Fitter, problem: _Problem, free, J, r, confidence)
 
 
 def _final_statistics(fitter: _Fitter, problem: _Problem, free, final_jacobian):
-    """Covariance [SI], residual variance, degrees of freedom and end singular values."""
+    """Covariance and HAC covariance [SI], residual variance, degrees of freedom, end singular
+    values, and the weighted Jacobian [SI] and residuals."""
     if not free:
         r = fitter.residual_sets([], np.zeros((1, 0)))[0]
-        return np.zeros((0, 0)), float(r @ r) / max(problem.n, 1), problem.n, np.array([])
+        return (np.zeros((0, 0)), np.zeros((0, 0)), float(r @ r) / max(problem.n, 1), problem.n, np.array([]),
+                np.zeros((problem.n, 0)), r)
     names_j, J, r = final_jacobian
     if names_j != free:  # pragma: no cover - the loop always ends on the final free set
         J, r = fitter.jac_at(free, fitter.theta(free), central=True)
@@ -483,11 +497,13 @@ def _final_statistics(fitter: _Fitter, problem: _Problem, free, final_jacobian):
     scales = np.array([fitter.params[n].scale for n in free])
     cov = _covariance(J, s2) * np.outer(scales, scales)
     _, s_end, _ = _normalised_svd(J)
-    return cov, s2, dof, s_end
+    J_si = J / scales
+    return cov, hac_covariance(J_si, r, problem.test_index), s2, dof, s_end, J_si, r
 
 
-def _estimates_table(params, convex: ConvexPass, values, free, held, cov, tq, boot, confidence):
+def _estimates_table(params, convex: ConvexPass, values, free, held, cov, hac, tq, boot, confidence):
     std = np.sqrt(np.diag(cov)) if free else np.array([])
+    hac_std = np.sqrt(np.diag(hac)) if free else np.array([])
     rows = []
     for p in params:
         row = {"parameter": p.name, "unit": p.unit, "initial": p.initial,
@@ -498,14 +514,16 @@ def _estimates_table(params, convex: ConvexPass, values, free, held, cov, tq, bo
             row.update(std_error=std[j], ci_low=values[p.name] - tq * std[j],
                        ci_high=values[p.name] + tq * std[j],
                        relative_ci=tq * std[j] / abs(values[p.name]),
-                       status="identified", reason="")
+                       status="identified", reason="", hac_std_error=hac_std[j],
+                       hac_ci_low=values[p.name] - tq * hac_std[j], hac_ci_high=values[p.name] + tq * hac_std[j])
             if boot is not None:
                 q = np.quantile(boot[:, j], [0.5 - confidence / 2, 0.5 + confidence / 2])
                 row.update(bootstrap_ci_low=q[0], bootstrap_ci_high=q[1],
                            bootstrap_std=float(np.std(boot[:, j], ddof=1)))
         else:
             row.update(std_error=np.nan, ci_low=np.nan, ci_high=np.nan, relative_ci=np.nan,
-                       status="unidentifiable", reason=held.get(p.name, ""))
+                       status="unidentifiable", reason=held.get(p.name, ""), hac_std_error=np.nan,
+                       hac_ci_low=np.nan, hac_ci_high=np.nan)
             if boot is not None:
                 row.update(bootstrap_ci_low=np.nan, bootstrap_ci_high=np.nan, bootstrap_std=np.nan)
         rows.append(row)
@@ -547,7 +565,7 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
               solver: str = "dynamic", weighting: str = "per_test", confidence: float = 0.95,
               max_relative_ci: float = 0.5, collinearity_tol: float = 1e-6,
               skip_initial_s: float = 0.0, bootstrap: int = 0, seed: int | None = None,
-              max_nfev: int = 50, first_pass: bool = True) -> CalibrationResult:
+              max_nfev: int = 50, first_pass: bool = True, bootstrap_block_s: float = 0.0) -> CalibrationResult:
     """Identify ``parameters`` of ``design`` from bench ``tests`` (method in the module docstring).
 
     Parameters
@@ -585,6 +603,8 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
         Evaluation budget of each least-squares refinement.
     first_pass : bool
         Run the convex first pass (else start from the initial values).
+    bootstrap_block_s : float
+        Length of the bootstrap's resampled blocks of residuals [s] (0: one sample each).
 
     Returns
     -------
@@ -621,9 +641,10 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
         fitter, problem, names, initial, weighting=weighting, confidence=confidence,
         max_relative_ci=max_relative_ci, collinearity_tol=collinearity_tol, max_nfev=max_nfev,
         messages=messages)
-    cov, s2, dof, s_end = _final_statistics(fitter, problem, free, final_jacobian)
-    boot = _bootstrap(fitter, free, problem, bootstrap, seed, max_nfev) if bootstrap and free else None
-    estimates = _estimates_table(params, convex, fitter.values, free, held, cov, _student(confidence, dof),
+    cov, hac, s2, dof, s_end, J_si, r_w = _final_statistics(fitter, problem, free, final_jacobian)
+    blocks = [max(1, int(round(bootstrap_block_s / float(np.median(np.diff(t.t)))))) for t in tests]
+    boot = refit_bootstrap(fitter, free, problem, bootstrap, seed, max_nfev, blocks) if bootstrap and free else None
+    estimates = _estimates_table(params, convex, fitter.values, free, held, cov, hac, _student(confidence, dof),
                                  boot, confidence)
     if free:
         d = np.sqrt(np.diag(cov))
@@ -647,31 +668,9 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
         "simulated_designs": problem.simulations, "status": None if last is None else int(last.status),
         "message": "" if last is None else str(last.message), "residual_variance": s2,
         "samples": problem.n, "degrees_of_freedom": dof, "seconds": time.perf_counter() - started,
-        "bootstrap": int(bootstrap) if free else 0,
+        "bootstrap": int(bootstrap) if free else 0, "bootstrap_block_samples": blocks,
+        "solver": solver, "max_step": max_step,
     }
     return CalibrationResult(estimates, dict(fitter.values), list(free), corr, cov, tests_df,
-                             fitted, convex, ident, messages, final_design, optimizer, choice)
+                             fitted, convex, ident, messages, final_design, optimizer, choice, J_si, r_w)
 
-
-def _bootstrap(fitter: _Fitter, free, problem: _Problem, n_boot: int, seed, max_nfev):
-    """Residual bootstrap: resample each test's residuals, refit from the estimate."""
-    rng = np.random.default_rng(seed)
-    F_hat = fitter.simulate([], np.zeros((1, 0)))[0][0]
-    resid = problem.measured - F_hat
-    measured = problem.measured
-    values = dict(fitter.values)
-    out = np.empty((n_boot, len(free)))
-    groups = [np.flatnonzero(problem.test_index == k) for k in range(len(problem.tests))]
-    for b in range(n_boot):
-        fake = F_hat.copy()
-        for g in groups:
-            fake[g] += rng.choice(resid[g], size=g.size, replace=True)
-        problem.measured = fake
-        fitter.values = dict(values)
-        fitter._cache = {}
-        fitter.fit(free, max_nfev)
-        out[b] = [fitter.values[n] for n in free]
-    problem.measured = measured
-    fitter.values = values
-    fitter._cache = {}
-    return out

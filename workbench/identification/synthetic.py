@@ -28,7 +28,7 @@ NOMINAL_AMPLITUDE = 24.619e-3
 def synthetic_bench_tests(truth: dict, *, design: DamperDesigns | None = None,
                           velocity_amplitudes=(0.05, 0.1, 0.2), amplitude=NOMINAL_AMPLITUDE,
                           cycles: int = 2, sample_rate_Hz: float = 500.0, noise_fraction: float = 0.01,
-                          seed: int = 0, max_step: float = 2e-5) -> list[BenchTest]:
+                          seed: int = 0, max_step: float = 2e-5, solver: str = "dynamic") -> list[BenchTest]:
     """Bench tests made by the model: sinusoids ``x = -a cos(2 pi f t)`` from full compression.
 
     Parameters
@@ -52,6 +52,10 @@ def synthetic_bench_tests(truth: dict, *, design: DamperDesigns | None = None,
         Seed of the noise.
     max_step : float
         Time step of the simulation that makes the data [s].
+    solver : str
+        The model form that makes the data (:func:`workbench.damper.simulate`): the two-chamber
+        ``"dynamic"`` model by default, or ``"dynamic_single_pressure"`` (the paper's one-pressure
+        form) to make data a two-chamber fit does not match exactly.
 
     Returns
     -------
@@ -75,7 +79,7 @@ def synthetic_bench_tests(truth: dict, *, design: DamperDesigns | None = None,
         k = max(1, int(np.ceil(1.0 / sample_rate_Hz / max_step)))
         t_fine = np.arange((n - 1) * k + 1) / (sample_rate_Hz * k)
         ex = sampled(t_fine, -amplitude * np.cos(w * t_fine), amplitude * w * np.sin(w * t_fine))
-        res = simulate(true_design, ex, "dynamic")
+        res = simulate(true_design, ex, solver)
         if not res.converged[0]:
             raise InputError(f"the model did not converge for the synthetic test at {va} m/s")
         F = res.force[0, ::k]

@@ -26,6 +26,7 @@ from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, ru
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import design_title, relative_path
 from workbench.studies.base import StudyContext
+from workbench.studies.calibrate import checks
 from workbench.studies.calibrate.result import Result
 
 #: where the calibrated design is written, relative to the report folder
@@ -50,6 +51,7 @@ def _tables(result: Result, out: ReportWriter, provenance: dict[str, str]) -> di
     out.table("parameters_calibrated_design", params)
     if result.recovery is not None:
         md["recovery"] = out.table("recovery_against_known_truth", result.recovery, float_format=".5g")
+    md.update({f"checks_{k}": v for k, v in checks.tables(result, out).items()})
     return md
 
 
@@ -83,7 +85,7 @@ def _loop_figures(result: Result, out: ReportWriter) -> list[tuple[str, str]]:
         curves = [LoopCurve("measured", x, g["force_measured_N"].to_numpy(), v, markers=True),
                   LoopCurve("starting values", x, g["force_initial_N"].to_numpy(), v,
                             style={"ls": "--", "lw": 0.8, "color": "tab:orange"}),
-                  LoopCurve(f"fitted ({result.config.solver})", x, g["force_fitted_N"].to_numpy(), v,
+                  LoopCurve(f"fitted ({result.solver})", x, g["force_fitted_N"].to_numpy(), v,
                             style={"lw": 1.2, "color": "tab:blue"})]
         means = _compression_means(g)
         if means is not None:
@@ -195,6 +197,10 @@ def _recovery_lines(result: Result, md: str) -> list[str]:
                   "standard errors off).", ""]
     elif rec["true_inside_interval"].eq(True).all():
         lines += [f"Every true value lies inside its {result.config.confidence:.0%} interval.", ""]
+    saved = rec[rec["true_inside_interval"].eq(True) & rec["true_inside_jacobian_interval"].eq(False)]
+    if len(saved):
+        lines += [f"The Jacobian interval alone would have missed the true value of {', '.join(saved['parameter'])}; "
+                  "the signed interval holds it.", ""]
     return lines
 
 
@@ -204,7 +210,7 @@ def _start_lines(result: Result) -> list[str]:
         return ["## Start of the refinement", "No convex first pass (`first_pass: false`): the refinement starts "
                 "from the starting values.", ""]
     t = result.tests.set_index("test_id")
-    solver = result.config.solver
+    solver = result.solver
     own = f"rms_first_pass_{solver}_N"
     c = result.start_choice
     lines = ["## Start of the refinement: first pass or starting values", ""]
@@ -301,14 +307,15 @@ def _summary(result: Result, ctx: StudyContext, design_file: str) -> Summary:
                              quantity(float(t["rms_fitted_N"].max()), "N"),
                              f"≤ the starting values' {quantity(float(t['rms_initial_N'].max()), 'N')}",
                              bool(len(worse))))
-    outside = list(result.messages)
+    numbers += checks.key_numbers(result)
+    outside = checks.outside(result) + list(result.messages)
     outside += [f"The fit is worse than the starting values on test {tid} (RMS {quantity(r['rms_fitted_N'], 'N')} "
                 f"against {quantity(r['rms_initial_N'], 'N')})." for tid, r in worse.set_index("test_id").iterrows()]
     if result.recovery is not None:
         missed = result.recovery[result.recovery["true_inside_interval"].eq(False)]
         outside += [f"The known true value of {p} lies outside its {cfg.confidence:.0%} interval." for p in
                     missed["parameter"]]
-    verdict = (f"{len(ok)} of {len(est)} parameters identified from {result.n_tests} bench test(s) "
+    verdict = (f"{checks.verdict(result)} {len(ok)} of {len(est)} parameters identified from {result.n_tests} bench test(s) "
                f"({result.n_samples} samples); the fit's RMS force error is "
                f"{quantity(float(t['rms_fitted_N'].max()), 'N')} at worst"
                + (f"; {', '.join(held['parameter'])} could not be identified and "
@@ -329,6 +336,7 @@ def write(result: Result, ctx: StudyContext) -> None:
     md = _tables(result, out, provenance)
     figures = _loop_figures(result, out)
     _residual_figures(result, out)
+    loop_means = checks.figure(result, out)
     design_file = _write_design_file(result, ctx, out, provenance)
     title = design_title(result.design_name, result.design_changes)
     header = "\n".join(result.data_header) if result.data_header else "(no comment header)"
@@ -337,12 +345,14 @@ def write(result: Result, ctx: StudyContext) -> None:
             "No bootstrap (set `bootstrap: N` for residual-bootstrap refits).")
     findings = [
         "### Estimates", *_estimate_lines(result), "", md["estimates"],
-        "Intervals: from the Jacobian at the optimum, cov = s^2 (J^T J)^-1 (weighted residuals, s^2 =",
+        f"`ci_low`, `ci_high` are the signed {cfg.confidence:.0%} intervals (`interval_basis`; why under *Does the "
+        "model fit?* below). The Jacobian ones (`jacobian_ci_*`): cov = s^2 (J^T J)^-1 (weighted residuals, s^2 =",
         f"{format_value(opt['residual_variance'])}, {opt['degrees_of_freedom']} degrees of freedom), two-sided "
         f"Student-t. {boot} A parameter whose interval half-width exceeds {cfg.identifiability.max_relative_ci:.0%} "
         "of its estimate, or whose Jacobian column is zero or collinear with others (smallest singular value of the",
         f"column-normalised Jacobian below {format_value(cfg.identifiability.collinearity_tol)} of the largest), is "
         "reported unidentifiable and held at its starting value rather than fitted to noise.", "",
+        *checks.lines(result, {k[7:]: v for k, v in md.items() if k.startswith("checks_")}),
         *_recovery_lines(result, md["recovery"]),
         *_fit_lines(result, md, figures),
     ]
@@ -360,8 +370,9 @@ def write(result: Result, ctx: StudyContext) -> None:
             "- The model is the paper's (eqs. 1-18) as read in `docs/damper-model.md`; every parameter",
             "  not calibrated keeps the design's value (`parameters_calibrated_design.csv`, with provenance).",
             "- Each test (and each contiguous segment of it) is simulated from P = 0 at its first sample.",
-            "- The intervals assume independent residuals; on real bench data model error makes residuals",
-            "  correlated in time and the Jacobian intervals optimistic.",
+            "- The Jacobian intervals assume independent residuals; model error makes residuals correlated in",
+            "  time, which the HAC and block-bootstrap intervals allow for; a bias a model form puts into every",
+            "  test alike is only seen by fitting other forms (the model-form comparison).",
             f"- Friction sign regularised as tanh(v / {1e3 * DEFAULT_FRICTION_VELOCITY:g} mm/s) (dynamic solver)."])),
     ]
     intro = (f"Study file: `{relative_path(ctx.study_path)}`. Bench data: `{cfg.data.path}` ({result.n_tests} "
@@ -370,7 +381,9 @@ def write(result: Result, ctx: StudyContext) -> None:
     figs = [Figure(f"{name}.png", f"test {tid}: F-x loop, measured and fitted; in the compression panel the axis "
                    "starts at zero (noisy samples below it are off the axis, the means include them)")
             for tid, name in figures]
-    figs += [Figure("residuals.png", "residuals (fitted minus measured) in time and against x"),
+    figs += [Figure(loop_means, "mean residual per 1/20 of the stroke, extension and compression: structure along "
+                    "the loop beyond the noise band is model-form error"),
+             Figure("residuals.png", "residuals (fitted minus measured) in time and against x"),
              Figure("residual_histogram.png", "distribution of the weighted residuals")]
     write_page(out, Page(title=f"{title}: calibration against bench tests", intro=intro,
                          summary=_summary(result, ctx, design_file), findings=findings, figures=figs,

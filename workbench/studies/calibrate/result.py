@@ -8,6 +8,7 @@ from pathlib import Path
 import pandas as pd
 
 from workbench.damper import DamperDesigns
+from workbench.identification import ModelFormAssessment
 from workbench.studies.calibrate.schema import Config
 
 
@@ -53,6 +54,13 @@ class Result:
         in ``sample_fraction`` of the samples, at ``x_low_m`` .. ``x_high_m`` [m]).
     last_hole_m : float
         Position of the last inlet hole of the design [m] (the cushion starts past it).
+    solver : str
+        The model form of the estimates and the calibrated design (the best ranked of those fitted).
+    assessment : ModelFormAssessment
+        Every form fitted, its residual checks and leave-one-out predictions, the ranking, the
+        spread of the estimates between forms and the signed intervals
+        (:func:`workbench.identification.assess_model_forms`). ``estimates`` carry the signed
+        interval (``ci_low``, ``ci_high``; the Jacobian one as ``jacobian_ci_*``).
     """
 
     config: Config
@@ -78,3 +86,5 @@ class Result:
     start_choice: dict
     first_pass_error: pd.DataFrame
     last_hole_m: float
+    solver: str
+    assessment: ModelFormAssessment

@@ -7,7 +7,7 @@ import pandas as pd
 
 from workbench.damper import parameter_table
 from workbench.identification import (
-    calibrate,
+    assess_model_forms,
     changes_from_base,
     error_concentration,
     header_comments,
@@ -33,23 +33,49 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     :mod:`workbench.identification.calibration`)."""
     design, tests, params, data_file = load(config, ctx.study_path)
     base = config.design.model_copy(update={"overrides": {}, "Ce": None, "Cw": None}).build(ctx.study_path)
-    res = calibrate(design, tests, params, max_step=config.max_step_s, solver=config.solver,
-                    weighting=config.weighting, confidence=config.confidence,
-                    max_relative_ci=config.identifiability.max_relative_ci,
-                    collinearity_tol=config.identifiability.collinearity_tol,
-                    skip_initial_s=config.data.skip_initial_s, bootstrap=config.bootstrap,
-                    seed=config.seed, max_nfev=config.max_evaluations, first_pass=config.first_pass)
+    assessment = assess_model_forms(
+        design, tests, params, config.solvers, max_step=config.max_step_s, weighting=config.weighting,
+        confidence=config.confidence, max_relative_ci=config.identifiability.max_relative_ci,
+        collinearity_tol=config.identifiability.collinearity_tol, skip_initial_s=config.data.skip_initial_s,
+        bootstrap=config.bootstrap, bootstrap_block_s=config.bootstrap_block_s, seed=config.seed,
+        max_nfev=config.max_evaluations, first_pass=config.first_pass)
+    res = assessment.best.result
+    estimates = _signed_estimates(res.estimates, assessment.signed)
     holes = design.inlet_positions[0]
     holes = holes[np.isfinite(holes)]
     return Result(
         config=config, design_name=design.name, start_design=design, design_changes=changes_from_base(design, base),
         data_file=data_file, data_header=tuple(header_comments(data_file)), n_tests=len(tests),
         n_samples=sum(t.samples for t in tests), time_sources=tuple(sorted({t.time_source for t in tests})),
-        estimates=res.estimates, tests=res.tests, stages=res.convex.stages, correlation=res.correlation,
+        estimates=estimates, tests=res.tests, stages=res.convex.stages, correlation=res.correlation,
         identifiability=res.identifiability, fitted=res.fitted,
-        recovery=recovery_table(res.estimates, config.known_truth) if config.known_truth else None,
+        recovery=_recovery(estimates, config.known_truth) if config.known_truth else None,
         calibrated_design=res.design, calibrated_parameters=parameter_table(res.design),
         messages=tuple(res.messages), optimizer=dict(res.optimizer), start_choice=dict(res.start_choice),
         first_pass_error=_first_pass_error(res.fitted) if config.first_pass else pd.DataFrame(),
         last_hole_m=float(holes.max()) if holes.size else float("nan"),
+        solver=assessment.best.solver, assessment=assessment,
     )
+
+
+def _signed_estimates(estimates: pd.DataFrame, signed: pd.DataFrame) -> pd.DataFrame:
+    """The best form's estimates with the signed interval in ``std_error``, ``ci_low``, ``ci_high``
+    and ``relative_ci`` (the Jacobian one kept as ``jacobian_*``), and its basis."""
+    out = estimates.copy()
+    for c in ("std_error", "ci_low", "ci_high", "relative_ci"):
+        out[f"jacobian_{c}"] = out[c]
+    s = signed.set_index("parameter")
+    for c in ("std_error", "ci_low", "ci_high", "relative_ci"):
+        out[c] = out["parameter"].map(s[c])
+    out["interval_basis"] = out["parameter"].map(s["basis"]).fillna("")
+    out["interval_widened_by"] = out["parameter"].map(s["widened_by"]).fillna("")
+    return out
+
+
+def _recovery(estimates: pd.DataFrame, truth: dict) -> pd.DataFrame:
+    """Recovery against the signed intervals, and whether the Jacobian interval alone held the truth."""
+    rec = recovery_table(estimates, truth)
+    jac = estimates.rename(columns={"ci_low": "_l", "ci_high": "_h", "jacobian_ci_low": "ci_low",
+                                    "jacobian_ci_high": "ci_high", "std_error": "_s", "jacobian_std_error": "std_error"})
+    rec["true_inside_jacobian_interval"] = recovery_table(jac, truth)["true_inside_interval"]
+    return rec

@@ -6,12 +6,14 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from workbench.damper import DamperDesigns
 from workbench.errors import InputError, StudyFileError
 from workbench.identification import BenchTest, CalibrationParameter, calibration_parameters, read_bench_csv
 from workbench.studies.schema import DesignSpec, StudyConfig, StudyModel
+
+Solver = Literal["dynamic", "dynamic_single_pressure", "quasi_static"]
 
 
 class ParameterSpec(StudyModel):
@@ -43,15 +45,32 @@ class Config(StudyConfig):
     design: DesignSpec = Field(default_factory=DesignSpec)
     data: DataSpec
     parameters: dict[str, ParameterSpec | None] = Field(min_length=1)
-    solver: Literal["dynamic", "dynamic_single_pressure", "quasi_static"] = "dynamic"  # single pressure: eqs. (1)-(2) as printed
+    # one model form, or several to fit, check and rank (single pressure: eqs. (1)-(2) as printed)
+    solver: Solver | list[Solver] = "dynamic"
     max_step_s: float = Field(default=1e-4, gt=0, le=1e-2)
     weighting: Literal["per_test", "uniform"] = "per_test"
     confidence: float = Field(default=0.95, gt=0, lt=1)
     identifiability: IdentifiabilitySpec = Field(default_factory=IdentifiabilitySpec)
     bootstrap: int = Field(default=0, ge=0, le=500)
+    bootstrap_block_s: float = Field(default=0.0, ge=0)  # resampled blocks of residuals [s]; 0: one sample
     max_evaluations: int = Field(default=50, ge=2, le=1000)
     first_pass: bool = True
     known_truth: dict[str, float] | None = None
+
+    @field_validator("solver")
+    @classmethod
+    def _forms(cls, v):
+        if isinstance(v, list):
+            if not v:
+                raise ValueError("name at least one model form")
+            if len(set(v)) != len(v):
+                raise ValueError(f"each model form once, got {v}")
+        return v
+
+    @property
+    def solvers(self) -> list[str]:
+        """The model forms to fit, in the order given."""
+        return list(self.solver) if isinstance(self.solver, list) else [self.solver]
 
 
 def data_path(config: Config, study_path: Path) -> Path:
