@@ -130,6 +130,7 @@ def test_title_names_the_changes_from_the_base(tmp_path):
     """A design with an override is titled with it (and its base value); the run is cut short."""
     study = _copy_study(tmp_path, CAL_STUDY, [("  base: J6H36-02-00", "  base: J6H36-02-00\n  overrides: {d0: 7.0e-4}"),
                                               ("max_step_s: 1.0e-4", "max_step_s: 1.0e-3"),
+                                              ("solver: [dynamic, dynamic_single_pressure]", "solver: dynamic"),
                                               ("known_truth:", "max_evaluations: 2\nfirst_pass: false\nknown_truth:")])
     out = studies.run_study(study, tmp_path / "report")
     first = (out / "report.md").read_text().splitlines()[0]

@@ -131,6 +131,8 @@ def tables(result: Result, out: ReportWriter) -> dict[str, str]:
     loo = pd.concat([f.loo.assign(solver=f.solver) for f in a.forms if len(f.loo)], ignore_index=True) \
         if any(len(f.loo) for f in a.forms) else pd.DataFrame()
     if len(loo):
+        loo = loo[["solver"] + [c for c in loo.columns if c != "solver"]]
+    if len(loo):
         md["loo"] = out.table("leave_one_out", loo, float_format=".4g")
     return md
 
