@@ -31,7 +31,8 @@ confidence: 0.95
 identifiability:
   max_relative_ci: 0.5         # a 95 % half-width above 50 % of the estimate -> unidentifiable
   collinearity_tol: 1.0e-6     # smallest/largest singular value of the column-normalised Jacobian
-bootstrap: 0                   # residual-bootstrap refits (0: Jacobian intervals only)
+bootstrap: 20                  # block-bootstrap refits, shown beside the Jacobian and HAC intervals
+bootstrap_block_s: 0.1         #   each test's residuals resampled in 0.1 s blocks (50 samples, > the HAC lags)
 known_truth:                   # the values the synthetic data were made with (report only)
   f_c: 80.0
   Cd1: 0.68

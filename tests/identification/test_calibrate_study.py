@@ -47,7 +47,8 @@ def test_shipped_study_validates():
 def report(tmp_path_factory):
     """The shipped study, with the simulation step doubled (bias < 0.03 standard errors) for time."""
     tmp = tmp_path_factory.mktemp("calibrate")
-    study = _copy_study(tmp, CAL_STUDY, [("max_step_s: 1.0e-4", "max_step_s: 2.0e-4")])
+    study = _copy_study(tmp, CAL_STUDY, [("max_step_s: 1.0e-4", "max_step_s: 2.0e-4"),
+                                         ("bootstrap: 20 ", "bootstrap: 3 ")])  # the path, not the numbers
     return studies.run_study(study, tmp / "report")
 
 
@@ -62,6 +63,18 @@ def test_calibrate_study_report(report):
     assert rec["true_inside_interval"].all()
     text = (out / "report.md").read_text()
     assert "Cd2: unidentifiable" in text and "Every true value lies inside its 95% interval" in text
+    # the model-form checks: own-form data fit within the noise, the two-chamber form ranks first,
+    # the signed interval is the Jacobian one, the block bootstrap (3 refits here) beside it
+    verdict = text.split("**Verdict.**", 1)[1].split("\n", 1)[0]
+    assert verdict.strip().startswith("The dynamic model fits within the noise")
+    assert "the data support dynamic" in verdict
+    assert pd.read_csv(out / "model_forms.csv")["solver"].tolist() == ["dynamic", "dynamic_single_pressure"]
+    intervals = pd.read_csv(out / "intervals.csv").set_index("parameter")
+    assert set(intervals["basis"].dropna()) == {"Jacobian"}
+    assert np.isfinite(intervals.loc[["f_c", "Cd1", "valve_gain"], ["bootstrap_low", "bootstrap_high"]]).all().all()
+    loo = pd.read_csv(out / "leave_one_out.csv")
+    assert len(loo) == 6 and (loo[loo["solver"] == "dynamic"]["prediction_over_noise"] < 1.2).all()
+    assert "### Predictive check: leave one test out" in text and "### Model-form comparison" in text
     # the estimate in the prose is the table's, formatted
     assert f"**f_c** = {est.loc['f_c', 'estimate']:.5g} N" in text
 
@@ -131,6 +144,7 @@ def test_title_names_the_changes_from_the_base(tmp_path):
     study = _copy_study(tmp_path, CAL_STUDY, [("  base: J6H36-02-00", "  base: J6H36-02-00\n  overrides: {d0: 7.0e-4}"),
                                               ("max_step_s: 1.0e-4", "max_step_s: 1.0e-3"),
                                               ("solver: [dynamic, dynamic_single_pressure]", "solver: dynamic"),
+                                              ("bootstrap: 20 ", "bootstrap: 0 "),
                                               ("known_truth:", "max_evaluations: 2\nfirst_pass: false\nknown_truth:")])
     out = studies.run_study(study, tmp_path / "report")
     first = (out / "report.md").read_text().splitlines()[0]

@@ -5,7 +5,8 @@
 
 1. **residual diagnostics** per test (:func:`workbench.identification.model_form.residual_diagnostics`):
    does the model fit within the noise, or are the residuals structured, and where in the loop;
-2. **intervals** beside the Jacobian one: Newey-West (HAC) and, if asked, a block bootstrap;
+2. **intervals** beside the Jacobian one: Newey-West (HAC) and, if asked, a block bootstrap
+   (of the best-ranked form only: the others' would not be used);
 3. **leave one test out**: refit on the other tests (from the full fit's estimates, the same
    parameters free) and predict the held-out test; its RMS prediction error against the
    record's noise is what an engineer needs before trusting the calibrated design at a
@@ -258,6 +259,22 @@ def _sign(fits: list[FormFit], ranking: pd.DataFrame) -> tuple[pd.DataFrame, pd.
     return pd.DataFrame(spread_rows), pd.DataFrame(signed_rows)
 
 
+def _bootstrap_best(best: FormFit, tests, params, options) -> None:
+    """Bootstrap refits of the best form only (the others' would not be used): a calibration
+    started at its estimates (it stays there) with the bootstrap, merged into its estimates."""
+    res = best.result
+    if not res.identified:
+        return
+    specs = {p.name: {"initial": res.values[p.name], "lower": p.lower, "upper": p.upper}
+             for p in params if p.name in res.identified}
+    boot = calibrate(res.design, tests, specs, **{**options, "solver": best.solver, "first_pass": False})
+    cols = ["bootstrap_ci_low", "bootstrap_ci_high", "bootstrap_std"]
+    b = boot.estimates.set_index("parameter")[cols]
+    res.estimates = res.estimates.drop(columns=[c for c in cols if c in res.estimates]).join(b, on="parameter")
+    res.optimizer.update(bootstrap=boot.optimizer["bootstrap"],
+                         bootstrap_block_samples=boot.optimizer["bootstrap_block_samples"])
+
+
 def assess_model_forms(design: DamperDesigns, tests: list[BenchTest], parameters, solvers, *,
                        flag_alpha: float = 0.01, **options) -> ModelFormAssessment:
     """Calibrate with each model form, check each, rank them and sign the intervals.
@@ -289,8 +306,10 @@ def assess_model_forms(design: DamperDesigns, tests: list[BenchTest], parameters
     else:
         params = calibration_parameters(design, parameters)
     noise = {t.test_id: noise_level(t.force) for t in tests}
-    fits = [_fit_form(design, tests, params, s, options, noise, flag_alpha) for s in solvers]
+    fits = [_fit_form(design, tests, params, s, {**options, "bootstrap": 0}, noise, flag_alpha) for s in solvers]
     fits, ranking = _rank(fits)
+    if options.get("bootstrap"):
+        _bootstrap_best(fits[0], tests, params, options)
     spread, signed = _sign(fits, ranking)
     notes = [] if len(tests) > 1 else ["one bench test: no leave-one-out check (there is no other test to refit "
                                        "on); the forms are ranked by AIC"]
