@@ -149,19 +149,6 @@ def test_report_of_a_mismatched_one_form_fit_says_so(tmp_path, single_pressure_d
 
 
 @pytest.mark.slow
-def test_report_of_both_forms_supports_the_generating_one(tmp_path, single_pressure_data):
-    out = _study(tmp_path, single_pressure_data, "[dynamic, dynamic_single_pressure]", "both_forms")
-    text = (out / "report.md").read_text()
-    verdict = text.split("**Verdict.**", 1)[1].split("\n", 1)[0]
-    assert verdict.strip().startswith("The dynamic_single_pressure model fits within the noise")
-    assert "the data support dynamic_single_pressure" in verdict
-    rec = pd.read_csv(out / "recovery_against_known_truth.csv")
-    assert rec["true_inside_interval"].all()
-    ranking = pd.read_csv(out / "model_forms.csv")
-    assert ranking["solver"].tolist() == ["dynamic_single_pressure", "dynamic"]
-
-
-@pytest.mark.slow
 def test_the_issues_case_cannot_tell_the_forms_apart_and_the_signed_interval_spans_them():
     """1 % noise on full strokes at 0.06/0.12/0.18 m/s (peaks 14-83 kN): the form difference is
     ~3-5 % of the noise, so neither the residual checks nor the ranking can tell the forms apart

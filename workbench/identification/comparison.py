@@ -234,10 +234,11 @@ def _sign(fits: list[FormFit], ranking: pd.DataFrame) -> tuple[pd.DataFrame, pd.
             widened.append(f"the {f.solver} form")
         loo = best.loo
         moved_loo = list(loo.loc[loo[f"{name}_moved"], "test_id"]) if len(loo) else []
-        if moved_loo:
-            vals = loo.loc[loo[f"{name}_moved"], name]
-            low, high = min(low, float(vals.min())), max(high, float(vals.max()))
-            widened.append("leave-one-out refits without " + ", ".join(moved_loo))
+        outside = [(t, float(v)) for t, v in zip(moved_loo, loo.loc[loo[f"{name}_moved"], name] if moved_loo else [])
+                   if not low <= v <= high]
+        if outside:
+            low, high = min(low, *(v for _, v in outside)), max(high, *(v for _, v in outside))
+            widened.append("the leave-one-out refit(s) without " + ", ".join(t for t, _ in outside))
         sup_vals = [values[f.solver] for f in supported if name in f.result.identified]
         all_vals = list(values.values())
         spread_rows.append({"parameter": name, "unit": e["unit"], **values,

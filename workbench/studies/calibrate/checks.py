@@ -48,8 +48,8 @@ def verdict(result: Result) -> str:
     else:
         sec = _where(diag)
         bad = diag[diag["structured"]]
-        text = (f"Model-form error: the {best.solver} model's residuals are structured in section {sec} "
-                f"({_SECTION_WORDS[sec]}; test(s) {', '.join(bad['test_id'])}, systematic part up to "
+        text = (f"Model-form error: the {best.solver} model's residuals are structured in section {sec}, "
+                f"{_SECTION_WORDS[sec]}, on test(s) {', '.join(bad['test_id'])} (systematic part up to "
                 f"{number(bad['structured_over_noise'].max(), 2)} × the noise); the Jacobian intervals are optimistic "
                 f"by ~{number(optimism(result), 2)}×.")
     if len(a.forms) > 1:
@@ -90,7 +90,7 @@ def key_numbers(result: Result) -> list[KeyNumber]:
 def outside(result: Result) -> list[str]:
     """Every model-form warning, one sentence each."""
     a = result.assessment
-    lines = [] if a.best.fits_within_noise else [verdict(result).split(";")[0] + "."]
+    lines = [] if a.best.fits_within_noise else [verdict(result).split(" (systematic")[0] + "."]
     for _, r in a.spread[a.spread["flagged"]].iterrows():
         lines.append(_flag_sentence(result, r))
     if len(a.forms) == 1 and not a.best.fits_within_noise:
@@ -107,7 +107,22 @@ def _flag_sentence(result: Result, r) -> str:
     if r["moved_loo"]:
         parts.append(f"moves in the refit without {r['moved_loo']} by more than a refit on fewer data does by chance")
     return f"{r['parameter']} is not identified independently of the model form: it " + " and ".join(parts) + \
-        "; its signed interval is widened to cover that."
+        "; its signed interval spans those estimates."
+
+
+def next_step(result: Result) -> str | None:
+    """The next step when the model form does not fit (None when it does)."""
+    a = result.assessment
+    if a.best.fits_within_noise:
+        return None
+    sec = _where(a.best.diagnostics)
+    if len(a.forms) == 1:
+        return ("Before using the calibrated design, fit the other model forms on these data (`solver: [dynamic, "
+                f"dynamic_single_pressure]`): the {a.best.solver} model misses the measured force in section {sec}, "
+                "and how far the estimates move between forms is part of their uncertainty.")
+    return (f"No model form fitted fits within the noise (the best, {a.best.solver}, misses section {sec}): use the "
+            "calibrated design only near the fitted velocities (see the leave-one-out prediction errors), and review "
+            f"the model of section {sec} ({_SECTION_WORDS[sec]}) before trusting it elsewhere.")
 
 
 def _one_form_caveat(result: Result) -> str:

@@ -325,7 +325,7 @@ def _summary(result: Result, ctx: StudyContext, design_file: str) -> Summary:
             "`design: {base: <path of that file>}`) and compare its loop with the bench loops here."
             if len(ok) else "Add bench tests that excite the parameters (other velocity amplitudes) and calibrate "
                             "again: nothing was identified.")
-    return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
+    return Summary(verdict=verdict, numbers=numbers, next_step=checks.next_step(result) or step, outside=outside)
 
 
 def write(result: Result, ctx: StudyContext) -> None:
