@@ -3,7 +3,9 @@
 Reads a bench CSV (:func:`workbench.identification.read_bench_csv`), runs
 :func:`workbench.identification.calibrate` (convex first pass with cvxpy/Clarabel, then the
 dynamic model with ``scipy.optimize.least_squares``, started from the better of the two), and
-writes the estimates with their intervals, what was found unidentifiable and why, the measured
+checks the model form (residual diagnostics, HAC and block-bootstrap intervals, leave-one-test-out
+prediction, several forms ranked: :func:`workbench.identification.assess_model_forms`), and
+writes the estimates with their signed intervals, what was found unidentifiable and why, the measured
 and fitted F-x loops, residual plots, the calibrated design as a parameter file
 (``designs/calibrated.yaml``) and a report. A ``known_truth`` section (for synthetic data) is only
 compared with the estimates in the report; the calibration never sees it.
@@ -20,12 +22,14 @@ Study file::
     parameters:                   # name: {initial, lower, upper} (SI), each defaulting from the design
       f_c: {}
       valve_gain: {}              # G = Ce*Cw [m^4]
-    solver: dynamic               # or quasi_static: the refinement's model
+    solver: dynamic               # the refinement's model (dynamic_single_pressure, quasi_static), or a
+                                  # list of forms to fit, check and rank: [dynamic, dynamic_single_pressure]
     max_step_s: 1.0e-4            # simulation step between the samples [s]
     weighting: per_test           # or uniform
     confidence: 0.95
     identifiability: {max_relative_ci: 0.5, collinearity_tol: 1.0e-6}
-    bootstrap: 0                  # residual-bootstrap refits
+    bootstrap: 0                  # residual-bootstrap refits (of the best-ranked form)
+    bootstrap_block_s: 0.0        # resampled blocks of residuals [s] (0: single samples)
     max_evaluations: 50           # per least-squares refinement
     first_pass: true
     known_truth: {f_c: 80.0}      # report only

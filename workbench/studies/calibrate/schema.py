@@ -64,7 +64,8 @@ class Config(StudyConfig):
             if not v:
                 raise ValueError("name at least one model form")
             if len(set(v)) != len(v):
-                raise ValueError(f"each model form once, got {v}")
+                dup = next(f for f in v if v.count(f) > 1)
+                raise ValueError(f"each model form at most once: {dup!r} is listed {v.count(dup)} times")
         return v
 
     @property
