@@ -155,7 +155,7 @@ def hac_covariance(J: np.ndarray, r: np.ndarray, groups: np.ndarray) -> np.ndarr
     n, p = J.shape
     norms = np.linalg.norm(J, axis=0)
     Jn = J / np.where(norms > 0, norms, 1.0)
-    a = np.linalg.inv(Jn.T @ Jn)
+    a = np.linalg.pinv(Jn.T @ Jn)  # the free parameters are not collinear (held before): pinv = inv
     s = np.zeros((p, p))
     for k in np.unique(groups):
         g = Jn[groups == k] * r[groups == k][:, None]

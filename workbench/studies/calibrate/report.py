@@ -136,9 +136,10 @@ def _provenance(result: Result, study: str, data: str) -> dict[str, str]:
     for _, r in result.estimates.iterrows():
         name = "Ce" if r["parameter"] == VALVE_GAIN else r["parameter"]
         if r["status"] == "identified":
-            half = r["ci_high"] - r["estimate"]
-            text = (f"calibrated by study {study} on {data}, {r['estimate']:.5g} ± {half:.2g}{_unit(r['unit'])} "
-                    f"({conf:.0%} interval [{r['ci_low']:.5g}, {r['ci_high']:.5g}])")
+            half = max(r["ci_high"] - r["estimate"], r["estimate"] - r["ci_low"])
+            text = (f"calibrated by study {study} on {data} ({result.solver} model), {r['estimate']:.5g} ± "
+                    f"{half:.2g}{_unit(r['unit'])} ({conf:.0%} interval [{r['ci_low']:.5g}, {r['ci_high']:.5g}], "
+                    f"{r['interval_basis']})")
             if r["parameter"] == VALVE_GAIN:
                 text = (f"{text.replace(' on ', ' (valve gain G = Ce*Cw) on ', 1)}; Ce = G / Cw with Cw = "
                         f"{float(design.params['Cw'][0]):.4g} m^4 kept")
@@ -153,7 +154,8 @@ def _provenance(result: Result, study: str, data: str) -> dict[str, str]:
 def _write_design_file(result: Result, ctx: StudyContext, out: ReportWriter, provenance: dict[str, str]) -> str:
     study, data = ctx.name, relative_path(result.data_file)
     content = parameter_file(result.calibrated_design, name=f"{result.design_name} calibrated by {study}",
-                             source=(f"study {study} ({relative_path(ctx.study_path)}) on {data}; every value not "
+                             source=(f"study {study} ({relative_path(ctx.study_path)}) on {data}, {result.solver} "
+                                     "model; every value not "
                                      f"calibrated from design {result.config.design.base}"),
                              provenance=provenance)
     header = [f"{result.design_name} calibrated by study {study} on the bench data {data}.",
