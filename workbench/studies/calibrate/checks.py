@@ -137,8 +137,10 @@ def tables(result: Result, out: ReportWriter) -> dict[str, str]:
     diag = pd.concat([f.diagnostics.assign(solver=f.solver) for f in a.forms], ignore_index=True)
     out.table("residual_diagnostics", diag, markdown=False)
     best = a.best.diagnostics
-    md = {"diagnostics": out.table("residual_diagnostics_best", best, shown=best[list(_DIAG_SHOWN)]
-                                   .rename(columns=_DIAG_SHOWN), float_format=".3g"),
+    shown = best[list(_DIAG_SHOWN)].copy()
+    shown.loc[~shown["structured"], "section"] = "—"  # where the noise's excess falls means nothing
+    md = {"diagnostics": out.table("residual_diagnostics_best", best, shown=shown.rename(columns=_DIAG_SHOWN),
+                                   float_format=".3g"),
           "signed": out.table("intervals", a.signed, shown=_interval_shown(a.signed), float_format=".5g"),
           "ranking": out.table("model_forms", a.ranking, float_format=".4g"),
           "spread": out.table("parameter_spread", a.spread, float_format=".5g") if len(a.spread) else "",
@@ -204,14 +206,15 @@ def lines(result: Result, md: dict[str, str]) -> list[str]:
     best = a.best
     out = ["## Does the model fit? Model-form checks", "", f"**{verdict(result)}**", "",
            f"Per test, for the {best.solver} model (every form's rows in `residual_diagnostics.csv`): the residual "
-           "RMS against the noise each record shows (robust, from its second differences, independent of the model); "
+           "RMS against the noise each record shows (robust, from its second differences, independent of the model; "
+           "they hold a little of the signal's curvature, so RMS / noise a little below 1 is usual); "
            "the lag-1 autocorrelation and Durbin-Watson statistic (about 0 and 2 for independent residuals); the runs "
            "test on the residual signs; and the loop-bin test, the mean residual in each 1/20 of the stroke per "
            f"Fig. 8 section ({', '.join(f'{s} {_SECTION_WORDS[s]}' for s in SECTIONS)}), chi-squared against the "
            "noise. A test is *structured* when any of the three p-values is below 1 % over the number of checks "
            "(Bonferroni: on independent residuals the false-alarm rate of the whole table is at most 1 %). "
            "`systematic / noise` is the RMS of the loop-bin means above what the noise puts there; `section` is "
-           "where most of it lies.", "", md["diagnostics"], ""]
+           "where most of it lies (shown for structured tests).", "", md["diagnostics"], ""]
     out += ["### Intervals: which one is signed", "",
             ("The residuals fit within the noise, so the **Jacobian** interval is signed (it is exact to first order "
              "for independent residuals; the HAC and bootstrap intervals only add their own sampling noise)."
