@@ -24,14 +24,15 @@ parameters:                    # starting values and bounds default to the desig
   Cd1: {}
   Cd2: {}                      # Cd2 and valve_gain enter only as Cd2*G: requested together on purpose, to show
   valve_gain: {}               #   the identifiability check (the one listed first, Cd2, is held at 0.61)
-solver: dynamic                # the refinement's model (the convex first pass is always quasi-static)
+solver: [dynamic, dynamic_single_pressure]  # model forms fitted, checked and ranked (the first pass is quasi-static)
 max_step_s: 1.0e-4             # simulation step between the 2 ms samples
 weighting: per_test            # 1/sigma per test, re-estimated from the residuals
 confidence: 0.95
 identifiability:
   max_relative_ci: 0.5         # a 95 % half-width above 50 % of the estimate -> unidentifiable
   collinearity_tol: 1.0e-6     # smallest/largest singular value of the column-normalised Jacobian
-bootstrap: 0                   # residual-bootstrap refits (0: Jacobian intervals only)
+bootstrap: 20                  # block-bootstrap refits, shown beside the Jacobian and HAC intervals
+bootstrap_block_s: 0.1         #   each test's residuals resampled in 0.1 s blocks (50 samples, > the HAC lags)
 known_truth:                   # the values the synthetic data were made with (report only)
   f_c: 80.0
   Cd1: 0.68
