@@ -1,11 +1,11 @@
 """The shipped studies (``studies/*.yaml``) run as a new user runs them, once per test session,
 each into its own folder: the reports the page tests read.
 
-The page tests check layout and number format, which do not depend on a study's size; the two
-studies that take minutes at full size run at a test scale (the same file with the keys below
-made smaller; every other key, the data files and the report are the shipped ones). Their
-full-size results are checked by their own tests (the redesign's proposals in
-``tests/optimization/test_shipped_proposals.py``)."""
+The page tests check layout and number format, which do not depend on a study's size; the
+studies that take a minute or more at full size run at a test scale (the same file with the keys
+of :data:`TEST_SCALE` made smaller; every other key, the data files and the report are the
+shipped ones). Their full-size results are checked by their own tests (e.g. the redesign's
+proposals in ``tests/optimization/test_shipped_proposals.py``)."""
 
 from __future__ import annotations
 
@@ -23,6 +23,7 @@ TEST_SCALE = {
     "j6h36_sobol_raising": {"method.N": 64},
     "j6h36_sobol_lowering": {"method.N": 64},
     "j6h36_sobol": {"method.N": 64},
+    "j6h36_calibrate": {"bootstrap": 3, "max_step_s": 2.0e-4},
 }
 _DONE: dict[str, Path] = {}
 
