@@ -101,3 +101,16 @@ def test_a_unit_column_is_relabelled_only_where_its_values_are_converted():
     shown = display_frame(si)
     assert list(shown["unit"]) == ["kN", "N", "MPa"]
     assert list(shown["baseline"]) == ["31.33", "297.5", "40.38"]
+
+
+def test_a_parameter_table_judges_round_off_per_row():
+    # each row another quantity: a 5e-10 valve gain beside 80 N of friction is a value, not round-off;
+    # in a column of one quantity 1e-16 beside 1 still is
+    from workbench.reports.display import display_frame
+
+    params = pd.DataFrame({"parameter": ["f_c", "Cd1", "valve_gain"], "true": [80.0, 0.68, 5e-10],
+                           "estimate": [79.1, 0.6801, 5.1e-10]})
+    shown = display_frame(params)
+    assert list(shown["true"]) == ["80", "0.68", "5×10⁻¹⁰"] and shown["estimate"].iloc[2] == "5.1×10⁻¹⁰"
+    same = display_frame(pd.DataFrame({"case": ["a", "b"], "energy": [1.0, 1e-16]}))
+    assert list(same["energy"]) == ["1", "0"]

@@ -133,6 +133,7 @@ def display_frame(df: pd.DataFrame) -> pd.DataFrame:
     unit_col = next((c for c in df.columns if isinstance(c, str) and c.lower() == "unit"), None)
     row_q = None if unit_col is None else _row_quantities(df, unit_col)
     converted = False  # a unit column is relabelled only where its rows' values were converted
+    row_scale = _row_scale(df)
     for col in df.columns:
         s = df[col]
         if not _is_number_column(s):
@@ -148,13 +149,32 @@ def display_frame(df: pd.DataFrame) -> pd.DataFrame:
         elif pd.api.types.is_float_dtype(s):
             finite = s[np.isfinite(s)]
             scale = float(finite.abs().max()) if len(finite) else 0.0
-            out[str(col)] = [number(v, resolution=max(1e-9 * scale, UNITLESS_ROUND_OFF)) for v in s]
+            # round-off is judged against the column, unless each row is another quantity (a
+            # parameter table: 80 N of friction and a 5e-10 valve gain share no scale)
+            res = row_scale * 1e-9 if row_scale is not None else np.full(len(s), 1e-9 * scale)
+            out[str(col)] = [number(v, resolution=max(r, UNITLESS_ROUND_OFF)) for v, r in zip(s, res)]
         else:
             out[str(col)] = [number(v) for v in s]
     if unit_col is not None:
         out[str(unit_col)] = [q.unit if (converted and q is not None) else ("" if str(u) == "nan" else str(u))
                               for u, q in zip(df[unit_col], row_q)]
     return out
+
+
+#: first columns that name a different quantity in each row
+ROW_KEYS = ("parameter", "quantity", "criterion", "output")
+
+
+def _row_scale(df: pd.DataFrame) -> np.ndarray | None:
+    """Per row, the largest magnitude among its float cells, for a table whose first column names
+    a different quantity in each row (:data:`ROW_KEYS`); None for any other table."""
+    if df.empty or not isinstance(df.columns[0], str) or df.columns[0].lower() not in ROW_KEYS:
+        return None
+    floats = [c for c in df.columns if pd.api.types.is_float_dtype(df[c])]
+    if not floats:
+        return None
+    vals = np.abs(df[floats].to_numpy(dtype=float))
+    return np.nanmax(np.where(np.isfinite(vals), vals, np.nan), axis=1, initial=0.0)
 
 
 def _row_quantities(df: pd.DataFrame, unit_col) -> list:
