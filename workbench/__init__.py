@@ -3,6 +3,19 @@
 Layers (see README): equation functions (``damper/``, ``shim/``, ``pantograph/``, ``catenary/``),
 models that assemble them for a batch of designs, and study runners (``studies/``) that
 orchestrate and write reports (``reports/``). Nothing below ``studies/`` reads YAML or plots.
+
+From Python: ``workbench.run_study(path_or_config, out=None)`` and ``workbench.study_config(...)``
+(:mod:`workbench.api`), imported on first use so that ``import workbench`` stays light.
 """
 
 __version__ = "0.1.0"
+
+__all__ = ["run_study", "study_config", "StudyResult"]
+
+
+def __getattr__(name):
+    if name in __all__:
+        from workbench import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'workbench' has no attribute {name!r}")

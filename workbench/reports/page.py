@@ -135,6 +135,8 @@ def write_page(writer, page: Page, name: str = "report") -> Path:
     """Write ``name.md`` and ``name.html`` of ``page`` with ``writer`` (a ReportWriter), after every
     figure it is still rendering."""
     writer.finish()
+    if getattr(writer, "collection", None) is not None:
+        writer.collection.pages[name] = page
     text = render_markdown(page)
     path = writer.text(f"{name}.md", text)
     writer.text(f"{name}.html", render_html(text, page.title))

@@ -7,6 +7,9 @@ Each file is written to a temporary file in the same directory and renamed into 
 from __future__ import annotations
 
 import atexit
+import contextlib
+import contextvars
+import dataclasses
 import io
 import multiprocessing
 import os
@@ -213,6 +216,32 @@ def markdown_table(df: pd.DataFrame, float_format: str = ".4g", index: bool = Fa
     return page_table(df, index=index)
 
 
+@dataclasses.dataclass
+class Collection:
+    """What the report writers of one run wrote, kept as objects (for the Python API,
+    :mod:`workbench.api`): ``tables`` {name: DataFrame, as in its CSV (SI units)}, ``figures``
+    {name: matplotlib Figure, as in its PNG}, ``pages`` {name: :class:`~workbench.reports.page.Page`}."""
+
+    tables: dict = dataclasses.field(default_factory=dict)
+    figures: dict = dataclasses.field(default_factory=dict)
+    pages: dict = dataclasses.field(default_factory=dict)
+
+
+_COLLECTION: contextvars.ContextVar[Collection | None] = contextvars.ContextVar("report_collection", default=None)
+
+
+@contextlib.contextmanager
+def collecting():
+    """Within the block, every :class:`ReportWriter` also keeps what it writes in the yielded
+    :class:`Collection` (the command line never asks for it: figures stay in memory)."""
+    found = Collection()
+    token = _COLLECTION.set(found)
+    try:
+        yield found
+    finally:
+        _COLLECTION.reset(token)
+
+
 class ReportWriter:
     """Writes one study's report files into ``out_dir``; remembers what it wrote.
 
@@ -224,6 +253,7 @@ class ReportWriter:
         self.out_dir = Path(out_dir)
         self.written: list[Path] = []
         self._pending: list[tuple[Path, Future, bytes]] = []
+        self.collection: Collection | None = _COLLECTION.get()
 
     def _path(self, name: str) -> Path:
         return self.out_dir / name
@@ -233,6 +263,8 @@ class ReportWriter:
         """Write ``name.csv`` (and ``name.md`` unless ``markdown=False``, for long series); return
         the Markdown text for embedding. ``shown``: what the reader sees instead of ``df`` (the same
         rows in display units, e.g. MPa and mm); the CSV keeps ``df`` in SI units."""
+        if self.collection is not None:
+            self.collection.tables[name] = df.copy()
         buf = io.StringIO()
         df.to_csv(buf, index=index, float_format="%.10g", lineterminator="\n")
         self.written.append(atomic_write_text(self._path(f"{name}.csv"), buf.getvalue()))
@@ -247,6 +279,8 @@ class ReportWriter:
         rendered in another process while the study goes on; :meth:`finish` (called by
         :meth:`report`) waits for every figure, so the report is complete when it appears."""
         path = self._path(f"{name}.png")
+        if self.collection is not None:
+            self.collection.figures[name] = fig
         if figure_workers() > 0:
             try:
                 blob = pickle.dumps(fig)

@@ -43,7 +43,12 @@ def study_module(kind: str, path: Path):
 def load_study(path: str | Path):
     """Read and validate a study file; returns (module, config). Writes nothing."""
     path = Path(path)
-    data = read_yaml(path)
+    return load_mapping(read_yaml(path), path)
+
+
+def load_mapping(data: dict, path: Path):
+    """Validate the keys of a study (a file's, or a mapping built in Python) as :func:`load_study`
+    does, errors naming ``path``; returns (module, config). Writes nothing."""
     kind = data.get("kind")
     if kind is None:
         raise StudyFileError(path, "kind", None, f"required key 'kind' is missing; one of {sorted(KINDS)}")
@@ -72,6 +77,9 @@ class StudyOutcome:
 
     report_dir: Path
     headline: str = ""
+    result: object = None  # the kind's Result (what its report was written from)
+    config: object = None
+    warnings: tuple[str, ...] = ()  # every warning the run printed
 
     @property
     def report_html(self) -> Path:
@@ -170,14 +178,16 @@ def _warnings_to(ctx: StudyContext):
         yield
 
 
-def execute_study(path: str | Path, out_dir: str | Path | None = None, options: dict | None = None) -> StudyOutcome:
-    """:func:`run_study`, returning the report folder and the study's headline. The report
-    replaces ``out_dir`` as a whole (:func:`~workbench.reports.writer.replace_folder`); a folder
-    holding another kind's report is refused unless ``options["force"]``."""
+def execute_study(path: str | Path, out_dir: str | Path | None = None, options: dict | None = None, *,
+                  loaded: tuple | None = None) -> StudyOutcome:
+    """:func:`run_study`, returning the report folder, the study's headline and its Result. The
+    report replaces ``out_dir`` as a whole (:func:`~workbench.reports.writer.replace_folder`); a
+    folder holding another kind's report is refused unless ``options["force"]``. ``loaded``: the
+    (module, config) of :func:`load_mapping` for a study built in Python (``path`` then only names it)."""
     from workbench.reports.writer import check_writable_folder, remove_leftovers, replace_folder, staging_folder
 
     path = Path(path)
-    module, config = load_study(path)
+    module, config = loaded if loaded is not None else load_study(path)
     options = dict(options or {})
     force = bool(options.pop("force", False))
     _check_executor(path, config, options)
@@ -193,9 +203,9 @@ def execute_study(path: str | Path, out_dir: str | Path | None = None, options: 
         ctx = StudyContext(study_path=path, out_dir=staging, name=name, options=options, cache_dir=cache_dir)
         try:
             with _warnings_to(ctx):
-                module.run(config, ctx)
+                result = module.run(config, ctx)
             replace_folder(staging, final, kind)
         finally:
             ctx.close()
             shutil.rmtree(staging, ignore_errors=True)
-    return StudyOutcome(final, ctx.headline)
+    return StudyOutcome(final, ctx.headline, result, config, tuple(ctx.warnings))

@@ -39,6 +39,8 @@ from workbench.studies.calibrate.schema import Config, check
 __all__ = ["Config", "Result", "check", "execute", "run"]
 
 
-def run(config: Config, ctx) -> None:
-    """Run the study and write its report (the registry's entry point)."""
-    report.write(execute(config, ctx), ctx)
+def run(config: Config, ctx):
+    """Run the study and write its report (the registry's entry point); returns the Result."""
+    result = execute(config, ctx)
+    report.write(result, ctx)
+    return result

@@ -10,8 +10,11 @@ from workbench.studies.characteristic.run import execute
 from workbench.studies.characteristic.schema import Config, check
 
 
-def run(config: Config, context) -> None:
-    write(execute(config, context), context)
+def run(config: Config, context):
+    """Run the study and write its report; returns the Result (the registry's entry point)."""
+    result = execute(config, context)
+    write(result, context)
+    return result
 
 
 __all__ = ["Config", "Result", "check", "execute", "run", "write"]

@@ -37,6 +37,8 @@ from workbench.studies.en50318_validation.schema import CASES, SENSITIVITY_CASES
 __all__ = ["CASES", "Config", "Result", "SENSITIVITY_CASES", "check", "execute", "run", "write"]
 
 
-def run(config: Config, ctx) -> None:
-    """Run the study and write its report (the registry's entry point)."""
-    write(execute(config, ctx), ctx)
+def run(config: Config, ctx):
+    """Run the study and write its report (the registry's entry point); returns the Result."""
+    result = execute(config, ctx)
+    write(result, ctx)
+    return result

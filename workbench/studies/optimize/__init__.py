@@ -37,8 +37,11 @@ from workbench.studies.optimize.run import execute, worker
 from workbench.studies.optimize.schema import Config, check
 
 
-def run(config: Config, ctx: StudyContext) -> None:
-    report.write(execute(config, ctx), ctx)
+def run(config: Config, ctx: StudyContext):
+    """Run the study and write its report; returns the Result (the registry's entry point)."""
+    result = execute(config, ctx)
+    report.write(result, ctx)
+    return result
 
 
 __all__ = ["Config", "Problem", "Result", "check", "execute", "run", "worker"]
