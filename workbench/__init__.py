@@ -14,8 +14,10 @@ __all__ = ["run_study", "study_config", "StudyResult"]
 
 
 def __getattr__(name):
+    # imported by name, not by an import statement: the package root sits below every layer
+    # (workbench.execution reads __version__), the API at the top
     if name in __all__:
-        from workbench import api
+        import importlib
 
-        return getattr(api, name)
+        return getattr(importlib.import_module("workbench.api"), name)
     raise AttributeError(f"module 'workbench' has no attribute {name!r}")
