@@ -33,7 +33,7 @@ __all__ = ["StudyResult", "run_study", "study_config"]
 MAIN_TABLES = {
     "characteristic": ("loop_figures",),
     "sensitivity": ("sobol_indices", "morris_indices"),
-    "optimize": ("criteria",),
+    "optimize": ("signoff",),
     "calibrate": ("estimates",),
     "ce_identification": ("ce",),
     "pantograph_compare": ("claims",),

@@ -1,4 +1,4 @@
-"""The ``workbench`` command: run, validate and (optimisation) join studies.
+"""The ``workbench`` command: run, validate and (optimisation) join studies; open the design explorer.
 
 User errors and errors of the environment (a folder that cannot be written, a full disk) exit
 with code 2 and one message on stderr, without a traceback; a Dask scheduler lost during a run
@@ -24,6 +24,7 @@ def _parser() -> argparse.ArgumentParser:
                "  workbench run studies/j6h36_characteristic.yaml   writes reports/j6h36_characteristic/\n"
                "  workbench validate studies/j6h36_sobol.yaml       checks the file, runs nothing\n"
                "  workbench worker studies/j6h36_redesign.yaml      adds a worker to a running search\n"
+               "  workbench explore                                 the design explorer in the browser\n"
                "errors in a study file exit with code 2 and one message naming the file, key and value.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
@@ -40,6 +41,15 @@ def _parser() -> argparse.ArgumentParser:
     wk = sub.add_parser("worker", help="join a running optimisation study through its storage")
     wk.add_argument("study", help="path to the optimize study YAML file of the running search")
     wk.add_argument("--trials", type=int, default=None, help="trials this worker runs")
+    ex = sub.add_parser("explore", help="open the design explorer: a local page that redraws the loop as you edit")
+    ex.add_argument("design", nargs="?", default=None,
+                    help="a design (parameter) file or a study file to start from (default J6H36-02-00)")
+    ex.add_argument("--envelope", default=None, help="a target-envelope CSV (x_m, lower_N, upper_N[, envelope])")
+    ex.add_argument("--port", type=int, default=5006, help="port of the page (default 5006)")
+    ex.add_argument("--address", default="127.0.0.1",
+                    help="address to listen on (default 127.0.0.1: this machine only)")
+    ex.add_argument("--save-as", default=None, help="file name the save button offers (default <design>_explorer.yaml)")
+    ex.add_argument("--no-browser", action="store_true", help="do not open a browser tab")
     return p
 
 
@@ -91,6 +101,11 @@ def main(argv: list[str] | None = None) -> int:
             if outcome.headline:
                 print(outcome.headline)
             print(f"report: {outcome.report_html}")
+        elif args.command == "explore":
+            from workbench.explorer.server import serve
+
+            return serve(args.design, args.envelope, address=args.address, port=args.port,
+                         show=not args.no_browser, save_as=args.save_as)
         elif args.command == "worker":
             module, config = studies.load_study(args.study)
             if not hasattr(module, "worker"):
