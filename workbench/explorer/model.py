@@ -205,18 +205,37 @@ class Details:
     figures: dict
 
 
-def details(lp: Loop, envelopes: list[tuple[str, Envelope]] = ()) -> Details:
+def quasi_static_step(lp: Loop, got: dict) -> None:
+    got["quasi_static"] = simulate(lp.design, lp.excitation, "quasi_static")
+
+
+def sweep_step(lp: Loop, got: dict) -> None:
+    got["sweep"] = force_velocity_characteristic(lp.design, amplitude=lp.excitation.amplitude,
+                                                 velocity_amplitudes=SWEEP_M_S, cycles=1,
+                                                 samples_per_cycle=SWEEP_SAMPLES_PER_CYCLE)
+
+
+def lowering_step(lp: Loop, got: dict) -> None:
+    """The lowering through the compiled pantograph stepper, recorded for the plot; its figures
+    at a finer step where the fixed-point check flags it (:func:`workbench.pantograph.lowering_metrics`)."""
     from workbench.pantograph import lowering_metrics
     from workbench.pantograph import simulate as pantograph_simulate
 
-    qs = simulate(lp.design, lp.excitation, "quasi_static")
-    sweep = force_velocity_characteristic(lp.design, amplitude=lp.excitation.amplitude, velocity_amplitudes=SWEEP_M_S,
-                                          cycles=1, samples_per_cycle=SWEEP_SAMPLES_PER_CYCLE)
     low = pantograph_simulate(lp.design, "lowering", record=True, t_end=LOWERING_T_END_S)
     table = low.metrics
-    if not bool(table["converged"].iloc[0]):  # the figures at a finer step, as every study takes them
+    if not bool(table["converged"].iloc[0]):
         table = lowering_metrics(lp.design, t_end=LOWERING_T_END_S)
-    dyn = lp.dynamic
+    got.update(lowering_t=np.asarray(low.t), lowering_z=low.history["z"][0], lowering_v=low.history["vz"][0],
+               lowering=table.iloc[0].to_dict())
+
+
+#: the steps of :func:`details`, one per tick of the page (a newer change stops the rest)
+STEPS = (quasi_static_step, sweep_step, lowering_step)
+
+
+def finish(lp: Loop, got: dict, envelopes=()) -> Details:
+    """The :class:`Details` from what the steps computed, with the sign-off figures."""
+    dyn, qs, low_row = lp.dynamic, got["quasi_static"], got["lowering"]
     names = ["peak_extension_force", "cushion_peak_position", "cushion_onset", "compression_plateau",
              "energy_per_cycle", "max_extension_chamber_pressure", "max_compression_chamber_pressure",
              "rated_pressure_ratio"]
@@ -225,13 +244,19 @@ def details(lp: Loop, envelopes: list[tuple[str, Envelope]] = ()) -> Details:
     figs["converged"] = bool(dyn.converged[0]) and bool(qs.converged[0])
     for name, env in envelopes:
         figs[f"envelope_violation:{name}"] = float(metrics.envelope_violation(dyn, env)[0])
-    low_row = table.iloc[0].to_dict()
     for k in ("lowering_time_s", "clear_time_s", "touchdown_velocity_m_s", "peak_deceleration_m_s2"):
         figs[k] = float(low_row[k])
     figs["lowering_converged"] = bool(low_row["converged"])
     figs["stroke_ok"] = bool(low_row["stroke_ok"])
-    return Details(quasi_static=qs, sweep=sweep, lowering_t=np.asarray(low.t), lowering_z=low.history["z"][0],
-                   lowering_v=low.history["vz"][0], lowering=low_row, figures=figs)
+    return Details(figures=figs, **got)
+
+
+def details(lp: Loop, envelopes: list[tuple[str, Envelope]] = ()) -> Details:
+    """Every step at once (the start design, tests)."""
+    got: dict = {}
+    for step in STEPS:
+        step(lp, got)
+    return finish(lp, got, envelopes)
 
 
 #: the sign-off rows: figure name, what, display unit, factor from SI, digits

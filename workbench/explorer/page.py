@@ -219,18 +219,29 @@ class Explorer:
             self.loop_fig.title.text = title
 
     def _show_details(self, lp: model.Loop, det: model.Details):
+        self._show_step(lp, vars(det))
+        self._show_lowering(det)
+
+    def _show_step(self, lp: model.Loop, got: dict):
+        """What a step of the update computed: the quasi-static loop (with the pressures, from the
+        dynamic loop), then the F-v peaks."""
         last = lp.excitation.last_cycle()
-        self.qs_src.data = {"x_mm": lp.excitation.x[last] * 1e3, "F_kN": det.quasi_static.force[0, last] / 1e3}
-        sw = det.sweep
-        self.fv_src.data = {"v": sw["velocity_amplitude_m_s"].to_numpy(),
-                            "ext_kN": sw["peak_extension_force_N"].to_numpy() / 1e3,
-                            "comp_kN": np.abs(sw["peak_compression_force_N"].to_numpy()) / 1e3}
+        x = lp.excitation.x[last] * 1e3
+        if "sweep" in got:
+            sw = got["sweep"]
+            self.fv_src.data = {"v": sw["velocity_amplitude_m_s"].to_numpy(),
+                                "ext_kN": sw["peak_extension_force_N"].to_numpy() / 1e3,
+                                "comp_kN": np.abs(sw["peak_compression_force_N"].to_numpy()) / 1e3}
+        if "quasi_static" not in got:
+            return
+        self.qs_src.data = {"x_mm": x, "F_kN": got["quasi_static"].force[0, last] / 1e3}
         dyn = lp.dynamic
         if dyn.two_chamber:
-            self.p_src.data = {"x_mm": lp.excitation.x[last] * 1e3,
-                               "annulus_MPa": dyn.pressure_extension[0, last] / 1e6,
+            self.p_src.data = {"x_mm": x, "annulus_MPa": dyn.pressure_extension[0, last] / 1e6,
                                "bore_MPa": dyn.pressure_compression[0, last] / 1e6}
-        self.rated.location = det.figures["rated_pressure"] / 1e6
+        self.rated.location = float(lp.design.params["rated_pressure"][0]) / 1e6
+
+    def _show_lowering(self, det: model.Details):
         self.low_src.data = {"t": det.lowering_t, "z_mm": det.lowering_z * 1e3}
         self.signoff.text = self._signoff_html(det)
 
@@ -259,12 +270,19 @@ class Explorer:
         self.message.text = ""
         self._show_loop(lp)
         version = self.version
-        self.doc.add_next_tick_callback(lambda: self._later(lp, version))
+        self.doc.add_next_tick_callback(lambda: self._later(lp, version, 0, {}))
 
-    def _later(self, lp: model.Loop, version: int):
-        if version != self.version:  # a newer change is on its way
+    def _later(self, lp: model.Loop, version: int, step: int, got: dict):
+        """Step ``step`` of the update, one per tick: a change that came in meanwhile is taken
+        first, and this update stops (its results would be stale)."""
+        if version != self.version:
             return
-        self._show_details(lp, model.details(lp, self.start.envelopes))
+        model.STEPS[step](lp, got)
+        if step + 1 < len(model.STEPS):
+            self._show_step(lp, {k: got[k] for k in ("quasi_static", "sweep")[step:step + 1]})
+            self.doc.add_next_tick_callback(lambda: self._later(lp, version, step + 1, got))
+        else:
+            self._show_lowering(model.finish(lp, got, self.start.envelopes))
 
     def _save(self):
         design = self.design
