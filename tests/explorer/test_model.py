@@ -94,3 +94,20 @@ def test_envelopes_and_details(ref):
     flagged = {r["what"]: r["flag"] for r in rows if r["flag"]}
     assert "above the rated 25 MPa" in flagged["largest annulus pressure"]  # 38 MPa against 25
     assert len(det.sweep) == len(model.SWEEP_M_S)
+
+
+def test_explore_command_refuses_bad_start_files_in_one_line(tmp_path, capsys):
+    from workbench.cli import main
+
+    assert main(["explore", str(tmp_path / "absent.yaml"), "--no-browser"]) == 2
+    assert "absent.yaml: design file not found" in capsys.readouterr().err
+    (tmp_path / "bad.csv").write_text("x_m,lower_N\n0,1\n")
+    assert main(["explore", "--envelope", str(tmp_path / "bad.csv"), "--no-browser"]) == 2
+    assert "needs columns ['x_m', 'lower_N', 'upper_N']" in capsys.readouterr().err
+
+
+def test_a_study_file_or_a_design_file_can_be_the_start(tmp_path):
+    design, label = model.load_start(ROOT / "studies" / "j6h36_characteristic.yaml")
+    assert design.n == 1 and "design of the study" in label
+    design, label = model.load_start(ROOT / "tests" / "optimization" / "data" / "j6h36_redesign" / "P1.yaml")
+    assert label == "P1.yaml" and model.drawing_of(design).inlet_diameters_mm == (1.1, 1.1, 0.5)
