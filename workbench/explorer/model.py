@@ -210,9 +210,14 @@ def quasi_static_step(lp: Loop, got: dict) -> None:
 
 
 def sweep_step(lp: Loop, got: dict) -> None:
-    got["sweep"] = force_velocity_characteristic(lp.design, amplitude=lp.excitation.amplitude,
-                                                 velocity_amplitudes=SWEEP_M_S, cycles=1,
-                                                 samples_per_cycle=SWEEP_SAMPLES_PER_CYCLE)
+    """Half of the F-v sweep: the lower velocities the first time, the higher ones the second (a
+    change that comes in meanwhile waits for at most half of it)."""
+    done = got.get("sweep")
+    half = len(SWEEP_M_S) // 2
+    todo = SWEEP_M_S[:half] if done is None else SWEEP_M_S[half:]
+    part = force_velocity_characteristic(lp.design, amplitude=lp.excitation.amplitude, velocity_amplitudes=todo,
+                                         cycles=1, samples_per_cycle=SWEEP_SAMPLES_PER_CYCLE)
+    got["sweep"] = part if done is None else pd.concat([done, part], ignore_index=True)
 
 
 def lowering_step(lp: Loop, got: dict) -> None:
@@ -230,7 +235,7 @@ def lowering_step(lp: Loop, got: dict) -> None:
 
 
 #: the steps of :func:`details`, one per tick of the page (a newer change stops the rest)
-STEPS = (quasi_static_step, sweep_step, lowering_step)
+STEPS = (quasi_static_step, sweep_step, sweep_step, lowering_step)
 
 
 def finish(lp: Loop, got: dict, envelopes=()) -> Details:

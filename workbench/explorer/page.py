@@ -279,7 +279,8 @@ class Explorer:
             return
         model.STEPS[step](lp, got)
         if step + 1 < len(model.STEPS):
-            self._show_step(lp, {k: got[k] for k in ("quasi_static", "sweep")[step:step + 1]})
+            shown = "quasi_static" if model.STEPS[step] is model.quasi_static_step else "sweep"
+            self._show_step(lp, {shown: got[shown]})
             self.doc.add_next_tick_callback(lambda: self._later(lp, version, step + 1, got))
         else:
             self._show_lowering(model.finish(lp, got, self.start.envelopes))
