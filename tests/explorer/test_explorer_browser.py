@@ -90,6 +90,8 @@ def _driver():
 @pytest.fixture
 def explorer(tmp_path):
     """``workbench explore`` on a free port of 127.0.0.1; yields (url, saved design path)."""
+    if CHROMIUM is None or DRIVER is None:  # before starting the server: nothing to look at it with
+        pytest.skip("headless Chromium is not installed (apt-get install chromium chromium-driver)")
     port = _free_port()
     save_as = tmp_path / "drawn.yaml"
     proc = subprocess.Popen([sys.executable, "-m", "workbench.cli", "explore", "--port", str(port), "--no-browser",
