@@ -59,6 +59,7 @@ from __future__ import annotations
 import time
 import warnings
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 import scipy.sparse as sp
@@ -68,6 +69,7 @@ from workbench.catenary.model import Catenary
 from workbench.catenary.pantograph import LumpedPantograph
 from workbench.catenary.postprocess import central_span_window, lowpass_filter
 from workbench.catenary.solver import Factorisation, NewmarkSolver, get_solver
+from workbench.catenary.steppers import compiled_band, compiled_steps, python_steps
 from workbench.errors import InputError
 
 __all__ = [
@@ -84,6 +86,10 @@ __all__ = [
 DEFAULT_CONTACT_STIFFNESS_N_PER_M = 50e3
 #: Default time step [s]; see the convergence test in tests/catenary/test_convergence.py.
 DEFAULT_TIME_STEP_S = 1e-3
+#: Passage engines: the numba kernels (default) and the numpy stepper they are checked against.
+ENGINES = ("compiled", "python")
+
+
 @dataclass
 class PassageResult:
     """A pantograph passage along a catenary (arrays have a trailing variant axis).
@@ -203,61 +209,6 @@ def _static_start(catenary: Catenary, pantograph: LumpedPantograph, x0: float, z
     return y_all, F_all, u_all
 
 
-def _slack_batch(dstar, q, delta0, cp, kc, T0, kd, H, contact, active, max_iter=30):
-    """Contact forces and dropper slack corrections at one step, for a batch of variants.
-
-    An active-set solution, vectorised over the variants. For variant ``v`` with slack set ``A``
-    the unknowns are ``F`` and ``tau_A``; the equations (module docstring)::
-
-        cp F + kc q_A . tau_A = kc delta0                                 (if in contact; else F = 0)
-        tau_j - k_j (H_AA tau_A)_j - k_j q_j F = -T0_j + k_j dstar_j       (j in A: dropper slack)
-
-    are padded to the largest set and solved together; the sets are updated (a dropper is slack
-    where its linear tension ``T0 + k (u_m - u_c)`` is negative; contact where the gap closes)
-    until none changes.
-
-    Parameters
-    ----------
-    dstar : (nd, V) ``D^T u*``; q : (nd,) ``D^T phi``; delta0, cp : (V,); contact : (V,) bool;
-    active : (nd, V) bool, the starting slack sets.
-
-    Returns
-    -------
-    F : (V,); tau : (nd, V); active : (nd, V) bool; converged : bool
-    """
-    nd, V = dstar.shape
-    cols = np.arange(V)
-    for _ in range(max_iter):
-        sizes = active.sum(axis=0)
-        a = int(sizes.max())
-        # indices of each variant's slack droppers, padded with dropper 0 (masked out)
-        order = np.argsort(~active, axis=0, kind="stable")[:a].T  # (V, a)
-        valid = np.arange(a)[None, :] < sizes[:, None]
-        idx = np.where(valid, order, 0)
-        kA = np.where(valid, kd[idx], 0.0)
-        qA = q[idx]
-        A = np.zeros((V, a + 1, a + 1))
-        A[:, 0, 0] = np.where(contact, cp, 1.0)
-        A[:, 0, 1:] = np.where(contact[:, None] & valid, kc * qA, 0.0)
-        A[:, 1:, 0] = np.where(contact[:, None] & valid, -kA * qA, 0.0)
-        A[:, 1:, 1:] = -kA[:, :, None] * H[idx[:, :, None], idx[:, None, :]] * valid[:, None, :]
-        A[:, np.arange(1, a + 1), np.arange(1, a + 1)] += 1.0
-        rhs = np.zeros((V, a + 1))
-        rhs[:, 0] = np.where(contact, kc * delta0, 0.0)
-        rhs[:, 1:] = np.where(valid, -T0[idx] + kA * dstar[idx, cols[:, None]], 0.0)
-        sol = np.linalg.solve(A, rhs[..., None])[..., 0]
-        F = np.where(contact, sol[:, 0], 0.0)
-        tau = np.zeros((nd, V))
-        tau[idx[valid], np.broadcast_to(cols[:, None], idx.shape)[valid]] = sol[:, 1:][valid]
-        T_lin = T0[:, None] - kd[:, None] * (dstar + q[:, None] * F[None, :] + H @ tau)
-        new_active = T_lin < 0.0
-        new_contact = np.where(contact, F > 0.0, delta0 - q @ tau > 0.0)
-        if np.array_equal(new_active, active) and np.array_equal(new_contact, contact):
-            return np.maximum(F, 0.0), tau, active, True
-        active, contact = new_active, new_contact
-    return np.maximum(F, 0.0), tau, active, False
-
-
 def _check_passage(catenary: Catenary, speed_kmh, contact_stiffness_N_per_m, start_m, end_m) -> float:
     """Refuse a non-physical passage, warn above the EN 50119 speed limit; returns ``end_m`` [m]."""
     if not speed_kmh > 0:
@@ -277,17 +228,6 @@ def _check_passage(catenary: Catenary, speed_kmh, contact_stiffness_N_per_m, sta
     return end_m
 
 
-def _windowed_phi(phi_pad, d, Nk, rowmap, columns, B: int, ndof: int) -> tuple[int, int]:
-    """``phi = K_eff^-1 b`` at a contact point from the probed columns, written into ``phi_pad``
-    (phi on the reduced DOFs shifted by ``B``); returns the DOF range ``[lo, hi)`` where it is nonzero."""
-    lo_pad, hi_pad = int(d.min()), int(d.max()) + 2 * B + 1
-    phi_pad[lo_pad:hi_pad] = 0.0
-    for i in range(4):
-        if Nk[i] != 0.0:
-            phi_pad[d[i] : d[i] + 2 * B + 1] += Nk[i] * columns[rowmap[d[i]]]
-    return max(lo_pad - B, 0), min(hi_pad - B, ndof)
-
-
 def simulate_passage(
     catenary: Catenary,
     pantograph: LumpedPantograph,
@@ -304,6 +244,7 @@ def simulate_passage(
     damper_tolerance_N: float = 1e-6,
     max_damper_iterations: int = 50,
     factorisation: str = "banded",
+    engine: str = "compiled",
 ) -> PassageResult:
     """Run pantograph variants along a catenary at constant speed.
 
@@ -335,18 +276,27 @@ def simulate_passage(
         steps on ``damper(v(f)) - f``) [N], [-].
     factorisation : {"banded", "splu"}, optional
         How the effective matrix is factorised (once); see :class:`Factorisation`.
+    engine : {"compiled", "python"}, optional
+        ``"compiled"`` (default): the steps run in the numba kernels of
+        :mod:`workbench.catenary.kernels` (the whole passage in one call when there is no damper
+        callable; otherwise a Python loop over steps calling the compiled pieces and the damper);
+        ``"python"``: the numpy stepper, the reference the kernels are tested against. The
+        compiled engine needs the banded factorisation and the windowed contact influence; with
+        ``factorisation="splu"`` or a time step too long for the windows the Python stepper runs.
 
     Returns
     -------
     PassageResult
     """
     t_wall = time.perf_counter()
+    if engine not in ENGINES:
+        raise InputError(f"unknown passage engine {engine!r}; valid: {', '.join(repr(e) for e in ENGINES)}")
     end_m = _check_passage(catenary, speed_kmh, contact_stiffness_N_per_m, start_m, end_m)
     p = catenary.parameters
     v = speed_kmh / 3.6
     slack = p.dropper_slack if dropper_slack is None else bool(dropper_slack)
     solver = get_solver(catenary, time_step_s, factorisation)
-    dt, a0, a1, a2 = solver.dt, solver.a0, solver.a1, solver.a2
+    dt, a0, a1 = solver.dt, solver.a0, solver.a1
     kc = float(contact_stiffness_N_per_m)
 
     nt = int(np.floor((end_m - start_m) / (v * dt) + 1e-9)) + 1
@@ -360,7 +310,6 @@ def simulate_passage(
     Mp, Cp, Kp = pantograph.matrices()
     Pinv = np.linalg.inv(Kp + a0 * Mp + a1 * Cp)
     psi = Pinv[:, :, 0].copy()  # displacement per unit contact force on the head: y = y* - psi F
-    psi1 = psi[:, 0]
     f_up = pantograph.uplift_forces_N
     damper = pantograph.lower_frame_damping_force
 
@@ -368,7 +317,7 @@ def simulate_passage(
     y, F, u0 = _static_start(catenary, pantograph, float(x[0]), float(zs_all[0]), kc, slack)
     ndof = catenary.n_dof
     X = np.zeros((3 * ndof, V))  # stacked state [u; v; a]
-    u, vel, acc = X[:ndof], X[ndof : 2 * ndof], X[2 * ndof :]
+    u = X[:ndof]
     u[:] = u0
     yd = np.zeros((V, n))
     ydd = np.zeros((V, n))
@@ -377,13 +326,9 @@ def simulate_passage(
         warnings.warn("lower_frame_damping_force(0) is not zero: the static start ignores it", stacklevel=2)
         f_nl = np.zeros(V)
 
-    # slack droppers
     dc, dm = catenary.dropper_contact_dofs, catenary.dropper_messenger_dofs
     T0 = catenary.static.dropper_tension_N
     kd = catenary.dropper_stiffness_N_per_m
-    if slack:
-        G, H = solver.dropper_compliance()
-        GT = np.ascontiguousarray(G.T)  # row j: the response to a unit slack tension of dropper j
 
     # records
     sup_dofs = catenary.support_contact_dofs
@@ -401,100 +346,13 @@ def simulate_passage(
     if slack:
         rec_slack[0] = np.sum((u[dm] - u[dc]) < -(T0 / kd)[:, None], axis=0)
 
-    lu, P_mat = solver.lu, solver.predictor_matrix
     influence = solver.contact_influence()
-    if influence is not None:
-        rowmap, columns, B = influence
-        phi_pad = np.zeros(ndof + 2 * B)  # phi on reduced DOFs, shifted by B
-        phi = phi_pad[B : B + ndof]
-    else:
-        Rb = np.zeros((ndof, 1))
-    e_last = np.zeros(n)
-    e_last[-1] = 1.0
-    n_unconverged = 0
-    n_damper_unconverged = 0
-    for k in range(nt - 1):
-        d = dofs_all[k + 1]
-        Nk = N_all[k + 1]
-        us = lu.solve(P_mat @ X)  # predictor: contact and slack forces zero
-        # phi = K_eff^-1 b: from the windowed columns, or a solve
-        if influence is not None:
-            lo, hi = _windowed_phi(phi_pad, d, Nk, rowmap, columns, B, ndof)
-        else:
-            Rb[:] = 0.0
-            np.add.at(Rb[:, 0], d, Nk)
-            phi = lu.solve(Rb)[:, 0]
-            lo, hi = 0, ndof
-        g = float(Nk @ phi[d])
-        ws = Nk @ us[d]
-        rp = np.einsum("vij,vj->vi", Mp, a0 * y + a2 * yd + ydd) + np.einsum("vij,vj->vi", Cp, a1 * y + yd) + f_up
-        cp = 1.0 + kc * (psi1 + g)
-        if slack:
-            dstar = us[dc] - us[dm]  # (nd, V): D^T u*
-            q = phi[dc] - phi[dm]  # (nd,):   D^T phi
-        f_prev = r_prev = None
-        for _it in range(max_damper_iterations if damper is not None else 1):
-            tau_cols = None
-            ys = np.einsum("vij,vj->vi", Pinv, rp - f_nl[:, None] * e_last)
-            delta0 = ys[:, 0] - zs_all[k + 1] - ws
-            F = kc * np.maximum(delta0, 0.0) / cp
-            if slack:
-                T_lin = T0[:, None] - kd[:, None] * (dstar + q[:, None] * F[None, :])
-                loose = T_lin < 0.0
-                needs = np.flatnonzero(loose.any(axis=0))
-                if needs.size:
-                    Fs, tau, act, ok = _slack_batch(
-                        dstar[:, needs], q, delta0[needs], cp[needs], kc, T0, kd, H, F[needs] > 0, loose[:, needs]
-                    )
-                    n_unconverged += not ok
-                    F[needs] = Fs
-                    tau_cols = (needs, tau, act)
-            y_new = ys - psi * F[:, None]
-            if damper is None:
-                break
-            # damper force at the end of the step: solve r(f) = damper(v(f)) - f = 0 per variant by
-            # secant steps (a fixed-point step first); v(f) is affine in f unless contact or slack
-            # change, so a linear law converges in two steps whatever its stiffness
-            v_last = a1 * (y_new[:, -1] - y[:, -1]) - yd[:, -1]
-            r = np.asarray(damper(v_last), dtype=float).reshape(V) - f_nl
-            if np.max(np.abs(r)) <= damper_tolerance_N:
-                break
-            if _it == max_damper_iterations - 1:
-                n_damper_unconverged += 1
-                break
-            step = r.copy()
-            if r_prev is not None:
-                dr = r - r_prev
-                ok = np.abs(dr) > 1e-12 * (np.abs(r) + np.abs(r_prev))
-                step[ok] = -r[ok] * (f_nl[ok] - f_prev[ok]) / dr[ok]
-            f_prev, r_prev = f_nl, r
-            f_nl = f_nl + step
-        if damper is not None and hasattr(damper, "end_step"):
-            # a damper with a state (chamber pressure, stroke) advances it once the step is settled
-            damper.end_step(a1 * (y_new[:, -1] - y[:, -1]) - yd[:, -1])
-        us[lo:hi] += phi[lo:hi, None] * F[None, :]
-        if tau_cols is not None:
-            needs, tau, act = tau_cols
-            used = np.flatnonzero(act.any(axis=1))
-            us[:, needs] += GT[used].T @ tau[used]
-            rec_slack[k + 1, needs] = act.sum(axis=0)
-        # Newmark (average acceleration) update with delta = u_{n+1} - u_n:
-        # a_{n+1} = a0 delta - a2 v_n - a_n,  v_{n+1} = v_n + dt/2 (a_n + a_{n+1}) = a1 delta - v_n
-        delta = us - u
-        acc *= -1.0
-        acc -= a2 * vel
-        acc += a0 * delta
-        vel *= -1.0
-        vel += a1 * delta
-        u[:] = us
-        ydd_new = a0 * (y_new - y) - a2 * yd - ydd
-        yd = yd + (0.5 * dt) * (ydd + ydd_new)
-        ydd = ydd_new
-        y = y_new
-        rec_F[k + 1] = F
-        rec_y[k + 1] = y
-        rec_w[k + 1] = Nk @ u[d]
-        rec_sup[k + 1] = u[sup_idx] * sup_mask[:, None]
+    band = compiled_band(solver, influence) if engine == "compiled" else None
+    steps = python_steps if band is None else partial(compiled_steps, band=band)
+    n_unconverged, n_damper_unconverged = steps(
+        solver, X, influence, dofs_all, N_all, zs_all, y, yd, ydd, f_nl, (Mp, Cp, Pinv, psi, f_up), kc, slack,
+        damper, damper_tolerance_N, max_damper_iterations, (sup_idx, sup_mask),
+        (rec_F, rec_y, rec_w, rec_sup, rec_slack))
     if n_unconverged:
         warnings.warn(f"{n_unconverged} steps where the contact/slack active set did not settle", stacklevel=2)
     if n_damper_unconverged:

@@ -52,6 +52,7 @@ class Factorisation:
         A = sp.csc_matrix(matrix)
         n = A.shape[0]
         self.method = method
+        self.bandwidth = None
         t0 = time.perf_counter()
         if method == "banded":
             coo = sp.triu(A).tocoo()
@@ -83,6 +84,25 @@ class Factorisation:
             x = self._lu.solve(rhs)
         x -= self._offset[:, None]
         return x
+
+    def banded_upper_rows(self, width: int):
+        """The banded Cholesky factor ``A = U^T U`` for the compiled solve, padded to half-bandwidth
+        ``width``: ``(Uf, Ub, dinv, offset, A_offset)`` with ``Uf[j, width - m] = U[j - m, j]`` and
+        ``Ub[i, m] = U[i, i + m]`` (``m = 1..width``, zero outside the band), ``dinv = 1 / diag U``,
+        the solution offset [m] and ``A`` times it (see the class notes); ``None`` if the band is
+        wider or the method is not ``"banded"``."""
+        if self.method != "banded" or self.bandwidth > width:
+            return None
+        cb, kd = self._cb, self.bandwidth  # cb[kd + i - j, j] = U[i, j]
+        n = cb.shape[1]
+        Uf = np.zeros((n, width + 1))
+        Ub = np.zeros((n, width + 1))
+        for m in range(1, kd + 1):
+            Uf[m:, width - m] = cb[kd - m, m:]  # U[j - m, j]
+            Ub[:-m, m] = cb[kd - m, m:]  # U[i, i + m]
+        dinv = 1.0 / cb[kd]
+        Uf[:, width] = cb[kd]
+        return Uf, Ub, dinv, _OFFSET, np.ascontiguousarray(self._A_offset)
 
 
 class NewmarkSolver:
@@ -182,6 +202,35 @@ class NewmarkSolver:
             H = G[c.dropper_contact_dofs] - G[c.dropper_messenger_dofs]
             self._dropper = (np.ascontiguousarray(G), 0.5 * (H + H.T))
         return self._dropper
+
+    def predictor_bands(self, width: int):
+        """``M`` and ``C`` as bands for the compiled predictor ``M w + C z``: ``(Mb, Cb)``, each
+        ``(n, 2 width + 1)`` with ``Mb[j, width + m] = M[j, j + m]``; ``None`` if a band is wider; cached."""
+        if getattr(self, "_bands", None) is None:
+            bands = []
+            for A in (self.catenary.M, self.C):
+                coo = sp.coo_matrix(A)
+                off = coo.col - coo.row
+                if coo.nnz and np.abs(off).max() > width:
+                    return None
+                b = np.zeros((A.shape[0], 2 * width + 1))
+                np.add.at(b, (coo.row, width + off), coo.data)
+                bands.append(b)
+            self._bands = tuple(bands)
+        return self._bands
+
+    def dropper_windows(self):
+        """``G^T`` (n_droppers, n_dof) and, per dropper, the DOF range ``[lo, hi)`` outside which
+        its column is below 1e-20 of its peak (the response decays as fast as ``phi``'s; adding
+        the rest would change ``u`` by less than that); cached."""
+        if getattr(self, "_dropper_windows", None) is None:
+            G = self.dropper_compliance()[0]
+            GT = np.ascontiguousarray(G.T)
+            big = np.abs(GT) > 1e-20 * np.abs(GT).max(axis=1, keepdims=True)
+            lo = np.argmax(big, axis=1).astype(np.int64)
+            hi = (GT.shape[1] - np.argmax(big[:, ::-1], axis=1)).astype(np.int64)
+            self._dropper_windows = (GT, lo, hi)
+        return self._dropper_windows
 
 
 def get_solver(catenary: Catenary, time_step_s: float, method: str = "banded") -> NewmarkSolver:
