@@ -1,21 +1,25 @@
-"""Speed of the FE catenary: one EN 50318 run, and pantograph variants sharing one factorisation.
+"""Speed of the FE catenary: the compiled passage against the numpy stepper, and batched variants.
 
 Run::
 
-    /work/venv/bin/python benchmarks/bench_catenary.py            # 1 run + 4 variants
-    /work/venv/bin/python benchmarks/bench_catenary.py --variants 8
+    .venv/bin/python benchmarks/bench_catenary.py            # EN 50318 case, both engines, 4 variants
+    .venv/bin/python benchmarks/bench_catenary.py --repeat 3 --variants 8
 
 Prints, for the EN 50318 reference case (ten 60 m spans, 300 km/h, ~7.2 s simulated, 0.25 m
-elements, 1 ms step): the build and factorisation times, the wall time of the passage, the
-simulated time and their ratio (target: under 30 s wall on a 2-core machine). Then N pantograph
-variants (lower-frame damping from 30 to 150 N s/m) run (a) as one batch against one catenary —
-one factorisation, all variants as columns of each solve — and (b) as N separate builds and
-runs, with the times of each and a check that both give the same contact forces.
+elements, 1 ms step): the build and factorisation times; the wall time of the passage with the
+numpy stepper (``engine="python"``, the reference) and with the compiled one (``"compiled"``, the
+default; after a first call that loads or compiles the kernels), best of ``--repeat``, their ratio
+and the largest difference of the contact force between them. Then N pantograph variants
+(lower-frame damping from 30 to 150 N s/m) run (a) as one batch against one catenary — one
+factorisation, all variants side by side — and (b) as N separate builds and runs, with the times
+of each and a check that both give the same contact forces. Times are wall clock: note the load
+average printed at the start.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -29,24 +33,37 @@ def main(argv=None) -> None:
     ap.add_argument("--speed", type=float, default=300.0, help="train speed [km/h] (default 300)")
     ap.add_argument("--element-size", type=float, default=0.25, help="element size [m] (default 0.25)")
     ap.add_argument("--time-step", type=float, default=1e-3, help="time step [s] (default 1e-3)")
+    ap.add_argument("--repeat", type=int, default=1, help="passages per engine, the best is shown (default 1)")
     args = ap.parse_args(argv)
 
+    print("load average {:.2f} {:.2f} {:.2f} on {} cores".format(*os.getloadavg(), os.cpu_count()))
     t0 = time.perf_counter()
     cat = Catenary.from_parameters("en50318", element_size_m=args.element_size)
     t_build = time.perf_counter() - t0
     panto = reference_pantograph("en50318", args.speed)
-    t0 = time.perf_counter()
-    res = simulate_passage(cat, panto, args.speed, time_step_s=args.time_step)
-    wall = time.perf_counter() - t0
+    simulate_passage(cat, panto, args.speed, time_step_s=args.time_step, end_m=1.0)  # load/compile the kernels
+    runs, walls = {}, {}
+    for engine in ("python", "compiled"):
+        walls[engine] = np.inf
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            runs[engine] = simulate_passage(cat, panto, args.speed, time_step_s=args.time_step, engine=engine)
+            walls[engine] = min(walls[engine], time.perf_counter() - t0)
+    res = runs["compiled"]
     sim = res.simulated_time_s
     st = contact_statistics(res).iloc[0]
+    ref = contact_statistics(runs["python"]).iloc[0]
     print(f"EN 50318, {cat.parameters.n_spans} spans x {cat.parameters.span_length_m:g} m, {args.speed:g} km/h, "
           f"{cat.n_dof} free DOFs, element {args.element_size} m, dt {args.time_step * 1e3:g} ms, "
           f"{res.time_s.size} steps")
     print(f"  build (mesh, static design, matrices): {t_build:.2f} s; "
           f"factorisation: {res.factorisation_time_s * 1e3:.1f} ms")
-    print(f"  passage: wall {wall:.2f} s, simulated {sim:.2f} s, wall/simulated = {wall / sim:.2f} "
-          f"({'meets' if wall < 30 else 'misses'} the 30 s target)")
+    for engine in ("python", "compiled"):
+        print(f"  passage, {engine:8s} engine: wall {walls[engine]:.2f} s (best of {args.repeat}), "
+              f"{1e3 * walls[engine] / res.time_s.size:.3f} ms per step, wall/simulated = {walls[engine] / sim:.2f}")
+    diff = float(np.max(np.abs(res.contact_force_N - runs["python"].contact_force_N)))
+    print(f"  compiled is {walls['python'] / walls['compiled']:.1f}x faster; largest difference in contact force "
+          f"{diff:.2e} N; sigma {st['std_N']:.4f} N (compiled) vs {ref['std_N']:.4f} N (python)")
     print(f"  Fm = {st['mean_N']:.1f} N, sigma = {st['std_N']:.1f} N, "
           f"max uplift at a support {st['max_support_uplift_mm']:.1f} mm")
 
