@@ -41,7 +41,7 @@ def main(argv=None) -> None:
     cat = Catenary.from_parameters("en50318", element_size_m=args.element_size)
     t_build = time.perf_counter() - t0
     panto = reference_pantograph("en50318", args.speed)
-    simulate_passage(cat, panto, args.speed, time_step_s=args.time_step, end_m=1.0)  # load/compile the kernels
+    simulate_passage(cat, panto, args.speed, time_step_s=args.time_step, end_m=10.0)  # load/compile the kernels
     runs, walls = {}, {}
     for engine in ("python", "compiled"):
         walls[engine] = np.inf

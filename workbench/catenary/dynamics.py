@@ -74,7 +74,9 @@ from workbench.errors import InputError
 
 __all__ = [
     "DEFAULT_CONTACT_STIFFNESS_N_PER_M",
+    "DEFAULT_DAMPER_TOLERANCE_N",
     "DEFAULT_TIME_STEP_S",
+    "ENGINES",
     "Factorisation",
     "NewmarkSolver",
     "PassageResult",
@@ -86,6 +88,11 @@ __all__ = [
 DEFAULT_CONTACT_STIFFNESS_N_PER_M = 50e3
 #: Default time step [s]; see the convergence test in tests/catenary/test_convergence.py.
 DEFAULT_TIME_STEP_S = 1e-3
+#: Convergence of the lower-frame damper force within a step [N]: 1 mN, 1e-5 of a 100 N contact
+#: force. Measured on the pantograph_compare operation runs (J6H36-02-00 and linear damper, 300
+#: km/h): 1.8 instead of 2.3 damper evaluations per step, every contact-force figure within 3e-6
+#: (relative) of the 1e-6 N tolerance used before.
+DEFAULT_DAMPER_TOLERANCE_N = 1e-3
 #: Passage engines: the numba kernels (default) and the numpy stepper they are checked against.
 ENGINES = ("compiled", "python")
 
@@ -241,7 +248,7 @@ def simulate_passage(
     central_spans: int = 2,
     filter_cutoff_Hz: float = 20.0,
     filter_order: int = 4,
-    damper_tolerance_N: float = 1e-6,
+    damper_tolerance_N: float = DEFAULT_DAMPER_TOLERANCE_N,
     max_damper_iterations: int = 50,
     factorisation: str = "banded",
     engine: str = "compiled",
@@ -273,7 +280,8 @@ def simulate_passage(
         Low-pass filter of the contact force (default 20 Hz, order 4, zero phase).
     damper_tolerance_N, max_damper_iterations : float, int, optional
         Iteration on a nonlinear lower-frame damper's force at the end of each step (secant
-        steps on ``damper(v(f)) - f``) [N], [-].
+        steps on ``damper(v(f)) - f``) [N], [-]; default 1 mN (see
+        :data:`DEFAULT_DAMPER_TOLERANCE_N`) and 50 iterations.
     factorisation : {"banded", "splu"}, optional
         How the effective matrix is factorised (once); see :class:`Factorisation`.
     engine : {"compiled", "python"}, optional

@@ -8,8 +8,10 @@ decides the claims (:mod:`.claims`). A progress line per phase goes to stderr.
 from __future__ import annotations
 
 import math
+import os
 import sys
 import time
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -69,17 +71,57 @@ def _rows(results: dict, columns: list[str], key: str = "damper") -> pd.DataFram
     return pd.DataFrame([{key: k, **r.metrics.iloc[0][columns].to_dict()} for k, r in results.items()])
 
 
+#: The run function of the operation passages, inherited by forked workers (a closure is not picklable).
+_FORKED: dict = {}
+
+
+def _forked_run(key):
+    """One operation passage in a worker: its result and the warnings it gave (re-issued by the parent)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = _FORKED["run"](*key)
+    return result, [(str(w.message), w.category) for w in caught]
+
+
+def _passages(run, keys: list, workers: int) -> dict:
+    """``{key: run(*key)}``, on ``workers`` forked processes when more than one (the FE passages
+    are independent and take seconds each); yields nothing until all are done."""
+    if workers <= 1 or len(keys) <= 1:
+        return {key: run(*key) for key in keys}
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    from workbench.processes import deferred_signals, die_with_parent
+
+    _FORKED["run"] = run
+    try:
+        with deferred_signals():
+            pool = ProcessPoolExecutor(max_workers=min(workers, len(keys)), mp_context=mp.get_context("fork"),
+                                       initializer=die_with_parent)
+        with pool:
+            out = dict(zip(keys, pool.map(_forked_run, keys)))
+    finally:
+        _FORKED.clear()
+    for _, caught in out.values():
+        for message, category in caught:
+            warnings.warn(message, category, stacklevel=2)
+    return {key: result for key, (result, _) in out.items()}
+
+
 def _operation_runs(dampers, params, oc: OperationSpec, spec, progress, label) -> tuple[dict, pd.DataFrame, dict]:
-    """Every speed for both dampers on one catenary: (headline runs, speed table, {speed: {damper: run}})."""
+    """Every speed for both dampers on one catenary: (headline runs, speed table, {speed: {damper: run}}).
+    The FE passages run side by side on the machine's cores."""
     cat, kw = spec.options()
-    runs: dict = {}
     speeds = sorted({*oc.speeds_km_h, oc.speed_km_h})
-    for v in speeds:
-        progress(f"operation on the {label} catenary at {v:g} km/h")
-        runs[v] = {k: simulate_operation(d, params, speed_kmh=v, catenary=cat, dt=oc.dt_s, n_spans=oc.n_spans,
-                                         skip_spans=oc.skip_spans, band=oc.band, cutoff_Hz=oc.lowpass_Hz,
-                                         record=True, **kw)
-                   for k, d in dampers.items()}
+
+    def run(k, v):
+        return simulate_operation(dampers[k], params, speed_kmh=v, catenary=cat, dt=oc.dt_s, n_spans=oc.n_spans,
+                                  skip_spans=oc.skip_spans, band=oc.band, cutoff_Hz=oc.lowpass_Hz, record=True, **kw)
+
+    workers = len(os.sched_getaffinity(0)) if spec.model == "finite_element" else 1
+    progress(f"operation on the {label} catenary at {', '.join(f'{v:g}' for v in speeds)} km/h")
+    done = _passages(run, [(k, v) for v in speeds for k in dampers], workers)
+    runs: dict = {v: {k: done[(k, v)] for k in dampers} for v in speeds}
     rows = []
     for v in speeds:
         if v not in oc.speeds_km_h and v != oc.speed_km_h:
@@ -234,8 +276,7 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     params = config.pantograph.build(path)
     dampers = _dampers(config, path)
     rc, lc, oc = config.raising, config.lowering, config.operation
-    n_speeds = len({*oc.speeds_km_h, oc.speed_km_h})
-    total = 2 + n_speeds * (1 + (oc.cross_check is not None)) + 2 * config.sensitivity.enabled
+    total = 3 + (oc.cross_check is not None) + 2 * config.sensitivity.enabled
     progress = _Progress(total)
     fe_label = {"finite_element": "FE", "stiffness": "lumped stiffness"}
 
