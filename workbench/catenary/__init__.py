@@ -1,6 +1,6 @@
 """Finite-element catenary and pantograph passage, validated against EN 50318.
 
-A small public API over four modules:
+A small public API over four modules (and their helpers):
 
 * :mod:`~workbench.catenary.model` — :class:`Catenary`: mesh, FE assembly (tensioned Hermite
   beams for the contact and messenger wires, droppers, supports, steady arms, clamp masses) and
@@ -12,7 +12,9 @@ A small public API over four modules:
 * :mod:`~workbench.catenary.dynamics` — :func:`simulate_passage`: Newmark average
   acceleration, effective matrix factorised once per (catenary, time step), penalty contact and
   slack droppers solved exactly per step, many pantograph variants per pass (its linear algebra,
-  :class:`~workbench.catenary.solver.NewmarkSolver`, in :mod:`~workbench.catenary.solver`);
+  :class:`~workbench.catenary.solver.NewmarkSolver`, in :mod:`~workbench.catenary.solver`; its step
+  loops in :mod:`~workbench.catenary.steppers`: the compiled kernels of
+  :mod:`~workbench.catenary.kernels` by default, the numpy stepper as their reference);
 * :mod:`~workbench.catenary.postprocess` — 20 Hz zero-phase low-pass and the EN 50318
   statistics over the central spans (:func:`contact_statistics`).
 

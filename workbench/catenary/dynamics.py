@@ -44,6 +44,12 @@ Cholesky by default (the DOFs are numbered node by node: bandwidth 5), or
 Pantograph variants are the columns of the right-hand side: any number of designs run against
 the same catenary in one pass, sharing the factorisation, ``phi`` and ``G``.
 
+The steps run compiled by default (:mod:`workbench.catenary.kernels`: the same four stages, each
+one pass without temporaries; the predictor's products are ``M (a0 u + a2 v + a) + C (a1 u + v)``
+on bands, the same sum as above regrouped); ``engine="python"`` runs the numpy stepper of
+:mod:`workbench.catenary.steppers`, the reference the kernels are tested against (they agree to
+round-off: ~1e-9 N in the contact force over a passage).
+
 References
 ----------
 .. [1] EN 50318:2002, *Validation of simulation of the dynamic interaction between pantograph
