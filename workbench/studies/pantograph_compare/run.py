@@ -71,56 +71,57 @@ def _rows(results: dict, columns: list[str], key: str = "damper") -> pd.DataFram
     return pd.DataFrame([{key: k, **r.metrics.iloc[0][columns].to_dict()} for k, r in results.items()])
 
 
-#: The run function of the operation passages, inherited by forked workers (a closure is not picklable).
-_FORKED: dict = {}
+def _operation_run(damper, params, oc: OperationSpec, spec, speed: float):
+    cat, kw = spec.options()
+    return simulate_operation(damper, params, speed_kmh=speed, catenary=cat, dt=oc.dt_s, n_spans=oc.n_spans,
+                              skip_spans=oc.skip_spans, band=oc.band, cutoff_Hz=oc.lowpass_Hz, record=True, **kw)
 
 
-def _forked_run(key):
-    """One operation passage in a worker: its result and the warnings it gave (re-issued by the parent)."""
+def _operation_worker(payload):
+    """One operation passage in a worker process, built from the study file (the parameter objects do
+    not pickle); returns its result and the warnings it gave, which the parent gives again."""
+    config, path, which, k, v = payload
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = _FORKED["run"](*key)
+        spec = getattr(config.operation, which)
+        result = _operation_run(_dampers(config, path)[k], config.pantograph.build(path), config.operation, spec, v)
     return result, [(str(w.message), w.category) for w in caught]
 
 
-def _passages(run, keys: list, workers: int) -> dict:
-    """``{key: run(*key)}``, on ``workers`` forked processes when more than one (the FE passages
-    are independent and take seconds each); yields nothing until all are done."""
-    if workers <= 1 or len(keys) <= 1:
-        return {key: run(*key) for key in keys}
+def _parallel_passages(config: Config, path, which: str, keys: list, workers: int) -> dict:
+    """``{(damper, speed): run}`` on ``workers`` processes (spawned: the parent may already run numba's
+    threads, which do not survive a fork)."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
     from workbench.processes import deferred_signals, die_with_parent
 
-    _FORKED["run"] = run
-    try:
-        with deferred_signals():
-            pool = ProcessPoolExecutor(max_workers=min(workers, len(keys)), mp_context=mp.get_context("fork"),
-                                       initializer=die_with_parent)
-        with pool:
-            out = dict(zip(keys, pool.map(_forked_run, keys)))
-    finally:
-        _FORKED.clear()
-    for _, caught in out.values():
+    with ProcessPoolExecutor(max_workers=min(workers, len(keys)), mp_context=mp.get_context("spawn"),
+                             initializer=die_with_parent) as pool:
+        with deferred_signals():  # the first submit starts the workers
+            futures = [pool.submit(_operation_worker, (config, path, which, k, v)) for k, v in keys]
+        out = [f.result() for f in futures]
+    for _, caught in out:
         for message, category in caught:
             warnings.warn(message, category, stacklevel=2)
-    return {key: result for key, (result, _) in out.items()}
+    return {key: result for key, (result, _) in zip(keys, out)}
 
 
-def _operation_runs(dampers, params, oc: OperationSpec, spec, progress, label) -> tuple[dict, pd.DataFrame, dict]:
-    """Every speed for both dampers on one catenary: (headline runs, speed table, {speed: {damper: run}}).
-    The FE passages run side by side on the machine's cores."""
-    cat, kw = spec.options()
+def _operation_runs(dampers, params, config: Config, path, which: str, progress,
+                    label) -> tuple[dict, pd.DataFrame, dict]:
+    """Every speed for both dampers on one catenary (``config.operation.<which>``): (headline runs,
+    speed table, {speed: {damper: run}}). The FE passages (seconds each) run side by side on the
+    machine's cores."""
+    oc = config.operation
+    spec = getattr(oc, which)
     speeds = sorted({*oc.speeds_km_h, oc.speed_km_h})
-
-    def run(k, v):
-        return simulate_operation(dampers[k], params, speed_kmh=v, catenary=cat, dt=oc.dt_s, n_spans=oc.n_spans,
-                                  skip_spans=oc.skip_spans, band=oc.band, cutoff_Hz=oc.lowpass_Hz, record=True, **kw)
-
+    keys = [(k, v) for v in speeds for k in dampers]
     workers = len(os.sched_getaffinity(0)) if spec.model == "finite_element" else 1
     progress(f"operation on the {label} catenary at {', '.join(f'{v:g}' for v in speeds)} km/h")
-    done = _passages(run, [(k, v) for v in speeds for k in dampers], workers)
+    if workers > 1 and len(keys) > 1:
+        done = _parallel_passages(config, path, which, keys, workers)
+    else:
+        done = {(k, v): _operation_run(dampers[k], params, oc, spec, v) for k, v in keys}
     runs: dict = {v: {k: done[(k, v)] for k in dampers} for v in speeds}
     rows = []
     for v in speeds:
@@ -287,11 +288,11 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     lowering = {(k, ex): simulate(d, "lowering", params, dt=lc.dt_s, t_end=lc.t_end_s, record=True,
                                   clearance=lc.clearance_m, exhaust=ex)
                 for ex in lc.exhausts for k, d in dampers.items()}
-    operation, speeds_tab, by_speed = _operation_runs(dampers, params, oc, oc.catenary, progress,
+    operation, speeds_tab, by_speed = _operation_runs(dampers, params, config, path, "catenary", progress,
                                                       fe_label[oc.catenary.model])
     cross_tab = cross_speeds = None
     if oc.cross_check is not None:
-        cross, cross_speeds, _ = _operation_runs(dampers, params, oc, oc.cross_check, progress,
+        cross, cross_speeds, _ = _operation_runs(dampers, params, config, path, "cross_check", progress,
                                                  fe_label[oc.cross_check.model])
         cross_tab = _figures_table(cross)
     sens = _sensitivity(dampers, params, config, progress) if config.sensitivity.enabled else {}
