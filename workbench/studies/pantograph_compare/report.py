@@ -376,6 +376,8 @@ def _page(r: Result, md: dict, cross: str, sens_md: dict, warned) -> Page:
     cfg, p = r.config, r.params
     oc = cfg.operation
     wall = sum(r.phase_times_s.values())
+    name, t = max(r.phase_times_s.items(), key=lambda kv: kv[1], default=("none", 0.0))
+    longest = f"{name.split(' (')[0]}: {t:.0f} s"
     intro = f"""{cfg.description}
 
 The paper compares, in its Figs. 10–12, a conventional linear damper with its nonlinear J6H36-02-00
@@ -442,7 +444,7 @@ Parameters (`pantograph_parameters.csv`):
   temperature constant in the flow law, the frame joints frictionless.
 - The operation figures are those of the catenary parameter set `{oc.catenary.parameter_set}` as it
   stands in `workbench/catenary/parameters/`.
-- Wall time of this run's phases: {wall:.0f} s (the FE passages take most of it).
+- Wall time of this run's phases: {wall:.0f} s; the longest, {longest}.
 """
     figs = [Figure("fig10_raising.png", "the paper's Fig. 10: (a) head height, (b) contact force, (c) bellows pressure"),
             Figure("fig11_operation.png", "the paper's Fig. 11: contact force in operation with the normal band"),
