@@ -52,3 +52,34 @@ def test_one_criterion_by_a_margin_is_not_better_contact_quality():
             (300, "linear", 40.0, 72.0, 250.0), (300, "nonlinear", 42.0, 73.5, 260.0)]
     c = operation_claim(_speeds(rows), TH)
     assert c["criteria_met"] == 1 and c["verdict"] == "not reproduced"
+
+
+@pytest.mark.slow
+def test_operation_passages_on_worker_processes_equal_the_same_runs_in_process():
+    """The FE operation runs on spawned workers (built there from the study file) give the same
+    figures as in the parent, and a warning a worker gave is given again in the parent."""
+    import importlib
+    import warnings
+    from pathlib import Path
+
+    import numpy as np
+    import yaml
+
+    from workbench.studies.pantograph_compare.schema import Config
+
+    run = importlib.import_module("workbench.studies.pantograph_compare.run")
+    path = Path(__file__).parents[2] / "studies" / "pantograph_compare.yaml"
+    raw = yaml.safe_load(path.read_text())
+    raw["operation"].update(n_spans=3, skip_spans=1)
+    config = Config.model_validate(raw)
+    keys = [("linear", 300.0), ("nonlinear", 450.0)]  # 450 km/h: past the line's design speed, it warns
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        parallel = run._parallel_passages(config, path, "catenary", keys, 2)
+    assert any("wave speed" in str(w.message) for w in caught)
+    params, dampers = config.pantograph.build(path), run._dampers(config, path)
+    for k, v in keys:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the 450 km/h warning, checked above
+            alone = run._operation_run(dampers[k], params, config.operation, config.operation.catenary, v)
+        np.testing.assert_array_equal(parallel[(k, v)].contact_force, alone.contact_force)
