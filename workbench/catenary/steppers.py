@@ -21,7 +21,7 @@ def _slack_batch(dstar, q, delta0, cp, kc, T0, kd, H, contact, active, max_iter=
     """Contact forces and dropper slack corrections at one step, for a batch of variants.
 
     An active-set solution, vectorised over the variants. For variant ``v`` with slack set ``A``
-    the unknowns are ``F`` and ``tau_A``; the equations (module docstring)::
+    the unknowns are ``F`` and ``tau_A``; the equations (docstring of :mod:`workbench.catenary.dynamics`)::
 
         cp F + kc q_A . tau_A = kc delta0                                 (if in contact; else F = 0)
         tau_j - k_j (H_AA tau_A)_j - k_j q_j F = -T0_j + k_j dstar_j       (j in A: dropper slack)
