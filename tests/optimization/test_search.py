@@ -134,3 +134,25 @@ def test_robust_objective_is_the_worst_condition():
     peaks = [r.details[f"peak_extension_force@v010|c{j}"].iloc[0] for j in range(3)]
     assert r.objectives[0, 1] == pytest.approx(np.mean(peaks))
     assert peaks[1] > peaks[0] > peaks[2]  # cold oil is denser: more force
+
+
+def test_nsga2_crossover_is_the_one_asked_for_and_sbx_children_stay_near_their_parents():
+    import optuna
+    from optuna.samplers.nsgaii import SBXCrossover, UniformCrossover
+
+    from workbench.optimization.search import create_sampler
+
+    def operator(sampler):
+        return sampler._child_generation_strategy._crossover
+
+    assert isinstance(operator(create_sampler("nsga2", seed=1, n_objectives=2)), UniformCrossover)
+    assert isinstance(operator(create_sampler("nsga2", seed=1, n_objectives=2, crossover="sbx")), SBXCrossover)
+    # two parents at 0.30 and 0.32 on [0, 1]: SBX draws new values close to them (uniform only swaps)
+    rng = np.random.RandomState(0)
+    parents = np.array([[0.30], [0.32]])
+    study = optuna.create_study(directions=["minimize", "minimize"])
+    with pytest.warns(optuna.exceptions.ExperimentalWarning):
+        sbx = SBXCrossover()
+    kids = np.array([sbx.crossover(parents, rng, study, np.array([[0.0, 1.0]]))[0] for _ in range(400)])
+    near = np.minimum(np.abs(kids - 0.30), np.abs(kids - 0.32))
+    assert np.quantile(near, 0.9) < 0.02 and np.mean(near > 1e-9) > 0.3  # new values, close to a parent's

@@ -59,9 +59,10 @@ def sampler_kind(kind: str, n_objectives: int) -> str:
 
 
 def create_sampler(kind: str, *, seed: int, n_objectives: int, population_size: int = 50,
-                   n_startup_trials: int | None = None):
-    """A seeded optuna sampler: ``tpe`` (multivariate TPE), ``nsga2`` (NSGA-II), ``gp``
-    (Gaussian process; needs PyTorch) or ``random``; ``auto`` as :func:`sampler_kind`."""
+                   n_startup_trials: int | None = None, crossover: str = "uniform"):
+    """A seeded optuna sampler: ``tpe`` (multivariate TPE), ``nsga2`` (NSGA-II with the
+    ``crossover`` "uniform" or "sbx"), ``gp`` (Gaussian process; needs PyTorch) or ``random``;
+    ``auto`` as :func:`sampler_kind`."""
     import optuna
 
     kind = sampler_kind(kind, n_objectives)
@@ -69,7 +70,12 @@ def create_sampler(kind: str, *, seed: int, n_objectives: int, population_size: 
         return optuna.samplers.TPESampler(seed=seed, multivariate=True, constant_liar=True,
                                           n_startup_trials=n_startup_trials or 20)
     if kind == "nsga2":
-        return optuna.samplers.NSGAIISampler(seed=seed, population_size=population_size)
+        from optuna.samplers.nsgaii import SBXCrossover, UniformCrossover
+
+        with warnings.catch_warnings():  # optuna marks SBX experimental (since 3.0): its interface, not its maths
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            operator = SBXCrossover() if crossover == "sbx" else UniformCrossover()
+        return optuna.samplers.NSGAIISampler(seed=seed, population_size=population_size, crossover=operator)
     if kind == "gp":
         try:
             import torch  # noqa: F401

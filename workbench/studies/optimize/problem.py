@@ -296,7 +296,8 @@ class Problem:
 
         s = self.config.search
         sampler = create_sampler(s.sampler, seed=seed, n_objectives=len(self.objectives),
-                                 population_size=s.population_size, n_startup_trials=s.n_startup_trials)
+                                 population_size=s.population_size, n_startup_trials=s.n_startup_trials,
+                                 crossover=s.crossover)
         return BatchSearch(storage=self.storage_location(options), study_name=self.study_name(),
                            directions=self.directions(), metric_names=self.evaluator.objective_names,
                            sampler=sampler, suggest=self.space.suggest, evaluate=self.outcome, seed=seed,

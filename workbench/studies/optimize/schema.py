@@ -146,6 +146,10 @@ class SearchSpec(StudyModel):
     trials: int = Field(default=500, ge=1)
     batch_size: int = Field(default=50, ge=1, le=5000)
     population_size: int = Field(default=50, ge=2)
+    # NSGA-II's crossover of the numerical variables: "uniform" swaps each value between two parents
+    # (optuna's default); "sbx" (simulated binary) draws it near the parents' values, a local search
+    # that moves e.g. d0 by a grid step or two towards the middle of its window
+    crossover: Literal["uniform", "sbx"] = "uniform"
     n_startup_trials: int | None = Field(default=None, ge=1)
     solver: Literal["dynamic", "dynamic_single_pressure", "quasi_static"] = "dynamic"  # single pressure: eqs. (1)-(2) as printed
     samples_per_cycle: int = Field(default=250, ge=50, le=200000)
