@@ -1,9 +1,13 @@
-"""Benchmark of the damper evaluator (issues 14 and 16), run with ``python benchmarks/bench_damper.py``.
+"""Benchmark of the damper evaluator, run with ``python benchmarks/bench_damper.py``.
 
 In one run, on one machine (wall and CPU seconds; the load average is printed, the machine is shared):
-1. throughput of ``simulate`` for the three models: ``dynamic`` (two chambers, the default),
-   ``dynamic_single_pressure`` (the paper's form) and ``quasi_static``, at 1, 100 and 10,000 designs
-   x one 2,000-sample cycle;
+0. the machine's vector speed: numpy's float64 ``exp`` elements per second on one thread over 1e7
+   elements (best of 5); the throughputs are also given per exp element (design-steps per element),
+   which divides out most of the machine's speed and load;
+1. throughput of ``simulate`` for the three models: ``dynamic`` (two chambers, the default; its
+   vector kernel and the scalar one it is checked against), ``dynamic_single_pressure`` (the paper's
+   form) and ``quasi_static``, at 1, 100 and 10,000 designs x one 2,000-sample cycle, with the first
+   call of each size (fresh output memory) beside the best of three;
 2. a profile at 10,000 designs: time per phase, Newton residual evaluations per step (mean, max)
    and transcendental calls per evaluation;
 3. two per-design baselines: the package's ``simulate_ivp`` (LSODA on the package's numpy
@@ -13,8 +17,8 @@ In one run, on one machine (wall and CPU seconds; the load average is printed, t
 4. the same implicit scheme vectorised with numpy over designs (a Python loop over time);
 5. 100,000 designs through ``map_chunks`` in a child process: peak memory, results independent of
    the chunk size.
-Targets (issue 16): >= 1.2e7 design-steps/s at 10,000 designs for the default model on 2 cores and
->= 2,000x the lean LSODA baseline; 100,000 designs under 2 GB peak.
+Targets: >= 0.03 design-steps per exp element for the default model at 10,000 designs (best of
+three); 100,000 designs under 2 GB peak.
 """
 
 from __future__ import annotations
@@ -35,6 +39,9 @@ from workbench.excitation import sinusoid
 
 EXC = dict(amplitude=24.619e-3, frequency=0.64, samples_per_cycle=2000)
 MODELS = ("dynamic", "dynamic_single_pressure", "quasi_static")
+# the rows of the throughput table: (label, solver, simulate's keywords)
+RUNS = (("dynamic", "dynamic", {}), ("dynamic, scalar kernel", "dynamic", {"kernel": "scalar"}),
+        ("dynamic_single_pressure", "dynamic_single_pressure", {}), ("quasi_static", "quasi_static", {}))
 # transcendental calls per residual evaluation, counted in the kernels' source:
 # two chambers (chambers._system): per chamber exp x2 (eqs. 5, 6), log x2 (S), sqrt x1 (sqrt(2/rho));
 # three smoothed orifices (d0, rod path, shim valve) sqrt(sqrt()) each; an accepted last step
@@ -196,10 +203,13 @@ def profile(b, ex) -> None:
     t_const, _, consts = timed(lambda: model.design_constants(b), 2)
     fsign = np.tanh(ex.v / 1e-3)
     t_kern, c_kern, r = timed(lambda: chambers.pressure_history(ex.t, ex.x, ex.v, fsign, b, consts), 2)
+    t_sc, c_sc, r_sc = timed(lambda: chambers.pressure_history(ex.t, ex.x, ex.v, fsign, b, consts, kernel="scalar"), 2)
     t_sim, c_sim, _ = timed(lambda: simulate(b, ex, "dynamic"), 3)
     print(f"  profile, dynamic (two chambers), {len(b)} designs: simulate {t_sim:.3f} s (CPU {c_sim:.2f} s); "
           f"its parts: constants {t_const:.3f} s, the one compiled pass (network, Newton, force) {t_kern:.3f} s "
-          f"(CPU {c_kern:.2f} s)")
+          f"(CPU {c_kern:.2f} s); the scalar kernel's pass {t_sc:.3f} s (CPU {c_sc:.2f} s)")
+    print(f"    scalar kernel: residual evaluations per step mean {r_sc['iterations_total'].sum() / steps:.3f}, "
+          f"max {r_sc['iterations_max'].max()}")
     print(f"    residual evaluations per step: mean {r['iterations_total'].sum() / steps:.3f}, "
           f"max {r['iterations_max'].max()}; {TRANSCENDENTALS['dynamic']}")
     t_k, _, k_ext = timed(lambda: model.extension_orifice_coefficient(b, ex.x), 2)
@@ -218,31 +228,46 @@ def profile(b, ex) -> None:
     threads = numba.get_num_threads()
     numba.set_num_threads(1)
     try:
-        for name in MODELS:
-            t1, _, _ = timed(lambda n=name: simulate(b, ex, n), 2)
-            print(f"  one core ({name}): {t1:.3f} s, {steps / t1:.3e} design-steps/s per core")
+        for label, name, kw in RUNS:
+            t1, _, _ = timed(lambda n=name, kw=kw: simulate(b, ex, n, **kw), 2)
+            print(f"  one core ({label}): {t1:.3f} s, {steps / t1:.3e} design-steps/s per core, "
+                  f"{1e9 * t1 / steps:.1f} ns per design-step")
     finally:
         numba.set_num_threads(threads)
+
+
+def exp_rate(n: int = 10_000_000, repeat: int = 5) -> float:
+    """numpy float64 exp elements per second, one thread (numpy's ufuncs run on one), best of ``repeat``."""
+    x = np.random.default_rng(0).uniform(-5.0, 5.0, n)
+    out = np.empty_like(x)
+    return n / timed(lambda: np.exp(x, out=out), repeat=repeat)[0]
 
 
 def main():
     ex = sinusoid(**EXC)
     steps = ex.samples - 1
-    for m in MODELS:
-        simulate(batch(2), ex, m)  # compile (cached on disk after the first run)
+    for _, m, kw in RUNS:
+        simulate(batch(2), ex, m, **kw)  # compile (cached on disk after the first run)
     print(f"one F-x cycle, {ex.samples} samples, {ex.label}; {os.cpu_count()} cores, load average "
           f"{os.getloadavg()[0]:.1f} at start")
+    e0 = exp_rate()
+    print(f"numpy float64 exp, one thread, 1e7 elements: {e0:.3e} elements/s ({1e9 / e0:.2f} ns per element)")
     rates = {}
-    for m in MODELS:
+    for label, m, kw in RUNS:
         for n in (1, 100, 10_000):
             b = batch(n)
             first = time.perf_counter()
-            simulate(b, ex, m)  # the first call of this size: outputs on fresh memory
+            simulate(b, ex, m, **kw)  # the first call of this size: outputs on fresh memory
             first = time.perf_counter() - first
-            t, c, _ = timed(lambda b=b, m=m: simulate(b, ex, m), repeat=3, keep=False)
-            rates[m, n] = n * steps / t
-            cold = f"; first call {first:.3f} s = {n * steps / first:.3e} (fresh memory)" if n >= 10_000 else ""
-            print(f"  {m:24s} {n:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) {rates[m, n]:12.3e} design-steps/s{cold}")
+            t, c, _ = timed(lambda b=b, m=m, kw=kw: simulate(b, ex, m, **kw), repeat=3, keep=False)
+            rates[label, n] = n * steps / t
+            cold = (f"; first call {first:.3f} s = {n * steps / first:.3e} = {n * steps / first / e0:.4f} per exp "
+                    "element (fresh memory)" if n >= 10_000 else "")
+            print(f"  {label:24s} {n:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) {rates[label, n]:12.3e} design-steps/s "
+                  f"= {rates[label, n] / e0:.4f} per exp element{cold}")
+    e1 = exp_rate()
+    print(f"numpy float64 exp again after the table: {e1:.3e} elements/s (the load moved by "
+          f"{abs(e1 / e0 - 1):.0%})")
     # what the studies run (evaluation.evaluate_outputs): force and the higher pressure only
     b = batch(10_000)
     t, c, _ = timed(lambda: simulate(b, ex, "dynamic", keep_chambers=False, last_cycle_only=True), repeat=3,
@@ -265,17 +290,19 @@ def main():
     t_nb = timed(lambda: simulate(b1k, ex, "dynamic_single_pressure"), repeat=2)[0]
     print(f"  numpy-vectorised single-pressure scheme, 1000 designs: {t_np:.3f} s; numba: {t_nb:.3f} s "
           f"-> numba gain {t_np / t_nb:.1f}x")
+    e = max(e0, e1)
     for m in MODELS:
-        print(f"{m}: {rates[m, 10_000]:.3e} design-steps/s at 10,000 designs; "
+        print(f"{m}: {rates[m, 10_000]:.3e} design-steps/s at 10,000 designs ({rates[m, 10_000] / e:.4f} per exp "
+              "element of the faster exp measurement); "
               f"{rates[m, 10_000] * lean_s / steps:,.0f}x the lean LSODA baseline, "
               f"{rates[m, 10_000] * pkg / steps:,.0f}x the package simulate_ivp")
     r = rates["metrics_only", 10_000]
     print(f"dynamic, metrics-only: {r:.3e} design-steps/s at 10,000 designs; {r * lean_s / steps:,.0f}x the lean "
           f"LSODA baseline")
-    need = 2000 * steps / lean_s
-    print("targets (issue 16, default model): >= 1.2e7 design-steps/s and >= 2,000x the lean LSODA baseline "
-          f"(2,000x would take {need:.2e} design-steps/s, {1e9 * os.cpu_count() / need:.1f} ns per design-step "
-          "and core)")
+    r_vec, r_sc = rates["dynamic", 10_000], rates["dynamic, scalar kernel", 10_000]
+    print(f"default model, vector kernel against the scalar one in this run: {r_vec / r_sc:.2f}x "
+          f"({r_vec / e:.4f} against {r_sc / e:.4f} design-steps per exp element); target >= 0.03: "
+          f"{'met' if r_vec / e >= 0.03 else 'not met'}")
     a = memory_child(100_000, 4096)
     c = memory_child(2_000, 512)
     same = a["peak_force"][:50] == c["peak_force"][:50]

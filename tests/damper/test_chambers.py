@@ -253,3 +253,15 @@ def test_reused_output_buffers_never_overwrite_a_result_still_held(ref, monkeypa
     np.testing.assert_array_equal(c.force, b.force)   # a reused buffer gives the same results
     # c reused a's three released buffers and needed one new one (the view holds the fourth)
     assert len({id(buf) for buf in sim_module._POOL} - held) == 1
+
+
+def test_default_call_stores_force_and_pressure_and_the_chambers_on_request(ref):
+    # a first call pays for the memory it fills: the chamber histories are computed when asked for
+    ex = sinusoid(**NOMINAL, samples_per_cycle=500)
+    lazy = simulate(ref, ex)
+    assert lazy.chamber_histories is None and lazy.two_chamber
+    kept = simulate(ref, ex, keep_chambers=True)
+    np.testing.assert_array_equal(lazy.pressure_extension, kept.pressure_extension)
+    np.testing.assert_array_equal(lazy.pressure_compression, kept.pressure_compression)
+    np.testing.assert_array_equal(lazy.force, kept.force)
+    assert simulate(ref, ex, keep_chambers=False).pressure_extension is None

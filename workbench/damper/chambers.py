@@ -77,34 +77,6 @@ FLOW_NAMES = ("d0", "rod", "check", "foot", "valve", "leak_seal", "leak_annulus"
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
-def _oil(pa, c):
-    """Oil state at absolute pressure ``pa``: sqrt(2/rho), 1/mu, kappa, d ln(mu)/dP, S (eqs. 5-8).
-
-    The same laws as :mod:`workbench.damper.oil`, fused: beta (eq. 7) once, the temperature
-    factors and reciprocals from the constant table, three divisions, two exp, two log, one sqrt.
-    With ``air = eps0 P0 / P``: ``P + eps0 P0 = P (1 + air)``, which gives the partial fractions of
-    kappa and d ln(mu)/dP without dividing again.
-    """
-    P0 = c[_P0]
-    cc = c[_EPS0] * P0
-    ipa = 1.0 / pa
-    air = cc * ipa
-    i1a = 1.0 / (1.0 + air)
-    i15 = 1.0 / (1.0 + 1.5 * air)
-    ibe = c[_IBE0]
-    dp = pa - P0
-    beta = (1.0 + cc * c[_BE0] * ipa * ipa) * i1a * ibe                        # eq. (7)
-    s2r = math.sqrt(c[_TWO_RHO_T] * (1.0 + air) * math.exp(-beta * dp))       # sqrt(2/rho), eq. (6)
-    inv_mu = c[_IMU_T] * i15 * math.exp(-c[_AP] * dp)                          # 1/mu, eq. (5)
-    kappa = beta + air * ipa * i1a                                              # eq. (8)
-    dlnmu = c[_AP] - 1.5 * air * ipa * i15
-    # S of oil.storage_integral rearranged: 2 ln(P/P0) - 2 ln((P + c)/P0) = -2 ln(1 + air) does not
-    # cancel (with little air the two logs of the printed form are equal to the last digits)
-    S = dp * ibe - 2.0 * math.log1p(air) - cc * ibe * math.log((pa + cc) * c[_IP0])
-    return s2r, inv_mu, kappa, dlnmu, S
-
-
-@numba.njit(cache=True, inline="always", error_model="numpy")
 def _orifice(dp, pt):
     """Smoothed orifice shape ``g = dp (|dp| + 1.5 pt) / (|dp| + pt)^1.5`` and its slope.
 
@@ -129,74 +101,115 @@ def _hinge(z, w):
     return z - 0.5 * w, 1.0
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
-def _system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
-    """Step residuals (r_e, r_c) [m^3] and their Jacobian with respect to (P_e, P_c) [m^3/Pa].
+def _laws(exp, log, log1p):
+    """(oil, storage, system) with the given exp, log, log1p: the math library's for the scalar kernel
+    (the reference), :mod:`workbench.damper.vmath`'s for the vector one (:mod:`workbench.damper.lanes`)."""
+    @numba.njit(inline="always", error_model="numpy")
+    def oil(pa, c):
+        """Oil state at absolute pressure ``pa``: sqrt(2/rho), 1/mu, kappa, d ln(mu)/dP, S (eqs. 5-8).
 
-    ``r = V (a0 S(P) - hist) - dt (net inflow)``; with ``dt = 1, V = 0`` it is the flow balance.
-    """
-    pt = c[_PT]
-    s2e, ime, ke, dme, se = _oil(pe + c[_P0], c)
-    s2c, imc, kc, dmc, sc = _oil(pc + c[_P0], c)
-    # d sqrt(2/rho)/dP = -kappa/2 sqrt(2/rho) (d ln rho/dP ~ kappa, as in the single-pressure kernel)
-    # d0, annulus -> reservoir
-    f, df = _orifice(pe, pt)
-    q0 = c[_K0] * s2e * f
-    d0_e = c[_K0] * s2e * (df - 0.5 * ke * f)
-    # rod path, annulus -> bore chamber (closed once the guide seat covers the last inlet)
-    qr = 0.0
-    dr_e = 0.0
-    dr_c = 0.0
-    if k_rod > 0.0:
-        f, df = _orifice(pe - pc, pt)
-        qr = k_rod * s2e * f
-        dr_e = k_rod * s2e * (df - 0.5 * ke * f)
-        dr_c = -k_rod * s2e * df
-    # piston check valve, bore chamber -> annulus
-    h, dh = _hinge(pc - pe - c[_CC], pt)
-    qk = c[_CG] * h
-    dk = c[_CG] * dh                                 # d/dP_c; d/dP_e = -dk
-    # foot valve, reservoir -> bore chamber
-    h, dh = _hinge(-pc - c[_FC], pt)
-    qf = c[_FG] * h
-    df_c = -c[_FG] * dh
-    # shim-stack valve, bore chamber -> reservoir, eqs. (17)-(18)
-    pos = pc if pc > 0.0 else 0.0
-    lift = c[_LG] * pos
-    dlift = c[_LG] if pc > 0.0 else 0.0
-    if lift > c[_WMAX]:
-        lift = c[_WMAX]
-        dlift = 0.0
-    qv = 0.0
-    dv_c = 0.0
-    if lift > 0.0:  # shut at P_c <= 0
-        f, df = _orifice(pc, pt)
-        qv = c[_VC] * lift * s2c * f
-        dv_c = c[_VC] * (dlift * s2c * f + lift * s2c * (df - 0.5 * kc * f))
-    # leaks, eq. (10): piston seal (annulus -> bore chamber, annulus viscosity), annulus and bore ports
-    qs = c[_LS] * (pe - pc) * ime
-    ds_e = c[_LS] * ime * (1.0 - (pe - pc) * dme)
-    ds_c = -c[_LS] * ime
-    qa = c[_LA] * pe * ime
-    da_e = c[_LA] * ime * (1.0 - pe * dme)
-    qb = c[_LB] * pc * imc
-    db_c = c[_LB] * imc * (1.0 - pc * dmc)
-    # relief valves to the reservoir (setting inf: closed)
-    h, dh = _hinge(pe - c[_RP], pt)
-    qre = c[_RG] * h
-    dre = c[_RG] * dh
-    h, dh = _hinge(pc - c[_RP], pt)
-    qrc = c[_RG] * h
-    drc = c[_RG] * dh
-    net_e = c[_A_ANN] * v - q0 - qr + qk - qs - qa - qre
-    net_c = -c[_A_BORE] * v + qr - qk + qf + qs - qv - qb - qrc
-    re = ve * (a0 * se - he) - dt * net_e
-    rc = vc * (a0 * sc - hc) - dt * net_c
-    jee = ve * a0 * ke + dt * (d0_e + dr_e + dk + ds_e + da_e + dre)
-    jec = dt * (dr_c - dk + ds_c)
-    jce = dt * (-dr_e - dk - ds_e)
-    jcc = vc * a0 * kc + dt * (-dr_c + dk - df_c - ds_c + dv_c + db_c + drc)
-    return re, rc, jee, jec, jce, jcc, se, sc, ke, kc
+        The same laws as :mod:`workbench.damper.oil`, fused: beta (eq. 7) once, the temperature
+        factors and reciprocals from the constant table, three divisions, two exp, two log, one sqrt.
+        With ``air = eps0 P0 / P``: ``P + eps0 P0 = P (1 + air)``, which gives the partial fractions of
+        kappa and d ln(mu)/dP without dividing again.
+        """
+        P0 = c[_P0]
+        cc = c[_EPS0] * P0
+        ipa = 1.0 / pa
+        air = cc * ipa
+        i1a = 1.0 / (1.0 + air)
+        i15 = 1.0 / (1.0 + 1.5 * air)
+        ibe = c[_IBE0]
+        dp = pa - P0
+        beta = (1.0 + cc * c[_BE0] * ipa * ipa) * i1a * ibe                        # eq. (7)
+        s2r = math.sqrt(c[_TWO_RHO_T] * (1.0 + air) * exp(-beta * dp))       # sqrt(2/rho), eq. (6)
+        inv_mu = c[_IMU_T] * i15 * exp(-c[_AP] * dp)                          # 1/mu, eq. (5)
+        kappa = beta + air * ipa * i1a                                              # eq. (8)
+        dlnmu = c[_AP] - 1.5 * air * ipa * i15
+        # S of oil.storage_integral rearranged: 2 ln(P/P0) - 2 ln((P + c)/P0) = -2 ln(1 + air) does not
+        # cancel (with little air the two logs of the printed form are equal to the last digits)
+        S = dp * ibe - 2.0 * log1p(air) - cc * ibe * log((pa + cc) * c[_IP0])
+        return s2r, inv_mu, kappa, dlnmu, S
+
+    @numba.njit(inline="always", error_model="numpy")
+    def storage(pa, c):
+        """S(P) alone (eq. 8 integrated, :func:`workbench.damper.oil.storage_integral`): two logs, no exp."""
+        cc = c[_EPS0] * c[_P0]
+        ibe = c[_IBE0]
+        return (pa - c[_P0]) * ibe - 2.0 * log1p(cc / pa) - cc * ibe * log((pa + cc) * c[_IP0])
+
+    @numba.njit(inline="always", error_model="numpy")
+    def system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
+        """Step residuals (r_e, r_c) [m^3] and their Jacobian with respect to (P_e, P_c) [m^3/Pa].
+
+        ``r = V (a0 S(P) - hist) - dt (net inflow)``; with ``dt = 1, V = 0`` it is the flow balance.
+        """
+        pt = c[_PT]
+        s2e, ime, ke, dme, se = oil(pe + c[_P0], c)
+        s2c, imc, kc, dmc, sc = oil(pc + c[_P0], c)
+        # d sqrt(2/rho)/dP = -kappa/2 sqrt(2/rho) (d ln rho/dP ~ kappa, as in the single-pressure kernel)
+        # d0, annulus -> reservoir
+        f, df = _orifice(pe, pt)
+        q0 = c[_K0] * s2e * f
+        d0_e = c[_K0] * s2e * (df - 0.5 * ke * f)
+        # rod path, annulus -> bore chamber (closed once the guide seat covers the last inlet)
+        qr = 0.0
+        dr_e = 0.0
+        dr_c = 0.0
+        if k_rod > 0.0:
+            f, df = _orifice(pe - pc, pt)
+            qr = k_rod * s2e * f
+            dr_e = k_rod * s2e * (df - 0.5 * ke * f)
+            dr_c = -k_rod * s2e * df
+        # piston check valve, bore chamber -> annulus
+        h, dh = _hinge(pc - pe - c[_CC], pt)
+        qk = c[_CG] * h
+        dk = c[_CG] * dh                                 # d/dP_c; d/dP_e = -dk
+        # foot valve, reservoir -> bore chamber
+        h, dh = _hinge(-pc - c[_FC], pt)
+        qf = c[_FG] * h
+        df_c = -c[_FG] * dh
+        # shim-stack valve, bore chamber -> reservoir, eqs. (17)-(18)
+        pos = pc if pc > 0.0 else 0.0
+        lift = c[_LG] * pos
+        dlift = c[_LG] if pc > 0.0 else 0.0
+        if lift > c[_WMAX]:
+            lift = c[_WMAX]
+            dlift = 0.0
+        qv = 0.0
+        dv_c = 0.0
+        if lift > 0.0:  # shut at P_c <= 0
+            f, df = _orifice(pc, pt)
+            qv = c[_VC] * lift * s2c * f
+            dv_c = c[_VC] * (dlift * s2c * f + lift * s2c * (df - 0.5 * kc * f))
+        # leaks, eq. (10): piston seal (annulus -> bore chamber, annulus viscosity), annulus and bore ports
+        qs = c[_LS] * (pe - pc) * ime
+        ds_e = c[_LS] * ime * (1.0 - (pe - pc) * dme)
+        ds_c = -c[_LS] * ime
+        qa = c[_LA] * pe * ime
+        da_e = c[_LA] * ime * (1.0 - pe * dme)
+        qb = c[_LB] * pc * imc
+        db_c = c[_LB] * imc * (1.0 - pc * dmc)
+        # relief valves to the reservoir (setting inf: closed)
+        h, dh = _hinge(pe - c[_RP], pt)
+        qre = c[_RG] * h
+        dre = c[_RG] * dh
+        h, dh = _hinge(pc - c[_RP], pt)
+        qrc = c[_RG] * h
+        drc = c[_RG] * dh
+        net_e = c[_A_ANN] * v - q0 - qr + qk - qs - qa - qre
+        net_c = -c[_A_BORE] * v + qr - qk + qf + qs - qv - qb - qrc
+        re = ve * (a0 * se - he) - dt * net_e
+        rc = vc * (a0 * sc - hc) - dt * net_c
+        jee = ve * a0 * ke + dt * (d0_e + dr_e + dk + ds_e + da_e + dre)
+        jec = dt * (dr_c - dk + ds_c)
+        jce = dt * (-dr_e - dk - ds_e)
+        jcc = vc * a0 * kc + dt * (-dr_c + dk - df_c - ds_c + dv_c + db_c + drc)
+        return re, rc, jee, jec, jce, jcc, se, sc, ke, kc
+    return oil, storage, system
+
+
+_oil, _storage, _system = _laws(math.exp, math.log, math.log1p)
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -207,14 +220,6 @@ def _merit(pe, pc, re, rc, floor):
     if pc <= floor and rc > 0.0:
         rc = 0.0
     return re * re + rc * rc
-
-
-@numba.njit(cache=True, inline="always", error_model="numpy")
-def _storage(pa, c):
-    """S(P) alone (eq. 8 integrated, :func:`workbench.damper.oil.storage_integral`): two logs, no exp."""
-    cc = c[_EPS0] * c[_P0]
-    ibe = c[_IBE0]
-    return (pa - c[_P0]) * ibe - 2.0 * math.log1p(cc / pa) - cc * ibe * math.log((pa + cc) * c[_IP0])
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -503,7 +508,7 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
 
 
 def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial=None, pc_initial=None,
-                     keep_chambers: bool = True, store_from: int = 0, out=None):
+                     keep_chambers: bool = True, store_from: int = 0, out=None, kernel: str = "lanes"):
     """Two-chamber histories of a batch, in one compiled pass per design.
 
     Parameters
@@ -529,6 +534,8 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
     out : dict, optional
         Preallocated C-contiguous outputs ``P`` [Pa gauge], ``F`` [N], ``Pe``, ``Pc`` [Pa gauge],
         each (n, m - store_from), written in place.
+    kernel : {"lanes", "scalar"}
+        The vector kernel (:mod:`workbench.damper.lanes`) or the scalar one, its reference [-].
 
     Returns
     -------
@@ -542,7 +549,7 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
     Continuity per chamber, eqs. (3)-(4) and (8) with (5)-(7); force from eqs. (1)-(2); the paths as in
     the module docstring (design note, "Two chambers and their check valves").
     """
-    from workbench.damper import model
+    from workbench.damper import lanes, model
 
     n, m = len(designs), np.shape(t)[0]
     f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
@@ -556,12 +563,13 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
     dummy = np.empty((0, 0))
     res = {"iterations_max": np.empty(n, np.int64), "iterations_total": np.empty(n, np.int64),
            "floor_samples": np.empty(n, np.int64), "converged": np.empty(n, np.bool_)}
-    _history(f(t), f(x), f(v), f(friction_sign), f(designs.inlet_positions), f(designs.inlet_diameters),
-             f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])), f(designs.params["Cd1"]),
-             designs.shielding == "partial", designs.flow_network == "literal", consts, pe0, pc0,
-             bool(keep_chambers), int(store_from), out["P"], out["F"], out.get("Pe", dummy) if keep_chambers else dummy,
-             out.get("Pc", dummy) if keep_chambers else dummy, res["iterations_max"], res["iterations_total"],
-             res["floor_samples"], res["converged"])
+    kern = lanes._history if kernel == "lanes" else _history
+    kern(f(t), f(x), f(v), f(friction_sign), f(designs.inlet_positions), f(designs.inlet_diameters),
+         f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])), f(designs.params["Cd1"]),
+         designs.shielding == "partial", designs.flow_network == "literal", consts, pe0, pc0,
+         bool(keep_chambers), int(store_from), out["P"], out["F"], out.get("Pe", dummy) if keep_chambers else dummy,
+         out.get("Pc", dummy) if keep_chambers else dummy, res["iterations_max"], res["iterations_total"],
+         res["floor_samples"], res["converged"], *((lanes.LANES,) if kernel == "lanes" else ()))
     res.update(P=out["P"], F=out["F"], Pe=out.get("Pe") if keep_chambers else None,
                Pc=out.get("Pc") if keep_chambers else None)
     return res

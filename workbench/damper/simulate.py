@@ -80,16 +80,39 @@ class SimulationResult:
     force: np.ndarray
     converged: np.ndarray
     newton_iterations: np.ndarray
-    #: two-chamber model only (None otherwise): annulus and bore chamber gauge pressures [Pa],
-    #: Newton iterations summed over the steps, samples with a chamber on the cavitation floor
-    pressure_extension: np.ndarray | None = None
-    pressure_compression: np.ndarray | None = None
+    #: two-chamber model only (None otherwise): Newton iterations summed over the steps, samples with
+    #: a chamber on the cavitation floor
     newton_iterations_total: np.ndarray | None = None
     floor_samples: np.ndarray | None = None
+    #: the chamber histories as stored (see the properties), and the call that computes them on first
+    #: access when the simulation did not store them
+    chamber_histories: tuple[np.ndarray, np.ndarray] | None = dataclasses.field(default=None, repr=False)
+    chambers_on_request: Callable[[], tuple[np.ndarray, np.ndarray]] | None = dataclasses.field(default=None,
+                                                                                              repr=False)
+
+    def _chambers(self) -> tuple[np.ndarray, np.ndarray] | None:
+        if self.chamber_histories is None and self.chambers_on_request is not None:
+            self.chamber_histories = self.chambers_on_request()
+            self.chambers_on_request = None
+        return self.chamber_histories
+
+    @property
+    def pressure_extension(self) -> np.ndarray | None:
+        """Two chambers: the annulus (extension) chamber's gauge pressure [Pa], (designs, samples);
+        None for the single-pressure models and for a run with ``keep_chambers=False``. Computed on first
+        access (the same simulation again, storing both chambers) when the call did not store it."""
+        ch = self._chambers()
+        return None if ch is None else ch[0]
+
+    @property
+    def pressure_compression(self) -> np.ndarray | None:
+        """Two chambers: the bore (compression) chamber's gauge pressure [Pa], as ``pressure_extension``."""
+        ch = self._chambers()
+        return None if ch is None else ch[1]
 
     @property
     def two_chamber(self) -> bool:
-        return self.pressure_extension is not None
+        return self.chamber_histories is not None or self.chambers_on_request is not None
 
     @property
     def n(self) -> int:
@@ -219,7 +242,8 @@ def _check(designs, excitation, solver):
 
 def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, solver: str = "dynamic", *,
              chunk_size: int = 2048, friction_velocity: float = DEFAULT_FRICTION_VELOCITY,
-             keep_chambers: bool = True, last_cycle_only: bool = False) -> SimulationResult:
+             keep_chambers: bool | None = None, last_cycle_only: bool = False,
+             kernel: str = "lanes") -> SimulationResult:
     """Chamber pressure and force of every design under ``excitation``.
 
     Parameters
@@ -236,13 +260,18 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
         Designs per compiled-kernel call [-] (bounds the temporary memory).
     friction_velocity : float
         Regularisation velocity of the friction sign in dynamic runs [m/s].
-    keep_chambers : bool
-        Two chambers only [-]: store each chamber's pressure history (needed by ``flows`` and the
-        per-chamber metrics); False keeps the higher one as ``pressure``.
+    keep_chambers : bool or None
+        Two chambers only [-]: True stores each chamber's pressure history (needed by ``flows`` and the
+        per-chamber metrics); False keeps the higher one as ``pressure`` only; None (default) stores
+        the force and the higher pressure, and computes the chamber histories if they are asked for
+        (the same simulation again): a first call pays for the memory it fills.
     last_cycle_only : bool
         Store the histories of the excitation's last cycle only [-] (what the metric catalogue reads);
         the result's ``excitation`` is then that last cycle. For metrics-only runs (sensitivity,
         search) of multi-cycle excitations.
+    kernel : {"lanes", "scalar"}
+        Two chambers only [-]: the compiled pass with designs in the vector unit's lanes
+        (:mod:`workbench.damper.lanes`) or one design at a time (the reference; results agree to ~1e-12).
 
     Returns
     -------
@@ -251,7 +280,7 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
         shape (designs, samples) and a per-design ``converged`` flag (False where a Newton solve did
         not converge). With two chambers ``pressure`` is the higher of the two chamber pressures (the
         note's high-pressure chamber), and ``pressure_extension``, ``pressure_compression`` hold each
-        chamber's [Pa gauge].
+        chamber's [Pa gauge] (computed on first access by default, see ``keep_chambers``).
 
     Notes
     -----
@@ -259,6 +288,8 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
     per chamber for the two-chamber model (design note).
     """
     _check(designs, excitation, solver)
+    if kernel not in ("lanes", "scalar"):
+        raise InputError(f"kernel must be 'lanes' or 'scalar', got {kernel!r}")
     j0 = int(np.argmax(excitation.last_cycle())) if last_cycle_only else 0
     stored = _trimmed(excitation, j0)
     if isinstance(designs, LinearDampers):
@@ -267,7 +298,15 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
         return SimulationResult(designs, stored, solver, np.zeros_like(F), F, np.ones(n, bool), np.zeros(n, int))
     n, m = len(designs), excitation.samples - j0
     if solver == "dynamic":
-        return _simulate_two_chamber(designs, excitation, chunk_size, friction_velocity, keep_chambers, j0, stored)
+        res = _simulate_two_chamber(designs, excitation, chunk_size, friction_velocity, bool(keep_chambers), j0,
+                                    stored, kernel)
+        if keep_chambers is None:
+            def rerun():
+                full = simulate(designs, excitation, solver, chunk_size=chunk_size, friction_velocity=friction_velocity,
+                                keep_chambers=True, last_cycle_only=last_cycle_only, kernel=kernel)
+                return full.chamber_histories
+            res.chambers_on_request = rerun
+        return res
     P, F = _empty((n, m)), _empty((n, m))
     ok = np.empty(n, dtype=bool)
     it_max, it_sum = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
@@ -292,7 +331,7 @@ def _trimmed(excitation: Excitation, j0: int) -> Excitation:
 
 def _simulate_two_chamber(designs: DamperDesigns, excitation: Excitation, chunk_size: int,
                           friction_velocity: float, keep_chambers: bool = True, j0: int = 0,
-                          stored: Excitation | None = None) -> SimulationResult:
+                          stored: Excitation | None = None, kernel: str = "lanes") -> SimulationResult:
     from workbench.damper import chambers
 
     n, m = len(designs), excitation.samples - j0
@@ -308,12 +347,12 @@ def _simulate_two_chamber(designs: DamperDesigns, excitation: Excitation, chunk_
         out = {"P": P[sl], "F": F[sl], "Pe": Pe[sl] if keep_chambers else None,
                "Pc": Pc[sl] if keep_chambers else None}
         r = chambers.pressure_history(excitation.t, excitation.x, excitation.v, fsign, part,
-                                      keep_chambers=keep_chambers, store_from=j0, out=out)
+                                      keep_chambers=keep_chambers, store_from=j0, out=out, kernel=kernel)
         ok[sl], it_max[sl], it_sum[sl], floor[sl] = (r["converged"], r["iterations_max"], r["iterations_total"],
                                                      r["floor_samples"])
     return SimulationResult(designs, stored if stored is not None else excitation, "dynamic", P, F, ok, it_max,
-                            pressure_extension=Pe, pressure_compression=Pc, newton_iterations_total=it_sum,
-                            floor_samples=floor)
+                            newton_iterations_total=it_sum, floor_samples=floor,
+                            chamber_histories=(Pe, Pc) if keep_chambers else None)
 
 
 def force_velocity_characteristic(designs, *, amplitude: float, velocity_amplitudes, solver: str = "dynamic",
