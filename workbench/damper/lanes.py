@@ -172,57 +172,60 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
              pe_initial, pc_initial, keep_chambers, j0, P, F, Pe, Pc, it_max, it_sum, on_floor, ok, lanes):
     """As :func:`workbench.damper.chambers._history` (same arguments), ``lanes`` designs at a time.
 
-    ``lanes`` (``LANES``) is an argument so that LLVM does not know the lane loops' trip count: with a
-    constant one it unrolls them instead of vectorising them (measured). Every group runs all its lanes
-    (a last partial group repeats its last design, not stored): each design then takes the same
-    instructions whatever its place, so the results do not depend on the chunk size to the last bit.
+    The lane loops run to ``L = min(LANES, lanes)`` with ``lanes`` (``LANES``) an argument: LLVM knows
+    that the trip count is at most LANES but not its value. With the constant trip count it unrolls the
+    loops instead of vectorising them, and with no bound the kernel was no faster than the scalar one
+    (both measured). Every group runs all its lanes (a last partial group repeats its last design, not
+    stored): each design then takes the same instructions whatever its place, so the results do not
+    depend on the chunk size to the last bit.
     """
     n, nk = consts.shape
     m = t.shape[0]
     co = chambers._step_coefficients(t)
-    for g in numba.prange((n + lanes - 1) // lanes):
-        used = min(lanes, n - g * lanes)  # lane k holds design g lanes + min(k, used - 1)
-        C = np.empty((nk, lanes))  # the constants, lane-contiguous: C[:, k] is lane k's row
-        for k in range(lanes):
+    L = min(LANES, lanes)
+    for g in numba.prange((n + L - 1) // L):
+        used = min(L, n - g * L)  # lane k holds design g L + min(k, used - 1)
+        C = np.empty((nk, LANES))  # the constants, lane-contiguous: C[:, k] is lane k's row
+        for k in range(L):
             for q in range(nk):
-                C[q, k] = consts[g * lanes + min(k, used - 1), q]
+                C[q, k] = consts[g * L + min(k, used - 1), q]
         # the lanes' state, one row per variable (rows of one array: LLVM sees that they do not overlap,
         # where separate arrays would need more run-time alias checks than it makes)
-        z = np.zeros((_ROWS, lanes))
-        lo = np.empty(lanes)
-        hi = np.empty(lanes)
-        it_top = np.zeros(lanes, np.int64)
-        it_all = np.zeros(lanes, np.int64)
-        floors = np.zeros(lanes, np.int64)
-        conv_all = np.ones(lanes, np.bool_)
-        for k in range(lanes):
-            i = g * lanes + min(k, used - 1)
+        z = np.zeros((_ROWS, LANES))
+        lo = np.empty(LANES)
+        hi = np.empty(LANES)
+        it_top = np.zeros(LANES, np.int64)
+        it_all = np.zeros(LANES, np.int64)
+        floors = np.zeros(LANES, np.int64)
+        conv_all = np.ones(LANES, np.bool_)
+        for k in range(L):
+            i = g * L + min(k, used - 1)
             lo[k], hi[k] = _start(z, C[:, k], k, i, pe_initial, pc_initial, positions, diameters, outlet_area,
                                   d0_area, cd1, partial, literal)
         for j in range(m):
             xj = x[j]
             if j > 0:
                 dt = t[j] - t[j - 1]
-                for k in range(lanes):  # the rod path: a design constant outside the holes' span
-                    i = g * lanes + min(k, used - 1)
+                for k in range(L):  # the rod path: a design constant outside the holes' span
+                    i = g * L + min(k, used - 1)
                     z[_Z_KROD, k] = (z[_Z_K_OPEN, k] if xj < lo[k] else z[_Z_K_COV, k] if xj > hi[k] else
                                      chambers._rod_coefficient(xj, positions[i], diameters[i], partial, cd1[i],
                                                                outlet_area[i], d0_area[i], literal, C[:, k]))
-                for k in range(lanes):  # vectorised
+                for k in range(L):  # vectorised
                     _predict(z, C, k, co, j)
                 for _ in range(_LOCKSTEP_ITER):
-                    for k in range(lanes):  # vectorised: the transcendental functions inline, the branches selects
+                    for k in range(L):  # vectorised: the transcendental functions inline, the branches selects
                         _newton_iteration(z, C[:, k], k, xj, v[j], co[j, 0], dt)
                     busy = 0
-                    for k in range(lanes):
+                    for k in range(L):
                         busy += z[_Z_STATE, k] == 0.0
                     if busy == 0:
                         break
-                for k in range(lanes):  # the lanes that left the lockstep
+                for k in range(L):  # the lanes that left the lockstep
                     if z[_Z_STATE, k] != 1.0:
                         conv_all[k] &= _scalar_step(z, C[:, k], k, xj, v[j], co[j, 0], dt)
-            for k in range(lanes):
-                i = g * lanes + min(k, used - 1)
+            for k in range(L):
+                i = g * L + min(k, used - 1)
                 c = C[:, k]
                 pe = z[_Z_PE, k]
                 pc = z[_Z_PC, k]
@@ -240,7 +243,7 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
                     floors[k] += (pe <= c[_FLOOR]) | (pc <= c[_FLOOR])
                     conv_all[k] &= math.isfinite(force)  # never a silent NaN
         for k in range(used):
-            i = g * lanes + k
+            i = g * L + k
             it_max[i] = it_top[k]
             it_sum[i] = it_all[k]
             on_floor[i] = floors[k]
