@@ -31,6 +31,9 @@ _CC, _FC, _RP, _LG, _WMAX = IDX["check_crack"], IDX["foot_crack"], IDX["relief_p
     IDX["max_lift"]
 _FLOOR, _PT, _FRIC = IDX["p_floor"], IDX["p_transition"], IDX["f_c"]
 _TOL = chambers._TOL
+# vmath's flags and reciprocals: a / b may become a * (1 / b), so that the four valve hinges' divisions by
+# p_transition and the Newton step's two by det become one each (divisions bound the kernel)
+_FASTMATH = vmath.FASTMATH | {"arcp"}
 
 # rows of the lanes' state array in _history (state: 0 iterating, 1 done, 2 to the scalar step)
 (_Z_PE, _Z_PC, _Z_PE2, _Z_PC2, _Z_PE3, _Z_PC3, _Z_PE4, _Z_PC4, _Z_SE1, _Z_SC1, _Z_SE2, _Z_SC2, _Z_GE, _Z_GC, _Z_CUR_E,
@@ -57,9 +60,17 @@ def _step_error(pe, pc, de, dc, c):
     # the three orifice drops, written out (a loop over a tuple indexes it at run time: not vectorised)
     ae, ad, ac = abs(pe), abs(pe - pc), abs(pc)
     bad = bad | ((ae < abs(de)) & (ae > pt)) | ((ad < abs(de - dc)) & (ad > pt)) | ((ac < abs(dc)) & (ac > pt))
-    err = (de * de / (2.0 * (ae if ae > pt else pt)) + (de - dc) * (de - dc) / (2.0 * (ad if ad > pt else pt))
-           + dc * dc / (2.0 * (ac if ac > pt else pt)))
-    err += de * de / (pe + c[_P0]) + dc * dc / (pc + c[_P0])
+    # the five quotients over one common denominator: one division (the divisions bound the kernel)
+    b1 = 2.0 * (ae if ae > pt else pt)
+    b2 = 2.0 * (ad if ad > pt else pt)
+    b3 = 2.0 * (ac if ac > pt else pt)
+    b4 = pe + c[_P0]
+    b5 = pc + c[_P0]
+    d2 = (de - dc) * (de - dc)
+    b12 = b1 * b2
+    b45 = b4 * b5
+    err = ((de * de * b2 + d2 * b1) * b3 * b45 + dc * dc * b12 * b45 + (de * de * b5 + dc * dc * b4) * b12 * b3) / (
+        b12 * b3 * b45)
     return math.inf if bad else err
 
 
@@ -167,7 +178,7 @@ def _start(z, c, k, i, pe_initial, pc_initial, positions, diameters, outlet_area
     return lo, hi
 
 
-@numba.njit(cache=True, parallel=True, fastmath=vmath.FASTMATH, error_model="numpy")
+@numba.njit(cache=True, parallel=True, fastmath=_FASTMATH, error_model="numpy")
 def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
              pe_initial, pc_initial, keep_chambers, j0, P, F, Pe, Pc, it_max, it_sum, on_floor, ok, lanes):
     """As :func:`workbench.damper.chambers._history` (same arguments), ``lanes`` designs at a time.
