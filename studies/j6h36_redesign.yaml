@@ -83,6 +83,11 @@ search:
   trials: 2000
   batch_size: 50
   population_size: 50
+  crossover: sbx               # children near their parents' values: NSGA-II's default (uniform) crossover only
+  #   swaps values, so d0 and the holes are never moved a grid step towards the middle of their window; with
+  #   it the best drawings of three runs of this search sat on the edge of their d0 window (yield 52-53 %,
+  #   measured); with SBX this study's run signs off (97-99 %). A search started from seed 7 instead still ends outside the
+  #   envelope at full resolution (measured): the search is seed-dependent, the report then says what misses
   solver: dynamic              # the quasi-static solver misses the compressibility lag (peaks 42 vs 32 kN)
   samples_per_cycle: 250       # peak force within 1.7 % of 2000 samples per cycle; proposals re-run at 2000
   cycles: 1                    # starting at full compression with P = 0, the first cycle is already periodic

@@ -1,7 +1,7 @@
 """Signed-off proposals of the shipped redesign (``tests/optimization/data/j6h36_redesign/P*.yaml``:
-design files that ``workbench run studies/j6h36_redesign.yaml`` wrote and that met the sign-off; P1
-is trial 1584 of a 2,000-trial run of this study; copy a run's designs here again when one meets
-the sign-off) against the shipped study's requirements at the proposals' full resolution, the
+design files that ``workbench run studies/j6h36_redesign.yaml`` wrote and that met the sign-off; P1-P3
+are trials 1372, 854 and 1960 of its 2,000-trial run; copy a run's designs here again when the
+study changes) against the shipped study's requirements at the proposals' full resolution, the
 touchdown limit included: each meets every envelope, constraint and the sign-off yield, putting any
 changed group back to the baseline breaks one, and the proposals are pairwise of different
 families. (A run of the search does not always reach the sign-off yield: its proposals then carry

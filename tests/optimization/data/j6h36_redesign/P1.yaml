@@ -1,13 +1,13 @@
-# proposal P1 of study j6h36_redesign, trial 1584
+# proposal P1 of study j6h36_redesign, trial 1372
 name: j6h36_redesign P1
-source: proposal P1 of study j6h36_redesign, trial 1584
+source: proposal P1 of study j6h36_redesign, trial 1372
 parameters:
   D: {value: 0.036, unit: m, provenance: Table 2, description: piston (bore) diameter}
   d: {value: 0.0158, unit: m, provenance: Table 2, description: rod diameter}
   s_a: {value: 0.05, unit: m, provenance: Table 2, description: damper stroke}
   H: {value: 0.12, unit: m, provenance: 'assumed: inner tube height; gives travel l = H - H_p = 105 mm >= s_a', description: inner tube height}
   H_p: {value: 0.015, unit: m, provenance: 'assumed: piston height; travel l = 105 mm >= s_a', description: piston height}
-  d0: {value: 0.00069, unit: m, provenance: 'proposal P1 of study j6h36_redesign, trial 1584; rounded to the 0.01 mm grid', description: constant orifice in the inner tube}
+  d0: {value: 0.00069, unit: m, provenance: 'proposal P1 of study j6h36_redesign, trial 1372; rounded to the 0.01 mm grid', description: constant orifice in the inner tube}
   Cd1: {value: 0.72, unit: '1', provenance: Table 2, description: discharge coefficient of the orifices}
   Cd2: {value: 0.61, unit: '1', provenance: Table 2, description: discharge coefficient of the shim-stack valve}
   E: {value: 200000000000.0, unit: Pa, provenance: Table 2, description: elastic modulus of the shim steel}
@@ -17,8 +17,8 @@ parameters:
   r2: {value: 0.0065, unit: m, provenance: Table 2, description: outer radius of the uniform-pressure annulus}
   r_s: {value: 0.008, unit: m, provenance: Table 2, description: shim outer radius}
   Ce: {value: 0.3153, unit: '1', provenance: sec. 2.2.5.2 (mean of Table 1), description: equivalent-pressure correction factor}
-  Cw: {value: 1.24e-09, unit: m^4, provenance: 'assumed: Kirchhoff plate theory, uniform P over r0..r_s, clamped-free annulus (design note)', description: shim deflection coefficient}
-  valve_max_lift: {value: .inf, unit: m, provenance: 'assumed: no lift stop (design note: off by default)', description: lift limit of the shim stack}
+  Cw: {value: 1.24e-09, unit: m^4, provenance: 'assumed: Kirchhoff plate theory, uniform P over r0..r_s, clamped-free annulus (docs/damper-model.md)', description: shim deflection coefficient}
+  valve_max_lift: {value: .inf, unit: m, provenance: 'assumed: no lift stop (the paper gives none; off by default)', description: lift limit of the shim stack}
   P0: {value: 101000.0, unit: Pa, provenance: Table 2, description: atmospheric pressure}
   T: {value: 45.0, unit: degC, provenance: Table 2, description: oil temperature}
   T0: {value: 20.0, unit: degC, provenance: Table 2, description: reference oil temperature}
@@ -43,7 +43,8 @@ parameters:
       pressure}
   foot_crack: {value: 10000.0, unit: Pa, provenance: 'assumed: light return spring of a damper foot (refill) valve, 0.01-0.05 MPa', description: cracking pressure of the foot valve (reservoir to bore chamber)}
   foot_gain: {value: 1.0e-08, unit: m^3/(s Pa), provenance: 'assumed: same poppet size as the piston check valve', description: flow gain of the foot valve above its cracking pressure}
-  relief_pressure: {value: .inf, unit: Pa, provenance: 'assumed: no relief valve (the paper shows none; off by default, set a cracking pressure to add one)', description: cracking pressure of a relief valve from each chamber to the reservoir}
+  relief_pressure: {value: .inf, unit: Pa, provenance: 'assumed: no relief valve (the paper shows none; off by default, set a cracking pressure to add one)', description: cracking pressure of a relief valve
+      from each chamber to the reservoir}
   relief_gain: {value: 1.0e-10, unit: m^3/(s Pa), provenance: 'assumed: a relief valve that passes 0.1 L/s per 1 MPa above its setting', description: flow gain of the relief valve above its setting}
   vapour_pressure: {value: 3000.0, unit: Pa, provenance: 'assumed: gas-release (pseudo-cavitation) floor of mineral oil with dissolved air, a few kPa absolute; the true vapour pressure is ~10 Pa', description: lowest
       absolute chamber pressure (cavitation floor)}
@@ -53,15 +54,15 @@ parameters:
       chamber pressure}
 inlet_orifices:
   positions:
-    value: [0.0066, 0.009899999999999999, 0.0146]
+    value: [0.0066, 0.0102, 0.014799999999999999]
     unit: m
-    provenance: proposal P1 of study j6h36_redesign, trial 1584; rounded to the 0.1 mm grid
+    provenance: proposal P1 of study j6h36_redesign, trial 1372; rounded to the 0.1 mm grid
     description: displacement at which each inlet hole is covered
   diameter:
     symbol: d1
     value: [0.0011, 0.0011, 0.0005]
     unit: m
-    provenance: proposal P1 of study j6h36_redesign, trial 1584; rounded to the 0.05 mm grid
+    provenance: proposal P1 of study j6h36_redesign, trial 1372; rounded to the 0.05 mm grid
     description: inlet orifice diameter of each hole
 outlet_orifices:
 - {symbol: d2, count: 2, value: 0.0012, unit: m, provenance: Table 2}
