@@ -50,10 +50,7 @@ class VariableSpec(StudyModel):
 class ObjectiveSpec(StudyModel):
     """An objective: a catalogue ``output`` (:func:`workbench.evaluation.output_catalogue`), its
     ``direction``, the ``excitation`` of a loop output, the ``envelopes`` of
-    ``envelope_violation`` (default all) and the ``robust`` statistic over the conditions. Two
-    outputs come from the manufactured copies (``tolerances:``): ``yield`` (the share of copies
-    meeting every requirement [1], maximised) and ``tolerance_violation`` (the copies' mean worst
-    envelope violation [N], minimised: zero when every copy is inside every envelope)."""
+    ``envelope_violation`` (default all) and the ``robust`` statistic over the conditions."""
 
     output: str
     direction: Literal["minimize", "maximize"] = "minimize"
