@@ -275,30 +275,6 @@ def test_yield_as_objective_and_constraint_in_one_batch(tmp_path):
     assert ((out.constraints[:, k] <= 0) == (y >= 0.5)).all()
 
 
-def test_tolerance_violation_is_the_copies_mean_worst_violation(tmp_path):
-    """`output: tolerance_violation`: each drawing's copies' mean worst envelope violation [N],
-    from the same copies as the yield; a drawing all of whose copies pass is within the violation
-    tolerance, and the objective tells apart drawings the yield ties."""
-    path = small_study(tmp_path)
-    text = path.read_text().replace("  - {output: lowering_time}", "  - {output: tolerance_violation}")
-    path.write_text(text.replace("  samples: 32 ", "  samples: 8 "))
-    _, config = load_study(path)
-    problem = Problem(config, path)
-    ev = problem.evaluator
-    assert ev.needs_yield and ev.objective_names[1] == "tolerance_violation"
-    points = problem.space.random_points(5, 5) + [problem.space.round(p) for p in problem.space.random_points(3, 9)]
-    out = ev.evaluate(points)
-    y, passed, v = ev.yield_of(problem.space.batch(points, ev.conditions), len(points), with_violation=True)
-    got = out.objectives[:, 1]
-    assert got == pytest.approx(v) and (got >= 0).all()
-    tol = problem.config.proposals.violation_tolerance_N
-    assert all(g <= tol for g, yy in zip(got, y) if yy == 1.0)
-    assert len(set(np.round(got, 6))) > len(set(y))  # finer than the count of passing copies
-    _, plain = load_study(path)
-    with pytest.raises(StudyFileError, match="tolerance_violation.*needs manufacturing tolerances"):
-        Problem(plain.model_copy(update={"tolerances": None}), path)
-
-
 def test_the_search_yield_leaves_pantograph_limits_to_the_drawing_and_the_signoff_counts_them(tmp_path):
     """In the search, a copy is judged on the damper's criteria (no lowering per copy); the drawing
     itself is held to the touchdown limit, and the sign-off yield (system limits on) counts it on

@@ -19,8 +19,6 @@ optuna and cvxpy are imported only where they are used.
 
 from workbench.optimization.objectives import (
     CONSTRAINT_TOLERANCE,
-    TOLERANCE_OUTPUTS,
-    TOLERANCE_VIOLATION,
     BatchOutcome,
     Constraints,
     Evaluator,
@@ -42,8 +40,7 @@ from workbench.optimization.space import (
 from workbench.optimization.tolerances import ToleranceSet, yield_estimate
 
 __all__ = [
-    "BatchOutcome", "CONSTRAINT_TOLERANCE", "TOLERANCE_OUTPUTS", "TOLERANCE_VIOLATION",
-    "Constraints", "DesignSpace", "Evaluator", "Objective", "OutputLimit",
+    "BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints", "DesignSpace", "Evaluator", "Objective", "OutputLimit",
     "TargetEnvelope", "ToleranceSet", "YieldSettings", "expand_conditions", "stack_designs", "yield_estimate",
     "Values", "Variable", "ligament_widths", "stroke_clearances", "working_point_clearances",
 ]

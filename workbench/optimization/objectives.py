@@ -30,12 +30,6 @@ from workbench.optimization.space import DesignSpace, ligament_widths, stroke_cl
 
 ROBUST_STATISTICS = ("nominal", "worst", "mean", "quantile")
 YIELD = "yield"  # the manufacturing-tolerance yield (:mod:`workbench.optimization.tolerances`) [1]
-#: the mean over a drawing's manufactured copies of each copy's worst envelope violation [N]: zero
-#: exactly when every copy meets every envelope under every condition; unlike the yield (a count of
-#: copies) it still tells the search which of two drawings at the same yield is nearer to all copies
-#: passing, e.g. a d0 moved towards the middle of its window
-TOLERANCE_VIOLATION = "tolerance_violation"
-TOLERANCE_OUTPUTS = (YIELD, TOLERANCE_VIOLATION)  # outputs of the manufactured copies, not of a catalogue
 DIRECTIONS = ("minimize", "maximize")
 FAILED_CONSTRAINT = 1.0e3  # constraint value given to a design whose simulation failed
 #: constraint values (relative excess over the limit, dimensionless) up to this count as met:
@@ -304,7 +298,7 @@ class Evaluator:
                                  + unknown_name_message("excitation", e.excitation, self.excitations))
         self._check_yield()
         for item in [*self.objectives, *self.constraints.limits]:
-            if item.output in TOLERANCE_OUTPUTS:
+            if item.output == YIELD:
                 continue
             if item.output not in cat:
                 raise InputError(unknown_name_message("output", item.output, cat))
@@ -335,15 +329,15 @@ class Evaluator:
                     raise InputError(f"robust condition {j}: {k!r} is a design variable")
 
     def _check_yield(self) -> None:
-        if any(lim.output in TOLERANCE_OUTPUTS for lim in self.constraints.limits):
+        if any(lim.output == YIELD for lim in self.constraints.limits):
             raise InputError("bound the yield with the tolerances' `min_yield`, not as an output limit")
         for o in self.objectives:
-            if o.output not in TOLERANCE_OUTPUTS:
+            if o.output != YIELD:
                 continue
             if self.yield_settings is None:
-                raise InputError(f"output {o.output!r} needs manufacturing tolerances (a `tolerances:` section)")
+                raise InputError("output 'yield' needs manufacturing tolerances (a `tolerances:` section)")
             if o.robust != "nominal" or o.excitation is not None:
-                raise InputError(f"{o.output!r} already covers every robust condition and envelope: give no robust "
+                raise InputError("'yield' already covers every robust condition and envelope: give no robust "
                                  "statistic and no excitation")
 
     @property
@@ -359,8 +353,7 @@ class Evaluator:
     def needs_yield(self) -> bool:
         """Whether the search itself evaluates the yield (an objective or a constraint)."""
         ys = self.yield_settings
-        return ys is not None and (ys.min_yield is not None
-                                   or any(o.output in TOLERANCE_OUTPUTS for o in self.objectives))
+        return ys is not None and (ys.min_yield is not None or any(o.output == YIELD for o in self.objectives))
 
     def yield_of(self, designs: DamperDesigns, n: int, *, samples: int | None = None,
                  excitations: Mapping[str, Excitation] | None = None, solver: str | None = None,
@@ -415,7 +408,7 @@ class Evaluator:
         from workbench import evaluation as ev
         cat = ev.output_catalogue()
         return {cat[i.output].source for i in [*self.objectives, *self.constraints.limits]
-                if i.output not in TOLERANCE_OUTPUTS and cat[i.output].source != ev.LOOP}
+                if i.output != YIELD and cat[i.output].source != ev.LOOP}
 
     def used_excitations(self) -> list[str]:
         """Excitations the search simulates (loop outputs, envelopes, limits; pressure and shim
@@ -484,7 +477,7 @@ class Evaluator:
                 for e in self._envelopes_of(o):
                     add(ev.OutputSpec("envelope_violation", excitation=self.envelopes[e].excitation, envelope=e,
                                       name=f"violation:{e}"))
-            elif o.output not in TOLERANCE_OUTPUTS and ev.output_catalogue()[o.output].source == ev.LOOP:
+            elif o.output != YIELD and ev.output_catalogue()[o.output].source == ev.LOOP:
                 add(ev.OutputSpec(o.output, excitation=o.excitation))
         for e in self.envelopes.values():  # every envelope's violation, for the report
             if e.excitation in used:
@@ -527,7 +520,7 @@ class Evaluator:
         per_point = {k: np.asarray(v, float).reshape(n, m) for k, v in values.items()}
         ok_pt = ok.reshape(n, m).all(axis=1)
 
-        obj = self._objective_values(per_point, ok_pt, n, yield_values, copy_violation)
+        obj = self._objective_values(per_point, ok_pt, n, yield_values)
         con, details = self._constraint_values(designs, per_point, positions, used, ok_pt, n, m, yield_values,
                                                copy_violation)
 
@@ -566,7 +559,7 @@ class Evaluator:
             return {col: np.full(N, np.nan) for col in self.pantograph_limit_columns()}
         values: dict[str, np.ndarray] = {}
         pant = [o for o in [*([] if limits_only else self.objectives), *self.constraints.limits]
-                if o.output not in TOLERANCE_OUTPUTS and ev.output_catalogue()[o.output].source != ev.LOOP]
+                if o.output != YIELD and ev.output_catalogue()[o.output].source != ev.LOOP]
         if pant:
             robust = any(getattr(o, "robust", "worst") != "nominal" for o in pant)
             rows = np.arange(N) if robust else np.arange(0, N, m)
@@ -583,16 +576,12 @@ class Evaluator:
         return values
 
     def _objective_values(self, per_point: dict[str, np.ndarray], ok_pt: np.ndarray, n: int,
-                          yield_values: np.ndarray | None = None,
-                          copy_violation: np.ndarray | None = None) -> np.ndarray:
+                          yield_values: np.ndarray | None = None) -> np.ndarray:
         """Objectives (n, objectives) from the per-point values (n, m); NaN where a point failed."""
         obj = np.empty((n, len(self.objectives)))
         for j, o in enumerate(self.objectives):
             if o.output == YIELD:
                 obj[:, j] = yield_values
-                continue
-            if o.output == TOLERANCE_VIOLATION:
-                obj[:, j] = copy_violation
                 continue
             if o.output == "envelope_violation":
                 vals = np.sqrt(sum(per_point[f"violation:{e}"] ** 2 for e in self._envelopes_of(o)))
@@ -705,7 +694,6 @@ def robust_reduce(vals: np.ndarray, objective: Objective) -> np.ndarray:
     return _reduce(np.asarray(vals, dtype=float), objective)
 
 
-__all__ = ["YIELD", "TOLERANCE_VIOLATION", "TOLERANCE_OUTPUTS",
-           "YieldSettings", "expand_conditions", "BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints",
+__all__ = ["YIELD", "YieldSettings", "expand_conditions", "BatchOutcome", "CONSTRAINT_TOLERANCE", "Constraints",
            "Evaluator", "FAILED_CONSTRAINT", "Objective", "OutputLimit", "TargetEnvelope", "pantograph_outputs",
            "robust_reduce", "shim_stress_per_pascal"]

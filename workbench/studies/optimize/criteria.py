@@ -9,8 +9,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from workbench.optimization import TOLERANCE_VIOLATION
-
 #: pantograph lowering columns on the sign-off table: (column, criterion, unit, better)
 LOWERING_CRITERIA = (
     ("lowering_time_s", "lowering: time to the stops", "s", "lower"),
@@ -85,8 +83,7 @@ def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_l
         if o.output == "yield" and yields is not None:
             continue  # the yield row below, from the proposals' copies, not the search's estimate
         better = "lower" if problem.directions()[j] == "minimize" else "higher"
-        unit = catalogue[o.output].unit if o.output in catalogue else ("N" if o.output == TOLERANCE_VIOLATION else "1")
-        rows.append(_row(f"objective {name}", unit, better, per_design(lambda o, i, j=j: float(o.objectives[i, j]))))
+        rows.append(_row(f"objective {name}", catalogue[o.output].unit if o.output in catalogue else "1", better, per_design(lambda o, i, j=j: float(o.objectives[i, j]))))
     tol = cfg.proposals.violation_tolerance_N
     for e in problem.envelopes:
         for c, cond in enumerate(ev.conditions):

@@ -14,7 +14,6 @@ import numpy as np
 
 from workbench.errors import InputError, StudyFileError
 from workbench.optimization import (
-    TOLERANCE_OUTPUTS,
     Constraints,
     DesignSpace,
     Evaluator,
@@ -258,7 +257,7 @@ class Problem:
         for lim in keep["constraints"]["limits"]:
             if lim.get("unit") is None:
                 lim.pop("unit", None)
-        uses_yield = any(o.output in TOLERANCE_OUTPUTS for o in c.objectives)
+        uses_yield = any(o.output == "yield" for o in c.objectives)
         if c.tolerances is not None and (uses_yield or c.tolerances.min_yield is not None):
             # the yield steers the search (objective, constraint); the proposals' copies, the interval
             # and the sign-off yield are the report's

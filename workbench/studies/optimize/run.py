@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.errors import InputError
-from workbench.optimization import CONSTRAINT_TOLERANCE, TOLERANCE_VIOLATION
+from workbench.optimization import CONSTRAINT_TOLERANCE
 from workbench.optimization.proposals import (
     design_summary,
     feasible,
@@ -58,8 +58,7 @@ def _units(problem: Problem) -> list[str]:
     from workbench import evaluation as ev
 
     cat = ev.output_catalogue()
-    return [cat[o.output].unit if o.output in cat else ("N" if o.output == TOLERANCE_VIOLATION else "1")
-            for o in problem.objectives]  # yield: [1]
+    return [cat[o.output].unit if o.output in cat else "1" for o in problem.objectives]  # yield: [1]
 
 
 def worker(config: Config, study_path, n_trials: int | None = None) -> dict:

@@ -17,7 +17,7 @@ import dataclasses
 
 import numpy as np
 
-from workbench.optimization import TOLERANCE_OUTPUTS, stack_designs
+from workbench.optimization import stack_designs
 from workbench.optimization.proposals import drawing_key, nearest_trials, rank_trials
 from workbench.optimization.simplify import Simplified, family_distance, pick_families, simplify
 
@@ -234,10 +234,10 @@ def full_outcome(problem, batch, n: int, refine: int = 1):
     ex = problem.excitations if refine == 1 else problem.excitations_refined(refine)
     fine = problem.evaluator.evaluate_designs(problem.expand(batch), n, excitations=ex, solver="dynamic",
                                               with_yield=False, pantograph_objectives=True)
-    if any(o.output in TOLERANCE_OUTPUTS for o in problem.objectives):
+    if any(o.output == "yield" for o in problem.objectives):
         search_view = problem.evaluator.evaluate_designs(problem.expand(batch), n)
         for j, o in enumerate(problem.objectives):
-            if o.output in TOLERANCE_OUTPUTS:
+            if o.output == "yield":
                 fine.objectives[:, j] = search_view.objectives[:, j]
     return fine
 
