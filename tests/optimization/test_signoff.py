@@ -127,3 +127,26 @@ def test_the_hole_position_tolerance_is_resolved_at_the_signoff_resolution():
     assert spread["search"] < 1e-6 and abs(st["search"]) < 1e-9  # N; round-off only
     assert spread["signoff"] > 5.0          # N: copies differ at the sign-off's resolution
     assert st["signoff"] > 1e-4
+
+
+def test_candidates_that_meet_every_requirement_rank_by_their_signoff_yield_not_the_search_estimate():
+    # both at 100 % on the search's 32 copies; at the sign-off 95.5 % against 99.0 %: the second
+    # leads, although its lowering is 0.4 ms longer
+    from types import SimpleNamespace
+
+    import pandas as pd
+
+    from workbench.studies.optimize.selection import _rank_key
+
+    objectives = [SimpleNamespace(output="envelope_violation"), SimpleNamespace(output="yield"),
+                  SimpleNamespace(output="lowering_time")]
+    problem = SimpleNamespace(
+        evaluator=SimpleNamespace(objective_names=["envelope_violation[worst]", "yield", "lowering_time"]),
+        config=SimpleNamespace(proposals=SimpleNamespace(violation_tolerance_N=1.0)), objectives=objectives,
+        directions=lambda: ["minimize", "maximize", "minimize"])
+    fine = SimpleNamespace(objectives=np.array([[0.0, 1.0, 3.0328], [0.0, 1.0, 3.0332]]), feasible=[True, True],
+                           details=pd.DataFrame({"envelope_margin": [0.06, 0.07]}))
+    signoff = np.array([0.955, 0.990])
+    keys = [_rank_key(problem, fine, i, True, 2, signoff) for i in range(2)]
+    assert keys[1] < keys[0]
+    assert [_rank_key(problem, fine, i, True, 2) for i in range(2)][0] < [_rank_key(problem, fine, 1, True, 2)][0]

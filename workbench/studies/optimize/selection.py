@@ -113,11 +113,14 @@ def _candidates(problem, complete):
     return chosen
 
 
-def _rank_key(problem, fine, i, meets, changes):
+def _rank_key(problem, fine, i, meets, changes, signoff=None):
     names = problem.evaluator.objective_names
     tol = problem.config.proposals.violation_tolerance_N
     signs = np.array([1 if d == "minimize" else -1 for d in problem.directions()])
-    v = np.nan_to_num(fine.objectives[i] * signs, nan=np.inf)
+    objectives = fine.objectives[i].copy()
+    if signoff is not None:  # a yield objective ranks by the sign-off's yield, not the search's estimate
+        objectives[[j for j, o in enumerate(problem.objectives) if o.output == "yield"]] = signoff[i]
+    v = np.nan_to_num(objectives * signs, nan=np.inf)
     first = 0.0 if (names[0].startswith("envelope_violation") and v[0] <= tol) else v[0]
     margin = -float(fine.details["envelope_margin"].iloc[i]) if "envelope_margin" in fine.details else 0.0
     return (not meets, not fine.feasible[i], first, *v[1:], changes, margin)
@@ -176,8 +179,9 @@ def choose(problem, complete) -> Selection | None:
         missed.append(tuple(first[k]))
     fine = full_outcome(problem, stack_designs(designs), len(designs))
     meets = [r is not None and not r.missed for r in records]
+    signoff = _signoff_yields(problem, designs, meets, samples)
     changes = [r.change_count if r is not None else _count(problem, d) for r, d in zip(records, designs)]
-    order = sorted(range(len(designs)), key=lambda i: _rank_key(problem, fine, i, meets[i], changes[i]))
+    order = sorted(range(len(designs)), key=lambda i: _rank_key(problem, fine, i, meets[i], changes[i], signoff))
     dist = family_distance(stack_designs([designs[i] for i in order]))
     good = [r for r, i in enumerate(order) if meets[i]]
     if good:
@@ -198,11 +202,28 @@ def choose(problem, complete) -> Selection | None:
                      "proposal": picked_rows.index(r) if r in picked_rows else -1,
                      "distance_to_family_lead": float(dist[r, leaders[f]]) if f is not None else float("nan"),
                      "distance_to_P1": float(dist[r, leaders[0]]) if leaders else float("nan"),
-                     **{f"{n} (full)": float(fine.objectives[i, j])
-                        for j, n in enumerate(problem.evaluator.objective_names)}})
+                     **{(f"{n} (search estimate)" if o.output == "yield" else f"{n} (full)"): float(fine.objectives[i, j])
+                        for j, (n, o) in enumerate(zip(problem.evaluator.objective_names, problem.objectives))},
+                     **({} if signoff is None else {"sign-off yield": float(signoff[i])})})
     picked = [order[r] for r in picked_rows]
     return Selection([designs[i] for i in picked], [trials[i] for i in picked], [records[i] for i in picked],
                      rows, len(leaders) if any(meets) else 0, samples)
+
+
+def _signoff_yields(problem, designs, meets, samples) -> np.ndarray | None:
+    """The sign-off yield (``samples`` copies at the proposals' resolution, damper criteria as the
+    simplification judged them) of the designs that meet every requirement, NaN for the others;
+    None without tolerances. Two simplified drawings the search's 32 copies both put at 100 % can
+    differ here by several percent, more than their lowering times differ."""
+    if not samples or problem.config.tolerances is None or not any(meets):
+        return None
+    idx = np.flatnonzero(meets)
+    y, _ = problem.evaluator.yield_of(problem.expand(stack_designs([designs[i] for i in idx])), len(idx),
+                                      samples=samples, excitations=problem.excitations, solver="dynamic",
+                                      system_limits=False)
+    out = np.full(len(designs), np.nan)
+    out[idx] = y
+    return out
 
 
 def _meeting_yield(chosen, ok, check, first) -> list[int]:
