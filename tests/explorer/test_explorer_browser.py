@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import os
 import queue
-import shutil
 import signal
 import socket
 import statistics
@@ -23,14 +22,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from headless import CHROMIUM, DRIVER, chromium  # tests/headless.py
 
 import workbench
 from workbench.damper import make_batch, reference_design, simulate
 from workbench.excitation import sinusoid
 
 ROOT = Path(__file__).resolve().parents[2]
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-DRIVER = shutil.which("chromedriver")
 START_TIMEOUT_S = 900  # a fresh install compiles the numerical kernels before the page is served
 CHANGES = 12  # control changes timed
 
@@ -70,21 +68,7 @@ def _free_port() -> int:
 
 
 def _driver():
-    if CHROMIUM is None or DRIVER is None:
-        pytest.skip("headless Chromium is not installed (apt-get install chromium chromium-driver)")
-    webdriver = pytest.importorskip("selenium.webdriver", reason="selenium is not installed")
-    from selenium.webdriver.chrome.service import Service
-
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = CHROMIUM
-    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 "--window-size=1200,1300"):
-        opts.add_argument(flag)
-    try:
-        return webdriver.Chrome(service=Service(DRIVER), options=opts)
-    except Exception as exc:  # a broken browser install: say so rather than fail the suite
-        pytest.skip(f"headless Chromium does not start here: {exc}")
+    return chromium(1300)
 
 
 @pytest.fixture

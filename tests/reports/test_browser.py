@@ -8,17 +8,15 @@ test is skipped, saying why, where they cannot be had."""
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import pytest
+from headless import chromium  # tests/headless.py
 from shipped import SHIPPED, shipped_report  # tests/reports/shipped.py
 
 from workbench.studies import run_study
 
 ROOT = Path(__file__).resolve().parents[2]
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-DRIVER = shutil.which("chromedriver")
 
 SENSITIVITY = """
 kind: sensitivity
@@ -40,21 +38,7 @@ REDESIGN_TRIALS = 24
 
 
 def _driver():
-    if CHROMIUM is None or DRIVER is None:
-        pytest.skip("headless Chromium is not installed (apt-get install chromium chromium-driver)")
-    webdriver = pytest.importorskip("selenium.webdriver", reason="selenium is not installed")
-    from selenium.webdriver.chrome.service import Service
-
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = CHROMIUM
-    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 "--window-size=1200,900"):
-        opts.add_argument(flag)
-    try:
-        return webdriver.Chrome(service=Service(DRIVER), options=opts)
-    except Exception as exc:  # a broken browser install: say so rather than fail the suite
-        pytest.skip(f"headless Chromium does not start here: {exc}")
+    return chromium(900)
 
 
 CHECK = """
