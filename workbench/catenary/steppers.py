@@ -17,6 +17,17 @@ __all__ = ["BANDWIDTH", "compiled_band", "compiled_steps", "python_steps"]
 BANDWIDTH = 5
 
 
+
+def secant_step(f, r, f_prev, r_prev):
+    """One secant step per variant on r(f) = 0 from (f, r) and the previous (f_prev, r_prev); a
+    fixed-point step f + r without a previous point or where the two residuals coincide."""
+    step = r.copy()
+    if r_prev is not None:
+        dr = r - r_prev
+        ok = np.abs(dr) > 1e-12 * (np.abs(r) + np.abs(r_prev))
+        step[ok] = -r[ok] * (f[ok] - f_prev[ok]) / dr[ok]
+    return f + step
+
 def _slack_batch(dstar, q, delta0, cp, kc, T0, kd, H, contact, active, max_iter=30):
     """Contact forces and dropper slack corrections at one step, for a batch of variants.
 
@@ -162,13 +173,7 @@ def python_steps(solver, X, influence, dofs_all, N_all, zs_all, y, yd, ydd, f_nl
             if _it == max_damper_iterations - 1:
                 n_damper_unconverged += 1
                 break
-            step = r.copy()
-            if r_prev is not None:
-                dr = r - r_prev
-                ok = np.abs(dr) > 1e-12 * (np.abs(r) + np.abs(r_prev))
-                step[ok] = -r[ok] * (f_nl[ok] - f_prev[ok]) / dr[ok]
-            f_prev, r_prev = f_nl, r
-            f_nl = f_nl + step
+            f_nl, f_prev, r_prev = secant_step(f_nl, r, f_prev, r_prev), f_nl, r
         if damper is not None and hasattr(damper, "end_step"):
             # a damper with a state (chamber pressure, stroke) advances it once the step is settled
             damper.end_step(a1 * (y_new[:, -1] - y[:, -1]) - yd[:, -1])
@@ -271,13 +276,7 @@ def compiled_steps(solver, X, influence, dofs_all, N_all, zs_all, y, yd, ydd, f_
             if it == max_damper_iterations - 1:
                 n_damper_bad += 1
                 break
-            step = r.copy()
-            if r_prev is not None:
-                dr = r - r_prev
-                ok = np.abs(dr) > 1e-12 * (np.abs(r) + np.abs(r_prev))
-                step[ok] = -r[ok] * (f_nl[ok] - f_prev[ok]) / dr[ok]
-            f_prev, r_prev = f_nl, r
-            f_nl = f_nl + step
+            f_nl, f_prev, r_prev = secant_step(f_nl, r, f_prev, r_prev), f_nl, r
         if hasattr(damper, "end_step"):
             damper.end_step(a1 * (y_new[:, -1] - y[:, -1]) - yd[:, -1])
         kernels.finish_step(*state, us, phi, lo, hi, F, tau, n_active, GT, g_lo, g_hi, y, yd, ydd, y_new, a0, a1,
