@@ -31,6 +31,14 @@ def _limit(r) -> str:
     return " and ".join(parts)
 
 
+def _margin(r, label: str) -> float:
+    """How far ``label``'s value is inside the row's limits, relative to the limit (inf: no limit)."""
+    v, lo, hi = float(r[label]), float(r["limit_min"]), float(r["limit_max"])
+    room = [(v - lo) / abs(lo) if np.isfinite(lo) and lo else np.inf,
+            (hi - v) / abs(hi) if np.isfinite(hi) and hi else np.inf]
+    return float(np.nanmin(room)) if np.isfinite(v) else np.inf
+
+
 def flag_sentences(result: Result, a) -> list[str]:
     """Every criterion outside a limit (any design) or worse than the baseline (a proposal)."""
     lines = []
@@ -62,9 +70,12 @@ def summary(result: Result) -> Summary:
     if a is not None:
         mine = a[a["design"] == p1].set_index("criterion")
         rows = crit.set_index("criterion")
-        # the criteria that decide first: outside a limit, worse, then those with a limit, then the rest
-        order = sorted(mine.index, key=lambda c: (not mine.loc[c, "outside_limit"], mine.loc[c, "verdict"] != "worse",
-                                                  not _limit(rows.loc[c].to_dict() | {"criterion": c})))
+        # the criteria that decide first: outside a limit, the sign-off yield, worse than the baseline, then
+        # those with a limit, nearest to it first (the binding ones), then the rest
+        order = sorted(mine.index, key=lambda c: (not mine.loc[c, "outside_limit"], c != YIELD_CRITERION,
+                                                  mine.loc[c, "verdict"] != "worse",
+                                                  not _limit(rows.loc[c].to_dict() | {"criterion": c}),
+                                                  _margin(rows.loc[c], p1)))
         for c in order[:MAX_NUMBERS]:
             r = rows.loc[c]
             numbers.append(KeyNumber(f"{c} ({p1}; baseline)",
