@@ -16,6 +16,7 @@ import signal
 import sys
 import threading
 import time
+import warnings
 
 PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
@@ -79,3 +80,18 @@ def end_children() -> None:
     for child in multiprocessing.active_children():
         with contextlib.suppress(OSError, AttributeError, ValueError):
             child.join(timeout=2.0)
+
+
+def call_recording_warnings(fn, *args):
+    """``fn(*args)`` in a worker process, and the warnings it gave as (message, category) pairs: a
+    warning in a worker never reaches the parent's report by itself."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = fn(*args)
+    return result, [(str(w.message), w.category) for w in caught]
+
+
+def reissue_warnings(caught) -> None:
+    """Give again, in this process, the warnings :func:`call_recording_warnings` recorded."""
+    for message, category in caught:
+        warnings.warn(message, category, stacklevel=2)

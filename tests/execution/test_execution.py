@@ -72,3 +72,23 @@ def test_dask_local_cluster_gives_the_same_results():
     ref = run_chunks(square_chunk, PAYLOADS, KEYS)
     for a, b in zip(out, ref):
         np.testing.assert_array_equal(a["y"], b["y"])
+
+
+def _warns_and_returns(x):
+    import warnings
+
+    warnings.warn(f"speed {x} km/h is above 70 % of the wave speed", UserWarning, stacklevel=1)
+    return 2 * x
+
+
+def test_a_worker_process_s_warnings_are_given_again_in_the_parent():
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    from workbench.processes import call_recording_warnings, reissue_warnings
+
+    with ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("fork")) as pool:
+        result, caught = pool.submit(call_recording_warnings, _warns_and_returns, 350).result()
+    assert result == 700 and caught == [("speed 350 km/h is above 70 % of the wave speed", UserWarning)]
+    with pytest.warns(UserWarning, match="speed 350 km/h"):
+        reissue_warnings(caught)

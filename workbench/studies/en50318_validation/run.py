@@ -86,11 +86,14 @@ def _execute(tasks: dict, workers: int) -> dict:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
+    from workbench.processes import call_recording_warnings, reissue_warnings
+
     with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as pool:
-        futures = {pool.submit(_passage, tasks[key]): key for key in order}
+        futures = {pool.submit(call_recording_warnings, _passage, tasks[key]): key for key in order}
         for fut in as_completed(futures):
             key = futures[fut]
-            out[key] = fut.result()
+            out[key], caught = fut.result()
+            reissue_warnings(caught)  # a worker's warnings belong in the report too
             _progress(len(out), len(tasks), key, out[key][2])
     return {key: out[key] for key in tasks}
 

@@ -11,7 +11,6 @@ import math
 import os
 import sys
 import time
-import warnings
 
 import numpy as np
 import pandas as pd
@@ -80,12 +79,11 @@ def _operation_run(damper, params, oc: OperationSpec, spec, speed: float):
 def _operation_worker(payload):
     """One operation passage in a worker process, built from the study file (the parameter objects do
     not pickle); returns its result and the warnings it gave, which the parent gives again."""
+    from workbench.processes import call_recording_warnings
+
     config, path, which, k, v = payload
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        spec = getattr(config.operation, which)
-        result = _operation_run(_dampers(config, path)[k], config.pantograph.build(path), config.operation, spec, v)
-    return result, [(str(w.message), w.category) for w in caught]
+    return call_recording_warnings(lambda: _operation_run(_dampers(config, path)[k], config.pantograph.build(path),
+                                                          config.operation, getattr(config.operation, which), v))
 
 
 def _parallel_passages(config: Config, path, which: str, keys: list, workers: int) -> dict:
@@ -94,7 +92,7 @@ def _parallel_passages(config: Config, path, which: str, keys: list, workers: in
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
-    from workbench.processes import deferred_signals, die_with_parent
+    from workbench.processes import deferred_signals, die_with_parent, reissue_warnings
 
     with ProcessPoolExecutor(max_workers=min(workers, len(keys)), mp_context=mp.get_context("spawn"),
                              initializer=die_with_parent) as pool:
@@ -102,8 +100,7 @@ def _parallel_passages(config: Config, path, which: str, keys: list, workers: in
             futures = [pool.submit(_operation_worker, (config, path, which, k, v)) for k, v in keys]
         out = [f.result() for f in futures]
     for _, caught in out:
-        for message, category in caught:
-            warnings.warn(message, category, stacklevel=2)
+        reissue_warnings(caught)
     return {key: result for key, (result, _) in zip(keys, out)}
 
 
