@@ -86,8 +86,9 @@ search:
   crossover: sbx               # children near their parents' values: NSGA-II's default (uniform) crossover only
   #   swaps values, so d0 and the holes are never moved a grid step towards the middle of their window; with
   #   it the best drawings of three runs of this search sat on the edge of their d0 window (yield 52-53 %,
-  #   measured); with SBX this study signs off two proposals (99.0 and 95.5 %). A search started from seed 7 instead still ends outside the
-  #   envelope at full resolution (measured): the search is seed-dependent, the report then says what misses
+  #   measured); with SBX this study signs off two proposals (99.0 and 95.5 %). Started from seed 7 instead,
+  #   the search still ends outside the envelope at full resolution (measured): it is seed-dependent, and the
+  #   report then says what the proposals miss
   solver: dynamic              # the quasi-static solver misses the compressibility lag (peaks 42 vs 32 kN)
   samples_per_cycle: 250       # peak force within 1.7 % of 2000 samples per cycle; proposals re-run at 2000
   cycles: 1                    # starting at full compression with P = 0, the first cycle is already periodic
