@@ -8,6 +8,7 @@ test is skipped, saying why, where they cannot be had."""
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import pytest
@@ -62,6 +63,11 @@ return out;
 
 def _check(driver, html: Path):
     driver.get(html.resolve().as_uri())
+    # a loaded machine may still be decoding the figures when the page's load event has fired
+    deadline = time.monotonic() + 30.0
+    while time.monotonic() < deadline and not driver.execute_script(
+            "return Array.from(document.images).every(i => i.complete && i.naturalWidth > 0)"):
+        time.sleep(0.2)
     got = driver.execute_script(CHECK)
     assert got["tables"], f"{html}: no table"
     for t in got["tables"]:
