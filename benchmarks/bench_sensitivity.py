@@ -4,7 +4,7 @@ The default study ``studies/j6h36_sobol.yaml`` with 16 of its parameters (Cd2 fi
 base samples, first and total order: 1024 x (16 + 2) = 18,432 designs, each simulated at the
 study's three excitations (dynamic solver), on the force-loop outputs; analysis (bootstrap
 intervals, convergence over the nested prefixes), uncertainty propagation, F-x band and the whole
-report included. Target (issue 16): end to end under 10 s on the 2-core machine.
+report included. Target: end to end within 5 s on the 2-core machine (was 10 s).
 
 Beside it, the estimated time of the same study evaluated design by design: a handful of
 single-design ``simulate`` calls and of ``scipy.integrate.solve_ivp`` (LSODA) runs per excitation,
@@ -94,7 +94,7 @@ def main(argv=None):
         text = (out / "report.md").read_text(encoding="utf-8")
         evaluation = float(text.split("Evaluation took ")[1].split(" s")[0])
         est = per_design_estimate(data, designs)
-        print(f"  end to end (sampling, evaluation, analysis, report): {total:7.1f} s   (target < 10 s)")
+        print(f"  end to end (sampling, evaluation, analysis, report): {total:7.1f} s   (target <= 5 s)")
         print(f"    of which evaluation of the {designs} designs:        {evaluation:7.1f} s "
               f"({designs * len(data['excitations']) / evaluation:,.0f} design-cycles/s)")
         print(f"    analysis, uncertainty, figures and report:         {total - evaluation:7.1f} s")
@@ -104,7 +104,7 @@ def main(argv=None):
         print(f"    scipy solve_ivp (LSODA):      {est['solve_ivp_s'] * 1e3:8.1f} ms/design -> "
               f"{est['solve_ivp_total_s']:9.0f} s = {est['solve_ivp_total_s'] / 3600:.1f} h "
               f"({est['solve_ivp_total_s'] / total:,.0f}x)")
-        print(f"  {'PASS' if total < 10 else 'FAIL'}: {total:.1f} s end to end")
+        print(f"  {'PASS' if total <= 5 else 'FAIL'}: {total:.1f} s end to end")
         if args.keep:
             print(f"  report kept in {out}/")
     finally:

@@ -58,7 +58,7 @@ def test_a_figure_whose_worker_died_is_rendered_in_process(tmp_path, monkeypatch
     monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "2")
 
     class DeadPool:
-        def submit(self, fn, blob):
+        def submit(self, fn, *args):
             f = Future()
             f.set_exception(BrokenProcessPool("a worker died"))
             return f
@@ -68,3 +68,48 @@ def test_a_figure_whose_worker_died_is_rendered_in_process(tmp_path, monkeypatch
     w.figure("f", _figure(3))
     w.report("# dead pool\n")
     assert (tmp_path / "dead" / "f.png").read_bytes() == (tmp_path / "serial" / "f.png").read_bytes()
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="figure workers need fork")
+def test_figures_built_in_workers_equal_the_in_process_ones(tmp_path, monkeypatch):
+    """``plot``: the worker builds the figure as well as drawing it; the same bytes as built here,
+    and the same when the worker died (rebuilt here from the builder and its arguments)."""
+    from concurrent.futures import Future
+    from concurrent.futures.process import BrokenProcessPool
+
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "0")
+    serial = ReportWriter(tmp_path / "serial")
+    for k in range(3):
+        serial.plot(f"f{k}", _figure, k)
+    assert not serial._pending
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "2")
+    parallel = ReportWriter(tmp_path / "parallel")
+    for k in range(3):
+        parallel.plot(f"f{k}", _figure, k)
+    assert len(parallel._pending) == 3
+    parallel.report("# parallel\n")
+    for k in range(3):
+        a = (tmp_path / "serial" / f"f{k}.png").read_bytes()
+        assert a[:8] == b"\x89PNG\r\n\x1a\n" and a == (tmp_path / "parallel" / f"f{k}.png").read_bytes()
+
+    class DeadPool:
+        def submit(self, fn, *args):
+            f = Future()
+            f.set_exception(BrokenProcessPool("a worker died"))
+            return f
+
+    monkeypatch.setattr(writer_module, "_pool", lambda: DeadPool())
+    dead = ReportWriter(tmp_path / "dead")
+    dead.plot("f1", _figure, 1)
+    dead.report("# dead pool\n")
+    assert (tmp_path / "dead" / "f1.png").read_bytes() == (tmp_path / "serial" / "f1.png").read_bytes()
+
+
+def test_plot_keeps_the_figure_object_when_collecting(tmp_path, monkeypatch):
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "2")
+    with writer_module.collecting() as found:
+        w = ReportWriter(tmp_path)
+        w.plot("f", _figure, 2)
+        w.report("# collected\n")
+    assert found.figures["f"].axes[0].get_title() == "figure 2"
+    assert (tmp_path / "f.png").exists()

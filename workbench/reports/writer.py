@@ -10,6 +10,7 @@ import atexit
 import contextlib
 import contextvars
 import dataclasses
+import functools
 import io
 import multiprocessing
 import os
@@ -17,6 +18,7 @@ import pickle
 import shutil
 import sys
 import tempfile
+from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
 from html import escape as html_escape
 from pathlib import Path
@@ -56,6 +58,11 @@ def _png(fig) -> bytes:
 def _render(blob: bytes) -> bytes:
     """A pickled figure rendered to PNG (in a worker process)."""
     return _png(pickle.loads(blob))
+
+
+def _build_and_render(builder, args: tuple, kwargs: dict) -> bytes:
+    """A figure built by ``builder(*args, **kwargs)`` and rendered to PNG (in a worker process)."""
+    return _png(builder(*args, **kwargs))
 
 
 def _pool() -> ProcessPoolExecutor:
@@ -252,7 +259,8 @@ class ReportWriter:
     def __init__(self, out_dir: Path):
         self.out_dir = Path(out_dir)
         self.written: list[Path] = []
-        self._pending: list[tuple[Path, Future, bytes]] = []
+        # (path, the worker's future, how to render it here if the worker died)
+        self._pending: list[tuple[Path, Future, Callable[[], bytes]]] = []
         self.collection: Collection | None = _COLLECTION.get()
 
     def _path(self, name: str) -> Path:
@@ -294,10 +302,27 @@ class ReportWriter:
 
                 with deferred_signals():  # the first submit forks the workers
                     future = _pool().submit(_render, blob)
-                self._pending.append((path, future, blob))
+                self._pending.append((path, future, functools.partial(_render, blob)))
                 return path
         self.written.append(atomic_write_bytes(path, _png(fig)))
         return path
+
+    def plot(self, name: str, builder: Callable, *args, **kwargs) -> Path:
+        """Write ``name.png`` of the figure ``builder(*args, **kwargs)`` returns. With figure
+        workers the figure is built there too, not only rendered: building a matplotlib figure
+        (axes, ticks, patches) costs as much as drawing it, so a report of many figures spreads
+        over the cores instead of waiting on this process (``builder`` a module-level function,
+        its arguments picklable). :meth:`figure` otherwise, or when collecting (the caller keeps
+        the figure object)."""
+        if self.collection is not None or figure_workers() == 0:
+            return self.figure(name, builder(*args, **kwargs))
+        from workbench.processes import deferred_signals
+
+        with deferred_signals():
+            future = _pool().submit(_build_and_render, builder, args, kwargs)
+        self._pending.append((self._path(f"{name}.png"), future,
+                              functools.partial(_build_and_render, builder, args, kwargs)))
+        return self._path(f"{name}.png")
 
     def finish(self) -> None:
         """Wait for the figures rendered in other processes and write them (a figure whose worker
@@ -306,12 +331,12 @@ class ReportWriter:
 
         global _POOL
         pending, self._pending = self._pending, []
-        for path, future, blob in pending:
+        for path, future, render_here in pending:
             try:
                 png = future.result()
             except BrokenProcessPool:
                 _POOL = None  # a new pool for the next study
-                png = _render(blob)
+                png = render_here()
             self.written.append(atomic_write_bytes(path, png))
 
     def text(self, name: str, text: str) -> Path:

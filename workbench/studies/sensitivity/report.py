@@ -350,7 +350,7 @@ def sobol_section(result: Result, writer: ReportWriter) -> list[str]:
     figs = []
     for out in dict.fromkeys(idx["output"]):
         name = f"sobol_{file_part(out)}"
-        writer.figure(name, bar_figure(idx[idx["output"] == out], out, m.conf_level))
+        writer.plot(name, bar_figure, idx[idx["output"] == out], out, m.conf_level)
         figs.append(f"![{out}]({name}.png)")
     md.append("\n".join(figs) + "\n")
     if res.convergence is not None and len(res.convergence):
@@ -362,8 +362,8 @@ def sobol_section(result: Result, writer: ReportWriter) -> list[str]:
                   "that is still wide asks for a larger N. Table: `sobol_convergence.csv`.\n")
         for out in dict.fromkeys(res.convergence["output"]):
             name = f"convergence_{file_part(out)}"
-            writer.figure(name, convergence_figure(res.convergence[res.convergence["output"] == out],
-                                                   f"{out}: indices as N doubles"))
+            writer.plot(name, convergence_figure, res.convergence[res.convergence["output"] == out],
+                        f"{out}: indices as N doubles")
             md.append(f"![convergence {out}]({name}.png)\n")
     return md
 
@@ -372,7 +372,7 @@ def morris_section(result: Result, writer: ReportWriter) -> list[str]:
     indices = result.analysis.indices
     writer.table("morris_indices", indices)
     rank_md = writer.table("ranking", ranking_table(indices, "mu_star_over_std"))
-    writer.figure("morris", morris_figure(indices))
+    writer.plot("morris", morris_figure, indices)
     lo, hi = MORRIS_UNBOUNDED_RANGE
     return ["## Morris screening\n",
             "`mu*` is the mean absolute elementary effect (the change of the output for a step across the parameter's "
@@ -433,7 +433,7 @@ def uncertainty_section(result: Result, writer: ReportWriter) -> list[str]:
     uq, m = result.config.uncertainty, result.config.method
     values = result.independent_outputs()
     band_q = uq.band.quantiles if uq.band is not None else (0.05, 0.95)
-    writer.figure("histograms", histogram_figure(result, values, band_q))
+    writer.plot("histograms", histogram_figure, result, values, band_q)
     md = ["## Uncertainty propagation\n",
           f"From the {result.independent_rows} independent rows (the `A` and `B` matrices) of the same Sobol' design: "
           "each is a draw from the joint input distribution (a scrambled quasi-random one, so the statistics converge "
@@ -463,7 +463,7 @@ def band_section(result: Result, writer: ReportWriter) -> list[str]:
     drawn = [n for n in plan.envelopes if plan.envelope_excitation[n] == plan.nominal_excitation]
     fig_title = (f"F-x loops at {plan.nominal_excitation} ({exc.velocity_amplitude:.3g} m/s): "
                  f"{result.band_designs} samples")
-    writer.figure("fx_band", band_figure(result, fig_title))
+    writer.plot("fx_band", band_figure, result, fig_title)
     envelope_words = (f" The target envelope{'s' if len(drawn) > 1 else ''} "
                       f"{', '.join(f'`{n}`' for n in drawn)} checked at this excitation "
                       f"{'are' if len(drawn) > 1 else 'is'} shaded green (bounds as lines)." if drawn else "")
