@@ -4,10 +4,10 @@ In one run, on one machine (wall and CPU seconds; the load average is printed, t
 0. the machine's vector speed: numpy's float64 ``exp`` elements per second on one thread over 1e7
    elements (best of 5); the throughputs are also given per exp element (design-steps per element),
    which divides out most of the machine's speed and load;
-1. throughput of ``simulate`` for the three models: ``dynamic`` (two chambers, the default; its
-   vector kernel and the scalar one it is checked against), ``dynamic_single_pressure`` (the paper's
-   form) and ``quasi_static``, at 1, 100 and 10,000 designs x one 2,000-sample cycle, with the first
-   call of each size (fresh output memory) beside the best of three;
+1. throughput of ``simulate`` for the three models: ``dynamic`` (two chambers, the default),
+   ``dynamic_single_pressure`` (the paper's form) and ``quasi_static``, each with its vector kernel
+   (the default) and the scalar one it is checked against, at 1, 100 and 10,000 designs x one
+   2,000-sample cycle, with the first call of each size (fresh output memory) beside the best of three;
 2. a profile at 10,000 designs: time per phase, Newton residual evaluations per step (mean, max)
    and transcendental calls per evaluation;
 3. two per-design baselines: the package's ``simulate_ivp`` (LSODA on the package's numpy
@@ -18,7 +18,8 @@ In one run, on one machine (wall and CPU seconds; the load average is printed, t
 5. 100,000 designs through ``map_chunks`` in a child process: peak memory, results independent of
    the chunk size.
 Targets: >= 0.03 design-steps per exp element for the default model at 10,000 designs (best of
-three); 100,000 designs under 2 GB peak.
+three); the single-pressure and quasi-static models' vector/scalar gain at least the default's, in
+the same run; 100,000 designs under 2 GB peak.
 """
 
 from __future__ import annotations
@@ -40,8 +41,7 @@ from workbench.excitation import sinusoid
 EXC = dict(amplitude=24.619e-3, frequency=0.64, samples_per_cycle=2000)
 MODELS = ("dynamic", "dynamic_single_pressure", "quasi_static")
 # the rows of the throughput table: (label, solver, simulate's keywords)
-RUNS = (("dynamic", "dynamic", {}), ("dynamic, scalar kernel", "dynamic", {"kernel": "scalar"}),
-        ("dynamic_single_pressure", "dynamic_single_pressure", {}), ("quasi_static", "quasi_static", {}))
+RUNS = tuple(row for m in MODELS for row in ((m, m, {}), (f"{m}, scalar kernel", m, {"kernel": "scalar"})))
 # transcendental calls per residual evaluation, counted in the kernels' source:
 # two chambers (chambers._system): per chamber exp x2 (eqs. 5, 6), log x2 (S), sqrt x1 (sqrt(2/rho));
 # three smoothed orifices (d0, rod path, shim valve) sqrt(sqrt()) each; an accepted last step
@@ -217,11 +217,16 @@ def profile(b, ex) -> None:
         sign = fsign if dyn else np.sign(ex.v)
         t_fused, c_fused, rf = timed(lambda d=dyn, s=sign: solvers.history(ex.t, ex.x, ex.v, s, b, consts,
                                                                            dynamic=d), 2)
+        t_fs, c_fs, rs = timed(lambda d=dyn, s=sign: solvers.history(ex.t, ex.x, ex.v, s, b, consts, dynamic=d,
+                                                                     kernel="scalar"), 2)
+        print(f"  profile, {name}: the lanes kernel's pass {t_fused:.3f} s (CPU {c_fused:.2f} s), the scalar "
+              f"kernel's {t_fs:.3f} s (CPU {c_fs:.2f} s); scalar residual evaluations per step: mean "
+              f"{rs['iterations_total'].sum() / steps:.3f}, max {rs['iterations_max'].max()}")
         # the structure before issue 16, kept for comparison: network, kernel and force in three passes
         t_kern1, c_kern1, (P, _, _) = timed(lambda d=dyn: solvers.pressure_history(ex.t, ex.x, ex.v, k_ext, consts,
                                                                                     dynamic=d), 2)
         t_force, _, _ = timed(lambda P=P, d=dyn: model.force(b, ex.v, P, 1e-3 if d else None), 2)
-        print(f"  profile, {name}: one fused pass {t_fused:.3f} s (CPU {c_fused:.2f} s); three passes as before: "
+        print(f"    {name}: three passes as before (scalar): "
               f"network {t_k:.3f} + kernel {t_kern1:.3f} (CPU {c_kern1:.2f}) + force (numpy) {t_force:.3f} s; "
               f"residual evaluations per step: mean {rf['iterations_total'].sum() / steps:.3f}, "
               f"max {rf['iterations_max'].max()}; {TRANSCENDENTALS[name]}")
@@ -303,6 +308,11 @@ def main():
     print(f"default model, vector kernel against the scalar one in this run: {r_vec / r_sc:.2f}x "
           f"({r_vec / e:.4f} against {r_sc / e:.4f} design-steps per exp element); target >= 0.03: "
           f"{'met' if r_vec / e >= 0.03 else 'not met'}")
+    for m in MODELS[1:]:
+        r_v, r_s = rates[m, 10_000], rates[f"{m}, scalar kernel", 10_000]
+        print(f"{m}, vector kernel against the scalar one in this run: {r_v / r_s:.2f}x ({r_v / e:.4f} against "
+              f"{r_s / e:.4f} design-steps per exp element) beside the default model's {r_vec / r_sc:.2f}x; "
+              f"target >= the default's gain: {'met' if r_v / r_s >= r_vec / r_sc else 'not met'}")
     a = memory_child(100_000, 4096)
     c = memory_child(2_000, 512)
     same = a["peak_force"][:50] == c["peak_force"][:50]

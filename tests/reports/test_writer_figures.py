@@ -113,3 +113,13 @@ def test_plot_keeps_the_figure_object_when_collecting(tmp_path, monkeypatch):
         w.report("# collected\n")
     assert found.figures["f"].axes[0].get_title() == "figure 2"
     assert (tmp_path / "f.png").exists()
+
+
+def test_plot_with_arguments_that_do_not_pickle_builds_here(tmp_path, monkeypatch):
+    import threading
+
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "2")
+    w = ReportWriter(tmp_path)
+    w.plot("f", lambda k, lock: _figure(k), 1, threading.Lock())  # neither a lambda nor a lock pickles
+    w.report("# built here\n")
+    assert (tmp_path / "f.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -48,6 +48,11 @@ class ParameterInfo:
     description: str = ""
 
 
+def _unpickle_parameters(values: dict, info: dict, name: str, source: str) -> PantographParameters:
+    return PantographParameters(values=types.MappingProxyType(values), info=types.MappingProxyType(info), name=name,
+                                source=source)
+
+
 @dataclasses.dataclass(frozen=True)
 class PantographParameters:
     """Scalar pantograph parameters (SI; angles in rad). Read with :func:`load_parameters`.
@@ -68,6 +73,11 @@ class PantographParameters:
 
     def names(self) -> list[str]:
         return list(self.values)
+
+    def __reduce__(self):
+        # the read-only mappings do not pickle: a copy goes as plain dicts (report figures are
+        # built in worker processes from results that hold a parameter set)
+        return (_unpickle_parameters, (dict(self.values), dict(self.info), self.name, self.source))
 
     def replace(self, **overrides) -> PantographParameters:
         """The same parameters with some values replaced (SI units; angles in rad)."""

@@ -60,8 +60,9 @@ def _render(blob: bytes) -> bytes:
     return _png(pickle.loads(blob))
 
 
-def _build_and_render(builder, args: tuple, kwargs: dict) -> bytes:
-    """A figure built by ``builder(*args, **kwargs)`` and rendered to PNG (in a worker process)."""
+def _build_and_render(blob: bytes) -> bytes:
+    """A figure built by a pickled ``(builder, args, kwargs)`` and rendered to PNG (in a worker process)."""
+    builder, args, kwargs = pickle.loads(blob)
     return _png(builder(*args, **kwargs))
 
 
@@ -316,12 +317,15 @@ class ReportWriter:
         the figure object)."""
         if self.collection is not None or figure_workers() == 0:
             return self.figure(name, builder(*args, **kwargs))
+        try:
+            blob = pickle.dumps((builder, args, kwargs))
+        except Exception:  # arguments that do not pickle: built here, drawn there
+            return self.figure(name, builder(*args, **kwargs))
         from workbench.processes import deferred_signals
 
         with deferred_signals():
-            future = _pool().submit(_build_and_render, builder, args, kwargs)
-        self._pending.append((self._path(f"{name}.png"), future,
-                              functools.partial(_build_and_render, builder, args, kwargs)))
+            future = _pool().submit(_build_and_render, blob)
+        self._pending.append((self._path(f"{name}.png"), future, functools.partial(_build_and_render, blob)))
         return self._path(f"{name}.png")
 
     def finish(self) -> None:

@@ -25,7 +25,8 @@ def _describe(case: str) -> str:
 # ------------------------------------------------------------------------------------ figures
 
 
-def _force_figure(plt, o: CatenaryOutcome):
+def _force_figure(o: CatenaryOutcome):
+    plt = pyplot()
     speeds = list(o.passages)
     fig, axes = plt.subplots(len(speeds), 1, figsize=(11, 3.2 * len(speeds)), squeeze=False)
     ranges = o.acceptance
@@ -57,7 +58,8 @@ def _force_figure(plt, o: CatenaryOutcome):
     return fig
 
 
-def _uplift_figure(plt, o: CatenaryOutcome):
+def _uplift_figure(o: CatenaryOutcome):
+    plt = pyplot()
     speeds = list(o.passages)
     ranges = o.acceptance
     fig, axes = plt.subplots(len(speeds), 2, figsize=(12, 3.2 * len(speeds)), squeeze=False,
@@ -84,7 +86,8 @@ def _uplift_figure(plt, o: CatenaryOutcome):
     return fig
 
 
-def _geometry_figure(plt, o: CatenaryOutcome):
+def _geometry_figure(o: CatenaryOutcome):
+    plt = pyplot()
     g = o.geometry
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 5.5), sharex=True)
     ax1.plot(g.x_m, g.messenger_height_m, label="messenger wire")
@@ -101,8 +104,9 @@ def _geometry_figure(plt, o: CatenaryOutcome):
     return fig
 
 
-def _sensitivity_figure(plt, o: CatenaryOutcome):
+def _sensitivity_figure(o: CatenaryOutcome):
     """Change of the mean and sigma from the adopted model, per case and speed."""
+    plt = pyplot()
     ch = o.sensitivity_change[o.sensitivity_change.case != "adopted"]
     cases = list(dict.fromkeys(ch.case))
     speeds = list(o.speeds_kmh)
@@ -239,19 +243,19 @@ def _reference_section(out: ReportWriter, o: CatenaryOutcome) -> list[str]:
     return sec
 
 
-def _catenary_section(out: ReportWriter, plt, o: CatenaryOutcome) -> str:
-    out.figure(f"{o.name}_static_state", _geometry_figure(plt, o))
+def _catenary_section(out: ReportWriter, o: CatenaryOutcome) -> str:
+    out.plot(f"{o.name}_static_state", _geometry_figure, o)
     out.table(f"{o.name}_model_summary", o.model_summary)
     out.table(f"{o.name}_parameters", o.parameters)
-    out.figure(f"{o.name}_contact_force", _force_figure(plt, o))
-    out.figure(f"{o.name}_support_uplift", _uplift_figure(plt, o))
+    out.plot(f"{o.name}_contact_force", _force_figure, o)
+    out.plot(f"{o.name}_support_uplift", _uplift_figure, o)
     w = o.analysis_window_m
     sec = [f"## {o.title}\n",
            f"{o.n_spans} spans of {o.span_length_m:g} m, assessed over the {o.central_spans} central spans "
            f"({w[0]:g}–{w[1]:g} m); {o.n_dof} free DOFs.\n",
            f"![static state]({o.name}_static_state.png)\n"]
     if o.is_reference:
-        out.figure(f"{o.name}_sensitivity", _sensitivity_figure(plt, o))
+        out.plot(f"{o.name}_sensitivity", _sensitivity_figure, o)
         sec += _reference_section(out, o)
     else:
         sec += ["### Figures (no acceptance bands in hand for this case)\n",
@@ -364,9 +368,8 @@ def _box(result: Result) -> Summary:
 
 def write(result: Result, context: StudyContext) -> None:
     """Write the tables, figures and the report of a finished study into ``context.out_dir``."""
-    plt = pyplot()
     out = ReportWriter(context.out_dir)
-    sections = [_catenary_section(out, plt, o) for o in result.catenaries]
+    sections = [_catenary_section(out, o) for o in result.catenaries]
     out.table("runs", result.runs)
     out.table("statistics", result.statistics)
     reference = next((o for o in result.catenaries if o.is_reference), None)

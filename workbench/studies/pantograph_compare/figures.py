@@ -7,13 +7,15 @@ import math
 import numpy as np
 
 from workbench.reports.figures import legend_below, legend_right
+from workbench.reports.plotting import pyplot
 
 COLORS = {"linear": "tab:blue", "nonlinear": "tab:red"}
 STYLES = {"lowering_throttle": "-", "quick_exhaust": "--"}
 
 
-def fig_raising(plt, labels, result):
+def fig_raising(labels, result):
     """The paper's Fig. 10 with the drive: (a) head height, (b) contact force, (c) bellows level."""
+    plt = pyplot()
     params, band = result.params, result.settle_band
     fig, (a, b, c) = plt.subplots(3, 1, figsize=(8, 8.5), sharex=True)
     for k, r in result.raising.items():
@@ -38,8 +40,9 @@ def fig_raising(plt, labels, result):
     return fig
 
 
-def fig_operation(plt, labels, result):
+def fig_operation(labels, result):
     """The paper's Fig. 11: contact force on the verdict catenary at the headline speed."""
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 4.2))
     any_r = next(iter(result.operation.values()))
     lo, hi = any_r.figures.band_low_N[0], any_r.figures.band_high_N[0]
@@ -60,8 +63,9 @@ def fig_operation(plt, labels, result):
     return fig
 
 
-def fig_lowering(plt, labels, result):
+def fig_lowering(labels, result):
     """The paper's Fig. 12: (a) velocity, (b) acceleration of the head while lowering, per exhaust."""
+    plt = pyplot()
     fig, (a, b) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
     his, los = [], []
     for (k, ex), r in result.lowering.items():
@@ -83,8 +87,9 @@ def fig_lowering(plt, labels, result):
     return fig
 
 
-def fig_lowering_stroke(plt, labels, result):
+def fig_lowering_stroke(labels, result):
     """Head height and damper stroke while lowering, with the inlet-hole zone."""
+    plt = pyplot()
     fig, (a, b) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for (k, ex), r in result.lowering.items():
         lab = f"{labels[k]}, {ex.replace('_', ' ')}"
@@ -105,8 +110,9 @@ def fig_lowering_stroke(plt, labels, result):
     return fig
 
 
-def fig_geometry(plt, result):
+def fig_geometry(result):
     """Damper stroke, lever ratio and bellows against head height, with the working point."""
+    plt = pyplot()
     g, params = result.geometry, result.params
     wp = result.working_point_table
     fig, (a, b, c) = plt.subplots(1, 3, figsize=(14, 4))
@@ -136,8 +142,9 @@ def fig_geometry(plt, result):
     return fig
 
 
-def fig_speeds(plt, labels, tabs):
+def fig_speeds(labels, tabs):
     """Contact-force std and share in the normal band against speed; ``tabs`` {catenary label: table}."""
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for (cat, tab), style in zip(tabs.items(), ("-", "--", ":")):
         for k, g in tab.groupby("damper", sort=False):

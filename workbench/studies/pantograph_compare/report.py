@@ -12,7 +12,6 @@ from workbench.pantograph import aerodynamic_uplift
 from workbench.reports import ReportWriter
 from workbench.reports.display import number, quantity
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
-from workbench.reports.plotting import pyplot
 from workbench.studies.base import StudyContext
 from workbench.studies.pantograph_compare import figures
 from workbench.studies.pantograph_compare.result import Result
@@ -300,7 +299,6 @@ def write(result: Result, ctx: StudyContext) -> None:
     """Write the tables, figures and the report of ``result`` into ``ctx.out_dir``."""
     r, cfg = result, result.config
     writer = ReportWriter(ctx.out_dir)
-    plt = pyplot()
     labels = labels_of(r)
     claims = claims_table(r)
     md = {
@@ -323,12 +321,12 @@ def write(result: Result, ctx: StudyContext) -> None:
                  "(`operation_cross_check_speeds.csv`):\n\n" + writer.table("operation_cross_check", r.cross_table)
                  + "\n" + writer.table("operation_cross_check_speeds", r.cross_speeds_table))
     sens_md = {k: writer.table(f"sensitivity_{k}", v) for k, v in r.sensitivity.items()}
-    writer.figure("fig10_raising", figures.fig_raising(plt, labels, r))
-    writer.figure("fig11_operation", figures.fig_operation(plt, labels, r))
-    writer.figure("fig12_lowering", figures.fig_lowering(plt, labels, r))
-    writer.figure("lowering_stroke", figures.fig_lowering_stroke(plt, labels, r))
-    writer.figure("frame_geometry", figures.fig_geometry(plt, r))
-    writer.figure("operation_vs_speed", figures.fig_speeds(plt, labels, speed_tabs))
+    writer.plot("fig10_raising", figures.fig_raising, labels, r)
+    writer.plot("fig11_operation", figures.fig_operation, labels, r)
+    writer.plot("fig12_lowering", figures.fig_lowering, labels, r)
+    writer.plot("lowering_stroke", figures.fig_lowering_stroke, labels, r)
+    writer.plot("frame_geometry", figures.fig_geometry, r)
+    writer.plot("operation_vs_speed", figures.fig_speeds, labels, speed_tabs)
     write_page(writer, _page(r, md, cross, sens_md, run_warnings(ctx)))
     ctx.headline = "paper's claims: " + "; ".join(
         f"{str(c).split(':')[0].strip()} {v}" for c, v in zip(claims["claim"], claims["verdict"]))
