@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from workbench.damper import LinearDampers, linear_damper, reference_design
+from workbench.damper import LinearDampers, linear_damper, make_batch, reference_design
 from workbench.errors import InputError
 from workbench.pantograph import (
     aerodynamic_uplift,
@@ -110,3 +110,26 @@ def test_catenary_switch():
         simulate_operation(linear_damper(), catenary="finite_elements")
     with pytest.raises(InputError, match="no options"):
         simulate_operation(linear_damper(), catenary={"model": "stiffness", "parameter_set": "en50318"})
+
+
+@pytest.mark.parametrize("which", ["nonlinear", "linear"])
+def test_compiled_stiffness_run_equals_the_python_loop(which):
+    """The compiled kernel is the default on the stiffness catenary; the numpy loop its reference:
+    every contact-force figure, the histories and the flags agree to round-off (1e-9 relative),
+    each design run on its own (the loop waits for the whole batch, the kernel does not)."""
+    dampers = (make_batch(reference_design(), {"d0": np.array([0.5e-3, 0.7e-3])}) if which == "nonlinear"
+               else linear_damper(np.array([172e3, 90e3])))
+    kw = {"speed_kmh": 320.0, "n_spans": 3, "skip_spans": 1}
+    fast = simulate_operation(dampers, **kw)
+    for i in range(2):
+        ref = simulate_operation(dampers[i : i + 1] if which == "nonlinear" else linear_damper(dampers.C[i : i + 1]),
+                                 engine="python", **kw)
+        scale = ref.contact_force.max()
+        assert np.abs(fast.contact_force[i] - ref.contact_force[0]).max() <= 1e-9 * scale
+        assert np.abs(fast.damper_x[i] - ref.damper_x[0]).max() <= 1e-12
+        assert np.abs(fast.damper_force[i] - ref.damper_force[0]).max() <= 1e-9 * np.abs(ref.damper_force).max()
+        for col in ("mean_N", "std_N", "statistical_min_N", "actual_max_N"):
+            assert fast.figures[col].iloc[i] == pytest.approx(ref.figures[col].iloc[0], rel=1e-9)
+        assert fast.converged[i] and ref.converged[0]
+    with pytest.raises(InputError, match="engine"):
+        simulate_operation(dampers, engine="numba", **kw)

@@ -47,10 +47,13 @@ import pandas as pd
 
 from workbench.catenary import Catenary, LumpedPantograph, simulate_passage
 from workbench.catenary.postprocess import lowpass_filter
+from workbench.damper import model, orifices
 from workbench.damper.coupled import DamperStepper
 from workbench.damper.design import DamperDesigns
 from workbench.damper.linear import LinearDampers
+from workbench.damper.simulate import DEFAULT_FRICTION_VELOCITY
 from workbench.errors import InputError, unknown_name_message
+from workbench.pantograph import operation_kernel
 from workbench.pantograph.frame import Frame
 from workbench.pantograph.metrics import DEFAULT_BAND, DEFAULT_CUTOFF, contact_force_figures
 from workbench.pantograph.parameter_set import PantographParameters, as_parameters
@@ -143,7 +146,7 @@ def simulate_operation(designs: DamperDesigns | LinearDampers, params=None, *, s
                        skip_spans: int = 4, dynamic: bool = True, iterations: int = 6,
                        catenary_damping: float = 0.0, band: float = DEFAULT_BAND,
                        cutoff_Hz: float = DEFAULT_CUTOFF, record: bool = True,
-                       numba_threads: int | None = 1) -> OperationResult:
+                       numba_threads: int | None = 1, engine: str = "compiled") -> OperationResult:
     """Run the three-mass pantograph with each damper along a catenary at constant speed.
 
     Parameters
@@ -162,6 +165,9 @@ def simulate_operation(designs: DamperDesigns | LinearDampers, params=None, *, s
     catenary_damping : stiffness model: dashpot at the contact point [N s/m]
     band, cutoff_Hz : normal band (relative half-width) and low-pass cut-off [Hz]
     record : keep head displacement and damper histories (the contact force is always kept)
+    engine : stiffness model: ``"compiled"`` (default; one compiled pass per design for the
+        two-chamber and the linear damper, :mod:`workbench.pantograph.operation_kernel`) or
+        ``"python"`` (the numpy loop over time, its reference; every damper model)
     """
     p = as_parameters(params)
     options = {"model": catenary} if isinstance(catenary, str) else dict(catenary)
@@ -170,6 +176,8 @@ def simulate_operation(designs: DamperDesigns | LinearDampers, params=None, *, s
         raise InputError(unknown_name_message("catenary model", str(model), CATENARY_MODELS))
     if not speed_kmh > 0:
         raise InputError(f"speed_kmh must be > 0, got {speed_kmh!r}")
+    if engine not in ("compiled", "python"):
+        raise InputError(f"engine must be 'compiled' or 'python', got {engine!r}")
     with _numba_threads(numba_threads):
         if model == "finite_element":
             return _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options, dynamic)
@@ -177,11 +185,11 @@ def simulate_operation(designs: DamperDesigns | LinearDampers, params=None, *, s
             raise InputError(f"the stiffness catenary takes no options {sorted(options)}; "
                              "set catenary stiffness values through the pantograph parameters")
         return _simulate_stiffness(designs, p, speed_kmh, dt, n_spans, skip_spans, dynamic, iterations,
-                                   catenary_damping, band, cutoff_Hz, record)
+                                   catenary_damping, band, cutoff_Hz, record, engine)
 
 
 def _simulate_stiffness(designs, p, speed_kmh, dt, n_spans, skip_spans, dynamic, iterations, c_cat, band,
-                        cutoff_Hz, record) -> OperationResult:
+                        cutoff_Hz, record, engine) -> OperationResult:
     start = time.perf_counter()
     if not (0 < dt <= 2e-3):
         raise InputError(f"time step dt must be in (0, 2e-3] s, got {dt!r}")
@@ -204,13 +212,6 @@ def _simulate_stiffness(designs, p, speed_kmh, dt, n_spans, skip_spans, dynamic,
     K0 = K.copy()
     K0[0, 0] += float(catenary_stiffness(0.0, p))
     q_static = np.linalg.solve(K0, np.array([F_a, 0.0, F_s]))
-    q = np.tile(q_static, (n, 1))
-    v = np.zeros((n, 3))
-    v_prev = v.copy()
-    y3_0 = q_static[2]
-    x = np.full(n, wp.damper_x)
-    stepper = DamperStepper(designs, dynamic=dynamic)
-
     length = n_spans * p.span_length
     steps = int(math.floor(length / (v_train * dt)))
     t = dt * np.arange(steps + 1)
@@ -219,11 +220,68 @@ def _simulate_stiffness(designs, p, speed_kmh, dt, n_spans, skip_spans, dynamic,
     k_end = catenary_stiffness(s[1:], p)
     Fc_hist = np.empty((n, steps + 1))
     Fc_hist[:, 0] = catenary_stiffness(0.0, p) * q_static[0]
-    y1_hist = np.empty((n, steps + 1)) if record else None
-    xd_hist = np.empty((n, steps + 1)) if record else None
-    Fd_hist = np.empty((n, steps + 1)) if record else None
+    width = steps + 1 if record else 0
+    y1_hist, xd_hist, Fd_hist = np.empty((n, width)), np.empty((n, width)), np.empty((n, width))
     if record:
-        y1_hist[:, 0], xd_hist[:, 0], Fd_hist[:, 0] = q_static[0], x, 0.0
+        y1_hist[:, 0], xd_hist[:, 0], Fd_hist[:, 0] = q_static[0], wp.damper_x, 0.0
+    chain = (B, K, Ainv_T, q_static, F_a, F_s, r, wp.damper_x)
+    if engine == "compiled" and (isinstance(designs, LinearDampers) or dynamic):
+        converged = _stiffness_compiled(designs, chain, k_mid, k_end, c_cat, dt, iterations, Fc_hist, y1_hist,
+                                        xd_hist, Fd_hist)
+    else:
+        converged = _stiffness_python(designs, chain, k_mid, k_end, c_cat, dt, iterations, dynamic, Fc_hist, y1_hist,
+                                      xd_hist, Fd_hist)
+    if not record:
+        y1_hist = xd_hist = Fd_hist = None
+    window = s >= skip_spans * p.span_length
+    nominal = F_s + F_a
+    filtered = lowpass_filter(Fc_hist, 1.0 / dt, cutoff_Hz, axis=1)
+    figures = contact_force_figures(Fc_hist, 1.0 / dt, window, nominal_N=nominal, band=band,
+                                    cutoff_Hz=cutoff_Hz, filtered=filtered)
+    figures["converged"] = converged
+    return OperationResult(model="stiffness", speed_kmh=float(speed_kmh), t=t, position_m=s, contact_force=Fc_hist,
+                           contact_force_filtered=filtered, head_displacement=y1_hist, window=window,
+                           figures=figures, nominal_force_N=nominal, working_point=wp, converged=converged,
+                           damper_x=xd_hist, damper_force=Fd_hist, elapsed_s=time.perf_counter() - start)
+
+
+def _stiffness_compiled(designs, chain, k_mid, k_end, c_cat, dt, iterations, Fc_hist, y1_hist, xd_hist,
+                        Fd_hist) -> np.ndarray:
+    """The stiffness-catenary steps in the compiled kernel (:mod:`.operation_kernel`); returns
+    ``converged`` (n,)."""
+    B, K, Ainv_T, q_static, F_a, F_s, r, x_w = chain
+    n = len(designs)
+    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    if isinstance(designs, DamperDesigns):
+        kind, lin_C, bidirectional = operation_kernel.TWO_CHAMBER, np.zeros(n), False
+        arrays = (f(designs.inlet_positions), f(designs.inlet_diameters), designs.shielding == "partial",
+                  f(designs.params["Cd1"]), f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])),
+                  designs.flow_network == "literal", f(model.design_constants(designs)))
+    else:
+        kind, lin_C, bidirectional = operation_kernel.LINEAR, f(designs.C), bool(designs.bidirectional)
+        arrays = (np.zeros((n, 1)), np.zeros((n, 1)), False, np.zeros(n), np.zeros(n), np.zeros(n), False,
+                  np.zeros((n, len(model.CONSTANTS))))
+    converged = np.ones(n, dtype=bool)
+    operation_kernel.run_designs(kind, lin_C, bidirectional, *arrays, f(B), f(K), f(Ainv_T), f(q_static),
+                                 np.array([F_a, F_s, x_w]), float(r), f(k_mid), f(k_end), float(c_cat), float(dt),
+                                 int(iterations), DEFAULT_FRICTION_VELOCITY, Fc_hist, y1_hist, xd_hist, Fd_hist,
+                                 converged)
+    return converged
+
+
+def _stiffness_python(designs, chain, k_mid, k_end, c_cat, dt, iterations, dynamic, Fc_hist, y1_hist, xd_hist,
+                      Fd_hist) -> np.ndarray:
+    """The stiffness-catenary steps in numpy over the designs (the reference of the compiled
+    kernel; every damper model); returns ``converged`` (n,)."""
+    B, K, Ainv_T, q_static, F_a, F_s, r, x_w = chain
+    n, steps = Fc_hist.shape[0], Fc_hist.shape[1] - 1
+    record = y1_hist.shape[1] > 0
+    q = np.tile(q_static, (n, 1))
+    v = np.zeros((n, 3))
+    v_prev = v.copy()
+    y3_0 = q_static[2]
+    x = np.full(n, x_w)
+    stepper = DamperStepper(designs, dynamic=dynamic)
     converged = np.ones(n, dtype=bool)
     change = np.zeros(n)
     f = np.zeros((n, 3))
@@ -235,7 +293,7 @@ def _simulate_stiffness(designs, p, speed_kmh, dt, n_spans, skip_spans, dynamic,
             if it == int(iterations) - 1 or (it >= 1 and bool(np.all(change <= 1e-12 + 1e-7 * np.abs(v1).max(axis=1)))):
                 commit = True
             q1 = q + 0.5 * dt * (v + v1)
-            x1 = wp.damper_x - r * (q1[:, 2] - y3_0)
+            x1 = x_w - r * (q1[:, 2] - y3_0)
             Fd = stepper.force(x1, (x1 - x) / dt, dt, commit=commit)
             y1m = 0.5 * (q[:, 0] + q1[:, 0])
             vy1m = 0.5 * (v[:, 0] + v1[:, 0])
@@ -250,22 +308,12 @@ def _simulate_stiffness(designs, p, speed_kmh, dt, n_spans, skip_spans, dynamic,
         converged &= change <= 10 * (1e-12 + 1e-7 * np.abs(v1).max(axis=1))
         q1 = q + 0.5 * dt * (v + v1)
         v_prev, v, q = v, v1, q1
-        x = wp.damper_x - r * (q[:, 2] - y3_0)
+        x = x_w - r * (q[:, 2] - y3_0)
         y1, vy1 = q[:, 0], v[:, 0]  # the contact force at the step's end (the midpoint value drove the step)
         Fc_hist[:, j + 1] = np.where(y1 > 0.0, np.maximum(0.0, k_end[j] * y1 + c_cat * vy1), 0.0)
         if record:
             y1_hist[:, j + 1], xd_hist[:, j + 1], Fd_hist[:, j + 1] = q[:, 0], x, Fd
-    converged &= stepper.converged & np.isfinite(q).all(axis=1)
-    window = s >= skip_spans * p.span_length
-    nominal = F_s + F_a
-    filtered = lowpass_filter(Fc_hist, 1.0 / dt, cutoff_Hz, axis=1)
-    figures = contact_force_figures(Fc_hist, 1.0 / dt, window, nominal_N=nominal, band=band,
-                                    cutoff_Hz=cutoff_Hz, filtered=filtered)
-    figures["converged"] = converged
-    return OperationResult(model="stiffness", speed_kmh=float(speed_kmh), t=t, position_m=s, contact_force=Fc_hist,
-                           contact_force_filtered=filtered, head_displacement=y1_hist, window=window,
-                           figures=figures, nominal_force_N=nominal, working_point=wp, converged=converged,
-                           damper_x=xd_hist, damper_force=Fd_hist, elapsed_s=time.perf_counter() - start)
+    return converged & stepper.converged & np.isfinite(q).all(axis=1)
 
 
 _FE_OPTIONS = ("parameter_set", "element_size_m", "contact_stiffness_N_per_m", "central_spans")
