@@ -82,12 +82,24 @@ class DamperStepper:
         if isinstance(designs, DamperDesigns):
             self._consts = model.design_constants(designs)
             self._d0_area = orifices.circle_area(designs.params["d0"])
+            # the two-chamber step's per-design arrays, made once: a host calls force() every pass of
+            # every step (tens of thousands of calls), where building them cost ~90 % of a call
+            f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+            self._holes = (f(designs.inlet_positions), f(designs.inlet_diameters), f(designs.outlet_area),
+                           f(self._d0_area), f(designs.params["Cd1"]), designs.shielding == "partial",
+                           designs.flow_network == "literal", f(self._consts))
 
     def reset(self) -> None:
         self.pressure[:] = 0.0
         self.pressure_extension[:] = 0.0
         self.pressure_compression[:] = 0.0
         self.converged[:] = True
+
+    def _per_design(self, a) -> np.ndarray:
+        """``a`` as a contiguous float array of shape (n,) (a scalar is broadcast)."""
+        if isinstance(a, np.ndarray) and a.shape == (self.n,) and a.dtype == np.float64 and a.flags.c_contiguous:
+            return a
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(a, float), (self.n,)))
 
     def _k_ext(self, x: np.ndarray) -> np.ndarray:
         ds = self.designs
@@ -102,14 +114,15 @@ class DamperStepper:
         ``commit=False`` evaluates without advancing the stored pressure (for iterations of an
         implicit host integrator).
         """
-        x = np.broadcast_to(np.asarray(x, float), (self.n,))
-        v = np.broadcast_to(np.asarray(v, float), (self.n,))
+        x, v = self._per_design(x), self._per_design(v)
         if isinstance(self.designs, LinearDampers):
             return self.designs.force(v[:, None])[:, 0]
         if self.two_chambers:
-            pe, pc, F, ok = chambers.pressure_step(self.pressure_extension, self.pressure_compression, x, v,
-                                                   np.tanh(v / self.friction_velocity), self.designs, self._consts,
-                                                   dt)
+            n = self.n
+            pe, pc, F, ok = np.empty(n), np.empty(n), np.empty(n), np.empty(n, np.bool_)
+            # chambers.pressure_step's kernel, on the arrays made once
+            chambers._step_all(self.pressure_extension, self.pressure_compression, x, v,
+                               np.tanh(v / self.friction_velocity), *self._holes, float(dt), pe, pc, F, ok)
             if commit:
                 self.pressure_extension, self.pressure_compression = pe, pc
                 self.pressure = np.maximum(pe, pc)
