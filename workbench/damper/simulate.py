@@ -270,8 +270,9 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
         the result's ``excitation`` is then that last cycle. For metrics-only runs (sensitivity,
         search) of multi-cycle excitations.
     kernel : {"lanes", "scalar"}
-        Two chambers only [-]: the compiled pass with designs in the vector unit's lanes
-        (:mod:`workbench.damper.lanes`) or one design at a time (the reference; results agree to ~1e-12).
+        The compiled pass with designs in the vector unit's lanes (:mod:`workbench.damper.lanes`,
+        :mod:`workbench.damper.lanes_single`) or one design at a time (the reference; results agree to
+        ~1e-12 of the peak) [-].
 
     Returns
     -------
@@ -316,7 +317,7 @@ def simulate(designs: DamperDesigns | LinearDampers, excitation: Excitation, sol
         part = designs[lo:lo + chunk_size]
         sl = slice(lo, lo + len(part))
         r = solvers.history(excitation.t, excitation.x, excitation.v, fsign, part, dynamic=dynamic, store_from=j0,
-                            out={"P": P[sl], "F": F[sl]})
+                            out={"P": P[sl], "F": F[sl]}, kernel=kernel)
         ok[sl], it_max[sl], it_sum[sl] = r["converged"], r["iterations_max"], r["iterations_total"]
     return SimulationResult(designs, stored, solver, P, F, ok, it_max, newton_iterations_total=it_sum)
 

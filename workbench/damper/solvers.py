@@ -37,39 +37,49 @@ _AP, _LAM, _AT, _T, _T0 = IDX["alpha_p"], IDX["lambda_T"], IDX["alpha_T"], IDX["
 _FRIC = IDX["f_c"]
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
-def _residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt):
-    """Step residual r(u) and dr/du (the pressure dependence of rho and mu included, with
-    d ln(rho)/dP taken as kappa: beta's own slope is negligible), so Newton converges quadratically."""
-    P = u * u
-    pa = P + c[_P0]
-    rho = oil.density(pa, c[_T], c[_RHO0], c[_EPS0], c[_P0], c[_BE0], c[_AT], c[_T0])
-    mu = oil.viscosity(pa, c[_T], c[_MU0], c[_EPS0], c[_P0], c[_AP], c[_LAM], c[_T0])
-    kappa = oil.storage_coefficient(pa, c[_EPS0], c[_P0], c[_BE0])
-    dlnmu = oil.viscosity_log_derivative(pa, c[_EPS0], c[_P0], c[_AP])
-    s2r = math.sqrt(2.0 / rho)
-    orifice_slope = s2r * (1.0 - kappa * P)        # d(s2r u)/du
-    leak = c[_LEXT] if ext else c[_LCMP]
-    q_leak = leak * P / mu                          # eq. (10)
-    dq_leak = 2.0 * leak * u / mu * (1.0 - P * dlnmu)
-    if ext:
-        q = k_ext * s2r * u                         # eqs. (12)-(13)
-        dq = k_ext * orifice_slope
-    else:
-        lift = c[_LG] * P                           # eq. (17)
-        dlift = 2.0 * c[_LG] * u
-        if lift > c[_WMAX]:
-            lift = c[_WMAX]
-            dlift = 0.0
-        k = c[_K0] + c[_VC] * lift                  # eqs. (14), (18)
-        q = k * s2r * u
-        dq = k * orifice_slope + c[_VC] * dlift * s2r * u
-    r = dt * (q + q_leak - displaced)
-    dr = dt * (dq + dq_leak)
-    if volume > 0.0:
-        r += volume * (a0 * oil.storage_integral(pa, c[_EPS0], c[_P0], c[_BE0]) - hist)
-        dr += volume * a0 * kappa * 2.0 * u
-    return r, dr
+def _laws(viscosity, viscosity_log_derivative, density, storage_coefficient, storage_integral):
+    """The step residual with the given oil laws (:func:`workbench.damper.oil._laws`): the module's
+    for the scalar kernel (the reference), the polynomial exp and log's for the vector one
+    (:mod:`workbench.damper.lanes_single`)."""
+    @numba.njit(inline="always", error_model="numpy")
+    def residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt):
+        """Step residual r(u) and dr/du (the pressure dependence of rho and mu included, with
+        d ln(rho)/dP taken as kappa: beta's own slope is negligible), so Newton converges quadratically."""
+        P = u * u
+        pa = P + c[_P0]
+        rho = density(pa, c[_T], c[_RHO0], c[_EPS0], c[_P0], c[_BE0], c[_AT], c[_T0])
+        mu = viscosity(pa, c[_T], c[_MU0], c[_EPS0], c[_P0], c[_AP], c[_LAM], c[_T0])
+        kappa = storage_coefficient(pa, c[_EPS0], c[_P0], c[_BE0])
+        dlnmu = viscosity_log_derivative(pa, c[_EPS0], c[_P0], c[_AP])
+        s2r = math.sqrt(2.0 / rho)
+        orifice_slope = s2r * (1.0 - kappa * P)        # d(s2r u)/du
+        leak = c[_LEXT] if ext else c[_LCMP]
+        q_leak = leak * P / mu                          # eq. (10)
+        dq_leak = 2.0 * leak * u / mu * (1.0 - P * dlnmu)
+        if ext:
+            q = k_ext * s2r * u                         # eqs. (12)-(13)
+            dq = k_ext * orifice_slope
+        else:
+            lift = c[_LG] * P                           # eq. (17)
+            dlift = 2.0 * c[_LG] * u
+            if lift > c[_WMAX]:
+                lift = c[_WMAX]
+                dlift = 0.0
+            k = c[_K0] + c[_VC] * lift                  # eqs. (14), (18)
+            q = k * s2r * u
+            dq = k * orifice_slope + c[_VC] * dlift * s2r * u
+        r = dt * (q + q_leak - displaced)
+        dr = dt * (dq + dq_leak)
+        if volume > 0.0:
+            r += volume * (a0 * storage_integral(pa, c[_EPS0], c[_P0], c[_BE0]) - hist)
+            dr += volume * a0 * kappa * 2.0 * u
+        return r, dr
+
+    return residual
+
+
+_residual = _laws(oil.viscosity, oil.viscosity_log_derivative, oil.density, oil.storage_coefficient,
+                  oil.storage_integral)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -281,6 +291,25 @@ def _extension_coefficient(x, pos, dia, partial, cd1, outlet_area, d0_area, lite
                                                    d0_area, literal)
 
 
+@numba.njit(cache=True, error_model="numpy")
+def _guess_coefficients(t, dynamic):
+    """Weights (m, 4) of the last four samples' u in the Newton guess at each sample: Lagrange
+    extrapolation (cubic once four samples are known), shared by every design."""
+    m = t.shape[0]
+    co = np.zeros((m, 4))
+    for j in range(2, m):
+        k = min(j - 1, 4) if dynamic else min(j, 4)
+        for a in range(k):
+            w_a = 1.0
+            for b in range(k):
+                if b != a:
+                    w_a *= (t[j] - t[j - 1 - b]) / (t[j - 1 - a] - t[j - 1 - b])
+            co[j, a] = w_a
+    if m > 1:
+        co[1, 0] = 1.0
+    return co
+
+
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
                    dynamic, p_initial, j0, P, F, it_max, it_sum, ok):
@@ -294,17 +323,7 @@ def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0
     """
     n = consts.shape[0]
     m = t.shape[0]
-    co = np.zeros((m, 4))  # extrapolation weights of the last four samples, shared by every design
-    for j in range(2, m):
-        k = min(j - 1, 4) if dynamic else min(j, 4)
-        for a in range(k):
-            w_a = 1.0
-            for b in range(k):
-                if b != a:
-                    w_a *= (t[j] - t[j - 1 - b]) / (t[j - 1 - a] - t[j - 1 - b])
-            co[j, a] = w_a
-    if m > 1:
-        co[1, 0] = 1.0
+    co = _guess_coefficients(t, dynamic)
     for i in numba.prange(n):
         c = consts[i]
         pos = positions[i]
@@ -375,7 +394,7 @@ def _history_fused(t, x, v, friction_sign, positions, diameters, outlet_area, d0
 
 
 def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_initial=None, store_from: int = 0,
-            out=None):
+            out=None, kernel: str = "lanes"):
     """Single-pressure pressure and force histories of a batch in one compiled pass.
 
     Parameters
@@ -400,6 +419,8 @@ def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_in
         First sample stored [-]; the histories have m - store_from samples.
     out : dict, optional
         Preallocated C-contiguous ``P`` [Pa gauge], ``F`` [N], each (n, m - store_from), to write into.
+    kernel : {"lanes", "scalar"}
+        The vector kernel (:mod:`workbench.damper.lanes_single`) or the scalar one, its reference [-].
 
     Returns
     -------
@@ -411,7 +432,7 @@ def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_in
     -----
     Continuity of eqs. (3)-(4), (8), (11), extension network eqs. (12)-(13), force eqs. (1)-(2).
     """
-    from workbench.damper import model
+    from workbench.damper import lanes, lanes_single, model
 
     n, m = len(designs), np.shape(t)[0]
     f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
@@ -423,10 +444,14 @@ def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_in
     res = {"iterations_max": np.empty(n, np.int64), "iterations_total": np.empty(n, np.int64),
            "converged": np.empty(n, np.bool_)}
     p0 = np.zeros(n) if p_initial is None else f(p_initial)
-    _history_fused(f(t), f(x), f(v), f(friction_sign), f(designs.inlet_positions), f(designs.inlet_diameters),
-                   f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])), f(designs.params["Cd1"]),
-                   designs.shielding == "partial", designs.flow_network == "literal", consts, bool(dynamic), p0,
-                   int(store_from),
-                   out["P"], out["F"], res["iterations_max"], res["iterations_total"], res["converged"])
+    args = (f(t), f(x), f(v), f(friction_sign), f(designs.inlet_positions), f(designs.inlet_diameters),
+            f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])), f(designs.params["Cd1"]),
+            designs.shielding == "partial", designs.flow_network == "literal", consts)
+    outs = (int(store_from), out["P"], out["F"], res["iterations_max"], res["iterations_total"], res["converged"])
+    if kernel == "lanes":
+        kern = lanes_single._history_dynamic if dynamic else lanes_single._history_quasi_static
+        kern(*args, p0, *outs, lanes.LANES)
+    else:
+        _history_fused(*args, bool(dynamic), p0, *outs)
     res.update(P=out["P"], F=out["F"])
     return res
