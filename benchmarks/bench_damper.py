@@ -228,7 +228,7 @@ def profile(b, ex) -> None:
         t_force, _, _ = timed(lambda P=P, d=dyn: model.force(b, ex.v, P, 1e-3 if d else None), 2)
         print(f"    {name}: three passes as before (scalar): "
               f"network {t_k:.3f} + kernel {t_kern1:.3f} (CPU {c_kern1:.2f}) + force (numpy) {t_force:.3f} s; "
-              f"residual evaluations per step: mean {rf['iterations_total'].sum() / steps:.3f}, "
+              f"lanes kernel's residual evaluations per step: mean {rf['iterations_total'].sum() / steps:.3f}, "
               f"max {rf['iterations_max'].max()}; {TRANSCENDENTALS[name]}")
     threads = numba.get_num_threads()
     numba.set_num_threads(1)
