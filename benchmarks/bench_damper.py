@@ -268,7 +268,7 @@ def main():
             rates[label, n] = n * steps / t
             cold = (f"; first call {first:.3f} s = {n * steps / first:.3e} = {n * steps / first / e0:.4f} per exp "
                     "element (fresh memory)" if n >= 10_000 else "")
-            print(f"  {label:24s} {n:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) {rates[label, n]:12.3e} design-steps/s "
+            print(f"  {label:38s} {n:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) {rates[label, n]:12.3e} design-steps/s "
                   f"= {rates[label, n] / e0:.4f} per exp element{cold}")
     e1 = exp_rate()
     print(f"numpy float64 exp again after the table: {e1:.3e} elements/s (the load moved by "
@@ -278,7 +278,7 @@ def main():
     t, c, _ = timed(lambda: simulate(b, ex, "dynamic", keep_chambers=False, last_cycle_only=True), repeat=3,
                     keep=False)
     rates["metrics_only", 10_000] = 10_000 * steps / t
-    print(f"  {'dynamic, metrics-only':24s} {10_000:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) "
+    print(f"  {'dynamic, metrics-only':38s} {10_000:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) "
           f"{rates['metrics_only', 10_000]:12.3e} design-steps/s (keep_chambers=False: what the studies run)")
     profile(batch(10_000), ex)
     b3 = batch(3)

@@ -36,10 +36,12 @@ _A_ANN, _A_ROD, _A_BORE, _TRAVEL = IDX["A_ann"], IDX["A_rod"], IDX["A_bore"], ID
 _P0, _EPS0, _BE0, _LG, _WMAX, _FRIC = IDX["P0"], IDX["eps0"], IDX["beta_e0"], IDX["lift_gain"], IDX["max_lift"], \
     IDX["f_c"]
 
-# rows of the lanes' state array (state: 0 iterating, 1 done)
+# rows of the lanes' state array (state: 0 iterating, 1 done); the per-design statistics are rows too
+# (float counts, exact below 2^53), so that the per-sample bookkeeping is vector code as well
 (_Z_U1, _Z_U2, _Z_U3, _Z_U4, _Z_S1, _Z_S2, _Z_U, _Z_LO, _Z_HI, _Z_ZT, _Z_STATE, _Z_EVALS, _Z_KEXT, _Z_DISP, _Z_VOL,
- _Z_HIST, _Z_GUESS, _Z_RES, _Z_K_OPEN, _Z_K_COV) = range(20)
-_ROWS = 20
+ _Z_HIST, _Z_GUESS, _Z_RES, _Z_K_OPEN, _Z_K_COV, _Z_SPAN_LO, _Z_SPAN_HI, _Z_FORCE, _Z_IT_ALL, _Z_IT_TOP,
+ _Z_OK) = range(26)
+_ROWS = 26
 
 _viscosity, _dlnmu, _beta, _density, _kappa, _storage = oil._laws(
     vmath.exp, vmath.log, numba.njit(inline="always", error_model="numpy"))
@@ -120,6 +122,40 @@ def _predict(z, C, k, j, ext, xj, vj, co, bdf, dynamic):
 
 
 @numba.njit(inline="always", error_model="numpy")
+def _extension(z, g, L, used, xj, positions, diameters, outlet_area, d0_area, cd1, partial, literal):
+    """The extension network's Cd1 A_eff of every lane at xj: outside the holes' span a constant of the
+    design (a vector select), inside it evaluated lane by lane."""
+    inside = 0
+    for k in range(L):  # vectorised
+        z[_Z_KEXT, k] = z[_Z_K_OPEN, k] if xj < z[_Z_SPAN_LO, k] else z[_Z_K_COV, k]
+        inside += (xj >= z[_Z_SPAN_LO, k]) & (xj <= z[_Z_SPAN_HI, k])
+    if inside > 0:
+        for k in range(L):
+            if (xj >= z[_Z_SPAN_LO, k]) & (xj <= z[_Z_SPAN_HI, k]):
+                i = g * L + min(k, used - 1)
+                z[_Z_KEXT, k] = solvers._extension_coefficient(xj, positions[i], diameters[i], partial, cd1[i],
+                                                               outlet_area[i], d0_area[i], literal)
+
+
+@numba.njit(inline="always", error_model="numpy")
+def _finish(z, c, k, ext, fs, dynamic):
+    """Lane k after its step: the force (eqs. 1-2), the guess's history, the statistics, S for BDF2."""
+    u = z[_Z_RES, k]
+    z[_Z_U4, k] = z[_Z_U3, k]
+    z[_Z_U3, k] = z[_Z_U2, k]
+    z[_Z_U2, k] = z[_Z_U1, k]
+    z[_Z_U1, k] = u
+    force = (c[_A_ANN] if ext else -c[_A_ROD]) * (u * u) + c[_FRIC] * fs
+    z[_Z_FORCE, k] = force
+    z[_Z_IT_ALL, k] += z[_Z_EVALS, k]
+    z[_Z_IT_TOP, k] = z[_Z_EVALS, k] if z[_Z_EVALS, k] > z[_Z_IT_TOP, k] else z[_Z_IT_TOP, k]
+    z[_Z_OK, k] = z[_Z_OK, k] if math.isfinite(force) else 0.0  # never a silent NaN
+    if dynamic:
+        z[_Z_S2, k] = z[_Z_S1, k]
+        z[_Z_S1, k] = _storage(u * u + c[_P0], c[_EPS0], c[_P0], c[_BE0])
+
+
+@numba.njit(inline="always", error_model="numpy")
 def _group(g, L, t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
            p_initial, j0, P, F, it_max, it_sum, ok, co, bdf, dynamic):
     """Designs g L ... g L + L - 1 (a last partial group repeats its last design, not stored) through
@@ -132,15 +168,11 @@ def _group(g, L, t, x, v, friction_sign, positions, diameters, outlet_area, d0_a
         for q in range(nk):
             C[q, k] = consts[g * L + min(k, used - 1), q]
     z = np.zeros((_ROWS, LANES))
-    lo = np.empty(LANES)
-    hi = np.empty(LANES)
-    it_top = np.zeros(LANES, np.int64)
-    it_all = np.zeros(LANES, np.int64)
-    conv_all = np.ones(LANES, np.bool_)
     for k in range(L):
         i = g * L + min(k, used - 1)
-        lo[k], hi[k] = _start(z, C[:, k], k, i, p_initial, positions, diameters, outlet_area, d0_area, cd1, partial,
-                              literal, dynamic)
+        z[_Z_OK, k] = 1.0
+        z[_Z_SPAN_LO, k], z[_Z_SPAN_HI, k] = _start(z, C[:, k], k, i, p_initial, positions, diameters, outlet_area,
+                                                    d0_area, cd1, partial, literal, dynamic)
         if dynamic and j0 == 0 and k < used:
             P[i, 0] = p_initial[i]
             F[i, 0] = (C[_A_ANN, k] if v[0] >= 0.0 else -C[_A_ROD, k]) * p_initial[i] + C[_FRIC, k] * friction_sign[0]
@@ -150,11 +182,7 @@ def _group(g, L, t, x, v, friction_sign, positions, diameters, outlet_area, d0_a
         dt = t[j] - t[j - 1] if dynamic else 1.0
         a0 = bdf[j, 0] if dynamic else 1.0
         if ext:
-            for k in range(L):
-                i = g * L + min(k, used - 1)
-                z[_Z_KEXT, k] = (z[_Z_K_OPEN, k] if xj < lo[k] else z[_Z_K_COV, k] if xj > hi[k] else
-                                 solvers._extension_coefficient(xj, positions[i], diameters[i], partial, cd1[i],
-                                                                outlet_area[i], d0_area[i], literal))
+            _extension(z, g, L, used, xj, positions, diameters, outlet_area, d0_area, cd1, partial, literal)
         for k in range(L):  # vectorised
             _predict(z, C, k, j, ext, xj, v[j], co, bdf, dynamic)
         for _ in range(_LOCKSTEP_ITER):
@@ -171,33 +199,19 @@ def _group(g, L, t, x, v, friction_sign, positions, diameters, outlet_area, d0_a
                                                     z[_Z_VOL, k] if dynamic else 0.0, a0, z[_Z_HIST, k], dt)
                 z[_Z_RES, k] = u
                 z[_Z_EVALS, k] += more
-                conv_all[k] &= conv
-        for k in range(L):
-            i = g * L + min(k, used - 1)
-            u = z[_Z_RES, k]
-            z[_Z_U4, k] = z[_Z_U3, k]
-            z[_Z_U3, k] = z[_Z_U2, k]
-            z[_Z_U2, k] = z[_Z_U1, k]
-            z[_Z_U1, k] = u
-            p = u * u
-            force = (C[_A_ANN, k] if ext else -C[_A_ROD, k]) * p + C[_FRIC, k] * friction_sign[j]
-            if j >= j0 and k < used:
-                P[i, j - j0] = p
-                F[i, j - j0] = force
-            it = int(z[_Z_EVALS, k])
-            it_all[k] += it
-            it_top[k] = max(it_top[k], it)
-            conv_all[k] &= math.isfinite(force)  # never a silent NaN
-        if dynamic:
-            for k in range(L):  # vectorised: the BDF2 history's S at the new pressure
-                c = C[:, k]
-                z[_Z_S2, k] = z[_Z_S1, k]
-                z[_Z_S1, k] = _storage(z[_Z_RES, k] * z[_Z_RES, k] + c[_P0], c[_EPS0], c[_P0], c[_BE0])
+                z[_Z_OK, k] = z[_Z_OK, k] if conv else 0.0
+        fs = friction_sign[j]
+        for k in range(L):  # vectorised
+            _finish(z, C[:, k], k, ext, fs, dynamic)
+        if j >= j0:
+            for k in range(used):
+                P[g * L + k, j - j0] = z[_Z_RES, k] * z[_Z_RES, k]
+                F[g * L + k, j - j0] = z[_Z_FORCE, k]
     for k in range(used):
         i = g * L + k
-        it_max[i] = it_top[k]
-        it_sum[i] = it_all[k]
-        ok[i] = conv_all[k]
+        it_max[i] = int(z[_Z_IT_TOP, k])
+        it_sum[i] = int(z[_Z_IT_ALL, k])
+        ok[i] = z[_Z_OK, k] != 0.0
 
 
 @numba.njit(cache=True, parallel=True, fastmath=_FASTMATH, error_model="numpy")
