@@ -232,13 +232,18 @@ def profile(b, ex) -> None:
               f"max {rf['iterations_max'].max()}; {TRANSCENDENTALS[name]}")
     threads = numba.get_num_threads()
     numba.set_num_threads(1)
+    cpu = {}
     try:
         for label, name, kw in RUNS:
-            t1, _, _ = timed(lambda n=name, kw=kw: simulate(b, ex, n, **kw), 2)
+            t1, cpu[label], _ = timed(lambda n=name, kw=kw: simulate(b, ex, n, **kw), 2)
             print(f"  one core ({label}): {t1:.3f} s, {steps / t1:.3e} design-steps/s per core, "
                   f"{1e9 * t1 / steps:.1f} ns per design-step")
     finally:
         numba.set_num_threads(threads)
+    # CPU seconds on one thread: what the other processes on the shared machine move least
+    gains = {m: cpu[f"{m}, scalar kernel"] / cpu[m] for m in MODELS}
+    print("  one core, vector kernel against the scalar one (CPU seconds): "
+          + ", ".join(f"{m} {g:.2f}x" for m, g in gains.items()))
 
 
 def exp_rate(n: int = 10_000_000, repeat: int = 5) -> float:
