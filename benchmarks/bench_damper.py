@@ -228,17 +228,22 @@ def profile(b, ex) -> None:
         t_force, _, _ = timed(lambda P=P, d=dyn: model.force(b, ex.v, P, 1e-3 if d else None), 2)
         print(f"    {name}: three passes as before (scalar): "
               f"network {t_k:.3f} + kernel {t_kern1:.3f} (CPU {c_kern1:.2f}) + force (numpy) {t_force:.3f} s; "
-              f"residual evaluations per step: mean {rf['iterations_total'].sum() / steps:.3f}, "
+              f"lanes kernel's residual evaluations per step: mean {rf['iterations_total'].sum() / steps:.3f}, "
               f"max {rf['iterations_max'].max()}; {TRANSCENDENTALS[name]}")
     threads = numba.get_num_threads()
     numba.set_num_threads(1)
+    cpu = {}
     try:
         for label, name, kw in RUNS:
-            t1, _, _ = timed(lambda n=name, kw=kw: simulate(b, ex, n, **kw), 2)
+            t1, cpu[label], _ = timed(lambda n=name, kw=kw: simulate(b, ex, n, **kw), 2)
             print(f"  one core ({label}): {t1:.3f} s, {steps / t1:.3e} design-steps/s per core, "
                   f"{1e9 * t1 / steps:.1f} ns per design-step")
     finally:
         numba.set_num_threads(threads)
+    # CPU seconds on one thread: what the other processes on the shared machine move least
+    gains = {m: cpu[f"{m}, scalar kernel"] / cpu[m] for m in MODELS}
+    print("  one core, vector kernel against the scalar one (CPU seconds): "
+          + ", ".join(f"{m} {g:.2f}x" for m, g in gains.items()))
 
 
 def exp_rate(n: int = 10_000_000, repeat: int = 5) -> float:
@@ -268,7 +273,7 @@ def main():
             rates[label, n] = n * steps / t
             cold = (f"; first call {first:.3f} s = {n * steps / first:.3e} = {n * steps / first / e0:.4f} per exp "
                     "element (fresh memory)" if n >= 10_000 else "")
-            print(f"  {label:24s} {n:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) {rates[label, n]:12.3e} design-steps/s "
+            print(f"  {label:38s} {n:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) {rates[label, n]:12.3e} design-steps/s "
                   f"= {rates[label, n] / e0:.4f} per exp element{cold}")
     e1 = exp_rate()
     print(f"numpy float64 exp again after the table: {e1:.3e} elements/s (the load moved by "
@@ -278,7 +283,7 @@ def main():
     t, c, _ = timed(lambda: simulate(b, ex, "dynamic", keep_chambers=False, last_cycle_only=True), repeat=3,
                     keep=False)
     rates["metrics_only", 10_000] = 10_000 * steps / t
-    print(f"  {'dynamic, metrics-only':24s} {10_000:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) "
+    print(f"  {'dynamic, metrics-only':38s} {10_000:>6} designs: {t:8.3f} s (CPU {c:7.2f} s) "
           f"{rates['metrics_only', 10_000]:12.3e} design-steps/s (keep_chambers=False: what the studies run)")
     profile(batch(10_000), ex)
     b3 = batch(3)
