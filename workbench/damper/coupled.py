@@ -10,10 +10,12 @@ time step sets the accuracy of the compressibility lag (use ``dt <= 1 ms`` to re
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
-from workbench.damper import chambers, model, orifices, solvers
+from workbench.damper import chambers, lanes, model, orifices, solvers, vmath
 from workbench.damper.design import DamperDesigns
 from workbench.damper.linear import LinearDampers
 from workbench.damper.simulate import DEFAULT_FRICTION_VELOCITY
@@ -49,6 +51,82 @@ def step_design(pe_prev, pc_prev, pe_guess, pc_guess, x, v, friction_sign, k_rod
     sign [-], constants ``c``, step ``dt`` [s]; Newton from the guesses [Pa gauge] (a host iterating
     on its step passes its last pass's pressures). Returns (P_e, P_c [Pa gauge], F [N], converged)."""
     return chambers._step_one(pe_prev, pc_prev, pe_guess, pc_guess, x, v, friction_sign, k_rod, c, dt)
+
+
+# The same step for LANES designs at once, for compiled hosts that keep designs in the vector unit's
+# lanes (workbench.pantograph.lanes): the Newton iteration in lockstep of workbench.damper.lanes (the
+# laws with vmath's exp and log, branches as selects), a lane that leaves the lockstep solved again
+# by step_design. Inline: the host's loops over the lanes vectorise with these in them.
+LANES = lanes.LANES
+#: fastmath flags of a host kernel that inlines the lane functions (those of workbench.damper.lanes)
+LANES_FASTMATH = vmath.FASTMATH | {"arcp"}
+_Z_HE, _Z_HC, _Z_CUR_E, _Z_CUR_C, _Z_KROD = lanes._Z_HE, lanes._Z_HC, lanes._Z_CUR_E, lanes._Z_CUR_C, lanes._Z_KROD
+_Z_PE, _Z_PC, _Z_M0, _Z_EVALS, _Z_STATE = lanes._Z_PE, lanes._Z_PC, lanes._Z_M0, lanes._Z_EVALS, lanes._Z_STATE
+_FLOOR, _P0, _A_ANN, _A_BORE, _FRIC = chambers._FLOOR, chambers._P0, chambers._A_ANN, chambers._A_BORE, chambers._FRIC
+
+
+_Z_X, _Z_V = lanes._ROWS, lanes._ROWS + 1  # each lane's displacement and velocity, after lanes' own rows
+
+
+@numba.njit(cache=True)
+def lanes_workspace():
+    """Scratch rows of :func:`step_lanes` for one group of ``LANES`` designs (one array: LLVM sees
+    that its rows do not overlap)."""
+    return np.zeros((lanes._ROWS + 2, LANES))
+
+
+@numba.njit(inline="always", fastmath=LANES_FASTMATH, error_model="numpy")
+def start_step_lanes(work, C, L, pe_prev, pc_prev):
+    """The history terms of a step from (pe_prev, pc_prev) [Pa gauge] (LANES,), one per lane of the
+    ``L`` lanes; ``C`` (constants, LANES) the lanes' constant rows as columns. Once per step: every
+    :func:`step_lanes` of that step (a host's fixed-point passes) starts from them."""
+    for k in range(L):
+        c = C[:, k]
+        fl = c[_FLOOR]
+        work[_Z_HE, k] = lanes._storage((pe_prev[k] if pe_prev[k] > fl else fl) + c[_P0], c)
+        work[_Z_HC, k] = lanes._storage((pc_prev[k] if pc_prev[k] > fl else fl) + c[_P0], c)
+
+
+@numba.njit(inline="always", fastmath=LANES_FASTMATH, error_model="numpy")
+def step_lanes(work, C, L, pe_prev, pc_prev, pe, pc, x, v, friction_sign, k_rod, dt, live, F, ok):
+    """:func:`step_design` for the ``L`` lanes where ``live`` is True (the others keep their values):
+    from (pe_prev, pc_prev) [Pa gauge] (whose :func:`start_step_lanes` is in ``work``) to ``x`` [m],
+    ``v`` [m/s], the rod path ``k_rod`` [m^2], the friction sign [-], step ``dt`` [s]; Newton from
+    (pe, pc) [Pa gauge], which the step's P_e and P_c replace; ``F`` [N] and ``ok`` written. Arrays
+    (LANES,); ``C`` (constants, LANES). Returns the number of lanes solved by :func:`step_design`."""
+    for k in range(L):
+        c = C[:, k]
+        fl = c[_FLOOR]
+        work[_Z_CUR_E, k] = pe[k] if pe[k] > fl else fl
+        work[_Z_CUR_C, k] = pc[k] if pc[k] > fl else fl
+        work[_Z_KROD, k] = k_rod[k]
+        work[_Z_M0, k] = math.inf
+        work[_Z_EVALS, k] = 0.0
+        work[_Z_STATE, k] = 0.0 if live[k] else 1.0
+        work[_Z_X, k] = x[k]
+        work[_Z_V, k] = v[k]
+    for _ in range(lanes._LOCKSTEP_ITER):
+        for k in range(L):  # vectorised: the laws inline, the branches selects
+            lanes._newton_iteration(work, C[:, k], k, work[_Z_X, k], work[_Z_V, k], 1.0, dt)
+        busy = 0
+        for k in range(L):
+            busy += work[_Z_STATE, k] == 0.0
+        if busy == 0:
+            break
+    scalar = 0
+    for k in range(L):
+        if not live[k]:
+            continue
+        if work[_Z_STATE, k] == 1.0:
+            c = C[:, k]
+            a, b = work[_Z_PE, k], work[_Z_PC, k]
+            f = c[_A_ANN] * a - c[_A_BORE] * b + c[_FRIC] * friction_sign[k]
+            pe[k], pc[k], F[k], ok[k] = a, b, f, math.isfinite(f)
+        else:  # left the lockstep: the scalar step with line search (and Gauss-Seidel behind it)
+            pe[k], pc[k], F[k], ok[k] = step_design(pe_prev[k], pc_prev[k], pe[k], pc[k], x[k], v[k],
+                                                    friction_sign[k], k_rod[k], C[:, k], dt)
+            scalar += 1
+    return scalar
 
 
 class DamperStepper:

@@ -104,3 +104,46 @@ def log1p(x):
     error ``(u - 1) - x`` removed to first order (``ln(1 + x) = ln u - ((u - 1) - x) / u``)."""
     u = 1.0 + x
     return log(u) - ((u - 1.0) - x) / u
+
+
+# sin and cos (appended for the pantograph's frame kinematics in SIMD lanes): Cody-Waite reduction by
+# pi/2 in three parts (fdlibm's split: n * _PIO2_1 exact for |n| < 2^20), then Taylor polynomials on
+# |r| <= pi/4 (sin to r^17, cos to r^16: truncation below 5e-17), the quadrant chosen by selects.
+_PIO2_1 = 1.57079632673412561417e+00
+_PIO2_2 = 6.07710050630396597660e-11
+_PIO2_3 = 2.02226624879595063154e-21
+_TWO_OVER_PI = 6.36619772367581382433e-01
+
+
+@numba.njit(inline="always", fastmath=FASTMATH, error_model="numpy")
+def sincos(x):
+    """(sin x, cos x) for float64 x with |x| < 1e5 (the reduction's domain), within ~2 ulp; no branch."""
+    shifted = x * _TWO_OVER_PI + _SHIFTER
+    n = shifted - _SHIFTER
+    q = _bits(shifted) & 3  # the quadrant: n mod 4 (two's complement keeps it right for n < 0)
+    r = ((x - n * _PIO2_1) - n * _PIO2_2) - n * _PIO2_3
+    r2 = r * r
+    s = -1.0 / 355687428096000.0
+    s = s * r2 + 1.0 / 1307674368000.0
+    s = s * r2 - 1.0 / 6227020800.0
+    s = s * r2 + 1.0 / 39916800.0
+    s = s * r2 - 1.0 / 362880.0
+    s = s * r2 + 1.0 / 5040.0
+    s = s * r2 - 1.0 / 120.0
+    s = s * r2 + 1.0 / 6.0
+    sr = r - r * r2 * s
+    c = 1.0 / 20922789888000.0
+    c = c * r2 - 1.0 / 87178291200.0
+    c = c * r2 + 1.0 / 479001600.0
+    c = c * r2 - 1.0 / 3628800.0
+    c = c * r2 + 1.0 / 40320.0
+    c = c * r2 - 1.0 / 720.0
+    c = c * r2 + 1.0 / 24.0
+    c = c * r2 - 0.5
+    cr = 1.0 + r2 * c
+    odd = (q & 1) == 1
+    sin_x = cr if odd else sr
+    cos_x = sr if odd else cr
+    sin_x = -sin_x if q >= 2 else sin_x
+    cos_x = -cos_x if (q == 1) | (q == 2) else cos_x
+    return sin_x, cos_x

@@ -68,16 +68,44 @@ def _wire(w, zm, z_wire, K, k_c, c_c, dt):
 @numba.njit(cache=True, inline="always")
 def contact_forces(w0, zm, vzm, z_wire, k_s, k_c, c_c, k_b, c_b, d_ramp, dt):
     """Over one step of the head at mid-step height ``zm`` [m] and speed ``vzm`` [m/s]: the wire's
-    uplift at the step's end [m], the contact force [N] and the buffer force [N] (both engines)."""
+    uplift at the step's end [m], the contact force [N] and the buffer force [N] (every engine).
+    Branch-free (selects), so that loops over designs in vector lanes vectorise with it."""
     wi = _wire(w0, zm, z_wire, k_s, k_c, c_c, dt)  # in contact, unless that separates
     dm = zm - z_wire - 0.5 * (w0 + wi)
-    if dm <= 0.0:
-        wi = _wire(w0, zm, z_wire, 0.0, k_c, c_c, dt)
-        dm = 0.0
-    f_buf = 0.0
-    if zm < 0.0:  # damping ramps up over the first d_ramp of penetration: no force jump at contact
-        f_buf = max(0.0, -k_b * zm - c_b * min(-zm / d_ramp, 1.0) * vzm)
+    apart = dm <= 0.0
+    wi = _wire(w0, zm, z_wire, 0.0, k_c, c_c, dt) if apart else wi
+    dm = 0.0 if apart else dm
+    # damping ramps up over the first d_ramp of penetration: no force jump at contact
+    depth = -zm / d_ramp
+    f_buf = -k_b * zm - c_b * (depth if depth < 1.0 else 1.0) * vzm
+    f_buf = f_buf if (zm < 0.0) & (f_buf > 0.0) else 0.0
     return wi, k_s * dm, f_buf
+
+
+@numba.njit(cache=True, inline="always")
+def secants(th0, p0, th1, p1, z0, M0, V0, z1, M1, V1, x0, x1):
+    """The step's symmetric discrete gradient of H and the secants of V, z and x over theta
+    (work = force x displacement); for ``|th1 - th0| >= 1e-13`` (:func:`midpoint_derivatives`
+    below it)."""
+    dth = th1 - th0
+    pp = 0.25 * (p0 * p0 + p1 * p1)
+    return (pp * (1.0 / M1 - 1.0 / M0) + (V1 - V0)) / dth, (V1 - V0) / dth, (z1 - z0) / dth, (x1 - x0) / dth
+
+
+@numba.njit(cache=True, inline="always")
+def midpoint_derivatives(p0, p1, r):
+    """:func:`secants` as the step shrinks: the derivatives at the midpoint, ``r`` its kinematics."""
+    pp = 0.25 * (p0 * p0 + p1 * p1)
+    return -pp * r[3] / (r[2] * r[2]) + r[5], r[5], r[1], r[7]
+
+
+@numba.njit(cache=True, inline="always")
+def momentum_update(th0, p0, M0, M1, dH, dV, dz, dx, pim, Fd, f_buf, f_con, F_s, dt):
+    """The pass's new (p1, theta1): the generalised force of the bellows (mid-step level ``pim``),
+    the damper, the buffer and the contact over the step's secants, and the discrete gradient."""
+    Q = pim * (dV + F_s * dz) - Fd * dx + (f_buf - f_con) * dz
+    pn = p0 + dt * (Q - dH)
+    return pn, th0 + dt * 0.5 * (p0 + pn) * 0.5 * (1.0 / M0 + 1.0 / M1)
 
 
 @numba.njit(cache=True, inline="always")
@@ -87,24 +115,17 @@ def _pass(th0, p0, th1, p1, w0, x0, z0, M0, V0, g1, Fd, pb0, Vb0, pb_guess, port
     F_s, k_s, k_c, c_c, k_b, c_b, z_wire, d_ramp = pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], pc[6], pc[7]
     p_atm, p_set, V_dead = pc[8], pc[9], pc[10]
     z1, M1, V1, x1 = g1[0], g1[2], g1[4], g1[6]
-    dth = th1 - th0
-    pp = 0.25 * (p0 * p0 + p1 * p1)
-    if abs(dth) < 1e-13:  # secants -> derivatives at the midpoint
-        r = kinematics_scalar(0.5 * (th0 + th1), fc)
-        dH = -pp * r[3] / (r[2] * r[2]) + r[5]
-        dV, dz, dx = r[5], r[1], r[7]
-    else:  # symmetric discrete gradient of H, and secants (work = force x displacement)
-        dH = (pp * (1.0 / M1 - 1.0 / M0) + (V1 - V0)) / dth
-        dV, dz, dx = (V1 - V0) / dth, (z1 - z0) / dth, (x1 - x0) / dth
+    if abs(th1 - th0) < 1e-13:  # secants -> derivatives at the midpoint
+        dH, dV, dz, dx = midpoint_derivatives(p0, p1, kinematics_scalar(0.5 * (th0 + th1), fc))
+    else:
+        dH, dV, dz, dx = secants(th0, p0, th1, p1, z0, M0, V0, z1, M1, V1, x0, x1)
     zm = 0.5 * (z0 + z1)
     vzm = (z1 - z0) / dt
     wi, f_con, f_buf = contact_forces(w0, zm, vzm, z_wire, k_s, k_c, c_c, k_b, c_b, d_ramp, dt)
     Vb1 = V_dead + (V1 + F_s * z1) / p_set
     pb, ok = bellows_pressure_from(pb0, Vb0, Vb1, dt, port, C_port, air, pb_guess)
     pim = (0.5 * (pb0 + pb) - p_atm) / p_set
-    Q = pim * (dV + F_s * dz) - Fd * dx + (f_buf - f_con) * dz
-    pn = p0 + dt * (Q - dH)
-    tn = th0 + dt * 0.5 * (p0 + pn) * 0.5 * (1.0 / M0 + 1.0 / M1)
+    pn, tn = momentum_update(th0, p0, M0, M1, dH, dV, dz, dx, pim, Fd, f_buf, f_con, F_s, dt)
     return pn, tn, abs(tn - th1), wi, f_con, f_buf, pb, pim, ok and pb > 0.0
 
 

@@ -50,26 +50,41 @@ from workbench.pantograph.parameter_set import PantographParameters, as_paramete
 
 LAMINAR_RATIO = 0.999   # ISO 6358-1:2013: above this pressure ratio the flow is laminar (linear in dp)
 EXHAUSTS = ("lowering_throttle", "quick_exhaust")
+BELLOWS_ITERATIONS = 80  # of the bellows' safeguarded Newton (it converges in a few)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def throttle_flow_slope(p_a, p_b, C, b, T, rho0, T0):
+    """Mass flow [kg/s] through one throttle of conductance ``C > 0`` from ``p_a`` to ``p_b``
+    [Pa abs] (negative: b to a) and its derivative with respect to ``p_b`` [kg/(s Pa)].
+
+    Written without branches (the laws' pieces chosen by selects) so that loops over designs
+    vectorise with it inlined. Slope: ``scale phi'(r) / p_up`` downstream of the flow's direction,
+    ``-(scale / p_up) (phi - r phi')`` upstream, ``phi`` the law of the module docstring.
+    """
+    rev = p_b > p_a
+    up = p_b if rev else p_a
+    r = (p_a if rev else p_b) / up
+    k = C * rho0 * math.sqrt(T0 / T)
+    ib = 1.0 / (1.0 - b)
+    u = (r - b) * ib
+    u_lam = (LAMINAR_RATIO - b) * ib
+    s_lam = math.sqrt(1.0 - u_lam * u_lam)
+    choked = r <= b
+    laminar = r > LAMINAR_RATIO
+    root = math.sqrt(1.0 if choked | laminar else 1.0 - u * u)
+    phi = 1.0 if choked else (s_lam * (1.0 - r) / (1.0 - LAMINAR_RATIO) if laminar else root)
+    dphi = 0.0 if choked else (-s_lam / (1.0 - LAMINAR_RATIO) if laminar else -u * ib / root)
+    m = k * up * phi
+    return (-m if rev else m), (-k * (phi - r * dphi) if rev else k * dphi)
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def throttle_flow_scalar(p_a, p_b, C, b, T, rho0, T0):
     """Mass flow [kg/s] through one throttle from ``p_a`` to ``p_b`` [Pa abs] (negative: b to a)."""
     if C <= 0.0 or p_a == p_b:
         return 0.0
-    sign = 1.0
-    up, dn = p_a, p_b
-    if p_b > p_a:
-        sign, up, dn = -1.0, p_b, p_a
-    r = dn / up
-    scale = C * up * rho0 * math.sqrt(T0 / T)
-    if r <= b:
-        return sign * scale
-    if r <= LAMINAR_RATIO:
-        u = (r - b) / (1.0 - b)
-        return sign * scale * math.sqrt(1.0 - u * u)
-    u = (LAMINAR_RATIO - b) / (1.0 - b)
-    return sign * scale * math.sqrt(1.0 - u * u) * (1.0 - r) / (1.0 - LAMINAR_RATIO)
+    return throttle_flow_slope(p_a, p_b, C, b, T, rho0, T0)[0]
 
 
 def throttle_mass_flow(p_from, p_to, conductance, critical_ratio, temperature=293.15, reference_density=1.185,
@@ -98,6 +113,29 @@ def throttle_mass_flow(p_from, p_to, conductance, critical_ratio, temperature=29
     return out
 
 
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def bellows_newton_iteration(p1, lo, hi, p0, P0, V1n, g, p_port, C, a):
+    """One iteration of :func:`bellows_pressure_from`'s safeguarded Newton from ``p1`` in the
+    bracket ``(lo, hi)``: returns (next p1, lo, hi, converged). No branch (selects), so that hosts
+    with designs in vector lanes iterate it in lockstep with the same arithmetic."""
+    m1, dm = throttle_flow_slope(p_port, 0.5 * (p0 + p1), C, a[3], a[2], a[4], a[5])
+    f = p1 * V1n - P0 - g * m1
+    up = f > 0.0
+    hi = p1 if up else hi
+    lo = lo if up else p1
+    df = V1n - 0.5 * g * dm  # the flow's analytic slope, at the mid-step pressure 0.5 (p0 + p1)
+    step_ok = df > 0.0
+    nxt = p1 - f / df if step_ok else 0.5 * (lo + hi)
+    # converged before the bracket test: at the root the residual is round-off of either sign,
+    # and a Newton step of a few ulp onto the bracket's end must not turn into a bisection
+    done = step_ok & (abs(nxt - p1) <= 1e-12 * p1 + 1e-9)
+    outside = not ((lo < nxt) & (nxt < hi))
+    mid = 0.5 * (lo + hi)
+    bisect = outside & (not done)
+    done = done | (bisect & (abs(mid - p1) <= 1e-12 * p1 + 1e-9))
+    return (mid if bisect else nxt), lo, hi, done
+
+
 @numba.njit(cache=True)
 def bellows_pressure_from(p0, V0, V1, dt, p_port, C, a, guess):
     """Bellows pressure [Pa abs] at the end of a step in which the volume goes ``V0 -> V1`` [m^3].
@@ -109,7 +147,7 @@ def bellows_pressure_from(p0, V0, V1, dt, p_port, C, a, guess):
     ``(p1, ok)``. Newton starts from ``guess`` [Pa abs] (a host iterating on the step passes its
     last pass's pressure); :func:`bellows_pressure_step` from the closed bellows' ``p0 (V0/V1)^n``.
     """
-    n, R, T, b, rho0, T0 = a[0], a[1], a[2], a[3], a[4], a[5]
+    n, R, T = a[0], a[1], a[2]
     P0 = p0 * V0**n
     Vm = 0.5 * (V0 + V1)
     g = dt * n * R * T * Vm ** (n - 1.0)
@@ -118,28 +156,10 @@ def bellows_pressure_from(p0, V0, V1, dt, p_port, C, a, guess):
         return P0 / V1n, True
     lo, hi = 0.0, 2.0 * max(P0 / V1n, p_port) + 1.0
     p1 = min(max(guess, lo), hi)
-    for _ in range(80):
-        m1 = throttle_flow_scalar(p_port, 0.5 * (p0 + p1), C, b, T, rho0, T0)
-        f = p1 * V1n - P0 - g * m1
-        if f > 0.0:
-            hi = p1
-        else:
-            lo = p1
-        # numerical slope of the flow (the law is piecewise; its slope is finite everywhere)
-        h = 1e-6 * max(p1, 1.0)
-        dm = (throttle_flow_scalar(p_port, 0.5 * (p0 + p1 + h), C, b, T, rho0, T0) - m1) / h
-        df = V1n - g * dm
-        step_ok = df > 0.0
-        nxt = p1 - f / df if step_ok else 0.5 * (lo + hi)
-        # converged before the bracket test: at the root the residual is round-off of either sign,
-        # and a Newton step of a few ulp onto the bracket's end must not turn into a bisection
-        if step_ok and abs(nxt - p1) <= 1e-12 * p1 + 1e-9:
-            return nxt, True
-        if not (lo < nxt < hi):
-            nxt = 0.5 * (lo + hi)
-            if abs(nxt - p1) <= 1e-12 * p1 + 1e-9:
-                return nxt, True
-        p1 = nxt
+    for _ in range(BELLOWS_ITERATIONS):
+        p1, lo, hi, done = bellows_newton_iteration(p1, lo, hi, p0, P0, V1n, g, p_port, C, a)
+        if done:
+            return p1, True
     return p1, False
 
 

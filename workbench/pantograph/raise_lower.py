@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import math
 import time
 
@@ -62,12 +63,13 @@ from workbench.damper.linear import LinearDampers
 from workbench.damper.simulate import DEFAULT_FRICTION_VELOCITY
 from workbench.errors import InputError
 from workbench.pantograph import compiled
+from workbench.pantograph import lanes as lanes_kernel
 from workbench.pantograph.frame import Frame, FrameState, kinematics, kinematics_scalar
 from workbench.pantograph.parameter_set import PantographParameters, as_parameters
 from workbench.pantograph.pneumatic import EXHAUSTS, bellows_pressure_step, pneumatic_drive
 
 MODES = ("raising", "lowering")
-ENGINES = ("compiled", "python")
+ENGINES = ("compiled", "per_design", "python")
 DEFAULT_T_END = {"raising": 25.0, "lowering": 8.0}
 DEFAULT_DT = 1.0e-3
 SETTLE_HOLD = 1.0
@@ -183,15 +185,15 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
     """
     if engine not in ENGINES:
         raise InputError(f"engine must be one of {ENGINES}, got {engine!r}")
-    compiled = engine == "compiled" and dynamic
-    if numba_threads is None and not compiled:
+    kernel = engine != "python" and dynamic
+    if numba_threads is None and not kernel:
         numba_threads = 1
-    run = _simulate_compiled if compiled else _simulate
+    run = functools.partial(_simulate_compiled, lanes=engine == "compiled") if kernel else _simulate
     with _numba_threads(numba_threads):
         return run(designs, mode, params, dt=dt, t_end=t_end, dynamic=dynamic, iterations=iterations,
-                         command_time=command_time, record=record, record_every=record_every,
-                         settle_band=settle_band, impact_window=impact_window, clearance=clearance,
-                         stop_early=(not record) if stop_early is None else bool(stop_early), exhaust=exhaust)
+                   command_time=command_time, record=record, record_every=record_every,
+                   settle_band=settle_band, impact_window=impact_window, clearance=clearance,
+                   stop_early=(not record) if stop_early is None else bool(stop_early), exhaust=exhaust)
 
 
 @contextlib.contextmanager
@@ -430,8 +432,10 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
 
 
 def _simulate_compiled(designs, mode, params, *, dt, t_end, dynamic, iterations, command_time, record,
-                       record_every, settle_band, impact_window, clearance, stop_early, exhaust) -> RaiseLowerResult:
-    """:func:`_simulate` in one compiled pass per design (:mod:`workbench.pantograph.compiled`)."""
+                       record_every, settle_band, impact_window, clearance, stop_early, exhaust,
+                       lanes: bool = True) -> RaiseLowerResult:
+    """:func:`_simulate` in one compiled pass: the designs in vector lanes (:mod:`workbench.pantograph.lanes`)
+    or one design per thread (:mod:`workbench.pantograph.compiled`)."""
     p = as_parameters(params)
     t_end = DEFAULT_T_END.get(mode, 0.0) if t_end is None else float(t_end)
     _check_options(mode, dt, t_end, iterations, record_every, exhaust)
@@ -468,8 +472,12 @@ def _simulate_compiled(designs, mode, params, *, dt, t_end, dynamic, iterations,
     events = np.empty((n, len(compiled.EVENT_FIELDS) + 1))
     state = np.empty((n, len(compiled.STATE_FIELDS)))
     hist = np.empty((len(compiled.HISTORY_FIELDS), n, n_rec))
-    compiled.run_designs(kind, lin_C, bidirectional, *arrays, frame.constants, pc, drive.air, ports, opts, eo,
-                         np.array([_TOL_ABS, _COMMIT_REL, _FLAG_ABS]), events, state, hist)
+    args = (kind, lin_C, bidirectional, *arrays, frame.constants, pc, drive.air, ports, opts, eo,
+            np.array([_TOL_ABS, _COMMIT_REL, _FLAG_ABS]), events, state, hist)
+    if lanes:
+        lanes_kernel.run_lanes(*args, lanes_kernel.LANES)
+    else:
+        compiled.run_designs(*args)
     ev = _Events(mode, n, p, band, window, clear, command_time, np.zeros(n))
     for k, name in enumerate(compiled.EVENT_FIELDS):
         setattr(ev, name, events[:, k] > 0.5 if name in ("ever_contact", "housed") else events[:, k].copy())
