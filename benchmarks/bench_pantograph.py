@@ -1,18 +1,20 @@
 """Benchmark of the pantograph's raising and lowering, run with ``python benchmarks/bench_pantograph.py``.
 
-In one run, on one machine, the Python stepper (``engine="python"``: a Python loop over time
-steps, numpy over designs) against the compiled one (``engine="compiled"``, the default: one numba
-pass per design, the designs in parallel), for the J6H36-02-00 damper with d0 varied
-(0.5-0.7 mm), default options (``lowering_metrics`` / ``raising_metrics``: 1 ms step, stop once
-every figure is final):
+In one run, on one machine, the three engines: the Python stepper (``engine="python"``: a Python
+loop over time steps, numpy over designs), the per-design compiled kernel (``engine="per_design"``:
+one numba pass per design, the designs in parallel; the default until the lanes kernel) and the
+lanes kernel (``engine="compiled"``, the default: eight designs in the vector unit's lanes, the
+groups in parallel), for the J6H36-02-00 damper with d0 varied (0.5-0.7 mm), default options
+(``lowering_metrics`` / ``raising_metrics``: 1 ms step, stop once every figure is final):
 
 - one lowering (the valve plate's lowering throttle) and one raising;
 - 1,024 lowerings and 256 raisings (the Python stepper on 1,024 lowerings is timed once: ~10 s);
-- the compiled engine's quick-exhaust lowering (the Sobol' lowering study's case) at 1,024.
+- both compiled engines' quick-exhaust lowering (the Sobol' lowering study's case) at 1,024.
 
 Wall seconds, best of ``REPEAT`` after one warm-up run (compilation, or loading the numba cache);
-CPU seconds of that run, and the load average (the machine is shared). The largest relative
-difference between the engines' figures is printed for every pair. Targets (this machine, two
+CPU seconds of the lanes kernel's best run, and the load average before and after (the machine is
+shared). The largest relative difference of the lanes kernel's figures from the per-design kernel's
+and from the stepper's is printed for every row. Targets (this machine, two
 cores): one lowering <= 10 ms, one raising <= 20 ms, 1,024 lowerings <= 1 s, 256 raisings <= 1 s.
 """
 
@@ -58,22 +60,27 @@ def max_relative_difference(a, b) -> float:
 
 
 def main():
-    print(f"pantograph raising/lowering, Python stepper vs compiled kernel; {os.cpu_count()} CPUs, "
+    print(f"pantograph raising/lowering: Python stepper, per-design kernel, lanes kernel; {os.cpu_count()} CPUs, "
           f"load average {os.getloadavg()[0]:.2f}")
     fns = {"lowering": lowering_metrics, "raising": raising_metrics}
-    print(f"{'run':<26}{'designs':>8}{'python s':>11}{'compiled s':>12}{'per run ms':>12}{'speed-up':>10}"
-          f"{'target s':>10}{'met':>5}{'max rel diff':>14}")
+    print(f"{'run':<26}{'designs':>8}{'python s':>10}{'per-design s':>14}{'lanes s':>9}{'per run ms':>12}"
+          f"{'vs per-design':>15}{'target s':>10}{'met':>5}{'rel diff pd':>13}{'rel diff py':>13}")
     for (mode, n), target in TARGETS_S.items():
         ds = designs(n)
         py_repeat = 1 if n > 1 else REPEAT
         wp, _, mp = timed(lambda: fns[mode](ds, engine="python"), py_repeat)
+        wd, _, md = timed(lambda: fns[mode](ds, engine="per_design"), REPEAT)
         wc, cc, mc = timed(lambda: fns[mode](ds), REPEAT)
-        print(f"{mode:<26}{n:>8}{wp:>11.3f}{wc:>12.4f}{1e3 * wc / n:>12.3f}{wp / wc:>10.0f}{target:>10.3f}"
-              f"{'yes' if wc <= target else 'NO':>5}{max_relative_difference(mc, mp):>14.1e}   (CPU {cc:.3f} s)")
+        print(f"{mode:<26}{n:>8}{wp:>10.3f}{wd:>14.4f}{wc:>9.4f}{1e3 * wc / n:>12.3f}{wd / wc:>14.1f}x"
+              f"{target:>10.3f}{'yes' if wc <= target else 'NO':>5}{max_relative_difference(mc, md):>13.1e}"
+              f"{max_relative_difference(mc, mp):>13.1e}   (CPU {cc:.3f} s)")
     ds = designs(1024)
-    wc, cc, mc = timed(lambda: lowering_metrics(ds, exhaust="quick_exhaust", t_end=4.0), REPEAT)
-    print(f"{'lowering, quick exhaust':<26}{1024:>8}{'-':>11}{wc:>12.4f}{1e3 * wc / 1024:>12.3f}"
-          f"{'':>10}{'':>10}{'':>5}{'':>14}   (CPU {cc:.3f} s; {int((~mc.converged).sum())} flagged)")
+    options = {"exhaust": "quick_exhaust", "t_end": 4.0}
+    wd, _, md = timed(lambda: lowering_metrics(ds, engine="per_design", **options), REPEAT)
+    wc, cc, mc = timed(lambda: lowering_metrics(ds, **options), REPEAT)
+    print(f"{'lowering, quick exhaust':<26}{1024:>8}{'-':>10}{wd:>14.4f}{wc:>9.4f}{1e3 * wc / 1024:>12.3f}"
+          f"{wd / wc:>14.1f}x{'':>10}{'':>5}{max_relative_difference(mc, md):>13.1e}{'-':>13}"
+          f"   (CPU {cc:.3f} s; {int((~mc.converged).sum())} flagged)")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 

@@ -1,5 +1,7 @@
-"""Raising and lowering in one compiled pass per design: the default engine of
-:func:`workbench.pantograph.raise_lower.simulate`.
+"""Raising and lowering in one compiled pass per design (``engine="per_design"`` of
+:func:`workbench.pantograph.raise_lower.simulate`): the reference of the default engine,
+:mod:`workbench.pantograph.lanes`, which runs eight designs at once in the vector unit's lanes with
+this module's events, pass arithmetic and contact law.
 
 The same model, the same scheme and the same figures as the Python stepper of
 :mod:`workbench.pantograph.raise_lower` (its module docstring gives the equations): the frame's

@@ -80,7 +80,7 @@ def _start(S, L, used, g, kind, lin_C, positions, diameters, partial, cd1, outle
         S[_PB, k] = S[_PB_OLD, k] = pb_start
         S[_VB0, k] = Vb_start
         S[_XMIN, k] = S[_XMAX, k] = g0[6]
-        S[_CONV, k] = 1.0
+        S[_CONV, k] = S[_OKD, k] = 1.0  # (a linear damper never sets its step's flag)
         S[_RUN, k] = 1.0 if k < used else 0.0
 
 

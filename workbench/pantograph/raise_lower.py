@@ -37,9 +37,11 @@ fixed-point iteration, which is what the energy test checks. The damper's pressu
 is backward Euler inside :class:`DamperStepper`; the iteration calls it with ``commit=False``
 and commits on the last pass.
 
-Two engines run this scheme: the default, :mod:`workbench.pantograph.compiled`, one numba pass
-per design over time with the designs in parallel; and the Python stepper below (a Python loop
-over time steps, numpy over designs, ``engine="python"``), kept as its reference.
+Three engines run this scheme: the default (``engine="compiled"``), :mod:`workbench.pantograph.lanes`,
+one numba pass over time for eight designs at once in the vector unit's lanes, the groups in
+parallel; :mod:`workbench.pantograph.compiled` (``engine="per_design"``), one pass per design, kept
+as the lanes kernel's reference (they agree to round-off); and the Python stepper below (a Python
+loop over time steps, numpy over designs, ``engine="python"``), the reference of both.
 """
 
 
@@ -174,12 +176,14 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
         band, or all housed ``TOUCHDOWN_HOLD`` ago); default: when not recording
     exhaust : lowering path, ``"lowering_throttle"`` (the valve plate's, a normal lowering) or
         ``"quick_exhaust"`` (the automatic dropping device's valve opened as well)
-    engine : ``"compiled"`` (default: one numba pass per design over time, the designs in parallel,
-        :mod:`workbench.pantograph.compiled`) or ``"python"`` (the reference stepper: a Python loop
-        over time steps, numpy over designs). The quasi-static damper (``dynamic=False``) is stepped
-        by the Python stepper either way
+    engine : ``"compiled"`` (default: one numba pass over time for eight designs at once in the
+        vector unit's lanes, :mod:`workbench.pantograph.lanes`), ``"per_design"`` (one numba pass
+        per design, the designs in parallel, :mod:`workbench.pantograph.compiled`: the lanes
+        kernel's reference) or ``"python"`` (the reference stepper: a Python loop over time steps,
+        numpy over designs). The quasi-static damper (``dynamic=False``) is stepped by the Python
+        stepper whatever the engine
     numba_threads : threads for the numba kernels during the run (restored after). Default: numba's
-        setting for the compiled engine (the designs are shared out); 1 for the Python stepper (one
+        setting for the compiled engines (the designs are shared out); 1 for the Python stepper (one
         step of its damper kernel is too small to share out, and thread hand-offs cost more than
         they gain)
     """
