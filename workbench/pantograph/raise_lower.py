@@ -37,9 +37,11 @@ fixed-point iteration, which is what the energy test checks. The damper's pressu
 is backward Euler inside :class:`DamperStepper`; the iteration calls it with ``commit=False``
 and commits on the last pass.
 
-Two engines run this scheme: the default, :mod:`workbench.pantograph.compiled`, one numba pass
-per design over time with the designs in parallel; and the Python stepper below (a Python loop
-over time steps, numpy over designs, ``engine="python"``), kept as its reference.
+Three engines run this scheme: the default (``engine="compiled"``), :mod:`workbench.pantograph.lanes`,
+one numba pass over time for eight designs at once in the vector unit's lanes, the groups in
+parallel; :mod:`workbench.pantograph.compiled` (``engine="per_design"``), one pass per design, kept
+as the lanes kernel's reference (they agree to round-off); and the Python stepper below (a Python
+loop over time steps, numpy over designs, ``engine="python"``), the reference of both.
 """
 
 
@@ -47,6 +49,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import math
 import time
 
@@ -62,12 +65,13 @@ from workbench.damper.linear import LinearDampers
 from workbench.damper.simulate import DEFAULT_FRICTION_VELOCITY
 from workbench.errors import InputError
 from workbench.pantograph import compiled
+from workbench.pantograph import lanes as lanes_kernel
 from workbench.pantograph.frame import Frame, FrameState, kinematics, kinematics_scalar
 from workbench.pantograph.parameter_set import PantographParameters, as_parameters
 from workbench.pantograph.pneumatic import EXHAUSTS, bellows_pressure_step, pneumatic_drive
 
 MODES = ("raising", "lowering")
-ENGINES = ("compiled", "python")
+ENGINES = ("compiled", "per_design", "python")
 DEFAULT_T_END = {"raising": 25.0, "lowering": 8.0}
 DEFAULT_DT = 1.0e-3
 SETTLE_HOLD = 1.0
@@ -172,26 +176,28 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
         band, or all housed ``TOUCHDOWN_HOLD`` ago); default: when not recording
     exhaust : lowering path, ``"lowering_throttle"`` (the valve plate's, a normal lowering) or
         ``"quick_exhaust"`` (the automatic dropping device's valve opened as well)
-    engine : ``"compiled"`` (default: one numba pass per design over time, the designs in parallel,
-        :mod:`workbench.pantograph.compiled`) or ``"python"`` (the reference stepper: a Python loop
-        over time steps, numpy over designs). The quasi-static damper (``dynamic=False``) is stepped
-        by the Python stepper either way
+    engine : ``"compiled"`` (default: one numba pass over time for eight designs at once in the
+        vector unit's lanes, :mod:`workbench.pantograph.lanes`), ``"per_design"`` (one numba pass
+        per design, the designs in parallel, :mod:`workbench.pantograph.compiled`: the lanes
+        kernel's reference) or ``"python"`` (the reference stepper: a Python loop over time steps,
+        numpy over designs). The quasi-static damper (``dynamic=False``) is stepped by the Python
+        stepper whatever the engine
     numba_threads : threads for the numba kernels during the run (restored after). Default: numba's
-        setting for the compiled engine (the designs are shared out); 1 for the Python stepper (one
+        setting for the compiled engines (the designs are shared out); 1 for the Python stepper (one
         step of its damper kernel is too small to share out, and thread hand-offs cost more than
         they gain)
     """
     if engine not in ENGINES:
         raise InputError(f"engine must be one of {ENGINES}, got {engine!r}")
-    compiled = engine == "compiled" and dynamic
-    if numba_threads is None and not compiled:
+    kernel = engine != "python" and dynamic
+    if numba_threads is None and not kernel:
         numba_threads = 1
-    run = _simulate_compiled if compiled else _simulate
+    run = functools.partial(_simulate_compiled, lanes=engine == "compiled") if kernel else _simulate
     with _numba_threads(numba_threads):
         return run(designs, mode, params, dt=dt, t_end=t_end, dynamic=dynamic, iterations=iterations,
-                         command_time=command_time, record=record, record_every=record_every,
-                         settle_band=settle_band, impact_window=impact_window, clearance=clearance,
-                         stop_early=(not record) if stop_early is None else bool(stop_early), exhaust=exhaust)
+                   command_time=command_time, record=record, record_every=record_every,
+                   settle_band=settle_band, impact_window=impact_window, clearance=clearance,
+                   stop_early=(not record) if stop_early is None else bool(stop_early), exhaust=exhaust)
 
 
 @contextlib.contextmanager
@@ -430,8 +436,10 @@ def _simulate(designs, mode, params, *, dt, t_end, dynamic, iterations, command_
 
 
 def _simulate_compiled(designs, mode, params, *, dt, t_end, dynamic, iterations, command_time, record,
-                       record_every, settle_band, impact_window, clearance, stop_early, exhaust) -> RaiseLowerResult:
-    """:func:`_simulate` in one compiled pass per design (:mod:`workbench.pantograph.compiled`)."""
+                       record_every, settle_band, impact_window, clearance, stop_early, exhaust,
+                       lanes: bool = True) -> RaiseLowerResult:
+    """:func:`_simulate` in one compiled pass: the designs in vector lanes (:mod:`workbench.pantograph.lanes`)
+    or one design per thread (:mod:`workbench.pantograph.compiled`)."""
     p = as_parameters(params)
     t_end = DEFAULT_T_END.get(mode, 0.0) if t_end is None else float(t_end)
     _check_options(mode, dt, t_end, iterations, record_every, exhaust)
@@ -468,8 +476,12 @@ def _simulate_compiled(designs, mode, params, *, dt, t_end, dynamic, iterations,
     events = np.empty((n, len(compiled.EVENT_FIELDS) + 1))
     state = np.empty((n, len(compiled.STATE_FIELDS)))
     hist = np.empty((len(compiled.HISTORY_FIELDS), n, n_rec))
-    compiled.run_designs(kind, lin_C, bidirectional, *arrays, frame.constants, pc, drive.air, ports, opts, eo,
-                         np.array([_TOL_ABS, _COMMIT_REL, _FLAG_ABS]), events, state, hist)
+    args = (kind, lin_C, bidirectional, *arrays, frame.constants, pc, drive.air, ports, opts, eo,
+            np.array([_TOL_ABS, _COMMIT_REL, _FLAG_ABS]), events, state, hist)
+    if lanes:  # fewer designs than lanes: one group of n lanes, which LLVM's scalar loop tail runs
+        lanes_kernel.run_lanes(*args, min(lanes_kernel.LANES, n))
+    else:
+        compiled.run_designs(*args)
     ev = _Events(mode, n, p, band, window, clear, command_time, np.zeros(n))
     for k, name in enumerate(compiled.EVENT_FIELDS):
         setattr(ev, name, events[:, k] > 0.5 if name in ("ever_contact", "housed") else events[:, k].copy())
