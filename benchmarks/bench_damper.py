@@ -235,7 +235,8 @@ def profile(b, ex) -> None:
     cpu = {}
     try:
         for label, name, kw in RUNS:
-            t1, cpu[label], _ = timed(lambda n=name, kw=kw: simulate(b, ex, n, **kw), 2)
+            # best of three on reused output memory (keep=False): the kernel, not first-touch page faults
+            t1, cpu[label], _ = timed(lambda n=name, kw=kw: simulate(b, ex, n, **kw), 3, keep=False)
             print(f"  one core ({label}): {t1:.3f} s, {steps / t1:.3e} design-steps/s per core, "
                   f"{1e9 * t1 / steps:.1f} ns per design-step")
     finally:

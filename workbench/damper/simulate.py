@@ -8,7 +8,9 @@
   switches on the sign of v (eqs. 1-2), compressible oil, implicit BDF2 (:mod:`workbench.damper.solvers`);
 - ``"quasi_static"``: one pressure, no storage (solves the flow balance at each sample).
 
-Large
+Every model runs by default on a kernel with designs in the vector unit's lanes
+(:mod:`workbench.damper.lanes`, :mod:`workbench.damper.lanes_single`); ``kernel="scalar"`` runs the
+one-design-at-a-time kernels they are checked against. Large
 batches are evaluated in chunks of designs (bounded memory, results independent of the chunk
 size); :func:`map_chunks` reduces each chunk to per-design figures without keeping the histories.
 """

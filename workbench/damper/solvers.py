@@ -12,7 +12,8 @@ Continuity (eqs. 3-4, 8, 11) read as a rate (design note):
   reservoir at P = 0 (cavitation is out of scope).
 
 The kernel is compiled with numba (``parallel=True`` over designs); every design gets its own
-convergence flag, never a silent NaN.
+convergence flag, never a silent NaN. :func:`history` runs by default the same step with designs in
+the vector unit's lanes (:mod:`workbench.damper.lanes_single`); the kernels here are its reference.
 """
 
 from __future__ import annotations
