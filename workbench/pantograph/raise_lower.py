@@ -479,7 +479,7 @@ def _simulate_compiled(designs, mode, params, *, dt, t_end, dynamic, iterations,
     args = (kind, lin_C, bidirectional, *arrays, frame.constants, pc, drive.air, ports, opts, eo,
             np.array([_TOL_ABS, _COMMIT_REL, _FLAG_ABS]), events, state, hist)
     if lanes:  # fewer designs than lanes: one group of n lanes, which LLVM's scalar loop tail runs
-        lanes_kernel.run_lanes(*args, min(lanes_kernel.LANES, n))
+        lanes_kernel.run_lanes(*args, max(1, min(lanes_kernel.LANES, n)))
     else:
         compiled.run_designs(*args)
     ev = _Events(mode, n, p, band, window, clear, command_time, np.zeros(n))
