@@ -10,7 +10,9 @@ update, the bisection and doubling where Newton leaves the bracket, the test of 
 ends of the iteration); a lane that has finished keeps its result while the others go on. A lane not
 finished after ``_LOCKSTEP_ITER`` evaluations is solved again from its guess by the scalar solver. On
 every path the lockstep takes the two kernels do the same arithmetic (up to the last bits of exp, log
-and the fused multiply-adds).
+and the fused multiply-adds) but one: the BDF2 history's S at the step's result is taken to first order
+from the last point evaluated (``S + kappa dP``, as the two-chamber kernels take it), where the scalar
+kernel evaluates it again (two logs per step).
 
 Whether a sample extends or compresses the damper is a property of the excitation, the same for
 every lane: the residual's branch on it is uniform. The quasi-static kernel is the dynamic one with
@@ -40,8 +42,8 @@ _P0, _EPS0, _BE0, _LG, _WMAX, _FRIC = IDX["P0"], IDX["eps0"], IDX["beta_e0"], ID
 # (float counts, exact below 2^53), so that the per-sample bookkeeping is vector code as well
 (_Z_U1, _Z_U2, _Z_U3, _Z_U4, _Z_S1, _Z_S2, _Z_U, _Z_LO, _Z_HI, _Z_ZT, _Z_STATE, _Z_EVALS, _Z_KEXT, _Z_DISP, _Z_VOL,
  _Z_HIST, _Z_GUESS, _Z_RES, _Z_K_OPEN, _Z_K_COV, _Z_SPAN_LO, _Z_SPAN_HI, _Z_FORCE, _Z_IT_ALL, _Z_IT_TOP,
- _Z_OK) = range(26)
-_ROWS = 26
+ _Z_OK, _Z_S_NEW) = range(27)
+_ROWS = 27
 
 _viscosity, _dlnmu, _beta, _density, _kappa, _storage = oil._laws(
     vmath.exp, vmath.log, numba.njit(inline="always", error_model="numpy"))
@@ -53,8 +55,8 @@ def _newton_iteration(z, c, k, ext, a0, dt, dynamic):
     """One iteration of lane k of solvers._solve_step, as selects: a lane that is no longer iterating
     keeps its values."""
     u = z[_Z_U, k]
-    r, dr = _residual(u, c, ext, z[_Z_KEXT, k], z[_Z_DISP, k], z[_Z_VOL, k] if dynamic else 0.0, a0, z[_Z_HIST, k],
-                      dt)
+    r, dr, S, kappa = _residual(u, c, ext, z[_Z_KEXT, k], z[_Z_DISP, k], z[_Z_VOL, k] if dynamic else 0.0, a0,
+                                z[_Z_HIST, k], dt)
     zero = u == 0.0
     at_zero = zero & (r >= 0.0)  # no pressure can build: P = 0
     zt = (z[_Z_ZT, k] != 0.0) | zero
@@ -73,7 +75,11 @@ def _newton_iteration(z, c, k, ext, a0, dt, dynamic):
         (c[_LG] * u * u <= c[_WMAX]) == (c[_LG] * un * un <= c[_WMAX]))
     live = z[_Z_STATE, k] == 0.0
     finish = live & (at_zero | conv | quad)
-    z[_Z_RES, k] = (0.0 if at_zero else un) if finish else z[_Z_RES, k]
+    res = 0.0 if at_zero else un
+    z[_Z_RES, k] = res if finish else z[_Z_RES, k]
+    if dynamic:  # S at the result to first order from the point evaluated (dS/dP = kappa; the step is
+        # quadratically small: the error kappa' dP^2 / 2 is below 1e-16 of S), instead of two more logs
+        z[_Z_S_NEW, k] = S + kappa * (res * res - u * u) if finish else z[_Z_S_NEW, k]
     z[_Z_EVALS, k] += 1.0 if live else 0.0
     z[_Z_STATE, k] = 1.0 if finish else z[_Z_STATE, k]
     on = live & (not finish)
@@ -152,7 +158,7 @@ def _finish(z, c, k, ext, fs, dynamic):
     z[_Z_OK, k] = z[_Z_OK, k] if math.isfinite(force) else 0.0  # never a silent NaN
     if dynamic:
         z[_Z_S2, k] = z[_Z_S1, k]
-        z[_Z_S1, k] = _storage(u * u + c[_P0], c[_EPS0], c[_P0], c[_BE0])
+        z[_Z_S1, k] = z[_Z_S_NEW, k]
 
 
 @numba.njit(inline="always", error_model="numpy")
@@ -198,6 +204,8 @@ def _group(g, L, t, x, v, friction_sign, positions, diameters, outlet_area, d0_a
                 u, more, conv = solvers._solve_step(z[_Z_GUESS, k], C[:, k], ext, z[_Z_KEXT, k], z[_Z_DISP, k],
                                                     z[_Z_VOL, k] if dynamic else 0.0, a0, z[_Z_HIST, k], dt)
                 z[_Z_RES, k] = u
+                if dynamic:
+                    z[_Z_S_NEW, k] = _storage(u * u + C[_P0, k], C[_EPS0, k], C[_P0, k], C[_BE0, k])
                 z[_Z_EVALS, k] += more
                 z[_Z_OK, k] = z[_Z_OK, k] if conv else 0.0
         fs = friction_sign[j]

@@ -45,7 +45,8 @@ def _laws(viscosity, viscosity_log_derivative, density, storage_coefficient, sto
     @numba.njit(inline="always", error_model="numpy")
     def residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt):
         """Step residual r(u) and dr/du (the pressure dependence of rho and mu included, with
-        d ln(rho)/dP taken as kappa: beta's own slope is negligible), so Newton converges quadratically."""
+        d ln(rho)/dP taken as kappa: beta's own slope is negligible), so Newton converges quadratically;
+        and S (0 without the storage term) and kappa at u."""
         P = u * u
         pa = P + c[_P0]
         rho = density(pa, c[_T], c[_RHO0], c[_EPS0], c[_P0], c[_BE0], c[_AT], c[_T0])
@@ -71,10 +72,12 @@ def _laws(viscosity, viscosity_log_derivative, density, storage_coefficient, sto
             dq = k * orifice_slope + c[_VC] * dlift * s2r * u
         r = dt * (q + q_leak - displaced)
         dr = dt * (dq + dq_leak)
+        S = 0.0
         if volume > 0.0:
-            r += volume * (a0 * storage_integral(pa, c[_EPS0], c[_P0], c[_BE0]) - hist)
+            S = storage_integral(pa, c[_EPS0], c[_P0], c[_BE0])
+            r += volume * (a0 * S - hist)
             dr += volume * a0 * kappa * 2.0 * u
-        return r, dr
+        return r, dr, S, kappa
 
     return residual
 
@@ -98,7 +101,7 @@ def _solve_step(u_guess, c, ext, k_ext, displaced, volume, a0, hist, dt):
     u = u_guess if u_guess > 0.0 else 0.0
     zero_tested = False
     for it in range(1, _NEWTON_MAX_ITER + 1):
-        r, dr = _residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt)
+        r, dr, _, _ = _residual(u, c, ext, k_ext, displaced, volume, a0, hist, dt)
         if u == 0.0:
             if r >= 0.0:
                 return 0.0, it, True  # no pressure can build: P = 0 (refilled from the reservoir)
