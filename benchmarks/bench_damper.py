@@ -47,9 +47,10 @@ RUNS = tuple(row for m in MODELS for row in ((m, m, {}), (f"{m}, scalar kernel",
 # three smoothed orifices (d0, rod path, shim valve) sqrt(sqrt()) each; an accepted last step
 # costs the two chambers' S only (log x4).
 # single pressure (solvers._residual): exp x2 (eqs. 5, 6), log x2 (S, dynamic only), sqrt x1; the
-# dynamic one evaluates S once more per step for the BDF2 history.
+# dynamic one evaluates S once more per step for the BDF2 history (the scalar kernel; the lanes kernel takes it
+# to first order from the last evaluation).
 TRANSCENDENTALS = {"dynamic": "4 exp + 4 log + 8 sqrt per evaluation (+ 4 log per accepted last step)",
-                   "dynamic_single_pressure": "2 exp + 2 log + 1 sqrt per evaluation (+ 2 log per step)",
+                   "dynamic_single_pressure": "2 exp + 2 log + 1 sqrt per evaluation (+ 2 log per step, scalar kernel)",
                    "quasi_static": "2 exp + 1 sqrt per evaluation (no storage, no log)"}
 
 
