@@ -4,7 +4,8 @@ loop over designs LLVM turns into vector (AVX-512 / AVX2) code.
 The math-library calls (``math.exp``, ``math.log``) are opaque to LLVM's vectoriser (the pip
 llvmlite has no vector math library), so a loop that calls them runs one design per instruction.
 These functions inline into the loop instead. Accuracy, measured over 1e7 random arguments
-against numpy (tests/damper/test_lanes.py; sin and cos in tests/pantograph/test_lanes_engine.py): exp within 1 ulp (Cody-Waite reduction by ln 2,
+against numpy (tests/damper/test_lanes.py; sin and cos in tests/pantograph/test_lanes_engine.py):
+exp within 1 ulp (Cody-Waite reduction by ln 2,
 degree-13 Taylor polynomial on ``|r| <= ln 2 / 2``, truncation below 2e-16 of the result), log
 within ~1.5 ulp (reduction to ``m`` in ``[sqrt(1/2), sqrt(2))``, the atanh series of
 ``f = (m - 1) / (m + 1)`` to ``f^21``, truncation below 3e-17). Domain: exp clamps its argument to
