@@ -14,10 +14,12 @@ does the work of eight scalar ones:
   the throttle law's branches as selects; ``x^n`` as ``exp(n ln x)`` of :mod:`workbench.damper.vmath`);
 - the two-chamber damper's backward-Euler step in lockstep (:func:`workbench.damper.coupled.step_lanes`),
   a lane that leaves the lockstep solved by the scalar step;
-- the rod path's coefficient inside the holes' span, the midpoint derivatives of a step that does
-  not move, the events and the recording stay scalar loops over the lanes (cheap: a few per step);
+- the rod path's coefficient inside the holes' span (``rod_coefficient``: its circular-segment law
+  calls the math library's acos; measured ~1/5 of a lowering's time), the midpoint derivatives of a
+  step that does not move, the events and the recording stay scalar loops over the lanes;
 - a group runs until every lane is finished, a finished lane frozen (its figures and energy sums at
-  its own end). A last partial group leaves its spare lanes frozen from the start.
+  its own end). A last partial group leaves its spare lanes frozen from the start; fewer designs
+  than ``LANES`` make one group of that many lanes (the vector loops' remainder code runs them).
 
 Results agree with the per-design kernel to the round-off of the polynomial functions (the tests
 compare both and the Python stepper).

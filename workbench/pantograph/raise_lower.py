@@ -478,7 +478,7 @@ def _simulate_compiled(designs, mode, params, *, dt, t_end, dynamic, iterations,
     hist = np.empty((len(compiled.HISTORY_FIELDS), n, n_rec))
     args = (kind, lin_C, bidirectional, *arrays, frame.constants, pc, drive.air, ports, opts, eo,
             np.array([_TOL_ABS, _COMMIT_REL, _FLAG_ABS]), events, state, hist)
-    if lanes:  # fewer designs than lanes: one group of n lanes, which LLVM's scalar loop tail runs
+    if lanes:  # fewer designs than lanes: one group of n lanes (the vector loops' remainder code)
         lanes_kernel.run_lanes(*args, max(1, min(lanes_kernel.LANES, n)))
     else:
         compiled.run_designs(*args)
