@@ -429,3 +429,16 @@ def test_shipped_studies_do_not_warn_about_their_own_settings_and_their_comments
         batch = make_batch(plan.base, {c: samples[c].to_numpy() for c in samples.columns})
         flagged = int((~lower_once(batch, "lowering", **config.pantograph.keyword_arguments()).converged).sum())
         assert flagged == 0
+
+
+def test_next_step_without_limits_does_not_say_they_hold(tiny):
+    """A study with no limits (and narrow intervals) is told to set them, not that "every limit holds"."""
+    import dataclasses
+
+    from workbench.studies.sensitivity.summary import summary
+
+    (first, _), _ = tiny
+    plain = dataclasses.replace(first, analysis=dataclasses.replace(first.analysis, warnings=[]),
+                                limit_probabilities=None)
+    step = summary(plain).next_step
+    assert "limit holds" not in step and "`limits:`" in step

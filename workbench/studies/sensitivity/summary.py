@@ -89,9 +89,13 @@ def summary(result: Result) -> Summary:
                 "redesign for the broken limit (`studies/j6h36_redesign.yaml`), and run this study again.")
     elif not sobol:
         step = "Run a Sobol' study (`method: {name: sobol}`) on the parameters with a large μ*, leaving out the rest."
-    else:
+    elif probs is not None and len(probs):
         step = ("Keep the tolerances: every limit holds. To cut cost, widen the tolerance of a parameter whose ST "
                 "is near 0 and check it with this study.")
+    else:
+        step = (f"Set the acceptance limits of these outputs (`limits:`) to judge the ranges; meanwhile work on "
+                f"{', '.join(f'`{p}`' for p in drivers[:2]) or 'the largest effects'} first, and a parameter whose ST "
+                "is near 0 can be fixed at its nominal value.")
     return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
 
 
