@@ -30,8 +30,11 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 
+from workbench.damper import model, orifices
 from workbench.damper.coupled import rod_coefficient, rod_span, step_design
+from workbench.damper.design import DamperDesigns
 from workbench.pantograph.frame import kinematics_scalar
 from workbench.pantograph.pneumatic import bellows_pressure_from
 
@@ -47,6 +50,21 @@ STATE_FIELDS = ("theta", "p", "M", "V", "z", "w", "pb", "W_damper", "W_bellows",
 #: recorded histories, in the kernel's output order (the stepper's ``_HISTORY``)
 HISTORY_FIELDS = ("z", "vz", "az", "contact_force", "damper_x", "damper_force", "wire", "bellows", "bellows_pressure")
 
+
+
+def damper_arguments(designs) -> tuple:
+    """The damper's part of a compiled pantograph kernel's arguments: ``(kind, lin_C, bidirectional,
+    positions, diameters, partial, cd1, outlet_area, d0_area, literal, consts)`` for a batch of
+    two-chamber designs (:class:`~workbench.damper.design.DamperDesigns`) or of linear dampers."""
+    n = len(designs)
+    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    if isinstance(designs, DamperDesigns):
+        return (TWO_CHAMBER, np.zeros(n), False, f(designs.inlet_positions), f(designs.inlet_diameters),
+                designs.shielding == "partial", f(designs.params["Cd1"]), f(designs.outlet_area),
+                f(orifices.circle_area(designs.params["d0"])), designs.flow_network == "literal",
+                f(model.design_constants(designs)))
+    return (LINEAR, f(designs.C), bool(designs.bidirectional), np.zeros((n, 1)), np.zeros((n, 1)), False,
+            np.zeros(n), np.zeros(n), np.zeros(n), False, np.zeros((n, len(model.CONSTANTS))))
 
 @numba.njit(cache=True, inline="always")
 def _crossing(t0, dt, a0, a1, level):

@@ -72,17 +72,13 @@ _CONSTANTS = ("L1", "L2", "x_B", "lam", "m1", "m2", "m3", "mA", "c1", "g", "zB_h
               "l_mid", "r_c", "alpha", "D_x", "D_z")
 
 
-@numba.njit(cache=True, inline="always")
-def kinematics_scalar(th, c):
-    """(z, dz, M, dM, V, dV, x, dx) at one angle; ``c`` the constants in ``_CONSTANTS`` order."""
-    L1, L2, xB, lam, m1, m2, m3, mA, c1, g = c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9]
-    sin, cos = math.sin(th), math.cos(th)
-    s = L1 * cos - xB                       # horizontal reach of the upper arm, L2 cos(phi)
-    q2 = L2 * L2 - s * s
-    if q2 <= 0.0:
-        nan = math.nan
-        return nan, nan, nan, nan, nan, nan, nan, nan
-    q = math.sqrt(q2)                       # vertical rise of the upper arm, L2 sin(phi)
+@numba.njit(inline="always")
+def _kinematics_from(sin, cos, q, s, sin_a, cos_a, c):
+    """(z, dz, M, dM, V, dV, x, dx) from the angle's ``sin``, ``cos``, the upper arm's vertical rise
+    ``q`` = L2 sin(phi) and horizontal reach ``s`` = L2 cos(phi), and the crank angle's ``sin_a``,
+    ``cos_a`` (theta + alpha): the frame's algebra, shared by both kinematics below (inlined, it
+    takes its caller's floating-point flags)."""
+    L1, L2, lam, m1, m2, m3, mA, c1, g = c[0], c[1], c[3], c[4], c[5], c[6], c[7], c[8], c[9]
     ds, d2s = -L1 * sin, -L1 * cos
     dq = -s * ds / q
     d2q = -(ds * ds + s * d2s + dq * dq) / q
@@ -100,13 +96,25 @@ def kinematics_scalar(th, c):
     V = g * ((m1 * c1 + mA * L1) * sin + m2 * zG2 + m3 * zB) - c[11]
     dV = g * ((m1 * c1 + mA * L1) * cos + m2 * g2z + m3 * dzB)
     # damper: base point D to the crank point P = r_c (cos(theta + alpha), sin(theta + alpha))
-    a = th + c[14]
-    ex = c[13] * math.cos(a) - c[15]
-    ez = c[13] * math.sin(a) - c[16]
+    ex = c[13] * cos_a - c[15]
+    ez = c[13] * sin_a - c[16]
     length = math.sqrt(ex * ex + ez * ez)
-    dlength = c[13] * (-math.sin(a) * ex + math.cos(a) * ez) / length
+    dlength = c[13] * (-sin_a * ex + cos_a * ez) / length
     return zB - c[10], dzB, M, dM, V, dV, length - c[12], dlength
 
+
+@numba.njit(cache=True, inline="always")
+def kinematics_scalar(th, c):
+    """(z, dz, M, dM, V, dV, x, dx) at one angle; ``c`` the constants in ``_CONSTANTS`` order."""
+    L1, L2, xB = c[0], c[1], c[2]
+    sin, cos = math.sin(th), math.cos(th)
+    s = L1 * cos - xB                       # horizontal reach of the upper arm, L2 cos(phi)
+    q2 = L2 * L2 - s * s
+    if q2 <= 0.0:
+        nan = math.nan
+        return nan, nan, nan, nan, nan, nan, nan, nan
+    a = th + c[14]
+    return _kinematics_from(sin, cos, math.sqrt(q2), s, math.sin(a), math.cos(a), c)
 
 
 @numba.njit(inline="always", fastmath=vmath.FASTMATH, error_model="numpy")
@@ -115,35 +123,17 @@ def kinematics_lanes(th, c, sin_alpha, cos_alpha):
     LLVM vectorises: sin and cos from :func:`workbench.damper.vmath.sincos`, those of the crank angle
     ``theta + alpha`` by the addition theorem (``sin_alpha``, ``cos_alpha`` of ``c[14]``), NaN beyond
     the upper arm's reach from the square root itself. Agrees with it to a few ulp."""
-    L1, L2, xB, lam, m1, m2, m3, mA, c1, g = c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9]
+    L1, L2, xB = c[0], c[1], c[2]
     sin, cos = vmath.sincos(th)
     s = L1 * cos - xB
     q2 = L2 * L2 - s * s
     q = math.sqrt(q2 if q2 > 0.0 else math.nan)
     nan_or_zero = q - q  # NaN beyond the reach: carried into every output, as kinematics_scalar's
-    ds, d2s = -L1 * sin, -L1 * cos
-    dq = -s * ds / q
-    d2q = -(ds * ds + s * d2s + dq * dq) / q
-    zB = L1 * sin + q
-    dzB = L1 * cos + dq
-    d2zB = -L1 * sin + d2q
-    dphi = -ds / q
-    d2phi = (-d2s * q + ds * dq) / (q * q)
-    g2x, g2z = (1.0 - lam) * (-L1 * sin), (1.0 - lam) * L1 * cos + lam * dzB
-    h2x, h2z = (1.0 - lam) * (-L1 * cos), -(1.0 - lam) * L1 * sin + lam * d2zB
-    I1, I2 = m1 * L1 * L1 / 12.0, m2 * L2 * L2 / 12.0
-    M = m1 * c1 * c1 + I1 + mA * L1 * L1 + m2 * (g2x * g2x + g2z * g2z) + I2 * dphi * dphi + m3 * dzB * dzB
-    dM = 2.0 * (m2 * (g2x * h2x + g2z * h2z) + I2 * dphi * d2phi + m3 * dzB * d2zB)
-    zG2 = (1.0 - lam) * L1 * sin + lam * zB
-    V = g * ((m1 * c1 + mA * L1) * sin + m2 * zG2 + m3 * zB) - c[11]
-    dV = g * ((m1 * c1 + mA * L1) * cos + m2 * g2z + m3 * dzB)
     sin_a = sin * cos_alpha + cos * sin_alpha
     cos_a = cos * cos_alpha - sin * sin_alpha
-    ex = c[13] * cos_a - c[15]
-    ez = c[13] * sin_a - c[16]
-    length = math.sqrt(ex * ex + ez * ez)
-    dlength = c[13] * (-sin_a * ex + cos_a * ez) / length
-    return zB - c[10], dzB, M, dM, V, dV, length - c[12] + nan_or_zero, dlength + nan_or_zero
+    z, dz, M, dM, V, dV, x, dx = _kinematics_from(sin, cos, q, s, sin_a, cos_a, c)
+    return z, dz, M, dM, V, dV, x + nan_or_zero, dx + nan_or_zero
+
 
 @numba.njit(cache=True)
 def kinematics(theta, c):

@@ -47,13 +47,12 @@ import pandas as pd
 
 from workbench.catenary import Catenary, LumpedPantograph, simulate_passage
 from workbench.catenary.postprocess import lowpass_filter
-from workbench.damper import model, orifices
 from workbench.damper.coupled import DamperStepper
 from workbench.damper.design import DamperDesigns
 from workbench.damper.linear import LinearDampers
 from workbench.damper.simulate import DEFAULT_FRICTION_VELOCITY
 from workbench.errors import InputError, unknown_name_message
-from workbench.pantograph import operation_kernel
+from workbench.pantograph import compiled, operation_kernel
 from workbench.pantograph.frame import Frame
 from workbench.pantograph.metrics import DEFAULT_BAND, DEFAULT_CUTOFF, contact_force_figures
 from workbench.pantograph.parameter_set import PantographParameters, as_parameters
@@ -250,19 +249,9 @@ def _stiffness_compiled(designs, chain, k_mid, k_end, c_cat, dt, iterations, Fc_
     """The stiffness-catenary steps in the compiled kernel (:mod:`.operation_kernel`); returns
     ``converged`` (n,)."""
     B, K, Ainv_T, q_static, F_a, F_s, r, x_w = chain
-    n = len(designs)
     f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
-    if isinstance(designs, DamperDesigns):
-        kind, lin_C, bidirectional = operation_kernel.TWO_CHAMBER, np.zeros(n), False
-        arrays = (f(designs.inlet_positions), f(designs.inlet_diameters), designs.shielding == "partial",
-                  f(designs.params["Cd1"]), f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])),
-                  designs.flow_network == "literal", f(model.design_constants(designs)))
-    else:
-        kind, lin_C, bidirectional = operation_kernel.LINEAR, f(designs.C), bool(designs.bidirectional)
-        arrays = (np.zeros((n, 1)), np.zeros((n, 1)), False, np.zeros(n), np.zeros(n), np.zeros(n), False,
-                  np.zeros((n, len(model.CONSTANTS))))
-    converged = np.ones(n, dtype=bool)
-    operation_kernel.run_designs(kind, lin_C, bidirectional, *arrays, f(B), f(K), f(Ainv_T), f(q_static),
+    converged = np.ones(len(designs), dtype=bool)
+    operation_kernel.run_designs(*compiled.damper_arguments(designs), f(B), f(K), f(Ainv_T), f(q_static),
                                  np.array([F_a, F_s, x_w]), float(r), f(k_mid), f(k_end), float(c_cat), float(dt),
                                  int(iterations), DEFAULT_FRICTION_VELOCITY, Fc_hist, y1_hist, xd_hist, Fd_hist,
                                  converged)

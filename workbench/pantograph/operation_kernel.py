@@ -18,9 +18,8 @@ import math
 import numba
 
 from workbench.damper.coupled import rod_coefficient, rod_span, step_design
+from workbench.pantograph.compiled import TWO_CHAMBER  # the damper's kinds, as compiled.damper_arguments gives them
 
-#: kinds of damper the kernel steps (as workbench.pantograph.compiled)
-TWO_CHAMBER, LINEAR = 0, 1
 #: the fixed-point passes' tolerance on the velocity change [m/s]: absolute, and relative to |v|
 TOL_ABS, TOL_REL = 1e-12, 1e-7
 

@@ -58,7 +58,6 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
-from workbench.damper import model, orifices
 from workbench.damper.coupled import DamperStepper
 from workbench.damper.design import DamperDesigns
 from workbench.damper.linear import LinearDampers
@@ -462,16 +461,7 @@ def _simulate_compiled(designs, mode, params, *, dt, t_end, dynamic, iterations,
     pc = np.array([p.static_contact_force, p.head_stiffness, p.catenary_stiffness, p.contact_wire_impedance,
                    p.buffer_stiffness, p.buffer_damping, p.working_height, p.buffer_damping_ramp,
                    drive.atmospheric_pressure, drive.set_pressure, drive.dead_volume])
-    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
-    if isinstance(designs, DamperDesigns):
-        kind, lin_C, bidirectional = compiled.TWO_CHAMBER, np.zeros(n), False
-        arrays = (f(designs.inlet_positions), f(designs.inlet_diameters), designs.shielding == "partial",
-                  f(designs.params["Cd1"]), f(designs.outlet_area), f(orifices.circle_area(designs.params["d0"])),
-                  designs.flow_network == "literal", f(model.design_constants(designs)))
-    else:
-        kind, lin_C, bidirectional = compiled.LINEAR, f(designs.C), bool(designs.bidirectional)
-        arrays = (np.zeros((n, 1)), np.zeros((n, 1)), False, np.zeros(n), np.zeros(n), np.zeros(n), False,
-                  np.zeros((n, len(model.CONSTANTS))))
+    kind, lin_C, bidirectional, *arrays = compiled.damper_arguments(designs)
     n_rec = len(range(0, steps + 1, int(record_every))) if record else 0
     events = np.empty((n, len(compiled.EVENT_FIELDS) + 1))
     state = np.empty((n, len(compiled.STATE_FIELDS)))
