@@ -9,6 +9,18 @@ from workbench.reports import writer as writer_module
 from workbench.reports.writer import ReportWriter
 
 
+class _DeadPool:
+    """A figure pool whose every worker has died."""
+
+    def submit(self, fn, *args):
+        from concurrent.futures import Future
+        from concurrent.futures.process import BrokenProcessPool
+
+        f = Future()
+        f.set_exception(BrokenProcessPool("a worker died"))
+        return f
+
+
 def _figure(k: int):
     from matplotlib.figure import Figure
 
@@ -49,21 +61,12 @@ def test_a_bad_worker_count_renders_in_process(monkeypatch):
 
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="figure workers need fork")
 def test_a_figure_whose_worker_died_is_rendered_in_process(tmp_path, monkeypatch):
-    from concurrent.futures import Future
-    from concurrent.futures.process import BrokenProcessPool
-
     monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "0")
     serial = ReportWriter(tmp_path / "serial")
     serial.figure("f", _figure(3))
     monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "2")
 
-    class DeadPool:
-        def submit(self, fn, *args):
-            f = Future()
-            f.set_exception(BrokenProcessPool("a worker died"))
-            return f
-
-    monkeypatch.setattr(writer_module, "_pool", lambda: DeadPool())
+    monkeypatch.setattr(writer_module, "_pool", lambda: _DeadPool())
     w = ReportWriter(tmp_path / "dead")
     w.figure("f", _figure(3))
     w.report("# dead pool\n")
@@ -74,9 +77,6 @@ def test_a_figure_whose_worker_died_is_rendered_in_process(tmp_path, monkeypatch
 def test_figures_built_in_workers_equal_the_in_process_ones(tmp_path, monkeypatch):
     """``plot``: the worker builds the figure as well as drawing it; the same bytes as built here,
     and the same when the worker died (rebuilt here from the builder and its arguments)."""
-    from concurrent.futures import Future
-    from concurrent.futures.process import BrokenProcessPool
-
     monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "0")
     serial = ReportWriter(tmp_path / "serial")
     for k in range(3):
@@ -92,13 +92,7 @@ def test_figures_built_in_workers_equal_the_in_process_ones(tmp_path, monkeypatc
         a = (tmp_path / "serial" / f"f{k}.png").read_bytes()
         assert a[:8] == b"\x89PNG\r\n\x1a\n" and a == (tmp_path / "parallel" / f"f{k}.png").read_bytes()
 
-    class DeadPool:
-        def submit(self, fn, *args):
-            f = Future()
-            f.set_exception(BrokenProcessPool("a worker died"))
-            return f
-
-    monkeypatch.setattr(writer_module, "_pool", lambda: DeadPool())
+    monkeypatch.setattr(writer_module, "_pool", lambda: _DeadPool())
     dead = ReportWriter(tmp_path / "dead")
     dead.plot("f1", _figure, 1)
     dead.report("# dead pool\n")
