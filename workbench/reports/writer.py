@@ -299,19 +299,14 @@ class ReportWriter:
                 import matplotlib.pyplot as plt
 
                 plt.close(fig)
-                from workbench.processes import deferred_signals
-
-                with deferred_signals():  # the first submit forks the workers
-                    future = _pool().submit(_render, blob)
-                self._pending.append((path, future, functools.partial(_render, blob)))
-                return path
+                return self._elsewhere(path, _render, blob)
         self.written.append(atomic_write_bytes(path, _png(fig)))
         return path
 
     def plot(self, name: str, builder: Callable, *args, **kwargs) -> Path:
         """Write ``name.png`` of the figure ``builder(*args, **kwargs)`` returns. With figure
         workers the figure is built there too, not only rendered: building a matplotlib figure
-        (axes, ticks, patches) costs as much as drawing it, so a report of many figures spreads
+        (axes, ticks, patches) costs about half as much as drawing it, so a report of many figures spreads
         over the cores instead of waiting on this process (``builder`` a module-level function,
         its arguments picklable). :meth:`figure` otherwise, or when collecting (the caller keeps
         the figure object)."""
@@ -321,12 +316,17 @@ class ReportWriter:
             blob = pickle.dumps((builder, args, kwargs))
         except Exception:  # arguments that do not pickle: built here, drawn there
             return self.figure(name, builder(*args, **kwargs))
+        return self._elsewhere(self._path(f"{name}.png"), _build_and_render, blob)
+
+    def _elsewhere(self, path: Path, render: Callable[[bytes], bytes], blob: bytes) -> Path:
+        """``render(blob)`` on a figure worker; :meth:`finish` writes it to ``path`` (or renders it
+        here if the worker died)."""
         from workbench.processes import deferred_signals
 
-        with deferred_signals():
-            future = _pool().submit(_build_and_render, blob)
-        self._pending.append((self._path(f"{name}.png"), future, functools.partial(_build_and_render, blob)))
-        return self._path(f"{name}.png")
+        with deferred_signals():  # the first submit forks the workers
+            future = _pool().submit(render, blob)
+        self._pending.append((path, future, functools.partial(render, blob)))
+        return path
 
     def finish(self) -> None:
         """Wait for the figures rendered in other processes and write them (a figure whose worker
