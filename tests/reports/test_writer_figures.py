@@ -117,3 +117,28 @@ def test_plot_with_arguments_that_do_not_pickle_builds_here(tmp_path, monkeypatc
     w.plot("f", lambda k, lock: _figure(k), 1, threading.Lock())  # neither a lambda nor a lock pickles
     w.report("# built here\n")
     assert (tmp_path / "f.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _laid_out_figure(k: int):
+    fig = _figure(k)
+    fig.subplots_adjust(left=0.25, bottom=0.25, top=0.85)
+    return writer_module.laid_out(fig)
+
+
+@pytest.mark.parametrize("workers", ["0", "2"])
+def test_a_laid_out_figure_keeps_its_size_and_any_other_is_cropped(tmp_path, monkeypatch, workers):
+    """A figure its builder laid out is written at figsize x dpi, also through a worker's pickle; an
+    ordinary one is saved at its tight bounding box (here wider and taller: labels outside the axes)."""
+    from PIL import Image
+
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", workers)
+    w = ReportWriter(tmp_path)
+    w.figure("kept", _laid_out_figure(1))
+    w.plot("built", _laid_out_figure, 2)
+    w.figure("cropped", _figure(3))
+    w.finish()
+    dpi = writer_module.SAVEFIG["dpi"]
+    for name in ("kept", "built"):
+        assert Image.open(tmp_path / f"{name}.png").size == (3 * dpi, 2 * dpi)
+    width, height = Image.open(tmp_path / "cropped.png").size
+    assert width != 3 * dpi and height != 2 * dpi

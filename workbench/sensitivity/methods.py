@@ -12,9 +12,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import time
 import warnings
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pandas as pd
@@ -94,8 +96,9 @@ def _sobol_indices(y: np.ndarray, names, second_order, num_resamples, conf_level
             out["S2"] = np.where(np.triu(np.ones((d, d)), 1) > 0, 0.0, np.nan)
             out["S2_conf"] = out["S2"].copy()
         return out, "constant over the samples: every index is zero"
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
+    # numpy's floating-point state, not the warnings filters: errstate is per thread (outputs run on
+    # threads, analyze_sobol), a warnings filter is one for the whole process
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         S = sobol_analyze.analyze(salib_problem(names), y, calc_second_order=second_order,
                                   num_resamples=num_resamples, conf_level=conf_level, seed=seed)
     return {k: np.asarray(S[k], dtype=float) for k in S if k in ("S1", "S1_conf", "ST", "ST_conf", "S2", "S2_conf")}, ""
@@ -108,6 +111,66 @@ def negative_beyond_interval(S: dict, names: Sequence[str], wide_interval: float
     slack = 0.1 * wide_interval
     return [n for j, n in enumerate(names)
             if S["S1"][j] + S["S1_conf"][j] < -slack or S["ST"][j] + S["ST_conf"][j] < -slack]
+
+
+def _analyze_output(col, y, names, second_order, num_resamples, conf_level, seed, convergence, wide_interval):
+    """One output's indices, S2 pairs, convergence rows, dropped count and notes (``y``: (N, block))."""
+    d = len(names)
+    N, block = y.shape
+    rows, rows2, conv, notes = [], [], [], []
+    complete = np.isfinite(y).all(axis=1)
+    n_ok = int(complete.sum())
+    dropped = {"output": col, "base_samples": N, "dropped": N - n_ok, "used": n_ok}
+    if N - n_ok:
+        notes.append(f"{col}: {N - n_ok} of {N} base samples had a missing value (solver not converged or "
+                     "metric undefined) and were dropped from its Sobol analysis")
+    if n_ok < 8:
+        notes.append(f"{col}: only {n_ok} complete base samples; no indices computed")
+        return rows, rows2, conv, dropped, notes
+    S, note = _sobol_indices(y[complete].ravel(), names, second_order, num_resamples, conf_level, seed)
+    if note:
+        notes.append(f"{col}: {note}")
+    order = np.argsort(-S["ST"], kind="stable")
+    rank = np.empty(d, int)
+    rank[order] = np.arange(1, d + 1)
+    for j, name in enumerate(names):
+        rows.append({"output": col, "parameter": name, "S1": S["S1"][j], "S1_conf": S["S1_conf"][j],
+                     "ST": S["ST"][j], "ST_conf": S["ST_conf"][j], "rank": int(rank[j])})
+    if second_order:
+        for j in range(d):
+            for k in range(j + 1, d):
+                rows2.append({"output": col, "parameter_1": names[j], "parameter_2": names[k],
+                              "S2": S["S2"][j, k], "S2_conf": S["S2_conf"][j, k]})
+    # warnings on the final estimate
+    wide = max(float(np.max(S["S1_conf"])), float(np.max(S["ST_conf"])))
+    if wide > wide_interval:
+        notes.append(f"{col}: confidence intervals still wide (largest half-width {wide:.3f} > "
+                     f"{wide_interval:g}); increase N")
+    neg = negative_beyond_interval(S, names, wide_interval)
+    if neg:
+        notes.append(f"{col}: indices negative beyond their interval for {', '.join(neg)} (estimator noise); "
+                     "increase N")
+    if convergence:
+        ks = [2 ** j for j in range(max(3, int(math.log2(N)) - 6), int(math.log2(N)) + 1) if 2 ** j <= N]
+        if N not in ks:
+            ks.append(N)
+        for nk in ks:
+            sub = complete[:nk]
+            if sub.sum() < 8:
+                continue
+            if nk == N:
+                Sk = S  # the full analysis (same estimators, same bootstrap draws)
+            else:
+                yk = y[:nk][sub]
+                if second_order:  # keep A, AB_j, B: a first-order design (S2 is not tracked)
+                    yk = yk[:, list(range(d + 1)) + [block - 1]]
+                Sk, _ = _sobol_indices(yk.ravel(), names, second_order=False,
+                                       num_resamples=num_resamples, conf_level=conf_level, seed=seed)
+            for j, name in enumerate(names):
+                conv.append({"output": col, "N": nk, "used": int(sub.sum()), "parameter": name,
+                             "S1": Sk["S1"][j], "S1_conf": Sk["S1_conf"][j], "ST": Sk["ST"][j],
+                             "ST_conf": Sk["ST_conf"][j]})
+    return rows, rows2, conv, dropped, notes
 
 
 def analyze_sobol(outputs: pd.DataFrame, names: Sequence[str], *, second_order: bool = False,
@@ -130,61 +193,21 @@ def analyze_sobol(outputs: pd.DataFrame, names: Sequence[str], *, second_order: 
         raise InputError(f"{n_rows} output rows is not a whole number of Sobol blocks of {block} "
                          f"(d={d}, second_order={second_order})")
     N = n_rows // block
-    rows, rows2, conv, dropped, notes = [], [], [], [], []
-    for col in outputs.columns:
-        y = outputs[col].to_numpy(dtype=float).reshape(N, block)
-        complete = np.isfinite(y).all(axis=1)
-        n_ok = int(complete.sum())
-        dropped.append({"output": col, "base_samples": N, "dropped": N - n_ok, "used": n_ok})
-        if N - n_ok:
-            notes.append(f"{col}: {N - n_ok} of {N} base samples had a missing value (solver not converged or "
-                         "metric undefined) and were dropped from its Sobol analysis")
-        if n_ok < 8:
-            notes.append(f"{col}: only {n_ok} complete base samples; no indices computed")
-            continue
-        S, note = _sobol_indices(y[complete].ravel(), names, second_order, num_resamples, conf_level, seed)
-        if note:
-            notes.append(f"{col}: {note}")
-        order = np.argsort(-S["ST"], kind="stable")
-        rank = np.empty(d, int)
-        rank[order] = np.arange(1, d + 1)
-        for j, name in enumerate(names):
-            rows.append({"output": col, "parameter": name, "S1": S["S1"][j], "S1_conf": S["S1_conf"][j],
-                         "ST": S["ST"][j], "ST_conf": S["ST_conf"][j], "rank": int(rank[j])})
-        if second_order:
-            for j in range(d):
-                for k in range(j + 1, d):
-                    rows2.append({"output": col, "parameter_1": names[j], "parameter_2": names[k],
-                                  "S2": S["S2"][j, k], "S2_conf": S["S2_conf"][j, k]})
-        # warnings on the final estimate
-        wide = max(float(np.max(S["S1_conf"])), float(np.max(S["ST_conf"])))
-        if wide > wide_interval:
-            notes.append(f"{col}: confidence intervals still wide (largest half-width {wide:.3f} > "
-                         f"{wide_interval:g}); increase N")
-        neg = negative_beyond_interval(S, names, wide_interval)
-        if neg:
-            notes.append(f"{col}: indices negative beyond their interval for {', '.join(neg)} (estimator noise); "
-                         "increase N")
-        if convergence:
-            ks = [2 ** j for j in range(max(3, int(math.log2(N)) - 6), int(math.log2(N)) + 1) if 2 ** j <= N]
-            if N not in ks:
-                ks.append(N)
-            for nk in ks:
-                sub = complete[:nk]
-                if sub.sum() < 8:
-                    continue
-                if nk == N:
-                    Sk = S  # the full analysis (same estimators, same bootstrap draws)
-                else:
-                    yk = y[:nk][sub]
-                    if second_order:  # keep A, AB_j, B: a first-order design (S2 is not tracked)
-                        yk = yk[:, list(range(d + 1)) + [block - 1]]
-                    Sk, _ = _sobol_indices(yk.ravel(), names, second_order=False,
-                                           num_resamples=num_resamples, conf_level=conf_level, seed=seed)
-                for j, name in enumerate(names):
-                    conv.append({"output": col, "N": nk, "used": int(sub.sum()), "parameter": name,
-                                 "S1": Sk["S1"][j], "S1_conf": Sk["S1_conf"][j], "ST": Sk["ST"][j],
-                                 "ST_conf": Sk["ST_conf"][j]})
+    columns = list(outputs.columns)
+
+    def one(col):
+        return _analyze_output(col, outputs[col].to_numpy(dtype=float).reshape(N, block), names, second_order,
+                               num_resamples, conf_level, seed, convergence, wide_interval)
+
+    # outputs on threads: SALib's bootstrap is numpy on (N, resamples) arrays, which drops the GIL
+    # (measured 1.3-1.5x on 2 cores for 8 outputs); each output's draws are seeded, so the same indices
+    with ThreadPoolExecutor(max_workers=min(len(columns), os.cpu_count() or 1) or 1) as pool:
+        parts = list(pool.map(one, columns))
+    rows = [r for part in parts for r in part[0]]
+    rows2 = [r for part in parts for r in part[1]]
+    conv = [r for part in parts for r in part[2]]
+    dropped = [part[3] for part in parts]
+    notes = [n for part in parts for n in part[4]]
     indices = pd.DataFrame(rows, columns=["output", "parameter", "S1", "S1_conf", "ST", "ST_conf", "rank"])
     second = pd.DataFrame(rows2, columns=["output", "parameter_1", "parameter_2", "S2", "S2_conf"]) \
         if second_order else None

@@ -15,12 +15,11 @@ import numpy as np
 import pandas as pd
 
 from workbench import evaluation as ev
-from workbench.pantograph.raise_lower import STEP_RETRIES
 from workbench.reports.figures import LoopCurve, format_value, fx_loop_figure, legend_below
 from workbench.reports.page import Page, Section, run_warnings, take_figures, write_page
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import assumptions_section, design_title, failures_section, relative_path
-from workbench.reports.writer import ReportWriter
+from workbench.reports.writer import ReportWriter, laid_out
 from workbench.sensitivity.methods import MORRIS_UNBOUNDED_RANGE, display_unit, parameter_display
 from workbench.studies.schema import BIG_FORCE, BUILTIN_DESIGNS
 from workbench.studies.sensitivity.result import Result
@@ -134,37 +133,60 @@ def bar_figure(sub: pd.DataFrame, title: str, conf_level: float):
     ax.set_title(title)
     ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
-    return fig
+    return laid_out(fig)
 
 
-def convergence_figure(sub: pd.DataFrame, title: str, top: int = 6):
+#: parameters drawn per output in the convergence figure (largest final ST first)
+CONVERGENCE_TOP = 4
+
+
+def convergence_figure(conv: pd.DataFrame, top: int = CONVERGENCE_TOP):
+    """One panel per output: ``ST`` (solid, its bootstrap interval shaded) and ``S1`` (dashed) of
+    the output's ``top`` parameters (by final ``ST``) on the nested prefixes N. A parameter has one
+    colour in every panel."""
     from matplotlib.ticker import FixedFormatter, FixedLocator, NullLocator
 
     plt = pyplot()
-    final = sub[sub["N"] == sub["N"].max()].sort_values("ST", ascending=False, kind="stable")
-    keep = list(final["parameter"][:top])
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), sharex=True)
-    for ax, key in zip(axes, ("S1", "ST")):
-        for p in keep:
+    outputs = list(dict.fromkeys(conv["output"]))
+    final = conv[conv["N"] == conv["N"].max()].sort_values("ST", ascending=False, kind="stable")
+    keep = {o: list(final.loc[final["output"] == o, "parameter"][:top]) for o in outputs}
+    shown = list(dict.fromkeys(p for o in outputs for p in keep[o]))
+    style = {p: {"color": f"C{i % 10}", "marker": "os^"[i // 10 % 3]} for i, p in enumerate(shown)}
+    ns = sorted(conv["N"].unique())
+    ncol = min(2, len(outputs))
+    nrow = math.ceil(len(outputs) / ncol)
+    height = 2.3 * nrow + 0.9  # inches: the panels, the axis label and the legend
+    fig, axes = plt.subplots(nrow, ncol, figsize=(10, height), sharex=True, squeeze=False)
+    for ax, out in zip(axes.flat, outputs):
+        sub = conv[conv["output"] == out]
+        for p in keep[out]:
             s = sub[sub["parameter"] == p]
-            n, v, c = s["N"].to_numpy(), s[key].to_numpy(), s[f"{key}_conf"].to_numpy()
-            line, = ax.plot(n, v, marker="o", ms=3, label=p)
-            ax.fill_between(n, v - c, v + c, color=line.get_color(), alpha=0.15, lw=0)
+            n = s["N"].to_numpy()
+            st, c = s["ST"].to_numpy(), s["ST_conf"].to_numpy()
+            ax.plot(n, st, ms=3, lw=1.2, **style[p])
+            ax.fill_between(n, st - c, st + c, color=style[p]["color"], alpha=0.15, lw=0)
+            ax.plot(n, s["S1"].to_numpy(), color=style[p]["color"], lw=0.9, ls="--")
         ax.set_xscale("log", base=2)
         # ticks at the prefixes themselves, no minor ticks: the N the table holds, and a cheaper draw
-        ns = sorted(sub["N"].unique())
         ax.xaxis.set_major_locator(FixedLocator(ns))
         ax.xaxis.set_major_formatter(FixedFormatter([f"{n:g}" for n in ns]))
         ax.xaxis.set_minor_locator(NullLocator())
         ax.axhline(0, color="k", lw=0.6)
-        ax.set_xlabel("base samples N (nested prefix of the Sobol' sequence)")
-        ax.set_ylabel(f"{key} [-] (band: bootstrap interval)")
-    # one legend under both panels, off the curves
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=min(len(keep), 6), fontsize=8,
-               frameon=False)
-    fig.suptitle(title)
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.25, top=0.88, wspace=0.22)
-    return fig
+        ax.set_title(out, fontsize=9)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("index [-]")
+    for ax in list(axes.flat)[len(outputs):]:
+        ax.set_visible(False)
+    handles = [plt.Line2D([], [], ms=4, lw=1.2, **style[p]) for p in shown]
+    handles += [plt.Line2D([], [], color="0.3", lw=1.2), plt.Line2D([], [], color="0.3", lw=0.9, ls="--")]
+    labels = shown + ["ST (band: bootstrap interval)", "S1"]
+    rows = math.ceil(len(labels) / 9)  # legend rows at the bottom, the axis label above them
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 9), fontsize=8, frameon=False)
+    fig.supxlabel("base samples N (nested prefix of the Sobol' sequence)", fontsize=10,
+                  y=(0.08 + 0.22 * rows) / height, va="bottom")
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=(0.6 + 0.22 * rows) / height, top=1 - 0.3 / height,
+                        wspace=0.15, hspace=0.35)
+    return laid_out(fig)
 
 
 def histogram_figure(result: Result, values: pd.DataFrame, band_q):
@@ -173,13 +195,19 @@ def histogram_figure(result: Result, values: pd.DataFrame, band_q):
     cols = list(values.columns)
     ncol = min(3, len(cols))
     nrow = math.ceil(len(cols) / ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.0 * nrow), squeeze=False)
+    width, height = 4.2 * ncol, 3.0 * nrow
+    fig, axes = plt.subplots(nrow, ncol, figsize=(width, height), squeeze=False)
+    # fixed margins [inch] (a tight layout pass over every panel costs ~40 % of this figure's time)
+    fig.subplots_adjust(left=0.55 / width, right=1 - 0.15 / width, bottom=0.5 / height, top=1 - 0.3 / height,
+                        wspace=0.25, hspace=0.45)
     for ax, col in zip(axes.flat, cols):
         unit, f = display_unit(units[col], col)
         y = values[col].to_numpy(dtype=float)
         y = y[np.isfinite(y)] * f
         if y.size:
-            ax.hist(y, bins=bins, color="#8da0cb", edgecolor="white")
+            # one stepped patch per panel, not a patch per bar: the same histogram, drawn several times faster
+            counts, edges = np.histogram(y, bins=bins)
+            ax.stairs(counts, edges, fill=True, color="#8da0cb")
             for q in np.quantile(y, band_q):
                 ax.axvline(q, color="#555555", ls="--", lw=1)
         if np.isfinite(nominal.get(col, np.nan)):
@@ -193,8 +221,7 @@ def histogram_figure(result: Result, values: pd.DataFrame, band_q):
         ax.set_xlabel(f"[{unit}]")
     for ax in list(axes.flat)[len(cols):]:
         ax.set_visible(False)
-    fig.tight_layout()
-    return fig
+    return laid_out(fig)
 
 
 def _draw_envelope(ax, env, label: str, *, magnitude: bool) -> None:
@@ -347,24 +374,25 @@ def sobol_section(result: Result, writer: ReportWriter) -> list[str]:
         top = res.second.reindex(res.second["S2"].abs().sort_values(ascending=False).index).head(10)
         md.append(f"Second-order indices `S2` (the {len(top)} largest; all in `sobol_second_order.csv`):\n")
         md.append(writer.table("sobol_second_order_top", top))
+    converging = res.convergence is not None and len(res.convergence)
+    if converging:  # the largest figure to the workers before the bars, so that they end together
+        writer.plot("convergence", convergence_figure, res.convergence)
     figs = []
     for out in dict.fromkeys(idx["output"]):
         name = f"sobol_{file_part(out)}"
         writer.plot(name, bar_figure, idx[idx["output"] == out], out, m.conf_level)
         figs.append(f"![{out}]({name}.png)")
     md.append("\n".join(figs) + "\n")
-    if res.convergence is not None and len(res.convergence):
+    if converging:
         writer.table("sobol_convergence", res.convergence)
         md.append("## Convergence of the indices\n")
         md.append("The indices recomputed on the first 2^k base samples (Sobol' sequences are nested, so these "
                   "prefixes are balanced designs in their own right: no extra evaluations). The estimates should "
                   "settle and their intervals shrink roughly as 1/sqrt(N); an index that still moves or an interval "
                   "that is still wide asks for a larger N. Table: `sobol_convergence.csv`.\n")
-        for out in dict.fromkeys(res.convergence["output"]):
-            name = f"convergence_{file_part(out)}"
-            writer.plot(name, convergence_figure, res.convergence[res.convergence["output"] == out],
-                        f"{out}: indices as N doubles")
-            md.append(f"![convergence {out}]({name}.png)\n")
+        md.append("![convergence of the indices](convergence.png)\n\nEach panel: the output's "
+                  f"{CONVERGENCE_TOP} parameters of largest final `ST`, `ST` solid with its interval shaded, `S1` "
+                  "dashed.\n")
     return md
 
 
@@ -561,6 +589,8 @@ def assumption_lines(result: Result, exc_md: str) -> list[str]:
         lines.append("Displacement-located metrics (`cushion_onset`, `open_holes_force`, ...) are resolved to the "
                      "sample spacing of their excitation (2 pi a / samples_per_cycle at mid-stroke).")
     for src in sorted({o.kind.source for o in plan.outputs if o.excitation is None}):
+        from workbench.pantograph.raise_lower import STEP_RETRIES  # the pantograph package only when it ran
+
         fn = "lowering_metrics" if src == ev.LOWERING else "raising_metrics"
         lines.append(f"{src.capitalize()} outputs from `workbench.pantograph.{fn}` (its representative parameter set "
                      f"unless the study's `pantograph` options say otherwise) with options "
@@ -608,10 +638,10 @@ def write(result: Result, ctx) -> None:
              "in `output_catalogue.md`.\n", out_md]
     findings, more = [], []
     if result.method == "sobol":
+        if result.uncertainty is not None:  # the limits first: what the engineer decides on (and its
+            findings += uncertainty_section(result, writer)  # figures, the largest, first to the workers)
         indices = sobol_section(result, writer)
         cut = next((k for k, line in enumerate(indices) if line.startswith("## Convergence")), len(indices))
-        if result.uncertainty is not None:
-            findings += uncertainty_section(result, writer)  # the limits first: what the engineer decides on
         findings += indices[:cut]
         more += indices[cut:]
     else:
