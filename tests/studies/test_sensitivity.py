@@ -183,7 +183,7 @@ def test_same_file_and_seed_give_byte_identical_csv_tables(two_runs):
 def test_report_has_the_tables_figures_and_explanations(two_runs):
     out, _ = two_runs
     for name in ("report.md", "report.html", "fx_band.png", "histograms.png", "sobol_indices.md",
-                 "sobol_peak_extension_force_at_v010.png", "convergence.png",
+                 "indices.png", "convergence.png",
                  "output_catalogue.md"):
         assert (out / name).exists(), name
     md = (out / "report.md").read_text()

@@ -120,19 +120,45 @@ def band_table(result: Result) -> pd.DataFrame:
 # =============================================================================================
 # Figures
 # =============================================================================================
-def bar_figure(sub: pd.DataFrame, title: str, conf_level: float):
+#: parameters drawn per output in the indices figure (largest ST first; all in the tables)
+INDICES_TOP = 8
+
+
+def _label_inches(labels, fontsize: float) -> float:
+    """The width [inch] a column of tick labels takes (DejaVu Sans: ~0.6 em per character)."""
+    return 0.6 * fontsize / 72 * max((len(str(t)) for t in labels), default=1)
+
+
+def indices_figure(idx: pd.DataFrame, conf_level: float, top: int = INDICES_TOP):
+    """One panel per output: ``S1`` and ``ST`` with their bootstrap intervals for the output's
+    ``top`` parameters of largest ``ST``, the largest at the top."""
     plt = pyplot()
-    sub = sub.sort_values("ST", ascending=True, kind="stable")
-    y = np.arange(len(sub))
-    fig, ax = plt.subplots(figsize=(6.4, 0.32 * len(sub) + 1.4))
-    ax.barh(y - 0.2, sub["S1"], 0.4, xerr=sub["S1_conf"], label="first order S1", color="#4c72b0", capsize=2)
-    ax.barh(y + 0.2, sub["ST"], 0.4, xerr=sub["ST_conf"], label="total ST", color="#dd8452", capsize=2)
-    ax.set_yticks(y, sub["parameter"])
-    ax.axvline(0, color="k", lw=0.6)
-    ax.set_xlabel(f"Sobol index [-] (bars: {_pct(conf_level)} % bootstrap interval)")
-    ax.set_title(title)
-    ax.legend(loc="lower right", fontsize=8)
-    fig.tight_layout()
+    outputs = list(dict.fromkeys(idx["output"]))
+    k = min(top, int(idx.groupby("output").size().max()))
+    ncol = min(2, len(outputs))
+    nrow = math.ceil(len(outputs) / ncol)
+    panel, gap = 0.24 * k + 0.35, 0.75  # inches: the bars, the space for the next panel's title and ticks
+    height = nrow * panel + (nrow - 1) * gap + 1.25
+    labels = _label_inches(idx["parameter"], 8) + 0.2
+    width = 10.0
+    fig, axes = plt.subplots(nrow, ncol, figsize=(width, height), squeeze=False)
+    for ax, out in zip(axes.flat, outputs):
+        sub = idx[idx["output"] == out].sort_values("ST", ascending=False, kind="stable").head(k)[::-1]
+        y = np.arange(len(sub))
+        ax.barh(y - 0.2, sub["S1"], 0.4, xerr=sub["S1_conf"], label="first order S1", color="#4c72b0", capsize=2)
+        ax.barh(y + 0.2, sub["ST"], 0.4, xerr=sub["ST_conf"], label="total ST", color="#dd8452", capsize=2)
+        ax.set_yticks(y, sub["parameter"])
+        ax.set_ylim(-0.6, k - 0.4)
+        ax.tick_params(labelsize=8)
+        ax.axvline(0, color="k", lw=0.6)
+        ax.set_title(out, fontsize=9)
+    for ax in list(axes.flat)[len(outputs):]:
+        ax.set_visible(False)
+    fig.supxlabel(f"Sobol index [-] (bars: {_pct(conf_level)} % bootstrap interval)", fontsize=10,
+                  y=0.35 / height, va="bottom")
+    fig.legend(*axes[0, 0].get_legend_handles_labels(), loc="lower center", ncol=2, fontsize=8, frameon=False)
+    fig.subplots_adjust(left=labels / width, right=1 - 0.15 / width, bottom=0.95 / height, top=1 - 0.3 / height,
+                        wspace=(labels + 0.2) / ((width - labels - 0.15) / ncol), hspace=gap / panel)
     return laid_out(fig)
 
 
@@ -375,14 +401,13 @@ def sobol_section(result: Result, writer: ReportWriter) -> list[str]:
         md.append(f"Second-order indices `S2` (the {len(top)} largest; all in `sobol_second_order.csv`):\n")
         md.append(writer.table("sobol_second_order_top", top))
     converging = res.convergence is not None and len(res.convergence)
-    if converging:  # the largest figure to the workers before the bars, so that they end together
+    if converging:
         writer.plot("convergence", convergence_figure, res.convergence)
-    figs = []
-    for out in dict.fromkeys(idx["output"]):
-        name = f"sobol_{file_part(out)}"
-        writer.plot(name, bar_figure, idx[idx["output"] == out], out, m.conf_level)
-        figs.append(f"![{out}]({name}.png)")
-    md.append("\n".join(figs) + "\n")
+    writer.plot("indices", indices_figure, idx, m.conf_level)
+    shown = min(INDICES_TOP, len(result.plan.names))
+    md.append("![Sobol' indices of every output](indices.png)\n\nEach panel: the output's "
+              + (f"{shown} parameters of largest `ST` (all {len(result.plan.names)} in the ranking above)"
+                 if shown < len(result.plan.names) else "parameters by `ST`") + ".\n")
     if converging:
         writer.table("sobol_convergence", res.convergence)
         md.append("## Convergence of the indices\n")
