@@ -405,9 +405,9 @@ def sobol_section(result: Result, writer: ReportWriter) -> list[str]:
         writer.plot("convergence", convergence_figure, res.convergence)
     writer.plot("indices", indices_figure, idx, m.conf_level)
     shown = min(INDICES_TOP, len(result.plan.names))
-    md.append("![Sobol' indices of every output](indices.png)\n\nEach panel: the output's "
-              + (f"{shown} parameters of largest `ST` (all {len(result.plan.names)} in the ranking above)"
-                 if shown < len(result.plan.names) else "parameters by `ST`") + ".\n")
+    which = (f"its {shown} parameters of largest ST (all {len(result.plan.names)} in the ranking table)"
+             if shown < len(result.plan.names) else "its parameters by ST")
+    md.append(f"![Sobol' indices, a panel per output with {which}](indices.png)\n")
     if converging:
         writer.table("sobol_convergence", res.convergence)
         md.append("## Convergence of the indices\n")
@@ -415,9 +415,8 @@ def sobol_section(result: Result, writer: ReportWriter) -> list[str]:
                   "prefixes are balanced designs in their own right: no extra evaluations). The estimates should "
                   "settle and their intervals shrink roughly as 1/sqrt(N); an index that still moves or an interval "
                   "that is still wide asks for a larger N. Table: `sobol_convergence.csv`.\n")
-        md.append("![convergence of the indices](convergence.png)\n\nEach panel: the output's "
-                  f"{CONVERGENCE_TOP} parameters of largest final `ST`, `ST` solid with its interval shaded, `S1` "
-                  "dashed.\n")
+        md.append(f"![convergence of the indices, a panel per output with its {CONVERGENCE_TOP} parameters of "
+                  "largest final ST: ST solid with its interval shaded, S1 dashed](convergence.png)\n")
     return md
 
 
