@@ -82,7 +82,7 @@ Study-file schema (``kind: sensitivity``; SI units unless a ``unit`` key says ot
 
 Layout: :mod:`.schema` (the study file, its checks and the resolved :class:`~.schema.Plan`),
 :mod:`.run` (``execute(config, ctx)`` -> a frozen :class:`~.result.Result`), :mod:`.report`
-(``write(result, ctx)``: tables, figures, report.md/.html).
+(``write(result, ctx)``: tables, report.md/.html) with the figures of :mod:`.figures`.
 """
 
 from __future__ import annotations
