@@ -1,6 +1,7 @@
 """The search: finds a hidden design from a band around its loop; resumes; workers join; the
 convex seed; constraints reach optuna through Trial.set_constraint."""
 
+import os
 import time
 
 import numpy as np
@@ -107,8 +108,11 @@ def test_convex_seed_is_a_valid_manufacturable_start():
     hidden.update({f"inlet_gap_{k}": 1.5e-3 for k in range(1, 8)})
     hidden.update({f"inlet_diameter_{k}": 1.0e-3 for k in range(8)})
     env = band_around(space.design(hidden), rel=0.25, floor=300.0)
+    threads = len(os.listdir("/proc/self/task")) if os.path.isdir("/proc/self/task") else None
     seed = convex_seed(space, env, EXC, ligament=0.5e-3, rows=2)
     assert seed.fit.solver == "CLARABEL" and seed.fit.status == "optimal"
+    if threads is not None:  # Clarabel on one thread: its default pool (3 threads here) spins for the whole run
+        assert len(os.listdir("/proc/self/task")) <= threads + 1
     point = seed.point
     assert space.round(point) == point                      # already on the drill grid
     pos, dia = space.holes(point)

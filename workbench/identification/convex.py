@@ -74,6 +74,16 @@ _FIXED_POINT_ITERATIONS = 4
 STORAGE_FRACTION_MAX = 0.30
 _SMOOTHING_WINDOW_S = 0.02
 SOLVER = cp.CLARABEL
+#: Clarabel's options: one thread. Its sparse LDL (faer) otherwise starts a thread pool whose idle
+#: threads spin in sched_yield for the rest of the run (measured on 2 cores: a small redesign,
+#: which solves one such problem, 64-80 s wall with 20-29 s of system time; 37 s and 1.5 s on one
+#: thread). These problems have tens of unknowns: threads gain nothing.
+CLARABEL_OPTIONS = {"max_threads": 1}
+
+
+def solver_options(name: str) -> dict:
+    """The keyword arguments of ``Problem.solve`` for solver ``name`` (cvxpy's upper-case name)."""
+    return dict(CLARABEL_OPTIONS) if name.upper() == "CLARABEL" else {}
 
 
 @dataclass
@@ -98,7 +108,7 @@ class ConvexPass:
 
 
 def _solve(prob: cp.Problem) -> str:
-    prob.solve(solver=SOLVER)
+    prob.solve(solver=SOLVER, **solver_options(SOLVER))
     return prob.status
 
 

@@ -184,8 +184,10 @@ def fit_inlet_areas(schedule: InletSchedule, candidates: np.ndarray, *, l1_weigh
     par["l1_weight"].value = float(l1_weight)
     import cvxpy as cp
 
+    from workbench.identification.convex import solver_options  # imports cvxpy: here, when needed
+
     name = solver.upper()
-    prob.solve(solver=getattr(cp, name))
+    prob.solve(solver=getattr(cp, name), **solver_options(name))
     if u.value is None:
         raise InputError(f"the convex hole fit did not solve (status {prob.status!r})")
     uu = np.maximum(np.asarray(u.value, float), 0.0)
