@@ -125,6 +125,37 @@ def test_convex_seed_is_a_valid_manufacturable_start():
     assert seeded < baseline  # a start better than the baseline design
 
 
+def test_the_hole_fit_equals_the_dense_step_law_problem():
+    """fit_inlet_areas writes the step law (open area = sum of the holes beyond x, eq. 12) as a
+    sparse recursion; the same problem with the dense 0/1 matrix, written here in cvxpy, has the
+    same solution (within the solvers' tolerance)."""
+    import cvxpy as cp
+
+    from workbench.optimization.convex_seed import fit_inlet_areas, inlet_schedule
+
+    space = small_space()
+    env = band_around(space.design(HIDDEN))
+    s = np.pi / 4 * 0.8e-3**2
+    cand = np.arange(-1e-3, 20e-3, 2e-4)
+    for d0 in (0.5e-3, 0.8e-3):
+        sched = inlet_schedule(space.base, env, EXC, d0, max_inlet_area=7 * np.pi / 4 * 1.6e-3**2)
+        fit = fit_inlet_areas(sched, cand, area_scale=s)
+        M = (sched.x[:, None] < cand[None, :]).astype(float)
+        centre = np.minimum(np.where(np.isfinite(sched.inlet_area), sched.inlet_area / s, 1e6), 1e6)
+        a_min = np.minimum(sched.inlet_area_min / s, 1e6)
+        a_max = np.where(np.isfinite(sched.inlet_area_max), np.minimum(sched.inlet_area_max / s, 1e6), 1e6)
+        w = 1.0 / (centre + np.pi / 4 * d0**2 / s)
+        u = cp.Variable(len(cand), nonneg=True)
+        wy = cp.multiply(w, M @ u)
+        J = len(sched.x)
+        obj = (cp.sum_squares(cp.pos(w * a_min - wy)) + cp.sum_squares(cp.pos(wy - w * a_max))
+               + 0.1 * cp.sum_squares(wy - w * centre)) / J + 1e-3 * cp.sum(u)
+        cp.Problem(cp.Minimize(obj)).solve(solver=cp.CLARABEL, max_threads=1)
+        dense = np.maximum(u.value, 0.0) * s
+        assert fit.status == "optimal" and fit.areas.sum() > 0
+        assert np.abs(fit.areas - dense).max() <= 1e-6 * dense.max()
+
+
 def test_robust_objective_is_the_worst_condition():
     space = small_space()
     env = band_around(space.design(HIDDEN))
