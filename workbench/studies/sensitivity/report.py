@@ -8,7 +8,6 @@ name the unit of each column or carry it in a unit column.
 from __future__ import annotations
 
 import math
-import re
 import time
 
 import numpy as np
@@ -43,11 +42,6 @@ SOLVER_WORDS = {
                                "hysteresis, with a force jump where pressure is stored at a reversal)",
     "quasi_static": " (incompressible oil: no dynamic hysteresis)",
 }
-
-
-def file_part(column: str) -> str:
-    """An output column as a file-name part: ``peak_extension_force@v010`` -> ``..._at_v010``."""
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", column.replace("@", "_at_"))
 
 
 # =============================================================================================
