@@ -1,7 +1,6 @@
 """The search: finds a hidden design from a band around its loop; resumes; workers join; the
 convex seed; constraints reach optuna through Trial.set_constraint."""
 
-import os
 import time
 
 import numpy as np
@@ -96,7 +95,7 @@ def test_stopped_search_resumes_and_a_second_worker_joins(tmp_path):
     assert len(set(uids)) == 60
 
 
-def test_convex_seed_is_a_valid_manufacturable_start():
+def test_convex_seed_is_a_valid_manufacturable_start(monkeypatch):
     space = DesignSpace(reference_design(), [
         Variable("d0", Values(low=0.40e-3, high=1.00e-3, step=0.05e-3)),
         Variable("inlet_count", Values(low=3, high=8, integer=True)),
@@ -108,11 +107,20 @@ def test_convex_seed_is_a_valid_manufacturable_start():
     hidden.update({f"inlet_gap_{k}": 1.5e-3 for k in range(1, 8)})
     hidden.update({f"inlet_diameter_{k}": 1.0e-3 for k in range(8)})
     env = band_around(space.design(hidden), rel=0.25, floor=300.0)
-    threads = len(os.listdir("/proc/self/task")) if os.path.isdir("/proc/self/task") else None
+    import cvxpy as cp
+
+    solves = []
+    solve = cp.Problem.solve
+
+    def recorded(self, *args, **kwargs):
+        solves.append(kwargs)
+        return solve(self, *args, **kwargs)
+
+    monkeypatch.setattr(cp.Problem, "solve", recorded)
     seed = convex_seed(space, env, EXC, ligament=0.5e-3, rows=2)
     assert seed.fit.solver == "CLARABEL" and seed.fit.status == "optimal"
-    if threads is not None:  # Clarabel on one thread: its default pool (3 threads here) spins for the whole run
-        assert len(os.listdir("/proc/self/task")) <= threads + 1
+    # Clarabel on one thread: its default pool's idle threads spin for the rest of the run
+    assert solves and all(kw.get("max_threads") == 1 for kw in solves)
     point = seed.point
     assert space.round(point) == point                      # already on the drill grid
     pos, dia = space.holes(point)

@@ -74,10 +74,10 @@ _FIXED_POINT_ITERATIONS = 4
 STORAGE_FRACTION_MAX = 0.30
 _SMOOTHING_WINDOW_S = 0.02
 SOLVER = cp.CLARABEL
-#: Clarabel's options: one thread. Its sparse LDL (faer) otherwise starts a thread pool whose idle
-#: threads spin in sched_yield for the rest of the run (measured on 2 cores: a small redesign,
-#: which solves one such problem, 64-80 s wall with 20-29 s of system time; 37 s and 1.5 s on one
-#: thread). These problems have tens of unknowns: threads gain nothing.
+#: Clarabel's options: one thread. On a large enough KKT system its sparse LDL (faer) starts a
+#: thread pool whose idle threads spin in sched_yield for the rest of the run (measured on 2 cores
+#: with the convex seed's former dense formulation: a small redesign 64-80 s wall with 20-29 s of
+#: system time; 37 s and 1.5 s on one thread). These problems are small: threads gain nothing.
 CLARABEL_OPTIONS = {"max_threads": 1}
 
 
