@@ -48,3 +48,77 @@ def unknown_name_message(kind: str, name: str, valid: Iterable[str]) -> str:
     hints = closest_names(name, valid)
     hint = f"; did you mean {', '.join(repr(h) for h in hints)}?" if hints else ""
     return f"unknown {kind} {name!r}{hint} Valid: {', '.join(valid)}"
+
+
+def _short_repr(value, limit: int = 80) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+class FileProblem:
+    """One problem of an input file: key path, value, what is wrong and how to fix it, line, severity."""
+
+    __slots__ = ("path", "key", "value", "message", "line", "severity")
+
+    def __init__(self, path, key: str, value, message: str, line: int | None = None, severity: str = "error"):
+        self.path, self.key, self.value, self.message = str(path), key, value, message
+        self.line, self.severity = line, severity
+
+    def __str__(self) -> str:
+        where = f"{self.path}" + (f":{self.line}" if self.line else "")
+        key = f" {self.key}:" if self.key else ""
+        got = "" if self.value is None else f" (got {_short_repr(self.value)})"
+        return f"{where}:{key} {self.message}{got}"
+
+
+class FileProblems(InputError):
+    """Every error found in one or more input files, raised together (one line each)."""
+
+    def __init__(self, problems: list[FileProblem]):
+        self.problems = list(problems)
+        errors = [p for p in self.problems if p.severity == "error"]
+        head = f"{len(errors)} problem{'s' if len(errors) != 1 else ''} found:"
+        super().__init__("\n".join([head] + [f"  {p}" for p in errors]))
+
+
+class Problems:
+    """A collector of :class:`FileProblem` for one file (``error``/``warning`` record, ``raise_errors`` raises)."""
+
+    def __init__(self, path):
+        self.path = path
+        self.items: list[FileProblem] = []
+
+    @staticmethod
+    def key_text(keys) -> str:
+        if isinstance(keys, str):
+            return keys
+        out = ""
+        for k in keys:
+            out += f"[{k}]" if isinstance(k, int) else (f".{k}" if out else str(k))
+        return out
+
+    def error(self, keys, value, message: str, line: int | None = None) -> None:
+        self.items.append(FileProblem(self.path, self.key_text(keys), value, message, line, "error"))
+
+    def warning(self, keys, value, message: str, line: int | None = None) -> None:
+        self.items.append(FileProblem(self.path, self.key_text(keys), value, message, line, "warning"))
+
+    def add(self, problem: FileProblem, doc=None) -> None:
+        if problem.line is None and doc is not None and problem.key:
+            parts = tuple(int(p) if p.isdigit() else p for p in problem.key.replace("[", ".").replace("]", "")
+                          .split(".") if p)
+            problem.line = doc.line(*parts)
+        problem.path = str(self.path)
+        self.items.append(problem)
+
+    @property
+    def errors(self) -> list[FileProblem]:
+        return [p for p in self.items if p.severity == "error"]
+
+    @property
+    def warnings(self) -> list[FileProblem]:
+        return [p for p in self.items if p.severity == "warning"]
+
+    def raise_errors(self) -> None:
+        if self.errors:
+            raise FileProblems(self.items)
