@@ -23,6 +23,8 @@ def _parser() -> argparse.ArgumentParser:
         epilog="examples:\n"
                "  workbench run studies/j6h36_characteristic.yaml   writes reports/j6h36_characteristic/\n"
                "  workbench validate studies/j6h36_sobol.yaml       checks the file, runs nothing\n"
+               "  workbench design template > my_damper.yaml        a design file to fill in\n"
+               "  workbench design show my_damper.yaml              the design resolved, in SI and as written\n"
                "  workbench worker studies/j6h36_redesign.yaml      adds a worker to a running search\n"
                "  workbench explore                                 the design explorer in the browser\n"
                "errors in a study file exit with code 2 and one message naming the file, key and value.",
@@ -36,8 +38,14 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--executor", default=None,
                      help="override the study's executor: local, processes:N (N worker processes) or "
                           "dask://host:port (a running Dask scheduler)")
-    val = sub.add_parser("validate", help="check a study file without running it")
-    val.add_argument("study", help="path to a study YAML file")
+    val = sub.add_parser("validate", help="check any input file (study, design, installation, bench data) "
+                                          "and list every problem; runs nothing")
+    val.add_argument("file", help="a study, design, pantograph installation or bench-data file")
+    des = sub.add_parser("design", help="design files: a template to fill in, or a file resolved and shown")
+    des_sub = des.add_subparsers(dest="design_command", required=True)
+    des_sub.add_parser("template", help="print a commented design file to fill in")
+    show = des_sub.add_parser("show", help="print the resolved design in SI and as written, with sources")
+    show.add_argument("file", help="a design file")
     wk = sub.add_parser("worker", help="join a running optimisation study through its storage")
     wk.add_argument("study", help="path to the optimize study YAML file of the running search")
     wk.add_argument("--trials", type=int, default=None, help="trials this worker runs")
@@ -82,6 +90,42 @@ def _os_error_line(exc: OSError) -> str:
     return f"{exc.strerror or exc}{':' if where else ''}{where}"
 
 
+def _validate(path: str) -> int:
+    """Every problem of one input file, one line each; 2 if any is an error."""
+    from workbench.studies.input_files import check_file
+
+    kind, problems = check_file(path)
+    errors = [p for p in problems if p.severity == "error"]
+    for p in problems:
+        print(f"{'error' if p.severity == 'error' else 'warning'}: {p}", file=sys.stderr if p in errors else sys.stdout)
+    if errors:
+        print(f"workbench: {path}: {len(errors)} error(s), {len(problems) - len(errors)} warning(s) in this "
+              f"{kind} file", file=sys.stderr)
+        return 2
+    print(f"{path}: valid {kind} file" + (f" ({len(problems)} warning(s))" if problems else ""))
+    return 0
+
+
+def _design(args) -> int:
+    if args.design_command == "template":
+        from workbench.damper.design_schema import template_text
+
+        print(template_text())
+        return 0
+    import warnings as _warnings
+
+    from workbench.damper.design import load_design
+    from workbench.damper.design_show import design_text
+
+    with _warnings.catch_warnings(record=True) as caught:
+        _warnings.simplefilter("always")
+        design = load_design(args.file)
+    print(design_text(design))
+    for w in caught:
+        _one_line_warning(w.message, w.category, w.filename, w.lineno)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     warnings.showwarning = _one_line_warning
@@ -91,8 +135,9 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         if args.command == "validate":
-            studies.load_study(args.study)
-            print(f"{args.study}: valid")
+            return _validate(args.file)
+        elif args.command == "design":
+            return _design(args)
         elif args.command == "run":
             options = {"executor": args.executor} if args.executor else {}
             if args.force:

@@ -192,7 +192,30 @@ def test_metrics_only_path_gives_the_same_figures(ref, solver):
     np.testing.assert_allclose(red["energy_per_cycle"], full["energy_per_cycle"], rtol=1e-12)
 
 
-def test_a_parameter_file_without_the_two_chamber_parameters_gets_the_reference_values(tmp_path):
+def test_a_parameter_file_without_the_two_chamber_parameters_is_refused_naming_every_one(tmp_path):
+    # nothing is borrowed silently: the required two-chamber keys are listed together, in one error
+    import yaml
+
+    from workbench.damper import load_design
+    from workbench.damper.design import PARAMETER_DIR, TWO_CHAMBER_PARAMETERS
+    from workbench.damper.design_schema import BY_NAME
+    from workbench.errors import FileProblems
+
+    data = yaml.safe_load((PARAMETER_DIR / "j6h36_02_00.yaml").read_text(encoding="utf-8"))
+    for k in TWO_CHAMBER_PARAMETERS:
+        del data["parameters"][k]
+    path = tmp_path / "old_style.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    with pytest.raises(FileProblems) as err:
+        load_design(path)
+    required = [k for k in TWO_CHAMBER_PARAMETERS if BY_NAME[k].required]
+    assert len(required) >= 5
+    assert sum("required parameters missing" in str(p) for p in err.value.problems) == 1
+    for k in required:
+        assert k in str(err.value)
+
+
+def test_a_file_that_extends_the_reference_inherits_the_two_chamber_values_and_says_so(tmp_path):
     import yaml
 
     from workbench.damper import load_design
@@ -201,13 +224,14 @@ def test_a_parameter_file_without_the_two_chamber_parameters_gets_the_reference_
     data = yaml.safe_load((PARAMETER_DIR / "j6h36_02_00.yaml").read_text(encoding="utf-8"))
     for k in TWO_CHAMBER_PARAMETERS:
         del data["parameters"][k]
-    path = tmp_path / "old_style.yaml"
+    data["extends"] = "J6H36-02-00"
+    path = tmp_path / "extends.yaml"
     path.write_text(yaml.safe_dump(data), encoding="utf-8")
     old = load_design(path)
     ref = reference_design()
     for k in TWO_CHAMBER_PARAMETERS:
         assert old.params[k][0] == ref.params[k][0]
-        assert "not in old_style.yaml" in old.info[k].provenance
+        assert old.info[k].provenance.startswith("inherited from J6H36-02-00")
     ex = sinusoid(**NOMINAL, samples_per_cycle=400)
     np.testing.assert_array_equal(simulate(old, ex).force, simulate(ref, ex).force)
 

@@ -25,7 +25,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 
 from workbench.damper.orifices import FLOW_NETWORKS, SHIELDING_LAWS
 from workbench.errors import InputError, unknown_name_message
@@ -33,7 +32,7 @@ from workbench.errors import InputError, unknown_name_message
 PARAMETER_DIR = Path(__file__).parent / "parameters"
 ARRAY_FIELDS = ("inlet_positions", "inlet_diameters", "outlet_diameters", "shim_thicknesses")
 PATTERN_NAMES = ("s1", "ds1", "ds2")
-# parameters of the two-chamber model (docs/damper-model.md); files that predate it get the reference set's values
+# parameters of the two-chamber model (docs/damper-model.md)
 TWO_CHAMBER_PARAMETERS = ("check_crack", "check_gain", "foot_crack", "foot_gain", "relief_pressure", "relief_gain",
                           "vapour_pressure", "p_transition", "rated_pressure")
 _INDEXED = re.compile(r"^(inlet_positions|inlet_diameters|outlet_diameters|shim_thicknesses)\[(\d+)\]$")
@@ -41,10 +40,13 @@ _INDEXED = re.compile(r"^(inlet_positions|inlet_diameters|outlet_diameters|shim_
 
 @dataclasses.dataclass(frozen=True)
 class ParameterInfo:
+    """Unit (SI), provenance and meaning of a parameter; ``file_unit``: the unit its file wrote it in."""
+
     name: str
     unit: str
     provenance: str
     description: str = ""
+    file_unit: str = ""
 
 
 def pattern_offsets(ds1, ds2, pairs: int):
@@ -339,18 +341,21 @@ def _validate_holes(ds: DamperDesigns) -> None:
 
 
 # --- construction ----------------------------------------------------------------------------
-@functools.lru_cache(maxsize=8)
-def _load_parameter_file(path: str) -> dict:
-    return yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+@functools.lru_cache(maxsize=32)
+def _read_cached(path: str, mtime_ns: int, size: int, chain: tuple):
+    from workbench.damper.design_reader import read_design_file
+
+    return read_design_file(path, _chain=chain)
 
 
-def load_design(path: str | Path) -> DamperDesigns:
-    """A single design (batch of one) from a parameter file like ``parameters/j6h36_02_00.yaml``.
+def load_design(path: str | Path, *, _chain: tuple = ()) -> DamperDesigns:
+    """A single design (batch of one) from a design file (:mod:`workbench.damper.design_schema`).
 
     Parameters
     ----------
     path : str or Path
-        Parameter file [-]: every value with its unit (SI) and provenance.
+        Design file [-]: every value with its unit (any unit of the right dimension) and provenance,
+        or ``extends:`` a design whose values it inherits.
 
     Returns
     -------
@@ -360,61 +365,27 @@ def load_design(path: str | Path) -> DamperDesigns:
     Raises
     ------
     InputError
-        For a file, key or value that cannot be read (the message names it).
+        :class:`~workbench.errors.FileProblems` listing every error of the file (key path, value,
+        line, what is allowed); warnings (unusual values) are issued as :class:`DesignWarning`.
     """
-    data = _load_parameter_file(str(path))
-    info: dict[str, ParameterInfo] = {}
-    params = {}
-    entries = dict(data["parameters"])
-    missing = [k for k in TWO_CHAMBER_PARAMETERS if k not in entries]
-    if missing:  # a parameter file written before the two-chamber model: the reference set's values
-        ref = _load_parameter_file(str(PARAMETER_DIR / "j6h36_02_00.yaml"))["parameters"]
-        for k in missing:
-            note = f"{ref[k]['provenance']} (reference default; not in {Path(path).name})"
-            entries[k] = {**ref[k], "provenance": note}
-    for name, entry in entries.items():
-        params[name] = np.array([float(entry["value"])])
-        info[name] = ParameterInfo(name, entry["unit"], entry["provenance"], entry.get("description", ""))
-    inlet = data["inlet_orifices"]
-    pat = inlet.get("pattern")
-    pattern = None
-    pairs = 3
-    if pat is not None:
-        pairs = int(pat.get("pairs", 3))
-        pattern = {k: np.array([float(pat[k]["value"])]) for k in PATTERN_NAMES}
-        for k in PATTERN_NAMES:
-            info[k] = ParameterInfo(k, pat[k]["unit"], pat[k]["provenance"], pat[k].get("description", ""))
-        positions = pattern_positions(params["s_a"], pattern["s1"], pattern["ds1"], pattern["ds2"], pairs)
-    else:
-        positions = np.array([inlet["positions"]["value"]], dtype=float)
-    dia = inlet["diameter"]
-    # one diameter for every hole, or one per hole (a redesign's parameter file)
-    diameters = np.broadcast_to(np.asarray(dia["value"], dtype=float), positions.shape).copy()
-    info["d1"] = ParameterInfo("d1", dia["unit"], dia["provenance"], dia.get("description", ""))
-    outlets, groups = [], {}
-    for entry in data["outlet_orifices"]:
-        groups[entry["symbol"]] = tuple(range(len(outlets), len(outlets) + int(entry["count"])))
-        outlets += [float(entry["value"])] * int(entry["count"])
-        info[entry["symbol"]] = ParameterInfo(entry["symbol"], entry["unit"], entry["provenance"],
-                                              "outlet orifice diameter")
-    shims = data["shim_stack"]["thicknesses"]
-    symbols = tuple(shims["symbols"])
-    for s in symbols:
-        info[s] = ParameterInfo(s, shims["unit"], shims["provenance"], "shim thickness")
-    design = DamperDesigns(
-        params=params,
-        inlet_positions=positions,
-        inlet_diameters=diameters,
-        outlet_diameters=np.array([outlets]),
-        shim_thicknesses=np.array([shims["value"]], dtype=float),
-        info=info,
-        pattern=pattern,
-        pattern_pairs=pairs,
-        outlet_groups=groups,
-        shim_symbols=symbols,
-        name=data.get("name", Path(path).stem),
-    )
-    return design.validate()
+    import os
+    import warnings
+
+    path = Path(path)
+    try:
+        st = os.stat(path)
+        stamp = (st.st_mtime_ns, st.st_size)
+    except OSError:
+        stamp = (0, 0)
+    design, problems = _read_cached(str(path), *stamp, tuple(_chain))
+    problems.raise_errors()
+    for w in problems.warnings:
+        warnings.warn(str(w), DesignWarning, stacklevel=2)
+    return design
+
+
+class DesignWarning(UserWarning):
+    """A design value that is unusual (outside its usual range) but can be simulated."""
 
 
 def reference_design() -> DamperDesigns:

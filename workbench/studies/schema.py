@@ -23,7 +23,6 @@ from typing import Literal
 
 import numpy as np
 import pandas as pd
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from workbench.damper import DamperDesigns, load_design, make_batch, reference_design
@@ -67,7 +66,7 @@ class DesignSpec(StudyModel):
     """Which damper: a built-in parameter set or a parameter file, with overrides by name (SI)."""
 
     base: str = "J6H36-02-00"
-    overrides: dict[str, float | list[float | None]] = Field(default_factory=dict)
+    overrides: dict[str, float | str | dict | list[float | str | None]] = Field(default_factory=dict)
     flow_network: Literal["physical", "literal"] = "physical"
     shielding: Literal["step", "partial"] = "step"
     Ce: float | str | None = Field(default=None, description='a number, "plate" or the path of an FEA table')
@@ -82,7 +81,7 @@ class DesignSpec(StudyModel):
         base = self.base_design(study_path, key)
         base = base.with_options(flow_network=self.flow_network, shielding=self.shielding)
         overrides = {k: (np.array([np.nan if a is None else a for a in v], dtype=float)[None, :]
-                         if isinstance(v, list) else v) for k, v in self.overrides.items()}
+                         if isinstance(v, list) else v) for k, v in self.si_overrides(base, study_path, key).items()}
         try:
             design = make_batch(base, overrides, n=1)
             check_buildable(design)
@@ -95,6 +94,23 @@ class DesignSpec(StudyModel):
             value = self.overrides.get(name) if name else (self.overrides or self.base)
             raise StudyFileError(study_path, path, value, str(exc)) from None
 
+    def si_overrides(self, base: DamperDesigns, study_path: Path, key: str = "design") -> dict:
+        """The overrides in SI: a value written with a unit (``0.7 mm``, ``{value: 40, unit: degC}``)
+        is converted to the parameter's SI unit; a bare number is SI already."""
+        from workbench.units import to_si
+
+        out = {}
+        for name, value in self.overrides.items():
+            unit = base.info[name].unit if name in base.info else "m"
+            try:
+                if isinstance(value, list):
+                    out[name] = [None if a is None else to_si(a, unit, key=f"{key}.overrides.{name}") for a in value]
+                else:
+                    out[name] = to_si(value, unit, key=f"{key}.overrides.{name}")
+            except InputError as exc:
+                raise StudyFileError(study_path, f"{key}.overrides.{name}", value, str(exc)) from None
+        return out
+
     def base_design(self, study_path: Path, key: str = "design") -> DamperDesigns:
         """The base parameter set, before overrides (built-in or file)."""
         if self.base in BUILTIN_DESIGNS:
@@ -105,19 +121,11 @@ class DesignSpec(StudyModel):
             raise StudyFileError(study_path, f"{key}.base", self.base,
                                  f"neither a built-in design ({', '.join(BUILTIN_DESIGNS)}) nor an existing file")
         try:
-            design = load_design(path)
-            missing = sorted(set(reference_design().params) - set(design.params))
-            if missing:
-                raise InputError(f"the parameter file lacks {', '.join(missing)} (every parameter of the built-in "
-                                 "set is needed, each with value, unit and provenance)")
-            return design
+            return load_design(path)
         except InputError as exc:
-            raise StudyFileError(study_path, f"{key}.base", self.base, f"not a usable parameter set: {exc}") from None
-        except (KeyError, TypeError, ValueError, AttributeError, IndexError, yaml.YAMLError) as exc:
-            what = f"missing key {exc}" if isinstance(exc, KeyError) else str(exc)
             raise StudyFileError(study_path, f"{key}.base", self.base,
-                                 f"not a damper parameter set in the format of the built-in ones "
-                                 f"(workbench/damper/parameters/j6h36_02_00.yaml): {what}") from None
+                                 f"the design file cannot be used (`workbench validate {path}` lists the same); "
+                                 f"{exc}") from None
 
     def label(self, study_path: Path) -> str:
         """The design's name and every override with its base value, in display units:
@@ -127,7 +135,7 @@ class DesignSpec(StudyModel):
 
         base = self.base_design(study_path)
         changes = {}
-        for name, value in self.overrides.items():
+        for name, value in self.si_overrides(base, study_path).items():
             if isinstance(value, list):
                 changes[name] = None
                 continue
