@@ -213,7 +213,10 @@ def _build(reading: _Reading, data: Mapping, base):
     inlets = inlet_holes(reading, data, params, base, info)
     outlets = outlet_holes(reading, data, base, info)
     stack = shims(reading, data, base, info)
-    if reading.problems.errors or inlets is None or outlets is None or stack is None:
+    if inlets is None or outlets is None or stack is None:
+        return None
+    if reading.problems.errors:  # still check the drawing with what could be read, to name every problem
+        _provisional_geometry(reading, data, params, inlets, outlets, stack, base)
         return None
     positions, diameters, pattern, pairs = inlets
     outlet_diameters, groups = outlets
@@ -236,6 +239,26 @@ def _build(reading: _Reading, data: Mapping, base):
         reading.problems.error(("parameters",), None, str(exc), None)
         return None
     return design
+
+
+def _provisional_geometry(reading: _Reading, data: Mapping, params: dict, inlets, outlets, stack, base) -> None:
+    """Geometry rules on a file with errors elsewhere: values that could not be read are NaN, and a rule
+    that needs one of them says nothing (every comparison with NaN is false)."""
+    from workbench.damper.design import DamperDesigns
+
+    positions, diameters, pattern, pairs = inlets
+    full = {k.name: np.nan for k in schema.PARAMETERS} | dict(params)
+    design = DamperDesigns(
+        params={k: np.array([float(v)]) for k, v in full.items()},
+        inlet_positions=positions[None, :], inlet_diameters=diameters[None, :],
+        outlet_diameters=np.asarray(outlets[0], dtype=float)[None, :],
+        shim_thicknesses=np.asarray(stack[0], dtype=float)[None, :], info={}, pattern_pairs=pairs,
+        outlet_groups=outlets[1], shim_symbols=tuple(stack[1]), name=str(data.get("name") or "design"))
+    with np.errstate(invalid="ignore"):
+        found = geometry_problems(design)
+    for problem in found:
+        if problem.severity == "error" and "nan" not in str(problem).lower():
+            reading.problems.add(problem, reading.doc)
 
 
 def _ranges(reading: _Reading, params: dict) -> None:

@@ -85,3 +85,20 @@ def design_title(name: str, overrides: Mapping[str, tuple[float, float, str]] | 
     parts = [f"{k} = {v:.4g}{' ' + u if u and u != '1' else ''} (base {b:.4g}{' ' + u if u and u != '1' else ''})"
              for k, (v, b, u) in overrides.items()]
     return f"{name} with " + ", ".join(parts)
+
+
+NOT_SET_BY_FILE = ("inherited from ", "default of the design-file schema")
+
+
+def inherited_values_section(provenance: Iterable[tuple[str, str]], design_name: str) -> list[str]:
+    """``## Values the design file did not set``: every inherited or schema-default value, by name.
+
+    ``provenance``: (name, provenance) of every value of the design."""
+    rows = [(name, str(p)) for name, p in provenance if str(p).startswith(NOT_SET_BY_FILE)]
+    lines = ["## Values the design file did not set", ""]
+    if not rows:
+        return lines + [f"None: every value of {design_name} is set in its own design file.", ""]
+    lines.append(f"{len(rows)} value(s) of {design_name} come from elsewhere than its own file:")
+    lines.append("")
+    lines += [f"- `{name}`: {prov}" for name, prov in rows]
+    return lines + [""]

@@ -25,7 +25,7 @@ parameters:
   r1: 3.2
   r2: 5.2
   r_s: 6.5
-  Ce: {value: 0.32, provenance: "assumed: close to the J6H36 FEA mean; no FEA of this valve yet"}
+  Ce: {value: 0.32, provenance: "assumed: a typical value for a clamped shim stack; no FEA of this valve yet"}
   Cw: {value: 3.9e-10, unit: m^4, provenance: "assumed: order of Kirchhoff plate theory for four 0.4 mm shims; the studies set it from the plate solver (Cw: plate)"}
   # --- oil (ISO VG 32 class damper oil) and air
   P0: 0.101325

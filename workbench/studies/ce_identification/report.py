@@ -253,7 +253,7 @@ def _summary(result: Result) -> Summary:
                f"and nothing is tuned to close the gap: its lift under uniform pressure is {face_um / uni_um:.1f} × "
                f"the table's, so the paper's FEA model had details it does not give{delta}.")
     step = ("Keep the paper's Ce in the damper studies, and calibrate the valve gain G = Ce Cw on bench tests "
-            "(`studies/j6h36_calibrate.yaml`) before trusting the compression plateau to better than that spread.")
+            "(a study of `kind: calibrate`) before trusting the compression plateau to better than that spread.")
     return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
 
 

@@ -13,7 +13,7 @@ from workbench.reports.display import quantity
 from workbench.reports.figures import format_value, legend_below, mark_holes
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
-from workbench.reports.sections import relative_path
+from workbench.reports.sections import inherited_values_section, relative_path
 
 
 def section_display(sections: pd.DataFrame) -> pd.DataFrame:
@@ -214,8 +214,8 @@ def _sweep_text(result) -> str:
 ASSUMPTIONS = """## Assumptions
 - The equations are the paper's (1)-(18) as read in `docs/damper-model.md`; the parameter
   provenance is in `parameters.csv` (Table 2, sec. 2.2.5.2, or "assumed" with the reason).
-- The paper's bench curves are not available (figures lost), so this is the model's loop, not a
-  comparison with the JS-30 test; the paper claims agreement "in a macro sense".
+- This is the model's loop, not a comparison with a bench test (a `calibrate` study fits the model to
+  measured loops).
 - The dynamic solver carries two chamber pressures (annulus and bore) joined by the piston and foot
   check valves (`workbench/damper/chambers.py`), so the force stays continuous at each stroke
   reversal; the quasi-static solver is the paper's single-pressure form (1)-(2).
@@ -251,11 +251,11 @@ def _summary(result, fd) -> Summary:
                + (f"its chamber pressure exceeds the rated {quantity(rated, 'Pa')} "
                   f"(up to {quantity(sweep_p, 'Pa')} in the sweep)." if over else
                   f"its chamber pressure stays below the rated {quantity(rated, 'Pa')} at every excitation."))
-    step = (f"Soften the cushion (the redesign study `studies/j6h36_redesign.yaml` searches for one) or fit a "
+    step = (f"Soften the cushion (a redesign study, `kind: optimize`, searches for one) or fit a "
             f"relief valve cracking at or below the rated {quantity(rated, 'Pa')} (`relief_pressure` in the design "
             "file), and run this study again; then run the sensitivity study "
-            "(`studies/j6h36_sobol.yaml`) for the spread the tolerances give." if over else
-            "Run the sensitivity study (`studies/j6h36_sobol.yaml`) to see how the manufacturing tolerances spread "
+            "(`kind: sensitivity`) for the spread the tolerances give." if over else
+            "Run a sensitivity study (`kind: sensitivity`) to see how the manufacturing tolerances spread "
             "these numbers.")
     return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=flags)
 
@@ -301,7 +301,9 @@ nonlinear damper gives {quantity(abs(fd.loc['open_holes_force', 'dynamic']), 'N'
             "The paper's literal form puts d0 in parallel with the inlet holes before the outlets; the physical "
             "reading (default) lets d0 see the full pressure drop. The step law is the paper's; the "
             "partial-coverage law closes each hole as a circular segment.\n\n" + md_readings)))
+    unset = "\n".join(inherited_values_section(((k, i.provenance) for k, i in design.info.items()), design.name)[2:])
     appendix += [Section("Assumptions", ASSUMPTIONS.removeprefix("## Assumptions\n")),
+                 Section("Values the design file did not set (inherited or schema defaults)", unset),
                  Section("Design parameters and their provenance (`parameters.csv`)", md_params)]
     page = Page(title=f"{result.design_label}: the damper characteristic", intro=intro,
                 summary=_summary(result, fd), findings=findings, appendix=appendix, warnings=run_warnings(context),

@@ -16,7 +16,13 @@ import pandas as pd
 from workbench import evaluation as ev
 from workbench.reports.figures import format_value
 from workbench.reports.page import Page, Section, run_warnings, take_figures, write_page
-from workbench.reports.sections import assumptions_section, design_title, failures_section, relative_path
+from workbench.reports.sections import (
+    assumptions_section,
+    design_title,
+    failures_section,
+    inherited_values_section,
+    relative_path,
+)
 from workbench.reports.writer import ReportWriter
 from workbench.sensitivity.methods import MORRIS_UNBOUNDED_RANGE, display_unit, parameter_display
 from workbench.studies.schema import BUILTIN_DESIGNS
@@ -453,6 +459,8 @@ def write(result: Result, ctx) -> None:
     more += failures_md(result, writer)
     writer.table("design_parameters", result.design_parameters)
     more += assumptions_section(displayed_parameters(result.design_parameters), assumption_lines(result, exc_md))
+    dp = result.design_parameters
+    more += inherited_values_section(zip(dp["name"], dp["provenance"]), f"`{config.design.base}`")
     more += ["## Output catalogue\n",
              "Every output a sensitivity study can ask for (`outputs:` in the study file; loop outputs take an "
              "excitation as `name@excitation`):\n",

@@ -86,7 +86,7 @@ def summary(result: Result) -> Summary:
                 "run again: some intervals are wider than the study asks for.")
     elif any(n.outside for n in numbers):
         step = (f"Narrow the range of {', '.join(f'`{p}`' for p in drivers[:2])} (the largest effects) or "
-                "redesign for the broken limit (`studies/j6h36_redesign.yaml`), and run this study again.")
+                "redesign for the broken limit (a study of `kind: optimize`), and run this study again.")
     elif not sobol:
         step = "Run a Sobol' study (`method: {name: sobol}`) on the parameters with a large μ*, leaving out the rest."
     elif probs is not None and len(probs):
