@@ -184,3 +184,23 @@ def test_an_unusual_value_is_a_warning_that_points_at_the_unit(tmp_path, capsys)
     assert main(["validate", str(write(tmp_path, data))]) == 2
     err = capsys.readouterr().err
     assert "parameters.f_c" in err and "raise it" in err
+
+
+def test_a_design_with_holes_of_several_diameters_is_written_as_a_list_of_holes_and_read_back(tmp_path):
+    import dataclasses
+
+    from workbench.identification.design_file import parameter_file, parameter_file_text
+
+    base = load_design(EXAMPLE)
+    dia = base.inlet_diameters.copy()
+    dia[0, -1] = 1.2e-3
+    design = dataclasses.replace(base, inlet_diameters=dia)
+    content = parameter_file(design, name="PD-28 variant", source="test")
+    assert "holes" in content["inlet_orifices"]
+    path = tmp_path / "variant.yaml"
+    path.write_text(parameter_file_text(content), encoding="utf-8")
+    back = load_design(path)
+    np.testing.assert_allclose(back.inlet_diameters, dia, rtol=1e-12)
+    np.testing.assert_allclose(back.inlet_positions, base.inlet_positions, rtol=1e-12)
+    for name in base.params:
+        np.testing.assert_allclose(back.params[name], base.params[name], rtol=1e-12, err_msg=name)

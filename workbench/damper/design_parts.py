@@ -114,7 +114,8 @@ def _hole_list(reading, holes, info: dict):
         if x is not None and dia is not None:
             positions.append(x)
             diameters.append(dia)
-    prov = reading.provenance
+    given = {str(h["provenance"]) for h in holes if isinstance(h, Mapping) and h.get("provenance")}
+    prov = given.pop() if len(given) == 1 else reading.provenance
     info["inlet_positions"] = _info("inlet_positions", "m", prov, "inlet hole positions (" + POSITION_MEANING + ")")
     info["d1"] = _info("d1", "m", prov, "inlet orifice diameter", units.pop() if len(units) == 1 else "m")
     return np.array(positions, dtype=float), np.array(diameters, dtype=float), None, 3

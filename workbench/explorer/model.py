@@ -141,7 +141,8 @@ def load_start(path: str | Path | None) -> tuple[DamperDesigns, str]:
             raise InputError(f"{path}: a {config.kind!r} study has no 'design' section to start from")
         return config.design.build(path), f"{path.name} (design of the study)"
     try:
-        return load_design(path), path.name
+        design = load_design(path)
+        return design, f"{design.name} ({path.name})"
     except InputError as exc:
         raise InputError(f"{path}: not a usable damper parameter file: {exc}") from None
     except (KeyError, TypeError, ValueError, AttributeError, IndexError) as exc:

@@ -38,9 +38,11 @@ def _inlets(design: DamperDesigns, provenance: Mapping[str, str]) -> dict:
     diameters = design.inlet_diameters[0]
     open_ = np.isfinite(positions)
     d = np.unique(diameters[open_])
-    if d.size > 1:
-        raise InputError(f"design {design.name!r}: the parameter-file layout has one inlet diameter d1, "
-                         f"but the inlet holes have diameters {d.tolist()} m")
+    if d.size > 1:  # holes of several diameters: the list of holes, each with its own
+        prov = provenance.get("inlet_positions", design.info["inlet_positions"].provenance
+                              if "inlet_positions" in design.info else "design's inlet holes")
+        return {"holes": [{"position": {"value": float(x), "unit": "m"}, "diameter": {"value": float(dd), "unit": "m"},
+                           "provenance": prov} for x, dd in zip(positions[open_], diameters[open_])]}
     d1 = float(d[0]) if d.size else float(design.value("d1")[0])
     out: dict = {}
     if design.pattern is not None:
@@ -98,7 +100,8 @@ def parameter_file(design: DamperDesigns, *, name: str, source: str,
     first = design.info.get(symbols[0]) if symbols else None
     shims = {"symbols": symbols, "value": [float(x) for x in h[keep]], "unit": first.unit if first else "m",
              "provenance": provenance.get("shim_stack", first.provenance if first else "")}
-    return {"name": name, "source": source, "parameters": params, "inlet_orifices": _inlets(design, provenance),
+    return {"file": "damper_design", "name": name, "source": source, "parameters": params,
+            "inlet_orifices": _inlets(design, provenance),
             "outlet_orifices": outlets, "shim_stack": {"thicknesses": shims}}
 
 
