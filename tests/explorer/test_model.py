@@ -110,4 +110,4 @@ def test_a_study_file_or_a_design_file_can_be_the_start(tmp_path):
     design, label = model.load_start(ROOT / "studies" / "j6h36_characteristic.yaml")
     assert design.n == 1 and "design of the study" in label
     design, label = model.load_start(ROOT / "tests" / "optimization" / "data" / "j6h36_redesign" / "P1.yaml")
-    assert label == "P1.yaml" and model.drawing_of(design).inlet_diameters_mm == (1.1, 1.1, 0.5)
+    assert label == "j6h36_redesign P1 (P1.yaml)" and model.drawing_of(design).inlet_diameters_mm == (1.1, 1.1, 0.5)
