@@ -96,13 +96,18 @@ def _validate(path: str) -> int:
 
     kind, problems = check_file(path)
     errors = [p for p in problems if p.severity == "error"]
-    for p in problems:
-        print(f"{'error' if p.severity == 'error' else 'warning'}: {p}", file=sys.stderr if p in errors else sys.stdout)
+    warned = [p for p in problems if p.severity != "error"]
+    if len(errors) == 1:
+        print(f"workbench: error: {errors[0]}", file=sys.stderr)
+    elif errors:
+        print(f"workbench: error: {path}: {len(errors)} problems in this {kind} file:", file=sys.stderr)
+        for p in errors:
+            print(f"  {p}", file=sys.stderr)
+    for p in warned:
+        print(f"workbench: warning: {p}")
     if errors:
-        print(f"workbench: {path}: {len(errors)} error(s), {len(problems) - len(errors)} warning(s) in this "
-              f"{kind} file", file=sys.stderr)
         return 2
-    print(f"{path}: valid {kind} file" + (f" ({len(problems)} warning(s))" if problems else ""))
+    print(f"{path}: valid {kind} file" + (f" ({len(warned)} warning(s) above)" if warned else ""))
     return 0
 
 

@@ -29,8 +29,10 @@ class StudyFileError(WorkbenchError):
         super().__init__(self.__str__())
 
     def __str__(self) -> str:
-        where = f"{self.path}: {self.key_path}" if self.key_path else self.path
-        return f"{where}: {self.message} (got {self.value!r})"
+        key = self.key_path if self.key_path.isprintable() else self.key_path.encode("unicode_escape").decode()
+        where = f"{self.path}: {key}" if key else self.path
+        got = "" if self.value is None else f" (got {_short_repr(self.value, 200)})"
+        return f"{where}: {self.message}{got}"
 
 
 def closest_names(name: str, valid: Iterable[str], n: int = 3) -> list[str]:

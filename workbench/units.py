@@ -62,14 +62,12 @@ def is_angle(unit: str) -> bool:
 
 def check_unit(unit: str, si_unit: str, key: str = "unit") -> None:
     """Raise :class:`InputError` unless ``unit`` is a known unit of the dimension of ``si_unit``."""
-    import pint
 
     if not isinstance(unit, str):
         raise InputError(f"{key}: a unit is a string such as 'mm' or 'mPa s', got {unit!r}")
     try:
         given = _pint_unit(unit)
-    except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError, ValueError, TypeError,
-            AttributeError, AssertionError, KeyError) as exc:
+    except Exception as exc:  # noqa: BLE001 - pint's parser raises many kinds (tokenize, syntax, lookup errors)
         raise InputError(f"{key}: unknown unit {unit!r} ({_short(exc)}); write a unit such as "
                          f"{_examples(si_unit)}") from None
     expected = _pint_unit(si_unit)
@@ -164,6 +162,8 @@ def to_si(value, si_unit: str, *, unit: str | None = None, key: str = "value") -
         dimension; the message names ``key``.
     """
     number, given = split(value, unit, key)
+    if given is not None and not isinstance(given, str):
+        raise InputError(f"{key}: a unit is text such as 'mm' or 'MPa', got {given!r}")
     if given is None or given.strip() == si_unit:
         return number
     scale, offset = factor(given, si_unit, key)

@@ -141,14 +141,17 @@ cell_junk = st.one_of(st.sampled_from(["", "abc", "nan", "inf", "-1e300", "1e308
 
 
 def _validate_cleanly(study: Path, data_file: Path | None = None) -> None:
-    """Valid, or exit 2 with one line naming the study file or the data file at fault."""
+    """Valid, or exit 2 with one line naming the study file or the data file at fault (a design file's
+    problems follow it, one indented line each, every one naming the design file)."""
     err = io.StringIO()
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
         code = main(["validate", str(study)])
     text = err.getvalue()
     assert code in (0, 2), text
     if code == 2:
-        assert "Traceback" not in text and text.count("\n") == 1, text
+        first, *more = text.rstrip("\n").split("\n")
+        assert "Traceback" not in text and first.startswith("workbench: error: "), text
+        assert all(line.startswith("  ") and str(study.parent) in line for line in more), text
         assert str(study) in text or (data_file is not None and data_file.name in text), text
 
 

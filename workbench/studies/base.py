@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import pydantic
-import yaml
 from pydantic import BaseModel
 
 from workbench.errors import StudyFileError, closest_names
@@ -60,17 +59,19 @@ class StudyContext:
 
 
 def read_yaml(path: Path) -> dict:
+    """A study file parsed strictly (:func:`workbench.yamlfile.load_yaml`: duplicate keys, aliases,
+    oversized or non-regular files refused, each error with its line)."""
+    from workbench.errors import InputError
+    from workbench.yamlfile import load_yaml
+
     path = Path(path)
     if not path.exists():
         raise StudyFileError(path, "", str(path), "study file not found")
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise StudyFileError(path, where, getattr(exc, "problem", str(exc)), "not valid YAML") from None
-    except UnicodeDecodeError:
-        raise StudyFileError(path, "", "binary data", "not a UTF-8 text file") from None
+        data = load_yaml(path, "study file").data
+    except InputError as exc:
+        text = str(exc).replace(f"{path}: ", "", 1)
+        raise StudyFileError(path, "", None, text) from None
     if not isinstance(data, dict):
         raise StudyFileError(path, "", type(data).__name__, "a study file must be a mapping of keys")
     return data

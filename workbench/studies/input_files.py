@@ -36,8 +36,13 @@ def file_kind(path: Path, data) -> str:
                          "(a study file says `kind:` instead)")
     if "kind" in data:
         return "study"
-    if any(k in data for k in DESIGN_KEYS):
+    from workbench.damper.design_schema import TOP_LEVEL
+
+    if any(k in data for k in DESIGN_KEYS) and set(data) <= set(TOP_LEVEL):
         return "design"
+    if any(k in data for k in ("design", "excitation", "excitations", "outputs", "method", "data", "search",
+                               "catenaries", "sweep", "name", "description", "seed")):
+        return "study"  # a study whose `kind:` is missing: the study loader says so
     raise InputError(f"{path}: cannot tell what kind of file this is: a study says `kind:`, a design file "
                      "`file: damper_design` (or has `parameters:`), an installation `file: pantograph_installation`")
 

@@ -123,9 +123,9 @@ class DesignSpec(StudyModel):
         try:
             return load_design(path)
         except InputError as exc:
-            raise StudyFileError(study_path, f"{key}.base", self.base,
-                                 f"the design file cannot be used (`workbench validate {path}` lists the same); "
-                                 f"{exc}") from None
+            raise StudyFileError(study_path, f"{key}.base", None,
+                                 f"the design file {self.base!r} cannot be used (`workbench validate {path}` lists "
+                                 f"the same): {exc}") from None
 
     def label(self, study_path: Path) -> str:
         """The design's name and every override with its base value, in display units:
