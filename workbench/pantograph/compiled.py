@@ -17,7 +17,7 @@ Two differences from the Python stepper, both per design where the stepper decid
   stepper waits for every design of the batch); the committed pass is ~1e-5 of the step's change off
   either way;
 - a metrics-only run stops for each design once its own figures are final (settled
-  ``SETTLE_HOLD``, or ``TOUCHDOWN_HOLD`` after touchdown); the stepper runs the whole batch until
+  ``settle_hold_time``, or ``TOUCHDOWN_HOLD`` after touchdown); the stepper runs the whole batch until
   the last design is. ``final_contact_force_N`` and the energy totals are those at the design's own
   end (``end_time_s``).
 

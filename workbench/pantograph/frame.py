@@ -217,14 +217,17 @@ class Frame:
         return self._l_mid
 
 
-def size_damper_crank(params: PantographParameters | None = None, *, margin: float = 1.0e-3) -> tuple[float, float]:
+def size_damper_crank(params: PantographParameters | None = None, *,
+                      margin: float | None = None) -> tuple[float, float]:
     """Crank radius [m] and crank angle [rad] that make the damper stroke span the head travel.
 
     The crank is perpendicular to the damper line at mid-travel (most stroke per angle), and its
     radius is such that the damper moves ``damper_stroke - 2 margin`` between the housed position and
-    the top of the range. Used to document ``damper_crank_radius`` and ``damper_crank_angle``.
+    the top of the range; ``margin`` [m] defaults to the installation's ``damper_housed_margin``.
+    Used to document ``damper_crank_radius`` and ``damper_crank_angle``.
     """
     p = as_parameters(params)
+    margin = p.damper_housed_margin if margin is None else float(margin)
     frame = Frame(p)
     th_h, th_t = frame.theta_housed, frame.theta_top
     th_mid = 0.5 * (th_h + th_t)

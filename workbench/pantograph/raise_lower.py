@@ -73,9 +73,9 @@ MODES = ("raising", "lowering")
 ENGINES = ("compiled", "per_design", "python")
 DEFAULT_T_END = {"raising": 25.0, "lowering": 8.0}
 DEFAULT_DT = 1.0e-3
-SETTLE_HOLD = 1.0
 TOUCHDOWN_HOLD = 0.5  # [s] after the last touchdown a metrics-only lowering run stops
-RAISING_SPEED_SPAN = (0.25, 0.75)  # raising speed measured between these fractions of the working height
+# the settle hold (settle_hold_time) and the raising-speed span (raising_speed_span_low/high) are
+# figure definitions of the installation file
 # fixed-point passes per step: the damper's pressure is committed on the pass after the one that
 # moved theta by less than _TOL_ABS + _COMMIT_REL of the step's own change (each pass contracts the
 # error by dt c/M ~ 0.01-0.1 here, so the committed pass is ~1e-5 of the step off); a step whose
@@ -171,7 +171,7 @@ def simulate(designs: DamperDesigns | LinearDampers, mode: str, params=None, *, 
         pass after the change in theta falls below 1e-4 of the step's own change is the last)
     record : keep histories (every ``record_every`` steps) for figures
     settle_band, impact_window, clearance : override the parameter set's figure definitions
-    stop_early : stop once every design's figures are final (all settled ``SETTLE_HOLD`` in
+    stop_early : stop once every design's figures are final (all settled ``settle_hold_time`` in
         band, or all housed ``TOUCHDOWN_HOLD`` ago); default: when not recording
     exhaust : lowering path, ``"lowering_throttle"`` (the valve plate's, a normal lowering) or
         ``"quick_exhaust"`` (the automatic dropping device's valve opened as well)
@@ -219,7 +219,8 @@ class _Events:
         self.raising = mode == "raising"
         self.F_s, self.band, self.window, self.clear = p.static_contact_force, band, window, clearance
         self.z_wire, self.cmd = p.working_height, command_time
-        self.z_lo, self.z_hi = (f * p.working_height for f in RAISING_SPEED_SPAN)
+        self.z_lo, self.z_hi = (f * p.working_height for f in (p.raising_speed_span_low, p.raising_speed_span_high))
+        self.hold = p.settle_hold_time
         nan = np.full(n, np.nan)
         self.t_contact, self.v_contact, self.t_last_out = nan.copy(), nan.copy(), nan.copy()
         self.t_lo, self.t_hi = nan.copy(), nan.copy()
@@ -281,12 +282,12 @@ class _Events:
         """Every design's figures are final (metrics-only runs stop here)."""
         if self.raising:
             return bool(np.all(self.ever_contact
-                               & (t1 - self.cmd - np.nan_to_num(self.t_last_out, nan=0.0) >= SETTLE_HOLD)))
+                               & (t1 - self.cmd - np.nan_to_num(self.t_last_out, nan=0.0) >= self.hold)))
         return bool(np.all(self.housed & (t1 - self.cmd - self.t_housed >= TOUCHDOWN_HOLD)))
 
     def metrics(self, t_end, final_force) -> pd.DataFrame:
         if self.raising:
-            hold = (t_end - self.cmd) - self.t_last_out >= SETTLE_HOLD
+            hold = (t_end - self.cmd) - self.t_last_out >= self.hold
             settle = np.where(self.ever_contact & hold, self.t_last_out, np.nan)
             settle = np.where(self.ever_contact & np.isnan(self.t_last_out), self.t_contact, settle)  # never out
             peak = np.where(self.ever_contact, self.peak_force, np.nan)
@@ -453,11 +454,11 @@ def _simulate_compiled(designs, mode, params, *, dt, t_end, dynamic, iterations,
     band = p.settle_band if settle_band is None else float(settle_band)
     window = p.impact_window if impact_window is None else float(impact_window)
     clear = p.clearance_distance if clearance is None else float(clearance)
-    z_lo, z_hi = (f * p.working_height for f in RAISING_SPEED_SPAN)
+    z_lo, z_hi = (f * p.working_height for f in (p.raising_speed_span_low, p.raising_speed_span_high))
     steps = int(round(t_end / dt))
     opts = np.array([th0, w0, dt, command_time, int(iterations), steps, float(stop_early), float(mode == "raising"),
                      int(record_every), DEFAULT_FRICTION_VELOCITY], dtype=float)
-    eo = np.array([p.static_contact_force, band, window, z_lo, z_hi, SETTLE_HOLD, clear, TOUCHDOWN_HOLD])
+    eo = np.array([p.static_contact_force, band, window, z_lo, z_hi, p.settle_hold_time, clear, TOUCHDOWN_HOLD])
     pc = np.array([p.static_contact_force, p.head_stiffness, p.catenary_stiffness, p.contact_wire_impedance,
                    p.buffer_stiffness, p.buffer_damping, p.working_height, p.buffer_damping_ramp,
                    drive.atmospheric_pressure, drive.set_pressure, drive.dead_volume])
@@ -583,7 +584,7 @@ def raising_metrics(designs: DamperDesigns | LinearDampers, params=None, **optio
     ``time_to_contact_s``; ``contact_speed_m_s`` (head speed at first contact, up);
     ``impact_force_N`` (peak contact force within ``impact_window`` of first contact);
     ``settle_time_s`` (until the contact force stays within ``settle_band`` of the static force;
-    NaN if not settled ``SETTLE_HOLD`` before the end); ``final_contact_force_N``;
+    NaN if not settled ``settle_hold_time`` before the end); ``final_contact_force_N``;
     ``raising_speed_m_s`` (mean head speed between 25 % and 75 % of the working height: the
     steady rise the throttle allows); ``peak_contact_force_N`` and ``overshoot_percent`` (its excess
     over the static force, any time after contact); ``rebound_time_s`` (time off the wire after first

@@ -334,20 +334,85 @@ class OutputEntry(StudyModel):
     name: str | None = None
 
 
+#: a pantograph parameter override as a study file writes it: a number (in the key's file unit of the
+#: installation schema: degrees for angles), a number with its unit ("30 deg") or {value:, unit:}
+PantographValue = float | str | dict
+
+
+def build_installation(study_path, installation: str | None, overrides: dict | None, *,
+                       installation_key: str = "installation", overrides_key: str = "pantograph.params"):
+    """The pantograph parameter set of a study: the installation file (relative to the study file;
+    default the shipped representative pantograph) with the overrides applied.
+
+    An override is written as in an installation file: a bare number is in the key's file unit
+    (:mod:`workbench.pantograph.installation_schema`: SI, but degrees for angles), a number with its
+    unit (``"30 deg"``, ``"0.52 rad"``, ``{value: 30, unit: deg}``) is converted. Every error is a
+    :class:`StudyFileError` naming the key (``installation`` or ``pantograph.params.<name>``).
+    """
+    from workbench.errors import FileProblems
+    from workbench.pantograph.installation import load_installation, overrides_to_si
+
+    study_path = Path(study_path)
+    path = None
+    if installation is not None:
+        path = Path(installation)
+        path = path if path.is_absolute() else study_path.parent / path
+        if not path.is_file():
+            raise StudyFileError(study_path, installation_key, installation,
+                                 f"installation file not found (looked for {path}; a path is relative to the study file)")
+    try:
+        base = load_installation(path)
+    except FileProblems as exc:
+        raise StudyFileError(study_path, installation_key, installation,
+                             "the installation file has errors:\n" + "\n".join(f"  {p}" for p in exc.problems
+                                                                               if p.severity == "error")) from None
+    except InputError as exc:
+        raise StudyFileError(study_path, installation_key, installation, str(exc)) from None
+    done = {}
+    for name, value in (overrides or {}).items():
+        try:
+            done.update(overrides_to_si(base, {name: value}, overrides_key))
+        except InputError as exc:
+            raise StudyFileError(study_path, f"{overrides_key}.{name}", value,
+                                 str(exc).removeprefix(f"{overrides_key}.{name}: ")) from None
+    try:
+        return base.replace(**done) if done else base
+    except InputError as exc:
+        name = next((k for k in done if repr(k) in str(exc)), None)
+        where = overrides_key + (f".{name}" if name else "")
+        raise StudyFileError(study_path, where, overrides.get(name) if name else overrides, str(exc)) from None
+
+
 class PantographSpec(StudyModel):
     """Options of the pantograph model (:func:`workbench.pantograph.lowering_metrics` /
     ``raising_metrics``): ``t_end`` [s] and ``dt`` [s] of the simulation, ``params``
-    (overrides of its parameter set), any other keyword in ``options``; ``compare``: report the
-    pantograph figures of the baseline and the proposals (redesign studies)."""
+    (overrides of the installation's parameters, written as in an installation file: a bare number
+    in the key's unit, degrees for angles, or with its unit, ``"30 deg"``), any other keyword in
+    ``options``; ``compare``: report the pantograph figures of the baseline and the proposals
+    (redesign studies). The installation itself is the study's top-level ``installation:`` file."""
 
     t_end: float | None = Field(default=None, gt=0)
     dt: float | None = Field(default=None, gt=0)
-    params: dict[str, float] | None = None
+    params: dict[str, PantographValue] | None = None
     options: dict[str, float | int | bool | str | dict] = Field(default_factory=dict)
     compare: bool = True
 
-    def keyword_arguments(self) -> dict:
-        """The keyword arguments for ``lowering_metrics`` / ``raising_metrics``."""
+    def keyword_arguments(self, study_path=None, installation: str | None = None) -> dict:
+        """The keyword arguments for ``lowering_metrics`` / ``raising_metrics``: ``params`` is the
+        installation (``installation`` relative to ``study_path``; default the shipped one) with the
+        overrides applied (:func:`build_installation`), absent when neither is given."""
         out = dict(self.options)
-        out.update({k: getattr(self, k) for k in ("t_end", "dt", "params") if getattr(self, k) is not None})
+        out.update({k: getattr(self, k) for k in ("t_end", "dt") if getattr(self, k) is not None})
+        if self.params or installation is not None:
+            out["params"] = build_installation(study_path if study_path is not None else Path("study.yaml"),
+                                               installation, self.params)
         return out
+
+    def described(self, installation: str | None = None) -> str:
+        """The options as a report states them (the installation by its file name)."""
+        parts = [f"{k}={getattr(self, k)!r}" for k in ("t_end", "dt") if getattr(self, k) is not None]
+        parts += [f"{k}={v!r}" for k, v in self.options.items()]
+        if self.params:
+            parts.append(f"overrides {dict(self.params)!r}")
+        parts.append(f"installation {installation or 'the shipped representative pantograph (dsa_representative.yaml)'}")
+        return ", ".join(parts)

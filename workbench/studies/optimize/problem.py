@@ -167,7 +167,7 @@ class Problem:
         from workbench.pantograph import working_point
 
         try:
-            return float(working_point(c.pantograph.params).damper_x)
+            return float(working_point(self.pantograph_options.get("params")).damper_x)
         except InputError as exc:
             raise StudyFileError(self.path, "pantograph.params", c.pantograph.params, str(exc)) from None
 
@@ -194,7 +194,7 @@ class Problem:
     @property
     def pantograph_options(self) -> dict:
         """Keyword arguments of the pantograph model (``pantograph:`` section)."""
-        return self.config.pantograph.keyword_arguments()
+        return self.config.pantograph.keyword_arguments(self.path, self.config.installation)
 
     def _space(self) -> DesignSpace:
         variables = []

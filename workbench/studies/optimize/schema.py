@@ -224,6 +224,7 @@ class Config(StudyConfig):
     search: SearchSpec = Field(default_factory=SearchSpec)
     proposals: ProposalSpec = Field(default_factory=ProposalSpec)
     pantograph: PantographSpec = Field(default_factory=PantographSpec)
+    installation: str | None = None  # the pantograph installation file (relative to the study; default the shipped one)
     tolerances: ToleranceSpec | None = None
 
 

@@ -5,10 +5,13 @@ Every number in the prose is formatted from the :class:`~.result.Result`; nothin
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
 from workbench.pantograph import aerodynamic_uplift
+from workbench.pantograph.parameter_set import DEFAULT_FILE
 from workbench.reports import ReportWriter
 from workbench.reports.display import number, quantity
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
@@ -360,7 +363,7 @@ def _summary(r: Result) -> Summary:
         numbers.append(KeyNumber(f"largest support uplift at {v:g} km/h", f"{number(float(up.max()), 3)} mm",
                                  f"EN 50318 reference {ref[0]:g}–{ref[1]:g} mm" if ref else "",
                                  bool(ref and float(up.max()) > ref[1])))
-    verdict_text = ("Of the paper's three claims, in our representative pantograph: "
+    verdict_text = (f"Of the paper's three claims, in the pantograph {r.params.name}: "
                     + "; ".join(f"{k}. {CLAIM_TITLES[k].split(': ')[0].split('. ')[1]} {verdict[k]}" for k in (1, 2, 3))
                     + (f" — claim 2 judged {_range_words(r)}." if excluded_speeds(r) else "."))
     step = ("Measure the installation values the sensitivity tables show the verdicts turn on (the damper's position "
@@ -368,6 +371,19 @@ def _summary(r: Result) -> Summary:
             "`pantograph.overrides`, and run this study again.")
     return Summary(verdict=verdict_text, numbers=numbers, next_step=step,
                    outside=[f.removeprefix("- ") for f in flags(r)])
+
+
+def _installation_words(r: Result) -> str:
+    """The installation the study ran, named: its name, file and (for a user's file) source."""
+    p = r.params
+    shipped = not p.file or Path(p.file).resolve() == DEFAULT_FILE.resolve()
+    if shipped:
+        return (f"**{p.name}**, our representative high-speed single-arm pantograph with a pneumatic drive, whose "
+                "every parameter was chosen from physics and published data before the comparison was run "
+                "(the shipped installation `workbench/pantograph/parameters/dsa_representative.yaml`; table at "
+                "the end)")
+    source = " ".join(p.source.split()) or "no source stated"
+    return f"**{p.name}** (installation file `{p.file}`; source: {source}; table at the end)"
 
 
 def _page(r: Result, md: dict, cross: str, sens_md: dict, warned) -> Page:
@@ -380,10 +396,8 @@ def _page(r: Result, md: dict, cross: str, sens_md: dict, warned) -> Page:
 
 The paper compares, in its Figs. 10–12, a conventional linear damper with its nonlinear J6H36-02-00
 damper in a pantograph it does not publish. This study puts both dampers — here the
-{labels_of(r)['linear']} and the {labels_of(r)['nonlinear']} one — into **our** representative high-speed
-single-arm pantograph with a pneumatic drive, whose every parameter was chosen from physics and
-published data before the comparison was run (table at the end;
-`workbench/pantograph/parameters/dsa_representative.yaml`), and reports what follows. The nonlinear
+{labels_of(r)['linear']} and the {labels_of(r)['nonlinear']} one — into the pantograph
+{_installation_words(r)}, and reports what follows. The nonlinear
 damper is the two-chamber model of every other study (`workbench.damper.chambers`: annulus and bore
 chambers with their check valves, compressible oil), stepped with the frame one backward-Euler step at a
 time (`workbench.damper.coupled.DamperStepper`)."""
@@ -395,8 +409,9 @@ time (`workbench.damper.coupled.DamperStepper`)."""
     appendix = f"""## Raising (`raising.csv`)
 Time from the raise command; impact force = peak contact force within {p.impact_window:g} s of first
 contact; overshoot = the peak contact force after contact over the static {p.static_contact_force:g} N;
-settle time = until the force stays within ±{r.settle_band:.0%} of it (for at least 1 s before the end of
-the run); raising speed = mean head speed between 25 % and 75 % of the working height.
+settle time = until the force stays within ±{r.settle_band:.0%} of it (for at least {p.settle_hold_time:g} s before the
+end of the run); raising speed = mean head speed between {p.raising_speed_span_low:.0%} and
+{p.raising_speed_span_high:.0%} of the working height.
 
 {md['raising']}
 ## Lowering (`lowering.csv`)

@@ -82,7 +82,7 @@ def _operation_worker(payload):
     from workbench.processes import call_recording_warnings
 
     config, path, which, k, v = payload
-    return call_recording_warnings(lambda: _operation_run(_dampers(config, path)[k], config.pantograph.build(path),
+    return call_recording_warnings(lambda: _operation_run(_dampers(config, path)[k], config.pantograph.build(path, config.installation),
                                                           config.operation, getattr(config.operation, which), v))
 
 
@@ -271,7 +271,7 @@ def _line_design_range(oc: OperationSpec) -> tuple[float, dict]:
 def execute(config: Config, ctx: StudyContext) -> Result:
     """Run the study (see the package docstring); returns the :class:`Result`."""
     path = ctx.study_path
-    params = config.pantograph.build(path)
+    params = config.pantograph.build(path, config.installation)
     dampers = _dampers(config, path)
     rc, lc, oc = config.raising, config.lowering, config.operation
     total = 3 + (oc.cross_check is not None) + 2 * config.sensitivity.enabled

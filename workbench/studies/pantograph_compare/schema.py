@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Literal
 
 from pydantic import Field
 
-from workbench.errors import InputError, StudyFileError
-from workbench.pantograph import EXHAUSTS, load_parameters
+from workbench.errors import StudyFileError
+from workbench.pantograph import EXHAUSTS
 from workbench.pantograph.parameter_set import PantographParameters
-from workbench.studies.schema import DesignSpec, StudyConfig, StudyModel
+from workbench.studies.schema import DesignSpec, PantographValue, StudyConfig, StudyModel, build_installation
 
 #: claim thresholds and their defaults (what counts as reproducing a claim; the report quotes them)
 CLAIM_THRESHOLDS = {
@@ -34,32 +33,23 @@ class DampersSpec(StudyModel):
 
 
 class PantographSpec(StudyModel):
-    """The pantograph parameter file (default: the representative DSA-type set) and overrides by
-    name, in the file's units (deg for angles)."""
+    """Overrides of the installation's parameters by name, written as in an installation file (a bare
+    number in the key's unit, degrees for angles; or with its unit: ``"30 deg"``). The installation
+    is the study's top-level ``installation:`` file; ``parameters`` is its older spelling here."""
 
     parameters: str | None = None
-    overrides: dict[str, float] = Field(default_factory=dict)
+    overrides: dict[str, PantographValue] = Field(default_factory=dict)
 
-    def build(self, study_path: Path, key: str = "pantograph") -> PantographParameters:
-        path = None
-        if self.parameters is not None:
-            path = Path(self.parameters)
-            path = path if path.is_absolute() else study_path.parent / path
-            if not path.exists():
-                raise StudyFileError(study_path, f"{key}.parameters", self.parameters, "pantograph parameter file not found")
-        try:
-            base = load_parameters(path)
-            return base.replace(**{k: to_si(base, k, v) for k, v in self.overrides.items()})
-        except InputError as exc:
-            name = next((k for k in self.overrides if repr(k) in str(exc)), None)
-            where = f"{key}.overrides" + (f".{name}" if name else "")
-            raise StudyFileError(study_path, where, self.overrides.get(name) if name else self.overrides, str(exc)) from None
-
-
-def to_si(params: PantographParameters, name: str, value: float) -> float:
-    """A value in the parameter file's unit -> SI (only angles differ: deg -> rad)."""
-    info = params.info.get(name)
-    return math.radians(value) if info is not None and info.unit == "deg" else value
+    def build(self, study_path: Path, installation: str | None = None, key: str = "pantograph") -> PantographParameters:
+        """The installation (relative to the study file; default the shipped one) with the overrides."""
+        if installation is not None and self.parameters is not None:
+            raise StudyFileError(study_path, f"{key}.parameters", self.parameters,
+                                 f"the installation is given twice (also `installation: {installation}`); keep "
+                                 "the top-level `installation`")
+        given, where = (installation, "installation") if self.parameters is None else (self.parameters,
+                                                                                       f"{key}.parameters")
+        return build_installation(study_path, given, self.overrides, installation_key=where,
+                                  overrides_key=f"{key}.overrides")
 
 
 class RaisingSpec(StudyModel):
@@ -129,6 +119,8 @@ class Config(StudyConfig):
     kind: Literal["pantograph_compare"] = "pantograph_compare"
     dampers: DampersSpec = Field(default_factory=DampersSpec)
     pantograph: PantographSpec = Field(default_factory=PantographSpec)
+    installation: str | None = Field(default=None, description="the pantograph installation file, relative to the "
+                                     "study file (default: workbench/pantograph/parameters/dsa_representative.yaml)")
     raising: RaisingSpec = Field(default_factory=RaisingSpec)
     lowering: LoweringSpec = Field(default_factory=LoweringSpec)
     operation: OperationSpec = Field(default_factory=OperationSpec)
@@ -143,7 +135,7 @@ class Config(StudyConfig):
 
 def check(config: Config, path) -> None:
     """Cross-field checks: the parameter file and damper build, spans, speeds, thresholds."""
-    config.pantograph.build(Path(path))
+    config.pantograph.build(Path(path), config.installation)
     config.dampers.nonlinear.build(Path(path), "dampers.nonlinear")
     op = config.operation
     if op.skip_spans >= op.n_spans:

@@ -53,6 +53,7 @@ def _model(config: Config, plan: Plan, ctx, state: dict):
     cache = ctx.cache()
     state["cache"] = cache
     show = ctx.options.get("progress", True)
+    pantograph = config.pantograph.keyword_arguments(ctx.study_path, config.installation)
 
     def model_fn(X: pd.DataFrame) -> pd.DataFrame:
         try:
@@ -71,7 +72,7 @@ def _model(config: Config, plan: Plan, ctx, state: dict):
                 batch, plan.outputs, excitations=plan.excitations, envelopes=plan.envelopes,
                 solver=config.solver, chunk_size=config.chunk_size, progress=bar.update,
                 bands=None if band is None else {plan.nominal_excitation: band},
-                pantograph_options=config.pantograph.keyword_arguments(), executor=executor, cache=cache)
+                pantograph_options=pantograph, executor=executor, cache=cache)
         state["evaluation"] = result
         return result.values
 
@@ -150,7 +151,8 @@ def execute(config: Config, ctx) -> Result:
     # the nominal design: its outputs (one design: cheap)
     nominal_eval = ev.evaluate_outputs(plan.base, plan.outputs, excitations=plan.excitations,
                                        envelopes=plan.envelopes, solver=config.solver,
-                                       pantograph_options=config.pantograph.keyword_arguments())
+                                       pantograph_options=config.pantograph.keyword_arguments(
+                                           ctx.study_path, config.installation))
     nominal = {c: float(nominal_eval.values[c].iloc[0]) for c in nominal_eval.values.columns}
     missing = state["evaluation"].missing().merge(
         res.dropped.rename(columns={"dropped": "dropped_from_analysis"}), on="output", how="left")

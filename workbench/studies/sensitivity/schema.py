@@ -144,6 +144,7 @@ class Config(StudyConfig):
     method: MethodSpec = MethodSpec()
     uncertainty: UncertaintySpec = UncertaintySpec()
     pantograph: PantographSpec = PantographSpec()
+    installation: str | None = None  # the pantograph installation file (relative to the study; default the shipped one)
     write_samples: bool = False
 
     @field_validator("seed")
@@ -418,6 +419,7 @@ def check(config: Config, path) -> None:
     """Cross-field checks the loader runs before anything is written."""
     try:
         build_plan(config, path)
+        config.pantograph.keyword_arguments(path, config.installation)  # the installation and its overrides
     except StudyFileError:
         raise
     except (InputError, ValueError, TypeError, KeyError, ArithmeticError, OSError) as exc:  # a last net
