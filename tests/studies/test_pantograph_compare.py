@@ -77,7 +77,7 @@ def test_operation_passages_on_worker_processes_equal_the_same_runs_in_process()
         warnings.simplefilter("always")
         parallel = run._parallel_passages(config, path, "catenary", keys, 2)
     assert any("wave speed" in str(w.message) for w in caught)
-    params, dampers = config.pantograph.build(path), run._dampers(config, path)
+    params, dampers = config.pantograph.build(path, config.installation), run._dampers(config, path)
     for k, v in keys:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # the 450 km/h warning, checked above
