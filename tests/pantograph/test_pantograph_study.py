@@ -1,5 +1,6 @@
 """The pantograph_compare study: its file validates, bad keys are named, a short run writes the report."""
 
+import math
 from pathlib import Path
 
 import pandas as pd
@@ -7,6 +8,7 @@ import pytest
 import yaml
 
 from workbench.errors import StudyFileError
+from workbench.pantograph.parameter_set import DEFAULT_FILE
 from workbench.studies import load_study, run_study
 
 STUDY = Path(__file__).resolve().parents[2] / "studies" / "pantograph_compare.yaml"
@@ -37,6 +39,9 @@ def test_shipped_study_file_validates():
 @pytest.mark.parametrize("key, value, where", [
     ("pantograph.overrides", {"working_hight": 1.0}, "pantograph.overrides"),
     ("pantograph.overrides", {"working_height": 9.0}, "pantograph.overrides.working_height"),
+    ("pantograph.overrides", {"damper_crank_angle": "30 mm"}, "pantograph.overrides.damper_crank_angle"),
+    ("pantograph.overrides", {"damper_crank_angle": "30 blorps"}, "pantograph.overrides.damper_crank_angle"),
+    ("installation", "no_such_installation.yaml", "installation"),
     ("operation.catenary.model", "beam", "operation.catenary.model"),
     ("operation.skip_spans", 20, "operation.skip_spans"),
     ("raising.t_end", 3.0, "raising.t_end"),
@@ -49,6 +54,30 @@ def test_bad_study_files_name_the_key(tmp_path, key, value, where):
     with pytest.raises(StudyFileError) as err:
         load_study(_write(tmp_path, {key: value}))
     assert where in str(err.value)
+
+
+def test_the_installation_is_a_file_relative_to_the_study(tmp_path):
+    shipped = yaml.safe_load(DEFAULT_FILE.read_text())
+    shipped["name"] = "Test-pantograph"
+    shipped["parameters"]["head_mass"]["value"] = 8.0
+    (tmp_path / "inst").mkdir()
+    (tmp_path / "inst" / "mine.yaml").write_text(yaml.safe_dump(shipped))
+    path = _write(tmp_path, {"installation": "inst/mine.yaml", "pantograph.parameters": None,
+                             "pantograph.overrides": {"damper_crank_angle": "76 deg"}})
+    _, config = load_study(path)
+    params = config.pantograph.build(path, config.installation)
+    assert params.name == "Test-pantograph" and params.head_mass == 8.0
+    assert params.damper_crank_angle == pytest.approx(math.radians(76.0), rel=1e-15)
+    # a bare number in an override is in the file unit: degrees for an angle
+    path = _write(tmp_path, {"pantograph.overrides": {"damper_crank_angle": 76}})
+    _, config = load_study(path)
+    assert config.pantograph.build(path, config.installation).damper_crank_angle == params.damper_crank_angle
+    # the installation's own errors are named in the study's error, with their file and key
+    shipped["parameters"]["head_mass"]["value"] = "8 blorps"
+    (tmp_path / "inst" / "mine.yaml").write_text(yaml.safe_dump(shipped))
+    with pytest.raises(StudyFileError, match=r"mine\.yaml:\d+: parameters\.head_mass: unknown unit") as err:
+        load_study(_write(tmp_path, {"installation": "inst/mine.yaml"}))
+    assert err.value.key_path == "installation"
 
 
 @pytest.mark.slow
@@ -77,6 +106,25 @@ def test_short_run_writes_figures_tables_and_verdicts(tmp_path):
     assert claims.loc[claims["claim"].str.startswith("3."), "verdict"].iloc[0] == expected
     text = (out / "report.md").read_text()
     assert f"ratio {ratio:.3f}" in text
+    # the report names the installation it ran
+    assert "**DSA-representative**" in text and "parameters/dsa_representative.yaml" in text
     # the linear damper's lower-frame damping in the prose is C r^2 of the study's damper
     wp = pd.read_csv(out / "working_point.csv").iloc[0]
     assert f"C r^2 = {172e3 / wp.lever_dz_per_dx**2:.0f} N s/m" in text
+
+
+def test_the_report_names_a_users_installation(tmp_path):
+    from types import SimpleNamespace
+
+    from workbench.pantograph.installation import load_installation
+    from workbench.studies.pantograph_compare.report import _installation_words
+
+    shipped = _installation_words(SimpleNamespace(params=load_installation()))
+    assert "**DSA-representative**" in shipped and "dsa_representative.yaml" in shipped
+    data = yaml.safe_load(DEFAULT_FILE.read_text())
+    data.update(name="Metro-SA2", source="drawings 12-345 and 12-346 of the metro pantograph")
+    path = tmp_path / "metro.yaml"
+    path.write_text(yaml.safe_dump(data))
+    words = _installation_words(SimpleNamespace(params=load_installation(path)))
+    assert "**Metro-SA2**" in words and str(path) in words and "drawings 12-345" in words
+    assert "representative" not in words and "dsa_representative" not in words
