@@ -47,6 +47,28 @@ def test_the_shipped_file_is_the_representative_pantograph_of_before_value_for_v
     assert load_parameters() == load_installation()
 
 
+# raising and lowering figures of the representative pantograph as the code gave them before the
+# installation file (commit 6647116: parameters read by the old loader, the settle hold and the
+# raising-speed span constants of raise_lower.py), measured with the two calls of the test below
+BEFORE = {
+    "lowering": {"lowering_time_s": 3.1167545169633417, "clear_time_s": 1.623648686868876,
+                 "touchdown_velocity_m_s": 0.49447821916918444},
+    "raising": {"time_to_contact_s": 6.316496484855961, "impact_force_N": 86.96331877509817,
+                "settle_time_s": 8.945, "raising_speed_m_s": 0.3098456731357148},
+}
+
+
+def test_the_shipped_installation_gives_the_raising_and_lowering_of_before():
+    from workbench.damper import linear_damper, reference_design
+    from workbench.pantograph import raising_metrics
+
+    now = {"lowering": lowering_metrics(reference_design(), load_installation(DEFAULT_FILE), t_end=5.0),
+           "raising": raising_metrics(linear_damper(), load_installation(DEFAULT_FILE), t_end=10.0)}
+    for mode, figures in BEFORE.items():
+        for col, value in figures.items():
+            assert now[mode][col][0] == pytest.approx(value, rel=1e-9), (mode, col)
+
+
 def test_the_same_installation_in_degrees_radians_and_mm_gives_the_same_lowering(tmp_path):
     deg = _default_entries()
     rad, mixed = _default_entries(), _default_entries()
