@@ -128,3 +128,13 @@ def test_the_report_names_a_users_installation(tmp_path):
     words = _installation_words(SimpleNamespace(params=load_installation(path)))
     assert "**Metro-SA2**" in words and str(path) in words and "drawings 12-345" in words
     assert "representative" not in words and "dsa_representative" not in words
+
+
+def test_the_installation_and_the_damper_must_fit(tmp_path):
+    # the frame laid out for a 50 mm stroke would drive a shorter damper past its ends: an error
+    with pytest.raises(StudyFileError, match="past its ends") as err:
+        load_study(_write(tmp_path, {"pantograph.overrides": {"damper_stroke": "60 mm", "damper_crank_radius": 0.07}}))
+    assert err.value.key_path == "installation"
+    # a longer design stroke than the mounting's: it fits, with a warning
+    with pytest.warns(UserWarning, match="longer than the mounting"):
+        load_study(_write(tmp_path, {"pantograph.overrides": {"damper_stroke": "40 mm", "damper_crank_radius": 0.05}}))

@@ -7,6 +7,8 @@ Public API::
     lowering_metrics(reference_design())   # one row per design: lowering_time_s, touchdown_velocity_m_s, ...
     raising_metrics(linear_damper())        # time_to_contact_s, contact_speed_m_s, impact_force_N, ...
 
+- :mod:`~workbench.pantograph.installation_schema`: the installation file's keys (unit, range, meaning);
+- :mod:`~workbench.pantograph.installation`: read an installation file with all its problems, overrides;
 - :mod:`~workbench.pantograph.parameter_set`: the parameters as data (value, unit, provenance);
 - :mod:`~workbench.pantograph.frame`: geometry, generalised inertia, damper stroke and lever ratio;
 - :mod:`~workbench.pantograph.pneumatic`: the bellows' air, its throttles and quick exhaust;
@@ -16,6 +18,8 @@ Public API::
 """
 
 from workbench.pantograph.frame import Frame, FrameState, size_damper_crank
+from workbench.pantograph.installation import load_installation, read_installation_file
+from workbench.pantograph.installation_schema import installation_schema_markdown, installation_template_text
 from workbench.pantograph.metrics import contact_force_figures
 from workbench.pantograph.operation import (
     OperationResult,
@@ -43,7 +47,8 @@ from workbench.pantograph.raise_lower import (
 
 __all__ = [
     "aerodynamic_uplift", "air_spring_stiffness", "bellows_geometry", "catenary_stiffness",
-    "contact_force_figures", "energy_balance", "EXHAUSTS", "Frame", "FrameState", "load_parameters",
+    "contact_force_figures", "energy_balance", "EXHAUSTS", "Frame", "FrameState", "installation_schema_markdown",
+    "installation_template_text", "load_installation", "load_parameters", "read_installation_file",
     "lowering_metrics", "OperationResult", "PantographParameters", "pneumatic_drive", "PneumaticDrive",
     "RaiseLowerResult", "raising_metrics", "simulate", "simulate_operation", "size_damper_crank",
     "throttle_mass_flow", "working_point",

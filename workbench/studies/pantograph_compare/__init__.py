@@ -1,6 +1,6 @@
 """Study kind ``pantograph_compare``: the paper's Figs. 10-12 for our pantograph, linear vs nonlinear.
 
-Runs the representative pantograph (:mod:`workbench.pantograph`, with its pneumatic drive) with the
+Runs the study's pantograph installation (:mod:`workbench.pantograph`, with its pneumatic drive) with the
 study's linear damper (extension only by default) and the J6H36-02-00 nonlinear damper: raising
 (head height, contact force, bellows pressure), operation against the catenary at every speed
 (contact-force figures, the damper's working point against its first inlet hole) and lowering
@@ -8,14 +8,16 @@ through the valve plate's throttle and the automatic dropping device's quick exh
 velocity and acceleration); tables of the figures, a sensitivity of the verdicts to the
 installation, and a report stating, for each of the paper's three claims, whether the model
 reproduces it and by how much. The pantograph's parameters are chosen from physics and published
-data beforehand (its parameter file); nothing here tunes them.
+data beforehand (its installation file); nothing here tunes them.
 
 Study file::
 
     kind: pantograph_compare
     dampers:   {linear_C_N_s_per_m: 172000, linear_bidirectional: false,
                 nonlinear: {base: J6H36-02-00, overrides: {}}}
-    pantograph: {parameters: null, overrides: {}}     # file and overrides (file units, deg)
+    installation: null            # the pantograph's installation file, relative to this file
+                                  # (null: workbench/pantograph/parameters/dsa_representative.yaml)
+    pantograph: {overrides: {}}   # installation values by name, file units: "1.3 m", 76 (deg), "1.33 rad"
     raising:   {t_end_s: 14, dt_s: 1e-3, settle_band: 0.1, impact_window_s: 0.5}
     lowering:  {t_end_s: 6, dt_s: 1e-3, clearance_m: 0.2, clear_time_requirement_s: 3,
                 exhausts: [lowering_throttle, quick_exhaust]}   # the first decides claim 3

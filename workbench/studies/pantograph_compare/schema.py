@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 from typing import Literal
 
@@ -9,6 +10,7 @@ from pydantic import Field
 
 from workbench.errors import StudyFileError
 from workbench.pantograph import EXHAUSTS
+from workbench.pantograph.installation import damper_stroke_problem
 from workbench.pantograph.parameter_set import PantographParameters
 from workbench.studies.schema import DesignSpec, PantographValue, StudyConfig, StudyModel, build_installation
 
@@ -134,9 +136,16 @@ class Config(StudyConfig):
 
 
 def check(config: Config, path) -> None:
-    """Cross-field checks: the parameter file and damper build, spans, speeds, thresholds."""
-    config.pantograph.build(Path(path), config.installation)
-    config.dampers.nonlinear.build(Path(path), "dampers.nonlinear")
+    """Cross-field checks: the installation and damper build and fit each other, spans, speeds, thresholds."""
+    params = config.pantograph.build(Path(path), config.installation)
+    design = config.dampers.nonlinear.build(Path(path), "dampers.nonlinear")
+    fit = damper_stroke_problem(params, float(design.params["s_a"][0]))
+    if fit is not None and fit.severity == "error":
+        raise StudyFileError(path, "installation" if config.pantograph.parameters is None else "pantograph.parameters",
+                             config.installation or config.pantograph.parameters or "(shipped)",
+                             f"{fit.expected} (dampers.nonlinear)")
+    if fit is not None:
+        warnings.warn(f"{path}: {fit.expected}", stacklevel=2)
     op = config.operation
     if op.skip_spans >= op.n_spans:
         raise StudyFileError(path, "operation.skip_spans", op.skip_spans, f"must be below operation.n_spans = {op.n_spans}")

@@ -78,6 +78,8 @@ Study-file schema (``kind: sensitivity``; SI units unless a ``unit`` key says ot
       histogram_bins: 30
       band: {bins: 60, quantiles: [0.05, 0.95], max_designs: null}   # null: no F-x band
     pantograph: {t_end: 4.0}      # workbench.studies.schema.PantographSpec: t_end, dt, params, options
+                                  # (params: installation values by name, file units: 76 = 76 deg)
+    installation: null            # pantograph installation file, relative to this file (null: shipped)
     write_samples: false          # samples.csv with every design's parameters and outputs
 
 Layout: :mod:`.schema` (the study file, its checks and the resolved :class:`~.schema.Plan`),
