@@ -92,3 +92,10 @@ def test_a_redesign_study_takes_its_installation_and_override_units(tmp_path):
     params = options["params"]
     assert params.name == "Redesign-pantograph" and params.head_mass == 9.5
     assert params.damper_crank_angle == pytest.approx(math.radians(76.0), rel=1e-15)
+
+
+def test_a_pantograph_value_is_not_a_sobol_parameter_and_the_error_says_where_it_goes(tmp_path):
+    path = _sobol(tmp_path, **{"parameters.damper_crank_angle": {"bounds": [70, 80], "unit": "deg"}})
+    with pytest.raises(StudyFileError, match="pantograph.params") as err:
+        studies.load_study(path)
+    assert err.value.key_path == "parameters.damper_crank_angle"

@@ -242,6 +242,12 @@ def _distribution(config: Config, base: DamperDesigns, name: str, raw, path: Pat
     if name in config.design.overrides:
         _fail(path, key, name, f"{name!r} is both fixed (design.overrides.{name}) and varied")
     if name not in valid:
+        from workbench.pantograph.installation_schema import SCHEMA as INSTALLATION_KEYS
+
+        if name in INSTALLATION_KEYS:
+            _fail(path, key, name, f"{name!r} is a value of the pantograph installation, not of the damper: this study "
+                                   "samples the damper's parameters; set it in `pantograph.params` (units as in an "
+                                   "installation file: 76 or '76 deg' for an angle) or in the `installation` file")
         _fail(path, key, name, unknown_name_message("design parameter", name, valid))
     spec = parameter_spec(raw, path, key)
     unit = parameter_unit(base, name)
