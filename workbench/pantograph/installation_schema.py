@@ -299,7 +299,7 @@ def installation_schema_markdown() -> str:
              "the line and the definitions of the reported figures. Every pantograph study takes one",
              "(`installation: my_pantograph.yaml`, relative to the study file); the shipped default is",
              "`workbench/pantograph/parameters/dsa_representative.yaml`, a representative high-speed single-arm",
-             "pantograph, and `studies/examples/own_damper/installation.yaml` is a second, smaller one.", "",
+             "pantograph. `workbench.pantograph.installation_template_text()` writes a commented file to fill in.", "",
              "```yaml",
              "kind: installation                # optional: tells `workbench validate` what the file is",
              "name: My-pantograph",
@@ -312,10 +312,9 @@ def installation_schema_markdown() -> str:
              "## Units: the rule for numbers",
              "- A **bare number is in the key's unit** as the tables below state it: SI for every key except the",
              "  angles, which are in **degrees**, and the aerodynamic coefficients, which are per km/h as published.",
-             "- A number may carry its unit: `\"1950 mm\"`, `\"75.4 deg\"`, `\"1.316 rad\"`,",
-             "  `{value: 1.316, unit: rad}`",
-             "  or `unit:` beside `value:`; it is converted (pint). An unknown unit, or one of another dimension,",
-             "  is an error naming the key.",
+             "- A number may carry its unit (`\"1950 mm\"`, `\"75.4 deg\"`, `\"1.316 rad\"`,",
+             "  `{value: 1.316, unit: rad}` or `unit:` beside `value:`); it is converted (pint). An unknown",
+             "  unit, or one of another dimension, is an error naming the key.",
              "- The same rule holds for the pantograph overrides of study files (`pantograph.overrides` of a",
              "  `pantograph_compare` study, `pantograph.params` of the other kinds): `damper_crank_angle: 75.4`",
              "  is 75.4 degrees there too, and `\"1.316 rad\"` the same angle.",
@@ -326,11 +325,12 @@ def installation_schema_markdown() -> str:
              "description}`; `provenance` says where the value comes from (`published: ...`, `derived: ...`,",
              "`assumed: ...`, `measured: ...`) and is shown in every report's parameter table. A key with a",
              "default may be left out: the default is used with its provenance (and listed so). A value outside",
-             "the range is an error; one outside the typical range of a pantograph a warning.", ""]
+             "the range is an error; one outside the typical range of a pantograph (column `typical`) a warning.", ""]
     for group, title in GROUP_TITLES.items():
         keys = [k for k in INSTALLATION_KEYS if k.group == group]
-        lines += [f"### {title}", "", "| key | unit | required | range | description | default (provenance) |",
-                  "| --- | --- | --- | --- | --- | --- |"]
+        lines += [f"### {title}", "",
+                  "| key | unit | required | range | typical | description | default (provenance) |",
+                  "| --- | --- | --- | --- | --- | --- | --- |"]
         for k in keys:
             if k.required:
                 default = ""
@@ -338,8 +338,10 @@ def installation_schema_markdown() -> str:
                 default = f"left out: {k.default_provenance}"
             else:
                 default = f"{k.default:g} ({k.default_provenance})"
+            typical = "" if k.typical is None else \
+                f"{k.to_file_unit(k.typical[0]):g} .. {k.to_file_unit(k.typical[1]):g}"
             lines.append(f"| `{k.key}` | {_cell(k.unit)} | {'yes' if k.required else 'no'} | {_cell(k.range_text())} | "
-                         f"{_cell(k.description)} | {_cell(default)} |")
+                         f"{typical} | {_cell(k.description)} | {_cell(default)} |")
         lines.append("")
     lines += ["## Checks across keys",
               "- `working_height` < `max_extension_height`, and the frame reaches `max_extension_height`;",
