@@ -297,3 +297,13 @@ def test_the_schema_document_covers_every_key_with_unit_and_range():
     for k in INSTALLATION_KEYS:
         row = next(line for line in md.splitlines() if line.startswith(f"| `{k.key}` |"))
         assert k.range_text().replace("|", "\\|") in row and ("yes" if k.required else "no") in row
+
+
+def test_a_damper_that_uses_little_of_its_stroke_is_a_warning_that_says_which_way(tmp_path):
+    entries = _default_entries()
+    entries["damper_crank_radius"] = {**entries["damper_crank_radius"], "value": 0.02}
+    params, problems = read_installation_file(_write(tmp_path, entries))
+    assert params is not None and not problems.errors
+    warn = {p.key: p.message for p in problems.warnings}
+    assert "a longer crank" in warn["parameters.damper_crank_radius"]
+    assert read_installation_file(DEFAULT_FILE)[1].warnings == []

@@ -30,6 +30,8 @@ from workbench.pantograph.parameter_set import (
 )
 from workbench.yamlfile import load_yaml
 
+#: below this fraction of its stroke used over the head travel, the damper's mounting is unusual (a warning)
+MIN_STROKE_USE = 0.5
 #: relative tolerance within which the installation's and the design's strokes count as equal
 STROKE_RTOL = 1e-6
 
@@ -73,7 +75,8 @@ def _lines(path) -> dict[str, int]:
 
 def geometry_problems(params: PantographParameters) -> list[InstallationProblem]:
     """The frame built from ``params``: it must reach ``max_extension_height`` and the damper's
-    stroke over the head travel must fit in ``damper_stroke`` (errors)."""
+    stroke over the head travel must fit in ``damper_stroke`` (errors); a damper that uses less than
+    :data:`MIN_STROKE_USE` of its stroke is a warning."""
     from workbench.pantograph.frame import Frame
 
     try:
@@ -91,6 +94,13 @@ def geometry_problems(params: PantographParameters) -> list[InstallationProblem]
                 f"the damper must stay within its stroke: {where} it is at x = {1e3 * x:.2f} mm, beyond "
                 f"+-{1e3 * half:.2f} mm (damper_stroke / 2); a shorter crank, or a crank angle that puts the "
                 "crank across the damper, moves it less [value in mm]"))
+    used = abs(x_top - x_housed) / params.damper_stroke
+    if not out and used < MIN_STROKE_USE:
+        out.append(InstallationProblem(
+            "parameters.damper_crank_radius", 1e3 * params.damper_crank_radius,
+            f"the damper moves {1e3 * abs(x_top - x_housed):.1f} mm over the head travel, {used:.0%} of its "
+            f"{1e3 * params.damper_stroke:g} mm stroke: its end holes may never be reached; a longer crank (or one "
+            "more nearly across the damper) uses more of it [value in mm]", severity="warning"))
     return out
 
 
