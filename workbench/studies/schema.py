@@ -409,10 +409,10 @@ class PantographSpec(StudyModel):
         return out
 
     def described(self, installation: str | None = None) -> str:
-        """The options as a report states them (the installation by its file name)."""
-        parts = [f"{k}={getattr(self, k)!r}" for k in ("t_end", "dt") if getattr(self, k) is not None]
-        parts += [f"{k}={v!r}" for k, v in self.options.items()]
-        if self.params:
-            parts.append(f"overrides {dict(self.params)!r}")
-        parts.append(f"installation {installation or 'the shipped representative pantograph (dsa_representative.yaml)'}")
-        return ", ".join(parts)
+        """The options as a report states them: the keyword arguments as written (overrides as
+        ``params``) and the installation by its file name."""
+        out = dict(self.options)
+        out.update({k: getattr(self, k) for k in ("t_end", "dt", "params") if getattr(self, k) is not None})
+        where = f"`{installation}`" if installation else \
+            "the shipped representative pantograph (`workbench/pantograph/parameters/dsa_representative.yaml`)"
+        return f"{out or '(defaults)'} on the installation {where}"

@@ -396,8 +396,7 @@ def assumption_lines(result: Result, exc_md: str) -> list[str]:
         from workbench.pantograph.raise_lower import STEP_RETRIES  # the pantograph package only when it ran
 
         fn = "lowering_metrics" if src == ev.LOWERING else "raising_metrics"
-        lines.append(f"{src.capitalize()} outputs from `workbench.pantograph.{fn}` (the pantograph of the "
-                     f"study's `installation` file) with options "
+        lines.append(f"{src.capitalize()} outputs from `workbench.pantograph.{fn}` with options "
                      f"{config.pantograph.described(config.installation)}; a run its fixed-point check flags is "
                      f"repeated with the time step halved (up to {STEP_RETRIES} times), and a design still flagged "
                      "counts as missing.")
