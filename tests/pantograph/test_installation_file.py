@@ -24,7 +24,7 @@ ANGLES = [k.key for k in INSTALLATION_KEYS if k.is_angle]
 RAW = yaml.safe_load(DEFAULT_FILE.read_text(encoding="utf-8"))
 
 
-def _write(tmp_path: Path, parameters: dict, filename="inst.yaml", **top) -> Path:
+def _write(tmp_path: Path, parameters: dict, filename="inst.yaml", **top) -> Path:  # top: top-level keys
     path = tmp_path / filename
     path.write_text(yaml.safe_dump({"name": "test", "source": "test", **top, "parameters": parameters},
                                    sort_keys=False), encoding="utf-8")
@@ -307,3 +307,19 @@ def test_a_damper_that_uses_little_of_its_stroke_is_a_warning_that_says_which_wa
     warn = {p.key: p.message for p in problems.warnings}
     assert "a longer crank" in warn["parameters.damper_crank_radius"]
     assert read_installation_file(DEFAULT_FILE)[1].warnings == []
+
+
+def test_workbench_validate_reads_the_shipped_file_the_template_and_a_broken_file_as_installations(tmp_path):
+    from workbench.studies.input_files import check_file
+
+    assert check_file(DEFAULT_FILE) == ("installation", [])
+    path = tmp_path / "blank.yaml"
+    path.write_text(installation_template_text(), encoding="utf-8")
+    kind, problems = check_file(path)
+    assert kind == "installation" and len([p for p in problems if p.severity == "error"]) == \
+        len([k for k in INSTALLATION_KEYS if k.required])
+    entries, keys = _broken(_default_entries(), "wrong dimension")
+    kind, problems = check_file(_write(tmp_path, entries, file="pantograph_installation"))
+    assert kind == "installation" and set(keys) <= {p.key for p in problems}
+    _, problems = read_installation_file(_write(tmp_path, _default_entries(), file="damper_design"))
+    assert [p.key for p in problems.errors] == ["file"]

@@ -4,7 +4,7 @@ An installation file describes the pantograph a damper is fitted to: frame geome
 the damper's attachment, the pneumatic drive, the housed stops, the operating three-mass model,
 the contact with the line and the definitions of the reported figures. Its form::
 
-    kind: installation                  # optional; tells `workbench validate` what the file is
+    file: pantograph_installation       # tells `workbench validate` what the file is
     name: My-pantograph
     source: where the values come from, in a sentence or two
     parameters:
@@ -31,7 +31,9 @@ import dataclasses
 import math
 
 #: the top-level keys of an installation file
-TOP_LEVEL_KEYS = ("kind", "name", "source", "description", "parameters")
+TOP_LEVEL_KEYS = ("file", "name", "source", "description", "parameters")
+#: the ``file:`` line of an installation file
+FILE_MARK = "pantograph_installation"
 #: the keys of one parameter entry written as a mapping
 ENTRY_KEYS = ("value", "unit", "provenance", "description")
 
@@ -301,7 +303,7 @@ def installation_schema_markdown() -> str:
              "`workbench/pantograph/parameters/dsa_representative.yaml`, a representative high-speed single-arm",
              "pantograph. `workbench.pantograph.installation_template_text()` writes a commented file to fill in.", "",
              "```yaml",
-             "kind: installation                # optional: tells `workbench validate` what the file is",
+             "file: pantograph_installation     # tells `workbench validate` what the file is",
              "name: My-pantograph",
              "source: where the values come from",
              "parameters:",
@@ -368,7 +370,7 @@ def installation_template_text() -> str:
            "# Give each value its provenance: {value: 1.70, unit: m, provenance: \"measured: drawing 123-45\"}.",
            "# Keys commented out have a default (shown); uncomment to set another value.",
            "# Check it with: workbench validate <this file>",
-           "kind: installation",
+           f"file: {FILE_MARK}",
            "name: My-pantograph",
            "source: where the values come from",
            "parameters:"]

@@ -23,6 +23,7 @@ from workbench import units
 from workbench.errors import InputError, Problems, closest_names, unknown_name_message
 from workbench.pantograph.installation_schema import (
     ENTRY_KEYS,
+    FILE_MARK,
     SCHEMA,
     TOP_LEVEL_KEYS,
     InstallationProblem,
@@ -240,9 +241,9 @@ def parse_installation(data, lines: Mapping[str, int] | None = None, *,
                                           "named values", 1)]
     problems = [InstallationProblem(f"{k}", data[k], "unknown top-level key" + _hint(k, TOP_LEVEL_KEYS),
                                     lines.get(str(k))) for k in data if k not in TOP_LEVEL_KEYS]
-    if data.get("kind", "installation") != "installation":
-        problems.append(InstallationProblem("kind", data["kind"], "'installation' (or leave it out)",
-                                            lines.get("kind")))
+    if data.get("file", FILE_MARK) != FILE_MARK:
+        problems.append(InstallationProblem("file", data["file"], f"{FILE_MARK!r} (what `workbench validate` "
+                                            "reads the file as)", lines.get("file")))
     values, info = {}, {}
     for name, raw in data["parameters"].items():
         line = lines.get(f"parameters.{name}")

@@ -6,7 +6,7 @@
 #             "assumed: ..."   = an engineering choice with its reason (no source in hand).
 # Nothing here was adjusted to make a claim of the paper come true: the values were fixed before
 # the comparison was run (see the study report for what follows from them).
-kind: installation
+file: pantograph_installation
 name: DSA-representative
 source: >-
   Three-mass data and aerodynamic uplift of a DSA380 and the EN 50318 reference catenary as
