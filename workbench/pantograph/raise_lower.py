@@ -619,7 +619,7 @@ def _metrics_retrying(designs, mode: str, params, options: dict) -> pd.DataFrame
 
     At 1 ms the passes can chatter at a turnaround of the quick exhaust's hard fall (1.4 % of the
     ``j6h36_sobol_lowering`` designs); at 0.5 ms they converge, and the figures of the flagged runs
-    differ from the converged ones by ~1e-4 s (measured, issue 16 session): a finer step, not a
+    differ from the converged ones by ~1e-4 s (measured): a finer step, not a
     different answer. A design still flagged at the finest step stays flagged."""
     res = simulate(designs, mode, params, **options)
     table = res.metrics.copy()
