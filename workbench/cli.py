@@ -46,6 +46,9 @@ def _parser() -> argparse.ArgumentParser:
     des_sub.add_parser("template", help="print a commented design file to fill in")
     show = des_sub.add_parser("show", help="print the resolved design in SI and as written, with sources")
     show.add_argument("file", help="a design file")
+    ins = sub.add_parser("installation", help="pantograph installation files: a template to fill in")
+    ins_sub = ins.add_subparsers(dest="installation_command", required=True)
+    ins_sub.add_parser("template", help="print a commented installation file to fill in")
     wk = sub.add_parser("worker", help="join a running optimisation study through its storage")
     wk.add_argument("study", help="path to the optimize study YAML file of the running search")
     wk.add_argument("--trials", type=int, default=None, help="trials this worker runs")
@@ -143,6 +146,10 @@ def main(argv: list[str] | None = None) -> int:
             return _validate(args.file)
         elif args.command == "design":
             return _design(args)
+        elif args.command == "installation":
+            from workbench.pantograph.installation_schema import installation_template_text
+
+            print(installation_template_text())
         elif args.command == "run":
             options = {"executor": args.executor} if args.executor else {}
             if args.force:

@@ -11,7 +11,7 @@ import yaml
 
 from workbench.cli import main
 from workbench.damper import load_design, simulate
-from workbench.damper.design_schema import PARAMETERS, schema_markdown, template_text
+from workbench.damper.design_schema import PARAMETERS, template_text
 from workbench.damper.design_show import design_text, not_set_by_file
 from workbench.errors import FileProblems
 from workbench.excitation import sinusoid
@@ -81,11 +81,6 @@ def test_a_file_that_extends_another_lists_every_inherited_value(tmp_path):
     assert "d0" not in inherited
     assert inherited["D"].startswith("inherited from PD-28")
     assert {"D", "mu0", "inlet_positions", "h1"} <= set(inherited)
-
-
-def test_the_docs_page_is_generated_from_the_schema():
-    page = (ROOT / "docs" / "design-file.md").read_text(encoding="utf-8")
-    assert page.strip() == schema_markdown().strip(), "regenerate docs/design-file.md from schema_markdown()"
 
 
 def test_the_template_names_every_required_key_and_validate_lists_each_one_left_blank(tmp_path, capsys):

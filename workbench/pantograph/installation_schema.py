@@ -301,7 +301,8 @@ def installation_schema_markdown() -> str:
              "the line and the definitions of the reported figures. Every pantograph study takes one",
              "(`installation: my_pantograph.yaml`, relative to the study file); the shipped default is",
              "`workbench/pantograph/parameters/dsa_representative.yaml`, a representative high-speed single-arm",
-             "pantograph. `workbench.pantograph.installation_template_text()` writes a commented file to fill in.", "",
+             "pantograph. `workbench installation template > my_pantograph.yaml` writes a commented file to "
+             "fill in, `workbench validate my_pantograph.yaml` lists every problem of it.", "",
              "```yaml",
              "file: pantograph_installation     # tells `workbench validate` what the file is",
              "name: My-pantograph",
