@@ -48,7 +48,7 @@ from workbench.shim.pressure import PressureProfile, uniform_pressure
 from workbench.shim.stack import ShimStack
 
 __all__ = ["StackResponse", "stack_response", "StackLiftTable", "lift_table", "stop_pressure",
-           "DEFAULT_CELLS"]
+           "cracking_pressure", "DEFAULT_CELLS"]
 
 #: Cells per radial piece (between two shim edges). 24 put the lift within 0.3 % of the converged
 #: value for the stacks of the tests (checked there by halving and doubling).
@@ -421,23 +421,27 @@ class StackLiftTable:
         return np.sum(self.slope * np.maximum(P[..., None] - self.pressure, 0.0), axis=-1)
 
 
-def lift_table(stack: ShimStack, *, n_knots: int = 16, p_max: float = 50e6, n_cells: int = DEFAULT_CELLS,
-               shear: bool = False) -> StackLiftTable:
-    """Tabulate the stack's lift curve at ``n_knots`` pressures up to ``p_max`` (once per stack).
+def lift_table(stack: ShimStack, *, n_knots: int = 8, p_max: float = 50e6, n_cells: int = DEFAULT_CELLS,
+               shear: bool = False, n_samples: int = 64) -> StackLiftTable:
+    """Tabulate the stack's lift curve with at most ``n_knots`` knots up to ``p_max`` (once per stack).
 
-    The knots are the cracking pressure (preload), the pressure the stop is reached at, and the
-    rest spread geometrically from ``p_max / 1000`` to ``p_max``, so that knees at low pressure are
-    resolved; an equal-radius stack is one straight line (one knot, exact).
+    The contact solution is piecewise linear in the pressure (module docstring), so the curve is
+    sampled at ``n_samples`` pressures spread geometrically from ``p_max / 1e4`` to ``p_max``, plus
+    zero, the cracking pressure (preload) and the pressure the stop is reached at; the knots are
+    chosen from the samples greedily, each time the one the current table misses most (in lift),
+    until ``n_knots`` are used. An equal-radius stack is one straight line (one knot, exact).
 
     Parameters
     ----------
     stack : ShimStack
     n_knots : int
-        Number of knots (>= 2); the kernels' cost grows with it.
+        Largest number of knots (>= 2); :data:`workbench.damper.model.LIFT_KNOTS` is the kernels'.
     p_max : float
-        Largest knot pressure [Pa]; beyond it the last slope continues.
+        Largest pressure sampled [Pa]; beyond it the last slope continues.
     n_cells, shear
         As :func:`stack_response`.
+    n_samples : int
+        Pressures sampled between ``p_max / 1e4`` and ``p_max``.
 
     Returns
     -------
@@ -450,28 +454,46 @@ def lift_table(stack: ShimStack, *, n_knots: int = 16, p_max: float = 50e6, n_ce
     if stack.is_equal_radius and not shear:
         r = _equal_radius_response(stack, np.array([p_max]))
         return StackLiftTable(np.zeros(1), r.lift / p_max, np.zeros(1))
-    model = _model(stack, n_cells, shear, _face_profile(stack, None))
-    crack = 0.0
-    if stack.preload_height > 0.0 or stack.preload_force:
-        h_pre = _preload_height(stack, model)
-        seat = model.kind == 1
-        g0 = np.where(seat, -h_pre, model.g0)
-
-        def seat_force(p):
-            return float(_solve_lcp(model.M, g0 + p * model.e)[seat].sum())
-
-        crack = float(scipy.optimize.brentq(seat_force, 0.0, 1e9, xtol=1e-6, rtol=1e-12)) if seat_force(1e9) <= 0 else np.inf
-    fixed = [crack]
+    crack = cracking_pressure(stack, n_cells=n_cells, shear=shear)
     p_stop = stop_pressure(stack, n_cells=n_cells, shear=shear)
-    if crack < p_stop < p_max:
-        fixed.append(p_stop)
-    n_free = int(n_knots) - len(fixed)
-    lo = max(p_max * 1e-3, crack * 1.05)
-    grid = np.geomspace(lo, p_max, n_free) if n_free > 0 else np.empty(0)
-    knots = np.unique(np.concatenate([fixed, grid]))
-    lift = stack_response(stack, knots, n_cells=n_cells, shear=shear).lift
+    fixed = [crack] + ([p_stop] if crack < p_stop < p_max else [])
+    grid = np.geomspace(p_max * 1e-4, p_max, int(n_samples))
+    P = np.unique(np.concatenate([fixed, grid[grid > crack], [p_max]]))
+    lift = stack_response(stack, P, n_cells=n_cells, shear=shear).lift
     lift[0] = 0.0 if crack > 0.0 else lift[0]
+    chosen = {0, P.size - 1} | {int(np.searchsorted(P, f)) for f in fixed}
+    while len(chosen) < min(int(n_knots), P.size):
+        k = np.array(sorted(chosen))
+        miss = np.abs(np.interp(P, P[k], lift[k]) - lift)
+        worst = int(np.argmax(miss))
+        if miss[worst] <= 1e-9 * np.max(lift):
+            break
+        chosen.add(worst)
+    k = np.array(sorted(chosen))
+    knots, lift = P[k], lift[k]
     slopes = np.diff(lift) / np.diff(knots)
-    slope = np.concatenate([slopes[:1], np.diff(slopes)])
-    slope = np.concatenate([slope, [0.0]])
+    slope = np.concatenate([slopes[:1], np.diff(slopes), [0.0]])
     return StackLiftTable(knots, slope, lift)
+
+
+def cracking_pressure(stack: ShimStack, *, n_cells: int = DEFAULT_CELLS, shear: bool = False) -> float:
+    """Valve pressure [Pa] at which a preloaded face shim leaves its seat (0 without preload).
+
+    The seat force of the contact solution falls linearly with the pressure until it is zero;
+    its zero is found by Brent's method (scipy ``brentq``).
+    """
+    if not (stack.preload_height > 0.0 or stack.preload_force):
+        return 0.0
+    model = _model(stack, n_cells, shear, _face_profile(stack, None))
+    seat = model.kind == 1
+    g0 = np.where(seat, -_preload_height(stack, model), model.g0)
+
+    def seat_force(p):  # the seat force while seated, minus the seat gap once lifted: decreasing
+        q = g0 + p * model.e
+        F = _solve_lcp(model.M, q)
+        f = float(F[seat].sum())
+        return f if f > 0.0 else -float((q + model.M @ F)[seat].sum())
+
+    if seat_force(1e9) > 0.0:
+        return np.inf
+    return float(scipy.optimize.brentq(seat_force, 0.0, 1e9, xtol=1e-6, rtol=1e-12))

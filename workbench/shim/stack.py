@@ -32,7 +32,7 @@ import numpy as np
 from workbench.errors import InputError
 from workbench.units import to_si
 
-__all__ = ["ShimStack", "shim_stack", "shim_stack_from_mapping", "equal_radius_stack"]
+__all__ = ["ShimStack", "shim_stack", "build_stack", "shim_stack_from_mapping", "equal_radius_stack"]
 
 #: Keys of one shim in the design-file form.
 SHIM_KEYS = ("diameter", "thickness", "unit", "E", "nu", "provenance", "description")
@@ -189,6 +189,75 @@ def shim_stack(outer_radii, thicknesses, clamp_radius, *, youngs_modulus=200e9, 
         if not np.isfinite(stop_gap) or stop_gap <= 0.0:
             raise InputError(f"`lift_stop.gap` must be positive [m], got gap={stop_gap!r}")
     return ShimStack(R.copy(), h.copy(), E, nu, r0, height, force, stop_radius, stop_gap)
+
+
+#: Keys of one shim for :func:`build_stack` (SI values, already parsed).
+BUILD_SHIM_KEYS = ("outer_radius", "thickness", "inner_radius", "material")
+#: Keys of a shim's ``material`` mapping.
+MATERIAL_KEYS = ("youngs_modulus", "poisson_ratio")
+
+
+def build_stack(shims, clamp_radius, preload=None, lift_stop=None, *, youngs_modulus=200e9,
+                poisson_ratio=0.3) -> ShimStack:
+    """A :class:`ShimStack` from already-parsed SI values (the design reader's entry point).
+
+    Parameters
+    ----------
+    shims : list of mapping
+        Face to clamp; each ``{"outer_radius": m, "thickness": m}`` with optional
+        ``"inner_radius"`` [m] (the shim's bore, which must lie inside the clamp: the clamp holds
+        every shim from its bore to ``clamp_radius``) and ``"material"``
+        ``{"youngs_modulus": Pa, "poisson_ratio": -}``.
+    clamp_radius : float
+        Clamp radius r0 [m].
+    preload : mapping, optional
+        ``{"height": m}`` (seat dish or ring height at the face shim's radius) or ``{"force": N}``.
+    lift_stop : mapping, optional
+        ``{"radius": m, "gap": m}``: backing washer radius and its gap behind the stack.
+    youngs_modulus, poisson_ratio : float
+        Material of shims without their own [Pa], [-] (default spring steel, Table 2 of the paper).
+
+    Returns
+    -------
+    ShimStack
+
+    Raises
+    ------
+    InputError (a ValueError)
+        With the shim's index, key and value: unknown keys, a shim behind the face wider than the
+        face shim (which covers the seat), a clamp not smaller than every shim, a bore outside the
+        clamp, and everything :func:`shim_stack` refuses.
+    """
+    if isinstance(shims, (str, bytes, Mapping)) or not isinstance(shims, Sequence) or len(shims) == 0:
+        raise InputError(f"`shims` must be a non-empty list of shims, face to clamp, got shims={shims!r}")
+    R, h, E, nu = [], [], [], []
+    for k, s in enumerate(shims):
+        _check_keys(s, BUILD_SHIM_KEYS, f"shims[{k}]")
+        for need in ("outer_radius", "thickness"):
+            if need not in s:
+                raise InputError(f"`shims[{k}].{need}` is required [m], got shims[{k}]={dict(s)!r}")
+        R.append(float(s["outer_radius"]))
+        h.append(float(s["thickness"]))
+        bore = s.get("inner_radius")
+        if bore is not None and not (0.0 <= float(bore) < float(clamp_radius)):
+            raise InputError(f"`shims[{k}].inner_radius`={bore!r} m must lie in 0 <= inner_radius < clamp_radius "
+                             f"({clamp_radius!r} m): the clamp holds each shim from its bore outwards")
+        mat = s.get("material") or {}
+        _check_keys(mat, MATERIAL_KEYS, f"shims[{k}].material")
+        E.append(float(mat.get("youngs_modulus", youngs_modulus)))
+        nu.append(float(mat.get("poisson_ratio", poisson_ratio)))
+    height = force = None
+    if preload is not None:
+        _check_keys(preload, ("height", "force"), "preload")
+        if ("height" in preload) == ("force" in preload):
+            raise InputError(f"`preload` takes one of `height` [m] or `force` [N], got preload={dict(preload)!r}")
+        height, force = preload.get("height"), preload.get("force")
+    stop_r = stop_g = None
+    if lift_stop is not None:
+        _check_keys(lift_stop, ("radius", "gap"), "lift_stop")
+        stop_r, stop_g = lift_stop.get("radius"), lift_stop.get("gap")
+    return shim_stack(R, h, clamp_radius, youngs_modulus=E, poisson_ratio=nu, preload_height=height,
+                      preload_force=force, stop_radius=stop_r, stop_gap=stop_g)
 
 
 def equal_radius_stack(thicknesses, clamp_radius, outer_radius, *, youngs_modulus=200e9,
