@@ -53,8 +53,8 @@ import math
 import numba
 import numpy as np
 
-from workbench.damper import orifices
-from workbench.damper.model import IDX
+from workbench.damper import orifices, valve
+from workbench.damper.model import IDX, LIFT_P, LIFT_S
 
 _NEWTON_MAX_ITER = 60
 _LINE_SEARCH = 12
@@ -171,8 +171,7 @@ def _laws(exp, log, log1p):
         df_c = -c[_FG] * dh
         # shim-stack valve, bore chamber -> reservoir, eqs. (17)-(18)
         pos = pc if pc > 0.0 else 0.0
-        lift = c[_LG] * pos
-        dlift = c[_LG] if pc > 0.0 else 0.0
+        lift, dlift = valve.table_lift(pos, c, LIFT_P, LIFT_S)  # eq. (17) or the stack's table
         if lift > c[_WMAX]:
             lift = c[_WMAX]
             dlift = 0.0
@@ -237,11 +236,15 @@ def _step_error(pe, pc, de, dc, c):
     distance to where the law bends (at least p_transition); inf if the step crosses a valve's
     opening band or a lift stop (there the error is first order: evaluate again)."""
     pt = c[_PT]
+    w0 = valve.table_lift(pc, c, LIFT_P, LIFT_S)[0]
+    w1 = valve.table_lift(pc + dc, c, LIFT_P, LIFT_S)[0]
     for z, dz, lo, hi in ((pc - pe - c[_CC], dc - de, 0.0, pt), (-pc - c[_FC], -dc, 0.0, pt),
                           (pe - c[_RP], de, 0.0, pt), (pc - c[_RP], dc, 0.0, pt),
-                          (c[_LG] * pc, c[_LG] * dc, c[_WMAX], c[_WMAX])):
+                          (w0, w1 - w0, c[_WMAX], c[_WMAX])):
         if _crosses(z, dz, lo, hi):
             return math.inf
+    if valve.table_segment(pc, c, LIFT_P) != valve.table_segment(pc + dc, c, LIFT_P):
+        return math.inf  # across a knot of the stack's lift table (always the same piece for eq. 17)
     err = 0.0
     for z, dz in ((pe, de), (pe - pc, de - dc), (pc, dc)):
         az = abs(z)
@@ -656,7 +659,7 @@ def _flows(v, k_ext, consts, Pe, Pc):
             out[1, i, j] = k_rod * s2e * _orifice(pe - pc, pt)[0]
             out[2, i, j] = c[_CG] * _hinge(pc - pe - c[_CC], pt)[0]
             out[3, i, j] = c[_FG] * _hinge(-pc - c[_FC], pt)[0]
-            lift = min(c[_LG] * max(pc, 0.0), c[_WMAX])
+            lift = min(valve.table_lift(max(pc, 0.0), c, LIFT_P, LIFT_S)[0], c[_WMAX])
             out[4, i, j] = c[_VC] * lift * s2c * _orifice(pc, pt)[0]
             out[5, i, j] = c[_LS] * (pe - pc) * ime
             out[6, i, j] = c[_LA] * pe * ime

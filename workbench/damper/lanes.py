@@ -20,8 +20,8 @@ import math
 import numba
 import numpy as np
 
-from workbench.damper import chambers, orifices, vmath
-from workbench.damper.model import IDX
+from workbench.damper import chambers, orifices, valve, vmath
+from workbench.damper.model import IDX, LIFT_P, LIFT_S
 
 LANES = 8  # float64 lanes of an AVX-512 register (two AVX2 registers)
 _LOCKSTEP_ITER = 8  # evaluations in lockstep before a lane goes to the scalar step
@@ -54,9 +54,12 @@ def _crosses(z, dz, lo, hi):
 def _step_error(pe, pc, de, dc, c):
     """chambers._step_error without branches: the same estimate, inf where that one returns inf."""
     pt = c[_PT]
+    w0 = valve.table_lift(pc, c, LIFT_P, LIFT_S)[0]
+    w1 = valve.table_lift(pc + dc, c, LIFT_P, LIFT_S)[0]
     bad = (_crosses(pc - pe - c[_CC], dc - de, 0.0, pt) | _crosses(-pc - c[_FC], -dc, 0.0, pt)
            | _crosses(pe - c[_RP], de, 0.0, pt) | _crosses(pc - c[_RP], dc, 0.0, pt)
-           | _crosses(c[_LG] * pc, c[_LG] * dc, c[_WMAX], c[_WMAX]))
+           | _crosses(w0, w1 - w0, c[_WMAX], c[_WMAX])
+           | (valve.table_segment(pc, c, LIFT_P) != valve.table_segment(pc + dc, c, LIFT_P)))
     # the three orifice drops, written out (a loop over a tuple indexes it at run time: not vectorised)
     ae, ad, ac = abs(pe), abs(pe - pc), abs(pc)
     bad = bad | ((ae < abs(de)) & (ae > pt)) | ((ad < abs(de - dc)) & (ad > pt)) | ((ac < abs(dc)) & (ac > pt))

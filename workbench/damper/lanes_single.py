@@ -26,9 +26,9 @@ import math
 import numba
 import numpy as np
 
-from workbench.damper import chambers, oil, orifices, solvers, vmath
+from workbench.damper import chambers, oil, orifices, solvers, valve, vmath
 from workbench.damper.lanes import LANES
-from workbench.damper.model import IDX
+from workbench.damper.model import IDX, LIFT_P, LIFT_S
 
 _LOCKSTEP_ITER = 8  # evaluations in lockstep before a lane goes to the scalar solver
 _TOL = solvers._TOL
@@ -72,7 +72,9 @@ def _newton_iteration(z, c, k, ext, a0, dt, dynamic):
     scale = un if un > 1.0 else 1.0
     conv = (du <= _TOL * scale) | (bounded & (hi - lo <= _TOL * (hi if hi > 1.0 else 1.0)))
     quad = newton & (5.0 * du * du <= _TOL * scale * scale) & (
-        (c[_LG] * u * u <= c[_WMAX]) == (c[_LG] * un * un <= c[_WMAX]))
+        (valve.table_lift(u * u, c, LIFT_P, LIFT_S)[0] <= c[_WMAX])
+        == (valve.table_lift(un * un, c, LIFT_P, LIFT_S)[0] <= c[_WMAX])) & (
+        valve.table_segment(u * u, c, LIFT_P) == valve.table_segment(un * un, c, LIFT_P))
     live = z[_Z_STATE, k] == 0.0
     finish = live & (at_zero | conv | quad)
     res = 0.0 if at_zero else un

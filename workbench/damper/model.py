@@ -12,6 +12,7 @@ import numpy as np
 
 from workbench.damper import geometry, leakage, oil, orifices, valve
 from workbench.damper.design import DamperDesigns
+from workbench.errors import InputError
 
 # columns of the per-design constant table handed to the compiled kernel
 CONSTANTS = ("A_ann", "A_rod", "A_bore", "travel", "K0", "valve_coef", "lift_gain", "max_lift",
@@ -21,7 +22,43 @@ CONSTANTS = ("A_ann", "A_rod", "A_bore", "travel", "K0", "valve_coef", "lift_gai
              "leak_seal", "leak_annulus", "leak_bore", "check_crack", "check_gain", "foot_crack", "foot_gain",
              "relief_pressure", "relief_gain", "p_floor", "p_transition", "f_c", "rho_T", "mu_T",
              "two_over_rho_T", "inv_mu_T", "inv_beta_e0", "inv_P0")
+# the compression valve's lift table (valve.table_lift): knot pressures, then slope increments
+CONSTANTS = CONSTANTS + tuple(f"lift_p{k}" for k in range(valve.LIFT_KNOTS)) \
+    + tuple(f"lift_s{k}" for k in range(valve.LIFT_KNOTS))
 IDX = {name: i for i, name in enumerate(CONSTANTS)}
+#: First columns of the lift table's knot pressures [Pa] and slope increments [m/Pa].
+LIFT_P, LIFT_S = IDX["lift_p0"], IDX["lift_s0"]
+#: Name under which a batch carries as-built stack lift tables (``ds.params``, shape (n, K, 2)).
+VALVE_LIFT_TABLE = "valve_lift_table"
+
+
+def lift_knots(ds: DamperDesigns) -> tuple[np.ndarray, np.ndarray]:
+    """Knot pressures [Pa] and slope increments [m/Pa] of each design's lift against the chamber
+    pressure, shape (n, LIFT_KNOTS) each.
+
+    A design without an as-built table (no ``valve_lift_table`` in ``ds.params``, or a NaN row) has
+    eq. (17): one knot at 0 with slope ``Ce Cw / (E sum h^3)``, unchanged from the paper's model. A
+    table row ``(n_knots, 2)`` holds the stack's knots against the valve pressure on the face shim
+    (:func:`workbench.shim.contact.lift_table`: ``pressure``, ``slope``; padded with ``inf``, 0); the
+    face pressure is ``Ce P`` (eq. 17's equivalent uniform pressure), so the chamber-pressure knots
+    are ``p_k / Ce`` and the slopes ``Ce s_k``.
+    """
+    p = ds.params
+    n, K = len(ds), valve.LIFT_KNOTS
+    kp = np.full((n, K), np.inf)
+    ks = np.zeros((n, K))
+    kp[:, 0] = 0.0
+    ks[:, 0] = p["Ce"] * p["Cw"] / (p["E"] * ds.sum_h3)                      # eq. (17)
+    table = p.get(VALVE_LIFT_TABLE)
+    if table is not None:
+        table = np.asarray(table, dtype=float)
+        if table.ndim != 3 or table.shape[0] != n or table.shape[1] > K or table.shape[2] != 2:
+            raise InputError(f"`{VALVE_LIFT_TABLE}` must have shape (designs, <= {K} knots, 2), got {table.shape}")
+        has = np.isfinite(table[:, 0, 0])
+        ce = p["Ce"][has, None]
+        kp[has, :table.shape[1]] = table[has, :, 0] / ce
+        ks[has, :table.shape[1]] = np.where(np.isfinite(table[has, :, 0]), table[has, :, 1] * ce, 0.0)
+    return kp, ks
 
 
 def design_constants(ds: DamperDesigns) -> np.ndarray:
@@ -72,6 +109,9 @@ def design_constants(ds: DamperDesigns) -> np.ndarray:
     for name in ("check_crack", "check_gain", "foot_crack", "foot_gain", "relief_pressure", "relief_gain",
                  "p_transition", "f_c"):
         cols[name] = p[name]
+    kp, ks = lift_knots(ds)
+    for k in range(valve.LIFT_KNOTS):
+        cols[f"lift_p{k}"], cols[f"lift_s{k}"] = kp[:, k], ks[:, k]
     return np.ascontiguousarray(np.stack([np.asarray(cols[c], dtype=float) for c in CONSTANTS], axis=1))
 
 
@@ -192,8 +232,8 @@ def flows(ds: DamperDesigns, x, v, P) -> dict[str, np.ndarray]:
     share_d0, share_rod = orifices.path_split(a_in, a_out, a0, literal)
     cd1 = ds.params["Cd1"][:, None]
     q_ext = cd1 * a_eff * root
-    lift = valve.shim_lift(P, ds.params["Ce"][:, None], ds.params["Cw"][:, None], ds.params["E"][:, None],
-                           ds.sum_h3[:, None], ds.params["valve_max_lift"][:, None])
+    kp, ks = lift_knots(ds)
+    lift = valve.tabulated_lift(P, kp, ks, ds.params["valve_max_lift"][:, None])   # eq. (17) or the stack's table
     q_valve = valve.valve_flow(P, rho, ds.params["Cd2"][:, None], ds.params["r_s"][:, None], lift)
     q_d0_cmp = cd1 * a0 * root
     leak_c = np.where(ext, c[:, IDX["leak_ext"], None], c[:, IDX["leak_cmp"], None])

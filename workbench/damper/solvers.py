@@ -23,8 +23,8 @@ import math
 import numba
 import numpy as np
 
-from workbench.damper import oil, orifices
-from workbench.damper.model import IDX
+from workbench.damper import oil, orifices, valve
+from workbench.damper.model import IDX, LIFT_P, LIFT_S
 
 _NEWTON_MAX_ITER = 80
 _TOL = 1e-10  # relative tolerance on u = sqrt(P), i.e. ~2e-10 on P
@@ -62,8 +62,8 @@ def _laws(viscosity, viscosity_log_derivative, density, storage_coefficient, sto
             q = k_ext * s2r * u                         # eqs. (12)-(13)
             dq = k_ext * orifice_slope
         else:
-            lift = c[_LG] * P                           # eq. (17)
-            dlift = 2.0 * c[_LG] * u
+            lift, slope = valve.table_lift(P, c, LIFT_P, LIFT_S)  # eq. (17) or the stack's table
+            dlift = 2.0 * slope * u
             if lift > c[_WMAX]:
                 lift = c[_WMAX]
                 dlift = 0.0
@@ -124,8 +124,10 @@ def _solve_step(u_guess, c, ext, k_ext, displaced, volume, a0, hist, dt):
         if du <= _TOL * scale or (hi < math.inf and hi - lo <= _TOL * max(hi, 1.0)):
             return u_new, it, True
         if newton and 5.0 * du * du <= _TOL * scale * scale and (
-                (c[_LG] * u * u <= c[_WMAX]) == (c[_LG] * u_new * u_new <= c[_WMAX])):
-            return u_new, it, True  # quadratically small last step (not across the lift stop)
+                (valve.table_lift(u * u, c, LIFT_P, LIFT_S)[0] <= c[_WMAX])
+                == (valve.table_lift(u_new * u_new, c, LIFT_P, LIFT_S)[0] <= c[_WMAX])
+                and valve.table_segment(u * u, c, LIFT_P) == valve.table_segment(u_new * u_new, c, LIFT_P)):
+            return u_new, it, True  # quadratically small last step (not across the lift stop or a table knot)
         u = u_new
     return u, _NEWTON_MAX_ITER, False
 

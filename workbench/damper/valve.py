@@ -1,8 +1,56 @@
-"""The compression shim-stack valve, eqs. (14)-(18)."""
+"""The compression shim-stack valve, eqs. (14)-(18).
+
+The lift of the stack is a piecewise-linear function of the chamber pressure,
+``w(P) = sum_k s_k max(P - p_k, 0)`` (at most :data:`LIFT_KNOTS` knots per design, in the constant
+columns ``lift_p0..``, ``lift_s0..`` of :mod:`workbench.damper.model`): eq. (17) is the one-knot
+case ``p_0 = 0``, ``s_0 = Ce Cw / (E sum h^3)``; an as-built stack (tapered, crossover, preload,
+stop) gives the table of its contact solution (:func:`workbench.shim.contact.lift_table`), with
+the valve pressure on the face shim ``Ce P``. Unused knots sit at ``p = inf`` with ``s = 0``.
+"""
 
 from __future__ import annotations
 
+import numba
 import numpy as np
+
+#: Knots of the lift table per design (constant columns ``lift_p0..``, ``lift_s0..``).
+LIFT_KNOTS = 8
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def table_lift(P, c, kp, ks):
+    """Lift [m] and dlift/dP [m/Pa] of the piecewise-linear table in ``c[kp:kp+K]`` (knot pressures
+    [Pa]) and ``c[ks:ks+K]`` (slope increments [m/Pa]) at ``P`` [Pa]; branch-free (vector lanes).
+    Eq. (17) (one knot at 0): exactly ``s_0 P`` and ``s_0`` for ``P > 0``, 0 and 0 otherwise."""
+    lift = 0.0
+    slope = 0.0
+    for k in range(LIFT_KNOTS):
+        x = P - c[kp + k]
+        on = x > 0.0
+        lift += c[ks + k] * (x if on else 0.0)
+        slope += c[ks + k] if on else 0.0
+    return lift, slope
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def table_segment(P, c, kp):
+    """How many knots after the first lie below ``P``: the table's piece (kinks between pieces)."""
+    n = 0
+    for k in range(1, LIFT_KNOTS):
+        n += 1 if P > c[kp + k] else 0
+    return n
+
+
+def tabulated_lift(P, knot_pressure, knot_slope, max_lift=np.inf):
+    """:func:`table_lift` for arrays: ``P`` (designs, samples) [Pa], knots (designs, K) [Pa], [m/Pa].
+
+    Returns the lift [m], clipped at ``max_lift`` (designs, 1) [m] like :func:`shim_lift`.
+    """
+    P = np.asarray(P, dtype=float)
+    with np.errstate(invalid="ignore"):
+        x = P[..., None] - knot_pressure[:, None, :]
+    lift = np.sum(knot_slope[:, None, :] * np.where(x > 0.0, x, 0.0), axis=-1)
+    return np.minimum(lift, max_lift)
 
 
 def shim_lift(P, Ce, Cw, E, sum_h3, max_lift=np.inf):

@@ -4,7 +4,9 @@
 piecewise-polynomial pressure (:mod:`workbench.shim.pressure`); :mod:`workbench.shim.ce`
 identifies the equivalent-pressure correction factor Ce (sec. 2.2.5.2) from plate theory or an
 external FEA table, and resolves a study's choice of Ce and Cw (:func:`resolve_ce`,
-:func:`resolve_cw`).
+:func:`resolve_cw`); :mod:`workbench.shim.stack` describes a stack as built (shims of their own
+diameters, clamp, preload, lift stop) and :mod:`workbench.shim.contact` solves it (shims in
+frictionless contact) and tabulates its lift curve for the damper kernels.
 """
 
 from workbench.shim.ce import (
@@ -22,6 +24,14 @@ from workbench.shim.ce import (
     resolve_cw,
     table_ce,
 )
+from workbench.shim.contact import (
+    StackLiftTable,
+    StackResponse,
+    cracking_pressure,
+    lift_table,
+    stack_response,
+    stop_pressure,
+)
 from workbench.shim.plate import (
     STACK_MODES,
     PressureProfile,
@@ -38,8 +48,26 @@ from workbench.shim.plate import (
     tabulated_pressure,
     uniform_pressure,
 )
+from workbench.shim.stack import (
+    ShimStack,
+    build_stack,
+    equal_radius_stack,
+    shim_stack,
+    shim_stack_from_mapping,
+)
 
 __all__ = [
+    "ShimStack",
+    "StackLiftTable",
+    "StackResponse",
+    "build_stack",
+    "cracking_pressure",
+    "equal_radius_stack",
+    "lift_table",
+    "shim_stack",
+    "shim_stack_from_mapping",
+    "stack_response",
+    "stop_pressure",
     "REFERENCE_FIELDS",
     "STACK_MODES",
     "TABLE1_PRESSURES",

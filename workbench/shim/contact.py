@@ -26,6 +26,22 @@ set: finite termination, [1] ch. 23), and the complementarity is checked afterwa
 Between the pressures at which a contact opens or closes the solution is linear in the pressure, so
 the lift curve is piecewise linear with its knees there.
 
+Assumptions (and where they stop holding)
+-----------------------------------------
+* Small deflection, linear Kirchhoff plates: the lift must stay well below the shim thickness;
+  beyond ``w ~ h/2`` membrane stretching stiffens a real shim and this model overestimates the lift.
+  Thin plates: the Mindlin shear correction (``shear=True``) is ~1 % for the paper's shims.
+* No friction between shims (free sliding, the assumption of eq. 17); a real stack rubbing under
+  clamp load is somewhat stiffer and hysteretic.
+* Every shim is rigidly clamped (w = w' = 0) at the clamp radius; no clamp compliance.
+* Axisymmetric: the seat is a rigid ring at the face shim's outer radius, the backing washer a rigid
+  flat face; the pressure acts on the face shim only (no oil between the shims).
+* Contact pressure is uniform on each cell; a ring load at a shim's edge is resolved by the
+  cosine-clustered cells (convergence in the tests: < 0.3 % between 24 and 48 cells per piece).
+* Without initial gaps (a plain taper, no preload, no stop) the contact conditions are homogeneous
+  in the pressure, so the lift is exactly linear in it: the contact region does not spread with
+  the load in linear theory. Knees come from gaps: a crossover, a preload, the stop.
+
 References
 ----------
 .. [1] C. L. Lawson, R. J. Hanson, *Solving Least Squares Problems*, Prentice-Hall, 1974, ch. 23.

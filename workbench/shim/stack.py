@@ -18,8 +18,9 @@ units and checks it; :func:`shim_stack_from_mapping` reads the design-file form
       preload: {height: 0.05e-3, unit: m}                   # optional, or {force: 20.0, unit: N}
 
 The mechanics (shims as annular Kirchhoff plates in frictionless contact) are in
-:mod:`workbench.shim.contact`; the design note's section on shim stacks (``docs/shim-stack.md``)
-states the assumptions.
+:mod:`workbench.shim.contact`, whose docstring states the assumptions and where they stop holding.
+:func:`build_stack` takes the same description as already-parsed SI values (a design reader's
+entry point).
 """
 
 from __future__ import annotations
