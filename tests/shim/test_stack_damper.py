@@ -67,14 +67,14 @@ def test_tapered_stack_table_in_both_kernels_and_the_flows():
     scalar = simulate(batch, EX, "dynamic", kernel="scalar", keep_chambers=True)
     assert lanes.converged.all() and scalar.converged.all()
     np.testing.assert_allclose(lanes.force, scalar.force, atol=1e-8 * np.abs(lanes.force).max())
-    peak = np.abs(lanes.force).max(axis=1)
+    peak = -lanes.force.min(axis=1)  # peak compression force (tension positive)
     assert peak[1] != pytest.approx(peak[0], rel=1e-3)  # the stack changes the compression force
     # the flows' valve lift is the table at Ce P (eq. 18 with the tabulated lift)
-    P = np.linspace(0.0, 60e6, 61)[None, :]
+    P = np.linspace(1e6, 60e6, 60)[None, :]
     one = batch[1]
     q = flows(one, np.zeros_like(P), -np.ones_like(P), P)["valve"]
     rho, _ = oil_state(one, P)
     p = one.params
     lift = q / (p["Cd2"][0] * 2.0 * np.pi * p["r_s"][0] * np.sqrt(2.0 * P / rho))
     ce = float(p["Ce"][0])
-    np.testing.assert_allclose(lift[0, 1:], np.minimum(t(ce * P[0, 1:]), p["valve_max_lift"][0]), rtol=1e-12)
+    np.testing.assert_allclose(lift[0], np.minimum(t(ce * P[0]), p["valve_max_lift"][0]), rtol=1e-12)

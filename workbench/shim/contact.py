@@ -260,6 +260,8 @@ def _solve_lcp(M, q, active=None):
     if idx.size == 0:
         return F
     Ms, qs = M[np.ix_(idx, idx)], q[idx]
+    if np.all(qs >= 0.0):
+        return F  # no gap closed without force: F = 0 is the solution (unique for M positive definite)
     d = np.sqrt(np.diag(Ms))
     A = Ms / d[:, None] / d[None, :]
     A = A + _REG * np.eye(idx.size)
