@@ -18,6 +18,7 @@ from workbench.reports.writer import markdown_table
 from workbench.studies.base import StudyContext
 from workbench.studies.ce_identification.result import Result
 from workbench.studies.ce_identification.schema import PAPER_CE
+from workbench.studies.ce_identification.stack_curve import stack_figure
 
 #: Thin-plate (Kirchhoff) theory counts as adequate where the Mindlin shear deflection adds less
 #: than this to the bending lift [%]: below the other uncertainties of eq. (17) (Ce, the loaded
@@ -52,7 +53,30 @@ def _tables(result: Result, out: ReportWriter) -> dict[str, str]:
     md["damper"] = markdown_table(df[list(_DAMPER_COLUMNS)].rename(columns=_DAMPER_COLUMNS))
     out.text("damper_effect.md", md["damper"])
     out.table("damper_effect_sources", df[["case", "Ce_source", "Cw_source"]])
+    md["stack_curve"] = out.table("stack_curve", result.stack_curve, float_format=".4g")
     return md
+
+
+def stack_lines(result: Result, md_curve: str) -> list[str]:
+    """The compression stack as built: its lift against pressure, knee, stop and the kernels' table."""
+    s, cfg = result.stack_summary, result.config
+    t = s["table"]
+    what = ("the study's `shim_stack` (as built)" if cfg.shim_stack is not None
+            else "the design's stack of equal shims (eq. 17: a straight line, Cw)")
+    k = result.stack_curve["stiffness_MPa_per_mm"].to_numpy()
+    knee = (f"The tangent stiffness goes from {k[0]:.4g} to {k[-1]:.4g} MPa/mm over the pressures shown"
+            + (" (a knee: a gap closes)." if abs(k[-1] / k[0] - 1.0) > 0.01 else " (linear)."))
+    lines = ["## The compression stack: lift against pressure",
+             f"Stack: {what}, {s['n_shims']} shims; each shim an annular Kirchhoff plate clamped at r0, shims in",
+             "frictionless contact where they overlap (`workbench.shim.contact`). The pressure is the valve",
+             "pressure on the face shim (uniform over r0..r_s: Ce times the chamber pressure in the damper).", "",
+             knee,
+             ("No preload" if s["cracking_pressure"] == 0.0 else
+              f"Cracking pressure (preload): {quantity(s['cracking_pressure'], 'Pa')}") + "; the lift stop is reached at "
+             + (quantity(s['stop_pressure'], 'Pa') if s['stop_pressure'] < float('inf') else "no pressure (no stop)")
+             + f". The damper kernels interpolate a {t.pressure.size}-knot table of this curve"
+             + (" (the damper case `as-built stack (lift table)`)." if cfg.shim_stack is not None else "."), "", md_curve, ""]
+    return lines
 
 
 def _lift_figure(result: Result, out: ReportWriter) -> None:
@@ -263,13 +287,14 @@ def write(result: Result, ctx: StudyContext) -> None:
     md = _tables(result, out)
     _lift_figure(result, out)
     _damper_figure(result, out)
+    stack_figure(result.stack_curve, result.stack_summary, out)
     cfg = result.config
     intro = _intro(result, ctx, "")
     cw_ce = _cw_ce_lines(result, md)
     split = cw_ce.index("## Ce: the equivalent-pressure correction factor")
     i_ce, i_abs = cw_ce.index(md["ce"]), cw_ce.index(md["absolute"])
     findings = [*_damper_lines(result, md["damper"]), *cw_ce[split:i_ce], *cw_ce[i_ce + 1:i_abs],
-                *shear_lines(result, md["shear"])]
+                *shear_lines(result, md["shear"]), *stack_lines(result, md["stack_curve"])]
     appendix = [Section("Geometry", md["geometry"]),
                 Section("Cw: the deflection coefficient of eq. (17)", "\n".join(cw_ce[1:split])),
                 Section("Ce of every field shape and reference", md["ce"]),
@@ -286,7 +311,8 @@ def write(result: Result, ctx: StudyContext) -> None:
     page = Page(title=intro[0].removeprefix("# "), intro="\n".join(intro[2:-1]), summary=_summary(result),
                 findings="\n".join(findings), appendix=appendix, warnings=run_warnings(ctx),
                 figures=[Figure("damper_effect.png", f"F-x loop of each case, {result.excitation_label}"),
-                         Figure("lift_profiles.png", "shim-stack pressure fields and lift profiles")])
+                         Figure("lift_profiles.png", "shim-stack pressure fields and lift profiles"),
+                         Figure("stack_curve.png", "the compression stack's lift and stiffness against pressure")])
     write_page(out, page)
     plate = result.ce.iloc[0]
     ctx.headline = (f"Ce: Table 1 {result.table_ce:.4f}, {plate['source']} {plate['Ce']:.4f} "

@@ -66,6 +66,13 @@ class Result:
     velocity_amplitude : float
         [m/s]
     cycles : int
+    stack_curve : pandas.DataFrame
+        The compression stack as built (the study's ``shim_stack``, else the design's equal shims):
+        lift [um], effective Cw [m^4], tangent stiffness [MPa/mm], seat and stop forces [N] and the
+        stress in each shim [MPa] at each valve pressure [MPa].
+    stack_summary : dict
+        ``cracking_pressure``, ``stop_pressure`` [Pa] (inf: none), ``table`` (the damper kernels'
+        lift table), ``equal_radius``, ``n_shims``.
     """
 
     config: Config
@@ -100,3 +107,5 @@ class Result:
     excitation_label: str
     velocity_amplitude: float
     cycles: int
+    stack_curve: pd.DataFrame | None = None
+    stack_summary: dict | None = None

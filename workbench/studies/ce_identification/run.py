@@ -28,11 +28,13 @@ from workbench.shim import (
     resolve_cw,
     shear_correction_ratio,
     shim_stack_deflection,
+    stack_response,
     table_ce,
 )
 from workbench.studies.base import StudyContext
 from workbench.studies.ce_identification.result import Result
 from workbench.studies.ce_identification.schema import PAPER_CE, Config, coefficient_spec, shim_geometry
+from workbench.studies.ce_identification.stack_curve import STACK_CASE, stack_curve, study_stack, with_lift_table
 
 _ANNULUS = {"whole_face": "r0..r_s", "plateau": "r1..r2"}
 
@@ -139,8 +141,9 @@ def _table_name(spec):
     return relative_path(spec) if isinstance(spec, str) and spec.strip().lower() != "plate" else None
 
 
-def _damper_effect(config: Config, design, geom, study_path: Path):
-    """Simulate the design with each case's Ce and Cw (one batch); per case the valve figures."""
+def _damper_effect(config: Config, design, geom, study_path: Path, stack=None, table=None):
+    """Simulate the design with each case's Ce and Cw (one batch); per case the valve figures. With
+    an as-built ``stack`` and its lift ``table``, one more case: the design's Ce on that table."""
     r0, r1, r2, rs, h, E, nu = geom
     sum_h3 = float(np.sum(h**3))
     ex = config.excitation.build()
@@ -154,28 +157,43 @@ def _damper_effect(config: Config, design, geom, study_path: Path):
         ces.append(float(ce))
         cws.append(float(cw))
         provs.append((pce, pcw))
+    labels = [case.label for case in config.damper_cases]
+    flats = [case.flat_at for case in config.damper_cases]
+    if stack is not None:
+        ces.append(float(design.params["Ce"][0]))
+        cws.append(float(design.params["Cw"][0]))
+        provs.append((design.info["Ce"].provenance, "not used: the stack's lift table (workbench.shim.contact)"))
+        labels.append(STACK_CASE)
+        flats.append(config.damper_cases[0].flat_at)
     batch = make_batch(design, {"Ce": np.array(ces), "Cw": np.array(cws)})
+    if stack is not None:
+        batch = with_lift_table(batch, table, [len(labels) - 1])
     res = simulate(batch, ex, "dynamic")
     vals = metrics.evaluate(res, ["compression_plateau", "peak_compression_force", "compression_plateau_spread",
                                   "peak_extension_force", "energy_per_cycle"])
     p_cmp = metrics.peak_compression_pressure(res)
     lift = shim_lift(p_cmp, np.array(ces), np.array(cws), E, sum_h3, batch.params["valve_max_lift"])
     rows = []
-    for k, case in enumerate(config.damper_cases):
-        d = shim_stack_deflection(p_cmp[k], paper_pressure_field(r0, r1, r2, rs, flat_at=case.flat_at), r0, rs, h, E,
+    for k, label in enumerate(labels):
+        d = shim_stack_deflection(p_cmp[k], paper_pressure_field(r0, r1, r2, rs, flat_at=flats[k]), r0, rs, h, E,
                                   nu, stack=config.stack)
-        rows.append({"case": case.label, "Ce": ces[k], "Cw_m4": cws[k], "valve_gain_CeCw_m4": ces[k] * cws[k],
+        stress = float(np.max(d.max_bending_stress))
+        if label == STACK_CASE:
+            lift[k] = min(float(table(ces[k] * p_cmp[k])), float(batch.params["valve_max_lift"][k]))
+            stress = float(np.max(stack_response(stack, [ces[k] * p_cmp[k]]).max_bending_stress))
+            cws[k] = lift[k] * stack.youngs_modulus[0] * stack.sum_h3 / (ces[k] * p_cmp[k])  # the stack's secant Cw
+        rows.append({"case": label, "Ce": ces[k], "Cw_m4": cws[k], "valve_gain_CeCw_m4": ces[k] * cws[k],
                      "compression_plateau_N": float(vals["compression_plateau"][k]),
                      "peak_compression_force_N": float(vals["peak_compression_force"][k]),
                      "plateau_spread_percent": 100 * float(vals["compression_plateau_spread"][k]),
                      "max_compression_pressure_MPa": p_cmp[k] / 1e6,
                      "valve_lift_at_max_pressure_um": lift[k] * 1e6,
-                     "max_shim_stress_at_max_pressure_MPa": float(np.max(d.max_bending_stress)) / 1e6,
+                     "max_shim_stress_at_max_pressure_MPa": stress / 1e6,
                      "peak_extension_force_kN": float(vals["peak_extension_force"][k]) / 1e3,
                      "converged": bool(res.converged[k]),
                      "Ce_source": provs[k][0], "Cw_source": provs[k][1]})
     last = ex.last_cycle()
-    loops = {case.label: (ex.x[last], ex.v[last], res.force[k, last]) for k, case in enumerate(config.damper_cases)}
+    loops = {label: (ex.x[last], ex.v[last], res.force[k, last]) for k, label in enumerate(labels)}
     return pd.DataFrame(rows), loops, ex
 
 
@@ -222,7 +240,11 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     fields = _fields(config, geom)
     radii, prof_p, prof_w, prof_out = _lift_profiles(config, geom, fields)
     stress_df, shear_df = _stress_and_shear(config, geom, fields)
-    damper_df, loops, ex = _damper_effect(config, design, geom, ctx.study_path)
+    stack = study_stack(config.shim_stack, geom)
+    curve, curve_summary = stack_curve(stack, config.stack_curve_MPa)
+    as_built = config.shim_stack is not None
+    damper_df, loops, ex = _damper_effect(config, design, geom, ctx.study_path, stack if as_built else None,
+                                          curve_summary["table"] if as_built else None)
     thickness = {st: bending_thickness(h, st) for st in STACK_MODES}
     return Result(
         config=config, design=design, design_changes=changes_from_base(design, base), geometry=geom,
@@ -235,5 +257,5 @@ def execute(config: Config, ctx: StudyContext) -> Result:
         radii=radii, profile_pressure=prof_p, profile_lift=prof_w, profile_outer_lift=prof_out,
         slenderness={st: (rs - r0) / t for st, t in thickness.items()}, bending_thickness=thickness,
         damper=damper_df, loops=loops, excitation_label=ex.label, velocity_amplitude=float(ex.velocity_amplitude),
-        cycles=int(ex.cycles),
+        cycles=int(ex.cycles), stack_curve=curve, stack_summary=curve_summary,
     )

@@ -11,6 +11,7 @@ from pydantic import Field
 from workbench.damper import DamperDesigns
 from workbench.errors import InputError, StudyFileError
 from workbench.shim import read_ce_table, resolve_ce, resolve_cw
+from workbench.shim.stack import shim_stack_from_mapping
 from workbench.studies.schema import DesignSpec, ExcitationSpec, StudyConfig, StudyModel, check_stroke
 
 #: sec. 2.2.5.2: Ce = 0.3153, the mean of Table 1
@@ -49,6 +50,9 @@ class Config(StudyConfig):
     excitation: ExcitationSpec = Field(default_factory=lambda: ExcitationSpec(
         amplitude_m=24.619e-3, frequency_Hz=0.64, cycles=2))
     damper_cases: list[DamperCase] = Field(default_factory=_default_cases, min_length=1)
+    # the compression stack as built (workbench.shim.stack.shim_stack_from_mapping); None: the design's
+    shim_stack: dict | None = None
+    stack_curve_MPa: list[float] = Field(default=[0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0], min_length=2)
 
 
 def shim_geometry(design: DamperDesigns):
@@ -100,3 +104,11 @@ def check(config: Config, path) -> None:
             raise StudyFileError(path, f"damper_cases[{k}].label", case.label, "labels must be unique")
         labels.add(case.label)
         _check_case(config, k, case, geom, path)
+    if config.shim_stack is not None:
+        try:
+            shim_stack_from_mapping(config.shim_stack, youngs_modulus=geom[5], poisson_ratio=geom[6])
+        except InputError as exc:
+            raise StudyFileError(path, "shim_stack", config.shim_stack, str(exc)) from None
+    for k, p in enumerate(config.stack_curve_MPa):
+        if not p >= 0:
+            raise StudyFileError(path, f"stack_curve_MPa[{k}]", p, "must be >= 0 MPa")
