@@ -236,15 +236,12 @@ def _step_error(pe, pc, de, dc, c):
     distance to where the law bends (at least p_transition); inf if the step crosses a valve's
     opening band or a lift stop (there the error is first order: evaluate again)."""
     pt = c[_PT]
-    w0 = valve.table_lift(pc, c, LIFT_P, LIFT_S)[0]
-    w1 = valve.table_lift(pc + dc, c, LIFT_P, LIFT_S)[0]
     for z, dz, lo, hi in ((pc - pe - c[_CC], dc - de, 0.0, pt), (-pc - c[_FC], -dc, 0.0, pt),
-                          (pe - c[_RP], de, 0.0, pt), (pc - c[_RP], dc, 0.0, pt),
-                          (w0, w1 - w0, c[_WMAX], c[_WMAX])):
+                          (pe - c[_RP], de, 0.0, pt), (pc - c[_RP], dc, 0.0, pt)):
         if _crosses(z, dz, lo, hi):
             return math.inf
-    if valve.table_segment(pc, c, LIFT_P) != valve.table_segment(pc + dc, c, LIFT_P):
-        return math.inf  # across a knot of the stack's lift table (always the same piece for eq. 17)
+    if valve.lift_bend_crossed(pc, dc, c, LIFT_P, LIFT_S, c[_WMAX]):
+        return math.inf  # across the lift stop or a knot of the stack's lift table (none for eq. 17)
     err = 0.0
     for z, dz in ((pe, de), (pe - pc, de - dc), (pc, dc)):
         az = abs(z)

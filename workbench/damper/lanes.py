@@ -54,12 +54,9 @@ def _crosses(z, dz, lo, hi):
 def _step_error(pe, pc, de, dc, c):
     """chambers._step_error without branches: the same estimate, inf where that one returns inf."""
     pt = c[_PT]
-    w0 = valve.table_lift(pc, c, LIFT_P, LIFT_S)[0]
-    w1 = valve.table_lift(pc + dc, c, LIFT_P, LIFT_S)[0]
     bad = (_crosses(pc - pe - c[_CC], dc - de, 0.0, pt) | _crosses(-pc - c[_FC], -dc, 0.0, pt)
            | _crosses(pe - c[_RP], de, 0.0, pt) | _crosses(pc - c[_RP], dc, 0.0, pt)
-           | _crosses(w0, w1 - w0, c[_WMAX], c[_WMAX])
-           | (valve.table_segment(pc, c, LIFT_P) != valve.table_segment(pc + dc, c, LIFT_P)))
+           | valve.lift_bend_crossed(pc, dc, c, LIFT_P, LIFT_S, c[_WMAX]))
     # the three orifice drops, written out (a loop over a tuple indexes it at run time: not vectorised)
     ae, ad, ac = abs(pe), abs(pe - pc), abs(pc)
     bad = bad | ((ae < abs(de)) & (ae > pt)) | ((ad < abs(de - dc)) & (ad > pt)) | ((ac < abs(dc)) & (ac > pt))

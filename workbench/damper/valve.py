@@ -41,6 +41,17 @@ def table_segment(P, c, kp):
     return n
 
 
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def lift_bend_crossed(P, dP, c, kp, ks, wmax):
+    """Whether the step ``P -> P + dP`` [Pa] crosses the lift stop ``wmax`` [m] or a knot of the
+    table, where the lift bends (a step's error is first order there); branch-free."""
+    w0 = table_lift(P, c, kp, ks)[0]
+    w1 = table_lift(P + dP, c, kp, ks)[0]
+    lo = w0 if w0 < w1 else w1
+    hi = w1 if w0 < w1 else w0
+    return ((hi >= wmax) & (lo <= wmax)) | (table_segment(P, c, kp) != table_segment(P + dP, c, kp))
+
+
 def tabulated_lift(P, knot_pressure, knot_slope, max_lift=np.inf):
     """:func:`table_lift` for arrays: ``P`` (designs, samples) [Pa], knots (designs, K) [Pa], [m/Pa].
 
