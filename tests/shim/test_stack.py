@@ -8,7 +8,7 @@ import pytest
 from workbench.damper.design import reference_design
 from workbench.damper.valve import shim_lift
 from workbench.errors import InputError
-from workbench.shim.contact import cracking_pressure, lift_table, stack_response
+from workbench.shim.contact import cracking_pressure, kernel_lift_table, lift_table, stack_response
 from workbench.shim.plate import deflection_coefficient
 from workbench.shim.stack import build_stack, equal_radius_stack, shim_stack, shim_stack_from_mapping
 
@@ -109,3 +109,25 @@ def test_design_file_form_with_units():
     with pytest.raises(InputError, match="shim_stack.shims\\[1\\].thickness"):
         shim_stack_from_mapping({"clamp_radius": "2.6 mm", "shims": [
             {"diameter": "16 mm", "thickness": "0.2 mm"}, {"diameter": "12 mm", "thickness": "2 bar"}]})
+
+
+def test_preload_force_seats_the_face_shim_with_that_force():
+    """A preload given as a force: the seat carries it at P = 0; the cracking pressure is linear in it."""
+    s10 = shim_stack([RS, 7e-3], [0.3e-3, 0.3e-3], R0, preload_force=10.0)
+    s20 = shim_stack([RS, 7e-3], [0.3e-3, 0.3e-3], R0, preload_force=20.0)
+    assert stack_response(s10, [0.0]).seat_force[0] == pytest.approx(10.0, rel=1e-9)
+    assert cracking_pressure(s20) == pytest.approx(2.0 * cracking_pressure(s10), rel=1e-6)
+
+
+def test_mindlin_shear_adds_a_little_lift():
+    stack = shim_stack([RS, 7e-3, 6e-3], [0.3e-3] * 3, R0)
+    ratio = stack_response(stack, [1e6], shear=True).lift[0] / stack_response(stack, [1e6]).lift[0]
+    assert 1.0 < ratio < 1.02  # thin shims: about 0.5 %
+
+
+def test_kernel_lift_table_rows():
+    assert kernel_lift_table(equal_radius_stack([0.5e-3] * 5, R0, RS), 8) is None  # eq. (17), the design's Cw
+    row = kernel_lift_table(shim_stack(*CROSSOVER, R0), 8)
+    assert row.shape == (8, 2) and row[0, 0] == 0.0 and np.all(np.diff(row[:, 0]) > 0.0)
+    with pytest.raises(InputError, match="more than"):
+        lift_table(shim_stack(*CROSSOVER, R0), n_knots=8).padded(4)

@@ -64,7 +64,7 @@ from workbench.shim.pressure import PressureProfile, uniform_pressure
 from workbench.shim.stack import ShimStack
 
 __all__ = ["StackResponse", "stack_response", "StackLiftTable", "lift_table", "stop_pressure",
-           "cracking_pressure", "DEFAULT_CELLS"]
+           "cracking_pressure", "kernel_lift_table", "DEFAULT_CELLS"]
 
 #: Cells per radial piece (between two shim edges). 24 put the lift within 0.3 % of the converged
 #: value for the stacks of the tests (checked there by halving and doubling).
@@ -437,6 +437,26 @@ class StackLiftTable:
     def __call__(self, P):
         P = np.asarray(P, dtype=float)
         return np.sum(self.slope * np.maximum(P[..., None] - self.pressure, 0.0), axis=-1)
+
+    def padded(self, n_knots: int) -> np.ndarray:
+        """The table as one row of a damper batch's ``valve_lift_table``: shape (n_knots, 2), columns
+        knot pressure [Pa] and slope increment [m/Pa], unused knots at ``inf`` with slope 0."""
+        k = self.pressure.size
+        if k > int(n_knots):
+            raise InputError(f"the lift table has {k} knots, more than the {n_knots} allowed")
+        out = np.zeros((int(n_knots), 2))
+        out[:, 0] = np.inf
+        out[:k, 0], out[:k, 1] = self.pressure, self.slope
+        return out
+
+
+def kernel_lift_table(stack: ShimStack, n_knots: int, *, p_max: float = 100e6) -> np.ndarray | None:
+    """The row a damper batch's ``valve_lift_table`` needs for ``stack`` (shape (n_knots, 2)), or None
+    for an equal-radius stack without preload or stop: that one is eq. (17), and the design keeps its
+    own Cw (with its provenance) and today's results exactly."""
+    if stack.is_equal_radius:
+        return None
+    return lift_table(stack, n_knots=n_knots, p_max=p_max).padded(n_knots)
 
 
 def lift_table(stack: ShimStack, *, n_knots: int = 8, p_max: float = 50e6, n_cells: int = DEFAULT_CELLS,

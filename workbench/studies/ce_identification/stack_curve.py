@@ -53,11 +53,7 @@ def stack_curve(stack: ShimStack, pressures_MPa) -> tuple[pd.DataFrame, dict]:
 def with_lift_table(batch, table, rows):
     """The batch with the stack's lift table on ``rows`` (the others keep eq. 17: NaN rows)."""
     tab = np.full((len(batch), LIFT_KNOTS, 2), np.nan)
-    k = table.pressure.size
-    tab[rows, :k, 0] = table.pressure
-    tab[rows, :k, 1] = table.slope
-    tab[rows, k:, 0] = np.inf
-    tab[rows, k:, 1] = 0.0
+    tab[rows] = table.padded(LIFT_KNOTS)
     return dataclasses.replace(batch, params={**batch.params, VALVE_LIFT_TABLE: tab})
 
 
