@@ -252,9 +252,31 @@ def _model(stack, n_cells, shear, profile):
     return _assemble_cached(stack.key(), int(n_cells), bool(shear), pkey)
 
 
-def _solve_lcp(M, q, active=None):
+_FACTORS: dict = {}  # id(M) -> (M, L, d): the factor of a whole (cached) model matrix, reused
+_LAST_SET: dict = {}  # the LU factor of the last contact set tried (consecutive pressures share it)
+
+
+def _scaled_factor(Ms, whole):
+    """Cholesky factor L of the Jacobi-scaled, slightly regularised ``Ms`` and the scaling d;
+    cached when ``Ms`` is the whole matrix ``whole`` of a model (one factor per stack)."""
+    hit = _FACTORS.get(id(whole)) if whole is not None else None
+    if hit is not None and hit[0] is whole:
+        return hit[1], hit[2]
+    d = np.sqrt(np.diag(Ms))
+    A = Ms / d[:, None] / d[None, :] + _REG * np.eye(d.size)
+    L = scipy.linalg.cholesky(A, lower=True)
+    if whole is not None:
+        if len(_FACTORS) > 64:
+            _FACTORS.clear()
+        _FACTORS[id(whole)] = (whole, L, d)
+    return L, d
+
+
+def _solve_lcp(M, q, active=None, guess=None):
     """``F >= 0`` with ``g = q + M F >= 0`` and ``F g = 0`` (module docstring); ``active`` masks
-    the unknowns taking part (the others are held at zero)."""
+    the unknowns taking part (the others are held at zero). ``guess``: a solution at a nearby load,
+    whose contact set is tried first (one linear solve; kept if it is complementary, else the
+    active-set NNLS runs): along a lift curve the contact set changes only at the knees."""
     F = np.zeros_like(q)
     idx = np.arange(q.size) if active is None else np.flatnonzero(active)
     if idx.size == 0:
@@ -262,10 +284,19 @@ def _solve_lcp(M, q, active=None):
     Ms, qs = M[np.ix_(idx, idx)], q[idx]
     if np.all(qs >= 0.0):
         return F  # no gap closed without force: F = 0 is the solution (unique for M positive definite)
-    d = np.sqrt(np.diag(Ms))
-    A = Ms / d[:, None] / d[None, :]
-    A = A + _REG * np.eye(idx.size)
-    L = scipy.linalg.cholesky(A, lower=True)
+    if guess is not None and np.any(guess[idx] > 0.0):
+        S = guess[idx] > 0.0
+        Fs = np.zeros(idx.size)
+        key = (id(M), idx.tobytes(), S.tobytes())
+        if _LAST_SET.get("key") != key or _LAST_SET.get("M") is not M:  # one LU per contact set
+            _LAST_SET.update(key=key, M=M, lu=scipy.linalg.lu_factor(Ms[np.ix_(S, S)], check_finite=False))
+        Fs[S] = scipy.linalg.lu_solve(_LAST_SET["lu"], -qs[S], check_finite=False)
+        g = qs + Ms @ Fs
+        # the contact matrices are ill-conditioned (fine cells at the edges): forces carry ~1e-5 noise
+        if (Fs.min() >= -1e-5 * Fs.max() and g[~S].min(initial=0.0) >= -1e-9 * np.max(np.abs(qs))):
+            F[idx] = np.maximum(Fs, 0.0)  # round-off below zero on contacts that just carry nothing
+            return F
+    L, d = _scaled_factor(Ms, M if active is None else None)
     b = -scipy.linalg.solve_triangular(L, qs / d, lower=True)
     y, _ = scipy.optimize.nnls(L.T, b, maxiter=50 * idx.size)
     F[idx] = y / d
@@ -335,12 +366,13 @@ def stack_response(stack: ShimStack, pressures, *, n_cells: int = DEFAULT_CELLS,
     prof = _face_profile(stack, profile)
     if stack.is_equal_radius and not shear and profile is None:
         return _equal_radius_response(stack, P)
-    model = _model(stack, n_cells, shear, None if profile is None else prof)
-    if profile is None:  # the default profile: assemble once with it
-        model = _model(stack, n_cells, shear, prof)
+    model = _model(stack, n_cells, shear, prof)
     h_pre = _preload_height(stack, model)
     g0 = np.where(model.kind == 1, -h_pre, model.g0)
-    F = np.stack([_solve_lcp(model.M, g0 + p * model.e) for p in P])  # (n_p, n_var)
+    F = np.zeros((P.size, model.e.size))
+    prev = None
+    for k in np.argsort(P):  # increasing pressure: each solution is the next one's guess
+        F[k] = prev = _solve_lcp(model.M, g0 + P[k] * model.e, guess=prev)
     w = [P[:, None] * we[None] + F @ wv.T for we, wv in zip(model.w_ext, model.w_var, strict=True)]
     lift = np.maximum(w[0][:, model.outer_index] - h_pre, 0.0)
     stress = np.empty((P.size, stack.n_shims))
@@ -402,8 +434,10 @@ def stop_pressure(stack: ShimStack, *, n_cells: int = DEFAULT_CELLS, shear: bool
     g0 = np.where(model.kind == 1, -h_pre, model.g0)
     free = model.kind != 2
 
+    last = [None]
+
     def gap(p):
-        F = _solve_lcp(model.M, g0 + p * model.e, free)
+        F = last[0] = _solve_lcp(model.M, g0 + p * model.e, free, guess=last[0])
         g = g0 + p * model.e + model.M @ F
         return float(np.min(g[model.kind == 2]))
 
@@ -526,9 +560,11 @@ def cracking_pressure(stack: ShimStack, *, n_cells: int = DEFAULT_CELLS, shear: 
     seat = model.kind == 1
     g0 = np.where(seat, -_preload_height(stack, model), model.g0)
 
+    last = [None]
+
     def seat_force(p):  # the seat force while seated, minus the seat gap once lifted: decreasing
         q = g0 + p * model.e
-        F = _solve_lcp(model.M, q)
+        F = last[0] = _solve_lcp(model.M, q, guess=last[0])
         f = float(F[seat].sum())
         return f if f > 0.0 else -float((q + model.M @ F)[seat].sum())
 
