@@ -10,12 +10,14 @@ units and checks it; :func:`shim_stack_from_mapping` reads the design-file form
 .. code-block:: yaml
 
     shim_stack:
-      clamp_radius: {value: 2.6e-3, unit: m}
+      clamp_radius: 2.6 mm
       shims:            # face to clamp
-        - {diameter: 16.0e-3, thickness: 0.5e-3, unit: m}
-        - {diameter: 12.0e-3, thickness: 0.3e-3, unit: m, E: 2.0e11, nu: 0.3}
-      lift_stop: {radius: 7.0e-3, gap: 0.4e-3, unit: m}     # optional
-      preload: {height: 0.05e-3, unit: m}                   # optional, or {force: 20.0, unit: N}
+        - {diameter: 16 mm, thickness: 0.2 mm}
+        - {diameter: 10 mm, thickness: 0.1 mm}                 # a crossover
+        - {diameter: 16 mm, thickness: 0.3 mm, E: 190 GPa, nu: 0.29}
+        - {diameter: 14.0, thickness: 0.3, unit: mm}          # a bare number with a unit key
+      preload: {height: 0.05 mm}                              # optional; or {force: 20 N}
+      lift_stop: {radius: 7 mm, gap: 0.4 mm}                  # optional backing washer
 
 The mechanics (shims as annular Kirchhoff plates in frictionless contact) are in
 :mod:`workbench.shim.contact`, whose docstring states the assumptions and where they stop holding.
