@@ -33,8 +33,21 @@ VALVE_LIFT_TABLE = "valve_lift_table"
 
 
 def lift_knots(ds: DamperDesigns) -> tuple[np.ndarray, np.ndarray]:
-    """Knot pressures [Pa] and slope increments [m/Pa] of each design's lift against the chamber
-    pressure, shape (n, LIFT_KNOTS) each.
+    """Knot pressures and slope increments of each design's lift against the chamber pressure.
+
+    Parameters
+    ----------
+    ds : DamperDesigns
+        Batch of n designs [SI]; optionally ``ds.params["valve_lift_table"]`` (n, <= LIFT_KNOTS, 2)
+        [Pa, m/Pa].
+
+    Returns
+    -------
+    (ndarray, ndarray), shape (n, LIFT_KNOTS) each
+        Knot pressures [Pa] (unused: inf) and slope increments [m/Pa] (unused: 0).
+
+    Notes
+    -----
 
     A design without an as-built table (no ``valve_lift_table`` in ``ds.params``, or a NaN row) has
     eq. (17): one knot at 0 with slope ``Ce Cw / (E sum h^3)``, unchanged from the paper's model. A

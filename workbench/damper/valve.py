@@ -19,9 +19,27 @@ LIFT_KNOTS = 8
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
 def table_lift(P, c, kp, ks):
-    """Lift [m] and dlift/dP [m/Pa] of the piecewise-linear table in ``c[kp:kp+K]`` (knot pressures
-    [Pa]) and ``c[ks:ks+K]`` (slope increments [m/Pa]) at ``P`` [Pa]; branch-free (vector lanes).
-    Eq. (17) (one knot at 0): exactly ``s_0 P`` and ``s_0`` for ``P > 0``, 0 and 0 otherwise."""
+    """Lift and its slope of the piecewise-linear lift table at ``P``; branch-free (vector lanes).
+
+    Parameters
+    ----------
+    P : float
+        Gauge pressure across the valve [Pa].
+    c : ndarray
+        One design's constants [SI] (:data:`workbench.damper.model.CONSTANTS`).
+    kp, ks : int
+        Column of the first knot pressure [Pa] and of the first slope increment [m/Pa] [-].
+
+    Returns
+    -------
+    (float, float)
+        Lift [m] and dlift/dP [m/Pa].
+
+    Notes
+    -----
+    ``w = sum_k s_k max(P - p_k, 0)``; eq. (17) (one knot at 0): exactly ``s_0 P`` and ``s_0`` for
+    ``P > 0``, 0 and 0 otherwise.
+    """
     lift = 0.0
     slope = 0.0
     for k in range(LIFT_KNOTS):
@@ -34,7 +52,22 @@ def table_lift(P, c, kp, ks):
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
 def table_segment(P, c, kp):
-    """How many knots after the first lie below ``P``: the table's piece (kinks between pieces)."""
+    """How many knots after the first lie below ``P``: the table's piece (kinks between pieces).
+
+    Parameters
+    ----------
+    P : float
+        Gauge pressure across the valve [Pa].
+    c : ndarray
+        One design's constants [SI].
+    kp : int
+        Column of the first knot pressure [-].
+
+    Returns
+    -------
+    int
+        The piece [-] (always 0 for eq. 17).
+    """
     n = 0
     for k in range(1, LIFT_KNOTS):
         n += 1 if P > c[kp + k] else 0
@@ -43,8 +76,24 @@ def table_segment(P, c, kp):
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
 def lift_bend_crossed(P, dP, c, kp, ks, wmax):
-    """Whether the step ``P -> P + dP`` [Pa] crosses the lift stop ``wmax`` [m] or a knot of the
-    table, where the lift bends (a step's error is first order there); branch-free."""
+    """Whether the step ``P -> P + dP`` crosses the lift stop or a knot of the table, where the lift
+    bends (a step's error is first order there); branch-free.
+
+    Parameters
+    ----------
+    P, dP : float
+        Pressure and its step [Pa].
+    c : ndarray
+        One design's constants [SI].
+    kp, ks : int
+        Columns of the first knot pressure and slope increment [-].
+    wmax : float
+        Lift stop [m].
+
+    Returns
+    -------
+    bool
+    """
     w0 = table_lift(P, c, kp, ks)[0]
     w1 = table_lift(P + dP, c, kp, ks)[0]
     lo = w0 if w0 < w1 else w1
@@ -53,9 +102,23 @@ def lift_bend_crossed(P, dP, c, kp, ks, wmax):
 
 
 def tabulated_lift(P, knot_pressure, knot_slope, max_lift=np.inf):
-    """:func:`table_lift` for arrays: ``P`` (designs, samples) [Pa], knots (designs, K) [Pa], [m/Pa].
+    """:func:`table_lift` for arrays, clipped at ``max_lift`` like :func:`shim_lift`.
 
-    Returns the lift [m], clipped at ``max_lift`` (designs, 1) [m] like :func:`shim_lift`.
+    Parameters
+    ----------
+    P : array_like, shape (designs, samples)
+        Gauge pressure across the valve [Pa].
+    knot_pressure : ndarray, shape (designs, K)
+        Knot pressures [Pa] (unused: inf).
+    knot_slope : ndarray, shape (designs, K)
+        Slope increments [m/Pa] (unused: 0).
+    max_lift : array_like, shape (designs, 1)
+        Lift stop [m].
+
+    Returns
+    -------
+    ndarray, shape (designs, samples)
+        Shim lift at the outer radius [m].
     """
     P = np.asarray(P, dtype=float)
     with np.errstate(invalid="ignore"):
