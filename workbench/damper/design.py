@@ -214,7 +214,7 @@ class DamperDesigns:
 
     def to_frame(self) -> pd.DataFrame:
         """One row per design, one column per scalar parameter, plus the holes and shims."""
-        cols = {k: v for k, v in self.params.items()}
+        cols = {k: v for k, v in self.params.items() if np.ndim(v) == 1}
         if self.pattern is not None:
             cols.update(self.pattern)
         for f in ARRAY_FIELDS:
@@ -258,6 +258,8 @@ def _validate_values(ds: DamperDesigns) -> None:
     """Each parameter on its own: finite, signs, ranges of coefficients and temperatures."""
     p = ds.params
     for name, values in p.items():
+        if np.ndim(values) > 1:  # the as-built stack's lift table: NaN rows are unused knots
+            continue
         if name in _MAY_BE_INFINITE:
             bad = np.isnan(values) | (values == -np.inf)
         else:
@@ -473,6 +475,7 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
     >>> batch = make_batch(ref, {"d0": [0.5e-3, 0.6e-3, 0.7e-3], "T": 45.0})
     """
     overrides = dict(overrides or {})
+    _check_stack_overrides(base, overrides)
     if n is None:
         lengths = {np.shape(v)[0] for v in overrides.values() if np.ndim(v) >= 1}
         if len(lengths) > 1:
@@ -506,6 +509,21 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
     pattern = _override_entries(base, overrides, arrays, pattern, n, user)
     batch = dataclasses.replace(base, params=params, pattern=pattern, info=info, **arrays)
     return batch.validate() if validate else batch
+
+def _check_stack_overrides(base: DamperDesigns, overrides: Mapping) -> None:
+    """A design whose valve is an as-built stack carries the stack's lift table, computed once from its
+    shims: a change of a shim (or of the clamp, the face radius, E, nu) would leave the table stale."""
+    from workbench.damper.model import VALVE_LIFT_TABLE
+
+    if VALVE_LIFT_TABLE not in base.params:
+        return
+    stack_names = set(base.shim_symbols) | {"shim_thicknesses", "r0", "r_s", "E", "nu"}
+    touched = sorted(k for k in overrides if k in stack_names)
+    if touched:
+        raise InputError(f"{', '.join(touched)}: design {base.name!r} has a shim stack as built (its lift table is "
+                         "computed from the stack's shims); change the stack in its design file (shim_stack.shims) "
+                         "instead of overriding these parameters")
+
 
 def _override_arrays(overrides, arrays, pattern, n, user):
     """Whole-array overrides ``(n, k)`` (hole and shim lists); an explicit hole list drops the pattern."""

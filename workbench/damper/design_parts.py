@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from workbench.damper.design_schema import POSITION_MEANING
+from workbench.damper.model import VALVE_LIFT_TABLE as LIFT_TABLE
 from workbench.errors import unknown_name_message
 
 INLET_FORMS = ("holes", "positions", "diameters", "diameter", "pattern")
@@ -250,8 +251,8 @@ def outlet_holes(reading, data: Mapping, base, info: dict):
     return np.array(diameters, dtype=float), groups
 
 
-def shims(reading, data: Mapping, base, info: dict):
-    """``(thicknesses, symbols)`` of the shim stack [m], face to clamp, or None."""
+def shims(reading, data: Mapping, base, info: dict, params: Mapping | None = None):
+    """``(thicknesses, symbols, lift table or None)`` of the shim stack [m], face to clamp, or None."""
     p, doc = reading.problems, reading.doc
     section = data.get("shim_stack")
     if section is None:
@@ -260,9 +261,13 @@ def shims(reading, data: Mapping, base, info: dict):
                     None)
             return None
         _inherit(base, info, base.shim_symbols, "shim_thicknesses")
-        return base.shim_thicknesses[0].copy(), base.shim_symbols
+        table = base.params.get(LIFT_TABLE)
+        return base.shim_thicknesses[0].copy(), base.shim_symbols, None if table is None else table[0]
+    if isinstance(section, Mapping) and "shims" in section:
+        return _as_built(reading, section, params, info)
     if not isinstance(section, Mapping) or "thicknesses" not in section:
-        p.error(("shim_stack",), section, "shim_stack: needs thicknesses: (a list, face to clamp)",
+        p.error(("shim_stack",), section, "shim_stack: needs thicknesses: (equal-radius shims, face to clamp) or "
+                "shims: with clamp_radius: (the stack as built, each shim its diameter and thickness)",
                 doc.line("shim_stack"))
         return None
     for extra in set(section) - {"thicknesses"}:
@@ -281,4 +286,37 @@ def shims(reading, data: Mapping, base, info: dict):
     prov = str(entry.get("provenance") or reading.provenance) if isinstance(entry, Mapping) else reading.provenance
     for s in symbols:
         info[s] = _info(s, "m", prov, "shim thickness", _file_unit(reading, entry))
-    return h, symbols
+    return h, symbols, None
+
+
+def _as_built(reading, section: Mapping, params: Mapping, info: dict):
+    """A stack as built (shims of their own diameters, clamp, preload, stop): the thicknesses, and the
+    valve's lift-pressure table from the stack's contact mechanics (:mod:`workbench.shim.contact`);
+    an equal-radius stack without preload or stop keeps eq. (17) (no table)."""
+    from workbench.damper.valve import LIFT_KNOTS
+    from workbench.errors import InputError
+    from workbench.shim import kernel_lift_table, shim_stack_from_mapping
+
+    p, doc = reading.problems, reading.doc
+    E, nu = params.get("E", 200e9), params.get("nu", 0.3)
+    try:
+        stack = shim_stack_from_mapping(section, youngs_modulus=float(E), poisson_ratio=float(nu))
+    except InputError as exc:
+        p.error(("shim_stack",), None, str(exc), doc.line("shim_stack"))
+        return None
+    for name, value, what in (("r0", stack.clamp_radius, "the stack's clamp radius"),
+                              ("r_s", float(np.max(stack.outer_radii)), "the largest shim's radius")):
+        if name in params and abs(params[name] - value) > 1e-9:
+            p.error(("parameters", name), params[name], f"must equal {what} in shim_stack ({value * 1e3:g} mm): "
+                    f"set {name} to {value * 1e3:g} mm or change the stack", doc.line("parameters", name))
+    h = np.asarray(stack.thicknesses, dtype=float)
+    symbols = [f"h{k + 1}" for k in range(h.size)]
+    prov = str(section.get("provenance") or reading.provenance)
+    for s in symbols:
+        info[s] = _info(s, "m", prov, "shim thickness (stack as built)", "mm")
+    try:
+        table = kernel_lift_table(stack, LIFT_KNOTS)
+    except (InputError, ValueError, ArithmeticError) as exc:
+        p.error(("shim_stack",), None, f"the stack's lift curve cannot be computed: {exc}", doc.line("shim_stack"))
+        return None
+    return h, symbols, table

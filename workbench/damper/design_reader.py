@@ -20,6 +20,7 @@ import numpy as np
 
 from workbench.damper import design_schema as schema
 from workbench.damper.geometry_rules import geometry_problems
+from workbench.damper.model import VALVE_LIFT_TABLE as LIFT_TABLE
 from workbench.errors import InputError, Problems, unknown_name_message
 from workbench.units import check_unit, split, to_si
 from workbench.yamlfile import YamlDocument, load_yaml
@@ -212,7 +213,7 @@ def _build(reading: _Reading, data: Mapping, base):
     _ranges(reading, params)
     inlets = inlet_holes(reading, data, params, base, info)
     outlets = outlet_holes(reading, data, base, info)
-    stack = shims(reading, data, base, info)
+    stack = shims(reading, data, base, info, params)
     if inlets is None or outlets is None or stack is None:
         return None
     if reading.problems.errors:  # still check the drawing with what could be read, to name every problem
@@ -220,7 +221,7 @@ def _build(reading: _Reading, data: Mapping, base):
         return None
     positions, diameters, pattern, pairs = inlets
     outlet_diameters, groups = outlets
-    thicknesses, symbols = stack
+    thicknesses, symbols, lift_table = stack
     name = data.get("name") or (f"{base.name} ({reading.path.stem})" if base is not None else reading.path.stem)
     design = DamperDesigns(
         params={k: np.array([float(v)]) for k, v in params.items()},
@@ -229,6 +230,8 @@ def _build(reading: _Reading, data: Mapping, base):
         shim_thicknesses=np.asarray(thicknesses, dtype=float)[None, :], info=info,
         pattern=None if pattern is None else {k: np.array([v]) for k, v in pattern.items()},
         pattern_pairs=pairs, outlet_groups=groups, shim_symbols=tuple(symbols), name=str(name))
+    if lift_table is not None:  # the as-built stack's lift-pressure table, used by the kernels
+        design.params[LIFT_TABLE] = np.asarray(lift_table, dtype=float)[None, :, :]
     for problem in geometry_problems(design):
         reading.problems.add(problem, reading.doc)
     if reading.problems.errors:

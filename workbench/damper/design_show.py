@@ -27,6 +27,8 @@ def design_rows(design) -> list[dict]:
     """One row per value of design 0: ``key``, ``si`` (text), ``file`` (in the file's unit), ``source``."""
     rows = []
     for name, values in design.params.items():
+        if np.ndim(values) > 1:  # a table (the as-built stack's lift curve), not a value
+            continue
         info = design.info.get(name)
         unit = info.unit if info else ""
         v = float(np.asarray(values)[0])

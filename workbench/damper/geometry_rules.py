@@ -124,7 +124,7 @@ def _holes(p, x, dia, outlets) -> list[FileProblem]:
 def geometry_problems(design) -> list[FileProblem]:
     """Every rule the first design of a batch breaks (:class:`~workbench.errors.FileProblem`, key paths
     of a design file)."""
-    p = {k: float(v[0]) for k, v in design.params.items()}
+    p = {k: float(v[0]) for k, v in design.params.items() if np.ndim(v) == 1}
     x = design.inlet_positions[0]
     open_ = np.isfinite(x)
     dia = design.inlet_diameters[0][open_]

@@ -89,6 +89,12 @@ def parameter_file(design: DamperDesigns, *, name: str, source: str,
     if design.n != 1:
         raise InputError(f"a parameter file holds one design, got a batch of {design.n}")
     provenance = dict(provenance or {})
+    from workbench.damper.model import VALVE_LIFT_TABLE
+
+    if VALVE_LIFT_TABLE in design.params:
+        raise InputError(f"design {design.name!r} has a shim stack as built: writing it back as a design file is "
+                         "not supported yet (its stack would be written as equal-radius shims); copy its "
+                         "shim_stack section into the new file by hand")
     params = {k: _entry(design, k, v[0], provenance) for k, v in design.params.items()}
     outlets = []
     for symbol, idx in design.outlet_groups.items():
@@ -121,7 +127,7 @@ def changes_from_base(design: DamperDesigns, base: DamperDesigns, rtol: float = 
     """
     out = {}
     for k, v in design.params.items():
-        if k not in base.params:
+        if k not in base.params or np.ndim(v) != 1:
             continue
         a, b = float(v[0]), float(base.params[k][0])
         if a != b and not (np.isfinite(a) and np.isfinite(b) and abs(a - b) <= rtol * max(abs(a), abs(b))):

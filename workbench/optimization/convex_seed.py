@@ -72,7 +72,7 @@ def required_effective_area(design: DamperDesigns, x: np.ndarray, v: np.ndarray,
     from workbench.damper import geometry, oil
 
     d = design[0:1]
-    p = {k: float(val[0]) for k, val in d.params.items()}
+    p = {k: float(val[0]) for k, val in d.params.items() if np.ndim(val) == 1}
     a_ann = float(geometry.annulus_area(p["D"], p["d"]))
     F = np.asarray(force, float)
     P = np.maximum(F - p["f_c"], 0.02 * np.maximum(F, 1.0)) / a_ann           # eq. (1)

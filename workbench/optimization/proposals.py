@@ -92,7 +92,7 @@ def drawing_key(design: DamperDesigns, i: int = 0) -> tuple:
     pos, dia = design.inlet_positions[i], design.inlet_diameters[i]
     ok = np.isfinite(pos)
     order = np.argsort(pos[ok])
-    params = tuple((k, r([v[i]])) for k, v in sorted(design.params.items()))
+    params = tuple((k, r(np.ravel(v[i]))) for k, v in sorted(design.params.items()))
     return (params, r(pos[ok][order]), r(dia[ok][order]), r(_finite(design.outlet_diameters[i])),
             r(_finite(design.shim_thicknesses[i])))
 

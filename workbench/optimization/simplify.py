@@ -86,7 +86,7 @@ def _drawing(d: DamperDesigns, i: int = 0) -> dict:
     return {"inlet_positions": pos[ok][order], "inlet_diameters": dia[ok][order],
             "shim_thicknesses": _finite(d.shim_thicknesses[i]),
             "outlets": {s: float(d.outlet_diameters[i, idx[0]]) for s, idx in d.outlet_groups.items()},
-            "params": {k: float(v[i]) for k, v in d.params.items()}}
+            "params": {k: float(v[i]) for k, v in d.params.items() if np.ndim(v) == 1}}
 
 
 def _same(a, b) -> bool:

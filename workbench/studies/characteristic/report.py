@@ -5,6 +5,7 @@ Tables keep SI values in CSV columns whose names give the display unit they are 
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
 from workbench.damper import metrics, parameter_table
@@ -225,6 +226,11 @@ ASSUMPTIONS = """## Assumptions
 """
 
 
+def _knots(design) -> int:
+    table = np.asarray(design.params["valve_lift_table"])[0]
+    return int(np.isfinite(table[:, 0]).sum())
+
+
 def _summary(result, fd) -> Summary:
     design, fv = result.design, result.sweep_figures
     rated = float(design.params["rated_pressure"][0])
@@ -285,7 +291,10 @@ def write(result, context) -> None:
              f"{ex.velocity_amplitude:.3f} m/s), T = {design.T[0]:.1f} °C, eps0 = {design.eps0[0] * 100:.3f} %. "
              f"Reading of eq. (12): **{design.flow_network}** network, **{design.shielding}** shielding law. "
              f"Valve coefficients used: Ce = {design.Ce[0]:.4f} ({design.info['Ce'].provenance}); "
-             f"Cw = {format_value(design.Cw[0])} m⁴ ({design.info['Cw'].provenance}).")
+             + (f"the shim stack as built: its lift against pressure is the table of {_knots(design)} knots computed "
+                "from the stack's contact mechanics (workbench.shim.contact), in place of eq. (17)'s Cw."
+                if "valve_lift_table" in design.params else
+                f"Cw = {format_value(design.Cw[0])} m⁴ ({design.info['Cw'].provenance})."))
     findings = f"""{_loop_text(result, fd)}
 ### Velocity amplitudes (the paper's Fig. 9)
 {_sweep_text(result)}
