@@ -49,13 +49,17 @@ def example(tmp_path_factory):
     return folder
 
 
-@pytest.mark.parametrize("study", ["characteristic.yaml", "sobol.yaml"])
+def _design_section(data: dict) -> dict:
+    return data["dampers"]["nonlinear"] if data["kind"] == "pantograph_compare" else data["design"]
+
+
+@pytest.mark.parametrize("study", ["characteristic.yaml", "sobol.yaml", "pantograph.yaml"])
 def test_the_example_in_mm_and_in_si_gives_the_same_report_numbers_and_names_only_itself(example, study):
     mm = example / f"mm_{Path(study).stem}"
     si = example / f"si_{Path(study).stem}"
     for base, out in (("pd28_damper.yaml", mm), ("pd28_si.yaml", si)):
         data = yaml.safe_load((example / study).read_text(encoding="utf-8"))
-        data["design"]["base"] = base
+        _design_section(data)["base"] = base
         path = example / f"{out.name}.yaml"
         path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
         run_study(path, out)
@@ -69,8 +73,17 @@ def test_the_example_in_mm_and_in_si_gives_the_same_report_numbers_and_names_onl
         assert "PD-28" in text or "pd28_damper.yaml" in text
         for word in FOREIGN:
             assert word not in text, (page, word)
-        assert "Values the design file did not set" in text
+        assert "did not set" in text
         assert "valve_max_lift" in text  # a schema default the file left out, listed
+
+
+def test_the_crossover_variant_lists_what_it_inherits_and_names_only_itself(example):
+    run_study(example / "crossover_characteristic.yaml", example / "crossover")
+    text = (example / "crossover" / "report.md").read_text(encoding="utf-8")
+    assert "PD-28 crossover valve" in text and "shim stack as built" in text
+    for word in FOREIGN:
+        assert word not in text
+    assert "inherited from PD-28" in text and "`mu0`" in text
 
 
 def test_an_override_with_a_unit_is_the_same_override_in_si(example):

@@ -15,6 +15,7 @@ from workbench.pantograph.parameter_set import DEFAULT_FILE
 from workbench.reports import ReportWriter
 from workbench.reports.display import number, quantity
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
+from workbench.reports.sections import inherited_values_section, relative_path
 from workbench.studies.base import StudyContext
 from workbench.studies.pantograph_compare import figures
 from workbench.studies.pantograph_compare.result import Result
@@ -30,7 +31,7 @@ def labels_of(result: Result) -> dict[str, str]:
     d = result.config.dampers
     return {"linear": f"linear ({d.linear_C_N_s_per_m / 1e3:g} kN s/m, "
                       f"{'both ways' if d.linear_bidirectional else 'extension only'})",
-            "nonlinear": f"nonlinear ({d.nonlinear.base})"}
+            "nonlinear": f"nonlinear ({result.nonlinear_name or d.nonlinear.base})"}
 
 
 def judged_speeds(result: Result) -> list[float]:
@@ -368,7 +369,10 @@ def _summary(r: Result) -> Summary:
                     + (f" — claim 2 judged {_range_words(r)}." if excluded_speeds(r) else "."))
     step = ("Measure the installation values the sensitivity tables show the verdicts turn on (the damper's position "
             "at the working height, the lever ratio, the throttles) on the real pantograph, set them in "
-            "`pantograph.overrides`, and run this study again.")
+            "`pantograph.overrides`, and run this study again." if r.config.sensitivity.enabled else
+            "Run this study with `sensitivity: {enabled: true}` to see which installation values (the damper's "
+            "position at the working height, the lever ratio, the throttles) the verdicts turn on, then measure "
+            "those on the real pantograph.")
     return Summary(verdict=verdict_text, numbers=numbers, next_step=step,
                    outside=[f.removeprefix("- ") for f in flags(r)])
 
@@ -383,7 +387,7 @@ def _installation_words(r: Result) -> str:
                 "(the shipped installation `workbench/pantograph/parameters/dsa_representative.yaml`; table at "
                 "the end)")
     source = " ".join(p.source.split()) or "no source stated"
-    return f"**{p.name}** (installation file `{p.file}`; source: {source}; table at the end)"
+    return f"**{p.name}** (installation file `{relative_path(p.file)}`; source: {source}; table at the end)"
 
 
 def _page(r: Result, md: dict, cross: str, sens_md: dict, warned) -> Page:
@@ -394,8 +398,8 @@ def _page(r: Result, md: dict, cross: str, sens_md: dict, warned) -> Page:
     longest = f"{name.split(' (')[0]}: {t:.0f} s"
     intro = f"""{cfg.description}
 
-The paper compares, in its Figs. 10–12, a conventional linear damper with its nonlinear J6H36-02-00
-damper in a pantograph it does not publish. This study puts both dampers — here the
+The paper compares, in its Figs. 10–12, a conventional linear damper with its nonlinear damper
+in a pantograph it does not publish. This study puts both dampers — here the
 {labels_of(r)['linear']} and the {labels_of(r)['nonlinear']} one — into the pantograph
 {_installation_words(r)}, and reports what follows. The nonlinear
 damper is the two-chamber model of every other study (`workbench.damper.chambers`: annulus and bore
@@ -466,6 +470,10 @@ Parameters (`pantograph_parameters.csv`):
             Figure("lowering_stroke.png", "head height and damper stroke while lowering, with the inlet-hole zone"),
             Figure("frame_geometry.png", "damper stroke with the operating band, lever ratio, bellows volume and cam"),
             Figure("operation_vs_speed.png", "contact-force σ and share in the normal band against speed")]
-    return Page(title="The pantograph around the damper: linear vs nonlinear (the paper's section 4)", intro=intro,
-                summary=_summary(r), findings=findings, figures=figs, warnings=warned,
-                appendix=[Section("Tables, model and parameters", appendix)])
+    unset = "\n".join(inherited_values_section(r.nonlinear_provenance, r.nonlinear_name or "the nonlinear damper")[2:])
+    title = (f"{r.nonlinear_name} in the pantograph {r.params.name}: linear vs nonlinear damper (the paper's section 4)"
+             if r.nonlinear_name else "The pantograph around the damper: linear vs nonlinear (the paper's section 4)")
+    return Page(title=title, intro=intro, summary=_summary(r), findings=findings, figures=figs, warnings=warned,
+                appendix=[Section("Tables, model and parameters", appendix),
+                          Section("Values the damper's design file did not set (inherited or schema defaults)",
+                                  unset)])

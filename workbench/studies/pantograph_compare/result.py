@@ -70,3 +70,5 @@ class Result:
     phase_times_s: dict[str, float] = field(default_factory=dict)
     design_speed_limit_km_h: float = math.inf  # 70 % of the verdict catenary's wave speed (EN 50119)
     support_uplift_ranges_mm: dict = field(default_factory=dict)  # {speed: (low, high)}, EN 50318 reference
+    nonlinear_name: str = ""  # the nonlinear damper design's name (its design file's `name:`)
+    nonlinear_provenance: tuple = ()  # (name, provenance) of every value of the nonlinear damper's design

@@ -317,4 +317,6 @@ def execute(config: Config, ctx: StudyContext) -> Result:
         clearance_m=float(lc.clearance_m if lc.clearance_m is not None else params.clearance_distance),
         settle_band=float(rc.settle_band if rc.settle_band is not None else params.settle_band),
         cross_table=cross_tab, cross_speeds_table=cross_speeds, sensitivity=sens, phase_times_s=progress.done(),
-        design_speed_limit_km_h=limit_kmh, support_uplift_ranges_mm=uplift_ranges)
+        design_speed_limit_km_h=limit_kmh, support_uplift_ranges_mm=uplift_ranges,
+        nonlinear_name=dampers["nonlinear"].name,
+        nonlinear_provenance=tuple((k, i.provenance) for k, i in dampers["nonlinear"].info.items()))
