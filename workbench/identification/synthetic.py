@@ -96,10 +96,10 @@ def tests_frame(tests: list[BenchTest]) -> pd.DataFrame:
                       for t in tests], ignore_index=True)
 
 
-def write_bench_csv(tests: list[BenchTest], path, comments=()) -> None:
-    """Write tests in the bench-file layout, with ``#`` comment lines first."""
+def write_bench_csv(tests: list[BenchTest], path, comments=(), float_format: str = "%.10g") -> None:
+    """Write tests in the bench-file layout, with ``#`` comment lines first (numbers in ``float_format``)."""
     df = tests_frame(tests)
     lines = [f"# {c}" if c else "#" for c in comments]
-    body = df.to_csv(index=False, lineterminator="\n", float_format="%.10g")
+    body = df.to_csv(index=False, lineterminator="\n", float_format=float_format)
     with open(path, "w", encoding="utf-8", newline="") as fh:
         fh.write("\n".join(lines) + ("\n" if lines else "") + body)

@@ -9,6 +9,7 @@ import pandas as pd
 
 from workbench.damper import DamperDesigns
 from workbench.identification import ModelFormAssessment
+from workbench.studies.calibrate.data import BenchData
 from workbench.studies.calibrate.schema import Config
 
 
@@ -26,10 +27,14 @@ class Result:
         The starting design (batch of one), with the provenance of its values.
     design_changes : dict name -> (value, base value, unit)
         Where the starting design differs from its base (SI units).
+    data : BenchData
+        The tests read, what each file held (format, metadata, units, rows dropped, conditions) and the
+        warnings of the data and of its plausibility against the design.
     data_file : Path
-        The bench data file read.
+        The (first) bench data file read.
     data_header : tuple of str
-        Its ``#`` comment lines, in order.
+        Its metadata (``#`` comment lines of an SI file, the lines above a rig file's header), in order;
+        empty when several files were read (each file's is in ``data``).
     n_tests, n_samples : int
         Tests and samples in the data file.
     time_sources : tuple of str
@@ -67,6 +72,7 @@ class Result:
     design_name: str
     start_design: DamperDesigns
     design_changes: dict
+    data: BenchData
     data_file: Path
     data_header: tuple
     n_tests: int

@@ -10,7 +10,6 @@ from workbench.identification import (
     assess_model_forms,
     changes_from_base,
     error_concentration,
-    header_comments,
     recovery_table,
 )
 from workbench.studies.base import StudyContext
@@ -31,7 +30,8 @@ def _first_pass_error(fitted: pd.DataFrame) -> pd.DataFrame:
 def execute(config: Config, ctx: StudyContext) -> Result:
     """Calibrate the study's design against its bench data (method in
     :mod:`workbench.identification.calibration`)."""
-    design, tests, params, data_file = load(config, ctx.study_path)
+    design, data, params = load(config, ctx.study_path)
+    tests = data.tests
     base = config.design.model_copy(update={"overrides": {}, "Ce": None, "Cw": None}).build(ctx.study_path)
     assessment = assess_model_forms(
         design, tests, params, config.solvers, max_step=config.max_step_s, weighting=config.weighting,
@@ -45,7 +45,8 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     holes = holes[np.isfinite(holes)]
     return Result(
         config=config, design_name=design.name, start_design=design, design_changes=changes_from_base(design, base),
-        data_file=data_file, data_header=tuple(header_comments(data_file)), n_tests=len(tests),
+        data=data, data_file=data.first_file, data_header=data.files[0].metadata if len(data.files) == 1 else (),
+        n_tests=len(tests),
         n_samples=sum(t.samples for t in tests), time_sources=tuple(sorted({t.time_source for t in tests})),
         estimates=estimates, tests=res.tests, stages=res.convex.stages, correlation=res.correlation,
         identifiability=res.identifiability, fitted=res.fitted,
