@@ -18,7 +18,10 @@ Modules: :mod:`~workbench.identification.bench` (bench files, segments),
 :mod:`~workbench.identification.design_file` (a design written as a parameter file),
 :mod:`~workbench.identification.diagnostics` (where a fit's error sits),
 :mod:`~workbench.identification.model_form` (residual checks, HAC and block-bootstrap intervals),
-:mod:`~workbench.identification.comparison` (model forms fitted, checked, ranked; signed intervals).
+:mod:`~workbench.identification.comparison` (model forms fitted, checked, ranked; signed intervals; the
+intervals the checks cannot support marked),
+:mod:`~workbench.identification.rig_files` (bench data as test rigs write them),
+:mod:`~workbench.identification.plausibility` (bench data against the design).
 """
 
 from workbench.identification.bench import (
@@ -31,7 +34,14 @@ from workbench.identification.bench import (
     segments,
 )
 from workbench.identification.calibration import WEIGHTINGS, CalibrationResult, calibrate
-from workbench.identification.comparison import AIC_REJECT, FormFit, ModelFormAssessment, assess_model_forms
+from workbench.identification.comparison import (
+    AIC_REJECT,
+    HELDOUT_MARK,
+    FormFit,
+    ModelFormAssessment,
+    assess_model_forms,
+    interval_marks,
+)
 from workbench.identification.convex import (
     COMPRESSION_VELOCITY_FRACTION,
     EXTENSION_VELOCITY_FRACTION,
@@ -59,6 +69,8 @@ from workbench.identification.synthetic import synthetic_bench_tests, tests_fram
 
 __all__ = [
     "AIC_REJECT",
+    "HELDOUT_MARK",
+    "interval_marks",
     "SECTIONS",
     "FormFit",
     "ModelFormAssessment",

@@ -47,7 +47,7 @@ from workbench.identification.convex import noise_level
 from workbench.identification.model_form import residual_diagnostics
 from workbench.identification.parameters import CalibrationParameter, calibration_parameters
 
-__all__ = ["AIC_REJECT", "FormFit", "ModelFormAssessment", "assess_model_forms"]
+__all__ = ["AIC_REJECT", "HELDOUT_MARK", "FormFit", "ModelFormAssessment", "assess_model_forms", "interval_marks"]
 
 #: AIC difference above which a form with the worse held-out error counts as rejected.
 AIC_REJECT = 10.0
@@ -315,3 +315,79 @@ def assess_model_forms(design: DamperDesigns, tests: list[BenchTest], parameters
     notes = [] if len(tests) > 1 else ["one bench test: no leave-one-out check (there is no other test to refit "
                                        "on); the forms are ranked by AIC"]
     return ModelFormAssessment(fits, ranking, spread, signed, notes)
+
+
+#: A held-out test predicted worse than this many times its noise marks the estimates (the design is
+#: not to be trusted at that velocity, and neither are intervals computed from the fitted tests alone).
+HELDOUT_MARK = 2.0
+_SECTION_WORDS = {"a-b": "extension with every inlet hole open", "b-c": "extension while the holes are covered",
+                  "c-d": "extension past the last hole (cushion)", "d-e-a": "compression (valve plateau)"}
+
+
+def interval_marks(assessment: ModelFormAssessment) -> pd.DataFrame:
+    """Which estimates' intervals the residual checks cannot support, why, and what to do next.
+
+    An identified parameter is marked when
+
+    - the best form's residuals are structured (:attr:`FormFit.fits_within_noise` false): its interval
+      (HAC or block bootstrap) allows for correlated residuals, not for a bias the form puts into every
+      test alike, so it can exclude the true value however wide it is;
+    - the estimate moves between the supported forms, or in a leave-one-out refit, by more than its
+      half-width (the ``flagged`` rows of :attr:`ModelFormAssessment.spread`): it is a property of the
+      model form as much as of the damper;
+    - a held-out test is predicted worse than :data:`HELDOUT_MARK` times its noise.
+
+    Parameters
+    ----------
+    assessment : ModelFormAssessment
+
+    Returns
+    -------
+    pandas.DataFrame
+        parameter, marked (bool), mark (a few words; "" if not marked), reason, next_step; one row per
+        parameter of the best form (unidentifiable ones are never marked: they are held, not estimated).
+    """
+    best = assessment.best
+    diag = best.diagnostics
+    bad = diag[diag["structured"]]
+    several = len(assessment.forms) > 1
+    spread = assessment.spread.set_index("parameter") if len(assessment.spread) else pd.DataFrame()
+    loo = best.loo
+    worst = loo.loc[loo["prediction_over_noise"].idxmax()] if len(loo) else None
+    rows = []
+    for _, e in best.result.estimates.iterrows():
+        name, reasons, steps = e["parameter"], [], []
+        if e["status"] == "identified":
+            if len(bad):
+                sec = bad["section"].mode().iloc[0]
+                reasons.append(f"the {best.solver} model's residuals are structured in section {sec} "
+                               f"({_SECTION_WORDS.get(sec, sec)}) on test(s) {', '.join(bad['test_id'])}, up to "
+                               f"{bad['structured_over_noise'].max():.2g} x the noise: the interval allows for "
+                               "correlated residuals but not for the bias the model form puts into every test alike, "
+                               "so it may exclude the true value")
+                steps.append(f"no form fitted matches section {sec}: review that part of the model (or fit only the "
+                             "tests that do not reach it) before using this value"
+                             if several else "fit the other model forms too (`solver: [dynamic, "
+                             "dynamic_single_pressure]`) and see how far the estimate moves")
+            if name in spread.index and spread.loc[name, "flagged"]:
+                r = spread.loc[name]
+                what = []
+                if r["moves_between_forms"]:
+                    what.append(f"moves by {r['spread']:.4g} between the model forms")
+                if r["moved_loo"]:
+                    what.append(f"moves in the refit without {r['moved_loo']}")
+                reasons.append(" and ".join(what) + f", more than its half-width {r['half_width']:.2g}: it depends "
+                               "on the model form (the interval spans those estimates)")
+                steps.append("add bench tests that tell the forms apart (other velocity amplitudes, the stroke "
+                             "sections where the forms differ)")
+            if worst is not None and worst["prediction_over_noise"] > HELDOUT_MARK:
+                reasons.append(f"the held-out test {worst['test_id']} is predicted to "
+                               f"{worst['prediction_over_noise']:.2g} x its noise (fitted without it)")
+                steps.append(f"do not use the calibrated design beyond the fitted tests' velocities (the worst "
+                             f"held-out test is {worst['test_id']})")
+        marked = bool(reasons)
+        rows.append({"parameter": name, "marked": marked,
+                     "mark": ("model-form error: interval not supported" if len(bad) and marked else
+                              "depends on the model form" if marked else ""),
+                     "reason": "; ".join(reasons), "next_step": "; ".join(dict.fromkeys(steps))})
+    return pd.DataFrame(rows, columns=["parameter", "marked", "mark", "reason", "next_step"])

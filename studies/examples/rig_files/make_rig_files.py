@@ -2,7 +2,7 @@
 
 SYNTHETIC data, not measured: the workbench's two-chamber dynamic model of the J6H36-02-00 damper with
 f_c = 65 N and Cd1 = 0.70 (reference 50 N and 0.72), two +-12 mm sinusoids (one cycle) at 0.1 and 0.2 m/s,
-sampled at 500 Hz, Gaussian noise of 0.5 % of each test's peak |force| (seed 20260314).
+sampled at 500 Hz, Gaussian noise of 1 % of each test's peak |force| (seed 4).
 
 Each test is written the way a damper test rig exports it: one file per test, a block of metadata lines
 above the header (rig, specimen, test, date, operator, temperature, amplitude, frequency), ``;`` as
@@ -30,8 +30,8 @@ TRUTH = {"f_c": 65.0, "Cd1": 0.70}
 VELOCITY_AMPLITUDES = (0.1, 0.2)  # [m/s]
 AMPLITUDE = 12e-3  # [m]
 SAMPLE_RATE = 500.0  # [Hz]
-NOISE = 0.005  # noise sd / peak |F| of the test
-SEED = 20260314
+NOISE = 0.01  # noise sd / peak |F| of the test
+SEED = 4
 RUNS = ("run01", "run02")
 
 

@@ -26,7 +26,7 @@ from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, ru
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import design_title, relative_path
 from workbench.studies.base import StudyContext
-from workbench.studies.calibrate import checks
+from workbench.studies.calibrate import checks, data_report
 from workbench.studies.calibrate.result import Result
 
 #: where the calibrated design is written, relative to the report folder
@@ -152,7 +152,7 @@ def _provenance(result: Result, study: str, data: str) -> dict[str, str]:
 
 
 def _write_design_file(result: Result, ctx: StudyContext, out: ReportWriter, provenance: dict[str, str]) -> str:
-    study, data = ctx.name, relative_path(result.data_file)
+    study, data = ctx.name, data_report.data_words(result)
     content = parameter_file(result.calibrated_design, name=f"{result.design_name} calibrated by {study}",
                              source=(f"study {study} ({relative_path(ctx.study_path)}) on {data}, {result.solver} "
                                      "model; every value not "
@@ -173,7 +173,9 @@ def _estimate_lines(result: Result) -> list[str]:
         name = r["parameter"]
         if r["status"] == "identified":
             lines.append(f"- **{name}** = {r['estimate']:.5g}{_unit(r['unit'])}, {conf:.0%} interval "
-                         f"[{r['ci_low']:.5g}, {r['ci_high']:.5g}] (+/- {100 * r['relative_ci']:.2g} %)")
+                         f"[{r['ci_low']:.5g}, {r['ci_high']:.5g}] (+/- {100 * r['relative_ci']:.2g} %)"
+                         + (f" — **{r['caution']}**: {r['caution_reason']}. Next step: {r['caution_next_step']}."
+                            if r.get("caution") else ""))
         else:
             lines.append(f"- **{name}: unidentifiable** from these data — {r['reason']}; held at "
                          f"{r['estimate']:.5g}{_unit(r['unit'])} (its starting value), not fitted")
@@ -300,9 +302,10 @@ def _summary(result: Result, ctx: StudyContext, design_file: str) -> Summary:
     ok = est[est["status"] == "identified"]
     held = est[est["status"] != "identified"]
     limit = cfg.identifiability.max_relative_ci
-    numbers = [KeyNumber(f"{r['parameter']} ({cfg.confidence:.0%} interval)",
+    numbers = [KeyNumber(f"{r['parameter']} ({cfg.confidence:.0%} interval)"
+                         + (f" — {r['caution']}" if r.get("caution") else ""),
                          f"{format_value(r['estimate'])}{_unit(r['unit'])} (± {percent(r['relative_ci'], 2)})",
-                         f"± {percent(limit, 2)} to count as identified")
+                         f"± {percent(limit, 2)} to count as identified", bool(r.get("caution")))
                for _, r in ok.head(4).iterrows()]
     worse = t[t["rms_fitted_N"] > t["rms_initial_N"]]
     numbers.append(KeyNumber("RMS force error of the fit, worst test",
@@ -310,7 +313,9 @@ def _summary(result: Result, ctx: StudyContext, design_file: str) -> Summary:
                              f"≤ the starting values' {quantity(float(t['rms_initial_N'].max()), 'N')}",
                              bool(len(worse))))
     numbers += checks.key_numbers(result)
-    outside = checks.outside(result) + list(result.messages)
+    outside = [f"{r['parameter']}: {r['caution']} — {r['caution_reason']}. Next step: {r['caution_next_step']}."
+               for _, r in ok.iterrows() if r.get("caution")]
+    outside += checks.outside(result) + list(result.messages) + data_report.warning_sentences(result)
     outside += [f"The fit is worse than the starting values on test {tid} (RMS {quantity(r['rms_fitted_N'], 'N')} "
                 f"against {quantity(r['rms_initial_N'], 'N')})." for tid, r in worse.set_index("test_id").iterrows()]
     if result.recovery is not None:
@@ -334,14 +339,15 @@ def write(result: Result, ctx: StudyContext) -> None:
     """Write the tables, figures, the calibrated parameter file and the report of a calibration."""
     out = ReportWriter(ctx.out_dir)
     cfg, opt = result.config, result.optimizer
-    provenance = _provenance(result, ctx.name, relative_path(result.data_file))
+    provenance = _provenance(result, ctx.name, data_report.data_words(result))
     md = _tables(result, out, provenance)
+    md_files = out.table("data_files", data_report.files_table(result))
+    raw_figure = data_report.raw_loops_figure(result, out)
     figures = _loop_figures(result, out)
     _residual_figures(result, out)
     loop_means = checks.figure(result, out)
     design_file = _write_design_file(result, ctx, out, provenance)
     title = design_title(result.design_name, result.design_changes)
-    header = "\n".join(result.data_header) if result.data_header else "(no comment header)"
     boot = (f"Bootstrap: {opt['bootstrap']} residual-bootstrap refits (seed {cfg.seed}); percentile intervals "
             "in the `bootstrap_*` columns." if opt["bootstrap"] else
             "No bootstrap (set `bootstrap: N` for residual-bootstrap refits).")
@@ -362,7 +368,8 @@ def write(result: Result, ctx: StudyContext) -> None:
     appendix = [
         Section("Start of the refinement", "\n".join(_start_lines(result)[1:])),
         Section("Method", "\n".join(_method_lines(result, md["stages"])[1:])),
-        Section("The bench file's header", "```text\n" + header + "\n```"),
+        Section("The bench data: what was read, what was dropped", "\n".join(data_report.lines(result, md_files,
+                                                                                               raw_figure))),
         Section("The calibrated design", (
             f"`{design_file}`: the calibrated design as a parameter file in the layout of the built-in sets, each "
             "calibrated value with its interval in its provenance, every other value with the base's provenance; "
@@ -377,15 +384,17 @@ def write(result: Result, ctx: StudyContext) -> None:
             "  test alike is only seen by fitting other forms (the model-form comparison).",
             f"- Friction sign regularised as tanh(v / {1e3 * DEFAULT_FRICTION_VELOCITY:g} mm/s) (dynamic solver)."])),
     ]
-    intro = (f"Study file: `{relative_path(ctx.study_path)}`. Bench data: `{cfg.data.path}` ({result.n_tests} "
-             f"test(s), {result.n_samples} samples; time {', '.join(result.time_sources)}); its header is in the "
-             "appendix.")
+    intro = (f"Study file: `{relative_path(ctx.study_path)}`. Bench data: `{cfg.data.path or result.data.label}` "
+             f"({result.n_tests} test(s), {result.n_samples} samples; time {', '.join(result.time_sources)}); what "
+             "was read from each file, its metadata and what was dropped are in the appendix.")
     figs = [Figure(f"{name}.png", f"test {tid}: F-x loop, measured and fitted; in the compression panel the axis "
                    "starts at zero (noisy samples below it are off the axis, the means include them)")
             for tid, name in figures]
     figs += [Figure(loop_means, "mean residual per 1/20 of the stroke, extension and compression: structure along "
                     "the loop beyond the noise band is model-form error"),
              Figure("residuals.png", "residuals (fitted minus measured) in time and against x"),
+             Figure(raw_figure, "the raw loops: force against displacement as each file holds them, before the "
+                    "conversion to SI and the workbench's signs"),
              Figure("residual_histogram.png", "distribution of the weighted residuals")]
     write_page(out, Page(title=f"{title}: calibration against bench tests", intro=intro,
                          summary=_summary(result, ctx, design_file), findings=findings, figures=figs,

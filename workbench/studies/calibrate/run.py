@@ -10,6 +10,7 @@ from workbench.identification import (
     assess_model_forms,
     changes_from_base,
     error_concentration,
+    interval_marks,
     recovery_table,
 )
 from workbench.studies.base import StudyContext
@@ -40,7 +41,7 @@ def execute(config: Config, ctx: StudyContext) -> Result:
         bootstrap=config.bootstrap, bootstrap_block_s=config.bootstrap_block_s, seed=config.seed,
         max_nfev=config.max_evaluations, first_pass=config.first_pass)
     res = assessment.best.result
-    estimates = _signed_estimates(res.estimates, assessment.signed)
+    estimates = _signed_estimates(res.estimates, assessment.signed, interval_marks(assessment))
     holes = design.inlet_positions[0]
     holes = holes[np.isfinite(holes)]
     return Result(
@@ -59,9 +60,11 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     )
 
 
-def _signed_estimates(estimates: pd.DataFrame, signed: pd.DataFrame) -> pd.DataFrame:
+def _signed_estimates(estimates: pd.DataFrame, signed: pd.DataFrame, marks: pd.DataFrame) -> pd.DataFrame:
     """The best form's estimates with the signed interval in ``std_error``, ``ci_low``, ``ci_high``
-    and ``relative_ci`` (the Jacobian one kept as ``jacobian_*``), and its basis."""
+    and ``relative_ci`` (the Jacobian one kept as ``jacobian_*``), its basis, and the mark of an interval
+    the residual checks cannot support (``caution``, ``caution_reason``, ``caution_next_step``:
+    :func:`workbench.identification.interval_marks`)."""
     out = estimates.copy()
     for c in ("std_error", "ci_low", "ci_high", "relative_ci"):
         out[f"jacobian_{c}"] = out[c]
@@ -70,6 +73,10 @@ def _signed_estimates(estimates: pd.DataFrame, signed: pd.DataFrame) -> pd.DataF
         out[c] = out["parameter"].map(s[c])
     out["interval_basis"] = out["parameter"].map(s["basis"]).fillna("")
     out["interval_widened_by"] = out["parameter"].map(s["widened_by"]).fillna("")
+    m = marks.set_index("parameter")
+    out["caution"] = out["parameter"].map(m["mark"]).fillna("")
+    out["caution_reason"] = out["parameter"].map(m["reason"]).fillna("")
+    out["caution_next_step"] = out["parameter"].map(m["next_step"]).fillna("")
     return out
 
 
