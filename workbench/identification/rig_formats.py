@@ -78,14 +78,18 @@ def split_cells(line: str, delimiter: str) -> list[str]:
 
 
 def detect_delimiter(lines: list[str]) -> str:
-    """The first of ``; tab , |`` that splits the last 50 lines into one number (>= 2) of fields, else blanks."""
-    tail = [ln for ln in lines if ln.strip()][-50:]
+    """The one of ``; tab , |`` that splits the most trailing lines (the data block, at the end of the file)
+    into one number (>= 2) of fields; the earlier in that order on a tie; runs of blanks if none does."""
+    tail = [ln for ln in lines if ln.strip()][-200:]
+    best, best_run = "whitespace", 1
     for d in _DELIMITERS:
         counts = [len(ln.split(d)) for ln in tail]
-        mode = max(set(counts), key=counts.count)
-        if mode >= 2 and counts.count(mode) >= 0.9 * len(counts):
-            return d
-    return "whitespace"
+        if not counts or counts[-1] < 2:
+            continue
+        run = next((k for k, c in enumerate(reversed(counts)) if c != counts[-1]), len(counts))
+        if run > best_run:
+            best, best_run = d, run
+    return best
 
 
 def read_text_rows(path: Path, encoding: str | None = None,
@@ -134,7 +138,7 @@ def parse_number(text: str, decimal: str) -> float:
     """A cell as a number with decimal mark ``decimal`` (spaces as thousands separators); ValueError if not one."""
     t = text.replace(" ", "")
     if decimal == ",":
-        if "." in t and "," in t:
+        if "." in t:  # a point where the decimal mark is a comma: a thousands separator or another file's cell
             raise ValueError(text)
         t = t.replace(",", ".")
     elif "," in t:
