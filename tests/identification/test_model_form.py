@@ -10,11 +10,13 @@ import pandas as pd
 import pytest
 
 from workbench import studies
+from workbench.studies.calibrate import Config
 from workbench.damper import reference_design
 from workbench.identification import (
     assess_model_forms,
     calibrate,
     hac_covariance,
+    interval_marks,
     residual_diagnostics,
     synthetic_bench_tests,
     write_bench_csv,
@@ -120,6 +122,36 @@ def test_the_comparison_ranks_the_generating_form_first_on_two_chamber_data():
         assert signed.loc[name, "ci_low"] <= true <= signed.loc[name, "ci_high"], name
 
 
+# --- defaults that tell the truth: an interval that misses the true value is marked -----------------
+DEFAULT_FORMS = Config.model_fields["solver"].default_factory()
+
+
+def _with_viscous_friction(tests, c=300.0):
+    """The two-chamber model's force plus a viscous seal friction c v [N s/m] that no fitted form has."""
+    return [type(t)(t.test_id, t.t, t.x, None, t.force + c * t.velocity, t.lines, t.time_source, t.source)
+            for t in tests]
+
+
+@pytest.mark.parametrize("error", ["single-pressure data", "viscous seal friction"])
+def test_with_the_default_settings_every_interval_that_misses_the_truth_is_marked(error, both_on_single_pressure):
+    """Data from another model form, fitted as a new user's study does (the default model forms): every
+    parameter whose signed interval misses the true value is marked in its row, with a reason and a next
+    step. The viscous friction no form has puts the true f_c and Cd1 outside their intervals: both marked."""
+    assert DEFAULT_FORMS == FORMS
+    a = (both_on_single_pressure if error == "single-pressure data" else
+         assess_model_forms(REF, _with_viscous_friction(_data("dynamic")), list(TRUTH), DEFAULT_FORMS, max_step=STEP))
+    signed, marks = a.signed.set_index("parameter"), interval_marks(a).set_index("parameter")
+    missed = [n for n, v in TRUTH.items() if not signed.loc[n, "ci_low"] <= v <= signed.loc[n, "ci_high"]]
+    assert all(marks.loc[n, "marked"] and marks.loc[n, "reason"] and marks.loc[n, "next_step"] for n in missed), \
+        (missed, marks)
+    if error == "viscous seal friction":
+        assert missed == list(TRUTH) and not a.best.fits_within_noise
+        assert set(marks["mark"]) == {"model-form error: interval not supported"}
+        assert "section d-e-a" in marks.loc["f_c", "reason"]
+    else:  # the generating form is among the defaults: it fits, nothing is missed, nothing is marked
+        assert not missed and not marks["marked"].any()
+
+
 def _study(tmp_path, tests, solver, name):
     write_bench_csv(tests, tmp_path / f"{name}.csv", ["SYNTHETIC test data"])
     text = "\n".join([
@@ -144,6 +176,13 @@ def test_report_of_a_mismatched_one_form_fit_says_so(tmp_path, single_pressure_d
     rec = pd.read_csv(out / "recovery_against_known_truth.csv").set_index("parameter")
     assert not rec.loc["f_c", "true_inside_interval"]
     assert "The known true value of f_c lies outside its 95% interval." in text
+    # and the row of every estimate says so, in the table and the summary box, with the next step
+    est = pd.read_csv(out / "estimates.csv").set_index("parameter")
+    assert (est["caution"] == "model-form error: interval not supported").all()
+    assert est["caution_next_step"].str.contains("solver: \\[dynamic, dynamic_single_pressure\\]").all()
+    box = text.split("</div>", 1)[0]
+    assert "| f_c (95% interval) — model-form error: interval not supported |" in box
+    assert "- **f_c** = " in text and "— **model-form error: interval not supported**" in text
     for name in ("residual_diagnostics.csv", "leave_one_out.csv", "residual_loop_means.png"):
         assert (out / name).exists(), name
 
@@ -164,6 +203,8 @@ def test_the_issues_case_cannot_tell_the_forms_apart_and_the_signed_interval_spa
     for name, true in TRUTH.items():
         assert signed.loc[name, "ci_low"] <= true <= signed.loc[name, "ci_high"], name
     assert "dynamic" in "".join(signed["widened_by"])
+    marks = interval_marks(a).set_index("parameter")  # and its row says so
+    assert marks.loc["f_c", "marked"] and "between the model forms" in marks.loc["f_c", "reason"]
 
 
 # --- data of the fitted form: coverage ------------------------------------------------------------

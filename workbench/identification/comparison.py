@@ -377,7 +377,7 @@ def interval_marks(assessment: ModelFormAssessment) -> pd.DataFrame:
                 if r["moved_loo"]:
                     what.append(f"moves in the refit without {r['moved_loo']}")
                 reasons.append(" and ".join(what) + f", more than its half-width {r['half_width']:.2g}: it depends "
-                               "on the model form (the interval spans those estimates)")
+                               "on the model form or on the tests fitted (the interval spans those estimates)")
                 steps.append("add bench tests that tell the forms apart (other velocity amplitudes, the stroke "
                              "sections where the forms differ)")
             if worst is not None and worst["prediction_over_noise"] > HELDOUT_MARK:
