@@ -10,7 +10,6 @@ import pandas as pd
 import pytest
 
 from workbench import studies
-from workbench.studies.calibrate import Config
 from workbench.damper import reference_design
 from workbench.identification import (
     assess_model_forms,
@@ -21,6 +20,7 @@ from workbench.identification import (
     synthetic_bench_tests,
     write_bench_csv,
 )
+from workbench.studies.calibrate import Config
 
 REF = reference_design()
 TRUTH = {"f_c": 65.0, "Cd1": 0.70}

@@ -7,8 +7,10 @@ from __future__ import annotations
 import codecs
 import re
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from workbench import studies
@@ -25,6 +27,7 @@ from workbench.identification.rig_files import (
     problems_of_rig_file,
     read_rig_data,
 )
+from workbench.studies.calibrate import data_report
 from workbench.studies.calibrate.data import load_data
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -283,3 +286,44 @@ def test_bom_is_detected(tmp_path):
     path = tmp_path / "bom.csv"
     path.write_bytes(codecs.BOM_UTF8 + ("Time [s];Disp [mm];Force [kN]\n" + "\n".join(rows) + "\n").encode())
     assert problems_of_rig_file(path) == []
+
+
+# --- the report's data section ---------------------------------------------------------------------------
+def test_the_example_study_reports_what_it_read(tmp_path):
+    """The shipped rig-file study end to end: the report's data section says per file what was read (rows,
+    rate, units converted, sign, conditions, metadata), shows the raw loops; the estimates hold the truth
+    and are not marked (the data are of the fitted form)."""
+    out = studies.run_study(RIG_STUDY, tmp_path / "report")
+    text = (out / "report.md").read_text()
+    section = text.split("## The bench data: what was read, what was dropped", 1)[1].split("\n## ", 1)[0]
+    assert "Read 2 test(s) from 2 file(s) (run*.csv)" in section
+    assert "| rows used | 377 | 189 |" in section and "| sample rate | 500 Hz | 500 Hz |" in section
+    assert "Disp [mm]: mm → m (× 0.001)" in section and "negated (the file's compression is positive)" in section
+    assert "temperature 45 degC (file metadata), amplitude 12 mm (file metadata)" in section
+    assert "```text\nTest rig: HDP-200 servo-hydraulic damper bench\nSpecimen: J6H36-02-00 s/n 0031" in section
+    assert "No row was dropped" in section and "The data raised no warning." in section
+    assert (out / "raw_loops.png").exists() and len(pd.read_csv(out / "data_files.csv")) == 2
+    est = pd.read_csv(out / "estimates.csv").set_index("parameter")
+    assert est["caution"].isna().all() or (est["caution"].fillna("") == "").all()
+    assert pd.read_csv(out / "recovery_against_known_truth.csv")["true_inside_interval"].all()
+
+
+def test_the_data_section_says_what_was_dropped_and_warned(tmp_path):
+    """A NaN row and a pause: the section lists the dropped line with its reason and the warnings with file
+    and line (on the data alone, no fit)."""
+    lines = (EXAMPLE / "run02.csv").read_text(encoding="utf-8").splitlines()
+    _set(lines, 30, 2, "NaN")
+    for k in range(100, len(lines)):  # a pause of 0.5 s after line 100
+        c = lines[k].split(";")
+        c[0] = repr(float(c[0].replace(",", ".")) + 0.5).replace(".", ",")
+        lines[k] = ";".join(c)
+    (tmp_path / "run02.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    study = tmp_path / "study.yaml"
+    study.write_text(RIG_STUDY.read_text())
+    _, data = _data(study)
+    section = "\n".join(data_report.lines(SimpleNamespace(data=data), "", "raw_loops.png"))
+    assert f"- `{data.files[0].path.name}`: 1 row(s) dropped — line 30: no value (NaN) in column 'Force [kN]'" in \
+        section.replace(str(tmp_path) + "/", "")
+    assert "**Warnings**" in section and "line 101" in section and "a gap of 0.502 s" in section
+    table = data_report.files_table(SimpleNamespace(data=data))
+    assert table.loc[0, "rows dropped"] == 1 and table.loc[0, "rows used"] == 188
