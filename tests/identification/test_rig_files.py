@@ -327,3 +327,55 @@ def test_the_data_section_says_what_was_dropped_and_warned(tmp_path):
     assert "**Warnings**" in section and "line 101" in section and "a gap of 0.502 s" in section
     table = data_report.files_table(SimpleNamespace(data=data))
     assert table.loc[0, "rows dropped"] == 1 and table.loc[0, "rows used"] == 188
+
+
+# --- the data section of the study file -------------------------------------------------------------------
+def _study_with(tmp_path, data_yaml: str, files=("run01.csv",), edit=None) -> Path:
+    for name in files:
+        lines = (EXAMPLE / name).read_text(encoding="utf-8").splitlines()
+        if edit:
+            edit(lines)
+        (tmp_path / name).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    text = RIG_STUDY.read_text()
+    start, end = text.index("data:\n"), text.index("parameters:")
+    (tmp_path / "study.yaml").write_text(text[:start] + data_yaml + text[end:])
+    return tmp_path / "study.yaml"
+
+
+COLUMNS = "  columns: {time: 'Time [s]', displacement: 'Disp [mm]', force: 'Force [kN]'}\n"
+
+
+def test_conditions_per_file_and_the_extension_sign(tmp_path, both):
+    """A file's test id and temperature stated in the study (the study's value used, the metadata's
+    disagreement and the distance from the design's oil temperature warned); a file whose displacement
+    is negative in extension read with `extension: negative` to the same test."""
+    def negate_x(lines):
+        for k in range(HEADER_LINE, len(lines)):
+            c = lines[k].split(";")
+            c[1] = c[1][1:] if c[1].startswith("-") else "-" + c[1]
+            lines[k] = ";".join(c)
+
+    study = _study_with(tmp_path, "data:\n  files: [{path: run01.csv, test_id: slow, temperature: 20 degC}]\n"
+                        + COLUMNS + "  sign: {extension: negative, force: compression positive}\n", edit=negate_x)
+    _, data = _data(study)
+    (_, rig), _ = both
+    assert [t.test_id for t in data.tests] == ["slow"]
+    np.testing.assert_array_equal(data.tests[0].x, rig.tests[0].x)
+    np.testing.assert_array_equal(data.tests[0].force, rig.tests[0].force)
+    assert data.files[0].conditions["slow"]["temperature"] == (20.0, "study file")
+    warned = " ".join(p.message for p in data.warnings)
+    assert "metadata says 45 degC, the study 20" in warned and "the design's oil temperature T is 45" in warned
+
+
+@pytest.mark.parametrize("data_yaml, phrase", [
+    ("data:\n  path: si/bench_si.csv\n  files: run01.csv\n" + COLUMNS, "not both"),
+    ("data:\n  files: run01.csv\n", "`columns` must map displacement and force"),
+    ("data:\n  files: run01.csv\n  columns: {time: t, displacement: x, force: f, strain: s}\n", "strain"),
+    ("data:\n  files: run01.csv\n" + COLUMNS + "  conditions: {temperature: 45 bar}\n", "not a unit of temperature"),
+    ("data:\n  files: missing_*.csv\n" + COLUMNS, "no file matches"),
+])
+def test_a_wrong_data_section_is_refused_naming_its_key(tmp_path, capsys, data_yaml, phrase):
+    study = _study_with(tmp_path, data_yaml)
+    assert main(["validate", str(study)]) == 2
+    err = capsys.readouterr().err
+    assert phrase in err and "Traceback" not in err, err

@@ -1,6 +1,8 @@
 """Study kind ``calibrate``: identify damper parameters from bench tests (force vs x and v).
 
-Reads a bench CSV (:func:`workbench.identification.read_bench_csv`), runs
+Reads the bench data (the workbench's SI file, :func:`workbench.identification.read_bench_csv`, or files as
+a test rig writes them, :func:`workbench.identification.rig_files.read_rig_data`), checks them against the
+design (:func:`workbench.identification.plausibility.plausibility_problems`), runs
 :func:`workbench.identification.calibrate` (convex first pass with cvxpy/Clarabel, then the
 dynamic model with ``scipy.optimize.least_squares``, started from the better of the two), and
 checks the model form (residual diagnostics, HAC and block-bootstrap intervals, leave-one-test-out
@@ -19,11 +21,20 @@ Study file::
       path: data/bench.csv        # test_id, t_s, x_m, F_N (or x_m, v_m_s, F_N); SI units
       sample_rate_Hz: 500         # only for a file without t_s (else time is rebuilt from x, v)
       skip_initial_s: 0.0         # simulated but not fitted at the start of each test
+    # or, instead of `path`, files as a test rig writes them (studies/examples/rig_files/):
+    #   files: "rig/run*.csv"     # a glob or a list; an entry may be {path:, test_id:, temperature:,
+    #                             #   amplitude:, frequency:}; one test per file, or a test_id column
+    #   columns: {time: "Time [s]", displacement: "Disp [mm]", force: "Force (kN)"}  # (velocity, temperature,
+    #                             #   pressure, test_id); units from the brackets, or {header: Disp, unit: mm}
+    #   sign: {extension: positive, force: tension positive}   # the rig's conventions, applied
+    #   conditions: {temperature: 45 degC}                     # of every file (else from each file's metadata)
+    #   delimiter: ";"  decimal: ","  header_row: 12  encoding: cp1252   # each detected unless stated
     parameters:                   # name: {initial, lower, upper} (SI), each defaulting from the design
       f_c: {}
       valve_gain: {}              # G = Ce*Cw [m^4]
-    solver: dynamic               # the refinement's model (dynamic_single_pressure, quasi_static), or a
-                                  # list of forms to fit, check and rank: [dynamic, dynamic_single_pressure]
+    solver: [dynamic, dynamic_single_pressure]  # the default: the forms fitted, checked and ranked; or one
+                                  # (dynamic, dynamic_single_pressure, quasi_static). Every estimate whose
+                                  # interval the residual checks cannot support is marked in its row
     max_step_s: 1.0e-4            # simulation step between the samples [s]
     weighting: per_test           # or uniform
     confidence: 0.95

@@ -332,6 +332,9 @@ def _summary(result: Result, ctx: StudyContext, design_file: str) -> Summary:
             "`design: {base: <path of that file>}`) and compare its loop with the bench loops here."
             if len(ok) else "Add bench tests that excite the parameters (other velocity amplitudes) and calibrate "
                             "again: nothing was identified.")
+    marked = [f"{r['parameter']}: {r['caution_next_step']}" for _, r in ok.iterrows() if r.get("caution")]
+    if marked and not checks.next_step(result):
+        step = "Before using the marked estimates, " + "; ".join(marked) + "."
     return Summary(verdict=verdict, numbers=numbers, next_step=checks.next_step(result) or step, outside=outside)
 
 
