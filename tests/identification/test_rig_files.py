@@ -379,3 +379,17 @@ def test_a_wrong_data_section_is_refused_naming_its_key(tmp_path, capsys, data_y
     assert main(["validate", str(study)]) == 2
     err = capsys.readouterr().err
     assert phrase in err and "Traceback" not in err, err
+
+
+def test_stated_header_row_delimiter_and_decimal(tmp_path):
+    """Each detected property can be stated: the same tests; a stated header line that is not one is named."""
+    cols = {"time": Column("Time [s]"), "displacement": Column("Disp [mm]"), "force": Column("Force [kN]")}
+    detected = read_rig_data(RigSpec((FileEntry("run02.csv"),), cols), EXAMPLE)
+    stated = read_rig_data(RigSpec((FileEntry("run02.csv"),), cols, delimiter=";", decimal=",", header_row=HEADER_LINE,
+                                   encoding="utf-8"), EXAMPLE)
+    assert not detected.problems and not stated.problems
+    np.testing.assert_array_equal(detected.tests[0].force, stated.tests[0].force)
+    wrong = read_rig_data(RigSpec((FileEntry("run02.csv"),), cols, header_row=10), EXAMPLE)
+    assert [p.where for p in wrong.errors] == ["data.header_row"] and "blank" in wrong.errors[0].message
+    meta = read_rig_data(RigSpec((FileEntry("run02.csv"),), cols, header_row=2), EXAMPLE)
+    assert {p.where for p in meta.errors} == {"line 2 (header)"} and len(meta.errors) == 3

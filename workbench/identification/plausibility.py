@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from workbench.damper import DamperDesigns
+from workbench.errors import InputError
 from workbench.identification.bench import BenchTest
 from workbench.identification.rig_formats import Problem
 
@@ -137,7 +138,10 @@ def plausibility_problems(tests: list[BenchTest], design: DamperDesigns, *, colu
 def _sign_and_sampling(test: BenchTest, cols, cond, at) -> list[Problem]:
     out = []
     file, tid = test.source, test.test_id
-    v = test.velocity
+    try:
+        v = test.velocity
+    except (InputError, ValueError) as exc:  # segments too short for a spline
+        return [Problem(file, at(0, "time"), tid, f"test {tid!r}: no velocity can be had from the record ({exc})")]
     strokes = np.abs(v) > _STROKE_VELOCITY * np.max(np.abs(v))
     agree = float(np.mean(np.sign(test.force[strokes]) == np.sign(v[strokes]))) if strokes.any() else 1.0
     if agree < _SIGN_SHARE:

@@ -264,7 +264,11 @@ def _units(header_cells, header_line, spec: RigSpec, path, problems) -> dict:
     """role -> (index, header, unit, scale, offset) of every mapped column (test_id: no unit)."""
     out = {}
     for role, col in spec.columns.items():
-        idx = next(i for i, c in enumerate(header_cells) if _matches(c, col.header))
+        idx = next((i for i, c in enumerate(header_cells) if _matches(c, col.header)), None)
+        if idx is None:  # a stated header_row that does not hold the column
+            problems.append(Problem(str(path), f"line {header_line} (header)", header_cells,
+                                    f"no column {col.header!r} (data.columns.{role}) on the header line"))
+            continue
         cell = header_cells[idx]
         if role == "test_id":
             out[role] = (idx, cell, None, 1.0, 0.0)

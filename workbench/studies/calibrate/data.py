@@ -62,7 +62,7 @@ def load_data(config, path, design: DamperDesigns) -> BenchData:
     Raises
     ------
     StudyFileError
-        For an SI file, its first problem; for rig files a :class:`~workbench.identification.rig_files.RigDataError`
+        For an SI file, its first problem (of reading, then of the checks); for rig files a :class:`~workbench.identification.rig_files.RigDataError`
         listing every error of every file (file, line, column, value).
     """
     path = Path(path)
@@ -81,6 +81,8 @@ def load_data(config, path, design: DamperDesigns) -> BenchData:
     columns = {tid: {c["role"]: c["header"] for c in r.columns} for r in records for tid in r.tests}
     conditions = {tid: c for r in records for tid, c in r.conditions.items()}
     problems += plausibility_problems(tests, design, columns=columns, conditions=conditions)
-    if any(p.severity == "error" for p in problems):
-        raise RigDataError([p for p in problems if p.severity == "error"])  # the warnings are not the cause
+    errors = [p for p in problems if p.severity == "error"]  # the warnings are not the cause
+    if errors:
+        # an SI file's reader stops at its first problem, and so do its checks; rig files: every error at once
+        raise RigDataError(errors[:1] if spec.path is not None else errors)
     return BenchData(tests, records, problems, label)
