@@ -5,6 +5,7 @@ the command line, one file checked on its own, and the data against the design."
 from __future__ import annotations
 
 import codecs
+import importlib.util
 import re
 from pathlib import Path
 from types import SimpleNamespace
@@ -393,3 +394,14 @@ def test_stated_header_row_delimiter_and_decimal(tmp_path):
     assert [p.where for p in wrong.errors] == ["data.header_row"] and "blank" in wrong.errors[0].message
     meta = read_rig_data(RigSpec((FileEntry("run02.csv"),), cols, header_row=2), EXAMPLE)
     assert {p.where for p in meta.errors} == {"line 2 (header)"} and len(meta.errors) == 3
+
+
+def test_shipped_rig_files_are_what_their_generator_makes(tmp_path, monkeypatch):
+    spec = importlib.util.spec_from_file_location("make_rig_files", EXAMPLE / "make_rig_files.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    monkeypatch.setattr(mod, "HERE", tmp_path)
+    mod.main()
+    for name in ("run01.csv", "run02.csv", "si/bench_si.csv"):
+        assert (tmp_path / name).read_text() == (EXAMPLE / name).read_text(), name
+    assert "SYNTHETIC" in (EXAMPLE / "run01.csv").read_text().splitlines()[2]
