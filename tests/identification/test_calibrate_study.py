@@ -140,13 +140,19 @@ def test_a_study_can_start_from_the_calibrated_design(report, tmp_path):
 
 
 def test_title_names_the_changes_from_the_base(tmp_path):
-    """A design with an override is titled with it (and its base value); the run is cut short."""
-    study = _copy_study(tmp_path, CAL_STUDY, [("  base: J6H36-02-00", "  base: J6H36-02-00\n  overrides: {d0: 7.0e-4}"),
-                                              ("max_step_s: 1.0e-4", "max_step_s: 1.0e-3"),
-                                              ("solver: [dynamic, dynamic_single_pressure]", "solver: dynamic"),
-                                              ("bootstrap: 20 ", "bootstrap: 0 "),
-                                              ("known_truth:", "max_evaluations: 2\nfirst_pass: false\nknown_truth:")])
-    out = studies.run_study(study, tmp_path / "report")
+    """A design with an override is titled with it (and its base value); the run is cut short (the small
+    example rig files, one form, two evaluations)."""
+    example = ROOT / "studies" / "examples" / "rig_files"
+    for name in ("run01.csv", "run02.csv"):
+        (tmp_path / name).write_text((example / name).read_text(encoding="utf-8"), encoding="utf-8")
+    text = (example / "calibrate_rig_files.yaml").read_text()
+    for old, new in (("  base: J6H36-02-00", "  base: J6H36-02-00\n  overrides: {d0: 7.0e-4}"),
+                     ("max_step_s: 2.0e-4", "max_step_s: 1.0e-3\nsolver: dynamic\nmax_evaluations: 2\n"
+                                            "first_pass: false")):
+        assert old in text, old
+        text = text.replace(old, new)
+    (tmp_path / "study.yaml").write_text(text)
+    out = studies.run_study(tmp_path / "study.yaml", tmp_path / "report")
     first = (out / "report.md").read_text().splitlines()[0]
     assert first.startswith("# J6H36-02-00 with d0 = 0.0007 m (base 0.0006 m)")
     assert "No convex first pass" in (out / "report.md").read_text()
