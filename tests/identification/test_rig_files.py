@@ -17,7 +17,7 @@ import pytest
 from workbench import studies
 from workbench.cli import main
 from workbench.damper import reference_design
-from workbench.errors import FileProblem
+from workbench.errors import FileProblem, StudyFileError
 from workbench.identification import calibrate
 from workbench.identification.plausibility import plausibility_problems, rated_force
 from workbench.identification.rig_files import (
@@ -370,7 +370,7 @@ def test_conditions_per_file_and_the_extension_sign(tmp_path, both):
 
 @pytest.mark.parametrize("data_yaml, phrase", [
     ("data:\n  path: si/bench_si.csv\n  files: run01.csv\n" + COLUMNS, "not both"),
-    ("data:\n  files: run01.csv\n", "`columns` must map displacement and force"),
+    ("data:\n  files: run01.csv\n  columns: {time: 'Time [s]'}\n", "`columns` must map displacement and force"),
     ("data:\n  files: run01.csv\n  columns: {time: t, displacement: x, force: f, strain: s}\n", "strain"),
     ("data:\n  files: run01.csv\n" + COLUMNS + "  conditions: {temperature: 45 bar}\n", "not a unit of temperature"),
     ("data:\n  files: missing_*.csv\n" + COLUMNS, "no file matches"),
@@ -405,3 +405,17 @@ def test_shipped_rig_files_are_what_their_generator_makes(tmp_path, monkeypatch)
     for name in ("run01.csv", "run02.csv", "si/bench_si.csv"):
         assert (tmp_path / name).read_text() == (EXAMPLE / name).read_text(), name
     assert "SYNTHETIC" in (EXAMPLE / "run01.csv").read_text().splitlines()[2]
+
+
+def test_columns_found_by_their_names_when_not_mapped(tmp_path, both):
+    """Without `columns` the headers are recognised by their names (units from their brackets)."""
+    study = _study_with(tmp_path, "data:\n  files: run*.csv\n  sign: {force: compression positive}\n",
+                        files=("run01.csv", "run02.csv"))
+    _, data = _data(study)
+    (_, rig), _ = both
+    for a, b in zip(data.tests, rig.tests):
+        np.testing.assert_array_equal(a.force, b.force)
+    none = _write(tmp_path / "run03.csv", "a;b;c\n" + "\n".join(f"{k};{k};{k}" for k in range(20)) + "\n")
+    with pytest.raises(StudyFileError, match=r"run03\.csv: data\.columns: no line names the displacement"):
+        _data(study)
+    none.unlink()

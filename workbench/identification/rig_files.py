@@ -32,7 +32,7 @@ import glob
 import math
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -93,10 +93,10 @@ class RigSpec:
     ----------
     files : tuple of FileEntry
         Paths or globs, relative to ``base_dir`` of :func:`read_rig_data`.
-    columns : mapping role -> Column
+    columns : mapping role -> Column, or None
         ``time``, ``displacement``, ``force`` (and ``velocity``, ``temperature``, ``pressure``; ``test_id``
         for a file holding several tests). Displacement and force are needed, and time or velocity
-        (or ``sample_rate_Hz``).
+        (or ``sample_rate_Hz``). None or empty: found in each file by their names (:func:`detect_columns`).
     delimiter, decimal, encoding : str or None
         Detected when None.
     header_row : int or None
@@ -481,6 +481,11 @@ def _read_one(path: Path, entry: FileEntry, spec: RigSpec, problems: list) -> tu
         rows, numbers, fmt = read_xlsx_rows(path)
     else:
         rows, numbers, fmt = read_text_rows(path, spec.encoding, spec.delimiter)
+    if not spec.columns:  # found by their names in the header
+        found = detect_columns(rows)
+        if found is None:
+            raise StopFile(Problem(str(path), "data.columns", None, _NO_COLUMNS + "; map them in data.columns"))
+        spec = replace(spec, columns=found)
     start = _find_header(rows, numbers, spec, path)
     header = rows[start]
     if len(rows) <= start + 1:
@@ -560,6 +565,8 @@ _ROLE_NAMES = {"test_id": r"test[ _-]?id", "time": r"t|time|zeit|t_s", "displace
                "velocity": r"v|vel\w*|velocity|speed|v_m_s", "temperature": r"temp\w*|temperature|t_oil|oil temp\w*",
                "pressure": r"p|press\w*|pressure|druck|chamber pressure"}
 _SI_HEADERS = {"t_s": "s", "x_m": "m", "F_N": "N", "v_m_s": "m/s"}
+_NO_COLUMNS = ("no line names the displacement, the force and the time (or velocity) columns, as 'Time [s]', "
+               "'Disp [mm]', 'Force [kN]' or t_s, x_m, F_N")
 
 
 def _unit_fits(unit: str | None, role: str) -> bool:
@@ -664,9 +671,7 @@ def problems_of_rig_file(path, **overrides) -> list[FileProblem]:
             return [FileProblem(path, "", path.name, f"cannot be read ({exc.strerror or exc})")]
         columns = detect_columns(rows)
         if columns is None:
-            return [FileProblem(path, "header", None, "no line names the displacement, the force and the time (or "
-                                "velocity) columns, as 'Time [s]', 'Disp [mm]', 'Force [kN]' or t_s, x_m, F_N; "
-                                "state the columns")]
+            return [FileProblem(path, "header", None, _NO_COLUMNS + "; state the columns")]
     columns = {r: (c if isinstance(c, Column) else Column(c) if isinstance(c, str) else Column(**c))
                for r, c in columns.items()}
     spec = RigSpec((FileEntry(str(path.resolve())),), columns, **overrides)

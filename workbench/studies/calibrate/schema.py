@@ -95,8 +95,8 @@ class DataSpec(StudyModel):
         if self.path is not None and rig_keys:
             raise ValueError(f"{', '.join(rig_keys)} describe rig files (`files`); the SI file of `path` needs none")
         if self.files is not None:
-            missing = [r for r in ("displacement", "force") if r not in (self.columns or {})]
-            if missing:
+            missing = [r for r in ("displacement", "force") if r not in self.columns] if self.columns else []
+            if missing:  # no columns at all: found by their names in each file's header
                 raise ValueError(f"`columns` must map {' and '.join(missing)} (and time, or velocity) to the "
                                  "files' headers, e.g. columns: {time: 'Time [s]', displacement: 'Disp [mm]', "
                                  "force: 'Force [kN]'}")
@@ -107,7 +107,7 @@ class DataSpec(StudyModel):
         files = [self.files] if isinstance(self.files, str) else list(self.files)
         entries = tuple(FileEntry(f) if isinstance(f, str) else FileEntry(f.path, f.test_id, f.stated())
                         for f in files)
-        columns = {r: (ColumnSpec(header=c) if isinstance(c, str) else c) for r, c in self.columns.items()}
+        columns = {r: (ColumnSpec(header=c) if isinstance(c, str) else c) for r, c in (self.columns or {}).items()}
         return RigSpec(entries, {r: Column(c.header, c.unit) for r, c in columns.items()}, self.delimiter,
                        self.decimal, self.header_row, self.encoding, self.sign.extension, self.sign.force,
                        self.conditions.stated(), self.sample_rate_Hz)
