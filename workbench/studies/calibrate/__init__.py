@@ -25,7 +25,8 @@ Study file::
     #   files: "rig/run*.csv"     # a glob or a list; an entry may be {path:, test_id:, temperature:,
     #                             #   amplitude:, frequency:}; one test per file, or a test_id column
     #   columns: {time: "Time [s]", displacement: "Disp [mm]", force: "Force (kN)"}  # (velocity, temperature,
-    #                             #   pressure, test_id); units from the brackets, or {header: Disp, unit: mm}
+    #                             #   pressure, test_id); units from the brackets, or {header: Disp, unit: mm};
+    #                             #   without columns, found by their names in each header
     #   sign: {extension: positive, force: tension positive}   # the rig's conventions, applied
     #   conditions: {temperature: 45 degC}                     # of every file (else from each file's metadata)
     #   delimiter: ";"  decimal: ","  header_row: 12  encoding: cp1252   # each detected unless stated

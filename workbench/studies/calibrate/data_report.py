@@ -75,7 +75,11 @@ def raw_loops_figure(result: Result, out: ReportWriter) -> str:
     fig, axes = plt.subplots(1, len(files), figsize=(min(4.2 * len(files), 12), 3.6), squeeze=False)
     for ax, r in zip(axes[0], files):
         cols = {c["role"]: c for c in r.columns}
-        ax.plot(r.raw["displacement"], r.raw["force"], lw=0.7)
+        x, f = r.raw["displacement"], r.raw["force"]
+        if "time" in r.raw:  # one line per test: break where the time starts again
+            breaks = np.flatnonzero(np.diff(r.raw["time"]) <= 0) + 1
+            x, f = np.insert(x, breaks, np.nan), np.insert(f, breaks, np.nan)
+        ax.plot(x, f, lw=0.7)
         ax.set(xlabel=f"{cols['displacement']['header']} (as written)", ylabel=f"{cols['force']['header']} (as written)",
                title=r.path.name)
         ax.grid(alpha=0.3)
