@@ -46,6 +46,7 @@ from workbench.identification.calibration import CalibrationResult, _Problem, ca
 from workbench.identification.convex import noise_level
 from workbench.identification.model_form import residual_diagnostics
 from workbench.identification.parameters import CalibrationParameter, calibration_parameters
+from workbench.reports.display import number
 
 __all__ = ["AIC_REJECT", "HELDOUT_MARK", "FormFit", "ModelFormAssessment", "assess_model_forms", "interval_marks"]
 
@@ -362,7 +363,7 @@ def interval_marks(assessment: ModelFormAssessment) -> pd.DataFrame:
                 sec = bad["section"].mode().iloc[0]
                 reasons.append(f"the {best.solver} model's residuals are structured in section {sec} "
                                f"({_SECTION_WORDS.get(sec, sec)}) on test(s) {', '.join(bad['test_id'])}, up to "
-                               f"{bad['structured_over_noise'].max():.2g} x the noise: the interval allows for "
+                               f"{number(bad['structured_over_noise'].max(), 2)} x the noise: the interval allows for "
                                "correlated residuals but not for the bias the model form puts into every test alike, "
                                "so it may exclude the true value")
                 steps.append(f"no form fitted matches section {sec}: review that part of the model (or fit only the "
@@ -372,17 +373,20 @@ def interval_marks(assessment: ModelFormAssessment) -> pd.DataFrame:
             if name in spread.index and spread.loc[name, "flagged"]:
                 r = spread.loc[name]
                 what = []
+                scale = abs(float(e["estimate"])) or 1.0
                 if r["moves_between_forms"]:
-                    what.append(f"moves by {r['spread']:.4g} between the model forms")
+                    what.append(f"moves by {number(100 * r['spread'] / scale, 2)} % of its value between the model "
+                                "forms")
                 if r["moved_loo"]:
                     what.append(f"moves in the refit without {r['moved_loo']}")
-                reasons.append(" and ".join(what) + f", more than its half-width {r['half_width']:.2g}: it depends "
-                               "on the model form or on the tests fitted (the interval spans those estimates)")
+                half = number(100 * r["half_width"] / scale, 2)
+                reasons.append(" and ".join(what) + f", more than its half-width ({half} %): it depends on the model "
+                               "form or on the tests fitted (the interval spans those estimates)")
                 steps.append("add bench tests that tell the forms apart (other velocity amplitudes, the stroke "
                              "sections where the forms differ)")
             if worst is not None and worst["prediction_over_noise"] > HELDOUT_MARK:
                 reasons.append(f"the held-out test {worst['test_id']} is predicted to "
-                               f"{worst['prediction_over_noise']:.2g} x its noise (fitted without it)")
+                               f"{number(worst['prediction_over_noise'], 2)} x its noise (fitted without it)")
                 steps.append(f"do not use the calibrated design beyond the fitted tests' velocities (the worst "
                              f"held-out test is {worst['test_id']})")
         marked = bool(reasons)

@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.reports import ReportWriter
+from workbench.reports.display import number
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import relative_path
 from workbench.studies.calibrate.result import Result
@@ -31,7 +32,7 @@ def _rate(result: Result, tests) -> str:
     if not rates:
         return "—"
     lo, hi = min(rates), max(rates)
-    return f"{lo:.4g} Hz" if np.isclose(lo, hi, rtol=1e-3) else f"{lo:.4g}–{hi:.4g} Hz"
+    return f"{number(lo, 4)} Hz" if np.isclose(lo, hi, rtol=1e-3) else f"{number(lo, 4)}–{number(hi, 4)} Hz"
 
 
 def _conversions(record) -> str:
@@ -40,7 +41,8 @@ def _conversions(record) -> str:
         if c["role"] == "test_id":
             continue
         conv = "as SI" if c["unit"] == c["si_unit"] and c["offset"] == 0.0 else (
-            f"{c['unit']} → {c['si_unit']} (× {c['scale']:.6g}" + (f" + {c['offset']:.6g}" if c["offset"] else "") + ")")
+            f"{c['unit']} → {c['si_unit']} (× {number(c['scale'], 6)}" + (f" + {number(c['offset'], 6)}" if c["offset"]
+                                                                          else "") + ")")
         sign = "" if c["sign"] == "as written" else f", {c['sign']}"
         parts.append(f"{c['header']}: {conv}{sign}")
     return "; ".join(parts)
@@ -49,7 +51,7 @@ def _conversions(record) -> str:
 def _conditions(record) -> str:
     out = []
     for tid, cond in record.conditions.items():
-        items = [f"{name} {value * _CONDITION_UNITS[name][1]:.4g} {_CONDITION_UNITS[name][0]} ({source})"
+        items = [f"{name} {number(value * _CONDITION_UNITS[name][1], 4)} {_CONDITION_UNITS[name][0]} ({source})"
                  for name, (value, source) in cond.items()]
         if items:
             out.append((f"{tid}: " if len(record.conditions) > 1 else "") + ", ".join(items))
