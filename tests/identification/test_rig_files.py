@@ -250,7 +250,7 @@ def test_problems_of_a_rig_file_on_its_own(tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("\n".join(good) + "\n", encoding="utf-8")
     found = problems_of_rig_file(bad)
-    assert all(isinstance(p, FileProblem) and p.path == str(bad.resolve()) for p in found)
+    assert all(isinstance(p, FileProblem) and p.path == str(bad) for p in found)
     assert [(p.line, p.severity) for p in found] == [(40, "error"), (15, "warning")], [str(p) for p in found]
     assert "column 'Disp [mm]'" in found[0].key and "(got 'oops')" in str(found[0])
     good[39] = good[38].replace(good[38].split(";")[0], good[39].split(";")[0])  # line 40 repaired

@@ -640,7 +640,7 @@ def problems_of_rig_file(path, **overrides) -> list[FileProblem]:
     Parameters
     ----------
     path : path-like
-        The file (text or, with the ``xlsx`` extra, ``.xlsx``).
+        The file (text or, with the ``xlsx`` extra, ``.xlsx``); the problems name it as given.
     **overrides
         :class:`RigSpec` fields: ``columns`` (role -> header, :class:`Column` or ``{header:, unit:}``),
         ``delimiter``, ``decimal``, ``header_row``, ``encoding``, ``extension``, ``force``, ``conditions``,
@@ -674,11 +674,12 @@ def problems_of_rig_file(path, **overrides) -> list[FileProblem]:
             return [FileProblem(path, "header", None, _NO_COLUMNS + "; state the columns")]
     columns = {r: (c if isinstance(c, Column) else Column(c) if isinstance(c, str) else Column(**c))
                for r, c in columns.items()}
-    spec = RigSpec((FileEntry(str(path.resolve())),), columns, **overrides)
+    spec = RigSpec((FileEntry(glob.escape(str(path.resolve()))),), columns, **overrides)
     data = read_rig_data(spec, path.parent)
     problems = list(data.problems)
     if design is not None:
         cols = {tid: {c["role"]: c["header"] for c in r.columns} for r in data.files for tid in r.tests}
         cond = {tid: c for r in data.files for tid, c in r.conditions.items()}
         problems += plausibility_problems(data.tests, design, columns=cols, conditions=cond)
-    return [file_problem(p) for p in problems]
+    given, resolved = str(path), str(path.resolve())
+    return [file_problem(replace(p, file=given) if p.file == resolved else p) for p in problems]
