@@ -233,6 +233,17 @@ def test_broken_rig_files_stop_the_study_naming_file_and_line(tmp_path, capsys):
         where = re.escape(f"{data}: line ") + (str(line) if line else r"\d+") + r"\b"
         assert "Traceback" not in err and re.search(where, err) and phrase in err, (name, err)
         assert not (folder / "out").exists(), name
+    # `workbench validate` lists every error of the data, one a line, each naming the file and its line
+    folder = tmp_path / "two errors"
+    folder.mkdir()
+    lines = list(good)
+    _set(lines, 17, 2, "12,3x")
+    _set(lines, 30, 1, "x")
+    (folder / "run02.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    (folder / "study.yaml").write_text(study_text)
+    assert main(["validate", str(folder / "study.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert f"{folder / 'run02.csv'}:17:" in err and f"{folder / 'run02.csv'}:30:" in err and "Traceback" not in err, err
 
 
 # --- one file on its own ------------------------------------------------------------------------------

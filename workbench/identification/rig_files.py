@@ -123,17 +123,20 @@ class RigSpec:
     sample_rate_Hz: float | None = None
 
 
-class RigDataError(StudyFileError):
-    """Every error of a data section: the first as a :class:`StudyFileError`, the others listed below it."""
+class RigDataError(StudyFileError, InputError):
+    """Every error of a data section: the first as a :class:`StudyFileError`, the others listed below it;
+    ``problems`` as :class:`~workbench.errors.FileProblem` (``workbench validate`` lists them one a line),
+    ``data_problems`` as :class:`Problem`."""
 
     def __init__(self, problems: list[Problem]):
-        self.problems = list(problems)
-        first = self.problems[0]
-        super().__init__(first.file, first.where, first.value, first.message)
+        self.data_problems = list(problems)
+        self.problems = [file_problem(p) for p in self.data_problems]
+        first = self.data_problems[0]
+        StudyFileError.__init__(self, first.file, first.where, first.value, first.message)
 
     def __str__(self) -> str:
         text = StudyFileError.__str__(self)
-        rest = self.problems[1:]
+        rest = self.data_problems[1:]
         if rest:
             text += f"\n  and {len(rest)} more problem(s) in the data:\n" + "\n".join(f"  {p}" for p in rest)
         return text
