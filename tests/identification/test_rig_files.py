@@ -304,8 +304,13 @@ def test_bom_is_detected(tmp_path):
 def test_the_example_study_reports_what_it_read(tmp_path):
     """The shipped rig-file study end to end: the report's data section says per file what was read (rows,
     rate, units converted, sign, conditions, metadata), shows the raw loops; the estimates hold the truth
-    and are not marked (the data are of the fitted form)."""
-    out = studies.run_study(RIG_STUDY, tmp_path / "report")
+    and are not marked (the data are of the fitted form). One model form here, for time: the data section
+    does not depend on the forms fitted."""
+    for name in ("run01.csv", "run02.csv"):
+        (tmp_path / name).write_text((EXAMPLE / name).read_text(encoding="utf-8"), encoding="utf-8")
+    (tmp_path / "study.yaml").write_text(RIG_STUDY.read_text().replace("max_step_s: 2.0e-4",
+                                                                       "max_step_s: 2.0e-4\nsolver: dynamic"))
+    out = studies.run_study(tmp_path / "study.yaml", tmp_path / "report")
     text = (out / "report.md").read_text()
     section = text.split("## The bench data: what was read, what was dropped", 1)[1].split("\n## ", 1)[0]
     assert "Read 2 test(s) from 2 file(s) (run*.csv)" in section
