@@ -69,9 +69,9 @@ class SignSpec(StudyModel):
 
 
 class DataSpec(StudyModel):
-    """The bench data: an SI file (``path``: test_id, t_s, x_m, F_N) or rig files (``files`` and ``columns``),
-    relative to the study file; the sample rate [Hz] of files without time, and the time [s] at the start of
-    each test that is simulated but not fitted."""
+    """The bench data: an SI file (``path``: test_id, t_s, x_m, F_N) or rig files (``files``, their ``columns``
+    mapped or found by their names), relative to the study file; the sample rate [Hz] of files without time,
+    and the time [s] at the start of each test that is simulated but not fitted."""
 
     path: str | None = None
     files: str | list[str | FileSpec] | None = None
