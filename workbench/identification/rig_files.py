@@ -361,11 +361,12 @@ def _parse_rows(rows, numbers, start, units, decimal, path, problems):
 
 
 # --- from rows to tests ----------------------------------------------------------------------------
-def _condition(value, name: str, key: str, path, problems):
+def _condition(value, name: str, key: str, path, problems, severity: str = "error"):
     try:
         return to_si(value, CONDITIONS[name], key=key)
     except InputError as exc:
-        problems.append(Problem(str(path), key, value, str(exc)))
+        note = "; not used as the test's condition" if severity == "warning" else ""
+        problems.append(Problem(str(path), key, value, str(exc).removeprefix(f"{key}: ") + note, severity))
         return None
 
 
@@ -381,7 +382,7 @@ def _conditions(entry: FileEntry, spec: RigSpec, meta: dict, path, problems) -> 
                 if not m or not (m.group(2) or unit):
                     continue  # a condition without a number or a unit is left as text
                 value = _condition(f"{m.group(1)} {m.group(2) or unit}".strip(), name, f"metadata {key!r}", path,
-                                   problems)
+                                   problems, "warning")  # a rig's free text: never a reason to stop
                 if value is not None:
                     from_meta[name] = value
     for name in CONDITIONS:
