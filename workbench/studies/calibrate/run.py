@@ -10,7 +10,7 @@ from workbench.identification import (
     assess_model_forms,
     changes_from_base,
     error_concentration,
-    header_comments,
+    interval_marks,
     recovery_table,
 )
 from workbench.studies.base import StudyContext
@@ -31,7 +31,8 @@ def _first_pass_error(fitted: pd.DataFrame) -> pd.DataFrame:
 def execute(config: Config, ctx: StudyContext) -> Result:
     """Calibrate the study's design against its bench data (method in
     :mod:`workbench.identification.calibration`)."""
-    design, tests, params, data_file = load(config, ctx.study_path)
+    design, data, params = load(config, ctx.study_path)
+    tests = data.tests
     base = config.design.model_copy(update={"overrides": {}, "Ce": None, "Cw": None}).build(ctx.study_path)
     assessment = assess_model_forms(
         design, tests, params, config.solvers, max_step=config.max_step_s, weighting=config.weighting,
@@ -40,12 +41,13 @@ def execute(config: Config, ctx: StudyContext) -> Result:
         bootstrap=config.bootstrap, bootstrap_block_s=config.bootstrap_block_s, seed=config.seed,
         max_nfev=config.max_evaluations, first_pass=config.first_pass)
     res = assessment.best.result
-    estimates = _signed_estimates(res.estimates, assessment.signed)
+    estimates = _signed_estimates(res.estimates, assessment.signed, interval_marks(assessment))
     holes = design.inlet_positions[0]
     holes = holes[np.isfinite(holes)]
     return Result(
         config=config, design_name=design.name, start_design=design, design_changes=changes_from_base(design, base),
-        data_file=data_file, data_header=tuple(header_comments(data_file)), n_tests=len(tests),
+        data=data, data_file=data.first_file, data_header=data.files[0].metadata if len(data.files) == 1 else (),
+        n_tests=len(tests),
         n_samples=sum(t.samples for t in tests), time_sources=tuple(sorted({t.time_source for t in tests})),
         estimates=estimates, tests=res.tests, stages=res.convex.stages, correlation=res.correlation,
         identifiability=res.identifiability, fitted=res.fitted,
@@ -58,9 +60,11 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     )
 
 
-def _signed_estimates(estimates: pd.DataFrame, signed: pd.DataFrame) -> pd.DataFrame:
+def _signed_estimates(estimates: pd.DataFrame, signed: pd.DataFrame, marks: pd.DataFrame) -> pd.DataFrame:
     """The best form's estimates with the signed interval in ``std_error``, ``ci_low``, ``ci_high``
-    and ``relative_ci`` (the Jacobian one kept as ``jacobian_*``), and its basis."""
+    and ``relative_ci`` (the Jacobian one kept as ``jacobian_*``), its basis, and the mark of an interval
+    the residual checks cannot support (``caution``, ``caution_reason``, ``caution_next_step``:
+    :func:`workbench.identification.interval_marks`)."""
     out = estimates.copy()
     for c in ("std_error", "ci_low", "ci_high", "relative_ci"):
         out[f"jacobian_{c}"] = out[c]
@@ -69,6 +73,10 @@ def _signed_estimates(estimates: pd.DataFrame, signed: pd.DataFrame) -> pd.DataF
         out[c] = out["parameter"].map(s[c])
     out["interval_basis"] = out["parameter"].map(s["basis"]).fillna("")
     out["interval_widened_by"] = out["parameter"].map(s["widened_by"]).fillna("")
+    m = marks.set_index("parameter")
+    out["caution"] = out["parameter"].map(m["mark"]).fillna("")
+    out["caution_reason"] = out["parameter"].map(m["reason"]).fillna("")
+    out["caution_next_step"] = out["parameter"].map(m["next_step"]).fillna("")
     return out
 
 
