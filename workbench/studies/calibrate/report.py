@@ -24,7 +24,7 @@ from workbench.reports.display import percent, quantity
 from workbench.reports.figures import LoopCurve, format_value, fx_loop_figure
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
-from workbench.reports.sections import design_title, relative_path
+from workbench.reports.sections import design_title, inherited_values_section, relative_path
 from workbench.studies.base import StudyContext
 from workbench.studies.calibrate import checks, data_report
 from workbench.studies.calibrate.result import Result
@@ -378,6 +378,9 @@ def write(result: Result, ctx: StudyContext) -> None:
             "calibrated value with its interval in its provenance, every other value with the base's provenance; "
             "a study uses it with `design: {base: <path of the file>}`. Its parameter table: "
             "`parameters_calibrated_design.csv`.")),
+        Section("Values the design file did not set (inherited or schema defaults)", "\n".join(
+            inherited_values_section(((k, i.provenance) for k, i in result.start_design.info.items()),
+                                     result.design_name)[2:])),
         Section("Assumptions", "\n".join([
             "- The model is the paper's (eqs. 1-18) as read in `docs/damper-model.md`; every parameter",
             "  not calibrated keeps the design's value (`parameters_calibrated_design.csv`, with provenance).",
