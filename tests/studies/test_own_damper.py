@@ -86,6 +86,21 @@ def test_the_crossover_variant_lists_what_it_inherits_and_names_only_itself(exam
     assert "inherited from PD-28" in text and "`mu0`" in text
 
 
+def test_the_calibration_of_the_example_recovers_its_truth_and_names_only_itself(example):
+    result = run_study(example / "calibrate.yaml", example / "calibrated")
+    for page in ("report.md", "report.html"):
+        text = (example / "calibrated" / page).read_text(encoding="utf-8")
+        assert "PD-28" in text
+        for word in FOREIGN:
+            assert word not in text, (page, word)
+        assert "valve_max_lift" in text
+    est = pd.read_csv(example / "calibrated" / "estimates.csv").set_index("parameter")
+    truth = yaml.safe_load((example / "calibrate.yaml").read_text(encoding="utf-8"))["known_truth"]
+    for name, value in truth.items():
+        assert abs(est.loc[name, "estimate"] - value) <= 0.05 * value, (name, est.loc[name, "estimate"])
+    assert result is not None
+
+
 def test_an_override_with_a_unit_is_the_same_override_in_si(example):
     from workbench.studies import load_study
 
