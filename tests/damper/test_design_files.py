@@ -199,3 +199,11 @@ def test_a_design_with_holes_of_several_diameters_is_written_as_a_list_of_holes_
     np.testing.assert_allclose(back.inlet_positions, base.inlet_positions, rtol=1e-12)
     for name in base.params:
         np.testing.assert_allclose(back.params[name], base.params[name], rtol=1e-12, err_msg=name)
+
+
+def test_the_explorer_opens_any_design_file_by_its_name():
+    from workbench.explorer.model import load_start
+
+    design, label = load_start(EXAMPLE)
+    assert design.name == "PD-28" and label == "PD-28 (pd28_damper.yaml)"
+    assert design.params["D"][0] == pytest.approx(0.028)

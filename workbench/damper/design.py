@@ -417,8 +417,11 @@ def parameter_table(design: DamperDesigns | None = None) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Columns ``name``, ``value`` (in ``unit``, SI), ``unit``, ``provenance``, ``description``.
+        Columns ``name``, ``value`` (in ``unit``, SI), ``unit``, ``as_written`` (the value in the unit
+        its design file wrote it in, where that is not SI), ``provenance``, ``description``.
     """
+    from workbench.units import from_si
+
     design = design if design is not None else reference_design()
     rows = []
     for name, inf in design.info.items():
@@ -426,7 +429,14 @@ def parameter_table(design: DamperDesigns | None = None) -> pd.DataFrame:
             val = design.value(name)
         except InputError:
             continue
-        rows.append({"name": name, "value": float(val[0]), "unit": inf.unit,
+        v = float(np.ravel(val)[0])
+        written = ""
+        if inf.file_unit and inf.file_unit != inf.unit and np.isfinite(v):
+            try:
+                written = f"{float(from_si(v, inf.unit, inf.file_unit)):.6g} {inf.file_unit}"
+            except InputError:
+                written = ""
+        rows.append({"name": name, "value": v, "unit": inf.unit, "as_written": written,
                      "provenance": inf.provenance, "description": inf.description})
     return pd.DataFrame(rows)
 
