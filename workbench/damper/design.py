@@ -350,7 +350,7 @@ def _read_cached(path: str, mtime_ns: int, size: int, chain: tuple):
     return read_design_file(path, _chain=chain)
 
 
-def load_design(path: str | Path, *, _chain: tuple = ()) -> DamperDesigns:
+def load_design(path: str | Path) -> DamperDesigns:
     """A single design (batch of one) from a design file (:mod:`workbench.damper.design_schema`).
 
     Parameters
@@ -370,6 +370,24 @@ def load_design(path: str | Path, *, _chain: tuple = ()) -> DamperDesigns:
         :class:`~workbench.errors.FileProblems` listing every error of the file (key path, value,
         line, what is allowed); warnings (unusual values) are issued as :class:`DesignWarning`.
     """
+    return load_design_in_chain(path, ())
+
+
+def load_design_in_chain(path: str | Path, chain: tuple) -> DamperDesigns:
+    """:func:`load_design` for a file another file ``extends:``.
+
+    Parameters
+    ----------
+    path : str or Path
+        Design file [-].
+    chain : tuple of Path
+        The files already being read, resolved [-]: a circle of ``extends:`` is refused.
+
+    Returns
+    -------
+    DamperDesigns
+        A batch of one design [SI].
+    """
     import os
     import warnings
 
@@ -379,7 +397,7 @@ def load_design(path: str | Path, *, _chain: tuple = ()) -> DamperDesigns:
         stamp = (st.st_mtime_ns, st.st_size)
     except OSError:
         stamp = (0, 0)
-    design, problems = _read_cached(str(path), *stamp, tuple(_chain))
+    design, problems = _read_cached(str(path), *stamp, tuple(chain))
     problems.raise_errors()
     for w in problems.warnings:
         warnings.warn(str(w), DesignWarning, stacklevel=2)

@@ -69,7 +69,7 @@ def _path_text(keys: tuple) -> str:
 
 def _resolve_extends(target: str, path: Path, chain: tuple):
     """The design a file extends: a built-in name or a file relative to ``path``."""
-    from workbench.damper.design import PARAMETER_DIR, load_design
+    from workbench.damper.design import PARAMETER_DIR, load_design, load_design_in_chain
 
     if target in BUILTIN_NAMES:
         return load_design(PARAMETER_DIR / BUILTIN_NAMES[target])
@@ -77,7 +77,7 @@ def _resolve_extends(target: str, path: Path, chain: tuple):
     other = other if other.is_absolute() else path.parent / other
     if other.resolve() in chain:
         raise InputError(f"extends {target!r} makes a circle ({' -> '.join(p.name for p in chain)} -> {other.name})")
-    return load_design(other, _chain=chain)
+    return load_design_in_chain(other, chain)
 
 
 def read_design_file(path: str | Path, *, _chain: tuple = ()):
