@@ -128,3 +128,13 @@ def test_an_override_in_a_unit_of_the_wrong_dimension_is_an_error_naming_the_key
     assert main(["validate", str(path)]) == 2
     err = capsys.readouterr().err
     assert "design.overrides.d0" in err and "Traceback" not in err
+
+
+def test_the_valve_study_of_the_example_needs_no_table_and_names_only_itself(example):
+    run_study(example / "ce.yaml", example / "ce")
+    text = (example / "ce" / "report.md").read_text(encoding="utf-8")
+    assert "PD-28" in text and "ce_table: null" in text
+    for word in (*FOREIGN, "0.3153", "Table 1"):
+        assert word not in text, word
+    cw = pd.read_csv(example / "ce" / "cw.csv")
+    assert not cw["source"].str.contains("table").any()

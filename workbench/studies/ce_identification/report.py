@@ -6,6 +6,7 @@ Every number in the prose is formatted from the
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
 from workbench.reports import ReportWriter
@@ -13,7 +14,7 @@ from workbench.reports.display import number, quantity
 from workbench.reports.figures import LoopCurve, fx_loop_figure
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
-from workbench.reports.sections import design_title, relative_path
+from workbench.reports.sections import design_title, inherited_values_section, relative_path
 from workbench.reports.writer import markdown_table
 from workbench.studies.base import StudyContext
 from workbench.studies.ce_identification.result import Result
@@ -42,7 +43,7 @@ def _tables(result: Result, out: ReportWriter) -> dict[str, str]:
     md = {"geometry": out.table("geometry", result.geometry_table),
           "cw": out.table("cw", result.cw, float_format=".5g"),
           "ce": out.table("ce", result.ce),
-          "table": out.table("ce_table_input", result.table_input),
+          "table": out.table("ce_table_input", result.table_input) if len(result.table_input) else "",
           "absolute": out.table("absolute_lifts", result.absolute_lifts),
           "stress": out.table("max_bending_stress", result.stress),
           "shear": out.table("shear_correction", result.shear)}
@@ -91,7 +92,8 @@ def _lift_figure(result: Result, out: ReportWriter) -> None:
         ax_w.plot(r_mm, result.profile_lift[label] * 1e6, style,
                   label=f"{label}: w(r_s) = {result.profile_outer_lift[label] * 1e6:.2f} um")
     tab = result.table_lift_fea * 1e6 * p_mpa * 1e6  # um at the profile pressure
-    ax_w.axhline(tab, color="k", lw=0.8, ls=":", label=f"table FEA lift at r_s ({tab:.2f} um)")
+    if np.isfinite(tab):
+        ax_w.axhline(tab, color="k", lw=0.8, ls=":", label=f"table FEA lift at r_s ({tab:.2f} um)")
     for r in (r1, r2):
         ax_p.axvline(r * 1e3, color="gray", lw=0.5)
         ax_w.axvline(r * 1e3, color="gray", lw=0.5)
@@ -122,7 +124,8 @@ def _intro(result: Result, ctx: StudyContext, md_geo: str) -> list[str]:
         f"{cfg.stack} stack",
         "(free-sliding shims bend together, stiffness E sum(h^3)/(12(1-nu^2)), the assumption behind eq. (17)).",
         "Plate solver: exact axisymmetric Kirchhoff solution of eqs. (15)-(16) (`workbench.shim`).",
-        f"External table: `{cfg.ce_table}` — **{cfg.ce_table_label}**.", "", md_geo,
+        (f"External table: `{cfg.ce_table}` — **{cfg.ce_table_label}**." if cfg.ce_table is not None else
+         "No FEA or measured table of this valve (`ce_table: null`): plate theory only."), "", md_geo,
     ]
 
 
@@ -153,6 +156,18 @@ def _cw_ce_lines(result: Result, md: dict) -> list[str]:
         "procedure). The plate is linear, so the ratio does not depend on the pressure (largest spread "
         f"{'0, to round-off' if spread < 1e-12 else number(spread, 2)}).", "",
         md["ce"],
+        *(_table_lines(result, md, plate, face_um, field_um, uni_um, fea_um) if cfg.ce_table is not None else [
+            "No table of this valve was given, so Ce and Cw are plate theory's alone: the paper's field and",
+            "reference are assumptions (above, each combination), and the real valve (seat, clamp, preload, contact",
+            "between shims) may differ from them by a large factor. Calibrate the valve gain G = Ce Cw on bench",
+            "tests before trusting the compression plateau.", "", md["absolute"]]),
+    ]
+
+
+def _table_lines(result: Result, md: dict, plate, face_um, field_um, uni_um, fea_um) -> list[str]:
+    cfg = result.config
+    fa0, ref0 = cfg.flat_at[0], cfg.references[0]
+    return [
         f"**Plate theory does not give the paper's {PAPER_CE}** (with the {ref0} reference, flat_at={fa0!r}:",
         f"Ce = {plate:.4f}, {plate / PAPER_CE:.2f} times the paper's), **and nothing is tuned to make it.**",
         "The reason is in the absolute lifts: the table's \"theoretical result under uniform pressure P\" is",
@@ -252,11 +267,15 @@ def _summary(result: Result) -> Summary:
     face_um, uni_um = result.plate_lift_face * 1e12, result.table_lift_uniform * 1e12
     cf = result.damper
     shear = result.shear[result.shear["stack"] == cfg.stack]["shear_over_bending_lift_percent"]
+    tabled = cfg.ce_table is not None
     numbers = [
-        KeyNumber(f"Ce, plate theory ({ref0} reference, flat_at={fa0!r})", number(plate), f"paper: {PAPER_CE}"),
-        KeyNumber("Ce, the table's own ratio (FEA / uniform)", number(result.table_ce), f"paper: {PAPER_CE}"),
+        KeyNumber(f"Ce, plate theory ({ref0} reference, flat_at={fa0!r})", number(plate),
+                  f"paper: {PAPER_CE}" if tabled else ""),
+        *([KeyNumber("Ce, the table's own ratio (FEA / uniform)", number(result.table_ce), f"paper: {PAPER_CE}")]
+          if tabled else []),
         KeyNumber("Cw, uniform pressure over the whole face", f"{number(result.cw_plate['whole_face'])} m⁴"),
-        KeyNumber("lift under uniform P: plate theory / the table's", number(face_um / uni_um, 3)),
+        *([KeyNumber("lift under uniform P: plate theory / the table's", number(face_um / uni_um, 3))]
+          if tabled else []),
         KeyNumber(f"Mindlin shear over bending lift ({cfg.stack} stack)", f"{number(float(shear.max()), 3)} %",
                   f"< {number(SHEAR_ADEQUATE_PERCENT)} % for thin-plate theory", float(shear.max()) >= SHEAR_ADEQUATE_PERCENT),
     ]
@@ -273,6 +292,12 @@ def _summary(result: Result) -> Summary:
     if float(shear.max()) >= SHEAR_ADEQUATE_PERCENT:
         outside.append(f"Thin-plate theory is not adequate for the {cfg.stack} stack: the shear deflection adds "
                        f"{number(float(shear.max()), 3)} % to the bending lift.")
+    if not tabled:
+        verdict = (f"For the {result.design.name} valve, Kirchhoff plate theory gives Ce = {number(plate)} and Cw = "
+                   f"{number(result.cw_plate['whole_face'])} m⁴ (no FEA or measured table to compare with){delta}.")
+        step = ("Use `Ce: plate` and `Cw: plate` in the damper studies, and calibrate the valve gain G = Ce Cw on "
+                "bench tests (a study of `kind: calibrate`) before trusting the compression plateau.")
+        return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
     verdict = (f"Kirchhoff plate theory gives Ce = {number(plate)}, {plate / PAPER_CE:.2f} × the paper's {PAPER_CE}, "
                f"and nothing is tuned to close the gap: its lift under uniform pressure is {face_um / uni_um:.1f} × "
                f"the table's, so the paper's FEA model had details it does not give{delta}.")
@@ -300,9 +325,14 @@ def write(result: Result, ctx: StudyContext) -> None:
                 Section("Ce of every field shape and reference", md["ce"]),
                 Section("Absolute lifts and the table as read", "\n".join(cw_ce[i_abs:])),
                 Section("Lift profile and stresses in the shims", "\n".join(_profile_stress_lines(result, md)[1:])),
+                Section("Values the design file did not set (inherited or schema defaults)", "\n".join(
+                    inherited_values_section(((k, i.provenance) for k, i in result.design.info.items()),
+                                             result.design.name)[2:])),
                 Section("Sources and assumptions", "\n".join([
-                    f"- The paper, sec. 2.2.5 (eqs. 14-18), Table 1 (copied to `{cfg.ce_table}`), Table 2 (geometry);",
-                    "  `docs/damper-model.md` (uniform reference over r0..r_s for Cw; Table 1 not to be tuned to).",
+                    (f"- The paper, sec. 2.2.5 (eqs. 14-18), Table 1 (copied to `{cfg.ce_table}`), Table 2 (geometry);"
+                     if cfg.ce_table is not None else
+                     f"- The paper's sec. 2.2.5 (eqs. 14-18) for the method; the geometry of `{cfg.design.base}`;"),
+                    "  `docs/damper-model.md` (uniform reference over r0..r_s for Cw; a table not to be tuned to).",
                     "- Kirchhoff plate theory for a clamped-free annulus; free-sliding shims of equal radius; no seat",
                     "  contact, no preload; the design's lift stop `valve_max_lift` = "
                     f"{quantity(result.design.params['valve_max_lift'][0], 'm')}.",
@@ -315,5 +345,6 @@ def write(result: Result, ctx: StudyContext) -> None:
                          Figure("stack_curve.png", "the compression stack's lift and stiffness against pressure")])
     write_page(out, page)
     plate = result.ce.iloc[0]
-    ctx.headline = (f"Ce: Table 1 {result.table_ce:.4f}, {plate['source']} {plate['Ce']:.4f} "
+    table_words = f"Table 1 {result.table_ce:.4f}, " if cfg.ce_table is not None else ""
+    ctx.headline = (f"Ce: {table_words}{plate['source']} {plate['Ce']:.4f} "
                     f"({plate['decay shape (flat_at)']} decay, {plate['uniform reference']} reference)")

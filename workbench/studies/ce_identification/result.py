@@ -79,7 +79,7 @@ class Result:
     design: DamperDesigns
     design_changes: dict
     geometry: tuple
-    table_path: Path
+    table_path: Path | None
     geometry_table: pd.DataFrame
     cw: pd.DataFrame
     ce: pd.DataFrame

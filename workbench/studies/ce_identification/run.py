@@ -68,6 +68,8 @@ def _cw_table(geom, stack: str, table_path: str, table_label: str) -> tuple[pd.D
                      "uniform pressure over": "r0..r_s (whole face)" if ref == "whole_face" else "r1..r2 (plateau)",
                      "Cw_m4": float(val), "lift_um_per_MPa": shim_lift(1e6, 1.0, float(val), E, sum_h3) * 1e6,
                      "provenance": prov})
+    if table_path is None:
+        return pd.DataFrame(rows), plate, rows[0]["lift_um_per_MPa"]
     cw_tab, prov = resolve_cw(table_path, *geom, table_name=relative_path(table_path))
     rows.append({"source": f"table ({table_label})", "uniform pressure over": "not stated (FEA 'theoretical')",
                  "Cw_m4": float(cw_tab), "lift_um_per_MPa": shim_lift(1e6, 1.0, float(cw_tab), E, sum_h3) * 1e6,
@@ -88,6 +90,8 @@ def _ce_table(config: Config, geom, table_est) -> tuple[pd.DataFrame, dict]:
                          "uniform reference": ref, "Ce": float(est.value),
                          "spread_over_pressures": float(est.maximum - est.minimum),
                          "ratio_to_paper": float(est.value) / PAPER_CE})
+    if table_est is None:  # plate theory only: no table, and the paper's Ce is another valve's
+        return pd.DataFrame(rows), plate
     rows.append({"source": f"table: {config.ce_table_label} (mean fea/uniform)", "decay shape (flat_at)": "quadratic (FEA)",
                  "uniform reference": "not stated", "Ce": float(table_est.value),
                  "spread_over_pressures": float(table_est.maximum - table_est.minimum),
@@ -217,9 +221,12 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     base = config.design.model_copy(update={"overrides": {}, "Ce": None, "Cw": None}).build(ctx.study_path)
     geom = shim_geometry(design)
     r0, r1, r2, rs, h, E, nu = geom
-    table_path = coefficient_spec(config.ce_table, ctx.study_path)
-    table = read_ce_table(table_path)
-    table_est = table_ce(table_path, name=relative_path(table_path))
+    if config.ce_table is not None:
+        table_path = coefficient_spec(config.ce_table, ctx.study_path)
+        table = read_ce_table(table_path)
+        table_est = table_ce(table_path, name=relative_path(table_path))
+    else:
+        table_path = table = table_est = None
     cw_df, cw_plate, cw_lift = _cw_table(geom, config.stack, table_path, config.ce_table_label)
     ce_df, ce_plate = _ce_table(config, geom, table_est)
 
@@ -229,7 +236,7 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     d_field = shim_stack_deflection(1e6, paper_pressure_field(r0, r1, r2, rs, flat_at=fa0), r0, rs, h, E, nu, **kw)
     d_face = shim_stack_deflection(1e6, reference_pressure_field(r0, r1, r2, rs, reference="whole_face"),
                                    r0, rs, h, E, nu, **kw)
-    tab_fea, tab_uni = mean_lift_per_pressure(table)
+    tab_fea, tab_uni = mean_lift_per_pressure(table) if table is not None else (np.nan, np.nan)
     w_tab_fea, w_tab_uni = tab_fea * 1e6, tab_uni * 1e6  # m per MPa
     abs_df = pd.DataFrame([
         {"lift at r_s per MPa": "uniform P over r0..r_s", "plate_theory_um": float(d_face.outer_lift) * 1e6,
@@ -237,6 +244,8 @@ def execute(config: Config, ctx: StudyContext) -> Result:
         {"lift at r_s per MPa": f"paper's field (flat_at={fa0!r})", "plate_theory_um": float(d_field.outer_lift) * 1e6,
          "table_um": w_tab_fea * 1e6, "plate_over_table": float(d_field.outer_lift) / w_tab_fea},
     ])
+    if table is None:
+        abs_df = abs_df[["lift at r_s per MPa", "plate_theory_um"]]
     fields = _fields(config, geom)
     radii, prof_p, prof_w, prof_out = _lift_profiles(config, geom, fields)
     stress_df, shear_df = _stress_and_shear(config, geom, fields)
@@ -248,10 +257,12 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     thickness = {st: bending_thickness(h, st) for st in STACK_MODES}
     return Result(
         config=config, design=design, design_changes=changes_from_base(design, base), geometry=geom,
-        table_path=Path(table_path), geometry_table=_geometry_table(geom, config.stack), cw=cw_df, ce=ce_df,
-        table_input=_table_input(table), absolute_lifts=abs_df, stress=stress_df, shear=shear_df,
-        cw_plate=cw_plate, cw_lift_per_MPa_um=float(cw_lift), ce_plate=ce_plate, table_ce=float(table_est.value),
-        table_ce_printed=float("nan") if table_est.printed_mean is None else float(table_est.printed_mean),
+        table_path=None if table_path is None else Path(table_path), geometry_table=_geometry_table(geom, config.stack), cw=cw_df, ce=ce_df,
+        table_input=_table_input(table) if table is not None else pd.DataFrame(), absolute_lifts=abs_df, stress=stress_df, shear=shear_df,
+        cw_plate=cw_plate, cw_lift_per_MPa_um=float(cw_lift), ce_plate=ce_plate,
+        table_ce=float("nan") if table_est is None else float(table_est.value),
+        table_ce_printed=(float("nan") if table_est is None or table_est.printed_mean is None
+                          else float(table_est.printed_mean)),
         table_lift_fea=tab_fea, table_lift_uniform=tab_uni,
         plate_lift_face=float(d_face.outer_lift) / 1e6, plate_lift_field=float(d_field.outer_lift) / 1e6,
         radii=radii, profile_pressure=prof_p, profile_lift=prof_w, profile_outer_lift=prof_out,

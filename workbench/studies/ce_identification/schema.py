@@ -38,7 +38,7 @@ def _default_cases():
 class Config(StudyConfig):
     kind: Literal["ce_identification"] = "ce_identification"
     design: DesignSpec = Field(default_factory=DesignSpec)
-    ce_table: str = "data/table1_ce.csv"
+    ce_table: str | None = "data/table1_ce.csv"  # null: no FEA or measured table (plate theory only)
     ce_table_label: str = "the paper's Table 1"
     flat_at: list[Literal["peak", "zero"]] = Field(default=["peak", "zero"], min_length=1)
     references: list[Literal["whole_face", "plateau"]] = Field(default=["whole_face", "plateau"],
@@ -90,10 +90,12 @@ def check(config: Config, path) -> None:
     path = Path(path)
     design = config.design.build(path)
     check_stroke(design, config.excitation.build(), path, "excitation.amplitude_m")
-    table = Path(coefficient_spec(config.ce_table, path))
-    if not table.is_file():
-        raise StudyFileError(path, "ce_table", config.ce_table, f"Ce table file {str(table)!r} not found")
-    read_ce_table(table)  # a broken table raises naming its file, line and column
+    if config.ce_table is not None:
+        table = Path(coefficient_spec(config.ce_table, path))
+        if not table.is_file():
+            raise StudyFileError(path, "ce_table", config.ce_table, f"Ce table file {str(table)!r} not found "
+                                 "(write `ce_table: null` for a valve without an FEA or measured table)")
+        read_ce_table(table)  # a broken table raises naming its file, line and column
     for k, p in enumerate(config.pressures_MPa):
         if not p > 0:
             raise StudyFileError(path, f"pressures_MPa[{k}]", p, "must be > 0 MPa")
