@@ -39,8 +39,11 @@ MODEL_VERSION = f"workbench-{__version__}-damper-1"
 
 
 def digest(*parts) -> str:
-    """A stable hash of numpy arrays, numbers, strings and JSON-able structures."""
-    h = hashlib.sha256(MODEL_VERSION.encode())
+    """A stable hash of numpy arrays, numbers, strings and JSON-able structures, seeded with the model
+    fingerprint (:mod:`workbench.fingerprint`): a cache entry of another model never matches."""
+    from workbench.fingerprint import model_fingerprint
+
+    h = hashlib.sha256((MODEL_VERSION + model_fingerprint()).encode())
     for part in parts:
         if isinstance(part, np.ndarray):
             a = np.ascontiguousarray(part)

@@ -75,6 +75,7 @@ def test_the_example_in_mm_and_in_si_gives_the_same_report_numbers_and_names_onl
             assert word not in text, (page, word)
         assert "did not set" in text
         assert "valve_max_lift" in text  # a schema default the file left out, listed
+        assert "Model fingerprint" in text
 
 
 def test_the_crossover_variant_lists_what_it_inherits_and_names_only_itself(example):

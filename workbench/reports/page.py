@@ -137,7 +137,9 @@ def write_page(writer, page: Page, name: str = "report") -> Path:
     writer.finish()
     if getattr(writer, "collection", None) is not None:
         writer.collection.pages[name] = page
-    text = render_markdown(page)
+    from workbench.fingerprint import fingerprint_words
+
+    text = render_markdown(page).rstrip("\n") + "\n\n---\n\n" + fingerprint_words() + "\n"
     path = writer.text(f"{name}.md", text)
     writer.text(f"{name}.html", render_html(text, page.title))
     return path
