@@ -35,10 +35,32 @@ from workbench.sensitivity.distributions import UNITS
 STUDY_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}$")
 
 
+def _numbers_only(annotation) -> bool:
+    """Whether a field takes numbers and no booleans (float, int, or unions/lists of them)."""
+    import typing
+
+    if annotation in (float, int):
+        return True
+    args = typing.get_args(annotation)
+    return bool(args) and bool not in args and all(a in (float, int, type(None)) or _numbers_only(a)
+                                                         for a in args)
+
+
 class StudyModel(BaseModel):
-    """Base of every study-file section: unknown keys are refused."""
+    """Base of every study-file section: unknown keys are refused, and so is a boolean where a number
+    belongs (``frequency_Hz: true`` is not 1 Hz)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_boolean_numbers(cls, value, info):
+        field = cls.model_fields.get(info.field_name)
+        if field is not None and _numbers_only(field.annotation):
+            items = value if isinstance(value, list) else [value]
+            if any(isinstance(v, bool) for v in items):
+                raise ValueError(f"expected a number, got the boolean {value!r} (write the number itself)")
+        return value
 
 
 class StudyConfig(StudyModel):
@@ -176,9 +198,10 @@ class DesignSpec(StudyModel):
 class ExcitationSpec(StudyModel):
     """A sinusoid: amplitude and either frequency or velocity amplitude (SI units in the key names)."""
 
-    amplitude_m: float = Field(gt=0)
-    frequency_Hz: float | None = Field(default=None, gt=0)
-    velocity_amplitude_m_s: float | None = Field(default=None, gt=0)
+    # physical ranges: a damper stroke is below a metre, a bench test below 1 kHz and 100 m/s
+    amplitude_m: float = Field(gt=0, le=1.0, allow_inf_nan=False)
+    frequency_Hz: float | None = Field(default=None, gt=0, le=1000.0, allow_inf_nan=False)
+    velocity_amplitude_m_s: float | None = Field(default=None, gt=0, le=100.0, allow_inf_nan=False)
     cycles: int = Field(default=1, ge=1, le=50)
     samples_per_cycle: int = Field(default=2000, ge=50, le=200000)
 

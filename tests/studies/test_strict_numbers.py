@@ -1,0 +1,26 @@
+"""Numbers in study files are numbers: no booleans, no infinities, nothing outside a physical range."""
+
+from __future__ import annotations
+
+import pytest
+import yaml
+
+from workbench.cli import main
+
+STUDY = {"kind": "characteristic", "name": "strict", "design": {"base": "J6H36-02-00"},
+         "excitation": {"amplitude_m": 0.02, "frequency_Hz": 0.64}}
+
+
+@pytest.mark.parametrize("key, value, words", [
+    ("frequency_Hz", True, "boolean"),
+    ("frequency_Hz", float("inf"), "frequency_Hz"),
+    ("frequency_Hz", 1.0e300, "1000"),
+    ("amplitude_m", 24.6, "amplitude_m"),
+])
+def test_a_value_that_is_not_a_physical_number_is_refused_naming_the_key(tmp_path, capsys, key, value, words):
+    study = {**STUDY, "excitation": {**STUDY["excitation"], key: value}}
+    path = tmp_path / "strict.yaml"
+    path.write_text(yaml.safe_dump(study), encoding="utf-8")
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"excitation.{key}" in err and words in err and "Traceback" not in err
