@@ -84,7 +84,14 @@ def test_the_crossover_variant_lists_what_it_inherits_and_names_only_itself(exam
     assert "PD-28 crossover valve" in text and "shim stack as built" in text
     for word in FOREIGN:
         assert word not in text
-    assert "inherited from PD-28" in text and "`mu0`" in text
+    from workbench.damper.design_show import not_set_by_file
+
+    unset = not_set_by_file(load_design(example / "pd28_crossover.yaml"))
+    assert len(unset) > 40  # every scalar, the holes and the outlets come from the PD-28
+    overridden = yaml.safe_load((example / "crossover_characteristic.yaml").read_text())["design"]["overrides"]
+    for name, provenance in unset:  # each one listed by name, with where it came from (unless the study set it)
+        if name not in overridden:
+            assert f"- `{name}`: {provenance}" in text, name
 
 
 def test_the_calibration_of_the_example_recovers_its_truth_and_names_only_itself(example):
