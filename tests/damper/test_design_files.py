@@ -73,10 +73,10 @@ def test_the_schema_defaults_a_file_leaves_out_are_listed_and_nothing_else():
 
 
 def test_a_file_that_extends_another_lists_every_inherited_value(tmp_path):
-    child = {"file": "damper_design", "name": "PD-28 with a 0.6 mm d0", "source": "variant",
-             "extends": str(EXAMPLE), "parameters": {"d0": "0.6 mm"}}
+    child = {"file": "damper_design", "name": "PD-28 with a 0.55 mm d0", "source": "variant",
+             "extends": str(EXAMPLE), "parameters": {"d0": "0.55 mm"}}
     design = load_design(write(tmp_path, child))
-    assert design.params["d0"][0] == pytest.approx(6e-4)
+    assert design.params["d0"][0] == pytest.approx(5.5e-4)
     inherited = dict(not_set_by_file(design))
     assert "d0" not in inherited
     assert inherited["D"].startswith("inherited from PD-28")
@@ -154,7 +154,7 @@ def test_validate_names_every_problem_of_a_broken_design_file(tmp_path, capsys, 
 
 
 def test_a_duplicated_key_is_an_error_with_both_lines(tmp_path, capsys):
-    text = EXAMPLE.read_text(encoding="utf-8").replace("  d0: 0.5\n", "  d0: 0.5\n  d0: 0.6\n")
+    text = EXAMPLE.read_text(encoding="utf-8").replace("  d0: 0.6\n", "  d0: 0.6\n  d0: 0.7\n")
     path = tmp_path / "dup.yaml"
     path.write_text(text, encoding="utf-8")
     assert main(["validate", str(path)]) == 2

@@ -33,7 +33,7 @@ def _numeric_tables(report: Path) -> dict[str, pd.DataFrame]:
     out = {}
     for csv in sorted(report.glob("*.csv")):
         df = pd.read_csv(csv)
-        num = df.select_dtypes("number")
+        num = df.select_dtypes("number").dropna(axis=1, how="all")  # e.g. as_written: empty for an SI file
         if num.size:
             out[csv.name] = num
     return out

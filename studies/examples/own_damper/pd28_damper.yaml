@@ -15,7 +15,7 @@ parameters:
   H: 95            # inner tube height
   H_p: 12          # piston height
   # --- constant orifice and discharge
-  d0: 0.5
+  d0: 0.6
   Cd1: 0.70
   Cd2: 0.60
   # --- shim-stack valve (spring steel shims)
