@@ -12,8 +12,8 @@ dampers:
   nonlinear:
     base: J6H36-02-00            # workbench/damper/parameters/j6h36_02_00.yaml
     overrides: {}                # damper parameters by name, SI
+installation: ../workbench/pantograph/parameters/dsa_representative.yaml   # the pantograph (an installation file)
 pantograph:
-  parameters: null               # null: workbench/pantograph/parameters/dsa_representative.yaml
   overrides: {}                  # pantograph parameters by name, in the file's units (deg for angles)
 raising:
   t_end_s: 14.0

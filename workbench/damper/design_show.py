@@ -35,6 +35,12 @@ def design_rows(design) -> list[dict]:
         rows.append({"key": f"parameters.{name}", "si": f"{v:.6g} {unit}".strip(),
                      "file": _in_unit(v, unit, info.file_unit if info else ""),
                      "source": info.provenance if info else ""})
+    for name, values in (design.pattern or {}).items():  # the paper's pattern (eq. 12) that made the holes
+        info = design.info.get(name)
+        v = float(np.asarray(values)[0])
+        rows.append({"key": f"inlet_orifices.pattern.{name}", "si": f"{v:.6g} m",
+                     "file": _in_unit(v, "m", info.file_unit if info else ""),
+                     "source": info.provenance if info else ""})
     pos_info, dia_info = design.info.get("inlet_positions"), design.info.get("d1")
     for k, (x, dia) in enumerate(zip(design.inlet_positions[0], design.inlet_diameters[0])):
         info = pos_info or dia_info
