@@ -228,8 +228,11 @@ def test_a_limit_bounded_by_the_baseline_and_the_working_point_clearance(tmp_pat
     from workbench.pantograph import lowering_metrics, working_point
 
     path = small_study(tmp_path)
-    text = path.read_text().replace("  limits:\n", "  working_point_clearance_m: 0.5e-3\n  limits:\n"
-                                    "    - {output: touchdown_velocity, max: baseline}\n")
+    import re
+
+    text = re.sub(r"(?m)^  working_point_clearance_m:.*\n", "", path.read_text())  # set once, below
+    text = text.replace("  limits:\n", "  working_point_clearance_m: 0.5e-3\n  limits:\n"
+                        "    - {output: touchdown_velocity, max: baseline}\n")
     path.write_text(text)
     _, config = load_study(path)
     problem = Problem(config, path)

@@ -9,6 +9,7 @@ import yaml
 
 from workbench.errors import StudyFileError
 from workbench.pantograph.parameter_set import DEFAULT_FILE
+from workbench.reports.sections import relative_path
 from workbench.studies import load_study, run_study
 
 STUDY = Path(__file__).resolve().parents[2] / "studies" / "pantograph_compare.yaml"
@@ -126,7 +127,7 @@ def test_the_report_names_a_users_installation(tmp_path):
     path = tmp_path / "metro.yaml"
     path.write_text(yaml.safe_dump(data))
     words = _installation_words(SimpleNamespace(params=load_installation(path)))
-    assert "**Metro-SA2**" in words and str(path) in words and "drawings 12-345" in words
+    assert "**Metro-SA2**" in words and f"`{relative_path(path)}`" in words and "drawings 12-345" in words
     assert "representative" not in words and "dsa_representative" not in words
 
 
