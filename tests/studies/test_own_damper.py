@@ -146,3 +146,18 @@ def test_the_valve_study_of_the_example_needs_no_table_and_names_only_itself(exa
         assert word not in text, word
     cw = pd.read_csv(example / "ce" / "cw.csv")
     assert not cw["source"].str.contains("table").any()
+
+
+def test_the_redesign_of_the_example_writes_design_files_of_the_example_and_names_only_itself(example):
+    out = example / "redesigned"
+    run_study(example / "redesign.yaml", out)
+    for page in ("report.md", "report.html"):
+        text = (out / page).read_text(encoding="utf-8")
+        assert "PD-28" in text
+        for word in FOREIGN:
+            assert word not in text, (page, word)
+    proposals = sorted((out / "designs").glob("P*.yaml"))
+    assert proposals
+    for path in proposals:
+        design = load_design(path)  # a proposal is a design file any study loads
+        assert design.params["D"][0] == pytest.approx(0.028) and design.params["s_a"][0] == pytest.approx(0.040)
