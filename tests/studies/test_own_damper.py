@@ -150,7 +150,11 @@ def test_the_valve_study_of_the_example_needs_no_table_and_names_only_itself(exa
 
 def test_the_redesign_of_the_example_writes_design_files_of_the_example_and_names_only_itself(example):
     out = example / "redesigned"
-    run_study(example / "redesign.yaml", out)
+    data = yaml.safe_load((example / "redesign.yaml").read_text(encoding="utf-8"))
+    data["search"]["storage"] = str(example / "redesign.journal")  # not runs/ under the working directory
+    study = example / "redesign_here.yaml"
+    study.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    run_study(study, out)
     for page in ("report.md", "report.html"):
         text = (out / page).read_text(encoding="utf-8")
         assert "PD-28" in text
