@@ -24,3 +24,14 @@ def test_a_value_that_is_not_a_physical_number_is_refused_naming_the_key(tmp_pat
     assert main(["validate", str(path)]) == 2
     err = capsys.readouterr().err
     assert f"excitation.{key}" in err and words in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("filename", ["..yaml", ".hidden.yaml", "-x.yaml"])
+def test_a_study_file_whose_name_cannot_name_its_report_folder_needs_a_name(tmp_path, capsys, filename):
+    study = {k: v for k, v in STUDY.items() if k != "name"}
+    path = tmp_path / filename
+    path.write_text(yaml.safe_dump(study), encoding="utf-8")
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "name" in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()

@@ -62,6 +62,14 @@ def load_mapping(data: dict, path: Path):
             parse_executor(config.executor)
         except InputError as exc:
             raise StudyFileError(path, "executor", config.executor, str(exc)) from None
+    if getattr(config, "name", "") is None:  # the report folder is named after the file: checked as `name:` is
+        from workbench.studies.schema import STUDY_NAME
+
+        stem = Path(path).stem
+        if not STUDY_NAME.match(stem) or ".." in stem:
+            raise StudyFileError(path, "name", None, f"the file name {Path(path).name!r} cannot name the report "
+                                 "folder (a plain identifier: letters, digits, '_', '-', '.'); add `name:` to the "
+                                 "study file or rename it")
     if hasattr(module, "check"):
         module.check(config, path)  # cross-field checks that need files or the model
     return module, config
