@@ -151,6 +151,9 @@ def main(argv: list[str] | None = None) -> int:
 
             print(installation_template_text())
         elif args.command == "run":
+            if args.out is not None and not args.out.strip():
+                raise WorkbenchError("--out: an empty folder name; give the report folder, or leave --out out "
+                                     "for reports/<study name>")
             options = {"executor": args.executor} if args.executor else {}
             if args.force:
                 options["force"] = True

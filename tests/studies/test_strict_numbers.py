@@ -35,3 +35,12 @@ def test_a_study_file_whose_name_cannot_name_its_report_folder_needs_a_name(tmp_
     err = capsys.readouterr().err
     assert "name" in err and "Traceback" not in err
     assert not (tmp_path / "out").exists()
+
+
+def test_an_empty_out_folder_is_refused_before_anything_runs(tmp_path, capsys, monkeypatch):
+    path = tmp_path / "strict.yaml"
+    path.write_text(yaml.safe_dump(STUDY), encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", str(path), "--out", "", "--force"]) == 2
+    assert "--out" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["strict.yaml"]
