@@ -44,3 +44,21 @@ def test_an_empty_out_folder_is_refused_before_anything_runs(tmp_path, capsys, m
     assert main(["run", str(path), "--out", "", "--force"]) == 2
     assert "--out" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["strict.yaml"]
+
+
+def test_the_workbenchs_own_warnings_are_findings_even_under_python_w_error(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    own = Path(__file__).resolve().parents[2] / "studies" / "examples" / "own_damper"
+    data = yaml.safe_load((own / "sobol.yaml").read_text(encoding="utf-8"))
+    data["design"]["base"] = str(own / "pd28_damper.yaml")
+    data["method"].update(N=16, bootstrap=20, wide_interval=0.01)  # intervals certainly "still wide"
+    path = tmp_path / "wide.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    run = subprocess.run([sys.executable, "-W", "error", "-m", "workbench.cli", "run", str(path), "--out",
+                          str(tmp_path / "out")], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "Traceback" not in run.stderr and "still wide" in run.stderr
+    assert "still wide" in (tmp_path / "out" / "report.md").read_text(encoding="utf-8")

@@ -174,8 +174,10 @@ def _run_lock(final: Path, study: Path):
 @contextlib.contextmanager
 def _warnings_to(ctx: StudyContext):
     """Every warning shown while the study runs is still shown, and also kept in ``ctx.warnings``
-    so that the report says it."""
+    so that the report says it. The workbench's own warnings are findings, never errors (not even under
+    ``python -W error``): they go into the report's flags."""
     with warnings.catch_warnings():
+        warnings.filterwarnings("default", module=r"workbench(\.|$)")
         shown = warnings.showwarning
 
         def keep(message, category, filename, lineno, file=None, line=None):
