@@ -293,6 +293,17 @@ class BatchSearch:
         """Enqueue a point (e.g. the convex seed) as the next trial of this worker."""
         self.mirror.enqueue_trial(dict(params), user_attrs={ORIGIN_ATTR: origin, **dict(user_attrs or {})})
 
+    def add_points(self, points: Sequence[Mapping[str, float]], origin: str,
+                   attrs: Sequence[Mapping[str, object]] | None = None) -> None:
+        """Evaluate given points as trials of the study, in one batch (e.g. the drawings a local
+        stage found), each with the user attribute ``origin`` (and its ``attrs``); outside the
+        trial budget."""
+        if not points:
+            return
+        for k, p in enumerate(points):
+            self.enqueue(p, origin, None if attrs is None else attrs[k])
+        self.run(len(points), len(points))
+
     # ------------------------------------------------------------------------------------------
     def run(self, n_trials: int, batch_size: int, *, until_total: int | None = None,
             progress: Callable[[int, int], None] | None = None) -> SearchStats:

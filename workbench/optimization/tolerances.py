@@ -127,3 +127,37 @@ def yield_estimate(passed: np.ndarray, conf_level: float = 0.95) -> tuple[np.nda
     k = passed.sum(axis=1)
     lo_hi = np.array([wilson_interval(int(x), M, conf_level) for x in k]).reshape(-1, 2)
     return k / M, lo_hi[:, 0], lo_hi[:, 1]
+
+
+#: what a sequential yield estimate decided: its interval above the target, below it, or neither at the cap
+SIGNED, NOT_SIGNED, UNDECIDED = "signed", "not signed", "undecided at the cap"
+
+
+def sequential_yield(passed_of, n: int, *, start: int, cap: int, target: float, conf_level: float = 0.95) -> dict:
+    """The yield of ``n`` drawings estimated sequentially: ``start`` copies each, doubled for the
+    drawings whose Wilson interval still contains ``target``, until it lies on one side (lower
+    bound ``>= target``: :data:`SIGNED`; upper bound ``< target``: :data:`NOT_SIGNED`) or the next
+    doubling would pass ``cap`` (:data:`UNDECIDED`). ``passed_of(indices, M)`` gives the
+    ``(len(indices), M)`` pass flags of those drawings' first ``M`` copies (scrambled Sobol' points
+    of one seed: the first ``M`` of ``2 M`` are the same copies). Returns arrays (n,): ``yield``,
+    ``yield_low``, ``yield_high``, ``samples``, ``passed``, ``decision``, and ``first_yield`` (on the
+    first ``start`` copies)."""
+    out = {"yield": np.full(n, np.nan), "yield_low": np.full(n, np.nan), "yield_high": np.full(n, np.nan),
+           "samples": np.zeros(n, int), "passed": np.zeros(n, int), "decision": np.array([UNDECIDED] * n, object),
+           "first_yield": np.full(n, np.nan)}
+    todo, M = np.arange(n), int(start)
+    while len(todo):
+        passed = np.asarray(passed_of(todo, M), dtype=bool)
+        y, lo, hi = yield_estimate(passed, conf_level)
+        if M == start:
+            out["first_yield"][todo] = y
+        out["yield"][todo], out["yield_low"][todo], out["yield_high"][todo] = y, lo, hi
+        out["samples"][todo], out["passed"][todo] = M, passed.sum(axis=1)
+        signed, below = lo >= target, hi < target
+        out["decision"][todo[signed]] = SIGNED
+        out["decision"][todo[below]] = NOT_SIGNED
+        todo = todo[~(signed | below)]
+        if 2 * M > cap:
+            break
+        M *= 2
+    return out

@@ -262,7 +262,8 @@ class Problem:
             # the yield steers the search (objective, constraint); the proposals' copies, the interval
             # and the sign-off yield are the report's
             keep["tolerances"] = {k: v for k, v in dump["tolerances"].items()
-                                  if k not in ("proposal_samples", "conf_level", "signoff_yield")}
+                                  if k not in ("proposal_samples", "max_proposal_samples", "conf_level",
+                                                  "signoff_yield")}
         keep["search"] = {k: getattr(c.search, k) for k in ("solver", "samples_per_cycle", "cycles")}
         keep["envelope_data"] = [[e.envelope.x.tolist(), e.envelope.lower.tolist(), e.envelope.upper.tolist()]
                                  for e in self.envelopes]

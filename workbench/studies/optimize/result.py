@@ -127,3 +127,10 @@ class Result:
     #: ("rated" | "study" | "off" | "unrated"; :meth:`Problem._pressure_rating`)
     pressure_rating: dict = dataclasses.field(default_factory=dict)
     signoff_x_step_m: float = float("nan")  # largest displacement step between samples at the sign-off's resolution [m]
+    #: the local stage's record (:func:`~workbench.studies.optimize.adaptive.run_local`): rounds,
+    #: stop, scored drawings; None when it is off
+    local_stage: dict | None = None
+    stop_reason: str = ""               # what ended the search: signed off, or which cap
+    #: P1's trial values at an end of their range: (parameter, "low" | "high", value [SI])
+    #: (:func:`workbench.optimization.refine.binding_parameters`)
+    binding_parameters: list = dataclasses.field(default_factory=list)

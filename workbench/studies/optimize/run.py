@@ -24,7 +24,9 @@ from workbench.optimization.proposals import (
     stack_designs,
     trials_frame,
 )
+from workbench.optimization.refine import binding_parameters
 from workbench.studies.base import StudyContext
+from workbench.studies.optimize.adaptive import STOP_BUDGET, run_local, sequential_signoff
 from workbench.studies.optimize.criteria import criteria_table, significance
 from workbench.studies.optimize.problem import Problem
 from workbench.studies.optimize.result import Loop, Result, SeedCurves
@@ -96,7 +98,9 @@ def execute(config: Config, ctx: StudyContext) -> Result:
     stats = search.run(left, config.search.batch_size, until_total=config.search.trials,
                        progress=_progress(search, left, names[0], _units(problem)[0]))
     search.sync()
-    return collect(problem, search, stats, seed_info, ctx.options)
+    local = run_local(problem, search, config.search.batch_size)
+    search.sync()
+    return collect(problem, search, stats, seed_info, ctx.options, local=local)
 
 
 # --- from the finished search to a Result -------------------------------------------------------
@@ -254,10 +258,11 @@ def _raising(problem, batch, labels) -> pd.DataFrame | None:
 
 def _yields(problem: Problem, batch, labels) -> tuple[pd.DataFrame | None, pd.DataFrame | None]:
     """Manufacturing-tolerance yield of baseline and proposals (``proposal_samples`` copies each,
+    doubled while the interval contains the sign-off target, up to ``max_proposal_samples``;
     every robust condition) at the proposals' full resolution (dynamic solver, excitations as
     given), and of each proposal with one tolerance halved (tolerance allocation). Columns:
     design, halved ("" = as stated), samples, passed, yield, yield_low, yield_high (Wilson interval
-    at ``conf_level``). Second table: the stated yield at both resolutions (the same copies):
+    at ``conf_level``), decision (as stated: signed, not signed, undecided at the cap). Second table: the stated yield at both resolutions (the same copies):
     design, samples, yield_full, yield_search, difference (full - search) [1]."""
     import copy
 
@@ -278,7 +283,12 @@ def _yields(problem: Problem, batch, labels) -> tuple[pd.DataFrame | None, pd.Da
             halved.yield_settings = problem.yield_settings(problem.tolerances_halved(name))
             runs.append((name, halved, props, labels[1:], full))
     rows, search = [], {}
-    for name, evaluator, designs, labs, where in runs:
+    seq = sequential_signoff(problem, batch)  # the stated yield: copies doubled until decided, or the cap
+    for k, lab in enumerate(labels):
+        rows.append({"design": lab, "halved": "", "samples": int(seq["samples"][k]), "passed": int(seq["passed"][k]),
+                     "yield": seq["yield"][k], "yield_low": seq["yield_low"][k], "yield_high": seq["yield_high"][k],
+                     "decision": seq["decision"][k]})
+    for name, evaluator, designs, labs, where in runs[1:]:
         # the stated yield counts every limit on every copy, pantograph limits included (a lowering
         # per copy and condition); the search's estimate and the halved-tolerance yields judge the
         # copies on the damper's criteria, as the search does (the drawing meets the pantograph limits)
@@ -289,10 +299,11 @@ def _yields(problem: Problem, batch, labels) -> tuple[pd.DataFrame | None, pd.Da
             continue
         for k, lab in enumerate(labs):
             rows.append({"design": lab, "halved": name, "samples": M, "passed": int(passed[k].sum()),
-                         "yield": y[k], "yield_low": lo[k], "yield_high": hi[k]})
+                         "yield": y[k], "yield_low": lo[k], "yield_high": hi[k], "decision": ""})
     table = pd.DataFrame(rows)
     stated = table[table["halved"] == ""]
-    res = pd.DataFrame({"design": stated["design"], "samples": M, "yield_full": stated["yield"].to_numpy(),
+    # the two resolutions compared on the first proposal_samples copies (the sign-off may have used more)
+    res = pd.DataFrame({"design": stated["design"], "samples": M, "yield_full": seq["first_yield"],
                         "yield_search": [search[d] for d in stated["design"]]})
     res["difference"] = res["yield_full"] - res["yield_search"]
     return table, res.reset_index(drop=True)
@@ -383,7 +394,8 @@ def _overrides(problem: Problem) -> dict[str, tuple[float, float, str]]:
     return out
 
 
-def collect(problem: Problem, search, stats, seed_info, options: dict | None = None) -> Result:
+def collect(problem: Problem, search, stats, seed_info, options: dict | None = None, local: dict | None = None
+            ) -> Result:
     """The Result of a finished search (re-evaluates baseline and proposals at full sampling)."""
     from optuna.trial import TrialState
 
@@ -447,7 +459,9 @@ def collect(problem: Problem, search, stats, seed_info, options: dict | None = N
         pressure_rating=problem.pressure_rating,
         search_x_step_m=max(float(np.max(np.abs(np.diff(e.x)))) for e in problem.search_excitations.values()),
         signoff_x_step_m=max(float(np.max(np.abs(np.diff(e.x)))) for e in problem.excitations.values()),
-        baseline_bounds=dict(problem.baseline_bounds), proposals_nearest=int(history["feasible"].sum()) == 0)
+        baseline_bounds=dict(problem.baseline_bounds), proposals_nearest=int(history["feasible"].sum()) == 0,
+        local_stage=local, stop_reason=STOP_BUDGET if local is None else local["stop"],
+        binding_parameters=binding_parameters(problem.space, problem.space.round(ptrials[0].params)) if ptrials else [])
 
 
 def _importances(search, complete, spec: ImportanceSpec, seed: int):

@@ -136,6 +136,32 @@ class SeedSpec(StudyModel):
     solver: Literal["CLARABEL", "SCS", "OSQP"] = "CLARABEL"
 
 
+class LocalSpec(StudyModel):
+    """The local stage after the sampler (:mod:`workbench.optimization.refine`): a pattern search
+    over the drawing grid from ``incumbents`` distinct families at once, scored on ``copies``
+    manufactured copies (common random numbers, their own Sobol' seed, not the sign-off's) by the
+    mean of the lowest ``tail`` share of their requirement margins, the drawing's own margins at
+    full resolution; each round ends when every family has stalled or ``max_evaluations`` drawings
+    were scored. A round whose best drawing does not sign off (sequential yield at full
+    resolution) is followed by a restart from the next distinct families (after ``extend_trials``
+    more sampler trials), up to ``max_rounds``: the stated cap."""
+
+    enabled: bool = False
+    incumbents: int = Field(default=3, ge=1, le=20)
+    copies: int = Field(default=32, ge=2, le=1024)
+    tail: float = Field(default=0.05, gt=0, lt=1)
+    first_step: int = Field(default=4, ge=1, le=64)
+    max_evaluations: int = Field(default=1500, ge=10)
+    max_rounds: int = Field(default=3, ge=1, le=50)
+    extend_trials: int = Field(default=0, ge=0)
+
+    @model_validator(mode="after")
+    def _copies(self):
+        if self.copies & (self.copies - 1):
+            raise ValueError(f"local copies must be a power of two (Sobol' points), got {self.copies}")
+        return self
+
+
 class SearchSpec(StudyModel):
     """Sampler, budget, batch size, the damper solver and sampling during the search, storage."""
 
@@ -154,6 +180,7 @@ class SearchSpec(StudyModel):
     storage: str | None = None
     study_name: str | None = None
     convex_seed: SeedSpec = Field(default_factory=SeedSpec)
+    local: LocalSpec = Field(default_factory=LocalSpec)
 
 
 class ToleranceSpec(StudyModel):
@@ -167,12 +194,16 @@ class ToleranceSpec(StudyModel):
     ``{distribution: uniform, bounds: [0, 0.05], unit: mm}`` an H-type band,
     ``{distribution: normal, tolerance: 0.05, sigmas: 3, unit: mm}``. ``samples``: manufactured
     copies per trial during the search, ``proposal_samples`` for the proposals and the baseline
-    (powers of two, scrambled Sobol'); ``min_yield``: a constraint ``yield >= min_yield`` (the
+    (powers of two, scrambled Sobol'; doubled while the interval straddles ``signoff_yield``, up to
+    ``max_proposal_samples``); ``min_yield``: a constraint ``yield >= min_yield`` (the
     output ``yield`` is also an objective, ``direction: maximize``); ``conf_level`` of the
     Wilson interval; ``signoff_yield``: the yield the report judges each proposal against
     (0.95 by default; it does not steer the search)."""
 
     signoff_yield: float = Field(default=0.95, gt=0, le=1)  # the yield a sign-off asks for (report only)
+    # the sign-off's copies double from proposal_samples until the interval lies on one side of
+    # signoff_yield, at most to max_proposal_samples (then undecided: not signed)
+    max_proposal_samples: int = Field(default=4096, ge=2, le=65536)
     parameters: dict[str, ParameterSpec] = Field(min_length=1)
     samples: int = Field(default=32, ge=2, le=4096)
     proposal_samples: int = Field(default=1024, ge=2, le=65536)
@@ -182,7 +213,10 @@ class ToleranceSpec(StudyModel):
 
     @model_validator(mode="after")
     def _deviations(self):
-        for n in (self.samples, self.proposal_samples):
+        if self.max_proposal_samples < self.proposal_samples:
+            raise ValueError(f"max_proposal_samples ({self.max_proposal_samples}) must be >= proposal_samples "
+                             f"({self.proposal_samples})")
+        for n in (self.samples, self.proposal_samples, self.max_proposal_samples):
             if n & (n - 1):
                 raise ValueError(f"tolerance samples must be powers of two (Sobol' points), got {n}")
         for name, spec in self.parameters.items():

@@ -100,6 +100,11 @@ def _candidates(problem, complete):
     ranked = rank_trials(complete, problem.directions(), tolerance=cfg.proposals.violation_tolerance_N)
     if not ranked:
         ranked = nearest_trials(complete, problem.directions())
+    # the local stage's drawings first (best robust score first): it refined them at full resolution
+    local = sorted((t for t in complete if t.user_attrs.get("origin") == "local" and t.values is not None),
+                   key=lambda t: -(t.user_attrs.get("local_score") if t.user_attrs.get("local_score") is not None
+                                   else -np.inf))
+    ranked = local + [t for t in ranked if t.user_attrs.get("origin") != "local"]
     chosen, seen = [], set()
     for t in ranked:
         pt = problem.space.round(t.params)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from workbench.optimization.tolerances import SIGNED
 from workbench.reports.display import number, percent, quantity
 from workbench.reports.page import KeyNumber, Summary
 from workbench.studies.optimize.criteria import YIELD_CRITERION, assessments
@@ -56,6 +57,80 @@ def flag_sentences(result: Result, a) -> list[str]:
     return lines
 
 
+def yield_decision(result: Result, label: str) -> dict | None:
+    """The stated yield row of ``label`` (yield, yield_low, yield_high, samples, decision), or None."""
+    y = result.yields
+    if y is None or not len(y):
+        return None
+    rows = y[(y["design"] == label) & (y["halved"] == "")]
+    return None if not len(rows) else rows.iloc[0].to_dict()
+
+
+def signed_off(result: Result) -> bool:
+    """Whether P1 signs off: it meets every limit of the sign-off and, with tolerances, its
+    sequential yield decision is "signed" (interval at or above the target)."""
+    labels = result.proposal_labels
+    if not labels or result.proposals_nearest:
+        return False
+    crit = result.criteria
+    if len(crit):
+        a = assessments(crit, labels, SAME_REL)
+        if a[(a["design"] == labels[0])]["outside_limit"].any():
+            return False
+    row = yield_decision(result, labels[0])
+    return row is None or row.get("decision", SIGNED) in (SIGNED, "")
+
+
+def _yield_text(row: dict) -> str:
+    return (f"yield {percent(row['yield'])} ({100 * row['yield_low']:.1f}-{100 * row['yield_high']:.1f} %, "
+            f"{int(row['samples'])} copies: {row.get('decision') or 'no decision'})")
+
+
+def _room(r, label: str) -> float:
+    """Signed room of ``label``'s value inside the row's limits, in the row's unit (negative: outside)."""
+    v, lo, hi = float(r[label]), float(r["limit_min"]), float(r["limit_max"])
+    room = [v - lo if np.isfinite(lo) else np.inf, hi - v if np.isfinite(hi) else np.inf]
+    return float(min(room)) if np.isfinite(v) else -np.inf
+
+
+def closest_approach(result: Result) -> tuple[str, str]:
+    """How close P1 came when it does not sign off (its worst room to each limit it misses, or its
+    tightest ones, and its yield with the interval), and what would get there (a looser limit, a
+    larger budget, the parameter ranges it sits at the end of). Two sentences: (approach, remedy)."""
+    p1 = result.proposal_labels[0]
+    crit = result.criteria
+    parts, looser = [], []
+    if len(crit):
+        rows = [r for _, r in crit.iterrows() if r["criterion"] != YIELD_CRITERION
+                and (np.isfinite(r["limit_min"]) or np.isfinite(r["limit_max"]))]
+        rows.sort(key=lambda r: _margin(r, p1))
+        missed = [r for r in rows if _room(r, p1) < 0]
+        for r in (missed or rows[:2])[:4]:
+            room = _room(r, p1)
+            parts.append(f"{r['criterion']} {shown(r[p1], r['unit'], r['criterion'])} "
+                         + (f"({shown(-room, r['unit'], r['criterion'])} outside {_limit(r.to_dict())})" if room < 0
+                            else f"({shown(room, r['unit'], r['criterion'])} inside {_limit(r.to_dict())})"))
+            if room < 0:
+                looser.append(f"{r['criterion']} {'at most' if r[p1] > r['limit_max'] else 'at least'} "
+                              f"{shown(r[p1], r['unit'], r['criterion'])}")
+    row = yield_decision(result, p1)
+    if row is not None:
+        parts.append(_yield_text(row))
+        if row.get("decision") not in (SIGNED, "") and np.isfinite(row["yield_low"]):
+            looser.append(f"a sign-off yield of {percent(np.floor(1000 * row['yield_low']) / 1000)} "
+                          "(or tighter tolerances: the allocation in the yield section)")
+    approach = f"Closest approach ({p1}): " + "; ".join(parts) + "." if parts else f"Closest approach: {p1}."
+    remedy = []
+    if looser:
+        remedy.append("a looser criterion: " + ", ".join(looser))
+    remedy.append(f"a larger budget (the run ended at: {result.stop_reason or 'the trial budget'}; "
+                  "`search.trials`, `search.local.max_rounds`)")
+    if result.binding_parameters:
+        remedy.append("a wider range of " + ", ".join(f"`{n}` (at its {side} end)" for n, side, _ in
+                                                      result.binding_parameters[:4]))
+    return approach, "What would get there: " + "; ".join(remedy) + "."
+
+
 def summary(result: Result) -> Summary:
     labels = result.proposal_labels
     if not labels:
@@ -76,11 +151,17 @@ def summary(result: Result) -> Summary:
                                                   mine.loc[c, "verdict"] != "worse",
                                                   not _limit(rows.loc[c].to_dict() | {"criterion": c}),
                                                   _margin(rows.loc[c], p1)))
+        decision = yield_decision(result, p1)
         for c in order[:MAX_NUMBERS]:
             r = rows.loc[c]
-            numbers.append(KeyNumber(f"{c} ({p1}; baseline)",
-                                     f"{shown(r[p1], r['unit'], c)}; {shown(r['baseline'], r['unit'], c)}",
-                                     _limit(r.to_dict() | {"criterion": c}), bool(mine.loc[c, "outside_limit"])))
+            text, off = f"{shown(r[p1], r['unit'], c)}; {shown(r['baseline'], r['unit'], c)}", bool(mine.loc[c, "outside_limit"])
+            if c == YIELD_CRITERION and decision is not None and decision.get("decision"):
+                # the sequential decision, not the point estimate, signs: its interval against the target
+                text = (f"{shown(r[p1], r['unit'], c)} ({100 * decision['yield_low']:.1f}-"
+                        f"{100 * decision['yield_high']:.1f} %, {int(decision['samples'])} copies: "
+                        f"{decision['decision']}); {shown(r['baseline'], r['unit'], c)}")
+                off = decision["decision"] != SIGNED
+            numbers.append(KeyNumber(f"{c} ({p1}; baseline)", text, _limit(r.to_dict() | {"criterion": c}), off))
         # the first proposal's own flags first: the summary box lists the first few
         outside = sorted(flag_sentences(result, a), key=lambda t: not t.startswith(f"{p1} "))
         n_out, n_worse = int(mine["outside_limit"].sum()), int((mine["verdict"] == "worse").sum())
@@ -94,12 +175,14 @@ def summary(result: Result) -> Summary:
         n_out = 0
     if result.proposals_nearest:
         verdict = (f"No trial of {result.n_complete} meets every constraint; the nearest is proposed. " + verdict)
-    step = (f"Run the characteristic study on `designs/{p1}.yaml` (`design: {{base: designs/{p1}.yaml}}`, path "
-            "relative to the study file) and the sensitivity study on it before a drawing is released."
-            if not n_out and not result.proposals_nearest else
-            f"Do not release {p1}: widen the search (`search.trials`) or relax the limit it misses, and run the study "
-            "again.")
+    if signed_off(result):
+        step = (f"Run the characteristic study on `designs/{p1}.yaml` (`design: {{base: designs/{p1}.yaml}}`, path "
+                "relative to the study file) and the sensitivity study on it before a drawing is released.")
+    else:
+        approach, remedy = closest_approach(result)
+        verdict += " " + approach
+        step = f"Do not release {p1}. {remedy}"
     return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
 
 
-__all__ = ["flag_sentences", "shown", "summary"]
+__all__ = ["closest_approach", "flag_sentences", "shown", "signed_off", "summary", "yield_decision"]

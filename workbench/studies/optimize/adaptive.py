@@ -1,0 +1,160 @@
+"""The adaptive end of a redesign search: after the sampler's trials, a local stage at the
+proposals' resolution around the best distinct families (:mod:`workbench.optimization.refine`),
+a sequential sign-off of its best drawing, and restarts from the next families while nothing signs
+off, up to the stated cap (``search.local``). Orchestration only; the record it returns says what
+each round did and which of "signed off" or the cap ended the run."""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+
+from workbench.optimization import stack_designs
+from workbench.optimization.refine import RobustScore, pattern_search
+from workbench.optimization.simplify import FAMILY_DISTANCE, family_distance
+from workbench.optimization.tolerances import SIGNED, sequential_yield
+
+LOCAL = "local"  # the origin of the trials the local stage adds to the study
+RECORD_ATTR = "local_stage"  # the study's user attribute holding the local stage's record
+SCORE_ATTR = "local_score"  # a local trial's robust score (refine.RobustScore)
+SCAN = 300  # ranked trials scanned for distinct families
+#: why a run ended
+STOP_SIGNED, STOP_CAP, STOP_FAMILIES, STOP_BUDGET = ("signed off", "cap on restarts (search.local.max_rounds)",
+                                                     "no further distinct family", "trial budget (search.trials)")
+
+
+def signoff_target(problem) -> float:
+    """The yield a proposal is signed against: ``signoff_yield`` (or the search's ``min_yield``, if higher)."""
+    spec = problem.config.tolerances
+    return max(spec.signoff_yield, spec.min_yield or 0.0)
+
+
+def sequential_signoff(problem, batch, *, system_limits: bool = True) -> dict:
+    """The sign-off yield of every design of ``batch`` at the proposals' resolution, estimated
+    sequentially (:func:`~workbench.optimization.tolerances.sequential_yield`: ``proposal_samples``
+    copies, doubled while the interval contains the target, up to ``max_proposal_samples``)."""
+    spec = problem.config.tolerances
+    ev = problem.evaluator
+
+    def passed_of(idx, M):
+        _, passed = ev.yield_of(problem.expand(batch[np.asarray(idx)]), len(idx), samples=M,
+                                excitations=problem.excitations, solver="dynamic", system_limits=system_limits)
+        return passed
+
+    return sequential_yield(passed_of, len(batch), start=spec.proposal_samples, cap=spec.max_proposal_samples,
+                            target=signoff_target(problem), conf_level=spec.conf_level)
+
+
+def trial_margin(trial) -> float:
+    """A trial's smallest requirement margin at the search's resolution (its envelope margins
+    under every condition, minus its constraint values; -inf without them)."""
+    vals = [v for k, v in trial.user_attrs.items() if k.startswith("margin:") and v is not None]
+    vals += [-v for v in trial.constraints.values()]
+    vals = [float(v) for v in vals if v is not None and math.isfinite(float(v))]
+    return min(vals) if vals else -math.inf
+
+
+def _ranked(complete) -> list:
+    """Trials best first: those meeting every requirement by their search yield, then by margin;
+    then the others by margin (nearest to meeting them first)."""
+    def key(t):
+        s = trial_margin(t)
+        y = t.user_attrs.get("yield")
+        return (s >= 0.0, (y if y is not None else 0.0) if s >= 0.0 else 0.0, s)
+
+    return sorted(complete, key=key, reverse=True)
+
+
+def pick_starts(problem, complete, used: list, count: int) -> list[dict]:
+    """Up to ``count`` starts: the best ranked trials whose drawings are of families not yet
+    used (family distance at least :data:`FAMILY_DISTANCE` from every used and chosen drawing)."""
+    space = problem.space
+    chosen, designs = [], list(used)
+    for t in _ranked(complete)[:SCAN]:
+        pt = space.round(t.params)
+        d = space.design(pt)
+        if designs:
+            dist = family_distance(stack_designs([d, *designs]))[0, 1:]
+            if (dist < FAMILY_DISTANCE).any():
+                continue
+        chosen.append(pt)
+        designs.append(d)
+        if len(chosen) >= count:
+            break
+    return chosen
+
+
+def _say(text: str) -> None:
+    print(f"optimize: {text}", file=sys.stderr, flush=True)
+
+
+def _finalist(problem, tracks) -> tuple[int, dict | None]:
+    """The best track that meets every requirement as drawn at full resolution, and its sequential
+    sign-off (None if no track meets them)."""
+    from workbench.studies.optimize.selection import requirement_check
+
+    order = sorted(range(len(tracks)), key=lambda k: -tracks[k].score)
+    designs = stack_designs([problem.space.design(tracks[k].point) for k in order])
+    fails = requirement_check(problem, None)(designs)
+    for r, k in enumerate(order):
+        if not fails[r]:
+            return k, {key: v[0] for key, v in sequential_signoff(problem, designs[np.array([r])]).items()}
+    return order[0], None
+
+
+def run_local(problem, search, batch_size: int) -> dict | None:
+    """The local stage with its restarts (``search.local``); None when it is off. A finished
+    stage's record is kept in the study, so that a rerun of a finished search repeats nothing."""
+    from optuna.trial import TrialState
+
+    spec = problem.config.search.local
+    tol = problem.config.tolerances
+    if not spec.enabled or tol is None:
+        return None
+    known = search.persistent.user_attrs.get(RECORD_ATTR)
+    if known:
+        return known
+    ev = problem.evaluator
+    score = RobustScore(ev, problem.excitations, copies=spec.copies, tail=spec.tail, seed=tol.seed + 1)
+    used, rounds, stop = [], [], STOP_CAP
+    for r in range(spec.max_rounds):
+        if r and spec.extend_trials:
+            search.run(spec.extend_trials, batch_size)
+            search.sync()
+        complete = [t for t in search.persistent.get_trials(deepcopy=False) if t.state == TrialState.COMPLETE]
+        starts = pick_starts(problem, complete, used, spec.incumbents)
+        if not starts:
+            stop = STOP_FAMILIES
+            break
+        before = score.evaluations
+        tracks, spent, ended = pattern_search(starts, problem.space, score, first_step=spec.first_step,
+                                              max_evaluations=spec.max_evaluations)
+        used += [problem.space.design(p) for p in starts] + [problem.space.design(t.point) for t in tracks]
+        search.add_points([t.point for t in tracks], LOCAL, [{SCORE_ATTR: t.score, "local_round": r + 1}
+                                                              for t in tracks])
+        k, signoff = _finalist(problem, tracks)
+        best = tracks[k]
+        rec = {"round": r + 1, "starts": len(starts), "scored": score.evaluations - before, "ended": ended,
+               "best_score": best.score, "best_passing": best.passing, "best_margin": best.drawing,
+               "moves": sum(t.moves for t in tracks), "decision": "" if signoff is None else signoff["decision"],
+               "yield": math.nan if signoff is None else float(signoff["yield"]),
+               "yield_low": math.nan if signoff is None else float(signoff["yield_low"]),
+               "yield_high": math.nan if signoff is None else float(signoff["yield_high"]),
+               "samples": 0 if signoff is None else int(signoff["samples"])}
+        rounds.append(rec)
+        _say(f"local round {r + 1}: {len(starts)} families, {rec['scored']} drawings scored ({ended}); best score "
+             f"{best.score:+.4f}, {100 * best.passing:.0f} % of its copies inside; sign-off: "
+             + (rec["decision"] or "misses a requirement as drawn"))
+        if signoff is not None and signoff["decision"] == SIGNED:
+            stop = STOP_SIGNED
+            break
+    record = {"rounds": rounds, "stop": stop, "scored": score.evaluations, "copies": spec.copies,
+              "tail": spec.tail, "max_rounds": spec.max_rounds, "max_evaluations": spec.max_evaluations}
+    search.persistent.set_user_attr(RECORD_ATTR, record)
+    return record
+
+
+__all__ = ["LOCAL", "STOP_BUDGET", "STOP_CAP", "STOP_FAMILIES", "STOP_SIGNED", "pick_starts", "run_local",
+           "sequential_signoff", "signoff_target", "trial_margin"]
