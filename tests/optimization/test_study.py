@@ -320,3 +320,7 @@ def test_without_a_feasible_trial_the_nearest_ones_are_proposed_and_what_they_mi
     row = signoff.loc["peak chamber pressure at v010 (worst condition)"]
     assert row["P1"] > row["limit_max"] == 1.0e5
     assert "- P1 is outside the study's limit on peak chamber pressure at v010 (worst condition): " in text
+    # the summary box says how close P1 came and what would get there
+    box = text.split("</div>")[0]
+    assert "Closest approach (P1): peak chamber pressure at v010 (worst condition)" in box
+    assert "Do not release P1. What would get there: a looser criterion: " in box

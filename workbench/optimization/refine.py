@@ -25,11 +25,15 @@ geometric rules (ligaments, stroke, working point) and the pantograph limits are
 
 Pattern search
 --------------
-From each incumbent, every drawing value in use is moved one pattern step up and down on its grid
-(the counts by one); all neighbours of all incumbents are one vectorised evaluation. An incumbent
-moves to its best neighbour when that raises its score by more than :data:`MIN_GAIN`; otherwise its
-step halves, and at a step of one grid point without a gain it has stalled (a local optimum of the
-grid): :func:`pattern_search` stops it there.
+A pattern search in the sense of Hooke and Jeeves (1961, "Direct search solution of numerical and
+statistical problems", J. ACM 8(2) 212-229): from each incumbent, every drawing value in use is
+moved one step up and down on its grid (the counts by one) and, after an accepted move, the same
+move is tried once more (the pattern move); all candidates of all incumbents are one vectorised
+evaluation. The one-parameter moves that gained are then applied together (one more batch: a
+descent step over every coordinate that gained, as the sum of the exploratory moves in Hooke and
+Jeeves' pattern). An incumbent moves to its best candidate when that raises its score by more than
+:data:`MIN_GAIN`; otherwise its step halves, and at a step of one grid point without a gain it has
+stalled (a local optimum of the grid): :func:`pattern_search` stops it there.
 """
 
 from __future__ import annotations
@@ -215,7 +219,8 @@ def neighbours(space: DesignSpace, point: Mapping[str, float], step: int) -> lis
 
 @dataclasses.dataclass
 class Track:
-    """One incumbent of the pattern search: its point, score, step and whether it has stalled."""
+    """One incumbent of the pattern search: its point, score, step, its last move (for the
+    pattern move) and whether it has stalled."""
 
     point: dict[str, float]
     score: float
@@ -224,6 +229,35 @@ class Track:
     step: int
     stalled: bool = False
     moves: int = 0
+    last: dict[str, float] | None = None  # the change of its last accepted move {parameter: delta}
+
+
+def _changed(point: Mapping[str, float], q: Mapping[str, float]) -> dict[str, float]:
+    return {k: float(q[k]) - float(point[k]) for k in q if k in point and q[k] != point[k]}
+
+
+def pattern_point(space: DesignSpace, point: Mapping[str, float], last: Mapping[str, float] | None):
+    """The Hooke-Jeeves pattern move: ``point`` moved once more by its last accepted change,
+    rounded onto the grid and into the ranges; None when that changes nothing."""
+    if not last:
+        return None
+    q = space.round({k: float(v) + float(last.get(k, 0.0)) for k, v in point.items()})
+    return q if _changed(point, q) else None
+
+
+def combined_point(space: DesignSpace, point: Mapping[str, float], moves) -> dict[str, float] | None:
+    """Every improving one-parameter move of ``moves`` (``(neighbour, gain)`` pairs, the best per
+    parameter) applied at once: a descent step over all the coordinates that gained, rounded
+    onto the grid; None with fewer than two such parameters."""
+    best: dict[str, tuple[float, float]] = {}
+    for q, gain in moves:
+        for name in _changed(point, q):
+            if name not in best or gain > best[name][1]:
+                best[name] = (float(q[name]), gain)
+    if len(best) < 2:
+        return None
+    q = space.round({**point, **{k: v for k, (v, _) in best.items()}})
+    return q if _changed(point, q) else None
 
 
 def pattern_search(starts: Sequence[Mapping[str, float]], space: DesignSpace, score: Callable[..., Score], *,
@@ -244,21 +278,39 @@ def pattern_search(starts: Sequence[Mapping[str, float]], space: DesignSpace, sc
         live = [t for t in tracks if not t.stalled]
         if not live:
             return tracks, spent, "stalled"
-        cand = [(t, q) for t in live for q in neighbours(space, t.point, t.step)]
+        cand = []  # (track, point): its coordinate neighbours and its pattern move, all tracks in one batch
+        for t in live:
+            cand += [(t, q) for q in neighbours(space, t.point, t.step)]
+            p = pattern_point(space, t.point, t.last)
+            if p is not None:
+                cand.append((t, p))
         if spent + len(cand) > max_evaluations:
             return tracks, spent, "evaluation cap"
         s = score([q for _, q in cand])
         spent += len(cand)
         it += 1
+        scored = [(t, q, float(s.score[k]), float(s.passing[k]), float(s.drawing[k]))
+                  for k, (t, q) in enumerate(cand)]
+        second = []  # the combined descent step of each track, one more batch
         for t in live:
-            idx = [k for k, (tt, _) in enumerate(cand) if tt is t]
-            if idx:
-                best = max(idx, key=lambda k: (s.score[k], s.passing[k], s.drawing[k]))
-                if s.score[best] > t.score + MIN_GAIN:
-                    t.point, t.score = dict(cand[best][1]), float(s.score[best])
-                    t.drawing, t.passing = float(s.drawing[best]), float(s.passing[best])
-                    t.moves += 1
-                    continue
+            gains = [(q, sc - t.score) for tt, q, sc, _, _ in scored if tt is t and sc > t.score + MIN_GAIN]
+            c = combined_point(space, t.point, gains)
+            if c is not None:
+                second.append((t, c))
+        if second and spent + len(second) <= max_evaluations:
+            s2 = score([q for _, q in second])
+            spent += len(second)
+            scored += [(t, q, float(s2.score[k]), float(s2.passing[k]), float(s2.drawing[k]))
+                       for k, (t, q) in enumerate(second)]
+        for t in live:
+            mine = [r for r in scored if r[0] is t]
+            best = max(mine, key=lambda r: (r[2], r[3], r[4])) if mine else None
+            if best is not None and best[2] > t.score + MIN_GAIN:
+                t.last = _changed(t.point, best[1])
+                t.point, t.score, t.passing, t.drawing = dict(best[1]), best[2], best[3], best[4]
+                t.moves += 1
+                continue
+            t.last = None
             if t.step > 1:
                 t.step //= 2
             else:
@@ -267,5 +319,5 @@ def pattern_search(starts: Sequence[Mapping[str, float]], space: DesignSpace, sc
             progress(it, tracks)
 
 
-__all__ = ["DRAWING_RULES", "RobustScore", "Score", "Track", "binding_parameters", "copy_margins", "neighbours",
-           "pattern_search", "requirement_margins", "tail_mean", "used_parameters"]
+__all__ = ["DRAWING_RULES", "RobustScore", "Score", "Track", "binding_parameters", "combined_point", "copy_margins",
+           "neighbours", "pattern_point", "pattern_search", "requirement_margins", "tail_mean", "used_parameters"]
