@@ -142,7 +142,26 @@ def _search_section(result: Result, out: ReportWriter) -> list[str]:
             "the search resolution)" for col, (side, v) in result.baseline_bounds.items()] + ([
             f"- working point: the damper's x at the pantograph's working height is "
             f"{format_value(result.working_point_x_m * 1e3)} mm (`workbench.pantograph.working_point`)"]
-            if result.working_point_x_m is not None else []) + [""]
+            if result.working_point_x_m is not None else []) + _local_lines(result) + [""]
+
+
+def _local_lines(result: Result) -> list[str]:
+    """The local stage's rounds (``search.local``) and what ended the run."""
+    rec = result.local_stage
+    if not rec:
+        return [f"- the run ended at: {result.stop_reason or 'the trial budget (search.trials)'}."]
+    lines = [f"- local stage (pattern search at the proposals' resolution on {rec['copies']} common copies, score "
+             f"the mean of the lowest {100 * rec['tail']:g} % of their requirement margins; at most "
+             f"{rec['max_rounds']} rounds of {rec['max_evaluations']} drawings): {rec['scored']} drawings scored; "
+             f"the run ended at: {result.stop_reason}."]
+    for r in rec["rounds"]:
+        sign = (f"sign-off {r['decision']} (yield {100 * r['yield']:.1f} %, {100 * r['yield_low']:.1f}-"
+                f"{100 * r['yield_high']:.1f} %, {r['samples']} copies)" if r["decision"]
+                else "its best misses a requirement as drawn")
+        lines.append(f"  - round {r['round']}: {r['starts']} families, {r['scored']} drawings ({r['ended']}), "
+                     f"{r['moves']} moves; best score {r['best_score']:+.4f}, {100 * r['best_passing']:.0f} % of its "
+                     f"copies inside; {sign}.")
+    return lines
 
 
 def _seed_section(result: Result, out: ReportWriter, plt) -> list[str]:
