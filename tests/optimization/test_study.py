@@ -1,6 +1,7 @@
 """The optimize study kind end to end: schema errors, a small run with its report, a worker."""
 
 import copy
+import re
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,9 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def small_study(tmp_path, *, trials=100, extra=""):
     text = (ROOT / "studies" / "j6h36_redesign.yaml").read_text()
-    text = text.replace("trials: 2000", f"trials: {trials}")
+    text = re.sub(r"(?m)^  trials: \d+", f"  trials: {trials}", text, count=1)
+    # the local stage is the seeds benchmark's (benchmarks/bench_redesign_seeds.py) and refine's tests'
+    text = text.replace("local: {enabled: true", "local: {enabled: false")
     text = text.replace("samples_per_cycle: 2000", "samples_per_cycle: 500")
     text = text.replace("csv: data/", f"csv: {ROOT / 'studies' / 'data'}/")
     text = text.replace("storage: null", f"storage: {tmp_path / 'opt.journal'}")

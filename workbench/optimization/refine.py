@@ -14,10 +14,14 @@ says how far it is, continuously, which the sampler's pass/fail yield does not.
 Robust score
 ------------
 A drawing's score is the mean of the lowest ``tail`` share of its copies' smallest margins (a
-lower-tail mean, CVaR), over ``copies`` manufactured copies (scrambled Sobol', the same deviations
-for every drawing: common random numbers, so that two neighbours are compared on the same
-workshop outcomes). A score ``>= 0`` means that at least ``1 - tail`` of the copies meet every
-requirement with room. The copies are simulated at the search's resolution and each of their
+lower-tail mean, CVaR: Rockafellar and Uryasev 2000, "Optimization of conditional value-at-risk",
+J. Risk 2(3)) plus the copies' mean shortfall summed over the requirements (``mean_s sum_r
+min(margin_sr, 0)``: an exact-penalty term, zero once every copy meets every requirement, which
+credits a move for every requirement it brings nearer, where the smallest margin alone has a kink
+that a one-parameter move cannot pass), over ``copies`` manufactured copies (scrambled Sobol', the
+same deviations for every drawing: common random numbers, so that two neighbours are compared on
+the same workshop outcomes). A score ``>= 0`` means that every copy meets every requirement and
+at least ``1 - tail`` of them with room. The copies are simulated at the search's resolution and each of their
 margins is shifted by the drawing's own difference between the full and the search resolution
 (a control variate: multi-fidelity without simulating every copy at full resolution). The
 geometric rules (ligaments, stroke, working point) and the pantograph limits are the drawing's
@@ -142,9 +146,12 @@ class RobustScore:
         bias = d_full[:, functional] - d_coarse
         c = copy_margins(ev, designs, n, self.copies, self.seed) + bias[:, None, :]
         worst = c.min(axis=2)
-        score = tail_mean(worst, self.tail)
+        # the tail of the copies' smallest margins plus their mean shortfall summed over the
+        # requirements (zero once every copy meets every requirement), plus the drawing's own
+        # shortfall on the geometric rules: continuous, and additive over what is missed
+        score = tail_mean(worst, self.tail) + np.minimum(c, 0.0).sum(axis=2).mean(axis=1)
         if rules:
-            score = np.minimum(score, d_full[:, rules].min(axis=1))
+            score = score + np.minimum(d_full[:, rules], 0.0).sum(axis=1)
         return Score(score, d_full.min(axis=1), (worst >= 0.0).mean(axis=1))
 
 

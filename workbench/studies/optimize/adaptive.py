@@ -14,12 +14,15 @@ import numpy as np
 from workbench.optimization import stack_designs
 from workbench.optimization.refine import RobustScore, pattern_search
 from workbench.optimization.simplify import FAMILY_DISTANCE, family_distance
-from workbench.optimization.tolerances import SIGNED, sequential_yield
+from workbench.optimization.tolerances import NOT_SIGNED, SIGNED, sequential_yield
 
 LOCAL = "local"  # the origin of the trials the local stage adds to the study
 RECORD_ATTR = "local_stage"  # the study's user attribute holding the local stage's record
 SCORE_ATTR = "local_score"  # a local trial's robust score (refine.RobustScore)
 SCAN = 300  # ranked trials scanned for distinct families
+#: a round's best goes to the sign-off only when at least this share of the target of its common
+#: copies met every requirement (below, a sign-off on 512 or more copies would say "not signed")
+SIGNOFF_GATE = 0.9
 #: why a run ended
 STOP_SIGNED, STOP_CAP, STOP_FAMILIES, STOP_BUDGET = ("signed off", "cap on restarts (search.local.max_rounds)",
                                                      "no further distinct family", "trial budget (search.trials)")
@@ -100,6 +103,10 @@ def _finalist(problem, tracks) -> tuple[int, dict | None]:
     fails = requirement_check(problem, None)(designs)
     for r, k in enumerate(order):
         if not fails[r]:
+            if tracks[k].passing < SIGNOFF_GATE * signoff_target(problem):
+                # too few of its common copies inside to be signed: not worth the sign-off's copies
+                return k, {"decision": NOT_SIGNED, "yield": tracks[k].passing, "yield_low": math.nan,
+                           "yield_high": math.nan, "samples": problem.config.search.local.copies}
             return k, {key: v[0] for key, v in sequential_signoff(problem, designs[np.array([r])]).items()}
     return order[0], None
 

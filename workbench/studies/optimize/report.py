@@ -155,9 +155,13 @@ def _local_lines(result: Result) -> list[str]:
              f"{rec['max_rounds']} rounds of {rec['max_evaluations']} drawings): {rec['scored']} drawings scored; "
              f"the run ended at: {result.stop_reason}."]
     for r in rec["rounds"]:
-        sign = (f"sign-off {r['decision']} (yield {100 * r['yield']:.1f} %, {100 * r['yield_low']:.1f}-"
-                f"{100 * r['yield_high']:.1f} %, {r['samples']} copies)" if r["decision"]
-                else "its best misses a requirement as drawn")
+        if not r["decision"]:
+            sign = "its best misses a requirement as drawn"
+        elif not np.isfinite(r["yield_low"]):
+            sign = "too few of its copies inside to be sent to the sign-off"
+        else:
+            sign = (f"sign-off {r['decision']} (yield {100 * r['yield']:.1f} %, {100 * r['yield_low']:.1f}-"
+                    f"{100 * r['yield_high']:.1f} %, {r['samples']} copies)")
         lines.append(f"  - round {r['round']}: {r['starts']} families, {r['scored']} drawings ({r['ended']}), "
                      f"{r['moves']} moves; best score {r['best_score']:+.4f}, {100 * r['best_passing']:.0f} % of its "
                      f"copies inside; {sign}.")
