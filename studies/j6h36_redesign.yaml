@@ -80,20 +80,30 @@ constraints:
     #   sign-off yield counts this limit on every copy too
 search:
   sampler: auto                # NSGA-II for two objectives (TPE for one)
-  trials: 2000
+  trials: 1000                 # the sampler's budget; the local stage below then refines its best families
   batch_size: 50
   population_size: 50
   crossover: sbx               # children near their parents' values: NSGA-II's default (uniform) crossover only
   #   swaps values, so d0 and the holes are never moved a grid step towards the middle of their window; with
   #   it the best drawings of three runs of this search sat on the edge of their d0 window (yield 52-53 %,
-  #   measured); with SBX this study signs off two proposals (99.0 and 95.5 %). Started from seed 7 instead,
-  #   the search still ends outside the envelope at full resolution (measured): it is seed-dependent, and the
-  #   report then says what the proposals miss
+  #   measured); with SBX the sampler alone signed off from 2 of 5 seeds (measured, 2,000 trials): where it
+  #   ends decides, hence the local stage below
   solver: dynamic              # the quasi-static solver misses the compressibility lag (peaks 42 vs 32 kN)
   samples_per_cycle: 250       # peak force within 1.7 % of 2000 samples per cycle; proposals re-run at 2000
   cycles: 1                    # starting at full compression with P = 0, the first cycle is already periodic
   storage: null                # default runs/j6h36_redesign.journal; or any optuna storage URL
   convex_seed: {enabled: true, envelope: extension_v010, l1_weight: 1.0e-3, storage_term: true}
+  # The local stage (workbench.optimization.refine): a pattern search at the proposals' resolution from the
+  # 3 best distinct families of the sampler's trials, each drawing scored on 32 common manufactured copies
+  # (their margins to every envelope under every condition and to every limit); a round ends when every
+  # family has stalled or 450 drawings were scored, its best goes to the sequential sign-off, and while
+  # nothing signs off the next round starts from the next 3 families, at most 5 rounds (the stated cap;
+  # the report says which ended the run). Seed 7, which ended 143 N outside the envelope after 1,000
+  # sampler trials, signs off in round 3 (98.8 %, 97.5-99.5 % on 512 copies; measured): rounds 1 and 2
+  # stalled on families whose d0 window at 70 degC is narrower than the reamed tolerance (50 % of the
+  # copies below the cushion floor), which is why the stage restarts from other families rather than
+  # spending more on one. benchmarks/bench_redesign_seeds.py measures it over seeds.
+  local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 5}
 proposals:
   count: 3
   candidates: 40               # the best 40 distinct drawings of the search are checked at the proposals'
@@ -122,6 +132,8 @@ tolerances:                    # deviations from each drawing value, every hole 
   proposal_samples: 512        # copies for the baseline and each proposal (scrambled Sobol'), at the proposals'
                                # resolution: 512 of 512 passing is a Wilson interval of 99.3-100 %; the
                                # simplification checks every revert with the same copies
+  max_proposal_samples: 4096   # the sign-off doubles the copies while the interval straddles the 95 %, up to
+                               # this (then "undecided at the cap": not signed)
   parameters:
     inlet_diameter: {distribution: uniform, tolerance: 0.03, unit: mm, provenance: "assumed: drilled, not reamed: about IT11 (60 um) for 1-3 mm"}
     d0:             {distribution: normal, tolerance: 0.02, sigmas: 3, unit: mm, provenance: "assumed: drilled and reamed, +-0.02 mm at 3 sigma (as in j6h36_sobol)"}

@@ -112,6 +112,9 @@ class Score:
     score: np.ndarray
     drawing: np.ndarray
     passing: np.ndarray
+    #: (n, requirements) share of the copies that miss each functional requirement, and their names
+    missed: np.ndarray | None = None
+    names: tuple[str, ...] = ()
 
 
 @dataclasses.dataclass
@@ -152,7 +155,7 @@ class RobustScore:
         score = tail_mean(worst, self.tail) + np.minimum(c, 0.0).sum(axis=2).mean(axis=1)
         if rules:
             score = score + np.minimum(d_full[:, rules], 0.0).sum(axis=1)
-        return Score(score, d_full.min(axis=1), (worst >= 0.0).mean(axis=1))
+        return Score(score, d_full.min(axis=1), (worst >= 0.0).mean(axis=1), (c < 0.0).mean(axis=1), tuple(names_c))
 
 
 def _hole_arrays(space: DesignSpace, points):

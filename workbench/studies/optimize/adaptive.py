@@ -143,17 +143,21 @@ def run_local(problem, search, batch_size: int) -> dict | None:
                                                               for t in tracks])
         k, signoff = _finalist(problem, tracks)
         best = tracks[k]
+        missed = score([best.point])  # which requirements its copies miss (one drawing: cheap)
+        misses = sorted(((float(v), name) for v, name in zip(missed.missed[0], missed.names) if v > 0), reverse=True)
         rec = {"round": r + 1, "starts": len(starts), "scored": score.evaluations - before, "ended": ended,
                "best_score": best.score, "best_passing": best.passing, "best_margin": best.drawing,
                "moves": sum(t.moves for t in tracks), "decision": "" if signoff is None else signoff["decision"],
                "yield": math.nan if signoff is None else float(signoff["yield"]),
                "yield_low": math.nan if signoff is None else float(signoff["yield_low"]),
                "yield_high": math.nan if signoff is None else float(signoff["yield_high"]),
-               "samples": 0 if signoff is None else int(signoff["samples"])}
+               "samples": 0 if signoff is None else int(signoff["samples"]),
+               "missed": [[name, v] for v, name in misses[:3]]}
         rounds.append(rec)
         _say(f"local round {r + 1}: {len(starts)} families, {rec['scored']} drawings scored ({ended}); best score "
              f"{best.score:+.4f}, {100 * best.passing:.0f} % of its copies inside; sign-off: "
-             + (rec["decision"] or "misses a requirement as drawn"))
+             + (rec["decision"] or "misses a requirement as drawn")
+             + "".join(f"; {100 * v:.0f} % of its copies miss {name}" for name, v in rec["missed"]))
         if signoff is not None and signoff["decision"] == SIGNED:
             stop = STOP_SIGNED
             break
