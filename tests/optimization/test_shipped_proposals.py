@@ -1,12 +1,12 @@
 """Signed-off proposals of the shipped redesign (``tests/optimization/data/j6h36_redesign/P*.yaml``:
 design files that ``workbench run studies/j6h36_redesign.yaml`` wrote and that met the sign-off; P1
-and P2 are trials 854 and 1448 of its 2,000-trial run, the only two families that met it; copy a
-run's designs here again when the study or the model changes) against the shipped study's
+and P2 are trials 1000 and 1001 of its run, the drawings of its local stage's first round after
+1,000 sampler trials, signed at 99.0 and 98.6 % on 512 copies; copy a run's designs here again
+when the study or the model changes) against the shipped study's
 requirements at the proposals' full resolution, the touchdown limit included: each meets every
 envelope, constraint and the sign-off yield, putting any changed group back to the baseline breaks
-one, and the proposals are pairwise of different families. (A run of the search does not always
-reach the sign-off yield: its proposals then carry no such claim, and the report says what they
-miss.)"""
+one, and the proposals are pairwise of different families. (A run that does not sign off says how
+close it came instead: tests/optimization/test_closest_approach.py.)"""
 
 from pathlib import Path
 

@@ -121,8 +121,10 @@ def run_local(problem, search, batch_size: int) -> dict | None:
     if not spec.enabled or tol is None:
         return None
     known = search.persistent.user_attrs.get(RECORD_ATTR)
-    if known:
-        return known
+    settings = {"copies": spec.copies, "tail": spec.tail, "max_rounds": spec.max_rounds,
+                "max_evaluations": spec.max_evaluations, "incumbents": spec.incumbents}
+    if known and all(known.get(k) == v for k, v in settings.items()):
+        return known  # the same stage already ran on this study (a changed `search.local` runs it again)
     ev = problem.evaluator
     score = RobustScore(ev, problem.excitations, copies=spec.copies, tail=spec.tail, seed=tol.seed + 1)
     used, rounds, stop = [], [], STOP_CAP
@@ -161,8 +163,7 @@ def run_local(problem, search, batch_size: int) -> dict | None:
         if signoff is not None and signoff["decision"] == SIGNED:
             stop = STOP_SIGNED
             break
-    record = {"rounds": rounds, "stop": stop, "scored": score.evaluations, "copies": spec.copies,
-              "tail": spec.tail, "max_rounds": spec.max_rounds, "max_evaluations": spec.max_evaluations}
+    record = {"rounds": rounds, "stop": stop, "scored": score.evaluations, **settings}
     search.persistent.set_user_attr(RECORD_ATTR, record)
     return record
 

@@ -151,7 +151,8 @@ def _local_lines(result: Result) -> list[str]:
     if not rec:
         return [f"- the run ended at: {result.stop_reason or 'the trial budget (search.trials)'}."]
     lines = [f"- local stage (pattern search at the proposals' resolution on {rec['copies']} common copies, score "
-             f"the mean of the lowest {100 * rec['tail']:g} % of their requirement margins; at most "
+             f"the mean of the lowest {100 * rec['tail']:g} % of their smallest requirement margins plus their mean "
+             f"shortfall over the requirements; at most "
              f"{rec['max_rounds']} rounds of {rec['max_evaluations']} drawings): {rec['scored']} drawings scored; "
              f"the run ended at: {result.stop_reason}."]
     for r in rec["rounds"]:

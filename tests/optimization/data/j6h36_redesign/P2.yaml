@@ -1,13 +1,13 @@
-# proposal P2 of study j6h36_redesign, trial 1448
+# proposal P2 of study j6h36_redesign, trial 1001
 name: j6h36_redesign P2
-source: proposal P2 of study j6h36_redesign, trial 1448
+source: proposal P2 of study j6h36_redesign, trial 1001
 parameters:
   D: {value: 0.036, unit: m, provenance: Table 2, description: piston (bore) diameter}
   d: {value: 0.0158, unit: m, provenance: Table 2, description: rod diameter}
   s_a: {value: 0.05, unit: m, provenance: Table 2, description: damper stroke}
   H: {value: 0.12, unit: m, provenance: 'assumed: inner tube height; gives travel l = H - H_p = 105 mm >= s_a', description: inner tube height}
   H_p: {value: 0.015, unit: m, provenance: 'assumed: piston height; travel l = 105 mm >= s_a', description: piston height}
-  d0: {value: 0.00069, unit: m, provenance: 'proposal P2 of study j6h36_redesign, trial 1448; rounded to the 0.01 mm grid', description: constant orifice in the inner tube}
+  d0: {value: 0.00069, unit: m, provenance: 'proposal P2 of study j6h36_redesign, trial 1001; rounded to the 0.01 mm grid', description: constant orifice in the inner tube}
   Cd1: {value: 0.72, unit: '1', provenance: Table 2, description: discharge coefficient of the orifices}
   Cd2: {value: 0.61, unit: '1', provenance: Table 2, description: discharge coefficient of the shim-stack valve}
   E: {value: 200000000000.0, unit: Pa, provenance: Table 2, description: elastic modulus of the shim steel}
@@ -54,15 +54,15 @@ parameters:
       chamber pressure}
 inlet_orifices:
   positions:
-    value: [0.0067, 0.0103, 0.0149]
+    value: [0.0065, 0.0101, 0.014699999999999998]
     unit: m
-    provenance: proposal P2 of study j6h36_redesign, trial 1448; rounded to the 0.1 mm grid
+    provenance: proposal P2 of study j6h36_redesign, trial 1001; rounded to the 0.1 mm grid
     description: displacement at which each inlet hole is covered
   diameter:
     symbol: d1
     value: [0.0011, 0.0011, 0.0005]
     unit: m
-    provenance: proposal P2 of study j6h36_redesign, trial 1448; rounded to the 0.05 mm grid
+    provenance: proposal P2 of study j6h36_redesign, trial 1001; rounded to the 0.05 mm grid
     description: inlet orifice diameter of each hole
 outlet_orifices:
 - {symbol: d2, count: 2, value: 0.0012, unit: m, provenance: Table 2}
