@@ -53,3 +53,33 @@ def test_at_the_cap_an_open_interval_is_undecided_and_not_signed():
     assert out["decision"][0] == UNDECIDED
     assert out["samples"][0] == 256 and max(M for _, M in calls) == 256  # never past the cap
     assert out["yield_low"][0] < 0.95 <= out["yield_high"][0]
+
+
+def _config(edit):
+    from pathlib import Path
+
+    from workbench.studies.base import read_yaml, validate
+    from workbench.studies.optimize import Config
+
+    path = Path(__file__).resolve().parents[2] / "studies" / "j6h36_redesign.yaml"
+    data = read_yaml(path)
+    edit(data)
+    return validate(Config, data, path)
+
+
+def test_the_shipped_study_states_its_caps():
+    cfg = _config(lambda d: None)
+    assert cfg.tolerances.max_proposal_samples >= cfg.tolerances.proposal_samples
+    assert cfg.search.local.enabled and cfg.search.local.max_rounds >= 1
+
+
+@pytest.mark.parametrize("edit, key", [
+    (lambda d: d["tolerances"].update(max_proposal_samples=256), "max_proposal_samples"),
+    (lambda d: d["search"]["local"].update(copies=30), "copies"),
+    (lambda d: d["search"]["local"].update(tail=1.5), "tail"),
+])
+def test_a_bad_cap_names_its_key(edit, key):
+    from workbench.errors import StudyFileError
+
+    with pytest.raises(StudyFileError, match=key):
+        _config(edit)
