@@ -7,16 +7,18 @@
 # The target (studies/data/j6h36_redesign_stiff_envelope.csv), at the nominal bench excitation
 # (24.619 mm, 0.1 m/s, 45 degC):
 # - fast fall, x <= 4 mm: F <= 1 kN, as in the shipped redesign.
-# - cushion, 13 <= x <= 21 mm: 11 kN <= F <= 23 kN: the floor 1.5x the weight of the moving frame
-#   referred to the damper at its upper estimate (150 N x 50 = 7.5 kN), the cap 28 % below the
-#   baseline's dynamic peak (31.8 kN) and ~28 MPa in the annulus, within the 35 MPa chamber limit.
-# - transition 4 -> 10 mm: the upper bound rises to 23 kN; 21 -> 24 mm: the lower bound falls to zero.
+# - cushion, 13 <= x <= 21 mm: 10 kN <= F <= 25 kN: the floor 1.33x the weight of the moving frame
+#   referred to the damper at its upper estimate (150 N x 50 = 7.5 kN), the cap 21 % below the
+#   baseline's dynamic peak (31.8 kN) and ~30 MPa in the annulus (8.2 cm^2), within the 35 MPa
+#   chamber limit. Cap over floor 2.5, as in the shipped band: the cushion force changes that much
+#   between 20 and 70 degC (a band of 11-23 kN left every copy outside at 70 degC, measured).
+# - transition 4 -> 10 mm: the upper bound rises to 25 kN; 21 -> 24 mm: the lower bound falls to zero.
 # - compression, |x| <= 15 mm: -700 N <= F <= -150 N, as in the shipped redesign.
 # Everything below the description is the shipped redesign's (reasoning there).
 kind: optimize
 name: j6h36_redesign_stiff
 description: >-
-  Stiffen the J6H36-02-00 extension cushion band (11-23 kN over 13-21 mm instead of 8-20 kN) while
+  Stiffen the J6H36-02-00 extension cushion band (10-25 kN over 13-21 mm instead of 8-20 kN) while
   the fast fall stays free and the peak stays below the baseline's 31.8 kN, robustly over oil
   temperature and entrained air, with a manufacturing yield a workshop can sign (>= 95 % at the
   stated tolerances).
