@@ -11,7 +11,8 @@
 #   referred to the damper at its upper estimate (150 N x 50 = 7.5 kN), the cap 21 % below the
 #   baseline's dynamic peak (31.8 kN) and ~30 MPa in the annulus (8.2 cm^2), within the 35 MPa
 #   chamber limit. Cap over floor 2.5, as in the shipped band: the cushion force changes that much
-#   between 20 and 70 degC (a band of 11-23 kN left every copy outside at 70 degC, measured).
+#   between 20 and 70 degC (with a band of 11-23 kN the best drawing of a 1,000-trial search and five
+#   local rounds had 97 % of its copies outside at 70 degC, measured).
 # - transition 4 -> 10 mm: the upper bound rises to 25 kN; 21 -> 24 mm: the lower bound falls to zero.
 # - compression, |x| <= 15 mm: -700 N <= F <= -150 N, as in the shipped redesign.
 # Everything below the description is the shipped redesign's (reasoning there).
