@@ -127,13 +127,15 @@ def run_local(problem, search, batch_size: int) -> dict | None:
         return known  # the same stage already ran on this study (a changed `search.local` runs it again)
     ev = problem.evaluator
     score = RobustScore(ev, problem.excitations, copies=spec.copies, tail=spec.tail, seed=tol.seed + 1)
-    used, rounds, stop = [], [], STOP_CAP
+    used, rounds, stop, carry = [], [], STOP_CAP, []
     for r in range(spec.max_rounds):
         if r and spec.extend_trials:
             search.run(spec.extend_trials, batch_size)
             search.sync()
         complete = [t for t in search.persistent.get_trials(deepcopy=False) if t.state == TrialState.COMPLETE]
-        starts = pick_starts(problem, complete, used, spec.incumbents)
+        # a family still climbing when the round's evaluations ran out goes on; the others, stalled
+        # (a local optimum of the grid), give way to the next distinct families
+        starts = carry + pick_starts(problem, complete, used, spec.incumbents - len(carry))
         if not starts:
             stop = STOP_FAMILIES
             break
@@ -145,9 +147,12 @@ def run_local(problem, search, batch_size: int) -> dict | None:
                                                               for t in tracks])
         k, signoff = _finalist(problem, tracks)
         best = tracks[k]
+        lead = max(tracks, key=lambda t: t.score)
+        carry = [dict(lead.point)] if not lead.stalled and spec.incumbents > 1 else []
         missed = score([best.point])  # which requirements its copies miss (one drawing: cheap)
         misses = sorted(((float(v), name) for v, name in zip(missed.missed[0], missed.names) if v > 0), reverse=True)
-        rec = {"round": r + 1, "starts": len(starts), "scored": score.evaluations - before, "ended": ended,
+        rec = {"round": r + 1, "starts": len(starts), "carried_on": len(carry), "scored": score.evaluations - before,
+               "ended": ended,
                "best_score": best.score, "best_passing": best.passing, "best_margin": best.drawing,
                "moves": sum(t.moves for t in tracks), "decision": "" if signoff is None else signoff["decision"],
                "yield": math.nan if signoff is None else float(signoff["yield"]),

@@ -144,7 +144,8 @@ class LocalSpec(StudyModel):
     full resolution; each round ends when every family has stalled or ``max_evaluations`` drawings
     were scored. A round whose best drawing does not sign off (sequential yield at full
     resolution) is followed by a restart from the next distinct families (after ``extend_trials``
-    more sampler trials), up to ``max_rounds``: the stated cap."""
+    more sampler trials), up to ``max_rounds``: the stated cap. The round's best family goes on
+    into the next round when it was still gaining as the evaluations ran out (not stalled)."""
 
     enabled: bool = False
     incumbents: int = Field(default=3, ge=1, le=20)
