@@ -325,5 +325,9 @@ def test_without_a_feasible_trial_the_nearest_ones_are_proposed_and_what_they_mi
     assert "- P1 is outside the study's limit on peak chamber pressure at v010 (worst condition): " in text
     # the summary box says how close P1 came and what would get there
     box = text.split("</div>")[0]
-    assert "Closest approach (P1): peak chamber pressure at v010 (worst condition)" in box
+    approach = box.split("Closest approach (P1): ")[1].split("\n")[0]
+    assert re.search(r"peak chamber pressure at v010 \(worst condition\) [\d.]+ MPa \([\d.]+ MPa outside ≤ 0.1 MPa\)",
+                     approach)
+    assert re.search(r"yield [\d.]+ % \([\d.]+-[\d.]+ %, \d+ copies: not signed\)", approach)
     assert "Do not release P1. What would get there: a looser criterion: " in box
+    assert "a larger budget (the run ended at: trial budget (search.trials)" in box
