@@ -262,7 +262,8 @@ def _yields(problem: Problem, batch, labels) -> tuple[pd.DataFrame | None, pd.Da
     every robust condition) at the proposals' full resolution (dynamic solver, excitations as
     given), and of each proposal with one tolerance halved (tolerance allocation). Columns:
     design, halved ("" = as stated), samples, passed, yield, yield_low, yield_high (Wilson interval
-    at ``conf_level``), decision (as stated: signed, not signed, undecided at the cap). Second table: the stated yield at both resolutions (the same copies):
+    at ``conf_level``), decision (as stated: signed, not signed, undecided at the cap). Second
+    table: the stated yield at both resolutions (the same copies):
     design, samples, yield_full, yield_search, difference (full - search) [1]."""
     import copy
 
