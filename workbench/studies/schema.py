@@ -23,7 +23,6 @@ from typing import Literal
 
 import numpy as np
 import pandas as pd
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from workbench.damper import DamperDesigns, load_design, make_batch, reference_design
@@ -67,7 +66,7 @@ class DesignSpec(StudyModel):
     """Which damper: a built-in parameter set or a parameter file, with overrides by name (SI)."""
 
     base: str = "J6H36-02-00"
-    overrides: dict[str, float | list[float | None]] = Field(default_factory=dict)
+    overrides: dict[str, float | str | dict | list[float | str | None]] = Field(default_factory=dict)
     flow_network: Literal["physical", "literal"] = "physical"
     shielding: Literal["step", "partial"] = "step"
     Ce: float | str | None = Field(default=None, description='a number, "plate" or the path of an FEA table')
@@ -82,7 +81,7 @@ class DesignSpec(StudyModel):
         base = self.base_design(study_path, key)
         base = base.with_options(flow_network=self.flow_network, shielding=self.shielding)
         overrides = {k: (np.array([np.nan if a is None else a for a in v], dtype=float)[None, :]
-                         if isinstance(v, list) else v) for k, v in self.overrides.items()}
+                         if isinstance(v, list) else v) for k, v in self.si_overrides(base, study_path, key).items()}
         try:
             design = make_batch(base, overrides, n=1)
             check_buildable(design)
@@ -95,6 +94,23 @@ class DesignSpec(StudyModel):
             value = self.overrides.get(name) if name else (self.overrides or self.base)
             raise StudyFileError(study_path, path, value, str(exc)) from None
 
+    def si_overrides(self, base: DamperDesigns, study_path: Path, key: str = "design") -> dict:
+        """The overrides in SI: a value written with a unit (``0.7 mm``, ``{value: 40, unit: degC}``)
+        is converted to the parameter's SI unit; a bare number is SI already."""
+        from workbench.units import to_si
+
+        out = {}
+        for name, value in self.overrides.items():
+            unit = base.info[name].unit if name in base.info else "m"
+            try:
+                if isinstance(value, list):
+                    out[name] = [None if a is None else to_si(a, unit, key=f"{key}.overrides.{name}") for a in value]
+                else:
+                    out[name] = to_si(value, unit, key=f"{key}.overrides.{name}")
+            except InputError as exc:
+                raise StudyFileError(study_path, f"{key}.overrides.{name}", value, str(exc)) from None
+        return out
+
     def base_design(self, study_path: Path, key: str = "design") -> DamperDesigns:
         """The base parameter set, before overrides (built-in or file)."""
         if self.base in BUILTIN_DESIGNS:
@@ -105,19 +121,11 @@ class DesignSpec(StudyModel):
             raise StudyFileError(study_path, f"{key}.base", self.base,
                                  f"neither a built-in design ({', '.join(BUILTIN_DESIGNS)}) nor an existing file")
         try:
-            design = load_design(path)
-            missing = sorted(set(reference_design().params) - set(design.params))
-            if missing:
-                raise InputError(f"the parameter file lacks {', '.join(missing)} (every parameter of the built-in "
-                                 "set is needed, each with value, unit and provenance)")
-            return design
+            return load_design(path)
         except InputError as exc:
-            raise StudyFileError(study_path, f"{key}.base", self.base, f"not a usable parameter set: {exc}") from None
-        except (KeyError, TypeError, ValueError, AttributeError, IndexError, yaml.YAMLError) as exc:
-            what = f"missing key {exc}" if isinstance(exc, KeyError) else str(exc)
-            raise StudyFileError(study_path, f"{key}.base", self.base,
-                                 f"not a damper parameter set in the format of the built-in ones "
-                                 f"(workbench/damper/parameters/j6h36_02_00.yaml): {what}") from None
+            raise StudyFileError(study_path, f"{key}.base", None,
+                                 f"the design file {self.base!r} cannot be used (`workbench validate {path}` lists "
+                                 f"the same): {exc}") from None
 
     def label(self, study_path: Path) -> str:
         """The design's name and every override with its base value, in display units:
@@ -127,7 +135,7 @@ class DesignSpec(StudyModel):
 
         base = self.base_design(study_path)
         changes = {}
-        for name, value in self.overrides.items():
+        for name, value in self.si_overrides(base, study_path).items():
             if isinstance(value, list):
                 changes[name] = None
                 continue
@@ -334,20 +342,85 @@ class OutputEntry(StudyModel):
     name: str | None = None
 
 
+#: a pantograph parameter override as a study file writes it: a number (in the key's file unit of the
+#: installation schema: degrees for angles), a number with its unit ("30 deg") or {value:, unit:}
+PantographValue = float | str | dict
+
+
+def build_installation(study_path, installation: str | None, overrides: dict | None, *,
+                       installation_key: str = "installation", overrides_key: str = "pantograph.params"):
+    """The pantograph parameter set of a study: the installation file (relative to the study file;
+    default the shipped representative pantograph) with the overrides applied.
+
+    An override is written as in an installation file: a bare number is in the key's file unit
+    (:mod:`workbench.pantograph.installation_schema`: SI, but degrees for angles), a number with its
+    unit (``"30 deg"``, ``"0.52 rad"``, ``{value: 30, unit: deg}``) is converted. Every error is a
+    :class:`StudyFileError` naming the key (``installation`` or ``pantograph.params.<name>``).
+    """
+    from workbench.errors import FileProblems
+    from workbench.pantograph.installation import load_installation, overrides_to_si
+
+    study_path = Path(study_path)
+    path = None
+    if installation is not None:
+        path = Path(installation)
+        path = path if path.is_absolute() else study_path.parent / path
+        if not path.is_file():
+            raise StudyFileError(study_path, installation_key, installation,
+                                 f"installation file not found (looked for {path}; a path is relative to the study file)")
+    try:
+        base = load_installation(path)
+    except FileProblems as exc:
+        raise StudyFileError(study_path, installation_key, installation,
+                             "the installation file has errors:\n" + "\n".join(f"  {p}" for p in exc.problems
+                                                                               if p.severity == "error")) from None
+    except InputError as exc:
+        raise StudyFileError(study_path, installation_key, installation, str(exc)) from None
+    done = {}
+    for name, value in (overrides or {}).items():
+        try:
+            done.update(overrides_to_si(base, {name: value}, overrides_key))
+        except InputError as exc:
+            raise StudyFileError(study_path, f"{overrides_key}.{name}", value,
+                                 str(exc).removeprefix(f"{overrides_key}.{name}: ")) from None
+    try:
+        return base.replace(**done) if done else base
+    except InputError as exc:
+        name = next((k for k in done if repr(k) in str(exc)), None)
+        where = overrides_key + (f".{name}" if name else "")
+        raise StudyFileError(study_path, where, overrides.get(name) if name else overrides, str(exc)) from None
+
+
 class PantographSpec(StudyModel):
     """Options of the pantograph model (:func:`workbench.pantograph.lowering_metrics` /
     ``raising_metrics``): ``t_end`` [s] and ``dt`` [s] of the simulation, ``params``
-    (overrides of its parameter set), any other keyword in ``options``; ``compare``: report the
-    pantograph figures of the baseline and the proposals (redesign studies)."""
+    (overrides of the installation's parameters, written as in an installation file: a bare number
+    in the key's unit, degrees for angles, or with its unit, ``"30 deg"``), any other keyword in
+    ``options``; ``compare``: report the pantograph figures of the baseline and the proposals
+    (redesign studies). The installation itself is the study's top-level ``installation:`` file."""
 
     t_end: float | None = Field(default=None, gt=0)
     dt: float | None = Field(default=None, gt=0)
-    params: dict[str, float] | None = None
+    params: dict[str, PantographValue] | None = None
     options: dict[str, float | int | bool | str | dict] = Field(default_factory=dict)
     compare: bool = True
 
-    def keyword_arguments(self) -> dict:
-        """The keyword arguments for ``lowering_metrics`` / ``raising_metrics``."""
+    def keyword_arguments(self, study_path=None, installation: str | None = None) -> dict:
+        """The keyword arguments for ``lowering_metrics`` / ``raising_metrics``: ``params`` is the
+        installation (``installation`` relative to ``study_path``; default the shipped one) with the
+        overrides applied (:func:`build_installation`), absent when neither is given."""
+        out = dict(self.options)
+        out.update({k: getattr(self, k) for k in ("t_end", "dt") if getattr(self, k) is not None})
+        if self.params or installation is not None:
+            out["params"] = build_installation(study_path if study_path is not None else Path("study.yaml"),
+                                               installation, self.params)
+        return out
+
+    def described(self, installation: str | None = None) -> str:
+        """The options as a report states them: the keyword arguments as written (overrides as
+        ``params``) and the installation by its file name."""
         out = dict(self.options)
         out.update({k: getattr(self, k) for k in ("t_end", "dt", "params") if getattr(self, k) is not None})
-        return out
+        where = f"`{installation}`" if installation else \
+            "the shipped representative pantograph (`workbench/pantograph/parameters/dsa_representative.yaml`)"
+        return f"{out or '(defaults)'} on the installation {where}"

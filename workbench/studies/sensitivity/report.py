@@ -16,7 +16,13 @@ import pandas as pd
 from workbench import evaluation as ev
 from workbench.reports.figures import format_value
 from workbench.reports.page import Page, Section, run_warnings, take_figures, write_page
-from workbench.reports.sections import assumptions_section, design_title, failures_section, relative_path
+from workbench.reports.sections import (
+    assumptions_section,
+    design_title,
+    failures_section,
+    inherited_values_section,
+    relative_path,
+)
 from workbench.reports.writer import ReportWriter
 from workbench.sensitivity.methods import MORRIS_UNBOUNDED_RANGE, display_unit, parameter_display
 from workbench.studies.schema import BUILTIN_DESIGNS
@@ -396,9 +402,8 @@ def assumption_lines(result: Result, exc_md: str) -> list[str]:
         from workbench.pantograph.raise_lower import STEP_RETRIES  # the pantograph package only when it ran
 
         fn = "lowering_metrics" if src == ev.LOWERING else "raising_metrics"
-        lines.append(f"{src.capitalize()} outputs from `workbench.pantograph.{fn}` (its representative parameter set "
-                     f"unless the study's `pantograph` options say otherwise) with options "
-                     f"{config.pantograph.keyword_arguments() or '(defaults)'}; a run its fixed-point check flags is "
+        lines.append(f"{src.capitalize()} outputs from `workbench.pantograph.{fn}` with options "
+                     f"{config.pantograph.described(config.installation)}; a run its fixed-point check flags is "
                      f"repeated with the time step halved (up to {STEP_RETRIES} times), and a design still flagged "
                      "counts as missing.")
     return lines
@@ -453,6 +458,8 @@ def write(result: Result, ctx) -> None:
     more += failures_md(result, writer)
     writer.table("design_parameters", result.design_parameters)
     more += assumptions_section(displayed_parameters(result.design_parameters), assumption_lines(result, exc_md))
+    dp = result.design_parameters
+    more += inherited_values_section(zip(dp["name"], dp["provenance"]), f"`{config.design.base}`")
     more += ["## Output catalogue\n",
              "Every output a sensitivity study can ask for (`outputs:` in the study file; loop outputs take an "
              "excitation as `name@excitation`):\n",
