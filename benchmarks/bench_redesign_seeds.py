@@ -1,7 +1,7 @@
 """Benchmark: does the redesign search sign off whatever its seed?
 
 Run:  python benchmarks/bench_redesign_seeds.py [--target shipped|stiff|all] [--seeds 10] [--first 1]
-      [--seed-list 3,5,8] [--out benchmarks/results/redesign_seeds.md] [--trials N]
+      [--seed-list 3,5,8] [--out benchmarks/results/redesign_seeds.md] [--trials N] [--study FILE]
 
 Runs a redesign study (the shipped ``studies/j6h36_redesign.yaml``, or ``studies/j6h36_redesign_stiff.yaml``
 on the second target envelope ``studies/data/j6h36_redesign_stiff_envelope.csv``) from seeds other
@@ -105,14 +105,19 @@ def main(argv=None) -> int:
     ap.add_argument("--seed-list", default=None, help="comma-separated seeds instead of --seeds/--first")
     ap.add_argument("--trials", type=int, default=None, help="override search.trials (default: the study's)")
     ap.add_argument("--out", type=Path, default=None, help="write the table as Markdown to this file")
+    ap.add_argument("--study", type=Path, default=None,
+                    help="run this study file instead (its data paths relative to it), labelled by its stem")
     args = ap.parse_args(argv)
     targets = list(TARGETS) if args.target == "all" else [args.target]
+    if args.study is not None:
+        TARGETS[args.study.stem] = args.study.resolve()
+        targets = [args.study.stem]
     rows = []
     for target in targets:
         if args.seed_list:
             seeds = [int(s) for s in args.seed_list.split(",") if s.strip()]
         else:
-            count = args.seeds if args.seeds is not None else (10 if target == "shipped" else 5)
+            count = args.seeds if args.seeds is not None else (5 if target == "stiff" else 10)
             seeds = list(range(args.first, args.first + count))
         for seed in seeds:
             r = one_run(target, seed, args.trials)
