@@ -103,7 +103,9 @@ search:
   # (without the going-on rule) signed off in round 3 (98.8 %, 97.5-99.5 % on 512 copies; measured):
   # rounds 1 and 2 stalled on families whose d0 window at 70 degC is narrower than the reamed tolerance
   # (50 % of the copies below the cushion floor), which is why the stage restarts from other families
-  # rather than spending more on a stalled one. benchmarks/bench_redesign_seeds.py measures it over seeds.
+  # rather than spending more on a stalled one. Over seeds 1-10 it signs off from 5 (measured:
+  # benchmarks/results/redesign_seeds_shipped.md, benchmarks/bench_redesign_seeds.py); the others end at the
+  # cap with a closest approach of 52.9-94.3 %, and the summary says so.
   local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 5}
 proposals:
   count: 3
