@@ -15,7 +15,9 @@
 #   local rounds had 97 % of its copies outside at 70 degC, measured).
 # - transition 4 -> 10 mm: the upper bound rises to 25 kN; 21 -> 24 mm: the lower bound falls to zero.
 # - compression, |x| <= 15 mm: -700 N <= F <= -150 N, as in the shipped redesign.
-# Everything below the description is the shipped redesign's (reasoning there).
+# Everything below the description is the shipped redesign's (reasoning and the figures measured on
+# the shipped target there). On this target the search signs off from 0 of 5 seeds (measured:
+# benchmarks/results/redesign_seeds_stiff.md): its best drawings reach a yield of 89-90 %.
 kind: optimize
 name: j6h36_redesign_stiff
 description: >-
@@ -97,7 +99,9 @@ search:
   # (without the going-on rule) signed off in round 3 (98.8 %, 97.5-99.5 % on 512 copies; measured):
   # rounds 1 and 2 stalled on families whose d0 window at 70 degC is narrower than the reamed tolerance
   # (50 % of the copies below the cushion floor), which is why the stage restarts from other families
-  # rather than spending more on a stalled one. benchmarks/bench_redesign_seeds.py measures it over seeds.
+  # rather than spending more on a stalled one. Over seeds 1-10 it signs off from 5 (measured:
+  # benchmarks/results/redesign_seeds_shipped.md, benchmarks/bench_redesign_seeds.py); the others end at the
+  # cap with a closest approach of 52.9-94.3 %, and the summary says so.
   local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 5}
 proposals:
   count: 3
