@@ -165,7 +165,8 @@ def _local_lines(result: Result) -> list[str]:
                     f"{100 * r['yield_high']:.1f} %, {r['samples']} copies)")
         lines.append(f"  - round {r['round']}: {r['starts']} families, {r['scored']} drawings ({r['ended']}), "
                      f"{r['moves']} moves; best score {r['best_score']:+.4f}, {100 * r['best_passing']:.0f} % of its "
-                     f"copies inside; {sign}" + ("; its best, still gaining, goes on into the next round" if r.get("carried_on") else "")
+                     f"copies inside; {sign}" + ("; its best, still gaining, goes on into the next round"
+                                                   if r.get("carried_on") and r["round"] < len(rec["rounds"]) else "")
                      + ".")
     return lines
 
