@@ -106,7 +106,7 @@ search:
   # rather than spending more on a stalled one. Over seeds 1-10 it signs off from 5 (measured:
   # benchmarks/results/redesign_seeds_shipped.md, benchmarks/bench_redesign_seeds.py); the others end at the
   # cap with a closest approach of 52.9-94.3 %, and the summary says so.
-  local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 5}
+  local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 10}
 proposals:
   count: 3
   candidates: 40               # the best 40 distinct drawings of the search are checked at the proposals'
