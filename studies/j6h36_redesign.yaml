@@ -98,14 +98,15 @@ search:
   # (their margins to every envelope under every condition and to every limit); a round ends when every
   # family has stalled or 450 drawings were scored, its best goes to the sequential sign-off, and while
   # nothing signs off the next round starts from the next families (the best one goes on if it was still
-  # gaining when the round's drawings ran out), at most 5 rounds (the stated cap; the report says which
+  # gaining when the round's drawings ran out), at most 10 rounds (the stated cap; the report says which
   # ended the run). From seed 7 the sampler ends 143 N outside the envelope after 1,000 trials; the stage
   # (without the going-on rule) signed off in round 3 (98.8 %, 97.5-99.5 % on 512 copies; measured):
   # rounds 1 and 2 stalled on families whose d0 window at 70 degC is narrower than the reamed tolerance
   # (50 % of the copies below the cushion floor), which is why the stage restarts from other families
-  # rather than spending more on a stalled one. Over seeds 1-10 it signs off from 5 (measured:
-  # benchmarks/results/redesign_seeds_shipped.md, benchmarks/bench_redesign_seeds.py); the others end at the
-  # cap with a closest approach of 52.9-94.3 %, and the summary says so.
+  # rather than spending more on a stalled one. Over seeds 1-10, with at most 5 rounds it signed off from 5
+  # (the others ended at the cap at 52.9-94.3 %); with 10, seeds 2, 6 and 10 sign off too (measured:
+  # benchmarks/results/redesign_seeds_shipped*.md, benchmarks/bench_redesign_seeds.py). The shipped seed
+  # signs off in round 1.
   local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 10}
 proposals:
   count: 3

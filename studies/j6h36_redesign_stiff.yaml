@@ -17,7 +17,8 @@
 # - compression, |x| <= 15 mm: -700 N <= F <= -150 N, as in the shipped redesign.
 # Everything below the description is the shipped redesign's (reasoning and the figures measured on
 # the shipped target there). On this target the search signs off from 0 of 5 seeds (measured:
-# benchmarks/results/redesign_seeds_stiff.md): its best drawings reach a yield of 89-90 %.
+# benchmarks/results/redesign_seeds_stiff.md, at most 5 local rounds, as set here): its best drawings
+# reach a yield of 89-90 %.
 kind: optimize
 name: j6h36_redesign_stiff
 description: >-
@@ -102,7 +103,7 @@ search:
   # rather than spending more on a stalled one. Over seeds 1-10 it signs off from 5 (measured:
   # benchmarks/results/redesign_seeds_shipped.md, benchmarks/bench_redesign_seeds.py); the others end at the
   # cap with a closest approach of 52.9-94.3 %, and the summary says so.
-  local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 10}
+  local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 5}
 proposals:
   count: 3
   candidates: 40               # the best 40 distinct drawings of the search are checked at the proposals'
