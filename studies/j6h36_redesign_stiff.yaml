@@ -15,7 +15,8 @@
 #   local rounds had 97 % of its copies outside at 70 degC, measured).
 # - transition 4 -> 10 mm: the upper bound rises to 25 kN; 21 -> 24 mm: the lower bound falls to zero.
 # - compression, |x| <= 15 mm: -700 N <= F <= -150 N, as in the shipped redesign.
-# Everything below the description is the shipped redesign's (reasoning and the figures measured on
+# Everything below the description is the shipped redesign's but `search.local.max_rounds` (5 here, as
+# measured; reasoning and the figures measured on
 # the shipped target there). On this target the search signs off from 0 of 5 seeds (measured:
 # benchmarks/results/redesign_seeds_stiff.md, at most 5 local rounds, as set here): its best drawings
 # reach a yield of 89-90 %.
