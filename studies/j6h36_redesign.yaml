@@ -104,9 +104,9 @@ search:
   # rounds 1 and 2 stalled on families whose d0 window at 70 degC is narrower than the reamed tolerance
   # (50 % of the copies below the cushion floor), which is why the stage restarts from other families
   # rather than spending more on a stalled one. Over seeds 1-10, with at most 5 rounds it signed off from 5
-  # (the others ended at the cap at 52.9-94.3 %); with 10, seeds 2, 6 and 10 sign off too (measured:
-  # benchmarks/results/redesign_seeds_shipped*.md, benchmarks/bench_redesign_seeds.py). The shipped seed
-  # signs off in round 1.
+  # (the others ended at the cap at 52.9-94.3 %); with 10, from 8 of 10: seeds 1 and 4 end at the cap, at
+  # 94.2 % (93.4-94.9 % on 4,096 copies) and 52.9 % (measured: benchmarks/results/redesign_seeds_shipped*.md,
+  # benchmarks/bench_redesign_seeds.py). The shipped seed signs off in round 1.
   local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 10}
 proposals:
   count: 3
