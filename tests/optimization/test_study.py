@@ -1,6 +1,7 @@
 """The optimize study kind end to end: schema errors, a small run with its report, a worker."""
 
 import copy
+import re
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,9 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def small_study(tmp_path, *, trials=100, extra=""):
     text = (ROOT / "studies" / "j6h36_redesign.yaml").read_text()
-    text = text.replace("trials: 2000", f"trials: {trials}")
+    text = re.sub(r"(?m)^  trials: \d+", f"  trials: {trials}", text, count=1)
+    # the local stage is the seeds benchmark's (benchmarks/bench_redesign_seeds.py) and refine's tests'
+    text = text.replace("local: {enabled: true", "local: {enabled: false")
     text = text.replace("samples_per_cycle: 2000", "samples_per_cycle: 500")
     text = text.replace("csv: data/", f"csv: {ROOT / 'studies' / 'data'}/")
     text = text.replace("storage: null", f"storage: {tmp_path / 'opt.journal'}")
@@ -323,3 +326,11 @@ def test_without_a_feasible_trial_the_nearest_ones_are_proposed_and_what_they_mi
     row = signoff.loc["peak chamber pressure at v010 (worst condition)"]
     assert row["P1"] > row["limit_max"] == 1.0e5
     assert "- P1 is outside the study's limit on peak chamber pressure at v010 (worst condition): " in text
+    # the summary box says how close P1 came and what would get there
+    box = text.split("</div>")[0]
+    approach = box.split("Closest approach (P1): ")[1].split("\n")[0]
+    assert re.search(r"peak chamber pressure at v010 \(worst condition\) [\d.]+ MPa \([\d.]+ MPa outside ≤ 0.1 MPa\)",
+                     approach)
+    assert re.search(r"yield [\d.]+ % \([\d.]+-[\d.]+ %, \d+ copies: not signed\)", approach)
+    assert "Do not release P1. What would get there: a looser criterion: " in box
+    assert "a larger budget (the run ended at: trial budget (search.trials)" in box
