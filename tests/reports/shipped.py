@@ -19,7 +19,11 @@ SHIPPED = sorted(p.stem for p in (ROOT / "studies").glob("*.yaml"))
 #: {study: {dotted key: test-scale value}}
 TEST_SCALE = {
     "j6h36_redesign": {"search.trials": 300, "tolerances.proposal_samples": 64, "proposals.candidates": 8,
-                       "proposals.importance.max_trials": 200},
+                       "proposals.importance.max_trials": 200, "search.local.max_evaluations": 40,
+                       "search.local.max_rounds": 1, "tolerances.max_proposal_samples": 64},
+    "j6h36_redesign_stiff": {"search.trials": 300, "tolerances.proposal_samples": 64, "proposals.candidates": 8,
+                             "proposals.importance.max_trials": 200, "search.local.max_evaluations": 40,
+                             "search.local.max_rounds": 1, "tolerances.max_proposal_samples": 64},
     "j6h36_sobol_raising": {"method.N": 64},
     "j6h36_sobol_lowering": {"method.N": 64},
     "j6h36_sobol": {"method.N": 64},
