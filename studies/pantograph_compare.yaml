@@ -12,7 +12,8 @@ dampers:
   nonlinear:
     base: J6H36-02-00            # workbench/damper/parameters/j6h36_02_00.yaml
     overrides: {}                # damper parameters by name, SI
-installation: ../workbench/pantograph/parameters/dsa_representative.yaml   # the pantograph (an installation file)
+# installation: my_pantograph.yaml   # the pantograph, an installation file relative to this study file;
+#                                     left out: the shipped workbench/pantograph/parameters/dsa_representative.yaml
 pantograph:
   overrides: {}                  # pantograph parameters by name, in the file's units (deg for angles)
 raising:
