@@ -450,7 +450,10 @@ def _lowering_section(result: Result, out: ReportWriter, plt) -> list[str]:
     low = result.lowering
     if low is None:
         return []
-    md = ["## Lowering (pantograph model)", "", out.table("lowering", low), ""]
+    cfg = result.config
+    md = ["## Lowering (pantograph model)", "",
+          f"The pantograph: {cfg.pantograph.described(getattr(cfg, 'installation', None))}.", "",
+          out.table("lowering", low), ""]
     fig, ax = plt.subplots(figsize=(7, 4))
     n = len(result.proposal_labels)
     ax.bar(low["design"], low["lowering_time_s"], color=["tab:orange"] + ["tab:blue"] * n + ["tab:gray"])
