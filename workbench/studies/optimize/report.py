@@ -452,7 +452,9 @@ def _lowering_section(result: Result, out: ReportWriter, plt) -> list[str]:
         return []
     cfg = result.config
     md = ["## Lowering (pantograph model)", "",
-          f"The pantograph: {cfg.pantograph.described(getattr(cfg, 'installation', None))}.", "",
+          f"The pantograph model's options and installation: "
+          f"{cfg.pantograph.described(getattr(cfg, 'installation', None)).replace('(defaults) on the', 'defaults, the')}.",
+          "",
           out.table("lowering", low), ""]
     fig, ax = plt.subplots(figsize=(7, 4))
     n = len(result.proposal_labels)
