@@ -257,7 +257,8 @@ def flags(r: Result) -> list[str]:
         ref = r.support_uplift_ranges_mm.get(float(v))
         lo_up, hi_up = float(up.min()), float(up.max())
         if ref is not None and hi_up > ref[1]:
-            out.append(f"- operation at {v:g} km/h: the contact wire rises {lo_up:.0f}–{hi_up:.0f} mm at the supports, "
+            rise = f"{lo_up:.0f}" if f"{lo_up:.0f}" == f"{hi_up:.0f}" else f"{lo_up:.0f}–{hi_up:.0f}"
+            out.append(f"- operation at {v:g} km/h: the contact wire rises {rise} mm at the supports, "
                        f"above the {ref[0]:.0f}–{ref[1]:.0f} mm of the EN 50318 reference case at that speed: the "
                        "steady arms must allow that uplift.")
     return out
@@ -386,7 +387,7 @@ def _installation_words(r: Result) -> str:
                 "every parameter was chosen from physics and published data before the comparison was run "
                 "(the shipped installation `workbench/pantograph/parameters/dsa_representative.yaml`; table at "
                 "the end)")
-    source = " ".join(p.source.split()) or "no source stated"
+    source = " ".join(p.source.split()).rstrip(".") or "no source stated"
     return f"**{p.name}** (installation file `{relative_path(p.file)}`; source: {source}; table at the end)"
 
 
