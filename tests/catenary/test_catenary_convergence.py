@@ -1,7 +1,7 @@
 """Mesh and time-step convergence of the EN 50318 run at 300 km/h (the harder speed).
 
 The workbench states element size 0.25 m and time step 1 ms; halving either changes the standard
-deviation of the filtered contact force over the central spans by less than 2 % (the brief's
+deviation of the filtered contact force over the central spans by less than 2 % (the convergence
 criterion); it actually changes it by well under 1 % (0.03 % and 0.4 %).
 """
 

@@ -1,4 +1,4 @@
-"""The two-chamber model (issue 14): balances per chamber, the reversal, its limits, relief,
+"""The two-chamber model: balances per chamber, the reversal, its limits, relief,
 cavitation floor and the rated-pressure metrics."""
 
 import numpy as np
@@ -88,7 +88,7 @@ def test_force_is_continuous_across_the_reversal_at_0_3_m_s(ref):
 
 
 def test_ideal_valves_agree_with_the_single_pressure_model_on_the_bench_case(ref):
-    # issue 14: peak, section forces and energy within 0.5 %
+    # peak, section forces and energy within 0.5 %
     ideal = make_batch(ref, IDEAL)
     ex = sinusoid(**NOMINAL, cycles=2)
     names = ["peak_extension_force", "open_holes_force", "cushion_onset", "cushion_peak_position",
@@ -253,7 +253,7 @@ def test_a_step_newton_cannot_solve_falls_back_to_gauss_seidel(ref):
 
 
 def test_reused_output_buffers_never_overwrite_a_result_still_held(ref, monkeypatch):
-    # large outputs come from a pool of buffers (issue 16: first touch of fresh memory costs system
+    # large outputs come from a pool of buffers (first touch of fresh memory costs system
     # time on this VM); a buffer is handed out again only once no array of an earlier result uses it
     import importlib
 

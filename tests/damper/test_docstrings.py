@@ -1,4 +1,4 @@
-"""Every public function of the damper equation modules documents each argument with a [unit] (issue 11)."""
+"""Every public function of the damper equation modules documents each argument with a [unit]."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 
 MODULES = ("oil", "geometry", "leakage", "orifices", "valve", "model", "chambers", "solvers", "reference_ivp",
            "linear", "plausibility", "design")
-# simulate.py: only these two are in scope (issue 11); simulate() is documented as well and checked too
+# simulate.py: only these two are in scope; simulate() is documented as well and checked too
 SIMULATE = ("simulate", "map_chunks", "force_velocity_characteristic")
 UNIT = re.compile(r"\[[^\]]+\]")
 

@@ -235,7 +235,7 @@ def test_a_design_that_cannot_converge_is_flagged_alone(ref):
 def test_coupled_stepper_has_two_chambers_and_a_continuous_reversal(ref):
     # the stepper the pantograph and catenary runs use is the two-chamber model of simulate: at
     # 0.3 m/s the force passes the extension -> compression reversal without the single-pressure
-    # jump (issue 14: ~49 kN there), and its loop follows simulate's two-chamber one
+    # jump (~49 kN there), and its loop follows simulate's two-chamber one
     ex = sinusoid(amplitude=NOMINAL["amplitude"], velocity_amplitude=0.3, samples_per_cycle=4000)
     runs = {}
     for two in (True, False):

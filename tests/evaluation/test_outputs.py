@@ -158,7 +158,7 @@ def test_interpolated_cushion_onset_is_the_fine_sampled_one_between_samples():
 
 
 def test_the_metrics_only_simulation_gives_the_figures_of_the_full_histories(batch):
-    # evaluate_outputs stores the last cycle only and no chamber histories (issue 16): every loop
+    # evaluate_outputs stores the last cycle only and no chamber histories: every loop
     # output, envelope violation and F-x band of a two-cycle excitation equals the full run's
     two = sinusoid(amplitude=24.619e-3, velocity_amplitude=0.10, cycles=2, samples_per_cycle=300)
     outs = [OutputSpec("peak_extension_force", "two"), OutputSpec("energy_per_cycle", "two"),

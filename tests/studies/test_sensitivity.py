@@ -306,7 +306,7 @@ def test_lowering_outputs_from_the_pantograph_model(tmp_path):
     assert "workbench.pantograph.lowering_metrics" in md and "{'t_end': 6.0}" in md
 
 
-# --- the Result and the report items of issue 12 -------------------------------------------------
+# --- the Result and the report items -------------------------------------------------------
 TINY = """\
 kind: sensitivity
 seed: 31
