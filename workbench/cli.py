@@ -35,6 +35,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--out", default=None, help="report folder (default reports/<study name>)")
     run.add_argument("--force", action="store_true",
                      help="replace the report folder even if it holds another kind of study's report or other files")
+    run.add_argument("--accept-other-model", action="store_true",
+                     help="resume a redesign search whose journal another model version made (recorded in its report)")
     run.add_argument("--executor", default=None,
                      help="override the study's executor: local, processes:N (N worker processes) or "
                           "dask://host:port (a running Dask scheduler)")
@@ -157,6 +159,8 @@ def main(argv: list[str] | None = None) -> int:
             options = {"executor": args.executor} if args.executor else {}
             if args.force:
                 options["force"] = True
+            if args.accept_other_model:
+                options["accept_other_model"] = True
             outcome = studies.execute_study(args.study, args.out, options)
             if outcome.headline:
                 print(outcome.headline)

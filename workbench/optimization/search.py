@@ -218,7 +218,8 @@ class BatchSearch:
 
     def __init__(self, *, storage, study_name: str, directions: Sequence[str], metric_names: Sequence[str],
                  sampler, suggest: Callable, evaluate: Callable[[list[dict]], Outcome],
-                 study_attrs: Mapping[str, object] | None = None, seed: int | None = None):
+                 study_attrs: Mapping[str, object] | None = None, seed: int | None = None,
+                 accept_other_model: bool = False):
         import optuna
 
         from workbench.optimization.storage import TrialClaims, local_file
@@ -246,6 +247,7 @@ class BatchSearch:
             for k, v in (study_attrs or {}).items():
                 if self.persistent.user_attrs.get(k) != v:
                     self.persistent.set_user_attr(k, v)
+            self.other_models = self._check_model(study_name, accept_other_model)
         self.mirror = optuna.create_study(sampler=sampler, directions=self.directions)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
@@ -257,6 +259,31 @@ class BatchSearch:
         #: best value of each objective among the feasible trials this worker told (NaN: none yet)
         self.best_feasible = [math.nan] * len(self.directions)
         self.sync()
+
+    def _check_model(self, study_name: str, accept: bool) -> list[str]:
+        """Refuse to resume a journal whose trials another model made (:mod:`workbench.fingerprint`)
+        unless ``accept``; returns the other models' fingerprints it holds (recorded in the journal)."""
+        from workbench.errors import InputError
+        from workbench.fingerprint import model_fingerprint
+
+        mine = model_fingerprint()
+        attrs = self.persistent.user_attrs
+        seen = list(attrs.get("model_fingerprints", []))
+        others = [f for f in seen if f != mine]
+        n = len(self.persistent.get_trials(deepcopy=False))
+        if others and n and not accept:
+            raise InputError(
+                f"search {study_name!r}: its journal holds {n} trials made by another model (fingerprint "
+                f"{others[-1][:16]}, this one {mine[:16]}: the physics sources or the numerical libraries "
+                "changed); resuming would mix two models in one Pareto set. Move or delete the journal to start "
+                "the search again, or run with --accept-other-model to continue it knowingly (the report says so)")
+        if others and n:
+            warnings.warn(f"search {study_name!r}: continued with --accept-other-model: its journal holds trials of "
+                          f"{len(others)} other model version(s) (fingerprint {others[-1][:16]}); the Pareto set "
+                          "and the proposals mix them", stacklevel=3)
+        if mine not in seen:
+            self.persistent.set_user_attr("model_fingerprints", seen + [mine])
+        return others
 
     # ------------------------------------------------------------------------------------------
     def sync(self) -> int:

@@ -301,7 +301,8 @@ class Problem:
         return BatchSearch(storage=self.storage_location(options), study_name=self.study_name(),
                            directions=self.directions(), metric_names=self.evaluator.objective_names,
                            sampler=sampler, suggest=self.space.suggest, evaluate=self.outcome, seed=seed,
-                           study_attrs={"workbench_study": str(self.path), "constraints": self.evaluator.constraint_names})
+                           study_attrs={"workbench_study": str(self.path), "constraints": self.evaluator.constraint_names},
+                           accept_other_model=bool((options or {}).get("accept_other_model")))
 
     def expand(self, designs):
         """A batch of n designs repeated over the robust conditions (point-major)."""
