@@ -438,7 +438,7 @@ def parameter_table(design: DamperDesigns | None = None) -> pd.DataFrame:
         Columns ``name``, ``value`` (in ``unit``, SI), ``unit``, ``as_written`` (the value in the unit
         its design file wrote it in, where that is not SI), ``provenance``, ``description``.
     """
-    from workbench.units import from_si
+    from workbench.damper.design_show import in_file_unit
 
     design = design if design is not None else reference_design()
     rows = []
@@ -448,13 +448,7 @@ def parameter_table(design: DamperDesigns | None = None) -> pd.DataFrame:
         except InputError:
             continue
         v = float(np.ravel(val)[0])
-        written = ""
-        if inf.file_unit and inf.file_unit != inf.unit and np.isfinite(v):
-            try:
-                written = f"{float(from_si(v, inf.unit, inf.file_unit)):.6g} {inf.file_unit}"
-            except InputError:
-                written = ""
-        rows.append({"name": name, "value": v, "unit": inf.unit, "as_written": written,
+        rows.append({"name": name, "value": v, "unit": inf.unit, "as_written": in_file_unit(v, inf.unit, inf.file_unit),
                      "provenance": inf.provenance, "description": inf.description})
     return pd.DataFrame(rows)
 

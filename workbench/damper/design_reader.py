@@ -44,7 +44,7 @@ class _Reading:
         if unit is None and not isinstance(value, (str, Mapping)):
             unit = self.units.get(_SI_TO_DIMENSION.get(si_unit, ""))
         try:
-            return to_si(value, si_unit, unit=unit, key=_path_text(keys))
+            return to_si(value, si_unit, unit=unit, key=Problems.key_text(keys))
         except InputError as exc:
             self.problems.error(keys, value, str(exc).split(": ", 1)[-1], self.doc.line(*keys))
             return None
@@ -58,13 +58,6 @@ class _Reading:
         if given is None and not isinstance(value, (str, Mapping)):
             given = self.units.get(_SI_TO_DIMENSION.get(si_unit, ""))
         return (given or si_unit).strip()
-
-
-def _path_text(keys: tuple) -> str:
-    out = ""
-    for k in keys:
-        out += f"[{k}]" if isinstance(k, int) else (f".{k}" if out else str(k))
-    return out
 
 
 def _resolve_extends(target: str, path: Path, chain: tuple):

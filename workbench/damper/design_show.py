@@ -14,7 +14,8 @@ INHERITED = "inherited from "
 SCHEMA_DEFAULT = "default of the design-file schema"
 
 
-def _in_unit(value_si: float, si_unit: str, unit: str) -> str:
+def in_file_unit(value_si: float, si_unit: str, unit: str) -> str:
+    """``value_si`` written in ``unit`` (e.g. "32 mPa s"), or "" where that is SI already or cannot be shown."""
     if not unit or unit == si_unit or not np.isfinite(value_si):
         return ""
     try:
@@ -33,13 +34,13 @@ def design_rows(design) -> list[dict]:
         unit = info.unit if info else ""
         v = float(np.asarray(values)[0])
         rows.append({"key": f"parameters.{name}", "si": f"{v:.6g} {unit}".strip(),
-                     "file": _in_unit(v, unit, info.file_unit if info else ""),
+                     "file": in_file_unit(v, unit, info.file_unit if info else ""),
                      "source": info.provenance if info else ""})
     for name, values in (design.pattern or {}).items():  # the paper's pattern (eq. 12) that made the holes
         info = design.info.get(name)
         v = float(np.asarray(values)[0])
         rows.append({"key": f"inlet_orifices.pattern.{name}", "si": f"{v:.6g} m",
-                     "file": _in_unit(v, "m", info.file_unit if info else ""),
+                     "file": in_file_unit(v, "m", info.file_unit if info else ""),
                      "source": info.provenance if info else ""})
     pos_info, dia_info = design.info.get("inlet_positions"), design.info.get("d1")
     for k, (x, dia) in enumerate(zip(design.inlet_positions[0], design.inlet_diameters[0])):
@@ -59,12 +60,12 @@ def design_rows(design) -> list[dict]:
         info = design.info.get(sym)
         fu = info.file_unit if info else ""
         rows.append({"key": f"outlet_orifices[{j}]", "si": f"{sym}: diameter {dia:.6g} m",
-                     "file": _in_unit(dia, "m", fu), "source": info.provenance if info else ""})
+                     "file": in_file_unit(dia, "m", fu), "source": info.provenance if info else ""})
     for j, h in enumerate(design.shim_thicknesses[0]):
         sym = design.shim_symbols[j] if j < len(design.shim_symbols) else f"h{j + 1}"
         info = design.info.get(sym)
         fu = info.file_unit if info else ""
-        rows.append({"key": f"shim_stack.thicknesses[{j}]", "si": f"{sym}: {h:.6g} m", "file": _in_unit(h, "m", fu),
+        rows.append({"key": f"shim_stack.thicknesses[{j}]", "si": f"{sym}: {h:.6g} m", "file": in_file_unit(h, "m", fu),
                      "source": info.provenance if info else ""})
     return rows
 
