@@ -8,7 +8,7 @@ From Python: ``workbench.run_study(path_or_config, out=None)`` and ``workbench.s
 (:mod:`workbench.api`), imported on first use so that ``import workbench`` stays light.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = ["run_study", "study_config", "StudyResult"]
 

@@ -166,6 +166,9 @@ def main(argv: list[str] | None = None) -> int:
                 print(outcome.headline)
             print(f"report: {outcome.report_html}")
         elif args.command == "explore":
+            from workbench.errors import require_extra
+
+            require_extra("bokeh", "explorer", "the design explorer (workbench explore)")
             from workbench.explorer.server import serve
 
             return serve(args.design, args.envelope, address=args.address, port=args.port,

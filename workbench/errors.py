@@ -124,3 +124,18 @@ class Problems:
     def raise_errors(self) -> None:
         if self.errors:
             raise FileProblems(self.items)
+
+
+class MissingExtraError(WorkbenchError):
+    """An optional part of the workbench whose packages are not installed: names the extra to install."""
+
+
+def require_extra(module: str, extra: str, feature: str) -> None:
+    """Raise :class:`MissingExtraError` unless ``module`` imports; ``extra`` is the pyproject extra that
+    installs it (``pip install -e ".[extra]"``), ``feature`` what needs it."""
+    import importlib.util
+
+    if importlib.util.find_spec(module) is None:
+        raise MissingExtraError(f"{feature} needs the package {module!r}, which is not installed; "
+                                f"install the optional part with: pip install -e \".[{extra}]\" "
+                                f"(or pip install \"workbench[{extra}]\")")

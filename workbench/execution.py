@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from workbench import __version__
-from workbench.errors import InputError, WorkbenchError
+from workbench.errors import InputError, WorkbenchError, require_extra
 
 
 class SchedulerLostError(WorkbenchError):
@@ -189,6 +189,7 @@ class DaskExecutor:
     """Chunks over a Dask distributed cluster given its scheduler address (or a Client)."""
 
     def __init__(self, address_or_client):
+        require_extra("distributed", "cluster", "running a study on a Dask cluster (--executor dask://...)")
         from distributed import Client
 
         self._own = not isinstance(address_or_client, Client)
