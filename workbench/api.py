@@ -26,6 +26,15 @@ import html
 import types
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from pydantic import BaseModel
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
+
+    from workbench.reports.page import Page
 
 __all__ = ["StudyResult", "run_study", "study_config"]
 
@@ -42,15 +51,13 @@ MAIN_TABLES = {
 SHOWN_ROWS = 25  # rows of the main table in the Jupyter view (the report has them all)
 
 
-def _python_label(data: Mapping) -> Path:
+def _python_label(data: Mapping[str, Any]) -> Path:
     """What names a study built in Python in error messages and its report; its parent is the
     current folder, so relative paths in the study resolve there."""
     return Path(f"{data.get('name') or data.get('kind') or 'study'} (built in Python)")
 
 
-def _as_mapping(config) -> dict:
-    from pydantic import BaseModel
-
+def _as_mapping(config: object) -> dict[str, Any]:
     if isinstance(config, BaseModel):
         return config.model_dump(mode="python", exclude_unset=True) | {"kind": getattr(config, "kind", None)}
     if isinstance(config, Mapping):
@@ -59,7 +66,7 @@ def _as_mapping(config) -> dict:
                     f"got {type(config).__name__}")
 
 
-def _load(data: dict):
+def _load(data: dict[str, Any]) -> tuple[Path, types.ModuleType, BaseModel]:
     """(label path, module, config) of a study given as a mapping; its name defaults to its kind."""
     from workbench.studies import KINDS, load_mapping
 
@@ -71,7 +78,7 @@ def _load(data: dict):
     return path, module, config
 
 
-def study_config(data: Mapping | None = None, /, **keys):
+def study_config(data: Mapping[str, Any] | None = None, /, **keys: Any) -> BaseModel:
     """A validated study config (the kind's pydantic model) from a mapping and/or keywords, the keys
     of a study file (``kind`` first). Raises :class:`~workbench.errors.StudyFileError` with the
     messages a study file gets: the key path, the value, what is allowed, the closest valid names."""
@@ -86,20 +93,20 @@ class StudyResult:
     the run printed and the report folder."""
 
     kind: str
-    config: object
-    result: object
-    tables: Mapping
-    figures: Mapping
+    config: BaseModel
+    result: Any
+    tables: Mapping[str, pd.DataFrame]
+    figures: Mapping[str, Figure]
     headline: str
     warnings: tuple[str, ...]
     report_dir: Path
-    page: object = None  # the report's Page (verdict, the numbers it rests on, next step)
+    page: Page | None = None  # the report's Page (verdict, the numbers it rests on, next step)
 
     @property
     def report_html(self) -> Path:
         return (self.report_dir / "report.html").resolve()
 
-    def __getattr__(self, item):
+    def __getattr__(self, item: str) -> Any:
         if item.startswith("__"):
             raise AttributeError(item)
         result = object.__getattribute__(self, "result")
@@ -109,7 +116,7 @@ class StudyResult:
             raise AttributeError(f"{type(self).__name__} of a {self.kind!r} study has no attribute {item!r} "
                                  f"(nor has its Result); its tables: {', '.join(self.tables)}") from None
 
-    def main_table(self):
+    def main_table(self) -> tuple[str | None, pd.DataFrame | None]:
         """The name and DataFrame the Jupyter view shows: the kind's main table."""
         for name in MAIN_TABLES.get(self.kind, ()):
             if name in self.tables:
@@ -127,7 +134,7 @@ class StudyResult:
         start = text.find('<div class="summary"')
         end = text.find("\n</div>", start)
         box = text[start:end + len("\n</div>")] if start >= 0 and end >= 0 else ""
-        return md.markdown(box, extensions=["tables", "md_in_html"])
+        return str(md.markdown(box, extensions=["tables", "md_in_html"]))
 
     def _repr_html_(self) -> str:
         name, table = self.main_table()
@@ -136,14 +143,16 @@ class StudyResult:
         if table is not None:
             shown = table.head(SHOWN_ROWS)
             more = f" (first {SHOWN_ROWS} of {len(table)} rows)" if len(table) > SHOWN_ROWS else ""
-            parts.append(f"<p><b>{html.escape(name)}</b>{more}, SI units as in {html.escape(name)}.csv:</p>")
+            label = html.escape(name or "")
+            parts.append(f"<p><b>{label}</b>{more}, SI units as in {label}.csv:</p>")
             parts.append(shown.to_html(index=False, float_format=lambda v: f"{v:.5g}", border=0))
         parts.append(f"<p>Report: <code>{html.escape(str(self.report_html))}</code>; tables: "
                      f"{html.escape(', '.join(self.tables))}.</p>")
         return "\n".join(parts)
 
 
-def run_study(path_or_config, out: str | Path | None = None, *, executor: str | None = None,
+def run_study(path_or_config: str | Path | BaseModel | Mapping[str, Any], out: str | Path | None = None, *,
+              executor: str | None = None,
               force: bool = False) -> StudyResult:
     """Run a study as ``workbench run`` does and return what it found.
 
@@ -170,17 +179,20 @@ def run_study(path_or_config, out: str | Path | None = None, *, executor: str | 
     from workbench.reports.writer import collecting
     from workbench.studies import execute_study
 
-    options = {"executor": executor} if executor else {}
+    options: dict[str, object] = {"executor": executor} if executor else {}
     if force:
         options["force"] = True
+    loaded: tuple[types.ModuleType, BaseModel] | None = None
     if isinstance(path_or_config, (str, Path)):
-        path, loaded = Path(path_or_config), None
+        path = Path(path_or_config)
     else:
-        path, module, config = _load(_as_mapping(path_or_config))
-        loaded = (module, config)
+        path, module, study = _load(_as_mapping(path_or_config))
+        loaded = (module, study)
     with collecting() as kept:
         outcome = execute_study(path, out, options, loaded=loaded)
     config = outcome.config
+    if not isinstance(config, BaseModel):  # execute_study returns the validated config of every run
+        raise TypeError(f"the study {path} returned no validated config")
     return StudyResult(kind=getattr(config, "kind", ""), config=config, result=outcome.result,
                        tables=types.MappingProxyType(dict(kept.tables)),
                        figures=types.MappingProxyType(dict(kept.figures)), headline=outcome.headline,

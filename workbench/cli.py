@@ -12,6 +12,8 @@ import argparse
 import signal
 import sys
 import warnings
+from types import FrameType
+from typing import TextIO
 
 from workbench.errors import WorkbenchError
 
@@ -66,7 +68,8 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+def _one_line_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                      file: TextIO | None = None, line: str | None = None) -> None:
     """Warnings as one plain line (no source line that looks like a crash)."""
     text = " ".join(str(message).split())
     print(f"workbench: warning: {text}", file=file or sys.stderr)
@@ -80,7 +83,7 @@ class Terminated(KeyboardInterrupt):
         self.signum = signum
 
 
-def _terminate(signum, frame) -> None:
+def _terminate(signum: int, frame: FrameType | None) -> None:
     raise Terminated(signum)
 
 
@@ -116,7 +119,7 @@ def _validate(path: str) -> int:
     return 0
 
 
-def _design(args) -> int:
+def _design(args: argparse.Namespace) -> int:
     if args.design_command == "template":
         from workbench.damper.design_schema import template_text
 

@@ -7,7 +7,10 @@ user can fix the input without reading a traceback.
 from __future__ import annotations
 
 import difflib
+import importlib.util
 from collections.abc import Iterable
+from os import PathLike
+from typing import Protocol
 
 
 class WorkbenchError(Exception):
@@ -21,7 +24,7 @@ class InputError(WorkbenchError, ValueError):
 class StudyFileError(WorkbenchError):
     """A study file that cannot be run: names the file, the key path and the value."""
 
-    def __init__(self, path, key_path: str, value, message: str):
+    def __init__(self, path: str | PathLike[str], key_path: str, value: object, message: str):
         self.path = str(path)
         self.key_path = key_path
         self.value = value
@@ -52,9 +55,15 @@ def unknown_name_message(kind: str, name: str, valid: Iterable[str]) -> str:
     return f"unknown {kind} {name!r}{hint} Valid: {', '.join(valid)}"
 
 
-def _short_repr(value, limit: int = 80) -> str:
+def _short_repr(value: object, limit: int = 80) -> str:
     text = repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+class LineLookup(Protocol):
+    """What gives a key path's line in its file (:class:`workbench.yamlfile.YamlDocument`)."""
+
+    def line(self, *keys: str | int) -> int | None: ...
 
 
 class FileProblem:
@@ -62,7 +71,8 @@ class FileProblem:
 
     __slots__ = ("path", "key", "value", "message", "line", "severity")
 
-    def __init__(self, path, key: str, value, message: str, line: int | None = None, severity: str = "error"):
+    def __init__(self, path: str | PathLike[str], key: str, value: object, message: str, line: int | None = None,
+                 severity: str = "error"):
         self.path, self.key, self.value, self.message = str(path), key, value, message
         self.line, self.severity = line, severity
 
@@ -86,12 +96,12 @@ class FileProblems(InputError):
 class Problems:
     """A collector of :class:`FileProblem` for one file (``error``/``warning`` record, ``raise_errors`` raises)."""
 
-    def __init__(self, path):
+    def __init__(self, path: str | PathLike[str]):
         self.path = path
         self.items: list[FileProblem] = []
 
     @staticmethod
-    def key_text(keys) -> str:
+    def key_text(keys: str | Iterable[str | int]) -> str:
         if isinstance(keys, str):
             return keys
         out = ""
@@ -99,13 +109,13 @@ class Problems:
             out += f"[{k}]" if isinstance(k, int) else (f".{k}" if out else str(k))
         return out
 
-    def error(self, keys, value, message: str, line: int | None = None) -> None:
+    def error(self, keys: str | Iterable[str | int], value: object, message: str, line: int | None = None) -> None:
         self.items.append(FileProblem(self.path, self.key_text(keys), value, message, line, "error"))
 
-    def warning(self, keys, value, message: str, line: int | None = None) -> None:
+    def warning(self, keys: str | Iterable[str | int], value: object, message: str, line: int | None = None) -> None:
         self.items.append(FileProblem(self.path, self.key_text(keys), value, message, line, "warning"))
 
-    def add(self, problem: FileProblem, doc=None) -> None:
+    def add(self, problem: FileProblem, doc: LineLookup | None = None) -> None:
         if problem.line is None and doc is not None and problem.key:
             parts = tuple(int(p) if p.isdigit() else p for p in problem.key.replace("[", ".").replace("]", "")
                           .split(".") if p)
@@ -133,8 +143,6 @@ class MissingExtraError(WorkbenchError):
 def require_extra(module: str, extra: str, feature: str) -> None:
     """Raise :class:`MissingExtraError` unless ``module`` imports; ``extra`` is the pyproject extra that
     installs it (``pip install -e ".[extra]"``), ``feature`` what needs it."""
-    import importlib.util
-
     if importlib.util.find_spec(module) is None:
         raise MissingExtraError(f"{feature} needs the package {module!r}, which is not installed; "
                                 f"install the optional part with: pip install -e \".[{extra}]\" "
