@@ -363,19 +363,14 @@ def run_morris(names: Sequence[str], distributions: Sequence[Distribution], mode
 # Uncertainty statistics
 # =============================================================================================
 def wilson_interval(k: int, n: int, conf_level: float = 0.95) -> tuple[float, float]:
-    """Wilson score interval of a binomial proportion ``k/n`` (exactly 0 / 1 at k = 0 / n)."""
+    """Wilson score interval of a binomial proportion ``k/n`` (scipy's ``binomtest(...).proportion_ci``;
+    exactly 0 / 1 at k = 0 / n); NaN for n = 0."""
     from scipy import stats
 
     if n == 0:
         return (math.nan, math.nan)
-    z = float(stats.norm.ppf(0.5 + conf_level / 2))
-    p = k / n
-    den = 1 + z * z / n
-    centre = (p + z * z / (2 * n)) / den
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
-    lo = 0.0 if k == 0 else max(0.0, centre - half)
-    hi = 1.0 if k == n else min(1.0, centre + half)
-    return lo, hi
+    ci = stats.binomtest(int(k), int(n)).proportion_ci(confidence_level=conf_level, method="wilson")
+    return float(ci.low), float(ci.high)
 
 
 #: SI unit -> (display unit, factor) for reports
