@@ -27,6 +27,7 @@ import numpy as np
 
 from workbench import __version__
 from workbench.errors import InputError, WorkbenchError, require_extra
+from workbench.files import atomic_write_bytes
 
 
 class SchedulerLostError(WorkbenchError):
@@ -136,7 +137,6 @@ class EvaluationCache:
     def put(self, key: str, result: dict[str, np.ndarray]) -> None:
         if self.directory is None:
             return
-        from workbench.reports.writer import atomic_write_bytes
 
         arrays = {k: np.asarray(v) for k, v in result.items()}
         buf = io.BytesIO()

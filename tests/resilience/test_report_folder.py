@@ -5,9 +5,10 @@ import os
 
 import pytest
 
+from workbench import files
 from workbench.cli import main
+from workbench.files import KIND_FILE, remove_leftovers, replace_folder
 from workbench.reports import writer
-from workbench.reports.writer import KIND_FILE, remove_leftovers, replace_folder
 
 
 @pytest.fixture
@@ -34,8 +35,8 @@ def test_a_rerun_leaves_no_file_of_the_old_report(tmp_path, sobol, capsys):
     assert (out / KIND_FILE).read_text().strip() == "sensitivity"
     assert [p.name for p in out.parent.iterdir() if p.name.startswith(".s.")] == []  # nothing left aside
     modes = {p.stat().st_mode & 0o777 for p in out.rglob("*") if p.is_file()}
-    assert modes == {0o666 & ~writer.umask()}
-    assert out.stat().st_mode & 0o777 == 0o777 & ~writer.umask()
+    assert modes == {0o666 & ~files.umask()}
+    assert out.stat().st_mode & 0o777 == 0o777 & ~files.umask()
 
 
 def test_another_kinds_report_is_refused_unless_forced(tmp_path, sobol, capsys):
@@ -63,7 +64,7 @@ def test_a_crash_between_the_renames_leaves_the_old_report(tmp_path, monkeypatch
     _old_report(final)
     staging.mkdir()
     (staging / "report.html").write_text("new")
-    monkeypatch.setattr(writer, "_exchange", lambda a, b: False)  # the two-rename path (no renameat2)
+    monkeypatch.setattr(files, "_exchange", lambda a, b: False)  # the two-rename path (no renameat2)
     real = os.replace
     calls = []
 

@@ -310,9 +310,9 @@ def save_design(design: DamperDesigns, base: DamperDesigns, path: str | Path, *,
     :func:`workbench.damper.load_design`) reads: every value with its provenance, the start
     design's where unchanged, ``explorer`` where the page changed it. The file is read back before
     this returns (a file that does not load is an error, not a saved design)."""
+    from workbench.files import atomic_write_text
     from workbench.identification.design_file import parameter_file_text
     from workbench.optimization.proposals import parameter_file
-    from workbench.reports.writer import atomic_write_text
 
     path = Path(path)
     if path.suffix.lower() not in (".yaml", ".yml"):

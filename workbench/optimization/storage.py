@@ -39,7 +39,7 @@ from pathlib import Path
 
 from optuna.storages.journal import JournalFileBackend
 
-from workbench.reports.writer import check_writable_folder, umask  # noqa: F401  (re-exported)
+from workbench.files import check_writable_folder, umask  # noqa: F401  (re-exported)
 
 TORN_SUFFIX = ".torn"
 RECORD_START = b'{"op_code":'  # how every optuna journal record begins (json.dumps of its dict)

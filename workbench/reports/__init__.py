@@ -1,5 +1,6 @@
 """Report output: tables (CSV + Markdown), figures, Markdown/HTML reports, written atomically."""
 
-from workbench.reports.writer import ReportWriter, atomic_write_bytes, atomic_write_text, markdown_table
+from workbench.files import atomic_write_bytes, atomic_write_text
+from workbench.reports.writer import ReportWriter, markdown_table
 
 __all__ = ["ReportWriter", "atomic_write_bytes", "atomic_write_text", "markdown_table"]

@@ -122,7 +122,7 @@ def _check_out_folder(final: Path, kind: str, force: bool) -> None:
     """Before the study runs: the report folder's parent can be written, an existing report
     folder can be replaced (writable, holding a report of the same kind), the disk is not full."""
     from workbench.errors import InputError
-    from workbench.reports.writer import check_free_space, check_writable_folder, folder_kind
+    from workbench.files import check_free_space, check_writable_folder, folder_kind
 
     check_writable_folder(final.parent, "output folder")
     check_free_space(final.parent, "output folder")
@@ -191,10 +191,10 @@ def _warnings_to(ctx: StudyContext):
 def execute_study(path: str | Path, out_dir: str | Path | None = None, options: dict | None = None, *,
                   loaded: tuple | None = None) -> StudyOutcome:
     """:func:`run_study`, returning the report folder, the study's headline and its Result. The
-    report replaces ``out_dir`` as a whole (:func:`~workbench.reports.writer.replace_folder`); a
+    report replaces ``out_dir`` as a whole (:func:`~workbench.files.replace_folder`); a
     folder holding another kind's report is refused unless ``options["force"]``. ``loaded``: the
     (module, config) of :func:`load_mapping` for a study built in Python (``path`` then only names it)."""
-    from workbench.reports.writer import check_writable_folder, remove_leftovers, replace_folder, staging_folder
+    from workbench.files import check_writable_folder, remove_leftovers, replace_folder, staging_folder
 
     path = Path(path)
     module, config = loaded if loaded is not None else load_study(path)
