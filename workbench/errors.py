@@ -55,6 +55,14 @@ def unknown_name_message(kind: str, name: str, valid: Iterable[str]) -> str:
     return f"unknown {kind} {name!r}{hint} Valid: {', '.join(valid)}"
 
 
+def check_choice(name: str, value: object, valid: Iterable[str]) -> None:
+    """Raise :class:`InputError` unless ``value`` is one of ``valid`` (the message lists them and the
+    closest names)."""
+    valid = tuple(valid)
+    if value not in valid:
+        raise InputError(unknown_name_message(name, str(value), valid))
+
+
 def _short_repr(value: object, limit: int = 80) -> str:
     text = repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."

@@ -15,16 +15,15 @@ from scipy import integrate
 from workbench.errors import InputError
 from workbench.shim.plate import (
     deflection_coefficient,
-    flexural_rigidity,
     linear_ramp,
     outer_lift,
     quadratic_ramp,
     shear_correction_ratio,
     shim_stack_deflection,
-    stack_flexural_rigidity,
     tabulated_pressure,
     uniform_pressure,
 )
+from workbench.shim.rigidity import flexural_rigidity, stack_flexural_rigidity
 
 NU = 0.3
 RATIOS = (0.1, 0.3, 0.5, 0.7)  # b/a, the radius ratios tabulated in Roark Table 11.2

@@ -34,21 +34,18 @@ from workbench.shim.contact import (
     stop_pressure,
 )
 from workbench.shim.plate import (
-    STACK_MODES,
     PressureProfile,
     ShimStackDeflection,
-    bending_thickness,
     deflection_coefficient,
-    flexural_rigidity,
     linear_ramp,
     outer_lift,
     quadratic_ramp,
     shear_correction_ratio,
     shim_stack_deflection,
-    stack_flexural_rigidity,
     tabulated_pressure,
     uniform_pressure,
 )
+from workbench.shim.rigidity import STACK_MODES, bending_thickness, flexural_rigidity, stack_flexural_rigidity
 from workbench.shim.stack import (
     ShimStack,
     build_stack,

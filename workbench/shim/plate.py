@@ -53,7 +53,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from workbench.errors import InputError, unknown_name_message
+from workbench.errors import InputError, check_choice
 from workbench.shim.pressure import (
     PressureProfile,
     horner,
@@ -62,6 +62,11 @@ from workbench.shim.pressure import (
     tabulated_pressure,
     uniform_pressure,
 )
+from workbench.shim.rigidity import (
+    STACK_MODES,
+    fibre_stress_factor,
+    stack_flexural_rigidity,
+)
 
 __all__ = [
     "PressureProfile",
@@ -69,19 +74,12 @@ __all__ = [
     "linear_ramp",
     "quadratic_ramp",
     "tabulated_pressure",
-    "flexural_rigidity",
-    "stack_flexural_rigidity",
-    "bending_thickness",
     "ShimStackDeflection",
     "shim_stack_deflection",
     "outer_lift",
     "deflection_coefficient",
     "shear_correction_ratio",
-    "STACK_MODES",
 ]
-
-#: How the shims of a stack act together: "free" (free-sliding, eq. 17) or "locked" (bonded).
-STACK_MODES = ("free", "locked")
 
 #: Gauss-Legendre nodes per sub-interval (in ln r). 24 reach ~1e-14 for r0/rs down to 0.05.
 GAUSS_ORDER = 24
@@ -93,82 +91,6 @@ _WORK_ELEMENTS = 2_000_000
 
 # Relative slack when checking that load pieces lie on the plate (round-off in radii given in mm).
 _RADIUS_SLACK = 1e-9
-
-
-# ---------------------------------------------------------------------------------------------
-# Stiffness
-# ---------------------------------------------------------------------------------------------
-
-
-def flexural_rigidity(youngs_modulus, thickness, poisson_ratio):
-    """Bending stiffness of a plate, eq. (16): ``K_w = E h^3 / (12 (1 - nu^2))``.
-
-    Parameters
-    ----------
-    youngs_modulus : float or array_like
-        Elastic modulus E [Pa].
-    thickness : float or array_like
-        Plate thickness h [m].
-    poisson_ratio : float or array_like
-        Poisson's ratio nu [-].
-
-    Returns
-    -------
-    ndarray
-        Flexural rigidity [N m].
-    """
-    nu = np.asarray(poisson_ratio)
-    return youngs_modulus * np.asarray(thickness) ** 3 / (12.0 * (1.0 - nu**2))
-
-
-def stack_flexural_rigidity(youngs_modulus, thicknesses, poisson_ratio, stack: str = "free"):
-    """Bending stiffness of a shim stack [N m].
-
-    Parameters
-    ----------
-    youngs_modulus : float or array_like
-        Elastic modulus E [Pa], shape broadcasting with the design axes.
-    thicknesses : array_like, shape (..., n_shims)
-        Shim thicknesses [m]; the last axis runs over the shims of a stack (NaN = absent).
-    poisson_ratio : float or array_like
-        Poisson's ratio [-].
-    stack : {"free", "locked"}
-        ``"free"``: free-sliding shims, ``E sum(h_i^3) / (12 (1 - nu^2))`` (the stiffness eq. 17
-        assumes); ``"locked"``: one plate of thickness ``sum(h_i)``.
-
-    Returns
-    -------
-    ndarray
-        Flexural rigidity of the stack [N m], design shape.
-    """
-    _check_option("stack", stack, STACK_MODES)
-    h = np.asarray(thicknesses, dtype=float)
-    # NaN marks an absent shim in a padded batch (as workbench.damper.design does).
-    h_eff3 = np.nansum(h**3, axis=-1) if stack == "free" else np.nansum(h, axis=-1) ** 3
-    return flexural_rigidity(youngs_modulus, np.cbrt(h_eff3), poisson_ratio)
-
-
-def bending_thickness(thicknesses, stack: str = "free"):
-    """Thickness of the plate that bends as one [m]: the thickest shim of a free-sliding stack
-    (each shim bends about its own mid-plane), the whole stack ``sum(h_i)`` of a locked one.
-
-    With the annulus width ``rs - r0`` it gives the slenderness that decides whether thin-plate
-    (Kirchhoff) theory holds: the Mindlin shear correction grows as ``(h / (rs - r0))^2``.
-
-    Parameters
-    ----------
-    thicknesses : array_like, shape (..., n_shims)
-        Shim thicknesses [m] (NaN = absent shim).
-    stack : {"free", "locked"}
-
-    Returns
-    -------
-    float or ndarray, shape (...)
-    """
-    _check_option("stack", stack, STACK_MODES)
-    h = np.asarray(thicknesses, dtype=float)
-    out = np.nanmax(h, axis=-1) if stack == "free" else np.nansum(h, axis=-1)
-    return float(out) if np.ndim(out) == 0 else out
 
 
 # ---------------------------------------------------------------------------------------------
@@ -256,11 +178,6 @@ def _log_gauss(lo, hi):
     t = (th + tl) / 2.0 + half * _GAUSS_X
     u = np.exp(t)
     return u, half * _GAUSS_W * u
-
-
-def _check_option(name, value, valid):
-    if value not in valid:
-        raise InputError(unknown_name_message(name, str(value), valid))
 
 
 def _validate_geometry(inner_radius, outer_radius, thicknesses, youngs_modulus, poisson_ratio):
@@ -368,22 +285,6 @@ def _default_radii(r0, rs, n_radii):
     return r0[..., None] + (rs - r0)[..., None] * x
 
 
-def _fibre_factor(h, stack):
-    """Stress per unit stack moment in each shim's outermost fibre [1/m^2], batch + (n_shims,).
-
-    Free stack: shim i carries ``M h_i^3/sum(h^3)`` and ``sigma_i = 6 M_i / h_i^2``. Locked stack:
-    ``sigma = 12 M z / H^3`` through the whole thickness H, at each shim's face farthest from
-    the mid-plane (6 M / H^2 in the outer shims).
-    """
-    if stack == "free":
-        return 6.0 * h / np.nansum(h**3, axis=-1, keepdims=True)  # NaN for absent shims
-    present = np.where(np.isnan(h), 0.0, h)
-    H = np.sum(present, axis=-1, keepdims=True)
-    z_top = np.cumsum(present, axis=-1) - H / 2.0
-    z_far = np.maximum(np.abs(z_top), np.abs(z_top - present))
-    return np.where(np.isnan(h), np.nan, 12.0 * z_far / H**3)
-
-
 def _sample_radii(radii, r0b, rsb, n_radii):
     """The sample radii [m], shape (..., n_r): the default grid, or the given ones checked to lie
     on the plate (within round-off) and clipped to it."""
@@ -467,7 +368,7 @@ def shim_stack_deflection(
     ----------
     See the module docstring ([1] ch. 3, [2] Table 11.2, [3] ch. 5).
     """
-    _check_option("stack", stack, STACK_MODES)
+    check_choice("stack", stack, STACK_MODES)
     r0, rs, h, E, nu = _validate_geometry(inner_radius, outer_radius, thicknesses, youngs_modulus,
                                           poisson_ratio)
     P = np.asarray(pressure, dtype=float)
@@ -488,7 +389,7 @@ def shim_stack_deflection(
     shear_stiffness = shear_coefficient * np.asarray(G_shear * np.nansum(h, axis=-1))  # [N/m]
     shear_lift = Pn * unit["H"] / shear_stiffness[..., None]
     Mr, Mt = Pn * unit["Mr"], Pn * unit["Mt"]
-    fibre = _fibre_factor(h, stack)[..., None, :]  # batch + (1, n_shims)
+    fibre = fibre_stress_factor(h, stack)[..., None, :]  # batch + (1, n_shims)
     sig_r = np.max(np.abs(Mr)[..., :, None] * fibre, axis=-2)
     sig_t = np.max(np.abs(Mt)[..., :, None] * fibre, axis=-2)
     # Cw of eq. (17), from the unit solution (so that P = 0 is allowed).
@@ -527,7 +428,7 @@ def outer_lift(pressure, profile, inner_radius, outer_radius, thicknesses, young
     ndarray
         w(rs) [m], shape: broadcast of ``pressure`` and the design arrays.
     """
-    _check_option("stack", stack, STACK_MODES)
+    check_choice("stack", stack, STACK_MODES)
     r0, rs, h, E, nu = _validate_geometry(inner_radius, outer_radius, thicknesses, youngs_modulus,
                                           poisson_ratio)
     P = np.asarray(pressure, dtype=float)
@@ -595,7 +496,7 @@ def shear_correction_ratio(profile, inner_radius, outer_radius, thicknesses, you
         The ratio [-], design shape. For the paper's stack (5 x 0.5 mm, r0 = 2.6 mm, rs = 8 mm)
         under uniform pressure over the face: 0.01361 (1.36 %); 25 times that for a locked stack.
     """
-    _check_option("stack", stack, STACK_MODES)
+    check_choice("stack", stack, STACK_MODES)
     r0, rs, h, E, nu = _validate_geometry(inner_radius, outer_radius, thicknesses, youngs_modulus,
                                           poisson_ratio)
     profile = _validate_profile(profile, r0, rs)

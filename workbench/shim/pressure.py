@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from workbench.errors import InputError, unknown_name_message
+from workbench.errors import InputError, check_choice
 
 __all__ = [
     "PressureProfile",
@@ -25,11 +25,6 @@ __all__ = [
     "quadratic_ramp",
     "tabulated_pressure",
 ]
-
-
-def _check_option(name, value, valid):
-    if value not in valid:
-        raise InputError(unknown_name_message(name, str(value), valid))
 
 
 @dataclass(frozen=True)
@@ -158,7 +153,7 @@ def linear_ramp(start, end, *, zero_at: str = "start") -> PressureProfile:
     -------
     PressureProfile
     """
-    _check_option("zero_at", zero_at, ("start", "end"))
+    check_choice("zero_at", zero_at, ("start", "end"))
     coef = [0.0, 1.0] if zero_at == "start" else [1.0, -1.0]
     return _piece(start, end, coef, "linear_ramp")
 
@@ -189,8 +184,8 @@ def quadratic_ramp(start, end, *, zero_at: str = "start", flat_at: str = "peak")
     -------
     PressureProfile
     """
-    _check_option("zero_at", zero_at, ("start", "end"))
-    _check_option("flat_at", flat_at, QUADRATIC_FLAT_AT)
+    check_choice("zero_at", zero_at, ("start", "end"))
+    check_choice("flat_at", flat_at, QUADRATIC_FLAT_AT)
     # Coefficients in xi = (r - start)/(end - start); x = 1 - xi if zero_at == "start" else xi.
     coef = {
         ("start", "peak"): [0.0, 2.0, -1.0],  # 1 - (1 - xi)^2
