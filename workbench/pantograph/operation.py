@@ -56,7 +56,8 @@ from workbench.pantograph import compiled, operation_kernel
 from workbench.pantograph.frame import Frame
 from workbench.pantograph.metrics import DEFAULT_BAND, DEFAULT_CUTOFF, contact_force_figures
 from workbench.pantograph.parameter_set import PantographParameters, as_parameters
-from workbench.pantograph.raise_lower import _numba_threads, initial_theta
+from workbench.pantograph.raise_lower import initial_theta
+from workbench.pantograph.threads import limited_numba_threads
 
 CATENARY_MODELS = ("stiffness", "finite_element")
 
@@ -177,7 +178,7 @@ def simulate_operation(designs: DamperDesigns | LinearDampers, params=None, *, s
         raise InputError(f"speed_kmh must be > 0, got {speed_kmh!r}")
     if engine not in ("compiled", "python"):
         raise InputError(f"engine must be 'compiled' or 'python', got {engine!r}")
-    with _numba_threads(numba_threads):
+    with limited_numba_threads(numba_threads):
         if model == "finite_element":
             return _simulate_fe(designs, p, speed_kmh, dt, band, cutoff_Hz, options, dynamic)
         if options:
