@@ -11,6 +11,12 @@ on every run) and hands them to an executor:
 Each finished chunk is stored in an :class:`EvaluationCache` keyed by a hash of its designs, the
 conditions and the model version, written atomically; a study killed at any point and started
 again recomputes only the chunks that had not finished. Results never depend on the executor.
+
+Fault injection: ``WORKBENCH_FAULT`` (read only by :func:`workbench.processes.fault_point`) makes a
+run signal itself at a known point -- after its n-th cached chunk (here, :func:`run_chunks`), after
+its n-th stored search trial (:mod:`workbench.optimization.search`), or when its figure workers are
+up (:mod:`workbench.reports.writer`) -- so that the resilience tests kill, interrupt or freeze a run
+exactly where they mean to instead of racing it.
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ import numpy as np
 
 from workbench import __version__
 from workbench.errors import InputError, WorkbenchError
+from workbench.processes import fault_point
 
 
 class SchedulerLostError(WorkbenchError):
@@ -319,6 +326,7 @@ def run_chunks(fn: Callable, payloads: Sequence, keys: Sequence[str], *, executo
         results[i] = result
         if progress:
             progress(i)
+        fault_point("after-chunk", 1)  # WORKBENCH_FAULT=kill-after-chunk:3 (tests): the 3rd chunk is cached
 
     executor.map(fn, [payloads[i] for i in todo], done)
     return results

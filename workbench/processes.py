@@ -95,3 +95,58 @@ def reissue_warnings(caught) -> None:
     """Give again, in this process, the warnings :func:`call_recording_warnings` recorded."""
     for message, category in caught:
         warnings.warn(message, category, stacklevel=2)
+
+
+# ---------------------------------------------------------------------------------------------
+# Fault injection (for the resilience tests): the one place that reads ``WORKBENCH_FAULT``.
+#
+#   WORKBENCH_FAULT=<action>-after-chunk:<n>    after the n-th chunk this process computed and cached
+#   WORKBENCH_FAULT=<action>-after-trial:<n>    after the batch holding this process's n-th trial is stored
+#   WORKBENCH_FAULT=<action>-in-phase:<phase>   when the run reaches <phase> ("figures": the figure
+#                                               workers are up and rendering)
+#
+# <action> is ``kill`` (SIGKILL, as ``kill -9``), ``sigint`` (Ctrl-C), ``sigterm`` or ``stop``
+# (SIGSTOP: the run freezes there until SIGCONT, so that a test can break something else, e.g. a
+# Dask scheduler, at a known point). The signal goes to this process only. Unset: nothing happens.
+FAULT_ENV = "WORKBENCH_FAULT"
+FAULT_ACTIONS = {"kill": signal.SIGKILL, "sigint": signal.SIGINT, "sigterm": signal.SIGTERM,
+                 "stop": signal.SIGSTOP}
+FAULT_POINTS = ("after-chunk", "after-trial", "in-phase")
+_fault_counts: dict[str, int] = {}
+
+
+def parse_fault(spec: str) -> tuple[signal.Signals, str, str]:
+    """(signal, point, argument) of a ``WORKBENCH_FAULT`` value; ValueError naming what is allowed."""
+    head, sep, arg = spec.partition(":")
+    action, _, point = head.partition("-")
+    if not sep or action not in FAULT_ACTIONS or point not in FAULT_POINTS or not arg:
+        raise ValueError(f"{FAULT_ENV}={spec!r}: expected <action>-<point>:<n or phase> with action one of "
+                         f"{sorted(FAULT_ACTIONS)} and point one of {list(FAULT_POINTS)}")
+    if point != "in-phase" and not (arg.isdigit() and int(arg) >= 1):
+        raise ValueError(f"{FAULT_ENV}={spec!r}: the count after ':' must be a whole number >= 1")
+    return FAULT_ACTIONS[action], point, arg
+
+
+def fault_point(point: str, arg: str | int = 1) -> None:
+    """Mark that the run passed ``point`` ("after-chunk" and "after-trial" with how many chunks or
+    trials just finished, "in-phase" with the phase's name); if ``WORKBENCH_FAULT`` names this point
+    (see above), send its signal to this process now. Costs one environment lookup otherwise."""
+    spec = os.environ.get(FAULT_ENV)
+    if not spec:
+        return
+    sig, want_point, want = parse_fault(spec)
+    if point != want_point:
+        return
+    if point == "in-phase":
+        hit = str(arg) == want and not _fault_counts.get(f"phase:{want}")  # once per process
+        if hit:
+            _fault_counts[f"phase:{want}"] = 1
+    else:
+        before = _fault_counts.get(point, 0)
+        _fault_counts[point] = before + int(arg)
+        hit = before < int(want) <= _fault_counts[point]
+    if hit:
+        sys.stderr.flush()
+        os.kill(os.getpid(), sig)
+        if sig == signal.SIGINT:
+            time.sleep(0.5)  # let the handler run in the main thread before the caller goes on

@@ -1,7 +1,6 @@
 """The search: finds a hidden design from a band around its loop; resumes; workers join; the
 convex seed; constraints reach optuna through Trial.set_constraint."""
 
-import time
 
 import numpy as np
 import pytest
@@ -50,7 +49,6 @@ def outcome_of(evaluator):
 
 
 def test_search_finds_a_design_inside_the_band_of_a_hidden_design(tmp_path):
-    t0 = time.perf_counter()
     space = small_space()
     env = band_around(space.design(HIDDEN))
     ev = problem(space, env)
@@ -69,7 +67,7 @@ def test_search_finds_a_design_inside_the_band_of_a_hidden_design(tmp_path):
     assert best == 0.0, f"best violation {best:.1f} N after {search.stats.trials} trials"
     # constraints went through optuna 5's Trial.set_constraint
     assert set(search.persistent.trials[0].constraints) == {"ligament", "stroke"}
-    assert time.perf_counter() - t0 < 60.0
+    assert search.stats.trials <= 600  # found within the bounded budget
 
 
 def test_stopped_search_resumes_and_a_second_worker_joins(tmp_path):

@@ -9,7 +9,8 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def small_redesign(tmp_path: Path, *, trials: int = 30, batch: int = 10, name: str = "redesign_small",
-                   storage: str | None = None, sampler: str = "auto") -> Path:
+                   storage: str | None = None, sampler: str = "auto",
+                  population: int | None = None) -> Path:
     """The shipped redesign at a few trials: one objective (envelope violation), nominal condition
     only, coarse sampling, no tolerances, no pantograph, no convex seed (seconds per run)."""
     data = yaml.safe_load((ROOT / "studies" / "j6h36_redesign.yaml").read_text())
@@ -23,6 +24,8 @@ def small_redesign(tmp_path: Path, *, trials: int = 30, batch: int = 10, name: s
     data["pantograph"] = {"compare": False}
     data["search"].update({"trials": trials, "batch_size": batch, "samples_per_cycle": 100, "sampler": sampler,
                            "storage": storage or str(tmp_path / "runs" / f"{name}.journal")})
+    if population is not None:
+        data["search"]["population_size"] = population
     data["search"]["convex_seed"] = {"enabled": False}
     data["proposals"].update({"count": 1, "candidates": 2, "importance": {"enabled": False}})
     tmp_path.mkdir(parents=True, exist_ok=True)
@@ -59,3 +62,40 @@ def make_redesign():
 @pytest.fixture
 def make_sobol():
     return small_sobol
+
+
+def faulted(fault: str, **extra) -> dict:
+    """The environment of a run that signals itself at a known point (``WORKBENCH_FAULT``, see
+    :func:`workbench.processes.fault_point`), with figure workers off unless ``extra`` says."""
+    import os
+
+    return dict(os.environ, PYTHONUNBUFFERED="1", WORKBENCH_FIGURE_WORKERS="0", WORKBENCH_FAULT=fault,
+                **{k: str(v) for k, v in extra.items()})
+
+
+def wait_stopped(proc, timeout: float = 300.0) -> None:
+    """Wait until ``proc`` froze itself (``WORKBENCH_FAULT=stop-...``: state T in /proc); fail if it
+    ended or ``timeout`` passed first (only a hung run takes that long)."""
+    import time
+
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, f"the run ended (exit {proc.returncode}) before its fault point"
+        try:
+            with open(f"/proc/{proc.pid}/stat") as fh:
+                if fh.read().rsplit(")", 1)[1].split()[0] == "T":
+                    return
+        except OSError:
+            pass
+        time.sleep(0.02)
+    raise AssertionError("the run did not reach its fault point")
+
+
+@pytest.fixture(name="faulted")
+def _faulted_fixture():
+    return faulted
+
+
+@pytest.fixture(name="wait_stopped")
+def _wait_stopped_fixture():
+    return wait_stopped

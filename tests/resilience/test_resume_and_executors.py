@@ -1,10 +1,8 @@
 """Interrupted studies resume without recomputation; executors give identical tables."""
 
-import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -17,26 +15,18 @@ def csv_bytes(folder: Path) -> dict[str, bytes]:
 
 
 @pytest.mark.slow
-def test_a_killed_study_resumes_without_recomputing(tmp_path, make_sobol):
+def test_a_killed_study_resumes_without_recomputing(tmp_path, make_sobol, faulted):
     study = make_sobol(tmp_path, chunk_size=16, N=128)
     reports = tmp_path / "reports"
     out = reports / "sobol_small"
     cache = reports / ".cache" / "sobol_small"
-    env = dict(os.environ, PYTHONUNBUFFERED="1")
     cmd = [sys.executable, "-m", "workbench.cli", "run", str(study), "--out", str(out)]
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
-    while time.time() < deadline and proc.poll() is None:
-        if cache.exists() and len(list(cache.glob("*.npz"))) >= 3:
-            break
-        time.sleep(0.05)
-    if proc.poll() is not None:
-        pytest.skip("the study finished before it could be killed (machine too fast for this size)")
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
+    # kill -9 by the run itself once its third chunk is cached (workbench.processes.fault_point)
+    proc = subprocess.run(cmd, env=faulted("kill-after-chunk:3"), capture_output=True, timeout=900)
+    assert proc.returncode == -signal.SIGKILL, proc.stderr[-2000:]
     assert not out.exists()  # nothing half-written: the report only appears when the study is done
     done_before = {p.name: p.stat().st_mtime_ns for p in cache.glob("*.npz")}
-    assert 3 <= len(done_before)
+    assert len(done_before) == 3
     total_chunks = 128 * (4 + 2) // 16
     assert len(done_before) < total_chunks
     # resume in this process

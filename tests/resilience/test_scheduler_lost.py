@@ -61,14 +61,14 @@ def _free_port() -> int:
 
 
 @pytest.mark.slow
-def test_killing_the_scheduler_mid_run_then_a_local_rerun(tmp_path, make_sobol):
+def test_killing_the_scheduler_mid_run_then_a_local_rerun(tmp_path, make_sobol, faulted, wait_stopped):
     pytest.importorskip("distributed")
     study = make_sobol(tmp_path, chunk_size=16, N=64)
     port = _free_port()
     bindir = os.path.dirname(sys.executable)
     sched = subprocess.Popen([os.path.join(bindir, "dask"), "scheduler", "--host", "127.0.0.1", "--port", str(port),
                               "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    worker = None
+    worker = proc = None
     try:
         time.sleep(3.0)
         worker = subprocess.Popen([os.path.join(bindir, "dask"), "worker", f"tcp://127.0.0.1:{port}", "--nworkers",
@@ -77,19 +77,16 @@ def test_killing_the_scheduler_mid_run_then_a_local_rerun(tmp_path, make_sobol):
         out = tmp_path / "reports" / "s"
         cache = tmp_path / "reports" / ".cache" / "s"
         env = dict(os.environ, WORKBENCH_FIGURE_WORKERS="0")
+        # the run freezes itself once its second chunk is cached; the scheduler dies; the run goes on
         proc = subprocess.Popen([sys.executable, "-m", "workbench.cli", "run", str(study), "--out", str(out),
-                                 "--executor", f"dask://127.0.0.1:{port}"], env=env, stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, text=True)
-        deadline = time.time() + 180
-        while time.time() < deadline and proc.poll() is None and len(list(cache.glob("*.npz"))) < 2:
-            time.sleep(0.05)
-        if proc.poll() is not None:
-            pytest.skip("the study finished before the scheduler could be killed")
+                                 "--executor", f"dask://127.0.0.1:{port}"], env=faulted("stop-after-chunk:2"),
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        wait_stopped(proc)
         sched.send_signal(signal.SIGKILL)
-        t0 = time.time()
-        _, err = proc.communicate(timeout=120)
+        sched.wait()
+        proc.send_signal(signal.SIGCONT)
+        _, err = proc.communicate(timeout=120)  # one line and exit, not a hang
         assert proc.returncode == 1, err[-2000:]
-        assert time.time() - t0 < 60
         lines = [x for x in err.splitlines() if x.startswith("workbench:")]
         assert len(lines) == 1 and "cache" in lines[0] and "Traceback" not in err, err
         kept = len(list(cache.glob("*.npz")))
@@ -98,7 +95,7 @@ def test_killing_the_scheduler_mid_run_then_a_local_rerun(tmp_path, make_sobol):
                                env=env, capture_output=True, text=True, timeout=300)
         assert rerun.returncode == 0, rerun.stderr[-2000:]
     finally:
-        for p in (worker, sched):
+        for p in (proc, worker, sched):
             if p is not None and p.poll() is None:
                 p.kill()
                 p.wait()

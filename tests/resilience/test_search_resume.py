@@ -65,27 +65,24 @@ def test_a_search_stopped_after_a_batch_resumes_where_it_stopped(tmp_path, make_
 
 
 @pytest.mark.slow
-def test_kill_9_after_a_batch_then_the_same_command(tmp_path, make_redesign):
-    study = make_redesign(tmp_path, trials=40, batch=10)
-    journal = tmp_path / "runs" / "redesign_small.journal"
+@pytest.mark.parametrize("fault,sampler", [("kill-after-trial:10", "nsga2"), ("sigint-after-trial:20", "nsga2"),
+                                           ("kill-after-trial:10", "tpe")])
+def test_killed_or_interrupted_then_the_same_command(tmp_path, make_redesign, faulted, fault, sampler):
+    """kill -9 (or Ctrl-C) once a batch is stored, then the same command: every trial -- the first
+    ones after the resume included -- and every table equal an uninterrupted run's (each batch
+    reseeds the sampler from the study seed and its position; NSGA-II's population is the storage's)."""
+    study = make_redesign(tmp_path, trials=40, batch=10, sampler=sampler, population=10)
     cmd = [sys.executable, "-m", "workbench.cli", "run", str(study), "--out", str(tmp_path / "out")]
+    first = subprocess.run(cmd, env=faulted(fault), capture_output=True, text=True, timeout=900)
+    assert first.returncode == (-signal.SIGKILL if fault.startswith("kill") else 130), first.stderr[-2000:]
+    assert len(_finished(study)) == int(fault.rsplit(":", 1)[1])  # whole batches only, stopped where meant
     env = dict(os.environ, WORKBENCH_FIGURE_WORKERS="0")
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
-    deadline = time.time() + 300
-    while time.time() < deadline and proc.poll() is None:
-        if journal.exists() and journal.read_bytes().count(b'"op_code":4') >= 10:  # a first batch of trials
-            break
-        time.sleep(0.02)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
-    n = len(_finished(study))
-    if n >= 40:
-        pytest.skip("the search finished before it could be killed")
-    assert n % 10 == 0  # whole batches only
     subprocess.run(cmd, check=True, env=env, capture_output=True)
     trials = _finished(study)
     assert len(trials) == 40 and _repeats(trials) == 0
-    whole = run_study(make_redesign(tmp_path / "w", trials=40, batch=10), tmp_path / "w" / "out")
+    whole_file = make_redesign(tmp_path / "w", trials=40, batch=10, sampler=sampler, population=10)
+    whole = run_study(whole_file, tmp_path / "w" / "out")
+    assert [t.params for t in _finished(whole_file)] == [t.params for t in trials]
     a, b = _tables(whole), _tables(tmp_path / "out")
     assert [k for k in a if a[k] != b[k]] == []
 

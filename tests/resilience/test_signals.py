@@ -63,36 +63,46 @@ def test_figure_workers_end_with_their_parent(tmp_path, sig):
 
 @pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
-@pytest.mark.parametrize("attempt,sig", [(0, signal.SIGINT), (1, signal.SIGINT), (2, signal.SIGINT),
-                                         (0, signal.SIGTERM)])
-def test_ctrl_c_during_the_figures_ends_the_run_with_130(tmp_path, attempt, sig, make_sobol):
+@pytest.mark.parametrize("sig,group", [(signal.SIGINT, True), (signal.SIGINT, False), (signal.SIGTERM, False)])
+def test_ctrl_c_during_the_figures_ends_the_run_with_130(tmp_path, sig, group, make_sobol, faulted, wait_stopped):
+    """The run freezes itself once its figure workers are up (``WORKBENCH_FAULT=stop-in-phase:figures``);
+    the signal is then sent -- to the whole process group as Ctrl-C does, or to the run alone as
+    ``kill`` does -- and the run continued: it lands at that point every time."""
     study = make_sobol(tmp_path, chunk_size=64, N=16)
-    env = dict(os.environ, WORKBENCH_FIGURE_WORKERS="2")
     proc = subprocess.Popen([sys.executable, "-m", "workbench.cli", "run", str(study), "--out", str(tmp_path / "o")],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=faulted("stop-in-phase:figures", WORKBENCH_FIGURE_WORKERS=2),
                             start_new_session=True)  # its own process group, as a terminal's job
-    deadline = time.time() + 120
-    kids: list[int] = []
-    while time.time() < deadline and proc.poll() is None:
+    try:
+        wait_stopped(proc)
         kids = _children(proc.pid)
-        if kids:  # the figure workers are up
-            break
-        time.sleep(0.02)
-    if proc.poll() is not None:
-        pytest.skip("the study finished before its figure stage could be interrupted")
-    time.sleep(0.1 * attempt)
-    t0 = time.time()
-    if sig == signal.SIGINT:
-        os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C does: the whole foreground group
-    else:
-        proc.send_signal(sig)  # what `kill` does: the run alone
-    _, err = proc.communicate(timeout=15)
-    took = time.time() - t0
-    if proc.returncode == 0:
-        pytest.skip("the study finished before the interrupt arrived")
+        assert kids  # the figure workers are up
+        if group:
+            os.killpg(proc.pid, sig)  # what Ctrl-C does: the whole foreground group
+            os.killpg(proc.pid, signal.SIGCONT)
+        else:
+            proc.send_signal(sig)  # what `kill` does: the run alone
+            proc.send_signal(signal.SIGCONT)
+        _, err = proc.communicate(timeout=30)  # ends at once, not after the figures
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
     assert proc.returncode == (130 if sig == signal.SIGINT else 128 + sig), err[-2000:]
-    assert took < 5.0
     assert ("interrupted" if sig == signal.SIGINT else "SIGTERM") in err and "Traceback" not in err
-    time.sleep(0.5)
+    deadline = time.time() + 5
+    while time.time() < deadline and any(_alive(k) for k in kids):
+        time.sleep(0.05)
     assert not any(_alive(k) for k in kids)
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.slow
+def test_an_interrupt_the_run_sends_itself_at_the_figures_ends_it_with_130(tmp_path, make_sobol, faulted):
+    study = make_sobol(tmp_path, chunk_size=64, N=16)
+    proc = subprocess.run([sys.executable, "-m", "workbench.cli", "run", str(study), "--out", str(tmp_path / "o")],
+                          capture_output=True, text=True, timeout=900,
+                          env=faulted("sigint-in-phase:figures", WORKBENCH_FIGURE_WORKERS=2))
+    assert proc.returncode == 130, proc.stderr[-2000:]
+    assert "interrupted" in proc.stderr and "Traceback" not in proc.stderr
     assert not (tmp_path / "o").exists()

@@ -3,7 +3,6 @@
 import contextlib
 import io
 import socket
-import time
 
 import pytest
 
@@ -81,15 +80,19 @@ def test_a_misspelt_required_key_gets_did_you_mean(tmp_path):
     assert code == 2 and "excitation.amplitud_m" in text and "did you mean 'amplitude_m'" in text
 
 
-def test_an_unreachable_dask_scheduler_fails_within_seconds(tmp_path):
+def test_an_unreachable_dask_scheduler_is_refused_before_anything_runs(tmp_path, monkeypatch):
+    import workbench.studies.characteristic as characteristic
+
+    ran = []
+    monkeypatch.setattr(characteristic, "run", lambda *a, **k: ran.append(a))
     with socket.socket() as s:  # a port with nothing listening
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     p = _write(tmp_path, "kind: characteristic\nsweep: {velocity_amplitudes_m_s: [0.1]}\ncompare_readings: false\n")
-    start = time.monotonic()
     code, text = _cli(["run", str(p), "--out", str(tmp_path / "r"), "--executor", f"dask://127.0.0.1:{port}"])
-    assert code == 2 and time.monotonic() - start < 10
+    assert code == 2 and ran == []  # refused before the study ran: no cache, no lock, no report
     assert "no Dask scheduler answers" in text and text.count("\n") == 1 and not (tmp_path / "r").exists()
+    assert not (tmp_path / ".cache").exists()
 
 
 def test_markdown_cells_escape_pipes_and_html_tables_scroll(tmp_path):

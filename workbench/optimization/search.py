@@ -105,15 +105,17 @@ def open_storage(storage: str | Path):
     if "://" in text:
         if path is None:
             return optuna.storages.get_storage(text)
-        import fcntl
+        from workbench.optimization.storage import locked_file
 
         # processes opening a new sqlite file at once would each create its tables: one at a time
-        fd = os.open(path.with_name(f"{path.name}.claims"), os.O_RDWR | os.O_CREAT, 0o666)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX)
-            return optuna.storages.get_storage(text)
-        finally:
-            os.close(fd)
+        claims = path.with_name(f"{path.name}.claims")
+        with locked_file(claims):
+            try:
+                return optuna.storages.get_storage(text)
+            finally:
+                with contextlib.suppress(OSError):
+                    if claims.stat().st_size == 0:  # no process's claims in it: not left behind
+                        claims.unlink()
     backend = CheckedJournalBackend(path)
     journal = JournalStorage(backend)
     journal.batch_backend = backend  # for BatchSearch: one write per batch
@@ -420,3 +422,6 @@ class BatchSearch:
                 self.persistent.add_trial(optuna.trial.create_trial(
                     state=ft.state, values=ft.values, params=ft.params, distributions=ft.distributions,
                     user_attrs=ft.user_attrs, system_attrs=ft.system_attrs))
+        from workbench.processes import fault_point
+
+        fault_point("after-trial", len(frozen_trials))  # WORKBENCH_FAULT=kill-after-trial:10 (tests)

@@ -196,6 +196,27 @@ def _alive(pid: int) -> bool:
     return True
 
 
+@contextlib.contextmanager
+def locked_file(path: Path):
+    """An ``flock`` held on ``path`` (created if missing) for the block; yields its descriptor. The
+    lock is taken on the file the path names when it is granted: a holder may remove the file
+    before it unlocks (:class:`TrialClaims` does when the last claim goes), and a process that
+    was waiting on the removed file opens the path again."""
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+            try:
+                same = os.stat(path).st_ino == os.fstat(fd).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                yield fd
+                return
+        finally:
+            os.close(fd)
+
+
 class TrialClaims:
     """Trial slots of one study shared by every process through ``<file>.claims`` (see the module
     docstring); without a file (``None``) a process counts only the finished trials."""
@@ -210,9 +231,9 @@ class TrialClaims:
 
     @contextlib.contextmanager
     def _locked(self):
-        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o666)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX)
+        """The claims under the file's lock; written back after the block, and the file removed
+        (still locked) once no process holds a claim in it."""
+        with locked_file(self.path) as fd:
             with os.fdopen(os.dup(fd), "r+") as fh:
                 text = fh.read()
                 try:
@@ -220,12 +241,14 @@ class TrialClaims:
                 except ValueError:
                     claims = {}  # a torn claims file: the live processes claim again
                 yield claims
+                if not any(claims.values()):
+                    with contextlib.suppress(OSError):
+                        self.path.unlink()
+                    return
                 fh.seek(0)
                 fh.truncate()
                 fh.write(json.dumps(claims))
                 fh.flush()
-        finally:
-            os.close(fd)
 
     @contextlib.contextmanager
     def exclusive(self):

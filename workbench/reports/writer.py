@@ -332,11 +332,12 @@ class ReportWriter:
     def _elsewhere(self, path: Path, render: Callable[[bytes], bytes], blob: bytes) -> Path:
         """``render(blob)`` on a figure worker; :meth:`finish` writes it to ``path`` (or renders it
         here if the worker died)."""
-        from workbench.processes import deferred_signals
+        from workbench.processes import deferred_signals, fault_point
 
         with deferred_signals():  # the first submit forks the workers
             future = _pool().submit(render, blob)
         self._pending.append((path, future, functools.partial(render, blob)))
+        fault_point("in-phase", "figures")  # WORKBENCH_FAULT=sigint-in-phase:figures (tests)
         return path
 
     def finish(self) -> None:
