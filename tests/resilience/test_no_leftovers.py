@@ -92,3 +92,15 @@ def test_a_held_lock_still_refuses_a_second_run_in_the_same_process(tmp_path):
                 pass
         assert (tmp_path / "reports" / ".cache" / "s.lock").exists()
     assert leftovers(tmp_path) == []
+
+
+def test_a_journal_refused_as_another_models_leaves_no_claims_file(tmp_path, make_redesign, monkeypatch):
+    import workbench.fingerprint as fingerprint
+    from workbench.errors import InputError
+
+    study = make_redesign(tmp_path, trials=10, batch=10)
+    run_study(study, tmp_path / "reports" / "redesign_small")
+    monkeypatch.setattr(fingerprint, "model_fingerprint", lambda: "0" * 64)  # the physics changed since
+    with pytest.raises(InputError, match="another model"):
+        run_study(study, tmp_path / "reports" / "redesign_small")
+    assert leftovers(tmp_path) == []

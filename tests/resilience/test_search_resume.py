@@ -79,10 +79,12 @@ def test_killed_or_interrupted_then_the_same_command(tmp_path, make_redesign, fa
     env = dict(os.environ, WORKBENCH_FIGURE_WORKERS="0")
     subprocess.run(cmd, check=True, env=env, capture_output=True)
     trials = _finished(study)
-    assert len(trials) == 40 and _repeats(trials) == 0
     whole_file = make_redesign(tmp_path / "w", trials=40, batch=10, sampler=sampler, population=10)
     whole = run_study(whole_file, tmp_path / "w" / "out")
-    assert [t.params for t in _finished(whole_file)] == [t.params for t in trials]
+    assert len(trials) == 40
+    assert [t.params for t in _finished(whole_file)] == [t.params for t in trials]  # trial k is trial k
+    if sampler == "tpe":
+        assert _repeats(trials) == 0  # (NSGA-II's crossover may give a child equal to a parent, resumed or not)
     a, b = _tables(whole), _tables(tmp_path / "out")
     assert [k for k in a if a[k] != b[k]] == []
 

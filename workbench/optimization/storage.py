@@ -240,10 +240,13 @@ class TrialClaims:
                     claims = json.loads(text) if text.strip() else {}
                 except ValueError:
                     claims = {}  # a torn claims file: the live processes claim again
-                yield claims
+                try:
+                    yield claims
+                finally:  # an error in the block (a refused journal) too: no empty file left behind
+                    if not any(claims.values()):
+                        with contextlib.suppress(OSError):
+                            self.path.unlink()
                 if not any(claims.values()):
-                    with contextlib.suppress(OSError):
-                        self.path.unlink()
                     return
                 fh.seek(0)
                 fh.truncate()
