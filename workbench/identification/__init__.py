@@ -65,9 +65,12 @@ from workbench.identification.parameters import (
     calibration_parameters,
     parameter_value,
 )
+from workbench.identification.reproduce import CANNOT_REPRODUCE, CannotReproduceError
 from workbench.identification.synthetic import synthetic_bench_tests, tests_frame, write_bench_csv
 
 __all__ = [
+    "CANNOT_REPRODUCE",
+    "CannotReproduceError",
     "AIC_REJECT",
     "HELDOUT_MARK",
     "interval_marks",

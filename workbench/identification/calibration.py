@@ -59,6 +59,7 @@ from workbench.identification.parameters import (
     apply_parameters,
     calibration_parameters,
 )
+from workbench.identification.reproduce import check_reproduced, progress_bar
 
 __all__ = ["CalibrationResult", "calibrate", "WEIGHTINGS"]
 
@@ -174,6 +175,7 @@ class _Problem:
         self.test_index = np.concatenate(test_used)
         self.n = offset
         self.simulations = 0
+        self.bar = None  # a progress bar (tqdm) counting simulated samples, or None
 
     def forces(self, names, values, solver=None, design=None) -> tuple[np.ndarray, np.ndarray]:
         """Simulated force (n_sets, N) at the used samples, and a converged flag (n_sets,)."""
@@ -188,6 +190,8 @@ class _Problem:
             out[:, pos] = res.force[:, sample_index]
             ok &= res.converged
             self.simulations += values.shape[0]
+            if self.bar is not None:
+                self.bar.update(values.shape[0] * pos.size)
         return out, ok
 
 
@@ -283,15 +287,17 @@ class _Fitter:
         # perturbation, hence columns that differ only by the solver's tolerance (~1e-10 / h)
         h = (_FD_STEP_CENTRAL if central else _FD_STEP) * np.maximum(np.abs(theta), 1e-2)
         if central:
-            both = (theta - h >= lo) & (theta + h <= hi)
+            up, down = theta + h <= hi, theta - h >= lo
+            both = up & down
             sets = np.repeat(theta[None, :], 2 * p + 1, axis=0)
-            sets[1:p + 1] += np.diag(h)
-            sets[p + 1:] -= np.diag(h)
+            # a step that would leave the bounds is not taken (its row stays at theta): outside
+            # them a parameter has no meaning (a negative valve gain is no design at all)
+            sets[1:p + 1] += np.diag(np.where(up, h, 0.0))
+            sets[p + 1:] -= np.diag(np.where(down, h, 0.0))
             r = self.residual_sets(names, sets)
             fwd = (r[1:p + 1] - r[0]) / h[:, None]
             bwd = (r[0] - r[p + 1:]) / h[:, None]
-            up_ok = (theta + h <= hi)[:, None]
-            J = np.where(both[:, None], 0.5 * (fwd + bwd), np.where(up_ok, fwd, bwd))
+            J = np.where(both[:, None], 0.5 * (fwd + bwd), np.where(up[:, None], fwd, bwd))
         else:
             h = np.where(theta + h > hi, -h, h)
             sets = np.repeat(theta[None, :], p + 1, axis=0)
@@ -616,13 +622,27 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
         params = list(parameters)
     else:
         params = calibration_parameters(design, parameters)
+    with progress_bar(tests, "splines of the records") as bar:
+        return _calibrate(design, tests, params, bar, max_step=max_step, solver=solver, weighting=weighting,
+                          confidence=confidence, max_relative_ci=max_relative_ci,
+                          collinearity_tol=collinearity_tol, skip_initial_s=skip_initial_s, bootstrap=bootstrap,
+                          seed=seed, max_nfev=max_nfev, first_pass=first_pass,
+                          bootstrap_block_s=bootstrap_block_s, started=started)
+
+
+def _calibrate(design, tests, params, bar, *, max_step, solver, weighting, confidence, max_relative_ci,
+               collinearity_tol, skip_initial_s, bootstrap, seed, max_nfev, first_pass, bootstrap_block_s,
+               started) -> CalibrationResult:
+    """:func:`calibrate` after its checks, with its progress ``bar`` (:func:`~.reproduce.progress_bar`)."""
     problem = _Problem(design, tests, params, max_step, solver, skip_initial_s)
+    problem.bar = bar
     names = [p.name for p in params]
     initial = {p.name: p.initial for p in params}
     messages: list[str] = []
 
     # 1. convex first pass, and the better of it and the starting values ---------------------
     weights0 = [1.0 / max(t.peak_force, 1e-9) for t in tests]
+    bar.set_postfix_str("convex first pass")
     if first_pass:
         convex = convex_first_pass(design, tests, problem.velocities, params, weights0)
         messages += [f"first pass: {n}" for n in convex.notes]
@@ -637,12 +657,14 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
     fitter.weights = weights
 
     # 2-4. identifiability, refinement, re-weighting, intervals -----------------------------
+    bar.set_postfix_str("refinement (least squares)")
     free, held, sols, s_start, final_jacobian = _refine(
         fitter, problem, names, initial, weighting=weighting, confidence=confidence,
         max_relative_ci=max_relative_ci, collinearity_tol=collinearity_tol, max_nfev=max_nfev,
         messages=messages)
     cov, hac, s2, dof, s_end, J_si, r_w = _final_statistics(fitter, problem, free, final_jacobian)
     blocks = [max(1, int(round(bootstrap_block_s / float(np.median(np.diff(t.t)))))) for t in tests]
+    bar.set_postfix_str(f"bootstrap ({bootstrap} refits)" if bootstrap and free else "intervals")
     boot = refit_bootstrap(fitter, free, problem, bootstrap, seed, max_nfev, blocks) if bootstrap and free else None
     estimates = _estimates_table(params, convex, fitter.values, free, held, cov, hac, _student(confidence, dof),
                                  boot, confidence)
@@ -652,6 +674,7 @@ def calibrate(design: DamperDesigns, tests: list[BenchTest], parameters, *, max_
     else:
         corr = pd.DataFrame()
     fitted, tests_df = _series_and_tests(fitter, problem, names, convex, F_init, F_first)
+    check_reproduced(tests, tests_df, fitter, names, initial, first_pass, solver)
     ident = pd.DataFrame({
         "where": ["start"] * len(s_start) + ["optimum"] * len(s_end),
         "index": list(range(1, len(s_start) + 1)) + list(range(1, len(s_end) + 1)),

@@ -28,8 +28,8 @@ from workbench.errors import InputError
 from workbench.identification.bench import BenchTest
 from workbench.identification.rig_formats import Problem
 
-__all__ = ["MIN_SAMPLES_PER_CYCLE", "SLOW_SAMPLING_S", "excitation_frequency", "plausibility_problems",
-           "rated_force"]
+__all__ = ["MIN_SAMPLES_PER_CYCLE", "SLOW_SAMPLING_S", "SPIKE", "excitation_frequency", "plausibility_problems",
+           "rated_force", "record_problems"]
 
 #: Fewest samples per excitation cycle that rebuild the motion (error below).
 MIN_SAMPLES_PER_CYCLE = 20
@@ -41,6 +41,32 @@ _STROKE_VELOCITY = 0.2
 _AMPLITUDE_TOL = 0.10
 _TEMPERATURE_TOL_K = 2.0
 SI_COLUMNS = {"time": "t_s", "displacement": "x_m", "force": "F_N", "velocity": "v_m_s"}
+#: A sample this many times its test's 95th percentile of |value| is a broken cell or a unit slip (error).
+#: A damper's record is bounded by its cushion peak, a few times the 95th percentile (J6H36 bench tests:
+#: 1.3-3x); a thousand times it no force or stroke of the same record reaches.
+SPIKE = 1e3
+
+
+def record_problems(tests: list[BenchTest], *, columns: dict | None = None) -> list[Problem]:
+    """Problems a record shows without a design (``workbench validate <bench file>``): a force or
+    displacement sample :data:`SPIKE` times beyond its test's 95th percentile of ``|value|``, named by
+    file, line and column. The values are compared, never squared: a 1e300 cell gives no overflow."""
+    out = []
+    for test in tests:
+        cols = {**SI_COLUMNS, **((columns or {}).get(test.test_id, {}))}
+        for role, values, unit in (("force", test.force, "N"), ("displacement", test.x, "m")):
+            mag = np.abs(np.asarray(values, dtype=float))
+            level = float(np.percentile(mag, 95)) if mag.size else 0.0
+            if not level > 0.0:
+                continue
+            spikes = mag > SPIKE * level
+            if spikes.any():
+                k = int(np.argmax(mag))
+                out.append(Problem(test.source, f"line {test.lines[k]}, column {cols[role]!r}", float(values[k]),
+                                   f"test {test.test_id!r}: |{'F' if role == 'force' else 'x'}| = {mag[k]:.6g} {unit}, "
+                                   f"more than {SPIKE:g} times the test's 95th percentile ({level:.6g} {unit}): a "
+                                   f"broken cell or a unit slip{_rows(test.lines, spikes)}"))
+    return out
 
 
 def rated_force(design: DamperDesigns) -> float:

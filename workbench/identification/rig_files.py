@@ -656,7 +656,7 @@ def problems_of_rig_file(path, **overrides) -> list[FileProblem]:
     list of FileProblem
         Empty for a clean file; ``severity`` "error" or "warning".
     """
-    from workbench.identification.plausibility import plausibility_problems
+    from workbench.identification.plausibility import plausibility_problems, record_problems
 
     path = Path(path)
     design = overrides.pop("design", None)
@@ -681,8 +681,9 @@ def problems_of_rig_file(path, **overrides) -> list[FileProblem]:
     spec = RigSpec((FileEntry(glob.escape(str(path.resolve()))),), columns, **overrides)
     data = read_rig_data(spec, path.parent)
     problems = list(data.problems)
+    cols = {tid: {c["role"]: c["header"] for c in r.columns} for r in data.files for tid in r.tests}
+    problems += record_problems(data.tests, columns=cols)
     if design is not None:
-        cols = {tid: {c["role"]: c["header"] for c in r.columns} for r in data.files for tid in r.tests}
         cond = {tid: c for r in data.files for tid, c in r.conditions.items()}
         problems += plausibility_problems(data.tests, design, columns=cols, conditions=cond)
     given, resolved = str(path), str(path.resolve())
