@@ -69,8 +69,8 @@ def faulted(fault: str, **extra) -> dict:
     :func:`workbench.processes.fault_point`), with figure workers off unless ``extra`` says."""
     import os
 
-    return dict(os.environ, PYTHONUNBUFFERED="1", WORKBENCH_FIGURE_WORKERS="0", WORKBENCH_FAULT=fault,
-                **{k: str(v) for k, v in extra.items()})
+    return {**os.environ, "PYTHONUNBUFFERED": "1", "WORKBENCH_FIGURE_WORKERS": "0", "WORKBENCH_FAULT": fault,
+            **{k: str(v) for k, v in extra.items()}}
 
 
 def wait_stopped(proc, timeout: float = 300.0) -> None:
