@@ -104,3 +104,16 @@ def test_a_journal_refused_as_another_models_leaves_no_claims_file(tmp_path, mak
     with pytest.raises(InputError, match="another model"):
         run_study(study, tmp_path / "reports" / "redesign_small")
     assert leftovers(tmp_path) == []
+
+
+@pytest.mark.slow
+def test_the_shipped_studies_at_their_test_scale_leave_no_lock_claims_or_temporary_file(tmp_path_factory):
+    """The shipped files as the page tests run them (tests/reports/shipped.py), the redesign included."""
+    sys.path.insert(0, str(ROOT / "tests" / "reports"))
+    from shipped import shipped_report
+
+    base = tmp_path_factory.mktemp("shipped")
+    for name in ("j6h36_characteristic", "j6h36_ce", "j6h36_sobol", "j6h36_redesign"):
+        assert (shipped_report(name, base) / "report.html").exists()
+    assert (base / "runs" / "j6h36_redesign.journal").exists()
+    assert leftovers(base) == []
