@@ -20,7 +20,8 @@ Budget
 ``search.trials`` is a budget of the study, not of one process: :class:`TrialClaims` hands out
 trial slots under an ``flock`` on ``<storage>.claims`` counting the finished trials in the storage
 and the slots other live processes hold (a slot of a dead process is released: the kernel drops
-its ``flock``, and its pid no longer exists). Storages that are not local files (a database
+its ``flock``, and its pid no longer exists). The file exists only while a process holds a claim
+(:func:`locked_file`: the last release removes it). Storages that are not local files (a database
 server) have no claims file: each process checks the count before each batch, so concurrent
 processes may overshoot by up to one batch each.
 """
