@@ -20,7 +20,8 @@ Budget
 ``search.trials`` is a budget of the study, not of one process: :class:`TrialClaims` hands out
 trial slots under an ``flock`` on ``<storage>.claims`` counting the finished trials in the storage
 and the slots other live processes hold (a slot of a dead process is released: the kernel drops
-its ``flock``, and its pid no longer exists). Storages that are not local files (a database
+its ``flock``, and its pid no longer exists). The file exists only while a process holds a claim
+(:func:`locked_file`: the last release removes it). Storages that are not local files (a database
 server) have no claims file: each process checks the count before each batch, so concurrent
 processes may overshoot by up to one batch each.
 """
@@ -196,6 +197,27 @@ def _alive(pid: int) -> bool:
     return True
 
 
+@contextlib.contextmanager
+def locked_file(path: Path):
+    """An ``flock`` held on ``path`` (created if missing) for the block; yields its descriptor. The
+    lock is taken on the file the path names when it is granted: a holder may remove the file
+    before it unlocks (:class:`TrialClaims` does when the last claim goes), and a process that
+    was waiting on the removed file opens the path again."""
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+            try:
+                same = os.stat(path).st_ino == os.fstat(fd).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                yield fd
+                return
+        finally:
+            os.close(fd)
+
+
 class TrialClaims:
     """Trial slots of one study shared by every process through ``<file>.claims`` (see the module
     docstring); without a file (``None``) a process counts only the finished trials."""
@@ -210,22 +232,27 @@ class TrialClaims:
 
     @contextlib.contextmanager
     def _locked(self):
-        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o666)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX)
+        """The claims under the file's lock; written back after the block, and the file removed
+        (still locked) once no process holds a claim in it."""
+        with locked_file(self.path) as fd:
             with os.fdopen(os.dup(fd), "r+") as fh:
                 text = fh.read()
                 try:
                     claims = json.loads(text) if text.strip() else {}
                 except ValueError:
                     claims = {}  # a torn claims file: the live processes claim again
-                yield claims
+                try:
+                    yield claims
+                finally:  # an error in the block (a refused journal) too: no empty file left behind
+                    if not any(claims.values()):
+                        with contextlib.suppress(OSError):
+                            self.path.unlink()
+                if not any(claims.values()):
+                    return
                 fh.seek(0)
                 fh.truncate()
                 fh.write(json.dumps(claims))
                 fh.flush()
-        finally:
-            os.close(fd)
 
     @contextlib.contextmanager
     def exclusive(self):
