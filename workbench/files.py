@@ -1,4 +1,4 @@
-"""File helpers of every layer: atomic writes, report folders replaced as a whole, checks before a run.
+"""File helpers of every layer: atomic writes, report folders replaced as a whole, locks, checks before a run.
 
 A reader never sees a half-written file: each is written to a temporary file in the same directory
 and renamed into place (``os.replace`` is atomic on POSIX within one file system); a report folder
@@ -7,11 +7,17 @@ is staged beside its final place and swapped in whole (:func:`replace_folder`).
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import os
+import re
 import shutil
 import sys
 import tempfile
+import time
 from pathlib import Path
+
+import filelock
 
 from workbench.errors import InputError
 
@@ -148,3 +154,70 @@ def remove_leftovers(final: Path) -> None:
     for p in final.parent.glob(f".{final.name}.staging-*"):
         if p.is_dir():
             shutil.rmtree(p, ignore_errors=True)
+
+
+def pid_alive(pid: int) -> bool:
+    """Whether a process of this id runs on this machine (one of another user counts as running)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True
+    return True
+
+
+@contextlib.contextmanager
+def run_lock(path: Path, busy: str):
+    """Held for the block (a :class:`filelock.FileLock` on ``path``): a second holder, in this process or
+    another, gets :class:`~workbench.errors.InputError` with ``busy`` (``{holder}`` in it names the
+    holding process). The file is removed when the block ends, however it ends short of ``kill -9``;
+    one that a killed run left behind (its process gone) is taken over with a one-line note."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        before = path.read_text(errors="replace").strip()
+    except OSError:
+        before = ""
+    stamp = f"pid {os.getpid()}, started {time.strftime('%Y-%m-%d %H:%M:%S')}"
+    lock = filelock.FileLock(path, timeout=0, thread_local=False)
+    try:
+        lock.acquire()
+    except filelock.Timeout:
+        try:
+            holder = path.read_text(errors="replace").strip() or "another process"
+        except OSError:
+            holder = "another process"
+        raise InputError(busy.format(holder=holder)) from None
+    try:
+        path.write_text(stamp)  # who holds it, for the message of a refused second holder
+        m = re.match(r"pid (\d+)", before)
+        if m and (int(m.group(1)) == os.getpid() or not pid_alive(int(m.group(1)))):
+            print(f"workbench: took over the lock {path} of a run that ended without removing it ({before})",
+                  file=sys.stderr, flush=True)
+        yield
+    finally:
+        with contextlib.suppress(OSError):
+            path.unlink()  # while still held: a process that opened the old file sees it unlinked and retries
+        lock.release()
+
+
+@contextlib.contextmanager
+def locked_file(path: Path):
+    """An ``flock`` held on ``path`` (created if missing) for the block; yields its descriptor. The
+    lock is taken on the file the path names when it is granted: a holder may remove the file
+    before it unlocks (:class:`workbench.optimization.storage.TrialClaims` does when the last claim
+    goes), and a process that was waiting on the removed file opens the path again."""
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+            try:
+                same = os.stat(path).st_ino == os.fstat(fd).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                yield fd
+                return
+        finally:
+            os.close(fd)

@@ -43,6 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from workbench.errors import InputError
+from workbench.files import check_writable_folder, locked_file
 
 SAMPLERS = ("auto", "tpe", "nsga2", "gp", "random")
 UID_ATTR = "uid"
@@ -94,7 +95,7 @@ def open_storage(storage: str | Path):
     import optuna
     from optuna.storages import JournalStorage
 
-    from workbench.optimization.storage import CheckedJournalBackend, check_writable_folder, local_file
+    from workbench.optimization.storage import CheckedJournalBackend, local_file
 
     text = str(storage)
     path = local_file(text)
@@ -105,8 +106,6 @@ def open_storage(storage: str | Path):
     if "://" in text:
         if path is None:
             return optuna.storages.get_storage(text)
-        from workbench.optimization.storage import locked_file
-
         # processes opening a new sqlite file at once would each create its tables: one at a time
         claims = path.with_name(f"{path.name}.claims")
         with locked_file(claims):

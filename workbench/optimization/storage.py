@@ -21,7 +21,7 @@ Budget
 trial slots under an ``flock`` on ``<storage>.claims`` counting the finished trials in the storage
 and the slots other live processes hold (a slot of a dead process is released: the kernel drops
 its ``flock``, and its pid no longer exists). The file exists only while a process holds a claim
-(:func:`locked_file`: the last release removes it). Storages that are not local files (a database
+(:func:`workbench.files.locked_file`: the last release removes it). Storages that are not local files (a database
 server) have no claims file: each process checks the count before each batch, so concurrent
 processes may overshoot by up to one batch each.
 """
@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import contextlib
 import errno
-import fcntl
 import json
 import os
 import socket
@@ -40,7 +39,7 @@ from pathlib import Path
 
 from optuna.storages.journal import JournalFileBackend
 
-from workbench.files import check_writable_folder, umask  # noqa: F401  (re-exported)
+from workbench.files import locked_file, pid_alive, umask
 
 TORN_SUFFIX = ".torn"
 RECORD_START = b'{"op_code":'  # how every optuna journal record begins (json.dumps of its dict)
@@ -187,37 +186,6 @@ def local_file(storage: str) -> Path | None:
     return None
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
-@contextlib.contextmanager
-def locked_file(path: Path):
-    """An ``flock`` held on ``path`` (created if missing) for the block; yields its descriptor. The
-    lock is taken on the file the path names when it is granted: a holder may remove the file
-    before it unlocks (:class:`TrialClaims` does when the last claim goes), and a process that
-    was waiting on the removed file opens the path again."""
-    while True:
-        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX)
-            try:
-                same = os.stat(path).st_ino == os.fstat(fd).st_ino
-            except FileNotFoundError:
-                same = False
-            if same:
-                yield fd
-                return
-        finally:
-            os.close(fd)
-
-
 class TrialClaims:
     """Trial slots of one study shared by every process through ``<file>.claims`` (see the module
     docstring); without a file (``None``) a process counts only the finished trials."""
@@ -267,7 +235,7 @@ class TrialClaims:
         host, now = socket.gethostname(), time.time()
         mine = claims.setdefault(self.study, {})
         for token, c in list(mine.items()):
-            dead = (c["host"] == host and not _alive(c["pid"])) or (c["host"] != host
+            dead = (c["host"] == host and not pid_alive(c["pid"])) or (c["host"] != host
                                                                       and now - c["time"] > self.STALE_S)
             if dead:
                 del mine[token]

@@ -11,11 +11,11 @@ import dataclasses
 import importlib
 import os
 import shutil
-import time
 import warnings
 from pathlib import Path
 
 from workbench.errors import StudyFileError, unknown_name_message
+from workbench.files import run_lock
 from workbench.studies.base import StudyContext, read_yaml, validate
 
 KINDS = {
@@ -145,59 +145,14 @@ def _check_out_folder(final: Path, kind: str, force: bool) -> None:
                          "another name or --out, or add --force to replace it")
 
 
-def _pid_alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except (PermissionError, OverflowError):
-        return True
-    return True
-
-
 @contextlib.contextmanager
 def _run_lock(final: Path, study: Path):
-    """Held while a study writes ``final`` (``reports/.cache/<name>.lock``, a :class:`filelock.FileLock`):
-    a second run of it, in this process or another, is refused in one line. The file is removed when
-    the run ends, however it ends short of ``kill -9``; one that a killed run left behind (its process
-    gone) is taken over with a one-line note."""
-    import re
-    import sys
-
-    import filelock
-
-    from workbench.errors import InputError
-
-    path = final.parent / ".cache" / f"{final.name}.lock"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    try:
-        before = path.read_text(errors="replace").strip()
-    except OSError:
-        before = ""
-    stamp = f"pid {os.getpid()}, started {time.strftime('%Y-%m-%d %H:%M:%S')}"
-
-    lock = filelock.FileLock(path, timeout=0, thread_local=False)
-    try:
-        lock.acquire()
-    except filelock.Timeout:
-        try:
-            holder = path.read_text(errors="replace").strip() or "another process"
-        except OSError:
-            holder = "another process"
-        raise InputError(f"{final}: another run of this study is writing it ({holder}); wait for it to "
-                         f"finish (an optimize study's search takes more processes with `workbench worker "
-                         f"{study}`)") from None
-    try:
-        path.write_text(stamp)  # who holds it, for the message of a refused second run
-        m = re.match(r"pid (\d+)", before)
-        if m and (int(m.group(1)) == os.getpid() or not _pid_alive(int(m.group(1)))):
-            print(f"workbench: took over the lock {path} of a run that ended without removing it ({before})",
-                  file=sys.stderr, flush=True)
+    """Held while a study writes ``final`` (``reports/.cache/<name>.lock``; :func:`workbench.files.run_lock`):
+    a second run of it, in this process or another, is refused in one line."""
+    busy = (f"{final}: another run of this study is writing it ({{holder}}); wait for it to finish (an optimize "
+            f"study's search takes more processes with `workbench worker {study}`)")
+    with run_lock(final.parent / ".cache" / f"{final.name}.lock", busy):
         yield
-    finally:
-        with contextlib.suppress(OSError):
-            path.unlink()  # while still held: a process that opened the old file sees it unlinked and retries
-        lock.release()
 
 
 @contextlib.contextmanager
