@@ -57,12 +57,18 @@ def test_a_stack_that_disagrees_with_the_valve_radii_is_named(tmp_path, capsys):
     assert "parameters.r0" in err and "parameters.r_s" in err and "Traceback" not in err
 
 
-def test_overriding_a_shim_of_an_as_built_stack_is_refused(tmp_path):
+def test_overriding_a_shim_of_an_as_built_stack_gives_the_table_of_a_file_with_that_shim(tmp_path):
     stack = {"clamp_radius": "2.2 mm", "shims": [{"diameter": "13 mm", "thickness": "0.3 mm"},
                                                  {"diameter": "10 mm", "thickness": "0.3 mm"}]}
     design = load_design(variant(tmp_path, stack))
     assert VALVE_LIFT_TABLE in design.params
-    with pytest.raises(InputError, match="h1"):
-        make_batch(design, {"h1": 0.35e-3})
+    batch = make_batch(design, {"h1": [0.3e-3, 0.35e-3]})  # h1 is shim 0 of the stack: its table is rebuilt
+    stack["shims"][0]["thickness"] = "0.35 mm"
+    thicker = load_design(variant(tmp_path, stack))
+    np.testing.assert_array_equal(batch.params[VALVE_LIFT_TABLE][0], design.params[VALVE_LIFT_TABLE][0])
+    np.testing.assert_array_equal(batch.params[VALVE_LIFT_TABLE][1], thicker.params[VALVE_LIFT_TABLE][0])
+    assert batch.shim_thicknesses[1, 0] == pytest.approx(0.35e-3)
+    with pytest.raises(InputError, match="r_s.*shim\\[0\\].diameter"):
+        make_batch(design, {"r_s": 6.6e-3})
     batch = make_batch(design, {"d0": [0.5e-3, 0.55e-3]})  # other parameters vary as usual
     assert batch.params[VALVE_LIFT_TABLE].shape[0] == 2

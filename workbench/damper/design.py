@@ -191,6 +191,10 @@ class DamperDesigns:
             out += list(PATTERN_NAMES)
         out += ["d1", "h", *self.outlet_groups, *self.shim_symbols, *ARRAY_FIELDS]
         out += [f"{f}[{k}]" for f in ARRAY_FIELDS for k in range(getattr(self, f).shape[1])]
+        if "valve_stack" in self.params:  # a stack as built: its per-shim parameters (workbench.shim.variation)
+            from workbench.damper.stack_batch import stack_names
+
+            out += stack_names(self)
         return out
 
     def value(self, name: str) -> np.ndarray:
@@ -210,6 +214,10 @@ class DamperDesigns:
         m = _INDEXED.match(name)
         if m:
             return getattr(self, m.group(1))[:, int(m.group(2))]
+        if "valve_stack" in self.params and name in self.names():
+            from workbench.damper.stack_batch import stack_values
+
+            return stack_values(self, name)
         raise InputError(unknown_name_message("design parameter", name, self.names()))
 
     def to_frame(self) -> pd.DataFrame:
@@ -463,7 +471,8 @@ def _as_column(name: str, value, n: int) -> np.ndarray:
 
 
 def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = None, n: int | None = None,
-               *, validate: bool = True, provenance: Mapping[str, str] | None = None) -> DamperDesigns:
+               *, validate: bool = True, provenance: Mapping[str, str] | None = None,
+               stack_tables=None) -> DamperDesigns:
     """A batch of designs: ``base`` (one design) with parameters overridden by name.
 
     Parameters
@@ -479,6 +488,10 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
         Check the values (finite, within their physical bounds, geometrically consistent) [-]; default True.
     provenance : mapping of str to str, optional
         Where overridden values came from, by name [-] (default "user").
+    stack_tables : callable, optional
+        ``stacks -> (len(stacks), LIFT_KNOTS, 2)`` lift tables of a design with a stack as built whose
+        shims are overridden (:mod:`workbench.damper.stack_batch`); default: exact contact solves, one
+        per distinct stack, cached.
 
     Returns
     -------
@@ -496,8 +509,10 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
     >>> ref = reference_design()
     >>> batch = make_batch(ref, {"d0": [0.5e-3, 0.6e-3, 0.7e-3], "T": 45.0})
     """
+    from workbench.damper.stack_batch import apply_stack_overrides, split_stack_overrides
+
     overrides = dict(overrides or {})
-    _check_stack_overrides(base, overrides)
+    plain, stack_overrides = split_stack_overrides(base, overrides)
     if n is None:
         lengths = {np.shape(v)[0] for v in overrides.values() if np.ndim(v) >= 1}
         if len(lengths) > 1:
@@ -518,7 +533,8 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
         info[name] = ParameterInfo(name, old.unit if old else "m", provenance.get(name, "user"),
                                    old.description if old else "")
 
-    # whole arrays first, then scalars, then the pattern, then groups / single entries
+    # whole arrays first, then scalars, then the pattern, then groups / single entries; the stack last
+    overrides = plain
     pattern = _override_arrays(overrides, arrays, pattern, n, user)
     pattern, regenerate = _override_scalars(base, overrides, params, pattern, n, user, valid)
     if regenerate and pattern is not None:
@@ -530,21 +546,9 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
             arrays["inlet_positions"] = pos
     pattern = _override_entries(base, overrides, arrays, pattern, n, user)
     batch = dataclasses.replace(base, params=params, pattern=pattern, info=info, **arrays)
+    if stack_overrides:
+        batch = apply_stack_overrides(batch, base, stack_overrides, stack_tables=stack_tables, provenance=provenance)
     return batch.validate() if validate else batch
-
-def _check_stack_overrides(base: DamperDesigns, overrides: Mapping) -> None:
-    """A design whose valve is an as-built stack carries the stack's lift table, computed once from its
-    shims: a change of a shim (or of the clamp, the face radius, E, nu) would leave the table stale."""
-    from workbench.damper.model import VALVE_LIFT_TABLE
-
-    if VALVE_LIFT_TABLE not in base.params:
-        return
-    stack_names = set(base.shim_symbols) | {"shim_thicknesses", "r0", "r_s", "E", "nu"}
-    touched = sorted(k for k in overrides if k in stack_names)
-    if touched:
-        raise InputError(f"{', '.join(touched)}: design {base.name!r} has a shim stack as built (its lift table is "
-                         "computed from the stack's shims); change the stack in its design file (shim_stack.shims) "
-                         "instead of overriding these parameters")
 
 
 def _override_arrays(overrides, arrays, pattern, n, user):

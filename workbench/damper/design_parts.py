@@ -252,7 +252,8 @@ def outlet_holes(reading, data: Mapping, base, info: dict):
 
 
 def shims(reading, data: Mapping, base, info: dict, params: Mapping | None = None):
-    """``(thicknesses, symbols, lift table or None)`` of the shim stack [m], face to clamp, or None."""
+    """``(thicknesses, symbols, lift table or None, encoded stack or None)`` of the shim stack [m], face to
+    clamp, or None (the encoded stack: :func:`workbench.shim.variation.encode_stack`, for a stack as built)."""
     p, doc = reading.problems, reading.doc
     section = data.get("shim_stack")
     if section is None:
@@ -261,8 +262,9 @@ def shims(reading, data: Mapping, base, info: dict, params: Mapping | None = Non
                     None)
             return None
         _inherit(base, info, base.shim_symbols, "shim_thicknesses")
-        table = base.params.get(LIFT_TABLE)
-        return base.shim_thicknesses[0].copy(), base.shim_symbols, None if table is None else table[0]
+        table, row = base.params.get(LIFT_TABLE), base.params.get("valve_stack")
+        return (base.shim_thicknesses[0].copy(), base.shim_symbols, None if table is None else table[0],
+                None if row is None else row[0])
     if isinstance(section, Mapping) and "shims" in section:
         return _as_built(reading, section, params, info)
     if not isinstance(section, Mapping) or "thicknesses" not in section:
@@ -286,7 +288,7 @@ def shims(reading, data: Mapping, base, info: dict, params: Mapping | None = Non
     prov = str(entry.get("provenance") or reading.provenance) if isinstance(entry, Mapping) else reading.provenance
     for s in symbols:
         info[s] = _info(s, "m", prov, "shim thickness", _file_unit(reading, entry))
-    return h, symbols, None
+    return h, symbols, None, None
 
 
 def _as_built(reading, section: Mapping, params: Mapping, info: dict):
@@ -296,6 +298,7 @@ def _as_built(reading, section: Mapping, params: Mapping, info: dict):
     from workbench.damper.valve import LIFT_KNOTS
     from workbench.errors import InputError
     from workbench.shim import kernel_lift_table, shim_stack_from_mapping
+    from workbench.shim.variation import encode_stack
 
     p, doc = reading.problems, reading.doc
     E, nu = params.get("E", 200e9), params.get("nu", 0.3)
@@ -319,4 +322,4 @@ def _as_built(reading, section: Mapping, params: Mapping, info: dict):
     except (InputError, ValueError, ArithmeticError) as exc:
         p.error(("shim_stack",), None, f"the stack's lift curve cannot be computed: {exc}", doc.line("shim_stack"))
         return None
-    return h, symbols, table
+    return h, symbols, table, encode_stack(stack)

@@ -214,7 +214,7 @@ def _build(reading: _Reading, data: Mapping, base):
         return None
     positions, diameters, pattern, pairs = inlets
     outlet_diameters, groups = outlets
-    thicknesses, symbols, lift_table = stack
+    thicknesses, symbols, lift_table, stack_row = stack
     name = data.get("name") or (f"{base.name} ({reading.path.stem})" if base is not None else reading.path.stem)
     design = DamperDesigns(
         params={k: np.array([float(v)]) for k, v in params.items()},
@@ -225,6 +225,8 @@ def _build(reading: _Reading, data: Mapping, base):
         pattern_pairs=pairs, outlet_groups=groups, shim_symbols=tuple(symbols), name=str(name))
     if lift_table is not None:  # the as-built stack's lift-pressure table, used by the kernels
         design.params[LIFT_TABLE] = np.asarray(lift_table, dtype=float)[None, :, :]
+    if stack_row is not None:  # the stack as built itself, for per-shim parameters (workbench.damper.stack_batch)
+        design.params["valve_stack"] = np.asarray(stack_row, dtype=float)[None, :]
     for problem in geometry_problems(design):
         reading.problems.add(problem, reading.doc)
     if reading.problems.errors:

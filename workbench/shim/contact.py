@@ -64,7 +64,7 @@ from workbench.shim.pressure import PressureProfile, uniform_pressure
 from workbench.shim.stack import ShimStack
 
 __all__ = ["StackResponse", "stack_response", "StackLiftTable", "lift_table", "stop_pressure",
-           "cracking_pressure", "kernel_lift_table", "DEFAULT_CELLS"]
+           "cracking_pressure", "kernel_lift_table", "table_from_samples", "DEFAULT_CELLS"]
 
 #: Cells per radial piece (between two shim edges). 24 put the lift within 0.3 % of the converged
 #: value for the stacks of the tests (checked there by halving and doubling).
@@ -533,6 +533,14 @@ def lift_table(stack: ShimStack, *, n_knots: int = 8, p_max: float = 50e6, n_cel
     P = np.unique(np.concatenate([fixed, grid[grid > crack], [p_max]]))
     lift = stack_response(stack, P, n_cells=n_cells, shear=shear).lift
     lift[0] = 0.0 if crack > 0.0 else lift[0]
+    return table_from_samples(P, lift, n_knots, fixed=fixed)
+
+
+def table_from_samples(P, lift, n_knots: int, *, fixed=()) -> StackLiftTable:
+    """The knots of a lift curve sampled at increasing pressures ``P`` [Pa] (``lift`` [m]): the first
+    and last sample and those at the ``fixed`` pressures, then greedily the sample the current table
+    misses most, until ``n_knots`` are used (:func:`lift_table`)."""
+    P, lift = np.asarray(P, dtype=float), np.asarray(lift, dtype=float)
     chosen = {0, P.size - 1} | {int(np.searchsorted(P, f)) for f in fixed}
     while len(chosen) < min(int(n_knots), P.size):
         k = np.array(sorted(chosen))
