@@ -203,3 +203,31 @@ def grid_tables_for(base, names, supports, expected_stacks: int, *, budget: int 
     lo = [supports[list(names).index(n)][0] for n in on_grid]
     hi = [supports[list(names).index(n)][1] for n in on_grid]
     return GridLiftTables(stack_of(base), on_grid, lo, hi, LIFT_KNOTS, nodes=nodes)
+
+
+def stack_section(design, i: int = 0, provenance: str = "") -> dict | None:
+    """The ``shim_stack`` section of a design file for design ``i``'s stack as built (SI values with
+    ``unit: m``, which :func:`workbench.shim.stack.shim_stack_from_mapping` reads back exactly), or
+    None for a design without one. A shim's E and nu are written where they differ from the design's."""
+    stack = stack_of(design, i)
+    if stack is None:
+        return None
+    E, nu = float(design.params["E"][i]), float(design.params["nu"][i])
+    shims = []
+    for k in range(stack.n_shims):
+        shim = {"diameter": 2.0 * float(stack.outer_radii[k]), "thickness": float(stack.thicknesses[k]), "unit": "m"}
+        if float(stack.youngs_modulus[k]) != E:
+            shim["E"] = float(stack.youngs_modulus[k])
+        if float(stack.poisson_ratio[k]) != nu:
+            shim["nu"] = float(stack.poisson_ratio[k])
+        shims.append(shim)
+    out: dict = {"clamp_radius": {"value": float(stack.clamp_radius), "unit": "m"}, "shims": shims}
+    if stack.preload_force is not None:
+        out["preload"] = {"force": float(stack.preload_force), "unit": "N"}
+    elif stack.preload_height > 0.0:
+        out["preload"] = {"height": float(stack.preload_height), "unit": "m"}
+    if stack.stop_radius is not None:
+        out["lift_stop"] = {"radius": float(stack.stop_radius), "gap": float(stack.stop_gap), "unit": "m"}
+    if provenance:
+        out["provenance"] = str(provenance)
+    return out

@@ -89,13 +89,9 @@ def parameter_file(design: DamperDesigns, *, name: str, source: str,
     if design.n != 1:
         raise InputError(f"a parameter file holds one design, got a batch of {design.n}")
     provenance = dict(provenance or {})
-    from workbench.damper.model import VALVE_LIFT_TABLE
+    from workbench.damper.stack_batch import stack_section
 
-    if VALVE_LIFT_TABLE in design.params:
-        raise InputError(f"design {design.name!r} has a shim stack as built: writing it back as a design file is "
-                         "not supported yet (its stack would be written as equal-radius shims); copy its "
-                         "shim_stack section into the new file by hand")
-    params = {k: _entry(design, k, v[0], provenance) for k, v in design.params.items()}
+    params = {k: _entry(design, k, v[0], provenance) for k, v in design.params.items() if np.ndim(v) == 1}
     outlets = []
     for symbol, idx in design.outlet_groups.items():
         outlets.append({"symbol": symbol, "count": len(idx),
@@ -106,9 +102,11 @@ def parameter_file(design: DamperDesigns, *, name: str, source: str,
     first = design.info.get(symbols[0]) if symbols else None
     shims = {"symbols": symbols, "value": [float(x) for x in h[keep]], "unit": first.unit if first else "m",
              "provenance": provenance.get("shim_stack", first.provenance if first else "")}
+    first_prov = design.info[symbols[0]].provenance if symbols and symbols[0] in design.info else ""
+    as_built = stack_section(design, 0, provenance.get("shim_stack", first_prov))  # a stack as built stays one
     return {"file": "damper_design", "name": name, "source": source, "parameters": params,
             "inlet_orifices": _inlets(design, provenance),
-            "outlet_orifices": outlets, "shim_stack": {"thicknesses": shims}}
+            "outlet_orifices": outlets, "shim_stack": as_built or {"thicknesses": shims}}
 
 
 def parameter_file_text(content: dict, header: list[str] | tuple[str, ...] = ()) -> str:

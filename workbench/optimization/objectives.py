@@ -27,6 +27,7 @@ from workbench.damper.design import DamperDesigns
 from workbench.errors import InputError, unknown_name_message
 from workbench.excitation import Excitation
 from workbench.optimization.space import DesignSpace, ligament_widths, stroke_clearances, working_point_clearances
+from workbench.optimization.stack_constraints import shim_stress, shim_stress_per_pascal, stop_pressures  # noqa: F401
 
 ROBUST_STATISTICS = ("nominal", "worst", "mean", "quantile")
 YIELD = "yield"  # the manufacturing-tolerance yield (:mod:`workbench.optimization.tolerances`) [1]
@@ -133,6 +134,8 @@ class Constraints:
         (:func:`workbench.pantograph.working_point`); with it the details hold each design's
         ``working_point_clearance_m`` (:func:`~workbench.optimization.space.working_point_clearances`)
     working_point_clearance : no inlet-hole edge within this distance of ``working_point_x`` [m]
+    stop_pressure_min : a stack as built reaches its lift stop at no chamber pressure below this [Pa]
+        (:mod:`workbench.optimization.stack_constraints`, as is the stress of a stack as built)
     """
 
     ligament_min: float | None = 0.5e-3
@@ -143,6 +146,7 @@ class Constraints:
     limits: tuple[OutputLimit, ...] = ()
     working_point_x: float | None = None
     working_point_clearance: float | None = None
+    stop_pressure_min: float | None = None
 
     def __post_init__(self):
         if self.working_point_clearance is not None and self.working_point_x is None:
@@ -158,6 +162,8 @@ class Constraints:
             out.append("chamber_pressure")
         if self.shim_stress_allowable is not None:
             out.append("shim_stress")
+        if self.stop_pressure_min is not None:
+            out.append("lift_stop")
         if self.working_point_clearance is not None:
             out.append("working_point")
         for lim in self.limits:
@@ -223,31 +229,6 @@ def pantograph_outputs() -> dict[str, str]:
     """{output name: source} of the pantograph outputs of the shared catalogue."""
     from workbench import evaluation as ev
     return {k: v.source for k, v in ev.output_catalogue().items() if v.source != ev.LOOP}
-
-
-def shim_stress_per_pascal(designs: DamperDesigns) -> np.ndarray:
-    """Largest bending stress in any shim of each stack per unit chamber pressure [Pa/Pa].
-
-    Kirchhoff solution (:func:`workbench.shim.shim_stack_deflection`) of the clamped-free annulus
-    under the paper's pressure field (uniform on r1..r2, quadratic to zero at r0 and r_s). The
-    stack moments do not depend on the thicknesses, and a free-sliding shim i carries
-    ``6 M h_i / sum(h^3)``; so one solution per geometry with a reference shim gives every stack:
-    ``sigma_i = sigma_ref h_ref^2 h_i / sum(h^3)``.
-    """
-    from workbench.shim import paper_pressure_field, shim_stack_deflection
-
-    p = designs.params
-    geo = np.stack([p["r0"], p["r1"], p["r2"], p["r_s"], p["nu"]], axis=1)
-    uniq, inverse = np.unique(geo, axis=0, return_inverse=True)
-    h_ref = 1.0e-3
-    sig_ref = np.empty(len(uniq))
-    for j, (r0, r1, r2, rs, nu) in enumerate(uniq):
-        prof = paper_pressure_field(r0, r1, r2, rs)
-        res = shim_stack_deflection(1.0, prof, r0, rs, np.array([h_ref]), 2.0e11, nu, n_radii=81)
-        sig_ref[j] = float(np.max(res.max_bending_stress))
-    h = designs.shim_thicknesses
-    per_shim = sig_ref[inverse.ravel()][:, None] * h_ref**2 * h / np.nansum(h**3, axis=1, keepdims=True)
-    return np.nanmax(per_shim, axis=1)
 
 
 class Evaluator:
@@ -621,9 +602,13 @@ class Evaluator:
                 cons.append(pmax / c.max_chamber_pressure - 1.0)
         if c.shim_stress_allowable is not None:
             pc = np.nanmax(np.stack([per_point[f"compression_pressure@{e}"] for e in used]), axis=(0, 2))
-            sigma = shim_stress_per_pascal(designs[::m]) * pc
+            sigma = shim_stress(designs[::m], pc)
             details["shim_stress_Pa"] = sigma
             cons.append(sigma / c.shim_stress_allowable - 1.0)
+        if c.stop_pressure_min is not None:
+            p_stop = stop_pressures(designs[::m])
+            details["stop_pressure_Pa"] = p_stop
+            cons.append(1.0 - np.minimum(p_stop / c.stop_pressure_min, 10.0))  # inf (no stop): met, finite
         if c.working_point_x is not None:
             wp = working_point_clearances(P, D, c.working_point_x)
             details["working_point_clearance_m"] = wp

@@ -12,7 +12,9 @@ import pandas as pd
 
 from workbench.damper import make_batch
 from workbench.damper.design import DamperDesigns
+from workbench.damper.stack_batch import stack_names, stack_of, stack_section
 from workbench.optimization.objectives import CONSTRAINT_TOLERANCE
+from workbench.shim.variation import stack_parameter_unit
 
 
 def feasible(trial, tolerance: float = CONSTRAINT_TOLERANCE) -> bool:
@@ -193,11 +195,11 @@ def change_list(baseline: DamperDesigns, proposal: DamperDesigns, *, i: int = 0,
     if len(bt) != len(pt) or not np.allclose(bt, pt, atol=1e-9):
         out.append(f"shims {_stack_text(bt)} → {_stack_text(pt)} mm")
     for name in scalars:
-        if name in ("d0",) or name not in b.params:
+        if name in ("d0",) or (name not in b.params and name not in stack_names(b)):
             continue
-        vb, vp = float(b.params[name][0]), float(p.params[name][i])
+        vb, vp = float(b.value(name)[0]), float(p.value(name)[i])  # a scalar, or a shim of a stack as built
         if abs(vb - vp) > 1e-12 * max(1.0, abs(vb)):
-            unit = b.info[name].unit if name in b.info else ""
+            unit = b.info[name].unit if name in b.info else stack_parameter_unit(name) if name in stack_names(b) else ""
             if unit == "m":
                 out.append(f"{name} {_fmt_mm(vb)} → {_fmt_mm(vp)} mm")
             else:
@@ -247,6 +249,8 @@ def parameter_file(design: DamperDesigns, baseline: DamperDesigns, *, name: str,
 
     params = {}
     for k in design.params:
+        if np.ndim(design.params[k]) != 1:  # the stack as built and its lift table: the shim_stack section
+            continue
         v, b = float(design.params[k][i]), float(baseline.params[k][0])
         inf = baseline.info.get(k)
         same = (v == b) or (np.isnan(v) and np.isnan(b))
@@ -282,5 +286,8 @@ def parameter_file(design: DamperDesigns, baseline: DamperDesigns, *, name: str,
     hprov = baseline.info[baseline.shim_symbols[0]].provenance if baseline.shim_symbols else ""
     shims = {"symbols": [f"h{k + 1}" for k in range(len(t))],
              **_entry(t, "m", prov("shim_thicknesses", t == bt, hprov))}
+    new_stack, old_stack = stack_of(design, i), stack_of(baseline)
+    same_stack = new_stack is None or (old_stack is not None and new_stack.key() == old_stack.key())
+    as_built = stack_section(design, i, prov("shim_stack", same_stack, hprov))
     return {"name": name, "source": origin, "parameters": params, "inlet_orifices": inlet,
-            "outlet_orifices": outlets, "shim_stack": {"thicknesses": shims}}
+            "outlet_orifices": outlets, "shim_stack": as_built or {"thicknesses": shims}}

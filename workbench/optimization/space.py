@@ -17,7 +17,10 @@ Besides any scalar name :func:`workbench.damper.make_batch` accepts (``d0``, ``d
 * ``s1``, ``ds1``, ``ds2`` -- the paper's *pattern* layout instead (eq. 12 as read in the design
   note), of which the first ``inlet_count`` holes are used;
 * ``inlet_diameter`` (``d1`` is the same variable with one diameter for every hole);
-* ``shim_count``, ``shim_thickness`` (``h``: one thickness for every shim).
+* ``shim_count``, ``shim_thickness`` (``h``: one thickness for every shim);
+* on a design with a shim stack as built, its per-shim parameters (``shim[2].diameter``,
+  ``crossover.thickness``, ``preload.height``, ``lift_stop.gap``: :mod:`workbench.shim.variation`),
+  typically with ``choices`` from a shim catalogue.
 
 Variables with ``each=True`` become one optuna parameter per hole or shim, for the largest count
 (``inlet_diameter_0`` ... ``inlet_diameter_7``); the entries beyond a trial's count are unused. The
@@ -34,6 +37,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from workbench.damper import DamperDesigns, make_batch, pattern_positions
+from workbench.damper.stack_batch import stack_names
 from workbench.errors import InputError, unknown_name_message
 
 INLET_NAMES = ("inlet_count", "inlet_first", "inlet_gap", "inlet_diameter")
@@ -198,7 +202,7 @@ class DesignSpace:
     def _check(self) -> None:
         valid = set(self.base.names()) | set(SPECIAL_NAMES)
         scalar_ok = (set(self.base.params) | set(PATTERN_NAMES) | set(self.base.outlet_groups)
-                     | set(self.base.shim_symbols))
+                     | set(self.base.shim_symbols) | set(stack_names(self.base)))  # shim[k].diameter, ...
         for name, var in self.variables.items():
             if name not in valid:
                 raise InputError(unknown_name_message("design variable", name, sorted(valid - {"inlet_positions",

@@ -100,6 +100,8 @@ def criteria_table(problem, outcomes, lowering: pd.DataFrame | None, condition_l
                          per_design(lambda o, i, ex=ex: _worst(o.details, i, f"max_pressure@{ex}", m, np.max)),
                          limit_max=np.nan if c.max_chamber_pressure is None else c.max_chamber_pressure))
     details = [("shim_stress_Pa", "shim bending stress", "Pa", "lower", None, c.shim_stress_allowable),
+               ("stop_pressure_Pa", "chamber pressure at which the shims reach the lift stop", "Pa", "higher",
+                c.stop_pressure_min, None),
                ("ligament_m", "ligament between inlet holes", "m", "higher", c.ligament_min, None),
                ("stroke_clearance_m", "inlet-hole edge clearance to the stroke ends", "m", "higher",
                 c.stroke_clearance, None),

@@ -80,7 +80,8 @@ class Problem:
         self.constraints = Constraints(c.ligament_min_m, c.ligament_rows, c.stroke_clearance_m,
                                        self.pressure_rating["limit_Pa"], c.shim_stress_allowable_Pa, limits,
                                        working_point_x=self.working_point_x,
-                                       working_point_clearance=c.working_point_clearance_m)
+                                       working_point_clearance=c.working_point_clearance_m,
+                                       stop_pressure_min=c.stop_pressure_min_Pa)
         self.tolerances = self._tolerances()
         self.evaluator = self._evaluator()
         #: {limit column: (bound, value)} of the limits given as ``baseline`` [SI]
@@ -200,7 +201,9 @@ class Problem:
         variables = []
         for name, spec in self.config.variables.items():
             try:
-                if spec.choices is not None:
+                if spec.catalogue:
+                    vals = Values(choices=tuple(self._catalogue(name)))
+                elif spec.choices is not None:
                     vals = Values(choices=tuple(spec.choices))
                 else:
                     vals = Values(low=spec.low, high=spec.high, step=spec.step, integer=name in INTEGER_VARIABLES)
@@ -211,6 +214,17 @@ class Problem:
             return DesignSpace(self.baseline, variables)
         except InputError as exc:
             raise StudyFileError(self.path, "variables", sorted(self.config.variables), str(exc)) from None
+
+    def _catalogue(self, name: str) -> list[float]:
+        """The stock sizes [m] a ``catalogue: true`` variable takes (diameters or thicknesses)."""
+        cat = self.config.shim_catalogue
+        what = "diameters" if name.endswith(".diameter") else "thicknesses" if name.endswith(".thickness") else None
+        if what is None:
+            raise InputError(f"catalogue: true applies to a shim's diameter or thickness (shim[k].diameter, "
+                             f"crossover.thickness, ...), not {name!r}")
+        if cat is None or not getattr(cat, what):
+            raise InputError(f"catalogue: true needs shim_catalogue.{what} (the stock sizes) in the study")
+        return cat.si(what)
 
     def _envelopes(self) -> list[TargetEnvelope]:
         out = []

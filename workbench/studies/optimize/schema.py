@@ -35,9 +35,14 @@ class VariableSpec(StudyModel):
     step: float | None = Field(default=None, gt=0)
     choices: list[float] | None = Field(default=None, min_length=1)
     each: bool = False
+    catalogue: bool = False  # a shim's diameter or thickness from the study's shim_catalogue
 
     @model_validator(mode="after")
     def _shape(self):
+        if self.catalogue:
+            if self.choices is not None or self.low is not None or self.high is not None or self.step is not None:
+                raise ValueError("catalogue: true takes its choices from shim_catalogue; give no choices/low/high/step")
+            return self
         if self.choices is None and (self.low is None or self.high is None):
             raise ValueError("give low and high (optionally step), or choices")
         if self.choices is not None and (self.low is not None or self.high is not None or self.step is not None):
@@ -95,6 +100,21 @@ class BoundSpec(LimitSpec):
         return tuple(v if v is None or v == "baseline" else v * scale for v in (self.min, self.max))
 
 
+class ShimCatalogueSpec(StudyModel):
+    """Stock shims: the outer ``diameters`` and ``thicknesses`` the workshop has, in ``unit``
+    (default SI metres). A variable ``shim[k].diameter: {catalogue: true}`` takes the diameters as its
+    choices (a point is snapped to the nearest stock size), ``shim[k].thickness`` the thicknesses."""
+
+    diameters: list[float] = Field(default_factory=list)
+    thicknesses: list[float] = Field(default_factory=list)
+    unit: str | None = None
+
+    def si(self, what: str) -> list[float]:
+        from workbench.units import to_si
+
+        return [to_si(v, "m", unit=self.unit, key=f"shim_catalogue.{what}") for v in getattr(self, what)]
+
+
 class ConstraintSpec(StudyModel):
     """Manufacturing and strength constraints [SI units]; ``null`` switches one off.
     ``working_point_clearance_m``: no inlet-hole edge within this distance of the damper's x at
@@ -108,6 +128,7 @@ class ConstraintSpec(StudyModel):
     stroke_clearance_m: float | None = 0.0
     max_chamber_pressure_Pa: float | Literal["rated"] | None = "rated"
     shim_stress_allowable_Pa: float | None = Field(default=None, gt=0)
+    stop_pressure_min_Pa: float | None = Field(default=None, gt=0)  # the lift stop not reached below it
     working_point_clearance_m: float | None = Field(default=None, ge=0)
     limits: list[BoundSpec] = Field(default_factory=list)
 
@@ -261,6 +282,7 @@ class Config(StudyConfig):
     pantograph: PantographSpec = Field(default_factory=PantographSpec)
     installation: str | None = None  # the pantograph installation file (relative to the study; default the shipped one)
     tolerances: ToleranceSpec | None = None
+    shim_catalogue: ShimCatalogueSpec | None = None
 
 
 def check(config: Config, path) -> None:

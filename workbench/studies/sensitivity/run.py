@@ -19,6 +19,7 @@ import pandas as pd
 
 from workbench import evaluation as ev
 from workbench.damper import make_batch, parameter_table, simulate
+from workbench.damper.stack_batch import grid_tables_for
 from workbench.errors import InputError, StudyFileError
 from workbench.sensitivity.methods import (
     SensitivityWarning,
@@ -56,8 +57,11 @@ def _model(config: Config, plan: Plan, ctx, state: dict):
     pantograph = config.pantograph.keyword_arguments(ctx.study_path, config.installation)
 
     def model_fn(X: pd.DataFrame) -> pd.DataFrame:
+        tables = grid_tables_for(plan.base, plan.names, [d.support for d in plan.distributions], len(X))
+        state["stack_tables"] = "interpolated" if tables is not None else "solved"
         try:
-            batch = make_batch(plan.base, {c: X[c].to_numpy() for c in X.columns})
+            batch = make_batch(plan.base, {c: X[c].to_numpy() for c in X.columns},
+                               stack_tables=None if tables is None else tables.tables)
         except InputError as exc:
             raise StudyFileError(ctx.study_path, "parameters", list(X.columns),
                                  f"a combination of sampled values is not a valid design: {exc}") from None

@@ -217,6 +217,10 @@ def parameter_spec(raw, path, key: str) -> ParameterSpec:
 
 def parameter_unit(base: DamperDesigns, name: str) -> str:
     """SI unit of a design parameter (indexed hole and shim entries are lengths)."""
+    from workbench.shim.variation import is_stack_name, stack_parameter_unit
+
+    if is_stack_name(name):  # a shim of a stack as built (workbench.shim.variation)
+        return stack_parameter_unit(name)
     info = base.info.get(name)
     return info.unit if info is not None else "m"
 
