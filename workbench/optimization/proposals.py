@@ -12,7 +12,7 @@ import pandas as pd
 
 from workbench.damper import make_batch
 from workbench.damper.design import DamperDesigns
-from workbench.damper.stack_batch import stack_names, stack_of, stack_section
+from workbench.damper.stack_batch import VALVE_STACK, stack_names, stack_of, stack_section, with_stack
 from workbench.optimization.objectives import CONSTRAINT_TOLERANCE
 from workbench.shim.variation import stack_parameter_unit
 
@@ -36,8 +36,13 @@ def stack_designs(designs: Sequence[DamperDesigns]) -> DamperDesigns:
     first = designs[0]
     arrays = {f: np.vstack([_pad(getattr(d, f), max(getattr(x, f).shape[1] for x in designs)) for d in designs])
               for f in ("inlet_positions", "inlet_diameters", "outlet_diameters", "shim_thicknesses")}
-    scalars = {k: np.concatenate([d.params[k] for d in designs]) for k in first.params}
-    return make_batch(first, arrays | scalars, n=len(designs))
+    scalars = {k: np.concatenate([d.params[k] for d in designs]) for k, v in first.params.items() if np.ndim(v) == 1}
+    if VALVE_STACK not in first.params:
+        return make_batch(first, arrays | scalars, n=len(designs))
+    # stacks as built: the shims, r0 and r_s follow each design's stack (and its cached lift table)
+    arrays.pop("shim_thicknesses")
+    batch = make_batch(first, arrays | {k: v for k, v in scalars.items() if k not in ("r0", "r_s")}, n=len(designs))
+    return with_stack(batch, np.vstack([d.params[VALVE_STACK] for d in designs]))
 
 
 def pareto_mask(values: np.ndarray, directions: Sequence[str]) -> np.ndarray:

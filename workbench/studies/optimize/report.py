@@ -611,8 +611,11 @@ def _sources_section(result: Result) -> list[str]:
             f"- study file: `{relative_path(result.study_path)}`;",
             "- damper model: the design note's reading of the paper (eqs. 1-18), the parameters of "
             f"{result.baseline_name} (its parameter file: provenance of every value);",
-            "- shim stress: Kirchhoff clamped-free annulus (workbench.shim) under the paper's pressure field, at the "
-            "largest compression-chamber pressure of the loop;",
+            ("- shim stress and lift stop: the contact solution of the shim stack as built (workbench.shim.contact: "
+             "annular Kirchhoff plates in frictionless contact) at the valve pressure Ce times the largest "
+             "compression-chamber pressure of the loop;" if "valve_stack" in result.baseline.params else
+             "- shim stress: Kirchhoff clamped-free annulus (workbench.shim) under the paper's pressure field, at the "
+             "largest compression-chamber pressure of the loop;"),
             f"- ligament: holes drilled in {c.ligament_rows} angular rows taken in turn; the wall between the edges of "
             "neighbouring holes of a row must be at least the stated minimum;",
             "- robust set: " + "; ".join(_label(x) for x in result.conditions) + ".", ""]
