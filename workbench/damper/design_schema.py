@@ -153,7 +153,8 @@ TOP_LEVEL = {
     "inlet_orifices": "the inlet holes in the rod (extension, eq. 12): `holes:`, `positions:` + `diameters:`, "
                       "or the paper's `pattern:` + `diameter:`",
     "outlet_orifices": "the outlet holes (eq. 13): a list of groups {symbol, count, diameter}",
-    "shim_stack": "the compression valve's shims (eq. 17): `thicknesses:` (face to clamp)",
+    "shim_stack": "the compression valve's shims (eq. 17): `thicknesses:` (face to clamp), or the stack as built "
+                  "(`clamp_radius:`, `shims:` with diameters and thicknesses)",
 }
 
 #: what a plain number is in, for `units:` defaults (by the SI unit of the key)
@@ -220,7 +221,23 @@ def schema_markdown() -> str:
             "## Shim stack", "", "```yaml", "shim_stack:",
             "  thicknesses: {value: [0.5, 0.5, 0.5], unit: mm}   # face to clamp; symbols h1, h2, ... by default",
             "```", "", "Each shim must be thinner than 1 mm, and the stack's radii must satisfy "
-            "r0 < r1 < r2 <= r_s < D/2.", ""]
+            "r0 < r1 < r2 <= r_s < D/2.", "",
+            "Or the stack as built, each shim with its own diameter (a taper, a crossover), with an optional "
+            "preload and lift stop; the valve then uses the stack's lift-pressure curve from its contact "
+            "mechanics (`workbench.shim.contact`) instead of eq. (17)'s straight line:", "",
+            "```yaml", "shim_stack:", "  clamp_radius: 2.2 mm        # r0",
+            "  shims:                      # face to clamp",
+            "    - {diameter: 13 mm, thickness: 0.25 mm}   # shims[0], the face shim: r_s is its radius",
+            "    - {diameter: 6 mm, thickness: 0.10 mm}    # a crossover",
+            "    - {diameter: 13 mm, thickness: 0.40 mm}",
+            "  preload: {height: 0.05 mm}  # optional; or {force: 20 N}",
+            "  lift_stop: {radius: 5 mm, gap: 0.3 mm}   # optional backing washer", "```", "",
+            "Studies name single shims of such a stack (Sobol `parameters:`, redesign `variables:`), face to clamp "
+            "with the index of `shims[k]` (0 is the face shim): `shim[k].diameter` and `shim[k].thickness` [m]; "
+            "`crossover.diameter` and `crossover.thickness` [m] (the first shim smaller than both neighbours); "
+            "`preload.height` [m] or `preload.force` [N] (the form the stack has); `lift_stop.gap` [m]. "
+            "`h1`, `h2`, ... are the shims' thicknesses, `E` and `nu` every shim's material, `r0` the clamp radius; "
+            "`r_s` follows `shim[0].diameter`.", ""]
     return "\n".join(out)
 
 

@@ -48,6 +48,7 @@ Study-file schema (``kind: sensitivity``; SI units unless a ``unit`` key says ot
       eps0: {distribution: loguniform, bounds: [0.01, 1.0], unit: "%"}
       Cd1: {distribution: uniform, relative_tolerance: 0.10}                    # about the nominal
       d1:  {values: [1.0, 1.05, 1.1], weights: [1, 2, 1], unit: mm}             # discrete set
+      crossover.diameter: {bounds: [5, 8], unit: mm}    # a shim of a stack as built (below)
     outputs:                      # catalogue names (evaluation.output_catalogue(), in the report)
       - peak_extension_force      # a loop metric alone: one column per excitation, metric@excitation
       - energy_per_cycle@v010     # at one excitation
@@ -85,6 +86,17 @@ Study-file schema (``kind: sensitivity``; SI units unless a ``unit`` key says ot
 Layout: :mod:`.schema` (the study file, its checks and the resolved :class:`~.schema.Plan`),
 :mod:`.run` (``execute(config, ctx)`` -> a frozen :class:`~.result.Result`), :mod:`.report`
 (``write(result, ctx)``: tables, report.md/.html) with the figures of :mod:`.figures`.
+
+On a design whose shim stack is given as built (``shim_stack: {clamp_radius:, shims: [...]}``), the
+parameters may name single shims, face to clamp with the index of the design file's ``shims[k]``
+(0: the face shim): ``shim[k].diameter``, ``shim[k].thickness``, ``crossover.diameter``,
+``crossover.thickness`` [m], ``preload.height`` [m] or ``preload.force`` [N], ``lift_stop.gap`` [m]
+(:mod:`workbench.shim.variation`); ``h1``, ... are the same shims' thicknesses. Each sampled stack
+needs its lift table from the contact solution (0.2-0.5 s per stack): when the samples would have
+more distinct stacks than a grid of at most 64 solves over the varied stack parameters (at most
+three of them, and nothing else that changes the stack), the tables are interpolated on that grid
+(:class:`workbench.shim.variation.GridLiftTables`, within 1 % of the lift of direct solves in its
+test); otherwise each distinct stack is solved once.
 """
 
 from __future__ import annotations
