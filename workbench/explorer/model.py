@@ -22,7 +22,9 @@ import yaml
 
 from workbench.damper import DamperDesigns, force_velocity_characteristic, load_design, make_batch, metrics, simulate
 from workbench.damper.metrics import Envelope
+from workbench.damper.model import lift_knots
 from workbench.damper.plausibility import check_buildable
+from workbench.damper.stack_batch import stack_of
 from workbench.errors import InputError
 from workbench.excitation import Excitation, sinusoid
 
@@ -51,6 +53,7 @@ class Drawing:
     air_percent: float
     amplitude_mm: float
     velocity_m_s: float
+    shim_diameters_mm: tuple[float, ...] = ()  # a stack as built: each shim's outer diameter, face to clamp
 
     def excitation(self, samples_per_cycle: int = LOOP_SAMPLES_PER_CYCLE) -> Excitation:
         """One cycle of the sinusoid (from full compression: periodic from the start)."""
@@ -69,6 +72,7 @@ def drawing_of(design: DamperDesigns, amplitude_mm: float = NOMINAL["amplitude_m
     ok = np.isfinite(pos)
     order = np.argsort(pos[ok], kind="stable")
     h = design.shim_thicknesses[0]
+    stack = stack_of(design)
     outlets = tuple((sym, len(idx), round(float(design.outlet_diameters[0, idx[0]]) * 1e3, 9))
                     for sym, idx in design.outlet_groups.items())
     return Drawing(d0_mm=round(float(design.params["d0"][0]) * 1e3, 9),
@@ -76,7 +80,9 @@ def drawing_of(design: DamperDesigns, amplitude_mm: float = NOMINAL["amplitude_m
                    inlet_diameters_mm=tuple(round(float(v) * 1e3, 9) for v in dia[ok][order]),
                    outlets=outlets, shims_mm=tuple(round(float(v) * 1e3, 9) for v in h[np.isfinite(h)]),
                    T_degC=float(design.params["T"][0]), air_percent=float(design.params["eps0"][0]) * 100,
-                   amplitude_mm=float(amplitude_mm), velocity_m_s=float(velocity_m_s))
+                   amplitude_mm=float(amplitude_mm), velocity_m_s=float(velocity_m_s),
+                   shim_diameters_mm=() if stack is None else
+                   tuple(round(2e3 * float(r), 9) for r in stack.outer_radii))
 
 
 def design_of(base: DamperDesigns, drawing: Drawing) -> DamperDesigns:
@@ -106,6 +112,11 @@ def design_of(base: DamperDesigns, drawing: Drawing) -> DamperDesigns:
                  "inlet_positions": np.asarray(drawing.inlet_positions_mm, float)[order][None, :] / 1e3,
                  "inlet_diameters": np.asarray(drawing.inlet_diameters_mm, float)[order][None, :] / 1e3,
                  "shim_thicknesses": np.asarray(drawing.shims_mm, float)[None, :] / 1e3}
+    if drawing.shim_diameters_mm and stack_of(base) is not None:  # a stack as built: each shim's diameter too
+        if len(drawing.shim_diameters_mm) != len(drawing.shims_mm):
+            raise InputError(f"the stack as built has {len(drawing.shims_mm)} shims thick and "
+                             f"{len(drawing.shim_diameters_mm)} diameters; give one diameter per shim")
+        overrides.update({f"shim[{k}].diameter": d / 1e3 for k, d in enumerate(drawing.shim_diameters_mm)})
     design = make_batch(base, overrides, n=1, validate=False,
                         provenance={k: "explorer" for k in overrides})
     design = dataclasses.replace(design, outlet_diameters=np.asarray(diameters, float)[None, :], outlet_groups=groups,
@@ -349,3 +360,31 @@ def _outlet_entries(design: DamperDesigns, base: DamperDesigns) -> list[dict]:
         out.append({"symbol": sym, "count": len(idx), "value": d, "unit": "m",
                     "provenance": info.provenance if same and info else "explorer"})
     return out
+
+
+def stack_view(design: DamperDesigns, n_points: int = 121) -> dict:
+    """The shim stack of design 0 as the page draws it, and its valve lift against the chamber pressure.
+
+    Returns
+    -------
+    dict
+        ``left``, ``right``, ``bottom``, ``top`` [mm]: one rectangle per shim in a radial section
+        (radius from the clamp to the shim's outer radius, thicknesses stacked face first from 0);
+        ``P_MPa``, ``lift_mm``: the lift the kernels use (:func:`workbench.damper.model.lift_knots`:
+        eq. 17's line, or the stack's lift table over Ce) from 0 to the rated pressure (or 25 MPa).
+    """
+    stack = stack_of(design)
+    h = design.shim_thicknesses[0]
+    h = h[np.isfinite(h)]
+    if stack is None:
+        radii, r0 = np.full(h.shape, float(design.params["r_s"][0])), float(design.params["r0"][0])
+    else:
+        radii, r0 = stack.outer_radii, stack.clamp_radius
+    top = np.cumsum(h)
+    rated = float(design.params["rated_pressure"][0]) if "rated_pressure" in design.params else np.inf
+    P = np.linspace(0.0, rated if np.isfinite(rated) else 25e6, int(n_points))
+    kp, ks = lift_knots(design[:1])
+    lift = np.sum(ks[0] * np.maximum(P[:, None] - kp[0], 0.0), axis=1)  # valve.table_lift
+    lift = np.minimum(lift, float(design.params["valve_max_lift"][0]))  # the kernels' lift limit
+    return {"left": [r0 * 1e3] * h.size, "right": list(radii * 1e3), "bottom": list((top - h) * 1e3),
+            "top": list(top * 1e3), "P_MPa": P / 1e6, "lift_mm": lift * 1e3}

@@ -70,7 +70,7 @@ class Explorer:
         self._show_loop(start.loop)
         self._show_details(start.loop, start.details)
         doc.add_root(row(self.controls, column(self.loop_fig, row(self.fv_fig, self.p_fig),
-                                               row(self.low_fig, self.signoff))))
+                                               row(self.low_fig, self.signoff), row(self.stack_fig, self.lift_fig))))
         doc.title = "workbench explorer"
 
     # --- controls --------------------------------------------------------------------------
@@ -96,6 +96,11 @@ class Explorer:
                                   width=CONTROL, mode="int")
         self.shims = [_spinner(f"shim_{k}", f"h{k + 1} [mm]", d.shims_mm[k] if k < ns else d.shims_mm[-1], 0.05, 0.01)
                       for k in range(model.MAX_SHIMS)]
+        # a stack as built: each shim's diameter (its count is the stack's: the count box is fixed then)
+        self.as_built = bool(d.shim_diameters_mm)
+        self.shim_dia = [_spinner(f"shim_diameter_{k}", f"shim {k} ⌀ [mm]", d.shim_diameters_mm[k], 0.5, 0.5)
+                         for k in range(len(d.shim_diameters_mm))]
+        self.shim_count.disabled = self.as_built
         self.T = _spinner("T", "oil temperature [°C]", d.T_degC, 5.0, -40.0, 120.0, fmt="0[.]0")
         self.air = _spinner("air", "entrained air [%]", d.air_percent, 0.05, 0.0, 20.0)
         self.amplitude = _spinner("amplitude", "amplitude [mm]", d.amplitude_mm, 1.0, 0.5)
@@ -106,7 +111,8 @@ class Explorer:
         self.save = Button(name="save", label="save design file", button_type="primary", width=160)
         self.save_status = Div(name="save_status", text="", width=320)
         numbers = [self.d0, self.inlet_count, self.shim_count, self.T, self.air, self.amplitude, self.velocity,
-                   *self.inlet_pos, *self.inlet_dia, *self.shims, *[w for _, c, dd in self.outlets for w in (c, dd)]]
+                   *self.inlet_pos, *self.inlet_dia, *self.shims, *self.shim_dia,
+                   *[w for _, c, dd in self.outlets for w in (c, dd)]]
         for w in numbers:
             w.on_change("value", self._changed)
         self.save.on_click(self._save)
@@ -117,6 +123,7 @@ class Explorer:
             row(self.d0), self.inlet_count, *holes,
             *[row(c, dd) for _, c, dd in self.outlets],
             self.shim_count, *[row(*self.shims[k:k + 2]) for k in range(0, model.MAX_SHIMS, 2)],
+            *[row(*self.shim_dia[k:k + 2]) for k in range(0, len(self.shim_dia), 2)],
             row(self.T, self.air), Div(text="<b>excitation</b> (sinusoid, one cycle)", width=320),
             row(self.amplitude, self.velocity), self.message, self.save_path, self.save, self.save_status,
             width=330)
@@ -135,7 +142,8 @@ class Explorer:
             inlet_diameters_mm=tuple(value(w) for w in self.inlet_dia[:n]),
             outlets=tuple((sym, int(c.value or 0), value(dd)) for sym, c, dd in self.outlets),
             shims_mm=tuple(value(w) for w in self.shims[:ns]), T_degC=value(self.T), air_percent=value(self.air),
-            amplitude_mm=value(self.amplitude), velocity_m_s=value(self.velocity))
+            amplitude_mm=value(self.amplitude), velocity_m_s=value(self.velocity),
+            shim_diameters_mm=tuple(value(w) for w in self.shim_dia))
 
     # --- plots -------------------------------------------------------------------------------
     def _plots(self):
@@ -198,6 +206,31 @@ class Explorer:
         q.legend.location = "top_right"
         self.low_fig = q
         self.signoff = Div(name="signoff", text="", width=WIDTH // 2)
+        self._stack_plots()
+
+    def _stack_plots(self):
+        """The shims in a radial section and the valve lift against the chamber pressure."""
+        view = model.stack_view(self.start.design)
+        self.stack_src = ColumnDataSource(name="shim_stack",
+                                          data={k: view[k] for k in ("left", "right", "bottom", "top")})
+        self.lift_src = ColumnDataSource(name="lift_curve", data={"P_MPa": view["P_MPa"], "lift_mm": view["lift_mm"]})
+        s = figure(name="stack_figure", width=WIDTH // 2, height=220, title="shim stack (radial section, face at 0)",
+                   x_axis_label="radius [mm]", y_axis_label="thickness, face to clamp [mm]", tools="pan,box_zoom,reset")
+        s.quad(left="left", right="right", bottom="bottom", top="top", source=self.stack_src, fill_color="#9ab",
+               line_color="#234")
+        s.y_range.flipped = True  # the face shim (on the seat) on top
+        v = figure(name="lift_figure", width=WIDTH // 2, height=220, title="valve lift against chamber pressure",
+                   x_axis_label="compression-chamber pressure [MPa]", y_axis_label="lift [mm]",
+                   tools="pan,box_zoom,reset")
+        v.line(view["P_MPa"], view["lift_mm"], color="#999", line_dash="dashed", legend_label="start design")
+        v.line("P_MPa", "lift_mm", source=self.lift_src, color="#16c", line_width=2, legend_label="this drawing")
+        v.legend.location = "top_left"
+        self.stack_fig, self.lift_fig = s, v
+
+    def _show_stack(self, design):
+        view = model.stack_view(design)
+        self.stack_src.data = {k: view[k] for k in ("left", "right", "bottom", "top")}
+        self.lift_src.data = {"P_MPa": view["P_MPa"], "lift_mm": view["lift_mm"]}
 
     def _show_loop(self, lp: model.Loop):
         ex = lp.excitation
@@ -269,6 +302,7 @@ class Explorer:
             return
         self.message.text = ""
         self._show_loop(lp)
+        self._show_stack(self.design)  # the shims and their lift curve follow every change
         version = self.version
         self.doc.add_next_tick_callback(lambda: self._later(lp, version, 0, {}))
 
