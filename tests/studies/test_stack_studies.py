@@ -37,6 +37,7 @@ def test_the_crossover_sobol_study_ranks_the_crossover_diameter(tmp_path):
     run_study(path, folder / "sobol")
     text = (folder / "sobol" / "report.md").read_text(encoding="utf-8")
     assert "crossover.diameter" in text
+    assert "lift tables from 17 contact solves on a 17 grid" in text  # interpolated: cheaper than 32 solves
     indices = pd.read_csv(next((folder / "sobol").glob("*indices*.csv")))
     assert {"crossover.diameter", "T"} <= set(indices.astype(str).to_numpy().ravel())
 

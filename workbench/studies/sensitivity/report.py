@@ -155,7 +155,7 @@ def _cache_sentence(result: Result) -> str:
 def method_paragraph(result: Result) -> str:
     res, m, plan = result.analysis, result.config.method, result.plan
     tail = (f"Seeds: sampling {res.seed}, analysis {res.analysis_seed}. Evaluation took {result.evaluation_s:.1f} s."
-            + _cache_sentence(result) + "\n")
+            + _cache_sentence(result) + result.stack_tables + "\n")
     if m.name == "morris":
         return (f"**Method**: Morris elementary-effects screening (SALib {result.salib_version}: `sample.morris`, "
                 f"`analyze.morris`), {res.trajectories} trajectories on a {res.levels}-level grid, "

@@ -75,6 +75,8 @@ class Result:
     cache_chunks_reused: int
     cache_chunks_looked_up: int
     salib_version: str
+    #: how the lift tables of a stack as built were made ("" without per-shim parameters)
+    stack_tables: str = ""
 
     @property
     def method(self) -> str:

@@ -19,7 +19,7 @@ import pandas as pd
 
 from workbench import evaluation as ev
 from workbench.damper import make_batch, parameter_table, simulate
-from workbench.damper.stack_batch import grid_tables_for
+from workbench.damper.stack_batch import TABLES, grid_tables_for, stack_names
 from workbench.errors import InputError, StudyFileError
 from workbench.sensitivity.methods import (
     SensitivityWarning,
@@ -58,7 +58,8 @@ def _model(config: Config, plan: Plan, ctx, state: dict):
 
     def model_fn(X: pd.DataFrame) -> pd.DataFrame:
         tables = grid_tables_for(plan.base, plan.names, [d.support for d in plan.distributions], len(X))
-        state["stack_tables"] = "interpolated" if tables is not None else "solved"
+        solves = TABLES.solves
+        state["stack_tables"] = (None, solves) if tables is None else (tables, 0)
         try:
             batch = make_batch(plan.base, {c: X[c].to_numpy() for c in X.columns},
                                stack_tables=None if tables is None else tables.tables)
@@ -182,4 +183,21 @@ def execute(config: Config, ctx) -> Result:
         uncertainty=uncertainty, envelope_exceedances=exceedances, limit_probabilities=limits, band=band,
         band_designs=0 if binned is None else binned.designs, band_failed=0 if binned is None else binned.failed,
         nominal_loop=loop, evaluation_s=res.elapsed_evaluation_s, elapsed_s=time.perf_counter() - t_start,
-        cache_chunks_reused=cache.hits, cache_chunks_looked_up=cache.lookups, salib_version=_salib_version())
+        cache_chunks_reused=cache.hits, cache_chunks_looked_up=cache.lookups, salib_version=_salib_version(),
+        stack_tables=_stack_tables_text(plan, state.get("stack_tables")))
+
+
+def _stack_tables_text(plan: Plan, made) -> str:
+    """How the samples' lift tables of a stack as built were made, for the method paragraph."""
+    varied = [n for n in plan.names if n in stack_names(plan.base)]
+    if not varied or made is None:
+        return ""
+    grid, before = made
+    if grid is not None:
+        nodes = " x ".join(str(a.size) for a in grid.axes)
+        return (f" The samples' shim stacks (varying {', '.join(varied)}) took their lift tables from {grid.solves} "
+                f"contact solves on a {nodes} grid over the parameters' ranges, interpolated multilinearly at fixed "
+                "pressures (workbench.shim.variation.GridLiftTables; within 1 % of the lift of direct solves in "
+                "its test).")
+    return (f" The samples' shim stacks (varying {', '.join(varied)}) took their lift tables from one contact solve "
+            f"per distinct stack ({TABLES.solves - before} solved in this run, the others cached).")
