@@ -12,7 +12,9 @@ import pandas as pd
 
 from workbench.damper import make_batch
 from workbench.damper.design import DamperDesigns
+from workbench.damper.stack_batch import VALVE_STACK, stack_names, stack_of, stack_section, with_stack
 from workbench.optimization.objectives import CONSTRAINT_TOLERANCE
+from workbench.shim.variation import stack_parameter_unit
 
 
 def feasible(trial, tolerance: float = CONSTRAINT_TOLERANCE) -> bool:
@@ -34,8 +36,13 @@ def stack_designs(designs: Sequence[DamperDesigns]) -> DamperDesigns:
     first = designs[0]
     arrays = {f: np.vstack([_pad(getattr(d, f), max(getattr(x, f).shape[1] for x in designs)) for d in designs])
               for f in ("inlet_positions", "inlet_diameters", "outlet_diameters", "shim_thicknesses")}
-    scalars = {k: np.concatenate([d.params[k] for d in designs]) for k in first.params}
-    return make_batch(first, arrays | scalars, n=len(designs))
+    scalars = {k: np.concatenate([d.params[k] for d in designs]) for k, v in first.params.items() if np.ndim(v) == 1}
+    if VALVE_STACK not in first.params:
+        return make_batch(first, arrays | scalars, n=len(designs))
+    # stacks as built: the shims, r0 and r_s follow each design's stack (and its cached lift table)
+    arrays.pop("shim_thicknesses")
+    batch = make_batch(first, arrays | {k: v for k, v in scalars.items() if k not in ("r0", "r_s")}, n=len(designs))
+    return with_stack(batch, np.vstack([d.params[VALVE_STACK] for d in designs]))
 
 
 def pareto_mask(values: np.ndarray, directions: Sequence[str]) -> np.ndarray:
@@ -193,11 +200,11 @@ def change_list(baseline: DamperDesigns, proposal: DamperDesigns, *, i: int = 0,
     if len(bt) != len(pt) or not np.allclose(bt, pt, atol=1e-9):
         out.append(f"shims {_stack_text(bt)} → {_stack_text(pt)} mm")
     for name in scalars:
-        if name in ("d0",) or name not in b.params:
+        if name in ("d0",) or (name not in b.params and name not in stack_names(b)):
             continue
-        vb, vp = float(b.params[name][0]), float(p.params[name][i])
+        vb, vp = float(b.value(name)[0]), float(p.value(name)[i])  # a scalar, or a shim of a stack as built
         if abs(vb - vp) > 1e-12 * max(1.0, abs(vb)):
-            unit = b.info[name].unit if name in b.info else ""
+            unit = b.info[name].unit if name in b.info else stack_parameter_unit(name) if name in stack_names(b) else ""
             if unit == "m":
                 out.append(f"{name} {_fmt_mm(vb)} → {_fmt_mm(vp)} mm")
             else:
@@ -247,6 +254,8 @@ def parameter_file(design: DamperDesigns, baseline: DamperDesigns, *, name: str,
 
     params = {}
     for k in design.params:
+        if np.ndim(design.params[k]) != 1:  # the stack as built and its lift table: the shim_stack section
+            continue
         v, b = float(design.params[k][i]), float(baseline.params[k][0])
         inf = baseline.info.get(k)
         same = (v == b) or (np.isnan(v) and np.isnan(b))
@@ -282,5 +291,8 @@ def parameter_file(design: DamperDesigns, baseline: DamperDesigns, *, name: str,
     hprov = baseline.info[baseline.shim_symbols[0]].provenance if baseline.shim_symbols else ""
     shims = {"symbols": [f"h{k + 1}" for k in range(len(t))],
              **_entry(t, "m", prov("shim_thicknesses", t == bt, hprov))}
+    new_stack, old_stack = stack_of(design, i), stack_of(baseline)
+    same_stack = new_stack is None or (old_stack is not None and new_stack.key() == old_stack.key())
+    as_built = stack_section(design, i, prov("shim_stack", same_stack, hprov))
     return {"name": name, "source": origin, "parameters": params, "inlet_orifices": inlet,
-            "outlet_orifices": outlets, "shim_stack": {"thicknesses": shims}}
+            "outlet_orifices": outlets, "shim_stack": as_built or {"thicknesses": shims}}
