@@ -13,7 +13,8 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from workbench.damper.design_schema import POSITION_MEANING
-from workbench.damper.model import VALVE_LIFT_TABLE as LIFT_TABLE
+from workbench.damper.designs import VALVE_LIFT_TABLE as LIFT_TABLE
+from workbench.damper.designs import ParameterInfo, pattern_positions
 from workbench.errors import unknown_name_message
 
 INLET_FORMS = ("holes", "positions", "diameters", "diameter", "pattern")
@@ -22,8 +23,6 @@ PATTERN_KEYS = ("s1", "ds1", "ds2", "pairs")
 
 
 def _info(name, unit, provenance, description, file_unit=""):
-    from workbench.damper.design import ParameterInfo
-
     return ParameterInfo(name, unit, provenance, description, file_unit)
 
 
@@ -70,8 +69,6 @@ def inlet_holes(reading, data: Mapping, params: dict, base, info: dict):
         pattern = None if base.pattern is None else {k: float(v[0]) for k, v in base.pattern.items()}
         positions = base.inlet_positions[0]
         if pattern is not None:  # a child's stroke moves the pattern with it
-            from workbench.damper.design import pattern_positions
-
             positions = pattern_positions(np.array([params["s_a"]]), pattern["s1"], pattern["ds1"], pattern["ds2"],
                                           base.pattern_pairs)[0]
         return positions.copy(), base.inlet_diameters[0].copy(), pattern, base.pattern_pairs
@@ -155,8 +152,6 @@ def _position_lists(reading, section, info: dict):
 
 
 def _pattern(reading, section, params: dict, info: dict):
-    from workbench.damper.design import pattern_positions
-
     p, doc = reading.problems, reading.doc
     pat = section["pattern"]
     keys = ("inlet_orifices", "pattern")

@@ -13,14 +13,17 @@ design-file schema: ..."); both are listed in the reports.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
 from workbench.damper import design_schema as schema
+from workbench.damper.design_parts import inlet_holes, outlet_holes, shims
+from workbench.damper.designs import PARAMETER_DIR, DamperDesigns, ParameterInfo
+from workbench.damper.designs import VALVE_LIFT_TABLE as LIFT_TABLE
 from workbench.damper.geometry_rules import geometry_problems
-from workbench.damper.model import VALVE_LIFT_TABLE as LIFT_TABLE
 from workbench.errors import InputError, Problems, unknown_name_message
 from workbench.units import check_unit, split, to_si
 from workbench.yamlfile import YamlDocument, load_yaml
@@ -62,8 +65,6 @@ class _Reading:
 
 def _resolve_extends(target: str, path: Path, chain: tuple):
     """The design a file extends: a built-in name or a file relative to ``path``."""
-    from workbench.damper.design import PARAMETER_DIR, load_design, load_design_in_chain
-
     if target in BUILTIN_NAMES:
         return load_design(PARAMETER_DIR / BUILTIN_NAMES[target])
     other = Path(target)
@@ -152,8 +153,6 @@ def _entry_parts(entry):
 
 def _parameters(reading: _Reading, data: Mapping, base):
     """Scalar parameters in SI with their info; missing ones from ``base`` or the schema's defaults."""
-    from workbench.damper.design import ParameterInfo
-
     p, doc = reading.problems, reading.doc
     entries = data.get("parameters") or {}
     if not isinstance(entries, Mapping):
@@ -199,8 +198,6 @@ def _parameters(reading: _Reading, data: Mapping, base):
 
 
 def _build(reading: _Reading, data: Mapping, base):
-    from workbench.damper.design import DamperDesigns
-    from workbench.damper.design_parts import inlet_holes, outlet_holes, shims
 
     params, info = _parameters(reading, data, base)
     _ranges(reading, params)
@@ -242,7 +239,6 @@ def _build(reading: _Reading, data: Mapping, base):
 def _provisional_geometry(reading: _Reading, data: Mapping, params: dict, inlets, outlets, stack, base) -> None:
     """Geometry rules on a file with errors elsewhere: values that could not be read are NaN, and a rule
     that needs one of them says nothing (every comparison with NaN is false)."""
-    from workbench.damper.design import DamperDesigns
 
     positions, diameters, pattern, pairs = inlets
     full = {k.name: np.nan for k in schema.PARAMETERS} | dict(params)
@@ -305,3 +301,67 @@ def _unit_for(si_unit: str, factor: float) -> str:
     if si_unit == "m" and factor == 1e-3:
         return "mm"
     return f"{prefix}{si_unit}" if si_unit in ("Pa", "N", "Pa s") else f"{si_unit} x {factor:g}"
+
+
+# --- loading, with a cache per file version ------------------------------------------------------
+@functools.lru_cache(maxsize=32)
+def _read_cached(path: str, mtime_ns: int, size: int, chain: tuple):
+    return read_design_file(path, _chain=chain)
+
+
+def load_design(path: str | Path) -> DamperDesigns:
+    """A single design (batch of one) from a design file (:mod:`workbench.damper.design_schema`).
+
+    Parameters
+    ----------
+    path : str or Path
+        Design file [-]: every value with its unit (any unit of the right dimension) and provenance,
+        or ``extends:`` a design whose values it inherits.
+
+    Returns
+    -------
+    DamperDesigns
+        A batch of one design [SI].
+
+    Raises
+    ------
+    InputError
+        :class:`~workbench.errors.FileProblems` listing every error of the file (key path, value,
+        line, what is allowed); warnings (unusual values) are issued as :class:`DesignWarning`.
+    """
+    return load_design_in_chain(path, ())
+
+
+def load_design_in_chain(path: str | Path, chain: tuple) -> DamperDesigns:
+    """:func:`load_design` for a file another file ``extends:``.
+
+    Parameters
+    ----------
+    path : str or Path
+        Design file [-].
+    chain : tuple of Path
+        The files already being read, resolved [-]: a circle of ``extends:`` is refused.
+
+    Returns
+    -------
+    DamperDesigns
+        A batch of one design [SI].
+    """
+    import os
+    import warnings
+
+    path = Path(path)
+    try:
+        st = os.stat(path)
+        stamp = (st.st_mtime_ns, st.st_size)
+    except OSError:
+        stamp = (0, 0)
+    design, problems = _read_cached(str(path), *stamp, tuple(chain))
+    problems.raise_errors()
+    for w in problems.warnings:
+        warnings.warn(str(w), DesignWarning, stacklevel=2)
+    return design
+
+
+class DesignWarning(UserWarning):
+    """A design value that is unusual (outside its usual range) but can be simulated."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from workbench.damper import geometry, leakage, oil, orifices, valve
-from workbench.damper.design import DamperDesigns
+from workbench.damper.designs import VALVE_LIFT_TABLE, DamperDesigns
 from workbench.errors import InputError
 
 # columns of the per-design constant table handed to the compiled kernel
@@ -29,7 +29,6 @@ IDX = {name: i for i, name in enumerate(CONSTANTS)}
 #: First columns of the lift table's knot pressures [Pa] and slope increments [m/Pa].
 LIFT_P, LIFT_S = IDX["lift_p0"], IDX["lift_s0"]
 #: Name under which a batch carries as-built stack lift tables (``ds.params``, shape (n, K, 2)).
-VALVE_LIFT_TABLE = "valve_lift_table"
 
 
 def lift_knots(ds: DamperDesigns) -> tuple[np.ndarray, np.ndarray]:

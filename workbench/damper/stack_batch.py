@@ -24,7 +24,16 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 
-from workbench.damper.model import VALVE_LIFT_TABLE
+from workbench.damper.designs import (  # noqa: F401  (stack_names, stack_values re-exported)
+    VALVE_LIFT_TABLE,
+    VALVE_STACK,
+    ParameterInfo,
+    as_column,
+    stack_names,
+    stack_of,
+    stack_values,
+    stacks_of,
+)
 from workbench.damper.valve import LIFT_KNOTS
 from workbench.errors import InputError
 from workbench.shim.stack import ShimStack
@@ -34,47 +43,17 @@ from workbench.shim.variation import (
     distinct_rows,
     encode_stack,
     is_stack_name,
-    parameter_column,
     set_parameter,
-    stack_parameter_names,
     stack_parameter_unit,
 )
 
 __all__ = ["VALVE_STACK", "TABLES", "stack_of", "stacks_of", "stack_names", "stack_values", "split_stack_overrides",
            "apply_stack_overrides", "with_stack"]
 
-#: Name under which a batch carries its as-built stacks (``ds.params``, shape (n, width)).
-VALVE_STACK = "valve_stack"
 #: The process-wide cache of lift tables, stress curves and stop pressures per distinct stack.
 TABLES = LiftTables(LIFT_KNOTS)
 _SHIM_INDEXED = re.compile(r"^shim_thicknesses\[(\d+)\]$")
 _BOTH = ("E", "nu", "r0")  # parameters of the design that are also every shim's (or the clamp's)
-
-
-def stack_of(design, i: int = 0) -> ShimStack | None:
-    """The as-built stack of design ``i`` of a batch (None: the design has equal shims, eq. 17)."""
-    rows = design.params.get(VALVE_STACK)
-    return None if rows is None else decode_stack(np.asarray(rows)[i])
-
-
-def stacks_of(design) -> tuple[list[ShimStack], np.ndarray]:
-    """(the distinct stacks of a batch, inverse: design -> its stack)."""
-    rows = np.asarray(design.params[VALVE_STACK])
-    first, inverse = distinct_rows(rows)
-    return [decode_stack(rows[i]) for i in first], inverse
-
-
-def stack_names(design) -> list[str]:
-    """The per-shim parameter names a design takes ([] without an as-built stack)."""
-    stack = stack_of(design)
-    return [] if stack is None else stack_parameter_names(stack)
-
-
-def stack_values(design, name: str) -> np.ndarray:
-    """Values (n,) of a per-shim parameter across a batch [SI]."""
-    rows = np.asarray(design.params[VALVE_STACK])
-    col, factor = parameter_column(stack_of(design), (rows.shape[1] - 6) // 4, name)
-    return rows[:, col] / factor
 
 
 def split_stack_overrides(base, overrides: Mapping) -> tuple[dict, dict]:
@@ -118,8 +97,6 @@ def apply_stack_overrides(batch, base, overrides: Mapping, *, stack_tables: Call
 
     ``stack_tables(stacks) -> (len(stacks), LIFT_KNOTS, 2)`` builds the tables (default: the shared
     :data:`TABLES` cache, exact contact solves)."""
-    from workbench.damper.design import ParameterInfo, _as_column
-
     n = len(batch)
     stack = stack_of(base)
     rows = np.array(batch.params[VALVE_STACK], dtype=float)
@@ -130,21 +107,21 @@ def apply_stack_overrides(batch, base, overrides: Mapping, *, stack_tables: Call
         if name in ("shim_thicknesses", "h"):
             arr = np.asarray(value, dtype=float)
             if name == "h":  # every shim: a column (n,) or one value
-                arr = np.where(present, _as_column(name, value, n)[:, None], np.nan)
+                arr = np.where(present, as_column(name, value, n)[:, None], np.nan)
             arr = np.broadcast_to(arr, (n, arr.shape[-1]))
             if arr.shape[1] != S or np.any(np.isfinite(arr) != present):
                 raise InputError(f"override {name!r}: the stack as built has {stack.n_shims} shims; their number "
                                  "cannot change by override (give one thickness per shim, or vary shim[k].thickness)")
             rows[:, 6 + S:6 + 2 * S] = arr
         elif name == "E":
-            rows[:, 6 + 2 * S:6 + 2 * S + stack.n_shims] = _as_column(name, value, n)[:, None]
+            rows[:, 6 + 2 * S:6 + 2 * S + stack.n_shims] = as_column(name, value, n)[:, None]
         elif name == "nu":
-            rows[:, 6 + 3 * S:6 + 3 * S + stack.n_shims] = _as_column(name, value, n)[:, None]
+            rows[:, 6 + 3 * S:6 + 3 * S + stack.n_shims] = as_column(name, value, n)[:, None]
         elif name == "r0":
-            rows[:, 0] = _as_column(name, value, n)
+            rows[:, 0] = as_column(name, value, n)
         else:
             for target in _thickness_name(base, name) or [name]:
-                rows = set_parameter(rows, stack, target, _as_column(name, value, n))
+                rows = set_parameter(rows, stack, target, as_column(name, value, n))
         info[name] = ParameterInfo(name, stack_parameter_unit(name) if is_stack_name(name) else
                                    (batch.info[name].unit if name in batch.info else "m"),
                                    (provenance or {}).get(name, "user"), "shim stack as built")
