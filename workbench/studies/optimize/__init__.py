@@ -42,10 +42,10 @@ from __future__ import annotations
 
 from workbench.studies.base import StudyContext
 from workbench.studies.optimize import report
-from workbench.studies.optimize.problem import Problem
+from workbench.studies.optimize.problem import Problem, check
 from workbench.studies.optimize.result import Result
 from workbench.studies.optimize.run import execute, worker
-from workbench.studies.optimize.schema import Config, check
+from workbench.studies.optimize.schema import Config
 
 
 def run(config: Config, ctx: StudyContext):

@@ -321,3 +321,10 @@ class Problem:
     def expand(self, designs):
         """A batch of n designs repeated over the robust conditions (point-major)."""
         return expand_conditions(designs, self.evaluator.conditions)
+
+
+def check(config: Config, path) -> None:
+    """Everything that can be checked before a run: names, envelopes, the pantograph if needed
+    (building the search problem raises a :class:`~workbench.errors.StudyFileError` naming the
+    key)."""
+    Problem(config, Path(path))

@@ -9,7 +9,6 @@ need the files or the model are in :func:`check`.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 from typing import Literal
 
 from pydantic import Field, model_validator
@@ -283,12 +282,3 @@ class Config(StudyConfig):
     installation: str | None = None  # the pantograph installation file (relative to the study; default the shipped one)
     tolerances: ToleranceSpec | None = None
     shim_catalogue: ShimCatalogueSpec | None = None
-
-
-def check(config: Config, path) -> None:
-    """Everything that can be checked before a run: names, envelopes, the pantograph if needed
-    (building the search problem raises a :class:`~workbench.errors.StudyFileError` naming the
-    key)."""
-    from workbench.studies.optimize.problem import Problem
-
-    Problem(config, Path(path))
