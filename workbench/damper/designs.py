@@ -366,6 +366,15 @@ def stack_of(design, i: int = 0) -> ShimStack | None:
     return None if rows is None else decode_stack(np.asarray(rows)[i])
 
 
+def built_stack(design, i: int = 0) -> ShimStack:
+    """:func:`stack_of` for a design that must have a stack as built (InputError naming it otherwise)."""
+    stack = stack_of(design, i)
+    if stack is None:
+        raise InputError(f"design {getattr(design, 'name', '')!r} has no shim stack as built (shim_stack: "
+                         "{clamp_radius:, shims: [...]} in its design file)")
+    return stack
+
+
 def stacks_of(design) -> tuple[list[ShimStack], np.ndarray]:
     """(the distinct stacks of a batch, inverse: design -> its stack)."""
     rows = np.asarray(design.params[VALVE_STACK])
@@ -382,5 +391,5 @@ def stack_names(design) -> list[str]:
 def stack_values(design, name: str) -> np.ndarray:
     """Values (n,) of a per-shim parameter across a batch [SI]."""
     rows = np.asarray(design.params[VALVE_STACK])
-    col, factor = parameter_column(stack_of(design), (rows.shape[1] - 6) // 4, name)
+    col, factor = parameter_column(built_stack(design), (rows.shape[1] - 6) // 4, name)
     return rows[:, col] / factor

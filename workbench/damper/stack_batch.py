@@ -29,6 +29,7 @@ from workbench.damper.designs import (  # noqa: F401  (stack_names, stack_values
     VALVE_STACK,
     ParameterInfo,
     as_column,
+    built_stack,
     stack_names,
     stack_of,
     stack_values,
@@ -98,7 +99,7 @@ def apply_stack_overrides(batch, base, overrides: Mapping, *, stack_tables: Call
     ``stack_tables(stacks) -> (len(stacks), LIFT_KNOTS, 2)`` builds the tables (default: the shared
     :data:`TABLES` cache, exact contact solves)."""
     n = len(batch)
-    stack = stack_of(base)
+    stack = built_stack(base)
     rows = np.array(batch.params[VALVE_STACK], dtype=float)
     S = (rows.shape[1] - 6) // 4
     present = np.isfinite(rows[:, 6 + S:6 + 2 * S])
@@ -179,7 +180,7 @@ def grid_tables_for(base, names, supports, expected_stacks: int, *, budget: int 
         return None
     lo = [supports[list(names).index(n)][0] for n in on_grid]
     hi = [supports[list(names).index(n)][1] for n in on_grid]
-    return GridLiftTables(stack_of(base), on_grid, lo, hi, LIFT_KNOTS, nodes=nodes)
+    return GridLiftTables(built_stack(base), on_grid, lo, hi, LIFT_KNOTS, nodes=nodes)
 
 
 def stack_section(design, i: int = 0, provenance: str = "") -> dict | None:
@@ -203,7 +204,7 @@ def stack_section(design, i: int = 0, provenance: str = "") -> dict | None:
         out["preload"] = {"force": float(stack.preload_force), "unit": "N"}
     elif stack.preload_height > 0.0:
         out["preload"] = {"height": float(stack.preload_height), "unit": "m"}
-    if stack.stop_radius is not None:
+    if stack.stop_radius is not None and stack.stop_gap is not None:
         out["lift_stop"] = {"radius": float(stack.stop_radius), "gap": float(stack.stop_gap), "unit": "m"}
     if provenance:
         out["provenance"] = str(provenance)

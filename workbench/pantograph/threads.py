@@ -14,7 +14,8 @@ def limited_numba_threads(n: int | None):
         yield
         return
     before = numba.get_num_threads()
-    numba.set_num_threads(max(1, min(int(n), numba.config.NUMBA_NUM_THREADS)))
+    most = int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]  # set when numba is imported
+    numba.set_num_threads(max(1, min(int(n), most)))
     try:
         yield
     finally:

@@ -108,7 +108,7 @@ def read_ce_table(path) -> pd.DataFrame:
     if len(rows) < 2:
         raise CeTableError(path, "", "(no data)", "Ce table: no data rows below the header")
     columns = [c for c in (*_REQUIRED_COLUMNS, "ce") if c in header]
-    data = {c: [] for c in columns}
+    data: dict[str, list[float]] = {c: [] for c in columns}
     line_numbers = []
     for lineno, row in rows[1:]:
         if len(row) != len(header):
@@ -117,7 +117,7 @@ def read_ce_table(path) -> pd.DataFrame:
         line_numbers.append(lineno)
         for c in columns:
             data[c].append(_table_cell(path, lineno, c, row[header.index(c)].strip()))
-    seen = {}
+    seen: dict[float, int] = {}
     for lineno, p in zip(line_numbers, data["pressure_MPa"]):
         if p in seen:
             raise CeTableError(path, f"line {lineno}, column 'pressure_MPa'", p,

@@ -128,6 +128,8 @@ def parameter_column(stack: ShimStack, S: int, name: str) -> tuple[int, float]:
         raise InputError(unknown_name_message("shim-stack parameter", name, stack_parameter_names(stack)))
     if m.group(1) is not None or m.group(3) is not None:
         k = int(m.group(1)) if m.group(1) is not None else crossover_index(stack)
+        if k is None:  # names() lists crossover.* only for a stack with a crossover
+            raise InputError(f"{name}: the stack has no crossover shim (one smaller than both neighbours)")
         what = m.group(2) or m.group(3)
         return (_HEAD + k, 0.5) if what == "diameter" else (_HEAD + S + k, 1.0)
     if name == "preload.height":
