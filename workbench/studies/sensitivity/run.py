@@ -8,6 +8,7 @@ evaluation cache.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import sys
 import time
@@ -45,10 +46,28 @@ def _band_rows(config: Config, plan: Plan, n_rows: int) -> np.ndarray | None:
     return rows
 
 
-def _model(config: Config, plan: Plan, ctx, state: dict):
-    """The vectorised model SALib's seam calls: parameter samples -> output columns [SI]."""
+@contextlib.contextmanager
+def design_progress(n_designs: int, work_units: int, desc: str, show: bool = True, file=None):
+    """A tqdm bar on stderr counting the ``n_designs`` designs of a batch, fed with the evaluation's
+    ``work_units`` (a design counts once per excitation and pantograph pass: 9728 designs at three
+    excitations are 29184 units, shown as 9728 designs). Yields the ``progress(units)`` callback."""
     from tqdm import tqdm
 
+    per_design = work_units / n_designs if n_designs else 1.0
+    passes = max(1, round(per_design))
+    unit = "design" + (f" ({passes} excitations or passes each)" if passes > 1 else "")
+    with tqdm(total=n_designs, desc=desc, file=file or sys.stderr, disable=not show, dynamic_ncols=True,
+              leave=False, bar_format="{l_bar}{bar}| {n:.0f}/{total_fmt} " + unit
+              + " [{elapsed}<{remaining}]") as bar:
+        def advance(units: int) -> None:
+            bar.update(units / per_design)
+
+        advance.bar = bar  # what is counted (for a test)
+        yield advance
+
+
+def _model(config: Config, plan: Plan, ctx, state: dict):
+    """The vectorised model SALib's seam calls: parameter samples -> output columns [SI]."""
     executor = ctx.executor(config)
     cache = ctx.cache()
     state["cache"] = cache
@@ -65,12 +84,11 @@ def _model(config: Config, plan: Plan, ctx, state: dict):
         band = None if rows is None else ev.LoopBand(plan.excitations[plan.nominal_excitation],
                                                       config.uncertainty.band.bins, rows)
         state["band"] = band
-        total = ev.work_units(len(batch), plan.outputs)
-        with tqdm(total=total, desc=f"{ctx.name}: evaluating", unit="design", file=sys.stderr,
-                  disable=not show, dynamic_ncols=True, leave=False) as bar:
+        with design_progress(len(batch), ev.work_units(len(batch), plan.outputs), f"{ctx.name}: evaluating",
+                             show) as advance:
             result = ev.evaluate_outputs(
                 batch, plan.outputs, excitations=plan.excitations, envelopes=plan.envelopes,
-                solver=config.solver, chunk_size=config.chunk_size, progress=bar.update,
+                solver=config.solver, chunk_size=config.chunk_size, progress=advance,
                 bands=None if band is None else {plan.nominal_excitation: band},
                 pantograph_options=pantograph, executor=executor, cache=cache)
         state["evaluation"] = result
