@@ -1,4 +1,5 @@
-"""The display policy: fixed notation, display units, round-off as 0, tables at most 8 columns wide;
+"""The display policy: fixed notation, one display unit per quantity, round-off as 0 only in a difference,
+tables at most 8 columns wide;
 and every shipped report's tables read that way (slow: runs the eight shipped studies)."""
 
 from __future__ import annotations
@@ -10,19 +11,24 @@ import pandas as pd
 import pytest
 from shipped import SHIPPED, shipped_report  # tests/reports/shipped.py
 
-from workbench.reports.display import MAX_COLUMNS, number, page_table, quantity
+from workbench.reports.display import MAX_COLUMNS, difference, number, page_table, quantity
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, render_html, render_markdown
 
 E_NOTATION = re.compile(r"(?<![\w.])\d+(?:\.\d+)?[eE][+-]?\d+(?![\w.])")
 ROUND_OFF = re.compile(r"×10⁻(1[5-9]|[2-9]\d)")  # below 1e-15 in a display unit: round-off, not data
 
 
-def test_numbers_read_in_fixed_notation_and_round_off_is_zero():
+def test_numbers_read_in_fixed_notation_and_only_a_difference_rounds_to_zero():
     assert number(31325.7) == "31330" and number(0.010552) == "0.01055" and number(0.3018) == "0.3018"
-    assert quantity(31325.7, "N") == "31.33 kN" and quantity(298.94, "N") == "298.9 N"
+    assert quantity(31325.7, "N", of="peak_extension_force@v010") == "31.33 kN"
+    assert quantity(298.94, "N", of="compression_plateau") == "298.9 N" and quantity(298.94, "N") == "298.9 N"
     assert quantity(3.8035376e7, "Pa") == "38.04 MPa" and quantity(0.010552, "m") == "10.55 mm"
-    assert quantity(5.84789e-26, "J") == "0 J"  # a kinetic energy of round-off
+    assert quantity(5.84789e-26, "J") == "5.848×10⁻²⁶ J"  # not a difference: printed as it is
+    assert difference(5.84789e-26, "J") == "0 J"  # a kinetic energy that is a computed zero
+    assert difference(1e-7, "N", 3.1e4, of="peak_extension_force") == "0 kN"  # below 1e-9 of 31 kN
+    assert difference(2.0, "N", 3.1e4) == "2 N"
     assert number(1.24e-9) == "1.24×10⁻⁹"  # a valve coefficient: powers of ten, never e-notation
+    assert quantity(5e-10, "m^4") == "5×10⁻¹⁰ m^4"
     assert number(float("nan")) == "" and number(True) == "yes"
 
 
@@ -36,7 +42,7 @@ def test_a_table_in_the_page_is_in_display_units_and_at_most_8_columns():
         header = t.splitlines()[0]
         assert header.startswith("| case |")  # every part starts with the key column
         assert header.count("|") - 1 <= MAX_COLUMNS
-    assert "f0_kN" in md and "x_mm" in md and "10.6" in md and "e+" not in md and "e-" not in md
+    assert "f0_N" in md and "x_mm" in md and "10.6" in md and "e+" not in md and "e-" not in md
     assert "| 0 |" in md.replace("| 0 | 10.6", "| 0 |")  # the 1.11e-16 spread is 0
     few = page_table(df.head(3))  # few rows: transposed, not split
     assert few.count("\n|") + 1 == df.shape[1] + 1 and few.splitlines()[0].count("|") - 1 == 4
@@ -96,21 +102,46 @@ def test_a_unit_column_is_relabelled_only_where_its_values_are_converted():
     formatted = pd.DataFrame({"criterion": ["violation", "pressure"], "unit": ["N", "MPa"],
                               "baseline": ["3908", "40.38"]})
     assert list(display_frame(formatted)["unit"]) == ["N", "MPa"]
-    si = pd.DataFrame({"criterion": ["peak", "plateau", "pressure"], "unit": ["N", "N", "Pa"],
-                       "baseline": [31330.0, 297.5, 4.038e7]})
+    si = pd.DataFrame({"criterion": ["peak_extension_force@v010", "compression_plateau@v010", "pressure"],
+                       "unit": ["N", "N", "Pa"], "baseline": [31330.0, 297.5, 4.038e7]})
     shown = display_frame(si)
     assert list(shown["unit"]) == ["kN", "N", "MPa"]
     assert list(shown["baseline"]) == ["31.33", "297.5", "40.38"]
 
 
-def test_a_parameter_table_judges_round_off_per_row():
-    # each row another quantity: a 5e-10 valve gain beside 80 N of friction is a value, not round-off;
-    # in a column of one quantity 1e-16 beside 1 still is
+def test_a_small_physical_value_is_never_printed_as_zero():
+    # each row another quantity: a 5e-10 valve gain beside 80 N of friction and an error of a few
+    # percent is a value, not round-off (the recovery table once printed it "0")
     from workbench.reports.display import display_frame
 
-    params = pd.DataFrame({"parameter": ["f_c", "Cd1", "valve_gain"], "true": [80.0, 0.68, 5e-10],
-                           "estimate": [79.1, 0.6801, 5.1e-10]})
+    params = pd.DataFrame({"parameter": ["f_c", "Cd1", "valve_gain"], "true": [80.0, 0.68, 5.082636e-10],
+                           "estimate": [79.1, 0.6801, 5.1e-10], "error_percent": [-1.1, 0.01, 0.34]})
     shown = display_frame(params)
-    assert list(shown["true"]) == ["80", "0.68", "5×10⁻¹⁰"] and shown["estimate"].iloc[2] == "5.1×10⁻¹⁰"
-    same = display_frame(pd.DataFrame({"case": ["a", "b"], "energy": [1.0, 1e-16]}))
-    assert list(same["energy"]) == ["1", "0"]
+    assert list(shown["true"]) == ["80", "0.68", "5.083×10⁻¹⁰"] and shown["estimate"].iloc[2] == "5.1×10⁻¹⁰"
+    # the identifiability table: singular values relative to the largest, 1e-12 is the finding
+    ident = display_frame(pd.DataFrame({"where": ["start", "start"], "singular_value_relative": [1.0, 1.2e-12]}))
+    assert list(ident["singular_value_relative"]) == ["1", "1.2×10⁻¹²"]
+    # a plain column: a small value is itself; a spread or difference column: round-off is 0
+    assert list(display_frame(pd.DataFrame({"energy": [1.0, 1e-16]}))["energy"]) == ["1", "1×10⁻¹⁶"]
+    assert list(display_frame(pd.DataFrame({"energy_spread": [1.0, 1e-16]}))["energy_spread"]) == ["1", "0"]
+    forces = display_frame(pd.DataFrame({"baseline_N": [31330.0, 297.5], "change_N": [1e-9, 12.5]}))
+    assert list(forces["change_N"]) == ["0", "12.5"] and list(forces["baseline_N"]) == ["31330", "297.5"]
+    named = display_frame(pd.DataFrame({"a": [1.0, 1e-17]}), differences=["a"])
+    assert list(named["a"]) == ["1", "0"]
+
+
+def test_one_display_unit_per_force_in_every_table_and_sentence():
+    # the unit follows what the force is, never the values of one table: the plateau is in N and the
+    # peak extension force in kN in every report, as in the sensitivity module's own tables
+    from workbench.evaluation.catalogue import output_catalogue
+    from workbench.reports.display import display_frame, force_quantity
+    from workbench.sensitivity.methods import display_unit
+
+    for name, kind in output_catalogue().items():
+        if kind.unit == "N":
+            assert force_quantity(name).unit == display_unit("N", name)[0], name
+    small = display_frame(pd.DataFrame({"peak_extension_force_N": [31330.0, 900.0]}))
+    large = display_frame(pd.DataFrame({"peak_extension_force_N": [31330.0, 35000.0]}))
+    assert list(small.columns) == list(large.columns) == ["peak_extension_force_kN"]
+    plateau = display_frame(pd.DataFrame({"compression_plateau_N": [297.5, 1200.0]}))
+    assert list(plateau.columns) == ["compression_plateau_N"] and list(plateau.iloc[:, 0]) == ["297.5", "1200"]

@@ -1,23 +1,38 @@
 """One display policy for every report: what a number looks like on the page.
 
-The CSV files keep SI values at full precision; what the reader sees is converted here, in one place:
+The CSV files keep SI values at full precision; what the reader sees is converted here, in one place,
+and every table (:func:`page_table`, through :meth:`ReportWriter.table`) and every number of a sentence
+(:func:`number`, :func:`quantity`, :func:`difference`, :func:`percent`) goes through it:
 
-- a quantity is recognised by the SI unit its column name ends with (``_Pa``, ``_m``, ``_N``, ``_J``,
-  ``_s``) or by a ``unit`` column of a long table, and shown in its display unit (:data:`QUANTITIES`:
-  MPa, mm, kN — or N where a value of the column is below 1 kN, so a valve plateau of a few hundred
-  newtons reads as newtons and a column never holds "0.008926 kN");
-- :func:`number` prints 4 significant digits in fixed notation (no ``e+04``); magnitudes no fixed
-  notation can carry (below 1e-4, from 1e7) in powers of ten (``1.2×10⁻¹³``), never in e-notation;
-- round-off prints as 0: a value below its quantity's resolution (:data:`QUANTITIES`), or, for a
-  column of no known unit, below 1e-9 of the column's largest value or below 1e-15;
-- a table shows at most :data:`MAX_COLUMNS` columns side by side: a wider one is transposed when it has
-  few rows, otherwise split into parts that each repeat its first (key) column.
+- **Digits.** :func:`number` prints :data:`DIGITS` (4) significant digits in fixed notation (no
+  ``e+04``): the model's outputs are converged to better than 0.1 % (the studies' step and sample
+  convergence checks), so a fifth digit would be noise and a third would hide real differences; shares
+  in percent get 3 (:func:`percent`). Magnitudes fixed notation cannot carry (below 1e-4, from 1e7) are
+  printed in powers of ten (``5.083×10⁻¹⁰``), never in e-notation.
+- **Units.** A quantity is recognised by the SI unit its column name ends with (``_Pa``, ``_m``, ``_N``,
+  ``_J``, ``_s``, ``_W``) or by a ``unit`` column of a long table, and shown in its display unit
+  (:data:`QUANTITIES`): MPa, mm, J, s. **One display unit per quantity, in every report**: a force is
+  shown in kN if it is one of :data:`KN_FORCES` (the loop's peak extension force, the envelope
+  violation of the extension cushion, the pantograph's impact force: quantities of tens of kN), and in
+  N otherwise (the valve plateau, the open-holes and end-of-stroke forces, friction, contact forces,
+  RMS errors: quantities of a few hundred newtons). The unit depends on what the quantity is (its
+  name), never on the values of one table, so the plateau reads "297.5 N" in the characteristic, the
+  Sobol and the redesign report alike (the rule of :func:`workbench.sensitivity.methods.display_unit`).
+- **Zero.** A value is printed as 0 only if it is 0, or if it is the round-off of a computed zero: a
+  difference, change, spread, error or violation (a column whose name says so, :data:`DIFFERENCE_WORDS`,
+  or one a report names in ``differences``; in prose :func:`difference`) whose magnitude is below what
+  the model resolves: :data:`MODEL_RESOLUTION` (1e-9) of the values it is a difference of, or the
+  quantity's absolute resolution (:attr:`Quantity.resolution`), or 1e-15 for a ratio. A small physical
+  value (a valve gain of 5×10⁻¹⁰ m⁴, a singular value of 10⁻¹²) is always printed as itself.
+- **Width.** A table shows at most :data:`MAX_COLUMNS` columns side by side: a wider one is transposed
+  when it has few rows, otherwise split into parts that each repeat its first (key) column.
 """
 
 from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,30 +41,63 @@ import pandas as pd
 MAX_COLUMNS = 8  # columns a reader compares side by side in a 1,200 px page
 DIGITS = 4  # significant digits an engineer reads
 _SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+#: relative size below which a difference of two model results is round-off: the pressure iteration
+#: of each time step converges to 1e-10 on sqrt(P), about 2e-10 on P (workbench/damper/solvers.py
+#: ``_TOL``; 1e-12 in chambers.py), and every output is a sum or extreme of such steps
+MODEL_RESOLUTION = 1e-9
 
 
 @dataclass(frozen=True)
 class Quantity:
-    """How one SI unit is shown: ``factor`` times the SI value, in ``unit``; values whose SI
-    magnitude is below ``resolution`` are round-off and print as 0."""
+    """How one SI unit is shown: ``factor`` times the SI value, in ``unit``, to ``digits``
+    significant digits; a *difference* whose SI magnitude is below ``resolution`` (what the model
+    resolves in absolute terms) is round-off and prints as 0. A value that is not a difference is
+    never rounded to 0."""
 
     unit: str
     factor: float
     resolution: float
+    digits: int = DIGITS
 
 
-#: SI unit (as a column-name suffix or in a ``unit`` column) -> how it is shown
+#: SI unit (as a column-name suffix or in a ``unit`` column) -> how it is shown; absolute
+#: resolutions: pressure 2e-10 of a 10 MPa chamber pressure (the solver tolerance), force that
+#: pressure times a piston area of order 1e-3 m^2, energy that force over a 25 mm stroke
 QUANTITIES = {
     "Pa": Quantity("MPa", 1e-6, 1e-3),
     "m": Quantity("mm", 1e3, 1e-12),
-    "N": Quantity("kN", 1e-3, 1e-9),
-    "J": Quantity("J", 1.0, 1e-12),
+    "N": Quantity("N", 1.0, 1e-6),
+    "J": Quantity("J", 1.0, 1e-8),
     "s": Quantity("s", 1.0, 1e-12),
-    "W": Quantity("W", 1.0, 1e-12),
+    "W": Quantity("W", 1.0, 1e-8),
 }
-SMALL_FORCE = Quantity("N", 1.0, 1e-9)  # a column with a force below 1 kN
-SMALL_FORCE_LIMIT_N = 1e3
+KILONEWTON = Quantity("kN", 1e-3, 1e-6)
+#: forces of tens of kN: shown in kN wherever they appear (a column or row whose name contains one)
+KN_FORCES = ("peak_extension_force", "envelope_violation", "impact_force")
+#: words of a column name that make its values differences of model results (round-off prints as 0)
+DIFFERENCE_WORDS = ("difference", "delta", "change", "spread", "error", "residual", "minus", "shift",
+                    "deviation", "violation", "_std", "std_")
 UNITLESS_ROUND_OFF = 1e-15  # a ratio or spread of doubles below this is round-off (a spread of 1.11e-16)
+
+
+def force_quantity(name: str = "") -> Quantity:
+    """The display of a force called ``name`` (a column, an output ``metric@excitation``, a row key):
+    kN for :data:`KN_FORCES`, N for every other force."""
+    text = str(name).lower()
+    return KILONEWTON if any(k in text for k in KN_FORCES) else QUANTITIES["N"]
+
+
+def display_quantity(unit: str, name: str = "") -> Quantity | None:
+    """The :class:`Quantity` an SI ``unit`` is shown in (None: shown as it is); forces by ``name``."""
+    if unit == "N":
+        return force_quantity(name)
+    return QUANTITIES.get(unit)
+
+
+def is_difference(name) -> bool:
+    """Whether a column called ``name`` holds differences of model results (:data:`DIFFERENCE_WORDS`)."""
+    text = str(name).lower()
+    return any(w in text for w in DIFFERENCE_WORDS)
 
 
 def _superscript(n: int) -> str:
@@ -89,15 +137,27 @@ def number(value, digits: int = DIGITS, resolution: float = 0.0) -> str:
     return "0" if text in ("-0", "") else text
 
 
-def quantity(value_si, unit: str, digits: int = DIGITS) -> str:
-    """An SI value with its display unit, for prose: ``quantity(3.133e4, "N")`` -> "31.33 kN";
-    forces below 1 kN in N."""
-    q = QUANTITIES.get(unit)
+def quantity(value_si, unit: str, digits: int | None = None, *, of: str = "") -> str:
+    """An SI value with its display unit, for prose: ``quantity(3.133e4, "N", of="peak_extension_force")``
+    -> "31.33 kN", ``quantity(298.94, "N")`` -> "298.9 N" (forces by the name ``of``, :func:`force_quantity`);
+    never 0 unless the value is 0 (a difference: :func:`difference`)."""
+    q = display_quantity(unit, of)
     if q is None:
-        return f"{number(value_si, digits)} {unit}".strip()
-    if unit == "N" and abs(float(value_si)) < SMALL_FORCE_LIMIT_N:
-        q = SMALL_FORCE
-    return f"{number(float(value_si) * q.factor, digits, q.resolution * q.factor)} {q.unit}"
+        return f"{number(value_si, digits or DIGITS)} {unit}".strip()
+    return f"{number(float(value_si) * q.factor, digits or q.digits)} {q.unit}"
+
+
+def difference(value_si, unit: str, scale_si: float = 0.0, digits: int | None = None, *, of: str = "") -> str:
+    """A difference (or change, spread, violation) of model results, for prose: as :func:`quantity`,
+    but 0 when its magnitude is below what the model resolves: :data:`MODEL_RESOLUTION` of
+    ``scale_si`` (the magnitude of the values it is the difference of) or the quantity's absolute
+    resolution. ``difference(1e-13, "N", 3e4)`` -> "0 N"."""
+    q = display_quantity(unit, of)
+    floor = MODEL_RESOLUTION * abs(float(scale_si))
+    if q is None:
+        return f"{number(value_si, digits or DIGITS, max(floor, UNITLESS_ROUND_OFF))} {unit}".strip()
+    res = max(floor, q.resolution) * q.factor
+    return f"{number(float(value_si) * q.factor, digits or q.digits, res)} {q.unit}"
 
 
 def percent(share: float, digits: int = 3) -> str:
@@ -108,16 +168,12 @@ def percent(share: float, digits: int = 3) -> str:
 _SUFFIX = re.compile(r"^(?P<stem>.+)_(?P<unit>Pa|m|N|J|s|W)$")
 
 
-def _column_quantity(name: str, values: pd.Series) -> tuple[str, Quantity] | None:
+def _column_quantity(name) -> tuple[str, Quantity] | None:
     """(display name, quantity) of a numeric column named after its SI unit, else None."""
     m = _SUFFIX.match(name) if isinstance(name, str) else None
     if m is None:
         return None
-    q = QUANTITIES[m["unit"]]
-    finite = values[np.isfinite(values.astype(float))]
-    nonzero = finite[finite != 0].abs()
-    if m["unit"] == "N" and (nonzero.empty or float(nonzero.min()) < SMALL_FORCE_LIMIT_N):
-        q = SMALL_FORCE
+    q = display_quantity(m["unit"], m["stem"])
     return f"{m['stem']}_{q.unit}", q
 
 
@@ -125,78 +181,83 @@ def _is_number_column(s: pd.Series) -> bool:
     return pd.api.types.is_numeric_dtype(s) and not pd.api.types.is_bool_dtype(s)
 
 
-def display_frame(df: pd.DataFrame) -> pd.DataFrame:
+def _largest(values) -> float:
+    v = np.abs(np.asarray(values, dtype=float))
+    v = v[np.isfinite(v)]
+    return float(v.max()) if v.size else 0.0
+
+
+def display_frame(df: pd.DataFrame, differences: Iterable[str] = ()) -> pd.DataFrame:
     """``df`` as the reader sees it: every cell a string formatted by the policy above (SI columns
     converted and renamed, ``value`` cells of a long table with a ``unit`` column converted row by
-    row, round-off as 0)."""
+    row). Only the cells of a difference column (:func:`is_difference`, or named in ``differences``)
+    print round-off as 0: below :data:`MODEL_RESOLUTION` of the largest value of the same unit in the
+    table, or the quantity's resolution."""
+    differences = set(differences)
     out = pd.DataFrame(index=df.index)
     unit_col = next((c for c in df.columns if isinstance(c, str) and c.lower() == "unit"), None)
     row_q = None if unit_col is None else _row_quantities(df, unit_col)
     converted = False  # a unit column is relabelled only where its rows' values were converted
-    row_scale = _row_scale(df)
+    scales = _unit_scales(df)
     for col in df.columns:
         s = df[col]
+        diff = col in differences or is_difference(col)
         if not _is_number_column(s):
             out[str(col)] = [number(v) for v in s]
             continue
-        found = _column_quantity(col, s)
+        found = _column_quantity(col)
         if found is not None:
             name, q = found
-            out[name] = [number(v * q.factor, resolution=q.resolution * q.factor) for v in s.astype(float)]
+            unit = _SUFFIX.match(col)["unit"]
+            res = max(q.resolution, MODEL_RESOLUTION * scales.get(unit, 0.0)) * q.factor if diff else 0.0
+            out[name] = [number(v * q.factor, q.digits, res) for v in s.astype(float)]
         elif unit_col is not None and col != unit_col and pd.api.types.is_float_dtype(s):
-            out[str(col)] = [_long_cell(v, q) for v, q in zip(s, row_q)]
+            out[str(col)] = [_long_cell(v, q, diff, scale) for v, (q, scale) in zip(s, row_q)]
             converted = True
         elif pd.api.types.is_float_dtype(s):
-            finite = s[np.isfinite(s)]
-            scale = float(finite.abs().max()) if len(finite) else 0.0
-            # round-off is judged against the column, unless each row is another quantity (a
-            # parameter table: 80 N of friction and a 5e-10 valve gain share no scale)
-            res = row_scale * 1e-9 if row_scale is not None else np.full(len(s), 1e-9 * scale)
-            out[str(col)] = [number(v, resolution=max(r, UNITLESS_ROUND_OFF)) for v, r in zip(s, res)]
+            res = max(UNITLESS_ROUND_OFF, MODEL_RESOLUTION * _largest(s)) if diff else 0.0
+            out[str(col)] = [number(v, resolution=res) for v in s]
         else:
             out[str(col)] = [number(v) for v in s]
     if unit_col is not None:
         out[str(unit_col)] = [q.unit if (converted and q is not None) else ("" if str(u) == "nan" else str(u))
-                              for u, q in zip(df[unit_col], row_q)]
+                              for u, (q, _) in zip(df[unit_col], row_q)]
     return out
 
 
-#: first columns that name a different quantity in each row
-ROW_KEYS = ("parameter", "quantity", "criterion", "output")
+#: first columns that name a different quantity in each row (a long table's row key)
+ROW_KEYS = ("parameter", "quantity", "criterion", "output", "metric", "name")
 
 
-def _row_scale(df: pd.DataFrame) -> np.ndarray | None:
-    """Per row, the largest magnitude among its float cells, for a table whose first column names
-    a different quantity in each row (:data:`ROW_KEYS`); None for any other table."""
-    if df.empty or not isinstance(df.columns[0], str) or df.columns[0].lower() not in ROW_KEYS:
-        return None
-    floats = [c for c in df.columns if pd.api.types.is_float_dtype(df[c])]
-    if not floats:
-        return None
-    vals = np.abs(df[floats].to_numpy(dtype=float))
-    return np.nanmax(np.where(np.isfinite(vals), vals, np.nan), axis=1, initial=0.0)
+def _unit_scales(df: pd.DataFrame) -> dict[str, float]:
+    """{SI unit: the largest magnitude among the table's columns of that unit}."""
+    out: dict[str, float] = {}
+    for col in df.columns:
+        m = _SUFFIX.match(col) if isinstance(col, str) else None
+        if m is not None and _is_number_column(df[col]):
+            out[m["unit"]] = max(out.get(m["unit"], 0.0), _largest(df[col]))
+    return out
 
 
 def _row_quantities(df: pd.DataFrame, unit_col) -> list:
-    """Per row of a long table, the :class:`Quantity` its values are shown in (None: as they are);
-    a force row whose values all stay below 1 kN is shown in N."""
+    """Per row of a long table, (the :class:`Quantity` its values are shown in or None, the row's
+    largest magnitude); a force row by the name in its key column (:func:`force_quantity`)."""
     floats = [c for c in df.columns if c != unit_col and pd.api.types.is_float_dtype(df[c])]
+    key = next((c for c in df.columns if isinstance(c, str) and c.lower() in ROW_KEYS), None)
     out = []
     for k, u in zip(df.index, df[unit_col]):
-        q = QUANTITIES.get(u)
-        if u == "N" and floats:
-            vals = np.abs(df.loc[k, floats].to_numpy(dtype=float))
-            vals = vals[np.isfinite(vals)]
-            if not vals.size or vals.max() < SMALL_FORCE_LIMIT_N:
-                q = SMALL_FORCE
-        out.append(q)
+        name = "" if key is None else str(df.loc[k, key])
+        q = display_quantity(u, name) if isinstance(u, str) else None
+        scale = _largest(df.loc[k, floats].to_numpy(dtype=float)) if floats else 0.0
+        out.append((q, scale))
     return out
 
 
-def _long_cell(value, q) -> str:
+def _long_cell(value, q, diff: bool, scale: float) -> str:
     if q is None:
-        return number(value)
-    return number(value * q.factor, resolution=q.resolution * q.factor)
+        return number(value, resolution=max(UNITLESS_ROUND_OFF, MODEL_RESOLUTION * scale) if diff else 0.0)
+    res = max(q.resolution, MODEL_RESOLUTION * scale) * q.factor if diff else 0.0
+    return number(value * q.factor, q.digits, res)
 
 
 _E_NUMBER = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?)[eE]([+-]?\d+)(?![\w.])")
@@ -234,14 +295,17 @@ def parts(frame: pd.DataFrame, max_columns: int = MAX_COLUMNS) -> list[pd.DataFr
     return [frame[[key] + rest[i:i + step]] for i in range(0, len(rest), step)]
 
 
-def page_table(df: pd.DataFrame, index: bool = False, max_columns: int = MAX_COLUMNS) -> str:
-    """Markdown for the page: ``df`` in display form, in pieces of at most ``max_columns``."""
-    frame = display_frame(df.reset_index() if index else df)
+def page_table(df: pd.DataFrame, index: bool = False, max_columns: int = MAX_COLUMNS,
+               differences: Iterable[str] = ()) -> str:
+    """Markdown for the page: ``df`` in display form (``differences``: columns of differences besides
+    those :func:`is_difference` recognises), in pieces of at most ``max_columns``."""
+    frame = display_frame(df.reset_index() if index else df, differences)
     pieces = parts(frame, max_columns)
     if len(pieces) == 1:
         return _markdown(pieces[0])
     return "\n".join(f"*({k} of {len(pieces)})*\n\n{_markdown(p)}" for k, p in enumerate(pieces, 1))
 
 
-__all__ = ["MAX_COLUMNS", "QUANTITIES", "Quantity", "display_frame", "number", "page_table", "parts", "percent",
-           "quantity", "without_e_notation"]
+__all__ = ["DIFFERENCE_WORDS", "KN_FORCES", "MAX_COLUMNS", "MODEL_RESOLUTION", "QUANTITIES", "Quantity", "difference",
+           "display_frame", "display_quantity", "force_quantity", "is_difference", "number", "page_table", "parts",
+           "percent", "quantity", "without_e_notation"]

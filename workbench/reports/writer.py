@@ -227,12 +227,13 @@ def remove_leftovers(final: Path) -> None:
             shutil.rmtree(p, ignore_errors=True)
 
 
-def markdown_table(df: pd.DataFrame, float_format: str = ".4g", index: bool = False) -> str:
+def markdown_table(df: pd.DataFrame, float_format: str = ".4g", index: bool = False, differences=()) -> str:
     """A GitHub-flavoured Markdown table in the reports' display form (``workbench.reports.display``:
-    display units, fixed notation, at most 8 columns side by side); ``float_format`` is ignored."""
+    display units, fixed notation, at most 8 columns side by side, round-off as 0 only in the columns
+    of differences); ``float_format`` is ignored."""
     from workbench.reports.display import page_table
 
-    return page_table(df, index=index)
+    return page_table(df, index=index, differences=differences)
 
 
 @dataclasses.dataclass
@@ -279,10 +280,12 @@ class ReportWriter:
         return self.out_dir / name
 
     def table(self, name: str, df: pd.DataFrame, *, index: bool = False, float_format: str = ".4g",
-              markdown: bool = True, shown: pd.DataFrame | None = None) -> str:
+              markdown: bool = True, shown: pd.DataFrame | None = None, differences=()) -> str:
         """Write ``name.csv`` (and ``name.md`` unless ``markdown=False``, for long series); return
         the Markdown text for embedding. ``shown``: what the reader sees instead of ``df`` (the same
-        rows in display units, e.g. MPa and mm); the CSV keeps ``df`` in SI units."""
+        rows in display units, e.g. MPa and mm); the CSV keeps ``df`` in SI units. ``differences``:
+        columns of differences of model results (round-off in them prints as 0), besides those whose
+        names say so (:func:`workbench.reports.display.is_difference`)."""
         if self.collection is not None:
             self.collection.tables[name] = df.copy()
         buf = io.StringIO()
@@ -290,7 +293,8 @@ class ReportWriter:
         self.written.append(atomic_write_text(self._path(f"{name}.csv"), buf.getvalue()))
         if not markdown:
             return ""
-        md = markdown_table(df if shown is None else shown, float_format=float_format, index=index)
+        md = markdown_table(df if shown is None else shown, float_format=float_format, index=index,
+                            differences=differences)
         self.written.append(atomic_write_text(self._path(f"{name}.md"), md))
         return md
 
