@@ -122,10 +122,26 @@ def render_markdown(page: Page) -> str:
     return fixed_notation(env.get_template("report.md.j2").render(page=page, flags=page.flags, box=box, more=more))
 
 
+_HEADER_CELL = re.compile(r"(<th[^>]*>)(.*?)(</th>)", re.DOTALL)
+_JOINT = re.compile(r"(?<=[A-Za-z0-9)\]])([_@/])(?=[A-Za-z0-9(\[])")
+
+
+def breakable_headers(html: str) -> str:
+    """Every table header with a break opportunity (``<wbr>``) after each ``_``, ``@`` and ``/`` that
+    joins two words ("peak_extension_force@v010_kN"): a narrow column wraps its header between the
+    words of a name, never inside one (the CSS forbids breaking a word)."""
+    def cell(m: re.Match) -> str:
+        pieces = re.split(r"(<[^>]+>)", m.group(2))  # leave tags (a <code> span) as they are
+        text = "".join(p if p.startswith("<") else _JOINT.sub(r"\1<wbr>", p) for p in pieces)
+        return m.group(1) + text + m.group(3)
+
+    return _HEADER_CELL.sub(cell, html)
+
+
 def render_html(markdown_text: str, title: str) -> str:
     import markdown as md
 
-    body = md.markdown(markdown_text, extensions=["tables", "fenced_code", "md_in_html"])
+    body = breakable_headers(md.markdown(markdown_text, extensions=["tables", "fenced_code", "md_in_html"]))
     # a table wider than its box scrolls inside it (the display policy keeps tables to 8 columns)
     body = body.replace("<table>", '<div class="table-scroll"><table>').replace("</table>", "</table></div>")
     return _environment().get_template("report.html.j2").render(title=title, body=body)
@@ -155,5 +171,5 @@ def run_warnings(context) -> list[str]:
     return out
 
 
-__all__ = ["Figure", "KeyNumber", "Page", "Section", "Summary", "render_html", "render_markdown", "run_warnings",
-           "take_figures", "write_page"]
+__all__ = ["Figure", "KeyNumber", "Page", "Section", "Summary", "breakable_headers", "render_html", "render_markdown",
+           "run_warnings", "take_figures", "write_page"]

@@ -20,7 +20,6 @@ import sys
 import tempfile
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
-from html import escape as html_escape
 from pathlib import Path
 
 import pandas as pd
@@ -365,23 +364,11 @@ class ReportWriter:
 
     def report(self, markdown_text: str, name: str = "report", title: str = "Report") -> Path:
         """Write ``name.md`` and a standalone ``name.html`` rendered from it (after every figure)."""
-        import markdown as md
+        from workbench.reports.page import render_html
 
         self.finish()
 
         path = self.text(f"{name}.md", markdown_text)
-        body = md.markdown(markdown_text, extensions=["tables", "fenced_code", "md_in_html"])
-        # every table scrolls sideways inside its own box when it is wider than the page
-        body = body.replace("<table>", '<div class="table-scroll"><table>').replace("</table>", "</table></div>")
-        html = (
-            "<!DOCTYPE html>\n<html><head><meta charset='utf-8'>"
-            "<meta name='viewport' content='width=device-width, initial-scale=1'>"
-            f"<title>{html_escape(title)}</title><style>"
-            "body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;line-height:1.4}"
-            ".table-scroll{overflow-x:auto;max-width:100%;margin:0.5em 0}"
-            "table{border-collapse:collapse;font-size:0.9em}td,th{border:1px solid #ccc;padding:2px 6px;"
-            "vertical-align:top}th{text-align:left;white-space:nowrap}"
-            "img{max-width:100%}code{background:#f4f4f4}</style></head><body>\n" + body + "\n</body></html>\n"
-        )
+        html = render_html(markdown_text, title)  # the one HTML template of every report
         self.text(f"{name}.html", html)
         return path
