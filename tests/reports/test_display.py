@@ -24,8 +24,9 @@ def test_numbers_read_in_fixed_notation_and_only_a_difference_rounds_to_zero():
     assert quantity(298.94, "N", of="compression_plateau") == "298.9 N" and quantity(298.94, "N") == "298.9 N"
     assert quantity(3.8035376e7, "Pa") == "38.04 MPa" and quantity(0.010552, "m") == "10.55 mm"
     assert quantity(5.84789e-26, "J") == "5.848×10⁻²⁶ J"  # not a difference: printed as it is
-    assert difference(5.84789e-26, "J") == "0 J"  # a kinetic energy that is a computed zero
-    assert difference(1e-7, "N", 3.1e4, of="peak_extension_force") == "0 kN"  # below 1e-9 of 31 kN
+    assert difference(5.84789e-26, "J") == "≈ 0 J"  # a kinetic energy that is a computed zero
+    assert difference(1e-7, "N", 3.1e4, of="peak_extension_force") == "≈ 0 kN"  # below 1e-9 of 31 kN
+    assert difference(0.0, "N", 3.1e4) == "0 N"  # "0" only for 0
     assert difference(2.0, "N", 3.1e4) == "2 N"
     assert number(1.24e-9) == "1.24×10⁻⁹"  # a valve coefficient: powers of ten, never e-notation
     assert quantity(5e-10, "m^4") == "5×10⁻¹⁰ m^4"
@@ -43,7 +44,7 @@ def test_a_table_in_the_page_is_in_display_units_and_at_most_8_columns():
         assert header.startswith("| case |")  # every part starts with the key column
         assert header.count("|") - 1 <= MAX_COLUMNS
     assert "f0_N" in md and "x_mm" in md and "10.6" in md and "e+" not in md and "e-" not in md
-    assert "| 0 |" in md.replace("| 0 | 10.6", "| 0 |")  # the 1.11e-16 spread is 0
+    assert "| ≈ 0 | 10.6" in md  # the 1.11e-16 spread is round-off, not 0 and not a value
     few = page_table(df.head(3))  # few rows: transposed, not split
     assert few.count("\n|") + 1 == df.shape[1] + 1 and few.splitlines()[0].count("|") - 1 == 4
 
@@ -123,11 +124,26 @@ def test_a_small_physical_value_is_never_printed_as_zero():
     assert list(ident["singular_value_relative"]) == ["1", "1.2×10⁻¹²"]
     # a plain column: a small value is itself; a spread or difference column: round-off is 0
     assert list(display_frame(pd.DataFrame({"energy": [1.0, 1e-16]}))["energy"]) == ["1", "1×10⁻¹⁶"]
-    assert list(display_frame(pd.DataFrame({"energy_spread": [1.0, 1e-16]}))["energy_spread"]) == ["1", "0"]
+    assert list(display_frame(pd.DataFrame({"energy_spread": [1.0, 1e-16, 0.0]}))["energy_spread"]) == ["1", "≈ 0", "0"]
     forces = display_frame(pd.DataFrame({"baseline_N": [31330.0, 297.5], "change_N": [1e-9, 12.5]}))
-    assert list(forces["change_N"]) == ["0", "12.5"] and list(forces["baseline_N"]) == ["31330", "297.5"]
+    assert list(forces["change_N"]) == ["≈ 0", "12.5"] and list(forces["baseline_N"]) == ["31330", "297.5"]
     named = display_frame(pd.DataFrame({"a": [1.0, 1e-17]}), differences=["a"])
-    assert list(named["a"]) == ["1", "0"]
+    assert list(named["a"]) == ["1", "≈ 0"]
+
+
+def test_a_markdown_table_shows_0_exactly_where_its_csv_holds_0(tmp_path):
+    # the Ce table: a spread over pressures of 1.1e-16 (round-off of a constant) in three rows, 0 in one
+    from workbench.reports import ReportWriter
+
+    ce = pd.DataFrame({"source": ["plate"] * 4 + ["table"], "Ce": [0.7543, 2.096, 0.5419, 1.506, 0.3153],
+                       "spread_over_pressures": [1.110223025e-16, 0.0, 1.110223025e-16, 2.220446049e-16, 0.0012],
+                       "ratio_to_paper": [2.392, 6.648, 1.719, 4.776, 0.9999]})
+    md = ReportWriter(tmp_path).table("ce", ce)
+    csv = pd.read_csv(tmp_path / "ce.csv")
+    cells = [r.split("|")[1:-1] for r in md.splitlines()[2:]]
+    shown_zero = sum(c.strip() == "0" for row in cells for c in row)
+    assert shown_zero == int((csv.select_dtypes("number") == 0).sum().sum()) == 1
+    assert [row[2].strip() for row in cells] == ["≈ 0", "0", "≈ 0", "≈ 0", "0.0012"]
 
 
 def test_one_display_unit_per_force_in_every_table_and_sentence():

@@ -18,12 +18,13 @@ and every table (:func:`page_table`, through :meth:`ReportWriter.table`) and eve
   RMS errors: quantities of a few hundred newtons). The unit depends on what the quantity is (its
   name), never on the values of one table, so the plateau reads "297.5 N" in the characteristic, the
   Sobol and the redesign report alike (the rule of :func:`workbench.sensitivity.methods.display_unit`).
-- **Zero.** A value is printed as 0 only if it is 0, or if it is the round-off of a computed zero: a
-  difference, change, spread, error or violation (a column whose name says so, :data:`DIFFERENCE_WORDS`,
-  or one a report names in ``differences``; in prose :func:`difference`) whose magnitude is below what
-  the model resolves: :data:`MODEL_RESOLUTION` (1e-9) of the values it is a difference of, or the
-  quantity's absolute resolution (:attr:`Quantity.resolution`), or 1e-15 for a ratio. A small physical
-  value (a valve gain of 5×10⁻¹⁰ m⁴, a singular value of 10⁻¹²) is always printed as itself.
+- **Zero.** A value is printed as "0" only if it is 0. The round-off of a computed zero is printed as
+  "≈ 0" (:data:`ROUND_OFF`): a difference, change, spread, error or violation (a column whose name says
+  so, :data:`DIFFERENCE_WORDS`, or one a report names in ``differences``; in prose :func:`difference`)
+  whose magnitude is below what the model resolves: :data:`MODEL_RESOLUTION` (1e-9) of the values it
+  is a difference of, or the quantity's absolute resolution (:attr:`Quantity.resolution`), or 1e-15 for
+  a ratio; so a Markdown table shows "0" exactly where its CSV holds 0. A small physical value (a valve
+  gain of 5×10⁻¹⁰ m⁴, a singular value of 10⁻¹²) is always printed as itself.
 - **Width.** A table shows at most :data:`MAX_COLUMNS` columns side by side: a wider one is transposed
   when it has few rows, otherwise split into parts that each repeat its first (key) column.
 """
@@ -78,6 +79,7 @@ KN_FORCES = ("peak_extension_force", "envelope_violation", "impact_force")
 DIFFERENCE_WORDS = ("difference", "delta", "change", "spread", "error", "residual", "minus", "shift",
                     "deviation", "violation", "_std", "std_")
 UNITLESS_ROUND_OFF = 1e-15  # a ratio or spread of doubles below this is round-off (a spread of 1.11e-16)
+ROUND_OFF = "≈ 0"  # a difference below what the model resolves: zero but for round-off (the CSV keeps it)
 
 
 def force_quantity(name: str = "") -> Quantity:
@@ -106,8 +108,8 @@ def _superscript(n: int) -> str:
 
 def number(value, digits: int = DIGITS, resolution: float = 0.0) -> str:
     """``value`` for the reader: ``digits`` significant figures in fixed notation ("31.33", "0.0106",
-    "99290"), 0 when ``|value| <= resolution``, powers of ten (not e-notation) beyond fixed notation's
-    reach; empty for None/NaN; integers and text as they are."""
+    "99290"), "0" for 0, "≈ 0" (:data:`ROUND_OFF`) when ``0 < |value| <= resolution``, powers of ten
+    (not e-notation) beyond fixed notation's reach; empty for None/NaN; integers and text as they are."""
     if value is None:
         return ""
     if isinstance(value, (bool, np.bool_)):
@@ -121,8 +123,10 @@ def number(value, digits: int = DIGITS, resolution: float = 0.0) -> str:
         return ""
     if math.isinf(x):
         return "∞" if x > 0 else "-∞"
-    if abs(x) <= resolution or x == 0.0:
+    if x == 0.0:
         return "0"
+    if abs(x) <= resolution:
+        return ROUND_OFF
     exp = math.floor(math.log10(abs(x)))
     if exp < -4 or exp >= 7:
         mant = x / 10.0 ** exp
@@ -134,7 +138,7 @@ def number(value, digits: int = DIGITS, resolution: float = 0.0) -> str:
     text = f"{round(x, places):.{decimals}f}"
     if "." in text:
         text = text.rstrip("0").rstrip(".")
-    return "0" if text in ("-0", "") else text
+    return ROUND_OFF if text in ("-0", "0", "") else text
 
 
 def quantity(value_si, unit: str, digits: int | None = None, *, of: str = "") -> str:
@@ -151,7 +155,7 @@ def difference(value_si, unit: str, scale_si: float = 0.0, digits: int | None = 
     """A difference (or change, spread, violation) of model results, for prose: as :func:`quantity`,
     but 0 when its magnitude is below what the model resolves: :data:`MODEL_RESOLUTION` of
     ``scale_si`` (the magnitude of the values it is the difference of) or the quantity's absolute
-    resolution. ``difference(1e-13, "N", 3e4)`` -> "0 N"."""
+    resolution. ``difference(1e-13, "N", 3e4)`` -> "≈ 0 N"."""
     q = display_quantity(unit, of)
     floor = MODEL_RESOLUTION * abs(float(scale_si))
     if q is None:
@@ -306,6 +310,7 @@ def page_table(df: pd.DataFrame, index: bool = False, max_columns: int = MAX_COL
     return "\n".join(f"*({k} of {len(pieces)})*\n\n{_markdown(p)}" for k, p in enumerate(pieces, 1))
 
 
-__all__ = ["DIFFERENCE_WORDS", "KN_FORCES", "MAX_COLUMNS", "MODEL_RESOLUTION", "QUANTITIES", "Quantity", "difference",
+__all__ = ["DIFFERENCE_WORDS", "KN_FORCES", "MAX_COLUMNS", "MODEL_RESOLUTION", "QUANTITIES", "ROUND_OFF", "Quantity",
+           "difference",
            "display_frame", "display_quantity", "force_quantity", "is_difference", "number", "page_table", "parts",
            "percent", "quantity", "without_e_notation"]
