@@ -91,7 +91,8 @@ def explorer(tmp_path):
             except queue.Empty:
                 raise AssertionError(f"the explorer did not start within {START_TIMEOUT_S} s") from None
             if "http://" in line:
-                url = line.split()[2]
+                assert "ready at http://" in line, line  # said when the server answers
+                url = line.split("ready at ")[1].split()[0]
         assert url == f"http://127.0.0.1:{port}/"  # bound to this machine only
         yield url, save_as
     finally:

@@ -36,6 +36,32 @@ LOWERING_T_END_S = 6.0  # [s] the lowering is over in ~3-4 s for the shipped dam
 NOMINAL = {"amplitude_mm": 24.619, "velocity_m_s": 0.099}  # the paper's bench case: 24.619 mm at 0.64 Hz
 
 
+#: the range of each control [in the unit the page shows]: (low, high); a typed value outside it is
+#: clamped to the nearest end and the page says so (:func:`clamp`). The bounds are the page's: a drill
+#: of 0.05-5 mm, shims from 0.01 mm, the oil from -40 to 120 degC, up to 20 % entrained air; every
+#: other rule of a buildable design is :func:`check_buildable`'s.
+RANGES = {"d0": (0.05, 5.0), "inlet_count": (1, MAX_HOLES), "inlet_position": (-np.inf, np.inf),
+          "inlet_diameter": (0.05, np.inf), "outlet_count": (0, 8), "outlet_diameter": (0.05, np.inf),
+          "shim_count": (1, MAX_SHIMS), "shim": (0.01, np.inf), "T": (-40.0, 120.0), "air": (0.0, 20.0),
+          "amplitude": (0.5, np.inf), "velocity": (0.001, np.inf)}
+
+
+def clamp(control: str, value: float, title: str = "") -> tuple[float, str]:
+    """``value`` of the control ``control`` (a key of :data:`RANGES`) inside its range, and what the
+    page says about it ("" when it was inside): ``clamp("d0", 10.0, "d0 [mm]")`` -> (5.0, "d0 [mm]:
+    10 is above the largest allowed value 5; set to 5"). NaN (an empty box) is left for the
+    design's own message."""
+    low, high = RANGES[control]
+    what = title or control
+    if not np.isfinite(value) and not np.isinf(value):
+        return value, ""
+    if value < low:
+        return low, f"{what}: {value:g} is below the smallest allowed value {low:g}; set to {low:g}"
+    if value > high:
+        return high, f"{what}: {value:g} is above the largest allowed value {high:g}; set to {high:g}"
+    return value, ""
+
+
 @dataclasses.dataclass(frozen=True)
 class Drawing:
     """What the controls hold, in the units the page shows: lengths [mm], oil temperature [degC],

@@ -49,9 +49,18 @@ def prepare(design, label: str, envelopes=(), save_as: Path | None = None) -> St
                  save_as or Path("explorer_design.yaml"))
 
 
-def _spinner(name, title, value, step, low=None, high=None, width=CONTROL, fmt="0[.]000"):
-    return Spinner(name=name, title=title, value=value, step=step, low=low, high=high, width=width, format=fmt,
-                   mode="float")
+def _spinner(name, title, value, step, width=CONTROL, fmt="0[.]000", mode="float"):
+    """A number box; its range (:data:`model.RANGES`) is checked by the page, not by the browser
+    (which would clamp a typed value without a word)."""
+    return Spinner(name=name, title=title, value=value, step=step, width=width, format=fmt, mode=mode)
+
+
+def _range_key(name: str) -> str:
+    """The :data:`model.RANGES` key of a control's name ("inlet_diameter_3" -> "inlet_diameter")."""
+    for key in sorted(model.RANGES, key=len, reverse=True):
+        if name == key or name.startswith(key + "_"):
+            return key
+    raise KeyError(name)
 
 
 def _message(exc: Exception) -> str:
@@ -76,30 +85,27 @@ class Explorer:
     # --- controls --------------------------------------------------------------------------
     def _controls(self):
         d = self.drawing
-        self.d0 = _spinner("d0", "d0 constant orifice [mm]", d.d0_mm, 0.01, 0.05, 5.0, width=2 * CONTROL)
+        self.d0 = _spinner("d0", "d0 constant orifice [mm]", d.d0_mm, 0.01, width=2 * CONTROL)
         n = len(d.inlet_positions_mm)
-        self.inlet_count = Spinner(name="inlet_count", title="inlet holes", value=n, step=1, low=1,
-                                   high=model.MAX_HOLES, width=CONTROL, mode="int")
+        self.inlet_count = _spinner("inlet_count", "inlet holes", n, 1, mode="int")
         self.inlet_pos, self.inlet_dia = [], []
         for k in range(model.MAX_HOLES):
             pos = d.inlet_positions_mm[k] if k < n else d.inlet_positions_mm[-1] + 1.5 * (k - n + 1)
             dia = d.inlet_diameters_mm[k] if k < n else d.inlet_diameters_mm[-1]
             self.inlet_pos.append(_spinner(f"inlet_position_{k}", f"hole {k + 1} at x [mm]", pos, 0.1))
-            self.inlet_dia.append(_spinner(f"inlet_diameter_{k}", f"hole {k + 1} ⌀ [mm]", dia, 0.05, 0.05))
+            self.inlet_dia.append(_spinner(f"inlet_diameter_{k}", f"hole {k + 1} ⌀ [mm]", dia, 0.05))
         self.outlets = []
         for sym, count, dia in d.outlets:
-            self.outlets.append((sym, Spinner(name=f"outlet_count_{sym}", title=f"outlets {sym}: count", value=count,
-                                              step=1, low=0, high=8, width=CONTROL, mode="int"),
-                                 _spinner(f"outlet_diameter_{sym}", f"{sym} ⌀ [mm]", dia, 0.05, 0.05)))
+            self.outlets.append((sym, _spinner(f"outlet_count_{sym}", f"outlets {sym}: count", count, 1, mode="int"),
+                                 _spinner(f"outlet_diameter_{sym}", f"{sym} ⌀ [mm]", dia, 0.05)))
         ns = len(d.shims_mm)
-        self.shim_count = Spinner(name="shim_count", title="shims", value=ns, step=1, low=1, high=model.MAX_SHIMS,
-                                  width=CONTROL, mode="int")
-        self.shims = [_spinner(f"shim_{k}", f"h{k + 1} [mm]", d.shims_mm[k] if k < ns else d.shims_mm[-1], 0.05, 0.01)
+        self.shim_count = _spinner("shim_count", "shims", ns, 1, mode="int")
+        self.shims = [_spinner(f"shim_{k}", f"h{k + 1} [mm]", d.shims_mm[k] if k < ns else d.shims_mm[-1], 0.05)
                       for k in range(model.MAX_SHIMS)]
-        self.T = _spinner("T", "oil temperature [°C]", d.T_degC, 5.0, -40.0, 120.0, fmt="0[.]0")
-        self.air = _spinner("air", "entrained air [%]", d.air_percent, 0.05, 0.0, 20.0)
-        self.amplitude = _spinner("amplitude", "amplitude [mm]", d.amplitude_mm, 1.0, 0.5)
-        self.velocity = _spinner("velocity", "velocity amplitude [m/s]", d.velocity_m_s, 0.01, 0.001)
+        self.T = _spinner("T", "oil temperature [°C]", d.T_degC, 5.0, fmt="0[.]0")
+        self.air = _spinner("air", "entrained air [%]", d.air_percent, 0.05)
+        self.amplitude = _spinner("amplitude", "amplitude [mm]", d.amplitude_mm, 1.0)
+        self.velocity = _spinner("velocity", "velocity amplitude [m/s]", d.velocity_m_s, 0.01)
         self.message = Div(name="message", text="", width=320, styles={"color": "#b00"})
         self.save_path = TextInput(name="save_path", title="save the drawing as", value=str(self.start.save_as),
                                    width=320)
@@ -107,6 +113,8 @@ class Explorer:
         self.save_status = Div(name="save_status", text="", width=320)
         numbers = [self.d0, self.inlet_count, self.shim_count, self.T, self.air, self.amplitude, self.velocity,
                    *self.inlet_pos, *self.inlet_dia, *self.shims, *[w for _, c, dd in self.outlets for w in (c, dd)]]
+        self.numbers = numbers
+        self._setting = False  # True while the page itself sets a box (a clamped value)
         for w in numbers:
             w.on_change("value", self._changed)
         self.save.on_click(self._save)
@@ -256,18 +264,39 @@ class Explorer:
                 f"{cells}</table>")
 
     # --- events ------------------------------------------------------------------------------
+    def clamp_inputs(self) -> list[str]:
+        """Every number box outside its range (:data:`model.RANGES`) set to the nearest end of it;
+        what the page says about each."""
+        notes = []
+        for w in self.numbers:
+            if w.value is None:
+                continue
+            value, note = model.clamp(_range_key(w.name), float(w.value), w.title)
+            if note:
+                notes.append(note)
+                self._setting = True
+                try:
+                    w.value = int(value) if w.mode == "int" else value
+                finally:
+                    self._setting = False
+        return notes
+
     def _changed(self, attr, old, new):
+        if self._setting:
+            return
+        notes = self.clamp_inputs()
         self._visibility()
         self.version += 1
+        said = "".join(f"<div style='color:#a60'>{html.escape('clamped: ' + n)}</div>" for n in notes)
         try:
             self.drawing = self.read_drawing()
             self.design = model.design_of(self.start.design, self.drawing)
             lp = model.loop(self.design, self.drawing.excitation())
         except InputError as exc:
-            self.message.text = html.escape("not updated: " + _message(exc))
+            self.message.text = said + html.escape("not updated: " + _message(exc))
             self.design = None
             return
-        self.message.text = ""
+        self.message.text = said
         self._show_loop(lp)
         version = self.version
         self.doc.add_next_tick_callback(lambda: self._later(lp, version, 0, {}))

@@ -12,6 +12,11 @@ from workbench.errors import InputError
 DEFAULT_PORT = 5006
 
 
+def ready_line(url: str) -> str:
+    """What the command prints when the page can be opened: "workbench explore: ready at <url> ..."."""
+    return f"workbench explore: ready at {url}  (Ctrl-C stops it)"
+
+
 def serve(design: str | Path | None = None, envelope: str | Path | None = None, *, address: str = "127.0.0.1",
           port: int = DEFAULT_PORT, show: bool = True, save_as: str | Path | None = None) -> int:
     """Serve the explorer until Ctrl-C (or SIGTERM); returns the exit code (0)."""
@@ -36,7 +41,8 @@ def serve(design: str | Path | None = None, envelope: str | Path | None = None, 
         raise InputError(f"cannot listen on {address}:{port} ({exc.strerror}); choose another --port") from None
     server.start()
     url = f"http://{address}:{server.port}/"
-    print(f"workbench explore: {url}  (Ctrl-C stops it)", flush=True)
+    # said once the server's loop runs and answers, not merely when its socket is bound
+    server.io_loop.add_callback(lambda: print(ready_line(url), flush=True))
     if show:
         server.io_loop.add_callback(server.show, "/")
     try:

@@ -66,19 +66,41 @@ def yield_decision(result: Result, label: str) -> dict | None:
     return None if not len(rows) else rows.iloc[0].to_dict()
 
 
-def signed_off(result: Result) -> bool:
-    """Whether P1 signs off: it meets every limit of the sign-off and, with tolerances, its
-    sequential yield decision is "signed" (interval at or above the target)."""
+def signed_off(result: Result, label: str | None = None) -> bool:
+    """Whether ``label`` (default P1) signs off: it meets every limit of the sign-off and, with
+    tolerances, its sequential yield decision is "signed" (interval at or above the target)."""
     labels = result.proposal_labels
     if not labels or result.proposals_nearest:
         return False
+    label = label or labels[0]
     crit = result.criteria
     if len(crit):
         a = assessments(crit, labels, SAME_REL)
-        if a[(a["design"] == labels[0])]["outside_limit"].any():
+        if a[(a["design"] == label)]["outside_limit"].any():
             return False
-    row = yield_decision(result, labels[0])
+    row = yield_decision(result, label)
     return row is None or row.get("decision", SIGNED) in (SIGNED, "")
+
+
+def with_design_file(result: Result) -> list[str]:
+    """The proposals the report writes a design file of (``designs/<label>.yaml``), in order."""
+    files = getattr(result, "design_files", None) or {}
+    return [lab for lab in result.proposal_labels if lab in files]
+
+
+def _proposal_number(result: Result, a, label: str) -> KeyNumber:
+    """One line of the box for a proposal besides P1: its limits and its yield decision."""
+    trial = dict(zip(result.proposal_labels, result.proposal_trials)).get(label)
+    mine = a[a["design"] == label] if a is not None else None
+    missed = [] if mine is None else list(mine[mine["outside_limit"]]["criterion"])
+    row = yield_decision(result, label)
+    parts = ["meets every limit" if not missed else f"misses {len(missed)} limit(s): " + ", ".join(missed)]
+    if row is not None:
+        parts.append(_yield_text(row))
+    ok = signed_off(result, label)
+    what = f"{label}" + (f" (trial {trial})" if trial is not None else "") + f", `designs/{label}.yaml`"
+    return KeyNumber(what, ("signed off: " if ok else "not signed off: ") + "; ".join(parts),
+                     "every limit of the sign-off", not ok)
 
 
 def _yield_text(row: dict) -> str:
@@ -175,14 +197,36 @@ def summary(result: Result) -> Summary:
         n_out = 0
     if result.proposals_nearest:
         verdict = (f"No trial of {result.n_complete} meets every constraint; the nearest is proposed. " + verdict)
+    filed = with_design_file(result)
+    others = [lab for lab in filed if lab != p1]
+    if others:  # every proposal with a design file is in the box, not P1 alone
+        extra = [_proposal_number(result, a, lab) for lab in others]
+        numbers = numbers[:max(3, MAX_NUMBERS - len(extra))] + extra
+        signed = [lab for lab in others if signed_off(result, lab)]
+        unsigned = [lab for lab in others if lab not in signed]
+        said = ([f"{_and(signed)} {'signs' if len(signed) == 1 else 'sign'} off"
+                 + (" too" if signed_off(result) else "")] if signed else []) + \
+            ([f"{_and(unsigned)} {'does' if len(unsigned) == 1 else 'do'} not sign off"] if unsigned else [])
+        verdict += f" Of the other proposals with a design file, {'; '.join(said)}."
+    released = [lab for lab in filed or [p1] if signed_off(result, lab)]
+    files = _and([f"`designs/{lab}.yaml`" for lab in released])
     if signed_off(result):
-        step = (f"Run the characteristic study on `designs/{p1}.yaml` (`design: {{base: designs/{p1}.yaml}}`, path "
-                "relative to the study file) and the sensitivity study on it before a drawing is released.")
+        step = (f"Run the characteristic study on {files} (`design: {{base: designs/{p1}.yaml}}`, path "
+                "relative to the study file) and the sensitivity study on "
+                f"{'it' if len(released) == 1 else 'each'} before a drawing is released.")
     else:
         approach, remedy = closest_approach(result)
         verdict += " " + approach
         step = f"Do not release {p1}. {remedy}"
+        if released:
+            step += (f" {_and(released)} {'signs' if len(released) == 1 else 'sign'} off: run the characteristic and "
+                     f"the sensitivity study on {files} (`design: {{base: designs/{released[0]}.yaml}}`).")
     return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
 
 
-__all__ = ["closest_approach", "flag_sentences", "shown", "signed_off", "summary", "yield_decision"]
+def _and(items) -> str:
+    items = list(items)
+    return ", ".join(items[:-1]) + " and " + items[-1] if len(items) > 1 else "".join(items)
+
+
+__all__ = ["closest_approach", "flag_sentences", "shown", "signed_off", "summary", "with_design_file", "yield_decision"]

@@ -1,0 +1,60 @@
+"""Summary boxes that hold every finding: a redesign's box names every proposal with a design file
+(not P1 alone), a Sobol' box every probability of breaking a limit the report computes. Built from
+small results, without a search or a Sobol' run."""
+
+from __future__ import annotations
+
+import types
+
+import numpy as np
+import pandas as pd
+
+from workbench.optimization.tolerances import NOT_SIGNED, SIGNED
+from workbench.studies.optimize.criteria import YIELD_CRITERION
+from workbench.studies.optimize.summary import signed_off, summary
+
+
+def _redesign(p2_plateau: float, p2_decision: str = SIGNED, files=("P1", "P2")):
+    crit = pd.DataFrame([
+        {"criterion": "envelope extension_v010 violation (T=20)", "unit": "N", "better": "lower",
+         "limit_min": np.nan, "limit_max": 1.0, "abs_tol": 1.0, "baseline": 3977.0, "P1": 0.0, "P2": 0.0},
+        {"criterion": "compression plateau at v010 (worst condition)", "unit": "N", "better": "higher",
+         "limit_min": 150.0, "limit_max": np.nan, "abs_tol": 0.0, "baseline": 297.5, "P1": 177.0, "P2": p2_plateau},
+        {"criterion": YIELD_CRITERION, "unit": "1", "better": "higher", "limit_min": 0.95, "limit_max": np.nan,
+         "abs_tol": 0.0, "baseline": 0.0, "P1": 1.0, "P2": 0.99},
+    ])
+    row = {"halved": "", "samples": 512, "passed": 512, "yield": 1.0, "yield_low": 0.9926, "yield_high": 1.0}
+    yields = pd.DataFrame([{"design": "baseline", **row, "passed": 0, "yield": 0.0, "yield_low": 0.0,
+                            "yield_high": 0.007, "decision": NOT_SIGNED},
+                           {"design": "P1", **row, "decision": SIGNED},
+                           {"design": "P2", **row, "yield": 0.99, "yield_low": 0.975, "decision": p2_decision}])
+    return types.SimpleNamespace(proposal_labels=["P1", "P2"], proposal_trials=[812, 1290], criteria=crit,
+                                 yields=yields, proposals_nearest=False, baseline_name="J6H36-02-00",
+                                 n_complete=1000, n_feasible=3, stop_reason="the trial budget",
+                                 binding_parameters=[], design_files={f: {} for f in files})
+
+
+def test_the_redesign_box_names_every_proposal_with_a_design_file():
+    res = _redesign(181.0)
+    assert signed_off(res) and signed_off(res, "P2")
+    box = summary(res)
+    assert "P2 signs off too" in box.verdict
+    p2 = [k for k in box.numbers if k.what.startswith("P2 (trial 1290)")]
+    assert len(p2) == 1 and p2[0].value.startswith("signed off: meets every limit") and not p2[0].outside
+    assert "`designs/P2.yaml`" in p2[0].what
+    assert "`designs/P1.yaml` and `designs/P2.yaml`" in box.next_step
+
+
+def test_a_proposal_that_misses_a_limit_is_named_as_such():
+    res = _redesign(120.0, NOT_SIGNED)
+    box = summary(res)
+    assert "P2 does not sign off" in box.verdict
+    p2 = next(k for k in box.numbers if k.what.startswith("P2"))
+    assert p2.outside and "misses 1 limit(s): compression plateau at v010 (worst condition)" in p2.value
+    assert "P2" not in box.next_step.split("`designs/P1.yaml`")[1]  # only what signs off is released
+    assert any(t.startswith("P2 is outside the study's limit on compression plateau") for t in box.outside)
+
+
+def test_without_a_design_file_a_proposal_is_not_in_the_box():
+    box = summary(_redesign(181.0, files=("P1",)))
+    assert not [k for k in box.numbers if k.what.startswith("P2")] and "P2" not in box.verdict
