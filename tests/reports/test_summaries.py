@@ -58,3 +58,40 @@ def test_a_proposal_that_misses_a_limit_is_named_as_such():
 def test_without_a_design_file_a_proposal_is_not_in_the_box():
     box = summary(_redesign(181.0, files=("P1",)))
     assert not [k for k in box.numbers if k.what.startswith("P2")] and "P2" not in box.verdict
+
+
+def _sobol(outside: int):
+    out = types.SimpleNamespace(column="envelope_violation@v010", envelope="target", excitation="v010",
+                                unit="N", metric="envelope_violation")
+    peak = types.SimpleNamespace(column="peak_extension_force@v010", envelope=None, excitation="v010", unit="N",
+                                 metric="peak_extension_force")
+    lim = types.SimpleNamespace(output="peak_extension_force@v010", low=None, high=38e3)
+    probs = pd.DataFrame([{"output": lim.output, "broken": 3, "valid": 128, "probability": 3 / 128,
+                           "ci_low": 0.008, "ci_high": 0.0666}])
+    idx = pd.DataFrame([{"output": "peak_extension_force@v010", "parameter": "Cd1", "ST": 0.9, "ST_conf": 0.05}])
+    method = types.SimpleNamespace(conf_level=0.95, wide_interval=0.3)
+    return types.SimpleNamespace(
+        plan=types.SimpleNamespace(limits=[lim], outputs=[peak, out], units={lim.output: "N", out.column: "N"}),
+        limit_probabilities=probs, config=types.SimpleNamespace(method=method), method="sobol",
+        nominal={lim.output: 31.6e3, out.column: 0.0}, envelope_exceedances={out.column: (outside, 128)},
+        analysis=types.SimpleNamespace(indices=idx, warnings=[], N=64), not_converged={}, designs=1216)
+
+
+def test_the_sobol_box_holds_the_probability_of_leaving_the_envelope():
+    from workbench.studies.sensitivity.summary import envelope_table
+    from workbench.studies.sensitivity.summary import summary as sobol_summary
+
+    res = _sobol(20)
+    box = sobol_summary(res)
+    env = [k for k in box.numbers if "target envelope `target`" in k.what]
+    assert len(env) == 1 and env[0].outside
+    table = envelope_table(res)  # the report's envelope_exceedance table: the box's numbers come from it
+    assert table["outside"].tolist() == [20] and table["probability"].iloc[0] == 20 / 128
+    assert env[0].value.startswith("15.6 % (95 % interval ")
+    lo, hi = table["ci_low"].iloc[0], table["ci_high"].iloc[0]
+    assert f"{100 * lo:.3g}–{100 * hi:.3g} %" in env[0].value
+    assert any("20 of 128 samples leave the target envelope `target`" in t for t in box.outside)
+    # the limits' probabilities stay: every probability of breaking a limit is in the box
+    assert any("`peak_extension_force@v010`" in k.what for k in box.numbers)
+    inside = sobol_summary(_sobol(0))
+    assert not next(k for k in inside.numbers if "target envelope" in k.what).outside

@@ -38,7 +38,7 @@ from workbench.studies.sensitivity.figures import (
 )
 from workbench.studies.sensitivity.result import Result
 from workbench.studies.sensitivity.schema import parameter_unit
-from workbench.studies.sensitivity.summary import summary
+from workbench.studies.sensitivity.summary import envelope_table, summary
 
 #: what each solver models, for the method paragraph
 SOLVER_WORDS = {
@@ -282,6 +282,11 @@ def uncertainty_section(result: Result, writer: ReportWriter) -> list[str]:
           f"![output histograms](histograms.png)\n\nHistograms: dashed lines at the {percent(band_q[0])} and "
           f"{percent(band_q[1])} % quantiles, black the nominal design, red the limits.\n"]
     md += envelope_words(result)
+    envelopes = envelope_table(result)
+    if len(envelopes):
+        md.append(f"Probability of leaving each target envelope, with its {percent(m.conf_level)} % Wilson interval "
+                  "(as in the summary box):\n")
+        md.append(writer.table("envelope_exceedance", envelopes))
     if result.limit_probabilities is not None:
         md.append("### Probability of breaking a limit\n")
         md.append(f"Share of the samples outside the limits (`broken` of `valid`), with a {percent(m.conf_level)} % "

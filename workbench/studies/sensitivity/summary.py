@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import math
 
+import pandas as pd
+
 from workbench.reports.display import number
 from workbench.reports.page import KeyNumber, Summary
-from workbench.sensitivity.methods import display_unit
+from workbench.sensitivity.methods import display_unit, wilson_interval
 from workbench.studies.sensitivity.result import Result
 
 MAX_NUMBERS = 6
@@ -37,6 +39,38 @@ def _limit_numbers(result: Result) -> tuple[list[KeyNumber], list[str]]:
     return numbers, outside
 
 
+def envelope_table(result: Result) -> pd.DataFrame:
+    """Per target envelope: the samples that leave it, of those evaluated, the probability and its
+    Wilson interval at the study's confidence (written as ``envelope_exceedance.csv``; the summary box
+    takes its numbers from it)."""
+    rows = []
+    conf = result.config.method.conf_level
+    for o in result.plan.outputs:
+        if o.column not in result.envelope_exceedances:
+            continue
+        k, n = result.envelope_exceedances[o.column]
+        lo, hi = wilson_interval(int(k), int(n), conf) if n else (math.nan, math.nan)
+        rows.append({"output": o.column, "envelope": o.envelope, "excitation": o.excitation, "outside": int(k),
+                     "valid": int(n), "probability": k / n if n else math.nan, "ci_low": lo, "ci_high": hi,
+                     "nominal_violation_N": float(result.nominal.get(o.column, math.nan))})
+    return pd.DataFrame(rows, columns=["output", "envelope", "excitation", "outside", "valid", "probability",
+                                       "ci_low", "ci_high", "nominal_violation_N"])
+
+
+def _envelope_numbers(result: Result) -> tuple[list[KeyNumber], list[str]]:
+    """The probability of leaving each target envelope, as the box shows it, and a flag where any does."""
+    numbers, outside = [], []
+    conf = f"{100 * result.config.method.conf_level:g}"
+    for r in envelope_table(result).itertuples(index=False):
+        numbers.append(KeyNumber(f"samples outside the target envelope `{r.envelope}` at `{r.excitation}`",
+                                 f"{number(100 * r.probability, 3)} % ({conf} % interval {number(100 * r.ci_low, 3)}–"
+                                 f"{number(100 * r.ci_high, 3)} %)", "0 %", r.outside > 0))
+        if r.outside > 0:
+            outside.append(f"{r.outside} of {r.valid} samples leave the target envelope `{r.envelope}` at "
+                           f"`{r.excitation}` ({number(100 * r.probability, 3)} %; column `{r.output}`).")
+    return numbers, outside
+
+
 def _top_effects(result: Result) -> list[tuple[str, str, float, float]]:
     """(output, parameter, index, half-width) of the largest effect on each output."""
     idx = result.analysis.indices
@@ -56,6 +90,8 @@ def _top_effects(result: Result) -> list[tuple[str, str, float, float]]:
 
 def summary(result: Result) -> Summary:
     numbers, outside = _limit_numbers(result)
+    env_numbers, env_outside = _envelope_numbers(result)  # every probability of breaking a limit is in the box
+    numbers, outside = numbers + env_numbers, outside + env_outside
     sobol = result.method == "sobol"
     key = "ST" if sobol else "μ*/σ"
     tops = _top_effects(result)
@@ -84,7 +120,7 @@ def summary(result: Result) -> Summary:
     if sobol and wide:
         step = (f"Increase the base samples N from {result.analysis.N} to {2 * result.analysis.N} (`method.N`) and "
                 "run again: some intervals are wider than the study asks for.")
-    elif any(n.outside for n in numbers):
+    elif any(n.outside for n in numbers):  # a broken limit or a left envelope
         step = (f"Narrow the range of {', '.join(f'`{p}`' for p in drivers[:2])} (the largest effects) or "
                 "redesign for the broken limit (a study of `kind: optimize`), and run this study again.")
     elif not sobol:
@@ -99,4 +135,4 @@ def summary(result: Result) -> Summary:
     return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
 
 
-__all__ = ["summary"]
+__all__ = ["envelope_table", "summary"]
