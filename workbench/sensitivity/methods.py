@@ -378,22 +378,14 @@ def wilson_interval(k: int, n: int, conf_level: float = 0.95) -> tuple[float, fl
     return lo, hi
 
 
-#: SI unit -> (display unit, factor) for reports
-DISPLAY = {"m": ("mm", 1e3), "N": ("kN", 1e-3), "Pa": ("MPa", 1e-6), "1": ("1", 1.0)}
-
-
-#: loop metrics of a few hundred newtons (the valve plateau, the open-holes force): shown in N, not
-#: as "0.3018 kN"
-SMALL_FORCE_METRICS = frozenset({"compression_plateau", "open_holes_force", "peak_compression_force",
-                                 "end_of_stroke_force"})
-
-
 def display_unit(unit: str, output: str = "") -> tuple[str, float]:
-    """(display unit, factor from SI) of an output's SI ``unit``; ``output`` (``metric@excitation``)
-    picks N for the low-force metrics."""
-    if unit == "N" and output.split("@")[0] in SMALL_FORCE_METRICS:
-        return "N", 1.0
-    return DISPLAY.get(unit, (unit, 1.0))
+    """(display unit, factor from SI) of an output's SI ``unit``: the reports' one display policy
+    (:func:`workbench.reports.display.display_quantity`: mm, MPa, and a force in kN or N by what it
+    is, ``output`` being ``metric@excitation``), so a quantity reads the same in every report."""
+    from workbench.reports.display import display_quantity
+
+    q = None if unit == "1" else display_quantity(unit, output)
+    return (unit, 1.0) if q is None else (q.unit, q.factor)
 
 
 def parameter_display(unit: str, name: str) -> tuple[str, float]:

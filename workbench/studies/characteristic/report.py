@@ -10,11 +10,18 @@ import pandas as pd
 
 from workbench.damper import metrics, parameter_table
 from workbench.reports import ReportWriter
-from workbench.reports.display import quantity
+from workbench.reports.display import number, percent, quantity
 from workbench.reports.figures import format_value, legend_below, mark_holes
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
 from workbench.reports.sections import inherited_values_section, relative_path
+
+PEAK = "peak_extension_force"  # the display policy shows it in kN
+
+
+def _signed_percent(share: float) -> str:
+    """A relative change in percent with its sign: "+12.3 %"."""
+    return ("+" if share > 0 else "") + percent(share)
 
 
 def section_display(sections: pd.DataFrame) -> pd.DataFrame:
@@ -61,7 +68,7 @@ def section_at(sections: pd.DataFrame, x: float) -> str:
 # --- figures -------------------------------------------------------------------------------------
 def _linear_label(result) -> str:
     kind = "bidirectional" if result.linear_bidirectional else "extension only"
-    return f"linear C = {result.linear_C_N_s_m / 1e3:.0f} kN s/m ({kind})"
+    return f"linear C = {number(result.linear_C_N_s_m / 1e3)} kN s/m ({kind})"
 
 
 def _nominal_figure(plt, result):
@@ -102,7 +109,7 @@ def _sweep_figure(plt, result):
     for r, _ in result.sweep:
         sx = r.excitation
         m = sx.last_cycle()
-        ax.plot(sx.x[m] * 1e3, r.force[0, m] / 1e3, label=f"{sx.velocity_amplitude:.2f} m/s")
+        ax.plot(sx.x[m] * 1e3, r.force[0, m] / 1e3, label=f"{number(sx.velocity_amplitude)} m/s")
     mark_holes(ax, result.design.inlet_positions[0])
     ax.set(xlabel="damper displacement x [mm]", ylabel="damper force F [kN] (tension +)",
            title="F-x loops at several velocity amplitudes (Fig. 9)")
@@ -158,22 +165,22 @@ def _loop_text(result, fd) -> str:
     where = ("after the last hole has closed, in section c-d: the pressure is still building up when the "
              "rod path is shut" if sec_d == "c-d" else f"in section {sec_d}")
     return f"""## What the loop shows (the paper's Fig. 8)
-- **a-b** (all rod orifices open, x < {first * 1e3:.1f} mm): the force stays low,
-  at most {fd.loc['open_holes_force', 'dynamic']:.0f} N, though the speed rises — the pantograph may fall fast.
-- **b-c** (holes covered one after another, {first * 1e3:.1f} to {lastpos * 1e3:.1f} mm): the force rises
-  steeply; it reaches 5 % of its rise at x = {fd.loc['cushion_onset', 'dynamic'] * 1e3:.2f} mm.
-- The dynamic peak, **{peak_d / 1e3:.1f} kN at x = {x_peak_d * 1e3:.2f} mm**, lies {where}.
-  Quasi-statically the peak is {peak_q / 1e3:.1f} kN at {x_peak_q * 1e3:.2f} mm (section {sec_q}):
-  the oil's compressibility ({design.eps0[0] * 100:.3g} % entrained air, bulk modulus
-  {design.beta_e0[0] / 1e9:.1f} GPa) delays the pressure build-up in the shrinking extension chamber and
-  changes the peak by {100 * (peak_d / peak_q - 1):+.0f} % — the paper's "dynamic hysteresis".
-- **c-d** (only d0 left, x > {lastpos * 1e3:.1f} mm): the speed falls to zero at the end of stroke and the
-  force with it ({fd.loc['end_of_stroke_force', 'dynamic']:.0f} N at point d).
+- **a-b** (all rod orifices open, x < {quantity(first, 'm')}): the force stays low,
+  at most {quantity(fd.loc['open_holes_force', 'dynamic'], 'N', of='open_holes_force')}, though the speed rises — the pantograph may fall fast.
+- **b-c** (holes covered one after another, {number(first * 1e3)} to {quantity(lastpos, 'm')}): the force rises
+  steeply; it reaches 5 % of its rise at x = {quantity(fd.loc['cushion_onset', 'dynamic'], 'm')}.
+- The dynamic peak, **{quantity(peak_d, 'N', of=PEAK)} at x = {quantity(x_peak_d, 'm')}**, lies {where}.
+  Quasi-statically the peak is {quantity(peak_q, 'N', of=PEAK)} at {quantity(x_peak_q, 'm')} (section {sec_q}):
+  the oil's compressibility ({percent(design.eps0[0])} entrained air, bulk modulus
+  {number(design.beta_e0[0] / 1e9)} GPa) delays the pressure build-up in the shrinking extension chamber and
+  changes the peak by {_signed_percent(peak_d / peak_q - 1)} — the paper's "dynamic hysteresis".
+- **c-d** (only d0 left, x > {quantity(lastpos, 'm')}): the speed falls to zero at the end of stroke and the
+  force with it ({quantity(fd.loc['end_of_stroke_force', 'dynamic'], 'N', of='end_of_stroke_force')} at point d).
 - **d-e-a** (compression): the shim-stack valve acts as a relief valve; the force is low,
-  {fd.loc['compression_plateau', 'dynamic']:.0f} N (median over \\|v\\| ≥ v_max/2), spread
-  {100 * fd.loc['compression_plateau_spread', 'dynamic']:.0f} % over that window (valve flow ~ P^1.5).
+  {quantity(fd.loc['compression_plateau', 'dynamic'], 'N', of='compression_plateau')} (median over \\|v\\| ≥ v_max/2), spread
+  {percent(fd.loc['compression_plateau_spread', 'dynamic'])} over that window (valve flow ~ P^1.5).
 
-Energy dissipated per cycle: {fd.loc['energy_per_cycle', 'dynamic']:.1f} J (dynamic).
+Energy dissipated per cycle: {quantity(fd.loc['energy_per_cycle', 'dynamic'], 'J')} (dynamic).
 """
 
 
@@ -188,15 +195,15 @@ def _rated_flags(result) -> list[str]:
     lines = []
     if nominal > 1.0:
         lines.append(f"At the nominal excitation the chamber pressure reaches {quantity(nominal * rated, 'Pa')}, "
-                     f"{nominal:.2f} × the rated pressure of {quantity(rated, 'Pa')} ({source}).")
+                     f"{number(nominal, 3)} × the rated pressure of {quantity(rated, 'Pa')} ({source}).")
     if len(over):
-        speeds = ", ".join(f"{v:.2f}" for v in over["velocity_amplitude_m_s"])
+        speeds = ", ".join(number(v) for v in over["velocity_amplitude_m_s"])
         lines.append(f"Above the rated pressure of {quantity(rated, 'Pa')} in the velocity sweep at {speeds} m/s "
-                     f"(up to {over['rated_pressure_ratio'].max():.2f} × rated): the damper would need a relief "
+                     f"(up to {number(over['rated_pressure_ratio'].max(), 3)} × rated): the damper would need a relief "
                      "valve (`relief_pressure`) or a higher rating there.")
     bad = fv[~fv["converged"].astype(bool)]
     if len(bad):
-        lines.append("The solver did not converge at " + ", ".join(f"{v:.2f}" for v in bad["velocity_amplitude_m_s"])
+        lines.append("The solver did not converge at " + ", ".join(number(v) for v in bad["velocity_amplitude_m_s"])
                      + " m/s (velocity sweep).")
     return lines
 
@@ -204,11 +211,13 @@ def _rated_flags(result) -> list[str]:
 def _sweep_text(result) -> str:
     fv = result.sweep_figures
     lo, hi = fv.iloc[0], fv.iloc[-1]
-    return (f"From {lo['velocity_amplitude_m_s']:.2f} to {hi['velocity_amplitude_m_s']:.2f} m/s the peak extension "
-            f"force goes from {lo['peak_extension_force'] / 1e3:.1f} to {hi['peak_extension_force'] / 1e3:.1f} kN "
-            f"and the compression plateau from {lo['compression_plateau']:.0f} to {hi['compression_plateau']:.0f} N; "
-            f"the largest chamber pressure is {fv['max_pressure'].max() / 1e6:.1f} MPa "
-            f"(at {fv.loc[fv['max_pressure'].idxmax(), 'velocity_amplitude_m_s']:.2f} m/s); against the rated pressure: "
+    return (f"From {number(lo['velocity_amplitude_m_s'])} to {number(hi['velocity_amplitude_m_s'])} m/s the peak "
+            f"extension force goes from {quantity(lo['peak_extension_force'], 'N', of=PEAK)} to "
+            f"{quantity(hi['peak_extension_force'], 'N', of=PEAK)} and the compression plateau from "
+            f"{quantity(lo['compression_plateau'], 'N')} to {quantity(hi['compression_plateau'], 'N')}; "
+            f"the largest chamber pressure is {quantity(fv['max_pressure'].max(), 'Pa')} "
+            f"(at {number(fv.loc[fv['max_pressure'].idxmax(), 'velocity_amplitude_m_s'])} m/s); against the rated "
+            "pressure: "
             "see *Outside a limit or flagged*.\n")
 
 
@@ -240,17 +249,17 @@ def _summary(result, fd) -> Summary:
     flags = _rated_flags(result)
     over = nominal_p > rated or sweep_p > rated
     numbers = [
-        KeyNumber("peak extension force (dynamic)", f"{quantity(fd.loc['peak_extension_force', 'dynamic'], 'N')} "
+        KeyNumber("peak extension force (dynamic)", f"{quantity(fd.loc['peak_extension_force', 'dynamic'], 'N', of=PEAK)} "
                   f"at x = {quantity(fd.loc['cushion_peak_position', 'dynamic'], 'm')}"),
         KeyNumber("compression plateau (shim-stack valve)", quantity(fd.loc["compression_plateau", "dynamic"], "N")),
         KeyNumber("largest chamber pressure, nominal excitation", quantity(nominal_p, "Pa"),
                   f"≤ {quantity(rated, 'Pa')} (rated)", nominal_p > rated),
-        KeyNumber(f"largest chamber pressure, velocity sweep (at {v_sweep:.2f} m/s)", quantity(sweep_p, "Pa"),
+        KeyNumber(f"largest chamber pressure, velocity sweep (at {number(v_sweep)} m/s)", quantity(sweep_p, "Pa"),
                   f"≤ {quantity(rated, 'Pa')} (rated)", sweep_p > rated),
         KeyNumber("energy dissipated per cycle", quantity(fd.loc["energy_per_cycle", "dynamic"], "J")),
     ]
     verdict = (f"At {result.excitation.label} the damper peaks at "
-               f"{quantity(fd.loc['peak_extension_force', 'dynamic'], 'N')} at x = "
+               f"{quantity(fd.loc['peak_extension_force', 'dynamic'], 'N', of=PEAK)} at x = "
                f"{quantity(fd.loc['cushion_peak_position', 'dynamic'], 'm')} (section "
                f"{section_at(result.sections, fd.loc['cushion_peak_position', 'dynamic'])}) "
                f"with a {quantity(fd.loc['compression_plateau', 'dynamic'], 'N')} compression plateau; "
@@ -288,9 +297,9 @@ def write(result, context) -> None:
     md_readings = "" if result.readings.empty else out.table("readings_of_eq12", readings_display(result.readings))
     fd = result.loop_figures.set_index("metric")
     intro = (f"Study file: `{relative_path(context.study_path)}`. Excitation: {ex.label} (velocity amplitude "
-             f"{ex.velocity_amplitude:.3f} m/s), T = {design.T[0]:.1f} °C, eps0 = {design.eps0[0] * 100:.3f} %. "
+             f"{number(ex.velocity_amplitude)} m/s), T = {number(design.T[0])} °C, eps0 = {percent(design.eps0[0])}. "
              f"Reading of eq. (12): **{design.flow_network}** network, **{design.shielding}** shielding law. "
-             f"Valve coefficients used: Ce = {design.Ce[0]:.4f} ({design.info['Ce'].provenance}); "
+             f"Valve coefficients used: Ce = {number(design.Ce[0])} ({design.info['Ce'].provenance}); "
              + (f"the shim stack as built: its lift against pressure is the table of {_knots(design)} knots computed "
                 "from the stack's contact mechanics (workbench.shim.contact), in place of eq. (17)'s Cw."
                 if "valve_lift_table" in design.params else
@@ -323,10 +332,10 @@ nonlinear damper gives {quantity(abs(fd.loc['open_holes_force', 'dynamic']), 'N'
                          Figure("fv_characteristic.png", "peak force against velocity amplitude"),
                          Figure("fx_linear_vs_nonlinear.png", "nonlinear against the conventional linear damper")])
     write_page(out, page)
-    context.headline = (f"peak {fd.loc['peak_extension_force', 'dynamic'] / 1e3:.1f} kN at "
-                        f"{fd.loc['cushion_peak_position', 'dynamic'] * 1e3:.1f} mm; compression plateau "
-                        f"{fd.loc['compression_plateau', 'dynamic']:.0f} N; "
-                        f"{fd.loc['energy_per_cycle', 'dynamic']:.0f} J per cycle")
+    context.headline = (f"peak {quantity(fd.loc['peak_extension_force', 'dynamic'], 'N', of=PEAK)} at "
+                        f"{quantity(fd.loc['cushion_peak_position', 'dynamic'], 'm')}; compression plateau "
+                        f"{quantity(fd.loc['compression_plateau', 'dynamic'], 'N')}; "
+                        f"{quantity(fd.loc['energy_per_cycle', 'dynamic'], 'J')} per cycle")
 
 
 __all__ = ["section_at", "section_display", "write"]

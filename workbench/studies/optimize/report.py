@@ -9,10 +9,11 @@ import yaml
 
 from workbench.optimization.proposals import change_list
 from workbench.reports import ReportWriter
+from workbench.reports.display import display_quantity, quantity
 from workbench.reports.figures import EnvelopeBand, LoopCurve, format_value, fx_loop_figure, legend_below
 from workbench.reports.page import Figure, Page, Section, run_warnings, take_figures, write_page
 from workbench.reports.plotting import pyplot
-from workbench.reports.sections import design_title, display_columns, relative_path
+from workbench.reports.sections import design_title, relative_path
 from workbench.reports.writer import markdown_table
 from workbench.studies.base import StudyContext
 from workbench.studies.optimize.criteria import REL_FLOOR, YIELD_CRITERION, assessments
@@ -24,7 +25,6 @@ SOBOL_NEGLIGIBLE = 0.05  # total-index sums below this apportion nothing
 SOBOL_FEW = 0.05         # fewer than this share of the Saltelli samples outside the envelope: no apportioning
 PARETO_SHOWN = 40      # rows of the Pareto set shown in the report (pareto.csv holds them all)
 SAME_REL = 1.0e-3      # relative slack of the limit checks (a value this close to its bound is at it)
-DISPLAY = {"Pa": (1e-6, "MPa"), "m": (1e3, "mm"), "N": (1.0, "N")}  # SI -> display units in prose
 
 
 def _label(c: dict) -> str:
@@ -40,19 +40,16 @@ def _percent(share: float) -> str:
 def _quantity(value: float, unit: str, criterion: str = "") -> str:
     if criterion == YIELD_CRITERION:
         return _percent(value)
-    scale, shown = DISPLAY.get(unit, (1.0, unit))
-    text = format_value(float(value) * scale, 4)
-    return f"{text} {shown}".strip()
+    return quantity(float(value), unit, of=criterion)
 
 
 def _display_row_scale(r, labels) -> tuple[float, str]:
-    """(factor, unit) a sign-off row is shown in: MPa, mm, kN for forces of 10 kN or more, % for the yield."""
+    """(factor, unit) a sign-off row is shown in: the display policy's unit of its quantity (MPa, mm,
+    kN for a peak extension force, N for every other force: :func:`display_quantity`), % for the yield."""
     if r["criterion"] == YIELD_CRITERION:
         return 100.0, "%"
-    if r["unit"] == "N":
-        big = max((abs(float(r[c])) for c in ["baseline", *labels] if np.isfinite(float(r[c]))), default=0.0)
-        return (1e-3, "kN") if big >= 1e4 else (1.0, "N")
-    return DISPLAY.get(r["unit"], (1.0, r["unit"]))
+    q = display_quantity(r["unit"], r["criterion"])
+    return (1.0, r["unit"]) if q is None else (q.factor, q.unit)
 
 
 def _signoff_shown(table: pd.DataFrame, labels) -> pd.DataFrame:
@@ -281,7 +278,7 @@ def _proposals_section(result: Result, out: ReportWriter) -> list[str]:
              "resolution; as an objective it would spread the search over count levels at the coarse resolution); "
              "it breaks ties in the ranking after the objectives.")
     md = ["## Proposals", "", f"{which} Baseline {result.baseline_name} for comparison.", "",
-          out.table("proposals", result.proposals, shown=display_columns(result.proposals)), ""]
+          out.table("proposals", result.proposals), ""]
     md += _change_lists(result)
     md += _families_text(result, out)
     md += ["### Across the robust set", "", out.table("robust_set", result.robust_set), ""]

@@ -22,7 +22,8 @@ def shown(value: float, unit: str, criterion: str = "") -> str:
         return percent(value)
     if not np.isfinite(float(value)):
         return "—"
-    return quantity(float(value), unit) if unit in ("N", "Pa", "m", "s", "J") else f"{number(float(value))} {unit}"
+    return quantity(float(value), unit, of=criterion) if unit in ("N", "Pa", "m", "s", "J") else \
+        f"{number(float(value))} {unit}"
 
 
 def _limit(r) -> str:
