@@ -165,6 +165,12 @@ def difference(value_si, unit: str, scale_si: float = 0.0, digits: int | None = 
     return f"{number(float(value_si) * q.factor, digits or q.digits, res)} {q.unit}"
 
 
+def signed(value, digits: int = DIGITS) -> str:
+    """A change with its sign, for prose: "+12.5", "-3.1", "0"."""
+    text = number(value, digits)
+    return "+" + text if isinstance(value, (int, float, np.integer, np.floating)) and value > 0 else text
+
+
 def percent(share: float, digits: int = 3) -> str:
     """A share (0..1) in percent: "51.9 %"."""
     return f"{number(100.0 * float(share), digits)} %"
@@ -314,4 +320,4 @@ def page_table(df: pd.DataFrame, index: bool = False, max_columns: int = MAX_COL
 __all__ = ["DIFFERENCE_WORDS", "KN_FORCES", "MAX_COLUMNS", "MODEL_RESOLUTION", "QUANTITIES", "ROUND_OFF", "Quantity",
            "difference",
            "display_frame", "display_quantity", "force_quantity", "is_difference", "number", "page_table", "parts",
-           "percent", "quantity", "without_e_notation"]
+           "percent", "quantity", "signed", "without_e_notation"]

@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from workbench.reports.display import number
+
 ROOT = Path(__file__).resolve().parents[2]  # the checkout: sources are named relative to it
 
 
@@ -72,7 +74,7 @@ def failures_section(counts: Mapping[str, int], total: int, what: str = "designs
         return ["## Numerical failures", "", f"None: every one of the {total} {what} converged.", ""]
     lines = ["## Numerical failures", ""]
     for k, v in failed.items():
-        lines.append(f"- {k}: {v} of {total} {what} did not converge ({100 * v / max(total, 1):.2g} %); "
+        lines.append(f"- {k}: {v} of {total} {what} did not converge ({number(100 * v / max(total, 1), 2)} %); "
                      "they are left out of the statistics and counted here.")
     return lines + [""]
 
@@ -82,8 +84,10 @@ def design_title(name: str, overrides: Mapping[str, tuple[float, float, str]] | 
     base value. ``overrides``: {parameter: (value, base value, display unit)} in display units."""
     if not overrides:
         return name
-    parts = [f"{k} = {v:.4g}{' ' + u if u and u != '1' else ''} (base {b:.4g}{' ' + u if u and u != '1' else ''})"
-             for k, (v, b, u) in overrides.items()]
+    def unit(u: str) -> str:
+        return " " + u if u and u != "1" else ""
+
+    parts = [f"{k} = {number(v, 4)}{unit(u)} (base {number(b, 4)}{unit(u)})" for k, (v, b, u) in overrides.items()]
     return f"{name} with " + ", ".join(parts)
 
 

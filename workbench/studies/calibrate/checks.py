@@ -65,7 +65,7 @@ def _comparison_sentence(result: Result) -> str:
         return (f"Of the {len(r)} model forms fitted the data support {best['solver']} (ranked first by {by}; "
                 f"{second['solver']} is {number(second['delta_aic'], 3)} higher in AIC).")
     return (f"The data cannot tell {best['solver']} from {second['solver']} (AIC {number(second['delta_aic'], 2)} "
-            f"apart, below {AIC_REJECT:g}); {best['solver']} ranks first by {by}, and the spread of the estimates "
+            f"apart, below {number(AIC_REJECT)}); {best['solver']} ranks first by {by}, and the spread of the estimates "
             "between the forms is part of their intervals.")
 
 
@@ -102,8 +102,8 @@ def _flag_sentence(result: Result, r) -> str:
     unit = "" if str(r["unit"]) in ("1", "") else f" {r['unit']}"
     parts = []
     if r["moves_between_forms"]:
-        parts.append(f"moves by {r['spread']:.4g}{unit} between the model forms, more than its interval "
-                     f"half-width {r['half_width']:.2g}{unit}")
+        parts.append(f"moves by {number(r['spread'], 4)}{unit} between the model forms, more than its interval "
+                     f"half-width {number(r['half_width'], 2)}{unit}")
     if r["moved_loo"]:
         parts.append(f"moves in the refit without {r['moved_loo']} by more than a refit on fewer data does by chance")
     return f"{r['parameter']} is not identified independently of the model form: it " + " and ".join(parts) + \
@@ -159,11 +159,11 @@ def _interval_shown(s: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for _, r in s.iterrows():
         rows.append({"parameter": r["parameter"], "estimate": format_value(r["estimate"]),
-                     "Jacobian": f"[{r['jacobian_low']:.5g}, {r['jacobian_high']:.5g}]",
-                     "HAC (Newey-West)": f"[{r['hac_low']:.5g}, {r['hac_high']:.5g}]",
-                     "block bootstrap": (f"[{r['bootstrap_low']:.5g}, {r['bootstrap_high']:.5g}]"
+                     "Jacobian": f"[{number(r['jacobian_low'], 5)}, {number(r['jacobian_high'], 5)}]",
+                     "HAC (Newey-West)": f"[{number(r['hac_low'], 5)}, {number(r['hac_high'], 5)}]",
+                     "block bootstrap": (f"[{number(r['bootstrap_low'], 5)}, {number(r['bootstrap_high'], 5)}]"
                                          if np.isfinite(r["bootstrap_low"]) else "not run"),
-                     "signed": f"[{r['ci_low']:.5g}, {r['ci_high']:.5g}]", "basis": r["basis"],
+                     "signed": f"[{number(r['ci_low'], 5)}, {number(r['ci_high'], 5)}]", "basis": r["basis"],
                      "widened by": r["widened_by"] or "—", "signed / Jacobian": r["optimism"]})
     return pd.DataFrame(rows)
 
@@ -240,7 +240,7 @@ def _bootstrap_words(result: Result) -> str:
     cfg, opt = result.config, result.optimizer
     if not opt.get("bootstrap"):
         return "not run (set `bootstrap: N` and `bootstrap_block_s`)"
-    block = f"blocks of {cfg.bootstrap_block_s:g} s" if cfg.bootstrap_block_s > 0 else "single samples"
+    block = f"blocks of {number(cfg.bootstrap_block_s)} s" if cfg.bootstrap_block_s > 0 else "single samples"
     return f"{opt['bootstrap']} refits resampling each test's residuals in {block} (seed {cfg.seed})"
 
 
@@ -266,7 +266,7 @@ def _form_lines(result: Result, md) -> list[str]:
     out = ["### Model-form comparison", "",
            f"{_comparison_sentence(result)} Ranked by the held-out error (`heldout_score`, the mean over the held-out "
            "tests of (prediction RMS / noise)^2; AIC with one test); AIC and BIC from the full fits (Gaussian "
-           f"residuals, each test its own variance). A form {AIC_REJECT:g} or more above the best in AIC, with a worse "
+           f"residuals, each test its own variance). A form {number(AIC_REJECT)} or more above the best in AIC, with a worse "
            "held-out error, is not supported by the data and leaves the intervals alone.", "", md["ranking"], "",
            "The estimates in each form, and how far they move between all forms (`spread_all_forms`) and between "
            "the supported ones (`spread`, which widens an interval when it exceeds `half_width`):", "", md["spread"], ""]

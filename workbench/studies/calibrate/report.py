@@ -20,7 +20,7 @@ from workbench.identification import (
     parameter_file_text,
 )
 from workbench.reports import ReportWriter
-from workbench.reports.display import percent, quantity
+from workbench.reports.display import number, percent, quantity
 from workbench.reports.figures import LoopCurve, format_value, fx_loop_figure
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
@@ -137,12 +137,12 @@ def _provenance(result: Result, study: str, data: str) -> dict[str, str]:
         name = "Ce" if r["parameter"] == VALVE_GAIN else r["parameter"]
         if r["status"] == "identified":
             half = max(r["ci_high"] - r["estimate"], r["estimate"] - r["ci_low"])
-            text = (f"calibrated by study {study} on {data} ({result.solver} model), {r['estimate']:.5g} ± "
-                    f"{half:.2g}{_unit(r['unit'])} ({conf:.0%} interval [{r['ci_low']:.5g}, {r['ci_high']:.5g}], "
+            text = (f"calibrated by study {study} on {data} ({result.solver} model), {number(r['estimate'], 5)} ± "
+                    f"{number(half, 2)}{_unit(r['unit'])} ({conf:.0%} interval [{number(r['ci_low'], 5)}, {number(r['ci_high'], 5)}], "
                     f"{r['interval_basis']})")
             if r["parameter"] == VALVE_GAIN:
                 text = (f"{text.replace(' on ', ' (valve gain G = Ce*Cw) on ', 1)}; Ce = G / Cw with Cw = "
-                        f"{float(design.params['Cw'][0]):.4g} m^4 kept")
+                        f"{number(float(design.params['Cw'][0]), 4)} m^4 kept")
         else:
             base = start.info[name].provenance if name in start.info else ""
             text = (f"{base}; held at this value by study {study} (unidentifiable from {data}: "
@@ -172,17 +172,17 @@ def _estimate_lines(result: Result) -> list[str]:
     for _, r in result.estimates.iterrows():
         name = r["parameter"]
         if r["status"] == "identified":
-            lines.append(f"- **{name}** = {r['estimate']:.5g}{_unit(r['unit'])}, {conf:.0%} interval "
-                         f"[{r['ci_low']:.5g}, {r['ci_high']:.5g}] (+/- {100 * r['relative_ci']:.2g} %)"
+            lines.append(f"- **{name}** = {number(r['estimate'], 5)}{_unit(r['unit'])}, {conf:.0%} interval "
+                         f"[{number(r['ci_low'], 5)}, {number(r['ci_high'], 5)}] (+/- {number(100 * r['relative_ci'], 2)} %)"
                          + (f" — **{r['caution']}**: {r['caution_reason']}. Next step: {r['caution_next_step']}."
                             if r.get("caution") else ""))
         else:
             lines.append(f"- **{name}: unidentifiable** from these data — {r['reason']}; held at "
-                         f"{r['estimate']:.5g}{_unit(r['unit'])} (its starting value), not fitted")
+                         f"{number(r['estimate'], 5)}{_unit(r['unit'])} (its starting value), not fitted")
     e = result.estimates.set_index("parameter")
     if "Cd2" in e.index and VALVE_GAIN in e.index:
         lines += ["", "Cd2 and the valve gain G enter the model only as their product (eq. 18 times eq. 17): "
-                  f"the data determine Cd2*G = {e.loc['Cd2', 'estimate'] * e.loc[VALVE_GAIN, 'estimate']:.5g} m^4; "
+                  f"the data determine Cd2*G = {number(e.loc['Cd2', 'estimate'] * e.loc[VALVE_GAIN, 'estimate'], 5)} m^4; "
                   "the unidentifiable one is held at its starting value and the other carries the product."]
     return lines
 
@@ -197,7 +197,7 @@ def _recovery_lines(result: Result, md: str) -> list[str]:
     missed = rec[rec["true_inside_interval"].eq(False)]
     if len(missed):
         lines += [f"**The true value lies outside the {result.config.confidence:.0%} interval for "
-                  f"{', '.join(missed['parameter'])}** ({', '.join(f'{e:.2g}' for e in missed['error_in_std_errors'])} "
+                  f"{', '.join(missed['parameter'])}** ({', '.join(f'{number(e, 2)}' for e in missed['error_in_std_errors'])} "
                   "standard errors off).", ""]
     elif rec["true_inside_interval"].eq(True).all():
         lines += [f"Every true value lies inside its {result.config.confidence:.0%} interval.", ""]
@@ -221,7 +221,7 @@ def _start_lines(result: Result) -> list[str]:
     worse = t[t["rms_first_pass_quasi_static_N"] > t["rms_initial_N"]]
     if len(worse):
         err = result.first_pass_error.set_index("test_id")
-        items = ", ".join(f"{tid}: {r['rms_first_pass_quasi_static_N']:.4g} N against {r['rms_initial_N']:.4g} N"
+        items = ", ".join(f"{tid}: {number(r['rms_first_pass_quasi_static_N'], 4)} N against {number(r['rms_initial_N'], 4)} N"
                           for tid, r in worse.iterrows())
         lines += [f"**The convex first pass fits worse than the starting values** on {len(worse)} of {len(t)} "
                   f"test(s) when each is simulated the way it was made — the first-pass values in the quasi-static "
@@ -230,9 +230,9 @@ def _start_lines(result: Result) -> list[str]:
         for tid in worse.index:
             e = err.loc[tid]
             near = (e["x_low_m"] - 1e-3 <= result.last_hole_m <= e["x_high_m"] + 1e-3)
-            where = (f"at x = {1e3 * e['x_low_m']:.3g}..{1e3 * e['x_high_m']:.3g} mm"
-                     + (f", just past the last inlet hole (x = {1e3 * result.last_hole_m:.3g} mm)" if near else ""))
-            why.append(f"{tid}: {100 * e['share']:.0f} % of the squared error in {100 * e['sample_fraction']:.2g} % "
+            where = (f"at x = {number(1e3 * e['x_low_m'], 3)}..{number(1e3 * e['x_high_m'], 3)} mm"
+                     + (f", just past the last inlet hole (x = {number(1e3 * result.last_hole_m, 3)} mm)" if near else ""))
+            why.append(f"{tid}: {number(100 * e['share'])} % of the squared error in {number(100 * e['sample_fraction'], 2)} % "
                        f"of the samples, {where}")
         lines += ["Why: the quasi-static model has no oil compressibility, so its force follows the orifice "
                   "area at once, while the measured force (like the dynamic model's) builds up over the time the "
@@ -240,10 +240,10 @@ def _start_lines(result: Result) -> list[str]:
                   "; ".join(why) + "). The first pass needs only the steady parts of the record, which is why its "
                   "parameter values can be good while its own model fits badly.", ""]
     if np.isfinite(c.get("cost_first_pass", np.nan)):
-        items = ", ".join(f"{tid}: {r[own]:.4g} N (starting values {r['rms_initial_N']:.4g} N)" for tid, r in t.iterrows())
+        items = ", ".join(f"{tid}: {number(r[own], 4)} N (starting values {number(r['rms_initial_N'], 4)} N)" for tid, r in t.iterrows())
         better = c["cost_first_pass"] <= c["cost_initial"]
         lines += [f"Simulated with the refinement's {solver} model, the first-pass values give RMS {items}; "
-                  f"weighted sum of squares {c['cost_first_pass']:.4g} against {c['cost_initial']:.4g} for the "
+                  f"weighted sum of squares {number(c['cost_first_pass'], 4)} against {number(c['cost_initial'], 4)} for the "
                   f"starting values. The refinement starts from the better of the two: **{c['start']}**"
                   + ("." if better else " (the first pass is worse in this model too, and is not used)."), ""]
     return lines
@@ -257,7 +257,7 @@ def _fit_lines(result: Result, md: dict, figures) -> list[str]:
     worse = t[t["rms_fitted_N"] > t["rms_initial_N"]]
     if len(worse):
         lines += [f"**The fit is worse than the starting values on {', '.join(worse.index)}** (RMS "
-                  + ", ".join(f"{r['rms_fitted_N']:.4g} N against {r['rms_initial_N']:.4g} N" for _, r in worse.iterrows())
+                  + ", ".join(f"{number(r['rms_fitted_N'], 4)} N against {number(r['rms_initial_N'], 4)} N" for _, r in worse.iterrows())
                   + "): the tests are weighted against each other, and these lose to the others.", ""]
     lines += ["`residual_scale_sigma_N` is the sigma_test each test's residuals are divided by in the fit "
               f"({result.config.weighting} weighting); residuals (fitted minus measured) under *Figures*.", ""]
@@ -286,12 +286,12 @@ def _method_lines(result: Result, md_stages: str) -> list[str]:
         "     (Cd1, Cd2*G) given P^ (Cd1 from the extension stage), on |v|-bins of averaged force with",
         "     effective-variance weights; K = Cd2*G > 0.",
         "   Stage results:", "", md_stages,
-        f"2. **Refinement on the full dynamic model** (compressible oil, implicit BDF2, step <= {cfg.max_step_s:g} s",
+        f"2. **Refinement on the full dynamic model** (compressible oil, implicit BDF2, step <= {number(cfg.max_step_s)} s",
         f"   between the samples, x interpolated by a cubic spline): {opt['refinement']}; residual = simulated",
         "   minus measured force at every measured sample, weighted per test by 1/sigma_test",
         f"   ({cfg.weighting}); the perturbed parameter sets of each Jacobian are simulated as one batch of",
         f"   designs. {opt['function_evaluations']} residual and {opt['jacobian_evaluations']} Jacobian evaluations,",
-        f"   {opt['simulated_designs']} simulated design-segments, {opt['seconds']:.1f} s; last status: {opt['message']}",
+        f"   {opt['simulated_designs']} simulated design-segments, {number(opt['seconds'])} s; last status: {opt['message']}",
         "",
     ]
 
@@ -388,7 +388,7 @@ def write(result: Result, ctx: StudyContext) -> None:
             "- The Jacobian intervals assume independent residuals; model error makes residuals correlated in",
             "  time, which the HAC and block-bootstrap intervals allow for; a bias a model form puts into every",
             "  test alike is only seen by fitting other forms (the model-form comparison).",
-            f"- Friction sign regularised as tanh(v / {1e3 * DEFAULT_FRICTION_VELOCITY:g} mm/s) (dynamic solver)."])),
+            f"- Friction sign regularised as tanh(v / {number(1e3 * DEFAULT_FRICTION_VELOCITY)} mm/s) (dynamic solver)."])),
     ]
     intro = (f"Study file: `{relative_path(ctx.study_path)}`. Bench data: `{cfg.data.path or result.data.label}` "
              f"({result.n_tests} test(s), {result.n_samples} samples; time {', '.join(result.time_sources)}); what "

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.reports import ReportWriter
-from workbench.reports.display import number, quantity
+from workbench.reports.display import number, quantity, signed
 from workbench.reports.figures import LoopCurve, fx_loop_figure
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
@@ -65,7 +65,7 @@ def stack_lines(result: Result, md_curve: str) -> list[str]:
     what = ("the study's `shim_stack` (as built)" if cfg.shim_stack is not None
             else "the design's stack of equal shims (eq. 17: a straight line, Cw)")
     k = result.stack_curve["stiffness_MPa_per_mm"].to_numpy()
-    knee = (f"The tangent stiffness goes from {k[0]:.4g} to {k[-1]:.4g} MPa/mm over the pressures shown"
+    knee = (f"The tangent stiffness goes from {number(k[0], 4)} to {number(k[-1], 4)} MPa/mm over the pressures shown"
             + (" (a knee: a gap closes)." if abs(k[-1] / k[0] - 1.0) > 0.01 else " (linear)."))
     lines = ["## The compression stack: lift against pressure",
              f"Stack: {what}, {s['n_shims']} shims; each shim an annular Kirchhoff plate clamped at r0, shims in",
@@ -90,15 +90,15 @@ def _lift_figure(result: Result, out: ReportWriter) -> None:
         style = "-" if label.startswith("paper") else "--"
         ax_p.plot(r_mm, p, style, label=label)
         ax_w.plot(r_mm, result.profile_lift[label] * 1e6, style,
-                  label=f"{label}: w(r_s) = {result.profile_outer_lift[label] * 1e6:.2f} um")
+                  label=f"{label}: w(r_s) = {number(result.profile_outer_lift[label] * 1e6)} um")
     tab = result.table_lift_fea * 1e6 * p_mpa * 1e6  # um at the profile pressure
     if np.isfinite(tab):
-        ax_w.axhline(tab, color="k", lw=0.8, ls=":", label=f"table FEA lift at r_s ({tab:.2f} um)")
+        ax_w.axhline(tab, color="k", lw=0.8, ls=":", label=f"table FEA lift at r_s ({number(tab)} um)")
     for r in (r1, r2):
         ax_p.axvline(r * 1e3, color="gray", lw=0.5)
         ax_w.axvline(r * 1e3, color="gray", lw=0.5)
     ax_p.set(ylabel="pressure p(r) / P [-]",
-             title=f"shim-stack pressure fields and lift profiles (P = {p_mpa:g} MPa)")
+             title=f"shim-stack pressure fields and lift profiles (P = {number(p_mpa)} MPa)")
     ax_p.legend(fontsize=8)
     ax_w.set(xlabel="radius r [mm] (clamped at r0, free at r_s)", ylabel="lift w(r) [um] (Kirchhoff)")
     ax_w.legend(fontsize=8)
@@ -119,8 +119,8 @@ def _intro(result: Result, ctx: StudyContext, md_geo: str) -> list[str]:
     return [
         f"# {title}: the compression shim-stack valve, Cw and Ce (sec. 2.2.5.2)", "",
         f"Study file: `{relative_path(ctx.study_path)}`. Shim stack: {h.size} shims, "
-        f"{', '.join(f'{x * 1e3:g}' for x in h)} mm,",
-        f"clamped at r0 = {r0 * 1e3:g} mm, free at r_s = {rs * 1e3:g} mm, E = {E / 1e9:g} GPa, nu = {nu:g}, "
+        f"{', '.join(f'{number(x * 1e3)}' for x in h)} mm,",
+        f"clamped at r0 = {number(r0 * 1e3)} mm, free at r_s = {number(rs * 1e3)} mm, E = {number(E / 1e9)} GPa, nu = {number(nu)}, "
         f"{cfg.stack} stack",
         "(free-sliding shims bend together, stiffness E sum(h^3)/(12(1-nu^2)), the assumption behind eq. (17)).",
         "Plate solver: exact axisymmetric Kirchhoff solution of eqs. (15)-(16) (`workbench.shim`).",
@@ -142,16 +142,16 @@ def _cw_ce_lines(result: Result, md: dict) -> list[str]:
         "`Cw = w(r_s) E sum(h^3) / P` under a uniform pressure P. The paper does not say over which annulus its",
         "\"uniform P\" acts. **This workbench uses the uniform pressure over the whole face r0..r_s** (the design",
         f"note's choice): **Cw = {number(result.cw_plate['whole_face'])} m^4**, i.e. w(r_s) = "
-        f"{result.cw_lift_per_MPa_um:.3f} um per MPa",
+        f"{number(result.cw_lift_per_MPa_um)} um per MPa",
         f"on this stack. Over the plateau r1..r2 only it would be {number(result.cw_plate['plateau'])} m^4.", "",
         md["cw"],
         "## Ce: the equivalent-pressure correction factor",
-        f"The paper's field: uniform P on r1..r2 = {r1 * 1e3:g}..{r2 * 1e3:g} mm, falling quadratically to zero on "
+        f"The paper's field: uniform P on r1..r2 = {number(r1 * 1e3)}..{number(r2 * 1e3)} mm, falling quadratically to zero on "
         "r0..r1 and",
         "on r2..r_s. \"Quadratic\" leaves the shape open (`flat_at=\"peak\"`: p = P(1 - x^2), slope continuous at the",
         "plateau; `\"zero\"`: p = P(1 - x)^2, zero slope at the zero-pressure edge), and the uniform reference",
         "annulus is not stated either; each combination is below. Ce = lift under the field / lift under the",
-        f"uniform reference, at each pressure of {', '.join(f'{p:g}' for p in cfg.pressures_MPa)} MPa, averaged "
+        f"uniform reference, at each pressure of {', '.join(f'{number(p)}' for p in cfg.pressures_MPa)} MPa, averaged "
         "(the paper's",
         "procedure). The plate is linear, so the ratio does not depend on the pressure (largest spread "
         f"{'0, to round-off' if spread < 1e-12 else number(spread, 2)}).", "",
@@ -169,18 +169,18 @@ def _table_lines(result: Result, md: dict, plate, face_um, field_um, uni_um, fea
     fa0, ref0 = cfg.flat_at[0], cfg.references[0]
     return [
         f"**Plate theory does not give the paper's {PAPER_CE}** (with the {ref0} reference, flat_at={fa0!r}:",
-        f"Ce = {plate:.4f}, {plate / PAPER_CE:.2f} times the paper's), **and nothing is tuned to make it.**",
+        f"Ce = {number(plate)}, {number(plate / PAPER_CE)} times the paper's), **and nothing is tuned to make it.**",
         "The reason is in the absolute lifts: the table's \"theoretical result under uniform pressure P\" is",
-        f"{uni_um:.3f} um per MPa, while Kirchhoff theory for the stated geometry gives",
-        f"{face_um:.3f} um per MPa for uniform P over r0..r_s — **{face_um / uni_um:.1f} times more**",
-        f"(and {field_um / fea_um:.1f} times the table's FEA lift under the real field). No choice of annulus "
+        f"{number(uni_um)} um per MPa, while Kirchhoff theory for the stated geometry gives",
+        f"{number(face_um)} um per MPa for uniform P over r0..r_s — **{number(face_um / uni_um)} times more**",
+        f"(and {number(field_um / fea_um)} times the table's FEA lift under the real field). No choice of annulus "
         "closes a gap",
         "of that size, so the FEA model behind the table (and its \"theoretical\" reference) had details the paper",
         "does not give — the clamp or seat geometry, contact between the shims or with a seat, a different",
         "loaded annulus or stack model. What the workbench reproduces is the *procedure* (ratio of a",
         "non-uniform-field solution to a uniform one, averaged over the table's pressures) and the table's",
-        f"own ratio, {result.table_ce:.4f} (recomputed fea/uniform; the printed column averages to",
-        f"{result.table_ce_printed:.5f}; the paper gives {PAPER_CE}).", "",
+        f"own ratio, {number(result.table_ce)} (recomputed fea/uniform; the printed column averages to",
+        f"{number(result.table_ce_printed)}; the paper gives {PAPER_CE}).", "",
         md["absolute"],
         f"The table as read (`{cfg.ce_table}`, lifts converted to um):", "", md["table"],
     ]
@@ -190,8 +190,8 @@ def _profile_stress_lines(result: Result, md: dict) -> list[str]:
     face_um, field_um = result.plate_lift_face * 1e12, result.plate_lift_field * 1e12
     return [
         "## The lift profile", "",
-        f"Under the paper's field the lift at r_s is {field_um:.2f} um per MPa against",
-        f"{face_um:.2f} um per MPa under uniform pressure over the whole face"
+        f"Under the paper's field the lift at r_s is {number(field_um)} um per MPa against",
+        f"{number(face_um)} um per MPa under uniform pressure over the whole face"
         + (": the ramps carry less load, and the load sits nearer the clamp." if field_um < face_um else "."), "",
         "## Stresses in the shims",
         "Largest |sigma_r| or |sigma_t| over the radius in each shim (outer fibre; free stack: shim i carries",
@@ -204,8 +204,8 @@ def _stack_words(result: Result, stack: str) -> str:
     h = result.geometry[4]
     t = result.bending_thickness[stack] * 1e3
     if stack == "free":
-        return f"each shim bends about its own mid-plane, the thickest {t:g} mm"
-    return f"the {h.size} shims as one {t:g} mm plate"
+        return f"each shim bends about its own mid-plane, the thickest {number(t)} mm"
+    return f"the {h.size} shims as one {number(t)} mm plate"
 
 
 def shear_lines(result: Result, md_shear: str) -> list[str]:
@@ -213,7 +213,7 @@ def shear_lines(result: Result, md_shear: str) -> list[str]:
     cfg = result.config
     r0, rs = result.geometry[0], result.geometry[3]
     lines = ["## Mindlin shear correction",
-             f"The shear deflection adds `int Q/(kappa G sum h) dr` (kappa = {cfg.shear_coefficient:.4g}) to the "
+             f"The shear deflection adds `int Q/(kappa G sum h) dr` (kappa = {number(cfg.shear_coefficient, 4)}) to the "
              "Kirchhoff lift", "at r_s; relative to the bending lift:", "", md_shear]
     sentences = []
     for stack in dict.fromkeys([cfg.stack, *result.bending_thickness]):
@@ -223,10 +223,10 @@ def shear_lines(result: Result, md_shear: str) -> list[str]:
         head = (f"For the {stack} stack of this study" if stack == cfg.stack else f"A {stack} stack")
         verb = "it is" if stack == cfg.stack else "would give"
         sentences.append(
-            f"{head} ({_stack_words(result, stack)}; annulus width r_s - r0 = {(rs - r0) * 1e3:g} mm, "
-            f"{result.slenderness[stack]:.1f} times that thickness) {verb} {lo:.2f}..{hi:.2f} % over these fields: "
-            + (f"thin-plate theory is adequate for Cw and Ce (below {SHEAR_ADEQUATE_PERCENT:g} %)." if ok else
-               f"**thin-plate theory is not adequate** (above {SHEAR_ADEQUATE_PERCENT:g} %): Cw and Ce would need "
+            f"{head} ({_stack_words(result, stack)}; annulus width r_s - r0 = {number((rs - r0) * 1e3)} mm, "
+            f"{number(result.slenderness[stack])} times that thickness) {verb} {number(lo)}..{number(hi)} % over these fields: "
+            + (f"thin-plate theory is adequate for Cw and Ce (below {number(SHEAR_ADEQUATE_PERCENT)} %)." if ok else
+               f"**thin-plate theory is not adequate** (above {number(SHEAR_ADEQUATE_PERCENT)} %): Cw and Ce would need "
                "the shear correction."))
     return lines + [" ".join(sentences), ""]
 
@@ -236,14 +236,14 @@ def _damper_lines(result: Result, md_damper: str) -> list[str]:
     cf = result.damper.set_index("case")
     lines = ["## Effect on the damper",
              f"Simulated with the dynamic model at {result.excitation_label} (velocity amplitude "
-             f"{result.velocity_amplitude:.3f} m/s), everything",
+             f"{number(result.velocity_amplitude)} m/s), everything",
              f"else as the design; last of {result.cycles} cycles. The design itself (`{cfg.design.base}`) carries",
-             f"Ce = {d.params['Ce'][0]:.4g} ({d.info['Ce'].provenance}) and Cw = {number(d.params['Cw'][0])} m^4",
+             f"Ce = {number(d.params['Ce'][0], 4)} ({d.info['Ce'].provenance}) and Cw = {number(d.params['Cw'][0])} m^4",
              f"({d.info['Cw'].provenance}); each case below replaces both.", ""]
-    lines += [f"- **{c}**: Ce = {r['Ce']:.4f}, Cw = {number(r['Cw_m4'])} m^4 (G = Ce*Cw = {number(r['valve_gain_CeCw_m4'])} "
-              f"m^4): compression plateau **{r['compression_plateau_N']:.0f} N**, peak compression force "
-              f"{r['peak_compression_force_N']:.0f} N, chamber pressure up to {r['max_compression_pressure_MPa']:.2f} "
-              f"MPa, valve lift {r['valve_lift_at_max_pressure_um']:.1f} um there." for c, r in cf.iterrows()]
+    lines += [f"- **{c}**: Ce = {number(r['Ce'])}, Cw = {number(r['Cw_m4'])} m^4 (G = Ce*Cw = {number(r['valve_gain_CeCw_m4'])} "
+              f"m^4): compression plateau **{number(r['compression_plateau_N'])} N**, peak compression force "
+              f"{number(r['peak_compression_force_N'])} N, chamber pressure up to {number(r['max_compression_pressure_MPa'])} "
+              f"MPa, valve lift {number(r['valve_lift_at_max_pressure_um'])} um there." for c, r in cf.iterrows()]
     failed = [c for c, r in cf.iterrows() if not r["converged"]]
     if failed:
         lines += ["", f"**The simulation did not converge for {', '.join(failed)}**: its figures are not "
@@ -251,7 +251,7 @@ def _damper_lines(result: Result, md_damper: str) -> list[str]:
     if len(cf) > 1:
         first, second = result.damper.iloc[0], result.damper.iloc[1]
         delta = 100 * (second["compression_plateau_N"] / first["compression_plateau_N"] - 1)
-        lines += ["", f"Going from the first case to the second changes the compression plateau by **{delta:+.0f} %**. "
+        lines += ["", f"Going from the first case to the second changes the compression plateau by **{signed(delta)} %**. "
                   "The valve", "flow grows as G P^1.5 (eq. 18), so the plateau force scales roughly as G^(-2/3) where "
                   "the valve dominates", "(d0 carries the rest)."]
     lines += ["", md_damper, "(Cw of each case: `damper_effect.csv`; its F-x loops under *Figures*.)", "",
@@ -285,8 +285,8 @@ def _summary(result: Result) -> Summary:
         change = 100 * (b["compression_plateau_N"] / a["compression_plateau_N"] - 1)
         numbers.append(KeyNumber(f"compression plateau: {a['case']} → {b['case']}",
                                  f"{quantity(a['compression_plateau_N'], 'N')} → {quantity(b['compression_plateau_N'], 'N')}"
-                                 f" ({change:+.0f} %)"))
-        delta = f"; on the damper the two give compression plateaus {abs(change):.0f} % apart"
+                                 f" ({signed(change)} %)"))
+        delta = f"; on the damper the two give compression plateaus {number(abs(change))} % apart"
     outside = [f"The damper simulation did not converge for {c}: its figures are not to be used."
                for c, ok in zip(cf["case"], cf["converged"]) if not ok]
     if float(shear.max()) >= SHEAR_ADEQUATE_PERCENT:
@@ -298,8 +298,8 @@ def _summary(result: Result) -> Summary:
         step = ("Use `Ce: plate` and `Cw: plate` in the damper studies, and calibrate the valve gain G = Ce Cw on "
                 "bench tests (a study of `kind: calibrate`) before trusting the compression plateau.")
         return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
-    verdict = (f"Kirchhoff plate theory gives Ce = {number(plate)}, {plate / PAPER_CE:.2f} × the paper's {PAPER_CE}, "
-               f"and nothing is tuned to close the gap: its lift under uniform pressure is {face_um / uni_um:.1f} × "
+    verdict = (f"Kirchhoff plate theory gives Ce = {number(plate)}, {number(plate / PAPER_CE)} × the paper's {PAPER_CE}, "
+               f"and nothing is tuned to close the gap: its lift under uniform pressure is {number(face_um / uni_um)} × "
                f"the table's, so the paper's FEA model had details it does not give{delta}.")
     step = ("Keep the paper's Ce in the damper studies, and calibrate the valve gain G = Ce Cw on bench tests "
             "(a study of `kind: calibrate`) before trusting the compression plateau to better than that spread.")
@@ -345,6 +345,6 @@ def write(result: Result, ctx: StudyContext) -> None:
                          Figure("stack_curve.png", "the compression stack's lift and stiffness against pressure")])
     write_page(out, page)
     plate = result.ce.iloc[0]
-    table_words = f"Table 1 {result.table_ce:.4f}, " if cfg.ce_table is not None else ""
-    ctx.headline = (f"Ce: {table_words}{plate['source']} {plate['Ce']:.4f} "
+    table_words = f"Table 1 {number(result.table_ce)}, " if cfg.ce_table is not None else ""
+    ctx.headline = (f"Ce: {table_words}{plate['source']} {number(plate['Ce'])} "
                     f"({plate['decay shape (flat_at)']} decay, {plate['uniform reference']} reference)")

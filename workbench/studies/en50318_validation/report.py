@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.reports import ReportWriter
-from workbench.reports.display import number, quantity
+from workbench.reports.display import number, quantity, signed
 from workbench.reports.figures import legend_below, legend_right
 from workbench.reports.page import KeyNumber, Page, Section, Summary, run_warnings, take_figures, write_page
 from workbench.reports.plotting import pyplot
@@ -35,7 +35,7 @@ def _force_figure(o: CatenaryOutcome):
         x0, x1 = r.analysis_window_m
         ax.plot(r.position_m, r.contact_force_N[:, 0], color="0.75", lw=0.5, label="raw")
         ax.plot(r.position_m, r.contact_force_filtered_N[:, 0], color="tab:blue", lw=1.0,
-                label=f"filtered {o.filter_cutoff_Hz:g} Hz")
+                label=f"filtered {number(o.filter_cutoff_Hz)} Hz")
         ax.axvspan(x0, x1, color="tab:green", alpha=0.08, label="assessed (central spans)")
         for s in r.support_positions_m:
             ax.axvline(s, color="k", lw=0.3, alpha=0.4)
@@ -46,7 +46,7 @@ def _force_figure(o: CatenaryOutcome):
                 lo, hi = ranges.loc[q, (speed, "low")], ranges.loc[q, (speed, "high")]
                 ax.fill_between([x0, x1], lo, hi, color=color, alpha=0.15, lw=0, label=label)
                 ax.hlines([lo, hi], x0, x1, colors=color, linestyles=style, lw=1.0)
-        ax.set(xlabel="contact-point position [m]", ylabel="contact force [N]", title=f"{o.title}, {speed:g} km/h")
+        ax.set(xlabel="contact-point position [m]", ylabel="contact force [N]", title=f"{o.title}, {number(speed)} km/h")
         # the last span ends on the anchor (a hard point): scale to the line away from the end spans
         span = np.diff(r.support_positions_m).mean()
         inner = (r.position_m >= r.support_positions_m[0] + span) & (r.position_m <= r.support_positions_m[-1] - span)
@@ -69,8 +69,8 @@ def _uplift_figure(o: CatenaryOutcome):
         x0, x1 = r.analysis_window_m
         inside = np.flatnonzero((r.support_positions_m >= x0 - 1e-9) & (r.support_positions_m <= x1 + 1e-9))
         for j in inside:
-            ax.plot(r.time_s, 1e3 * r.support_uplift_m[:, j, 0], lw=0.9, label=f"support at {r.support_positions_m[j]:g} m")
-        ax.set(xlabel="time [s]", ylabel="uplift at the support [mm]", title=f"{o.title}, {speed:g} km/h")
+            ax.plot(r.time_s, 1e3 * r.support_uplift_m[:, j, 0], lw=0.9, label=f"support at {number(r.support_positions_m[j])} m")
+        ax.set(xlabel="time [s]", ylabel="uplift at the support [mm]", title=f"{o.title}, {number(speed)} km/h")
         ax.grid(alpha=0.3)
         legend_right(ax)
         peak = 1e3 * r.support_uplift_m[:, :, 0].max(axis=0)
@@ -116,7 +116,7 @@ def _sensitivity_figure(o: CatenaryOutcome):
     for ax, q, label in zip(axes, ("mean_N", "std_N"), ("change of the mean Fm [N]", "change of sigma [N]")):
         for i, speed in enumerate(speeds):
             vals = ch[ch.speed_kmh == speed].set_index("case").reindex(cases)[q]
-            ax.barh(y + (i - (len(speeds) - 1) / 2) * h, vals, height=h, label=f"{speed:g} km/h")
+            ax.barh(y + (i - (len(speeds) - 1) / 2) * h, vals, height=h, label=f"{number(speed)} km/h")
         ax.axvline(0, color="k", lw=0.6)
         ax.set(xlabel=label)
         ax.grid(alpha=0.3, axis="x")
@@ -138,20 +138,20 @@ def _mark(o: CatenaryOutcome, key: str) -> str:
 
 def _adopted_inputs(o: CatenaryOutcome) -> str:
     """The adopted uplift, pre-sag and steady-arm design, in words that follow the parameter file."""
-    forces = " / ".join(f"{o.uplift_force_N[v]:.1f} N at {v:g} km/h" for v in o.speeds_kmh)
+    forces = " / ".join(f"{number(o.uplift_force_N[v])} N at {number(v)} km/h" for v in o.speeds_kmh)
     if isinstance(o.uplift_law, str):
         uplift = f"the uplift follows the `{o.uplift_law}` law ({forces})"
     else:
-        uplift = f"a constant uplift of {float(o.uplift_law):g} N on the frame at every speed"
+        uplift = f"a constant uplift of {number(float(o.uplift_law))} N on the frame at every speed"
     uplift += f" {_mark(o, 'pantograph.uplift')}"
-    presag = (f"a contact-wire pre-sag of {1e3 * o.presag_mid_span_m:g} mm at mid-span" if o.presag_mid_span_m > 0
+    presag = (f"a contact-wire pre-sag of {number(1e3 * o.presag_mid_span_m)} mm at mid-span" if o.presag_mid_span_m > 0
               else "no contact-wire pre-sag")
     key = "catenary.presag_mid_span_m" if len(o.parameters[o.parameters.key == "catenary.presag_mid_span_m"]) \
         else "catenary.presag_at_droppers_m"
     presag += f" {_mark(o, key)}"
     arms = ("steady arms that hold the contact wire at its design height in the static design"
             if o.steady_arms_hold_design_height else
-            f"steady arms that carry no static force (the wire hangs {1e3 * o.support_dip_m:.1f} mm below its "
+            f"steady arms that carry no static force (the wire hangs {number(1e3 * o.support_dip_m)} mm below its "
             "design height at the supports)")
     arms += f" {_mark(o, 'catenary.steady_arms_hold_design_height')}"
     return f"The adopted model has {uplift}, {presag} and {arms}."
@@ -162,12 +162,12 @@ def _explain(o: CatenaryOutcome, row: dict) -> str:
     if row["pass"]:
         return ""
     side = "above" if row["deviation"] > 0 else "below"
-    text = f"{abs(row['deviation']):.4g} {row['unit']} {side} the range"
+    text = f"{number(abs(row['deviation']), 4)} {row['unit']} {side} the range"
     if o.sensitivity is None:
         return text
     q, v = row["quantity"], row["speed_kmh"]
     sel = (o.sensitivity.speed_kmh == v) & (o.sensitivity.case != "adopted") & o.sensitivity_pass[q].to_numpy()
-    fixes = [f"{c} ({val:.4g})" for c, val in zip(o.sensitivity.case[sel], o.sensitivity[q][sel])]
+    fixes = [f"{c} ({number(val, 4)})" for c, val in zip(o.sensitivity.case[sel], o.sensitivity[q][sel])]
     return text + ("; inside with: " + ", ".join(fixes) if fixes else "; outside in every sensitivity case")
 
 
@@ -180,8 +180,8 @@ def _tally(o: CatenaryOutcome) -> pd.DataFrame:
             r = g[g.speed_kmh == v]
             if len(r):
                 passed = o.sensitivity_pass.loc[r.index[0]]
-                row[f"inside at {v:g} km/h"] = f"{int(r['inside'].iloc[0])}/{int(r['checked'].iloc[0])}"
-                row[f"outside at {v:g} km/h"] = ", ".join(q for q in o.acceptance.index if not passed[q]) or "-"
+                row[f"inside at {number(v)} km/h"] = f"{int(r['inside'].iloc[0])}/{int(r['checked'].iloc[0])}"
+                row[f"outside at {number(v)} km/h"] = ", ".join(q for q in o.acceptance.index if not passed[q]) or "-"
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -198,7 +198,7 @@ def _verdict_words(o: CatenaryOutcome) -> list[str]:
             lost = [q for q in o.acceptance.index if ok.loc[adopted[v], q] and not ok.loc[i, q]]
             if lost:
                 verb = "leaves its range" if len(lost) == 1 else "leave their ranges"
-                parts.append(f"at {v:g} km/h {', '.join(lost)} {verb} "
+                parts.append(f"at {number(v)} km/h {', '.join(lost)} {verb} "
                              f"({int(g.loc[i, 'inside'])}/{int(g.loc[i, 'checked'])} inside)")
         if parts:
             lines.append(f"- `{case}`, {_describe(case)}: " + "; ".join(parts) + ".")
@@ -218,9 +218,9 @@ def _reference_section(out: ReportWriter, o: CatenaryOutcome) -> list[str]:
     if o.convergence is not None:
         c = o.convergence
         speed = max(o.speeds_kmh)
-        sec += [f"### Convergence at {speed:g} km/h\n",
+        sec += [f"### Convergence at {number(speed)} km/h\n",
                 "Halving the element size or the time step changes sigma by "
-                f"{c.loc[1, 'std_change_percent']:+.2f} % and {c.loc[2, 'std_change_percent']:+.2f} %; the "
+                f"{signed(c.loc[1, 'std_change_percent'])} % and {signed(c.loc[2, 'std_change_percent'])} %; the "
                 "criterion is a change below 2 %.\n",
                 out.table(f"{o.name}_convergence", c)]
     sens = o.sensitivity.copy()
@@ -251,8 +251,8 @@ def _catenary_section(out: ReportWriter, o: CatenaryOutcome) -> str:
     out.plot(f"{o.name}_support_uplift", _uplift_figure, o)
     w = o.analysis_window_m
     sec = [f"## {o.title}\n",
-           f"{o.n_spans} spans of {o.span_length_m:g} m, assessed over the {o.central_spans} central spans "
-           f"({w[0]:g}–{w[1]:g} m); {o.n_dof} free DOFs.\n",
+           f"{o.n_spans} spans of {number(o.span_length_m)} m, assessed over the {o.central_spans} central spans "
+           f"({number(w[0])}–{number(w[1])} m); {o.n_dof} free DOFs.\n",
            f"![static state]({o.name}_static_state.png)\n"]
     if o.is_reference:
         out.plot(f"{o.name}_sensitivity", _sensitivity_figure, o)
@@ -268,18 +268,18 @@ def _summary(result: Result) -> list[str]:
     md = ["## Summary\n"]
     for o in result.catenaries:
         if o.validation is None:
-            fig = "; ".join(f"Fm {r.mean_N:.1f} N, sigma {r.std_N:.1f} N at {r.speed_kmh:g} km/h"
+            fig = "; ".join(f"Fm {number(r.mean_N)} N, sigma {number(r.std_N)} N at {number(r.speed_kmh)} km/h"
                             for r in o.statistics[o.statistics.variant == "adopted"].itertuples())
             md.append(f"- {o.title}: {fig}; figures reported without bands (its result bands are not in hand).")
             continue
         st = o.statistics[o.statistics.variant == "adopted"].set_index("speed_kmh")
         for speed, g in o.validation.groupby("speed_kmh"):
             fails = g[~g["pass"]]
-            words = ("; outside: " + ", ".join(f"{q} ({v:.4g} against {lo:g}–{hi:g})"
+            words = ("; outside: " + ", ".join(f"{q} ({number(v, 4)} against {number(lo)}–{number(hi)})"
                                                for q, v, lo, hi in zip(fails.quantity, fails.value, fails.low, fails.high))
                      if len(fails) else ", none outside")
-            md.append(f"- EN 50318 at {speed:g} km/h: {int(g['pass'].sum())}/{len(g)} inside their range "
-                      f"(Fm {st.loc[speed, 'mean_N']:.1f} N, sigma {st.loc[speed, 'std_N']:.1f} N){words}.")
+            md.append(f"- EN 50318 at {number(speed)} km/h: {int(g['pass'].sum())}/{len(g)} inside their range "
+                      f"(Fm {number(st.loc[speed, 'mean_N'])} N, sigma {number(st.loc[speed, 'std_N'])} N){words}.")
         md.append(f"- {_adopted_inputs(o)}")
     return md + [""]
 
@@ -287,12 +287,12 @@ def _summary(result: Result) -> list[str]:
 def _model_text(result: Result, o: CatenaryOutcome | None) -> str:
     if o is not None and o.convergence is not None:
         c = o.convergence
-        conv = (f"halving the element size changes the contact-force standard deviation at {max(o.speeds_kmh):g} km/h by "
-                f"{c.loc[1, 'std_change_percent']:+.2f} %, halving the time step by {c.loc[2, 'std_change_percent']:+.2f} % "
+        conv = (f"halving the element size changes the contact-force standard deviation at {number(max(o.speeds_kmh))} km/h by "
+                f"{signed(c.loc[1, 'std_change_percent'])} %, halving the time step by {signed(c.loc[2, 'std_change_percent'])} % "
                 "(convergence table below; also tests/catenary/test_catenary_convergence.py)")
     else:
         conv = "convergence in element size and time step: tests/catenary/test_catenary_convergence.py"
-    filt = (f"Butterworth low-pass, {o.filter_cutoff_Hz:g} Hz, order {o.filter_order} applied forward and backward "
+    filt = (f"Butterworth low-pass, {number(o.filter_cutoff_Hz)} Hz, order {o.filter_order} applied forward and backward "
             "(zero phase, scipy.signal.sosfiltfilt)") if o is not None else "Butterworth low-pass, zero phase"
     return (
         "## Model and numerics\n\n"
@@ -303,9 +303,9 @@ def _model_text(result: Result, o: CatenaryOutcome | None) -> str:
         "the steady arms hold it) gives the dropper tensions, the messenger held at every support under them gives its "
         "shape, and the dropper lengths follow. Dynamic displacements from that state; Rayleigh damping on the catenary. "
         "Pantograph: lumped-mass chain, uplift as a constant force on the frame. Contact: one-sided penalty, "
-        f"k_c = {result.contact_stiffness_N_per_m / 1e3:g} kN/m. Time integration: Newmark average acceleration, "
-        f"dt = {result.time_step_s * 1e3:g} ms, effective matrix factorised once per catenary (banded Cholesky); "
-        f"element size {result.element_size_m:g} m; {conv}. Post-processing: {filt}; statistics over the central "
+        f"k_c = {number(result.contact_stiffness_N_per_m / 1e3)} kN/m. Time integration: Newmark average acceleration, "
+        f"dt = {number(result.time_step_s * 1e3)} ms, effective matrix factorised once per catenary (banded Cholesky); "
+        f"element size {number(result.element_size_m)} m; {conv}. Post-processing: {filt}; statistics over the central "
         "spans; loss of contact from the unfiltered force; uplift = largest dynamic uplift of the contact wire at the "
         "supports of the assessed spans.\n"
     )
@@ -328,7 +328,7 @@ def _box(result: Result) -> Summary:
     if ref is None:
         o = result.catenaries[0]
         st = o.statistics[o.statistics.variant == "adopted"]
-        numbers = [KeyNumber(f"contact-force σ at {r.speed_kmh:g} km/h ({o.title})", quantity(r.std_N, "N"))
+        numbers = [KeyNumber(f"contact-force σ at {number(r.speed_kmh)} km/h ({o.title})", quantity(r.std_N, "N"))
                    for r in st.itertuples()][:6]
         return Summary(verdict="No acceptance ranges are in hand for these catenaries: their figures are reported "
                        "without a verdict.", numbers=numbers, next_step="Add the EN 50318 reference case "
@@ -336,18 +336,18 @@ def _box(result: Result) -> Summary:
     v = ref.validation
     for speed, g in v.groupby("speed_kmh"):
         counts.append((speed, int(g["pass"].sum()), len(g)))
-        numbers.append(KeyNumber(f"statistics inside their range at {speed:g} km/h", f"{int(g['pass'].sum())} of {len(g)}",
+        numbers.append(KeyNumber(f"statistics inside their range at {number(speed)} km/h", f"{int(g['pass'].sum())} of {len(g)}",
                                  "all", not bool(g["pass"].all())))
         for q in ("std_N", "max_support_uplift_mm"):
             row = g[g.quantity == q]
             if len(row):
                 r = row.iloc[0]
                 what = {"std_N": "contact-force σ", "max_support_uplift_mm": "largest support uplift"}[q]
-                numbers.append(KeyNumber(f"{what} at {speed:g} km/h",
+                numbers.append(KeyNumber(f"{what} at {number(speed)} km/h",
                                          f"{number(r['value'], 3)} {r['unit']}",
                                          f"{number(r['low'])}–{number(r['high'])} {r['unit']}", not bool(r["pass"])))
     for r in v[~v["pass"]].to_dict("records"):
-        outside.append(f"{r['quantity']} at {r['speed_kmh']:g} km/h: {number(r['value'], 4)} {r['unit']}, "
+        outside.append(f"{r['quantity']} at {number(r['speed_kmh'])} km/h: {number(r['value'], 4)} {r['unit']}, "
                        f"{_explain(ref, r)}.")
     if ref.convergence is not None:
         c = ref.convergence
@@ -357,7 +357,7 @@ def _box(result: Result) -> Summary:
                            f"{number(worst, 3)} % (criterion: below 2 %).")
     every = all(k == n for _, k, n in counts)
     verdict = (f"The finite-element catenary {'reproduces' if every else 'does not fully reproduce'} the EN 50318 "
-               "reference case: " + ", ".join(f"{k} of {n} statistics inside their ranges at {s:g} km/h"
+               "reference case: " + ", ".join(f"{k} of {n} statistics inside their ranges at {number(s)} km/h"
                                               for s, k, n in counts) + ".")
     step = ("Use the `en50318` catenary for the pantograph studies (`studies/pantograph_compare.yaml` decides its "
             "operation claim on it)." if every else
@@ -385,7 +385,7 @@ def write(result: Result, context: StudyContext) -> None:
     findings, figures = take_figures("\n".join([*_summary(result)[1:], *sections]))
     appendix = [Section("Model and numerics", _model_text(result, reference).split("\n", 2)[2]),
                 Section("Assumptions ([?] in the parameter files)", "\n".join(assumptions)),
-                Section("Runs", markdown_table(result.runs) + f"\nAll passages: {result.wall_time_s:.1f} s wall "
+                Section("Runs", markdown_table(result.runs) + f"\nAll passages: {number(result.wall_time_s)} s wall "
                         f"({result.workers} worker processes).\n"),
                 Section("Sources", _SOURCES.split("\n", 2)[2])]
     write_page(out, Page(title="EN 50318 validation of the finite-element catenary", intro=result.description or "",
@@ -401,5 +401,5 @@ def _headline(result: Result) -> str:
         if o.validation is None:
             continue
         for speed, g in o.validation.groupby("speed_kmh"):
-            parts.append(f"{int(g['pass'].sum())}/{len(g)} inside at {speed:g} km/h")
+            parts.append(f"{int(g['pass'].sum())}/{len(g)} inside at {number(speed)} km/h")
     return "EN 50318: " + ", ".join(parts) if parts else ""

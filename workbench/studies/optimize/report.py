@@ -9,7 +9,7 @@ import yaml
 
 from workbench.optimization.proposals import change_list
 from workbench.reports import ReportWriter
-from workbench.reports.display import display_quantity, quantity
+from workbench.reports.display import display_quantity, number, quantity, signed
 from workbench.reports.figures import EnvelopeBand, LoopCurve, format_value, fx_loop_figure, legend_below
 from workbench.reports.page import Figure, Page, Section, run_warnings, take_figures, write_page
 from workbench.reports.plotting import pyplot
@@ -28,13 +28,13 @@ SAME_REL = 1.0e-3      # relative slack of the limit checks (a value this close 
 
 
 def _label(c: dict) -> str:
-    return ", ".join(f"{k}={v:g}" for k, v in c.items()) or "nominal"
+    return ", ".join(f"{k}={number(v)}" for k, v in c.items()) or "nominal"
 
 
 def _percent(share: float) -> str:
     """A share as a percentage, with a decimal where a whole number would read 0 or 100 %."""
     p = 100.0 * float(share)
-    return f"{p:.1f} %" if (99.0 <= p < 100.0 or 0.0 < p < 1.0) else f"{p:.0f} %"
+    return f"{number(p)} %" if (99.0 <= p < 100.0 or 0.0 < p < 1.0) else f"{number(p)} %"
 
 
 def _quantity(value: float, unit: str, criterion: str = "") -> str:
@@ -129,11 +129,11 @@ def _search_section(result: Result, out: ReportWriter) -> list[str]:
             "excitation.",
             f"- search solver: {cfg.search.solver}, {cfg.search.samples_per_cycle} samples per cycle, "
             f"{cfg.search.cycles} cycle(s); proposals re-evaluated with the dynamic solver at the excitations as given.",
-            f"- time this run: {st['wall_s']:.1f} s for {st['trials']} trials: sampler {st['sampler_s']:.1f} s "
-            f"({100 * st['sampler_share']:.0f} %), evaluation {st['evaluation_s']:.1f} s "
-            f"({100 * st['evaluation_share']:.0f} %), storage {st['storage_s']:.1f} s.",
+            f"- time this run: {number(st['wall_s'])} s for {st['trials']} trials: sampler {number(st['sampler_s'])} s "
+            f"({number(100 * st['sampler_share'])} %), evaluation {number(st['evaluation_s'])} s "
+            f"({number(100 * st['evaluation_share'])} %), storage {number(st['storage_s'])} s.",
             f"- constraints (optuna 5 `Trial.set_constraint`, feasible when <= 0, relative excess over the limit; "
-            f"a value up to {result.constraint_tolerance:g} counts as met, e.g. a ligament exactly at its minimum "
+            f"a value up to {number(result.constraint_tolerance)} counts as met, e.g. a ligament exactly at its minimum "
             f"that round-off puts a femtometre short): {cons}"] + [
             f"- `{col}` bounded by the baseline's own value ({side} {format_value(v)}, worst over the robust set at "
             "the search resolution)" for col, (side, v) in result.baseline_bounds.items()] + ([
@@ -148,7 +148,7 @@ def _local_lines(result: Result) -> list[str]:
     if not rec:
         return [f"- the run ended at: {result.stop_reason or 'the trial budget (search.trials)'}."]
     lines = [f"- local stage (pattern search at the proposals' resolution on {rec['copies']} common copies, score "
-             f"the mean of the lowest {100 * rec['tail']:g} % of their smallest requirement margins plus their mean "
+             f"the mean of the lowest {number(100 * rec['tail'])} % of their smallest requirement margins plus their mean "
              f"shortfall over the requirements; at most "
              f"{rec['max_rounds']} rounds of {rec['max_evaluations']} drawings): {rec['scored']} drawings scored; "
              f"the run ended at: {result.stop_reason}."]
@@ -158,10 +158,10 @@ def _local_lines(result: Result) -> list[str]:
         elif not np.isfinite(r["yield_low"]):
             sign = "too few of its copies inside to be sent to the sign-off"
         else:
-            sign = (f"sign-off {r['decision']} (yield {100 * r['yield']:.1f} %, {100 * r['yield_low']:.1f}-"
-                    f"{100 * r['yield_high']:.1f} %, {r['samples']} copies)")
+            sign = (f"sign-off {r['decision']} (yield {number(100 * r['yield'])} %, {number(100 * r['yield_low'])}-"
+                    f"{number(100 * r['yield_high'])} %, {r['samples']} copies)")
         lines.append(f"  - round {r['round']}: {r['starts']} families, {r['scored']} drawings ({r['ended']}), "
-                     f"{r['moves']} moves; best score {r['best_score']:+.4f}, {100 * r['best_passing']:.0f} % of its "
+                     f"{r['moves']} moves; best score {signed(r['best_score'])}, {number(100 * r['best_passing'])} % of its "
                      f"copies inside; {sign}" + ("; its best, still gaining, goes on into the next round"
                                                    if r.get("carried_on") and r["round"] < len(rec["rounds"]) else "")
                      + ".")
@@ -189,7 +189,7 @@ def _seed_section(result: Result, out: ReportWriter, plt) -> list[str]:
     ax.plot(sc.fit_x_m * 1e3, sc.rounded_m2 * 1e6, "k", lw=1.2, label="seed after rounding to drills")
     ax.set_ylim(0, max(1.2 * sc.needed_m2[np.isfinite(sc.needed_m2)].max() * 1e6, 1e-3))
     ax.set(xlabel="damper displacement x [mm]", ylabel="inlet open area [mm²]",
-           title=f"convex seed, d0 = {sc.d0_m * 1e3:.2f} mm")
+           title=f"convex seed, d0 = {number(sc.d0_m * 1e3)} mm")
     ax.grid(alpha=0.3)
     legend_below(ax)
     out.figure("convex_seed_schedule", fig)
@@ -503,7 +503,7 @@ def _resolution_text(result: Result, spec) -> list[str]:
     if yr is not None and len(yr):
         md += [f"The same copies at the search's resolution ({result.search_samples_per_cycle} samples per cycle): "
                + "; ".join(f"{r['design']} {_percent(r['yield_search'])} against {_percent(r['yield_full'])} "
-                           f"({100 * r['difference']:+.1f} points)" for _, r in yr.iterrows())
+                           f"({signed(100 * r['difference'])} points)" for _, r in yr.iterrows())
                + ". The yield signed is the one at the proposals' resolution.", ""]
     if "inlet_position" in spec.parameters and result.config.design.shielding == "step":
         md += [f"With the step coverage model (`shielding: step`) a hole opens or closes only at a sample: the damper "
@@ -527,7 +527,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
           "functional constraint (chamber pressure, shim stress, output limits), each drawing made "
           f"{spec.proposal_samples} times with deviations from a scrambled Sobol' sequence (the same copies for every "
           f"design), at the proposals' resolution ({_resolution(result.signoff_samples_per_cycle)}); Wilson interval "
-          f"at {100 * spec.conf_level:g} %. Every hole and shim deviates independently. Tolerances:", ""]
+          f"at {number(100 * spec.conf_level)} %. Every hole and shim deviates independently. Tolerances:", ""]
     md += [f"- `{k}`: {_tolerance_text(spec, k)}" + (f" ({p.provenance})" if p.provenance else "")
            for k, p in spec.parameters.items()]
     md += ["", out.table("yield", y), ""]
@@ -535,8 +535,8 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     if result.yield_resolutions is not None:
         out.table("yield_resolutions", result.yield_resolutions, markdown=False)
     for _, r in stated.iterrows():
-        md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({100 * r['yield_low']:.1f}-"
-                  f"{100 * r['yield_high']:.1f} %, {r['passed']} of {r['samples']}).")
+        md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({number(100 * r['yield_low'])}-"
+                  f"{number(100 * r['yield_high'])} %, {r['passed']} of {r['samples']}).")
     ts = result.tolerance_sobol
     if ts is not None and len(ts):
         md += ["", "Sobol' indices of each proposal's envelope violation (root-sum-square over the envelopes, worst "
@@ -562,7 +562,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     short = [(r["design"], r["yield"]) for _, r in stated.iterrows()
              if r["design"] in result.proposal_labels and r["yield"] < target]
     if short:
-        md += ["", f"**Below the sign-off yield of {100 * target:.0f} %** at the stated tolerances: "
+        md += ["", f"**Below the sign-off yield of {number(100 * target)} %** at the stated tolerances: "
                + ", ".join(f"{lab} ({_percent(v)})" for lab, v in short)
                + (". No proposal can be signed off as drawn and toleranced: a tolerance has to be tightened "
                   "(the allocation below says which and by how much) or the yield target relaxed."
@@ -571,7 +571,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     if reached:
         sure = [r["design"] for r in reached if r["yield_low"] >= target]
         md += ["", f"At the stated tolerances {', '.join(r['design'] for r in reached)} reach the sign-off yield of "
-               f"{100 * target:.0f} %" + (f"; for {', '.join(sure)} the whole {100 * spec.conf_level:g} % interval lies "
+               f"{number(100 * target)} %" + (f"; for {', '.join(sure)} the whole {number(100 * spec.conf_level)} % interval lies "
                                           "above it." if sure else ", but no interval lies wholly above it.")]
     halved = y[y["halved"] != ""]
     if len(halved):

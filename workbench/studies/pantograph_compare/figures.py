@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from workbench.reports.display import number
 from workbench.reports.figures import legend_below, legend_right
 from workbench.reports.plotting import pyplot
 
@@ -46,18 +47,18 @@ def fig_operation(labels, result):
     fig, ax = plt.subplots(figsize=(9, 4.2))
     any_r = next(iter(result.operation.values()))
     lo, hi = any_r.figures.band_low_N[0], any_r.figures.band_high_N[0]
-    ax.axhspan(lo, hi, color="0.88", zorder=0, label=f"normal band {lo:.0f}-{hi:.0f} N")
+    ax.axhspan(lo, hi, color="0.88", zorder=0, label=f"normal band {number(lo)}-{number(hi)} N")
     for k, r in result.operation.items():
         w = r.window
         ax.plot(r.position_m[w], r.contact_force_filtered[0, w], color=COLORS[k], lw=1, label=labels[k])
-    ax.axhline(any_r.nominal_force_N, color="0.4", ls=":", lw=1, label=f"nominal mean {any_r.nominal_force_N:.0f} N")
+    ax.axhline(any_r.nominal_force_N, color="0.4", ls=":", lw=1, label=f"nominal mean {number(any_r.nominal_force_N)} N")
     span = result.params.span_length
     s0, s1 = any_r.position_m[any_r.window][[0, -1]]
     for s in np.arange(math.ceil(s0 / span) * span, s1 + 1e-9, span):
         ax.axvline(s, color="0.7", lw=0.6)
     ax.set_xlabel("position along the line [m] (grey lines: every span length)")
     ax.set_ylabel("contact force, 20 Hz low-pass [N]")
-    ax.set_title(f"Contact force in operation at {any_r.speed_kmh:g} km/h ({any_r.model.replace('_', '-')} catenary)")
+    ax.set_title(f"Contact force in operation at {number(any_r.speed_kmh)} km/h ({any_r.model.replace('_', '-')} catenary)")
     legend_below(ax)
     fig.tight_layout()
     return fig
@@ -96,7 +97,7 @@ def fig_lowering_stroke(labels, result):
         a.plot(r.t, r.history["z"][0], color=COLORS[k], ls=STYLES.get(ex, "-"), label=lab)
         b.plot(r.t, 1e3 * r.history["damper_x"][0], color=COLORS[k], ls=STYLES.get(ex, "-"), label=lab)
     clear = result.clearance_m
-    a.axhline(result.params.working_height - clear, color="0.5", ls=":", lw=1, label=f"clear of the wire ({clear * 1e3:.0f} mm)")
+    a.axhline(result.params.working_height - clear, color="0.5", ls=":", lw=1, label=f"clear of the wire ({number(clear * 1e3)} mm)")
     holes = 1e3 * result.inlet_positions_m
     if holes.size:
         b.axhspan(holes.min(), holes.max(), color="0.9", zorder=0, label="inlet holes being covered")

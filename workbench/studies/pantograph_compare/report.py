@@ -13,7 +13,7 @@ import pandas as pd
 from workbench.pantograph import aerodynamic_uplift
 from workbench.pantograph.parameter_set import DEFAULT_FILE
 from workbench.reports import ReportWriter
-from workbench.reports.display import number, quantity
+from workbench.reports.display import number, quantity, signed
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.sections import inherited_values_section, relative_path
 from workbench.studies.base import StudyContext
@@ -29,7 +29,7 @@ CLAIM_TITLES = {1: "1. raising: softer first contact, raising time not longer",
 
 def labels_of(result: Result) -> dict[str, str]:
     d = result.config.dampers
-    return {"linear": f"linear ({d.linear_C_N_s_per_m / 1e3:g} kN s/m, "
+    return {"linear": f"linear ({number(d.linear_C_N_s_per_m / 1e3)} kN s/m, "
                       f"{'both ways' if d.linear_bidirectional else 'extension only'})",
             "nonlinear": f"nonlinear ({result.nonlinear_name or d.nonlinear.base})"}
 
@@ -50,8 +50,8 @@ def _range_words(result: Result) -> str:
     out = excluded_speeds(result)
     if not out:
         return "run"
-    return (f"within the line's design range (up to {result.design_speed_limit_km_h:.0f} km/h, 70 % of the contact "
-            f"wire's wave speed; {', '.join(f'{v:g}' for v in out)} km/h left out)")
+    return (f"within the line's design range (up to {number(result.design_speed_limit_km_h)} km/h, 70 % of the contact "
+            f"wire's wave speed; {', '.join(f'{number(v)}' for v in out)} km/h left out)")
 
 
 def _change(new: float, old: float) -> str:
@@ -59,7 +59,7 @@ def _change(new: float, old: float) -> str:
     if not (np.isfinite(new) and np.isfinite(old)) or old == 0:
         return "not comparable"
     d = 100.0 * (new / old - 1.0)
-    return f"{abs(d):.1f} % {'lower' if d < 0 else 'higher'}"
+    return f"{number(abs(d))} % {'lower' if d < 0 else 'higher'}"
 
 
 def claims_table(result: Result) -> pd.DataFrame:
@@ -67,23 +67,23 @@ def claims_table(result: Result) -> pd.DataFrame:
     th, c = result.config.thresholds(), result.claims.set_index("claim")
     speeds = judged_speeds(result)
     cat = CATENARY_NAMES[result.config.operation.catenary.model]
-    m2 = "; ".join(f"{v:g} km/h: std ratio {c.loc[2, f'std_ratio@{v:g}']:.3f}, in-band "
-                   f"{c.loc[2, f'in_band_gain_points@{v:g}']:+.1f} points, actual-max ratio "
-                   f"{c.loc[2, f'actual_max_ratio@{v:g}']:.3f}" for v in speeds)
+    m2 = "; ".join(f"{number(v)} km/h: std ratio {c.loc[2, f'std_ratio@{number(v)}']:.3f}, in-band "
+                   f"{c.loc[2, f'in_band_gain_points@{number(v)}']:+.1f} points, actual-max ratio "
+                   f"{c.loc[2, f'actual_max_ratio@{number(v)}']:.3f}" for v in speeds)
     ex = result.config.lowering.exhausts[0].replace("_", " ")
     return pd.DataFrame([
         {"claim": CLAIM_TITLES[1], "verdict": c.loc[1, "verdict"],
-         "measure": f"impact force ratio {c.loc[1, 'impact_ratio']:.3f}; time-to-contact ratio "
-                    f"{c.loc[1, 'contact_time_ratio']:.3f}; settle-time ratio {c.loc[1, 'settle_time_ratio']:.3f}",
-         "criterion": f"impact ratio <= {th['softer_impact_ratio']:g} and time ratios <= {th['raising_time_ratio']:g}"},
+         "measure": f"impact force ratio {number(c.loc[1, 'impact_ratio'])}; time-to-contact ratio "
+                    f"{number(c.loc[1, 'contact_time_ratio'])}; settle-time ratio {number(c.loc[1, 'settle_time_ratio'])}",
+         "criterion": f"impact ratio <= {number(th['softer_impact_ratio'])} and time ratios <= {number(th['raising_time_ratio'])}"},
         {"claim": CLAIM_TITLES[2], "verdict": c.loc[2, "verdict"],
          "measure": f"{cat} catenary, {int(c.loc[2, 'criteria_met'])}/{int(c.loc[2, 'criteria_total'])} criteria met; {m2}",
-         "criterion": f"at every speed {_range_words(result)}: std ratio <= {th['contact_std_ratio']:g}, in-band share "
-                      f">= +{th['in_band_gain_points']:g} points, actual-max ratio <= {th['actual_max_ratio']:g} "
+         "criterion": f"at every speed {_range_words(result)}: std ratio <= {number(th['contact_std_ratio'])}, in-band share "
+                      f">= +{number(th['in_band_gain_points'])} points, actual-max ratio <= {number(th['actual_max_ratio'])} "
                       "('partly': all three at some speed, or half of them)"},
         {"claim": CLAIM_TITLES[3], "verdict": c.loc[3, "verdict"],
-         "measure": f"lowering-time ratio {c.loc[3, 'lowering_time_ratio']:.3f} ({ex})",
-         "criterion": f"{th['half_low']:g} <= ratio <= {th['half_high']:g} ('partly' if shorter but not by that much)"},
+         "measure": f"lowering-time ratio {number(c.loc[3, 'lowering_time_ratio'])} ({ex})",
+         "criterion": f"{number(th['half_low'])} <= ratio <= {number(th['half_high'])} ('partly' if shorter but not by that much)"},
     ])
 
 
@@ -92,25 +92,25 @@ def _raising_text(r: Result) -> str:
     lin, non = ra.loc["linear"], ra.loc["nonlinear"]
     mech, p, verdict = r.mechanisms, r.params, r.claims.set_index("claim").verdict
     F_s = p.static_contact_force
-    return f"""- **1. Raising ({verdict[1]}).** First contact {lin.time_to_contact_s:.2f} s (linear) and
-  {non.time_to_contact_s:.2f} s (nonlinear) after the raise command, the head rising at a mean
-  {lin.raising_speed_m_s:.2f} and {non.raising_speed_m_s:.2f} m/s (between 25 and 75 % of the working height) and meeting the wire at {lin.contact_speed_m_s:.2f} and
-  {non.contact_speed_m_s:.2f} m/s. Peak contact force within {p.impact_window:g} s of contact {lin.impact_force_N:.0f} N and
-  {non.impact_force_N:.0f} N ({lin.impact_force_N / F_s:.2f} and {non.impact_force_N / F_s:.2f} times the static
-  {F_s:g} N): the nonlinear damper's is {_change(non.impact_force_N, lin.impact_force_N)}. The force settles within
-  ±{r.settle_band:.0%} of {F_s:g} N at {lin.settle_time_s:.2f} s and {non.settle_time_s:.2f} s. Why: the raising throttle
+    return f"""- **1. Raising ({verdict[1]}).** First contact {number(lin.time_to_contact_s)} s (linear) and
+  {number(non.time_to_contact_s)} s (nonlinear) after the raise command, the head rising at a mean
+  {number(lin.raising_speed_m_s)} and {number(non.raising_speed_m_s)} m/s (between 25 and 75 % of the working height) and meeting the wire at {number(lin.contact_speed_m_s)} and
+  {number(non.contact_speed_m_s)} m/s. Peak contact force within {number(p.impact_window)} s of contact {number(lin.impact_force_N)} N and
+  {number(non.impact_force_N)} N ({number(lin.impact_force_N / F_s)} and {number(non.impact_force_N / F_s)} times the static
+  {number(F_s)} N): the nonlinear damper's is {_change(non.impact_force_N, lin.impact_force_N)}. The force settles within
+  ±{r.settle_band:.0%} of {number(F_s)} N at {number(lin.settle_time_s)} s and {number(non.settle_time_s)} s. Why: the raising throttle
   limits the air the bellows receives; as the bellows grows its pressure stays near the level that just
-  carries the frame ({mech['lift_off_level']:.2f} of the set pressure at the working height; at contact
-  {mech['bellows_at_contact_linear']:.3f} and {mech['bellows_at_contact_nonlinear']:.3f}), so on average the head rises
+  carries the frame ({number(mech['lift_off_level'])} of the set pressure at the working height; at contact
+  {number(mech['bellows_at_contact_linear'])} and {number(mech['bellows_at_contact_nonlinear'])}), so on average the head rises
   at the speed the throttle's flow allows, not faster. The frame rides on
-  the bellows' air as on a spring ({mech['air_spring_N_per_m']:.0f} N/m at the head, a period of
-  {mech['air_spring_period_s']:.1f} s with the frame's {mech['inertia_at_head_kg']:.1f} kg), which nothing damps on the way up: the
+  the bellows' air as on a spring ({number(mech['air_spring_N_per_m'])} N/m at the head, a period of
+  {number(mech['air_spring_period_s'])} s with the frame's {number(mech['inertia_at_head_kg'])} kg), which nothing damps on the way up: the
   rise surges at that period and the head meets the wire at whatever phase of the surge it is in
   (the working-height rows of the sensitivity table). The impact is the head's momentum against the
-  head suspension and the wire; the head then leaves the wire again for {lin.rebound_time_s:.2f} s (linear)
-  and {non.rebound_time_s:.2f} s (nonlinear) before the rising pressure holds it there. On the way up the nonlinear damper is in
-  compression, where its force reached at most {mech['raise_damper_N']:.0f} N at the damper,
-  {mech['raise_damper_at_head_N']:.1f} N at the head through the lever 1/{1 / mech['lever_at_contact']:.0f}; the
+  head suspension and the wire; the head then leaves the wire again for {number(lin.rebound_time_s)} s (linear)
+  and {number(non.rebound_time_s)} s (nonlinear) before the rising pressure holds it there. On the way up the nonlinear damper is in
+  compression, where its force reached at most {number(mech['raise_damper_N'])} N at the damper,
+  {number(mech['raise_damper_at_head_N'])} N at the head through the lever 1/{number(1 / mech['lever_at_contact'])}; the
   linear damper is extension only and gives none (`fig10_raising.png`)."""
 
 
@@ -124,20 +124,20 @@ def _operation_text(r: Result) -> str:
         x = g.set_index("damper")
         lin, non = x.loc["linear"], x.loc["nonlinear"]
         note = "" if v in judged else " *(outside the line's design range: shown, not judged)*"
-        lines.append(f"  - {v:g} km/h{note}: σ {lin.std_N:.1f} N (linear) and {non.std_N:.1f} N (nonlinear, "
-                     f"{_change(non.std_N, lin.std_N)}); in the normal band {lin.in_band_percent:.1f} % and "
-                     f"{non.in_band_percent:.1f} % ({non.in_band_percent - lin.in_band_percent:+.1f} points); actual maximum "
-                     f"{lin.actual_max_N:.0f} N and {non.actual_max_N:.0f} N ({_change(non.actual_max_N, lin.actual_max_N)}); "
-                     f"actual minimum {lin.actual_min_N:.0f} N and {non.actual_min_N:.0f} N.")
+        lines.append(f"  - {number(v)} km/h{note}: σ {number(lin.std_N)} N (linear) and {number(non.std_N)} N (nonlinear, "
+                     f"{_change(non.std_N, lin.std_N)}); in the normal band {number(lin.in_band_percent)} % and "
+                     f"{number(non.in_band_percent)} % ({signed(non.in_band_percent - lin.in_band_percent)} points); actual maximum "
+                     f"{number(lin.actual_max_N)} N and {number(non.actual_max_N)} N ({_change(non.actual_max_N, lin.actual_max_N)}); "
+                     f"actual minimum {number(lin.actual_min_N)} N and {number(non.actual_min_N)} N.")
     wp = r.working_point_table
     head = wp[wp["speed_km_h"] == oc.speed_km_h].set_index("damper")
     mech = r.mechanisms
     reach = wp[wp["band_reaches_first_hole"]]
     reach_txt = ("In no run does the band reach the first hole: every inlet hole stays open in operation."
                  if reach.empty else
-                 "The band reaches the first hole in " + ", ".join(f"{k} at {v:g} km/h" for v, k in
+                 "The band reaches the first hole in " + ", ".join(f"{k} at {number(v)} km/h" for v, k in
                                                                   zip(reach["speed_km_h"], reach["damper"])) + ".")
-    band = " and ".join(f"{head.loc[k, 'x_min_mm']:.2f}..{head.loc[k, 'x_max_mm']:.2f} mm ({k})" for k in head.index)
+    band = " and ".join(f"{number(head.loc[k, 'x_min_mm'])}..{number(head.loc[k, 'x_max_mm'])} mm ({k})" for k in head.index)
     quick = ""
     if r.cross_speeds_table is not None:
         c = r.cross_speeds_table.set_index(["speed_km_h", "damper"])
@@ -146,18 +146,18 @@ def _operation_text(r: Result) -> str:
             std_q = c.loc[(v, "nonlinear"), "std_N"]
             std_v = s[(s.speed_km_h == v) & (s.damper == "nonlinear")].std_N.iloc[0]
             quick = (f" On the {CATENARY_NAMES[oc.cross_check.model]} catenary (a quick option, not used for the verdict) "
-                     f"the same runs give σ {c.loc[(v, 'linear'), 'std_N']:.1f} N and {std_q:.1f} N at "
-                     f"{v:g} km/h and an actual minimum of {c.loc[(v, 'nonlinear'), 'actual_min_N']:.0f} N (nonlinear): "
+                     f"the same runs give σ {number(c.loc[(v, 'linear'), 'std_N'])} N and {number(std_q)} N at "
+                     f"{number(v)} km/h and an actual minimum of {number(c.loc[(v, 'nonlinear'), 'actual_min_N'])} N (nonlinear): "
                      f"the lumped model {'overstates' if std_q > std_v else 'understates'} the variation "
                      f"({_change(std_q, std_v)} than on the {cat} catenary).")
     return (f"""- **2. Operation ({verdict[2]}), decided on the {cat} catenary at every speed {_range_words(r)}.**
 """ + "\n".join(lines) + f"""
-  Where the damper works: at the working height it sits at x = {mech['x_w_mm']:.1f} mm,
-  {head['gap_to_first_hole_mm'].iloc[0]:.1f} mm short of its first inlet hole ({head['first_hole_mm'].iloc[0]:.1f} mm);
-  at {oc.speed_km_h:g} km/h its stroke moves within {band} (`working_point.csv`, all speeds). {reach_txt}
-  The linear damper gives the lower frame C r^2 = {mech['linear_lower_frame_damping_N_s_per_m']:.0f} N s/m through
-  the lever 1/{1 / mech['lever_at_working_point']:.1f} (the published DSA380 lower-frame damping is
-  {r.params.op_published_lower_frame_damping:g} N s/m).{quick}""")
+  Where the damper works: at the working height it sits at x = {number(mech['x_w_mm'])} mm,
+  {number(head['gap_to_first_hole_mm'].iloc[0])} mm short of its first inlet hole ({number(head['first_hole_mm'].iloc[0])} mm);
+  at {number(oc.speed_km_h)} km/h its stroke moves within {band} (`working_point.csv`, all speeds). {reach_txt}
+  The linear damper gives the lower frame C r^2 = {number(mech['linear_lower_frame_damping_N_s_per_m'])} N s/m through
+  the lever 1/{number(1 / mech['lever_at_working_point'])} (the published DSA380 lower-frame damping is
+  {number(r.params.op_published_lower_frame_damping)} N s/m).{quick}""")
 
 
 def _lowering_text(r: Result) -> str:
@@ -169,19 +169,19 @@ def _lowering_text(r: Result) -> str:
     meets = [k for k in ("linear", "nonlinear") if lo.loc[(ex0, k), "clear_time_s"] <= r.requirement_s]
     meets_txt = {2: "met by both", 1: f"met by the {meets[0]} damper only" if meets else "", 0: "met by neither"}[len(meets)]
     out = f"""- **3. Lowering ({verdict[3]}), through the {ex0.replace('_', ' ')}.** The head leaves the wire
-  {lin.release_time_s:.2f} s (linear) and {non.release_time_s:.2f} s (nonlinear) after the command, is clear of it
-  ({r.clearance_m * 1e3:.0f} mm below) after {lin.clear_time_s:.2f} s and {non.clear_time_s:.2f} s (requirement
-  {r.requirement_s:g} s: {meets_txt}) and on the housed stops after {lin.lowering_time_s:.2f} s and
-  {non.lowering_time_s:.2f} s: ratio {non.lowering_time_s / lin.lowering_time_s:.3f}. Touchdown at
-  {lin.touchdown_velocity_m_s:.2f} and {non.touchdown_velocity_m_s:.2f} m/s ({lin.touchdown_deceleration_m_s2:.0f} and
-  {non.touchdown_deceleration_m_s2:.0f} m/s² on the stops) after a peak speed of {lin.peak_speed_m_s:.2f} and
-  {non.peak_speed_m_s:.2f} m/s."""
+  {number(lin.release_time_s)} s (linear) and {number(non.release_time_s)} s (nonlinear) after the command, is clear of it
+  ({number(r.clearance_m * 1e3)} mm below) after {number(lin.clear_time_s)} s and {number(non.clear_time_s)} s (requirement
+  {number(r.requirement_s)} s: {meets_txt}) and on the housed stops after {number(lin.lowering_time_s)} s and
+  {number(non.lowering_time_s)} s: ratio {number(non.lowering_time_s / lin.lowering_time_s)}. Touchdown at
+  {number(lin.touchdown_velocity_m_s)} and {number(non.touchdown_velocity_m_s)} m/s ({number(lin.touchdown_deceleration_m_s2)} and
+  {number(non.touchdown_deceleration_m_s2)} m/s² on the stops) after a peak speed of {number(lin.peak_speed_m_s)} and
+  {number(non.peak_speed_m_s)} m/s."""
     for ex in exhausts[1:]:
         a, b = lo.loc[(ex, "linear")], lo.loc[(ex, "nonlinear")]
         out += f"""
-  Through the {ex.replace('_', ' ')} (the automatic dropping device): housed after {a.lowering_time_s:.2f} s and
-  {b.lowering_time_s:.2f} s (ratio {b.lowering_time_s / a.lowering_time_s:.3f}), clear after {a.clear_time_s:.2f} s and
-  {b.clear_time_s:.2f} s, touchdown at {a.touchdown_velocity_m_s:.2f} and {b.touchdown_velocity_m_s:.2f} m/s."""
+  Through the {ex.replace('_', ' ')} (the automatic dropping device): housed after {number(a.lowering_time_s)} s and
+  {number(b.lowering_time_s)} s (ratio {number(b.lowering_time_s / a.lowering_time_s)}), clear after {number(a.clear_time_s)} s and
+  {number(b.clear_time_s)} s, touchdown at {number(a.touchdown_velocity_m_s)} and {number(b.touchdown_velocity_m_s)} m/s."""
     share, air = r.mechanisms["lowering_damper_energy_share"], r.mechanisms["lowering_air_energy_share"]
     pace = ("the exhaust, not the damper, sets the pace" if air > share else
             "the damper, more than the exhaust, sets the pace")
@@ -189,7 +189,7 @@ def _lowering_text(r: Result) -> str:
   Why: through a throttle the weight has to push the air out. In the {ex0.replace('_', ' ')} lowering with the
   nonlinear damper the air takes {air:.0%} of the potential energy lost and the damper dissipates
   {share:.0%} (`energy_balance.csv`): {pace}."""
-    cushion = ", ".join(f"{k} {lo.loc[(ex, k), 'touchdown_to_peak_speed']:.2f} ({ex.replace('_', ' ')})"
+    cushion = ", ".join(f"{k} {number(lo.loc[(ex, k), 'touchdown_to_peak_speed'])} ({ex.replace('_', ' ')})"
                         for ex in exhausts for k in ("linear", "nonlinear"))
     out += f"""
   The paper's Fig. 12 (quick descent a–b, sharp reduction b–c, zero speed c–d before the base frame):
@@ -211,11 +211,11 @@ def _sensitivity_text(r: Result, md: dict) -> str:
     return f"""
 ## How robust the verdicts are to the installation
 One value at a time, every other at the parameter file's value: the damper's position at the working
-height (`working_height`, file {p.working_height:g} m), the lever ratio (`damper_crank_radius`, file
-{p.damper_crank_radius * 1e3:.1f} mm; scaled), the throttles (`raising_throttle_conductance` /
-`lowering_throttle_conductance`, file {p.raising_throttle_conductance:.3g} / {p.lowering_throttle_conductance:.3g} m³/(s Pa);
+height (`working_height`, file {number(p.working_height)} m), the lever ratio (`damper_crank_radius`, file
+{number(p.damper_crank_radius * 1e3)} mm; scaled), the throttles (`raising_throttle_conductance` /
+`lowering_throttle_conductance`, file {number(p.raising_throttle_conductance, 3)} / {number(p.lowering_throttle_conductance, 3)} m³/(s Pa);
 scaled) and the wire's damping at the contact point (`contact_wire_impedance`, file
-{p.contact_wire_impedance:g} N s/m). Each row carries the verdict it gives.
+{number(p.contact_wire_impedance)} N s/m). Each row carries the verdict it gives.
 
 Lowering (`sensitivity_lowering.csv`):
 
@@ -237,18 +237,18 @@ def flags(r: Result) -> list[str]:
                 out.append(f"- {tag}: the damper left its stroke.")
     for _, row in r.lowering_table.iterrows():
         if not row["meets_clear_requirement"]:
-            out.append(f"- lowering ({row['damper']}, {row['exhaust']}): clear after {row['clear_time_s']:.2f} s, "
-                       f"beyond the {r.requirement_s:g} s requirement.")
+            out.append(f"- lowering ({row['damper']}, {row['exhaust']}): clear after {number(row['clear_time_s'])} s, "
+                       f"beyond the {number(r.requirement_s)} s requirement.")
     bad = r.speeds_table[~r.speeds_table["converged"].astype(bool)]
-    out += [f"- operation ({row['damper']}, {row['speed_km_h']:g} km/h): not converged." for _, row in bad.iterrows()]
+    out += [f"- operation ({row['damper']}, {number(row['speed_km_h'])} km/h): not converged." for _, row in bad.iterrows()]
     lost = r.speeds_table[r.speeds_table["loss_of_contact_percent"] > 0]
-    out += [f"- operation ({row['damper']}, {row['speed_km_h']:g} km/h): contact lost {row['loss_of_contact_percent']:.2f} % "
+    out += [f"- operation ({row['damper']}, {number(row['speed_km_h'])} km/h): contact lost {number(row['loss_of_contact_percent'])} % "
             "of the time." for _, row in lost.iterrows()]
     neg = r.speeds_table[r.speeds_table["statistical_min_N"] <= 0]
-    out += [f"- operation ({row['damper']}, {row['speed_km_h']:g} km/h): statistical minimum {row['statistical_min_N']:.0f} N "
+    out += [f"- operation ({row['damper']}, {number(row['speed_km_h'])} km/h): statistical minimum {number(row['statistical_min_N'])} N "
             "is not above zero." for _, row in neg.iterrows()]
     for v in excluded_speeds(r):
-        out.append(f"- operation at {v:g} km/h: above the line's design speed of {r.design_speed_limit_km_h:.0f} km/h "
+        out.append(f"- operation at {number(v)} km/h: above the line's design speed of {number(r.design_speed_limit_km_h)} km/h "
                    "(70 % of the contact wire's wave speed, EN 50119): expect a poor contact; left out of claim 2.")
     for v, g in r.speeds_table.groupby("speed_km_h", sort=True):
         up = g["max_support_uplift_mm"].dropna()
@@ -257,9 +257,9 @@ def flags(r: Result) -> list[str]:
         ref = r.support_uplift_ranges_mm.get(float(v))
         lo_up, hi_up = float(up.min()), float(up.max())
         if ref is not None and hi_up > ref[1]:
-            rise = f"{lo_up:.0f}" if f"{lo_up:.0f}" == f"{hi_up:.0f}" else f"{lo_up:.0f}–{hi_up:.0f}"
-            out.append(f"- operation at {v:g} km/h: the contact wire rises {rise} mm at the supports, "
-                       f"above the {ref[0]:.0f}–{ref[1]:.0f} mm of the EN 50318 reference case at that speed: the "
+            rise = f"{number(lo_up)}" if f"{number(lo_up)}" == f"{number(hi_up)}" else f"{number(lo_up)}–{number(hi_up)}"
+            out.append(f"- operation at {number(v)} km/h: the contact wire rises {rise} mm at the supports, "
+                       f"above the {number(ref[0])}–{number(ref[1])} mm of the EN 50318 reference case at that speed: the "
                        "steady arms must allow that uplift.")
     return out
 
@@ -273,26 +273,26 @@ def _model_text(r: Result) -> str:
 - Frame: one degree of freedom (lower-arm angle), Lagrange's equation with the generalised inertia
   of the lower arm, upper arm, elbow and head (`workbench/pantograph/frame.py`); the upper arm is
   guided so that the head moves vertically (the coupling rod's four-bar idealised). At the
-  working height the inertia referred to the head is {mech['inertia_at_head_kg']:.1f} kg and gravity referred to
-  the head {mech['weight_at_head_N']:.0f} N.
+  working height the inertia referred to the head is {number(mech['inertia_at_head_kg'])} kg and gravity referred to
+  the head {number(mech['weight_at_head_N'])} N.
 - Damper: between the base frame and a crank on the lower-arm shaft; its stroke
-  ({1e3 * p.damper_stroke:.0f} mm) spans the {p.max_extension_height:g} m head travel; lever ratio |dz/dx| between
-  {g['lever'].min():.0f} and {g['lever'].max():.0f} over the travel ({housed_lever:.0f} housed),
-  {1 / mech['lever_at_working_point']:.1f} at the working height.
+  ({number(1e3 * p.damper_stroke)} mm) spans the {number(p.max_extension_height)} m head travel; lever ratio |dz/dx| between
+  {number(g['lever'].min())} and {number(g['lever'].max())} over the travel ({number(housed_lever)} housed),
+  {number(1 / mech['lever_at_working_point'])} at the working height.
 - Pneumatic drive (`workbench/pantograph/pneumatic.py`): the bellows' air mass changes with the flow
-  through the valve plate's raising throttle (from the regulator at {p.bellows_set_pressure / 1e5:g} bar gauge,
-  sonic conductance {p.raising_throttle_conductance:.3g} m³/(s Pa)), its lowering throttle
-  ({p.lowering_throttle_conductance:.3g} m³/(s Pa)) or the automatic dropping device's quick exhaust
-  ({p.quick_exhaust_conductance:.3g} m³/(s Pa)), ISO 6358 law with b = {p.throttle_critical_ratio:g}; polytropic air
-  (n = {p.polytropic_exponent:g}); the bellows volume grows with the frame angle through an ideal
-  constant-force cam, from {g['bellows_volume_l'].iloc[0]:.2f} l housed to {g['bellows_volume_l'].iloc[-1]:.2f} l at the
-  top (a stroke of {g['bellows_stroke_mm'].iloc[-1]:.0f} mm with the {p.bellows_effective_area:g} m² effective area).
-- Housed stops: one-sided rubber spring–damper at the head ({p.buffer_stiffness:g} N/m, {p.buffer_damping:g} N s/m).
-  Contact when raising: the head suspension ({p.head_stiffness:g} N/m) against the wire (stiffness
-  {p.catenary_stiffness:g} N/m in parallel with its point impedance {p.contact_wire_impedance:g} N s/m; massless).
+  through the valve plate's raising throttle (from the regulator at {number(p.bellows_set_pressure / 1e5)} bar gauge,
+  sonic conductance {number(p.raising_throttle_conductance, 3)} m³/(s Pa)), its lowering throttle
+  ({number(p.lowering_throttle_conductance, 3)} m³/(s Pa)) or the automatic dropping device's quick exhaust
+  ({number(p.quick_exhaust_conductance, 3)} m³/(s Pa)), ISO 6358 law with b = {number(p.throttle_critical_ratio)}; polytropic air
+  (n = {number(p.polytropic_exponent)}); the bellows volume grows with the frame angle through an ideal
+  constant-force cam, from {number(g['bellows_volume_l'].iloc[0])} l housed to {number(g['bellows_volume_l'].iloc[-1])} l at the
+  top (a stroke of {number(g['bellows_stroke_mm'].iloc[-1])} mm with the {number(p.bellows_effective_area)} m² effective area).
+- Housed stops: one-sided rubber spring–damper at the head ({number(p.buffer_stiffness)} N/m, {number(p.buffer_damping)} N s/m).
+  Contact when raising: the head suspension ({number(p.head_stiffness)} N/m) against the wire (stiffness
+  {number(p.catenary_stiffness)} N/m in parallel with its point impedance {number(p.contact_wire_impedance)} N s/m; massless).
 - Operation: the DSA380 three-mass data (docs/en50318-reference.md), the damper through the
   lever ratio at the working height with its full force law, static uplift on the lower frame and
-  aerodynamic uplift on the head ({float(aerodynamic_uplift(oc.speed_km_h, p)):.1f} N at {oc.speed_km_h:g} km/h); the
+  aerodynamic uplift on the head ({number(float(aerodynamic_uplift(oc.speed_km_h, p)))} N at {number(oc.speed_km_h)} km/h); the
   verdict catenary is `{oc.catenary.parameter_set}` of `workbench.catenary`
   ({CATENARY_NAMES[oc.catenary.model]}), assessed over its central spans, 20 Hz low-pass.
 - Integration: fixed step, every design at once; a symmetric discrete-gradient scheme for the frame
@@ -322,7 +322,7 @@ def write(result: Result, ctx: StudyContext) -> None:
         name = CATENARY_NAMES[cfg.operation.cross_check.model]
         speed_tabs[name] = r.cross_speeds_table
         cross = (f"\n### The same runs on the {name} catenary (quick option, not used for the verdict)\n"
-                 f"`operation_cross_check.csv` at {cfg.operation.speed_km_h:g} km/h and across speeds "
+                 f"`operation_cross_check.csv` at {number(cfg.operation.speed_km_h)} km/h and across speeds "
                  "(`operation_cross_check_speeds.csv`):\n\n" + writer.table("operation_cross_check", r.cross_table)
                  + "\n" + writer.table("operation_cross_check_speeds", r.cross_speeds_table))
     sens_md = {k: writer.table(f"sensitivity_{k}", v) for k, v in r.sensitivity.items()}
@@ -348,9 +348,9 @@ def _summary(r: Result) -> Summary:
         KeyNumber("1. raising: impact force, nonlinear / linear", number(c.loc[1, "impact_ratio"], 3),
                   f"≤ {number(th['softer_impact_ratio'])}", not c.loc[1, "impact_ratio"] <= th["softer_impact_ratio"]),
     ]
-    if f"std_ratio@{v:g}" in c.columns:
-        std = c.loc[2, f"std_ratio@{v:g}"]
-        numbers.append(KeyNumber(f"2. operation at {v:g} km/h: contact-force σ, nonlinear / linear", number(std, 3),
+    if f"std_ratio@{number(v)}" in c.columns:
+        std = c.loc[2, f"std_ratio@{number(v)}"]
+        numbers.append(KeyNumber(f"2. operation at {number(v)} km/h: contact-force σ, nonlinear / linear", number(std, 3),
                                  f"≤ {number(th['contact_std_ratio'])}", not std <= th["contact_std_ratio"]))
     numbers += [
         KeyNumber(f"3. lowering ({ex0.replace('_', ' ')}): lowering time, nonlinear / linear",
@@ -362,8 +362,8 @@ def _summary(r: Result) -> Summary:
     up = r.speeds_table[r.speeds_table["speed_km_h"] == v]["max_support_uplift_mm"].dropna()
     ref = r.support_uplift_ranges_mm.get(float(v))
     if len(up):
-        numbers.append(KeyNumber(f"largest support uplift at {v:g} km/h", f"{number(float(up.max()), 3)} mm",
-                                 f"EN 50318 reference {ref[0]:g}–{ref[1]:g} mm" if ref else "",
+        numbers.append(KeyNumber(f"largest support uplift at {number(v)} km/h", f"{number(float(up.max()), 3)} mm",
+                                 f"EN 50318 reference {number(ref[0])}–{number(ref[1])} mm" if ref else "",
                                  bool(ref and float(up.max()) > ref[1])))
     verdict_text = (f"Of the paper's three claims, in the pantograph {r.params.name}: "
                     + "; ".join(f"{k}. {CLAIM_TITLES[k].split(': ')[0].split('. ')[1]} {verdict[k]}" for k in (1, 2, 3))
@@ -396,7 +396,7 @@ def _page(r: Result, md: dict, cross: str, sens_md: dict, warned) -> Page:
     oc = cfg.operation
     wall = sum(r.phase_times_s.values())
     name, t = max(r.phase_times_s.items(), key=lambda kv: kv[1], default=("none", 0.0))
-    longest = f"{name.split(' (')[0]}: {t:.0f} s"
+    longest = f"{name.split(' (')[0]}: {number(t)} s"
     intro = f"""{cfg.description}
 
 The paper compares, in its Figs. 10–12, a conventional linear damper with its nonlinear damper
@@ -412,16 +412,16 @@ time (`workbench.damper.coupled.DamperStepper`)."""
 {_lowering_text(r)}
 """
     appendix = f"""## Raising (`raising.csv`)
-Time from the raise command; impact force = peak contact force within {p.impact_window:g} s of first
-contact; overshoot = the peak contact force after contact over the static {p.static_contact_force:g} N;
-settle time = until the force stays within ±{r.settle_band:.0%} of it (for at least {p.settle_hold_time:g} s before the
+Time from the raise command; impact force = peak contact force within {number(p.impact_window)} s of first
+contact; overshoot = the peak contact force after contact over the static {number(p.static_contact_force)} N;
+settle time = until the force stays within ±{r.settle_band:.0%} of it (for at least {number(p.settle_hold_time)} s before the
 end of the run); raising speed = mean head speed between {p.raising_speed_span_low:.0%} and
 {p.raising_speed_span_high:.0%} of the working height.
 
 {md['raising']}
 ## Lowering (`lowering.csv`)
 Time from the lower command; release = the contact force reaches zero; clear time = head
-{r.clearance_m * 1e3:.0f} mm below the (relaxing) contact wire; lowering time = first contact with the housed
+{number(r.clearance_m * 1e3)} mm below the (relaxing) contact wire; lowering time = first contact with the housed
 stops; peak deceleration = largest upward head acceleration before touchdown (the damper's braking);
 touchdown deceleration = on the stops.
 
@@ -433,9 +433,9 @@ Energy balance of every run [J] (`energy_balance.csv`): potential energy lost + 
 
 {md['energy']}
 ## Operation (`operation.csv`, `operation_speeds.csv`, `working_point.csv`)
-The {CATENARY_NAMES[oc.catenary.model]} catenary `{oc.catenary.parameter_set}` at {oc.speed_km_h:g} km/h (and every speed below);
-contact force low-pass filtered at {oc.lowpass_Hz:g} Hz; loss of contact from the raw force. Normal band: nominal
-mean force (static {p.static_contact_force:g} N + aerodynamic) × (1 ∓ {oc.band:g}) — the paper's "normal contact
+The {CATENARY_NAMES[oc.catenary.model]} catenary `{oc.catenary.parameter_set}` at {number(oc.speed_km_h)} km/h (and every speed below);
+contact force low-pass filtered at {number(oc.lowpass_Hz)} Hz; loss of contact from the raw force. Normal band: nominal
+mean force (static {number(p.static_contact_force)} N + aerodynamic) × (1 ∓ {number(oc.band)}) — the paper's "normal contact
 zone" comes from a reference not in hand; the half-width matches the TSI limit σ ≤ 0.3 Fm. The
 mean force can differ between dampers: an extension-only damper rectifies the frame's oscillation
 into a net upward force.
@@ -462,7 +462,7 @@ Parameters (`pantograph_parameters.csv`):
   temperature constant in the flow law, the frame joints frictionless.
 - The operation figures are those of the catenary parameter set `{oc.catenary.parameter_set}` as it
   stands in `workbench/catenary/parameters/`.
-- Wall time of this run's phases: {wall:.0f} s; the longest, {longest}.
+- Wall time of this run's phases: {number(wall)} s; the longest, {longest}.
 """
     figs = [Figure("fig10_raising.png", "the paper's Fig. 10: (a) head height, (b) contact force, (c) bellows pressure"),
             Figure("fig11_operation.png", "the paper's Fig. 11: contact force in operation with the normal band"),

@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from workbench.reports.display import number
 from workbench.reports.figures import LoopCurve, fx_loop_figure, legend_below
 from workbench.reports.plotting import pyplot
 from workbench.reports.writer import laid_out
@@ -20,7 +21,7 @@ from workbench.studies.sensitivity.result import Result
 
 def percent(p: float) -> str:
     """A share as a percentage for labels and prose: 0.95 -> "95"."""
-    return f"{100 * p:g}"
+    return f"{number(100 * p)}"
 
 
 #: parameters drawn per output in the indices figure (largest ST first; all in the tables)
@@ -98,7 +99,7 @@ def convergence_figure(conv: pd.DataFrame, top: int = CONVERGENCE_TOP):
         ax.set_xscale("log", base=2)
         # ticks at the prefixes themselves, no minor ticks: the N the table holds, and a cheaper draw
         ax.xaxis.set_major_locator(FixedLocator(ns))
-        ax.xaxis.set_major_formatter(FixedFormatter([f"{n:g}" for n in ns]))
+        ax.xaxis.set_major_formatter(FixedFormatter([f"{number(n)}" for n in ns]))
         ax.xaxis.set_minor_locator(NullLocator())
         ax.axhline(0, color="k", lw=0.6)
         ax.set_title(out, fontsize=9)

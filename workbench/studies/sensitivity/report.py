@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from workbench import evaluation as ev
+from workbench.reports.display import number
 from workbench.reports.figures import format_value
 from workbench.reports.page import Page, Section, run_warnings, take_figures, write_page
 from workbench.reports.sections import (
@@ -77,7 +78,7 @@ def output_table(result: Result) -> pd.DataFrame:
     for o in plan.outputs:
         exc = ""
         if o.excitation is not None:
-            exc = f"{o.excitation} ({plan.excitations[o.excitation].velocity_amplitude:.3g} m/s)"
+            exc = f"{o.excitation} ({number(plan.excitations[o.excitation].velocity_amplitude, 3)} m/s)"
         rows.append({"output": o.column, "metric": o.metric, "excitation": exc, "envelope": o.envelope or "",
                      "si_unit": o.unit, "display_unit": display_unit(o.unit, o.column)[0], "definition": o.kind.description})
     return pd.DataFrame(rows)
@@ -101,7 +102,7 @@ def ranking_table(indices: pd.DataFrame, key: str = "ST") -> pd.DataFrame:
     for out, sub in indices.groupby("output", sort=False):
         sub = sub.sort_values("rank", kind="stable")
         conf = f"{key}_conf" if f"{key}_conf" in sub else None
-        cols[out] = [f"{p} ({v:.3f}" + (f" ± {c:.3f})" if conf else ")")
+        cols[out] = [f"{p} ({number(v)}" + (f" ± {number(c)})" if conf else ")")
                      for p, v, c in zip(sub["parameter"], sub[key], sub[conf] if conf else sub[key])]
     if not cols:
         return pd.DataFrame()
@@ -154,7 +155,7 @@ def _cache_sentence(result: Result) -> str:
 
 def method_paragraph(result: Result) -> str:
     res, m, plan = result.analysis, result.config.method, result.plan
-    tail = (f"Seeds: sampling {res.seed}, analysis {res.analysis_seed}. Evaluation took {result.evaluation_s:.1f} s."
+    tail = (f"Seeds: sampling {res.seed}, analysis {res.analysis_seed}. Evaluation took {number(result.evaluation_s)} s."
             + _cache_sentence(result) + "\n")
     if m.name == "morris":
         return (f"**Method**: Morris elementary-effects screening (SALib {result.salib_version}: `sample.morris`, "
@@ -167,7 +168,7 @@ def method_paragraph(result: Result) -> str:
             f"`analyze.sobol`), N = {res.N} base samples, {len(plan.names)} parameters, {orders} order indices: "
             f"{result.designs} designs, each simulated at {n_exc} excitation(s){pant}. Bootstrap intervals: "
             f"{m.bootstrap} resamples at {percent(m.conf_level)} %; the study asks for half-widths of at most "
-            f"{m.wide_interval:g} (`method.wide_interval`). " + tail)
+            f"{number(m.wide_interval)} (`method.wide_interval`). " + tail)
 
 
 def sobol_section(result: Result, writer: ReportWriter) -> list[str]:
@@ -304,7 +305,7 @@ def band_section(result: Result, writer: ReportWriter) -> list[str]:
     exc = plan.excitations[plan.nominal_excitation]
     writer.table("fx_band", band_table(result))
     drawn = [n for n in plan.envelopes if plan.envelope_excitation[n] == plan.nominal_excitation]
-    fig_title = (f"F-x loops at {plan.nominal_excitation} ({exc.velocity_amplitude:.3g} m/s): "
+    fig_title = (f"F-x loops at {plan.nominal_excitation} ({number(exc.velocity_amplitude, 3)} m/s): "
                  f"{result.band_designs} samples")
     writer.plot("fx_band", band_figure, result, fig_title)
     envelope_words = (f" The target envelope{'s' if len(drawn) > 1 else ''} "
@@ -419,7 +420,7 @@ def warnings_md(result: Result) -> list[str]:
     if notes:
         return ["\n## Warnings\n", "\n".join(f"- {w}" for w in notes) + "\n"]
     return ["\n## Warnings\n", "None: every output had complete samples, intervals below "
-            f"{result.config.method.wide_interval:g} and no index negative beyond its interval by more than a "
+            f"{number(result.config.method.wide_interval)} and no index negative beyond its interval by more than a "
             f"tenth of that.\n"]
 
 
@@ -471,7 +472,7 @@ def write(result: Result, ctx) -> None:
              writer.table("output_catalogue", ev.catalogue_table())]
     more += warnings_md(result)
     total = result.elapsed_s + time.perf_counter() - started
-    more.append(f"\nRun time {total:.1f} s (evaluation {result.evaluation_s:.1f} s), {result.designs} designs.\n")
+    more.append(f"\nRun time {number(total)} s (evaluation {number(result.evaluation_s)} s), {result.designs} designs.\n")
     body, figures = take_figures("\n".join(findings))
     rest, more_figures = take_figures("\n".join(setup + more))
     write_page(writer, Page(title=heading, intro="\n".join(intro), summary=summary(result), findings=body,
@@ -490,5 +491,5 @@ def _headline(result: Result) -> str:
     order = {c: k for k, c in enumerate(result.analysis.outputs.columns)}
     top = top.sort_values("output", key=lambda c: c.map(order))
     top = top.loc[~top["output"].str.split("@").str[0].duplicated()]  # one per metric, not per excitation
-    parts = [f"{r['output']}: {r['parameter']} ({key} {r[key]:.2f})" for _, r in top.head(3).iterrows()]
+    parts = [f"{r['output']}: {r['parameter']} ({key} {number(r[key])})" for _, r in top.head(3).iterrows()]
     return "largest effect — " + "; ".join(parts)

@@ -19,7 +19,7 @@ def _limit_numbers(result: Result) -> tuple[list[KeyNumber], list[str]]:
     numbers, outside = [], []
     if result.limit_probabilities is None:
         return numbers, outside
-    conf = f"{100 * result.config.method.conf_level:g}"
+    conf = f"{number(100 * result.config.method.conf_level)}"
     for lim, row in zip(result.plan.limits, result.limit_probabilities.itertuples(index=False)):
         unit, f = display_unit(result.plan.units[lim.output], lim.output)
         parts = ([f"≥ {number(lim.low * f)}"] if lim.low is not None else []) + \
@@ -60,7 +60,7 @@ def envelope_table(result: Result) -> pd.DataFrame:
 def _envelope_numbers(result: Result) -> tuple[list[KeyNumber], list[str]]:
     """The probability of leaving each target envelope, as the box shows it, and a flag where any does."""
     numbers, outside = [], []
-    conf = f"{100 * result.config.method.conf_level:g}"
+    conf = f"{number(100 * result.config.method.conf_level)}"
     for r in envelope_table(result).itertuples(index=False):
         numbers.append(KeyNumber(f"samples outside the target envelope `{r.envelope}` at `{r.excitation}`",
                                  f"{number(100 * r.probability, 3)} % ({conf} % interval {number(100 * r.ci_low, 3)}–"
