@@ -50,7 +50,8 @@ def test_a_table_in_the_page_is_in_display_units_and_at_most_8_columns():
 
 
 def test_the_page_opens_with_the_summary_and_says_every_warning():
-    page = Page(title="T", summary=Summary("verdict in one sentence.", [KeyNumber("p", "38 MPa", "≤ 25 MPa", True)],
+    page = Page(title="T", summary=Summary("verdict in one sentence.", [KeyNumber("p", "38 MPa", "≤ 25 MPa", True,
+                                                                                "loop_figures.csv")],
                                            "do this next.", outside=["p above its rating."]),
                 findings="## Details\nmore", figures=[Figure("f.png", "a figure")],
                 appendix=[Section("Full table", page_table(pd.DataFrame({"a": [1.0], "b": [2.0]})))],
@@ -59,6 +60,7 @@ def test_the_page_opens_with_the_summary_and_says_every_warning():
     box = md[md.index('<div class="summary"'):md.index("</div>")]
     assert "verdict in one sentence." in box and "do this next." in box and "**38 MPa** (outside)" in box
     assert "The run warned: speed 350 km/h" in box and md.count("The run warned: speed 350 km/h") == 2
+    assert "*Read from [`loop_figures.csv`](loop_figures.csv) in this folder.*" in box
     assert md.index("## Findings") < md.index("### Details") < md.index("## Figures")
     html = render_html(md, "T")
     assert html.index('<div class="summary">') < html.index("<details>") < html.rindex("<table>")
@@ -93,6 +95,11 @@ def test_every_shipped_report_reads_in_the_display_policy(name, tmp_path_factory
     assert not problems, "\n".join(problems[:10])
     assert not E_NOTATION.search(re.sub(r"`[^`\n]*`", "", re.sub(r"```.*?```", "", text, flags=re.DOTALL))), \
         f"{name}: e-notation in the prose"
+    # the box names the tables its numbers are read from, and each is in the folder
+    box = text[text.index('<div class="summary"'):text.index("</div>")]
+    named = re.findall(r"\[`([\w.@-]+\.csv)`\]", box)
+    assert named, f"{name}: the summary box names no table"
+    assert all((out / t).is_file() for t in named), f"{name}: the box names missing tables {named}"
 
 
 def test_a_unit_column_is_relabelled_only_where_its_values_are_converted():

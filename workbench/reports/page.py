@@ -25,13 +25,15 @@ BOX_FLAGS = 5  # flags the summary box lists before it refers to the section (th
 
 @dataclasses.dataclass(frozen=True)
 class KeyNumber:
-    """One number the verdict rests on: what it is, its value with unit, its limit ("" if none) and
-    whether it is outside that limit."""
+    """One number the verdict rests on: what it is, its value with unit, its limit ("" if none),
+    whether it is outside that limit and the report's table (CSV) it is read from, which the box names
+    so that a reader can check it against the full table."""
 
     what: str
     value: str
     limit: str = ""
     outside: bool = False
+    table: str = ""  # the CSV file of the report the value is read from ("limits.csv")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -97,6 +99,11 @@ def take_figures(markdown_text: str) -> tuple[str, list[Figure]]:
     return _IMAGE.sub("", markdown_text), figures
 
 
+def summary_tables(summary: Summary) -> list[str]:
+    """The tables the box's numbers are read from, once each, in order."""
+    return list(dict.fromkeys(n.table for n in summary.numbers if n.table))
+
+
 def _environment() -> jinja2.Environment:
     return jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), autoescape=False,
                               undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
@@ -119,7 +126,8 @@ def render_markdown(page: Page) -> str:
     env = _environment()
     env.filters["demote"] = _demote
     box, more = page.box_flags
-    return fixed_notation(env.get_template("report.md.j2").render(page=page, flags=page.flags, box=box, more=more))
+    return fixed_notation(env.get_template("report.md.j2").render(page=page, flags=page.flags, box=box, more=more,
+                                                                   tables=summary_tables(page.summary)))
 
 
 _HEADER_CELL = re.compile(r"(<th[^>]*>)(.*?)(</th>)", re.DOTALL)
@@ -172,4 +180,4 @@ def run_warnings(context) -> list[str]:
 
 
 __all__ = ["Figure", "KeyNumber", "Page", "Section", "Summary", "breakable_headers", "render_html", "render_markdown",
-           "run_warnings", "take_figures", "write_page"]
+           "run_warnings", "summary_tables", "take_figures", "write_page"]

@@ -73,17 +73,19 @@ def key_numbers(result: Result) -> list[KeyNumber]:
     a = result.assessment
     diag = a.best.diagnostics
     out = [KeyNumber("residual RMS over the records' noise, worst test", f"{number(diag['rms_over_noise'].max(), 3)}",
-                     "≈ 1 if the model fits within the noise", not a.best.fits_within_noise)]
+                     "≈ 1 if the model fits within the noise", not a.best.fits_within_noise,
+                     "residual_diagnostics_best.csv")]
     loo = a.best.loo
     if len(loo):
         worst = loo.loc[loo["prediction_over_noise"].idxmax()]
         out.append(KeyNumber(f"prediction error on a held-out test, worst ({worst['test_id']})",
                              f"{quantity(worst['rms_prediction_N'], 'N')} ({number(worst['prediction_over_noise'], 3)}"
-                             " × its noise)", "≈ 1 × the noise", bool(worst["prediction_over_noise"] > 1.5)))
+                             " × its noise)", "≈ 1 × the noise", bool(worst["prediction_over_noise"] > 1.5),
+                             "leave_one_out.csv"))
     k = optimism(result)
     if k > 1.0 + 1e-9:
         out.append(KeyNumber("signed interval over the Jacobian one, widest", f"{number(k, 3)}×",
-                             "1× if the model fits and the forms agree", True))
+                             "1× if the model fits and the forms agree", True, "intervals.csv"))
     return out
 
 

@@ -305,13 +305,13 @@ def _summary(result: Result, ctx: StudyContext, design_file: str) -> Summary:
     numbers = [KeyNumber(f"{r['parameter']} ({cfg.confidence:.0%} interval)"
                          + (f" — {r['caution']}" if r.get("caution") else ""),
                          f"{format_value(r['estimate'])}{_unit(r['unit'])} (± {percent(r['relative_ci'], 2)})",
-                         f"± {percent(limit, 2)} to count as identified", bool(r.get("caution")))
+                         f"± {percent(limit, 2)} to count as identified", bool(r.get("caution")), "estimates.csv")
                for _, r in ok.head(4).iterrows()]
     worse = t[t["rms_fitted_N"] > t["rms_initial_N"]]
     numbers.append(KeyNumber("RMS force error of the fit, worst test",
                              quantity(float(t["rms_fitted_N"].max()), "N"),
                              f"≤ the starting values' {quantity(float(t['rms_initial_N'].max()), 'N')}",
-                             bool(len(worse))))
+                             bool(len(worse)), "tests.csv"))
     numbers += checks.key_numbers(result)
     outside = [f"{r['parameter']}: {r['caution']} — {r['caution_reason']}. Next step: {r['caution_next_step']}."
                for _, r in ok.iterrows() if r.get("caution")]

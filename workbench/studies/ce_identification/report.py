@@ -270,14 +270,16 @@ def _summary(result: Result) -> Summary:
     tabled = cfg.ce_table is not None
     numbers = [
         KeyNumber(f"Ce, plate theory ({ref0} reference, flat_at={fa0!r})", number(plate),
-                  f"paper: {PAPER_CE}" if tabled else ""),
-        *([KeyNumber("Ce, the table's own ratio (FEA / uniform)", number(result.table_ce), f"paper: {PAPER_CE}")]
+                  f"paper: {PAPER_CE}" if tabled else "", table="ce.csv"),
+        *([KeyNumber("Ce, the table's own ratio (FEA / uniform)", number(result.table_ce), f"paper: {PAPER_CE}",
+                     table="ce.csv")]
           if tabled else []),
-        KeyNumber("Cw, uniform pressure over the whole face", f"{number(result.cw_plate['whole_face'])} m⁴"),
+        KeyNumber("Cw, uniform pressure over the whole face", f"{number(result.cw_plate['whole_face'])} m⁴", table="cw.csv"),
         *([KeyNumber("lift under uniform P: plate theory / the table's", number(face_um / uni_um, 3))]
           if tabled else []),
         KeyNumber(f"Mindlin shear over bending lift ({cfg.stack} stack)", f"{number(float(shear.max()), 3)} %",
-                  f"< {number(SHEAR_ADEQUATE_PERCENT)} % for thin-plate theory", float(shear.max()) >= SHEAR_ADEQUATE_PERCENT),
+                  f"< {number(SHEAR_ADEQUATE_PERCENT)} % for thin-plate theory", float(shear.max()) >= SHEAR_ADEQUATE_PERCENT,
+                  "shear_correction.csv"),
     ]
     delta = ""
     if len(cf) > 1:
@@ -285,7 +287,7 @@ def _summary(result: Result) -> Summary:
         change = 100 * (b["compression_plateau_N"] / a["compression_plateau_N"] - 1)
         numbers.append(KeyNumber(f"compression plateau: {a['case']} → {b['case']}",
                                  f"{quantity(a['compression_plateau_N'], 'N')} → {quantity(b['compression_plateau_N'], 'N')}"
-                                 f" ({signed(change)} %)"))
+                                 f" ({signed(change)} %)", table="damper_effect.csv"))
         delta = f"; on the damper the two give compression plateaus {number(abs(change))} % apart"
     outside = [f"The damper simulation did not converge for {c}: its figures are not to be used."
                for c, ok in zip(cf["case"], cf["converged"]) if not ok]

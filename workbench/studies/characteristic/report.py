@@ -17,6 +17,7 @@ from workbench.reports.plotting import pyplot
 from workbench.reports.sections import inherited_values_section, relative_path
 
 PEAK = "peak_extension_force"  # the display policy shows it in kN
+LOOP_TABLE = "loop_figures.csv"  # the table the summary box reads (result.loop_figures)
 
 
 def _signed_percent(share: float) -> str:
@@ -250,13 +251,14 @@ def _summary(result, fd) -> Summary:
     over = nominal_p > rated or sweep_p > rated
     numbers = [
         KeyNumber("peak extension force (dynamic)", f"{quantity(fd.loc['peak_extension_force', 'dynamic'], 'N', of=PEAK)} "
-                  f"at x = {quantity(fd.loc['cushion_peak_position', 'dynamic'], 'm')}"),
-        KeyNumber("compression plateau (shim-stack valve)", quantity(fd.loc["compression_plateau", "dynamic"], "N")),
+                  f"at x = {quantity(fd.loc['cushion_peak_position', 'dynamic'], 'm')}", table=LOOP_TABLE),
+        KeyNumber("compression plateau (shim-stack valve)", quantity(fd.loc["compression_plateau", "dynamic"], "N"),
+                  table=LOOP_TABLE),
         KeyNumber("largest chamber pressure, nominal excitation", quantity(nominal_p, "Pa"),
-                  f"≤ {quantity(rated, 'Pa')} (rated)", nominal_p > rated),
+                  f"≤ {quantity(rated, 'Pa')} (rated)", nominal_p > rated, LOOP_TABLE),
         KeyNumber(f"largest chamber pressure, velocity sweep (at {number(v_sweep)} m/s)", quantity(sweep_p, "Pa"),
-                  f"≤ {quantity(rated, 'Pa')} (rated)", sweep_p > rated),
-        KeyNumber("energy dissipated per cycle", quantity(fd.loc["energy_per_cycle", "dynamic"], "J")),
+                  f"≤ {quantity(rated, 'Pa')} (rated)", sweep_p > rated, "fv_characteristic.csv"),
+        KeyNumber("energy dissipated per cycle", quantity(fd.loc["energy_per_cycle", "dynamic"], "J"), table=LOOP_TABLE),
     ]
     verdict = (f"At {result.excitation.label} the damper peaks at "
                f"{quantity(fd.loc['peak_extension_force', 'dynamic'], 'N', of=PEAK)} at x = "

@@ -328,7 +328,8 @@ def _box(result: Result) -> Summary:
     if ref is None:
         o = result.catenaries[0]
         st = o.statistics[o.statistics.variant == "adopted"]
-        numbers = [KeyNumber(f"contact-force σ at {number(r.speed_kmh)} km/h ({o.title})", quantity(r.std_N, "N"))
+        numbers = [KeyNumber(f"contact-force σ at {number(r.speed_kmh)} km/h ({o.title})", quantity(r.std_N, "N"),
+                             table="statistics.csv")
                    for r in st.itertuples()][:6]
         return Summary(verdict="No acceptance ranges are in hand for these catenaries: their figures are reported "
                        "without a verdict.", numbers=numbers, next_step="Add the EN 50318 reference case "
@@ -337,7 +338,7 @@ def _box(result: Result) -> Summary:
     for speed, g in v.groupby("speed_kmh"):
         counts.append((speed, int(g["pass"].sum()), len(g)))
         numbers.append(KeyNumber(f"statistics inside their range at {number(speed)} km/h", f"{int(g['pass'].sum())} of {len(g)}",
-                                 "all", not bool(g["pass"].all())))
+                                 "all", not bool(g["pass"].all()), f"{ref.name}_validation.csv"))
         for q in ("std_N", "max_support_uplift_mm"):
             row = g[g.quantity == q]
             if len(row):
@@ -345,7 +346,8 @@ def _box(result: Result) -> Summary:
                 what = {"std_N": "contact-force σ", "max_support_uplift_mm": "largest support uplift"}[q]
                 numbers.append(KeyNumber(f"{what} at {number(speed)} km/h",
                                          f"{number(r['value'], 3)} {r['unit']}",
-                                         f"{number(r['low'])}–{number(r['high'])} {r['unit']}", not bool(r["pass"])))
+                                         f"{number(r['low'])}–{number(r['high'])} {r['unit']}", not bool(r["pass"]),
+                                         f"{ref.name}_validation.csv"))
     for r in v[~v["pass"]].to_dict("records"):
         outside.append(f"{r['quantity']} at {number(r['speed_kmh'])} km/h: {number(r['value'], 4)} {r['unit']}, "
                        f"{_explain(ref, r)}.")

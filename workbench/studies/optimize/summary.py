@@ -101,7 +101,7 @@ def _proposal_number(result: Result, a, label: str) -> KeyNumber:
     ok = signed_off(result, label)
     what = f"{label}" + (f" (trial {trial})" if trial is not None else "") + f", `designs/{label}.yaml`"
     return KeyNumber(what, ("signed off: " if ok else "not signed off: ") + "; ".join(parts),
-                     "every limit of the sign-off", not ok)
+                     "every limit of the sign-off", not ok, "signoff.csv")
 
 
 def _yield_text(row: dict) -> str:
@@ -184,7 +184,8 @@ def summary(result: Result) -> Summary:
                         f"{number(100 * decision['yield_high'])} %, {int(decision['samples'])} copies: "
                         f"{decision['decision']}); {shown(r['baseline'], r['unit'], c)}")
                 off = decision["decision"] != SIGNED
-            numbers.append(KeyNumber(f"{c} ({p1}; baseline)", text, _limit(r.to_dict() | {"criterion": c}), off))
+            numbers.append(KeyNumber(f"{c} ({p1}; baseline)", text, _limit(r.to_dict() | {"criterion": c}), off,
+                                     "signoff.csv"))
         # the first proposal's own flags first: the summary box lists the first few
         outside = sorted(flag_sentences(result, a), key=lambda t: not t.startswith(f"{p1} "))
         n_out, n_worse = int(mine["outside_limit"].sum()), int((mine["verdict"] == "worse").sum())

@@ -346,16 +346,17 @@ def _summary(r: Result) -> Summary:
     nonlinear_clear = float(lo.loc[(ex0, "nonlinear"), "clear_time_s"])
     numbers = [
         KeyNumber("1. raising: impact force, nonlinear / linear", number(c.loc[1, "impact_ratio"], 3),
-                  f"≤ {number(th['softer_impact_ratio'])}", not c.loc[1, "impact_ratio"] <= th["softer_impact_ratio"]),
+                  f"≤ {number(th['softer_impact_ratio'])}", not c.loc[1, "impact_ratio"] <= th["softer_impact_ratio"],
+                  "claims.csv"),
     ]
     if f"std_ratio@{number(v)}" in c.columns:
         std = c.loc[2, f"std_ratio@{number(v)}"]
         numbers.append(KeyNumber(f"2. operation at {number(v)} km/h: contact-force σ, nonlinear / linear", number(std, 3),
-                                 f"≤ {number(th['contact_std_ratio'])}", not std <= th["contact_std_ratio"]))
+                                 f"≤ {number(th['contact_std_ratio'])}", not std <= th["contact_std_ratio"], "claims.csv"))
     numbers += [
         KeyNumber(f"3. lowering ({ex0.replace('_', ' ')}): lowering time, nonlinear / linear",
                   number(c.loc[3, "lowering_time_ratio"], 3), f"{number(th['half_low'])} to {number(th['half_high'])}",
-                  not th["half_low"] <= c.loc[3, "lowering_time_ratio"] <= th["half_high"]),
+                  not th["half_low"] <= c.loc[3, "lowering_time_ratio"] <= th["half_high"], "claims.csv"),
         KeyNumber("time until clear of the wire (nonlinear)", quantity(nonlinear_clear, "s"),
                   f"≤ {quantity(r.requirement_s, 's')}", nonlinear_clear > r.requirement_s),
     ]

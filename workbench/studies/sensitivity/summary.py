@@ -29,7 +29,7 @@ def _limit_numbers(result: Result) -> tuple[list[KeyNumber], list[str]]:
         nominal_out = (lim.low is not None and nominal < lim.low) or (lim.high is not None and nominal > lim.high)
         numbers.append(KeyNumber(f"samples outside the limit `{lim.output}` {limit}",
                                  f"{number(100 * row.probability, 3)} % ({conf} % interval {number(100 * row.ci_low, 3)}–"
-                                 f"{number(100 * row.ci_high, 3)} %)", "0 %", row.broken > 0))
+                                 f"{number(100 * row.ci_high, 3)} %)", "0 %", row.broken > 0, "limits.csv"))
         if nominal_out:
             outside.append(f"The nominal design itself breaks the limit on `{lim.output}` ({limit}): "
                            f"{number(nominal * f)} {unit}, so {number(100 * row.probability, 3)} % of the samples do.")
@@ -64,7 +64,7 @@ def _envelope_numbers(result: Result) -> tuple[list[KeyNumber], list[str]]:
     for r in envelope_table(result).itertuples(index=False):
         numbers.append(KeyNumber(f"samples outside the target envelope `{r.envelope}` at `{r.excitation}`",
                                  f"{number(100 * r.probability, 3)} % ({conf} % interval {number(100 * r.ci_low, 3)}–"
-                                 f"{number(100 * r.ci_high, 3)} %)", "0 %", r.outside > 0))
+                                 f"{number(100 * r.ci_high, 3)} %)", "0 %", r.outside > 0, "envelope_exceedance.csv"))
         if r.outside > 0:
             outside.append(f"{r.outside} of {r.valid} samples leave the target envelope `{r.envelope}` at "
                            f"`{r.excitation}` ({number(100 * r.probability, 3)} %; column `{r.output}`).")
@@ -99,7 +99,8 @@ def summary(result: Result) -> Summary:
         numbers.append(KeyNumber(f"largest effect on `{o}`", f"{p}: {key} {number(v, 2)}"
                                  + (f" ± {number(c, 2)}" if math.isfinite(c) else ""),
                                  f"half-width ≤ {number(result.config.method.wide_interval)}" if sobol else "",
-                                 sobol and math.isfinite(c) and c > result.config.method.wide_interval))
+                                 sobol and math.isfinite(c) and c > result.config.method.wide_interval,
+                                 "sobol_indices.csv" if sobol else "morris_indices.csv"))
     outside += list(result.analysis.warnings)
     failed = sum(int(v) for v in result.not_converged.values())
     if failed:
