@@ -12,12 +12,12 @@ and every table (:func:`page_table`, through :meth:`ReportWriter.table`) and eve
 - **Units.** A quantity is recognised by the SI unit its column name ends with (``_Pa``, ``_m``, ``_N``,
   ``_J``, ``_s``, ``_W``) or by a ``unit`` column of a long table, and shown in its display unit
   (:data:`QUANTITIES`): MPa, mm, J, s. **One display unit per quantity, in every report**: a force is
-  shown in kN if it is one of :data:`KN_FORCES` (the loop's peak extension force and the pantograph's
-  impact force: quantities of tens of kN), and in N otherwise (the valve plateau, the open-holes and
-  end-of-stroke forces, an envelope violation, friction, contact forces, RMS errors: quantities of a
-  few to a few hundred newtons, with limits such as "≤ 1 N"). The unit depends on what the quantity is
-  (its name), never on the values of one table, so the plateau reads "297.5 N" and an envelope
-  violation "41.7 N" in the characteristic, the Sobol and the redesign report alike
+  shown in kN if it is one of :data:`KN_FORCES` (the loop's peak extension force, a linear damper's peak
+  and the pantograph's impact force: quantities of tens of kN), and in N otherwise (the valve plateau,
+  the open-holes and end-of-stroke forces, an envelope violation, friction, contact forces, RMS errors:
+  quantities of a few to a few hundred newtons, with limits such as "≤ 1 N"). The unit depends on what
+  the quantity is (its name), never on the values of one table, so the plateau reads "297.5 N" and an
+  envelope violation "41.7 N" in the characteristic, the Sobol and the redesign report alike
   (:func:`workbench.sensitivity.methods.display_unit` returns this policy's units).
 - **Zero.** A value is printed as "0" only if it is 0. The round-off of a computed zero is printed as
   "≈ 0" (:data:`ROUND_OFF`): a difference, change, spread, error or violation (a column whose name says
@@ -75,7 +75,7 @@ QUANTITIES = {
 }
 KILONEWTON = Quantity("kN", 1e-3, 1e-6)
 #: forces of tens of kN: shown in kN wherever they appear (a column or row whose name contains one)
-KN_FORCES = ("peak_extension_force", "impact_force")
+KN_FORCES = ("peak_extension_force", "linear_peak_force", "impact_force")
 #: words of a column name that make its values differences of model results (round-off prints as 0)
 DIFFERENCE_WORDS = ("difference", "delta", "change", "spread", "error", "residual", "minus", "shift",
                     "deviation", "violation", "_std", "std_")

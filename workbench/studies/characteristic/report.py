@@ -311,7 +311,7 @@ def write(result, context) -> None:
 {_sweep_text(result)}
 {md_fv}
 ### The conventional linear damper beside it
-The {_linear_label(result)} peaks at {quantity(result.linear.force[0].max(), 'N')} at mid-stroke, where the
+The {_linear_label(result)} peaks at {quantity(result.linear.force[0].max(), 'N', of='linear_peak_force')} at mid-stroke, where the
 nonlinear damper gives {quantity(abs(fd.loc['open_holes_force', 'dynamic']), 'N')}.
 """
     appendix = [Section("Sections of the loop (dynamic solver)", md_sections),
