@@ -232,7 +232,7 @@ def _start_lines(result: Result) -> list[str]:
             near = (e["x_low_m"] - 1e-3 <= result.last_hole_m <= e["x_high_m"] + 1e-3)
             where = (f"at x = {number(1e3 * e['x_low_m'], 3)}..{number(1e3 * e['x_high_m'], 3)} mm"
                      + (f", just past the last inlet hole (x = {number(1e3 * result.last_hole_m, 3)} mm)" if near else ""))
-            why.append(f"{tid}: {number(100 * e['share'])} % of the squared error in {number(100 * e['sample_fraction'], 2)} % "
+            why.append(f"{tid}: {number(100 * e['share'], 3)} % of the squared error in {number(100 * e['sample_fraction'], 2)} % "
                        f"of the samples, {where}")
         lines += ["Why: the quasi-static model has no oil compressibility, so its force follows the orifice "
                   "area at once, while the measured force (like the dynamic model's) builds up over the time the "

@@ -224,9 +224,9 @@ def shear_lines(result: Result, md_shear: str) -> list[str]:
         verb = "it is" if stack == cfg.stack else "would give"
         sentences.append(
             f"{head} ({_stack_words(result, stack)}; annulus width r_s - r0 = {number((rs - r0) * 1e3)} mm, "
-            f"{number(result.slenderness[stack])} times that thickness) {verb} {number(lo)}..{number(hi)} % over these fields: "
-            + (f"thin-plate theory is adequate for Cw and Ce (below {number(SHEAR_ADEQUATE_PERCENT)} %)." if ok else
-               f"**thin-plate theory is not adequate** (above {number(SHEAR_ADEQUATE_PERCENT)} %): Cw and Ce would need "
+            f"{number(result.slenderness[stack])} times that thickness) {verb} {number(lo)}..{number(hi, 3)} % over these fields: "
+            + (f"thin-plate theory is adequate for Cw and Ce (below {number(SHEAR_ADEQUATE_PERCENT, 3)} %)." if ok else
+               f"**thin-plate theory is not adequate** (above {number(SHEAR_ADEQUATE_PERCENT, 3)} %): Cw and Ce would need "
                "the shear correction."))
     return lines + [" ".join(sentences), ""]
 
@@ -251,7 +251,7 @@ def _damper_lines(result: Result, md_damper: str) -> list[str]:
     if len(cf) > 1:
         first, second = result.damper.iloc[0], result.damper.iloc[1]
         delta = 100 * (second["compression_plateau_N"] / first["compression_plateau_N"] - 1)
-        lines += ["", f"Going from the first case to the second changes the compression plateau by **{signed(delta)} %**. "
+        lines += ["", f"Going from the first case to the second changes the compression plateau by **{signed(delta, 3)} %**. "
                   "The valve", "flow grows as G P^1.5 (eq. 18), so the plateau force scales roughly as G^(-2/3) where "
                   "the valve dominates", "(d0 carries the rest)."]
     lines += ["", md_damper, "(Cw of each case: `damper_effect.csv`; its F-x loops under *Figures*.)", "",
@@ -278,7 +278,7 @@ def _summary(result: Result) -> Summary:
         *([KeyNumber("lift under uniform P: plate theory / the table's", number(face_um / uni_um, 3))]
           if tabled else []),
         KeyNumber(f"Mindlin shear over bending lift ({cfg.stack} stack)", f"{number(float(shear.max()), 3)} %",
-                  f"< {number(SHEAR_ADEQUATE_PERCENT)} % for thin-plate theory", float(shear.max()) >= SHEAR_ADEQUATE_PERCENT,
+                  f"< {number(SHEAR_ADEQUATE_PERCENT, 3)} % for thin-plate theory", float(shear.max()) >= SHEAR_ADEQUATE_PERCENT,
                   "shear_correction.csv"),
     ]
     delta = ""
@@ -287,8 +287,8 @@ def _summary(result: Result) -> Summary:
         change = 100 * (b["compression_plateau_N"] / a["compression_plateau_N"] - 1)
         numbers.append(KeyNumber(f"compression plateau: {a['case']} → {b['case']}",
                                  f"{quantity(a['compression_plateau_N'], 'N')} → {quantity(b['compression_plateau_N'], 'N')}"
-                                 f" ({signed(change)} %)", table="damper_effect.csv"))
-        delta = f"; on the damper the two give compression plateaus {number(abs(change))} % apart"
+                                 f" ({signed(change, 3)} %)", table="damper_effect.csv"))
+        delta = f"; on the damper the two give compression plateaus {number(abs(change), 3)} % apart"
     outside = [f"The damper simulation did not converge for {c}: its figures are not to be used."
                for c, ok in zip(cf["case"], cf["converged"]) if not ok]
     if float(shear.max()) >= SHEAR_ADEQUATE_PERCENT:

@@ -220,7 +220,7 @@ def _reference_section(out: ReportWriter, o: CatenaryOutcome) -> list[str]:
         speed = max(o.speeds_kmh)
         sec += [f"### Convergence at {number(speed)} km/h\n",
                 "Halving the element size or the time step changes sigma by "
-                f"{signed(c.loc[1, 'std_change_percent'])} % and {signed(c.loc[2, 'std_change_percent'])} %; the "
+                f"{signed(c.loc[1, 'std_change_percent'], 3)} % and {signed(c.loc[2, 'std_change_percent'], 3)} %; the "
                 "criterion is a change below 2 %.\n",
                 out.table(f"{o.name}_convergence", c)]
     sens = o.sensitivity.copy()
@@ -288,7 +288,7 @@ def _model_text(result: Result, o: CatenaryOutcome | None) -> str:
     if o is not None and o.convergence is not None:
         c = o.convergence
         conv = (f"halving the element size changes the contact-force standard deviation at {number(max(o.speeds_kmh))} km/h by "
-                f"{signed(c.loc[1, 'std_change_percent'])} %, halving the time step by {signed(c.loc[2, 'std_change_percent'])} % "
+                f"{signed(c.loc[1, 'std_change_percent'], 3)} %, halving the time step by {signed(c.loc[2, 'std_change_percent'], 3)} % "
                 "(convergence table below; also tests/catenary/test_catenary_convergence.py)")
     else:
         conv = "convergence in element size and time step: tests/catenary/test_catenary_convergence.py"

@@ -34,7 +34,7 @@ def _label(c: dict) -> str:
 def _percent(share: float) -> str:
     """A share as a percentage, with a decimal where a whole number would read 0 or 100 %."""
     p = 100.0 * float(share)
-    return f"{number(p)} %" if (99.0 <= p < 100.0 or 0.0 < p < 1.0) else f"{number(p)} %"
+    return f"{number(p, 3)} %" if (99.0 <= p < 100.0 or 0.0 < p < 1.0) else f"{number(p, 3)} %"
 
 
 def _quantity(value: float, unit: str, criterion: str = "") -> str:
@@ -130,8 +130,8 @@ def _search_section(result: Result, out: ReportWriter) -> list[str]:
             f"- search solver: {cfg.search.solver}, {cfg.search.samples_per_cycle} samples per cycle, "
             f"{cfg.search.cycles} cycle(s); proposals re-evaluated with the dynamic solver at the excitations as given.",
             f"- time this run: {number(st['wall_s'])} s for {st['trials']} trials: sampler {number(st['sampler_s'])} s "
-            f"({number(100 * st['sampler_share'])} %), evaluation {number(st['evaluation_s'])} s "
-            f"({number(100 * st['evaluation_share'])} %), storage {number(st['storage_s'])} s.",
+            f"({number(100 * st['sampler_share'], 3)} %), evaluation {number(st['evaluation_s'])} s "
+            f"({number(100 * st['evaluation_share'], 3)} %), storage {number(st['storage_s'])} s.",
             f"- constraints (optuna 5 `Trial.set_constraint`, feasible when <= 0, relative excess over the limit; "
             f"a value up to {number(result.constraint_tolerance)} counts as met, e.g. a ligament exactly at its minimum "
             f"that round-off puts a femtometre short): {cons}"] + [
@@ -148,7 +148,7 @@ def _local_lines(result: Result) -> list[str]:
     if not rec:
         return [f"- the run ended at: {result.stop_reason or 'the trial budget (search.trials)'}."]
     lines = [f"- local stage (pattern search at the proposals' resolution on {rec['copies']} common copies, score "
-             f"the mean of the lowest {number(100 * rec['tail'])} % of their smallest requirement margins plus their mean "
+             f"the mean of the lowest {number(100 * rec['tail'], 3)} % of their smallest requirement margins plus their mean "
              f"shortfall over the requirements; at most "
              f"{rec['max_rounds']} rounds of {rec['max_evaluations']} drawings): {rec['scored']} drawings scored; "
              f"the run ended at: {result.stop_reason}."]
@@ -158,10 +158,10 @@ def _local_lines(result: Result) -> list[str]:
         elif not np.isfinite(r["yield_low"]):
             sign = "too few of its copies inside to be sent to the sign-off"
         else:
-            sign = (f"sign-off {r['decision']} (yield {number(100 * r['yield'])} %, {number(100 * r['yield_low'])}-"
-                    f"{number(100 * r['yield_high'])} %, {r['samples']} copies)")
+            sign = (f"sign-off {r['decision']} (yield {number(100 * r['yield'], 3)} %, {number(100 * r['yield_low'])}-"
+                    f"{number(100 * r['yield_high'], 3)} %, {r['samples']} copies)")
         lines.append(f"  - round {r['round']}: {r['starts']} families, {r['scored']} drawings ({r['ended']}), "
-                     f"{r['moves']} moves; best score {signed(r['best_score'])}, {number(100 * r['best_passing'])} % of its "
+                     f"{r['moves']} moves; best score {signed(r['best_score'])}, {number(100 * r['best_passing'], 3)} % of its "
                      f"copies inside; {sign}" + ("; its best, still gaining, goes on into the next round"
                                                    if r.get("carried_on") and r["round"] < len(rec["rounds"]) else "")
                      + ".")
@@ -527,7 +527,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
           "functional constraint (chamber pressure, shim stress, output limits), each drawing made "
           f"{spec.proposal_samples} times with deviations from a scrambled Sobol' sequence (the same copies for every "
           f"design), at the proposals' resolution ({_resolution(result.signoff_samples_per_cycle)}); Wilson interval "
-          f"at {number(100 * spec.conf_level)} %. Every hole and shim deviates independently. Tolerances:", ""]
+          f"at {number(100 * spec.conf_level, 3)} %. Every hole and shim deviates independently. Tolerances:", ""]
     md += [f"- `{k}`: {_tolerance_text(spec, k)}" + (f" ({p.provenance})" if p.provenance else "")
            for k, p in spec.parameters.items()]
     md += ["", out.table("yield", y), ""]
@@ -536,7 +536,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
         out.table("yield_resolutions", result.yield_resolutions, markdown=False)
     for _, r in stated.iterrows():
         md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({number(100 * r['yield_low'])}-"
-                  f"{number(100 * r['yield_high'])} %, {r['passed']} of {r['samples']}).")
+                  f"{number(100 * r['yield_high'], 3)} %, {r['passed']} of {r['samples']}).")
     ts = result.tolerance_sobol
     if ts is not None and len(ts):
         md += ["", "Sobol' indices of each proposal's envelope violation (root-sum-square over the envelopes, worst "
@@ -562,7 +562,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     short = [(r["design"], r["yield"]) for _, r in stated.iterrows()
              if r["design"] in result.proposal_labels and r["yield"] < target]
     if short:
-        md += ["", f"**Below the sign-off yield of {number(100 * target)} %** at the stated tolerances: "
+        md += ["", f"**Below the sign-off yield of {number(100 * target, 3)} %** at the stated tolerances: "
                + ", ".join(f"{lab} ({_percent(v)})" for lab, v in short)
                + (". No proposal can be signed off as drawn and toleranced: a tolerance has to be tightened "
                   "(the allocation below says which and by how much) or the yield target relaxed."
@@ -571,7 +571,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     if reached:
         sure = [r["design"] for r in reached if r["yield_low"] >= target]
         md += ["", f"At the stated tolerances {', '.join(r['design'] for r in reached)} reach the sign-off yield of "
-               f"{number(100 * target)} %" + (f"; for {', '.join(sure)} the whole {number(100 * spec.conf_level)} % interval lies "
+               f"{number(100 * target, 3)} %" + (f"; for {', '.join(sure)} the whole {number(100 * spec.conf_level, 3)} % interval lies "
                                           "above it." if sure else ", but no interval lies wholly above it.")]
     halved = y[y["halved"] != ""]
     if len(halved):

@@ -51,7 +51,7 @@ def flag_sentences(result: Result, a) -> list[str]:
                      f"{word} of {shown(r['limit'], r['unit'], r['criterion'])}.")
     for _, r in a[a["verdict"] == "worse"].iterrows():
         rel = (r["value"] - r["baseline"]) / abs(r["baseline"]) if r["baseline"] else np.nan
-        change = f" ({signed(100 * rel)} %)" if np.isfinite(rel) else ""
+        change = f" ({signed(100 * rel, 3)} %)" if np.isfinite(rel) else ""
         lines.append(f"{r['design']} is worse than the baseline on {r['criterion']}: "
                      f"{shown(r['value'], r['unit'], r['criterion'])} against "
                      f"{shown(r['baseline'], r['unit'], r['criterion'])}{change}.")
@@ -105,7 +105,7 @@ def _proposal_number(result: Result, a, label: str) -> KeyNumber:
 
 
 def _yield_text(row: dict) -> str:
-    return (f"yield {percent(row['yield'])} ({number(100 * row['yield_low'])}-{number(100 * row['yield_high'])} %, "
+    return (f"yield {percent(row['yield'])} ({number(100 * row['yield_low'])}-{number(100 * row['yield_high'], 3)} %, "
             f"{int(row['samples'])} copies: {row.get('decision') or 'no decision'})")
 
 
@@ -181,7 +181,7 @@ def summary(result: Result) -> Summary:
             if c == YIELD_CRITERION and decision is not None and decision.get("decision"):
                 # the sequential decision, not the point estimate, signs: its interval against the target
                 text = (f"{shown(r[p1], r['unit'], c)} ({number(100 * decision['yield_low'])}-"
-                        f"{number(100 * decision['yield_high'])} %, {int(decision['samples'])} copies: "
+                        f"{number(100 * decision['yield_high'], 3)} %, {int(decision['samples'])} copies: "
                         f"{decision['decision']}); {shown(r['baseline'], r['unit'], c)}")
                 off = decision["decision"] != SIGNED
             numbers.append(KeyNumber(f"{c} ({p1}; baseline)", text, _limit(r.to_dict() | {"criterion": c}), off,

@@ -59,7 +59,7 @@ def _change(new: float, old: float) -> str:
     if not (np.isfinite(new) and np.isfinite(old)) or old == 0:
         return "not comparable"
     d = 100.0 * (new / old - 1.0)
-    return f"{number(abs(d))} % {'lower' if d < 0 else 'higher'}"
+    return f"{number(abs(d), 3)} % {'lower' if d < 0 else 'higher'}"
 
 
 def claims_table(result: Result) -> pd.DataFrame:
@@ -125,8 +125,8 @@ def _operation_text(r: Result) -> str:
         lin, non = x.loc["linear"], x.loc["nonlinear"]
         note = "" if v in judged else " *(outside the line's design range: shown, not judged)*"
         lines.append(f"  - {number(v)} km/h{note}: σ {number(lin.std_N)} N (linear) and {number(non.std_N)} N (nonlinear, "
-                     f"{_change(non.std_N, lin.std_N)}); in the normal band {number(lin.in_band_percent)} % and "
-                     f"{number(non.in_band_percent)} % ({signed(non.in_band_percent - lin.in_band_percent)} points); actual maximum "
+                     f"{_change(non.std_N, lin.std_N)}); in the normal band {number(lin.in_band_percent, 3)} % and "
+                     f"{number(non.in_band_percent, 3)} % ({signed(non.in_band_percent - lin.in_band_percent)} points); actual maximum "
                      f"{number(lin.actual_max_N)} N and {number(non.actual_max_N)} N ({_change(non.actual_max_N, lin.actual_max_N)}); "
                      f"actual minimum {number(lin.actual_min_N)} N and {number(non.actual_min_N)} N.")
     wp = r.working_point_table
@@ -242,7 +242,7 @@ def flags(r: Result) -> list[str]:
     bad = r.speeds_table[~r.speeds_table["converged"].astype(bool)]
     out += [f"- operation ({row['damper']}, {number(row['speed_km_h'])} km/h): not converged." for _, row in bad.iterrows()]
     lost = r.speeds_table[r.speeds_table["loss_of_contact_percent"] > 0]
-    out += [f"- operation ({row['damper']}, {number(row['speed_km_h'])} km/h): contact lost {number(row['loss_of_contact_percent'])} % "
+    out += [f"- operation ({row['damper']}, {number(row['speed_km_h'])} km/h): contact lost {number(row['loss_of_contact_percent'], 3)} % "
             "of the time." for _, row in lost.iterrows()]
     neg = r.speeds_table[r.speeds_table["statistical_min_N"] <= 0]
     out += [f"- operation ({row['damper']}, {number(row['speed_km_h'])} km/h): statistical minimum {number(row['statistical_min_N'])} N "
