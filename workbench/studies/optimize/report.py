@@ -19,12 +19,11 @@ from workbench.studies.base import StudyContext
 from workbench.studies.optimize.criteria import REL_FLOOR, YIELD_CRITERION, assessments
 from workbench.studies.optimize.result import Result
 from workbench.studies.optimize.selection import YIELD_REQUIREMENT
-from workbench.studies.optimize.summary import flag_sentences, summary
+from workbench.studies.optimize.summary import SAME_REL, flag_sentences, summary
 
 SOBOL_NEGLIGIBLE = 0.05  # total-index sums below this apportion nothing
 SOBOL_FEW = 0.05         # fewer than this share of the Saltelli samples outside the envelope: no apportioning
 PARETO_SHOWN = 40      # rows of the Pareto set shown in the report (pareto.csv holds them all)
-SAME_REL = 1.0e-3      # relative slack of the limit checks (a value this close to its bound is at it)
 
 
 def _label(c: dict) -> str:

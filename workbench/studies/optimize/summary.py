@@ -12,7 +12,11 @@ from workbench.reports.page import KeyNumber, Summary
 from workbench.studies.optimize.criteria import YIELD_CRITERION, assessments
 from workbench.studies.optimize.result import Result
 
-SAME_REL = 1.0e-3  # as the sign-off table: a relative difference below this counts as unchanged
+#: relative slack of the limit checks, in the sign-off table and the box alike (a value this close to its
+#: bound is at it): the outputs' step and sample convergence (below 0.1 %, the studies' convergence
+#: checks), what the model resolves of a value; the "same" band of a row is measured
+#: (:func:`~workbench.studies.optimize.criteria.assessments`)
+SAME_REL = 1.0e-3
 MAX_NUMBERS = 6
 
 
@@ -231,4 +235,4 @@ def _and(items) -> str:
     return ", ".join(items[:-1]) + " and " + items[-1] if len(items) > 1 else "".join(items)
 
 
-__all__ = ["closest_approach", "flag_sentences", "shown", "signed_off", "summary", "with_design_file", "yield_decision"]
+__all__ = ["SAME_REL", "closest_approach", "flag_sentences", "shown", "signed_off", "summary", "with_design_file", "yield_decision"]
