@@ -142,13 +142,17 @@ def number(value, digits: int = DIGITS, resolution: float = 0.0) -> str:
     return ROUND_OFF if text in ("-0", "0", "") else text
 
 
+def _unit_text(unit: str) -> str:
+    return "" if unit in ("1", "-", "") else unit
+
+
 def quantity(value_si, unit: str, digits: int | None = None, *, of: str = "") -> str:
     """An SI value with its display unit, for prose: ``quantity(3.133e4, "N", of="peak_extension_force")``
     -> "31.33 kN", ``quantity(298.94, "N")`` -> "298.9 N" (forces by the name ``of``, :func:`force_quantity`);
     never 0 unless the value is 0 (a difference: :func:`difference`)."""
     q = display_quantity(unit, of)
     if q is None:
-        return f"{number(value_si, digits or DIGITS)} {unit}".strip()
+        return f"{number(value_si, digits or DIGITS)} {_unit_text(unit)}".strip()
     return f"{number(float(value_si) * q.factor, digits or q.digits)} {q.unit}"
 
 
@@ -160,7 +164,7 @@ def difference(value_si, unit: str, scale_si: float = 0.0, digits: int | None = 
     q = display_quantity(unit, of)
     floor = MODEL_RESOLUTION * abs(float(scale_si))
     if q is None:
-        return f"{number(value_si, digits or DIGITS, max(floor, UNITLESS_ROUND_OFF))} {unit}".strip()
+        return f"{number(value_si, digits or DIGITS, max(floor, UNITLESS_ROUND_OFF))} {_unit_text(unit)}".strip()
     res = max(floor, q.resolution) * q.factor
     return f"{number(float(value_si) * q.factor, digits or q.digits, res)} {q.unit}"
 

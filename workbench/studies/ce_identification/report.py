@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.reports import ReportWriter
-from workbench.reports.display import number, quantity, signed
+from workbench.reports.display import MODEL_RESOLUTION, difference, number, quantity, signed
 from workbench.reports.figures import LoopCurve, fx_loop_figure
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
@@ -154,7 +154,7 @@ def _cw_ce_lines(result: Result, md: dict) -> list[str]:
         f"uniform reference, at each pressure of {', '.join(f'{number(p)}' for p in cfg.pressures_MPa)} MPa, averaged "
         "(the paper's",
         "procedure). The plate is linear, so the ratio does not depend on the pressure (largest spread "
-        f"{'0, to round-off' if spread < 1e-12 else number(spread, 2)}).", "",
+        f"{difference(spread, '1', 1.0, 2)}{', round-off' if 0 < spread <= MODEL_RESOLUTION else ''}).", "",
         md["ce"],
         *(_table_lines(result, md, plate, face_um, field_um, uni_um, fea_um) if cfg.ce_table is not None else [
             "No table of this valve was given, so Ce and Cw are plate theory's alone: the paper's field and",
