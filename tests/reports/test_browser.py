@@ -1,7 +1,8 @@
 """The HTML reports as a reader sees them: headless Chromium opens them at 1,200 px and checks that
 every table is fully visible or scrolls, every image loads and no cell holds a stray "|"; and, for
 each of the eight shipped reports, that its summary box is on the first screen, that no table (the
-appendix opened) is wider than the page and that every table's first column is in view.
+appendix opened) is wider than the page, that every table's first column is in view, that every
+figure is at least 90 % of the text column wide and that no header word is split across lines.
 
 Needs Debian's ``chromium`` and ``chromium-driver`` (``.ci/run`` installs them) and selenium; the
 test is skipped, saying why, where they cannot be had."""
@@ -14,6 +15,7 @@ from pathlib import Path
 import pytest
 from headless import chromium  # tests/headless.py
 from shipped import SHIPPED, shipped_report  # tests/reports/shipped.py
+from test_page_layout import MEASURE  # tests/reports/test_page_layout.py
 
 from workbench.studies import run_study
 
@@ -142,6 +144,10 @@ def test_shipped_report_opens_with_its_summary_and_fits_the_page(driver, name, t
     assert got["summary"] is not None, f"{name}: no summary box"
     assert got["summary"] <= got["height"], (f"{name}: the summary box ends at {got['summary']:.0f} px, below the "
                                              f"first screen ({got['height']} px)")
+    measured = driver.execute_script(MEASURE)  # the appendix is open (PAGE opened it)
+    narrow = [(i["src"], round(i["width"])) for i in measured["images"] if i["width"] < 0.9 * measured["column"]]
+    assert not narrow, f"{name}: figures narrower than 90 % of the {measured['column']:.0f} px text column: {narrow}"
+    assert not measured["split"], f"{name}: header words split across lines: {measured['split'][:5]}"
     for t in got["tables"]:
         assert t["right"] <= got["width"] + 1, f"{name}: table {t['i']} ({t['head']}) is wider than the page"
         assert 0 <= t["first_left"] and t["first_right"] <= got["width"] + 1, \
