@@ -13,6 +13,7 @@ import sys
 import threading
 import time
 import urllib.request
+from pathlib import Path
 
 import pytest
 from bokeh.document import Document
@@ -20,6 +21,8 @@ from bokeh.document import Document
 from workbench.damper import reference_design
 from workbench.explorer import model
 from workbench.explorer.page import Explorer, prepare
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_clamp_says_what_it_did():
@@ -60,7 +63,9 @@ def test_the_command_prints_ready_at_its_url_when_the_page_answers(tmp_path):
     port = _free_port()
     proc = subprocess.Popen([sys.executable, "-m", "workbench.cli", "explore", "--port", str(port), "--no-browser",
                              "--save-as", str(tmp_path / "d.yaml")], cwd=tmp_path, stdout=subprocess.PIPE,
-                            stderr=subprocess.DEVNULL, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"})
+                            stderr=subprocess.DEVNULL, text=True,
+                            env={**os.environ, "PYTHONUNBUFFERED": "1",  # this checkout's workbench
+                                 "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])})
     lines: queue.Queue = queue.Queue()
     threading.Thread(target=lambda: [lines.put(x) for x in proc.stdout], daemon=True).start()
     try:

@@ -62,7 +62,7 @@ def test_calibrate_study_report(report):
     rec = pd.read_csv(out / "recovery_against_known_truth.csv")
     assert rec["true_inside_interval"].all()
     text = (out / "report.md").read_text()
-    assert "Cd2: unidentifiable" in text and "Every true value lies inside its 95% interval" in text
+    assert "Cd2: unidentifiable" in text and "Every true value lies inside its 95 % interval" in text
     # the model-form checks: own-form data fit within the noise, the two-chamber form ranks first,
     # the signed interval is the Jacobian one, the block bootstrap (3 refits here) beside it
     verdict = text.split("**Verdict.**", 1)[1].split("\n", 1)[0]

@@ -175,13 +175,13 @@ def test_report_of_a_mismatched_one_form_fit_says_so(tmp_path, single_pressure_d
     assert "cannot cover a bias the form puts into every test alike" in text
     rec = pd.read_csv(out / "recovery_against_known_truth.csv").set_index("parameter")
     assert not rec.loc["f_c", "true_inside_interval"]
-    assert "The known true value of f_c lies outside its 95% interval." in text
+    assert "The known true value of f_c lies outside its 95 % interval." in text
     # and the row of every estimate says so, in the table and the summary box, with the next step
     est = pd.read_csv(out / "estimates.csv").set_index("parameter")
     assert (est["caution"] == "model-form error: interval not supported").all()
     assert est["caution_next_step"].str.contains("solver: \\[dynamic, dynamic_single_pressure\\]").all()
     box = text.split("</div>", 1)[0]
-    assert "| f_c (95% interval) — model-form error: interval not supported |" in box
+    assert "| f_c (95 % interval) — model-form error: interval not supported |" in box
     assert "- **f_c** = " in text and "— **model-form error: interval not supported**" in text
     for name in ("residual_diagnostics.csv", "leave_one_out.csv", "residual_loop_means.png"):
         assert (out / name).exists(), name

@@ -64,7 +64,7 @@ def test_pressures_above_the_rating_are_said_and_flagged(tmp_path):
     ratio = fv["rated_pressure_ratio"].to_numpy()
     assert list(fv["above_rated_pressure"]) == list(ratio > 1.0) == [False, True]
     text = (out / "report.md").read_text()
-    assert "Above the rated pressure of 25 MPa" in text and "at 0.10 m/s" in text
+    assert "Above the rated pressure of 25 MPa" in text and "at 0.1 m/s" in text
     assert f"up to {ratio.max():.2f} × rated" in text
     assert "rated_pressure: 1.0e9" not in base
     study.write_text(base.replace("    T: 45.0 ", "    rated_pressure: 1.0e9\n    T: 45.0 ", 1))

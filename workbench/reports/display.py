@@ -169,6 +169,15 @@ def difference(value_si, unit: str, scale_si: float = 0.0, digits: int | None = 
     return f"{number(float(value_si) * q.factor, digits or q.digits, res)} {q.unit}"
 
 
+def percent_range(low: float, high: float) -> str:
+    """An interval of shares (0..1) in percent, both ends to the same decimals: "54.5-63.0 %"
+    (one decimal between 1 and 100 %, the policy's digits elsewhere)."""
+    lo, hi = 100.0 * float(low), 100.0 * float(high)
+    if all(v == 0.0 or 1.0 <= abs(v) <= 100.0 for v in (lo, hi)):
+        return f"{lo:.1f}-{hi:.1f} %"
+    return f"{number(lo, 3)}-{number(hi, 3)} %"
+
+
 def signed(value, digits: int = DIGITS) -> str:
     """A change with its sign, for prose: "+12.5", "-3.1", "0"."""
     text = number(value, digits)
@@ -324,4 +333,4 @@ def page_table(df: pd.DataFrame, index: bool = False, max_columns: int = MAX_COL
 __all__ = ["DIFFERENCE_WORDS", "KN_FORCES", "MAX_COLUMNS", "MODEL_RESOLUTION", "QUANTITIES", "ROUND_OFF", "Quantity",
            "difference",
            "display_frame", "display_quantity", "force_quantity", "is_difference", "number", "page_table", "parts",
-           "percent", "quantity", "signed", "without_e_notation"]
+           "percent", "percent_range", "quantity", "signed", "without_e_notation"]

@@ -138,7 +138,7 @@ def _provenance(result: Result, study: str, data: str) -> dict[str, str]:
         if r["status"] == "identified":
             half = max(r["ci_high"] - r["estimate"], r["estimate"] - r["ci_low"])
             text = (f"calibrated by study {study} on {data} ({result.solver} model), {number(r['estimate'], 5)} ± "
-                    f"{number(half, 2)}{_unit(r['unit'])} ({conf:.0%} interval [{number(r['ci_low'], 5)}, {number(r['ci_high'], 5)}], "
+                    f"{number(half, 2)}{_unit(r['unit'])} ({percent(conf)} interval [{number(r['ci_low'], 5)}, {number(r['ci_high'], 5)}], "
                     f"{r['interval_basis']})")
             if r["parameter"] == VALVE_GAIN:
                 text = (f"{text.replace(' on ', ' (valve gain G = Ce*Cw) on ', 1)}; Ce = G / Cw with Cw = "
@@ -172,7 +172,7 @@ def _estimate_lines(result: Result) -> list[str]:
     for _, r in result.estimates.iterrows():
         name = r["parameter"]
         if r["status"] == "identified":
-            lines.append(f"- **{name}** = {number(r['estimate'], 5)}{_unit(r['unit'])}, {conf:.0%} interval "
+            lines.append(f"- **{name}** = {number(r['estimate'], 5)}{_unit(r['unit'])}, {percent(conf)} interval "
                          f"[{number(r['ci_low'], 5)}, {number(r['ci_high'], 5)}] (+/- {number(100 * r['relative_ci'], 2)} %)"
                          + (f" — **{r['caution']}**: {r['caution_reason']}. Next step: {r['caution_next_step']}."
                             if r.get("caution") else ""))
@@ -196,11 +196,11 @@ def _recovery_lines(result: Result, md: str) -> list[str]:
     rec = result.recovery
     missed = rec[rec["true_inside_interval"].eq(False)]
     if len(missed):
-        lines += [f"**The true value lies outside the {result.config.confidence:.0%} interval for "
+        lines += [f"**The true value lies outside the {percent(result.config.confidence)} interval for "
                   f"{', '.join(missed['parameter'])}** ({', '.join(f'{number(e, 2)}' for e in missed['error_in_std_errors'])} "
                   "standard errors off).", ""]
     elif rec["true_inside_interval"].eq(True).all():
-        lines += [f"Every true value lies inside its {result.config.confidence:.0%} interval.", ""]
+        lines += [f"Every true value lies inside its {percent(result.config.confidence)} interval.", ""]
     saved = rec[rec["true_inside_interval"].eq(True) & rec["true_inside_jacobian_interval"].eq(False)]
     if len(saved):
         lines += [f"The Jacobian interval alone would have missed the true value of {', '.join(saved['parameter'])}; "
@@ -275,13 +275,13 @@ def _method_lines(result: Result, md_stages: str) -> list[str]:
         "## Method",
         f"1. **Convex first pass** (quasi-static model; solver **{opt['first_pass_solver']}**,",
         "   `prob.solve(solver=cp.CLARABEL)`), each stage a constrained linear least-squares problem:",
-        f"   - *extension* (v >= {EXTENSION_VELOCITY_FRACTION:.0%} of the peak velocity): F = A_ann P + f_c with",
+        f"   - *extension* (v >= {percent(EXTENSION_VELOCITY_FRACTION)} of the peak velocity): F = A_ann P + f_c with",
         "     A_ann v = Cd1 A_eff(x) sqrt(2P/rho) + Q_leak + Q_store gives",
         "     **F = f_c + theta1 * phi, theta1 = 1/Cd1^2, phi = A_ann rho/2 ((A_ann v - Q_leak - Q_store)/A_eff(x))^2**,",
         "     linear in (f_c, theta1); rho, the leakage and the storage flow V kappa dP/dt are known corrections at",
         f"     the pressure from the measured force, iterated on f_c ({n_ext} convex solve(s) here); samples whose storage flow",
-        f"     exceeds {STORAGE_FRACTION_MAX:.0%} of A v are left out. Bounds 1 <= theta1 (Cd1 <= 1), f_c >= 0.",
-        f"   - *compression* (|v| >= {COMPRESSION_VELOCITY_FRACTION:.0%} of the peak): with P^ = (|F| - f_c)/A_rod,",
+        f"     exceeds {percent(STORAGE_FRACTION_MAX)} of A v are left out. Bounds 1 <= theta1 (Cd1 <= 1), f_c >= 0.",
+        f"   - *compression* (|v| >= {percent(COMPRESSION_VELOCITY_FRACTION)} of the peak): with P^ = (|F| - f_c)/A_rod,",
         "     **A_rod|v| - Q_leak = Cd1 [A0 sqrt(2P^/rho)] + (Cd2 G) [2 pi r_s P^ sqrt(2P^/rho)/(E sum h^3)]**, linear in",
         "     (Cd1, Cd2*G) given P^ (Cd1 from the extension stage), on |v|-bins of averaged force with",
         "     effective-variance weights; K = Cd2*G > 0.",
@@ -302,7 +302,7 @@ def _summary(result: Result, ctx: StudyContext, design_file: str) -> Summary:
     ok = est[est["status"] == "identified"]
     held = est[est["status"] != "identified"]
     limit = cfg.identifiability.max_relative_ci
-    numbers = [KeyNumber(f"{r['parameter']} ({cfg.confidence:.0%} interval)"
+    numbers = [KeyNumber(f"{r['parameter']} ({percent(cfg.confidence)} interval)"
                          + (f" — {r['caution']}" if r.get("caution") else ""),
                          f"{format_value(r['estimate'])}{_unit(r['unit'])} (± {percent(r['relative_ci'], 2)})",
                          f"± {percent(limit, 2)} to count as identified", bool(r.get("caution")), "estimates.csv")
@@ -320,7 +320,7 @@ def _summary(result: Result, ctx: StudyContext, design_file: str) -> Summary:
                 f"against {quantity(r['rms_initial_N'], 'N')})." for tid, r in worse.set_index("test_id").iterrows()]
     if result.recovery is not None:
         missed = result.recovery[result.recovery["true_inside_interval"].eq(False)]
-        outside += [f"The known true value of {p} lies outside its {cfg.confidence:.0%} interval." for p in
+        outside += [f"The known true value of {p} lies outside its {percent(cfg.confidence)} interval." for p in
                     missed["parameter"]]
     verdict = (f"{checks.verdict(result)} {len(ok)} of {len(est)} parameters identified from {result.n_tests} bench test(s) "
                f"({result.n_samples} samples); the fit's RMS force error is "
@@ -356,10 +356,10 @@ def write(result: Result, ctx: StudyContext) -> None:
             "No bootstrap (set `bootstrap: N` for residual-bootstrap refits).")
     findings = [
         "### Estimates", *_estimate_lines(result), "", md["estimates"],
-        f"`ci_low`, `ci_high` are the signed {cfg.confidence:.0%} intervals (`interval_basis`; why under *Does the "
+        f"`ci_low`, `ci_high` are the signed {percent(cfg.confidence)} intervals (`interval_basis`; why under *Does the "
         "model fit?* below). The Jacobian ones (`jacobian_ci_*`): cov = s^2 (J^T J)^-1 (weighted residuals, s^2 =",
         f"{format_value(opt['residual_variance'])}, {opt['degrees_of_freedom']} degrees of freedom), two-sided "
-        f"Student-t. {boot} A parameter whose interval half-width exceeds {cfg.identifiability.max_relative_ci:.0%} "
+        f"Student-t. {boot} A parameter whose interval half-width exceeds {percent(cfg.identifiability.max_relative_ci)} "
         "of its estimate, or whose Jacobian column is zero or collinear with others (smallest singular value of the",
         f"column-normalised Jacobian below {format_value(cfg.identifiability.collinearity_tol)} of the largest), is "
         "reported unidentifiable and held at its starting value rather than fitted to noise.", "",

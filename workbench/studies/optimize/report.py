@@ -9,7 +9,7 @@ import yaml
 
 from workbench.optimization.proposals import change_list
 from workbench.reports import ReportWriter
-from workbench.reports.display import display_quantity, number, quantity, signed
+from workbench.reports.display import display_quantity, number, percent_range, quantity, signed
 from workbench.reports.figures import EnvelopeBand, LoopCurve, format_value, fx_loop_figure, legend_below
 from workbench.reports.page import Figure, Page, Section, run_warnings, take_figures, write_page
 from workbench.reports.plotting import pyplot
@@ -157,8 +157,8 @@ def _local_lines(result: Result) -> list[str]:
         elif not np.isfinite(r["yield_low"]):
             sign = "too few of its copies inside to be sent to the sign-off"
         else:
-            sign = (f"sign-off {r['decision']} (yield {number(100 * r['yield'], 3)} %, {number(100 * r['yield_low'])}-"
-                    f"{number(100 * r['yield_high'], 3)} %, {r['samples']} copies)")
+            sign = (f"sign-off {r['decision']} (yield {number(100 * r['yield'], 3)} %, {percent_range(r['yield_low'], r['yield_high'])}, "
+                    f"{r['samples']} copies)")
         lines.append(f"  - round {r['round']}: {r['starts']} families, {r['scored']} drawings ({r['ended']}), "
                      f"{r['moves']} moves; best score {signed(r['best_score'])}, {number(100 * r['best_passing'], 3)} % of its "
                      f"copies inside; {sign}" + ("; its best, still gaining, goes on into the next round"
@@ -534,8 +534,8 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     if result.yield_resolutions is not None:
         out.table("yield_resolutions", result.yield_resolutions, markdown=False)
     for _, r in stated.iterrows():
-        md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({number(100 * r['yield_low'])}-"
-                  f"{number(100 * r['yield_high'], 3)} %, {r['passed']} of {r['samples']}).")
+        md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({percent_range(r['yield_low'], r['yield_high'])}, "
+                  f"{r['passed']} of {r['samples']}).")
     ts = result.tolerance_sobol
     if ts is not None and len(ts):
         md += ["", "Sobol' indices of each proposal's envelope violation (root-sum-square over the envelopes, worst "

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from workbench.optimization.tolerances import SIGNED
-from workbench.reports.display import number, percent, quantity, signed
+from workbench.reports.display import number, percent, percent_range, quantity, signed
 from workbench.reports.page import KeyNumber, Summary
 from workbench.studies.optimize.criteria import YIELD_CRITERION, assessments
 from workbench.studies.optimize.result import Result
@@ -109,7 +109,7 @@ def _proposal_number(result: Result, a, label: str) -> KeyNumber:
 
 
 def _yield_text(row: dict) -> str:
-    return (f"yield {percent(row['yield'])} ({number(100 * row['yield_low'])}-{number(100 * row['yield_high'], 3)} %, "
+    return (f"yield {percent(row['yield'])} ({percent_range(row['yield_low'], row['yield_high'])}, "
             f"{int(row['samples'])} copies: {row.get('decision') or 'no decision'})")
 
 
@@ -184,8 +184,8 @@ def summary(result: Result) -> Summary:
             text, off = f"{shown(r[p1], r['unit'], c)}; {shown(r['baseline'], r['unit'], c)}", bool(mine.loc[c, "outside_limit"])
             if c == YIELD_CRITERION and decision is not None and decision.get("decision"):
                 # the sequential decision, not the point estimate, signs: its interval against the target
-                text = (f"{shown(r[p1], r['unit'], c)} ({number(100 * decision['yield_low'])}-"
-                        f"{number(100 * decision['yield_high'], 3)} %, {int(decision['samples'])} copies: "
+                text = (f"{shown(r[p1], r['unit'], c)} ({percent_range(decision['yield_low'], decision['yield_high'])}, "
+                        f"{int(decision['samples'])} copies: "
                         f"{decision['decision']}); {shown(r['baseline'], r['unit'], c)}")
                 off = decision["decision"] != SIGNED
             numbers.append(KeyNumber(f"{c} ({p1}; baseline)", text, _limit(r.to_dict() | {"criterion": c}), off,

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from workbench.reports.display import number
+from workbench.reports.display import number, percent
 from workbench.reports.figures import legend_below, legend_right
 from workbench.reports.plotting import pyplot
 
@@ -25,7 +25,7 @@ def fig_raising(labels, result):
         c.plot(r.t, r.history["bellows"][0], color=COLORS[k], label=labels[k])
     a.axhline(params.working_height, color="0.5", ls=":", lw=1, label="unloaded contact wire")
     F = params.static_contact_force
-    b.axhspan(F * (1 - band), F * (1 + band), color="0.85", zorder=0, label=f"static force +-{band:.0%}")
+    b.axhspan(F * (1 - band), F * (1 + band), color="0.85", zorder=0, label=f"static force +-{percent(band)}")
     c.axhline(result.mechanisms["lift_off_level"], color="0.5", ls=":", lw=1, label="level that carries the frame")
     a.set_ylabel("head height above housed [m]")
     b.set_ylabel("contact force [N]")

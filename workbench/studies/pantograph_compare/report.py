@@ -13,7 +13,7 @@ import pandas as pd
 from workbench.pantograph import aerodynamic_uplift
 from workbench.pantograph.parameter_set import DEFAULT_FILE
 from workbench.reports import ReportWriter
-from workbench.reports.display import number, quantity, signed
+from workbench.reports.display import number, percent, quantity, signed
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.sections import inherited_values_section, relative_path
 from workbench.studies.base import StudyContext
@@ -98,7 +98,7 @@ def _raising_text(r: Result) -> str:
   {number(non.contact_speed_m_s)} m/s. Peak contact force within {number(p.impact_window)} s of contact {number(lin.impact_force_N)} N and
   {number(non.impact_force_N)} N ({number(lin.impact_force_N / F_s)} and {number(non.impact_force_N / F_s)} times the static
   {number(F_s)} N): the nonlinear damper's is {_change(non.impact_force_N, lin.impact_force_N)}. The force settles within
-  ±{r.settle_band:.0%} of {number(F_s)} N at {number(lin.settle_time_s)} s and {number(non.settle_time_s)} s. Why: the raising throttle
+  ±{percent(r.settle_band)} of {number(F_s)} N at {number(lin.settle_time_s)} s and {number(non.settle_time_s)} s. Why: the raising throttle
   limits the air the bellows receives; as the bellows grows its pressure stays near the level that just
   carries the frame ({number(mech['lift_off_level'])} of the set pressure at the working height; at contact
   {number(mech['bellows_at_contact_linear'])} and {number(mech['bellows_at_contact_nonlinear'])}), so on average the head rises
@@ -187,8 +187,8 @@ def _lowering_text(r: Result) -> str:
             "the damper, more than the exhaust, sets the pace")
     out += f"""
   Why: through a throttle the weight has to push the air out. In the {ex0.replace('_', ' ')} lowering with the
-  nonlinear damper the air takes {air:.0%} of the potential energy lost and the damper dissipates
-  {share:.0%} (`energy_balance.csv`): {pace}."""
+  nonlinear damper the air takes {percent(air)} of the potential energy lost and the damper dissipates
+  {percent(share)} (`energy_balance.csv`): {pace}."""
     cushion = ", ".join(f"{k} {number(lo.loc[(ex, k), 'touchdown_to_peak_speed'])} ({ex.replace('_', ' ')})"
                         for ex in exhausts for k in ("linear", "nonlinear"))
     out += f"""
@@ -197,10 +197,10 @@ def _lowering_text(r: Result) -> str:
   nearly to rest before the stops, near 1 a head that lands at full speed (`fig12_lowering.png`)."""
     ratios = {ex: lo.loc[(ex, "nonlinear"), "touchdown_to_peak_speed"] for ex in exhausts}
     rest = [ex.replace("_", " ") for ex, v in ratios.items() if v <= NEAR_REST]
-    out += (f" Taking 'nearly at rest' as at most {NEAR_REST:.0%} of the peak speed, the nonlinear damper's cushion "
+    out += (f" Taking 'nearly at rest' as at most {percent(NEAR_REST)} of the peak speed, the nonlinear damper's cushion "
             + (f"does so through the {' and the '.join(rest)}." if rest else
                f"does not bring the head nearly to rest before the stops through any exhaust: it lands at "
-               f"{min(ratios.values()):.0%} of its peak speed or more."))
+               f"{percent(min(ratios.values()))} of its peak speed or more."))
     return out
 
 
@@ -415,9 +415,9 @@ time (`workbench.damper.coupled.DamperStepper`)."""
     appendix = f"""## Raising (`raising.csv`)
 Time from the raise command; impact force = peak contact force within {number(p.impact_window)} s of first
 contact; overshoot = the peak contact force after contact over the static {number(p.static_contact_force)} N;
-settle time = until the force stays within ±{r.settle_band:.0%} of it (for at least {number(p.settle_hold_time)} s before the
-end of the run); raising speed = mean head speed between {p.raising_speed_span_low:.0%} and
-{p.raising_speed_span_high:.0%} of the working height.
+settle time = until the force stays within ±{percent(r.settle_band)} of it (for at least {number(p.settle_hold_time)} s before the
+end of the run); raising speed = mean head speed between {percent(p.raising_speed_span_low)} and
+{percent(p.raising_speed_span_high)} of the working height.
 
 {md['raising']}
 ## Lowering (`lowering.csv`)
