@@ -61,7 +61,7 @@ def assumptions_section(provenance: pd.DataFrame | None, extra: Iterable[str] = 
             assumed = provenance[provenance[prov_col].astype(str).str.contains("assum", case=False)]
             for _, r in assumed.iterrows():
                 unit = f" {r[cols['unit']]}" if "unit" in cols and str(r[cols["unit"]]) not in ("", "nan") else ""
-                value = f" = {r[cols['value']]}{unit}" if "value" in cols else ""
+                value = f" = {number(r[cols['value']])}{unit}" if "value" in cols else ""
                 lines.append(f"- `{r[name_col]}`{value}: {r[prov_col]}")
     lines += [f"- {e}" for e in extra if e]
     return lines + [""] if len(lines) > 2 else []
