@@ -25,23 +25,6 @@ def relative_path(path: str | Path) -> str:
     return p.name
 
 
-#: SI unit -> (factor, display unit) for report tables and prose
-DISPLAY_UNITS = {"Pa": (1e-6, "MPa"), "m": (1e3, "mm")}
-
-
-def display_columns(df: pd.DataFrame) -> pd.DataFrame:
-    """A copy of ``df`` for the reader: numeric columns named ``*_Pa`` in MPa (``*_MPa``) and
-    ``*_m`` in mm (``*_mm``); everything else as it is. The CSV keeps the SI columns."""
-    out = df.copy()
-    renames = {}
-    for col in df.columns:
-        for si, (factor, shown) in DISPLAY_UNITS.items():
-            if isinstance(col, str) and col.endswith(f"_{si}") and pd.api.types.is_numeric_dtype(df[col]):
-                out[col] = df[col] * factor
-                renames[col] = f"{col[:-len(si)]}{shown}"
-    return out.rename(columns=renames)
-
-
 def sources_section(sources: Iterable[str], title: str = "Sources") -> list[str]:
     """``## Sources`` with one bullet per source."""
     items = [s for s in sources if s]
