@@ -5,8 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from workbench.reports.display import number
-
 VERDICTS = ("reproduced", "partly", "not reproduced")
 
 
@@ -51,7 +49,7 @@ def operation_claim(speeds: pd.DataFrame, th: dict) -> dict:
         peak = r.loc["nonlinear", "actual_max_N"] / r.loc["linear", "actual_max_N"]
         ok = [std <= th["contact_std_ratio"], gain >= th["in_band_gain_points"], peak <= th["actual_max_ratio"]]
         met, total, any_speed = met + int(sum(ok)), total + 3, any_speed or all(ok)
-        out[f"std_ratio@{number(v)}"], out[f"in_band_gain_points@{number(v)}"], out[f"actual_max_ratio@{number(v)}"] = std, gain, peak
+        out[f"std_ratio@{v:g}"], out[f"in_band_gain_points@{v:g}"], out[f"actual_max_ratio@{v:g}"] = std, gain, peak
     return {"verdict": _verdict(met == total, any_speed or 2 * met >= total), "criteria_met": met, "criteria_total": total, **out}
 
 

@@ -67,9 +67,9 @@ def claims_table(result: Result) -> pd.DataFrame:
     th, c = result.config.thresholds(), result.claims.set_index("claim")
     speeds = judged_speeds(result)
     cat = CATENARY_NAMES[result.config.operation.catenary.model]
-    m2 = "; ".join(f"{number(v)} km/h: std ratio {c.loc[2, f'std_ratio@{number(v)}']:.3f}, in-band "
-                   f"{c.loc[2, f'in_band_gain_points@{number(v)}']:+.1f} points, actual-max ratio "
-                   f"{c.loc[2, f'actual_max_ratio@{number(v)}']:.3f}" for v in speeds)
+    m2 = "; ".join(f"{number(v)} km/h: std ratio {c.loc[2, f'std_ratio@{v:g}']:.3f}, in-band "
+                   f"{c.loc[2, f'in_band_gain_points@{v:g}']:+.1f} points, actual-max ratio "
+                   f"{c.loc[2, f'actual_max_ratio@{v:g}']:.3f}" for v in speeds)
     ex = result.config.lowering.exhausts[0].replace("_", " ")
     return pd.DataFrame([
         {"claim": CLAIM_TITLES[1], "verdict": c.loc[1, "verdict"],
@@ -349,8 +349,8 @@ def _summary(r: Result) -> Summary:
                   f"≤ {number(th['softer_impact_ratio'])}", not c.loc[1, "impact_ratio"] <= th["softer_impact_ratio"],
                   "claims.csv"),
     ]
-    if f"std_ratio@{number(v)}" in c.columns:
-        std = c.loc[2, f"std_ratio@{number(v)}"]
+    if f"std_ratio@{v:g}" in c.columns:
+        std = c.loc[2, f"std_ratio@{v:g}"]
         numbers.append(KeyNumber(f"2. operation at {number(v)} km/h: contact-force σ, nonlinear / linear", number(std, 3),
                                  f"≤ {number(th['contact_std_ratio'])}", not std <= th["contact_std_ratio"], "claims.csv"))
     numbers += [
