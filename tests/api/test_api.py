@@ -47,7 +47,9 @@ def test_result_holds_the_reports_tables_figures_and_the_kinds_result(ran):
     assert res.result.design.params["d0"][0] == pytest.approx(0.7e-3)
     peak = res.tables["loop_figures"].set_index("metric").loc["peak_extension_force", "dynamic"]
     assert res.dynamic.force[0, res.excitation.last_cycle()].max() == pytest.approx(peak, rel=1e-9)
-    assert f"{peak / 1e3:.1f} kN" in res.headline
+    from workbench.reports.display import quantity
+
+    assert quantity(peak, "N", of="peak_extension_force") in res.headline  # "18.95 kN": the display policy
     with pytest.raises(AttributeError, match="no attribute 'nonsense'"):
         res.nonsense  # noqa: B018
 
