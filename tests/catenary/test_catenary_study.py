@@ -86,7 +86,7 @@ def test_report_words_follow_the_parameter_file(tmp_path, monkeypatch):
     const = CatenaryOutcome(**dict(base, uplift_law=120.0, uplift_force_N={250.0: 120.0, 300.0: 120.0},
                                    presag_mid_span_m=0.0, steady_arms_hold_design_height=True, support_dip_m=0.0))
     assert "`en50367_ac_upper` law (130.6 N at 250 km/h / 157.3 N at 300 km/h)" in _adopted_inputs(law)
-    assert "55 mm at mid-span" in _adopted_inputs(law) and "8.0 mm below" in _adopted_inputs(law)
+    assert "55 mm at mid-span" in _adopted_inputs(law) and "8 mm below" in _adopted_inputs(law)
     words = _adopted_inputs(const)
     assert "constant uplift of 120 N" in words and "no contact-wire pre-sag" in words and "design height" in words
     assert "EN 50367" not in words and "en50367" not in words
