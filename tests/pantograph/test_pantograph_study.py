@@ -9,6 +9,7 @@ import yaml
 
 from workbench.errors import StudyFileError
 from workbench.pantograph.parameter_set import DEFAULT_FILE
+from workbench.reports.display import number
 from workbench.reports.sections import relative_path
 from workbench.studies import load_study, run_study
 
@@ -102,16 +103,16 @@ def test_short_run_writes_figures_tables_and_verdicts(tmp_path):
     low = pd.read_csv(out / "lowering.csv").query("exhaust == 'lowering_throttle'").set_index("damper")
     ratio = low.loc["nonlinear", "lowering_time_s"] / low.loc["linear", "lowering_time_s"]
     measure = claims.loc[claims["claim"].str.startswith("3."), "measure"].iloc[0]
-    assert f"{ratio:.3f}" in measure
+    assert number(ratio, 3) in measure  # ratios to 3 significant digits
     expected = "reproduced" if 0.4 <= ratio <= 0.6 else ("partly" if ratio < 1 else "not reproduced")
     assert claims.loc[claims["claim"].str.startswith("3."), "verdict"].iloc[0] == expected
     text = (out / "report.md").read_text()
-    assert f"ratio {ratio:.3f}" in text
+    assert f"ratio {number(ratio, 3)}" in text
     # the report names the installation it ran
     assert "**DSA-representative**" in text and "parameters/dsa_representative.yaml" in text
     # the linear damper's lower-frame damping in the prose is C r^2 of the study's damper
     wp = pd.read_csv(out / "working_point.csv").iloc[0]
-    assert f"C r^2 = {172e3 / wp.lever_dz_per_dx**2:.0f} N s/m" in text
+    assert f"C r^2 = {number(172e3 / wp.lever_dz_per_dx**2)} N s/m" in text
 
 
 def test_the_report_names_a_users_installation(tmp_path):

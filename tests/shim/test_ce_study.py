@@ -11,6 +11,7 @@ import pytest
 
 from workbench import studies
 from workbench.cli import main
+from workbench.reports.display import number
 from workbench.studies.ce_identification import execute
 from workbench.studies.ce_identification.report import SHEAR_ADEQUATE_PERCENT, shear_lines
 
@@ -77,8 +78,8 @@ def test_ce_study_report_numbers(run):
     paper, plate_case = dmp["compression_plateau_N"].iloc[0], dmp["compression_plateau_N"].iloc[1]
     assert plate_case < paper  # a larger valve gain (0.7543 vs 0.3153) relieves at a lower force
     text = (out / "report.md").read_text()
-    assert f"**{ratio:.1f} times more**" in text and "the paper's Table 1" in text
-    assert f"compression plateau **{paper:.0f} N**" in text
+    assert f"**{number(ratio, 3)} times more**" in text and "the paper's Table 1" in text
+    assert f"compression plateau **{number(paper)} N**" in text  # the display policy's 4 digits
 
 
 def test_no_machine_paths_in_the_report(run):

@@ -172,7 +172,7 @@ def _table_lines(result: Result, md: dict, plate, face_um, field_um, uni_um, fea
         f"Ce = {number(plate)}, {number(plate / PAPER_CE)} times the paper's), **and nothing is tuned to make it.**",
         "The reason is in the absolute lifts: the table's \"theoretical result under uniform pressure P\" is",
         f"{number(uni_um)} um per MPa, while Kirchhoff theory for the stated geometry gives",
-        f"{number(face_um)} um per MPa for uniform P over r0..r_s — **{number(face_um / uni_um)} times more**",
+        f"{number(face_um)} um per MPa for uniform P over r0..r_s — **{number(face_um / uni_um, 3)} times more**",
         f"(and {number(field_um / fea_um)} times the table's FEA lift under the real field). No choice of annulus "
         "closes a gap",
         "of that size, so the FEA model behind the table (and its \"theoretical\" reference) had details the paper",

@@ -67,14 +67,15 @@ def claims_table(result: Result) -> pd.DataFrame:
     th, c = result.config.thresholds(), result.claims.set_index("claim")
     speeds = judged_speeds(result)
     cat = CATENARY_NAMES[result.config.operation.catenary.model]
-    m2 = "; ".join(f"{number(v)} km/h: std ratio {c.loc[2, f'std_ratio@{v:g}']:.3f}, in-band "
-                   f"{c.loc[2, f'in_band_gain_points@{v:g}']:+.1f} points, actual-max ratio "
-                   f"{c.loc[2, f'actual_max_ratio@{v:g}']:.3f}" for v in speeds)
+    m2 = "; ".join(f"{number(v)} km/h: std ratio {number(c.loc[2, f'std_ratio@{v:g}'], 3)}, in-band "
+                   f"{signed(c.loc[2, f'in_band_gain_points@{v:g}'], 3)} points, actual-max ratio "
+                   f"{number(c.loc[2, f'actual_max_ratio@{v:g}'], 3)}" for v in speeds)
     ex = result.config.lowering.exhausts[0].replace("_", " ")
     return pd.DataFrame([
         {"claim": CLAIM_TITLES[1], "verdict": c.loc[1, "verdict"],
-         "measure": f"impact force ratio {number(c.loc[1, 'impact_ratio'])}; time-to-contact ratio "
-                    f"{number(c.loc[1, 'contact_time_ratio'])}; settle-time ratio {number(c.loc[1, 'settle_time_ratio'])}",
+         "measure": f"impact force ratio {number(c.loc[1, 'impact_ratio'], 3)}; time-to-contact ratio "
+                    f"{number(c.loc[1, 'contact_time_ratio'], 3)}; settle-time ratio "
+                    f"{number(c.loc[1, 'settle_time_ratio'], 3)}",
          "criterion": f"impact ratio <= {number(th['softer_impact_ratio'])} and time ratios <= {number(th['raising_time_ratio'])}"},
         {"claim": CLAIM_TITLES[2], "verdict": c.loc[2, "verdict"],
          "measure": f"{cat} catenary, {int(c.loc[2, 'criteria_met'])}/{int(c.loc[2, 'criteria_total'])} criteria met; {m2}",
@@ -82,7 +83,7 @@ def claims_table(result: Result) -> pd.DataFrame:
                       f">= +{number(th['in_band_gain_points'])} points, actual-max ratio <= {number(th['actual_max_ratio'])} "
                       "('partly': all three at some speed, or half of them)"},
         {"claim": CLAIM_TITLES[3], "verdict": c.loc[3, "verdict"],
-         "measure": f"lowering-time ratio {number(c.loc[3, 'lowering_time_ratio'])} ({ex})",
+         "measure": f"lowering-time ratio {number(c.loc[3, 'lowering_time_ratio'], 3)} ({ex})",
          "criterion": f"{number(th['half_low'])} <= ratio <= {number(th['half_high'])} ('partly' if shorter but not by that much)"},
     ])
 
@@ -172,7 +173,7 @@ def _lowering_text(r: Result) -> str:
   {number(lin.release_time_s)} s (linear) and {number(non.release_time_s)} s (nonlinear) after the command, is clear of it
   ({number(r.clearance_m * 1e3)} mm below) after {number(lin.clear_time_s)} s and {number(non.clear_time_s)} s (requirement
   {number(r.requirement_s)} s: {meets_txt}) and on the housed stops after {number(lin.lowering_time_s)} s and
-  {number(non.lowering_time_s)} s: ratio {number(non.lowering_time_s / lin.lowering_time_s)}. Touchdown at
+  {number(non.lowering_time_s)} s: ratio {number(non.lowering_time_s / lin.lowering_time_s, 3)}. Touchdown at
   {number(lin.touchdown_velocity_m_s)} and {number(non.touchdown_velocity_m_s)} m/s ({number(lin.touchdown_deceleration_m_s2)} and
   {number(non.touchdown_deceleration_m_s2)} m/s² on the stops) after a peak speed of {number(lin.peak_speed_m_s)} and
   {number(non.peak_speed_m_s)} m/s."""
@@ -180,7 +181,7 @@ def _lowering_text(r: Result) -> str:
         a, b = lo.loc[(ex, "linear")], lo.loc[(ex, "nonlinear")]
         out += f"""
   Through the {ex.replace('_', ' ')} (the automatic dropping device): housed after {number(a.lowering_time_s)} s and
-  {number(b.lowering_time_s)} s (ratio {number(b.lowering_time_s / a.lowering_time_s)}), clear after {number(a.clear_time_s)} s and
+  {number(b.lowering_time_s)} s (ratio {number(b.lowering_time_s / a.lowering_time_s, 3)}), clear after {number(a.clear_time_s)} s and
   {number(b.clear_time_s)} s, touchdown at {number(a.touchdown_velocity_m_s)} and {number(b.touchdown_velocity_m_s)} m/s."""
     share, air = r.mechanisms["lowering_damper_energy_share"], r.mechanisms["lowering_air_energy_share"]
     pace = ("the exhaust, not the damper, sets the pace" if air > share else
