@@ -168,3 +168,10 @@ def test_one_display_unit_per_force_in_every_table_and_sentence():
     assert list(small.columns) == list(large.columns) == ["peak_extension_force_kN"]
     plateau = display_frame(pd.DataFrame({"compression_plateau_N": [297.5, 1200.0]}))
     assert list(plateau.columns) == ["compression_plateau_N"] and list(plateau.iloc[:, 0]) == ["297.5", "1200"]
+    # the redesign's sign-off rows, named in words: by what they are, not by their size
+    from workbench.studies.optimize.summary import shown
+
+    assert shown(9000.0, "N", "peak extension force at v010 (worst condition)") == "9 kN"
+    assert shown(12000.0, "N", "compression plateau at v010 (worst condition)") == "12000 N"
+    assert shown(41.7, "N", "envelope extension_v010 violation (T=20)") == "41.7 N"
+    assert display_unit("N", "envelope_violation@v010") == ("N", 1.0)  # the Sobol report's unit too
