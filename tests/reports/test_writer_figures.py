@@ -137,8 +137,23 @@ def test_a_laid_out_figure_keeps_its_size_and_any_other_is_cropped(tmp_path, mon
     w.plot("built", _laid_out_figure, 2)
     w.figure("cropped", _figure(3))
     w.finish()
-    dpi = writer_module.SAVEFIG["dpi"]
+    dpi = writer_module.figure_dpi(3)  # a 3 in figure gets the dpi that makes it a page wide
     for name in ("kept", "built"):
         assert Image.open(tmp_path / f"{name}.png").size == (3 * dpi, 2 * dpi)
     width, height = Image.open(tmp_path / "cropped.png").size
     assert width != 3 * dpi and height != 2 * dpi
+
+
+def test_a_narrow_figure_is_written_wide_enough_for_the_page(tmp_path, monkeypatch):
+    # a 4 in histogram at the reports' 110 dpi would be 440 px, scaled up (blurred) to the 960 px text
+    # column; it is written at the dpi that makes it the page's width, a wide one at the usual dpi
+    from matplotlib.figure import Figure
+    from PIL import Image
+
+    monkeypatch.setenv("WORKBENCH_FIGURE_WORKERS", "0")
+    w = ReportWriter(tmp_path)
+    w.figure("narrow", writer_module.laid_out(Figure(figsize=(4, 2.5))))
+    w.figure("wide", writer_module.laid_out(Figure(figsize=(12, 4))))
+    assert Image.open(tmp_path / "narrow.png").size[0] >= writer_module.PAGE_PX
+    dpi = writer_module.SAVEFIG["dpi"]
+    assert Image.open(tmp_path / "wide.png").size == (12 * dpi, 4 * dpi)

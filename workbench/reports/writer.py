@@ -12,6 +12,7 @@ import contextvars
 import dataclasses
 import functools
 import io
+import math
 import multiprocessing
 import os
 import pickle
@@ -56,11 +57,24 @@ def laid_out(fig):
     return fig
 
 
+#: pixels a figure needs to fill the HTML page's text column (60em at 16 px = 960 px; 10 % more for the
+#: margin a tight bounding box crops away)
+PAGE_PX = 1060
+
+
+def figure_dpi(width_in: float) -> int:
+    """The resolution a figure ``width_in`` inches wide is written at: :data:`SAVEFIG`'s, or more
+    for a narrow figure, so that every figure is at least :data:`PAGE_PX` pixels wide and the page
+    shows it at the text width without scaling it up (a blurred figure)."""
+    return max(int(SAVEFIG["dpi"]), math.ceil(PAGE_PX / max(float(width_in), 1e-3)))
+
+
 def _png(fig) -> bytes:
     import matplotlib.pyplot as plt
 
     buf = io.BytesIO()
-    fig.savefig(buf, **SAVEFIG, bbox_inches=None if getattr(fig, LAID_OUT, False) else "tight")
+    fig.savefig(buf, **{**SAVEFIG, "dpi": figure_dpi(fig.get_figwidth())},
+                bbox_inches=None if getattr(fig, LAID_OUT, False) else "tight")
     plt.close(fig)
     return buf.getvalue()
 
