@@ -27,7 +27,8 @@ from workbench.files import atomic_write_bytes, atomic_write_text
 
 #: PNG settings of every report figure; zlib level 1: measured 9 % less drawing time than the default
 #: level 6 over a Sobol report's figures, for 10 % larger files
-SAVEFIG = {"format": "png", "dpi": 110, "metadata": {"Software": None}, "pil_kwargs": {"compress_level": 1}}
+DPI = 110
+SAVEFIG = {"format": "png", "dpi": DPI, "metadata": {"Software": None}, "pil_kwargs": {"compress_level": 1}}
 #: set on a figure whose builder fitted its own layout (tight_layout, subplots_adjust)
 LAID_OUT = "workbench_laid_out"
 _POOL: ProcessPoolExecutor | None = None
@@ -66,7 +67,7 @@ def figure_dpi(width_in: float) -> int:
     """The resolution a figure ``width_in`` inches wide is written at: :data:`SAVEFIG`'s, or more
     for a narrow figure, so that every figure is at least :data:`PAGE_PX` pixels wide and the page
     shows it at the text width without scaling it up (a blurred figure)."""
-    return max(int(SAVEFIG["dpi"]), math.ceil(PAGE_PX / max(float(width_in), 1e-3)))
+    return max(DPI, math.ceil(PAGE_PX / max(float(width_in), 1e-3)))
 
 
 def _png(fig) -> bytes:
