@@ -169,6 +169,17 @@ def difference(value_si, unit: str, scale_si: float = 0.0, digits: int | None = 
     return f"{number(float(value_si) * q.factor, digits or q.digits, res)} {q.unit}"
 
 
+def number_range(low: float, high: float, digits: int = DIGITS, sep: str = "..") -> str:
+    """A range with both ends to the same decimals, ``digits`` significant at its larger end:
+    ``number_range(34.03, 42.5)`` -> "34.03..42.50"."""
+    lo, hi = float(low), float(high)
+    big = max(abs(lo), abs(hi))
+    if not (math.isfinite(lo) and math.isfinite(hi)) or big == 0.0 or not 1e-4 <= big < 1e7:
+        return f"{number(lo, digits)}{sep}{number(hi, digits)}"
+    decimals = max(0, digits - 1 - math.floor(math.log10(big)))
+    return f"{lo:.{decimals}f}{sep}{hi:.{decimals}f}"
+
+
 def percent_range(low: float, high: float) -> str:
     """An interval of shares (0..1) in percent, both ends to the same decimals: "54.5-63.0 %"
     (one decimal between 1 and 100 %, the policy's digits elsewhere)."""
@@ -333,4 +344,4 @@ def page_table(df: pd.DataFrame, index: bool = False, max_columns: int = MAX_COL
 __all__ = ["DIFFERENCE_WORDS", "KN_FORCES", "MAX_COLUMNS", "MODEL_RESOLUTION", "QUANTITIES", "ROUND_OFF", "Quantity",
            "difference",
            "display_frame", "display_quantity", "force_quantity", "is_difference", "number", "page_table", "parts",
-           "percent", "percent_range", "quantity", "signed", "without_e_notation"]
+           "number_range", "percent", "percent_range", "quantity", "signed", "without_e_notation"]

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.reports import ReportWriter
-from workbench.reports.display import MODEL_RESOLUTION, difference, number, quantity, signed
+from workbench.reports.display import MODEL_RESOLUTION, difference, number, number_range, quantity, signed
 from workbench.reports.figures import LoopCurve, fx_loop_figure
 from workbench.reports.page import Figure, KeyNumber, Page, Section, Summary, run_warnings, write_page
 from workbench.reports.plotting import pyplot
@@ -224,7 +224,7 @@ def shear_lines(result: Result, md_shear: str) -> list[str]:
         verb = "it is" if stack == cfg.stack else "would give"
         sentences.append(
             f"{head} ({_stack_words(result, stack)}; annulus width r_s - r0 = {number((rs - r0) * 1e3)} mm, "
-            f"{number(result.slenderness[stack])} times that thickness) {verb} {number(lo)}..{number(hi, 3)} % over these fields: "
+            f"{number(result.slenderness[stack])} times that thickness) {verb} {number_range(lo, hi)} % over these fields: "
             + (f"thin-plate theory is adequate for Cw and Ce (below {number(SHEAR_ADEQUATE_PERCENT, 3)} %)." if ok else
                f"**thin-plate theory is not adequate** (above {number(SHEAR_ADEQUATE_PERCENT, 3)} %): Cw and Ce would need "
                "the shear correction."))
