@@ -38,26 +38,25 @@ def test_the_redesign_box_names_every_proposal_with_a_design_file():
     res = _redesign(181.0)
     assert signed_off(res) and signed_off(res, "P2")
     box = summary(res)
-    assert "P2 signs off too" in box.verdict
-    p2 = [k for k in box.numbers if k.what.startswith("P2 (trial 1290)")]
-    assert len(p2) == 1 and p2[0].value.startswith("signed off: meets every limit") and not p2[0].outside
-    assert "`designs/P2.yaml`" in p2[0].what
+    assert "P2 signs off too." in box.verdict
+    p2 = [k for k in box.numbers if "`designs/P2.yaml`" in k.what]
+    assert len(p2) == 1 and p2[0].value.startswith("P2 (trial 1290): signed off, yield 99 %") and not p2[0].outside
     assert "`designs/P1.yaml` and `designs/P2.yaml`" in box.next_step
 
 
 def test_a_proposal_that_misses_a_limit_is_named_as_such():
     res = _redesign(120.0, NOT_SIGNED)
     box = summary(res)
-    assert "P2 does not sign off" in box.verdict
-    p2 = next(k for k in box.numbers if k.what.startswith("P2"))
-    assert p2.outside and "misses 1 limit(s): compression plateau at v010 (worst condition)" in p2.value
+    assert "P2 signs" not in box.verdict  # only a proposal that signs off is a verdict of its own
+    p2 = next(k for k in box.numbers if "`designs/P2.yaml`" in k.what)
+    assert p2.outside and p2.value.startswith("P2 (trial 1290): not signed off, 1 limit(s) missed")
     assert "P2" not in box.next_step.split("`designs/P1.yaml`")[1]  # only what signs off is released
     assert any(t.startswith("P2 is outside the study's limit on compression plateau") for t in box.outside)
 
 
 def test_without_a_design_file_a_proposal_is_not_in_the_box():
     box = summary(_redesign(181.0, files=("P1",)))
-    assert not [k for k in box.numbers if k.what.startswith("P2")] and "P2" not in box.verdict
+    assert not [k for k in box.numbers if "P2" in k.what + k.value] and "P2" not in box.verdict
 
 
 def _sobol(outside: int):

@@ -93,19 +93,24 @@ def with_design_file(result: Result) -> list[str]:
     return [lab for lab in result.proposal_labels if lab in files]
 
 
-def _proposal_number(result: Result, a, label: str) -> KeyNumber:
-    """One line of the box for a proposal besides P1: its limits and its yield decision."""
-    trial = dict(zip(result.proposal_labels, result.proposal_trials)).get(label)
-    mine = a[a["design"] == label] if a is not None else None
-    missed = [] if mine is None else list(mine[mine["outside_limit"]]["criterion"])
-    row = yield_decision(result, label)
-    parts = ["meets every limit" if not missed else f"misses {len(missed)} limit(s): " + ", ".join(missed)]
-    if row is not None:
-        parts.append(_yield_text(row))
-    ok = signed_off(result, label)
-    what = f"{label}" + (f" (trial {trial})" if trial is not None else "") + f", `designs/{label}.yaml`"
-    return KeyNumber(what, ("signed off: " if ok else "not signed off: ") + "; ".join(parts),
-                     "every limit of the sign-off", not ok, "signoff.csv")
+def _others_number(result: Result, a, labels: list[str]) -> KeyNumber:
+    """One row of the box for the proposals with a design file besides P1: whether each signs off,
+    how many limits it misses (named under *Outside a limit or flagged*) and its yield; one row, so
+    that the box stays on the first screen."""
+    trials = dict(zip(result.proposal_labels, result.proposal_trials))
+    parts = []
+    for label in labels:
+        mine = a[a["design"] == label] if a is not None else None
+        missed = 0 if mine is None else int(mine["outside_limit"].sum())
+        row = yield_decision(result, label)
+        text = f"{label} (trial {trials.get(label)}): " + ("signed off" if signed_off(result, label) else
+                                                          f"not signed off, {missed} limit(s) missed")
+        if row is not None:
+            text += f", yield {percent(row['yield'])} ({percent_range(row['yield_low'], row['yield_high'])})"
+        parts.append(text)
+    files = ", ".join(f"`designs/{lab}.yaml`" for lab in labels)
+    return KeyNumber(f"the other proposals with a design file ({files})", "; ".join(parts),
+                     "every limit of the sign-off", not all(signed_off(result, lab) for lab in labels), "signoff.csv")
 
 
 def _yield_text(row: dict) -> str:
@@ -206,14 +211,11 @@ def summary(result: Result) -> Summary:
     filed = with_design_file(result)
     others = [lab for lab in filed if lab != p1]
     if others:  # every proposal with a design file is in the box, not P1 alone
-        extra = [_proposal_number(result, a, lab) for lab in others]
-        numbers = numbers[:max(3, MAX_NUMBERS - len(extra))] + extra
+        numbers = numbers[:MAX_NUMBERS - 2] + [_others_number(result, a, others)]
         signed = [lab for lab in others if signed_off(result, lab)]
-        unsigned = [lab for lab in others if lab not in signed]
-        said = ([f"{_and(signed)} {'signs' if len(signed) == 1 else 'sign'} off"
-                 + (" too" if signed_off(result) else "")] if signed else []) + \
-            ([f"{_and(unsigned)} {'does' if len(unsigned) == 1 else 'do'} not sign off"] if unsigned else [])
-        verdict += f" Of the other proposals with a design file, {'; '.join(said)}."
+        if signed:  # a finding of its own: said in the verdict too
+            verdict += (f" {_and(signed)} {'signs' if len(signed) == 1 else 'sign'} off"
+                        + (" too." if signed_off(result) else "."))
     released = [lab for lab in filed or [p1] if signed_off(result, lab)]
     files = _and([f"`designs/{lab}.yaml`" for lab in released])
     if signed_off(result):
