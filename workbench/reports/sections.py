@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from workbench.reports.display import number
+
 ROOT = Path(__file__).resolve().parents[2]  # the checkout: sources are named relative to it
 
 
@@ -21,23 +23,6 @@ def relative_path(path: str | Path) -> str:
         except ValueError:
             continue
     return p.name
-
-
-#: SI unit -> (factor, display unit) for report tables and prose
-DISPLAY_UNITS = {"Pa": (1e-6, "MPa"), "m": (1e3, "mm")}
-
-
-def display_columns(df: pd.DataFrame) -> pd.DataFrame:
-    """A copy of ``df`` for the reader: numeric columns named ``*_Pa`` in MPa (``*_MPa``) and
-    ``*_m`` in mm (``*_mm``); everything else as it is. The CSV keeps the SI columns."""
-    out = df.copy()
-    renames = {}
-    for col in df.columns:
-        for si, (factor, shown) in DISPLAY_UNITS.items():
-            if isinstance(col, str) and col.endswith(f"_{si}") and pd.api.types.is_numeric_dtype(df[col]):
-                out[col] = df[col] * factor
-                renames[col] = f"{col[:-len(si)]}{shown}"
-    return out.rename(columns=renames)
 
 
 def sources_section(sources: Iterable[str], title: str = "Sources") -> list[str]:
@@ -59,7 +44,7 @@ def assumptions_section(provenance: pd.DataFrame | None, extra: Iterable[str] = 
             assumed = provenance[provenance[prov_col].astype(str).str.contains("assum", case=False)]
             for _, r in assumed.iterrows():
                 unit = f" {r[cols['unit']]}" if "unit" in cols and str(r[cols["unit"]]) not in ("", "nan") else ""
-                value = f" = {r[cols['value']]}{unit}" if "value" in cols else ""
+                value = f" = {number(r[cols['value']])}{unit}" if "value" in cols else ""
                 lines.append(f"- `{r[name_col]}`{value}: {r[prov_col]}")
     lines += [f"- {e}" for e in extra if e]
     return lines + [""] if len(lines) > 2 else []
@@ -72,7 +57,7 @@ def failures_section(counts: Mapping[str, int], total: int, what: str = "designs
         return ["## Numerical failures", "", f"None: every one of the {total} {what} converged.", ""]
     lines = ["## Numerical failures", ""]
     for k, v in failed.items():
-        lines.append(f"- {k}: {v} of {total} {what} did not converge ({100 * v / max(total, 1):.2g} %); "
+        lines.append(f"- {k}: {v} of {total} {what} did not converge ({number(100 * v / max(total, 1), 2)} %); "
                      "they are left out of the statistics and counted here.")
     return lines + [""]
 
@@ -82,8 +67,10 @@ def design_title(name: str, overrides: Mapping[str, tuple[float, float, str]] | 
     base value. ``overrides``: {parameter: (value, base value, display unit)} in display units."""
     if not overrides:
         return name
-    parts = [f"{k} = {v:.4g}{' ' + u if u and u != '1' else ''} (base {b:.4g}{' ' + u if u and u != '1' else ''})"
-             for k, (v, b, u) in overrides.items()]
+    def unit(u: str) -> str:
+        return " " + u if u and u != "1" else ""
+
+    parts = [f"{k} = {number(v, 4)}{unit(u)} (base {number(b, 4)}{unit(u)})" for k, (v, b, u) in overrides.items()]
     return f"{name} with " + ", ".join(parts)
 
 

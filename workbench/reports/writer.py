@@ -12,13 +12,13 @@ import contextvars
 import dataclasses
 import functools
 import io
+import math
 import multiprocessing
 import os
 import pickle
 import sys
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
-from html import escape as html_escape
 from pathlib import Path
 
 import pandas as pd
@@ -27,7 +27,8 @@ from workbench.files import atomic_write_bytes, atomic_write_text
 
 #: PNG settings of every report figure; zlib level 1: measured 9 % less drawing time than the default
 #: level 6 over a Sobol report's figures, for 10 % larger files
-SAVEFIG = {"format": "png", "dpi": 110, "metadata": {"Software": None}, "pil_kwargs": {"compress_level": 1}}
+DPI = 110
+SAVEFIG = {"format": "png", "dpi": DPI, "metadata": {"Software": None}, "pil_kwargs": {"compress_level": 1}}
 #: set on a figure whose builder fitted its own layout (tight_layout, subplots_adjust)
 LAID_OUT = "workbench_laid_out"
 _POOL: ProcessPoolExecutor | None = None
@@ -57,11 +58,24 @@ def laid_out(fig):
     return fig
 
 
+#: pixels a figure needs to fill the HTML page's text column (60em at 16 px = 960 px; 10 % more for the
+#: margin a tight bounding box crops away)
+PAGE_PX = 1060
+
+
+def figure_dpi(width_in: float) -> int:
+    """The resolution a figure ``width_in`` inches wide is written at: :data:`SAVEFIG`'s, or more
+    for a narrow figure, so that every figure is at least :data:`PAGE_PX` pixels wide and the page
+    shows it at the text width without scaling it up (a blurred figure)."""
+    return max(DPI, math.ceil(PAGE_PX / max(float(width_in), 1e-3)))
+
+
 def _png(fig) -> bytes:
     import matplotlib.pyplot as plt
 
     buf = io.BytesIO()
-    fig.savefig(buf, **SAVEFIG, bbox_inches=None if getattr(fig, LAID_OUT, False) else "tight")
+    fig.savefig(buf, **{**SAVEFIG, "dpi": figure_dpi(fig.get_figwidth())},
+                bbox_inches=None if getattr(fig, LAID_OUT, False) else "tight")
     plt.close(fig)
     return buf.getvalue()
 
@@ -89,12 +103,13 @@ def _pool() -> ProcessPoolExecutor:
     return _POOL
 
 
-def markdown_table(df: pd.DataFrame, float_format: str = ".4g", index: bool = False) -> str:
+def markdown_table(df: pd.DataFrame, float_format: str = ".4g", index: bool = False, differences=()) -> str:
     """A GitHub-flavoured Markdown table in the reports' display form (``workbench.reports.display``:
-    display units, fixed notation, at most 8 columns side by side); ``float_format`` is ignored."""
+    display units, fixed notation, at most 8 columns side by side, round-off as 0 only in the columns
+    of differences); ``float_format`` is ignored."""
     from workbench.reports.display import page_table
 
-    return page_table(df, index=index)
+    return page_table(df, index=index, differences=differences)
 
 
 @dataclasses.dataclass
@@ -141,10 +156,12 @@ class ReportWriter:
         return self.out_dir / name
 
     def table(self, name: str, df: pd.DataFrame, *, index: bool = False, float_format: str = ".4g",
-              markdown: bool = True, shown: pd.DataFrame | None = None) -> str:
+              markdown: bool = True, shown: pd.DataFrame | None = None, differences=()) -> str:
         """Write ``name.csv`` (and ``name.md`` unless ``markdown=False``, for long series); return
         the Markdown text for embedding. ``shown``: what the reader sees instead of ``df`` (the same
-        rows in display units, e.g. MPa and mm); the CSV keeps ``df`` in SI units."""
+        rows in display units, e.g. MPa and mm); the CSV keeps ``df`` in SI units. ``differences``:
+        columns of differences of model results (round-off in them prints as 0), besides those whose
+        names say so (:func:`workbench.reports.display.is_difference`)."""
         if self.collection is not None:
             self.collection.tables[name] = df.copy()
         buf = io.StringIO()
@@ -152,7 +169,8 @@ class ReportWriter:
         self.written.append(atomic_write_text(self._path(f"{name}.csv"), buf.getvalue()))
         if not markdown:
             return ""
-        md = markdown_table(df if shown is None else shown, float_format=float_format, index=index)
+        md = markdown_table(df if shown is None else shown, float_format=float_format, index=index,
+                            differences=differences)
         self.written.append(atomic_write_text(self._path(f"{name}.md"), md))
         return md
 
@@ -224,23 +242,11 @@ class ReportWriter:
 
     def report(self, markdown_text: str, name: str = "report", title: str = "Report") -> Path:
         """Write ``name.md`` and a standalone ``name.html`` rendered from it (after every figure)."""
-        import markdown as md
+        from workbench.reports.page import render_html
 
         self.finish()
 
         path = self.text(f"{name}.md", markdown_text)
-        body = md.markdown(markdown_text, extensions=["tables", "fenced_code", "md_in_html"])
-        # every table scrolls sideways inside its own box when it is wider than the page
-        body = body.replace("<table>", '<div class="table-scroll"><table>').replace("</table>", "</table></div>")
-        html = (
-            "<!DOCTYPE html>\n<html><head><meta charset='utf-8'>"
-            "<meta name='viewport' content='width=device-width, initial-scale=1'>"
-            f"<title>{html_escape(title)}</title><style>"
-            "body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;line-height:1.4}"
-            ".table-scroll{overflow-x:auto;max-width:100%;margin:0.5em 0}"
-            "table{border-collapse:collapse;font-size:0.9em}td,th{border:1px solid #ccc;padding:2px 6px;"
-            "vertical-align:top}th{text-align:left;white-space:nowrap}"
-            "img{max-width:100%}code{background:#f4f4f4}</style></head><body>\n" + body + "\n</body></html>\n"
-        )
+        html = render_html(markdown_text, title)  # the one HTML template of every report
         self.text(f"{name}.html", html)
         return path

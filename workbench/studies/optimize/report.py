@@ -9,50 +9,46 @@ import yaml
 
 from workbench.optimization.proposals import change_list
 from workbench.reports import ReportWriter
+from workbench.reports.display import display_quantity, number, percent_range, quantity, signed
 from workbench.reports.figures import EnvelopeBand, LoopCurve, format_value, fx_loop_figure, legend_below
 from workbench.reports.page import Figure, Page, Section, run_warnings, take_figures, write_page
 from workbench.reports.plotting import pyplot
-from workbench.reports.sections import design_title, display_columns, relative_path
+from workbench.reports.sections import design_title, relative_path
 from workbench.reports.writer import markdown_table
 from workbench.studies.base import StudyContext
 from workbench.studies.optimize.criteria import REL_FLOOR, YIELD_CRITERION, assessments
 from workbench.studies.optimize.result import Result
 from workbench.studies.optimize.selection import YIELD_REQUIREMENT
-from workbench.studies.optimize.summary import flag_sentences, summary
+from workbench.studies.optimize.summary import SAME_REL, flag_sentences, summary
 
 SOBOL_NEGLIGIBLE = 0.05  # total-index sums below this apportion nothing
 SOBOL_FEW = 0.05         # fewer than this share of the Saltelli samples outside the envelope: no apportioning
 PARETO_SHOWN = 40      # rows of the Pareto set shown in the report (pareto.csv holds them all)
-SAME_REL = 1.0e-3      # relative slack of the limit checks (a value this close to its bound is at it)
-DISPLAY = {"Pa": (1e-6, "MPa"), "m": (1e3, "mm"), "N": (1.0, "N")}  # SI -> display units in prose
 
 
 def _label(c: dict) -> str:
-    return ", ".join(f"{k}={v:g}" for k, v in c.items()) or "nominal"
+    return ", ".join(f"{k}={number(v)}" for k, v in c.items()) or "nominal"
 
 
 def _percent(share: float) -> str:
     """A share as a percentage, with a decimal where a whole number would read 0 or 100 %."""
     p = 100.0 * float(share)
-    return f"{p:.1f} %" if (99.0 <= p < 100.0 or 0.0 < p < 1.0) else f"{p:.0f} %"
+    return f"{number(p, 3)} %" if (99.0 <= p < 100.0 or 0.0 < p < 1.0) else f"{number(p, 3)} %"
 
 
 def _quantity(value: float, unit: str, criterion: str = "") -> str:
     if criterion == YIELD_CRITERION:
         return _percent(value)
-    scale, shown = DISPLAY.get(unit, (1.0, unit))
-    text = format_value(float(value) * scale, 4)
-    return f"{text} {shown}".strip()
+    return quantity(float(value), unit, of=criterion)
 
 
 def _display_row_scale(r, labels) -> tuple[float, str]:
-    """(factor, unit) a sign-off row is shown in: MPa, mm, kN for forces of 10 kN or more, % for the yield."""
+    """(factor, unit) a sign-off row is shown in: the display policy's unit of its quantity (MPa, mm,
+    kN for a peak extension force, N for every other force: :func:`display_quantity`), % for the yield."""
     if r["criterion"] == YIELD_CRITERION:
         return 100.0, "%"
-    if r["unit"] == "N":
-        big = max((abs(float(r[c])) for c in ["baseline", *labels] if np.isfinite(float(r[c]))), default=0.0)
-        return (1e-3, "kN") if big >= 1e4 else (1.0, "N")
-    return DISPLAY.get(r["unit"], (1.0, r["unit"]))
+    q = display_quantity(r["unit"], r["criterion"])
+    return (1.0, r["unit"]) if q is None else (q.factor, q.unit)
 
 
 def _signoff_shown(table: pd.DataFrame, labels) -> pd.DataFrame:
@@ -132,11 +128,11 @@ def _search_section(result: Result, out: ReportWriter) -> list[str]:
             "excitation.",
             f"- search solver: {cfg.search.solver}, {cfg.search.samples_per_cycle} samples per cycle, "
             f"{cfg.search.cycles} cycle(s); proposals re-evaluated with the dynamic solver at the excitations as given.",
-            f"- time this run: {st['wall_s']:.1f} s for {st['trials']} trials: sampler {st['sampler_s']:.1f} s "
-            f"({100 * st['sampler_share']:.0f} %), evaluation {st['evaluation_s']:.1f} s "
-            f"({100 * st['evaluation_share']:.0f} %), storage {st['storage_s']:.1f} s.",
+            f"- time this run: {number(st['wall_s'])} s for {st['trials']} trials: sampler {number(st['sampler_s'])} s "
+            f"({number(100 * st['sampler_share'], 3)} %), evaluation {number(st['evaluation_s'])} s "
+            f"({number(100 * st['evaluation_share'], 3)} %), storage {number(st['storage_s'])} s.",
             f"- constraints (optuna 5 `Trial.set_constraint`, feasible when <= 0, relative excess over the limit; "
-            f"a value up to {result.constraint_tolerance:g} counts as met, e.g. a ligament exactly at its minimum "
+            f"a value up to {number(result.constraint_tolerance)} counts as met, e.g. a ligament exactly at its minimum "
             f"that round-off puts a femtometre short): {cons}"] + [
             f"- `{col}` bounded by the baseline's own value ({side} {format_value(v)}, worst over the robust set at "
             "the search resolution)" for col, (side, v) in result.baseline_bounds.items()] + ([
@@ -151,7 +147,7 @@ def _local_lines(result: Result) -> list[str]:
     if not rec:
         return [f"- the run ended at: {result.stop_reason or 'the trial budget (search.trials)'}."]
     lines = [f"- local stage (pattern search at the proposals' resolution on {rec['copies']} common copies, score "
-             f"the mean of the lowest {100 * rec['tail']:g} % of their smallest requirement margins plus their mean "
+             f"the mean of the lowest {number(100 * rec['tail'], 3)} % of their smallest requirement margins plus their mean "
              f"shortfall over the requirements; at most "
              f"{rec['max_rounds']} rounds of {rec['max_evaluations']} drawings): {rec['scored']} drawings scored; "
              f"the run ended at: {result.stop_reason}."]
@@ -161,10 +157,10 @@ def _local_lines(result: Result) -> list[str]:
         elif not np.isfinite(r["yield_low"]):
             sign = "too few of its copies inside to be sent to the sign-off"
         else:
-            sign = (f"sign-off {r['decision']} (yield {100 * r['yield']:.1f} %, {100 * r['yield_low']:.1f}-"
-                    f"{100 * r['yield_high']:.1f} %, {r['samples']} copies)")
+            sign = (f"sign-off {r['decision']} (yield {number(100 * r['yield'], 3)} %, {percent_range(r['yield_low'], r['yield_high'])}, "
+                    f"{r['samples']} copies)")
         lines.append(f"  - round {r['round']}: {r['starts']} families, {r['scored']} drawings ({r['ended']}), "
-                     f"{r['moves']} moves; best score {r['best_score']:+.4f}, {100 * r['best_passing']:.0f} % of its "
+                     f"{r['moves']} moves; best score {signed(r['best_score'])}, {number(100 * r['best_passing'], 3)} % of its "
                      f"copies inside; {sign}" + ("; its best, still gaining, goes on into the next round"
                                                    if r.get("carried_on") and r["round"] < len(rec["rounds"]) else "")
                      + ".")
@@ -192,7 +188,7 @@ def _seed_section(result: Result, out: ReportWriter, plt) -> list[str]:
     ax.plot(sc.fit_x_m * 1e3, sc.rounded_m2 * 1e6, "k", lw=1.2, label="seed after rounding to drills")
     ax.set_ylim(0, max(1.2 * sc.needed_m2[np.isfinite(sc.needed_m2)].max() * 1e6, 1e-3))
     ax.set(xlabel="damper displacement x [mm]", ylabel="inlet open area [mm²]",
-           title=f"convex seed, d0 = {sc.d0_m * 1e3:.2f} mm")
+           title=f"convex seed, d0 = {number(sc.d0_m * 1e3)} mm")
     ax.grid(alpha=0.3)
     legend_below(ax)
     out.figure("convex_seed_schedule", fig)
@@ -281,7 +277,7 @@ def _proposals_section(result: Result, out: ReportWriter) -> list[str]:
              "resolution; as an objective it would spread the search over count levels at the coarse resolution); "
              "it breaks ties in the ranking after the objectives.")
     md = ["## Proposals", "", f"{which} Baseline {result.baseline_name} for comparison.", "",
-          out.table("proposals", result.proposals, shown=display_columns(result.proposals)), ""]
+          out.table("proposals", result.proposals), ""]
     md += _change_lists(result)
     md += _families_text(result, out)
     md += ["### Across the robust set", "", out.table("robust_set", result.robust_set), ""]
@@ -506,7 +502,7 @@ def _resolution_text(result: Result, spec) -> list[str]:
     if yr is not None and len(yr):
         md += [f"The same copies at the search's resolution ({result.search_samples_per_cycle} samples per cycle): "
                + "; ".join(f"{r['design']} {_percent(r['yield_search'])} against {_percent(r['yield_full'])} "
-                           f"({100 * r['difference']:+.1f} points)" for _, r in yr.iterrows())
+                           f"({signed(100 * r['difference'])} points)" for _, r in yr.iterrows())
                + ". The yield signed is the one at the proposals' resolution.", ""]
     if "inlet_position" in spec.parameters and result.config.design.shielding == "step":
         md += [f"With the step coverage model (`shielding: step`) a hole opens or closes only at a sample: the damper "
@@ -530,7 +526,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
           "functional constraint (chamber pressure, shim stress, output limits), each drawing made "
           f"{spec.proposal_samples} times with deviations from a scrambled Sobol' sequence (the same copies for every "
           f"design), at the proposals' resolution ({_resolution(result.signoff_samples_per_cycle)}); Wilson interval "
-          f"at {100 * spec.conf_level:g} %. Every hole and shim deviates independently. Tolerances:", ""]
+          f"at {number(100 * spec.conf_level, 3)} %. Every hole and shim deviates independently. Tolerances:", ""]
     md += [f"- `{k}`: {_tolerance_text(spec, k)}" + (f" ({p.provenance})" if p.provenance else "")
            for k, p in spec.parameters.items()]
     md += ["", out.table("yield", y), ""]
@@ -538,8 +534,8 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     if result.yield_resolutions is not None:
         out.table("yield_resolutions", result.yield_resolutions, markdown=False)
     for _, r in stated.iterrows():
-        md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({100 * r['yield_low']:.1f}-"
-                  f"{100 * r['yield_high']:.1f} %, {r['passed']} of {r['samples']}).")
+        md.append(f"- {r['design']}: yield {_percent(r['yield'])} ({percent_range(r['yield_low'], r['yield_high'])}, "
+                  f"{r['passed']} of {r['samples']}).")
     ts = result.tolerance_sobol
     if ts is not None and len(ts):
         md += ["", "Sobol' indices of each proposal's envelope violation (root-sum-square over the envelopes, worst "
@@ -565,7 +561,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     short = [(r["design"], r["yield"]) for _, r in stated.iterrows()
              if r["design"] in result.proposal_labels and r["yield"] < target]
     if short:
-        md += ["", f"**Below the sign-off yield of {100 * target:.0f} %** at the stated tolerances: "
+        md += ["", f"**Below the sign-off yield of {number(100 * target, 3)} %** at the stated tolerances: "
                + ", ".join(f"{lab} ({_percent(v)})" for lab, v in short)
                + (". No proposal can be signed off as drawn and toleranced: a tolerance has to be tightened "
                   "(the allocation below says which and by how much) or the yield target relaxed."
@@ -574,7 +570,7 @@ def _yield_section(result: Result, out: ReportWriter) -> list[str]:
     if reached:
         sure = [r["design"] for r in reached if r["yield_low"] >= target]
         md += ["", f"At the stated tolerances {', '.join(r['design'] for r in reached)} reach the sign-off yield of "
-               f"{100 * target:.0f} %" + (f"; for {', '.join(sure)} the whole {100 * spec.conf_level:g} % interval lies "
+               f"{number(100 * target, 3)} %" + (f"; for {', '.join(sure)} the whole {number(100 * spec.conf_level, 3)} % interval lies "
                                           "above it." if sure else ", but no interval lies wholly above it.")]
     halved = y[y["halved"] != ""]
     if len(halved):

@@ -7,12 +7,16 @@ from __future__ import annotations
 import numpy as np
 
 from workbench.optimization.tolerances import SIGNED
-from workbench.reports.display import number, percent, quantity
+from workbench.reports.display import number, percent, percent_range, quantity, signed
 from workbench.reports.page import KeyNumber, Summary
 from workbench.studies.optimize.criteria import YIELD_CRITERION, assessments
 from workbench.studies.optimize.result import Result
 
-SAME_REL = 1.0e-3  # as the sign-off table: a relative difference below this counts as unchanged
+#: relative slack of the limit checks, in the sign-off table and the box alike (a value this close to its
+#: bound is at it): the outputs' step and sample convergence (below 0.1 %, the studies' convergence
+#: checks), what the model resolves of a value; the "same" band of a row is measured
+#: (:func:`~workbench.studies.optimize.criteria.assessments`)
+SAME_REL = 1.0e-3
 MAX_NUMBERS = 6
 
 
@@ -22,7 +26,8 @@ def shown(value: float, unit: str, criterion: str = "") -> str:
         return percent(value)
     if not np.isfinite(float(value)):
         return "—"
-    return quantity(float(value), unit) if unit in ("N", "Pa", "m", "s", "J") else f"{number(float(value))} {unit}"
+    return quantity(float(value), unit, of=criterion) if unit in ("N", "Pa", "m", "s", "J") else \
+        f"{number(float(value))} {unit}"
 
 
 def _limit(r) -> str:
@@ -50,7 +55,7 @@ def flag_sentences(result: Result, a) -> list[str]:
                      f"{word} of {shown(r['limit'], r['unit'], r['criterion'])}.")
     for _, r in a[a["verdict"] == "worse"].iterrows():
         rel = (r["value"] - r["baseline"]) / abs(r["baseline"]) if r["baseline"] else np.nan
-        change = f" ({100 * rel:+.0f} %)" if np.isfinite(rel) else ""
+        change = f" ({signed(100 * rel, 3)} %)" if np.isfinite(rel) else ""
         lines.append(f"{r['design']} is worse than the baseline on {r['criterion']}: "
                      f"{shown(r['value'], r['unit'], r['criterion'])} against "
                      f"{shown(r['baseline'], r['unit'], r['criterion'])}{change}.")
@@ -66,23 +71,50 @@ def yield_decision(result: Result, label: str) -> dict | None:
     return None if not len(rows) else rows.iloc[0].to_dict()
 
 
-def signed_off(result: Result) -> bool:
-    """Whether P1 signs off: it meets every limit of the sign-off and, with tolerances, its
-    sequential yield decision is "signed" (interval at or above the target)."""
+def signed_off(result: Result, label: str | None = None) -> bool:
+    """Whether ``label`` (default P1) signs off: it meets every limit of the sign-off and, with
+    tolerances, its sequential yield decision is "signed" (interval at or above the target)."""
     labels = result.proposal_labels
     if not labels or result.proposals_nearest:
         return False
+    label = label or labels[0]
     crit = result.criteria
     if len(crit):
         a = assessments(crit, labels, SAME_REL)
-        if a[(a["design"] == labels[0])]["outside_limit"].any():
+        if a[(a["design"] == label)]["outside_limit"].any():
             return False
-    row = yield_decision(result, labels[0])
+    row = yield_decision(result, label)
     return row is None or row.get("decision", SIGNED) in (SIGNED, "")
 
 
+def with_design_file(result: Result) -> list[str]:
+    """The proposals the report writes a design file of (``designs/<label>.yaml``), in order."""
+    files = getattr(result, "design_files", None) or {}
+    return [lab for lab in result.proposal_labels if lab in files]
+
+
+def _others_number(result: Result, a, labels: list[str]) -> KeyNumber:
+    """One row of the box for the proposals with a design file besides P1: whether each signs off,
+    how many limits it misses (named under *Outside a limit or flagged*) and its yield; one row, so
+    that the box stays on the first screen."""
+    trials = dict(zip(result.proposal_labels, result.proposal_trials))
+    parts = []
+    for label in labels:
+        mine = a[a["design"] == label] if a is not None else None
+        missed = 0 if mine is None else int(mine["outside_limit"].sum())
+        row = yield_decision(result, label)
+        text = f"{label} (trial {trials.get(label)}): " + ("signed off" if signed_off(result, label) else
+                                                          f"not signed off, {missed} limit(s) missed")
+        if row is not None:
+            text += f", yield {percent(row['yield'])} ({percent_range(row['yield_low'], row['yield_high'])})"
+        parts.append(text)
+    files = ", ".join(f"`designs/{lab}.yaml`" for lab in labels)
+    return KeyNumber(f"the other proposals with a design file ({files})", "; ".join(parts),
+                     "every limit of the sign-off", not all(signed_off(result, lab) for lab in labels), "signoff.csv")
+
+
 def _yield_text(row: dict) -> str:
-    return (f"yield {percent(row['yield'])} ({100 * row['yield_low']:.1f}-{100 * row['yield_high']:.1f} %, "
+    return (f"yield {percent(row['yield'])} ({percent_range(row['yield_low'], row['yield_high'])}, "
             f"{int(row['samples'])} copies: {row.get('decision') or 'no decision'})")
 
 
@@ -157,11 +189,12 @@ def summary(result: Result) -> Summary:
             text, off = f"{shown(r[p1], r['unit'], c)}; {shown(r['baseline'], r['unit'], c)}", bool(mine.loc[c, "outside_limit"])
             if c == YIELD_CRITERION and decision is not None and decision.get("decision"):
                 # the sequential decision, not the point estimate, signs: its interval against the target
-                text = (f"{shown(r[p1], r['unit'], c)} ({100 * decision['yield_low']:.1f}-"
-                        f"{100 * decision['yield_high']:.1f} %, {int(decision['samples'])} copies: "
+                text = (f"{shown(r[p1], r['unit'], c)} ({percent_range(decision['yield_low'], decision['yield_high'])}, "
+                        f"{int(decision['samples'])} copies: "
                         f"{decision['decision']}); {shown(r['baseline'], r['unit'], c)}")
                 off = decision["decision"] != SIGNED
-            numbers.append(KeyNumber(f"{c} ({p1}; baseline)", text, _limit(r.to_dict() | {"criterion": c}), off))
+            numbers.append(KeyNumber(f"{c} ({p1}; baseline)", text, _limit(r.to_dict() | {"criterion": c}), off,
+                                     "signoff.csv"))
         # the first proposal's own flags first: the summary box lists the first few
         outside = sorted(flag_sentences(result, a), key=lambda t: not t.startswith(f"{p1} "))
         n_out, n_worse = int(mine["outside_limit"].sum()), int((mine["verdict"] == "worse").sum())
@@ -175,14 +208,33 @@ def summary(result: Result) -> Summary:
         n_out = 0
     if result.proposals_nearest:
         verdict = (f"No trial of {result.n_complete} meets every constraint; the nearest is proposed. " + verdict)
+    filed = with_design_file(result)
+    others = [lab for lab in filed if lab != p1]
+    if others:  # every proposal with a design file is in the box, not P1 alone
+        numbers = numbers[:MAX_NUMBERS - 2] + [_others_number(result, a, others)]
+        signed = [lab for lab in others if signed_off(result, lab)]
+        if signed:  # a finding of its own: said in the verdict too
+            verdict += (f" {_and(signed)} {'signs' if len(signed) == 1 else 'sign'} off"
+                        + (" too." if signed_off(result) else "."))
+    released = [lab for lab in filed or [p1] if signed_off(result, lab)]
+    files = _and([f"`designs/{lab}.yaml`" for lab in released])
     if signed_off(result):
-        step = (f"Run the characteristic study on `designs/{p1}.yaml` (`design: {{base: designs/{p1}.yaml}}`, path "
-                "relative to the study file) and the sensitivity study on it before a drawing is released.")
+        step = (f"Run the characteristic study on {files} (`design: {{base: designs/{p1}.yaml}}`, path "
+                "relative to the study file) and the sensitivity study on "
+                f"{'it' if len(released) == 1 else 'each'} before a drawing is released.")
     else:
         approach, remedy = closest_approach(result)
         verdict += " " + approach
         step = f"Do not release {p1}. {remedy}"
+        if released:
+            step += (f" {_and(released)} {'signs' if len(released) == 1 else 'sign'} off: run the characteristic and "
+                     f"the sensitivity study on {files} (`design: {{base: designs/{released[0]}.yaml}}`).")
     return Summary(verdict=verdict, numbers=numbers, next_step=step, outside=outside)
 
 
-__all__ = ["closest_approach", "flag_sentences", "shown", "signed_off", "summary", "yield_decision"]
+def _and(items) -> str:
+    items = list(items)
+    return ", ".join(items[:-1]) + " and " + items[-1] if len(items) > 1 else "".join(items)
+
+
+__all__ = ["SAME_REL", "closest_approach", "flag_sentences", "shown", "signed_off", "summary", "with_design_file", "yield_decision"]
