@@ -27,6 +27,7 @@ def _parser() -> argparse.ArgumentParser:
                "  workbench design show my_damper.yaml              the design resolved, in SI and as written\n"
                "  workbench worker studies/j6h36_redesign.yaml      adds a worker to a running search\n"
                "  workbench explore                                 the design explorer in the browser\n"
+               "  workbench compile                                 compiles the numerical kernels up front\n"
                "errors in a study file exit with code 2 and one message naming the file, key and value.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
@@ -54,6 +55,10 @@ def _parser() -> argparse.ArgumentParser:
     wk = sub.add_parser("worker", help="join a running optimisation study through its storage")
     wk.add_argument("study", help="path to the optimize study YAML file of the running search")
     wk.add_argument("--trials", type=int, default=None, help="trials this worker runs")
+    cp = sub.add_parser("compile", help="compile the numerical kernels into numba's cache now, in parallel "
+                                        "(all, or those of the given studies), so that no run pays it")
+    cp.add_argument("studies", nargs="*", help="study files: compile only the kernels of their kinds")
+    cp.add_argument("--workers", type=int, default=None, help="processes (default: one per core)")
     ex = sub.add_parser("explore", help="open the design explorer: a local page that redraws the loop as you edit")
     ex.add_argument("design", nargs="?", default=None,
                     help="a design (parameter) file or a study file to start from (default J6H36-02-00)")
@@ -136,6 +141,22 @@ def _design(args) -> int:
     return 0
 
 
+def _compile(args) -> int:
+    """Compile the kernels (those of the studies' kinds, if given) into numba's cache; 1 if one failed."""
+    from workbench import studies
+    from workbench.damper.compilation import compile_kernels
+
+    kinds = sorted({getattr(studies.load_study(s)[1], "kind", "") for s in args.studies}) or None
+    if args.workers is not None and args.workers < 1:
+        raise WorkbenchError(f"--workers: {args.workers}; give a number of processes >= 1")
+    results = compile_kernels(kinds, workers=args.workers)
+    failed = [(name, err) for name, _, err in results if err]
+    for name, err in failed:
+        print(f"workbench: error: kernel {name} did not compile: {err}", file=sys.stderr)
+    print(f"compiled {len(results) - len(failed)} kernels" + (f", {len(failed)} failed" if failed else ""))
+    return 1 if failed else 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     warnings.showwarning = _one_line_warning
@@ -165,6 +186,8 @@ def main(argv: list[str] | None = None) -> int:
             if outcome.headline:
                 print(outcome.headline)
             print(f"report: {outcome.report_html}")
+        elif args.command == "compile":
+            return _compile(args)
         elif args.command == "explore":
             from workbench.explorer.server import serve
 

@@ -207,6 +207,9 @@ def execute_study(path: str | Path, out_dir: str | Path | None = None, options: 
     _check_out_folder(final, kind, force)
     cache_dir = final.parent / ".cache" / final.name
     check_writable_folder(cache_dir, "cache folder")
+    from workbench.damper import compilation
+
+    compilation.expect_kinds([kind])  # the compile notice's progress bar counts this kind's kernels
     with _run_lock(final, path):
         remove_leftovers(final)
         staging = staging_folder(final)
@@ -216,6 +219,7 @@ def execute_study(path: str | Path, out_dir: str | Path | None = None, options: 
                 result = module.run(config, ctx)
             replace_folder(staging, final, kind)
         finally:
+            compilation.finished()
             ctx.close()
             shutil.rmtree(staging, ignore_errors=True)
     return StudyOutcome(final, ctx.headline, result, config, tuple(ctx.warnings))
