@@ -98,3 +98,22 @@ def test_compile_kernels_in_worker_processes(tmp_path):
 def test_cli_compile_refuses_zero_workers(capsys):
     assert main(["compile", "--workers", "0"]) == 2
     assert "--workers: 0" in capsys.readouterr().err
+
+
+def test_prepare_compiles_ahead_only_what_spans_two_modules(monkeypatch, fresh):
+    calls = []
+    monkeypatch.setattr(compilation, "compile_kernels", lambda kinds, only: calls.append(only) or [])
+    monkeypatch.setattr(compilation.Kernel, "cached", lambda self: False)
+    monkeypatch.setattr(compilation.os, "cpu_count", lambda: 2)
+    one = [compilation.Kernel("workbench.damper.lanes._history", "", 30.0, ("characteristic",))]
+    two = [*one, compilation.Kernel("workbench.damper.lanes_single._history_quasi_static", "", 20.0,
+                                    ("characteristic",))]
+    monkeypatch.setattr(compilation, "known_kernels", lambda kinds, path=None: one)
+    compilation.prepare(["characteristic"])
+    assert calls == [] and fresh.expected == one  # one module: compiled as the run calls it, counted
+    monkeypatch.setattr(compilation, "known_kernels", lambda kinds, path=None: two)
+    compilation.prepare(["characteristic"])
+    assert calls == [two] and fresh.announced  # two modules: in parallel first, one notice
+    monkeypatch.setenv("WORKBENCH_COMPILE_AHEAD", "0")
+    compilation.prepare(["characteristic"])
+    assert len(calls) == 1

@@ -160,6 +160,19 @@ def expect_kinds(kinds) -> None:
     _LISTENER.expect(kinds)
 
 
+def prepare(kinds) -> None:
+    """Before a study of ``kinds`` runs: where its kernels not yet in the cache span two kernel modules
+    or more and the machine has two cores or more, compile them in parallel processes first
+    (:func:`compile_kernels`, the same notice and bar), else let the run compile them as it calls
+    them (:func:`expect_kinds`: the bar counts them). ``WORKBENCH_COMPILE_AHEAD=0`` turns the first off."""
+    missing = [k for k in known_kernels(kinds) if not k.cached()]
+    modules = {k.module for k in missing}
+    if len(modules) >= 2 and (os.cpu_count() or 1) >= 2 and os.environ.get("WORKBENCH_COMPILE_AHEAD", "1") != "0":
+        compile_kernels(kinds, only=missing)  # what fails here the run compiles as it calls it
+        _LISTENER.announced = True  # one notice per process
+    _LISTENER.expect(kinds)
+
+
 def finished() -> None:
     """A run is over: close the bar if it is still open (a study that used fewer kernels than expected)."""
     _LISTENER.close()
@@ -180,15 +193,15 @@ def _compile_module(kernels: list[tuple[str, str]]) -> list[tuple[str, float, st
     return out
 
 
-def compile_kernels(kinds=None, workers: int | None = None, file=None,
-                    path: Path = TIMES) -> list[tuple[str, float, str]]:
+def compile_kernels(kinds=None, workers: int | None = None, file=None, path: Path = TIMES,
+                    only: list[Kernel] | None = None) -> list[tuple[str, float, str]]:
     """Compile the kernels of ``workbench/compile_times.csv`` (those of the study ``kinds``, or all) into
     numba's cache, one process per kernel module, ``workers`` at a time (default: every core); the
     largest modules first. Returns (kernel, seconds, error or "") per kernel; a progress bar on ``file``
-    (default stderr)."""
+    (default stderr). ``only``: these kernels instead of the table's."""
     from tqdm import tqdm
 
-    todo = known_kernels(kinds, path)
+    todo = known_kernels(kinds, path) if only is None else only
     groups: dict[str, list[Kernel]] = {}
     for k in todo:
         groups.setdefault(k.module, []).append(k)
@@ -196,8 +209,8 @@ def compile_kernels(kinds=None, workers: int | None = None, file=None,
     estimate = sum(k.seconds for k in todo)
     workers = max(1, min(workers or os.cpu_count() or 1, len(order) or 1))
     file = file or sys.stderr
-    print(f"workbench: compiling {len(todo)} kernels in {len(order)} modules on {workers} processes "
-          f"(about {estimate / workers:.0f} s; those already in the cache are loaded)", file=file, flush=True)
+    print(f"{NOTICE} {len(todo)} kernels in {len(order)} modules on {workers} processes "
+          f"(about {estimate / workers:.0f} s; those in the cache are loaded)", file=file, flush=True)
     results = []
     import multiprocessing
 

@@ -209,7 +209,7 @@ def execute_study(path: str | Path, out_dir: str | Path | None = None, options: 
     check_writable_folder(cache_dir, "cache folder")
     from workbench.damper import compilation
 
-    compilation.expect_kinds([kind])  # the compile notice's progress bar counts this kind's kernels
+    compilation.prepare([kind])  # a cold kernel cache: compiled in parallel first, or counted by the notice's bar
     with _run_lock(final, path):
         remove_leftovers(final)
         staging = staging_folder(final)
