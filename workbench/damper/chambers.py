@@ -101,10 +101,11 @@ def _hinge(z, w):
     return z - 0.5 * w, 1.0
 
 
-def _laws(exp, log, log1p):
-    """(oil, storage, system) with the given exp, log, log1p: the math library's for the scalar kernel
-    (the reference), :mod:`workbench.damper.vmath`'s for the vector one (:mod:`workbench.damper.lanes`)."""
-    @numba.njit(inline="always", error_model="numpy")
+def _laws(exp, log, log1p, inline="always"):
+    """(oil, storage, system) with exp, log, log1p: the math library's for the scalar kernel (the reference,
+    its laws called: inlined at six call sites they took most of its compile time), vmath's for the vector
+    one (:mod:`workbench.damper.lanes`: its lane loops vectorise only with the laws inlined)."""
+    @numba.njit(inline=inline, error_model="numpy")
     def oil(pa, c):
         """Oil state at absolute pressure ``pa``: sqrt(2/rho), 1/mu, kappa, d ln(mu)/dP, S (eqs. 5-8).
 
@@ -131,14 +132,14 @@ def _laws(exp, log, log1p):
         S = dp * ibe - 2.0 * log1p(air) - cc * ibe * log((pa + cc) * c[_IP0])
         return s2r, inv_mu, kappa, dlnmu, S
 
-    @numba.njit(inline="always", error_model="numpy")
+    @numba.njit(inline=inline, error_model="numpy")
     def storage(pa, c):
         """S(P) alone (eq. 8 integrated, :func:`workbench.damper.oil.storage_integral`): two logs, no exp."""
         cc = c[_EPS0] * c[_P0]
         ibe = c[_IBE0]
         return (pa - c[_P0]) * ibe - 2.0 * log1p(cc / pa) - cc * ibe * log((pa + cc) * c[_IP0])
 
-    @numba.njit(inline="always", error_model="numpy")
+    @numba.njit(inline=inline, error_model="numpy")
     def system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
         """Step residuals (r_e, r_c) [m^3] and their Jacobian with respect to (P_e, P_c) [m^3/Pa].
 
@@ -208,7 +209,7 @@ def _laws(exp, log, log1p):
     return oil, storage, system
 
 
-_oil, _storage, _system = _laws(math.exp, math.log, math.log1p)
+_oil, _storage, _system = _laws(math.exp, math.log, math.log1p, inline="never")
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")

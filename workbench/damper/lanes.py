@@ -41,6 +41,9 @@ _FASTMATH = vmath.FASTMATH | {"arcp"}
 _ROWS = 24
 
 _oil, _storage, _system = chambers._laws(vmath.exp, vmath.log, vmath.log1p)
+# the scalar kernel's S (the math library's logs), inlined as the start of a lane always had it (the
+# scalar kernel calls its own): the same bits
+_scalar_storage = chambers._laws(math.exp, math.log, math.log1p)[1]
 
 
 @numba.njit(inline="always", error_model="numpy")
@@ -166,8 +169,8 @@ def _start(z, c, k, i, pe_initial, pc_initial, positions, diameters, outlet_area
     """Lane k (design i) at the first sample; returns the holes' span (lo, hi)."""
     z[_Z_PE, k] = max(pe_initial[i], c[_FLOOR])
     z[_Z_PC, k] = max(pc_initial[i], c[_FLOOR])
-    z[_Z_SE1, k] = z[_Z_SE2, k] = chambers._storage(z[_Z_PE, k] + c[_P0], c)
-    z[_Z_SC1, k] = z[_Z_SC2, k] = chambers._storage(z[_Z_PC, k] + c[_P0], c)
+    z[_Z_SE1, k] = z[_Z_SE2, k] = _scalar_storage(z[_Z_PE, k] + c[_P0], c)
+    z[_Z_SC1, k] = z[_Z_SC2, k] = _scalar_storage(z[_Z_PC, k] + c[_P0], c)
     z[_Z_PE2, k] = z[_Z_PE3, k] = z[_Z_PE4, k] = z[_Z_PE, k]
     z[_Z_PC2, k] = z[_Z_PC3, k] = z[_Z_PC4, k] = z[_Z_PC, k]
     lo, hi = orifices._hole_span(positions[i], diameters[i])
@@ -190,72 +193,84 @@ def _history(t, x, v, friction_sign, positions, diameters, outlet_area, d0_area,
     stored): each design then takes the same instructions whatever its place, so the results do not
     depend on the chunk size to the last bit.
     """
-    n, nk = consts.shape
-    m = t.shape[0]
+    n = consts.shape[0]
     co = chambers._step_coefficients(t)
     L = min(LANES, lanes)
+    # the group index as int64: the parallel loop's own is unsigned, which would compile _group a second time
     for g in numba.prange((n + L - 1) // L):
-        used = min(L, n - g * L)  # lane k holds design g L + min(k, used - 1)
-        C = np.empty((nk, LANES))  # the constants, lane-contiguous: C[:, k] is lane k's row
-        for k in range(L):
-            for q in range(nk):
-                C[q, k] = consts[g * L + min(k, used - 1), q]
-        # the lanes' state, one row per variable (rows of one array: LLVM sees that they do not overlap,
-        # where separate arrays would need more run-time alias checks than it makes)
-        z = np.zeros((_ROWS, LANES))
-        lo = np.empty(LANES)
-        hi = np.empty(LANES)
-        it_top = np.zeros(LANES, np.int64)
-        it_all = np.zeros(LANES, np.int64)
-        floors = np.zeros(LANES, np.int64)
-        conv_all = np.ones(LANES, np.bool_)
+        _group(np.int64(g), L, co, t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial,
+               literal, consts, pe_initial, pc_initial, keep_chambers, j0, P, F, Pe, Pc, it_max, it_sum, on_floor, ok)
+
+
+@numba.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
+def _group(g, L, co, t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
+           pe_initial, pc_initial, keep_chambers, j0, P, F, Pe, Pc, it_max, it_sum, on_floor, ok):
+    """Group ``g`` of :func:`_history` (designs ``g L`` to ``g L + L - 1``): the body of its parallel loop,
+    compiled as a function of its own (the parallel pass then handles a one-line loop: it no longer
+    analyses and fuses the inlined solver, which took most of the kernel's compile time)."""
+    n, nk = consts.shape
+    m = t.shape[0]
+    used = min(L, n - g * L)  # lane k holds design g L + min(k, used - 1)
+    C = np.empty((nk, LANES))  # the constants, lane-contiguous: C[:, k] is lane k's row
+    for k in range(L):
+        for q in range(nk):
+            C[q, k] = consts[g * L + min(k, used - 1), q]
+    # the lanes' state, one row per variable (rows of one array: LLVM sees that they do not overlap,
+    # where separate arrays would need more run-time alias checks than it makes)
+    z = np.zeros((_ROWS, LANES))
+    lo = np.empty(LANES)
+    hi = np.empty(LANES)
+    it_top = np.zeros(LANES, np.int64)
+    it_all = np.zeros(LANES, np.int64)
+    floors = np.zeros(LANES, np.int64)
+    conv_all = np.ones(LANES, np.bool_)
+    for k in range(L):
+        i = g * L + min(k, used - 1)
+        lo[k], hi[k] = _start(z, C[:, k], k, i, pe_initial, pc_initial, positions, diameters, outlet_area,
+                              d0_area, cd1, partial, literal)
+    for j in range(m):
+        xj = x[j]
+        if j > 0:
+            dt = t[j] - t[j - 1]
+            for k in range(L):  # the rod path: a design constant outside the holes' span
+                i = g * L + min(k, used - 1)
+                z[_Z_KROD, k] = (z[_Z_K_OPEN, k] if xj < lo[k] else z[_Z_K_COV, k] if xj > hi[k] else
+                                 chambers._rod_coefficient(xj, positions[i], diameters[i], partial, cd1[i],
+                                                           outlet_area[i], d0_area[i], literal, C[:, k]))
+            for k in range(L):  # vectorised
+                _predict(z, C, k, co, j)
+            for _ in range(_LOCKSTEP_ITER):
+                for k in range(L):  # vectorised: the transcendental functions inline, the branches selects
+                    _newton_iteration(z, C[:, k], k, xj, v[j], co[j, 0], dt)
+                busy = 0
+                for k in range(L):
+                    busy += z[_Z_STATE, k] == 0.0
+                if busy == 0:
+                    break
+            for k in range(L):  # the lanes that left the lockstep
+                if z[_Z_STATE, k] != 1.0:
+                    conv_all[k] &= _scalar_step(z, C[:, k], k, xj, v[j], co[j, 0], dt)
         for k in range(L):
             i = g * L + min(k, used - 1)
-            lo[k], hi[k] = _start(z, C[:, k], k, i, pe_initial, pc_initial, positions, diameters, outlet_area,
-                                  d0_area, cd1, partial, literal)
-        for j in range(m):
-            xj = x[j]
+            c = C[:, k]
+            pe = z[_Z_PE, k]
+            pc = z[_Z_PC, k]
+            force = c[_A_ANN] * pe - c[_A_BORE] * pc + c[_FRIC] * friction_sign[j]
+            if j >= j0 and k < used:
+                P[i, j - j0] = max(pe, pc)
+                F[i, j - j0] = force
+                if keep_chambers:
+                    Pe[i, j - j0] = pe
+                    Pc[i, j - j0] = pc
             if j > 0:
-                dt = t[j] - t[j - 1]
-                for k in range(L):  # the rod path: a design constant outside the holes' span
-                    i = g * L + min(k, used - 1)
-                    z[_Z_KROD, k] = (z[_Z_K_OPEN, k] if xj < lo[k] else z[_Z_K_COV, k] if xj > hi[k] else
-                                     chambers._rod_coefficient(xj, positions[i], diameters[i], partial, cd1[i],
-                                                               outlet_area[i], d0_area[i], literal, C[:, k]))
-                for k in range(L):  # vectorised
-                    _predict(z, C, k, co, j)
-                for _ in range(_LOCKSTEP_ITER):
-                    for k in range(L):  # vectorised: the transcendental functions inline, the branches selects
-                        _newton_iteration(z, C[:, k], k, xj, v[j], co[j, 0], dt)
-                    busy = 0
-                    for k in range(L):
-                        busy += z[_Z_STATE, k] == 0.0
-                    if busy == 0:
-                        break
-                for k in range(L):  # the lanes that left the lockstep
-                    if z[_Z_STATE, k] != 1.0:
-                        conv_all[k] &= _scalar_step(z, C[:, k], k, xj, v[j], co[j, 0], dt)
-            for k in range(L):
-                i = g * L + min(k, used - 1)
-                c = C[:, k]
-                pe = z[_Z_PE, k]
-                pc = z[_Z_PC, k]
-                force = c[_A_ANN] * pe - c[_A_BORE] * pc + c[_FRIC] * friction_sign[j]
-                if j >= j0 and k < used:
-                    P[i, j - j0] = max(pe, pc)
-                    F[i, j - j0] = force
-                    if keep_chambers:
-                        Pe[i, j - j0] = pe
-                        Pc[i, j - j0] = pc
-                if j > 0:
-                    it = int(z[_Z_EVALS, k])
-                    it_all[k] += it
-                    it_top[k] = max(it_top[k], it)
-                    floors[k] += (pe <= c[_FLOOR]) | (pc <= c[_FLOOR])
-                    conv_all[k] &= math.isfinite(force)  # never a silent NaN
-        for k in range(used):
-            i = g * L + k
-            it_max[i] = it_top[k]
-            it_sum[i] = it_all[k]
-            on_floor[i] = floors[k]
-            ok[i] = conv_all[k]
+                it = int(z[_Z_EVALS, k])
+                it_all[k] += it
+                it_top[k] = max(it_top[k], it)
+                floors[k] += (pe <= c[_FLOOR]) | (pc <= c[_FLOOR])
+                conv_all[k] &= math.isfinite(force)  # never a silent NaN
+    for k in range(used):
+        i = g * L + k
+        it_max[i] = it_top[k]
+        it_sum[i] = it_all[k]
+        on_floor[i] = floors[k]
+        ok[i] = conv_all[k]
