@@ -163,12 +163,11 @@ def _finish(z, c, k, ext, fs, dynamic):
         z[_Z_S1, k] = z[_Z_S_NEW, k]
 
 
-@numba.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
+@numba.njit(inline="always", error_model="numpy")
 def _group(g, L, t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal, consts,
            p_initial, j0, P, F, it_max, it_sum, ok, co, bdf, dynamic):
     """Designs g L ... g L + L - 1 (a last partial group repeats its last design, not stored) through
-    every sample, as solvers._history_fused does one design. A function of its own, not inlined into
-    the parallel loop: the parallel pass would analyse and fuse the whole solver (most of the compile time)."""
+    every sample, as solvers._history_fused does one design."""
     n, nk = consts.shape
     m = t.shape[0]
     used = min(L, n - g * L)  # lane k holds design g L + min(k, used - 1)
@@ -235,8 +234,8 @@ def _history_dynamic(t, x, v, friction_sign, positions, diameters, outlet_area, 
     bdf = chambers._step_coefficients(t)  # a0, 1 + w, w^2 / (1 + w) of solvers._bdf2
     L = min(LANES, lanes)
     for g in numba.prange((n + L - 1) // L):
-        _group(np.int64(g), L, t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial,
-               literal, consts, p_initial, j0, P, F, it_max, it_sum, ok, co, bdf, True)
+        _group(g, L, t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal,
+               consts, p_initial, j0, P, F, it_max, it_sum, ok, co, bdf, True)
 
 
 @numba.njit(cache=True, parallel=True, fastmath=_FASTMATH, error_model="numpy")
@@ -248,5 +247,5 @@ def _history_quasi_static(t, x, v, friction_sign, positions, diameters, outlet_a
     bdf = np.zeros((0, 3))
     L = min(LANES, lanes)
     for g in numba.prange((n + L - 1) // L):
-        _group(np.int64(g), L, t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial,
-               literal, consts, p_initial, j0, P, F, it_max, it_sum, ok, co, bdf, False)
+        _group(g, L, t, x, v, friction_sign, positions, diameters, outlet_area, d0_area, cd1, partial, literal,
+               consts, p_initial, j0, P, F, it_max, it_sum, ok, co, bdf, False)
