@@ -334,22 +334,6 @@ def run_lanes(kind, lin_C, bidirectional, positions, diameters, partial, cd1, ou
     """:func:`workbench.pantograph.compiled.run_designs` (same arguments and outputs), ``lanes``
     designs at a time (``LANES``; an argument so that LLVM vectorises the loops over the lanes
     instead of unrolling them, as in :mod:`workbench.damper.lanes`)."""
-    n = consts.shape[0]
-    L = min(LANES, lanes)
-    # the group index as int64: the parallel loop's own is unsigned, which would compile _group a second time
-    for g in numba.prange((n + L - 1) // L):
-        _group(np.int64(g), L, kind, lin_C, bidirectional, positions, diameters, partial, cd1, outlet_area, d0_area,
-               literal, consts, fc, pc, air, ports, opts, eo, tol, events, state, hist)
-
-
-@numba.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
-def _group(g, L, kind, lin_C, bidirectional, positions, diameters, partial, cd1, outlet_area, d0_area, literal, consts,
-           fc, pc, air, ports, opts, eo, tol, events, state, hist):
-    """Group ``g`` of :func:`run_lanes` (designs ``g L`` to ``g L + L - 1``), the body of its parallel
-    loop compiled as a function of its own: the parallel pass then sees a one-line loop instead of
-    analysing and fusing the whole inlined step (most of the kernel's compile time). ``L`` bounded by
-    ``LANES`` again here, where the lane loops are: the same vector code for every lane, to the last bit."""
-    L = min(LANES, L)
     n, nk = consts.shape
     th_start, w_start, dt, cmd = opts[0], opts[1], opts[2], opts[3]
     iters, steps, stop_early, raising = int(opts[4]), int(opts[5]), opts[6] > 0.5, opts[7] > 0.5
@@ -359,57 +343,59 @@ def _group(g, L, kind, lin_C, bidirectional, positions, diameters, partial, cd1,
     sin_a, cos_a = math.sin(fc[14]), math.cos(fc[14])
     g0 = kinematics_lanes(th_start, fc, sin_a, cos_a)
     Vb_start = V_dead + (g0[4] + F_s * g0[0]) / p_set
-    used = min(L, n - g * L)
-    C = np.empty((nk, LANES))  # the damper constants, lane-contiguous
-    for k in range(L):
-        for q in range(nk):
-            C[q, k] = consts[g * L + min(k, used - 1), q]
-    S = np.empty((_ROWS, LANES))
-    work = coupled.lanes_workspace()
-    _start(S, L, used, g, kind, lin_C, positions, diameters, partial, cd1, outlet_area, d0_area, literal, consts,
-           g0, th_start, w_start, ports[0], Vb_start)
-    for k in range(used):
-        i = g * L + k
-        ev = events[i]
-        ev[:] = 0.0
-        for e in (compiled._T_CONTACT, compiled._V_CONTACT, compiled._T_OUT, compiled._T_LO, compiled._T_HI,
-                  compiled._T_RELEASE, compiled._T_CLEAR, compiled._T_HOUSED, compiled._V_TOUCH):
-            ev[e] = math.nan
-        ev[compiled._FC_PREV] = k_s * max(g0[0] - z_wire - w_start, 0.0)
-        if recording:
-            compiled._record(hist, i, 0, g0[0], 0.0, 0.0, ev[compiled._FC_PREV], g0[6], 0.0, w_start, ports[0],
-                             p_atm, p_set)
-    for step in range(1, steps + 1):
-        t0 = (step - 1) * dt
-        after_cmd = t0 + 0.5 * dt > cmd
-        port, C_port = (ports[2], ports[3]) if after_cmd else (ports[0], ports[1])
-        _prelude(S, L, dt, air[0])
-        if kind == compiled.TWO_CHAMBER:
-            coupled.start_step_lanes(work, C, L, S[_PE], S[_PC])
-        for it in range(iters):
-            if _geometry(S, L, it, it == iters - 1, fc, sin_a, cos_a, tol[0], tol[1], dt, v_eps) > 0:
-                _midpoints(S, L, fc, sin_a, cos_a)
-            _damper(S, L, C, work, kind, bidirectional, positions, diameters, partial, cd1, outlet_area, d0_area,
-                    literal, g, used, dt)
-            _bellows_setup(S, L, pc, air, port, C_port, dt)
-            if C_port > 0.0:
-                _bellows(S, L, air, port, C_port)
-            if _update(S, L, pc, dt) == 0:
+    L = min(LANES, lanes)
+    for g in numba.prange((n + L - 1) // L):
+        used = min(L, n - g * L)
+        C = np.empty((nk, LANES))  # the damper constants, lane-contiguous
+        for k in range(L):
+            for q in range(nk):
+                C[q, k] = consts[g * L + min(k, used - 1), q]
+        S = np.empty((_ROWS, LANES))
+        work = coupled.lanes_workspace()
+        _start(S, L, used, g, kind, lin_C, positions, diameters, partial, cd1, outlet_area, d0_area, literal, consts,
+               g0, th_start, w_start, ports[0], Vb_start)
+        for k in range(used):
+            i = g * L + k
+            ev = events[i]
+            ev[:] = 0.0
+            for e in (compiled._T_CONTACT, compiled._V_CONTACT, compiled._T_OUT, compiled._T_LO, compiled._T_HI,
+                      compiled._T_RELEASE, compiled._T_CLEAR, compiled._T_HOUSED, compiled._V_TOUCH):
+                ev[e] = math.nan
+            ev[compiled._FC_PREV] = k_s * max(g0[0] - z_wire - w_start, 0.0)
+            if recording:
+                compiled._record(hist, i, 0, g0[0], 0.0, 0.0, ev[compiled._FC_PREV], g0[6], 0.0, w_start, ports[0],
+                                 p_atm, p_set)
+        for step in range(1, steps + 1):
+            t0 = (step - 1) * dt
+            after_cmd = t0 + 0.5 * dt > cmd
+            port, C_port = (ports[2], ports[3]) if after_cmd else (ports[0], ports[1])
+            _prelude(S, L, dt, air[0])
+            if kind == compiled.TWO_CHAMBER:
+                coupled.start_step_lanes(work, C, L, S[_PE], S[_PC])
+            for it in range(iters):
+                if _geometry(S, L, it, it == iters - 1, fc, sin_a, cos_a, tol[0], tol[1], dt, v_eps) > 0:
+                    _midpoints(S, L, fc, sin_a, cos_a)
+                _damper(S, L, C, work, kind, bidirectional, positions, diameters, partial, cd1, outlet_area, d0_area,
+                        literal, g, used, dt)
+                _bellows_setup(S, L, pc, air, port, C_port, dt)
+                if C_port > 0.0:
+                    _bellows(S, L, air, port, C_port)
+                if _update(S, L, pc, dt) == 0:
+                    break
+            _close_step(S, L, fc, sin_a, cos_a, pc, tol, dt)
+            _events(S, used, g, L, events, t0, dt, cmd, raising, eo)
+            _shift(S, L, pc)
+            if _finish(S, used, g, L, hist, step, every, recording, stop_early, p_atm, p_set) == 0:
                 break
-        _close_step(S, L, fc, sin_a, cos_a, pc, tol, dt)
-        _events(S, used, g, L, events, t0, dt, cmd, raising, eo)
-        _shift(S, L, pc)
-        if _finish(S, used, g, L, hist, step, every, recording, stop_early, p_atm, p_set) == 0:
-            break
-    for k in range(used):
-        i = g * L + k
-        done_step = int(S[_DONE, k]) if S[_RUN, k] == 0.0 else steps
-        if recording:
-            hist[:, i, done_step // every + 1:] = math.nan
-        x_min, x_max, z, w = S[_XMIN, k], S[_XMAX, k], S[_Z0, k], S[_W, k]
-        st = state[i]
-        for q, val in enumerate((S[_TH, k], S[_PM, k], S[_M0, k], S[_V0, k], z, w, S[_PB, k], S[_WD, k],
-                                 S[_WB, k], S[_WBUF, k], S[_WC, k], S[_DW, k], x_min, x_max, S[_CONV, k],
-                                 done_step * dt, S[_PASSES, k], float(done_step),
-                                 k_s * max(z - z_wire - w, 0.0))):
-            st[q] = val
+        for k in range(used):
+            i = g * L + k
+            done_step = int(S[_DONE, k]) if S[_RUN, k] == 0.0 else steps
+            if recording:
+                hist[:, i, done_step // every + 1:] = math.nan
+            x_min, x_max, z, w = S[_XMIN, k], S[_XMAX, k], S[_Z0, k], S[_W, k]
+            st = state[i]
+            for q, val in enumerate((S[_TH, k], S[_PM, k], S[_M0, k], S[_V0, k], z, w, S[_PB, k], S[_WD, k],
+                                     S[_WB, k], S[_WBUF, k], S[_WC, k], S[_DW, k], x_min, x_max, S[_CONV, k],
+                                     done_step * dt, S[_PASSES, k], float(done_step),
+                                     k_s * max(z - z_wire - w, 0.0))):
+                st[q] = val
