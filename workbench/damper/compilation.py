@@ -9,8 +9,8 @@ kernel being compiled and the estimated time, then a progress bar (tqdm, on stde
 kernels still to compile. It is not a warning: nothing is wrong, and a report should not carry it.
 
 The estimate comes from ``workbench/compile_times.csv``, written by ``benchmarks/bench_compile.py``:
-per kernel (``module.function``) the signature a study calls it with, its compile seconds measured
-there (its callees included) and the study kinds that use it. :func:`compile_kernels` (the command
+per kernel (``module.function``) the signature a study calls it with, its compile CPU seconds
+measured there (its callees included) and the study kinds that use it. :func:`compile_kernels` (the command
 ``workbench compile``) compiles those signatures up front, in parallel, one process per kernel
 module.
 """
@@ -180,16 +180,16 @@ def finished() -> None:
 
 def _compile_module(kernels: list[tuple[str, str]]) -> list[tuple[str, float, str]]:
     """In a worker process: compile (or load from the cache) each (kernel, signature); returns
-    (kernel, seconds, "" or the error)."""
+    (kernel, CPU seconds, "" or the error)."""
     out = []
     for name, signature in kernels:
         k = Kernel(name, signature, 0.0, ())
-        t0 = time.perf_counter()
+        t0 = time.thread_time()  # CPU seconds: compiling is one thread's work
         try:
             k.dispatcher().compile(k.argument_types())
-            out.append((name, time.perf_counter() - t0, ""))
+            out.append((name, time.thread_time() - t0, ""))
         except Exception as exc:  # reported by the caller, the others still compiled
-            out.append((name, time.perf_counter() - t0, f"{type(exc).__name__}: {exc}"))
+            out.append((name, time.thread_time() - t0, f"{type(exc).__name__}: {exc}"))
     return out
 
 
