@@ -181,6 +181,7 @@ def finished() -> None:
 def _compile_module(kernels: list[tuple[str, str]]) -> list[tuple[str, float, str]]:
     """In a worker process: compile (or load from the cache) each (kernel, signature); returns
     (kernel, CPU seconds, "" or the error)."""
+    _LISTENER.announced = True  # the parent's notice and bar say it: none of this process's own
     out = []
     for name, signature in kernels:
         k = Kernel(name, signature, 0.0, ())
