@@ -206,6 +206,10 @@ def compile_kernels(kinds=None, workers: int | None = None, file=None, path: Pat
     groups: dict[str, list[Kernel]] = {}
     for k in todo:
         groups.setdefault(k.module, []).append(k)
+    if not todo:
+        print(f"workbench: no kernels recorded for {', '.join(kinds) if kinds else 'any study'} in {path.name}; "
+              "a run compiles what it calls", file=file or sys.stderr)
+        return []
     order = sorted(groups.values(), key=lambda g: -sum(k.seconds for k in g))
     estimate = sum(k.seconds for k in todo)
     workers = max(1, min(workers or os.cpu_count() or 1, len(order) or 1))
