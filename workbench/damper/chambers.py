@@ -553,7 +553,7 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
     from workbench.damper import lanes, model
 
     n, m = len(designs), np.shape(t)[0]
-    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    f = lambda a: np.require(a, float, ("C", "W"))  # noqa: E731  writable: read-only compiles again
     consts = model.design_constants(designs) if consts is None else f(consts)
     pe0 = np.zeros(n) if pe_initial is None else f(pe_initial)
     pc0 = np.zeros(n) if pc_initial is None else f(pc_initial)
@@ -630,7 +630,7 @@ def pressure_step(pe_prev, pc_prev, x, v, friction_sign, designs, consts, dt: fl
     -----
     The two-chamber continuity of the module docstring, backward Euler on ``V dS/dt``.
     """
-    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    f = lambda a: np.require(a, float, ("C", "W"))  # noqa: E731  writable: read-only compiles again
     n = len(designs)
     pe, pc, F, ok = np.empty(n), np.empty(n), np.empty(n), np.empty(n, np.bool_)
     _step_all(f(pe_prev), f(pc_prev), f(x), f(v), f(friction_sign), f(designs.inlet_positions),
@@ -695,6 +695,6 @@ def path_flows(v, k_ext, consts, Pe, Pc) -> dict[str, np.ndarray]:
     Orifice laws eqs. (12)-(14), shim valve eqs. (17)-(18), leaks eq. (10) split by path; check,
     foot and relief valves from the design note.
     """
-    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    f = lambda a: np.require(a, float, ("C", "W"))  # noqa: E731  writable: read-only compiles again
     out = _flows(f(v), f(k_ext), f(consts), f(Pe), f(Pc))
     return {k: out[i] for i, k in enumerate(FLOW_NAMES)}

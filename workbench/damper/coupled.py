@@ -162,7 +162,7 @@ class DamperStepper:
             self._d0_area = orifices.circle_area(designs.params["d0"])
             # the two-chamber step's per-design arrays, made once: a host calls force() every pass of
             # every step (tens of thousands of calls), where building them cost ~90 % of a call
-            f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+            f = lambda a: np.require(a, float, ("C", "W"))  # noqa: E731  writable: read-only compiles again
             self._holes = (f(designs.inlet_positions), f(designs.inlet_diameters), f(designs.outlet_area),
                            f(self._d0_area), f(designs.params["Cd1"]), designs.shielding == "partial",
                            designs.flow_network == "literal", f(self._consts))

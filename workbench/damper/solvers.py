@@ -441,7 +441,7 @@ def history(t, x, v, friction_sign, designs, consts=None, *, dynamic: bool, p_in
     from workbench.damper import lanes, lanes_single, model
 
     n, m = len(designs), np.shape(t)[0]
-    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    f = lambda a: np.require(a, float, ("C", "W"))  # noqa: E731  writable: read-only compiles again
     consts = model.design_constants(designs) if consts is None else f(consts)
     out = dict(out or {})
     for k in ("P", "F"):

@@ -57,7 +57,7 @@ def damper_arguments(designs) -> tuple:
     positions, diameters, partial, cd1, outlet_area, d0_area, literal, consts)`` for a batch of
     two-chamber designs (:class:`~workbench.damper.design.DamperDesigns`) or of linear dampers."""
     n = len(designs)
-    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    f = lambda a: np.require(a, float, ("C", "W"))  # noqa: E731  writable: read-only compiles again
     if isinstance(designs, DamperDesigns):
         return (TWO_CHAMBER, np.zeros(n), False, f(designs.inlet_positions), f(designs.inlet_diameters),
                 designs.shielding == "partial", f(designs.params["Cd1"]), f(designs.outlet_area),

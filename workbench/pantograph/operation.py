@@ -249,7 +249,7 @@ def _stiffness_compiled(designs, chain, k_mid, k_end, c_cat, dt, iterations, Fc_
     """The stiffness-catenary steps in the compiled kernel (:mod:`.operation_kernel`); returns
     ``converged`` (n,)."""
     B, K, Ainv_T, q_static, F_a, F_s, r, x_w = chain
-    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    f = lambda a: np.require(a, float, ("C", "W"))  # noqa: E731  writable: read-only compiles again
     converged = np.ones(len(designs), dtype=bool)
     operation_kernel.run_designs(*compiled.damper_arguments(designs), f(B), f(K), f(Ainv_T), f(q_static),
                                  np.array([F_a, F_s, x_w]), float(r), f(k_mid), f(k_end), float(c_cat), float(dt),
