@@ -101,10 +101,11 @@ def _hinge(z, w):
     return z - 0.5 * w, 1.0
 
 
-def _laws(exp, log, log1p):
-    """(oil, storage, system) with the given exp, log, log1p: the math library's for the scalar kernel
-    (the reference), :mod:`workbench.damper.vmath`'s for the vector one (:mod:`workbench.damper.lanes`)."""
-    @numba.njit(inline="always", error_model="numpy")
+def _laws(exp, log, log1p, inline="always"):
+    """(oil, storage, system) with exp, log, log1p: the math library's for the scalar kernel (the reference,
+    its laws called: inlined at six call sites they took most of its compile time), vmath's for the vector
+    one (:mod:`workbench.damper.lanes`: its lane loops vectorise only with the laws inlined)."""
+    @numba.njit(inline=inline, error_model="numpy")
     def oil(pa, c):
         """Oil state at absolute pressure ``pa``: sqrt(2/rho), 1/mu, kappa, d ln(mu)/dP, S (eqs. 5-8).
 
@@ -131,14 +132,14 @@ def _laws(exp, log, log1p):
         S = dp * ibe - 2.0 * log1p(air) - cc * ibe * log((pa + cc) * c[_IP0])
         return s2r, inv_mu, kappa, dlnmu, S
 
-    @numba.njit(inline="always", error_model="numpy")
+    @numba.njit(inline=inline, error_model="numpy")
     def storage(pa, c):
         """S(P) alone (eq. 8 integrated, :func:`workbench.damper.oil.storage_integral`): two logs, no exp."""
         cc = c[_EPS0] * c[_P0]
         ibe = c[_IBE0]
         return (pa - c[_P0]) * ibe - 2.0 * log1p(cc / pa) - cc * ibe * log((pa + cc) * c[_IP0])
 
-    @numba.njit(inline="always", error_model="numpy")
+    @numba.njit(inline=inline, error_model="numpy")
     def system(pe, pc, c, k_rod, v, ve, vc, a0, he, hc, dt):
         """Step residuals (r_e, r_c) [m^3] and their Jacobian with respect to (P_e, P_c) [m^3/Pa].
 
@@ -208,7 +209,7 @@ def _laws(exp, log, log1p):
     return oil, storage, system
 
 
-_oil, _storage, _system = _laws(math.exp, math.log, math.log1p)
+_oil, _storage, _system = _laws(math.exp, math.log, math.log1p, inline="never")
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -552,7 +553,7 @@ def pressure_history(t, x, v, friction_sign, designs, consts=None, *, pe_initial
     from workbench.damper import lanes, model
 
     n, m = len(designs), np.shape(t)[0]
-    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    f = lambda a: np.require(a, float, ("C", "W"))  # noqa: E731  writable: read-only compiles again
     consts = model.design_constants(designs) if consts is None else f(consts)
     pe0 = np.zeros(n) if pe_initial is None else f(pe_initial)
     pc0 = np.zeros(n) if pc_initial is None else f(pc_initial)
@@ -629,7 +630,7 @@ def pressure_step(pe_prev, pc_prev, x, v, friction_sign, designs, consts, dt: fl
     -----
     The two-chamber continuity of the module docstring, backward Euler on ``V dS/dt``.
     """
-    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    f = lambda a: np.require(a, float, ("C", "W"))  # noqa: E731  writable: read-only compiles again
     n = len(designs)
     pe, pc, F, ok = np.empty(n), np.empty(n), np.empty(n), np.empty(n, np.bool_)
     _step_all(f(pe_prev), f(pc_prev), f(x), f(v), f(friction_sign), f(designs.inlet_positions),
@@ -694,6 +695,6 @@ def path_flows(v, k_ext, consts, Pe, Pc) -> dict[str, np.ndarray]:
     Orifice laws eqs. (12)-(14), shim valve eqs. (17)-(18), leaks eq. (10) split by path; check,
     foot and relief valves from the design note.
     """
-    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    f = lambda a: np.require(a, float, ("C", "W"))  # noqa: E731  writable: read-only compiles again
     out = _flows(f(v), f(k_ext), f(consts), f(Pe), f(Pc))
     return {k: out[i] for i, k in enumerate(FLOW_NAMES)}
