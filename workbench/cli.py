@@ -144,7 +144,7 @@ def _design(args: argparse.Namespace) -> int:
     return 0
 
 
-def _compile(args) -> int:
+def _compile(args: argparse.Namespace) -> int:
     """Compile the kernels (those of the studies' kinds, if given) into numba's cache; 1 if one failed."""
     from workbench import studies
     from workbench.damper.compilation import compile_kernels
