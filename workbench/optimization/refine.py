@@ -13,19 +13,44 @@ says how far it is, continuously, which the sampler's pass/fail yield does not.
 
 Robust score
 ------------
-A drawing's score is the mean of the lowest ``tail`` share of its copies' smallest margins (a
+A drawing is scored on ``copies`` manufactured copies (scrambled Sobol', the same deviations for
+every drawing: common random numbers, so that two neighbours are compared on the same workshop
+outcomes), each copy by its smallest margin ``w_s``. The default score (``kind="yield"``) is the
+copies' *smoothed yield*, ``mean_s Phi(w_s / h)``: the kernel estimate of the probability that a
+copy meets every requirement (a Gaussian-kernel estimate of the distribution function of ``w`` at
+zero: Nadaraya 1964, "Some new estimates for distribution functions", Theory Probab. Appl. 9(3)
+497-500), with the bandwidth ``h`` of Silverman's rule of thumb (Silverman 1986, "Density
+estimation for statistics and data analysis", eq. 3.31) on the drawing's copies. It is what the
+sign-off counts (the share of passing copies) made continuous: a move that brings one failing copy
+inside gains, however deep the other copies sit, which the lower-tail mean below does not see
+(measured on seed 4 of the shipped study: the tail mean ranked a drawing's neighbours against
+their yield on 256 copies). Far from any passing copy the smoothed yield is flat at zero, so the
+robust score below is added with the small weight :data:`TAIL_WEIGHT` as a guide there and as a
+tie-break.
+
+``kind="tail"``: the mean of the lowest ``tail`` share of the copies' smallest margins (a
 lower-tail mean, CVaR: Rockafellar and Uryasev 2000, "Optimization of conditional value-at-risk",
 J. Risk 2(3)) plus the copies' mean shortfall summed over the requirements (``mean_s sum_r
 min(margin_sr, 0)``: an exact-penalty term, zero once every copy meets every requirement, which
 credits a move for every requirement it brings nearer, where the smallest margin alone has a kink
-that a one-parameter move cannot pass), over ``copies`` manufactured copies (scrambled Sobol', the
-same deviations for every drawing: common random numbers, so that two neighbours are compared on
-the same workshop outcomes). A score ``>= 0`` means that every copy meets every requirement and
-at least ``1 - tail`` of them with room. The copies are simulated at the search's resolution and each of their
-margins is shifted by the drawing's own difference between the full and the search resolution
-(a control variate: multi-fidelity without simulating every copy at full resolution). The
-geometric rules (ligaments, stroke, working point) and the pantograph limits are the drawing's
-(its copies are not held to them, as in the yield).
+that a one-parameter move cannot pass). A score ``>= 0`` means that every copy meets every
+requirement and at least ``1 - tail`` of them with room. The copies are simulated at the search's
+resolution and each of their margins is shifted by the drawing's own difference between the full
+and the search resolution (a control variate: multi-fidelity without simulating every copy at
+full resolution). The geometric rules (ligaments, stroke, working point) and the pantograph limits
+are the drawing's (its copies are not held to them, as in the yield); their shortfall is added to
+either score.
+
+Tolerance centring
+------------------
+Each scored drawing also proposes a *centring* move (the centre-of-gravity step of statistical
+design centring: Soin and Spence 1980, "Statistical exploration approach to design centring", IEE
+Proc. G 127(6) 260-269): the mean deviation of its copies weighted by their smoothed pass
+``Phi(w_s / h)`` minus their plain mean deviation is the shift that moves the drawing towards the
+middle of the copies that pass, i.e. centres the copies' spread in the region that meets every
+requirement. It is translated into the drawing's values (``d0``, each hole's diameter, the first
+hole's position and the gaps, each shim's thickness) and rounded onto the grid, once and twice;
+the pattern search scores these with the coordinate neighbours.
 
 Pattern search
 --------------
@@ -53,8 +78,14 @@ from workbench.optimization.space import DesignSpace
 
 #: constraints of the drawing, not of its copies (as in :meth:`Evaluator.yield_of`)
 DRAWING_RULES = ("ligament", "stroke", "working_point", "yield>=min")
-MIN_GAIN = 1.0e-4      # a score gain below this (1e-4 of a band width) is no progress
+MIN_GAIN = 1.0e-4      # a score gain below this (1e-4 of a band width or of the yield) is no progress
 FAILED_MARGIN = -10.0  # the margin of a requirement whose simulation failed (ten band widths out)
+#: weight of the robust (tail) score added to the smoothed yield: a guide where no copy passes, small
+#: enough that one more passing copy of 32 (+0.031 in the yield) outweighs a change of the robust
+#: score by 0.5 band widths
+TAIL_WEIGHT = 0.05
+MIN_BANDWIDTH = 2.0e-3  # [1] the smoothing width never below 0.2 % of a band width (copies all alike)
+SCORE_KINDS = ("yield", "tail")
 
 
 def requirement_margins(outcome: BatchOutcome, evaluator: Evaluator, *, drawing: bool = True
@@ -103,6 +134,32 @@ def tail_mean(values: np.ndarray, tail: float) -> np.ndarray:
     return np.sort(values, axis=1)[:, :k].mean(axis=1)
 
 
+def bandwidth(values: np.ndarray) -> np.ndarray:
+    """Silverman's rule-of-thumb bandwidth per row of ``values`` (n, M):
+    ``0.9 min(sd, IQR / 1.34) M^(-1/5)`` (Silverman 1986, eq. 3.31; the sd alone where the IQR is
+    zero), never below :data:`MIN_BANDWIDTH`."""
+    M = values.shape[1]
+    sd = values.std(axis=1, ddof=1) if M > 1 else np.zeros(len(values))
+    q75, q25 = np.percentile(values, [75, 25], axis=1)
+    iqr = (q75 - q25) / 1.34
+    spread = np.where(iqr > 0, np.minimum(sd, iqr), sd)
+    return np.maximum(0.9 * spread * M ** -0.2, MIN_BANDWIDTH)
+
+
+def smoothed_pass(values: np.ndarray) -> np.ndarray:
+    """``Phi(w_s / h)`` per copy of ``values`` (n, M) (the copies' smallest margins): the smoothed
+    pass of each copy, ``h`` by :func:`bandwidth` per drawing."""
+    from scipy.special import ndtr
+
+    return ndtr(values / bandwidth(values)[:, None])
+
+
+def smoothed_yield(values: np.ndarray) -> np.ndarray:
+    """The smoothed yield (n,) of drawings whose copies have the smallest margins ``values`` (n, M):
+    the mean of :func:`smoothed_pass` (the module docstring)."""
+    return smoothed_pass(values).mean(axis=1)
+
+
 @dataclasses.dataclass(frozen=True)
 class Score:
     """Scores of a batch of drawings: ``score`` (n,) the robust score, ``drawing`` (n,) the
@@ -115,6 +172,8 @@ class Score:
     #: (n, requirements) share of the copies that miss each functional requirement, and their names
     missed: np.ndarray | None = None
     names: tuple[str, ...] = ()
+    #: per drawing, the points its copies propose (tolerance centring), or None
+    hints: list[list[dict[str, float]]] | None = None
 
 
 @dataclasses.dataclass
@@ -122,7 +181,9 @@ class RobustScore:
     """``score(points) -> Score`` for drawings of ``space`` (see the module docstring).
 
     ``full``: {excitation name: Excitation} of the full resolution (with ``full_solver``); the
-    copies run on the evaluator's own (search) excitations and solver."""
+    copies run on the evaluator's own (search) excitations and solver. ``kind``: "yield" (the
+    smoothed yield, default) or "tail" (the lower-tail mean); ``centring``: propose the tolerance
+    centring moves (:attr:`Score.hints`)."""
 
     evaluator: Evaluator
     full: Mapping[str, object]
@@ -130,7 +191,13 @@ class RobustScore:
     tail: float = 0.05
     seed: int = 1
     full_solver: str = "dynamic"
+    kind: str = "yield"
+    centring: bool = True
     evaluations: int = 0
+
+    def __post_init__(self):
+        if self.kind not in SCORE_KINDS:
+            raise ValueError(f"score kind must be one of {SCORE_KINDS}, got {self.kind!r}")
 
     def __call__(self, points: Sequence[Mapping[str, float]]) -> Score:
         ev = self.evaluator
@@ -152,10 +219,85 @@ class RobustScore:
         # the tail of the copies' smallest margins plus their mean shortfall summed over the
         # requirements (zero once every copy meets every requirement), plus the drawing's own
         # shortfall on the geometric rules: continuous, and additive over what is missed
-        score = tail_mean(worst, self.tail) + np.minimum(c, 0.0).sum(axis=2).mean(axis=1)
-        if rules:
-            score = score + np.minimum(d_full[:, rules], 0.0).sum(axis=1)
-        return Score(score, d_full.min(axis=1), (worst >= 0.0).mean(axis=1), (c < 0.0).mean(axis=1), tuple(names_c))
+        robust = tail_mean(worst, self.tail) + np.minimum(c, 0.0).sum(axis=2).mean(axis=1)
+        drawn = np.minimum(d_full[:, rules], 0.0).sum(axis=1) if rules else np.zeros(n)
+        if self.kind == "yield":
+            score = smoothed_yield(worst) + TAIL_WEIGHT * robust + drawn
+        else:
+            score = robust + drawn
+        hints = centring_points(ev.space, ev.yield_settings.tolerances, designs, points, worst, self.seed) \
+            if self.centring else None
+        return Score(score, d_full.min(axis=1), (worst >= 0.0).mean(axis=1), (c < 0.0).mean(axis=1), tuple(names_c),
+                     hints)
+
+
+def copy_deviations(tolerances, designs, copies: int, seed: int) -> tuple[np.ndarray, list[str]]:
+    """The deviations ``(copies, dimensions)`` [SI] of the manufactured copies of
+    :meth:`ToleranceSet.manufacture` (the same Sobol' points and inverse CDFs, before the sizes
+    are kept positive and the positions inside the stroke), and the dimensions' names."""
+    names = tolerances.names(designs)
+    u = tolerances.unit_samples(copies, max(1, len(names)), seed)
+    dists = tolerances.distributions_per_dimension(designs)
+    return np.column_stack([d.ppf(u[:, k]) for k, d in enumerate(dists)]), names
+
+
+def centring_shift(deviations: np.ndarray, worst: np.ndarray) -> np.ndarray:
+    """The centre-of-gravity step (n, dimensions) of drawings whose copies have the deviations
+    ``deviations`` (M, dimensions) and smallest margins ``worst`` (n, M): the mean deviation
+    weighted by the copies' smoothed pass minus the plain mean (Soin and Spence 1980); zero for a
+    drawing with no copy near passing."""
+    w = smoothed_pass(worst)
+    total = w.sum(axis=1, keepdims=True)
+    centre = (w @ deviations) / np.where(total > 0, total, 1.0)
+    return np.where(total > 1e-9, centre - deviations.mean(axis=0), 0.0)
+
+
+def _shift_point(space: DesignSpace, point: Mapping[str, float], shift: Mapping[str, float]) -> dict[str, float]:
+    """``point`` with every drawing value moved by the deviation shift ``shift`` {tolerance
+    dimension name: [SI]} it corresponds to (hole ``k`` of the sorted holes is slot ``k``), rounded
+    onto the grid."""
+    q = dict(point)
+    params = space.parameters()
+
+    def move(name, delta):
+        if name in q and name in params and not params[name].is_fixed and delta:
+            q[name] = float(q[name]) + delta
+
+    move("d0", shift.get("d0", 0.0))
+    count = int(point.get("inlet_count", space.max_inlets))
+    for base, var in (("inlet_diameter", "inlet_diameter"), ("shim_thickness", "shim_thickness")):
+        limit = count if base == "inlet_diameter" else int(point.get("shim_count", space.max_shims))
+        deltas = [shift.get(f"{base}_{k}", 0.0) for k in range(limit)]
+        if f"{var}_0" in q:
+            for k, d in enumerate(deltas):
+                move(f"{var}_{k}", d)
+        elif deltas:
+            move(var, float(np.mean(deltas)))
+    if "inlet_first" in q:  # free layout: x_0 = first, x_k = x_(k-1) + gap_k
+        pos = [shift.get(f"inlet_position_{k}", 0.0) for k in range(count)]
+        move("inlet_first", pos[0] if pos else 0.0)
+        for k in range(1, count):
+            move(f"inlet_gap_{k}", pos[k] - pos[k - 1])
+    return space.round(q)
+
+
+def centring_points(space: DesignSpace, tolerances, designs, points, worst: np.ndarray, seed: int
+                    ) -> list[list[dict[str, float]]]:
+    """Per drawing, its tolerance-centring moves (the module docstring): the centre-of-gravity
+    step of :func:`centring_shift` applied once and twice, rounded onto the grid; the moves that
+    change nothing are left out."""
+    m = len(designs) // max(1, len(points))
+    dev, names = copy_deviations(tolerances, designs[np.arange(0, len(designs), m)], worst.shape[1], seed)
+    step = centring_shift(dev, worst)
+    out = []
+    for i, p in enumerate(points):
+        mine = []
+        for scale in (1.0, 2.0):
+            q = _shift_point(space, p, {nm: scale * float(v) for nm, v in zip(names, step[i])})
+            if _changed(p, q) and q not in mine:
+                mine.append(q)
+        out.append(mine)
+    return out
 
 
 def _hole_arrays(space: DesignSpace, points):
@@ -240,6 +382,7 @@ class Track:
     stalled: bool = False
     moves: int = 0
     last: dict[str, float] | None = None  # the change of its last accepted move {parameter: delta}
+    hints: list[dict[str, float]] = dataclasses.field(default_factory=list)  # the score's proposed moves
 
 
 def _changed(point: Mapping[str, float], q: Mapping[str, float]) -> dict[str, float]:
@@ -270,6 +413,10 @@ def combined_point(space: DesignSpace, point: Mapping[str, float], moves) -> dic
     return q if _changed(point, q) else None
 
 
+def _hints(s: Score, k: int) -> list[dict[str, float]]:
+    return list(s.hints[k]) if s.hints is not None else []
+
+
 def pattern_search(starts: Sequence[Mapping[str, float]], space: DesignSpace, score: Callable[..., Score], *,
                    first_step: int = 4, max_evaluations: int = 2000, target: float | None = None,
                    progress: Callable[[int, list[Track]], None] | None = None) -> tuple[list[Track], int, str]:
@@ -279,8 +426,8 @@ def pattern_search(starts: Sequence[Mapping[str, float]], space: DesignSpace, sc
     ("stalled", "evaluation cap", "target")."""
     pts = [space.round(p) for p in starts]
     s = score(pts)
-    tracks = [Track(dict(p), float(s.score[k]), float(s.drawing[k]), float(s.passing[k]), first_step)
-              for k, p in enumerate(pts)]
+    tracks = [Track(dict(p), float(s.score[k]), float(s.drawing[k]), float(s.passing[k]), first_step,
+                    hints=_hints(s, k)) for k, p in enumerate(pts)]
     spent, it = len(pts), 0
     while True:
         if target is not None and any(t.score >= target for t in tracks):
@@ -288,36 +435,38 @@ def pattern_search(starts: Sequence[Mapping[str, float]], space: DesignSpace, sc
         live = [t for t in tracks if not t.stalled]
         if not live:
             return tracks, spent, "stalled"
-        cand = []  # (track, point): its coordinate neighbours and its pattern move, all tracks in one batch
+        cand = []  # (track, point): its coordinate neighbours, pattern and centring moves, all tracks in one batch
         for t in live:
-            cand += [(t, q) for q in neighbours(space, t.point, t.step)]
+            mine = neighbours(space, t.point, t.step)
             p = pattern_point(space, t.point, t.last)
-            if p is not None:
-                cand.append((t, p))
+            for q in ([p] if p is not None else []) + t.hints:
+                if q not in mine and q != t.point:
+                    mine.append(q)
+            cand += [(t, q) for q in mine]
         if spent + len(cand) > max_evaluations:
             return tracks, spent, "evaluation cap"
         s = score([q for _, q in cand])
         spent += len(cand)
         it += 1
-        scored = [(t, q, float(s.score[k]), float(s.passing[k]), float(s.drawing[k]))
+        scored = [(t, q, float(s.score[k]), float(s.passing[k]), float(s.drawing[k]), _hints(s, k))
                   for k, (t, q) in enumerate(cand)]
         second = []  # the combined descent step of each track, one more batch
         for t in live:
-            gains = [(q, sc - t.score) for tt, q, sc, _, _ in scored if tt is t and sc > t.score + MIN_GAIN]
+            gains = [(q, sc - t.score) for tt, q, sc, *_ in scored if tt is t and sc > t.score + MIN_GAIN]
             c = combined_point(space, t.point, gains)
             if c is not None:
                 second.append((t, c))
         if second and spent + len(second) <= max_evaluations:
             s2 = score([q for _, q in second])
             spent += len(second)
-            scored += [(t, q, float(s2.score[k]), float(s2.passing[k]), float(s2.drawing[k]))
+            scored += [(t, q, float(s2.score[k]), float(s2.passing[k]), float(s2.drawing[k]), _hints(s2, k))
                        for k, (t, q) in enumerate(second)]
         for t in live:
             mine = [r for r in scored if r[0] is t]
             best = max(mine, key=lambda r: (r[2], r[3], r[4])) if mine else None
             if best is not None and best[2] > t.score + MIN_GAIN:
                 t.last = _changed(t.point, best[1])
-                t.point, t.score, t.passing, t.drawing = dict(best[1]), best[2], best[3], best[4]
+                t.point, t.score, t.passing, t.drawing, t.hints = dict(best[1]), best[2], best[3], best[4], best[5]
                 t.moves += 1
                 continue
             t.last = None
@@ -329,5 +478,7 @@ def pattern_search(starts: Sequence[Mapping[str, float]], space: DesignSpace, sc
             progress(it, tracks)
 
 
-__all__ = ["DRAWING_RULES", "RobustScore", "Score", "Track", "binding_parameters", "combined_point", "copy_margins",
-           "neighbours", "pattern_point", "pattern_search", "requirement_margins", "tail_mean", "used_parameters"]
+__all__ = ["DRAWING_RULES", "SCORE_KINDS", "TAIL_WEIGHT", "RobustScore", "Score", "Track", "bandwidth",
+           "binding_parameters", "centring_points", "centring_shift", "combined_point", "copy_deviations",
+           "copy_margins", "neighbours", "pattern_point", "pattern_search", "requirement_margins",
+           "smoothed_pass", "smoothed_yield", "tail_mean", "used_parameters"]

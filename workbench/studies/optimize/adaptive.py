@@ -23,6 +23,9 @@ SCAN = 300  # ranked trials scanned for distinct families
 #: a round's best goes to the sign-off only when at least this share of the target of its common
 #: copies met every requirement (below, a sign-off on 512 or more copies would say "not signed")
 SIGNOFF_GATE = 0.9
+#: a round's drawings with at least this share of the sign-off target of their common copies inside
+#: are polished on ``search.local.polish_copies`` copies (32 copies resolve a yield only to 1/32 = 3 %)
+POLISH_GATE = 0.75
 #: why a run ended
 STOP_SIGNED, STOP_CAP, STOP_FAMILIES, STOP_BUDGET = ("signed off", "cap on restarts (search.local.max_rounds)",
                                                      "no further distinct family", "trial budget (search.trials)")
@@ -111,9 +114,46 @@ def _finalist(problem, tracks) -> tuple[int, dict | None]:
     return order[0], None
 
 
-def run_local(problem, search, batch_size: int) -> dict | None:
+def local_scores(problem) -> tuple[RobustScore, RobustScore | None]:
+    """The local stage's score on ``search.local.copies`` common copies and the polish's on
+    ``polish_copies`` (None when not more than the former): the same Sobol' seed, so that the
+    round's copies are the first of the polish's."""
+    spec, tol, ev = problem.config.search.local, problem.config.tolerances, problem.evaluator
+    score = RobustScore(ev, problem.excitations, copies=spec.copies, tail=spec.tail, seed=tol.seed + 1,
+                        kind=spec.score, centring=spec.centring)
+    fine = RobustScore(ev, problem.excitations, copies=spec.polish_copies, tail=spec.tail, seed=tol.seed + 1,
+                       kind=spec.score, centring=spec.centring) if spec.polish_copies > spec.copies else None
+    return score, fine
+
+
+def polish(problem, tracks: list, fine, max_evaluations: int) -> int:
+    """Polish the ``tracks`` near the sign-off (:data:`POLISH_GATE`) in place: a pattern search at a
+    step of one grid point scored on ``fine`` (more common copies than the round's), from each of
+    them, until they stall or ``max_evaluations`` drawings were scored; a track takes the polished
+    point, score and share of passing copies (then on ``fine``'s copies). Returns the drawings scored."""
+    if fine is None or max_evaluations <= 0:
+        return 0
+    near = [t for t in tracks if t.passing >= POLISH_GATE * signoff_target(problem)]
+    if not near:
+        return 0
+    before = fine.evaluations
+    out, _, _ = pattern_search([t.point for t in near], problem.space, fine, first_step=1,
+                               max_evaluations=max_evaluations)
+    for t, p in zip(near, out):
+        t.point, t.score, t.passing, t.drawing = p.point, p.score, p.passing, p.drawing
+        t.moves += p.moves
+    return fine.evaluations - before
+
+
+def run_local(problem, search, batch_size: int, *, scores=None, finalist=None) -> dict | None:
     """The local stage with its restarts (``search.local``); None when it is off. A finished
-    stage's record is kept in the study, so that a rerun of a finished search repeats nothing."""
+    stage's record is kept in the study, so that a rerun of a finished search repeats nothing.
+
+    ``scores``: the round's and the polish's scores ``(score, fine)`` (callables ``points ->
+    Score`` with an ``evaluations`` count; ``fine`` None: no polish), default the
+    :class:`~workbench.optimization.refine.RobustScore` of ``search.local``; ``finalist(problem,
+    tracks) -> (index, sign-off record or None)``, default the sequential sign-off of the best track
+    that meets every requirement as drawn."""
     from optuna.trial import TrialState
 
     spec = problem.config.search.local
@@ -122,11 +162,13 @@ def run_local(problem, search, batch_size: int) -> dict | None:
         return None
     known = search.persistent.user_attrs.get(RECORD_ATTR)
     settings = {"copies": spec.copies, "tail": spec.tail, "max_rounds": spec.max_rounds,
-                "max_evaluations": spec.max_evaluations, "incumbents": spec.incumbents}
+                "max_evaluations": spec.max_evaluations, "incumbents": spec.incumbents, "score": spec.score,
+                "centring": spec.centring, "polish_copies": spec.polish_copies,
+                "polish_evaluations": spec.polish_evaluations}
     if known and all(known.get(k) == v for k, v in settings.items()):
         return known  # the same stage already ran on this study (a changed `search.local` runs it again)
-    ev = problem.evaluator
-    score = RobustScore(ev, problem.excitations, copies=spec.copies, tail=spec.tail, seed=tol.seed + 1)
+    score, fine = scores if scores is not None else local_scores(problem)
+    finalist = finalist or _finalist
     used, rounds, stop, carry = [], [], STOP_CAP, []
     for r in range(spec.max_rounds):
         if r and spec.extend_trials:
@@ -142,17 +184,19 @@ def run_local(problem, search, batch_size: int) -> dict | None:
         before = score.evaluations
         tracks, spent, ended = pattern_search(starts, problem.space, score, first_step=spec.first_step,
                                               max_evaluations=spec.max_evaluations)
+        polished = polish(problem, tracks, fine, spec.polish_evaluations)
         used += [problem.space.design(p) for p in starts] + [problem.space.design(t.point) for t in tracks]
         search.add_points([t.point for t in tracks], LOCAL, [{SCORE_ATTR: t.score, "local_round": r + 1}
                                                               for t in tracks])
-        k, signoff = _finalist(problem, tracks)
+        k, signoff = finalist(problem, tracks)
         best = tracks[k]
         lead = max(tracks, key=lambda t: t.score)
         carry = [dict(lead.point)] if not lead.stalled and spec.incumbents > 1 else []
         missed = score([best.point])  # which requirements its copies miss (one drawing: cheap)
-        misses = sorted(((float(v), name) for v, name in zip(missed.missed[0], missed.names) if v > 0), reverse=True)
+        misses = [] if missed.missed is None else sorted(
+            ((float(v), name) for v, name in zip(missed.missed[0], missed.names) if v > 0), reverse=True)
         rec = {"round": r + 1, "starts": len(starts), "carried_on": len(carry), "scored": score.evaluations - before,
-               "ended": ended,
+               "ended": ended, "polished": polished,
                "best_score": best.score, "best_passing": best.passing, "best_margin": best.drawing,
                "moves": sum(t.moves for t in tracks), "decision": "" if signoff is None else signoff["decision"],
                "yield": math.nan if signoff is None else float(signoff["yield"]),
@@ -168,10 +212,11 @@ def run_local(problem, search, batch_size: int) -> dict | None:
         if signoff is not None and signoff["decision"] == SIGNED:
             stop = STOP_SIGNED
             break
-    record = {"rounds": rounds, "stop": stop, "scored": score.evaluations, **settings}
+    record = {"rounds": rounds, "stop": stop, "scored": score.evaluations + (fine.evaluations if fine else 0),
+              **settings}
     search.persistent.set_user_attr(RECORD_ATTR, record)
     return record
 
 
-__all__ = ["LOCAL", "STOP_BUDGET", "STOP_CAP", "STOP_FAMILIES", "STOP_SIGNED", "pick_starts", "run_local",
+__all__ = ["LOCAL", "POLISH_GATE", "STOP_BUDGET", "STOP_CAP", "STOP_FAMILIES", "STOP_SIGNED", "local_scores", "pick_starts", "polish", "run_local",
            "sequential_signoff", "signoff_target", "trial_margin"]

@@ -139,13 +139,15 @@ class SeedSpec(StudyModel):
 class LocalSpec(StudyModel):
     """The local stage after the sampler (:mod:`workbench.optimization.refine`): a pattern search
     over the drawing grid from ``incumbents`` distinct families at once, scored on ``copies``
-    manufactured copies (common random numbers, their own Sobol' seed, not the sign-off's) by the
-    mean of the lowest ``tail`` share of their requirement margins, the drawing's own margins at
-    full resolution; each round ends when every family has stalled or ``max_evaluations`` drawings
+    manufactured copies (common random numbers, their own Sobol' seed, not the sign-off's) by their
+    smoothed yield (``score: yield``) or the mean of the lowest ``tail`` share of their requirement
+    margins (``score: tail``), the drawing's own margins at full resolution, trying the copies'
+    tolerance-centring moves with the grid neighbours (``centring``); each round ends when every family has stalled or ``max_evaluations`` drawings
     were scored. A round whose best drawing does not sign off (sequential yield at full
     resolution) is followed by a restart from the next distinct families (after ``extend_trials``
     more sampler trials), up to ``max_rounds``: the stated cap. The round's best family goes on
-    into the next round when it was still gaining as the evaluations ran out (not stalled)."""
+    into the next round when it was still gaining as the evaluations ran out (not stalled). A
+    round's drawings near the sign-off are polished on ``polish_copies`` copies before it."""
 
     enabled: bool = False
     incumbents: int = Field(default=3, ge=1, le=20)
@@ -155,11 +157,20 @@ class LocalSpec(StudyModel):
     max_evaluations: int = Field(default=1500, ge=10)
     max_rounds: int = Field(default=3, ge=1, le=50)
     extend_trials: int = Field(default=0, ge=0)
+    # "yield": the copies' smoothed yield (refine.smoothed_yield); "tail": their lower-tail mean
+    score: Literal["yield", "tail"] = "yield"
+    centring: bool = True  # also try the tolerance-centring moves of the copies (refine.centring_points)
+    # a round's drawings near the sign-off (POLISH_GATE of its yield) go on at a step of one grid point
+    # on polish_copies copies (0: no polish), until they stall or polish_evaluations drawings were scored
+    polish_copies: int = Field(default=128, ge=0, le=4096)
+    polish_evaluations: int = Field(default=240, ge=0)
 
     @model_validator(mode="after")
     def _copies(self):
         if self.copies & (self.copies - 1):
             raise ValueError(f"local copies must be a power of two (Sobol' points), got {self.copies}")
+        if self.polish_copies and self.polish_copies & (self.polish_copies - 1):
+            raise ValueError(f"local polish_copies must be 0 or a power of two (Sobol' points), got {self.polish_copies}")
         return self
 
 
