@@ -15,9 +15,9 @@ from scipy.stats import norm, qmc
 
 from workbench.damper import reference_design
 from workbench.optimization import DesignSpace, Values, Variable
-from workbench.optimization.refine import Score, centring_shift, smoothed_yield, tail_mean
+from workbench.optimization.refine import Score, Track, centring_shift, smoothed_yield, tail_mean
 from workbench.optimization.tolerances import NOT_SIGNED, SIGNED
-from workbench.studies.optimize.adaptive import RECORD_ATTR, STOP_CAP, STOP_SIGNED, run_local
+from workbench.studies.optimize.adaptive import RECORD_ATTR, STOP_CAP, STOP_SIGNED, polish, run_local
 from workbench.studies.optimize.schema import LocalSpec
 
 CENTRE = 0.62e-3     # [m] the middle of the d0 window every copy must meet
@@ -113,7 +113,7 @@ def test_the_local_stage_climbs_to_the_window_centre_and_signs_it_off():
                     finalist=finalist_for(window))
     assert rec["stop"] == STOP_SIGNED and len(rec["rounds"]) == 1
     assert rec["rounds"][0]["decision"] == SIGNED and rec["rounds"][0]["yield"] > 0.99
-    assert rec["rounds"][0]["polished"] > 0  # near the target: polished on 128 copies
+    assert rec["rounds"][0]["polished"] == 0  # signed off: no polish
     assert search.added[0]["d0"] == pytest.approx(CENTRE, abs=1e-12)
     assert search.persistent.user_attrs[RECORD_ATTR]["stop"] == STOP_SIGNED
     # a rerun of the finished stage repeats nothing
@@ -149,3 +149,18 @@ def test_the_centring_step_points_towards_the_passing_copies():
     shift = centring_shift(dev, worst)
     assert shift[0, 0] < 0.0
     assert centring_shift(dev, np.full((1, 64), -5.0))[0, 0] == 0.0  # none near passing: no step
+
+
+def test_the_polish_moves_the_best_drawing_near_the_sign_off_to_the_centre():
+    sp = space()
+    window = 3 * SIGMA
+    p = sp.round({**starts(sp)[0], "d0": CENTRE + 0.01e-3})  # one reamer step off: exact yield 93 %
+    far = sp.round({**starts(sp)[1], "d0": 0.5e-3})          # no copy inside: not polished
+    fine = WindowScore(window, 128)
+    s = fine([p, far])
+    tracks = [Track(dict(q), float(s.score[k]), float(s.drawing[k]), float(s.passing[k]), 1, stalled=True)
+              for k, q in enumerate([p, far])]
+    scored, moved = polish(problem(sp), tracks, fine, 100)
+    assert 0 < scored <= 100 and moved == [tracks[0]]
+    assert tracks[0].point["d0"] == pytest.approx(CENTRE, abs=1e-12) and tracks[0].passing > 0.98
+    assert tracks[1].point["d0"] == 0.5e-3

@@ -37,7 +37,10 @@ that a one-parameter move cannot pass). A score ``>= 0`` means that every copy m
 requirement and at least ``1 - tail`` of them with room. The copies are simulated at the search's
 resolution and each of their margins is shifted by the drawing's own difference between the full
 and the search resolution (a control variate: multi-fidelity without simulating every copy at
-full resolution). The geometric rules (ligaments, stroke, working point) and the pantograph limits
+full resolution; with ``copies_full`` the copies are simulated at the full resolution instead, as
+the sign-off does: measured on the stiff target's best drawing, 95.1 % of 512 copies pass at the
+search's resolution with that shift and 90.2 % at the full one, so the shift alone misjudges the
+copies near a bound). The geometric rules (ligaments, stroke, working point) and the pantograph limits
 are the drawing's (its copies are not held to them, as in the yield); their shortfall is added to
 either score.
 
@@ -181,9 +184,10 @@ class RobustScore:
     """``score(points) -> Score`` for drawings of ``space`` (see the module docstring).
 
     ``full``: {excitation name: Excitation} of the full resolution (with ``full_solver``); the
-    copies run on the evaluator's own (search) excitations and solver. ``kind``: "yield" (the
-    smoothed yield, default) or "tail" (the lower-tail mean); ``centring``: propose the tolerance
-    centring moves (:attr:`Score.hints`)."""
+    copies run on the evaluator's own (search) excitations and solver, shifted by the drawing's
+    difference between the two resolutions, or (``copies_full``) at the full resolution themselves.
+    ``kind``: "yield" (the smoothed yield, default) or "tail" (the lower-tail mean); ``centring``:
+    propose the tolerance centring moves (:attr:`Score.hints`)."""
 
     evaluator: Evaluator
     full: Mapping[str, object]
@@ -193,6 +197,7 @@ class RobustScore:
     full_solver: str = "dynamic"
     kind: str = "yield"
     centring: bool = True
+    copies_full: bool = False
     evaluations: int = 0
 
     def __post_init__(self):
@@ -207,14 +212,17 @@ class RobustScore:
         holes = _hole_arrays(ev.space, points)
         fine = ev.evaluate_designs(designs, n, positions=holes, excitations=self.full, solver=self.full_solver,
                                    with_yield=False)
-        coarse = ev.evaluate_designs(designs, n, positions=holes, with_yield=False, pantograph_objectives=False,
-                                     pantograph_limits=False)
         d_full, names = requirement_margins(fine, ev)
-        d_coarse, names_c = requirement_margins(coarse, ev, drawing=False)
+        names_c = requirement_margins(fine, ev, drawing=False)[1]
         functional = [names.index(x) for x in names_c]
         rules = [k for k in range(len(names)) if k not in functional]
-        bias = d_full[:, functional] - d_coarse
-        c = copy_margins(ev, designs, n, self.copies, self.seed) + bias[:, None, :]
+        if self.copies_full:
+            c = copy_margins(ev, designs, n, self.copies, self.seed, excitations=self.full, solver=self.full_solver)
+        else:
+            coarse = ev.evaluate_designs(designs, n, positions=holes, with_yield=False, pantograph_objectives=False,
+                                         pantograph_limits=False)
+            bias = d_full[:, functional] - requirement_margins(coarse, ev, drawing=False)[0]
+            c = copy_margins(ev, designs, n, self.copies, self.seed) + bias[:, None, :]
         worst = c.min(axis=2)
         # the tail of the copies' smallest margins plus their mean shortfall summed over the
         # requirements (zero once every copy meets every requirement), plus the drawing's own

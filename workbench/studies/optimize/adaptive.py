@@ -23,9 +23,11 @@ SCAN = 300  # ranked trials scanned for distinct families
 #: a round's best goes to the sign-off only when at least this share of the target of its common
 #: copies met every requirement (below, a sign-off on 512 or more copies would say "not signed")
 SIGNOFF_GATE = 0.9
-#: a round's drawings with at least this share of the sign-off target of their common copies inside
-#: are polished on ``search.local.polish_copies`` copies (32 copies resolve a yield only to 1/32 = 3 %)
-POLISH_GATE = 0.75
+#: a round whose best does not sign off polishes its best drawing with at least this share of the
+#: sign-off target of its common copies inside, on ``search.local.polish_copies`` copies at the
+#: proposals' resolution (32 copies at the search's resolution resolve a yield only to 1/32 = 3 %,
+#: and miss what the resolution changes near a bound)
+POLISH_GATE = 0.85
 #: why a run ended
 STOP_SIGNED, STOP_CAP, STOP_FAMILIES, STOP_BUDGET = ("signed off", "cap on restarts (search.local.max_rounds)",
                                                      "no further distinct family", "trial budget (search.trials)")
@@ -116,33 +118,35 @@ def _finalist(problem, tracks) -> tuple[int, dict | None]:
 
 def local_scores(problem) -> tuple[RobustScore, RobustScore | None]:
     """The local stage's score on ``search.local.copies`` common copies and the polish's on
-    ``polish_copies`` (None when not more than the former): the same Sobol' seed, so that the
-    round's copies are the first of the polish's."""
+    ``polish_copies`` (None when 0) simulated at the proposals' resolution, as the sign-off does:
+    the same Sobol' seed, so that the round's copies are the first of the polish's."""
     spec, tol, ev = problem.config.search.local, problem.config.tolerances, problem.evaluator
     score = RobustScore(ev, problem.excitations, copies=spec.copies, tail=spec.tail, seed=tol.seed + 1,
                         kind=spec.score, centring=spec.centring)
     fine = RobustScore(ev, problem.excitations, copies=spec.polish_copies, tail=spec.tail, seed=tol.seed + 1,
-                       kind=spec.score, centring=spec.centring) if spec.polish_copies > spec.copies else None
+                       kind=spec.score, centring=spec.centring, copies_full=True) if spec.polish_copies else None
     return score, fine
 
 
-def polish(problem, tracks: list, fine, max_evaluations: int) -> int:
-    """Polish the ``tracks`` near the sign-off (:data:`POLISH_GATE`) in place: a pattern search at a
-    step of one grid point scored on ``fine`` (more common copies than the round's), from each of
-    them, until they stall or ``max_evaluations`` drawings were scored; a track takes the polished
-    point, score and share of passing copies (then on ``fine``'s copies). Returns the drawings scored."""
+def polish(problem, tracks: list, fine, max_evaluations: int) -> tuple[int, list]:
+    """Polish the best of the ``tracks`` near the sign-off (:data:`POLISH_GATE`) in place: a
+    pattern search at a step of one grid point scored on ``fine`` (the proposals' resolution), until
+    it stalls or ``max_evaluations`` drawings were scored; the track takes the polished point,
+    score and share of passing copies (then on ``fine``'s copies). Returns the drawings scored and
+    the tracks that moved."""
     if fine is None or max_evaluations <= 0:
-        return 0
+        return 0, []
     near = [t for t in tracks if t.passing >= POLISH_GATE * signoff_target(problem)]
     if not near:
-        return 0
+        return 0, []
+    near = [max(near, key=lambda t: t.score)]
     before = fine.evaluations
     out, _, _ = pattern_search([t.point for t in near], problem.space, fine, first_step=1,
                                max_evaluations=max_evaluations)
     for t, p in zip(near, out):
         t.point, t.score, t.passing, t.drawing = p.point, p.score, p.passing, p.drawing
         t.moves += p.moves
-    return fine.evaluations - before
+    return fine.evaluations - before, [t for t, p in zip(near, out) if p.moves]
 
 
 def run_local(problem, search, batch_size: int, *, scores=None, finalist=None) -> dict | None:
@@ -184,11 +188,19 @@ def run_local(problem, search, batch_size: int, *, scores=None, finalist=None) -
         before = score.evaluations
         tracks, spent, ended = pattern_search(starts, problem.space, score, first_step=spec.first_step,
                                               max_evaluations=spec.max_evaluations)
-        polished = polish(problem, tracks, fine, spec.polish_evaluations)
         used += [problem.space.design(p) for p in starts] + [problem.space.design(t.point) for t in tracks]
         search.add_points([t.point for t in tracks], LOCAL, [{SCORE_ATTR: t.score, "local_round": r + 1}
                                                               for t in tracks])
         k, signoff = finalist(problem, tracks)
+        polished = 0
+        if signoff is None or signoff["decision"] != SIGNED:
+            # not signed: the best drawing near the sign-off goes on at the proposals' resolution
+            polished, moved = polish(problem, tracks, fine, spec.polish_evaluations)
+            if moved:
+                search.add_points([t.point for t in moved], LOCAL, [{SCORE_ATTR: t.score, "local_round": r + 1}
+                                                                     for t in moved])
+            if moved:
+                k, signoff = finalist(problem, tracks)
         best = tracks[k]
         lead = max(tracks, key=lambda t: t.score)
         carry = [dict(lead.point)] if not lead.stalled and spec.incumbents > 1 else []

@@ -161,9 +161,10 @@ class LocalSpec(StudyModel):
     score: Literal["yield", "tail"] = "yield"
     centring: bool = True  # also try the tolerance-centring moves of the copies (refine.centring_points)
     # a round's drawings near the sign-off (POLISH_GATE of its yield) go on at a step of one grid point
-    # on polish_copies copies (0: no polish), until they stall or polish_evaluations drawings were scored
-    polish_copies: int = Field(default=128, ge=0, le=4096)
-    polish_evaluations: int = Field(default=240, ge=0)
+    # on polish_copies copies simulated at the proposals' resolution (0: no polish), until they stall or
+    # polish_evaluations drawings were scored
+    polish_copies: int = Field(default=64, ge=0, le=4096)
+    polish_evaluations: int = Field(default=120, ge=0)
 
     @model_validator(mode="after")
     def _copies(self):
