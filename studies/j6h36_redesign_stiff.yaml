@@ -7,23 +7,31 @@
 # The target (studies/data/j6h36_redesign_stiff_envelope.csv), at the nominal bench excitation
 # (24.619 mm, 0.1 m/s, 45 degC):
 # - fast fall, x <= 4 mm: F <= 1 kN, as in the shipped redesign.
-# - cushion, 13 <= x <= 21 mm: 10 kN <= F <= 25 kN: the floor 1.33x the weight of the moving frame
-#   referred to the damper at its upper estimate (150 N x 50 = 7.5 kN), the cap 21 % below the
-#   baseline's dynamic peak (31.8 kN) and ~30 MPa in the annulus (8.2 cm^2), within the 35 MPa
-#   chamber limit. Cap over floor 2.5, as in the shipped band: the cushion force changes that much
-#   between 20 and 70 degC (with a band of 11-23 kN the best drawing of a 1,000-trial search and five
-#   local rounds had 97 % of its copies outside at 70 degC, measured).
-# - transition 4 -> 10 mm: the upper bound rises to 25 kN; 21 -> 24 mm: the lower bound falls to zero.
+# - cushion, 13 <= x <= 21 mm: 10 kN <= F <= 26 kN: the floor 1.33x the weight of the moving frame
+#   referred to the damper at its upper estimate (150 N x 50 = 7.5 kN), the cap 18 % below the
+#   baseline's dynamic peak (31.8 kN) and ~32 MPa in the annulus (8.2 cm^2), within the 35 MPa
+#   chamber limit. Cap over floor 2.6 (2.5 in the shipped band): the cushion force changes nearly
+#   that much between 20 and 70 degC, and the reamed d0 tolerance spreads it further.
+#   Why not 10-25 kN (this target until it was measured to be out of reach): there the best drawings
+#   of five seeds' searches signed off nowhere (89-90 % yield on 512 copies; their copies miss the cap
+#   at 20 degC and the floor at 70 degC, the two ends of the band at once), and neither the local
+#   stage with its smoothed yield and its polish at the proposals' resolution (91.0 %) nor a
+#   differential evolution of the same score from the best drawing (scipy, 176 drawings, 64 copies at
+#   the proposals' resolution: 89.5 % at the sign-off) found one above 92 %: the temperature spread
+#   does not fit that band at the tolerances. At 10-26 kN 12 of the 15 drawings the local stage found
+#   there from seed 1 sign off, at 95-97 %
+#   (measured), so the target is demanding (its floor 25 % above the shipped one, and 1 kN less of
+#   cap out of reach) but reachable.
+#   A band of 11-23 kN left 97 % of the best drawing's copies outside at 70 degC (measured).
+# - transition 4 -> 10 mm: the upper bound rises to 26 kN; 21 -> 24 mm: the lower bound falls to zero.
 # - compression, |x| <= 15 mm: -700 N <= F <= -150 N, as in the shipped redesign.
-# Everything below the description is the shipped redesign's but `search.local.max_rounds` (5 here, as
-# measured; reasoning and the figures measured on
-# the shipped target there). On this target the search signs off from 0 of 5 seeds (measured:
-# benchmarks/results/redesign_seeds_stiff.md, at most 5 local rounds, as set here): its best drawings
-# reach a yield of 89-90 %.
+# Everything below the description is the shipped redesign's but `search.local.max_rounds` (5 here;
+# reasoning and the figures measured on the shipped target there; on this target:
+# benchmarks/results/redesign_seeds_stiff.md).
 kind: optimize
 name: j6h36_redesign_stiff
 description: >-
-  Stiffen the J6H36-02-00 extension cushion band (10-25 kN over 13-21 mm instead of 8-20 kN) while
+  Stiffen the J6H36-02-00 extension cushion band (10-26 kN over 13-21 mm instead of 8-20 kN) while
   the fast fall stays free and the peak stays below the baseline's 31.8 kN, robustly over oil
   temperature and entrained air, with a manufacturing yield a workshop can sign (>= 95 % at the
   stated tolerances).
