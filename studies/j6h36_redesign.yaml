@@ -95,7 +95,12 @@ search:
   convex_seed: {enabled: true, envelope: extension_v010, l1_weight: 1.0e-3, storage_term: true}
   # The local stage (workbench.optimization.refine): a pattern search at the proposals' resolution from the
   # 3 best distinct families of the sampler's trials, each drawing scored on 32 common manufactured copies
-  # (their margins to every envelope under every condition and to every limit); a round ends when every
+  # (their margins to every envelope under every condition and to every limit) by their smoothed yield (a
+  # kernel estimate of the share of copies inside; the lower-tail mean of the margins it replaced judged a
+  # drawing by its worst copies, not by how many pass), the copies' tolerance-centring moves
+  # tried with the grid neighbours; a round whose best does not sign off polishes its best drawing near the
+  # sign-off on 64 copies simulated at the proposals' resolution (at the search's, 32 copies misjudge the
+  # copies near a bound: 95 % there, 90 % at the sign-off, measured on the stiff target); a round ends when every
   # family has stalled or 450 drawings were scored, its best goes to the sequential sign-off, and while
   # nothing signs off the next round starts from the next families (the best one goes on if it was still
   # gaining when the round's drawings ran out), at most 10 rounds (the stated cap; the report says which

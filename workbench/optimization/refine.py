@@ -22,9 +22,10 @@ zero: Nadaraya 1964, "Some new estimates for distribution functions", Theory Pro
 497-500), with the bandwidth ``h`` of Silverman's rule of thumb (Silverman 1986, "Density
 estimation for statistics and data analysis", eq. 3.31) on the drawing's copies. It is what the
 sign-off counts (the share of passing copies) made continuous: a move that brings one failing copy
-inside gains, however deep the other copies sit, which the lower-tail mean below does not see
-(measured on seed 4 of the shipped study: the tail mean ranked a drawing's neighbours against
-their yield on 256 copies). Far from any passing copy the smoothed yield is flat at zero, so the
+inside gains, however deep the other copies sit, which the lower-tail mean below does not see (it
+prefers half the copies a little outside to two far outside and thirty with room; measured on seed 4 of
+the shipped study, whose best families stalled at 52.9 % with the tail mean: 84 % of 128 copies
+with the smoothed yield). Far from any passing copy the smoothed yield is flat at zero, so the
 robust score below is added with the small weight :data:`TAIL_WEIGHT` as a guide there and as a
 tie-break.
 
