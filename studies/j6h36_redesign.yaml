@@ -108,10 +108,14 @@ search:
   # (without the going-on rule) signed off in round 3 (98.8 %, 97.5-99.5 % on 512 copies; measured):
   # rounds 1 and 2 stalled on families whose d0 window at 70 degC is narrower than the reamed tolerance
   # (50 % of the copies below the cushion floor), which is why the stage restarts from other families
-  # rather than spending more on a stalled one. Over seeds 1-10, with at most 5 rounds it signed off from 5
-  # (the others ended at the cap at 52.9-94.3 %); with 10, from 8 of 10: seeds 1 and 4 end at the cap, at
-  # 94.2 % (93.4-94.9 % on 4,096 copies) and 52.9 % (measured: benchmarks/results/redesign_seeds_shipped*.md,
-  # benchmarks/bench_redesign_seeds.py). The shipped seed signs off in round 1.
+  # rather than spending more on a stalled one. Over seeds 1-10 with the lower-tail mean as the score, with at
+  # most 5 rounds it signed off from 5 (the others ended at the cap at 52.9-94.3 %); with 10, from 8 of 10:
+  # seeds 1 and 4 ended at the cap, at 94.2 % (93.4-94.9 % on 4,096 copies) and 52.9 %. With the smoothed
+  # yield and the polish, seed 1 signs off (98.2 %) and seed 4 still ends at the cap, at 73.1 % (69.0-76.7 %):
+  # its families' cushion is set by d0 alone, whose reamer grid (0.01 mm, 1.5 standard deviations of its
+  # tolerance) cannot centre the copies between the 20 degC cap and the 70 degC floor (measured:
+  # benchmarks/results/redesign_seeds_shipped*.md, benchmarks/bench_redesign_seeds.py). The shipped seed
+  # signs off in round 1.
   local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 10}
 proposals:
   count: 3
