@@ -112,7 +112,8 @@ search:
   # most 5 rounds it signed off from 5 (the others ended at the cap at 52.9-94.3 %); with 10, from 8 of 10:
   # seeds 1 and 4 ended at the cap, at 94.2 % (93.4-94.9 % on 4,096 copies) and 52.9 %. With the smoothed
   # yield and the polish, seed 1 signs off (98.2 %) and seed 4 still ends at the cap, at 73.1 % (69.0-76.7 %):
-  # its families' cushion is set by d0 alone, whose reamer grid (0.01 mm, 1.5 standard deviations of its
+  # over 256 copies of its best family the cushion margins follow d0 (correlation +0.65 at 20 degC, -0.59 at
+  # 70 degC; every other tolerance below 0.12), whose reamer grid (0.01 mm, 1.5 standard deviations of its
   # tolerance) cannot centre the copies between the 20 degC cap and the 70 degC floor (measured:
   # benchmarks/results/redesign_seeds_shipped*.md, benchmarks/bench_redesign_seeds.py). The shipped seed
   # signs off in round 1.
