@@ -95,7 +95,12 @@ search:
   convex_seed: {enabled: true, envelope: extension_v010, l1_weight: 1.0e-3, storage_term: true}
   # The local stage (workbench.optimization.refine): a pattern search at the proposals' resolution from the
   # 3 best distinct families of the sampler's trials, each drawing scored on 32 common manufactured copies
-  # (their margins to every envelope under every condition and to every limit); a round ends when every
+  # (their margins to every envelope under every condition and to every limit) by their smoothed yield (a
+  # kernel estimate of the share of copies inside; the lower-tail mean of the margins it replaced judged a
+  # drawing by its worst copies, not by how many pass), the copies' tolerance-centring moves
+  # tried with the grid neighbours; a round whose best does not sign off polishes its best drawing near the
+  # sign-off on 64 copies simulated at the proposals' resolution (at the search's, 32 copies misjudge the
+  # copies near a bound: 95 % there, 90 % at the sign-off, measured on the stiff target); a round ends when every
   # family has stalled or 450 drawings were scored, its best goes to the sequential sign-off, and while
   # nothing signs off the next round starts from the next families (the best one goes on if it was still
   # gaining when the round's drawings ran out), at most 10 rounds (the stated cap; the report says which
@@ -103,10 +108,15 @@ search:
   # (without the going-on rule) signed off in round 3 (98.8 %, 97.5-99.5 % on 512 copies; measured):
   # rounds 1 and 2 stalled on families whose d0 window at 70 degC is narrower than the reamed tolerance
   # (50 % of the copies below the cushion floor), which is why the stage restarts from other families
-  # rather than spending more on a stalled one. Over seeds 1-10, with at most 5 rounds it signed off from 5
-  # (the others ended at the cap at 52.9-94.3 %); with 10, from 8 of 10: seeds 1 and 4 end at the cap, at
-  # 94.2 % (93.4-94.9 % on 4,096 copies) and 52.9 % (measured: benchmarks/results/redesign_seeds_shipped*.md,
-  # benchmarks/bench_redesign_seeds.py). The shipped seed signs off in round 1.
+  # rather than spending more on a stalled one. Over seeds 1-10 with the lower-tail mean as the score, with at
+  # most 5 rounds it signed off from 5 (the others ended at the cap at 52.9-94.3 %); with 10, from 8 of 10:
+  # seeds 1 and 4 ended at the cap, at 94.2 % (93.4-94.9 % on 4,096 copies) and 52.9 %. With the smoothed
+  # yield and the polish, seed 1 signs off (98.2 %) and seed 4 still ends at the cap, at 73.1 % (69.0-76.7 %):
+  # over 256 copies of its best family the cushion margins follow d0 (correlation +0.65 at 20 degC, -0.59 at
+  # 70 degC; every other tolerance below 0.12), whose reamer grid (0.01 mm, 1.5 standard deviations of its
+  # tolerance) cannot centre the copies between the 20 degC cap and the 70 degC floor (measured:
+  # benchmarks/results/redesign_seeds_shipped*.md, benchmarks/bench_redesign_seeds.py). The shipped seed
+  # signs off in round 1.
   local: {enabled: true, incumbents: 3, copies: 32, tail: 0.05, first_step: 2, max_evaluations: 450, max_rounds: 10}
 proposals:
   count: 3
