@@ -9,6 +9,7 @@ theme:
 nav:
   - Home: README.md
   - Getting started: getting-started.md
+  - What the shipped studies find: findings.md
   - Study kinds:
       - studies/characteristic.md
       - studies/sensitivity.md

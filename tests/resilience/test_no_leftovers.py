@@ -113,7 +113,10 @@ def test_the_shipped_studies_at_their_test_scale_leave_no_lock_claims_or_tempora
     from shipped import shipped_report
 
     base = tmp_path_factory.mktemp("shipped")
-    for name in ("j6h36_characteristic", "j6h36_ce", "j6h36_sobol", "j6h36_redesign"):
-        assert (shipped_report(name, base) / "report.html").exists()
-    assert (base / "runs" / "j6h36_redesign.journal").exists()
-    assert leftovers(base) == []
+    reports = {name: shipped_report(name, base)  # run once per session: maybe under another test's folder
+               for name in ("j6h36_characteristic", "j6h36_ce", "j6h36_sobol", "j6h36_redesign")}
+    for report in reports.values():
+        assert (report / "report.html").exists()
+    assert (reports["j6h36_redesign"].parent / "runs" / "j6h36_redesign.journal").exists()
+    for folder in {report.parent for report in reports.values()}:
+        assert leftovers(folder) == []

@@ -105,7 +105,7 @@ def make_batch(base: DamperDesigns, overrides: Mapping[str, object] | None = Non
     provenance : mapping of str to str, optional
         Where overridden values came from, by name [-] (default "user").
     stack_tables : callable, optional
-        ``stacks -> (len(stacks), LIFT_KNOTS, 2)`` lift tables of a design with a stack as built whose
+        ``stacks -> (len(stacks), LIFT_KNOTS, 2)`` lift tables [Pa, m] of a design with a stack as built whose
         shims are overridden (:mod:`workbench.damper.stack_batch`); default: exact contact solves, one
         per distinct stack, cached.
 
