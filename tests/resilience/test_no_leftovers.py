@@ -118,5 +118,6 @@ def test_the_shipped_studies_at_their_test_scale_leave_no_lock_claims_or_tempora
     for report in reports.values():
         assert (report / "report.html").exists()
     assert (reports["j6h36_redesign"].parent / "runs" / "j6h36_redesign.journal").exists()
+    pytest_lock = tmp_path_factory.getbasetemp() / ".lock"  # pytest's own, held while the session runs
     for folder in {report.parent for report in reports.values()}:
-        assert leftovers(folder) == []
+        assert [p for p in leftovers(folder) if folder / p != pytest_lock] == []
