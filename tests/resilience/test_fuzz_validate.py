@@ -17,6 +17,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from tests.resilience.test_bad_study_files import _paths  # every key path of a nested mapping
 from workbench.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -31,17 +32,6 @@ odd_value = st.one_of(odd_number, st.sampled_from(["12 mm", "3 furlongs", "0.5 M
                                                    "yes", "1e999"]),
                       st.none(), st.booleans(), st.lists(st.integers(-3, 3), max_size=3),
                       st.dictionaries(st.sampled_from(["a", "value", "unit"]), st.integers(), max_size=2))
-
-
-def _paths(node, prefix=()):
-    if isinstance(node, dict):
-        for k, v in node.items():
-            yield prefix + (k,)
-            yield from _paths(v, prefix + (k,))
-    elif isinstance(node, list):
-        for i, v in enumerate(node):
-            yield prefix + (i,)
-            yield from _paths(v, prefix + (i,))
 
 
 def _parent(node, path):
